@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(ftclab VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(FTCLAB_NATIVE "Compile for the building machine's CPU (-march=native)" ON)
+option(FTCLAB_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(FTCLAB_BUILD_TESTS "Build the tests" ON)
+option(FTCLAB_BUILD_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+# GCC 12 reports Eigen's fixed-size AVX-512 packet code as out of bounds or
+# uninitialised (false positives, known upstream); the sanitizer build checks
+# the real thing.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-array-bounds -Wno-stringop-overread -Wno-maybe-uninitialized)
+endif()
+if(FTCLAB_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(FTCLAB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(cli)
+
+if(FTCLAB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FTCLAB_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

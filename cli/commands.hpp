@@ -1,0 +1,21 @@
+// One function per ftclab subcommand: each registers its options on the CLI11
+// app and returns the action to run when that subcommand is chosen.
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace ftclab::cli {
+
+using Action = std::function<int()>;  // returns the process exit code
+
+Action add_simulate_command(CLI::App& app);
+Action add_reproduce_command(CLI::App& app);
+
+// Exit codes shared by every subcommand.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitInvalidInput = 2;
+
+}  // namespace ftclab::cli

@@ -1,0 +1,67 @@
+// ftclab simulate FILE [--controller C] [--set /pointer=JSON ...] [--trace out.csv]
+#include <iostream>
+
+#include "cli/commands.hpp"
+#include "core/scenario/scenario_json.hpp"
+#include "core/sim/simulate.hpp"
+#include "core/util/atomic_file.hpp"
+#include "core/util/error.hpp"
+
+namespace ftclab::cli {
+namespace {
+
+struct SimulateArgs {
+  std::string file;
+  std::string controller;
+  std::vector<std::string> sets;
+  std::string trace;
+};
+
+ControllerType parse_controller(const std::string& name) {
+  if (name == "aftc") return ControllerType::aftc;
+  if (name == "ntsmc") return ControllerType::ntsmc;
+  if (name == "ctc") return ControllerType::ctc;
+  throw SpecError("/controller/type", "--controller must be aftc, ntsmc or ctc, got '" + name + "'");
+}
+
+// "--set /a/b=JSON": the value is JSON text; a bare word is taken as a string.
+void apply_set(nlohmann::json& doc, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw SpecError("", "--set expects /json/pointer=JSON, got '" + assignment + "'");
+  const std::string pointer = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  nlohmann::json value = nlohmann::json::parse(text, nullptr, false);
+  if (value.is_discarded()) value = text;
+  set_by_pointer(doc, pointer, value);
+}
+
+int run(const SimulateArgs& args) {
+  Scenario scenario = load_scenario_file(args.file);
+  if (!args.controller.empty()) scenario.controller.type = parse_controller(args.controller);
+  if (!args.sets.empty()) {
+    nlohmann::json doc = scenario_to_json(scenario);
+    for (const std::string& s : args.sets) apply_set(doc, s);
+    scenario = scenario_from_json(doc);
+  }
+  SimOptions options;
+  options.record_trace = !args.trace.empty();
+  const SimResult result = simulate(scenario, options);
+  if (!args.trace.empty()) write_file_atomic(args.trace, trace_to_csv(result.trace));
+  std::cout << nlohmann::json{{"metrics", metrics_to_json(result.metrics)}}.dump(2) << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+Action add_simulate_command(CLI::App& app) {
+  auto args = std::make_shared<SimulateArgs>();
+  CLI::App* sub = app.add_subcommand("simulate", "Run one closed-loop simulation and print its metrics as JSON");
+  sub->add_option("file", args->file, "Scenario JSON file")->required();
+  sub->add_option("--controller", args->controller, "Override the controller: aftc, ntsmc or ctc");
+  sub->add_option("--set", args->sets, "Override a field: /json/pointer=JSON (repeatable)");
+  sub->add_option("--trace", args->trace, "Write the time series to this CSV file");
+  return [args] { return run(*args); };
+}
+
+}  // namespace ftclab::cli

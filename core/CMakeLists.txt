@@ -1,0 +1,18 @@
+add_library(ftclab_core
+  controllers/aftc.cpp
+  controllers/ctc.cpp
+  controllers/factory.cpp
+  controllers/ntsmc.cpp
+  faults/actuator_faults.cpp
+  model/robot_model.cpp
+  reproduce/paper.cpp
+  scenario/scenario.cpp
+  scenario/scenario_json.cpp
+  sim/metrics.cpp
+  sim/simulate.cpp
+  sim/trace.cpp
+  util/atomic_file.cpp
+)
+add_library(ftclab::core ALIAS ftclab_core)
+target_include_directories(ftclab_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ftclab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -1,0 +1,36 @@
+// Scenario <-> JSON: the one parser and validator that CLI files, HTTP bodies
+// and Monte-Carlo dispersions all go through.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/scenario/scenario.hpp"
+
+namespace ftclab {
+
+// Parses a scenario document. Every key is optional and defaults to the source
+// paper's setup; per-joint arrays must have one entry per link. Throws
+// SpecError naming the JSON Pointer of an unknown key, a wrong type or length,
+// a non-finite or out-of-range value.
+Scenario scenario_from_json(const nlohmann::json& doc);
+
+// The normalised document: every field explicit, so that any field can be
+// addressed by JSON Pointer. scenario_from_json(scenario_to_json(s)) == s.
+nlohmann::json scenario_to_json(const Scenario& s);
+
+// Range and consistency checks on a scenario built in code (scenario_from_json
+// calls it). Throws SpecError with the field's JSON Pointer.
+void validate(const Scenario& s);
+
+// Reads and parses a scenario file. Throws SpecError (path "") when the file
+// cannot be read or is not JSON.
+Scenario load_scenario_file(const std::string& file);
+
+// Sets the field at `pointer` of the normalised document `doc` to `value`.
+// The pointer must exist in `doc` (throws SpecError otherwise); the value is
+// checked when the result is parsed.
+void set_by_pointer(nlohmann::json& doc, const std::string& pointer, const nlohmann::json& value);
+
+}  // namespace ftclab

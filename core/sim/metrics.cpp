@@ -1,0 +1,116 @@
+#include "core/sim/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ftclab {
+namespace {
+
+struct Field {
+  const char* name;
+  double Metrics::*number = nullptr;
+  bool Metrics::*flag = nullptr;
+};
+
+const std::vector<Field>& fields() {
+  static const std::vector<Field> f = {
+      {"max_error_after_settle", &Metrics::max_error_after_settle},
+      {"rms_error_after_settle", &Metrics::rms_error_after_settle},
+      {"final_error", &Metrics::final_error},
+      {"iae", &Metrics::iae},
+      {"itae", &Metrics::itae},
+      {"max_torque", &Metrics::max_torque},
+      {"control_energy", &Metrics::control_energy},
+      {"torque_variation", &Metrics::torque_variation},
+      {"base_angle_max", &Metrics::base_angle_max},
+      {"base_angle_final", &Metrics::base_angle_final},
+      {"diverged", nullptr, &Metrics::diverged},
+      {"diverged_at", &Metrics::diverged_at},
+      {"success", nullptr, &Metrics::success},
+      {"b_hat_final", &Metrics::b_hat_final},
+      {"k_hat_final", &Metrics::k_hat_final},
+      {"effectiveness_estimate_final", &Metrics::effectiveness_estimate_final},
+  };
+  return f;
+}
+
+}  // namespace
+
+const std::vector<std::string>& metric_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const Field& f : fields()) v.emplace_back(f.name);
+    return v;
+  }();
+  return names;
+}
+
+double metric_value(const Metrics& m, std::size_t index) {
+  const Field& f = fields().at(index);
+  return f.number ? m.*f.number : (m.*f.flag ? 1.0 : 0.0);
+}
+
+nlohmann::json metrics_to_json(const Metrics& m) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const Field& f : fields()) {
+    if (f.flag) {
+      j[f.name] = m.*f.flag;
+    } else {
+      const double v = m.*f.number;
+      j[f.name] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+    }
+  }
+  return j;
+}
+
+MetricsAccumulator::MetricsAccumulator(int n, double dt, double settle_time, double tolerance)
+    : n_(n), dt_(dt), settle_time_(settle_time), tolerance_(tolerance), last_e_(n, 0.0), last_tau_(n, 0.0) {}
+
+void MetricsAccumulator::add(double t, const double* e, const double* tau, double base_angle) {
+  double sum_abs = 0.0, sum_sq = 0.0, max_abs = 0.0;
+  double tau_sq = 0.0, tau_max = 0.0, tau_change = 0.0;
+  for (int i = 0; i < n_; ++i) {
+    const double a = std::abs(e[i]);
+    sum_abs += a;
+    sum_sq += e[i] * e[i];
+    max_abs = std::max(max_abs, a);
+    tau_sq += tau[i] * tau[i];
+    tau_max = std::max(tau_max, std::abs(tau[i]));
+    tau_change += std::abs(tau[i] - last_tau_[i]);
+    last_e_[i] = e[i];
+    last_tau_[i] = tau[i];
+  }
+  m_.iae += sum_abs * dt_;
+  m_.itae += t * sum_abs * dt_;
+  m_.max_torque = std::max(m_.max_torque, tau_max);
+  m_.control_energy += tau_sq * dt_;
+  if (has_tau_) m_.torque_variation += tau_change;
+  has_tau_ = true;
+  m_.base_angle_max = std::max(m_.base_angle_max, std::abs(base_angle));
+  m_.base_angle_final = base_angle;
+  m_.final_error = max_abs;
+  if (t >= settle_time_) {
+    m_.max_error_after_settle = samples_after_settle_ == 0 ? max_abs : std::max(m_.max_error_after_settle, max_abs);
+    sum_sq_after_settle_ += sum_sq / n_;
+    ++samples_after_settle_;
+  }
+}
+
+void MetricsAccumulator::mark_diverged(double t) {
+  m_.diverged = true;
+  m_.diverged_at = t;
+}
+
+Metrics MetricsAccumulator::finish() const {
+  Metrics m = m_;
+  if (m.diverged) {  // tracking errors of a run that blew up are undefined, not "the worst so far"
+    m.max_error_after_settle = m.rms_error_after_settle = m.final_error = Metrics::kNaN;
+    m.success = false;
+    return m;
+  }
+  if (samples_after_settle_ > 0) m.rms_error_after_settle = std::sqrt(sum_sq_after_settle_ / samples_after_settle_);
+  m.success = !m.diverged && samples_after_settle_ > 0 && m.max_error_after_settle <= tolerance_;
+  return m;
+}
+
+}  // namespace ftclab

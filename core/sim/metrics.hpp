@@ -1,0 +1,62 @@
+// Closed-loop metrics, sampled at step ends t_k = k dt (k = 1..K); the torque
+// paired with step k is the commanded torque of its first RK4 stage.
+#pragma once
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace ftclab {
+
+struct Metrics {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  double max_error_after_settle = kNaN;  // max_i, t_k >= settle |e_i| [rad]
+  double rms_error_after_settle = kNaN;  // sqrt(mean_k (1/n) sum_i e_i^2) over t_k >= settle [rad]
+  double final_error = kNaN;             // max_i |e_i(t_K)| [rad]
+  double iae = 0.0;                      // sum_k sum_i |e_i| dt [rad s]
+  double itae = 0.0;                     // sum_k t_k sum_i |e_i| dt [rad s^2]
+  double max_torque = 0.0;               // max_k max_i |tau_i| [N m]
+  double control_energy = 0.0;           // sum_k ||tau_k||^2 dt [N^2 m^2 s]
+  double torque_variation = 0.0;         // sum_k ||tau_k - tau_(k-1)||_1, chattering index [N m]
+  double base_angle_max = 0.0;           // max_k |theta0| [rad]
+  double base_angle_final = kNaN;        // theta0(t_K) [rad]
+  bool diverged = false;
+  double diverged_at = kNaN;             // [s], NaN (JSON null) unless diverged
+  bool success = false;                  // !diverged && max_error_after_settle <= tolerance
+  double b_hat_final = kNaN;             // AFTC only
+  double k_hat_final = kNaN;             // AFTC only
+  double effectiveness_estimate_final = kNaN;  // AFTC only: 1 - b_hat_final
+};
+
+// Every metric by name, in a fixed order (the JSON and CSV order). Booleans
+// read as 0/1; undefined values are NaN.
+const std::vector<std::string>& metric_names();
+double metric_value(const Metrics& m, std::size_t index);
+
+// {"max_error_after_settle": ..., ...}; NaN becomes null, booleans stay booleans.
+nlohmann::json metrics_to_json(const Metrics& m);
+
+// Accumulates the metrics one step end at a time; allocation-free after construction.
+class MetricsAccumulator {
+ public:
+  MetricsAccumulator(int n, double dt, double settle_time, double tolerance);
+  // e, tau: n values at step end t; base_angle: theta0(t).
+  void add(double t, const double* e, const double* tau, double base_angle);
+  void mark_diverged(double t);
+  // Final metrics; controller-state estimates are filled in by the caller.
+  Metrics finish() const;
+
+ private:
+  int n_;
+  double dt_, settle_time_, tolerance_;
+  Metrics m_;
+  std::vector<double> last_e_, last_tau_;
+  bool has_tau_ = false;
+  double sum_sq_after_settle_ = 0.0;
+  long long samples_after_settle_ = 0;
+};
+
+}  // namespace ftclab

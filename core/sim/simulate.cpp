@@ -1,0 +1,337 @@
+#include "core/sim/simulate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "core/controllers/aftc.hpp"
+#include "core/controllers/controller.hpp"
+#include "core/dynamics/dynamics.hpp"
+#include "core/faults/actuator_faults.hpp"
+#include "core/model/robot_model.hpp"
+#include "core/signals/disturbance.hpp"
+#include "core/signals/reference.hpp"
+#include "core/util/random.hpp"
+
+namespace ftclab {
+namespace {
+
+constexpr double kDivergenceBound = 1e3;  // |q_i| [rad], |qdot_i| [rad/s]
+
+// Noise streams of one run (counter = step index).
+enum Stream : std::uint64_t { kDisturbanceNoise = 0, kAngleNoise = 1000, kRateNoise = 2000 };
+
+// Everything that depends on time only, computed once per distinct stage time.
+template <int N>
+struct TimeSignals {
+  typename Dims<N>::VecN qd, dqd, ddqd, disturbance, rho, bias;
+};
+
+template <int N>
+struct PlantState {
+  typename Dims<N>::VecQ q, dq;
+  typename Dims<N>::VecX x;  // controller states
+};
+
+template <int N>
+struct StageRates {
+  typename Dims<N>::VecQ dq, ddq;
+  typename Dims<N>::VecX dx;
+};
+
+template <int N>
+class Simulator {
+ public:
+  using D = Dims<N>;
+
+  Simulator(const Scenario& s, const SimOptions& opt)
+      : s_(s),
+        opt_(opt),
+        n_(s.n()),
+        plant_(make_robot_model(s.robot, s.plant)),
+        nominal_(make_robot_model(s.robot)),
+        faults_(s.faults, s.n()),
+        controller_(make_controller<N>(s.controller, s.n())),
+        metrics_(s.n(), s.simulation.dt, s.evaluation.settle_time, s.evaluation.tolerance) {
+    auto all_one = [](const std::vector<double>& v) { return std::all_of(v.begin(), v.end(), [](double x) { return x == 1.0; }); };
+    const bool nominal_plant = s.plant.base_mass_scale == 1.0 && s.plant.base_inertia_scale == 1.0 &&
+                               all_one(s.plant.link_mass_scale) && all_one(s.plant.link_inertia_scale);
+    // Without sensor noise and with a nominal plant, the controller's model
+    // terms are the plant's: compute the inertia matrix once per stage.
+    share_model_ = nominal_plant && s.sensors.angle_noise_std == 0.0 && s.sensors.rate_noise_std == 0.0;
+    const auto& limits = s.actuators.torque_limit;
+    limit_.resize(n_);
+    for (int i = 0; i < n_; ++i) limit_[i] = limits.empty() ? INFINITY : limits[i];
+    tau_.setZero(n_);
+    joint_torque_.setZero(n_);
+    noise_.disturbance.setZero(n_);
+    noise_.angle.setZero(n_);
+    noise_.rate.setZero(n_);
+  }
+
+  SimResult run() {
+    const double dt = s_.simulation.dt;
+    const long long steps = s_.steps();
+    const int period_steps = s_.simulation.control_period > 0.0
+                                 ? static_cast<int>(std::llround(s_.simulation.control_period / dt))
+                                 : 0;
+    const int record_every = s_.simulation.record_every;
+
+    PlantState<N> x = initial_state();
+    SimResult result;
+    if (opt_.record_trace) start_trace(result.trace, steps / record_every + 2);
+
+    TimeSignals<N> sig0, sig_mid, sig1;
+    signals_at(0.0, sig0);
+    typename D::VecN tau1, tau_held;
+    tau_held.setZero(n_);
+    StageRates<N> k1, k2, k3, k4;
+    PlantState<N> stage;
+    double t_end = 0.0;
+
+    for (long long k = 0; k < steps; ++k) {
+      const double t = static_cast<double>(k) * dt;
+      const double t_mid = t + 0.5 * dt;
+      const double t_next = static_cast<double>(k + 1) * dt;
+      draw_noise(k);
+      signals_at(t_mid, sig_mid);
+      signals_at(t_next, sig1);
+
+      if (period_steps == 0) {
+        // Continuous control: the controller is part of the RK4 state.
+        rates(t, sig0, x, nullptr, k1, &tau1);
+        if (opt_.record_trace && k % record_every == 0) record(result.trace, t, x, sig0, tau1);
+        combine(x, k1, 0.5 * dt, stage);
+        rates(t_mid, sig_mid, stage, nullptr, k2, nullptr);
+        combine(x, k2, 0.5 * dt, stage);
+        rates(t_mid, sig_mid, stage, nullptr, k3, nullptr);
+        combine(x, k3, dt, stage);
+        rates(t_next, sig1, stage, nullptr, k4, nullptr);
+        advance(x, k1, k2, k3, k4, dt, true);
+      } else {
+        // Sampled-data control: tau held over the period, controller states by explicit Euler.
+        if (k % period_steps == 0) {
+          typename D::VecX dx;
+          control(t, sig0, x.q, x.dq, x.x, tau_held, dx);
+          x.x += (period_steps * dt) * dx;
+        }
+        tau1 = tau_held;
+        rates(t, sig0, x, &tau_held, k1, nullptr);
+        if (opt_.record_trace && k % record_every == 0) record(result.trace, t, x, sig0, tau1);
+        combine(x, k1, 0.5 * dt, stage);
+        rates(t_mid, sig_mid, stage, &tau_held, k2, nullptr);
+        combine(x, k2, 0.5 * dt, stage);
+        rates(t_mid, sig_mid, stage, &tau_held, k3, nullptr);
+        combine(x, k3, dt, stage);
+        rates(t_next, sig1, stage, &tau_held, k4, nullptr);
+        advance(x, k1, k2, k3, k4, dt, false);
+      }
+      t_end = t_next;
+      sig0 = sig1;
+
+      if (diverged(x)) {
+        metrics_.mark_diverged(t_next);
+        break;
+      }
+      typename D::VecN e = x.q.tail(n_) - sig1.qd;
+      metrics_.add(t_next, e.data(), tau1.data(), x.q[0]);
+    }
+
+    if (opt_.record_trace) {
+      typename D::VecN tau_end;
+      if (period_steps == 0) {
+        StageRates<N> unused;
+        rates(t_end, sig0, x, nullptr, unused, &tau_end);
+      } else {
+        tau_end = tau_held;
+      }
+      record(result.trace, t_end, x, sig0, tau_end);
+    }
+
+    result.metrics = metrics_.finish();
+    if (s_.controller.type == ControllerType::aftc) {
+      result.metrics.b_hat_final = x.x[AftcController<N>::kBHat];
+      result.metrics.k_hat_final = x.x[AftcController<N>::kKHat];
+      result.metrics.effectiveness_estimate_final = 1.0 - result.metrics.b_hat_final;
+    }
+    return result;
+  }
+
+ private:
+  struct Noise {
+    typename D::VecN disturbance, angle, rate;
+  };
+
+  PlantState<N> initial_state() {
+    PlantState<N> x;
+    x.q.resize(n_ + 1);
+    x.dq.resize(n_ + 1);
+    x.q[0] = s_.initial.base_angle;
+    for (int i = 0; i < n_; ++i) {
+      x.q[i + 1] = s_.initial.joint_angles[i];
+      x.dq[i + 1] = s_.initial.joint_rates[i];
+    }
+    body_trig<N>(x.q, plant_ws_.trig);
+    inertia_matrix<N>(plant_, plant_ws_.trig, plant_ws_.D);
+    x.dq[0] = zero_momentum_base_rate<N>(plant_ws_.D, x.dq.tail(n_));
+    controller_->initial_state(x.x);
+    return x;
+  }
+
+  void signals_at(double t, TimeSignals<N>& sig) const {
+    reference_at(s_.reference, t, sig.qd, sig.dqd, sig.ddqd);
+    disturbance_at(s_.disturbance, t, sig.disturbance);
+    sig.rho.resize(n_);
+    sig.bias.resize(n_);
+    for (int i = 0; i < n_; ++i) faults_.at(i, t, sig.rho[i], sig.bias[i]);
+  }
+
+  // Noise held over step k, a pure function of (seed, stream, k).
+  void draw_noise(long long k) {
+    const auto seed = s_.simulation.seed;
+    const auto step = static_cast<std::uint64_t>(k);
+    for (int i = 0; i < n_; ++i) {
+      if (s_.disturbance.noise_std > 0.0)
+        noise_.disturbance[i] = s_.disturbance.noise_std * random_normal(seed, kDisturbanceNoise + i, step);
+      if (s_.sensors.angle_noise_std > 0.0)
+        noise_.angle[i] = s_.sensors.angle_noise_std * random_normal(seed, kAngleNoise + i, step);
+      if (s_.sensors.rate_noise_std > 0.0)
+        noise_.rate[i] = s_.sensors.rate_noise_std * random_normal(seed, kRateNoise + i, step);
+    }
+  }
+
+  // Controller output at (t, true state): measurement, nominal model terms, law.
+  void control(double t, const TimeSignals<N>& sig, const typename D::VecQ& q, const typename D::VecQ& dq,
+               const typename D::VecX& xc, typename D::VecN& tau, typename D::VecX& dx) {
+    in_.t = t;
+    in_.qr = q.tail(n_) + noise_.angle;
+    in_.dqr = dq.tail(n_) + noise_.rate;
+    in_.qd = sig.qd;
+    in_.dqd = sig.dqd;
+    in_.ddqd = sig.ddqd;
+    if (!share_model_) {
+      meas_q_.resize(n_ + 1);
+      meas_q_[0] = q[0];
+      meas_q_.tail(n_) = in_.qr;
+      body_trig<N>(meas_q_, nominal_trig_);
+      inertia_matrix<N>(nominal_, nominal_trig_, nominal_D_);
+      reduced_inertia<N>(nominal_D_, in_.M);
+      christoffel<N>(nominal_, nominal_trig_, nominal_D_, in_.dqr, in_.C, christoffel_ws_);
+    } else {
+      // Plant and nominal model coincide: reuse the plant's trig and D at this state.
+      body_trig<N>(q, plant_ws_.trig);
+      inertia_matrix<N>(plant_, plant_ws_.trig, plant_ws_.D);
+      reduced_inertia<N>(plant_ws_.D, in_.M);
+      christoffel<N>(plant_, plant_ws_.trig, plant_ws_.D, in_.dqr, in_.C, christoffel_ws_);
+    }
+    controller_->compute(in_, xc, tau, dx);
+  }
+
+  // Stage derivatives at (t, x). With held == nullptr the controller runs at
+  // this stage (continuous control) and its torque goes to *tau_out if given.
+  void rates(double t, const TimeSignals<N>& sig, const PlantState<N>& x, const typename D::VecN* held,
+             StageRates<N>& out, typename D::VecN* tau_out) {
+    const typename D::VecN* tau = held;
+    if (held == nullptr) {
+      control(t, sig, x.q, x.dq, x.x, tau_, out.dx);
+      tau = &tau_;
+      if (tau_out) *tau_out = tau_;
+    } else {
+      out.dx.setZero(x.x.size());
+    }
+    for (int i = 0; i < n_; ++i) {
+      const double saturated = std::clamp((*tau)[i], -limit_[i], limit_[i]);
+      joint_torque_[i] = sig.rho[i] * saturated + sig.bias[i] + sig.disturbance[i] + noise_.disturbance[i];
+    }
+    if (share_model_ && held == nullptr) {
+      // trig and D at x are already in plant_ws_ from control().
+      bias_vector<N>(plant_, plant_ws_.trig, x.dq, plant_ws_.h);
+      plant_ws_.rhs.resize(n_ + 1);
+      plant_ws_.rhs[0] = -plant_ws_.h[0];
+      plant_ws_.rhs.tail(n_) = joint_torque_ - plant_ws_.h.tail(n_);
+      plant_ws_.llt.compute(plant_ws_.D);
+      out.ddq = plant_ws_.llt.solve(plant_ws_.rhs);
+    } else {
+      forward_dynamics<N>(plant_, x.q, x.dq, joint_torque_, out.ddq, plant_ws_);
+    }
+    out.dq = x.dq;
+  }
+
+  static void combine(const PlantState<N>& x, const StageRates<N>& k, double h, PlantState<N>& out) {
+    out.q = x.q + h * k.dq;
+    out.dq = x.dq + h * k.ddq;
+    out.x = x.x + h * k.dx;
+  }
+
+  static void advance(PlantState<N>& x, const StageRates<N>& k1, const StageRates<N>& k2, const StageRates<N>& k3,
+                      const StageRates<N>& k4, double dt, bool with_controller) {
+    const double h6 = dt / 6.0;
+    x.q += h6 * (k1.dq + 2.0 * k2.dq + 2.0 * k3.dq + k4.dq);
+    x.dq += h6 * (k1.ddq + 2.0 * k2.ddq + 2.0 * k3.ddq + k4.ddq);
+    if (with_controller) x.x += h6 * (k1.dx + 2.0 * k2.dx + 2.0 * k3.dx + k4.dx);
+  }
+
+  bool diverged(const PlantState<N>& x) const {
+    if (!x.x.allFinite()) return true;
+    for (int i = 0; i <= n_; ++i)
+      if (!(std::abs(x.q[i]) <= kDivergenceBound) || !(std::abs(x.dq[i]) <= kDivergenceBound)) return true;
+    return false;
+  }
+
+  void start_trace(Trace& trace, long long rows) const {
+    auto& c = trace.columns;
+    c = {"t", "base_angle"};
+    const char* groups[] = {"q", "dq"};
+    for (const char* g : groups)
+      for (int i = 1; i <= n_; ++i) c.push_back(g + std::to_string(i));
+    for (int i = 1; i <= n_; ++i) c.push_back("q" + std::to_string(i) + "_ref");
+    for (const char* g : {"e", "tau", "rho"})
+      for (int i = 1; i <= n_; ++i) c.push_back(g + std::to_string(i));
+    for (const std::string& name : controller_->state_names()) c.push_back(name);
+    trace.values.reserve(static_cast<std::size_t>(rows) * c.size());
+  }
+
+  void record(Trace& trace, double t, const PlantState<N>& x, const TimeSignals<N>& sig,
+              const typename D::VecN& tau) const {
+    auto& v = trace.values;
+    v.push_back(t);
+    v.push_back(x.q[0]);
+    for (int i = 0; i < n_; ++i) v.push_back(x.q[i + 1]);
+    for (int i = 0; i < n_; ++i) v.push_back(x.dq[i + 1]);
+    for (int i = 0; i < n_; ++i) v.push_back(sig.qd[i]);
+    for (int i = 0; i < n_; ++i) v.push_back(x.q[i + 1] - sig.qd[i]);
+    for (int i = 0; i < n_; ++i) v.push_back(tau[i]);
+    for (int i = 0; i < n_; ++i) v.push_back(sig.rho[i]);
+    for (int i = 0; i < x.x.size(); ++i) v.push_back(x.x[i]);
+  }
+
+  const Scenario& s_;
+  SimOptions opt_;
+  int n_;
+  DynamicsModel<N> plant_, nominal_;
+  FaultSchedule faults_;
+  std::unique_ptr<Controller<N>> controller_;
+  MetricsAccumulator metrics_;
+  bool share_model_ = false;
+  typename D::VecN limit_;
+  Noise noise_;
+  // Scratch, reused by every stage.
+  PlantScratch<N> plant_ws_;
+  BodyTrig<N> nominal_trig_;
+  typename D::MatQ nominal_D_;
+  typename D::VecQ meas_q_;
+  ChristoffelScratch<N> christoffel_ws_;
+  ControlInput<N> in_;
+  typename D::VecN tau_, joint_torque_;
+};
+
+}  // namespace
+
+SimResult simulate(const Scenario& scenario, const SimOptions& options) {
+  return dispatch_links(scenario.n(), [&]<int N>() {
+    Simulator<N> sim(scenario, options);
+    return sim.run();
+  });
+}
+
+}  // namespace ftclab

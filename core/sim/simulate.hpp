@@ -1,0 +1,29 @@
+// One closed-loop run: plant (full free-floating dynamics, true parameters),
+// actuators with faults, disturbance, sensors, and one controller (nominal
+// model), integrated with fixed-step RK4.
+#pragma once
+
+#include <atomic>
+
+#include "core/scenario/scenario.hpp"
+#include "core/sim/metrics.hpp"
+#include "core/sim/trace.hpp"
+
+namespace ftclab {
+
+struct SimOptions {
+  bool record_trace = false;  // fill SimResult::trace (rows at t = 0, every record_every steps, and the end)
+};
+
+struct SimResult {
+  Metrics metrics;
+  Trace trace;  // empty unless SimOptions::record_trace
+};
+
+// Runs `scenario` (already validated) to its duration or to divergence. A
+// diverging run is a result (metrics.diverged), never an exception.
+// Trace columns: t, base_angle, q1..qn, dq1..dqn, q1_ref..qn_ref, e1..en,
+// tau1..taun (commanded), rho1..rhon, then the controller states.
+SimResult simulate(const Scenario& scenario, const SimOptions& options = {});
+
+}  // namespace ftclab

@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+
+# One executable per test file; each links the core and GoogleTest's main.
+set(FTCLAB_UNIT_TESTS
+  controllers_test
+  dynamics_test
+  faults_test
+  metrics_test
+  reproduction_test
+  scenario_json_test
+  simulate_test
+)
+foreach(test ${FTCLAB_UNIT_TESTS})
+  add_executable(${test} ${test}.cpp)
+  target_link_libraries(${test} PRIVATE ftclab::core GTest::gtest_main)
+  add_test(NAME ${test} COMMAND ${test})
+endforeach()
+target_compile_definitions(scenario_json_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+target_compile_definitions(reproduction_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+
+# The CLI, end to end: exit codes, outputs, atomicity.
+add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:ftclab>
+                                    ${PROJECT_SOURCE_DIR}/examples)

@@ -1,0 +1,281 @@
+// Dynamics of the free-floating robot against reference values, invariants
+// and independent computations (kinetic energy from body velocities, finite
+// differences of M).
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <random>
+
+#include "core/dynamics/dynamics.hpp"
+
+namespace ftclab {
+namespace {
+
+using DynD = Dims<Eigen::Dynamic>;
+
+RobotParams robot_with_links(int n) {
+  RobotParams r;
+  r.links.clear();
+  for (int i = 0; i < n; ++i) {
+    LinkParams l;
+    l.length = 1.0 + 0.5 * i;
+    l.mass = 2.0 + i;
+    l.inertia = 0.5 + 0.25 * i;
+    l.com = 0.4 * l.length;
+    r.links.push_back(l);
+  }
+  return r;
+}
+
+struct Eval {
+  DynD::MatQ D;
+  DynD::VecQ h;
+  DynD::MatN M, C;
+  DynD::VecN cstar;
+};
+
+Eval evaluate(const DynamicsModel<Eigen::Dynamic>& dm, const Eigen::VectorXd& q, const Eigen::VectorXd& dq) {
+  Eval e;
+  BodyTrig<Eigen::Dynamic> trig;
+  ChristoffelScratch<Eigen::Dynamic> ws;
+  DynD::VecQ qq = q, dd = dq;
+  body_trig<Eigen::Dynamic>(qq, trig);
+  inertia_matrix<Eigen::Dynamic>(dm, trig, e.D);
+  bias_vector<Eigen::Dynamic>(dm, trig, dd, e.h);
+  reduced_inertia<Eigen::Dynamic>(e.D, e.M);
+  reduced_bias<Eigen::Dynamic>(e.D, e.h, e.cstar);
+  DynD::VecN dqr = dd.tail(dm.n);
+  christoffel<Eigen::Dynamic>(dm, trig, e.D, dqr, e.C, ws);
+  return e;
+}
+
+Eigen::MatrixXd reduced_at(const DynamicsModel<Eigen::Dynamic>& dm, const Eigen::VectorXd& q) {
+  return evaluate(dm, q, Eigen::VectorXd::Zero(q.size())).M;
+}
+
+TEST(Dynamics, PaperRobotReferenceValues) {
+  DynamicsModel<2> dm(make_robot_model(RobotParams{}));
+  BodyTrig<2> trig;
+  Dims<2>::MatQ D;
+  Dims<2>::MatN M;
+  body_trig<2>(Dims<2>::VecQ(0, 0, 0), trig);
+  inertia_matrix<2>(dm, trig, D);
+  reduced_inertia<2>(D, M);
+  Eigen::Matrix3d D_ref;
+  D_ref << 132.978261, 78.108696, 23.402174, 78.108696, 62.456522, 19.489130, 23.402174, 19.489130, 7.309783;
+  EXPECT_LT((D - D_ref).cwiseAbs().maxCoeff(), 1e-6);
+  Eigen::Matrix2d M_ref;
+  M_ref << 16.577080, 5.743175, 5.743175, 3.191352;
+  EXPECT_LT((M - M_ref).cwiseAbs().maxCoeff(), 1e-6);
+
+  body_trig<2>(Dims<2>::VecQ(0, M_PI / 2, -M_PI / 3), trig);
+  inertia_matrix<2>(dm, trig, D);
+  reduced_inertia<2>(D, M);
+  M_ref << 20.361606, 4.041010, 4.041010, 4.382193;
+  EXPECT_LT((M - M_ref).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+// 2T computed from the body velocities about the fixed system mass centre,
+// without G: positions p_i = sum_k L_ik u(phi_k) minus the mass-weighted mean.
+double twice_kinetic_energy_from_bodies(const RobotParams& r, const Eigen::VectorXd& q, const Eigen::VectorXd& dq) {
+  const int nq = r.n() + 1;
+  std::vector<double> m(nq), J(nq);
+  m[0] = r.base.mass;
+  J[0] = r.base.inertia;
+  for (int i = 1; i < nq; ++i) {
+    m[i] = r.links[i - 1].mass;
+    J[i] = r.links[i - 1].inertia;
+  }
+  Eigen::VectorXd phi(nq), dphi(nq);
+  double a = 0, w = 0;
+  for (int k = 0; k < nq; ++k) {
+    a += q[k];
+    w += dq[k];
+    phi[k] = a;
+    dphi[k] = w;
+  }
+  // Velocity of each body's mass centre in the frame of the base centre.
+  std::vector<Eigen::Vector2d> v(nq, Eigen::Vector2d::Zero());
+  for (int i = 1; i < nq; ++i) {
+    auto du = [&](int k) -> Eigen::Vector2d { return Eigen::Vector2d(-std::cos(phi[k]), -std::sin(phi[k])) * dphi[k]; };
+    v[i] += r.base.joint_offset * du(0);
+    for (int k = 1; k < i; ++k) v[i] += r.links[k - 1].length * du(k);
+    v[i] += r.links[i - 1].com * du(i);
+  }
+  Eigen::Vector2d vc = Eigen::Vector2d::Zero();
+  double mt = 0;
+  for (int i = 0; i < nq; ++i) {
+    vc += m[i] * v[i];
+    mt += m[i];
+  }
+  vc /= mt;
+  double two_t = 0;
+  for (int i = 0; i < nq; ++i) two_t += m[i] * (v[i] - vc).squaredNorm() + J[i] * dphi[i] * dphi[i];
+  return two_t;
+}
+
+class DynamicsForLinks : public ::testing::TestWithParam<int> {
+ protected:
+  void SetUp() override {
+    robot = GetParam() == 2 ? RobotParams{} : robot_with_links(GetParam());
+    dm = DynamicsModel<Eigen::Dynamic>(make_robot_model(robot));
+  }
+  Eigen::VectorXd random_vector(double scale) {
+    std::uniform_real_distribution<double> u(-scale, scale);
+    Eigen::VectorXd v(robot.n() + 1);
+    for (int i = 0; i <= robot.n(); ++i) v[i] = u(rng);
+    return v;
+  }
+  RobotParams robot;
+  DynamicsModel<Eigen::Dynamic> dm;
+  std::mt19937 rng{12345};
+};
+
+TEST_P(DynamicsForLinks, InertiaMatchesKineticEnergyOfTheBodies) {
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::VectorXd q = random_vector(M_PI), dq = random_vector(2.0);
+    const Eval e = evaluate(dm, q, dq);
+    const double expected = twice_kinetic_energy_from_bodies(robot, q, dq);
+    EXPECT_NEAR(dq.dot(e.D * dq), expected, 1e-10 * expected);
+  }
+}
+
+TEST_P(DynamicsForLinks, InertiaSymmetricPositiveDefiniteAndIndependentOfBaseAttitude) {
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::VectorXd q = random_vector(M_PI);
+    const Eval e = evaluate(dm, q, q * 0);
+    EXPECT_LT((e.D - e.D.transpose()).cwiseAbs().maxCoeff(), 1e-12);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Eigen::MatrixXd(e.D));
+    EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
+    q[0] += 1.234;
+    const Eval rotated = evaluate(dm, q, q * 0);
+    EXPECT_LT((rotated.D - e.D).cwiseAbs().maxCoeff(), 1e-11 * e.D.cwiseAbs().maxCoeff());
+  }
+}
+
+TEST_P(DynamicsForLinks, ChristoffelMatchesFiniteDifferencesOfM) {
+  const int n = robot.n();
+  const double eps = 1e-6;
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::VectorXd q = random_vector(M_PI), dq = random_vector(1.5);
+    const Eval e = evaluate(dm, q, dq);
+    const Eigen::VectorXd dqr = dq.tail(n);
+    // dM/dq_j by central differences; C_kj = 1/2 sum_i (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k) qdot_i.
+    std::vector<Eigen::MatrixXd> dM(n);
+    for (int j = 0; j < n; ++j) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp[j + 1] += eps;
+      qm[j + 1] -= eps;
+      dM[j] = (reduced_at(dm, qp) - reduced_at(dm, qm)) / (2 * eps);
+    }
+    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(n, n);
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) C(k, j) += 0.5 * (dM[i](k, j) + dM[j](k, i) - dM[k](i, j)) * dqr[i];
+    EXPECT_LT((Eigen::MatrixXd(e.C) - C).cwiseAbs().maxCoeff(), 1e-6 * (1 + C.cwiseAbs().maxCoeff()));
+  }
+}
+
+TEST_P(DynamicsForLinks, MdotMinusTwoCIsSkewSymmetric) {
+  const int n = robot.n();
+  const double eps = 1e-6;
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::VectorXd q = random_vector(M_PI), dq = random_vector(1.5);
+    const Eval e = evaluate(dm, q, dq);
+    Eigen::VectorXd dir = dq;
+    dir[0] = 0;
+    const Eigen::MatrixXd Mdot = (reduced_at(dm, q + eps * dir) - reduced_at(dm, q - eps * dir)) / (2 * eps);
+    const Eigen::MatrixXd N = Mdot - 2 * Eigen::MatrixXd(e.C);
+    EXPECT_LT((N + N.transpose()).cwiseAbs().maxCoeff(), 1e-6 * (1 + Mdot.cwiseAbs().maxCoeff())) << n;
+  }
+}
+
+TEST_P(DynamicsForLinks, ChristoffelTimesRatesIsReducedBiasAtZeroMomentum) {
+  const int n = robot.n();
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::VectorXd q = random_vector(M_PI);
+    Eigen::VectorXd dq = random_vector(2.0);
+    const Eval at_q = evaluate(dm, q, dq);
+    DynD::VecN dqr = dq.tail(n);
+    dq[0] = zero_momentum_base_rate<Eigen::Dynamic>(at_q.D, dqr);
+    const Eval e = evaluate(dm, q, dq);
+    EXPECT_NEAR(e.D.row(0).dot(dq), 0.0, 1e-12);
+    const Eigen::VectorXd Cq = Eigen::MatrixXd(e.C) * dq.tail(n);
+    EXPECT_LT((Cq - Eigen::VectorXd(e.cstar)).cwiseAbs().maxCoeff(), 1e-10 * (1 + Cq.cwiseAbs().maxCoeff()));
+  }
+}
+
+TEST_P(DynamicsForLinks, ReducedAccelerationEqualsJointPartOfFullSolve) {
+  const int n = robot.n();
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::VectorXd q = random_vector(M_PI), dq = random_vector(2.0);
+    DynD::VecN tau = random_vector(5.0).tail(n);
+    PlantScratch<Eigen::Dynamic> ws;
+    DynD::VecQ ddq;
+    forward_dynamics<Eigen::Dynamic>(dm, DynD::VecQ(q), DynD::VecQ(dq), tau, ddq, ws);
+    const Eval e = evaluate(dm, q, dq);
+    const Eigen::VectorXd ddqr = Eigen::MatrixXd(e.M).ldlt().solve(Eigen::VectorXd(tau - e.cstar));
+    EXPECT_LT((ddqr - Eigen::VectorXd(ddq.tail(n))).cwiseAbs().maxCoeff(), 1e-10 * (1 + ddqr.cwiseAbs().maxCoeff()));
+    // and the base row: D q_dd + h has no generalised force on theta0.
+    EXPECT_NEAR(e.D.row(0).dot(ddq) + e.h[0], 0.0, 1e-9);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Links, DynamicsForLinks, ::testing::Values(1, 2, 3, 5));
+
+// With tau = 0, RK4 conserves kinetic energy and angular momentum over 5 s at 2 ms.
+TEST(Dynamics, TorqueFreeMotionConservesEnergyAndMomentum) {
+  using D2 = Dims<2>;
+  DynamicsModel<2> dm(make_robot_model(RobotParams{}));
+  PlantScratch<2> ws;
+  D2::VecQ q(0.1, 0.3, 1.0), dq(0.05, 0.4, -0.6);  // non-zero momentum on purpose
+  const D2::VecN zero = D2::VecN::Zero();
+  auto invariants = [&](const D2::VecQ& qq, const D2::VecQ& dd) {
+    body_trig<2>(qq, ws.trig);
+    inertia_matrix<2>(dm, ws.trig, ws.D);
+    return std::pair{0.5 * dd.dot(ws.D * dd), ws.D.row(0).dot(dd)};
+  };
+  const auto [E0, L0] = invariants(q, dq);
+  const double h = 2e-3;
+  double max_dE = 0, max_dL = 0;
+  for (int k = 0; k < 2500; ++k) {
+    D2::VecQ a1, a2, a3, a4;
+    forward_dynamics<2>(dm, q, dq, zero, a1, ws);
+    const D2::VecQ v1 = dq, q2 = q + 0.5 * h * v1, v2 = dq + 0.5 * h * a1;
+    forward_dynamics<2>(dm, q2, v2, zero, a2, ws);
+    const D2::VecQ q3 = q + 0.5 * h * v2, v3 = dq + 0.5 * h * a2;
+    forward_dynamics<2>(dm, q3, v3, zero, a3, ws);
+    const D2::VecQ q4 = q + h * v3, v4 = dq + h * a3;
+    forward_dynamics<2>(dm, q4, v4, zero, a4, ws);
+    q += h / 6 * (v1 + 2 * v2 + 2 * v3 + v4);
+    dq += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
+    const auto [E, L] = invariants(q, dq);
+    max_dE = std::max(max_dE, std::abs(E - E0));
+    max_dL = std::max(max_dL, std::abs(L - L0));
+  }
+  EXPECT_GT(E0, 1.0);  // the test moves the robot substantially
+  EXPECT_LE(max_dE, 1e-9);
+  EXPECT_LE(max_dL, 1e-9);
+}
+
+TEST(Dynamics, FixedAndDynamicSizesAgree) {
+  const RobotParams r = robot_with_links(3);
+  DynamicsModel<3> fixed(make_robot_model(r));
+  DynamicsModel<Eigen::Dynamic> dyn(make_robot_model(r));
+  Dims<3>::VecQ q(0.3, -0.7, 1.1, 0.4), dq(0.2, 0.5, -0.3, 0.9);
+  BodyTrig<3> t3;
+  Dims<3>::MatQ D3;
+  Dims<3>::MatN M3, C3;
+  ChristoffelScratch<3> ws3;
+  body_trig<3>(q, t3);
+  inertia_matrix<3>(fixed, t3, D3);
+  reduced_inertia<3>(D3, M3);
+  christoffel<3>(fixed, t3, D3, dq.tail<3>(), C3, ws3);
+  const Eval e = evaluate(dyn, q, dq);
+  EXPECT_LT((Eigen::MatrixXd(D3) - Eigen::MatrixXd(e.D)).cwiseAbs().maxCoeff(), 1e-13);
+  EXPECT_LT((Eigen::MatrixXd(M3) - Eigen::MatrixXd(e.M)).cwiseAbs().maxCoeff(), 1e-13);
+  EXPECT_LT((Eigen::MatrixXd(C3) - Eigen::MatrixXd(e.C)).cwiseAbs().maxCoeff(), 1e-13);
+}
+
+}  // namespace
+}  // namespace ftclab

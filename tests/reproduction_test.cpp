@@ -1,0 +1,44 @@
+// The source paper's 3 x 3 runs against the figures of an independent
+// implementation of the same equations (docs/reproduction.md), and the
+// example files against the built-in paper scenarios.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "core/reproduce/paper.hpp"
+#include "core/scenario/scenario_json.hpp"
+
+namespace ftclab {
+namespace {
+
+TEST(Reproduction, MatchesTheIndependentImplementation) {
+  // max_error_after_settle [rad] and the relative tolerance its quoted digits allow.
+  const std::map<std::pair<std::string, std::string>, std::pair<double, double>> expected = {
+      {{"healthy", "aftc"}, {5.7e-3, 0.03}}, {{"fault1", "aftc"}, {1.0e-3, 0.05}},
+      {{"fault2", "aftc"}, {1.0e-3, 0.05}},  {{"healthy", "ctc"}, {0.35, 0.03}},
+      {{"fault1", "ctc"}, {0.74, 0.03}},     {{"fault2", "ctc"}, {1.88, 0.03}},
+      {{"healthy", "ntsmc"}, {1e-7, 0.5}},   {{"fault1", "ntsmc"}, {8e-6, 0.1}},
+      {{"fault2", "ntsmc"}, {0.12, 0.03}},
+  };
+  const auto runs = run_paper_reproduction(false);
+  ASSERT_EQ(runs.size(), 9u);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const auto& r = runs[i];
+    const auto [value, rel] = expected.at({r.scenario, to_string(r.controller)});
+    EXPECT_FALSE(r.result.metrics.diverged);
+    EXPECT_NEAR(r.result.metrics.max_error_after_settle, value, rel * value) << r.scenario << " " << to_string(r.controller);
+    // Every source claim holds except NTSMC turning unstable under fault 1 (docs/reproduction.md).
+    const bool expected_to_hold = !(r.scenario == "fault1" && r.controller == ControllerType::ntsmc);
+    EXPECT_EQ(paper_claim_holds(runs, i), expected_to_hold) << r.scenario << " " << to_string(r.controller);
+  }
+}
+
+TEST(Reproduction, ExampleFilesAreThePaperScenarios) {
+  for (const std::string& name : paper_scenario_names()) {
+    const Scenario from_file = load_scenario_file(std::string(FTCLAB_EXAMPLES_DIR) + "/paper/" + name + ".json");
+    EXPECT_EQ(scenario_to_json(from_file), scenario_to_json(paper_scenario(name))) << name;
+  }
+}
+
+}  // namespace
+}  // namespace ftclab

@@ -10,13 +10,12 @@ namespace ftclab {
 namespace {
 
 // One stage as the simulator does it for the paper robot with the AFTC law:
-// trig, D, M, C, control law, h, and the full forward solve.
+// trig, D, M, C, control law, h, and the forward solve.
 void BM_StageEvaluation(benchmark::State& state) {
   using D2 = Dims<2>;
   const DynamicsModel<2> model(make_robot_model(RobotParams{}));
   const AftcController<2> aftc(AftcGains{}, 2);
   PlantScratch<2> plant;
-  ChristoffelScratch<2> cws;
   ControlInput<2> in;
   D2::VecX x, dx;
   aftc.initial_state(x);
@@ -30,14 +29,12 @@ void BM_StageEvaluation(benchmark::State& state) {
     in.dqr = dq.tail<2>();
     body_trig<2>(q, plant.trig);
     inertia_matrix<2>(model, plant.trig, plant.D);
-    reduced_inertia<2>(plant.D, in.M);
-    christoffel<2>(model, plant.trig, plant.D, in.dqr, in.C, cws);
+    reduced_inertia<2>(plant.D, plant.M);
+    in.M = plant.M;
+    christoffel<2>(model, plant.trig, plant.D, in.dqr, in.C);
     aftc.compute(in, x, tau, dx);
     bias_vector<2>(model, plant.trig, dq, plant.h);
-    plant.rhs[0] = -plant.h[0];
-    plant.rhs.tail<2>() = tau - plant.h.tail<2>();
-    plant.llt.compute(plant.D);
-    ddq = plant.llt.solve(plant.rhs);
+    solve_accelerations<2>(plant.D, plant.M, plant.h, tau, ddq);
     benchmark::DoNotOptimize(ddq);
     benchmark::DoNotOptimize(dx);
     q[1] += 1e-9;  // a new state each time: no loop-invariant hoisting

@@ -16,3 +16,8 @@ add_library(ftclab_core
 add_library(ftclab::core ALIAS ftclab_core)
 target_include_directories(ftclab_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ftclab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+# Eigen's packet code on 2- and 3-vectors costs more than it saves (partial
+# stores then packed reloads stall store forwarding): scalar code is ~40%
+# faster per stage (docs/performance.md). PUBLIC, so that every translation
+# unit sees the same Eigen types.
+target_compile_definitions(ftclab_core PUBLIC EIGEN_DONT_VECTORIZE)

@@ -37,7 +37,6 @@ struct Eval {
 Eval evaluate(const DynamicsModel<Eigen::Dynamic>& dm, const Eigen::VectorXd& q, const Eigen::VectorXd& dq) {
   Eval e;
   BodyTrig<Eigen::Dynamic> trig;
-  ChristoffelScratch<Eigen::Dynamic> ws;
   DynD::VecQ qq = q, dd = dq;
   body_trig<Eigen::Dynamic>(qq, trig);
   inertia_matrix<Eigen::Dynamic>(dm, trig, e.D);
@@ -45,7 +44,7 @@ Eval evaluate(const DynamicsModel<Eigen::Dynamic>& dm, const Eigen::VectorXd& q,
   reduced_inertia<Eigen::Dynamic>(e.D, e.M);
   reduced_bias<Eigen::Dynamic>(e.D, e.h, e.cstar);
   DynD::VecN dqr = dd.tail(dm.n);
-  christoffel<Eigen::Dynamic>(dm, trig, e.D, dqr, e.C, ws);
+  christoffel<Eigen::Dynamic>(dm, trig, e.D, dqr, e.C);
   return e;
 }
 
@@ -205,7 +204,9 @@ TEST_P(DynamicsForLinks, ChristoffelTimesRatesIsReducedBiasAtZeroMomentum) {
   }
 }
 
-TEST_P(DynamicsForLinks, ReducedAccelerationEqualsJointPartOfFullSolve) {
+// forward_dynamics eliminates the base row; compare with a direct solve of the
+// full (n+1) system and with the reduced joint equation M qdd_r + c* = tau.
+TEST_P(DynamicsForLinks, ForwardDynamicsSolvesTheFullEquations) {
   const int n = robot.n();
   for (int trial = 0; trial < 20; ++trial) {
     const Eigen::VectorXd q = random_vector(M_PI), dq = random_vector(2.0);
@@ -214,10 +215,13 @@ TEST_P(DynamicsForLinks, ReducedAccelerationEqualsJointPartOfFullSolve) {
     DynD::VecQ ddq;
     forward_dynamics<Eigen::Dynamic>(dm, DynD::VecQ(q), DynD::VecQ(dq), tau, ddq, ws);
     const Eval e = evaluate(dm, q, dq);
-    const Eigen::VectorXd ddqr = Eigen::MatrixXd(e.M).ldlt().solve(Eigen::VectorXd(tau - e.cstar));
-    EXPECT_LT((ddqr - Eigen::VectorXd(ddq.tail(n))).cwiseAbs().maxCoeff(), 1e-10 * (1 + ddqr.cwiseAbs().maxCoeff()));
-    // and the base row: D q_dd + h has no generalised force on theta0.
-    EXPECT_NEAR(e.D.row(0).dot(ddq) + e.h[0], 0.0, 1e-9);
+    Eigen::VectorXd force = Eigen::VectorXd::Zero(n + 1);
+    force.tail(n) = tau;
+    const Eigen::VectorXd full = Eigen::MatrixXd(e.D).ldlt().solve(force - Eigen::VectorXd(e.h));
+    EXPECT_LT((full - Eigen::VectorXd(ddq)).cwiseAbs().maxCoeff(), 1e-10 * (1 + full.cwiseAbs().maxCoeff()));
+    const Eigen::VectorXd reduced = Eigen::MatrixXd(e.M).ldlt().solve(Eigen::VectorXd(tau - e.cstar));
+    EXPECT_LT((reduced - full.tail(n)).cwiseAbs().maxCoeff(), 1e-10 * (1 + reduced.cwiseAbs().maxCoeff()));
+    EXPECT_NEAR(e.D.row(0).dot(ddq) + e.h[0], 0.0, 1e-9);  // no generalised force on theta0
   }
 }
 
@@ -266,11 +270,10 @@ TEST(Dynamics, FixedAndDynamicSizesAgree) {
   BodyTrig<3> t3;
   Dims<3>::MatQ D3;
   Dims<3>::MatN M3, C3;
-  ChristoffelScratch<3> ws3;
   body_trig<3>(q, t3);
   inertia_matrix<3>(fixed, t3, D3);
   reduced_inertia<3>(D3, M3);
-  christoffel<3>(fixed, t3, D3, dq.tail<3>(), C3, ws3);
+  christoffel<3>(fixed, t3, D3, dq.tail<3>(), C3);
   const Eval e = evaluate(dyn, q, dq);
   EXPECT_LT((Eigen::MatrixXd(D3) - Eigen::MatrixXd(e.D)).cwiseAbs().maxCoeff(), 1e-13);
   EXPECT_LT((Eigen::MatrixXd(M3) - Eigen::MatrixXd(e.M)).cwiseAbs().maxCoeff(), 1e-13);

@@ -20,7 +20,7 @@ void AftcController<N>::initial_state(typename D::VecX& x) const {
 template <int N>
 void AftcController<N>::compute(const ControlInput<N>& in, const typename D::VecX& x, typename D::VecN& tau,
                                 typename D::VecX& xdot) const {
-  const int n = n_;
+  const int n = static_cast<int>(in.qr.size());  // compile-time for fixed N
   const double b_hat = x[kBHat];
   const double k_hat = x[kKHat];
   typename D::VecN de, J, chi_dot, v, u;

@@ -15,6 +15,8 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/LU>
+#include <array>
 #include <cmath>
 
 #include "core/model/dims.hpp"
@@ -32,9 +34,17 @@ struct DynamicsModel {
 
   DynamicsModel() = default;
   explicit DynamicsModel(const RobotModel& m) : n(m.n), G(m.G), J(m.J) {}
+  // The number of links as a compile-time constant when N is fixed, so that
+  // the kernels' loops unroll.
+  int links() const {
+    if constexpr (D::kDynamic) return n;
+    else return N;
+  }
 };
 
-// cos and sin of the absolute angles phi = S q.
+// cos and sin of psi_k = phi_k - phi_0, the absolute angles relative to the
+// base. Only differences phi_k - phi_l enter the dynamics, so D and h come out
+// exactly independent of theta0, and psi_0 = 0 costs no trigonometry.
 template <int N>
 struct BodyTrig {
   typename Dims<N>::VecQ c, s;
@@ -45,12 +55,20 @@ inline void body_trig(const VecQLike& q, BodyTrig<N>& out) {
   const int nq = static_cast<int>(q.size());
   out.c.resize(nq);
   out.s.resize(nq);
-  double phi = 0.0;
-  for (int k = 0; k < nq; ++k) {
-    phi += q[k];
-    out.s[k] = std::sin(phi);
-    out.c[k] = std::cos(phi);
+  out.c[0] = 1.0;
+  out.s[0] = 0.0;
+  double psi = 0.0;
+  for (int k = 1; k < nq; ++k) {
+    psi += q[k];
+    out.s[k] = std::sin(psi);
+    out.c[k] = std::cos(psi);
   }
+}
+
+// sin(phi_k - phi_l)
+template <int N>
+inline double sin_diff(const BodyTrig<N>& t, int k, int l) {
+  return t.s[k] * t.c[l] - t.c[k] * t.s[l];
 }
 
 // X <- S^T X S for S lower-triangular ones: (S^T X S)_ab = sum_{k>=a, l>=b} X_kl.
@@ -65,7 +83,7 @@ inline void congruence_by_s(Mat& X) {
 template <int N>
 inline void inertia_matrix(const DynamicsModel<N>& model, const BodyTrig<N>& trig,
                            typename Dims<N>::MatQ& D) {
-  const int nq = model.n + 1;
+  const int nq = model.links() + 1;
   D.resize(nq, nq);
   for (int k = 0; k < nq; ++k) {
     D(k, k) = model.G(k, k) + model.J[k];
@@ -82,7 +100,7 @@ inline void inertia_matrix(const DynamicsModel<N>& model, const BodyTrig<N>& tri
 template <int N, class VecQLike>
 inline void bias_vector(const DynamicsModel<N>& model, const BodyTrig<N>& trig, const VecQLike& dq,
                         typename Dims<N>::VecQ& h) {
-  const int nq = model.n + 1;
+  const int nq = model.links() + 1;
   typename Dims<N>::VecQ w2;  // phidot^2 (no size constructor: a 1-vector would be value-initialised)
   w2.resize(nq);
   double w = 0.0;
@@ -95,37 +113,26 @@ inline void bias_vector(const DynamicsModel<N>& model, const BodyTrig<N>& trig, 
     double b = 0.0;
     for (int l = 0; l < nq; ++l) {
       if (l == k) continue;
-      const double sin_kl = trig.s[k] * trig.c[l] - trig.c[k] * trig.s[l];
-      b += model.G(k, l) * sin_kl * w2[l];
+      b += model.G(k, l) * sin_diff(trig, k, l) * w2[l];
     }
     h[k] = b;
   }
   for (int k = nq - 2; k >= 0; --k) h[k] += h[k + 1];  // h = S^T b
 }
 
-// Directional derivative of D along a coordinate velocity v (v_0 is irrelevant):
-// dD = sum_i dD/dq_i v_i = S^T Adot S with Adot_kl = -G_kl sin(phi_k - phi_l)(w_k - w_l), w = S v.
-template <int N, class VecQLike>
-inline void inertia_derivative(const DynamicsModel<N>& model, const BodyTrig<N>& trig, const VecQLike& v,
-                               typename Dims<N>::MatQ& dD) {
-  const int nq = model.n + 1;
-  typename Dims<N>::VecQ w;
-  w.resize(nq);
-  double acc = 0.0;
-  for (int k = 0; k < nq; ++k) {
-    acc += v[k];
-    w[k] = acc;
-  }
-  dD.resize(nq, nq);
-  for (int k = 0; k < nq; ++k) {
-    dD(k, k) = 0.0;
-    for (int l = k + 1; l < nq; ++l) {
-      const double sin_kl = trig.s[k] * trig.c[l] - trig.c[k] * trig.s[l];
-      const double a = -model.G(k, l) * sin_kl * (w[k] - w[l]);
+// dD/dq_j for a joint j in 1..n. Only phi_m, m >= j, depend on q_j, so
+// dA_kl/dq_j = G_kl sin(phi_k - phi_l) for k < j <= l (and its mirror), else 0.
+template <int N>
+inline void inertia_partial(const DynamicsModel<N>& model, const BodyTrig<N>& trig, int j,
+                            typename Dims<N>::MatQ& dD) {
+  const int nq = model.links() + 1;
+  dD.setZero(nq, nq);
+  for (int k = 0; k < j; ++k)
+    for (int l = j; l < nq; ++l) {
+      const double a = model.G(k, l) * sin_diff(trig, k, l);
       dD(k, l) = a;
       dD(l, k) = a;
     }
-  }
   congruence_by_s(dD);
 }
 
@@ -145,12 +152,17 @@ inline void reduced_inertia_derivative(const typename Dims<N>::MatQ& D, const ty
                                        typename Dims<N>::MatN& dM) {
   const int n = static_cast<int>(D.rows()) - 1;
   const double inv_d11 = 1.0 / D(0, 0);
-  const double dd11 = dD(0, 0) * inv_d11 * inv_d11;
+  // With r = D21 / D11: dM = dD22 - dD21 r^T - r dD12 + r r^T dD11 (symmetric).
   dM.resize(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      dM(i, j) = dD(i + 1, j + 1) - (dD(i + 1, 0) * D(0, j + 1) + D(i + 1, 0) * dD(0, j + 1)) * inv_d11 +
-                 D(i + 1, 0) * D(0, j + 1) * dd11;
+  for (int i = 0; i < n; ++i) {
+    const double r_i = D(i + 1, 0) * inv_d11;
+    for (int j = i; j < n; ++j) {
+      const double r_j = D(j + 1, 0) * inv_d11;
+      const double v = dD(i + 1, j + 1) - dD(i + 1, 0) * r_j - r_i * dD(0, j + 1) + r_i * r_j * dD(0, 0);
+      dM(i, j) = v;
+      dM(j, i) = v;
+    }
+  }
 }
 
 // c* = h_r - D21 h_0 / D11, n.
@@ -163,35 +175,49 @@ inline void reduced_bias(const typename Dims<N>::MatQ& D, const typename Dims<N>
   for (int i = 0; i < n; ++i) cstar[i] = h[i + 1] - D(i + 1, 0) * r;
 }
 
-// Scratch for christoffel(): kept by the caller so the kernel never allocates.
-template <int N>
-struct ChristoffelScratch {
-  typename Dims<N>::MatQ dD;
-  typename Dims<N>::MatN dM, Mdot, P;
-  typename Dims<N>::VecQ dir;
-};
-
 // Christoffel matrix of M with respect to the joint coordinates:
 //   C_kj = sum_i 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k) qdot_i = 1/2 (Mdot + P - P^T),
-// Mdot = sum_i dM/dq_i qdot_i, P(:, j) = dM/dq_j qdot_r. Mdot - 2C = P^T - P is skew.
+// Mdot = sum_j dM/dq_j qdot_j and P(:, j) = dM/dq_j qdot_r, so Mdot - 2C = P^T - P is skew.
+// Locals are fixed-size (or fixed-maximum) Eigen types: nothing is allocated.
 template <int N, class VecNLike>
 inline void christoffel(const DynamicsModel<N>& model, const BodyTrig<N>& trig, const typename Dims<N>::MatQ& D,
-                        const VecNLike& dqr, typename Dims<N>::MatN& C, ChristoffelScratch<N>& ws) {
-  const int n = model.n;
-  ws.dir.setZero(n + 1);
-  ws.dir.tail(n) = dqr;
-  inertia_derivative<N>(model, trig, ws.dir, ws.dD);
-  reduced_inertia_derivative<N>(D, ws.dD, ws.Mdot);
-  ws.P.resize(n, n);
+                        const VecNLike& dqr, typename Dims<N>::MatN& C) {
+  const int n = model.links();
+  std::array<typename Dims<N>::MatN, Dims<N>::MaxN> dM;  // dM/dq_j
+  typename Dims<N>::MatQ dD;
   for (int j = 0; j < n; ++j) {
-    ws.dir.setZero(n + 1);
-    ws.dir[j + 1] = 1.0;
-    inertia_derivative<N>(model, trig, ws.dir, ws.dD);
-    reduced_inertia_derivative<N>(D, ws.dD, ws.dM);
-    ws.P.col(j).noalias() = ws.dM * dqr;
+    inertia_partial<N>(model, trig, j + 1, dD);
+    reduced_inertia_derivative<N>(D, dD, dM[j]);
   }
-  C.resize(n, n);
-  C = 0.5 * (ws.Mdot + ws.P - ws.P.transpose());
+  // Accumulate in a local: writes through C could alias the inputs and force reloads.
+  typename Dims<N>::MatN acc, P;
+  acc.setZero(n, n);
+  P.resize(n, n);
+  for (int j = 0; j < n; ++j) {
+    acc.noalias() += (0.5 * dqr[j]) * dM[j];  // 1/2 Mdot
+    P.col(j).noalias() = dM[j] * dqr;
+  }
+  acc += 0.5 * (P - P.transpose());
+  C = acc;
+}
+
+// Accelerations of the full equations D qdd + h = (0, f) by block elimination
+// on the unactuated base row (exact): M qdd_r = f - c*, qdd_0 = -(D12 qdd_r + h_0) / D11.
+// M must be the Schur complement of this D.
+template <int N, class VecNLike>
+inline void solve_accelerations(const typename Dims<N>::MatQ& D, const typename Dims<N>::MatN& M,
+                                const typename Dims<N>::VecQ& h, const VecNLike& f, typename Dims<N>::VecQ& ddq) {
+  const int n = static_cast<int>(M.rows());
+  typename Dims<N>::VecN rhs;
+  reduced_bias<N>(D, h, rhs);
+  rhs = f - rhs;
+  ddq.resize(n + 1);
+  if constexpr (N != Eigen::Dynamic && N <= 3) {
+    ddq.tail(n).noalias() = M.inverse() * rhs;  // closed-form cofactor inverse for tiny fixed sizes
+  } else {
+    ddq.tail(n) = M.llt().solve(rhs);
+  }
+  ddq[0] = -(D.row(0).tail(n).dot(ddq.tail(n)) + h[0]) / D(0, 0);
 }
 
 }  // namespace ftclab
@@ -203,8 +229,8 @@ template <int N>
 struct PlantScratch {
   BodyTrig<N> trig;
   typename Dims<N>::MatQ D;
-  typename Dims<N>::VecQ h, rhs;
-  Eigen::LLT<typename Dims<N>::MatQ> llt;
+  typename Dims<N>::MatN M;
+  typename Dims<N>::VecQ h;
 };
 
 // Solves D(q) qdd = (0, joint_torque) - h(q, qdot) for qdd (n+1).
@@ -214,12 +240,9 @@ inline void forward_dynamics(const DynamicsModel<N>& model, const VecQLike& q, c
                              const VecNLike& joint_torque, typename Dims<N>::VecQ& ddq, PlantScratch<N>& ws) {
   body_trig<N>(q, ws.trig);
   inertia_matrix<N>(model, ws.trig, ws.D);
+  reduced_inertia<N>(ws.D, ws.M);
   bias_vector<N>(model, ws.trig, dq, ws.h);
-  ws.rhs.resize(model.n + 1);
-  ws.rhs[0] = -ws.h[0];
-  ws.rhs.tail(model.n) = joint_torque - ws.h.tail(model.n);
-  ws.llt.compute(ws.D);
-  ddq = ws.llt.solve(ws.rhs);
+  solve_accelerations<N>(ws.D, ws.M, ws.h, joint_torque, ddq);
 }
 
 // Base rate that makes the angular momentum (D qdot)_0 zero for given joint rates.

@@ -2,17 +2,23 @@
 // plus (in the simulator) Gaussian noise held over each step.
 #pragma once
 
-#include <cmath>
-
 #include "core/scenario/scenario.hpp"
+#include "core/signals/sinusoids.hpp"
 
 namespace ftclab {
 
-template <class Vec>
-inline void disturbance_at(const DisturbanceParams& d, double t, Vec& out) {
-  const int n = static_cast<int>(d.amplitude.size());
-  out.resize(n);
-  for (int i = 0; i < n; ++i) out[i] = d.amplitude[i] * std::sin(d.frequency[i] * t + d.phase[i]);
-}
+class Disturbance {
+ public:
+  explicit Disturbance(const DisturbanceParams& d) : wave_(d.amplitude, d.frequency, d.phase) {}
+
+  template <class Vec>
+  void at(double t, Vec& out) const {
+    out.resize(wave_.size());
+    wave_.at<Vec>(t, &out, nullptr, nullptr);
+  }
+
+ private:
+  SinusoidBank wave_;
+};
 
 }  // namespace ftclab

@@ -50,6 +50,8 @@ class Simulator {
         n_(s.n()),
         plant_(make_robot_model(s.robot, s.plant)),
         nominal_(make_robot_model(s.robot)),
+        reference_(s.reference),
+        disturbance_(s.disturbance),
         faults_(s.faults, s.n()),
         controller_(make_controller<N>(s.controller, s.n())),
         metrics_(s.n(), s.simulation.dt, s.evaluation.settle_time, s.evaluation.tolerance) {
@@ -84,7 +86,7 @@ class Simulator {
     TimeSignals<N> sig0, sig_mid, sig1;
     signals_at(0.0, sig0);
     typename D::VecN tau1, tau_held;
-    tau_held.setZero(n_);
+    tau_held.setZero(n());
     StageRates<N> k1, k2, k3, k4;
     PlantState<N> stage;
     double t_end = 0.0;
@@ -133,7 +135,7 @@ class Simulator {
         metrics_.mark_diverged(t_next);
         break;
       }
-      typename D::VecN e = x.q.tail(n_) - sig1.qd;
+      typename D::VecN e = x.q.tail(n()) - sig1.qd;
       metrics_.add(t_next, e.data(), tau1.data(), x.q[0]);
     }
 
@@ -164,33 +166,33 @@ class Simulator {
 
   PlantState<N> initial_state() {
     PlantState<N> x;
-    x.q.resize(n_ + 1);
-    x.dq.resize(n_ + 1);
+    x.q.resize(n() + 1);
+    x.dq.resize(n() + 1);
     x.q[0] = s_.initial.base_angle;
-    for (int i = 0; i < n_; ++i) {
+    for (int i = 0; i < n(); ++i) {
       x.q[i + 1] = s_.initial.joint_angles[i];
       x.dq[i + 1] = s_.initial.joint_rates[i];
     }
     body_trig<N>(x.q, plant_ws_.trig);
     inertia_matrix<N>(plant_, plant_ws_.trig, plant_ws_.D);
-    x.dq[0] = zero_momentum_base_rate<N>(plant_ws_.D, x.dq.tail(n_));
+    x.dq[0] = zero_momentum_base_rate<N>(plant_ws_.D, x.dq.tail(n()));
     controller_->initial_state(x.x);
     return x;
   }
 
   void signals_at(double t, TimeSignals<N>& sig) const {
-    reference_at(s_.reference, t, sig.qd, sig.dqd, sig.ddqd);
-    disturbance_at(s_.disturbance, t, sig.disturbance);
-    sig.rho.resize(n_);
-    sig.bias.resize(n_);
-    for (int i = 0; i < n_; ++i) faults_.at(i, t, sig.rho[i], sig.bias[i]);
+    reference_.at(t, sig.qd, sig.dqd, sig.ddqd);
+    disturbance_.at(t, sig.disturbance);
+    sig.rho.resize(n());
+    sig.bias.resize(n());
+    for (int i = 0; i < n(); ++i) faults_.at(i, t, sig.rho[i], sig.bias[i]);
   }
 
   // Noise held over step k, a pure function of (seed, stream, k).
   void draw_noise(long long k) {
     const auto seed = s_.simulation.seed;
     const auto step = static_cast<std::uint64_t>(k);
-    for (int i = 0; i < n_; ++i) {
+    for (int i = 0; i < n(); ++i) {
       if (s_.disturbance.noise_std > 0.0)
         noise_.disturbance[i] = s_.disturbance.noise_std * random_normal(seed, kDisturbanceNoise + i, step);
       if (s_.sensors.angle_noise_std > 0.0)
@@ -204,25 +206,26 @@ class Simulator {
   void control(double t, const TimeSignals<N>& sig, const typename D::VecQ& q, const typename D::VecQ& dq,
                const typename D::VecX& xc, typename D::VecN& tau, typename D::VecX& dx) {
     in_.t = t;
-    in_.qr = q.tail(n_) + noise_.angle;
-    in_.dqr = dq.tail(n_) + noise_.rate;
+    in_.qr = q.tail(n()) + noise_.angle;
+    in_.dqr = dq.tail(n()) + noise_.rate;
     in_.qd = sig.qd;
     in_.dqd = sig.dqd;
     in_.ddqd = sig.ddqd;
     if (!share_model_) {
-      meas_q_.resize(n_ + 1);
+      meas_q_.resize(n() + 1);
       meas_q_[0] = q[0];
-      meas_q_.tail(n_) = in_.qr;
+      meas_q_.tail(n()) = in_.qr;
       body_trig<N>(meas_q_, nominal_trig_);
       inertia_matrix<N>(nominal_, nominal_trig_, nominal_D_);
       reduced_inertia<N>(nominal_D_, in_.M);
-      christoffel<N>(nominal_, nominal_trig_, nominal_D_, in_.dqr, in_.C, christoffel_ws_);
+      christoffel<N>(nominal_, nominal_trig_, nominal_D_, in_.dqr, in_.C);
     } else {
-      // Plant and nominal model coincide: reuse the plant's trig and D at this state.
+      // Plant and nominal model coincide: the plant's trig, D and M at this state serve both.
       body_trig<N>(q, plant_ws_.trig);
       inertia_matrix<N>(plant_, plant_ws_.trig, plant_ws_.D);
-      reduced_inertia<N>(plant_ws_.D, in_.M);
-      christoffel<N>(plant_, plant_ws_.trig, plant_ws_.D, in_.dqr, in_.C, christoffel_ws_);
+      reduced_inertia<N>(plant_ws_.D, plant_ws_.M);
+      in_.M = plant_ws_.M;
+      christoffel<N>(plant_, plant_ws_.trig, plant_ws_.D, in_.dqr, in_.C);
     }
     controller_->compute(in_, xc, tau, dx);
   }
@@ -239,18 +242,14 @@ class Simulator {
     } else {
       out.dx.setZero(x.x.size());
     }
-    for (int i = 0; i < n_; ++i) {
+    for (int i = 0; i < n(); ++i) {
       const double saturated = std::clamp((*tau)[i], -limit_[i], limit_[i]);
       joint_torque_[i] = sig.rho[i] * saturated + sig.bias[i] + sig.disturbance[i] + noise_.disturbance[i];
     }
     if (share_model_ && held == nullptr) {
-      // trig and D at x are already in plant_ws_ from control().
+      // trig, D and M at x are already in plant_ws_ from control().
       bias_vector<N>(plant_, plant_ws_.trig, x.dq, plant_ws_.h);
-      plant_ws_.rhs.resize(n_ + 1);
-      plant_ws_.rhs[0] = -plant_ws_.h[0];
-      plant_ws_.rhs.tail(n_) = joint_torque_ - plant_ws_.h.tail(n_);
-      plant_ws_.llt.compute(plant_ws_.D);
-      out.ddq = plant_ws_.llt.solve(plant_ws_.rhs);
+      solve_accelerations<N>(plant_ws_.D, plant_ws_.M, plant_ws_.h, joint_torque_, out.ddq);
     } else {
       forward_dynamics<N>(plant_, x.q, x.dq, joint_torque_, out.ddq, plant_ws_);
     }
@@ -273,7 +272,7 @@ class Simulator {
 
   bool diverged(const PlantState<N>& x) const {
     if (!x.x.allFinite()) return true;
-    for (int i = 0; i <= n_; ++i)
+    for (int i = 0; i <= n(); ++i)
       if (!(std::abs(x.q[i]) <= kDivergenceBound) || !(std::abs(x.dq[i]) <= kDivergenceBound)) return true;
     return false;
   }
@@ -283,10 +282,10 @@ class Simulator {
     c = {"t", "base_angle"};
     const char* groups[] = {"q", "dq"};
     for (const char* g : groups)
-      for (int i = 1; i <= n_; ++i) c.push_back(g + std::to_string(i));
-    for (int i = 1; i <= n_; ++i) c.push_back("q" + std::to_string(i) + "_ref");
+      for (int i = 1; i <= n(); ++i) c.push_back(g + std::to_string(i));
+    for (int i = 1; i <= n(); ++i) c.push_back("q" + std::to_string(i) + "_ref");
     for (const char* g : {"e", "tau", "rho"})
-      for (int i = 1; i <= n_; ++i) c.push_back(g + std::to_string(i));
+      for (int i = 1; i <= n(); ++i) c.push_back(g + std::to_string(i));
     for (const std::string& name : controller_->state_names()) c.push_back(name);
     trace.values.reserve(static_cast<std::size_t>(rows) * c.size());
   }
@@ -296,19 +295,27 @@ class Simulator {
     auto& v = trace.values;
     v.push_back(t);
     v.push_back(x.q[0]);
-    for (int i = 0; i < n_; ++i) v.push_back(x.q[i + 1]);
-    for (int i = 0; i < n_; ++i) v.push_back(x.dq[i + 1]);
-    for (int i = 0; i < n_; ++i) v.push_back(sig.qd[i]);
-    for (int i = 0; i < n_; ++i) v.push_back(x.q[i + 1] - sig.qd[i]);
-    for (int i = 0; i < n_; ++i) v.push_back(tau[i]);
-    for (int i = 0; i < n_; ++i) v.push_back(sig.rho[i]);
+    for (int i = 0; i < n(); ++i) v.push_back(x.q[i + 1]);
+    for (int i = 0; i < n(); ++i) v.push_back(x.dq[i + 1]);
+    for (int i = 0; i < n(); ++i) v.push_back(sig.qd[i]);
+    for (int i = 0; i < n(); ++i) v.push_back(x.q[i + 1] - sig.qd[i]);
+    for (int i = 0; i < n(); ++i) v.push_back(tau[i]);
+    for (int i = 0; i < n(); ++i) v.push_back(sig.rho[i]);
     for (int i = 0; i < x.x.size(); ++i) v.push_back(x.x[i]);
+  }
+
+  // Links, a compile-time constant for fixed N so that loops unroll.
+  int n() const {
+    if constexpr (D::kDynamic) return n_;
+    else return N;
   }
 
   const Scenario& s_;
   SimOptions opt_;
   int n_;
   DynamicsModel<N> plant_, nominal_;
+  Reference reference_;
+  Disturbance disturbance_;
   FaultSchedule faults_;
   std::unique_ptr<Controller<N>> controller_;
   MetricsAccumulator metrics_;
@@ -320,7 +327,6 @@ class Simulator {
   BodyTrig<N> nominal_trig_;
   typename D::MatQ nominal_D_;
   typename D::VecQ meas_q_;
-  ChristoffelScratch<N> christoffel_ws_;
   ControlInput<N> in_;
   typename D::VecN tau_, joint_torque_;
 };

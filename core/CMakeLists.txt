@@ -21,3 +21,16 @@ target_link_libraries(ftclab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_j
 # faster per stage (docs/performance.md). PUBLIC, so that every translation
 # unit sees the same Eigen types.
 target_compile_definitions(ftclab_core PUBLIC EIGEN_DONT_VECTORIZE)
+
+# The Monte-Carlo engine: its own target so that only it is built with OpenMP
+# (a PRIVATE dependency: the runtime is linked into whatever uses it).
+add_library(ftclab_montecarlo
+  montecarlo/campaign_spec.cpp
+  montecarlo/dispersion.cpp
+  montecarlo/results.cpp
+  montecarlo/runner.cpp
+  montecarlo/sampling.cpp
+  montecarlo/statistics.cpp
+)
+add_library(ftclab::montecarlo ALIAS ftclab_montecarlo)
+target_link_libraries(ftclab_montecarlo PUBLIC ftclab::core Boost::headers PRIVATE OpenMP::OpenMP_CXX)

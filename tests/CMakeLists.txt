@@ -4,6 +4,7 @@ find_package(GTest REQUIRED)
 set(FTCLAB_UNIT_TESTS
   controllers_test
   dynamics_test
+  fast_sincos_test
   faults_test
   metrics_test
   reproduction_test

@@ -3,6 +3,17 @@
 #include <cmath>
 
 namespace ftclab {
+namespace {
+
+// x^p for x >= 0, exact and cheap for the exponents gains usually take.
+double power(double x, double p) {
+  if (p == 1.0) return x;
+  if (p == 2.0) return x * x;
+  if (p == 0.5) return std::sqrt(x);
+  return std::pow(x, p);
+}
+
+}  // namespace
 
 template <int N>
 void NtsmcController<N>::compute(const ControlInput<N>& in, const typename D::VecX&, typename D::VecN& tau,
@@ -16,9 +27,9 @@ void NtsmcController<N>::compute(const ControlInput<N>& in, const typename D::Ve
     const double e = in.qr[i] - in.qd[i];
     const double de = in.dqr[i] - in.dqd[i];
     const double abs_e = std::abs(e), abs_de = std::abs(de);
-    const double e_pow_a1 = std::pow(abs_e, g_.a - 1.0);  // a > 1: 0 at e = 0
-    const double de_pow_b = std::pow(abs_de, g_.b);
-    const double de_pow_2b = de_pow_b > 0.0 ? (abs_de / de_pow_b) * abs_de : std::pow(abs_de, 2.0 - g_.b);
+    const double e_pow_a1 = power(abs_e, g_.a - 1.0);  // a > 1: 0 at e = 0
+    const double de_pow_b = power(abs_de, g_.b);
+    const double de_pow_2b = de_pow_b > 0.0 ? (abs_de / de_pow_b) * abs_de : power(abs_de, 2.0 - g_.b);
     const double s = e + sgn(e) * abs_e * e_pow_a1 / g_.alpha + sgn(de) * de_pow_b / g_.phi;
     const double equivalent = (g_.phi / g_.b) * sgn(de) * de_pow_2b * (1.0 + (g_.a / g_.alpha) * e_pow_a1);
     double reaching = 0.0;

@@ -21,6 +21,7 @@
 
 #include "core/model/dims.hpp"
 #include "core/model/robot_model.hpp"
+#include "core/util/fast_sincos.hpp"
 
 namespace ftclab {
 
@@ -60,8 +61,7 @@ inline void body_trig(const VecQLike& q, BodyTrig<N>& out) {
   double psi = 0.0;
   for (int k = 1; k < nq; ++k) {
     psi += q[k];
-    out.s[k] = std::sin(psi);
-    out.c[k] = std::cos(psi);
+    fast_sincos(psi, out.s[k], out.c[k]);
   }
 }
 
@@ -121,18 +121,23 @@ inline void bias_vector(const DynamicsModel<N>& model, const BodyTrig<N>& trig, 
 }
 
 // dD/dq_j for a joint j in 1..n. Only phi_m, m >= j, depend on q_j, so
-// dA_kl/dq_j = G_kl sin(phi_k - phi_l) for k < j <= l (and its mirror), else 0.
+// dA_kl/dq_j = G_kl sin(phi_k - phi_l) ([l >= j] - [k >= j]): non-zero only
+// where exactly one of k, l lies beyond the joint. The loops run over all
+// (k, l) with a mask so that their bounds stay compile-time constants.
 template <int N>
 inline void inertia_partial(const DynamicsModel<N>& model, const BodyTrig<N>& trig, int j,
                             typename Dims<N>::MatQ& dD) {
   const int nq = model.links() + 1;
-  dD.setZero(nq, nq);
-  for (int k = 0; k < j; ++k)
-    for (int l = j; l < nq; ++l) {
-      const double a = model.G(k, l) * sin_diff(trig, k, l);
+  dD.resize(nq, nq);
+  for (int k = 0; k < nq; ++k) {
+    dD(k, k) = 0.0;
+    for (int l = k + 1; l < nq; ++l) {
+      const double mask = static_cast<double>(l >= j) - static_cast<double>(k >= j);
+      const double a = mask * model.G(k, l) * sin_diff(trig, k, l);
       dD(k, l) = a;
       dD(l, k) = a;
     }
+  }
   congruence_by_s(dD);
 }
 

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <vector>
 
+#include "core/util/fast_sincos.hpp"
+
 namespace ftclab {
 
 class SinusoidBank {
@@ -29,8 +31,7 @@ class SinusoidBank {
     double sw = 0.0, cw = 1.0;
     for (int i = 0; i < n; ++i) {
       if (i == 0 || w_[i] != w_[i - 1]) {
-        sw = std::sin(w_[i] * t);
-        cw = std::cos(w_[i] * t);
+        fast_sincos(w_[i] * t, sw, cw);
       }
       const double s = sw * cos_p_[i] + cw * sin_p_[i];  // sin(w t + p)
       const double c = cw * cos_p_[i] - sw * sin_p_[i];  // cos(w t + p)

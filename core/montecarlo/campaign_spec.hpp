@@ -1,0 +1,97 @@
+// The Monte-Carlo campaign spec: one scenario, the controllers to compare on
+// it, and the dispersions (random draws of scenario fields addressed by JSON
+// Pointer). Mapped to and from JSON here, in one place; docs/montecarlo.md is
+// the user's reference.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/scenario/scenario.hpp"
+
+namespace ftclab {
+
+enum class Distribution { uniform, normal, loguniform, choice, constant };
+enum class SamplerKind { random, lhs, sobol };
+// per_sample: sample i's /simulation/seed (the noise streams) is drawn from
+// (campaign seed, i); scenario: every sample keeps the scenario's seed.
+enum class NoiseSeed { per_sample, scenario };
+
+const char* to_string(Distribution d);
+const char* to_string(SamplerKind s);
+const char* to_string(NoiseSeed n);
+
+// One dispersed scenario field.
+struct Dispersion {
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::string path;  // JSON Pointer into the normalised scenario document
+  Distribution distribution = Distribution::uniform;
+  // uniform, loguniform: the support [low, high]; normal: the truncation
+  // interval, -inf/+inf when absent (JSON null).
+  double low = -kInf, high = kInf;
+  double mean = 0.0, std = 1.0;        // normal
+  std::vector<nlohmann::json> values;  // choice: equally likely values; constant: the one value
+};
+
+struct StopRule {
+  // Stop once every controller's 95% success-rate interval is narrower than
+  // +- this; 0: never stop early.
+  double ci_halfwidth = 0.0;
+  long long check_every = 64;  // checkpoint period [samples]
+};
+
+// The two dispersions a success-rate heat map is binned over ("" if none).
+struct RobustnessMapSpec {
+  std::string x, y;
+  int bins = 12;
+};
+
+struct CampaignSpec {
+  nlohmann::json scenario;  // normalised scenario document (every field explicit)
+  std::vector<ControllerType> controllers;
+  long long samples = 1000;
+  std::uint64_t seed = 1;
+  SamplerKind sampler = SamplerKind::random;
+  std::vector<Dispersion> dispersions;
+  int threads = 0;  // 0: OpenMP's default (OMP_NUM_THREADS or all cores)
+  StopRule stop;
+  NoiseSeed noise_seed = NoiseSeed::per_sample;
+  RobustnessMapSpec robustness_map;
+
+  // Whether sample i gets its own /simulation/seed (and samples.csv a column for it).
+  bool draws_noise_seed() const;
+};
+
+inline constexpr long long kMaxSamples = 10'000'000;
+inline constexpr int kMaxDispersions = 1000;
+
+// Parses and validates a campaign document. Absent keys take defaults:
+// controllers = [the scenario's controller type], samples 1000, seed 1,
+// sampler "random", no dispersions, threads 0, no early stop, noise_seed
+// "per_sample", robustness map over the first two non-constant dispersions.
+// Each dispersion's path must exist in the normalised scenario, and its
+// support (low and high, an interior point, each choice value) must give a
+// valid scenario. Throws SpecError with the JSON Pointer of the offending
+// field of the campaign document (scenario errors under "/scenario").
+// "scenario_file" is rejected: only load_campaign_document resolves it.
+CampaignSpec campaign_from_json(const nlohmann::json& doc);
+
+// The normalised document: every key explicit; campaign_from_json of it gives
+// the same spec.
+nlohmann::json campaign_to_json(const CampaignSpec& spec);
+
+// Reads a campaign file as JSON and replaces "scenario_file" (a path relative
+// to the campaign file's folder) with the "scenario" it holds. Throws
+// SpecError ("" for an unreadable or invalid file, "/scenario_file" for its
+// scenario file).
+nlohmann::json load_campaign_document(const std::string& file);
+
+// The parsed scenario with controller `type` active: the campaign scenario's
+// gains if its controller block is of that type, else that type's defaults.
+Scenario campaign_scenario_for(const Scenario& sample_scenario, ControllerType type);
+
+}  // namespace ftclab

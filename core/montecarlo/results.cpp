@@ -1,0 +1,376 @@
+#include "core/montecarlo/results.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numeric>
+
+#include "core/montecarlo/dispersion.hpp"
+#include "core/montecarlo/statistics.hpp"
+#include "core/sim/metrics.hpp"
+#include "core/util/atomic_file.hpp"
+
+namespace ftclab {
+namespace {
+
+using nlohmann::json;
+
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json interval(const Interval& i) { return json::array({num(i.lo), num(i.hi)}); }
+
+std::string shortest(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// Which metrics are booleans, from the core's own JSON form.
+const std::vector<bool>& boolean_metrics() {
+  static const std::vector<bool> flags = [] {
+    const json j = metrics_to_json(Metrics{});
+    std::vector<bool> f;
+    for (const std::string& name : metric_names()) f.push_back(j.at(name).is_boolean());
+    return f;
+  }();
+  return flags;
+}
+
+std::size_t metric_index(const std::string& name) {
+  const auto& names = metric_names();
+  return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+
+json describe_json(const Describe& d) {
+  return {{"count", d.count}, {"nan", d.nan_count}, {"mean", num(d.mean)}, {"std", num(d.std)},
+          {"min", num(d.min)}, {"p05", num(d.p05)},    {"p50", num(d.p50)},   {"p90", num(d.p90)},
+          {"p95", num(d.p95)}, {"p99", num(d.p99)},    {"max", num(d.max)},   {"cvar95", num(d.cvar95)}};
+}
+
+json mean_interval_json(const MeanInterval& m) {
+  return {{"n", m.n}, {"mean_difference", num(m.mean)}, {"ci95", interval(m.ci95)}};
+}
+
+// One axis of the heat map: the bins a draw falls in.
+struct Axis {
+  std::string path;
+  std::size_t dispersion = 0;
+  int bins = 12;
+  bool choice = false, log = false;
+  double lo = 0, hi = 1;
+  int bin(double code, const Dispersion& d) const {
+    if (choice) return static_cast<int>(code);
+    return bin_index(draw_number(d, code), lo, hi, bins, log);
+  }
+  json to_json(const Dispersion& d) const {
+    json j = {{"path", path}, {"bins", bins}};
+    if (choice) {
+      j["scale"] = "choice";
+      j["values"] = d.values;
+      return j;
+    }
+    j["scale"] = log ? "log" : "linear";
+    json edges = json::array();
+    for (int k = 0; k <= bins; ++k) {
+      const double t = static_cast<double>(k) / bins;
+      edges.push_back(log ? std::exp(std::log(lo) + t * (std::log(hi) - std::log(lo))) : lo + t * (hi - lo));
+    }
+    j["edges"] = edges;
+    return j;
+  }
+};
+
+// Bounded supports give fixed edges; an open end of a normal takes the
+// observed extreme over all finished samples.
+Axis make_axis(const CampaignResult& r, const std::string& path) {
+  const auto& ds = r.spec.dispersions;
+  Axis a;
+  a.path = path;
+  a.dispersion = static_cast<std::size_t>(
+      std::find_if(ds.begin(), ds.end(), [&](const Dispersion& d) { return d.path == path; }) - ds.begin());
+  const Dispersion& d = ds.at(a.dispersion);
+  a.bins = r.spec.robustness_map.bins;
+  if (d.distribution == Distribution::choice) {
+    a.choice = true;
+    a.bins = static_cast<int>(d.values.size());
+    return a;
+  }
+  a.log = d.distribution == Distribution::loguniform;
+  a.lo = d.low;
+  a.hi = d.high;
+  if (std::isinf(a.lo) || std::isinf(a.hi)) {
+    double mn = INFINITY, mx = -INFINITY;
+    for (const SampleOutcome& s : r.samples) {
+      mn = std::min(mn, s.codes[a.dispersion]);
+      mx = std::max(mx, s.codes[a.dispersion]);
+    }
+    if (std::isinf(a.lo)) a.lo = std::isfinite(mn) ? mn : d.mean - d.std;
+    if (std::isinf(a.hi)) a.hi = std::isfinite(mx) ? mx : d.mean + d.std;
+    if (!(a.hi > a.lo)) a.hi = a.lo + d.std;
+  }
+  return a;
+}
+
+// Diverged runs (error NaN) are the worst; ties by sample index.
+bool worse(double ea, long long ia, double eb, long long ib) {
+  const bool na = std::isnan(ea), nb = std::isnan(eb);
+  if (na != nb) return na;
+  if (!na && ea != eb) return ea > eb;
+  return ia < ib;
+}
+
+json controller_summary(const CampaignResult& r, std::size_t c) {
+  const CampaignSpec& spec = r.spec;
+  const auto& names = metric_names();
+  std::vector<const SampleOutcome*> ok;
+  for (const SampleOutcome& s : r.samples)
+    if (s.runs[c].ok()) ok.push_back(&s);
+  const auto n_ok = static_cast<long long>(ok.size());
+
+  long long successes = 0, diverged = 0;
+  for (const SampleOutcome* s : ok) {
+    successes += s->runs[c].metrics.success ? 1 : 0;
+    diverged += s->runs[c].metrics.diverged ? 1 : 0;
+  }
+  json j;
+  j["runs"] = r.samples.size();
+  j["errors"] = static_cast<long long>(r.samples.size()) - n_ok;
+  j["diverged"] = diverged;
+  j["successes"] = successes;
+  j["success_rate"] = n_ok > 0 ? num(static_cast<double>(successes) / static_cast<double>(n_ok)) : json(nullptr);
+  j["success_ci95"] = interval(wilson_interval(successes, n_ok));
+
+  std::vector<std::vector<double>> columns(names.size(), std::vector<double>(ok.size()));
+  for (std::size_t k = 0; k < ok.size(); ++k)
+    for (std::size_t m = 0; m < names.size(); ++m) columns[m][k] = metric_value(ok[k]->runs[c].metrics, m);
+  json metrics = json::object();
+  for (std::size_t m = 0; m < names.size(); ++m) metrics[names[m]] = describe_json(describe(columns[m]));
+  j["metrics"] = metrics;
+
+  const std::size_t err = metric_index("max_error_after_settle");
+  std::vector<std::size_t> order(ok.size());
+  std::iota(order.begin(), order.end(), 0);
+  const std::size_t n_worst = std::min<std::size_t>(10, order.size());
+  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n_worst), order.end(),
+                    [&](std::size_t a, std::size_t b) {
+                      return worse(columns[err][a], ok[a]->index, columns[err][b], ok[b]->index);
+                    });
+  json worst = json::array();
+  for (std::size_t k = 0; k < n_worst; ++k) {
+    const SampleOutcome& s = *ok[order[k]];
+    const Metrics& m = s.runs[c].metrics;
+    worst.push_back({{"sample", s.index},
+                     {"max_error_after_settle", num(m.max_error_after_settle)},
+                     {"diverged", m.diverged},
+                     {"success", m.success},
+                     {"values", sample_values_json(spec, s)}});
+  }
+  j["worst"] = worst;
+
+  json sensitivity = json::object();
+  for (std::size_t d = 0; d < spec.dispersions.size(); ++d) {
+    const Dispersion& disp = spec.dispersions[d];
+    if (!is_random(disp)) continue;
+    std::vector<double> x(ok.size());
+    for (std::size_t k = 0; k < ok.size(); ++k) x[k] = draw_number(disp, ok[k]->codes[d]);
+    json row = json::object();
+    for (const std::string& metric : sensitivity_metrics()) row[metric] = num(spearman(x, columns[metric_index(metric)]));
+    sensitivity[disp.path] = row;
+  }
+  j["sensitivity"] = sensitivity;
+
+  if (spec.robustness_map.x.empty()) {
+    j["robustness_map"] = nullptr;
+  } else {
+    const Axis ax = make_axis(r, spec.robustness_map.x), ay = make_axis(r, spec.robustness_map.y);
+    const Dispersion& dx = spec.dispersions[ax.dispersion];
+    const Dispersion& dy = spec.dispersions[ay.dispersion];
+    std::vector<long long> count(static_cast<std::size_t>(ax.bins * ay.bins), 0), succ(count.size(), 0);
+    for (const SampleOutcome* s : ok) {
+      const auto cell = static_cast<std::size_t>(ax.bin(s->codes[ax.dispersion], dx) * ay.bins +
+                                                 ay.bin(s->codes[ay.dispersion], dy));
+      ++count[cell];
+      succ[cell] += s->runs[c].metrics.success ? 1 : 0;
+    }
+    json bins = json::array();
+    for (int i = 0; i < ax.bins; ++i) {
+      json column = json::array();
+      for (int k = 0; k < ay.bins; ++k) {
+        const auto cell = static_cast<std::size_t>(i * ay.bins + k);
+        column.push_back({{"count", count[cell]},
+                          {"successes", succ[cell]},
+                          {"rate", count[cell] > 0 ? num(static_cast<double>(succ[cell]) / count[cell]) : json(nullptr)}});
+      }
+      bins.push_back(column);
+    }
+    j["robustness_map"] = {{"x", ax.to_json(dx)}, {"y", ay.to_json(dy)}, {"bins", bins}};
+  }
+  return j;
+}
+
+json paired_summary(const CampaignResult& r, std::size_t a, std::size_t b) {
+  std::vector<double> ea, eb;
+  std::vector<bool> sa, sb;
+  for (const SampleOutcome& s : r.samples) {
+    const RunRecord &ra = s.runs[a], &rb = s.runs[b];
+    if (!ra.ok() || !rb.ok()) continue;
+    ea.push_back(ra.metrics.max_error_after_settle);
+    eb.push_back(rb.metrics.max_error_after_settle);
+    sa.push_back(ra.metrics.success);
+    sb.push_back(rb.metrics.success);
+  }
+  const PairedComparison p = compare_paired(ea, eb, sa, sb);
+  json err = mean_interval_json(p.error_difference);
+  err["a_better"] = num(p.a_better_error);
+  err["b_better"] = num(p.b_better_error);
+  err["ties"] = num(p.tie_error);
+  json succ = mean_interval_json(p.success_difference);
+  succ["a_only"] = num(p.a_only_success);
+  succ["b_only"] = num(p.b_only_success);
+  succ["both"] = num(p.both_success);
+  succ["neither"] = num(p.neither_success);
+  return {{"a", to_string(r.spec.controllers[a])},
+          {"b", to_string(r.spec.controllers[b])},
+          {"common_samples", p.common},
+          {"max_error_after_settle", err},
+          {"success", succ}};
+}
+
+}  // namespace
+
+const std::vector<std::string>& sensitivity_metrics() {
+  static const std::vector<std::string> m = {"success",  "max_error_after_settle", "rms_error_after_settle", "iae",
+                                             "max_torque", "control_energy",       "torque_variation"};
+  return m;
+}
+
+std::string samples_csv_header(const CampaignSpec& spec) {
+  std::string h = "sample,controller";
+  // Appending piecewise: GCC 12 warns falsely (-Wrestrict) on "," + string.
+  for (const Dispersion& d : spec.dispersions) h.append(",").append(csv_field(d.path));
+  if (spec.draws_noise_seed()) h += ",/simulation/seed";
+  for (const std::string& m : metric_names()) h.append(",").append(m);
+  return h + ",error\n";
+}
+
+std::string sample_csv_rows(const CampaignSpec& spec, const SampleOutcome& s) {
+  const auto& flags = boolean_metrics();
+  std::string values;
+  for (std::size_t d = 0; d < spec.dispersions.size(); ++d)
+    values.append(",").append(csv_field(draw_text(spec.dispersions[d], s.codes[d])));
+  if (spec.draws_noise_seed()) values.append(",").append(std::to_string(s.noise_seed));
+  std::string out;
+  for (std::size_t c = 0; c < spec.controllers.size(); ++c) {
+    const RunRecord& r = s.runs[c];
+    out += std::to_string(s.index);
+    out += ',';
+    out += to_string(spec.controllers[c]);
+    out += values;
+    for (std::size_t m = 0; m < flags.size(); ++m) {
+      out += ',';
+      if (!r.ok()) continue;
+      const double v = metric_value(r.metrics, m);
+      if (flags[m]) out += v != 0 ? "true" : "false";
+      else if (std::isfinite(v)) out += shortest(v);
+    }
+    out += ',';
+    out += csv_field(r.error);
+    out += '\n';
+  }
+  return out;
+}
+
+std::string samples_csv(const CampaignResult& result) {
+  std::string out = samples_csv_header(result.spec);
+  out.reserve(out.size() * (1 + static_cast<std::size_t>(result.runs())));
+  for (const SampleOutcome& s : result.samples) out += sample_csv_rows(result.spec, s);
+  return out;
+}
+
+json sample_values_json(const CampaignSpec& spec, const SampleOutcome& s) {
+  json v = json::object();
+  for (std::size_t d = 0; d < spec.dispersions.size(); ++d) v[spec.dispersions[d].path] = draw_json(spec.dispersions[d], s.codes[d]);
+  if (spec.draws_noise_seed()) v["/simulation/seed"] = s.noise_seed;
+  return v;
+}
+
+json sample_json(const CampaignSpec& spec, const SampleOutcome& s) {
+  json runs = json::array();
+  for (std::size_t c = 0; c < spec.controllers.size(); ++c) {
+    const RunRecord& r = s.runs[c];
+    runs.push_back({{"controller", to_string(spec.controllers[c])},
+                    {"metrics", r.ok() ? metrics_to_json(r.metrics) : json(nullptr)},
+                    {"error", r.ok() ? json(nullptr) : json(r.error)}});
+  }
+  return {{"sample", s.index}, {"values", sample_values_json(spec, s)}, {"runs", runs}};
+}
+
+json summary_json(const CampaignResult& r) {
+  json controllers = json::object();
+  for (std::size_t c = 0; c < r.spec.controllers.size(); ++c)
+    controllers[to_string(r.spec.controllers[c])] = controller_summary(r, c);
+  json paired = json::array();
+  for (std::size_t a = 0; a < r.spec.controllers.size(); ++a)
+    for (std::size_t b = a + 1; b < r.spec.controllers.size(); ++b) paired.push_back(paired_summary(r, a, b));
+  return {{"spec", campaign_to_json(r.spec)},
+          {"partial", r.partial()},
+          {"termination", to_string(r.termination)},
+          {"samples_requested", r.samples_planned},
+          {"samples_run", r.samples.size()},
+          {"runs", r.runs()},
+          {"errors", r.errors()},
+          {"threads", r.threads},
+          {"wall_time_s", r.wall_s},
+          {"sims_per_second", r.wall_s > 0 ? num(static_cast<double>(r.runs()) / r.wall_s) : json(nullptr)},
+          {"controllers", controllers},
+          {"paired", paired}};
+}
+
+std::string summary_table(const json& summary) {
+  const auto fmt_num = [](const json& v, const char* f) {
+    if (!v.is_number()) return std::string("-");
+    char buf[32];
+    std::snprintf(buf, sizeof buf, f, v.get<double>());
+    return std::string(buf);
+  };
+  std::string out;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-6s %7s %-17s %10s %8s %13s %13s %13s\n", "ctrl", "success", "95% interval", "runs",
+                "diverged", "errors", "p50 max_err", "p95 max_err");
+  out += line;
+  for (const json& controller : summary.at("spec").at("controllers")) {  // in the spec's order
+    const std::string name = controller.get<std::string>();
+    const json& c = summary.at("controllers").at(name);
+    const json& ci = c.at("success_ci95");
+    std::string interval_text = "[";
+    interval_text.append(fmt_num(ci[0], "%.3f")).append(", ").append(fmt_num(ci[1], "%.3f")).append("]");
+    const json& err = c.at("metrics").at("max_error_after_settle");
+    std::snprintf(line, sizeof line, "%-6s %7s %-17s %10lld %8lld %13lld %13s %13s\n", name.c_str(),
+                  fmt_num(c.at("success_rate"), "%.3f").c_str(), interval_text.c_str(), c.at("runs").get<long long>(),
+                  c.at("diverged").get<long long>(), c.at("errors").get<long long>(), fmt_num(err.at("p50"), "%.3e").c_str(),
+                  fmt_num(err.at("p95"), "%.3e").c_str());
+    out += line;
+  }
+  return out;
+}
+
+json write_campaign_outputs(const std::string& dir, const CampaignResult& result) {
+  const std::filesystem::path d(dir);
+  json summary = summary_json(result);
+  write_file_atomic((d / "samples.csv").string(), samples_csv(result));
+  write_file_atomic((d / "summary.json").string(), summary.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace ftclab

@@ -1,0 +1,45 @@
+// A campaign's outputs: DIR/samples.csv (one row per sample and controller)
+// and DIR/summary.json (the normalised spec, run facts and the statistics),
+// each written atomically. docs/montecarlo.md describes every field.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/montecarlo/runner.hpp"
+
+namespace ftclab {
+
+// Metrics whose rank correlation with each dispersed variable is reported.
+const std::vector<std::string>& sensitivity_metrics();
+
+// samples.csv: "sample,controller," each dispersion's path (then
+// "/simulation/seed" when the campaign draws one), every metric in
+// metric_names() order, "error". Numbers are the shortest text that reads
+// back the same double, booleans true/false, undefined values and the metrics
+// of a run with an error are empty; fields with ',', '"' or a line break are
+// quoted (RFC 4180).
+std::string samples_csv_header(const CampaignSpec& spec);
+std::string sample_csv_rows(const CampaignSpec& spec, const SampleOutcome& sample);
+std::string samples_csv(const CampaignResult& result);
+
+// {"/faults/0/start": 3.2, ...} (and "/simulation/seed" when drawn).
+nlohmann::json sample_values_json(const CampaignSpec& spec, const SampleOutcome& sample);
+
+// {"sample": i, "values": {...}, "runs": [{"controller", "metrics", "error"}]}:
+// what --replay prints, the same numbers as the sample's rows.
+nlohmann::json sample_json(const CampaignSpec& spec, const SampleOutcome& sample);
+
+// The summary document (statistics over the finished samples).
+nlohmann::json summary_json(const CampaignResult& result);
+
+// A short per-controller text table from a summary document.
+std::string summary_table(const nlohmann::json& summary);
+
+// Writes DIR/samples.csv, then DIR/summary.json, each atomically (the summary
+// last: its presence means the rows are complete). Returns the summary.
+// Throws std::runtime_error when a file cannot be written.
+nlohmann::json write_campaign_outputs(const std::string& dir, const CampaignResult& result);
+
+}  // namespace ftclab

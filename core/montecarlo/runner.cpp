@@ -1,0 +1,195 @@
+#include "core/montecarlo/runner.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <mutex>
+
+#include <omp.h>
+
+#include "core/montecarlo/dispersion.hpp"
+#include "core/montecarlo/statistics.hpp"
+#include "core/scenario/scenario_json.hpp"
+
+namespace ftclab {
+namespace {
+
+std::string message_of(const std::exception& e) {
+  const std::string m = e.what();
+  return m.empty() ? std::string("exception without a message") : m;
+}
+
+// A sample that failed outside any run (should not happen: run_sample records
+// its errors; this is the last line so that nothing leaves the OpenMP region).
+SampleOutcome failed_sample(const CampaignSpec& spec, long long i, const std::string& message) {
+  SampleOutcome out;
+  out.index = i;
+  out.codes.assign(spec.dispersions.size(), 0.0);
+  out.runs.resize(spec.controllers.size());
+  for (RunRecord& r : out.runs) r.error = message;
+  return out;
+}
+
+// Whether every controller's success interval over samples[0, end) is narrow enough.
+bool stop_rule_met(const CampaignSpec& spec, const std::vector<SampleOutcome>& slots, long long end) {
+  for (std::size_t c = 0; c < spec.controllers.size(); ++c) {
+    long long n = 0, successes = 0;
+    for (long long i = 0; i < end; ++i) {
+      const RunRecord& r = slots[i].runs[c];
+      if (!r.ok()) continue;
+      ++n;
+      successes += r.metrics.success ? 1 : 0;
+    }
+    const Interval ci = wilson_interval(successes, n);
+    if (!(ci.halfwidth() <= spec.stop.ci_halfwidth)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+const char* to_string(Termination t) {
+  switch (t) {
+    case Termination::completed: return "completed";
+    case Termination::stopped_early: return "stopped_early";
+    case Termination::interrupted: return "interrupted";
+  }
+  return "unknown";
+}
+
+long long CampaignResult::runs() const {
+  return static_cast<long long>(samples.size() * spec.controllers.size());
+}
+
+long long CampaignResult::errors() const {
+  long long e = 0;
+  for (const SampleOutcome& s : samples)
+    for (const RunRecord& r : s.runs) e += r.ok() ? 0 : 1;
+  return e;
+}
+
+std::string CampaignResult::brief() const {
+  char buf[256];
+  const double rate = wall_s > 0 ? static_cast<double>(runs()) / wall_s : 0.0;
+  std::snprintf(buf, sizeof buf, "%s: %zu of %lld samples x %zu controllers = %lld runs in %.1f s (%.0f sims/s, %d threads), %lld errors",
+                to_string(termination), samples.size(), samples_planned, spec.controllers.size(), runs(), wall_s, rate,
+                threads, errors());
+  return buf;
+}
+
+Scenario sample_scenario(const CampaignSpec& spec, const double* codes, std::uint64_t noise_seed) {
+  nlohmann::json doc = spec.scenario;
+  for (std::size_t d = 0; d < spec.dispersions.size(); ++d)
+    set_by_pointer(doc, spec.dispersions[d].path, draw_json(spec.dispersions[d], codes[d]));
+  if (spec.draws_noise_seed()) doc["simulation"]["seed"] = noise_seed;
+  return scenario_from_json(doc);
+}
+
+SampleOutcome run_sample(const CampaignSpec& spec, const Sampler& sampler, long long i, const SimOptions& options,
+                         const Simulator& simulator, std::vector<SimResult>* results) {
+  SampleOutcome out;
+  out.index = i;
+  out.codes.assign(spec.dispersions.size(), 0.0);
+  out.runs.resize(spec.controllers.size());
+  if (results) results->assign(spec.controllers.size(), SimResult{});
+  std::string build_error;
+  Scenario base;
+  try {
+    draw_sample(spec, sampler, i, out.codes.data());
+    if (spec.draws_noise_seed()) out.noise_seed = sample_noise_seed(spec.seed, i);
+    base = sample_scenario(spec, out.codes.data(), out.noise_seed);
+  } catch (const std::exception& e) {
+    build_error = message_of(e);
+  }
+  for (std::size_t c = 0; c < spec.controllers.size(); ++c) {
+    RunRecord& rec = out.runs[c];
+    if (!build_error.empty()) {
+      rec.error = build_error;
+      continue;
+    }
+    try {
+      const Scenario s = campaign_scenario_for(base, spec.controllers[c]);
+      SimResult r = simulator ? simulator(s, options) : simulate(s, options);
+      rec.metrics = r.metrics;
+      if (results) (*results)[c] = std::move(r);
+    } catch (const std::exception& e) {
+      rec.error = message_of(e);
+    } catch (...) {
+      rec.error = "unknown exception";
+    }
+  }
+  return out;
+}
+
+CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  CampaignResult result;
+  result.spec = spec;
+  result.samples_planned = spec.samples;
+  const Sampler sampler(spec.sampler, spec.seed, spec.samples, static_cast<int>(spec.dispersions.size()));
+  const int threads = options.threads > 0 ? options.threads : spec.threads > 0 ? spec.threads : omp_get_max_threads();
+  result.threads = threads;
+
+  const long long total = spec.samples;
+  const auto nc = static_cast<long long>(spec.controllers.size());
+  std::vector<SampleOutcome> slots(static_cast<std::size_t>(total));  // one slot per sample: no shared push_back
+  std::vector<char> done(static_cast<std::size_t>(total), 0);
+  std::atomic<long long> samples_done{0};
+  std::mutex progress_mutex;
+  const auto cancelled = [&] { return options.cancel && options.cancel->load(std::memory_order_relaxed); };
+  const auto report = [&](long long n) {
+    if (!options.progress) return;
+    std::unique_lock<std::mutex> lock(progress_mutex, std::try_to_lock);
+    if (!lock) return;  // someone is reporting already; the next sample will
+    try {
+      options.progress({n, total, n * nc, elapsed()});
+    } catch (...) {
+    }
+  };
+
+  // Without a stop rule the whole campaign is one block (no barrier to wait on).
+  const long long block = spec.stop.ci_halfwidth > 0 ? spec.stop.check_every : total;
+  Termination termination = Termination::completed;
+  for (long long b0 = 0; b0 < total; b0 += block) {
+    const long long b1 = std::min(total, b0 + block);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (long long i = b0; i < b1; ++i) {
+      if (cancelled()) continue;
+      try {
+        slots[i] = run_sample(spec, sampler, i, {}, options.simulator);
+      } catch (const std::exception& e) {
+        try {
+          slots[i] = failed_sample(spec, i, message_of(e));
+        } catch (...) {
+          continue;  // out of memory even for the error row: leave the sample unfinished
+        }
+      }
+      done[i] = 1;
+      report(samples_done.fetch_add(1) + 1);
+    }
+    if (cancelled()) {
+      const bool all_done = b1 == total && std::all_of(done.begin(), done.end(), [](char d) { return d != 0; });
+      if (!all_done) termination = Termination::interrupted;
+      break;
+    }
+    if (spec.stop.ci_halfwidth > 0 && b1 < total && stop_rule_met(spec, slots, b1)) {
+      termination = Termination::stopped_early;
+      break;
+    }
+  }
+
+  for (long long i = 0; i < total; ++i)
+    if (done[i]) result.samples.push_back(std::move(slots[i]));
+  result.termination = termination;
+  result.wall_s = elapsed();
+  if (options.progress) {
+    try {
+      const auto n = static_cast<long long>(result.samples.size());
+      options.progress({n, total, n * nc, result.wall_s, true});
+    } catch (...) {
+    }
+  }
+  return result;
+}
+
+}  // namespace ftclab

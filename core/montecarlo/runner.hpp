@@ -1,0 +1,97 @@
+// The campaign runner: every sample's scenario is the campaign scenario with
+// the sample's draws set at their JSON Pointers, run once per controller
+// (common random numbers: the controllers see the same samples). Samples run
+// in parallel (OpenMP, dynamic schedule); each (sample, controller) result has
+// its own pre-sized slot, so the results are bit-identical for any number of
+// threads and any order.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/montecarlo/campaign_spec.hpp"
+#include "core/montecarlo/sampling.hpp"
+#include "core/sim/simulate.hpp"
+
+namespace ftclab {
+
+// One (sample, controller) run. A sample whose scenario cannot be built, or a
+// run that throws, has `error` set (its metrics are then meaningless).
+struct RunRecord {
+  Metrics metrics;
+  std::string error;
+  bool ok() const { return error.empty(); }
+};
+
+// Everything about sample i: its draws and one record per controller.
+struct SampleOutcome {
+  long long index = 0;
+  std::vector<double> codes;  // draw codes, one per dispersion (dispersion.hpp)
+  std::uint64_t noise_seed = 0;  // its /simulation/seed when the campaign draws one
+  std::vector<RunRecord> runs;   // one per spec.controllers entry
+};
+
+struct CampaignProgress {
+  long long samples_done = 0;
+  long long samples_total = 0;  // spec.samples (an early stop ends sooner)
+  long long runs_done = 0;
+  double elapsed_s = 0.0;
+  bool finished = false;  // the last call, after the campaign ended
+};
+
+enum class Termination { completed, stopped_early, interrupted };
+const char* to_string(Termination t);
+
+// The simulator the runner calls (simulate by default); tests inject faults.
+using Simulator = std::function<SimResult(const Scenario&, const SimOptions&)>;
+
+struct RunOptions {
+  int threads = 0;                          // > 0 overrides spec.threads; both 0: OpenMP's default
+  const std::atomic<bool>* cancel = nullptr;  // checked before each sample starts
+  // Called after samples finish, from a worker thread, never concurrently,
+  // and skipped while another call is running; then once with `finished`
+  // from the calling thread. Exceptions are swallowed.
+  std::function<void(const CampaignProgress&)> progress;
+  Simulator simulator;  // empty: ftclab::simulate
+};
+
+struct CampaignResult {
+  CampaignSpec spec;
+  std::vector<SampleOutcome> samples;  // the finished samples, by index
+  Termination termination = Termination::completed;
+  long long samples_planned = 0;  // spec.samples
+  int threads = 1;                // threads used
+  double wall_s = 0.0;
+  bool partial() const { return termination == Termination::interrupted; }
+  long long runs() const;    // finished (sample, controller) runs
+  long long errors() const;  // runs with an error
+  // "completed: 1000 samples x 3 controllers in 12.3 s (243 sims/s), 2 errors"
+  std::string brief() const;
+};
+
+// Builds sample i's scenario (without running it): the normalised scenario
+// with the draws set and, when drawn, its noise seed. Throws SpecError when
+// the combination of draws is not a valid scenario.
+Scenario sample_scenario(const CampaignSpec& spec, const double* codes, std::uint64_t noise_seed);
+
+// Draws and runs sample i for every controller of the spec; never throws for
+// a bad sample: errors are recorded per run. The draws do not depend on the
+// controllers, so a copy of the spec with fewer controllers replays the same
+// sample. When `results` is given it receives each run's full SimResult (with
+// the trace when options.record_trace), empty for a run with an error.
+SampleOutcome run_sample(const CampaignSpec& spec, const Sampler& sampler, long long i,
+                         const SimOptions& options = {}, const Simulator& simulator = {},
+                         std::vector<SimResult>* results = nullptr);
+
+// Runs the campaign. Early stop (spec.stop.ci_halfwidth > 0) is decided after
+// blocks of spec.stop.check_every samples, once every controller's Wilson 95%
+// success interval (over its runs without error) has a half-width at most the
+// target, so the stop point does not depend on timing. A cancel request
+// finishes the samples in flight and returns the finished ones (partial).
+// Throws only for an invalid spec (std::invalid_argument from the sampler).
+CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options = {});
+
+}  // namespace ftclab

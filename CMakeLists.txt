@@ -33,6 +33,8 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # header-only parts: Random (sobol), Math
 
 add_subdirectory(core)
 add_subdirectory(cli)

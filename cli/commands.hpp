@@ -12,10 +12,12 @@ using Action = std::function<int()>;  // returns the process exit code
 
 Action add_simulate_command(CLI::App& app);
 Action add_reproduce_command(CLI::App& app);
+Action add_mc_command(CLI::App& app);
 
 // Exit codes shared by every subcommand.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitInvalidInput = 2;
+inline constexpr int kExitInterrupted = 130;  // stopped by SIGINT/SIGTERM; partial outputs written (128 + SIGINT)
 
 }  // namespace ftclab::cli

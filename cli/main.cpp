@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   const std::vector<std::pair<std::string, Action>> actions = {
       {"simulate", add_simulate_command(app)},
       {"reproduce", add_reproduce_command(app)},
+      {"mc", add_mc_command(app)},
   };
 
   try {

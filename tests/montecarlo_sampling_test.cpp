@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <vector>
 
@@ -187,7 +188,10 @@ TEST(Distributions, NormalQuantileAndCdf) {
   EXPECT_NEAR(normal_quantile(0.975), 1.959963984540054, 1e-14);
   EXPECT_NEAR(normal_quantile(0.5), 0.0, 1e-15);
   EXPECT_NEAR(normal_quantile(1e-10), -6.361340902404056, 1e-12);
-  for (double x = -8; x <= 8; x += 0.25) {
+  // Round trip through the lower tail (where the CDF keeps its relative
+  // precision; above ~3 the doubles near 1 cannot, which is why truncation
+  // in the upper tail is mirrored).
+  for (double x = -8; x <= 3; x += 0.25) {
     EXPECT_NEAR(normal_quantile(normal_cdf(x)), x, 1e-9 * std::max(1.0, std::abs(x))) << x;
     EXPECT_NEAR(normal_cdf(x) + normal_ccdf(x), 1.0, 1e-15);
   }
@@ -239,7 +243,8 @@ TEST(Distributions, NormalAndTruncatedNormalMoments) {
 
   // One-sided and far-tail truncations: mean = (phi(a) - phi(b)) / (Phi(b) - Phi(a)).
   const auto pdf = [](double z) { return std::exp(-0.5 * z * z) / std::sqrt(2 * M_PI); };
-  for (auto [a, b] : {std::pair{0.0, INFINITY}, std::pair{3.0, 4.0}, std::pair{-5.0, -4.5}, std::pair{6.0, INFINITY}}) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (auto [a, b] : {std::pair{0.0, kInf}, std::pair{3.0, 4.0}, std::pair{-5.0, -4.5}, std::pair{6.0, kInf}}) {
     Dispersion s;
     s.distribution = Distribution::normal;
     s.low = a;

@@ -236,9 +236,9 @@ TEST(CampaignSpec, RobustnessMapAxesMustBeVaryingDispersions) {
   expect_error(doc, "/robustness_map/y", "must differ from x");
   doc["robustness_map"] = {{"bins", 0}};
   expect_error(doc, "/robustness_map/bins", "must be in [1, 100]");
-  expect_error(with_dispersion({{"path", "/faults/0/start"}, {"distribution", "uniform"}, {"low", 0}, {"high", 1}})
-                   .update({{"robustness_map", {{"x", "/faults/0/start"}}}}),
-               "/robustness_map", "needs both x and y");
+  json one = with_dispersion({{"path", "/faults/0/start"}, {"distribution", "uniform"}, {"low", 0}, {"high", 1}});
+  one["robustness_map"] = {{"x", "/faults/0/start"}};
+  expect_error(one, "/robustness_map", "needs both x and y");
 }
 
 TEST(CampaignSpec, ScenarioFileOnlyThroughTheFileLoader) {

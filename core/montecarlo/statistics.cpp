@@ -30,7 +30,8 @@ Interval wilson_interval(long long successes, long long n, double z) {
   const double denom = 1.0 + z2 / nn;
   const double centre = (p + z2 / (2.0 * nn)) / denom;
   const double half = z / denom * std::sqrt(p * (1.0 - p) / nn + z2 / (4.0 * nn * nn));
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  // The ends are exact at 0 and n successes (rounding would leave 1 - 1 ulp).
+  return {successes <= 0 ? 0.0 : std::max(0.0, centre - half), successes >= n ? 1.0 : std::min(1.0, centre + half)};
 }
 
 double quantile_sorted(const std::vector<double>& sorted, double p) {

@@ -1,0 +1,195 @@
+// ftclab mc SPEC.json [--samples N] [--threads N] [--seed S] [--out DIR] [--quiet]
+// ftclab mc SPEC.json --replay I [--controller C] [--trace out.csv] [--format json|csv]
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+
+#include "cli/commands.hpp"
+#include "core/montecarlo/campaign_spec.hpp"
+#include "core/montecarlo/results.hpp"
+#include "core/montecarlo/runner.hpp"
+#include "core/sim/trace.hpp"
+#include "core/util/atomic_file.hpp"
+#include "core/util/error.hpp"
+
+namespace ftclab::cli {
+namespace {
+
+struct McArgs {
+  std::string spec_file;
+  std::optional<long long> samples;
+  std::optional<int> threads;
+  std::optional<std::uint64_t> seed;
+  std::string out = "ftclab-mc";
+  bool quiet = false;
+  std::optional<long long> replay;
+  std::string controller;
+  std::string trace;
+  std::string format = "json";
+};
+
+// Set by SIGINT/SIGTERM; the runner checks it before each sample. The handler
+// resets itself (SA_RESETHAND), so a second Ctrl-C ends the process at once.
+std::atomic<bool> g_stop_requested{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
+
+extern "C" void on_stop_signal(int) { g_stop_requested.store(true); }
+
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_requested.store(false);
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESETHAND;
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+std::string duration_text(double s) {
+  if (!(s >= 0) || s > 1e7) return "?";
+  const long long t = static_cast<long long>(s + 0.5);
+  char buf[32];
+  if (t >= 3600) std::snprintf(buf, sizeof buf, "%lldh%02lldm", t / 3600, t / 60 % 60);
+  else if (t >= 60) std::snprintf(buf, sizeof buf, "%lldm%02llds", t / 60, t % 60);
+  else std::snprintf(buf, sizeof buf, "%llds", t);
+  return buf;
+}
+
+// Progress on stderr: a redrawn bar on a terminal, otherwise a line every few
+// seconds (and a last one at the end), so that logs stay readable.
+class ProgressPrinter {
+ public:
+  explicit ProgressPrinter(double line_interval_s) : tty_(isatty(STDERR_FILENO) == 1), interval_(line_interval_s) {}
+
+  void operator()(const CampaignProgress& p) {
+    const double min_gap = tty_ ? 0.1 : interval_;
+    if (!p.finished && p.elapsed_s - last_ < min_gap) return;
+    last_ = p.elapsed_s;
+    const double rate = p.elapsed_s > 0 ? static_cast<double>(p.runs_done) / p.elapsed_s : 0.0;
+    const double sample_rate = p.elapsed_s > 0 ? static_cast<double>(p.samples_done) / p.elapsed_s : 0.0;
+    const double eta = sample_rate > 0 ? static_cast<double>(p.samples_total - p.samples_done) / sample_rate : -1;
+    char tail[128];
+    std::snprintf(tail, sizeof tail, "%lld/%lld samples  %.0f sims/s  %s %s", p.samples_done, p.samples_total, rate,
+                  p.finished ? "elapsed" : "ETA", duration_text(p.finished ? p.elapsed_s : eta).c_str());
+    if (tty_) {
+      constexpr int kWidth = 30;
+      const int filled = p.samples_total > 0 ? static_cast<int>(kWidth * p.samples_done / p.samples_total) : 0;
+      std::string bar(static_cast<std::size_t>(filled), '#');
+      bar.resize(kWidth, '.');
+      std::fprintf(stderr, "\r[%s] %s\033[K%s", bar.c_str(), tail, p.finished ? "\n" : "");
+    } else {
+      std::fprintf(stderr, "mc: %s\n", tail);
+    }
+    std::fflush(stderr);
+  }
+
+ private:
+  bool tty_;
+  double interval_;
+  double last_ = -1e9;
+};
+
+ControllerType parse_controller(const std::string& name) {
+  for (ControllerType c : {ControllerType::aftc, ControllerType::ntsmc, ControllerType::ctc})
+    if (name == to_string(c)) return c;
+  throw SpecError("", "--controller must be aftc, ntsmc or ctc, got '" + name + "'");
+}
+
+CampaignSpec load_spec(const McArgs& args) {
+  nlohmann::json doc = load_campaign_document(args.spec_file);
+  if (args.samples) doc["samples"] = *args.samples;
+  if (args.threads) doc["threads"] = *args.threads;
+  if (args.seed) doc["seed"] = *args.seed;
+  return campaign_from_json(doc);
+}
+
+int replay(const McArgs& args, CampaignSpec spec) {
+  const long long i = *args.replay;
+  if (i < 0 || i >= spec.samples)
+    throw SpecError("", "--replay " + std::to_string(i) + ": the campaign has samples 0 to " +
+                            std::to_string(spec.samples - 1));
+  if (!args.controller.empty()) {
+    const ControllerType c = parse_controller(args.controller);
+    if (std::find(spec.controllers.begin(), spec.controllers.end(), c) == spec.controllers.end())
+      throw SpecError("/controllers", "--controller " + args.controller + " is not one of the campaign's controllers");
+    spec.controllers = {c};  // the draws do not depend on the controllers
+  }
+  if (!args.trace.empty() && spec.controllers.size() != 1)
+    throw SpecError("", "--trace needs --controller when the campaign has several controllers");
+  if (args.format != "json" && args.format != "csv")
+    throw SpecError("", "--format must be json or csv, got '" + args.format + "'");
+
+  const Sampler sampler(spec.sampler, spec.seed, spec.samples, static_cast<int>(spec.dispersions.size()));
+  SimOptions options;
+  options.record_trace = !args.trace.empty();
+  std::vector<SimResult> results;
+  const SampleOutcome sample = run_sample(spec, sampler, i, options, {}, &results);
+  if (args.format == "csv") std::cout << samples_csv_header(spec) << sample_csv_rows(spec, sample);
+  else std::cout << sample_json(spec, sample).dump(2) << "\n";
+  if (!args.trace.empty()) {
+    if (!sample.runs[0].ok()) {
+      std::cerr << "ftclab: sample " << i << " has no trace: " << sample.runs[0].error << "\n";
+      return kExitFailure;
+    }
+    write_file_atomic(args.trace, trace_to_csv(results[0].trace));
+  }
+  return kExitOk;
+}
+
+int campaign(const McArgs& args, const CampaignSpec& spec) {
+  ProgressPrinter printer(5.0);
+  RunOptions options;
+  options.cancel = &g_stop_requested;
+  if (!args.quiet) options.progress = [&printer](const CampaignProgress& p) { printer(p); };
+  CampaignResult result;
+  {
+    const StopSignals signals;
+    result = run_campaign(spec, options);
+  }
+  const nlohmann::json summary = write_campaign_outputs(args.out, result);
+  std::cout << summary_table(summary) << "\n" << result.brief() << "\n";
+  std::cout << "wrote " << args.out << "/samples.csv and " << args.out << "/summary.json"
+            << (result.partial() ? " (partial: interrupted)" : "") << "\n";
+  return result.partial() ? kExitInterrupted : kExitOk;
+}
+
+}  // namespace
+
+Action add_mc_command(CLI::App& app) {
+  auto args = std::make_shared<McArgs>();
+  CLI::App* sub = app.add_subcommand("mc", "Run a Monte-Carlo robustness campaign (or replay one of its samples)");
+  sub->add_option("spec", args->spec_file, "Campaign JSON file")->required();
+  sub->add_option("--samples", args->samples, "Override the number of samples");
+  sub->add_option("--threads", args->threads, "Override the number of threads (0: all cores)");
+  sub->add_option("--seed", args->seed, "Override the campaign seed");
+  sub->add_option("--out", args->out, "Output folder for samples.csv and summary.json")->capture_default_str();
+  sub->add_flag("--quiet", args->quiet, "No progress on stderr");
+  auto* replay_opt = sub->add_option("--replay", args->replay, "Run only sample I and print its metrics");
+  sub->add_option("--controller", args->controller, "With --replay: only this controller")->needs(replay_opt);
+  sub->add_option("--trace", args->trace, "With --replay: write the run's time series to this CSV file")->needs(replay_opt);
+  sub->add_option("--format", args->format, "With --replay: json (default) or csv (the rows as in samples.csv)")
+      ->needs(replay_opt);
+  return [args] {
+    const CampaignSpec spec = load_spec(*args);
+    return args->replay ? replay(*args, spec) : campaign(*args, spec);
+  };
+}
+
+}  // namespace ftclab::cli

@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 
 # One executable per test file; each links the core and GoogleTest's main.
 set(FTCLAB_UNIT_TESTS
+  allocation_test
   controllers_test
   dynamics_test
   fast_sincos_test

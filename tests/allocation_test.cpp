@@ -1,0 +1,86 @@
+// The time-step loop does not allocate: a run's heap allocations (all in its
+// setup) are the same whether it takes 1,000 steps or 20,000, for every
+// controller, link count and option that changes the loop.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "core/sim/simulate.hpp"
+
+namespace {
+std::atomic<long long> g_allocations{0};
+}
+
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace ftclab {
+namespace {
+
+long long allocations_of_run(Scenario s, double duration) {
+  s.simulation.duration = duration;
+  const long long before = g_allocations.load();
+  const SimResult r = simulate(s);
+  EXPECT_FALSE(r.metrics.diverged);
+  return g_allocations.load() - before;
+}
+
+void expect_loop_allocation_free(const Scenario& s) {
+  const long long short_run = allocations_of_run(s, 6.0);
+  const long long long_run = allocations_of_run(s, 20.0);
+  EXPECT_GT(short_run, 0);  // the counter works: setup does allocate
+  EXPECT_EQ(short_run, long_run);
+}
+
+TEST(Allocation, TimeStepLoopIsAllocationFreeForEveryController) {
+  for (ControllerType c : {ControllerType::aftc, ControllerType::ntsmc, ControllerType::ctc}) {
+    Scenario s;
+    s.controller.type = c;
+    FaultEvent f;
+    f.start = 2.0;
+    f.effectiveness = 0.6;
+    s.faults = {f};
+    expect_loop_allocation_free(s);
+  }
+}
+
+TEST(Allocation, NoisePlantScalesSaturationAndSampledControl) {
+  Scenario s;
+  s.disturbance.noise_std = 0.01;
+  s.sensors.angle_noise_std = 1e-5;
+  s.plant.link_mass_scale = {1.1, 0.9};
+  s.actuators.torque_limit = {50.0, 50.0};
+  expect_loop_allocation_free(s);
+  s.simulation.control_period = 0.002;
+  s.controller.type = ControllerType::ctc;
+  expect_loop_allocation_free(s);
+}
+
+TEST(Allocation, DynamicSizePath) {
+  Scenario s;
+  const int n = 5;
+  s.robot.links.assign(n, LinkParams{});
+  for (auto* v : {&s.plant.link_mass_scale, &s.plant.link_inertia_scale}) v->assign(n, 1.0);
+  s.initial.joint_angles.assign(n, 0.0);
+  s.initial.joint_rates.assign(n, 0.0);
+  s.reference.amplitude.assign(n, 0.2);
+  s.reference.frequency.assign(n, 0.5);
+  s.reference.phase.assign(n, 0.0);
+  s.reference.offset.assign(n, 0.0);
+  s.disturbance.amplitude.assign(n, 0.01);
+  s.disturbance.frequency.assign(n, 1.0);
+  s.disturbance.phase.assign(n, 0.0);
+  s.controller.type = ControllerType::ctc;
+  s.controller.ctc = {4.0, 4.0};
+  expect_loop_allocation_free(s);
+}
+
+}  // namespace
+}  // namespace ftclab

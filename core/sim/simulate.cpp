@@ -279,13 +279,19 @@ class Simulator {
 
   void start_trace(Trace& trace, long long rows) const {
     auto& c = trace.columns;
+    // Built with += (GCC 12 warns falsely on "literal" + std::string).
+    auto column = [](const char* prefix, int i, const char* suffix) {
+      std::string name(prefix);
+      name += std::to_string(i);
+      name += suffix;
+      return name;
+    };
     c = {"t", "base_angle"};
-    const char* groups[] = {"q", "dq"};
-    for (const char* g : groups)
-      for (int i = 1; i <= n(); ++i) c.push_back(g + std::to_string(i));
-    for (int i = 1; i <= n(); ++i) c.push_back("q" + std::to_string(i) + "_ref");
+    for (const char* g : {"q", "dq"})
+      for (int i = 1; i <= n(); ++i) c.push_back(column(g, i, ""));
+    for (int i = 1; i <= n(); ++i) c.push_back(column("q", i, "_ref"));
     for (const char* g : {"e", "tau", "rho"})
-      for (int i = 1; i <= n(); ++i) c.push_back(g + std::to_string(i));
+      for (int i = 1; i <= n(); ++i) c.push_back(column(g, i, ""));
     for (const std::string& name : controller_->state_names()) c.push_back(name);
     trace.values.reserve(static_cast<std::size_t>(rows) * c.size());
   }

@@ -29,6 +29,12 @@ check "ctc exits 0" test $? -eq 0
 check "ctc has no controller states" test "$(head -1 "$work/ctc.csv" | tr ',' '\n' | tail -1)" = rho2
 check "ctc has no aftc estimate" grep -q '"b_hat_final": null' "$work/ctc.json"
 
+# Every example scenario runs (n = 3 with ramp and intermittent faults, noise, saturation).
+for f in "$examples"/scenarios/*.json; do
+  "$ftclab" simulate "$f" --set /simulation/duration=5.5 >/dev/null
+  check "example $(basename "$f") runs" test $? -eq 0
+done
+
 # Invalid input: exit 2, the path in the message, no output file.
 "$ftclab" simulate "$examples/paper/healthy.json" --set /faults='[{"actuator":0,"effectiveness":1.3}]' \
   --trace "$work/bad.csv" >/dev/null 2>"$work/err.txt"

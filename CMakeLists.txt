@@ -43,6 +43,8 @@ if(FTCLAB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+# The results page served by ftclab serve (node + npm), and its browser tests.
+add_subdirectory(web)
 if(FTCLAB_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)

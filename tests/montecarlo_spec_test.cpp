@@ -241,6 +241,23 @@ TEST(CampaignSpec, RobustnessMapAxesMustBeVaryingDispersions) {
   expect_error(one, "/robustness_map", "needs both x and y");
 }
 
+TEST(CampaignSpec, LatinHypercubeMemoryIsBounded) {
+  json doc = {{"sampler", "lhs"}, {"samples", 10000000}, {"scenario", testing::short_scenario()}};
+  doc["dispersions"] = json::array();
+  const char* paths[] = {"/faults/0/start", "/faults/1/start", "/faults/0/bias", "/faults/1/bias", "/initial/base_angle",
+                         "/reference/offset/0", "/reference/offset/1", "/reference/phase/0", "/reference/phase/1",
+                         "/disturbance/phase/0", "/disturbance/phase/1", "/initial/joint_rates/0", "/initial/joint_rates/1",
+                         "/initial/joint_angles/0", "/initial/joint_angles/1", "/disturbance/amplitude/0",
+                         "/disturbance/amplitude/1", "/reference/amplitude/0", "/reference/amplitude/1",
+                         "/robot/base/joint_offset", "/faults/0/effectiveness", "/faults/1/effectiveness",
+                         "/plant/base_mass_scale", "/plant/base_inertia_scale", "/plant/link_mass_scale/0",
+                         "/plant/link_mass_scale/1"};
+  for (const char* p : paths) doc["dispersions"].push_back({{"path", p}, {"distribution", "constant"}, {"value", 0.5}});
+  expect_error(doc, "/samples", "samples x dispersions must be <= 250000000, got 10000000 x 26");
+  doc["samples"] = 1000000;
+  EXPECT_NO_THROW(campaign_from_json(doc));
+}
+
 TEST(CampaignSpec, ScenarioFileOnlyThroughTheFileLoader) {
   expect_error({{"scenario_file", "s.json"}}, "/scenario_file", "only a campaign file read by the CLI");
 

@@ -337,6 +337,13 @@ CampaignSpec campaign_from_json(const json& doc) {
     }
   }
 
+  // LHS keeps one stratum index per (sample, dispersion): bound its memory (1 GB).
+  constexpr long long kMaxLhsCells = 250'000'000;
+  if (spec.sampler == SamplerKind::lhs && spec.samples * static_cast<long long>(spec.dispersions.size()) > kMaxLhsCells)
+    throw SpecError("/samples", "lhs keeps one stratum per sample and dispersion: samples x dispersions must be <= " +
+                                    std::to_string(kMaxLhsCells) + ", got " + std::to_string(spec.samples) + " x " +
+                                    std::to_string(spec.dispersions.size()));
+
   // The heat map's axes: named dispersions, by default the first two that vary.
   std::vector<std::string> varying;
   for (const Dispersion& d : spec.dispersions)

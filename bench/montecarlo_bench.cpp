@@ -1,0 +1,103 @@
+// Monte-Carlo throughput: paper runs (20 s at 1 ms, AFTC, the fault-2
+// scenario with the paper-robustness dispersions) per second of wall time,
+// for each thread count, and the parallel efficiency against one thread:
+//   efficiency(T) = runs_per_s(T) / (T * runs_per_s(1)).
+// Thread counts: FTCLAB_BENCH_THREADS="1,2,4" (default "1,2"); the 1-thread
+// case always runs first, since the efficiencies are relative to it.
+// Samples per iteration: FTCLAB_BENCH_SAMPLES (default 128).
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/montecarlo/campaign_spec.hpp"
+#include "core/montecarlo/runner.hpp"
+#include "core/reproduce/paper.hpp"
+#include "core/scenario/scenario_json.hpp"
+
+namespace ftclab {
+namespace {
+
+double g_one_thread_rate = 0.0;  // runs/s with one thread, set by the first benchmark
+
+CampaignSpec bench_spec(long long samples) {
+  nlohmann::json doc = {{"scenario", scenario_to_json(paper_scenario("fault2", ControllerType::aftc))},
+                        {"controllers", {"aftc"}},
+                        {"samples", samples},
+                        {"seed", 42}};
+  doc["dispersions"] = nlohmann::json::parse(R"([
+    {"path": "/faults/0/effectiveness", "distribution": "uniform", "low": 0.2, "high": 1.0},
+    {"path": "/faults/1/effectiveness", "distribution": "uniform", "low": 0.2, "high": 1.0},
+    {"path": "/faults/0/start", "distribution": "uniform", "low": 1, "high": 15},
+    {"path": "/faults/1/start", "distribution": "uniform", "low": 1, "high": 15},
+    {"path": "/disturbance/amplitude/0", "distribution": "uniform", "low": 0, "high": 0.5},
+    {"path": "/disturbance/amplitude/1", "distribution": "uniform", "low": 0, "high": 0.5},
+    {"path": "/plant/base_mass_scale", "distribution": "normal", "mean": 1, "std": 0.05, "low": 0.8, "high": 1.2},
+    {"path": "/plant/link_mass_scale/0", "distribution": "normal", "mean": 1, "std": 0.05, "low": 0.8, "high": 1.2}
+  ])");
+  return campaign_from_json(doc);
+}
+
+void BM_PaperCampaign(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  const char* env = std::getenv("FTCLAB_BENCH_SAMPLES");
+  const CampaignSpec spec = bench_spec(env ? std::atoll(env) : 128);
+  RunOptions options;
+  options.threads = threads;
+  long long runs = 0;
+  double seconds = 0.0;
+  for (auto _ : state) {
+    const CampaignResult r = run_campaign(spec, options);
+    runs += r.runs();
+    seconds += r.wall_s;
+    if (r.errors() > 0) state.SkipWithError("a run failed");
+  }
+  const double rate = seconds > 0 ? static_cast<double>(runs) / seconds : 0.0;
+  if (threads == 1) g_one_thread_rate = rate;
+  state.counters["runs_per_s"] = rate;
+  state.counters["threads"] = threads;
+  if (g_one_thread_rate > 0) state.counters["efficiency"] = rate / (threads * g_one_thread_rate);
+  state.SetItemsProcessed(runs);
+}
+
+// The runner's own cost per sample (draw, set the JSON Pointers, parse and
+// validate the scenario, store the row) with a simulator that does nothing.
+void BM_RunnerOverheadPerSample(benchmark::State& state) {
+  const CampaignSpec spec = bench_spec(4096);
+  RunOptions options;
+  options.threads = 1;
+  options.simulator = [](const Scenario&, const SimOptions&) { return SimResult{}; };
+  for (auto _ : state) benchmark::DoNotOptimize(run_campaign(spec, options).samples.size());
+  state.SetItemsProcessed(state.iterations() * spec.samples);
+}
+BENCHMARK(BM_RunnerOverheadPerSample)->Unit(benchmark::kMillisecond);
+
+std::vector<int> thread_counts() {
+  std::vector<int> counts{1};
+  const char* env = std::getenv("FTCLAB_BENCH_THREADS");
+  std::stringstream list(env ? env : "1,2");
+  for (std::string item; std::getline(list, item, ',');) {
+    const int t = std::atoi(item.c_str());
+    if (t > 1) counts.push_back(t);
+  }
+  return counts;
+}
+
+}  // namespace
+}  // namespace ftclab
+
+int main(int argc, char** argv) {
+  for (int t : ftclab::thread_counts())
+    benchmark::RegisterBenchmark("BM_PaperCampaign", ftclab::BM_PaperCampaign)
+        ->Arg(t)
+        ->UseRealTime()
+        ->MinTime(2.0)
+        ->Unit(benchmark::kMillisecond);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

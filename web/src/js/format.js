@@ -1,0 +1,41 @@
+// Numbers, durations and times as people read them.
+
+export function num(v, digits = 3) {
+  if (v === null || v === undefined || (typeof v === 'number' && Number.isNaN(v))) return '–';
+  if (typeof v === 'boolean') return v ? 'yes' : 'no';
+  if (typeof v !== 'number') return String(v);
+  if (!Number.isFinite(v)) return v > 0 ? '∞' : '−∞';
+  if (v === 0) return '0';
+  const a = Math.abs(v);
+  if (a >= 1e5 || a < 1e-3) return v.toExponential(digits - 1);
+  return Number(v.toPrecision(digits)).toString();
+}
+
+export function pct(v, digits = 1) {
+  if (typeof v !== 'number' || !Number.isFinite(v)) return '–';
+  return (100 * v).toFixed(digits) + '%';
+}
+
+export function interval(ci, f = pct) {
+  if (!Array.isArray(ci) || ci.length !== 2) return '–';
+  return `[${f(ci[0])}, ${f(ci[1])}]`;
+}
+
+export function duration(seconds) {
+  if (typeof seconds !== 'number' || !Number.isFinite(seconds) || seconds < 0) return '–';
+  if (seconds < 1) return '<1 s';
+  const s = Math.round(seconds);
+  if (s < 60) return `${s} s`;
+  const m = Math.floor(s / 60), r = s % 60;
+  if (m < 60) return `${m} min ${r} s`;
+  return `${Math.floor(m / 60)} h ${m % 60} min`;
+}
+
+// Server times: ISO text or seconds since the epoch.
+export function time(v) {
+  if (v === null || v === undefined || v === '') return '–';
+  const d = typeof v === 'number' ? new Date(v < 1e12 ? v * 1000 : v) : new Date(v);
+  if (Number.isNaN(d.getTime())) return String(v);
+  const p = (x) => String(x).padStart(2, '0');
+  return `${d.getFullYear()}-${p(d.getMonth() + 1)}-${p(d.getDate())} ${p(d.getHours())}:${p(d.getMinutes())}:${p(d.getSeconds())}`;
+}

@@ -1,0 +1,149 @@
+// One job: its state while it runs, then the view of its kind's result.
+import { h, table, section } from './dom.js';
+import { num, duration, time } from './format.js';
+import { api, links } from './api.js';
+import { errorBox } from './errors.js';
+import { progressCell, errorMessage } from './jobs-view.js';
+import { normaliseTrace } from './trace.js';
+import { csvObjects, cellNumber } from './csv.js';
+import { simulationView } from './simulation-view.js';
+import { campaignView } from './campaign-view.js';
+import { tuningView } from './tuning-view.js';
+import { downloads, linkDownload } from './download.js';
+
+const ACTIVE = new Set(['queued', 'running']);
+
+function header(job) {
+  const p = job.progress || {};
+  return h('div.job-header',
+    h('h2', `${job.kind} job ${job.id}${job.name ? ' — ' + job.name : ''}`),
+    h('div.row.tight',
+      h('span', h(`span.status.${job.status}`, { 'data-role': 'job-status' }, job.status)),
+      progressCell(job),
+      h('span.muted', `rate ${typeof p.rate === 'number' ? num(p.rate) + '/s' : '–'} · ETA ${ACTIVE.has(job.status) ? duration(p.eta_seconds) : '–'}`),
+      h('span.muted', `created ${time(job.created_at ?? job.created)} · started ${time(job.started_at ?? job.started)} · finished ${time(job.finished_at ?? job.finished)}`)),
+    job.error ? h('div.error.inline', { role: 'alert' }, 'Job error: ', errorMessage(job.error)) : null);
+}
+
+function rawResult(result) {
+  const text = JSON.stringify(result, null, 2);
+  return h('details.card', h('summary', 'Raw result JSON'), h('pre.raw', text.length > 200000 ? text.slice(0, 200000) + '\n…' : text));
+}
+
+// The trace of a simulate job: in its result, or as its sample 0.
+async function simulateTrace(job, result) {
+  if (result && result.trace && typeof result.trace === 'object') return normaliseTrace(result.trace);
+  return normaliseTrace(await api.sampleTrace(job.id, 0));
+}
+
+async function resultView(job, result) {
+  switch (job.kind) {
+    case 'simulate': {
+      const trace = await simulateTrace(job, result).catch((e) => { throw new Error(`this simulate job's time series did not load (${e})`); });
+      return simulationView(trace, { title: 'Simulation', metrics: result.metrics, fileBase: `simulate-${job.id}`,
+        extraDownloads: [linkDownload('result JSON', links.result(job.id), `simulate-${job.id}-result.json`)] });
+    }
+    case 'montecarlo': {
+      let csvError = null;
+      const csv = await api.samplesCsv(job.id).catch((e) => { csvError = e; return null; });
+      const v = campaignView(job, result, csv, {
+        onReplay: (k, c) => { location.hash = `#/job/${job.id}/sample/${k}?controller=${encodeURIComponent(c)}`; },
+      });
+      if (csvError) v.prepend(errorBox(csvError, 'samples.csv'));
+      return v;
+    }
+    case 'tune': {
+      let err = null;
+      const csv = await api.historyCsv(job.id).catch((e) => { err = e; return null; });
+      const v = tuningView(job, result, csv);
+      if (err && !Array.isArray(result.history)) v.prepend(errorBox(err, 'history.csv'));
+      return v;
+    }
+    default: {
+      const v = h('div', downloads(linkDownload('result JSON', links.result(job.id), `${job.kind}-${job.id}-result.json`)));
+      const trace = result.trace || result.worst?.trace;
+      if (trace) {
+        const sim = simulationView(normaliseTrace(trace), { title: 'Worst case found' });
+        v.append(sim);
+        v.draw = sim.draw;
+      }
+      return v;
+    }
+  }
+}
+export function jobView(id) {
+  const view = h('div.job-view');
+  const body = h('div');
+  let timer = null, disposed = false, shown = false;
+  view.append(h('p.muted', 'loading…'), body);
+
+  async function tick() {
+    if (disposed) return;
+    let job;
+    try {
+      job = await api.getJob(id);
+    } catch (e) {
+      view.replaceChildren(errorBox(e, `job ${id}`));
+      return;
+    }
+    view.firstChild.replaceWith(header(job));
+    if (ACTIVE.has(job.status)) {
+      body.replaceChildren(h('p.muted', 'Waiting for the job to finish; this page updates by itself.'));
+      timer = setTimeout(tick, 1000);
+      return;
+    }
+    if (shown) return;
+    shown = true;
+    try {
+      const result = await api.result(id);
+      const v = await resultView(job, result);
+      body.replaceChildren(v, rawResult(result));
+      if (v.draw) await v.draw();
+      view.dataset.state = 'ready';
+    } catch (e) {
+      body.replaceChildren(errorBox(e, job.status === 'succeeded' ? 'result' : `no result (job ${job.status})`));
+      view.dataset.state = 'error';
+    }
+  }
+  tick();
+  view.dispose = () => { disposed = true; clearTimeout(timer); };
+  return view;
+}
+
+// Sample k of a campaign replayed with one controller: GET .../samples/{k}/trace.
+export function sampleView(id, k, controller) {
+  const view = h('div.sample-view', h('p', h('a', { href: `#/job/${id}` }, `← campaign job ${id}`)), h('p.muted', 'replaying…'));
+  (async () => {
+    try {
+      const [doc, csv] = await Promise.all([api.sampleTrace(id, k, controller), api.samplesCsv(id).catch(() => null)]);
+      const trace = normaliseTrace(doc);
+      let metrics = doc.metrics || null, row = null;
+      if (csv) row = csvObjects(csv).find((r) => String(r.sample) === String(k) && r.controller === controller) || null;
+      if (!metrics && row) metrics = rowMetrics(row);
+      const sim = simulationView(trace, {
+        title: `Sample ${k} of campaign ${id}, replayed with ${controller}`, metrics,
+        fileBase: `campaign-${id}-sample-${k}-${controller}`,
+        extraDownloads: [linkDownload('trace (server JSON)', links.sampleTrace(id, k, controller), `campaign-${id}-sample-${k}-${controller}.json`)],
+      });
+      view.lastChild.replaceWith(sim);
+      const values = doc.values || (row && Object.fromEntries(Object.entries(row).filter(([key]) => isPath(key)).map(([key, v]) => [key, cellNumber(v)])));
+      if (values) sim.querySelector('.row').append(section('Drawn values of this sample', drawnTable(values)));
+      await sim.draw();
+      view.dataset.state = 'ready';
+    } catch (e) {
+      view.lastChild.replaceWith(errorBox(e, `replaying sample ${k} with ${controller}`));
+      view.dataset.state = 'error';
+    }
+  })();
+  return view;
+}
+
+const isPath = (k) => k.startsWith('/');
+function rowMetrics(row) {
+  const m = {};
+  for (const [k, v] of Object.entries(row)) if (!isPath(k) && !['sample', 'controller', 'error'].includes(k)) m[k] = v === 'true' ? true : v === 'false' ? false : cellNumber(v);
+  return m;
+}
+function drawnTable(values) {
+  return table(['field', 'value'], Object.entries(values).map(([k, v]) => [k, num(v, 5)]), 'data compact');
+}

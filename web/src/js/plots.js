@@ -1,0 +1,44 @@
+// Plotly with the page's look. Plotly is loaded by index.html as a classic
+// script (vendor/plotly.min.js, copied from npm by build.mjs): window.Plotly.
+import { h } from './dom.js';
+
+export const COLORS = { aftc: '#1f77b4', ntsmc: '#d62728', ctc: '#2ca02c' };
+const PALETTE = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#8c564b', '#e377c2', '#17becf'];
+// Success rate: red at 0, amber at 0.5, green at 1.
+export const SUCCESS_SCALE = [[0, '#c62828'], [0.5, '#f9d55b'], [1, '#1a9850']];
+export const color = (name, k = 0) => COLORS[name] || PALETTE[k % PALETTE.length];
+
+const BASE_LAYOUT = {
+  margin: { l: 64, r: 16, t: 36, b: 44 },
+  font: { family: 'system-ui, sans-serif', size: 12 },
+  paper_bgcolor: '#fff',
+  plot_bgcolor: '#fff',
+  hovermode: 'closest',
+  legend: { orientation: 'h', x: 0, y: 1.02, yanchor: 'bottom' },
+};
+
+// A plot in a titled box; `id` lets tests and links find it.
+export function plotBox(id, title, height = 300) {
+  const el = h('div.plot', { id, style: `height:${height}px`, 'data-plot': id });
+  return { el, box: h('figure.plot-box', h('figcaption', title), el) };
+}
+
+export function render(el, traces, layout = {}) {
+  const L = { ...BASE_LAYOUT, ...layout };
+  if (layout.xaxis) L.xaxis = { automargin: true, ...layout.xaxis };
+  if (layout.yaxis) L.yaxis = { automargin: true, ...layout.yaxis };
+  return window.Plotly.react(el, traces, L, { responsive: true, displaylogo: false, modeBarButtonsToRemove: ['select2d', 'lasso2d'] });
+}
+
+// Vertical dashed lines at fault times with a label, for every time plot.
+export function faultShapes(marks) {
+  const shapes = marks.map((m) => ({
+    type: 'line', xref: 'x', yref: 'paper', x0: m.t, x1: m.t, y0: 0, y1: 1,
+    line: { color: '#b35900', width: 1, dash: 'dash' },
+  }));
+  const annotations = marks.map((m, k) => ({
+    x: m.t, xref: 'x', y: 1 - 0.08 * (k % 3), yref: 'paper', yanchor: 'top', xanchor: 'left', showarrow: false,
+    text: `fault j${m.joint} ρ→${Number(m.to.toFixed(3))}`, font: { size: 10, color: '#b35900' }, bgcolor: 'rgba(255,255,255,0.7)',
+  }));
+  return { shapes, annotations };
+}

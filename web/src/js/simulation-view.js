@@ -1,0 +1,84 @@
+// One run's figures, as in the source paper: joint angles against their
+// references, tracking errors (linear and log), torques, base attitude, and for
+// AFTC the estimates 1 − b̂ and K̂; fault times marked on every plot.
+import { h, table, section } from './dom.js';
+import { num } from './format.js';
+import { plotBox, render, faultShapes, color } from './plots.js';
+import { jointCount, hasColumns, faultTimes, traceToCsv } from './trace.js';
+import { decimate } from './stats.js';
+import { downloads, blobDownload } from './download.js';
+
+const line = (x, y, name, extra = {}) => ({
+  type: 'scatter', mode: 'lines', x, y, name,
+  hovertemplate: `${name}<br>t=%{x:.3f} s<br>%{y:.5g}<extra></extra>`, ...extra,
+});
+
+// The figures of one trace; returns the container. `title` names the run,
+// `metrics` (optional) is the core's metrics object, `extraDownloads` adds links.
+export function simulationView(trace, { title = 'Simulation', metrics = null, extraDownloads = [], fileBase = 'trace' } = {}) {
+  const n = jointCount(trace);
+  const marks = faultTimes(trace);
+  const { shapes, annotations } = faultShapes(marks);
+  const D = trace.data;
+  const joints = [...Array(n).keys()].map((i) => i + 1);
+
+  const wrap = h('div.sim-view');
+  wrap.append(h('h2', title));
+  wrap.append(downloads(
+    blobDownload('trace JSON', `${fileBase}.json`, () => JSON.stringify({ columns: trace.columns, data: trace.data }), 'application/json'),
+    blobDownload('trace CSV', `${fileBase}.csv`, () => traceToCsv(trace), 'text/csv'),
+    metrics && blobDownload('metrics JSON', `${fileBase}-metrics.json`, () => JSON.stringify({ metrics }, null, 2), 'application/json'),
+    ...extraDownloads));
+
+  const top = h('div.row');
+  if (metrics) top.append(section('Metrics', metricsTable(metrics)));
+  top.append(section('Fault times (from ρ in the trace)', marks.length
+    ? table(['joint', 't [s]', 'effectiveness ρ after'], marks.map((m) => [m.joint, num(m.t, 4), num(m.to, 3)]))
+    : h('p.muted', 'no actuator fault in this run')));
+  wrap.append(top);
+
+  const grid = h('div.plot-grid');
+  wrap.append(grid);
+  const plots = [];
+  const add = (id, title, traces, yaxis = {}, more = {}) => {
+    const { el, box } = plotBox(id, title);
+    grid.append(box);
+    plots.push(() => render(el, traces, { shapes, annotations, xaxis: { title: { text: 't [s]' } }, yaxis, ...more }));
+  };
+  const dec = (cols) => decimate(D.t, cols.map((c) => D[c]));
+
+  { const cols = joints.flatMap((j) => [`q${j}`, `q${j}_ref`]); const d = dec(cols);
+    add('plot-angles', 'Joint angles q and references q_ref [rad]',
+      cols.map((c, k) => line(d.t, d.ys[k], c, { line: { color: color('', Math.floor(k / 2)), dash: c.endsWith('_ref') ? 'dot' : 'solid' } })),
+      { title: { text: 'rad' } }); }
+  { const cols = joints.map((j) => `e${j}`); const d = dec(cols);
+    add('plot-errors', 'Tracking errors e = q − q_ref [rad]', cols.map((c, k) => line(d.t, d.ys[k], c, { line: { color: color('', k) } })), { title: { text: 'rad' } });
+    const abs = d.ys.map((y) => y.map((v) => Math.max(Math.abs(v), 1e-10)));
+    add('plot-errors-log', 'Tracking errors |e| (log scale) [rad]', cols.map((c, k) => line(d.t, abs[k], `|${c}|`, { line: { color: color('', k) } })),
+      { type: 'log', title: { text: 'rad' }, exponentformat: 'power' }); }
+  { const cols = joints.map((j) => `tau${j}`); const d = dec(cols);
+    add('plot-torques', 'Commanded torques τ [N m]', cols.map((c, k) => line(d.t, d.ys[k], c, { line: { color: color('', k) } })), { title: { text: 'N m' } }); }
+  { const d = dec(['base_angle']);
+    add('plot-base', 'Base attitude θ0 [rad]', [line(d.t, d.ys[0], 'θ0', { line: { color: '#444' } })], { title: { text: 'rad' } }); }
+  if (hasColumns(trace, 'b_hat', 'k_hat')) {
+    const d = dec(['b_hat', 'k_hat']);
+    add('plot-aftc', 'AFTC estimates 1 − b̂ and K̂', [
+      line(d.t, d.ys[0].map((b) => 1 - b), '1 − b_hat', { line: { color: '#9467bd' } }),
+      line(d.t, d.ys[1], 'K_hat', { line: { color: '#ff7f0e' }, yaxis: 'y2' }),
+    ], { title: { text: '1 − b_hat' } }, { yaxis2: { overlaying: 'y', side: 'right', title: { text: 'K_hat' }, automargin: true } });
+  }
+  const rhoCols = joints.map((j) => `rho${j}`).filter((c) => trace.columns.includes(c));
+  if (rhoCols.length) {
+    const d = dec(rhoCols);
+    add('plot-rho', 'Actuator effectiveness ρ (the faults)', rhoCols.map((c, k) => line(d.t, d.ys[k], c, { line: { color: color('', k), shape: 'hv' } })),
+      { range: [-0.05, 1.05] });
+  }
+  // Plotly needs the elements in the document to size them: draw on the next frame.
+  wrap.draw = () => Promise.all(plots.map((p) => p()));
+  return wrap;
+}
+
+export function metricsTable(m) {
+  const rows = Object.entries(m).map(([k, v]) => [k, typeof v === 'number' ? num(v, 4) : num(v)]);
+  return table(['metric', 'value'], rows, 'data compact');
+}

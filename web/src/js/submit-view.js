@@ -1,0 +1,164 @@
+// Submit: start from an example, edit the JSON, see /api/v1/validate's error
+// next to the field it names, submit.
+import { h } from './dom.js';
+import { api, ApiError } from './api.js';
+import { loadExamples } from './examples.js';
+import { locatePointer } from './jsonlocate.js';
+import { errorBox } from './errors.js';
+
+const KINDS = ['simulate', 'montecarlo', 'tune', 'falsify'];
+
+// The server names fields of the request body (/spec/...); the editor holds the spec.
+export function specPointer(path) {
+  if (!path) return '';
+  return path === '/spec' ? '' : path.startsWith('/spec/') ? path.slice(5) : path;
+}
+
+export function submitView({ onSubmitted }) {
+  const kind = h('select', { id: 'submit-kind', 'data-role': 'kind' }, KINDS.map((k) => h('option', { value: k }, k)));
+  const example = h('select', { id: 'submit-example', 'data-role': 'example' }, h('option', { value: '' }, 'start from an example…'));
+  const name = h('input', { id: 'submit-name', 'data-role': 'name', type: 'text', placeholder: 'name (optional)', size: 28 });
+  const editor = h('textarea', { id: 'submit-spec', 'data-role': 'spec', spellcheck: 'false', rows: 28 });
+  const gutter = h('div.gutter');
+  const status = h('div.validation', { 'data-role': 'validation', 'aria-live': 'polite' });
+  const normalised = h('pre.normalised');
+  const normBox = h('details', { 'data-role': 'normalised' }, h('summary', 'Normalised spec from the server (defaults filled in)'), normalised);
+  normBox.hidden = true;
+  let examples = [];
+  let timer = null, seq = 0;
+
+  const lineHeight = () => parseFloat(getComputedStyle(editor).lineHeight) || 18;
+  // A marker and the message beside the offending line, kept in place while the editor scrolls.
+  let mark = null;
+  const placeMark = () => {
+    gutter.replaceChildren();
+    if (!mark) return;
+    const top = (mark.line - 1) * lineHeight() - editor.scrollTop + 6;
+    if (top < -lineHeight() || top > editor.clientHeight) return;
+    gutter.append(h('div.gutter-mark', { style: `top:${top}px` }, '▶'),
+      mark.text ? h('div.inline-error', { 'data-role': 'inline-error', style: `top:${top}px` }, mark.text) : null);
+  };
+  const markLine = (line, text = '') => {
+    mark = line ? { line, text } : null;
+    if (mark) {
+      const lh = lineHeight(), y = (line - 1) * lh;
+      if (y < editor.scrollTop || y > editor.scrollTop + editor.clientHeight - 2 * lh) editor.scrollTop = Math.max(0, y - editor.clientHeight / 3);
+    }
+    placeMark();
+  };
+  editor.addEventListener('scroll', placeMark);
+
+  const selectSpan = (loc) => {
+    editor.focus();
+    editor.setSelectionRange(loc.start, loc.end);
+    markLine(loc.line, mark && mark.text);
+  };
+
+  // One error, placed: path, line, message; clicking selects the field.
+  const setState = (st) => { status.dataset.state = st; };
+  const showFieldError = (e, what) => {
+    const ptr = specPointer(e.path);
+    const loc = e.path ? locatePointer(editor.value, ptr) : null;
+    status.className = 'validation bad';
+    status.replaceChildren(h('div.field-error', { 'data-role': 'field-error', 'data-path': e.path || '' },
+      h('strong', what), ' ',
+      e.path ? h('code.path', { title: 'select this field in the editor', onclick: () => loc && selectSpan(loc) }, e.path) : null,
+      loc ? h('span.muted', ` (line ${loc.line}${loc.exact ? '' : ', nearest existing field'})`) : null,
+      h('div.message', e.message), e.code ? h('div.muted', `code ${e.code}${e.status ? ', HTTP ' + e.status : ''}`) : null));
+    markLine(loc ? loc.line : 0, `${e.path}: ${e.message}`);
+    normBox.hidden = true;
+    setState('invalid');
+  };
+
+  const parse = () => {
+    try {
+      return { spec: JSON.parse(editor.value) };
+    } catch (err) {
+      const m = /position (\d+)/.exec(err.message);
+      const pos = m ? Number(m[1]) : -1;
+      const line = pos >= 0 ? editor.value.slice(0, pos).split('\n').length : 0;
+      status.className = 'validation bad';
+      status.replaceChildren(h('div.field-error', { 'data-role': 'field-error' }, h('strong', 'Not JSON: '), err.message, line ? ` (line ${line})` : ''));
+      markLine(line, err.message);
+      setState('invalid');
+      return null;
+    }
+  };
+
+  async function validate() {
+    const p = parse();
+    if (!p) return false;
+    const mine = ++seq;
+    status.className = 'validation';
+    status.textContent = 'validating…';
+    setState('busy');
+    try {
+      const res = await api.validate(kind.value, p.spec);
+      if (mine !== seq) return false;
+      status.className = 'validation good';
+      status.replaceChildren(h('span', { 'data-role': 'valid' }, `✔ valid ${kind.value} spec`));
+      markLine(0);
+      normalised.textContent = JSON.stringify(res && res.spec !== undefined ? res.spec : res, null, 2);
+      normBox.hidden = false;
+      setState('valid');
+      return true;
+    } catch (e) {
+      if (mine !== seq) return false;
+      if (e instanceof ApiError) showFieldError(e, 'Invalid:');
+      else { status.replaceChildren(errorBox(e, 'validate')); setState('invalid'); }
+      return false;
+    }
+  }
+
+  async function submit(ev) {
+    const button = ev.currentTarget;
+    const p = parse();
+    if (!p) return;
+    button.disabled = true;
+    ++seq;  // a validation still in flight must not overwrite this
+    setState('busy');
+    try {
+      const job = await api.submit(kind.value, p.spec, name.value.trim() || undefined);
+      status.className = 'validation good';
+      status.replaceChildren(h('span', { 'data-role': 'submitted' }, `✔ submitted as job ${job.id}`));
+      setState('submitted');
+      onSubmitted(job);
+    } catch (e) {
+      if (e instanceof ApiError) showFieldError(e, 'Refused:');
+      else { status.replaceChildren(errorBox(e, 'submit')); setState('invalid'); }
+    } finally {
+      button.disabled = false;
+    }
+  }
+
+  editor.addEventListener('input', () => { clearTimeout(timer); timer = setTimeout(validate, 700); });
+  kind.addEventListener('change', () => validate());
+  example.addEventListener('change', () => {
+    const ex = examples.find((x) => x.id === example.value);
+    if (!ex) return;
+    kind.value = ex.kind;
+    editor.value = JSON.stringify(ex.spec, null, 2);
+    editor.scrollTop = 0;
+    if (!name.value || examples.some((x) => x.title === name.value)) name.value = ex.title;
+    validate();
+  });
+
+  const view = h('div.submit-view',
+    h('h2', 'Submit a job'),
+    h('div.controls', h('label', 'kind ', kind), example, name,
+      h('button', { 'data-role': 'validate', onclick: validate }, 'Validate'),
+      h('button.primary', { 'data-role': 'submit', onclick: submit }, 'Submit')),
+    h('div.submit-grid', h('div.editor-wrap', gutter, editor), h('div.side', status, normBox)));
+
+  // The job kinds this server runs (GET /api/v1/health lists them).
+  api.health().then((hl) => {
+    if (!Array.isArray(hl?.kinds)) return;
+    for (const o of kind.options) if (!hl.kinds.includes(o.value)) o.textContent = `${o.value} (not on this server)`;
+  }).catch(() => { /* the header's health dot shows it */ });
+  loadExamples().then((list) => {
+    examples = list;
+    for (const ex of list) example.append(h('option', { value: ex.id }, `${ex.title} (${ex.kind})`));
+  }).catch((e) => status.replaceChildren(errorBox(e, 'loading the examples')));
+  view.dispose = () => clearTimeout(timer);
+  return view;
+}

@@ -1,0 +1,109 @@
+// A tuning run (result.json and history.csv of issue 4): objective per
+// evaluation with the best so far, parallel coordinates of the evaluated gains
+// coloured by objective, and initial versus best on train and validation.
+import { h, table, section } from './dom.js';
+import { num, pct, duration } from './format.js';
+import { plotBox, render } from './plots.js';
+import { bestSoFar } from './stats.js';
+import { csvObjects, cellNumber } from './csv.js';
+import { links } from './api.js';
+import { downloads, linkDownload } from './download.js';
+
+// History rows as objects: history.csv when it loaded, else result.history
+// (an array of objects, or columnar {columns, data}).
+export function historyRows(result, csvText) {
+  if (csvText) return csvObjects(csvText).map((r) => Object.fromEntries(Object.entries(r).map(([k, v]) => [k, cellNumber(v)])));
+  const hst = result.history;
+  if (Array.isArray(hst)) return hst.map((r) => ({ ...r, ...(r.gains || r.parameters || {}) }));
+  if (hst && hst.columns && hst.data) return hst.data[hst.columns[0]].map((_, i) => Object.fromEntries(hst.columns.map((c) => [c, hst.data[c][i]])));
+  return [];
+}
+
+export function parameterNames(result, rows) {
+  const fromSpec = (result.spec?.parameters || []).map((p) => p.name);
+  const fromGains = Object.keys(result.best?.gains || result.initial?.gains || {});
+  const names = fromSpec.length ? fromSpec : fromGains;
+  const cols = rows.length ? Object.keys(rows[0]) : names;
+  return names.filter((n) => cols.includes(n));
+}
+
+function isLog(result, name, values) {
+  const p = (result.spec?.parameters || []).find((q) => q.name === name);
+  if (p && p.scale) return p.scale === 'log';
+  const v = values.filter(Number.isFinite);
+  return v.length > 1 && Math.min(...v) > 0 && Math.max(...v) / Math.min(...v) > 50;
+}
+
+export function tuningView(job, result, csvText) {
+  const rows = historyRows(result, csvText);
+  const params = parameterNames(result, rows);
+  const plots = [];
+  const wrap = h('div.tuning-view');
+  const obj = result.spec?.objective;
+  const objName = obj ? `${obj.aggregate || ''}${obj.alpha ? '(' + obj.alpha + ')' : ''} of ${obj.metric || 'metric'}` : 'objective';
+
+  wrap.append(h('p.summary-line',
+    `${result.controller || result.spec?.controller || ''} · ${result.evaluations ?? rows.length} evaluations · `,
+    `termination: ${result.termination ?? '–'} · ${duration(result.wall_time_s)} wall · `,
+    `improvement on validation: ${typeof result.improvement === 'number' ? pct(result.improvement) : '–'}`));
+  wrap.append(downloads(
+    linkDownload('result.json', links.result(job.id), `tune-${job.id}-result.json`),
+    linkDownload('history.csv', links.historyCsv(job.id), `tune-${job.id}-history.csv`)));
+
+  // Initial versus best, train and validation.
+  const side = (name, s) => {
+    const g = s?.gains || {};
+    return [name, ...params.map((p) => num(g[p], 4)),
+      num(s?.train?.objective, 4), pct(s?.train?.success_rate), num(s?.validation?.objective, 4), pct(s?.validation?.success_rate)];
+  };
+  wrap.append(section('Initial versus best gains (improvement is claimed on validation only)',
+    h('p.muted', `objective: ${objName}`),
+    h('div.scroll-x', table(['', ...params, 'train objective', 'train success', 'validation objective', 'validation success'],
+      [side('initial', result.initial), side('best', result.best)]))));
+
+  if (!rows.length) {
+    wrap.append(h('p.error.inline', 'no tuning history in this result'));
+    wrap.draw = () => Promise.resolve();
+    return wrap;
+  }
+  const evals = rows.map((r, i) => (Number.isFinite(r.evaluation) ? r.evaluation : i + 1));
+  const objective = rows.map((r) => r.objective);
+
+  {
+    const { el, box } = plotBox('plot-objective', `Objective per evaluation (${objName}) and best so far`, 320);
+    const positive = objective.filter(Number.isFinite).every((v) => v > 0);
+    plots.push(() => render(el, [
+      { type: 'scatter', mode: 'markers', x: evals, y: objective, name: 'evaluation', marker: { size: 6, color: '#1f77b4' },
+        hovertemplate: 'evaluation %{x}<br>objective %{y:.5g}<extra></extra>' },
+      { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: '#d62728' }, x: evals, y: bestSoFar(objective), name: 'best so far',
+        hovertemplate: 'evaluation %{x}<br>best %{y:.5g}<extra></extra>' },
+    ], { xaxis: { title: { text: 'evaluation' } }, yaxis: { title: { text: 'objective' }, type: positive ? 'log' : 'linear', tickformat: '.2~g' } }));
+    wrap.append(box);
+  }
+  {
+    const { el, box } = plotBox('plot-parcoords', 'Evaluated gains, coloured by objective (log-scaled gains on log axes)', 360);
+    const finite = objective.filter(Number.isFinite);
+    const dims = params.map((p) => {
+      const v = rows.map((r) => r[p]);
+      if (!isLog(result, p, v)) return { label: p, values: v };
+      const lv = v.map((x) => Math.log10(x));
+      const lo = Math.floor(Math.min(...lv)), hi = Math.ceil(Math.max(...lv));
+      const tickvals = [], ticktext = [];
+      for (let e = lo; e <= hi; e++) for (const m of [1, 2, 5]) { const t = e + Math.log10(m); if (t >= lo && t <= hi) { tickvals.push(t); ticktext.push(num(m * 10 ** e, 2)); } }
+      return { label: `${p} (log)`, values: lv, tickvals, ticktext };
+    });
+    dims.push({ label: 'objective', values: objective.map((v) => (Number.isFinite(v) ? v : Math.max(...finite))) });
+    plots.push(() => render(el, [{
+      type: 'parcoords', dimensions: dims,
+      line: { color: dims[dims.length - 1].values, colorscale: 'Viridis', reversescale: true, showscale: true, colorbar: { title: { text: 'objective' } } },
+    }], { margin: { l: 60, r: 80, t: 50, b: 30 } }));
+    wrap.append(box);
+  }
+  // The numbers behind both plots.
+  const extra = rows.length ? Object.keys(rows[0]).filter((k) => !['evaluation', 'objective', ...params].includes(k)) : [];
+  wrap.append(h('details.card', h('summary', `History table (${rows.length} evaluations)`),
+    h('div.scroll', table(['evaluation', ...params, 'objective', ...extra],
+      rows.map((r, i) => [evals[i], ...params.map((p) => num(r[p], 4)), num(r.objective, 5), ...extra.map((k) => num(r[k], 4))]), 'data compact'))));
+  wrap.draw = () => Promise.all(plots.map((p) => p()));
+  return wrap;
+}

@@ -1,0 +1,330 @@
+// End-to-end test of the results page in Debian's chromium (playwright-core,
+// no downloaded browser). Against the real server:
+//   node test/e2e.mjs --ftclab build/cli/ftclab --web build/web/dist --out build/web/e2e
+// or against the mock (test/mock-server.mjs): node test/e2e.mjs --mock --web dist --out /tmp/e2e
+// Exit 0 passed, 1 failed, 77 skipped (the ftclab binary has no `serve`).
+import { spawn, spawnSync } from 'node:child_process';
+import fs from 'node:fs';
+import net from 'node:net';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const arg = (n, d) => { const i = process.argv.indexOf(n); return i > 0 && process.argv[i + 1] ? process.argv[i + 1] : d; };
+const useMock = process.argv.includes('--mock');
+const ftclab = arg('--ftclab', '');
+const web = path.resolve(arg('--web', path.join(here, '..', 'dist')));
+const outDir = path.resolve(arg('--out', path.join(os.tmpdir(), 'ftclab-web-e2e')));
+const chromiumPath = arg('--chromium', process.env.CHROMIUM || '/usr/bin/chromium');
+const SKIP = 77;
+const t0 = Date.now();
+const log = (...a) => console.log(`[${((Date.now() - t0) / 1000).toFixed(1)}s]`, ...a);
+const checks = { passed: 0, failed: 0 };
+function check(cond, what, detail = '') {
+  if (cond) { checks.passed++; log(`ok   ${what}`); } else { checks.failed++; log(`FAIL ${what}${detail ? ': ' + detail : ''}`); }
+  return cond;
+}
+
+if (!fs.existsSync(path.join(web, 'index.html'))) { console.error(`e2e: no built page in ${web} (run node build.mjs)`); process.exit(1); }
+if (!fs.existsSync(chromiumPath)) { console.error(`e2e: no chromium at ${chromiumPath} (scripts/install-deps installs Debian's chromium)`); process.exit(1); }
+
+const freePort = () => new Promise((resolve, reject) => {
+  const s = net.createServer();
+  s.on('error', reject);
+  s.listen(0, '127.0.0.1', () => { const p = s.address().port; s.close(() => resolve(p)); });
+});
+
+// The server: the real `ftclab serve` on a free port with a temporary data folder, or the mock.
+async function startServer() {
+  if (useMock) {
+    const { startMock } = await import('./mock-server.mjs');
+    const m = await startMock({ web });
+    return { url: m.url, stop: m.close, kindMock: true };
+  }
+  if (!ftclab) { console.error('e2e: give --ftclab BIN or --mock'); process.exit(1); }
+  const help = spawnSync(ftclab, ['serve', '--help'], { encoding: 'utf8' });
+  if (help.status !== 0) {
+    console.log(`SKIP: ${ftclab} has no \`serve\` subcommand yet (\`ftclab serve --help\` exited ${help.status}); ` +
+      'the page is checked against the mock server by the web_e2e_mock test meanwhile');
+    process.exit(SKIP);
+  }
+  const data = fs.mkdtempSync(path.join(os.tmpdir(), 'ftclab-e2e-data-'));
+  const port = await freePort();
+  const serverLog = fs.openSync(path.join(outDir, 'server.log'), 'w');
+  const proc = spawn(ftclab, ['serve', '--host', '127.0.0.1', '--port', String(port), '--data', data, '--web', web, '--workers', '1'],
+    { stdio: ['ignore', serverLog, serverLog] });
+  const url = `http://127.0.0.1:${port}`;
+  let exited = null;
+  proc.on('exit', (code, sig) => { exited = `exit ${code ?? sig}`; });
+  for (let i = 0; ; i++) {
+    if (exited) throw new Error(`ftclab serve stopped before it was ready (${exited}); see ${outDir}/server.log`);
+    try { if ((await fetch(`${url}/api/v1/health`)).ok) break; } catch { /* not yet */ }
+    if (i > 300) throw new Error('ftclab serve not ready after 30 s');
+    await new Promise((r) => setTimeout(r, 100));
+  }
+  log(`ftclab serve on ${url}, data in ${data}`);
+  return {
+    url,
+    stop: async () => {
+      if (!exited) { proc.kill('SIGTERM'); await new Promise((r) => { const k = setTimeout(() => { proc.kill('SIGKILL'); r(); }, 5000); proc.on('exit', () => { clearTimeout(k); r(); }); }); }
+      fs.rmSync(data, { recursive: true, force: true });
+    },
+  };
+}
+
+// What a Plotly graph div holds: trace count and points per trace.
+const plotData = (page, id) => page.evaluate((pid) => {
+  const gd = document.getElementById(pid);
+  if (!gd || !gd.data) return null;
+  const len = (a) => (Array.isArray(a) ? a.length : a && a.length) || 0;
+  return {
+    traces: gd.data.map((t) => ({ type: t.type, name: t.name, x: len(t.x), y: len(t.y),
+      z: Array.isArray(t.z) ? [t.z.length, len(t.z[0])] : null,
+      zFilled: Array.isArray(t.z) ? t.z.flat().filter((v) => v !== null && Number.isFinite(v)).length : 0,
+      dims: t.dimensions ? t.dimensions.map((d) => len(d.values)) : null,
+      finiteY: Array.isArray(t.y) ? t.y.filter((v) => v !== null && Number.isFinite(v)).length : 0 })),
+    shapes: (gd.layout.shapes || []).length,
+  };
+}, id);
+
+async function shot(page, name, fullPage = true) {
+  const file = path.join(outDir, `${name}.png`);
+  await page.screenshot({ path: file, fullPage });
+  log(`screenshot ${file}`);
+}
+
+async function waitReady(page, sel, timeout = 60000) {
+  await page.waitForSelector(`${sel}[data-state]`, { timeout });
+  const state = await page.getAttribute(sel, 'data-state');
+  if (state !== 'ready') throw new Error(`${sel} ended in state ${state}: ${await page.textContent(sel)}`);
+}
+
+// Loads an example into the form, edits it with `edit`, and returns the text.
+async function loadExample(page, id, edit) {
+  await page.goto(`${server.url}/#/submit`);
+  await page.waitForSelector(`[data-role=example] option[value="${id}"]`, { state: 'attached' });
+  await page.selectOption('[data-role=example]', id);
+  await page.waitForFunction(() => document.querySelector('[data-role=spec]').value.length > 10);
+  const spec = JSON.parse(await page.inputValue('[data-role=spec]'));
+  if (edit) { edit(spec); await page.fill('[data-role=spec]', JSON.stringify(spec, null, 2)); }
+  return spec;
+}
+
+const settled = (page) => page.waitForSelector('[data-role=validation]:is([data-state=valid], [data-state=invalid], [data-state=submitted])');
+const fieldError = async (page) => (await page.$('[data-role=field-error]')) ? page.textContent('[data-role=field-error]') : null;
+
+// Validates, then submits through the form; returns {id} from the jobs list it lands on, or {error}.
+async function validateAndSubmit(page, name) {
+  await page.click('[data-role=validate]');
+  await settled(page);
+  if (await page.getAttribute('[data-role=validation]', 'data-state') !== 'valid') return { error: await fieldError(page) };
+  await page.fill('[data-role=name]', name);
+  await page.click('[data-role=submit]');
+  await Promise.race([page.waitForFunction(() => location.hash.startsWith('#/jobs?new=')), settled(page)]);
+  const hash = await page.evaluate(() => location.hash);
+  if (!hash.startsWith('#/jobs?new=')) return { error: await fieldError(page) };
+  return { id: decodeURIComponent(hash.split('=')[1]) };
+}
+
+async function waitJobInList(page, id, timeout = 180000) {
+  if (!(await page.evaluate(() => location.hash)).startsWith('#/jobs')) await page.goto(`${server.url}/#/jobs`);
+  await page.waitForSelector(`tr[data-job="${id}"]`, { timeout: 20000 });
+  await page.waitForFunction((jid) => {
+    const tr = document.querySelector(`tr[data-job="${jid}"]`);
+    return tr && ['succeeded', 'failed', 'cancelled', 'interrupted'].includes(tr.dataset.status);
+  }, id, { timeout, polling: 250 });
+  return page.getAttribute(`tr[data-job="${id}"]`, 'data-status');
+}
+
+fs.mkdirSync(outDir, { recursive: true });
+let server, context;
+const userData = fs.mkdtempSync(path.join(os.tmpdir(), 'ftclab-e2e-chromium-'));
+const pageErrors = [];
+try {
+  server = await startServer();
+  context = await chromium.launchPersistentContext(userData, {
+    executablePath: chromiumPath, headless: true, viewport: { width: 1280, height: 800 },
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
+      '--disable-component-update', '--disable-sync'],
+  });
+  const page = context.pages()[0] || await context.newPage();
+  page.on('pageerror', (e) => pageErrors.push(String(e)));
+  page.on('dialog', (d) => d.accept());
+  log(`chromium ${context.browser()?.version() ?? ''} up`);
+
+  // 1. The jobs list, empty.
+  await page.goto(`${server.url}/#/jobs`);
+  await page.waitForSelector('table.jobs tbody tr');
+  check(await page.isVisible('text=No jobs yet'), 'empty jobs list says so');
+  check(await page.getAttribute('#health', 'class') !== 'health bad', 'health indicator not red');
+
+  // 2. Submit form: a validation error lands next to its field, then a small campaign.
+  const campaign = await loadExample(page, 'mc-paper-robustness', (s) => { s.dispersions[0].high = 1.3; });
+  await page.click('[data-role=validate]');
+  await settled(page);
+  const errPath = await page.getAttribute('[data-role=field-error]', 'data-path');
+  const errText = await page.textContent('[data-role=field-error]');
+  check(/dispersions\/0\/high/.test(errPath), 'validate error names the field', `path=${errPath} text=${errText}`);
+  check(/line \d+/.test(errText), 'validate error shows its line in the editor', errText);
+  await shot(page, '02-submit-validation-error', false);
+  const samples = 24;
+  await page.fill('[data-role=spec]', JSON.stringify({ ...campaign, dispersions: campaign.dispersions.map((d, i) => (i === 0 ? { ...d, high: 1.0 } : d)), samples }, null, 2));
+  const sub = await validateAndSubmit(page, 'e2e campaign');
+  if (!check(sub.id, 'campaign submitted through the form', sub.error)) throw new Error('cannot go on without a campaign');
+  await page.waitForSelector(`tr[data-job="${sub.id}"] .progress`);
+  check(true, 'campaign shows in the jobs list with a progress bar');
+  const status = await waitJobInList(page, sub.id);
+  check(status === 'succeeded', 'campaign succeeded in the jobs list', status);
+  const progressText = await page.textContent(`tr[data-job="${sub.id}"] .progress`);
+  check(/100%/.test(progressText), 'finished campaign shows 100%', progressText);
+
+  // 3. The campaign view: every plot holds data.
+  await page.click(`tr[data-job="${sub.id}"] [data-role=open]`);
+  await waitReady(page, '.job-view');
+  const ctrls = campaign.controllers.length;
+  const nDisp = campaign.dispersions.length;
+  const success = await plotData(page, 'plot-success');
+  check(success && success.traces[0].y === ctrls && success.traces[0].finiteY === ctrls, 'success-rate plot has a bar per controller', JSON.stringify(success));
+  const ecdf = await plotData(page, 'plot-ecdf');
+  // (runs per controller from the legend: the mock serves a canned 40-sample campaign)
+  check(ecdf && ecdf.traces.length === ctrls && ecdf.traces.every((t) => t.x > 0 && t.x <= Number(/\((\d+) runs\)/.exec(t.name)[1])) &&
+    (useMock || ecdf.traces.every((t) => t.name.includes(`(${samples} runs)`))), 'ECDF plot has a curve per controller with points', JSON.stringify(ecdf));
+  const map = await plotData(page, 'plot-robustness');
+  check(map && map.traces[0].z && map.traces[0].z[0] === 12 && map.traces[0].z[1] === 12 && map.traces[0].zFilled > 0, 'robustness map is 12x12 with filled cells', JSON.stringify(map));
+  await page.selectOption('[data-role=map-y]', '/faults/0/start');
+  await page.waitForFunction(() => /samples\.csv/.test(document.querySelector('#plot-robustness').closest('section').textContent));
+  const map2 = await plotData(page, 'plot-robustness');
+  check(map2 && map2.traces[0].zFilled > 0, 'robustness map re-binned over another dispersion', JSON.stringify(map2));
+  const sens = await plotData(page, 'plot-sensitivity');
+  check(sens && sens.traces.length === ctrls && sens.traces.every((t) => t.y === nDisp), 'sensitivity bars per controller and dispersion', JSON.stringify(sens));
+  const paired = await plotData(page, 'plot-paired');
+  check(paired && paired.traces.length === 3 && paired.traces[0].y === (ctrls * (ctrls - 1)) / 2, 'paired comparison plot has every pair', JSON.stringify(paired));
+  const worstRows = await page.$$eval('table.worst tbody tr', (r) => r.length);
+  check(worstRows >= ctrls, 'worst-samples tables have rows', String(worstRows));
+  await shot(page, '03-campaign');
+  await page.screenshot({ path: path.join(outDir, '03-campaign-top.png') });
+
+  // 4. Replay the worst AFTC sample: its time series.
+  const replay = await page.$('table.worst [data-role=replay][data-controller=aftc]') || await page.$('table.worst [data-role=replay]');
+  const k = await replay.getAttribute('data-sample'), ctrl = await replay.getAttribute('data-controller');
+  const worstError = Number((await replay.evaluate((b) => b.closest('tr').children[1].textContent)));
+  await replay.click();
+  await waitReady(page, '.sample-view');
+  const expectRows = Math.round(campaign.scenario.simulation.duration / campaign.scenario.simulation.dt / (campaign.scenario.simulation.record_every || 10));
+  for (const id of ['plot-angles', 'plot-errors', 'plot-errors-log', 'plot-torques', 'plot-base', ...(ctrl === 'aftc' ? ['plot-aftc'] : []), 'plot-rho']) {
+    const d = await plotData(page, id);
+    check(d && d.traces.length > 0 && d.traces.every((t) => t.x > 50 && t.x === t.y), `replay ${id} holds time series`, JSON.stringify(d));
+    if (id === 'plot-angles') check(d && d.traces.length === 4, 'joint angles: q1, q1_ref, q2, q2_ref', JSON.stringify(d));
+    if (id === 'plot-errors') check(d && d.shapes >= 1, 'fault times marked on the plots', JSON.stringify(d));
+  }
+  const traceInfo = await page.evaluate(() => {
+    const gd = document.getElementById('plot-errors');
+    let max = 0;
+    for (const t of gd.data) t.x.forEach((x, i) => { if (x >= 5) max = Math.max(max, Math.abs(t.y[i])); });
+    return { max, tEnd: gd.data[0].x[gd.data[0].x.length - 1] };
+  });
+  check(Math.abs(traceInfo.tEnd - campaign.scenario.simulation.duration) < 1e-6, 'replayed trace runs to the end of the scenario', JSON.stringify(traceInfo));
+  check(Number.isFinite(worstError) ? traceInfo.max <= worstError * 1.0001 && traceInfo.max >= worstError * 0.7 : true,
+    'replayed tracking error matches the worst-samples table', `trace max |e| after 5 s ${traceInfo.max}, table ${worstError}`);
+  log(`replayed sample ${k} with ${ctrl} (${expectRows} rows expected at most, decimated for plotting)`);
+  await shot(page, '04-replay-worst-sample');
+
+  // 5. A tuning job's view (or, when the server has no tune kind, a simulation).
+  const kinds = (await (await fetch(`${server.url}/api/v1/health`)).json()).kinds;
+  log(`job kinds on this server: ${kinds ? kinds.join(', ') : '(not listed)'}`);
+  await loadExample(page, 'tune-aftc', (s) => { s.max_evaluations = 6; s.train_samples = 4; s.validation_samples = 8; });
+  const tune = await validateAndSubmit(page, 'e2e tuning');
+  if (kinds && !kinds.includes('tune')) check(!tune.id, 'a tune job is refused by a server without the tune kind', tune.error);
+  if (tune.id) {
+    const st = await waitJobInList(page, tune.id, 300000);
+    check(st === 'succeeded', 'tuning job succeeded', st);
+    await page.click(`tr[data-job="${tune.id}"] [data-role=open]`);
+    await waitReady(page, '.job-view');
+    const obj = await plotData(page, 'plot-objective');
+    check(obj && obj.traces.length === 2 && obj.traces[0].y > 0 && obj.traces[0].y === obj.traces[1].y, 'objective per evaluation and best so far', JSON.stringify(obj));
+    const pc = await plotData(page, 'plot-parcoords');
+    check(pc && pc.traces[0].dims && pc.traces[0].dims.length >= 2 && pc.traces[0].dims.every((n) => n === obj.traces[0].y), 'parallel coordinates over the evaluated gains', JSON.stringify(pc));
+    const table = await page.textContent('.tuning-view table');
+    check(/initial/.test(table) && /best/.test(table) && /validation/.test(table), 'initial vs best table with train and validation');
+    await shot(page, '05-tuning');
+  } else {
+    log(`NOTE: the server refused the tune job (${tune.error}); the tuning view is checked against the mock only, ` +
+      'and a simulation job\'s view below (reproduction) stands in');
+  }
+
+  // 6. Reproduction: nine simulate jobs, the 3x3 table beside the claims, one run's plots.
+  await page.goto(`${server.url}/#/reproduction`);
+  await page.click('[data-role=run-reproduction]');
+  await page.waitForFunction(() => document.querySelectorAll('table.repro td.cell[data-scenario]').length === 9, null, { timeout: 180000, polling: 500 })
+    .catch(async () => {
+      for (let i = 0; i < 120 && (await page.$$('table.repro td.cell[data-scenario]')).length < 9; i++) { await page.click('text=Refresh'); await page.waitForTimeout(1000); }
+    });
+  const cells = await page.$$eval('table.repro td.cell[data-scenario]', (c) => c.length);
+  check(cells === 9, 'reproduction table has 9 runs', String(cells));
+  const verdicts = await page.$$eval('table.repro .verdict', (v) => v.map((x) => x.textContent));
+  check(verdicts.length === 9 && verdicts.every((v) => /agrees|disagrees/.test(v)), 'each run is set beside the source\'s claim', verdicts.join(' | '));
+  await shot(page, '06-reproduction');
+  await page.click('table.repro td.cell[data-scenario=fault2][data-controller=aftc] [data-role=run-plots]');
+  await waitReady(page, '.job-view');
+  for (const id of ['plot-angles', 'plot-errors', 'plot-errors-log', 'plot-torques', 'plot-base', 'plot-aftc']) {
+    const d = await plotData(page, id);
+    check(d && d.traces.length > 0 && d.traces.every((t) => t.x > 50), `simulation ${id} holds time series`, JSON.stringify(d));
+  }
+  check((await plotData(page, 'plot-angles')).shapes === 2, 'fault 2 scenario: two fault times marked');
+  await shot(page, '07-simulation-fault2-aftc');
+
+  // 7. Jobs list actions: cancel, retry, delete on a long campaign.
+  await loadExample(page, 'mc-paper-robustness', (s) => { s.samples = 200000; });
+  const long = await validateAndSubmit(page, 'e2e long campaign');
+  check(long.id, 'long campaign submitted', long.error);
+  await page.waitForSelector(`tr[data-job="${long.id}"] [data-role=cancel]`);
+  // Running, with some progress: the bar, the rate and the ETA are live.
+  const live = await page.waitForFunction((id) => {
+    const tr = document.querySelector(`tr[data-job="${id}"]`);
+    return tr && tr.dataset.status === 'running' && !/^0%/.test(tr.querySelector('.progress').textContent) && /\/s$/.test(tr.children[5].textContent) && /s$/.test(tr.children[6].textContent);
+  }, long.id, { timeout: 30000, polling: 250 }).then(() => true, () => false);
+  check(live, 'a running job shows progress, rate and ETA', await page.textContent(`tr[data-job="${long.id}"]`));
+  await shot(page, '01-jobs-running', false);
+  await page.click(`tr[data-job="${long.id}"] [data-role=cancel]`);
+  await page.waitForSelector(`tr[data-job="${long.id}"][data-status=cancelled]`, { timeout: 30000 });
+  check(true, 'cancel button cancels a running job');
+  const retry = await page.$(`tr[data-job="${long.id}"] [data-role=retry]`);
+  if (retry) {
+    await retry.click();
+    await page.waitForSelector(`tr[data-job="${long.id}"][data-status=queued], tr[data-job="${long.id}"][data-status=running]`, { timeout: 30000 })
+      .then(() => check(true, 'retry button queues the job again'))
+      .catch(async () => check(false, 'retry button queues the job again', await page.textContent('#errors')));
+    await page.click(`tr[data-job="${long.id}"] [data-role=cancel]`);
+    await page.waitForSelector(`tr[data-job="${long.id}"][data-status=cancelled]`, { timeout: 30000 });
+  } else log('NOTE: no retry button on a cancelled job');
+  await page.click(`tr[data-job="${long.id}"] [data-role=delete]`);
+  await page.waitForSelector(`tr[data-job="${long.id}"]`, { state: 'detached', timeout: 30000 });
+  check(true, 'delete button removes the job');
+  await shot(page, '08-jobs', false);
+
+  // 8. API errors are shown, not swallowed.
+  await page.goto(`${server.url}/#/job/999999`);
+  await page.waitForSelector('.error');
+  check(/404/.test(await page.textContent('.error')), 'a missing job shows the API\'s 404');
+  await page.goto(`${server.url}/#/job/${sub.id}/sample/0/?controller=nope`);
+  await page.waitForSelector('.sample-view[data-state]');
+  check(/HTTP 4\d\d/.test(await page.textContent('.sample-view')), 'a bad replay shows the API\'s error', await page.textContent('.sample-view'));
+
+  check(pageErrors.length === 0, 'no uncaught error in the page', pageErrors.join('\n'));
+} catch (e) {
+  checks.failed++;
+  log(`FAIL ${e.stack || e}`);
+  if (context) {
+    const p = context.pages()[0];
+    if (p) await p.screenshot({ path: path.join(outDir, 'failure.png'), fullPage: true }).catch(() => {});
+  }
+} finally {
+  if (context) await context.close().catch(() => {});
+  if (server) await server.stop().catch(() => {});
+  fs.rmSync(userData, { recursive: true, force: true });
+}
+log(`${useMock ? 'mock' : 'ftclab serve'} e2e: screenshots in ${outDir}`);
+console.log(`${checks.passed} passed, ${checks.failed} failed`);
+process.exit(checks.failed ? 1 : 0);

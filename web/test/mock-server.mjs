@@ -1,0 +1,176 @@
+// A stand-in for `ftclab serve`, for developing and checking the page without
+// the C++ server: serves the built page and the /api/v1 routes of issue 5 from
+// canned documents made by the real CLI (fixtures/, see make-fixtures.sh).
+// Jobs run on a timer. Usage: node test/mock-server.mjs [--port 8090] [--web dist]
+import http from 'node:http';
+import fs from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { traceFromCsv } from '../src/js/trace.js';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const fx = (name) => fs.readFileSync(path.join(here, 'fixtures', name), 'utf8');
+const KINDS = ['simulate', 'montecarlo', 'tune', 'falsify'];
+const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.json': 'application/json', '.png': 'image/png' };
+
+class Invalid extends Error { constructor(path, message) { super(message); this.path = path; } }
+
+// A few of the core's checks, enough to show errors next to their field.
+function validate(kind, spec) {
+  if (!KINDS.includes(kind)) throw new Invalid('/kind', `must be one of ${KINDS.join(', ')}, got '${kind}'`);
+  if (!spec || typeof spec !== 'object' || Array.isArray(spec)) throw new Invalid('/spec', 'must be an object');
+  const scenario = kind === 'simulate' ? spec : kind === 'montecarlo' ? spec.scenario || {} : kind === 'tune' ? spec.campaign?.scenario || {} : spec.scenario || {};
+  const base = kind === 'simulate' ? '/spec' : kind === 'montecarlo' ? '/spec/scenario' : '/spec/campaign/scenario';
+  (scenario.faults || []).forEach((f, i) => {
+    if (typeof f.effectiveness === 'number' && (f.effectiveness < 0 || f.effectiveness > 1))
+      throw new Invalid(`${base}/faults/${i}/effectiveness`, `must be in [0, 1], got ${f.effectiveness}`);
+  });
+  if (kind === 'montecarlo') {
+    if (!Number.isInteger(spec.samples) || spec.samples < 1 || spec.samples > 1e6) throw new Invalid('/spec/samples', `must be an integer in [1, 1000000], got ${spec.samples}`);
+    (spec.dispersions || []).forEach((d, i) => {
+      if (/effectiveness$/.test(d.path) && (d.high > 1 || d.low < 0))
+        throw new Invalid(`/spec/dispersions/${i}/${d.high > 1 ? 'high' : 'low'}`, `the support reaches ${d.high > 1 ? d.high : d.low}, where ${d.path}: must be in [0, 1]`);
+    });
+  }
+  if (kind === 'tune' && !(spec.max_evaluations >= 1)) throw new Invalid('/spec/max_evaluations', 'must be >= 1');
+  return spec;
+}
+
+const reproduction = JSON.parse(fx('reproduction.json'));
+const paperFaults = { healthy: [], fault1: [0.7, 0.8], fault2: [0.48, 0.32] };
+function simulateResult(spec) {
+  const eff = (spec.faults || []).map((f) => f.effectiveness);
+  const scenario = Object.keys(paperFaults).find((s) => JSON.stringify(paperFaults[s]) === JSON.stringify(eff));
+  const run = reproduction.find((r) => r.scenario === scenario && r.controller === (spec.controller?.type || 'aftc'));
+  return { metrics: run ? run.metrics : JSON.parse(fx('simulate-fault2-result.json')).metrics };
+}
+
+export function startMock({ port = 0, web = path.join(here, '..', 'dist'), jobSeconds = 2 } = {}) {
+  const jobs = new Map();
+  let next = 1;
+  const now = () => new Date().toISOString();
+
+  const total = (kind, spec) => kind === 'montecarlo' ? spec.samples * (spec.controllers || ['aftc']).length : kind === 'tune' ? spec.max_evaluations : 1;
+  const view = (j) => {
+    const { spec, timer, ...rest } = j;
+    return rest;
+  };
+  const schedule = (j) => {
+    j.timer = setTimeout(() => {
+      j.status = 'running'; j.started_at = now();
+      const t0 = Date.now();
+      const step = () => {
+        if (j.status !== 'running') return;
+        const f = Math.min(1, (Date.now() - t0) / (jobSeconds * 1000));
+        const done = Math.round(f * j.progress.total);
+        const el = (Date.now() - t0) / 1000;
+        j.progress = { done, total: j.progress.total, fraction: f, rate: el > 0 ? done / el : 0, eta_seconds: f > 0 ? el * (1 - f) / f : null };
+        if (f >= 1) {
+          if (/fail/.test(j.name || '')) { j.status = 'failed'; j.error = { code: 'internal', message: 'the mock fails jobs named *fail*' }; }
+          else j.status = 'succeeded';
+          j.finished_at = now();
+        } else j.timer = setTimeout(step, 150);
+      };
+      step();
+    }, 300);
+  };
+
+  const send = (res, status, body, type = 'application/json', headers = {}) => {
+    res.writeHead(status, { 'Content-Type': type, ...headers });
+    res.end(typeof body === 'string' || Buffer.isBuffer(body) ? body : JSON.stringify(body));
+  };
+  const fail = (res, status, code, message, p) => send(res, status, { error: { code, message, ...(p ? { path: p } : {}) } });
+  const readBody = (req) => new Promise((resolve) => { let b = ''; req.on('data', (c) => (b += c)); req.on('end', () => resolve(b)); });
+
+  async function api(req, res, parts, query) {
+    const [route, id, sub, k, sub2] = parts;
+    if (route === 'health') return send(res, 200, { status: 'ok', kinds: ['simulate', 'montecarlo', 'tune'] });
+    if (route === 'validate' && req.method === 'POST') {
+      let body;
+      try { body = JSON.parse(await readBody(req)); } catch { return fail(res, 400, 'bad_json', 'the body is not JSON'); }
+      try { return send(res, 200, { kind: body.kind, spec: validate(body.kind, body.spec) }); } catch (e) { return fail(res, 400, 'invalid_spec', e.message, e.path); }
+    }
+    if (route !== 'jobs') return fail(res, 404, 'not_found', `no route ${req.url}`);
+    if (!id && req.method === 'POST') {
+      let body;
+      try { body = JSON.parse(await readBody(req)); } catch { return fail(res, 400, 'bad_json', 'the body is not JSON'); }
+      try { validate(body.kind, body.spec); } catch (e) { return fail(res, 400, 'invalid_spec', e.message, e.path); }
+      const j = { id: String(next++), kind: body.kind, name: body.name || '', status: 'queued', spec: body.spec,
+        progress: { done: 0, total: total(body.kind, body.spec), fraction: 0, rate: 0, eta_seconds: null },
+        created_at: now(), started_at: null, finished_at: null, error: null };
+      jobs.set(j.id, j);
+      schedule(j);
+      return send(res, 201, view(j), 'application/json', { Location: `/api/v1/jobs/${j.id}` });
+    }
+    if (!id) {
+      let list = [...jobs.values()].reverse();
+      if (query.get('status')) list = list.filter((j) => j.status === query.get('status'));
+      if (query.get('kind')) list = list.filter((j) => j.kind === query.get('kind'));
+      const off = Number(query.get('offset') || 0), lim = Number(query.get('limit') || 50);
+      return send(res, 200, { jobs: list.slice(off, off + lim).map(view), total: list.length });
+    }
+    const j = jobs.get(id);
+    if (!j) return fail(res, 404, 'not_found', `no job ${id}`);
+    const finished = !['queued', 'running'].includes(j.status);
+    if (!sub && req.method === 'GET') return send(res, 200, view(j));
+    if (!sub && req.method === 'DELETE') {
+      if (!finished) return fail(res, 409, 'conflict', `job ${id} is ${j.status}: cancel it first`);
+      jobs.delete(id);
+      return send(res, 204, '');
+    }
+    if (sub === 'cancel' && req.method === 'POST') {
+      if (finished) return fail(res, 409, 'conflict', `job ${id} already ${j.status}`);
+      clearTimeout(j.timer); j.status = 'cancelled'; j.finished_at = now();
+      return send(res, 200, view(j));
+    }
+    if (sub === 'retry' && req.method === 'POST') {
+      if (!['failed', 'cancelled', 'interrupted'].includes(j.status)) return fail(res, 409, 'conflict', `job ${id} is ${j.status}`);
+      Object.assign(j, { status: 'queued', error: null, finished_at: null, progress: { ...j.progress, done: 0, fraction: 0 } });
+      schedule(j);
+      return send(res, 200, view(j));
+    }
+    if (!finished || j.status !== 'succeeded') return fail(res, 409, 'not_finished', `job ${id} is ${j.status}`);
+    if (sub === 'result') {
+      if (j.kind === 'montecarlo') return send(res, 200, fx('campaign-summary.json'));
+      if (j.kind === 'simulate') return send(res, 200, simulateResult(j.spec));
+      if (j.kind === 'tune') return send(res, 200, fx('tune-result.json'));
+      return send(res, 200, { kind: j.kind, note: 'the mock has no falsify result' });
+    }
+    if (sub === 'samples.csv' && j.kind === 'montecarlo') return send(res, 200, fx('campaign-samples.csv'), 'text/csv');
+    if (sub === 'history.csv' && j.kind === 'tune') return send(res, 200, fx('tune-history.csv'), 'text/csv');
+    if (sub === 'samples' && sub2 === 'trace') {
+      if (j.kind === 'simulate') return send(res, 200, { sample: 0, ...simulateResult(j.spec), ...traceFromCsv(fx('simulate-fault2.csv')) });
+      if (j.kind !== 'montecarlo') return fail(res, 404, 'not_found', 'no samples');
+      if (!/^\d+$/.test(k) || Number(k) >= 40) return fail(res, 404, 'not_found', `no sample ${k}`);
+      if (!['aftc', 'ntsmc', 'ctc'].includes(query.get('controller'))) return fail(res, 400, 'invalid_request', 'controller must be aftc, ntsmc or ctc', '/controller');
+      const row = fx('campaign-samples.csv').split('\n');
+      const header = row[0].split(','), cells = (row.find((l) => l.startsWith(`${k},${query.get('controller')},`)) || '').split(',');
+      const values = Object.fromEntries(header.map((h, i) => [h, Number(cells[i])]).filter(([h]) => h.startsWith('/')));
+      return send(res, 200, { sample: Number(k), controller: query.get('controller'), values, ...traceFromCsv(fx('replay-aftc.csv')) });
+    }
+    return fail(res, 404, 'not_found', `no route ${req.url}`);
+  }
+
+  const server = http.createServer(async (req, res) => {
+    const u = new URL(req.url, 'http://x');
+    try {
+      if (u.pathname.startsWith('/api/v1/')) return await api(req, res, u.pathname.slice(8).split('/').map(decodeURIComponent), u.searchParams);
+      const rel = u.pathname === '/' ? 'index.html' : decodeURIComponent(u.pathname).replace(/^\/+/, '');
+      const file = path.resolve(web, rel);
+      if (!file.startsWith(path.resolve(web) + path.sep) || !fs.existsSync(file) || fs.statSync(file).isDirectory()) return fail(res, 404, 'not_found', 'no such file');
+      return send(res, 200, fs.readFileSync(file), TYPES[path.extname(file)] || 'application/octet-stream');
+    } catch (e) {
+      return fail(res, 500, 'internal', String(e));
+    }
+  });
+  return new Promise((resolve) => server.listen(port, '127.0.0.1', () => resolve({
+    url: `http://127.0.0.1:${server.address().port}`,
+    close: () => new Promise((r) => { for (const j of jobs.values()) clearTimeout(j.timer); server.close(r); server.closeAllConnections?.(); }),
+  })));
+}
+
+if (process.argv[1] === fileURLToPath(import.meta.url)) {
+  const arg = (n, d) => { const i = process.argv.indexOf(n); return i > 0 ? process.argv[i + 1] : d; };
+  const m = await startMock({ port: Number(arg('--port', 8090)), web: path.resolve(arg('--web', path.join(here, '..', 'dist'))) });
+  console.log(`mock ftclab serve on ${m.url}`);
+}

@@ -44,10 +44,11 @@ async function startServer() {
     return { url: m.url, stop: m.close, kindMock: true };
   }
   if (!ftclab) { console.error('e2e: give --ftclab BIN or --mock'); process.exit(1); }
+  // Without the subcommand, CLI11 prints the main help (exit 0) or refuses (exit 109): look for serve's own usage line.
   const help = spawnSync(ftclab, ['serve', '--help'], { encoding: 'utf8' });
-  if (help.status !== 0) {
-    console.log(`SKIP: ${ftclab} has no \`serve\` subcommand yet (\`ftclab serve --help\` exited ${help.status}); ` +
-      'the page is checked against the mock server by the web_e2e_mock test meanwhile');
+  if (help.status !== 0 || !/Usage: \S+ serve\b/.test(help.stdout)) {
+    console.log(`SKIP: ${ftclab} has no \`serve\` subcommand yet (\`ftclab serve --help\` exited ${help.status} ` +
+      'without serve\'s usage); the page is checked against the mock server by the web_e2e_mock test meanwhile');
     process.exit(SKIP);
   }
   const data = fs.mkdtempSync(path.join(os.tmpdir(), 'ftclab-e2e-data-'));

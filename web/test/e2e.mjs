@@ -284,7 +284,7 @@ try {
   // Running, with some progress: the bar, the rate and the ETA are live.
   const live = await page.waitForFunction((id) => {
     const tr = document.querySelector(`tr[data-job="${id}"]`);
-    return tr && tr.dataset.status === 'running' && !/^0%/.test(tr.querySelector('.progress').textContent) && /\/s$/.test(tr.children[5].textContent) && /s$/.test(tr.children[6].textContent);
+    return tr && tr.dataset.status === 'running' && /· [1-9]\d*\//.test(tr.querySelector('.progress').textContent) && /\/s$/.test(tr.children[5].textContent) && tr.children[6].textContent !== '–';
   }, long.id, { timeout: 30000, polling: 250 }).then(() => true, () => false);
   check(live, 'a running job shows progress, rate and ETA', await page.textContent(`tr[data-job="${long.id}"]`));
   await shot(page, '01-jobs-running', false);

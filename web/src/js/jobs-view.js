@@ -11,9 +11,9 @@ const FINISHED = new Set(['succeeded', 'failed', 'cancelled', 'interrupted']);
 export function progressCell(job) {
   const p = job.progress || {};
   const f = typeof p.fraction === 'number' ? Math.max(0, Math.min(1, p.fraction)) : job.status === 'succeeded' ? 1 : 0;
-  return h('div.progress', { title: `${p.done ?? '?'} of ${p.total ?? '?'}` },
+  return h('div.progress', { title: `${p.done ?? '?'} of ${p.total ?? '?'} ${p.unit || ''}` },
     h('div.bar', { style: `width:${(100 * f).toFixed(1)}%` }),
-    h('span', `${(100 * f).toFixed(0)}%${p.total ? ` · ${p.done ?? 0}/${p.total}` : ''}`));
+    h('span', `${(100 * f).toFixed(f > 0 && f < 0.1 ? 1 : 0)}%${p.total ? ` · ${p.done ?? 0}/${p.total}` : ''}`));
 }
 
 export function errorMessage(err) {

@@ -276,6 +276,25 @@ try {
   check((await plotData(page, 'plot-angles')).shapes === 2, 'fault 2 scenario: two fault times marked');
   await shot(page, '07-simulation-fault2-aftc');
 
+  // 6b. The same table from the files `ftclab reproduce --out DIR` writes, opened from disk.
+  if (ftclab && !useMock) {
+    const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'ftclab-e2e-repro-'));
+    const r = spawnSync(ftclab, ['reproduce', '--out', dir], { encoding: 'utf8' });
+    if (check(r.status === 0, 'ftclab reproduce wrote its files', r.stderr)) {
+      await page.goto(`${server.url}/#/reproduction`);
+      await page.setInputFiles('[data-role=repro-files]', fs.readdirSync(dir).map((f) => path.join(dir, f)));
+      await page.waitForFunction(() => document.querySelectorAll('table.repro').length === 2 &&
+        document.querySelectorAll('table.repro')[1].querySelectorAll('td.cell[data-scenario]').length === 9);
+      const local = await page.$$eval('table.repro', (t) => t[1].querySelectorAll('.verdict').length);
+      check(local === 9, 'reproduction files from disk: 3x3 table with verdicts', String(local));
+      await page.click('table.repro >> nth=1 >> td.cell[data-scenario=fault1][data-controller=ntsmc] [data-role=run-plots]');
+      await page.waitForSelector('.sim-view[data-state=ready]');
+      const d = await plotData(page, 'plot-errors');
+      check(d && d.traces.length === 2 && d.traces[0].x > 1000, 'a reproduction run from disk opens its plots', JSON.stringify(d));
+    }
+    fs.rmSync(dir, { recursive: true, force: true });
+  }
+
   // 7. Jobs list actions: cancel, retry, delete on a long campaign.
   await loadExample(page, 'mc-paper-robustness', (s) => { s.samples = 200000; });
   const long = await validateAndSubmit(page, 'e2e long campaign');

@@ -127,7 +127,7 @@ export function sampleView(id, k, controller) {
       });
       view.lastChild.replaceWith(sim);
       const values = doc.values || (row && Object.fromEntries(Object.entries(row).filter(([key]) => isPath(key)).map(([key, v]) => [key, cellNumber(v)])));
-      if (values) sim.querySelector('.row').append(section('Drawn values of this sample', drawnTable(values)));
+      if (values) sim.side.append(section('Drawn values of this sample', drawnTable(values)));
       await sim.draw();
       view.dataset.state = 'ready';
     } catch (e) {

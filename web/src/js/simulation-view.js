@@ -31,10 +31,12 @@ export function simulationView(trace, { title = 'Simulation', metrics = null, ex
     ...extraDownloads));
 
   const top = h('div.row');
-  if (metrics) top.append(section('Metrics', metricsTable(metrics)));
-  top.append(section('Fault times (from ρ in the trace)', marks.length
+  // The right-hand column: fault times, and what a caller adds (wrap.side).
+  wrap.side = h('div', section('Fault times (first trace row with the new ρ)', marks.length
     ? table(['joint', 't [s]', 'effectiveness ρ after'], marks.map((m) => [m.joint, num(m.t, 4), num(m.to, 3)]))
     : h('p.muted', 'no actuator fault in this run')));
+  if (metrics) top.append(section('Metrics', metricsTable(metrics)));
+  top.append(wrap.side);
   wrap.append(top);
 
   const grid = h('div.plot-grid');

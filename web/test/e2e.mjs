@@ -202,6 +202,11 @@ try {
   check(sens && sens.traces.length === ctrls && sens.traces.every((t) => t.y === nDisp), 'sensitivity bars per controller and dispersion', JSON.stringify(sens));
   const paired = await plotData(page, 'plot-paired');
   check(paired && paired.traces.length === 3 && paired.traces[0].y === (ctrls * (ctrls - 1)) / 2, 'paired comparison plot has every pair', JSON.stringify(paired));
+  const dl = await page.evaluate(async () => Promise.all([...document.querySelectorAll('a.download[href^="/api/"]')].map(async (a) => {
+    const r = await fetch(a.getAttribute('href'));
+    return { href: a.getAttribute('href'), status: r.status, bytes: (await r.text()).length };
+  })));
+  check(dl.length === 2 && dl.every((d) => d.status === 200 && d.bytes > 100), 'downloads (summary.json, samples.csv) are served', JSON.stringify(dl));
   const worstRows = await page.$$eval('table.worst tbody tr', (r) => r.length);
   check(worstRows >= ctrls, 'worst-samples tables have rows', String(worstRows));
   await shot(page, '03-campaign');

@@ -60,9 +60,10 @@ async function startServer() {
   let exited = null;
   proc.on('exit', (code, sig) => { exited = `exit ${code ?? sig}`; });
   for (let i = 0; ; i++) {
-    if (exited) throw new Error(`ftclab serve stopped before it was ready (${exited}); see ${outDir}/server.log`);
+    const fail = (why) => { if (!exited) proc.kill('SIGKILL'); fs.rmSync(data, { recursive: true, force: true }); return new Error(why); };
+    if (exited) throw fail(`ftclab serve stopped before it was ready (${exited}); see ${outDir}/server.log`);
     try { if ((await fetch(`${url}/api/v1/health`)).ok) break; } catch { /* not yet */ }
-    if (i > 300) throw new Error('ftclab serve not ready after 30 s');
+    if (i > 300) throw fail('ftclab serve not ready after 30 s');
     await new Promise((r) => setTimeout(r, 100));
   }
   log(`ftclab serve on ${url}, data in ${data}`);
@@ -140,11 +141,11 @@ async function waitJobInList(page, id, timeout = 180000) {
 }
 
 fs.mkdirSync(outDir, { recursive: true });
-let server, context;
-const userData = fs.mkdtempSync(path.join(os.tmpdir(), 'ftclab-e2e-chromium-'));
+let server, context, userData;
 const pageErrors = [];
 try {
   server = await startServer();
+  userData = fs.mkdtempSync(path.join(os.tmpdir(), 'ftclab-e2e-chromium-'));
   context = await chromium.launchPersistentContext(userData, {
     executablePath: chromiumPath, headless: true, viewport: { width: 1280, height: 800 },
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
@@ -348,7 +349,7 @@ try {
 } finally {
   if (context) await context.close().catch(() => {});
   if (server) await server.stop().catch(() => {});
-  fs.rmSync(userData, { recursive: true, force: true });
+  if (userData) fs.rmSync(userData, { recursive: true, force: true });
 }
 log(`${useMock ? 'mock' : 'ftclab serve'} e2e: screenshots in ${outDir}`);
 console.log(`${checks.passed} passed, ${checks.failed} failed`);

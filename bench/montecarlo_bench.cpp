@@ -1,7 +1,11 @@
 // Monte-Carlo throughput: paper runs (20 s at 1 ms, AFTC, the fault-2
-// scenario with the paper-robustness dispersions) per second of wall time,
-// for each thread count, and the parallel efficiency against one thread:
+// scenario) per second of wall time, for each thread count, and the parallel
+// efficiency against one thread of the same variant:
 //   efficiency(T) = runs_per_s(T) / (T * runs_per_s(1)).
+// Variants (second argument): 0 the paper scenario as it is (every sample the
+// same run), 1 with the paper-robustness dispersions (fault magnitudes and
+// times, disturbance, plant mass scales: a plant unlike the nominal model
+// costs a second inertia matrix per stage, so these runs are slower).
 // Thread counts: FTCLAB_BENCH_THREADS="1,2,4" (default "1,2"); the 1-thread
 // case always runs first, since the efficiencies are relative to it.
 // Samples per iteration: FTCLAB_BENCH_SAMPLES (default 128).
@@ -20,9 +24,9 @@
 namespace ftclab {
 namespace {
 
-double g_one_thread_rate = 0.0;  // runs/s with one thread, set by the first benchmark
+double g_one_thread_rate[2] = {0.0, 0.0};  // runs/s with one thread per variant, set by the first benchmark
 
-CampaignSpec bench_spec(long long samples) {
+CampaignSpec bench_spec(long long samples, bool dispersed = true) {
   nlohmann::json doc = {{"scenario", scenario_to_json(paper_scenario("fault2", ControllerType::aftc))},
                         {"controllers", {"aftc"}},
                         {"samples", samples},
@@ -37,13 +41,15 @@ CampaignSpec bench_spec(long long samples) {
     {"path": "/plant/base_mass_scale", "distribution": "normal", "mean": 1, "std": 0.05, "low": 0.8, "high": 1.2},
     {"path": "/plant/link_mass_scale/0", "distribution": "normal", "mean": 1, "std": 0.05, "low": 0.8, "high": 1.2}
   ])");
+  if (!dispersed) doc["dispersions"] = nlohmann::json::array();
   return campaign_from_json(doc);
 }
 
 void BM_PaperCampaign(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
+  const int variant = static_cast<int>(state.range(1));
   const char* env = std::getenv("FTCLAB_BENCH_SAMPLES");
-  const CampaignSpec spec = bench_spec(env ? std::atoll(env) : 128);
+  const CampaignSpec spec = bench_spec(env ? std::atoll(env) : 128, variant == 1);
   RunOptions options;
   options.threads = threads;
   long long runs = 0;
@@ -55,10 +61,11 @@ void BM_PaperCampaign(benchmark::State& state) {
     if (r.errors() > 0) state.SkipWithError("a run failed");
   }
   const double rate = seconds > 0 ? static_cast<double>(runs) / seconds : 0.0;
-  if (threads == 1) g_one_thread_rate = rate;
+  if (threads == 1) g_one_thread_rate[variant] = rate;
   state.counters["runs_per_s"] = rate;
   state.counters["threads"] = threads;
-  if (g_one_thread_rate > 0) state.counters["efficiency"] = rate / (threads * g_one_thread_rate);
+  if (g_one_thread_rate[variant] > 0) state.counters["efficiency"] = rate / (threads * g_one_thread_rate[variant]);
+  state.SetLabel(variant == 1 ? "dispersed" : "paper");
   state.SetItemsProcessed(runs);
 }
 
@@ -89,12 +96,14 @@ std::vector<int> thread_counts() {
 }  // namespace ftclab
 
 int main(int argc, char** argv) {
-  for (int t : ftclab::thread_counts())
-    benchmark::RegisterBenchmark("BM_PaperCampaign", ftclab::BM_PaperCampaign)
-        ->Arg(t)
-        ->UseRealTime()
-        ->MinTime(2.0)
-        ->Unit(benchmark::kMillisecond);
+  for (int variant : {0, 1})
+    for (int t : ftclab::thread_counts())
+      benchmark::RegisterBenchmark("BM_PaperCampaign", ftclab::BM_PaperCampaign)
+          ->Args({t, variant})
+          ->ArgNames({"threads", "dispersed"})
+          ->UseRealTime()
+          ->MinTime(2.0)
+          ->Unit(benchmark::kMillisecond);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -238,16 +238,23 @@ struct PlantScratch {
   typename Dims<N>::VecQ h;
 };
 
+// forward_dynamics() after ws.trig already holds body_trig(q).
+template <int N, class VecQLike, class VecNLike>
+inline void forward_dynamics_from_trig(const DynamicsModel<N>& model, const VecQLike& dq, const VecNLike& joint_torque,
+                                       typename Dims<N>::VecQ& ddq, PlantScratch<N>& ws) {
+  inertia_matrix<N>(model, ws.trig, ws.D);
+  reduced_inertia<N>(ws.D, ws.M);
+  bias_vector<N>(model, ws.trig, dq, ws.h);
+  solve_accelerations<N>(ws.D, ws.M, ws.h, joint_torque, ddq);
+}
+
 // Solves D(q) qdd = (0, joint_torque) - h(q, qdot) for qdd (n+1).
 // joint_torque (n) is what reaches the joints: applied actuator torque plus disturbance.
 template <int N, class VecQLike, class VecNLike>
 inline void forward_dynamics(const DynamicsModel<N>& model, const VecQLike& q, const VecQLike& dq,
                              const VecNLike& joint_torque, typename Dims<N>::VecQ& ddq, PlantScratch<N>& ws) {
   body_trig<N>(q, ws.trig);
-  inertia_matrix<N>(model, ws.trig, ws.D);
-  reduced_inertia<N>(ws.D, ws.M);
-  bias_vector<N>(model, ws.trig, dq, ws.h);
-  solve_accelerations<N>(ws.D, ws.M, ws.h, joint_torque, ddq);
+  forward_dynamics_from_trig<N>(model, dq, joint_torque, ddq, ws);
 }
 
 // Base rate that makes the angular momentum (D qdot)_0 zero for given joint rates.

@@ -58,9 +58,11 @@ class Simulator {
     auto all_one = [](const std::vector<double>& v) { return std::all_of(v.begin(), v.end(), [](double x) { return x == 1.0; }); };
     const bool nominal_plant = s.plant.base_mass_scale == 1.0 && s.plant.base_inertia_scale == 1.0 &&
                                all_one(s.plant.link_mass_scale) && all_one(s.plant.link_inertia_scale);
-    // Without sensor noise and with a nominal plant, the controller's model
-    // terms are the plant's: compute the inertia matrix once per stage.
-    share_model_ = nominal_plant && s.sensors.angle_noise_std == 0.0 && s.sensors.rate_noise_std == 0.0;
+    // Without sensor noise the controller evaluates its model where the plant
+    // is: the trigonometry is computed once per stage; with a nominal plant
+    // too, so are the inertia matrix and M.
+    exact_measurement_ = s.sensors.angle_noise_std == 0.0 && s.sensors.rate_noise_std == 0.0;
+    share_model_ = nominal_plant && exact_measurement_;
     const auto& limits = s.actuators.torque_limit;
     limit_.resize(n_);
     for (int i = 0; i < n_; ++i) limit_[i] = limits.empty() ? INFINITY : limits[i];
@@ -211,21 +213,27 @@ class Simulator {
     in_.qd = sig.qd;
     in_.dqd = sig.dqd;
     in_.ddqd = sig.ddqd;
-    if (!share_model_) {
+    // Exact measurement: the controller's trig is the plant's at this state.
+    BodyTrig<N>* trig = &plant_ws_.trig;
+    if (exact_measurement_) {
+      body_trig<N>(q, plant_ws_.trig);
+    } else {
       meas_q_.resize(n() + 1);
       meas_q_[0] = q[0];
       meas_q_.tail(n()) = in_.qr;
       body_trig<N>(meas_q_, nominal_trig_);
-      inertia_matrix<N>(nominal_, nominal_trig_, nominal_D_);
-      reduced_inertia<N>(nominal_D_, in_.M);
-      christoffel<N>(nominal_, nominal_trig_, nominal_D_, in_.dqr, in_.C);
-    } else {
-      // Plant and nominal model coincide: the plant's trig, D and M at this state serve both.
-      body_trig<N>(q, plant_ws_.trig);
-      inertia_matrix<N>(plant_, plant_ws_.trig, plant_ws_.D);
+      trig = &nominal_trig_;
+    }
+    if (share_model_) {
+      // Plant and nominal model coincide too: D and M at this state serve both.
+      inertia_matrix<N>(plant_, *trig, plant_ws_.D);
       reduced_inertia<N>(plant_ws_.D, plant_ws_.M);
       in_.M = plant_ws_.M;
-      christoffel<N>(plant_, plant_ws_.trig, plant_ws_.D, in_.dqr, in_.C);
+      christoffel<N>(plant_, *trig, plant_ws_.D, in_.dqr, in_.C);
+    } else {
+      inertia_matrix<N>(nominal_, *trig, nominal_D_);
+      reduced_inertia<N>(nominal_D_, in_.M);
+      christoffel<N>(nominal_, *trig, nominal_D_, in_.dqr, in_.C);
     }
     controller_->compute(in_, xc, tau, dx);
   }
@@ -246,12 +254,14 @@ class Simulator {
       const double saturated = std::clamp((*tau)[i], -limit_[i], limit_[i]);
       joint_torque_[i] = sig.rho[i] * saturated + sig.bias[i] + sig.disturbance[i] + noise_.disturbance[i];
     }
-    if (share_model_ && held == nullptr) {
+    if (held != nullptr || !exact_measurement_) {
+      forward_dynamics<N>(plant_, x.q, x.dq, joint_torque_, out.ddq, plant_ws_);
+    } else if (share_model_) {
       // trig, D and M at x are already in plant_ws_ from control().
       bias_vector<N>(plant_, plant_ws_.trig, x.dq, plant_ws_.h);
       solve_accelerations<N>(plant_ws_.D, plant_ws_.M, plant_ws_.h, joint_torque_, out.ddq);
     } else {
-      forward_dynamics<N>(plant_, x.q, x.dq, joint_torque_, out.ddq, plant_ws_);
+      forward_dynamics_from_trig<N>(plant_, x.dq, joint_torque_, out.ddq, plant_ws_);  // trig from control()
     }
     out.dq = x.dq;
   }
@@ -325,6 +335,7 @@ class Simulator {
   FaultSchedule faults_;
   std::unique_ptr<Controller<N>> controller_;
   MetricsAccumulator metrics_;
+  bool exact_measurement_ = false;
   bool share_model_ = false;
   typename D::VecN limit_;
   Noise noise_;

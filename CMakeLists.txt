@@ -35,8 +35,16 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # header-only parts: Random (sobol), Math
+# The job service: SQLite (CMake's FindSQLite3: SQLite::SQLite3), Debian's
+# cpp-httplib (a compiled library with a pkg-config file that carries the
+# CPPHTTPLIB_*_SUPPORT definitions its header's class layouts depend on).
+find_package(SQLite3 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 add_subdirectory(core)
+add_subdirectory(server)  # after optimizer/ once it exists: the server links it
 add_subdirectory(cli)
 
 if(FTCLAB_BUILD_TESTS)

@@ -2,7 +2,9 @@ add_executable(ftclab
   main.cpp
   mc_command.cpp
   reproduce_command.cpp
+  serve_command.cpp
   simulate_command.cpp
 )
 target_link_libraries(ftclab PRIVATE ftclab::core CLI11::CLI11)
 target_link_libraries(ftclab PRIVATE ftclab::montecarlo)
+target_link_libraries(ftclab PRIVATE ftclab::server)

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
       {"simulate", add_simulate_command(app)},
       {"reproduce", add_reproduce_command(app)},
       {"mc", add_mc_command(app)},
+      {"serve", add_serve_command(app)},
   };
 
   try {

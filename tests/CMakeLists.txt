@@ -36,3 +36,18 @@ add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh 
 # ftclab mc end to end: outputs, determinism across threads, replay, errors, SIGINT.
 add_test(NAME mc_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mc_test.sh $<TARGET_FILE:ftclab>
                                    ${PROJECT_SOURCE_DIR}/examples)
+
+# The job service (server/): in-process tests against a real server on an
+# ephemeral loopback port and a real SQLite store in a temporary folder.
+foreach(test server_store_test server_api_test server_load_test)
+  add_executable(${test} ${test}.cpp)
+  target_link_libraries(${test} PRIVATE ftclab::server ftclab::montecarlo GTest::gtest_main
+                                        PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads)
+  target_compile_definitions(${test} PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  add_test(NAME ${test} COMMAND ${test})
+endforeach()
+set_tests_properties(server_load_test PROPERTIES LABELS load TIMEOUT 600)
+# `ftclab serve` as a process: kill -9 in the middle of a campaign, restart,
+# and compare with `ftclab mc` on the same spec.
+add_test(NAME server_crash_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/crash_test.sh $<TARGET_FILE:ftclab>)
+set_tests_properties(server_crash_test PROPERTIES TIMEOUT 600)

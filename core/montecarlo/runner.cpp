@@ -135,7 +135,17 @@ CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options)
   std::vector<SampleOutcome> slots(static_cast<std::size_t>(total));  // one slot per sample: no shared push_back
   std::vector<char> done(static_cast<std::size_t>(total), 0);
   std::atomic<long long> samples_done{0};
-  std::mutex progress_mutex;
+  if (options.resume_from) {
+    for (const SampleOutcome& s : *options.resume_from) {
+      if (s.index < 0 || s.index >= total || done[s.index] || s.runs.size() != spec.controllers.size() ||
+          s.codes.size() != spec.dispersions.size())
+        throw std::invalid_argument("resume_from: sample " + std::to_string(s.index) + " does not fit the campaign");
+      slots[s.index] = s;
+      done[s.index] = 1;
+      samples_done.fetch_add(1);
+    }
+  }
+  std::mutex progress_mutex, sample_mutex;
   const auto cancelled = [&] { return options.cancel && options.cancel->load(std::memory_order_relaxed); };
   const auto report = [&](long long n) {
     if (!options.progress) return;
@@ -154,7 +164,7 @@ CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options)
     const long long b1 = std::min(total, b0 + block);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (long long i = b0; i < b1; ++i) {
-      if (cancelled()) continue;
+      if (done[i] || cancelled()) continue;
       try {
         slots[i] = run_sample(spec, sampler, i, {}, options.simulator);
       } catch (const std::exception& e) {
@@ -165,6 +175,13 @@ CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options)
         }
       }
       done[i] = 1;
+      if (options.on_sample) {
+        const std::lock_guard<std::mutex> lock(sample_mutex);
+        try {
+          options.on_sample(slots[i]);
+        } catch (...) {
+        }
+      }
       report(samples_done.fetch_add(1) + 1);
     }
     if (cancelled()) {

@@ -56,6 +56,15 @@ struct RunOptions {
   // from the calling thread. Exceptions are swallowed.
   std::function<void(const CampaignProgress&)> progress;
   Simulator simulator;  // empty: ftclab::simulate
+  // Resuming: samples finished by an earlier run of the same spec (each index
+  // in [0, spec.samples) at most once, any order). They are not run again and
+  // enter the result, the progress counts and the early-stop rule as if they
+  // had just run, so the result equals an uninterrupted run's. An entry that
+  // does not fit the spec makes run_campaign throw std::invalid_argument.
+  const std::vector<SampleOutcome>* resume_from = nullptr;
+  // Called once per newly finished sample (not the resumed ones), from the
+  // worker thread that ran it, never concurrently. Exceptions are swallowed.
+  std::function<void(const SampleOutcome&)> on_sample;
 };
 
 struct CampaignResult {

@@ -1,0 +1,90 @@
+// ftclab serve [--host H] [--port P] [--data DIR] [--web DIR] [--workers N] [--token T] [limits...]
+#include <pthread.h>
+#include <signal.h>
+
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include "cli/commands.hpp"
+#include "server/http_api.hpp"
+
+namespace ftclab::cli {
+namespace {
+
+int serve(server::ServerOptions options) {
+  if (options.web_dir.empty()) options.web_dir = server::default_web_dir();
+  // SIGINT and SIGTERM are taken by this thread with sigwait; every thread
+  // started from here on inherits the blocked mask.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  server::Server srv(options);
+  const pthread_t main_thread = pthread_self();
+  std::thread http([&] {
+    srv.run();
+    pthread_kill(main_thread, SIGTERM);  // run() ended on its own: wake the main thread
+  });
+  if (!srv.wait_until_ready()) {
+    srv.stop();
+    http.join();
+    std::cerr << "ftclab serve: the server did not start\n";
+    return kExitFailure;
+  }
+  std::printf("ftclab serve: listening on http://%s:%d/ (data %s, web %s, %d worker%s, %s)\n", options.host.c_str(),
+              srv.port(), options.data_dir.c_str(), options.web_dir.empty() ? "none" : options.web_dir.c_str(),
+              options.workers, options.workers == 1 ? "" : "s",
+              options.token.empty() ? "no authentication" : "bearer token required on /api/");
+  if (!srv.recovered().empty()) {
+    std::printf("ftclab serve: %zu job(s) were running when the last server stopped:", srv.recovered().size());
+    for (long long id : srv.recovered()) std::printf(" %lld", id);
+    std::printf(" (campaigns resume from their stored samples; tuning runs are marked interrupted)\n");
+  }
+  std::fflush(stdout);
+
+  int sig = 0;
+  sigwait(&stop_signals, &sig);
+  std::printf("ftclab serve: stopping (%s); running campaigns keep their stored samples and resume at the next start\n",
+              sig == SIGINT ? "SIGINT" : "SIGTERM");
+  std::fflush(stdout);
+  srv.stop();
+  http.join();
+  return kExitOk;
+}
+
+}  // namespace
+
+Action add_serve_command(CLI::App& app) {
+  auto o = std::make_shared<server::ServerOptions>();
+  auto sync = std::make_shared<std::string>("full");
+  CLI::App* sub = app.add_subcommand("serve", "Run the HTTP/JSON job service (jobs stored in SQLite under --data)");
+  sub->add_option("--host", o->host, "Address to listen on (loopback by default)")->capture_default_str();
+  sub->add_option("--port", o->port, "Port (0: any free port, printed at start)")->capture_default_str()->check(CLI::Range(0, 65535));
+  sub->add_option("--data", o->data_dir, "Data folder (created): the SQLite job store")->capture_default_str();
+  sub->add_option("--web", o->web_dir, "Folder of the results page (default: the built web page, if any)");
+  sub->add_option("--workers", o->workers, "Jobs running at once")->capture_default_str()->check(CLI::Range(1, 64));
+  sub->add_option("--token", o->token, "Bearer token required on every /api/ route except health")->envname("FTCLAB_TOKEN");
+  sub->add_option("--job-threads", o->job_threads, "OpenMP threads of a campaign whose spec says threads 0 (0: cores / workers)")
+      ->capture_default_str()->check(CLI::Range(0, 1024));
+  sub->add_option("--http-threads", o->http_threads, "Connections served at once")->capture_default_str()->check(CLI::Range(2, 1024));
+  sub->add_option("--max-queued", o->limits.max_queued, "Queued jobs accepted at most (429 above)")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--max-samples", o->limits.max_samples, "Samples of a campaign at most")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--max-steps", o->limits.max_steps, "Steps (duration / dt) of one simulation at most")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--min-dt", o->limits.min_dt, "Smallest time step [s]")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--max-links", o->limits.max_links, "Manipulator links at most")->capture_default_str()->check(CLI::Range(1, 20));
+  sub->add_option("--max-evaluations", o->limits.max_evaluations, "Tuning and falsification evaluations at most")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--max-body-bytes", o->limits.max_body_bytes, "Request body size at most (413 above)")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--max-trace-rows", o->limits.max_trace_rows, "Rows of a replayed trace at most")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--sync", *sync, "SQLite sync: full (a commit survives a power cut) or normal (survives kill -9; faster)")
+      ->capture_default_str()->check(CLI::IsMember({"full", "normal"}));
+  sub->add_flag("--log-requests", o->log_requests, "One line per request on stderr");
+  return [o, sync] {
+    o->full_sync = *sync == "full";
+    return serve(*o);
+  };
+}
+
+}  // namespace ftclab::cli

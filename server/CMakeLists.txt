@@ -1,0 +1,26 @@
+# The HTTP/JSON job service: job store (SQLite), worker pool, routes (cpp-httplib).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/openapi.json)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/openapi.json FTCLAB_OPENAPI_JSON)
+configure_file(openapi_document.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp @ONLY)
+
+add_library(ftclab_server
+  errors.cpp
+  http_api.cpp
+  job_store.cpp
+  jobs.cpp
+  metrics.cpp
+  sample_codec.cpp
+  static_files.cpp
+  worker_pool.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp
+)
+add_library(ftclab::server ALIAS ftclab_server)
+target_link_libraries(ftclab_server
+  PUBLIC ftclab::core ftclab::montecarlo
+  PRIVATE PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads)
+target_compile_definitions(ftclab_server PRIVATE FTCLAB_VERSION="${PROJECT_VERSION}")
+# Where `ftclab serve` looks for the results page when --web is not given:
+# the built page, then the source tree's web/dist.
+target_compile_definitions(ftclab_server PRIVATE
+  FTCLAB_WEB_BUILD_DIR="${PROJECT_BINARY_DIR}/web/dist"
+  FTCLAB_WEB_SOURCE_DIR="${PROJECT_SOURCE_DIR}/web/dist")

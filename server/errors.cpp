@@ -1,0 +1,32 @@
+#include "server/errors.hpp"
+
+namespace ftclab::server {
+
+nlohmann::json error_json(const std::string& code, const std::string& message, const std::string& path) {
+  return {{"error", {{"code", code}, {"message", message}, {"path", path}}}};
+}
+
+nlohmann::json error_json(const ApiError& e) { return error_json(e.code(), e.message(), e.path()); }
+
+ApiError invalid_spec(const SpecError& e, const std::string& prefix) {
+  return ApiError(400, "invalid_spec", e.message(), prefix + e.path());
+}
+
+std::string default_code(int status) {
+  switch (status) {
+    case 400: return "bad_request";
+    case 401: return "unauthorized";
+    case 403: return "forbidden";
+    case 404: return "not_found";
+    case 405: return "method_not_allowed";
+    case 409: return "conflict";
+    case 413: return "payload_too_large";
+    case 414: return "uri_too_long";
+    case 416: return "range_not_satisfiable";
+    case 429: return "too_many_requests";
+    case 503: return "unavailable";
+    default: return status >= 500 ? "internal" : "error";
+  }
+}
+
+}  // namespace ftclab::server

@@ -1,0 +1,378 @@
+#include "server/jobs.hpp"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <iostream>
+#include <thread>
+
+#include "core/montecarlo/campaign_spec.hpp"
+#include "core/montecarlo/dispersion.hpp"
+#include "core/montecarlo/results.hpp"
+#include "core/montecarlo/runner.hpp"
+#include "core/montecarlo/sampling.hpp"
+#include "core/scenario/scenario_json.hpp"
+#include "core/sim/simulate.hpp"
+#include "server/sample_codec.hpp"
+
+namespace ftclab::server {
+
+using nlohmann::json;
+
+namespace {
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+// The service's limits on one scenario; paths under `prefix`.
+void check_scenario_limits(const Scenario& s, const std::string& prefix, const Limits& limits) {
+  if (s.n() > limits.max_links)
+    throw SpecError(prefix + "/robot/links", "this service takes at most " + std::to_string(limits.max_links) +
+                                                 " links, got " + std::to_string(s.n()));
+  if (s.simulation.dt < limits.min_dt)
+    throw SpecError(prefix + "/simulation/dt",
+                    "this service takes dt >= " + fmt(limits.min_dt) + " s, got " + fmt(s.simulation.dt));
+  if (s.steps() > limits.max_steps)
+    throw SpecError(prefix + "/simulation/duration",
+                    "duration / dt = " + std::to_string(s.steps()) + " steps, this service takes at most " +
+                        std::to_string(limits.max_steps) + " per simulation");
+}
+
+// The extreme numeric support point of a dispersion (largest or smallest),
+// with its key; nullopt when no point is a number.
+struct Extreme {
+  double value;
+  std::string where;
+};
+std::optional<Extreme> extreme(const Dispersion& d, bool largest) {
+  std::optional<Extreme> e;
+  for (const SupportPoint& p : support_points(d)) {
+    if (!p.value.is_number()) continue;
+    double v = p.value.get<double>();
+    if (p.unbounded) v = largest ? INFINITY : -INFINITY;
+    if (!e || (largest ? v > e->value : v < e->value)) e = Extreme{v, p.where};
+  }
+  return e;
+}
+
+// Dispersions of duration and dt can raise the steps of a sample above the
+// limit or dt below it: checked at the ends of their supports.
+void check_campaign_limits(const CampaignSpec& spec, const Limits& limits) {
+  if (spec.samples > limits.max_samples)
+    throw SpecError("/samples", "this service takes at most " + std::to_string(limits.max_samples) +
+                                    " samples, got " + std::to_string(spec.samples));
+  const Scenario nominal = scenario_from_json(spec.scenario);
+  check_scenario_limits(nominal, "/scenario", limits);
+  double duration = nominal.simulation.duration, dt = nominal.simulation.dt;
+  std::string duration_at = "/scenario/simulation/duration", dt_at = "/scenario/simulation/dt";
+  const auto key = [](std::size_t i, const std::string& where) {
+    return "/dispersions/" + std::to_string(i) + (where.empty() ? "" : "/" + where);
+  };
+  for (std::size_t i = 0; i < spec.dispersions.size(); ++i) {
+    const Dispersion& d = spec.dispersions[i];
+    if (d.path == "/simulation/duration") {
+      if (auto e = extreme(d, true)) {
+        duration = e->value;
+        duration_at = key(i, e->where);
+      }
+    } else if (d.path == "/simulation/dt") {
+      if (auto e = extreme(d, false)) {
+        dt = e->value;
+        dt_at = key(i, e->where);
+        if (dt < limits.min_dt)
+          throw SpecError(dt_at, "the support reaches dt = " + fmt(dt) + " s, this service takes dt >= " +
+                                     fmt(limits.min_dt));
+      }
+    }
+  }
+  const double steps = duration / dt;
+  if (!(steps <= static_cast<double>(limits.max_steps)))
+    throw SpecError(duration_at == "/scenario/simulation/duration" ? dt_at : duration_at,
+                    "a sample can reach duration / dt = " + fmt(steps) + " steps, this service takes at most " +
+                        std::to_string(limits.max_steps) + " per simulation");
+}
+
+int default_threads(const CampaignSpec& spec, const RunSettings& settings) {
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (spec.threads > 0) return std::min(spec.threads, cores);  // more threads than cores only costs
+  return settings.threads > 0 ? settings.threads : cores;
+}
+
+JobError internal_error(const JobRecord& job, const std::exception& e) {
+  std::cerr << "ftclab serve: job " << job.id << " (" << to_string(job.kind) << ") failed: " << e.what() << std::endl;
+  return {"internal", "the job failed inside the server (details in the server log)", ""};
+}
+
+JobOutcome run_simulate(const JobRecord& job, JobControl& control, const RunSettings& settings) {
+  const Scenario scenario = scenario_from_json(json::parse(job.spec));
+  const SimResult r = simulate(scenario);
+  if (settings.metrics) settings.metrics->add_simulations(1);
+  control.add_done(1);
+  if (control.stop.load()) {  // a simulation cannot stop halfway: its result is dropped
+    if (control.shutdown.load()) return {JobStatus::queued, "", "", {}};
+    return {JobStatus::cancelled, "", "cancelled", {}};
+  }
+  JobOutcome out;
+  out.status = JobStatus::succeeded;
+  out.result = json{{"metrics", metrics_to_json(r.metrics)}}.dump(2) + "\n";
+  char brief[160];
+  std::snprintf(brief, sizeof brief, "%s: %s, max error after settle %s rad", to_string(scenario.controller.type),
+                r.metrics.diverged ? "diverged" : r.metrics.success ? "success" : "no success",
+                std::isfinite(r.metrics.max_error_after_settle) ? fmt(r.metrics.max_error_after_settle).c_str() : "-");
+  out.brief = brief;
+  return out;
+}
+
+JobOutcome run_montecarlo(const JobRecord& job, JobStore& store, JobControl& control, const RunSettings& settings) {
+  const CampaignSpec spec = campaign_from_json(json::parse(job.spec));
+  std::vector<SampleOutcome> prior;
+  store.read_samples(job.id, 0, LLONG_MAX, [&](long long, const std::string& data) {
+    prior.push_back(decode_sample(data));
+  });
+  control.set_done(static_cast<long long>(prior.size()));
+
+  // Rows are committed in batches, with the job's progress, from the worker
+  // that finished the batch's last sample (the runner serialises on_sample).
+  std::vector<std::pair<long long, std::string>> pending;
+  long long stored = static_cast<long long>(prior.size());
+  auto last_flush = std::chrono::steady_clock::now();
+  std::string store_failure;
+  const auto flush = [&] {
+    if (pending.empty()) return;
+    store.append_samples(job.id, pending, stored + static_cast<long long>(pending.size()));
+    stored += static_cast<long long>(pending.size());
+    pending.clear();
+    last_flush = std::chrono::steady_clock::now();
+  };
+
+  RunOptions options;
+  options.threads = default_threads(spec, settings);
+  options.cancel = &control.stop;
+  options.resume_from = &prior;
+  options.on_sample = [&](const SampleOutcome& s) {
+    control.add_done(1);
+    if (settings.metrics) settings.metrics->add_simulations(static_cast<long long>(s.runs.size()));
+    if (!store_failure.empty()) return;
+    try {
+      pending.emplace_back(s.index, encode_sample(s));
+      const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_flush).count();
+      if (static_cast<int>(pending.size()) >= settings.flush_samples || since >= settings.flush_seconds) flush();
+    } catch (const std::exception& e) {
+      store_failure = e.what();
+      control.stop.store(true);
+    }
+  };
+  const CampaignResult r = run_campaign(spec, options);
+  if (store_failure.empty()) {
+    try {
+      flush();
+    } catch (const std::exception& e) {
+      store_failure = e.what();
+    }
+  }
+  if (!store_failure.empty()) throw std::runtime_error("storing campaign rows: " + store_failure);
+
+  if (r.partial()) {
+    if (control.shutdown.load()) return {JobStatus::queued, "", "", {}};
+    // Cancelled by the user: the finished samples and a partial summary, as
+    // `ftclab mc` writes on SIGINT.
+    return {JobStatus::cancelled, summary_json(r).dump(2) + "\n", r.brief(), {}};
+  }
+  return {JobStatus::succeeded, summary_json(r).dump(2) + "\n", r.brief(), {}};
+}
+
+ControllerType controller_named(const std::string& name) {
+  for (ControllerType c : {ControllerType::aftc, ControllerType::ntsmc, ControllerType::ctc})
+    if (name == to_string(c)) return c;
+  throw ApiError(400, "invalid_parameter", "controller must be aftc, ntsmc or ctc, got '" + name + "'");
+}
+
+}  // namespace
+
+bool kind_available(JobKind kind) { return kind == JobKind::simulate || kind == JobKind::montecarlo; }
+
+const char* work_unit(JobKind kind) {
+  switch (kind) {
+    case JobKind::simulate: return "simulations";
+    case JobKind::montecarlo: return "samples";
+    case JobKind::tune:
+    case JobKind::falsify: return "evaluations";
+  }
+  return "";
+}
+
+NormalisedSpec normalise_spec(JobKind kind, const json& spec, const Limits& limits) {
+  switch (kind) {
+    case JobKind::simulate: {
+      const Scenario s = scenario_from_json(spec);
+      check_scenario_limits(s, "", limits);
+      return {scenario_to_json(s), 1, work_unit(kind)};
+    }
+    case JobKind::montecarlo: {
+      if (spec.is_object() && spec.contains("scenario_file"))
+        throw SpecError("/scenario_file",
+                        "refused over HTTP: no request reads a path on the server; send the scenario document "
+                        "inline as \"scenario\"");
+      const CampaignSpec c = campaign_from_json(spec);
+      check_campaign_limits(c, limits);
+      return {campaign_to_json(c), c.samples, work_unit(kind)};
+    }
+    case JobKind::tune:
+    case JobKind::falsify: break;
+  }
+  throw SpecError("", std::string(to_string(kind)) + " jobs are not available in this build");
+}
+
+JobControl::Snapshot JobControl::snapshot() const {
+  const long long done = done_.load(std::memory_order_relaxed);
+  const double elapsed = std::chrono::duration<double>(Clock::now() - started_).count();
+  const double rate = elapsed > 0 ? static_cast<double>(done - done_at_start_) / elapsed : 0.0;
+  return {done, total_.load(std::memory_order_relaxed), rate};
+}
+
+JobOutcome run_job(const JobRecord& job, JobStore& store, JobControl& control, const RunSettings& settings) {
+  try {
+    switch (job.kind) {
+      case JobKind::simulate: return run_simulate(job, control, settings);
+      case JobKind::montecarlo: return run_montecarlo(job, store, control, settings);
+      case JobKind::tune:
+      case JobKind::falsify: break;
+    }
+    return {JobStatus::failed, "", "", {"unavailable", std::string(to_string(job.kind)) + " jobs are not available in this build", ""}};
+  } catch (const SpecError& e) {
+    // The spec was validated when it was stored; this build disagrees.
+    return {JobStatus::failed, "", "", {"invalid_spec", e.message(), "/spec" + e.path()}};
+  } catch (const std::exception& e) {
+    return {JobStatus::failed, "", "", internal_error(job, e)};
+  }
+}
+
+void write_samples_csv(const JobRecord& job, JobStore& store, const std::function<bool(const std::string&)>& write) {
+  if (job.kind != JobKind::montecarlo)
+    throw ApiError(404, "not_found", std::string("a ") + to_string(job.kind) + " job has no samples.csv");
+  const CampaignSpec spec = campaign_from_json(json::parse(job.spec));
+  if (!write(samples_csv_header(spec))) return;
+  constexpr long long kPage = 2000;
+  long long next = 0;
+  for (;;) {
+    std::string chunk;
+    long long rows = 0;
+    store.read_samples(job.id, next, kPage, [&](long long index, const std::string& data) {
+      chunk += sample_csv_rows(spec, decode_sample(data));
+      next = index + 1;
+      ++rows;
+    });
+    if (rows > 0 && !write(chunk)) return;
+    if (rows < kPage) return;
+  }
+}
+
+struct ReplayCache::Entry {
+  CampaignSpec spec;
+  Sampler sampler;
+};
+
+std::shared_ptr<const ReplayCache::Entry> ReplayCache::get(const JobRecord& job) {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    for (auto it = entries_.begin(); it != entries_.end(); ++it)
+      if (it->first == job.id) {
+        auto e = it->second;
+        entries_.erase(it);
+        entries_.emplace_back(job.id, e);
+        return e;
+      }
+  }
+  CampaignSpec spec = campaign_from_json(json::parse(job.spec));
+  Sampler sampler(spec.sampler, spec.seed, spec.samples, static_cast<int>(spec.dispersions.size()));
+  auto e = std::make_shared<const Entry>(Entry{std::move(spec), std::move(sampler)});
+  const std::lock_guard<std::mutex> lock(mutex_);
+  entries_.emplace_back(job.id, e);
+  if (entries_.size() > capacity_) entries_.erase(entries_.begin());
+  return e;
+}
+
+void ReplayCache::forget(long long id) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  std::erase_if(entries_, [id](const auto& e) { return e.first == id; });
+}
+
+json replay_trace(const JobRecord& job, long long sample, const std::string& controller, int every,
+                  const Limits& limits, ReplayCache& cache) {
+  SimOptions options;
+  options.record_trace = true;
+  // Refuses a trace above the row limit before it is computed.
+  const auto check_rows = [&](const Scenario& s) {
+    const long long rows = s.steps() / s.simulation.record_every + 2;
+    if (rows > limits.max_trace_rows)
+      throw ApiError(400, "limit_exceeded",
+                     "the trace would have " + std::to_string(rows) + " rows, this service returns at most " +
+                         std::to_string(limits.max_trace_rows) + "; ask for fewer with ?every=N (a row every N steps)");
+  };
+
+  if (job.kind == JobKind::simulate) {
+    if (sample != 0)
+      throw ApiError(404, "not_found", "a simulate job has one sample, 0; got " + std::to_string(sample));
+    Scenario s = scenario_from_json(json::parse(job.spec));
+    if (!controller.empty()) s.controller.type = controller_named(controller);
+    if (every > 0) s.simulation.record_every = every;
+    check_rows(s);
+    const SimResult r = simulate(s, options);
+    json out = {{"sample", 0},
+                {"controller", to_string(s.controller.type)},
+                {"metrics", metrics_to_json(r.metrics)},
+                {"error", nullptr}};
+    json t = trace_to_json(r.trace);
+    out["columns"] = std::move(t["columns"]);
+    out["data"] = std::move(t["data"]);
+    return out;
+  }
+  if (job.kind != JobKind::montecarlo)
+    throw ApiError(404, "not_found", std::string("a ") + to_string(job.kind) + " job has no samples to replay");
+
+  const auto entry = cache.get(job);
+  CampaignSpec spec = entry->spec;
+  if (sample < 0 || sample >= spec.samples)
+    throw ApiError(404, "not_found", "the campaign has samples 0 to " + std::to_string(spec.samples - 1) + ", got " +
+                                         std::to_string(sample));
+  if (controller.empty()) {
+    if (spec.controllers.size() != 1)
+      throw ApiError(400, "invalid_parameter",
+                     "the campaign has several controllers: choose one with ?controller=C");
+  } else {
+    const ControllerType c = controller_named(controller);
+    if (std::find(spec.controllers.begin(), spec.controllers.end(), c) == spec.controllers.end())
+      throw ApiError(400, "invalid_parameter", "controller " + controller + " is not one of the campaign's controllers");
+    spec.controllers = {c};  // the draws do not depend on the controllers
+  }
+  if (every > 0) spec.scenario["simulation"]["record_every"] = every;
+  std::vector<SimResult> results;
+  std::optional<ApiError> refused;
+  const Simulator checked = [&](const Scenario& s, const SimOptions& o) {
+    try {
+      check_rows(s);
+    } catch (const ApiError& e) {
+      refused = e;
+      throw;
+    }
+    return simulate(s, o);
+  };
+  const SampleOutcome out = run_sample(spec, entry->sampler, sample, options, checked, &results);
+  if (refused) throw *refused;
+  const RunRecord& run = out.runs.at(0);
+  json doc = {{"sample", sample},
+              {"controller", to_string(spec.controllers[0])},
+              {"values", sample_values_json(spec, out)},
+              {"metrics", run.ok() ? metrics_to_json(run.metrics) : json(nullptr)},
+              {"error", run.ok() ? json(nullptr) : json(run.error)}};
+  if (!run.ok()) throw ApiError(409, "sample_failed", "sample " + std::to_string(sample) + " has no trace: " + run.error);
+  json t = trace_to_json(results.at(0).trace);
+  doc["columns"] = std::move(t["columns"]);
+  doc["data"] = std::move(t["data"]);
+  return doc;
+}
+
+}  // namespace ftclab::server

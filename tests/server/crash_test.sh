@@ -1,0 +1,138 @@
+#!/usr/bin/env bash
+# Crash safety of `ftclab serve`, for real: start it on a temporary data
+# folder, submit a campaign, kill -9 the server in the middle of it (twice),
+# start it again each time, wait for completion, and compare the result and
+# the rows with `ftclab mc` on the same spec. Also: a queued job stays queued
+# across the crash, a finished result is served unchanged, only the missing
+# samples are computed after a restart, SIGTERM stops the server cleanly.
+set -u
+ftclab="$1"
+work=$(mktemp -d)
+pid=""
+cleanup() {
+  if [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null; then kill -9 "$pid"; wait "$pid" 2>/dev/null; fi
+  rm -rf "$work"
+}
+trap cleanup EXIT
+failures=0
+pass=0
+check() {  # check NAME CONDITION...
+  local name="$1"; shift
+  if "$@"; then pass=$((pass + 1)); else echo "FAIL: $name"; failures=$((failures + 1)); fi
+}
+for tool in curl jq; do
+  command -v "$tool" >/dev/null || { echo "crash_test: needs $tool (scripts/install-deps)"; exit 1; }
+done
+
+port=""
+start_server() {  # start_server N: serve on a free port, log to serve-N.log
+  "$ftclab" serve --port 0 --data "$work/data" --workers 1 --job-threads 1 >"$work/serve-$1.log" 2>&1 &
+  pid=$!
+  for _ in $(seq 1 500); do
+    port=$(sed -n 's|^ftclab serve: listening on http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$work/serve-$1.log")
+    [ -n "$port" ] && return 0
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.02
+  done
+  echo "crash_test: the server did not start:"; cat "$work/serve-$1.log"
+  exit 1
+}
+api() { curl -s --max-time 30 "http://127.0.0.1:$port/api/v1$1" "${@:2}"; }
+field() { api "/jobs/$1" | jq -r "$2"; }
+wait_done() {  # wait_done ID: until the job has finished (at most 10 min)
+  for _ in $(seq 1 30000); do
+    case "$(field "$1" .status)" in queued|running) sleep 0.02 ;; *) return 0 ;; esac
+  done
+  return 1
+}
+wait_progress() {  # wait_progress ID N: until at least N samples are done
+  for _ in $(seq 1 30000); do
+    [ "$(field "$1" .progress.done)" -ge "$2" ] 2>/dev/null && return 0
+    [ "$(field "$1" .status)" = "succeeded" ] && return 1
+    sleep 0.01
+  done
+  return 1
+}
+
+# 2-s runs, two controllers, 2048 scrambled-Sobol samples: a few seconds on one thread.
+cat >"$work/campaign.json" <<'JSON'
+{
+  "scenario": {
+    "simulation": {"duration": 2.0, "dt": 0.001},
+    "evaluation": {"settle_time": 1.0},
+    "sensors": {"angle_noise_std": 1e-5},
+    "faults": [{"actuator": 0, "start": 0.5, "effectiveness": 0.7}, {"actuator": 1, "start": 0.8, "effectiveness": 0.8}]
+  },
+  "controllers": ["aftc", "ctc"],
+  "samples": 2048,
+  "seed": 11,
+  "sampler": "sobol",
+  "dispersions": [
+    {"path": "/faults/0/effectiveness", "distribution": "uniform", "low": 0.2, "high": 1.0},
+    {"path": "/faults/1/start", "distribution": "uniform", "low": 0.2, "high": 1.5},
+    {"path": "/disturbance/amplitude/0", "distribution": "uniform", "low": 0, "high": 0.5},
+    {"path": "/plant/base_mass_scale", "distribution": "normal", "mean": 1, "std": 0.05, "low": 0.8, "high": 1.2}
+  ]
+}
+JSON
+total=2048
+jq -c '{kind: "montecarlo", name: "crash test", spec: .}' "$work/campaign.json" >"$work/submit.json"
+jq -c '{kind: "simulate", spec: .scenario}' "$work/campaign.json" >"$work/simulate.json"
+
+start_server 1
+first=$(api /jobs -X POST -H 'Content-Type: application/json' --data-binary @"$work/simulate.json" | jq -r .id)
+wait_done "$first"
+api "/jobs/$first/result" >"$work/first-result.json"
+check "a simulation succeeded" test "$(field "$first" .status)" = succeeded
+mc=$(api /jobs -X POST -H 'Content-Type: application/json' --data-binary @"$work/submit.json" | jq -r .id)
+queued=$(api /jobs -X POST -H 'Content-Type: application/json' --data-binary @"$work/simulate.json" | jq -r .id)
+check "campaign accepted" test "$mc" -gt 0
+check "campaign running mid-way before the first kill" wait_progress "$mc" 300
+kill -9 "$pid"; wait "$pid" 2>/dev/null
+stored1=$(sqlite3 "$work/data/ftclab.db" "SELECT COUNT(*) FROM samples WHERE job_id=$mc" 2>/dev/null || echo "?")
+
+start_server 2
+check "the log names the interrupted campaign" grep -q "were running when the last server stopped: $mc" "$work/serve-2.log"
+check "the queued job is still queued after kill -9" test "$(field "$queued" .status)" = queued
+resumed1=$(field "$mc" .resumed_from)
+check "second start resumed from stored rows (got $resumed1)" test "$resumed1" -gt 0 -a "$resumed1" -lt "$total"
+[ "$stored1" = "?" ] || check "resumed_from is what the store held ($stored1)" test "$resumed1" -eq "$stored1"
+check "campaign running mid-way before the second kill" wait_progress "$mc" $((resumed1 + 300))
+kill -9 "$pid"; wait "$pid" 2>/dev/null
+
+start_server 3
+resumed2=$(field "$mc" .resumed_from)
+check "third start resumed further ($resumed1 < $resumed2 < $total)" test "$resumed2" -gt "$resumed1" -a "$resumed2" -lt "$total"
+check "the campaign finishes" wait_done "$mc"
+check "campaign succeeded" test "$(field "$mc" .status)" = succeeded
+check "three attempts" test "$(field "$mc" .attempts)" -eq 3
+check "all samples done" test "$(field "$mc" .progress.done)" -eq "$total"
+api "/jobs/$mc/result" >"$work/server-summary.json"
+api "/jobs/$mc/samples.csv" >"$work/server-samples.csv"
+check "the queued job ran after the campaign" wait_done "$queued"
+check "the queued job succeeded" test "$(field "$queued" .status)" = succeeded
+sims=$(curl -s "http://127.0.0.1:$port/metrics" | sed -n 's/^ftclab_simulations_total //p')
+check "the last server ran only the missing samples: $sims = 2 x ($total - $resumed2) + 1" \
+  test "$sims" -eq $((2 * (total - resumed2) + 1))
+api "/jobs/$first/result" >"$work/first-result-after.json"
+check "a finished result is unchanged across restarts" cmp -s "$work/first-result.json" "$work/first-result-after.json"
+
+kill -TERM "$pid"
+wait "$pid"
+check "SIGTERM stops the server with exit 0" test $? -eq 0
+pid=""
+check "the stop is logged" grep -q "ftclab serve: stopping (SIGTERM)" "$work/serve-3.log"
+
+# The same spec through the CLI, uninterrupted.
+"$ftclab" mc "$work/campaign.json" --quiet --out "$work/cli" >/dev/null
+check "ftclab mc exits 0" test $? -eq 0
+check "samples.csv identical to the CLI's" cmp -s "$work/server-samples.csv" "$work/cli/samples.csv"
+facts='del(.wall_time_s, .sims_per_second, .threads)'
+jq -S "$facts" "$work/server-summary.json" >"$work/server-summary.sorted"
+jq -S "$facts" "$work/cli/summary.json" >"$work/cli-summary.sorted"
+check "summary identical to the CLI's (but for time and threads)" cmp -s "$work/server-summary.sorted" "$work/cli-summary.sorted"
+cmp -s "$work/server-summary.sorted" "$work/cli-summary.sorted" || diff "$work/server-summary.sorted" "$work/cli-summary.sorted" | head -20
+check "summary complete" test "$(jq -r .partial "$work/server-summary.json")" = false
+
+echo "crash_test: kill -9 after $resumed1 and $resumed2 of $total samples stored; $pass passed, $failures failed"
+[ "$failures" -eq 0 ]

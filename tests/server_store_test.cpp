@@ -1,0 +1,421 @@
+// The job store on a real SQLite file, the stored-sample codec, the runner's
+// resume hooks, and the static file lookup.
+#include <sqlite3.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "core/montecarlo/results.hpp"
+#include "core/montecarlo/runner.hpp"
+#include "montecarlo_fixtures.hpp"
+#include "server/job_store.hpp"
+#include "server/jobs.hpp"
+#include "server/sample_codec.hpp"
+#include "server/static_files.hpp"
+#include "server_fixtures.hpp"
+
+namespace ftclab::testing {
+namespace {
+
+using server::JobKind;
+using server::JobStatus;
+using server::JobStore;
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+void expect_same_sample(const SampleOutcome& a, const SampleOutcome& b) {
+  EXPECT_EQ(a.index, b.index);
+  EXPECT_EQ(a.noise_seed, b.noise_seed);
+  ASSERT_EQ(a.codes.size(), b.codes.size());
+  for (std::size_t d = 0; d < a.codes.size(); ++d) EXPECT_TRUE(same_bits(a.codes[d], b.codes[d]));
+  ASSERT_EQ(a.runs.size(), b.runs.size());
+  for (std::size_t c = 0; c < a.runs.size(); ++c) {
+    EXPECT_EQ(a.runs[c].error, b.runs[c].error);
+    for (std::size_t m = 0; m < metric_names().size(); ++m)
+      EXPECT_TRUE(same_bits(metric_value(a.runs[c].metrics, m), metric_value(b.runs[c].metrics, m)))
+          << metric_names()[m];
+  }
+}
+
+TEST(SampleCodec, RoundTripsEveryBit) {
+  const CampaignSpec spec = campaign_from_json(short_campaign(6));
+  const CampaignResult r = run_campaign(spec, {});
+  for (const SampleOutcome& s : r.samples) expect_same_sample(s, server::decode_sample(server::encode_sample(s)));
+
+  SampleOutcome odd;
+  odd.index = 123456789012LL;
+  odd.noise_seed = (1ULL << 53) - 1;
+  odd.codes = {-0.0, std::nan(""), 1e-310, std::numeric_limits<double>::infinity()};
+  odd.runs.resize(3);
+  odd.runs[0].metrics.diverged = true;
+  odd.runs[0].metrics.diverged_at = 1.25;
+  odd.runs[1].error = std::string("bad, \"quoted\"\nline\0with NUL", 30);
+  odd.runs[2].metrics.success = true;
+  odd.runs[2].metrics.max_error_after_settle = 0.1 + 0.2;
+  expect_same_sample(odd, server::decode_sample(server::encode_sample(odd)));
+}
+
+TEST(SampleCodec, RefusesDamagedData) {
+  SampleOutcome s;
+  s.codes = {1.0};
+  s.runs.resize(1);
+  const std::string data = server::encode_sample(s);
+  EXPECT_THROW(server::decode_sample(data.substr(0, data.size() - 1)), std::runtime_error);
+  EXPECT_THROW(server::decode_sample(data + "x"), std::runtime_error);
+  EXPECT_THROW(server::decode_sample(""), std::runtime_error);
+  std::string wrong_version = data;
+  wrong_version[0] = 9;
+  EXPECT_THROW(server::decode_sample(wrong_version), std::runtime_error);
+}
+
+// Stops a campaign after `n` new samples and returns the finished ones.
+std::vector<SampleOutcome> first_samples(const CampaignSpec& spec, long long n, int threads,
+                                         const std::vector<SampleOutcome>* prior = nullptr) {
+  std::atomic<bool> cancel{false};
+  std::vector<SampleOutcome> got;
+  RunOptions o;
+  o.threads = threads;
+  o.cancel = &cancel;
+  o.resume_from = prior;
+  o.on_sample = [&](const SampleOutcome& s) {
+    got.push_back(s);
+    if (static_cast<long long>(got.size()) >= n) cancel.store(true);
+  };
+  const CampaignResult r = run_campaign(spec, o);
+  EXPECT_TRUE(r.partial());
+  return got;
+}
+
+void expect_resume_equals_uninterrupted(const json& doc, int threads) {
+  const CampaignSpec spec = campaign_from_json(doc);
+  const CampaignResult whole = run_campaign(spec, with_threads(threads));
+
+  // Interrupted twice, resumed from what on_sample delivered each time.
+  std::vector<SampleOutcome> stored = first_samples(spec, 5, threads);
+  const auto more = first_samples(spec, 7, threads, &stored);
+  stored.insert(stored.end(), more.begin(), more.end());
+  ASSERT_LT(stored.size(), static_cast<std::size_t>(spec.samples));
+  // Encoded and decoded, as the store keeps them.
+  std::vector<SampleOutcome> decoded;
+  for (const SampleOutcome& s : stored) decoded.push_back(server::decode_sample(server::encode_sample(s)));
+
+  long long new_samples = 0;
+  RunOptions o;
+  o.threads = threads;
+  o.resume_from = &decoded;
+  o.on_sample = [&](const SampleOutcome& s) {
+    ++new_samples;
+    for (const SampleOutcome& p : stored) EXPECT_NE(p.index, s.index) << "a stored sample ran again";
+  };
+  const CampaignResult resumed = run_campaign(spec, o);
+  EXPECT_EQ(resumed.termination, whole.termination);
+  EXPECT_EQ(new_samples + static_cast<long long>(decoded.size()), static_cast<long long>(resumed.samples.size()));
+  EXPECT_EQ(samples_csv(resumed), samples_csv(whole));
+  EXPECT_EQ(without_run_facts(summary_json(resumed)).dump(), without_run_facts(summary_json(whole)).dump());
+}
+
+TEST(RunnerResume, ResumedCampaignEqualsTheUninterruptedOne) {
+  expect_resume_equals_uninterrupted(short_campaign(40), 1);
+  expect_resume_equals_uninterrupted(short_campaign(40), 2);
+}
+
+TEST(RunnerResume, EarlyStopDecidedTheSameWay) {
+  json doc = short_campaign(400);
+  doc["stop"] = {{"ci_halfwidth", 0.2}, {"check_every", 16}};
+  const CampaignSpec spec = campaign_from_json(doc);
+  const CampaignResult whole = run_campaign(spec, with_threads(1));
+  ASSERT_EQ(whole.termination, Termination::stopped_early);
+  expect_resume_equals_uninterrupted(doc, 2);
+}
+
+TEST(RunnerResume, RefusesSamplesThatDoNotFit) {
+  const CampaignSpec spec = campaign_from_json(short_campaign(4));
+  std::vector<SampleOutcome> bad(1);
+  bad[0].index = 9;
+  RunOptions o;
+  o.resume_from = &bad;
+  EXPECT_THROW(run_campaign(spec, o), std::invalid_argument);
+}
+
+class StoreTest : public ::testing::Test {
+ protected:
+  TempDir dir;
+  std::string file() const { return (dir.path() / "ftclab.db").string(); }
+};
+
+TEST_F(StoreTest, InsertGetListNewestFirstWithFilters) {
+  JobStore store(file());
+  const auto a = store.insert(JobKind::simulate, "a", "{}", 1, 100);
+  const auto b = store.insert(JobKind::montecarlo, "b", "{\"x\":1}", 10, 100);
+  const auto c = store.insert(JobKind::simulate, "c", "{}", 1, 100);
+  EXPECT_LT(a.id, b.id);
+  EXPECT_LT(b.id, c.id);
+  EXPECT_EQ(b.status, JobStatus::queued);
+  EXPECT_EQ(b.progress_total, 10);
+  EXPECT_EQ(store.get(b.id)->spec, "{\"x\":1}");
+  EXPECT_FALSE(store.get(999).has_value());
+  EXPECT_GT(a.created_at, 1.6e9);
+
+  long long total = 0;
+  auto all = store.list({}, &total);
+  ASSERT_EQ(all.size(), 3u);
+  EXPECT_EQ(total, 3);
+  EXPECT_EQ(all[0].id, c.id);
+  EXPECT_EQ(all[2].id, a.id);
+  server::JobFilter f;
+  f.kind = JobKind::simulate;
+  f.limit = 1;
+  auto page = store.list(f, &total);
+  EXPECT_EQ(total, 2);
+  ASSERT_EQ(page.size(), 1u);
+  EXPECT_EQ(page[0].id, c.id);
+  f.offset = 1;
+  EXPECT_EQ(store.list(f, &total).at(0).id, a.id);
+  f = {};
+  f.status = JobStatus::running;
+  EXPECT_TRUE(store.list(f, &total).empty());
+  EXPECT_EQ(total, 0);
+}
+
+TEST_F(StoreTest, QueueLimit) {
+  JobStore store(file());
+  store.insert(JobKind::simulate, "", "{}", 1, 2);
+  store.insert(JobKind::simulate, "", "{}", 1, 2);
+  EXPECT_THROW(store.insert(JobKind::simulate, "", "{}", 1, 2), server::QueueFull);
+  store.claim_next();  // one leaves the queue
+  EXPECT_NO_THROW(store.insert(JobKind::simulate, "", "{}", 1, 2));
+}
+
+TEST_F(StoreTest, ClaimOldestFirstThenFinish) {
+  JobStore store(file());
+  const auto a = store.insert(JobKind::simulate, "", "{}", 1, 100);
+  const auto b = store.insert(JobKind::simulate, "", "{}", 1, 100);
+  auto first = store.claim_next();
+  ASSERT_TRUE(first);
+  EXPECT_EQ(first->id, a.id);
+  EXPECT_EQ(first->status, JobStatus::running);
+  EXPECT_EQ(first->attempts, 1);
+  EXPECT_TRUE(std::isfinite(first->started_at));
+  EXPECT_EQ(store.claim_next()->id, b.id);
+  EXPECT_FALSE(store.claim_next());
+  store.finish(a.id, JobStatus::succeeded, "{\"metrics\": {}}\n", "done", {}, 1);
+  const auto done = store.get(a.id);
+  EXPECT_EQ(done->status, JobStatus::succeeded);
+  EXPECT_TRUE(done->has_result);
+  EXPECT_EQ(done->brief, "done");
+  EXPECT_EQ(done->progress_done, 1);
+  EXPECT_TRUE(std::isfinite(done->finished_at));
+  EXPECT_EQ(*store.result(a.id), "{\"metrics\": {}}\n");
+  store.finish(b.id, JobStatus::failed, "", "", {"internal", "boom", ""}, 0);
+  EXPECT_EQ(store.get(b.id)->error.code, "internal");
+  EXPECT_FALSE(store.result(b.id));
+}
+
+TEST_F(StoreTest, CancelOnlyQueued) {
+  JobStore store(file());
+  const auto a = store.insert(JobKind::simulate, "", "{}", 1, 100);
+  const auto b = store.insert(JobKind::simulate, "", "{}", 1, 100);
+  store.claim_next();
+  EXPECT_FALSE(store.cancel_queued(a.id));  // running
+  EXPECT_TRUE(store.cancel_queued(b.id));
+  EXPECT_EQ(store.get(b.id)->status, JobStatus::cancelled);
+  EXPECT_FALSE(store.cancel_queued(b.id));
+}
+
+TEST_F(StoreTest, SamplesAndProgressCommitTogether) {
+  JobStore store(file());
+  const auto a = store.insert(JobKind::montecarlo, "", "{}", 10, 100);
+  store.append_samples(a.id, {{0, "zero"}, {2, std::string("t\0wo", 4)}}, 2);
+  store.append_samples(a.id, {{1, "one"}}, 3);
+  EXPECT_EQ(store.sample_count(a.id), 3);
+  EXPECT_EQ(store.get(a.id)->progress_done, 3);
+  std::vector<std::pair<long long, std::string>> rows;
+  store.read_samples(a.id, 1, 10, [&](long long i, const std::string& d) { rows.emplace_back(i, d); });
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0], (std::pair<long long, std::string>{1, "one"}));
+  EXPECT_EQ(rows[1].second, std::string("t\0wo", 4));
+  EXPECT_EQ(*store.sample(a.id, 0), "zero");
+  // Claiming counts the stored samples as resumed.
+  const auto claimed = store.claim_next();
+  EXPECT_EQ(claimed->resumed_from, 3);
+  EXPECT_EQ(claimed->progress_done, 3);
+}
+
+TEST_F(StoreTest, RestartRecoveryRequeuesCampaignsAndInterruptsTuning) {
+  long long mc = 0, sim = 0, tune = 0, queued = 0, done = 0;
+  {
+    JobStore store(file());
+    mc = store.insert(JobKind::montecarlo, "", "{}", 10, 100).id;
+    sim = store.insert(JobKind::simulate, "", "{}", 1, 100).id;
+    tune = store.insert(JobKind::tune, "", "{}", 5, 100).id;
+    done = store.insert(JobKind::simulate, "", "{}", 1, 100).id;
+    queued = store.insert(JobKind::simulate, "", "{}", 1, 100).id;
+    for (int i = 0; i < 4; ++i) store.claim_next();
+    store.finish(done, JobStatus::succeeded, "{}", "", {}, 1);
+    store.append_samples(mc, {{0, "x"}}, 1);
+    store.append_history(tune, {{0, "0,1.5\n"}, {1, "1,1.2\n"}}, 2);
+  }  // as after kill -9: nothing else was written
+  JobStore store(file());
+  const auto ids = store.recover_after_restart();
+  EXPECT_EQ(ids, (std::vector<long long>{mc, sim, tune}));
+  EXPECT_EQ(store.get(mc)->status, JobStatus::queued);
+  EXPECT_EQ(store.get(sim)->status, JobStatus::queued);
+  EXPECT_EQ(store.get(tune)->status, JobStatus::interrupted);
+  EXPECT_EQ(store.get(tune)->error.code, "interrupted");
+  EXPECT_EQ(store.get(queued)->status, JobStatus::queued);
+  EXPECT_EQ(store.get(done)->status, JobStatus::succeeded);
+  EXPECT_EQ(store.sample_count(mc), 1);
+  std::string history;
+  store.read_history(tune, 0, 100, [&](long long, const std::string& r) { history += r; });
+  EXPECT_EQ(history, "0,1.5\n1,1.2\n");
+  // The oldest goes first again.
+  EXPECT_EQ(store.claim_next()->id, mc);
+}
+
+TEST_F(StoreTest, RetryAndRemove) {
+  JobStore store(file());
+  const auto a = store.insert(JobKind::montecarlo, "", "{}", 10, 100);
+  const auto b = store.insert(JobKind::montecarlo, "", "{}", 10, 100);
+  store.claim_next();
+  EXPECT_FALSE(store.retry(a.id, true, 100));  // running
+  EXPECT_FALSE(store.remove(a.id));
+  store.append_samples(a.id, {{0, "x"}, {1, "y"}}, 2);
+  store.finish(a.id, JobStatus::cancelled, "{}", "", {}, 2);
+  EXPECT_THROW(store.retry(a.id, true, 1), server::QueueFull);  // b is queued
+  EXPECT_TRUE(store.retry(a.id, true, 100));
+  auto again = store.get(a.id);
+  EXPECT_EQ(again->status, JobStatus::queued);
+  EXPECT_FALSE(again->has_result);
+  EXPECT_EQ(store.sample_count(a.id), 2);  // kept: the campaign resumes
+  EXPECT_FALSE(store.retry(a.id, true, 100));
+  EXPECT_TRUE(store.cancel_queued(a.id));
+  EXPECT_TRUE(store.retry(a.id, false, 100));
+  EXPECT_EQ(store.sample_count(a.id), 0);
+
+  EXPECT_FALSE(store.remove(b.id));  // queued
+  store.cancel_queued(a.id);
+  store.append_samples(a.id, {{0, "x"}}, 1);
+  store.put_artifact(a.id, "history_header", "h\n");
+  EXPECT_TRUE(store.remove(a.id));
+  EXPECT_FALSE(store.get(a.id));
+  EXPECT_EQ(store.sample_count(a.id), 0);  // cascaded
+  EXPECT_FALSE(store.artifact(a.id, "history_header"));
+  EXPECT_FALSE(store.remove(a.id));
+  // Ids are never reused.
+  EXPECT_GT(store.insert(JobKind::simulate, "", "{}", 1, 100).id, b.id);
+}
+
+TEST_F(StoreTest, DatabaseIsInWalModeAndSurvivesReopening) {
+  long long id = 0;
+  {
+    JobStore store(file());
+    id = store.insert(JobKind::simulate, "kept", "{}", 1, 100).id;
+  }
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(file().c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(db, "PRAGMA journal_mode", -1, &st, nullptr);
+  ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+  EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)), "wal");
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  JobStore again(file());
+  EXPECT_EQ(again.get(id)->name, "kept");
+}
+
+TEST_F(StoreTest, RefusesAFileThatIsNotADatabase) {
+  std::ofstream(file()) << "this is not sqlite, just some text that fills the header page of a database file......";
+  EXPECT_THROW(JobStore{file()}, std::runtime_error);
+}
+
+TEST(Iso8601, FormatsUtcWithMilliseconds) {
+  EXPECT_EQ(server::iso8601(0.0), "1970-01-01T00:00:00.000Z");
+  EXPECT_EQ(server::iso8601(1700000000.9996), "2023-11-14T22:13:21.000Z");
+  EXPECT_EQ(server::iso8601(std::nan("")), "");
+}
+
+TEST(StaticFiles, ServesOnlyInsideTheFolder) {
+  TempDir dir;
+  const fs::path web = dir.path() / "web";
+  fs::create_directories(web / "assets");
+  std::ofstream(web / "index.html") << "<html></html>";
+  std::ofstream(web / "assets" / "app.js") << "1";
+  std::ofstream(dir.path() / "secret.txt") << "secret";
+  fs::create_symlink(dir.path() / "secret.txt", web / "leak.txt");
+  fs::create_directory_symlink(dir.path(), web / "up");
+  fs::create_symlink(web / "assets" / "app.js", web / "alias.js");
+  const server::StaticFiles files(web.string());
+  server::StaticFile f;
+  using server::StaticLookup;
+  EXPECT_EQ(files.lookup("/", f), StaticLookup::found);
+  EXPECT_EQ(fs::path(f.path).filename(), "index.html");
+  EXPECT_EQ(f.content_type, "text/html; charset=utf-8");
+  EXPECT_EQ(files.lookup("/assets/app.js", f), StaticLookup::found);
+  EXPECT_EQ(f.content_type, "text/javascript; charset=utf-8");
+  EXPECT_EQ(files.lookup("/assets", f), StaticLookup::not_found);  // no index.html there
+  EXPECT_EQ(files.lookup("//assets//app.js", f), StaticLookup::found);
+  EXPECT_EQ(files.lookup("/alias.js", f), StaticLookup::found);  // a symlink that stays inside
+  EXPECT_EQ(files.lookup("/../secret.txt", f), StaticLookup::bad_path);
+  EXPECT_EQ(files.lookup("/assets/../../secret.txt", f), StaticLookup::bad_path);
+  EXPECT_EQ(files.lookup("/./index.html", f), StaticLookup::bad_path);
+  EXPECT_EQ(files.lookup("/assets\\..\\..\\secret.txt", f), StaticLookup::bad_path);
+  EXPECT_EQ(files.lookup(std::string("/index.html\0.js", 15), f), StaticLookup::bad_path);
+  EXPECT_EQ(files.lookup("relative", f), StaticLookup::bad_path);
+  EXPECT_EQ(files.lookup("/leak.txt", f), StaticLookup::not_found);
+  EXPECT_EQ(files.lookup("/up/secret.txt", f), StaticLookup::not_found);
+  EXPECT_EQ(files.lookup((dir.path() / "secret.txt").string(), f), StaticLookup::not_found);  // absolute: below the root
+  EXPECT_EQ(files.lookup("/missing.js", f), StaticLookup::not_found);
+  EXPECT_FALSE(server::StaticFiles("").enabled());
+  EXPECT_EQ(server::StaticFiles((dir.path() / "none").string()).lookup("/", f), StaticLookup::not_found);
+  EXPECT_EQ(server::content_type_for("a.CSS"), "text/css; charset=utf-8");
+  EXPECT_EQ(server::content_type_for("a.svg"), "image/svg+xml");
+  EXPECT_EQ(server::content_type_for("README"), "application/octet-stream");
+}
+
+TEST(Limits, CheckedAtValidationWithThePath) {
+  server::Limits limits;
+  const auto error_path = [&](server::JobKind kind, const json& spec) -> std::string {
+    try {
+      server::normalise_spec(kind, spec, limits);
+    } catch (const SpecError& e) {
+      return e.path();
+    }
+    return "<accepted>";
+  };
+  json campaign = short_campaign(4);
+  EXPECT_EQ(error_path(JobKind::montecarlo, campaign), "<accepted>");
+  campaign["samples"] = 1'000'001;
+  EXPECT_EQ(error_path(JobKind::montecarlo, campaign), "/samples");
+  campaign["samples"] = 1'000'000;
+  EXPECT_EQ(error_path(JobKind::montecarlo, campaign), "<accepted>");
+  json slow = short_campaign(4);
+  slow["scenario"]["simulation"] = {{"duration", 21.0}, {"dt", 1e-6}};  // 2.1e7 steps
+  EXPECT_EQ(error_path(JobKind::montecarlo, slow), "/scenario/simulation/duration");
+  json tiny_dt = {{"simulation", {{"duration", 1e-6}, {"dt", 5e-7}}}};
+  EXPECT_EQ(error_path(JobKind::simulate, tiny_dt), "/simulation/dt");
+  json long_run = {{"simulation", {{"duration", 2e4}, {"dt", 1e-3}}}};  // exactly 2e7 steps
+  EXPECT_EQ(error_path(JobKind::simulate, long_run), "<accepted>");
+  long_run["simulation"]["duration"] = 2e4 + 1e-3;
+  EXPECT_EQ(error_path(JobKind::simulate, long_run), "/simulation/duration");
+  // A dispersion that reaches a long duration.
+  json dispersed = short_campaign(4);
+  dispersed["dispersions"].push_back({{"path", "/simulation/duration"}, {"distribution", "choice"}, {"values", {2.0, 30000.0}}});
+  EXPECT_EQ(error_path(JobKind::montecarlo, dispersed), "/dispersions/4/values/1");
+  json three;
+  std::ifstream(std::string(FTCLAB_EXAMPLES_DIR) + "/scenarios/three-link-degrading.json") >> three;
+  EXPECT_EQ(error_path(JobKind::simulate, three), "<accepted>");
+  limits.max_links = 2;
+  EXPECT_EQ(error_path(JobKind::simulate, three), "/robot/links");
+  limits.max_samples = 3;
+  EXPECT_EQ(error_path(JobKind::montecarlo, short_campaign(4)), "/samples");
+  json with_file = short_campaign(2);
+  with_file["scenario_file"] = "/etc/passwd";
+  EXPECT_EQ(error_path(JobKind::montecarlo, with_file), "/scenario_file");
+}
+
+}  // namespace
+}  // namespace ftclab::testing

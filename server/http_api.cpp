@@ -243,14 +243,14 @@ struct Server::Impl {
     return *r;
   }
 
-  json parse_body(const httplib::Request& req) {
-    if (req.body.size() > options.limits.max_body_bytes)
+  json parse_body(const std::string& text) {
+    if (text.size() > options.limits.max_body_bytes)
       throw ApiError(413, "payload_too_large", "the body is larger than " + std::to_string(options.limits.max_body_bytes) + " bytes");
-    if (json_depth(req.body, options.limits.max_json_depth) > options.limits.max_json_depth)
+    if (json_depth(text, options.limits.max_json_depth) > options.limits.max_json_depth)
       throw ApiError(400, "invalid_json", "the body nests deeper than " + std::to_string(options.limits.max_json_depth) + " levels");
     json body;
     try {
-      body = json::parse(req.body);
+      body = json::parse(text);
     } catch (const json::parse_error& e) {
       throw ApiError(400, "invalid_json", std::string("the body is not JSON: ") + e.what());
     }
@@ -289,7 +289,7 @@ struct Server::Impl {
 
   // ---- routes -------------------------------------------------------------
 
-  void health(const httplib::Request&, httplib::Response& res) {
+  void health(const httplib::Request&, const std::string&, httplib::Response& res) {
     send_json(res, 200,
               {{"status", "ok"},
                {"version", FTCLAB_VERSION},
@@ -303,29 +303,29 @@ struct Server::Impl {
                 }()}});
   }
 
-  void openapi(const httplib::Request&, httplib::Response& res) {
+  void openapi(const httplib::Request&, const std::string&, httplib::Response& res) {
     res.status = 200;
     res.set_content(openapi_document(), kJson);
   }
 
-  void validate(const httplib::Request& req, httplib::Response& res) {
-    const json body = parse_body(req);
-    const JobKind kind = read_kind(body);
-    const NormalisedSpec spec = read_spec(kind, body);
+  void validate(const httplib::Request&, const std::string& body, httplib::Response& res) {
+    const json doc = parse_body(body);
+    const JobKind kind = read_kind(doc);
+    const NormalisedSpec spec = read_spec(kind, doc);
     send_json(res, 200, {{"kind", to_string(kind)}, {"spec", spec.doc}, {"work", {{"total", spec.work_total}, {"unit", spec.unit}}}});
   }
 
-  void submit(const httplib::Request& req, httplib::Response& res) {
-    const json body = parse_body(req);
-    const JobKind kind = read_kind(body);
+  void submit(const httplib::Request&, const std::string& body, httplib::Response& res) {
+    const json doc = parse_body(body);
+    const JobKind kind = read_kind(doc);
     std::string name;
-    if (const auto n = body.find("name"); n != body.end() && !n->is_null()) {
+    if (const auto n = doc.find("name"); n != doc.end() && !n->is_null()) {
       if (!n->is_string()) throw ApiError(400, "invalid_request", "name must be a string", "/name");
       name = n->get<std::string>();
       if (name.size() > options.limits.max_name_length)
         throw ApiError(400, "invalid_request", "name is longer than " + std::to_string(options.limits.max_name_length) + " bytes", "/name");
     }
-    const NormalisedSpec spec = read_spec(kind, body);
+    const NormalisedSpec spec = read_spec(kind, doc);
     JobRecord job;
     try {
       job = store.insert(kind, name, spec.doc.dump(), spec.work_total, options.limits.max_queued);
@@ -338,7 +338,7 @@ struct Server::Impl {
     send_json(res, 201, job_json(job, true));
   }
 
-  void list(const httplib::Request& req, httplib::Response& res) {
+  void list(const httplib::Request& req, const std::string&, httplib::Response& res) {
     JobFilter f;
     if (req.has_param("status") && !req.get_param_value("status").empty()) {
       f.status = parse_status(req.get_param_value("status"));
@@ -360,11 +360,11 @@ struct Server::Impl {
     send_json(res, 200, {{"jobs", jobs}, {"total", total}, {"limit", f.limit}, {"offset", f.offset}});
   }
 
-  void get(const httplib::Request& req, httplib::Response& res) {
+  void get(const httplib::Request& req, const std::string&, httplib::Response& res) {
     send_json(res, 200, job_json(job_or_404(path_id(req, 1)), true));
   }
 
-  void result(const httplib::Request& req, httplib::Response& res) {
+  void result(const httplib::Request& req, const std::string&, httplib::Response& res) {
     const JobRecord job = job_or_404(path_id(req, 1));
     if (!is_finished(job.status))
       throw ApiError(409, "not_finished", "job " + std::to_string(job.id) + " is " + to_string(job.status) + "; its result comes when it has finished");
@@ -376,7 +376,7 @@ struct Server::Impl {
     res.set_content(*doc, kJson);
   }
 
-  void samples_csv(const httplib::Request& req, httplib::Response& res) {
+  void samples_csv(const httplib::Request& req, const std::string&, httplib::Response& res) {
     const JobRecord job = job_or_404(path_id(req, 1));
     if (job.kind != JobKind::montecarlo)
       throw ApiError(404, "not_found", std::string("a ") + to_string(job.kind) + " job has no samples.csv");
@@ -395,7 +395,7 @@ struct Server::Impl {
     });
   }
 
-  void history_csv(const httplib::Request& req, httplib::Response& res) {
+  void history_csv(const httplib::Request& req, const std::string&, httplib::Response& res) {
     const JobRecord job = job_or_404(path_id(req, 1));
     if (job.kind != JobKind::tune && job.kind != JobKind::falsify)
       throw ApiError(404, "not_found", std::string("a ") + to_string(job.kind) + " job has no history.csv");
@@ -407,7 +407,7 @@ struct Server::Impl {
     res.set_content(out, "text/csv; charset=utf-8");
   }
 
-  void trace(const httplib::Request& req, httplib::Response& res) {
+  void trace(const httplib::Request& req, const std::string&, httplib::Response& res) {
     const JobRecord job = job_or_404(path_id(req, 1));
     const long long sample = path_id(req, 2);
     const std::string controller = req.has_param("controller") ? req.get_param_value("controller") : "";
@@ -429,7 +429,7 @@ struct Server::Impl {
     res.set_content(doc.dump(), kJson);
   }
 
-  void cancel(const httplib::Request& req, httplib::Response& res) {
+  void cancel(const httplib::Request& req, const std::string&, httplib::Response& res) {
     const JobRecord job = job_or_404(path_id(req, 1));
     if (is_finished(job.status))
       throw ApiError(409, "already_finished", "job " + std::to_string(job.id) + " has already finished (" + to_string(job.status) + ")");
@@ -442,7 +442,7 @@ struct Server::Impl {
     throw ApiError(409, "already_finished", "job " + std::to_string(now.id) + " has already finished (" + to_string(now.status) + ")");
   }
 
-  void retry(const httplib::Request& req, httplib::Response& res) {
+  void retry(const httplib::Request& req, const std::string&, httplib::Response& res) {
     const JobRecord job = job_or_404(path_id(req, 1));
     bool ok = false;
     try {
@@ -457,7 +457,7 @@ struct Server::Impl {
     send_json(res, 200, job_json(job_or_404(job.id), true));
   }
 
-  void remove(const httplib::Request& req, httplib::Response& res) {
+  void remove(const httplib::Request& req, const std::string&, httplib::Response& res) {
     const JobRecord job = job_or_404(path_id(req, 1));
     if (!is_finished(job.status))
       throw ApiError(409, "not_finished", "job " + std::to_string(job.id) + " is " + to_string(job.status) + "; cancel it first");
@@ -470,7 +470,7 @@ struct Server::Impl {
     send_json(res, 200, {{"deleted", job.id}});
   }
 
-  void prometheus(const httplib::Request&, httplib::Response& res) {
+  void prometheus(const httplib::Request&, const std::string&, httplib::Response& res) {
     ServiceMetrics::Gauges g;
     g.jobs = store.count_by_status();
     g.workers = pool.workers();
@@ -480,7 +480,7 @@ struct Server::Impl {
     res.set_content(metrics.render(g), "text/plain; version=0.0.4; charset=utf-8");
   }
 
-  void static_file(const httplib::Request& req, httplib::Response& res) {
+  void static_file(const httplib::Request& req, const std::string&, httplib::Response& res) {
     if (req.path == "/api" || req.path.rfind("/api/", 0) == 0)
       throw ApiError(404, "not_found", "no route " + req.method + " " + req.path);
     StaticFile f;
@@ -538,7 +538,7 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {
   Impl& im = *impl_;
   HttpServer& http = im.http;
 
-  using Member = void (Impl::*)(const httplib::Request&, httplib::Response&);
+  using Member = void (Impl::*)(const httplib::Request&, const std::string&, httplib::Response&);
   const std::map<std::pair<std::string, std::string>, Member> handlers = {
       {{"GET", "/api/v1/health"}, &Impl::health},
       {{"GET", "/api/v1/openapi.json"}, &Impl::openapi},
@@ -557,10 +557,9 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {
       {{"GET", "/"}, &Impl::static_file},
   };
   // Every handler answers errors as JSON; a 500 never shows internals.
-  const auto wrap = [&im](Member m) {
-    return [&im, m](const httplib::Request& req, httplib::Response& res) {
+  const auto call = [&im](Member m, const httplib::Request& req, const std::string& body, httplib::Response& res) {
       try {
-        (im.*m)(req, res);
+        (im.*m)(req, body, res);
       } catch (const ApiError& e) {
         send_error(res, e);
       } catch (const SpecError& e) {
@@ -569,13 +568,45 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {
         std::cerr << "ftclab serve: " << req.method << " " << req.path << ": " << e.what() << std::endl;
         send_error(res, ApiError(500, "internal", "internal error (details in the server log)"));
       }
+  };
+  const auto wrap = [call](Member m) {
+    return [call, m](const httplib::Request& req, httplib::Response& res) { call(m, req, req.body, res); };
+  };
+  // POST bodies are read by the handler: cpp-httplib would otherwise wait for
+  // a body that never comes when a client sends none and no Content-Length
+  // (`curl -X POST URL`), and answer 400 after the read timeout.
+  const std::size_t max_body = options_.limits.max_body_bytes;
+  const auto wrap_reader = [call, max_body](Member m) {
+    return [call, m, max_body](const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader) {
+      std::string body;
+      const bool has_body = req.has_header("Content-Length") || req.get_header_value("Transfer-Encoding").find("chunked") != std::string::npos;
+      if (has_body) {
+        bool too_large = false;
+        const bool ok = reader([&](const char* data, std::size_t n) {
+          if (body.size() + n > max_body) {
+            too_large = true;
+            return false;
+          }
+          body.append(data, n);
+          return true;
+        });
+        if (too_large || (!ok && res.status == 413)) {
+          send_error(res, ApiError(413, "payload_too_large", "the body is larger than " + std::to_string(max_body) + " bytes"));
+          return;
+        }
+        if (!ok) {
+          send_error(res, ApiError(400, "bad_request", "the body could not be read"));
+          return;
+        }
+      }
+      call(m, req, body, res);
     };
   };
   for (const RouteInfo& r : routes()) {
     const Member m = handlers.at({r.method, r.path});
     const std::string re = route_regex(r.path);
     if (r.method == "GET") http.Get(re, wrap(m));
-    else if (r.method == "POST") http.Post(re, wrap(m));
+    else if (r.method == "POST") http.Post(re, wrap_reader(m));
     else if (r.method == "DELETE") http.Delete(re, wrap(m));
   }
   http.Get("/.*", wrap(&Impl::static_file));  // the results page's files, after every API route

@@ -316,6 +316,32 @@ TEST_F(Api, OversizedAndDeeplyNestedBodiesAreRefused) {
   EXPECT_EQ(get("/api/v1/health")["status"], "ok");  // still alive
 }
 
+// `curl -X POST URL` sends neither a body nor a Content-Length: answered at
+// once, not after the read timeout.
+TEST_F(Api, PostWithoutABodyIsAnsweredAtOnce) {
+  start();
+  const long long id = submit(*c, "montecarlo", long_campaign());
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string resp = raw_request(srv->port(), "POST " + path(id, "/cancel") +
+                                                        " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_TRUE(status_of(resp) == 200 || status_of(resp) == 202) << resp;
+  EXPECT_LT(s, 3.0);
+  const std::string none = raw_request(srv->port(), "POST /api/v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(status_of(none), 400) << none;
+  EXPECT_NE(none.find("invalid_json"), std::string::npos);
+  // A chunked body over the limit.
+  std::string chunked = "POST /api/v1/validate HTTP/1.1\r\nHost: 127.0.0.1\r\nTransfer-Encoding: chunked\r\nConnection: close\r\n\r\n";
+  const std::string piece(64 * 1024, ' ');
+  char size[16];
+  std::snprintf(size, sizeof size, "%zx\r\n", piece.size());
+  for (int i = 0; i < 20; ++i) chunked += size + piece + "\r\n";
+  chunked += "0\r\n\r\n";
+  const std::string big = raw_request(srv->port(), chunked);
+  EXPECT_EQ(status_of(big), 413) << big.substr(0, 200);
+  wait_finished(*c, id);
+}
+
 TEST_F(Api, QueueFullIs429) {
   server::ServerOptions o = options_for(dir);
   o.limits.max_queued = 2;

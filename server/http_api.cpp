@@ -621,6 +621,13 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {
 
   const std::string token = options_.token;
   http.set_pre_routing_handler([token](const httplib::Request& req, httplib::Response& res) {
+    // Debian's cpp-httplib is built with Brotli and prefers it, at quality 11:
+    // seconds for a megabyte (the page's plotting library, a long trace).
+    // Offer it gzip only. (The request object is cpp-httplib's own, not const.)
+    auto& headers = const_cast<httplib::Request&>(req).headers;
+    const std::string accepted = req.get_header_value("Accept-Encoding");
+    headers.erase("Accept-Encoding");
+    if (accepted.find("gzip") != std::string::npos) headers.emplace("Accept-Encoding", "gzip");
     if (token.empty() || req.path.rfind("/api/", 0) != 0 || req.path == "/api/v1/health")
       return httplib::Server::HandlerResponse::Unhandled;
     const std::string auth = req.get_header_value("Authorization");

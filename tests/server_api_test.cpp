@@ -648,6 +648,15 @@ TEST_F(Api, StaticFilesServeThePageAndNothingElse) {
   EXPECT_EQ(c->Get("/data.json")->get_header_value("Content-Type"), "application/json");
   EXPECT_EQ(c->Get("/missing.js")->status, 404);
   EXPECT_EQ(c->Get("/leak.txt")->status, 404);  // a symlink out of the folder
+  // gzip when the client takes it, never Brotli (seconds per megabyte at cpp-httplib's quality).
+  r = c->Get("/assets/app.js", httplib::Headers{{"Accept-Encoding", "br"}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->get_header_value("Content-Encoding"), "");
+  EXPECT_EQ(r->body, "console.log(1);");
+  r = c->Get("/assets/app.js", httplib::Headers{{"Accept-Encoding", "br, gzip, deflate"}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->get_header_value("Content-Encoding"), "gzip");
+  EXPECT_EQ(r->body, "console.log(1);");
   r = c->Head("/assets/app.js");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200);

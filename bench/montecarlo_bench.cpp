@@ -9,6 +9,13 @@
 // Thread counts: FTCLAB_BENCH_THREADS="1,2,4" (default "1,2"); the 1-thread
 // case always runs first, since the efficiencies are relative to it.
 // Samples per iteration: FTCLAB_BENCH_SAMPLES (default 128).
+// On a shared machine the wall-time efficiency also measures the other
+// processes; cpu_efficiency = cpu_ms_per_run(1) / cpu_ms_per_run(T), from the
+// CPU time of all the process's threads, is what the runner itself costs in
+// parallel (load imbalance and OpenMP waiting count as CPU time, preemption
+// by other processes does not).
+#include <sys/resource.h>
+
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -25,6 +32,14 @@ namespace ftclab {
 namespace {
 
 double g_one_thread_rate[2] = {0.0, 0.0};  // runs/s with one thread per variant, set by the first benchmark
+double g_one_thread_cpu[2] = {0.0, 0.0};   // CPU ms per run with one thread per variant
+
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 
 CampaignSpec bench_spec(long long samples, bool dispersed = true) {
   nlohmann::json doc = {{"scenario", scenario_to_json(paper_scenario("fault2", ControllerType::aftc))},
@@ -53,15 +68,24 @@ void BM_PaperCampaign(benchmark::State& state) {
   RunOptions options;
   options.threads = threads;
   long long runs = 0;
-  double seconds = 0.0;
+  double seconds = 0.0, cpu = 0.0;
   for (auto _ : state) {
+    const double cpu0 = process_cpu_seconds();
     const CampaignResult r = run_campaign(spec, options);
+    cpu += process_cpu_seconds() - cpu0;
     runs += r.runs();
     seconds += r.wall_s;
     if (r.errors() > 0) state.SkipWithError("a run failed");
   }
   const double rate = seconds > 0 ? static_cast<double>(runs) / seconds : 0.0;
-  if (threads == 1) g_one_thread_rate[variant] = rate;
+  const double cpu_ms_per_run = runs > 0 ? 1e3 * cpu / static_cast<double>(runs) : 0.0;
+  if (threads == 1) {
+    g_one_thread_rate[variant] = rate;
+    g_one_thread_cpu[variant] = cpu_ms_per_run;
+  }
+  state.counters["cpu_ms_per_run"] = cpu_ms_per_run;
+  if (g_one_thread_cpu[variant] > 0 && cpu_ms_per_run > 0)
+    state.counters["cpu_efficiency"] = g_one_thread_cpu[variant] / cpu_ms_per_run;
   state.counters["runs_per_s"] = rate;
   state.counters["threads"] = threads;
   if (g_one_thread_rate[variant] > 0) state.counters["efficiency"] = rate / (threads * g_one_thread_rate[variant]);

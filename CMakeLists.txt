@@ -35,6 +35,11 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # header-only parts: Random (sobol), Math
+# NLopt for optimizer/. Debian's libnlopt-cxx-dev (the build with the C++
+# algorithms StoGO and AGS, target NLopt::nlopt_cxx) puts its config under
+# cmake/nlopt_cxx, beside libnlopt-dev's C-only one (NLopt::nlopt) under
+# cmake/nlopt; prefer it. NLOPT_LIBRARIES names whichever target was found.
+find_package(NLopt 2.7 REQUIRED CONFIG HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
 # The job service: SQLite (CMake's FindSQLite3: SQLite::SQLite3), Debian's
 # cpp-httplib (a compiled library with a pkg-config file that carries the
 # CPPHTTPLIB_*_SUPPORT definitions its header's class layouts depend on).
@@ -44,6 +49,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 add_subdirectory(core)
+add_subdirectory(optimizer)
 add_subdirectory(server)  # after optimizer/ once it exists: the server links it
 add_subdirectory(cli)
 

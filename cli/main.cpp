@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
       {"simulate", add_simulate_command(app)},
       {"reproduce", add_reproduce_command(app)},
       {"mc", add_mc_command(app)},
+      {"tune", add_tune_command(app)},
+      {"falsify", add_falsify_command(app)},
       {"serve", add_serve_command(app)},
   };
 

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "cli/commands.hpp"
+#include "cli/stop_signals.hpp"
 #include "core/montecarlo/campaign_spec.hpp"
 #include "core/montecarlo/results.hpp"
 #include "core/montecarlo/runner.hpp"
@@ -32,45 +33,6 @@ struct McArgs {
   std::string trace;
   std::string format = "json";
 };
-
-// Set by SIGINT/SIGTERM; the runner checks it before each sample. The handler
-// resets itself (SA_RESETHAND), so a second Ctrl-C ends the process at once.
-std::atomic<bool> g_stop_requested{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
-
-extern "C" void on_stop_signal(int) { g_stop_requested.store(true); }
-
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_requested.store(false);
-    struct sigaction sa {};
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESETHAND;
-    sigaction(SIGINT, &sa, &old_int_);
-    sigaction(SIGTERM, &sa, &old_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
- private:
-  struct sigaction old_int_ {}, old_term_ {};
-};
-
-std::string duration_text(double s) {
-  if (!(s >= 0) || s > 1e7) return "?";
-  const long long t = static_cast<long long>(s + 0.5);
-  char buf[32];
-  if (t >= 3600) std::snprintf(buf, sizeof buf, "%lldh%02lldm", t / 3600, t / 60 % 60);
-  else if (t >= 60) std::snprintf(buf, sizeof buf, "%lldm%02llds", t / 60, t % 60);
-  else std::snprintf(buf, sizeof buf, "%llds", t);
-  return buf;
-}
 
 // Progress on stderr: a redrawn bar on a terminal, otherwise a line every few
 // seconds (and a last one at the end), so that logs stay readable.
@@ -156,7 +118,7 @@ int replay(const McArgs& args, CampaignSpec spec) {
 int campaign(const McArgs& args, const CampaignSpec& spec) {
   ProgressPrinter printer(5.0);
   RunOptions options;
-  options.cancel = &g_stop_requested;
+  options.cancel = &stop_requested();
   if (!args.quiet) options.progress = [&printer](const CampaignProgress& p) { printer(p); };
   CampaignResult result;
   {

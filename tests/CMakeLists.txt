@@ -55,3 +55,15 @@ set_tests_properties(server_crash_test PROPERTIES TIMEOUT 600)
 add_test(NAME server_api_doc_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/api_doc_test.sh $<TARGET_FILE:ftclab>
                                           ${PROJECT_SOURCE_DIR}/docs/api.md ${PROJECT_SOURCE_DIR})
 set_tests_properties(server_api_doc_test PROPERTIES TIMEOUT 600)
+
+# The optimizer: NLopt engine, specs, tune and falsify (each links ftclab::optimizer).
+foreach(test optimizer_aggregate_test optimizer_falsify_test optimizer_nlopt_names_test optimizer_search_test optimizer_tune_spec_test optimizer_tune_test)
+  add_executable(${test} ${test}.cpp)
+  target_link_libraries(${test} PRIVATE ftclab::optimizer GTest::gtest_main)
+  add_test(NAME ${test} COMMAND ${test})
+endforeach()
+target_compile_definitions(optimizer_tune_spec_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+
+# ftclab tune and ftclab falsify end to end: outputs, errors with paths, determinism, SIGINT, replay.
+add_test(NAME optimizer_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/optimizer_test.sh $<TARGET_FILE:ftclab>
+                                         ${PROJECT_SOURCE_DIR}/examples)

@@ -1,0 +1,151 @@
+// ftclab tune SPEC.json [--out DIR] [--write-scenario FILE] [--threads N]
+//                       [--max-evaluations N] [--train-samples N] [--validation-samples N] [--quiet]
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+
+#include "cli/commands.hpp"
+#include "cli/stop_signals.hpp"
+#include "core/util/atomic_file.hpp"
+#include "optimizer/spec_reader.hpp"
+#include "optimizer/tune.hpp"
+
+namespace ftclab::cli {
+namespace {
+
+struct TuneArgs {
+  std::string spec_file;
+  std::string out = "ftclab-tune";
+  std::string write_scenario;
+  std::optional<int> threads;
+  std::optional<long long> max_evaluations, train_samples, validation_samples;
+  bool quiet = false;
+};
+
+// Progress on stderr: a redrawn line on a terminal, otherwise a line every few seconds.
+class TuneProgressPrinter {
+ public:
+  TuneProgressPrinter() : tty_(isatty(STDERR_FILENO) == 1) {}
+  // Ends the redrawn line (terminal only).
+  void finish() {
+    if (tty_ && drawn_) std::fprintf(stderr, "\n");
+    drawn_ = false;
+  }
+
+  void operator()(const TuneProgress& p) {
+    const double gap = tty_ ? 0.1 : 5.0;
+    const bool phase_changed = p.phase != last_phase_ || p.validating != last_validating_;
+    if (!phase_changed && p.elapsed_s - last_ < gap) return;
+    last_ = p.elapsed_s;
+    last_phase_ = p.phase;
+    last_validating_ = p.validating;
+    char line[256];
+    if (p.phase == TuneProgress::Phase::search) {
+      const SearchProgress& s = p.search;
+      const std::string total = s.max_evaluations > 0 ? "/" + std::to_string(s.max_evaluations) : "";
+      std::snprintf(line, sizeof line, "tune: %lld%s evaluations  best %.6g%s  elapsed %s  ETA %s", s.evaluations,
+                    total.c_str(), s.best_objective, s.best_feasible ? "" : " (infeasible)",
+                    duration_text(s.elapsed_s).c_str(), duration_text(s.eta_s).c_str());
+    } else {
+      std::snprintf(line, sizeof line, "tune: validating the %s gains  %lld/%lld samples  elapsed %s", p.validating.c_str(),
+                    p.samples_done, p.samples_total, duration_text(p.elapsed_s).c_str());
+    }
+    if (tty_) std::fprintf(stderr, "\r%s\033[K", line);
+    else std::fprintf(stderr, "%s\n", line);
+    drawn_ = true;
+    std::fflush(stderr);
+  }
+
+ private:
+  bool tty_;
+  bool drawn_ = false;
+  double last_ = -1e9;
+  TuneProgress::Phase last_phase_ = TuneProgress::Phase::search;
+  std::string last_validating_;
+};
+
+std::string percent(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f%%", 100 * x);
+  return buf;
+}
+
+void print_table(const TuneResult& r) {
+  const TuneSpec& spec = r.spec;
+  std::printf("%s %s of %s (lower is better), success rate, constraints\n", to_string(spec.objective.aggregate),
+              spec.objective.metric.c_str(), to_string(spec.controller));
+  const auto row = [&](const char* name, const char* set, bool has, const BatchFigures& f) {
+    if (!has) {
+      std::printf("  %-8s %-10s %14s\n", name, set, "-");
+      return;
+    }
+    std::string constraints;
+    for (std::size_t k = 0; k < f.constraints.size(); ++k)
+      constraints += std::string(k ? ", " : "") + spec.constraints[k].value.metric + " " + spec::fmt(f.constraints[k]) +
+                     (f.satisfied[k] ? " ok" : " VIOLATED");
+    std::printf("  %-8s %-10s %14.6g %8s  %s\n", name, set, f.objective, percent(f.success_rate).c_str(), constraints.c_str());
+  };
+  row("initial", "train", r.initial.has_train, r.initial.train);
+  row("best", "train", r.best.has_train, r.best.train);
+  row("initial", "validation", r.initial.has_validation, r.initial.validation);
+  row("best", "validation", r.best.has_validation, r.best.validation);
+  std::printf("gains:");
+  for (std::size_t k = 0; k < spec.parameters.size(); ++k)
+    std::printf(" %s %s -> %s", spec.parameters[k].name.c_str(), spec::fmt(r.initial.gains[k]).c_str(),
+                spec::fmt(r.best.gains[k]).c_str());
+  std::printf("\n");
+}
+
+int run(const TuneArgs& args) {
+  nlohmann::json doc = load_tune_document(args.spec_file);
+  if (args.max_evaluations) doc["max_evaluations"] = *args.max_evaluations;
+  if (args.train_samples) doc["train_samples"] = *args.train_samples;
+  if (args.validation_samples) doc["validation_samples"] = *args.validation_samples;
+  const TuneSpec spec = tune_from_json(doc);
+
+  TuneOptions options;
+  if (args.threads) options.threads = *args.threads;
+  options.cancel = &stop_requested();
+  TuneProgressPrinter printer;
+  if (!args.quiet) options.progress = [&printer](const TuneProgress& p) { printer(p); };
+  TuneResult result;
+  {
+    const StopSignals signals;
+    result = tune(spec, options);
+  }
+  printer.finish();
+  write_tune_outputs(args.out, result);
+  if (!args.write_scenario.empty()) write_file_atomic(args.write_scenario, tuned_scenario_json(result).dump(2) + "\n");
+  print_table(result);
+  std::printf("%s\n", result.brief().c_str());
+  if (result.validated && !result.improved_on_validation())
+    std::printf("no improvement is claimed: on the validation samples the tuned gains %s\n",
+                result.best.validation.objective < result.initial.validation.objective
+                    ? "have a lower objective but violate a constraint"
+                    : "are not better than the initial ones");
+  std::printf("wrote %s/result.json and %s/history.csv%s%s%s\n", args.out.c_str(), args.out.c_str(),
+              args.write_scenario.empty() ? "" : " and ", args.write_scenario.c_str(),
+              result.cancelled ? " (cancelled: best so far)" : "");
+  return result.cancelled ? kExitInterrupted : kExitOk;
+}
+
+}  // namespace
+
+Action add_tune_command(CLI::App& app) {
+  auto args = std::make_shared<TuneArgs>();
+  CLI::App* sub = app.add_subcommand("tune", "Tune a controller's gains on Monte-Carlo samples (NLopt), check them on validation samples");
+  sub->add_option("spec", args->spec_file, "Tune spec JSON file")->required();
+  sub->add_option("--out", args->out, "Output folder for result.json and history.csv")->capture_default_str();
+  sub->add_option("--write-scenario", args->write_scenario, "Write the campaign scenario with the tuned gains to this file");
+  sub->add_option("--threads", args->threads, "Override the number of threads (0: all cores)");
+  sub->add_option("--max-evaluations", args->max_evaluations, "Override the evaluation budget");
+  sub->add_option("--train-samples", args->train_samples, "Override the number of training samples");
+  sub->add_option("--validation-samples", args->validation_samples, "Override the number of validation samples");
+  sub->add_flag("--quiet", args->quiet, "No progress on stderr");
+  return [args] { return run(*args); };
+}
+
+}  // namespace ftclab::cli

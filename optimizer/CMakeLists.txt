@@ -1,0 +1,16 @@
+# Gain tuning and worst-case search over Monte-Carlo objectives (NLopt).
+add_library(ftclab_optimizer
+  aggregate.cpp
+  falsify.cpp
+  falsify_spec.cpp
+  gains.cpp
+  nlopt_names.cpp
+  objective.cpp
+  search.cpp
+  search_spec.cpp
+  spec_reader.cpp
+  tune.cpp
+  tune_spec.cpp
+)
+add_library(ftclab::optimizer ALIAS ftclab_optimizer)
+target_link_libraries(ftclab_optimizer PUBLIC ftclab::core ftclab::montecarlo ${NLOPT_LIBRARIES})

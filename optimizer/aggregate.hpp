@@ -1,0 +1,57 @@
+// One number from a batch of runs: a metric per sample, with a penalty for the
+// samples that diverged, then an aggregate over the samples (mean, quantile,
+// CVaR or max). The objective and every constraint of a tune spec are one of
+// these.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/montecarlo/runner.hpp"
+#include "core/scenario/scenario.hpp"
+
+namespace ftclab {
+
+enum class AggregateKind { mean, quantile, cvar, max };
+const char* to_string(AggregateKind a);
+
+struct MetricAggregate {
+  std::string metric = "max_error_after_settle";  // a name from metric_names()
+  std::size_t metric_index = 0;                    // its index in metric_names()
+  AggregateKind aggregate = AggregateKind::mean;
+  // quantile: the level p in [0, 1]; cvar: the mean of the worst 1 - alpha
+  // (alpha in [0, 1)); unused for mean and max.
+  double alpha = 0.9;
+  // What a diverged run (or a run with an error, or an undefined value)
+  // counts as, in the metric's unit.
+  double divergence_penalty = 10.0;
+};
+
+// The sample's value of the metric with the penalty applied.
+double penalised_value(const MetricAggregate& m, const RunRecord& run);
+
+// The aggregate of `values` (any order, at least one):
+//   mean; quantile: type 7 (statistics.hpp quantile_sorted) at alpha;
+//   cvar: the mean of the largest ceil((1 - alpha) n) values (at least one);
+//   max. Throws std::invalid_argument for an empty input.
+double aggregate(AggregateKind kind, double alpha, std::vector<double> values);
+
+// penalised_value over the runs of controller `c` of every sample, aggregated.
+double aggregate_runs(const MetricAggregate& m, const std::vector<SampleOutcome>& samples, std::size_t c = 0);
+
+// Parses {"metric", "aggregate", "alpha", "divergence_penalty"} from an object
+// whose other keys the caller has checked (Object in spec_reader.hpp). The
+// metric must be defined for `controller` (the AFTC estimates are not defined
+// for NTSMC and CTC; diverged_at is undefined unless diverged). `penalty` is
+// the default divergence penalty. Throws SpecError with `path` + "/key".
+MetricAggregate read_metric_aggregate(const nlohmann::json& j, const std::string& path, ControllerType controller,
+                                      double default_penalty);
+nlohmann::json metric_aggregate_json(const MetricAggregate& m);
+
+// The metric index of `name` in metric_names(), checked as above.
+std::size_t checked_metric_index(const std::string& name, const std::string& path, ControllerType controller);
+
+}  // namespace ftclab

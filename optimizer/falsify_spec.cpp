@@ -1,0 +1,181 @@
+#include "optimizer/falsify_spec.hpp"
+
+#include <cmath>
+#include <set>
+
+#include "core/scenario/scenario_json.hpp"
+#include "core/util/error.hpp"
+#include "optimizer/aggregate.hpp"
+#include "optimizer/nlopt_names.hpp"
+#include "optimizer/search_spec.hpp"
+#include "optimizer/spec_reader.hpp"
+
+namespace ftclab {
+namespace {
+
+using nlohmann::json;
+
+double middle(const BoxDimension& d) { return d.log ? std::sqrt(d.low * d.high) : 0.5 * (d.low + d.high); }
+
+BoxDimension read_dimension(const json& j, const std::string& path, const json& scenario) {
+  const spec::Object o(j, path, {"path", "low", "high", "scale"});
+  BoxDimension d;
+  d.path = spec::string(o.required("path"), o.path("path"));
+  if (d.path.empty()) throw SpecError(o.path("path"), "must point to a field of the scenario, got \"\"");
+  if (d.path == "/controller/type" || d.path.rfind("/controller/type/", 0) == 0)
+    throw SpecError(o.path("path"), "the controller is chosen by /controller, not by the box");
+  {
+    json probe = scenario;
+    try {
+      set_by_pointer(probe, d.path, nullptr);  // existence only
+    } catch (const SpecError& e) {
+      throw SpecError(o.path("path"), e.message() + " (" + d.path + "; the scenario's fields are listed in docs/scenario.md)");
+    }
+    const json& current = scenario.at(json::json_pointer(d.path));
+    if (!current.is_number())
+      throw SpecError(o.path("path"), d.path + " holds " + current.type_name() + ", not a number; the box spans numbers only");
+  }
+  d.low = spec::finite_number(o.required("low"), o.path("low"));
+  d.high = spec::finite_number(o.required("high"), o.path("high"));
+  if (!(d.high >= d.low)) throw SpecError(o.path("high"), "must be >= low = " + spec::fmt(d.low) + ", got " + spec::fmt(d.high));
+  if (const json* s = o.find("scale")) {
+    const std::string& scale = spec::string(*s, o.path("scale"));
+    if (scale == "log") d.log = true;
+    else if (scale != "linear") throw SpecError(o.path("scale"), "must be \"linear\" or \"log\", got \"" + scale + "\"");
+  }
+  if (d.log && !(d.low > 0)) throw SpecError(o.path("low"), "must be > 0 for scale \"log\", got " + spec::fmt(d.low));
+  // Low, high and the middle must each give a valid scenario (other fields nominal).
+  for (const auto& [where, value] : {std::pair<const char*, double>{"low", d.low}, {"high", d.high}, {"", middle(d)}}) {
+    json probe = scenario;
+    set_by_pointer(probe, d.path, value);
+    try {
+      scenario_from_json(probe);
+    } catch (const SpecError& e) {
+      const std::string field = e.path().empty() ? std::string("/") : e.path();
+      if (*where == '\0')
+        throw SpecError(path, "the middle of the box, " + spec::fmt(value) + ", would make " + field + ": " + e.message());
+      throw SpecError(o.path(where), "the box reaches " + spec::fmt(value) + ", where " + field + ": " + e.message());
+    }
+  }
+  return d;
+}
+
+}  // namespace
+
+FalsifySpec falsify_from_json(const json& doc) {
+  const spec::Object o(doc, "", {"scenario", "scenario_file", "controller", "box", "metric", "divergence_penalty",
+                                 "random_seed", "threads", FTCLAB_SEARCH_KEYS});
+  if (o.find("scenario_file"))
+    throw SpecError("/scenario_file", "only a falsify file read by the CLI may name a scenario file; give the \"scenario\" itself");
+  FalsifySpec spec;
+  const json raw = o.find("scenario") ? *o.find("scenario") : json::object();
+  Scenario scenario;
+  try {
+    scenario = scenario_from_json(raw);
+  } catch (const SpecError& e) {
+    throw SpecError("/scenario" + e.path(), e.message());
+  }
+  spec.controller = scenario.controller.type;
+  if (const json* c = o.find("controller")) {
+    const std::string& name = spec::string(*c, "/controller");
+    bool found = false;
+    for (ControllerType t : {ControllerType::aftc, ControllerType::ntsmc, ControllerType::ctc})
+      if (name == to_string(t)) {
+        spec.controller = t;
+        found = true;
+      }
+    if (!found) throw SpecError("/controller", "must be one of \"aftc\", \"ntsmc\", \"ctc\", got \"" + name + "\"");
+    if (spec.controller != scenario.controller.type && raw.is_object() && raw.contains("controller") &&
+        raw["controller"].is_object() && raw["controller"].contains("gains"))
+      throw SpecError("/scenario/controller/gains", std::string("gains for ") + to_string(scenario.controller.type) +
+                                                        ", but /controller is " + name);
+  }
+  scenario.controller.type = spec.controller;
+  spec.scenario = scenario_to_json(scenario);
+
+  const json& box = o.required("box");
+  if (!box.is_array()) throw SpecError("/box", std::string("expected an array, got ") + box.type_name());
+  if (box.empty()) throw SpecError("/box", "expected at least one dimension");
+  std::set<std::string> seen;
+  for (std::size_t k = 0; k < box.size(); ++k) {
+    const std::string path = "/box/" + std::to_string(k);
+    BoxDimension d = read_dimension(box[k], path, spec.scenario);
+    if (!seen.insert(d.path).second) throw SpecError(path + "/path", "\"" + d.path + "\" is in the box twice");
+    spec.box.push_back(std::move(d));
+  }
+
+  if (const json* m = o.find("metric")) spec.metric = spec::string(*m, "/metric");
+  spec.metric_index = checked_metric_index(spec.metric, "/metric", spec.controller);
+  if (const json* p = o.find("divergence_penalty")) spec.divergence_penalty = spec::finite_number(*p, "/divergence_penalty");
+  if (const json* s = o.find("random_seed")) spec.random_seed = spec::seed(*s, "/random_seed");
+  if (const json* t = o.find("threads")) spec.threads = static_cast<int>(spec::integer(*t, "/threads", 0, 1024));
+
+  SearchSettings defaults;
+  defaults.algorithm = NLOPT_GN_DIRECT_L;
+  defaults.max_evaluations = 200;
+  defaults.xtol_abs = 1e-6;
+  defaults.ftol_rel = 0.0;
+  spec.search = read_search_settings(o, defaults);
+  if (!nlopt_is_global(spec.search.algorithm))
+    throw SpecError("/algorithm", nlopt_name(spec.search.algorithm) +
+                                      " is a local algorithm; a worst-case search needs a global one (GN_DIRECT_L, "
+                                      "GN_CRS2_LM, GN_ISRES, or G_MLSL_LDS with a local_algorithm)");
+  int free = 0;
+  for (const BoxDimension& d : spec.box) free += d.low == d.high ? 0 : 1;
+  check_search_setup(spec.search, free);
+  return spec;
+}
+
+json falsify_to_json(const FalsifySpec& spec) {
+  json box = json::array();
+  for (const BoxDimension& d : spec.box)
+    box.push_back({{"path", d.path}, {"low", d.low}, {"high", d.high}, {"scale", d.log ? "log" : "linear"}});
+  json out = {{"scenario", spec.scenario},
+              {"controller", to_string(spec.controller)},
+              {"box", box},
+              {"metric", spec.metric},
+              {"divergence_penalty", spec.divergence_penalty},
+              {"random_seed", spec.random_seed},
+              {"threads", spec.threads}};
+  write_search_settings(spec.search, out);
+  return out;
+}
+
+json load_falsify_document(const std::string& file) { return spec::load_document(file, ""); }
+
+std::vector<Variable> falsify_variables(const FalsifySpec& spec) {
+  std::vector<Variable> vars;
+  for (const BoxDimension& d : spec.box) {
+    const double nominal = spec.scenario.at(json::json_pointer(d.path)).get<double>();
+    const double start = nominal >= d.low && nominal <= d.high ? nominal : middle(d);
+    vars.push_back({d.path, d.low, d.high, d.log, start});
+  }
+  return vars;
+}
+
+Scenario falsify_scenario(const FalsifySpec& spec, const std::vector<double>& values) {
+  json doc = spec.scenario;
+  for (std::size_t k = 0; k < spec.box.size(); ++k) set_by_pointer(doc, spec.box[k].path, values.at(k));
+  return scenario_from_json(doc);
+}
+
+CampaignSpec random_baseline_campaign(const FalsifySpec& spec, long long samples) {
+  json dispersions = json::array();
+  for (const BoxDimension& d : spec.box) {
+    if (d.low == d.high) dispersions.push_back({{"path", d.path}, {"distribution", "constant"}, {"value", d.low}});
+    else
+      dispersions.push_back(
+          {{"path", d.path}, {"distribution", d.log ? "loguniform" : "uniform"}, {"low", d.low}, {"high", d.high}});
+  }
+  const json doc = {{"scenario", spec.scenario},
+                    {"controllers", {to_string(spec.controller)}},
+                    {"samples", samples},
+                    {"seed", spec.random_seed},
+                    {"sampler", "random"},
+                    {"dispersions", dispersions},
+                    {"threads", spec.threads},
+                    {"noise_seed", "scenario"}};
+  return campaign_from_json(doc);
+}
+
+}  // namespace ftclab

@@ -1,0 +1,26 @@
+// The search keys that the tune and falsify specs share, read from and
+// written to the top level of their documents: "algorithm", "local_algorithm",
+// "max_evaluations", "max_seconds", "xtol_abs", "ftol_rel", "gradient_step",
+// "algorithm_seed".
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "optimizer/search.hpp"
+#include "optimizer/spec_reader.hpp"
+
+namespace ftclab {
+
+// The keys above, for Object's key list.
+#define FTCLAB_SEARCH_KEYS \
+  "algorithm", "local_algorithm", "max_evaluations", "max_seconds", "xtol_abs", "ftol_rel", "gradient_step", "algorithm_seed"
+
+// Reads the search keys of `doc` over `defaults` (algorithm names checked
+// against NLopt; numbers range-checked). check_search_setup is the caller's,
+// once it knows the number of free variables and constraints.
+SearchSettings read_search_settings(const spec::Object& doc, const SearchSettings& defaults);
+
+// Writes the keys into `out`.
+void write_search_settings(const SearchSettings& s, nlohmann::json& out);
+
+}  // namespace ftclab

@@ -1,0 +1,306 @@
+#include "optimizer/tune.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <nlopt.hpp>
+
+#include "core/scenario/scenario_json.hpp"
+#include "core/util/atomic_file.hpp"
+#include "optimizer/nlopt_names.hpp"
+#include "optimizer/spec_reader.hpp"
+
+namespace ftclab {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json gains_json(const TuneSpec& spec, const std::vector<double>& gains) {
+  json g = json::object();
+  for (std::size_t k = 0; k < spec.parameters.size(); ++k) g[spec.parameters[k].name] = gains.at(k);
+  return g;
+}
+
+json point_json(const TuneResult& r, const TunePoint& p) {
+  return {{"evaluation", p.evaluation >= 0 ? json(p.evaluation) : json(nullptr)},
+          {"gains", gains_json(r.spec, p.gains)},
+          {"train", p.has_train ? batch_figures_json(r.spec, p.train) : json(nullptr)},
+          {"validation", p.has_validation ? batch_figures_json(r.spec, p.validation) : json(nullptr)}};
+}
+
+double relative_improvement(double initial, double best) {
+  if (initial == best) return 0.0;
+  if (initial == 0.0) return kNaN;
+  return (initial - best) / std::abs(initial);
+}
+
+PairedDifference paired(const std::vector<double>& initial, const std::vector<double>& best) {
+  PairedDifference p;
+  p.samples = static_cast<long long>(initial.size());
+  std::vector<double> d(initial.size());
+  long long better = 0, worse = 0;
+  for (std::size_t i = 0; i < initial.size(); ++i) {
+    d[i] = best[i] - initial[i];
+    better += d[i] < 0 ? 1 : 0;
+    worse += d[i] > 0 ? 1 : 0;
+  }
+  p.difference = mean_with_interval(d);
+  if (p.samples > 0) {
+    const auto n = static_cast<double>(p.samples);
+    p.best_better = static_cast<double>(better) / n;
+    p.initial_better = static_cast<double>(worse) / n;
+    p.tie = static_cast<double>(p.samples - better - worse) / n;
+  }
+  return p;
+}
+
+std::string csv_number(double v) { return std::isfinite(v) ? spec::fmt(v) : std::string(); }
+
+// The constraint's aggregate from the record's slack.
+double constraint_value(const TuneSpec& spec, const SearchRecord& rec, std::size_t k) {
+  const TuneConstraint& c = spec.constraints[k];
+  return c.upper ? rec.value.constraints[k] + c.bound : c.bound - rec.value.constraints[k];
+}
+
+}  // namespace
+
+double TuneResult::validation_improvement() const {
+  if (!validated) return kNaN;
+  return relative_improvement(initial.validation.objective, best.validation.objective);
+}
+
+double TuneResult::train_improvement() const {
+  if (!initial.has_train || !best.has_train) return kNaN;
+  return relative_improvement(initial.train.objective, best.train.objective);
+}
+
+bool TuneResult::improved_on_validation() const {
+  return validated && best.validation.objective < initial.validation.objective && best.validation.feasible();
+}
+
+std::string TuneResult::brief() const {
+  char buf[512];
+  const int n = std::snprintf(buf, sizeof buf, "%s: %lld evaluations, %lld simulations in %.1f s", to_string(search.stop),
+                              search.evaluations(), simulations, wall_s);
+  std::string out(buf, static_cast<std::size_t>(n));
+  const char* agg = to_string(spec.objective.aggregate);
+  if (validated) {
+    const double rel = validation_improvement();
+    std::string verdict;
+    if (improved_on_validation()) verdict = spec::fmt(std::round(rel * 1000) / 10) + "% better";
+    else if (best.validation.objective < initial.validation.objective) verdict = "lower, but a constraint is violated on validation";
+    else verdict = "no improvement";
+    std::snprintf(buf, sizeof buf, "; validation %s %s %.6g -> %.6g (%s), success %.1f%% -> %.1f%%", agg,
+                  spec.objective.metric.c_str(), initial.validation.objective, best.validation.objective, verdict.c_str(),
+                  100 * initial.validation.success_rate, 100 * best.validation.success_rate);
+    out += buf;
+  } else if (initial.has_train && best.has_train) {
+    std::snprintf(buf, sizeof buf, "; train %s %s %.6g -> %.6g; not validated (%s)", agg, spec.objective.metric.c_str(),
+                  initial.train.objective, best.train.objective, validation_note.c_str());
+    out += buf;
+  }
+  return out;
+}
+
+TuneResult tune(const TuneSpec& spec, const TuneOptions& options) {
+  const auto start = Clock::now();
+  const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  TuneResult result;
+  result.spec = spec;
+
+  RunOptions run;
+  run.threads = options.threads;
+  run.cancel = options.cancel;
+  run.simulator = options.simulator;
+
+  // The figures of every recorded evaluation, in history order.
+  std::vector<BatchFigures> figures;
+  const PointFunction objective = [&](const std::vector<double>& gains) {
+    BatchFigures f;
+    if (!evaluate_gains(spec, spec.campaign, gains, run, f)) throw nlopt::forced_stop();
+    result.simulations += f.samples;
+    PointValue v;
+    v.objective = f.objective;
+    for (std::size_t k = 0; k < spec.constraints.size(); ++k) v.constraints.push_back(spec.constraints[k].slack(f.constraints[k]));
+    v.details = {{"success_rate", f.success_rate}, {"diverged", f.diverged}, {"errors", f.errors}};
+    f.objective_values.clear();  // kept for the validation runs only
+    f.objective_values.shrink_to_fit();
+    figures.push_back(std::move(f));
+    return v;
+  };
+  SearchControl control;
+  control.cancel = options.cancel;
+  if (options.progress)
+    control.progress = [&](const SearchProgress& p) {
+      TuneProgress t;
+      t.search = p;
+      t.elapsed_s = elapsed();
+      options.progress(t);
+    };
+  result.search = minimize_box(tune_variables(spec), spec.search, objective, control);
+  if (figures.size() != result.search.history.size())
+    throw std::logic_error("tune: the figures and the history are out of step");
+  result.cancelled = result.search.stop == SearchStop::cancelled;
+
+  for (const TuneParameter& p : spec.parameters) result.initial.gains.push_back(p.initial);
+  result.best.gains = result.initial.gains;
+  if (!result.search.history.empty()) {
+    result.initial.evaluation = 0;
+    result.initial.has_train = true;
+    result.initial.train = figures[0];
+    const auto b = static_cast<std::size_t>(result.search.best);
+    result.best.evaluation = result.search.best;
+    result.best.gains = result.search.history[b].values;
+    result.best.has_train = true;
+    result.best.train = figures[b];
+  }
+
+  // Validation: both points on the same fresh samples (paired).
+  if (spec.validation_samples <= 0) {
+    result.validation_note = "validation_samples is 0";
+  } else if (result.cancelled) {
+    result.validation_note = "cancelled during the search";
+  } else if (result.search.history.empty()) {
+    result.validation_note = "nothing was evaluated";
+  } else {
+    const CampaignSpec vc = validation_campaign(spec);
+    result.validation_duplicates = duplicate_samples(spec.campaign, vc);
+    RunOptions vrun = run;
+    bool complete = true;
+    for (TunePoint* p : {&result.initial, &result.best}) {
+      const char* which = p == &result.initial ? "initial" : "best";
+      if (p == &result.best && result.best.evaluation == result.initial.evaluation) {
+        result.best.validation = result.initial.validation;  // the same gains: the same figures
+        result.best.has_validation = complete;
+        break;
+      }
+      if (options.progress)
+        vrun.progress = [&](const CampaignProgress& cp) {
+          TuneProgress t;
+          t.phase = TuneProgress::Phase::validation;
+          t.validating = which;
+          t.samples_done = cp.samples_done;
+          t.samples_total = cp.samples_total;
+          t.elapsed_s = elapsed();
+          options.progress(t);
+        };
+      complete = evaluate_gains(spec, vc, p->gains, vrun, p->validation);
+      if (!complete) break;
+      p->has_validation = true;
+      result.simulations += p->validation.samples;
+    }
+    if (!complete) {
+      result.cancelled = true;
+      result.initial.has_validation = result.best.has_validation = false;
+      result.validation_note = "cancelled during the validation";
+    } else {
+      result.validated = true;
+      result.paired = paired(result.initial.validation.objective_values, result.best.validation.objective_values);
+    }
+  }
+  result.wall_s = elapsed();
+  return result;
+}
+
+json tune_result_json(const TuneResult& r) {
+  const TuneSpec& spec = r.spec;
+  json improvement = {
+      {"validation", number_or_null(r.validation_improvement())},
+      {"train", number_or_null(r.train_improvement())},
+      {"improved_on_validation", r.improved_on_validation()},
+  };
+  if (r.validated) {
+    const PairedDifference& p = r.paired;
+    improvement["paired"] = {
+        {"samples", p.samples},
+        {"mean_difference", number_or_null(p.difference.mean)},
+        {"ci95", {number_or_null(p.difference.ci95.lo), number_or_null(p.difference.ci95.hi)}},
+        {"best_better", p.best_better},
+        {"initial_better", p.initial_better},
+        {"tie", p.tie},
+    };
+  } else {
+    improvement["paired"] = nullptr;
+  }
+  json history = json::array();
+  for (const SearchRecord& rec : r.search.history) {
+    json constraints = json::array();
+    for (std::size_t k = 0; k < spec.constraints.size(); ++k) constraints.push_back(number_or_null(constraint_value(spec, rec, k)));
+    history.push_back({{"evaluation", rec.evaluation},
+                       {"gains", gains_json(spec, rec.values)},
+                       {"objective", number_or_null(rec.value.objective)},
+                       {"constraints", constraints},
+                       {"feasible", rec.feasible},
+                       {"success_rate", rec.value.details.value("success_rate", kNaN)},
+                       {"diverged", rec.value.details.value("diverged", 0LL)},
+                       {"errors", rec.value.details.value("errors", 0LL)},
+                       {"gradient_probe", rec.gradient_probe},
+                       {"seconds", rec.seconds}});
+  }
+  return {
+      {"spec", tune_to_json(spec)},
+      {"controller", to_string(spec.controller)},
+      {"initial", point_json(r, r.initial)},
+      {"best", point_json(r, r.best)},
+      {"improvement", improvement},
+      {"validation",
+       {{"samples", spec.validation_samples},
+        {"seed", spec.validation_seed},
+        {"duplicates_of_training", r.validation_duplicates},
+        {"done", r.validated},
+        {"note", r.validation_note}}},
+      {"termination",
+       {{"reason", to_string(r.search.stop)},
+        {"message", r.search.message},
+        {"nlopt_result", nlopt_result_name(r.search.nlopt_code)},
+        {"cancelled", r.cancelled}}},
+      {"evaluations", r.search.evaluations()},
+      {"simulations", r.simulations},
+      {"wall_s", r.wall_s},
+      {"history", history},
+  };
+}
+
+std::string tune_history_csv(const TuneResult& r) {
+  const TuneSpec& spec = r.spec;
+  std::string out = "evaluation";
+  const auto field = [&out](const std::string& text) {
+    out += ',';
+    out += text;
+  };
+  for (const TuneParameter& p : spec.parameters) field(p.name);
+  field("objective");
+  for (std::size_t k = 0; k < spec.constraints.size(); ++k)
+    field("constraint" + std::to_string(k) + "_" + spec.constraints[k].value.metric);
+  out += ",success_rate,feasible,gradient_probe,seconds\n";
+  for (const SearchRecord& rec : r.search.history) {
+    out += std::to_string(rec.evaluation);
+    for (double v : rec.values) field(csv_number(v));
+    field(csv_number(rec.value.objective));
+    for (std::size_t k = 0; k < spec.constraints.size(); ++k) field(csv_number(constraint_value(spec, rec, k)));
+    field(csv_number(rec.value.details.value("success_rate", kNaN)));
+    field(rec.feasible ? "true" : "false");
+    field(rec.gradient_probe ? "true" : "false");
+    field(csv_number(rec.seconds));
+    out += '\n';
+  }
+  return out;
+}
+
+json tuned_scenario_json(const TuneResult& r) { return scenario_to_json(scenario_with_gains(r.spec, r.best.gains)); }
+
+json write_tune_outputs(const std::string& dir, const TuneResult& r) {
+  const json doc = tune_result_json(r);
+  write_file_atomic(dir + "/history.csv", tune_history_csv(r));
+  write_file_atomic(dir + "/result.json", doc.dump(2) + "\n");
+  return doc;
+}
+
+}  // namespace ftclab

@@ -1,0 +1,94 @@
+// Gain tuning (`ftclab tune`): NLopt searches the gains that minimise the
+// objective on the training samples (common random numbers); then the
+// initial and the best gains are both evaluated on the validation samples, a
+// disjoint stream, and an improvement is claimed only there.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/montecarlo/runner.hpp"
+#include "core/montecarlo/statistics.hpp"
+#include "optimizer/objective.hpp"
+#include "optimizer/search.hpp"
+#include "optimizer/tune_spec.hpp"
+
+namespace ftclab {
+
+struct TuneProgress {
+  enum class Phase { search, validation } phase = Phase::search;
+  SearchProgress search;                 // phase search
+  std::string validating;                // phase validation: "initial" or "best"
+  long long samples_done = 0, samples_total = 0;  // phase validation
+  double elapsed_s = 0.0;
+};
+
+struct TuneOptions {
+  int threads = 0;                            // > 0 overrides the campaign's threads
+  const std::atomic<bool>* cancel = nullptr;  // checked between simulations
+  // Search progress comes from the calling thread, validation progress from
+  // a runner thread; never two calls at once.
+  std::function<void(const TuneProgress&)> progress;
+  Simulator simulator;                        // empty: ftclab::simulate (tests inject a plant)
+};
+
+struct TunePoint {
+  std::vector<double> gains;  // one per spec parameter
+  long long evaluation = -1;  // its history index
+  bool has_train = false, has_validation = false;
+  BatchFigures train, validation;
+};
+
+// Best minus initial, per validation sample, of the penalised objective metric.
+struct PairedDifference {
+  long long samples = 0;
+  MeanInterval difference;  // mean with its 95% interval; < 0: the best gains do better
+  double best_better = 0.0, initial_better = 0.0, tie = 0.0;  // fractions of samples
+};
+
+struct TuneResult {
+  TuneSpec spec;
+  SearchResult search;
+  TunePoint initial, best;
+  bool validated = false;        // both points evaluated on the validation samples
+  std::string validation_note;   // why not, when not
+  long long validation_duplicates = 0;  // validation samples whose draws equal a training sample's
+  PairedDifference paired;
+  bool cancelled = false;        // during the search or the validation
+  long long simulations = 0;
+  double wall_s = 0.0;
+
+  // (initial - best) / |initial| of the validation objective; NaN without validation.
+  double validation_improvement() const;
+  double train_improvement() const;
+  // Lower validation objective and the best gains feasible on validation.
+  bool improved_on_validation() const;
+  // "xtol: 87 evaluations, 5568 simulations in 41.2 s; validation cvar 0.0123 -> 0.0098 (20.3% better)"
+  std::string brief() const;
+};
+
+// Runs the search, then the validation. A cancel request stops the search
+// (the best point so far is kept) and skips the validation. Throws SpecError
+// for a spec NLopt rejects and rethrows failures of the runner.
+TuneResult tune(const TuneSpec& spec, const TuneOptions& options = {});
+
+// The result document (docs/optimizer.md): the normalised spec, initial and
+// best (gains, train, validation), the improvement, the termination, the
+// evaluation count, the wall time and the history.
+nlohmann::json tune_result_json(const TuneResult& result);
+
+// history.csv: evaluation, one column per parameter, objective, one column
+// per constraint aggregate, success_rate, feasible, gradient_probe, seconds.
+std::string tune_history_csv(const TuneResult& result);
+
+// The campaign's nominal scenario with the best gains (normalised document).
+nlohmann::json tuned_scenario_json(const TuneResult& result);
+
+// Writes DIR/history.csv, then DIR/result.json, each atomically. Returns the result document.
+nlohmann::json write_tune_outputs(const std::string& dir, const TuneResult& result);
+
+}  // namespace ftclab

@@ -1,0 +1,275 @@
+// Tune JSON: shape and range checks while reading, then the checks that need
+// the scenario (each parameter's bounds give a valid controller, no dispersion
+// overrides a tuned gain) and NLopt's (check_search_setup).
+#include "optimizer/tune_spec.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "core/scenario/scenario_json.hpp"
+#include "core/util/error.hpp"
+#include "core/util/random.hpp"
+#include "optimizer/gains.hpp"
+#include "optimizer/search_spec.hpp"
+#include "optimizer/spec_reader.hpp"
+
+namespace ftclab {
+namespace {
+
+using nlohmann::json;
+
+constexpr std::uint64_t kValidationStream = 0x76616c6964617465ULL;  // "validate"
+
+ControllerType read_controller(const json& v, const std::string& path) {
+  const std::string& name = spec::string(v, path);
+  for (ControllerType c : {ControllerType::aftc, ControllerType::ntsmc, ControllerType::ctc})
+    if (name == to_string(c)) return c;
+  throw SpecError(path, "must be one of \"aftc\", \"ntsmc\", \"ctc\", got \"" + name + "\"");
+}
+
+// The campaign block with the tune-owned keys rejected, the scenario's
+// controller set to the tuned one, and the training sample count.
+CampaignSpec read_campaign(const json& doc, ControllerType controller, long long train_samples) {
+  if (!doc.is_object()) throw SpecError("/campaign", std::string("expected an object, got ") + doc.type_name());
+  const std::pair<const char*, const char*> owned[] = {
+      {"samples", "set by /train_samples and /validation_samples"},
+      {"controllers", "set by /controller (one controller is tuned at a time)"},
+      {"stop", "tuning evaluates every point on the same training samples: no early stop"},
+      {"robustness_map", "tune draws no heat map"},
+      {"scenario_file", "only a tune file read by the CLI may name a scenario file; give the \"scenario\" itself"},
+  };
+  for (const auto& [key, why] : owned)
+    if (doc.contains(key)) throw SpecError(std::string("/campaign/") + key, why);
+
+  json campaign = doc;
+  const json raw = doc.contains("scenario") ? doc["scenario"] : json::object();
+  Scenario scenario;
+  try {
+    scenario = scenario_from_json(raw);
+  } catch (const SpecError& e) {
+    throw SpecError("/campaign/scenario" + e.path(), e.message());
+  }
+  if (scenario.controller.type != controller && raw.is_object() && raw.contains("controller") &&
+      raw["controller"].is_object() && raw["controller"].contains("gains"))
+    throw SpecError("/campaign/scenario/controller/gains",
+                    std::string("gains for ") + to_string(scenario.controller.type) + ", but /controller is " +
+                        to_string(controller) + " (give that controller's gains, or none for its defaults)");
+  scenario.controller.type = controller;  // the other type's block takes its defaults
+  campaign["scenario"] = scenario_to_json(scenario);
+  campaign["controllers"] = json::array({to_string(controller)});
+  campaign["samples"] = train_samples;
+  try {
+    return campaign_from_json(campaign);
+  } catch (const SpecError& e) {
+    throw SpecError("/campaign" + e.path(), e.message());
+  }
+}
+
+TuneParameter read_parameter(const json& j, const std::string& path, const TuneSpec& spec, const Scenario& scenario) {
+  const spec::Object o(j, path, {"name", "low", "high", "scale", "initial"});
+  TuneParameter p;
+  p.name = spec::string(o.required("name"), o.path("name"));
+  if (!is_gain(spec.controller, p.name)) {
+    std::string list;
+    for (const std::string& g : gain_names(spec.controller)) list += (list.empty() ? "" : ", ") + g;
+    throw SpecError(o.path("name"), "\"" + p.name + "\" is not a gain of " + to_string(spec.controller) + "; its gains are " + list);
+  }
+  p.low = spec::finite_number(o.required("low"), o.path("low"));
+  p.high = spec::finite_number(o.required("high"), o.path("high"));
+  if (!(p.high >= p.low))
+    throw SpecError(o.path("high"), "must be >= low = " + spec::fmt(p.low) + ", got " + spec::fmt(p.high));
+  if (const json* s = o.find("scale")) {
+    const std::string& scale = spec::string(*s, o.path("scale"));
+    if (scale == "log") p.log = true;
+    else if (scale != "linear") throw SpecError(o.path("scale"), "must be \"linear\" or \"log\", got \"" + scale + "\"");
+  }
+  if (p.log && !(p.low > 0))
+    throw SpecError(o.path("low"), "must be > 0 for scale \"log\", got " + spec::fmt(p.low));
+
+  // Both ends must give a valid controller; the valid sets are intervals, so
+  // everything between them is valid too.
+  for (const char* end : {"low", "high"}) {
+    Scenario probe = scenario;
+    set_gain(probe.controller, spec.controller, p.name, end[0] == 'l' ? p.low : p.high);
+    try {
+      validate(probe);
+    } catch (const SpecError& e) {
+      throw SpecError(o.path(end), e.path() + " " + e.message());
+    }
+  }
+
+  if (const json* v = o.find("initial")) {
+    p.initial = spec::finite_number(*v, o.path("initial"));
+    if (!(p.initial >= p.low && p.initial <= p.high))
+      throw SpecError(o.path("initial"), "must be in [low, high] = [" + spec::fmt(p.low) + ", " + spec::fmt(p.high) +
+                                             "], got " + spec::fmt(p.initial));
+  } else if (p.low == p.high) {
+    p.initial = p.low;  // fixed at that value
+  } else {
+    p.initial = gain_value(scenario.controller, spec.controller, p.name);
+    if (std::isnan(p.initial))
+      throw SpecError(o.path("initial"), "required: the scenario's chi0 differs between joints, and the tuned chi0 is one "
+                                         "value for all of them");
+    if (!(p.initial >= p.low && p.initial <= p.high))
+      throw SpecError(o.path("initial"), "required: the scenario's " + p.name + " = " + spec::fmt(p.initial) +
+                                             " is outside [low, high] = [" + spec::fmt(p.low) + ", " + spec::fmt(p.high) + "]");
+  }
+  return p;
+}
+
+TuneConstraint read_constraint(const json& j, const std::string& path, ControllerType controller) {
+  const spec::Object o(j, path, {"metric", "aggregate", "alpha", "divergence_penalty", "max", "min", "margin"});
+  TuneConstraint c;
+  const json* max = o.find("max");
+  const json* min = o.find("min");
+  if (max && min) throw SpecError(path + "/min", "give either \"max\" or \"min\", not both");
+  if (!max && !min) throw SpecError(path + "/max", "required: the bound, \"max\" (aggregate <= max) or \"min\"");
+  c.upper = max != nullptr;
+  c.bound = spec::finite_number(max ? *max : *min, path + (max ? "/max" : "/min"));
+  // Default: a diverged sample counts as far on the violating side of the bound.
+  const double far = 10.0 * std::max(std::abs(c.bound), 1.0);
+  c.value = read_metric_aggregate(j, path, controller, c.upper ? c.bound + far : c.bound - far);
+  c.margin = 0.01 * std::abs(c.bound);
+  if (const json* m = o.find("margin")) {
+    c.margin = spec::finite_number(*m, path + "/margin");
+    if (c.margin < 0) throw SpecError(path + "/margin", "must be >= 0, got " + spec::fmt(c.margin));
+  }
+  return c;
+}
+
+void check_dispersions_keep_gains(const TuneSpec& spec) {
+  for (std::size_t k = 0; k < spec.campaign.dispersions.size(); ++k) {
+    const std::string& path = spec.campaign.dispersions[k].path;
+    for (const TuneParameter& p : spec.parameters) {
+      const std::string gain = "/controller/gains/" + p.name;
+      if (path == gain || path.rfind(gain + "/", 0) == 0)
+        throw SpecError("/campaign/dispersions/" + std::to_string(k) + "/path",
+                        "disperses the tuned gain " + p.name + "; a sample would override the tuned value");
+    }
+  }
+}
+
+}  // namespace
+
+std::uint64_t validation_seed_for(std::uint64_t campaign_seed) {
+  std::uint64_t s = random_bits(campaign_seed, kValidationStream, 0) >> 11;
+  if (s == campaign_seed) s ^= 1;
+  return s;
+}
+
+TuneSpec tune_from_json(const json& doc) {
+  const spec::Object o(doc, "", {"campaign", "controller", "parameters", "objective", "constraints", "train_samples",
+                                 "validation_samples", "validation_seed", FTCLAB_SEARCH_KEYS});
+  TuneSpec spec;
+  const json& campaign_doc = o.required("campaign");
+
+  // The tuned controller: given, or the campaign scenario's.
+  if (const json* c = o.find("controller")) {
+    spec.controller = read_controller(*c, "/controller");
+  } else if (campaign_doc.is_object() && campaign_doc.contains("scenario") && campaign_doc["scenario"].is_object() &&
+             campaign_doc["scenario"].contains("controller") && campaign_doc["scenario"]["controller"].is_object() &&
+             campaign_doc["scenario"]["controller"].contains("type")) {
+    spec.controller = read_controller(campaign_doc["scenario"]["controller"]["type"], "/campaign/scenario/controller/type");
+  }
+
+  if (const json* v = o.find("train_samples")) spec.train_samples = spec::integer(*v, "/train_samples", 1, kMaxSamples);
+  if (const json* v = o.find("validation_samples"))
+    spec.validation_samples = spec::integer(*v, "/validation_samples", 0, kMaxSamples);
+  spec.campaign = read_campaign(campaign_doc, spec.controller, spec.train_samples);
+  spec.validation_seed = validation_seed_for(spec.campaign.seed);
+  if (const json* v = o.find("validation_seed")) {
+    spec.validation_seed = spec::seed(*v, "/validation_seed");
+    if (spec.validation_seed == spec.campaign.seed)
+      throw SpecError("/validation_seed", "must differ from /campaign/seed: the validation samples would be the training samples");
+  }
+
+  const Scenario scenario = scenario_from_json(spec.campaign.scenario);
+  const json& params = o.required("parameters");
+  if (!params.is_array()) throw SpecError("/parameters", std::string("expected an array, got ") + params.type_name());
+  if (params.empty()) throw SpecError("/parameters", "expected at least one parameter");
+  std::set<std::string> seen;
+  for (std::size_t k = 0; k < params.size(); ++k) {
+    const std::string path = "/parameters/" + std::to_string(k);
+    TuneParameter p = read_parameter(params[k], path, spec, scenario);
+    if (!seen.insert(p.name).second) throw SpecError(path + "/name", "\"" + p.name + "\" is listed twice");
+    spec.parameters.push_back(std::move(p));
+  }
+  check_dispersions_keep_gains(spec);
+
+  const json& objective = o.required("objective");
+  {
+    const spec::Object ob(objective, "/objective", {"metric", "aggregate", "alpha", "divergence_penalty"});
+    spec.objective = read_metric_aggregate(objective, "/objective", spec.controller, 10.0);
+  }
+  if (const json* v = o.find("constraints")) {
+    if (!v->is_array()) throw SpecError("/constraints", std::string("expected an array, got ") + v->type_name());
+    for (std::size_t k = 0; k < v->size(); ++k)
+      spec.constraints.push_back(read_constraint((*v)[k], "/constraints/" + std::to_string(k), spec.controller));
+  }
+
+  SearchSettings defaults;
+  defaults.algorithm = NLOPT_LN_BOBYQA;
+  defaults.max_evaluations = 200;
+  defaults.xtol_abs = 1e-4;
+  defaults.ftol_rel = 0.0;
+  spec.search = read_search_settings(o, defaults);
+  spec.search.constraints = static_cast<int>(spec.constraints.size());
+  for (const TuneConstraint& c : spec.constraints) spec.search.constraint_margins.push_back(c.margin);
+  int free = 0;
+  for (const TuneParameter& p : spec.parameters) free += p.low == p.high ? 0 : 1;
+  check_search_setup(spec.search, free);
+  return spec;
+}
+
+json tune_to_json(const TuneSpec& spec) {
+  json campaign = campaign_to_json(spec.campaign);
+  for (const char* key : {"samples", "controllers", "stop", "robustness_map"}) campaign.erase(key);
+  json params = json::array();
+  for (const TuneParameter& p : spec.parameters)
+    params.push_back({{"name", p.name}, {"low", p.low}, {"high", p.high}, {"scale", p.log ? "log" : "linear"},
+                      {"initial", p.initial}});
+  json constraints = json::array();
+  for (const TuneConstraint& c : spec.constraints) {
+    json j = metric_aggregate_json(c.value);
+    j[c.upper ? "max" : "min"] = c.bound;
+    j["margin"] = c.margin;
+    constraints.push_back(std::move(j));
+  }
+  json out = {
+      {"campaign", campaign},
+      {"controller", to_string(spec.controller)},
+      {"parameters", params},
+      {"objective", metric_aggregate_json(spec.objective)},
+      {"constraints", constraints},
+      {"train_samples", spec.train_samples},
+      {"validation_samples", spec.validation_samples},
+      {"validation_seed", spec.validation_seed},
+  };
+  write_search_settings(spec.search, out);
+  return out;
+}
+
+json load_tune_document(const std::string& file) { return spec::load_document(file, "/campaign"); }
+
+CampaignSpec validation_campaign(const TuneSpec& spec) {
+  CampaignSpec v = spec.campaign;
+  v.seed = spec.validation_seed;
+  v.samples = spec.validation_samples;
+  return v;
+}
+
+std::vector<Variable> tune_variables(const TuneSpec& spec) {
+  std::vector<Variable> vars;
+  for (const TuneParameter& p : spec.parameters) vars.push_back({p.name, p.low, p.high, p.log, p.initial});
+  return vars;
+}
+
+Scenario scenario_with_gains(const TuneSpec& spec, const std::vector<double>& gains) {
+  Scenario s = scenario_from_json(spec.campaign.scenario);
+  for (std::size_t k = 0; k < spec.parameters.size(); ++k) set_gain(s.controller, spec.controller, spec.parameters[k].name, gains.at(k));
+  validate(s);
+  return s;
+}
+
+}  // namespace ftclab

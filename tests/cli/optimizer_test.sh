@@ -1,0 +1,138 @@
+#!/usr/bin/env bash
+# ftclab tune and ftclab falsify end to end: outputs, exit codes (0 done,
+# 2 invalid input with the JSON Pointer, 130 cancelled with the best so far
+# written), identical histories for a seed, --write-scenario replayed by
+# ftclab simulate, and no partial files.
+set -u
+ftclab="$1"
+examples="$2"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+pass=0
+check() {  # check NAME CONDITION...
+  local name="$1"; shift
+  if "$@"; then pass=$((pass + 1)); else echo "FAIL: $name"; failures=$((failures + 1)); fi
+}
+# The history without its last column (the wall-clock seconds).
+without_seconds() { rev "$1" | cut -d, -f2- | rev; }
+
+# A deliberately bad AFTC gain set on a short faulty run, 12 evaluations.
+cat >"$work/tune.json" <<'EOF'
+{
+  "campaign": {
+    "scenario": {
+      "simulation": {"duration": 3.0, "dt": 0.002},
+      "evaluation": {"settle_time": 1.5},
+      "faults": [{"actuator": 0, "start": 0.5, "effectiveness": 0.6}, {"actuator": 1, "start": 0.8, "effectiveness": 0.7}],
+      "controller": {"type": "aftc", "gains": {"k1": 0.02, "lambda": 0.6}}
+    },
+    "seed": 3,
+    "dispersions": [
+      {"path": "/faults/0/effectiveness", "distribution": "uniform", "low": 0.3, "high": 1.0},
+      {"path": "/disturbance/amplitude/0", "distribution": "uniform", "low": 0, "high": 0.5}
+    ]
+  },
+  "parameters": [
+    {"name": "k1", "low": 0.01, "high": 5, "scale": "log"},
+    {"name": "lambda", "low": 0.3, "high": 10, "scale": "log"}
+  ],
+  "objective": {"metric": "max_error_after_settle", "aggregate": "mean"},
+  "algorithm": "LN_BOBYQA",
+  "max_evaluations": 12,
+  "train_samples": 4,
+  "validation_samples": 8
+}
+EOF
+
+"$ftclab" tune "$work/tune.json" --out "$work/t1" --write-scenario "$work/tuned.json" >"$work/out.txt" 2>"$work/err.txt"
+check "tune exits 0" test $? -eq 0
+check "result written" test -s "$work/t1/result.json"
+check "history: header + 12 rows" test "$(wc -l <"$work/t1/history.csv")" -eq 13
+check "history header" test "$(head -1 "$work/t1/history.csv")" = \
+  "evaluation,k1,lambda,objective,success_rate,feasible,gradient_probe,seconds"
+check "first row is the initial point" grep -q '^0,0.02,0.6,' "$work/t1/history.csv"
+check "improved on validation" grep -q '"improved_on_validation": true' "$work/t1/result.json"
+check "termination in words" grep -q '"message": "evaluation budget used (12 evaluations)"' "$work/t1/result.json"
+check "table printed" grep -q '^  best     validation' "$work/out.txt"
+check "progress on stderr" grep -q '^tune: .* evaluations' "$work/err.txt"
+check "no temporary left" test -z "$(ls -a "$work/t1" | grep tmp)"
+
+# The tuned scenario replays with ftclab simulate and carries the best gains.
+"$ftclab" simulate "$work/tuned.json" >"$work/tuned_run.json"
+check "tuned scenario simulates" test $? -eq 0
+best_k1=$(sed -n '/"best"/,/"improvement"/p' "$work/t1/result.json" | grep -o '"k1": [^,}]*' | head -1)
+check "tuned scenario has the best k1" grep -q "$best_k1" "$work/tuned.json"
+
+# Same spec, same seed: the same history (but for the seconds), also with one thread.
+"$ftclab" tune "$work/tune.json" --out "$work/t2" --threads 1 --quiet >/dev/null
+check "second run exits 0" test $? -eq 0
+check "identical history" test "$(without_seconds "$work/t1/history.csv")" = "$(without_seconds "$work/t2/history.csv")"
+
+# Invalid input: exit 2, the path in the message, no output.
+bad() {  # bad NAME EXPECTED-PATH SED-EXPRESSION
+  sed "$3" "$work/tune.json" >"$work/bad.json"
+  "$ftclab" tune "$work/bad.json" --out "$work/bad" --quiet >/dev/null 2>"$work/err.txt"
+  local code=$?
+  check "$1 exits 2" test $code -eq 2
+  check "$1 names $2" grep -q "invalid input: $2: " "$work/err.txt"
+  check "$1 writes nothing" test ! -e "$work/bad"
+}
+bad "unknown algorithm" /algorithm 's/"LN_BOBYQA"/"LN_BOBYQUA"/'
+bad "unknown gain" /parameters/0/name 's/"name": "k1"/"name": "kp"/'
+bad "log scale at zero" /parameters/0/low 's/"low": 0.01/"low": 0/'
+bad "constraint with BOBYQA" /constraints \
+  's/"algorithm"/"constraints": [{"metric": "max_torque", "aggregate": "max", "max": 80}], "algorithm"/'
+bad "campaign samples" /campaign/samples 's/"seed": 3,/"seed": 3, "samples": 10,/'
+"$ftclab" tune "$work/missing.json" >/dev/null 2>&1
+check "missing spec exits 2" test $? -eq 2
+
+# SIGINT: the search stops, the best so far is written, exit 130.
+sed -e 's/"max_evaluations": 12/"max_evaluations": 100000/' -e 's/"train_samples": 4/"train_samples": 32/' \
+  -e 's/"LN_BOBYQA"/"GN_ISRES"/' "$work/tune.json" >"$work/long.json"
+"$ftclab" tune "$work/long.json" --out "$work/t3" --quiet >/dev/null 2>&1 &
+pid=$!
+sleep 1.5
+kill -INT "$pid"
+wait "$pid"
+check "interrupted tune exits 130" test $? -eq 130
+check "interrupted result written" grep -q '"reason": "cancelled"' "$work/t3/result.json"
+check "interrupted best kept" grep -q '"train": {' "$work/t3/result.json"
+check "interrupted: no validation" grep -q '"note": "cancelled during the search"' "$work/t3/result.json"
+
+# falsify: a CTC worst case over the fault's effectiveness.
+cat >"$work/falsify.json" <<'EOF'
+{
+  "scenario": {"simulation": {"duration": 2.0, "dt": 0.002}, "evaluation": {"settle_time": 1.0},
+               "faults": [{"actuator": 0, "start": 0.5, "effectiveness": 0.8}], "controller": {"type": "ctc"}},
+  "box": [{"path": "/faults/0/effectiveness", "low": 0.1, "high": 1.0},
+          {"path": "/disturbance/amplitude/1", "low": 0.0, "high": 0.5}],
+  "metric": "max_error_after_settle",
+  "algorithm": "GN_DIRECT_L",
+  "max_evaluations": 15
+}
+EOF
+"$ftclab" falsify "$work/falsify.json" --out "$work/f1" --write-scenario "$work/worst.json" >"$work/out.txt" 2>/dev/null
+check "falsify exits 0" test $? -eq 0
+for f in result.json history.csv worst_trace.csv worst_scenario.json; do check "falsify wrote $f" test -s "$work/f1/$f"; done
+check "falsify history rows" test "$(wc -l <"$work/f1/history.csv")" -eq 16
+check "falsify compares with sampling" grep -q '"search_beat_sampling": ' "$work/f1/result.json"
+check "falsify replay matches" grep -q '"replay_matches": true' "$work/f1/result.json"
+check "falsify table" grep -q '^  random ' "$work/out.txt"
+check "worst scenario written" cmp -s "$work/worst.json" "$work/f1/worst_scenario.json"
+"$ftclab" simulate "$work/worst.json" >"$work/worst_run.json"
+check "worst case simulates" test $? -eq 0
+expected=$(grep -o '"max_error_after_settle": [^,]*' "$work/f1/result.json" | tail -1)  # worst.metrics: the last key
+check "worst case replays to the same metric" grep -q "$expected" "$work/worst_run.json"
+sed 's#"/faults/0/effectiveness"#"/faults/2/effectiveness"#' "$work/falsify.json" >"$work/bad.json"
+"$ftclab" falsify "$work/bad.json" --out "$work/fbad" >/dev/null 2>"$work/err.txt"
+check "falsify bad path exits 2" test $? -eq 2
+check "falsify bad path named" grep -q "invalid input: /box/0/path: " "$work/err.txt"
+check "falsify bad path writes nothing" test ! -e "$work/fbad"
+sed 's/"GN_DIRECT_L"/"LN_BOBYQA"/' "$work/falsify.json" >"$work/bad.json"
+"$ftclab" falsify "$work/bad.json" --out "$work/fbad" >/dev/null 2>"$work/err.txt"
+check "falsify local algorithm exits 2" test $? -eq 2
+check "falsify local algorithm named" grep -q "invalid input: /algorithm: " "$work/err.txt"
+
+echo "$pass passed, $failures failed"
+test "$failures" -eq 0

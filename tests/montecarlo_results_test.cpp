@@ -214,6 +214,19 @@ TEST(Summary, StatisticsMatchTheSyntheticTruth) {
   EXPECT_EQ(p["success"]["b_only"], 0.0);
 }
 
+TEST(Summary, ItsSpecRunsTheSameCampaignAgain) {
+  json doc = testing::short_campaign(16);
+  doc["sampler"] = "lhs";
+  doc["stop"] = {{"ci_halfwidth", 0.4}, {"check_every", 8}};
+  const CampaignSpec spec = campaign_from_json(doc);
+  RunOptions options;
+  options.simulator = synthetic;
+  const CampaignResult first = run_campaign(spec, options);
+  const CampaignResult again = run_campaign(campaign_from_json(summary_json(first)["spec"]), options);
+  EXPECT_EQ(samples_csv(again), samples_csv(first));
+  EXPECT_EQ(again.termination, first.termination);
+}
+
 TEST(Summary, TableListsControllersInSpecOrder) {
   const json s = summary_json(synthetic_campaign(20));
   const auto t = lines(summary_table(s));

@@ -25,7 +25,7 @@ struct McArgs {
   std::string spec_file;
   std::optional<long long> samples;
   std::optional<int> threads;
-  std::optional<std::uint64_t> seed;
+  std::optional<std::string> seed;  // text, so that the spec's checks apply (CLI11 would wrap "-5" to 2^64 - 5)
   std::string out = "ftclab-mc";
   bool quiet = false;
   std::optional<long long> replay;
@@ -78,7 +78,12 @@ CampaignSpec load_spec(const McArgs& args) {
   nlohmann::json doc = load_campaign_document(args.spec_file);
   if (args.samples) doc["samples"] = *args.samples;
   if (args.threads) doc["threads"] = *args.threads;
-  if (args.seed) doc["seed"] = *args.seed;
+  if (args.seed) {
+    const nlohmann::json seed = nlohmann::json::parse(*args.seed, nullptr, false);
+    if (seed.is_discarded() || !seed.is_number())
+      throw SpecError("/seed", "--seed expects a non-negative integer, got '" + *args.seed + "'");
+    doc["seed"] = seed;
+  }
   return campaign_from_json(doc);
 }
 

@@ -99,6 +99,11 @@ check "missing path named" grep -q '/dispersions/1/path: no such field in the sc
 "$ftclab" mc "$work/campaign.json" --samples 0 --out "$work/bad" >/dev/null 2>"$work/err.txt"
 check "--samples 0 exits 2" test $? -eq 2
 check "--samples 0 names /samples" grep -q '^ftclab: invalid input: /samples: must be in \[1, ' "$work/err.txt"
+"$ftclab" mc "$work/campaign.json" --seed -5 --out "$work/bad" >/dev/null 2>"$work/err.txt"
+check "--seed -5 exits 2" test $? -eq 2
+check "--seed -5 names /seed" grep -q '/seed: must be a non-negative integer, got -5' "$work/err.txt"
+"$ftclab" mc "$work/campaign.json" --seed 1.5 --out "$work/bad" >/dev/null 2>&1
+check "--seed 1.5 exits 2" test $? -eq 2
 "$ftclab" mc "$work/missing.json" >/dev/null 2>&1
 check "missing spec file exits 2" test $? -eq 2
 echo '{"scenario_file": "nowhere.json"}' >"$work/no_scenario.json"

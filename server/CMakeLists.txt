@@ -8,6 +8,7 @@ add_library(ftclab_server
   http_api.cpp
   job_store.cpp
   jobs.cpp
+  limits_check.cpp
   metrics.cpp
   sample_codec.cpp
   static_files.cpp
@@ -18,6 +19,14 @@ add_library(ftclab::server ALIAS ftclab_server)
 target_link_libraries(ftclab_server
   PUBLIC ftclab::core ftclab::montecarlo
   PRIVATE PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads)
+# tune and falsify jobs when the optimizer is built (add_subdirectory(optimizer)
+# before this folder); without it they are refused by name.
+if(TARGET ftclab::optimizer)
+  target_sources(ftclab_server PRIVATE optimizer_jobs.cpp)
+  target_link_libraries(ftclab_server PUBLIC ftclab::optimizer)
+else()
+  target_sources(ftclab_server PRIVATE optimizer_jobs_none.cpp)
+endif()
 target_compile_definitions(ftclab_server PRIVATE FTCLAB_VERSION="${PROJECT_VERSION}")
 # Where `ftclab serve` looks for the results page when --web is not given:
 # the built page, then the source tree's web/dist.

@@ -13,6 +13,8 @@
 #include "core/montecarlo/sampling.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/sim/simulate.hpp"
+#include "server/limits_check.hpp"
+#include "server/optimizer_jobs.hpp"
 #include "server/sample_codec.hpp"
 
 namespace ftclab::server {
@@ -25,74 +27,6 @@ std::string fmt(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", v);
   return buf;
-}
-
-// The service's limits on one scenario; paths under `prefix`.
-void check_scenario_limits(const Scenario& s, const std::string& prefix, const Limits& limits) {
-  if (s.n() > limits.max_links)
-    throw SpecError(prefix + "/robot/links", "this service takes at most " + std::to_string(limits.max_links) +
-                                                 " links, got " + std::to_string(s.n()));
-  if (s.simulation.dt < limits.min_dt)
-    throw SpecError(prefix + "/simulation/dt",
-                    "this service takes dt >= " + fmt(limits.min_dt) + " s, got " + fmt(s.simulation.dt));
-  if (s.steps() > limits.max_steps)
-    throw SpecError(prefix + "/simulation/duration",
-                    "duration / dt = " + std::to_string(s.steps()) + " steps, this service takes at most " +
-                        std::to_string(limits.max_steps) + " per simulation");
-}
-
-// The extreme numeric support point of a dispersion (largest or smallest),
-// with its key; nullopt when no point is a number.
-struct Extreme {
-  double value;
-  std::string where;
-};
-std::optional<Extreme> extreme(const Dispersion& d, bool largest) {
-  std::optional<Extreme> e;
-  for (const SupportPoint& p : support_points(d)) {
-    if (!p.value.is_number()) continue;
-    double v = p.value.get<double>();
-    if (p.unbounded) v = largest ? INFINITY : -INFINITY;
-    if (!e || (largest ? v > e->value : v < e->value)) e = Extreme{v, p.where};
-  }
-  return e;
-}
-
-// Dispersions of duration and dt can raise the steps of a sample above the
-// limit or dt below it: checked at the ends of their supports.
-void check_campaign_limits(const CampaignSpec& spec, const Limits& limits) {
-  if (spec.samples > limits.max_samples)
-    throw SpecError("/samples", "this service takes at most " + std::to_string(limits.max_samples) +
-                                    " samples, got " + std::to_string(spec.samples));
-  const Scenario nominal = scenario_from_json(spec.scenario);
-  check_scenario_limits(nominal, "/scenario", limits);
-  double duration = nominal.simulation.duration, dt = nominal.simulation.dt;
-  std::string duration_at = "/scenario/simulation/duration", dt_at = "/scenario/simulation/dt";
-  const auto key = [](std::size_t i, const std::string& where) {
-    return "/dispersions/" + std::to_string(i) + (where.empty() ? "" : "/" + where);
-  };
-  for (std::size_t i = 0; i < spec.dispersions.size(); ++i) {
-    const Dispersion& d = spec.dispersions[i];
-    if (d.path == "/simulation/duration") {
-      if (auto e = extreme(d, true)) {
-        duration = e->value;
-        duration_at = key(i, e->where);
-      }
-    } else if (d.path == "/simulation/dt") {
-      if (auto e = extreme(d, false)) {
-        dt = e->value;
-        dt_at = key(i, e->where);
-        if (dt < limits.min_dt)
-          throw SpecError(dt_at, "the support reaches dt = " + fmt(dt) + " s, this service takes dt >= " +
-                                     fmt(limits.min_dt));
-      }
-    }
-  }
-  const double steps = duration / dt;
-  if (!(steps <= static_cast<double>(limits.max_steps)))
-    throw SpecError(duration_at == "/scenario/simulation/duration" ? dt_at : duration_at,
-                    "a sample can reach duration / dt = " + fmt(steps) + " steps, this service takes at most " +
-                        std::to_string(limits.max_steps) + " per simulation");
 }
 
 int default_threads(const CampaignSpec& spec, const RunSettings& settings) {
@@ -192,7 +126,9 @@ ControllerType controller_named(const std::string& name) {
 
 }  // namespace
 
-bool kind_available(JobKind kind) { return kind == JobKind::simulate || kind == JobKind::montecarlo; }
+bool kind_available(JobKind kind) {
+  return kind == JobKind::simulate || kind == JobKind::montecarlo || optimizer_available();
+}
 
 const char* work_unit(JobKind kind) {
   switch (kind) {
@@ -221,7 +157,7 @@ NormalisedSpec normalise_spec(JobKind kind, const json& spec, const Limits& limi
       return {campaign_to_json(c), c.samples, work_unit(kind)};
     }
     case JobKind::tune:
-    case JobKind::falsify: break;
+    case JobKind::falsify: return normalise_optimizer_spec(kind, spec, limits);
   }
   throw SpecError("", std::string(to_string(kind)) + " jobs are not available in this build");
 }
@@ -239,7 +175,7 @@ JobOutcome run_job(const JobRecord& job, JobStore& store, JobControl& control, c
       case JobKind::simulate: return run_simulate(job, control, settings);
       case JobKind::montecarlo: return run_montecarlo(job, store, control, settings);
       case JobKind::tune:
-      case JobKind::falsify: break;
+      case JobKind::falsify: return run_optimizer_job(job, store, control, settings);
     }
     return {JobStatus::failed, "", "", {"unavailable", std::string(to_string(job.kind)) + " jobs are not available in this build", ""}};
   } catch (const SpecError& e) {

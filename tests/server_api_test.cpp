@@ -757,6 +757,134 @@ TEST_F(Api, OpenApiDocumentIsInStepWithTheRoutes) {
   refs(doc);
 }
 
+json small_tune(long long evaluations) {
+  json t = json::parse(R"({
+    "campaign": {
+      "scenario": {
+        "simulation": {"duration": 2.0, "dt": 0.002},
+        "evaluation": {"settle_time": 1.0},
+        "faults": [{"actuator": 0, "start": 0.5, "effectiveness": 0.6}, {"actuator": 1, "start": 0.8, "effectiveness": 0.7}],
+        "controller": {"type": "aftc", "gains": {"k1": 0.02, "lambda": 0.6}}
+      },
+      "seed": 3,
+      "dispersions": [{"path": "/faults/0/effectiveness", "distribution": "uniform", "low": 0.3, "high": 1.0}]
+    },
+    "parameters": [
+      {"name": "k1", "low": 0.01, "high": 5, "scale": "log"},
+      {"name": "lambda", "low": 0.3, "high": 10, "scale": "log"}
+    ],
+    "objective": {"metric": "max_error_after_settle", "aggregate": "mean"},
+    "algorithm": "LN_BOBYQA",
+    "train_samples": 4,
+    "validation_samples": 8
+  })");
+  t["max_evaluations"] = evaluations;
+  if (evaluations > 1000) t["xtol_abs"] = 0;  // runs to its budget: until cancelled
+  return t;
+}
+
+json small_falsify() {
+  return json::parse(R"({
+    "scenario": {"simulation": {"duration": 2.0, "dt": 0.002}, "evaluation": {"settle_time": 1.0},
+                 "faults": [{"actuator": 0, "start": 0.5, "effectiveness": 0.8}], "controller": {"type": "ctc"}},
+    "box": [{"path": "/faults/0/effectiveness", "low": 0.1, "high": 1.0},
+            {"path": "/disturbance/amplitude/1", "low": 0.0, "high": 0.5}],
+    "metric": "max_error_after_settle",
+    "algorithm": "GN_DIRECT_L",
+    "max_evaluations": 15
+  })");
+}
+
+std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+
+TEST_F(Api, TuneAndFalsifyJobs) {
+  if (!server::kind_available(server::JobKind::tune)) GTEST_SKIP() << "built without the optimizer";
+  start();
+  const long long tune = submit(*c, "tune", small_tune(12), "tune k1 and lambda");
+  const long long falsify = submit(*c, "falsify", small_falsify());
+  json done = wait_finished(*c, tune);
+  ASSERT_EQ(done["status"], "succeeded") << done.dump();
+  EXPECT_EQ(done["progress"]["done"], 12);
+  EXPECT_EQ(done["progress"]["total"], 12);
+  EXPECT_EQ(done["progress"]["unit"], "evaluations");
+  EXPECT_EQ(done["links"]["history_csv"], path(tune, "/history.csv"));
+  json result = get(path(tune, "/result"));
+  EXPECT_TRUE(result.contains("best") && result.contains("initial")) << result.dump().substr(0, 300);
+  auto h = c->Get(path(tune, "/history.csv").c_str());
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->status, 200);
+  EXPECT_EQ(h->body.substr(0, h->body.find('\n')), "evaluation,k1,lambda,objective,success_rate,feasible,gradient_probe,seconds");
+  EXPECT_EQ(lines(h->body), 13u);
+  get(path(tune, "/samples.csv"), 404);
+  get(path(tune, "/samples/0/trace"), 404);
+
+  done = wait_finished(*c, falsify);
+  ASSERT_EQ(done["status"], "succeeded") << done.dump();
+  result = get(path(falsify, "/result"));
+  EXPECT_TRUE(result.dump().find("search_beat_sampling") != std::string::npos);
+  EXPECT_EQ(lines(c->Get(path(falsify, "/history.csv").c_str())->body), 16u);
+}
+
+TEST_F(Api, TuneLimitsAndPaths) {
+  if (!server::kind_available(server::JobKind::tune)) GTEST_SKIP() << "built without the optimizer";
+  start();
+  const auto refused = [&](const std::string& kind, const json& spec) {
+    int status = 0;
+    const json e = post_json(*c, "/api/v1/validate", {{"kind", kind}, {"spec", spec}}, &status);
+    EXPECT_EQ(status, 400) << e.dump();
+    return e["error"].value("path", std::string("<none>"));
+  };
+  EXPECT_EQ(refused("tune", small_tune(100001)), "/spec/max_evaluations");
+  json many = small_tune(10);
+  many["validation_samples"] = 2'000'000;
+  EXPECT_EQ(refused("tune", many), "/spec/validation_samples");
+  json with_file = small_tune(10);
+  with_file["campaign"].erase("scenario");
+  with_file["campaign"]["scenario_file"] = "/etc/passwd";
+  EXPECT_EQ(refused("tune", with_file), "/spec/campaign/scenario_file");
+  json f = small_falsify();
+  f["max_evaluations"] = 100001;
+  EXPECT_EQ(refused("falsify", f), "/spec/max_evaluations");
+  int status = 0;
+  const json v = post_json(*c, "/api/v1/validate", {{"kind", "tune"}, {"spec", small_tune(10)}}, &status);
+  EXPECT_EQ(status, 200);
+  EXPECT_EQ(v["work"], (json{{"total", 10}, {"unit", "evaluations"}}));
+}
+
+// Cancel keeps the best so far; a server stop marks the run interrupted with
+// its history, and retry runs it again.
+TEST_F(Api, TuneCancelInterruptAndRetry) {
+  if (!server::kind_available(server::JobKind::tune)) GTEST_SKIP() << "built without the optimizer";
+  start();
+  const long long a = submit(*c, "tune", small_tune(100000));
+  wait_running(a);
+  auto r = c->Post(path(a, "/cancel").c_str());
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 202);
+  json done = wait_finished(*c, a);
+  ASSERT_EQ(done["status"], "cancelled");
+  EXPECT_TRUE(get(path(a, "/result")).contains("best"));
+  const std::size_t rows = lines(c->Get(path(a, "/history.csv").c_str())->body);
+  EXPECT_GE(rows, 2u);
+
+  const long long b = submit(*c, "tune", small_tune(100000));
+  wait_running(b);
+  srv->stop();
+  start();
+  done = get(path(b));
+  ASSERT_EQ(done["status"], "interrupted") << done.dump();
+  EXPECT_EQ(done["error"]["code"], "interrupted");
+  EXPECT_GE(lines(c->Get(path(b, "/history.csv").c_str())->body), 2u);  // kept
+  r = c->Post(path(b, "/retry").c_str());
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  wait_running(b);
+  c->Post(path(b, "/cancel").c_str());
+  done = wait_finished(*c, b);
+  EXPECT_EQ(done["status"], "cancelled");
+  EXPECT_EQ(done["attempts"], 2);
+}
+
 TEST_F(Api, UnavailableKindsAreRefusedByName) {
   start();
   for (const char* kind : {"tune", "falsify"}) {

@@ -60,6 +60,8 @@ for cmd in "${commands[@]}"; do
     check "example $n: 201 with a Location" grep -q '^Location: /api/v1/jobs/' <<<"$out"
   elif [[ "$cmd" == *samples.csv* ]]; then
     check "example $n: CSV rows" grep -q '^sample,controller,' <<<"$out"
+  elif [[ "$cmd" == *history.csv* ]]; then
+    check "example $n: history rows" grep -q '^evaluation,' <<<"$out"
   elif [[ "$cmd" == */metrics* ]]; then
     check "example $n: Prometheus text" grep -q '^ftclab_jobs{state="succeeded"}' <<<"$out"
   else

@@ -117,11 +117,29 @@ check "the last server ran only the missing samples: $sims = 2 x ($total - $resu
 api "/jobs/$first/result" >"$work/first-result-after.json"
 check "a finished result is unchanged across restarts" cmp -s "$work/first-result.json" "$work/first-result-after.json"
 
+# A tuning run killed outright is marked interrupted; retry starts it again.
+if curl -s "http://127.0.0.1:$port/api/v1/health" | jq -e '.kinds | index("tune")' >/dev/null; then
+  jq -c '{kind: "tune", name: "killed tuning", spec: {campaign: {scenario: .scenario, seed: 3, dispersions: .dispersions[0:1]},
+          parameters: [{name: "k1", low: 0.01, high: 5, scale: "log"}], objective: {metric: "max_error_after_settle", aggregate: "mean"},
+          algorithm: "LN_BOBYQA", xtol_abs: 0, max_evaluations: 100000, train_samples: 4, validation_samples: 8}}' "$work/campaign.json" >"$work/tune.json"
+  tune=$(api /jobs -X POST -H 'Content-Type: application/json' --data-binary @"$work/tune.json" | jq -r .id)
+  check "tuning running before the kill" wait_progress "$tune" 3
+  kill -9 "$pid"; wait "$pid" 2>/dev/null
+  start_server 4
+  check "killed tuning is interrupted" test "$(field "$tune" .status)" = interrupted
+  check "interrupted has its error code" test "$(field "$tune" .error.code)" = interrupted
+  check "retry queues it again" test "$(api "/jobs/$tune/retry" -X POST | jq -r .status)" = queued
+  check "the retried tuning runs" wait_progress "$tune" 2
+  api "/jobs/$tune/cancel" -X POST >/dev/null
+  check "the retried tuning stops on cancel" wait_done "$tune"
+  check "cancelled tuning keeps a history" test "$(api "/jobs/$tune/history.csv" | wc -l)" -ge 2
+fi
+
 kill -TERM "$pid"
 wait "$pid"
 check "SIGTERM stops the server with exit 0" test $? -eq 0
 pid=""
-check "the stop is logged" grep -q "ftclab serve: stopping (SIGTERM)" "$work/serve-3.log"
+check "the stop is logged" grep -q "ftclab serve: stopping (SIGTERM)" "$work"/serve-*.log
 
 # The same spec through the CLI, uninterrupted.
 "$ftclab" mc "$work/campaign.json" --quiet --out "$work/cli" >/dev/null

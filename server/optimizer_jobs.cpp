@@ -1,0 +1,135 @@
+#include "server/optimizer_jobs.hpp"
+
+#include <thread>
+
+#include "core/scenario/scenario_json.hpp"
+#include "core/sim/simulate.hpp"
+#include "optimizer/falsify.hpp"
+#include "optimizer/tune.hpp"
+#include "server/limits_check.hpp"
+
+namespace ftclab::server {
+
+using nlohmann::json;
+
+namespace {
+
+void check_evaluations(long long max_evaluations, const Limits& limits) {
+  if (max_evaluations <= 0 || max_evaluations > limits.max_evaluations)
+    throw SpecError("/max_evaluations", "this service takes 1 to " + std::to_string(limits.max_evaluations) +
+                                            " evaluations, got " + std::to_string(max_evaluations) +
+                                            (max_evaluations == 0 ? " (no limit)" : ""));
+}
+
+void check_samples(long long n, const char* path, const Limits& limits) {
+  if (n > limits.max_samples)
+    throw SpecError(path, "this service takes at most " + std::to_string(limits.max_samples) + " samples, got " +
+                              std::to_string(n));
+}
+
+// Counts every simulation of the run as it finishes (from any thread).
+Simulator counting(ServiceMetrics* metrics) {
+  return [metrics](const Scenario& s, const SimOptions& o) {
+    SimResult r = simulate(s, o);
+    if (metrics) metrics->add_simulations(1);
+    return r;
+  };
+}
+
+// history.csv split into its header (an artifact) and one stored row per evaluation.
+void store_history(JobStore& store, long long id, const std::string& csv, long long progress_done) {
+  const std::size_t eol = csv.find('\n');
+  store.put_artifact(id, "history_header", csv.substr(0, eol == std::string::npos ? csv.size() : eol + 1));
+  std::vector<std::pair<long long, std::string>> rows;
+  std::size_t start = eol == std::string::npos ? csv.size() : eol + 1;
+  while (start < csv.size()) {
+    const std::size_t end = csv.find('\n', start);
+    const std::size_t stop = end == std::string::npos ? csv.size() : end + 1;
+    rows.emplace_back(static_cast<long long>(rows.size()), csv.substr(start, stop - start));
+    start = stop;
+  }
+  store.clear_history(id);
+  store.append_history(id, rows, progress_done);
+}
+
+int threads_for(const RunSettings& settings) {
+  return settings.threads > 0 ? settings.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+}  // namespace
+
+bool optimizer_available() { return true; }
+
+NormalisedSpec normalise_optimizer_spec(JobKind kind, const json& spec, const Limits& limits) {
+  if (kind == JobKind::tune) {
+    if (spec.is_object() && spec.contains("campaign") && spec["campaign"].is_object() &&
+        spec["campaign"].contains("scenario_file"))
+      throw SpecError("/campaign/scenario_file",
+                      "refused over HTTP: no request reads a path on the server; send the scenario document inline "
+                      "as \"scenario\"");
+    const TuneSpec t = tune_from_json(spec);
+    check_evaluations(t.search.max_evaluations, limits);
+    check_samples(t.train_samples, "/train_samples", limits);
+    check_samples(t.validation_samples, "/validation_samples", limits);
+    check_campaign_limits(t.campaign, limits, "/campaign");
+    return {tune_to_json(t), t.search.max_evaluations, work_unit(kind)};
+  }
+  if (kind == JobKind::falsify) {
+    if (spec.is_object() && spec.contains("scenario_file"))
+      throw SpecError("/scenario_file",
+                      "refused over HTTP: no request reads a path on the server; send the scenario document inline "
+                      "as \"scenario\"");
+    const FalsifySpec f = falsify_from_json(spec);
+    check_evaluations(f.search.max_evaluations, limits);
+    const Scenario nominal = scenario_from_json(f.scenario);
+    check_scenario_limits(nominal, "/scenario", limits);
+    for (std::size_t i = 0; i < f.box.size(); ++i) {
+      const BoxDimension& b = f.box[i];
+      const std::string at = "/box/" + std::to_string(i);
+      if (b.path == "/simulation/duration" && b.high / nominal.simulation.dt > static_cast<double>(limits.max_steps))
+        throw SpecError(at + "/high", "the box reaches duration / dt above " + std::to_string(limits.max_steps) + " steps");
+      if (b.path == "/simulation/dt" && b.low < limits.min_dt)
+        throw SpecError(at + "/low", "the box reaches dt below this service's limit");
+    }
+    return {falsify_to_json(f), f.search.max_evaluations, work_unit(kind)};
+  }
+  throw SpecError("", "not an optimizer kind");
+}
+
+JobOutcome run_optimizer_job(const JobRecord& job, JobStore& store, JobControl& control, const RunSettings& settings) {
+  if (job.kind == JobKind::tune) {
+    const TuneSpec spec = tune_from_json(json::parse(job.spec));
+    TuneOptions o;
+    o.threads = threads_for(settings);
+    o.cancel = &control.stop;
+    o.simulator = counting(settings.metrics);
+    o.progress = [&control](const TuneProgress& p) {
+      if (p.phase == TuneProgress::Phase::search) control.set_done(p.search.evaluations);
+    };
+    const TuneResult r = tune(spec, o);
+    store_history(store, job.id, tune_history_csv(r), r.search.evaluations());
+    control.set_done(r.search.evaluations());
+    const std::string doc = tune_result_json(r).dump(2) + "\n";
+    if (r.cancelled && control.shutdown.load())
+      return {JobStatus::interrupted, doc, r.brief(),
+              {"interrupted", "the server stopped while the job ran; its history is kept; POST .../retry starts it again", ""}};
+    return {r.cancelled ? JobStatus::cancelled : JobStatus::succeeded, doc, r.brief(), {}};
+  }
+  const FalsifySpec spec = falsify_from_json(json::parse(job.spec));
+  FalsifyOptions o;
+  o.threads = threads_for(settings);
+  o.cancel = &control.stop;
+  o.simulator = counting(settings.metrics);
+  o.progress = [&control](const SearchProgress& p) { control.set_done(p.evaluations); };
+  const FalsifyResult r = falsify(spec, o);
+  store_history(store, job.id, falsify_history_csv(r), r.search.evaluations());
+  control.set_done(r.search.evaluations());
+  if (r.worst.found) store.put_artifact(job.id, "worst_scenario.json", r.worst_scenario.dump(2) + "\n");
+  const std::string doc = falsify_result_json(r).dump(2) + "\n";
+  if (r.cancelled && control.shutdown.load())
+    return {JobStatus::interrupted, doc, r.brief(),
+            {"interrupted", "the server stopped while the job ran; its history is kept; POST .../retry starts it again", ""}};
+  return {r.cancelled ? JobStatus::cancelled : JobStatus::succeeded, doc, r.brief(), {}};
+}
+
+}  // namespace ftclab::server

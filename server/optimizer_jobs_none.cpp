@@ -1,0 +1,16 @@
+// Without the optimizer: tune and falsify are refused by name at validation.
+#include "server/optimizer_jobs.hpp"
+
+namespace ftclab::server {
+
+bool optimizer_available() { return false; }
+
+NormalisedSpec normalise_optimizer_spec(JobKind kind, const nlohmann::json&, const Limits&) {
+  throw SpecError("", std::string(to_string(kind)) + " jobs are not available in this build");
+}
+
+JobOutcome run_optimizer_job(const JobRecord& job, JobStore&, JobControl&, const RunSettings&) {
+  return {JobStatus::failed, "", "", {"unavailable", std::string(to_string(job.kind)) + " jobs are not available in this build", ""}};
+}
+
+}  // namespace ftclab::server

@@ -343,7 +343,9 @@ TEST(Search, TimeLimit) {
   };
   const SearchResult r = minimize_box(bowl_box(), s, slow);
   EXPECT_EQ(r.stop, SearchStop::max_seconds);
-  EXPECT_GE(r.evaluations(), 5);
+  // Each evaluation takes at least 5 ms of wall time, so 50 ms allow at most
+  // about 11; a loaded machine only lowers the count, so no lower bound but 1.
+  EXPECT_GE(r.evaluations(), 1);
   EXPECT_LE(r.evaluations(), 12);
 }
 

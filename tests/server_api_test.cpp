@@ -2,6 +2,7 @@
 // real server on loopback (an ephemeral port, run() on its own thread) with a
 // real SQLite store in a temporary folder.
 #include <arpa/inet.h>
+#include <sqlite3.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -895,6 +896,32 @@ TEST_F(Api, UnavailableKindsAreRefusedByName) {
     EXPECT_EQ(e["error"]["code"], "unavailable_kind");
     EXPECT_EQ(e["error"]["path"], "/kind");
   }
+}
+
+// A fault inside the server (here: a stored spec damaged behind its back) is
+// a 500 whose body says nothing of the internals.
+TEST_F(Api, InternalErrorsAre500WithoutInternals) {
+  start();
+  const long long id = submit(*c, "simulate", short_simulation());
+  wait_finished(*c, id);
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir.path() / "data" / "ftclab.db").string().c_str(), &db), SQLITE_OK);
+  sqlite3_busy_timeout(db, 5000);
+  ASSERT_EQ(sqlite3_exec(db, ("UPDATE jobs SET spec='{damaged' WHERE id=" + std::to_string(id)).c_str(), nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  for (const std::string& p : {path(id), path(id, "/samples/0/trace")}) {
+    auto r = c->Get(p.c_str());
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 500) << p;
+    const json e = error_of(r);
+    EXPECT_EQ(e["code"], "internal");
+    EXPECT_EQ(e["message"], "internal error (details in the server log)");
+    EXPECT_EQ(r->body.find("parse"), std::string::npos);
+    EXPECT_EQ(r->body.find("damaged"), std::string::npos);
+  }
+  EXPECT_EQ(get("/api/v1/health")["status"], "ok");
+  EXPECT_NE(c->Get("/metrics")->body.find("ftclab_http_requests_total{code=\"500\"} 2"), std::string::npos);
 }
 
 TEST_F(Api, OneServerPerDataFolder) {

@@ -90,9 +90,10 @@ check "missing spec exits 2" test $? -eq 2
 # SIGINT: the search stops, the best so far is written, exit 130.
 sed -e 's/"max_evaluations": 12/"max_evaluations": 100000/' -e 's/"train_samples": 4/"train_samples": 32/' \
   -e 's/"LN_BOBYQA"/"GN_ISRES"/' "$work/tune.json" >"$work/long.json"
-"$ftclab" tune "$work/long.json" --out "$work/t3" --quiet >/dev/null 2>&1 &
+"$ftclab" tune "$work/long.json" --out "$work/t3" >/dev/null 2>"$work/progress.txt" &
 pid=$!
-sleep 1.5
+# Interrupt once the first evaluation is done (its progress line), whatever the machine's load.
+for _ in $(seq 600); do grep -q ' evaluations' "$work/progress.txt" 2>/dev/null && break; sleep 0.1; done
 kill -INT "$pid"
 wait "$pid"
 check "interrupted tune exits 130" test $? -eq 130

@@ -14,6 +14,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <thread>
+
 #include "core/montecarlo/results.hpp"
 #include "core/montecarlo/runner.hpp"
 #include "core/montecarlo/sampling.hpp"
@@ -921,7 +924,13 @@ TEST_F(Api, InternalErrorsAre500WithoutInternals) {
     EXPECT_EQ(r->body.find("damaged"), std::string::npos);
   }
   EXPECT_EQ(get("/api/v1/health")["status"], "ok");
-  EXPECT_NE(c->Get("/metrics")->body.find("ftclab_http_requests_total{code=\"500\"} 2"), std::string::npos);
+  // The request counter is updated after the response is written: poll briefly.
+  bool counted = false;
+  for (int i = 0; i < 200 && !counted; ++i) {
+    counted = c->Get("/metrics")->body.find("ftclab_http_requests_total{code=\"500\"} 2") != std::string::npos;
+    if (!counted) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(counted);
 }
 
 TEST_F(Api, OneServerPerDataFolder) {

@@ -53,7 +53,8 @@ TEST(SampleCodec, RoundTripsEveryBit) {
   odd.runs.resize(3);
   odd.runs[0].metrics.diverged = true;
   odd.runs[0].metrics.diverged_at = 1.25;
-  odd.runs[1].error = std::string("bad, \"quoted\"\nline\0with NUL", 30);
+  const char error_text[] = "bad, \"quoted\"\nline\0with NUL";
+  odd.runs[1].error = std::string(error_text, sizeof error_text - 1);  // with its inner NUL
   odd.runs[2].metrics.success = true;
   odd.runs[2].metrics.max_error_after_settle = 0.1 + 0.2;
   expect_same_sample(odd, server::decode_sample(server::encode_sample(odd)));

@@ -45,6 +45,13 @@ find_package(NLopt 2.7 REQUIRED CONFIG HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTU
 # CPPHTTPLIB_*_SUPPORT definitions its header's class layouts depend on).
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
+# MPI for campaigns across machines (docs/distributed.md): on when found.
+find_package(MPI COMPONENTS CXX QUIET)
+option(FTCLAB_MPI "Build the MPI backend of ftclab mc and ftclab tune" ${MPI_CXX_FOUND})
+if(FTCLAB_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "FTCLAB_MPI is ON but no MPI was found (Debian: libopenmpi-dev openmpi-bin)")
+endif()
+message(STATUS "ftclab: MPI backend ${FTCLAB_MPI}")
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 

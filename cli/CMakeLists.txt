@@ -2,6 +2,8 @@ add_executable(ftclab
   falsify_command.cpp
   main.cpp
   mc_command.cpp
+  merge_command.cpp
+  process_ranks.cpp
   reproduce_command.cpp
   serve_command.cpp
   simulate_command.cpp
@@ -9,6 +11,6 @@ add_executable(ftclab
   tune_command.cpp
 )
 target_link_libraries(ftclab PRIVATE ftclab::core CLI11::CLI11)
-target_link_libraries(ftclab PRIVATE ftclab::montecarlo)
+target_link_libraries(ftclab PRIVATE ftclab::montecarlo ftclab::distributed)
 target_link_libraries(ftclab PRIVATE ftclab::server)
 target_link_libraries(ftclab PRIVATE ftclab::optimizer)

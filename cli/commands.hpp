@@ -13,6 +13,7 @@ using Action = std::function<int()>;  // returns the process exit code
 Action add_simulate_command(CLI::App& app);
 Action add_reproduce_command(CLI::App& app);
 Action add_mc_command(CLI::App& app);
+Action add_merge_command(CLI::App& app);
 Action add_tune_command(CLI::App& app);
 Action add_falsify_command(CLI::App& app);
 Action add_serve_command(CLI::App& app);

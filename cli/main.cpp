@@ -1,14 +1,26 @@
 // ftclab: Monte-Carlo robustness and gain tuning for fault-tolerant control of
 // free-floating space robots. Exit codes: 0 done, 2 invalid input, 1 otherwise.
+// Under mpirun, `mc` and `tune` split their samples across the ranks; rank 0
+// prints and writes.
 #include <iostream>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/process_ranks.hpp"
 #include "core/util/error.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+// An error about the command line or a file has no field to point at.
+std::string error_text(const ftclab::SpecError& e) { return e.path().empty() ? e.message() : e.what(); }
+
+// Commands that split their work across MPI ranks; the others refuse to run
+// as several processes rather than repeat the whole job in each.
+bool splits_across_ranks(const std::string& command) { return command == "mc" || command == "tune"; }
+
+int run(int argc, char** argv) {
   using namespace ftclab::cli;
   CLI::App app{"ftclab: robustness and gain tuning for fault-tolerant control of free-floating space robots"};
   app.require_subcommand(1);
@@ -16,6 +28,7 @@ int main(int argc, char** argv) {
       {"simulate", add_simulate_command(app)},
       {"reproduce", add_reproduce_command(app)},
       {"mc", add_mc_command(app)},
+      {"merge", add_merge_command(app)},
       {"tune", add_tune_command(app)},
       {"falsify", add_falsify_command(app)},
       {"serve", add_serve_command(app)},
@@ -24,18 +37,38 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
+    const int code = is_root_process() ? app.exit(e) : (e.get_exit_code() == 0 ? 0 : 1);
     return code == 0 ? kExitOk : kExitInvalidInput;
   }
   try {
-    for (const auto& [name, action] : actions)
-      if (app.got_subcommand(name)) return action();
+    for (const auto& [name, action] : actions) {
+      if (!app.got_subcommand(name)) continue;
+      if (process_ranks() && !splits_across_ranks(name))
+        throw ftclab::SpecError("", "ftclab " + name + " does not split across MPI ranks: run it without mpirun "
+                                    "(mc and tune do)");
+      return action();
+    }
   } catch (const ftclab::SpecError& e) {
-    std::cerr << "ftclab: invalid input: " << e.what() << "\n";
+    if (is_root_process()) std::cerr << "ftclab: invalid input: " << error_text(e) << "\n";  // the same on every rank
     return kExitInvalidInput;
   } catch (const std::exception& e) {
     std::cerr << "ftclab: " << e.what() << "\n";
     return kExitFailure;
   }
   return kExitFailure;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const ftclab::cli::ProcessRanks ranks(argc, argv);
+    return run(argc, argv);
+  } catch (const ftclab::SpecError& e) {
+    std::cerr << "ftclab: invalid input: " << error_text(e) << "\n";
+    return ftclab::cli::kExitInvalidInput;
+  } catch (const std::exception& e) {
+    std::cerr << "ftclab: " << e.what() << "\n";
+    return ftclab::cli::kExitFailure;
+  }
 }

@@ -1,5 +1,8 @@
 // ftclab mc SPEC.json [--samples N] [--threads N] [--seed S] [--out DIR] [--quiet]
 // ftclab mc SPEC.json --replay I [--controller C] [--trace out.csv] [--format json|csv]
+// ftclab mc SPEC.json --shard i/N --out DIR_i   (then: ftclab merge, merge_command.cpp)
+// Under mpirun the campaign's samples are split across the ranks; rank 0
+// prints the progress and writes the outputs.
 #include <unistd.h>
 
 #include <atomic>
@@ -10,6 +13,8 @@
 #include <optional>
 
 #include "cli/commands.hpp"
+#include "cli/process_ranks.hpp"
+#include "core/distributed/shard_files.hpp"
 #include "cli/stop_signals.hpp"
 #include "core/montecarlo/campaign_spec.hpp"
 #include "core/montecarlo/results.hpp"
@@ -32,6 +37,7 @@ struct McArgs {
   std::string controller;
   std::string trace;
   std::string format = "json";
+  std::string shard;
 };
 
 // Progress on stderr: a redrawn bar on a terminal, otherwise a line every few
@@ -121,20 +127,39 @@ int replay(const McArgs& args, CampaignSpec spec) {
 }
 
 int campaign(const McArgs& args, const CampaignSpec& spec) {
+  const Shard shard = args.shard.empty() ? Shard{} : parse_shard(args.shard);
+  if (!shard.whole() && process_ranks())
+    throw SpecError("", "--shard splits a campaign without MPI: under mpirun the ranks split it already");
+  if (process_ranks()) {
+    nlohmann::json same = campaign_to_json(spec);
+    same.erase("threads");
+    require_same_on_every_rank(same.dump(), "campaign spec");
+  }
+  const bool root = is_root_process();
   ProgressPrinter printer(5.0);
   RunOptions options;
   options.cancel = &stop_requested();
-  if (!args.quiet) options.progress = [&printer](const CampaignProgress& p) { printer(p); };
+  options.shard = shard;
+  options.ranks = process_ranks();
+  if (!args.quiet && root) options.progress = [&printer](const CampaignProgress& p) { printer(p); };
   CampaignResult result;
   {
     const StopSignals signals;
     result = run_campaign(spec, options);
   }
+  const int code = result.partial() ? kExitInterrupted : kExitOk;
+  if (!root) return code;
+  const char* partial = result.partial() ? " (partial: interrupted)" : "";
+  if (!shard.whole()) {
+    write_shard_outputs(args.out, result, shard);
+    std::cout << "shard " << args.shard << ": " << result.brief() << "\n";
+    std::cout << "wrote " << args.out << "/shard.json, shard.bin and samples.csv" << partial << "\n";
+    return code;
+  }
   const nlohmann::json summary = write_campaign_outputs(args.out, result);
   std::cout << summary_table(summary) << "\n" << result.brief() << "\n";
-  std::cout << "wrote " << args.out << "/samples.csv and " << args.out << "/summary.json"
-            << (result.partial() ? " (partial: interrupted)" : "") << "\n";
-  return result.partial() ? kExitInterrupted : kExitOk;
+  std::cout << "wrote " << args.out << "/samples.csv and " << args.out << "/summary.json" << partial << "\n";
+  return code;
 }
 
 }  // namespace
@@ -148,13 +173,17 @@ Action add_mc_command(CLI::App& app) {
   sub->add_option("--seed", args->seed, "Override the campaign seed");
   sub->add_option("--out", args->out, "Output folder for samples.csv and summary.json")->capture_default_str();
   sub->add_flag("--quiet", args->quiet, "No progress on stderr");
-  auto* replay_opt = sub->add_option("--replay", args->replay, "Run only sample I and print its metrics");
+  auto* shard_opt = sub->add_option("--shard", args->shard,
+                                    "Run only shard i of N (samples with index i mod N) for ftclab merge; as i/N");
+  auto* replay_opt = sub->add_option("--replay", args->replay, "Run only sample I and print its metrics")->excludes(shard_opt);
   sub->add_option("--controller", args->controller, "With --replay: only this controller")->needs(replay_opt);
   sub->add_option("--trace", args->trace, "With --replay: write the run's time series to this CSV file")->needs(replay_opt);
   sub->add_option("--format", args->format, "With --replay: json (default) or csv (the rows as in samples.csv)")
       ->needs(replay_opt);
   return [args] {
     const CampaignSpec spec = load_spec(*args);
+    if (args->replay && process_ranks())
+      throw SpecError("", "--replay runs one sample: run it without mpirun");
     return args->replay ? replay(*args, spec) : campaign(*args, spec);
   };
 }

@@ -1,5 +1,7 @@
 // ftclab tune SPEC.json [--out DIR] [--write-scenario FILE] [--threads N]
 //                       [--max-evaluations N] [--train-samples N] [--validation-samples N] [--quiet]
+// Under mpirun every rank runs the same search and each evaluation's samples
+// are split across the ranks; rank 0 prints and writes.
 #include <unistd.h>
 
 #include <cmath>
@@ -8,6 +10,7 @@
 #include <optional>
 
 #include "cli/commands.hpp"
+#include "cli/process_ranks.hpp"
 #include "cli/stop_signals.hpp"
 #include "core/util/atomic_file.hpp"
 #include "optimizer/spec_reader.hpp"
@@ -106,16 +109,20 @@ int run(const TuneArgs& args) {
   if (args.validation_samples) doc["validation_samples"] = *args.validation_samples;
   const TuneSpec spec = tune_from_json(doc);
 
+  if (process_ranks()) require_same_on_every_rank(tune_to_json(spec).dump(), "tune spec");
+  const bool root = is_root_process();
   TuneOptions options;
   if (args.threads) options.threads = *args.threads;
   options.cancel = &stop_requested();
+  options.ranks = process_ranks();
   TuneProgressPrinter printer;
-  if (!args.quiet) options.progress = [&printer](const TuneProgress& p) { printer(p); };
+  if (!args.quiet && root) options.progress = [&printer](const TuneProgress& p) { printer(p); };
   TuneResult result;
   {
     const StopSignals signals;
     result = tune(spec, options);
   }
+  if (!root) return result.cancelled ? kExitInterrupted : kExitOk;
   printer.finish();
   write_tune_outputs(args.out, result);
   if (!args.write_scenario.empty()) write_file_atomic(args.write_scenario, tuned_scenario_json(result).dump(2) + "\n");

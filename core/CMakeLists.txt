@@ -12,6 +12,7 @@ add_library(ftclab_core
   sim/simulate.cpp
   sim/trace.cpp
   util/atomic_file.cpp
+  util/json_file.cpp
 )
 add_library(ftclab::core ALIAS ftclab_core)
 target_include_directories(ftclab_core PUBLIC ${PROJECT_SOURCE_DIR})
@@ -29,8 +30,20 @@ add_library(ftclab_montecarlo
   montecarlo/dispersion.cpp
   montecarlo/results.cpp
   montecarlo/runner.cpp
+  montecarlo/sample_codec.cpp
   montecarlo/sampling.cpp
   montecarlo/statistics.cpp
 )
 add_library(ftclab::montecarlo ALIAS ftclab_montecarlo)
 target_link_libraries(ftclab_montecarlo PUBLIC ftclab::core Boost::headers PRIVATE OpenMP::OpenMP_CXX)
+
+# Campaigns beyond one process: shard files and their merge (always), the MPI
+# ranks (with FTCLAB_MPI; FTCLAB_WITH_MPI tells the users).
+add_library(ftclab_distributed distributed/shard_files.cpp)
+add_library(ftclab::distributed ALIAS ftclab_distributed)
+target_link_libraries(ftclab_distributed PUBLIC ftclab::montecarlo)
+if(FTCLAB_MPI)
+  target_sources(ftclab_distributed PRIVATE distributed/mpi_ranks.cpp)
+  target_link_libraries(ftclab_distributed PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(ftclab_distributed PUBLIC FTCLAB_WITH_MPI)
+endif()

@@ -136,10 +136,13 @@ class Run {
     const unsigned n = dimension();
     for (std::size_t k = 0; k < units_.size(); ++k)
       if (std::equal(z, z + n, units_[k].begin())) return k;
-    if (control_.cancel && control_.cancel->load(std::memory_order_relaxed)) throw StopRequest{SearchStop::cancelled};
-    if (s_.max_evaluations > 0 && static_cast<long long>(history_.size()) >= s_.max_evaluations)
-      throw StopRequest{SearchStop::max_evaluations};
-    if (s_.max_seconds > 0 && elapsed() >= s_.max_seconds) throw StopRequest{SearchStop::max_seconds};
+    const bool cancel = control_.cancel && control_.cancel->load(std::memory_order_relaxed);
+    const bool out_of_time = s_.max_seconds > 0 && elapsed() >= s_.max_seconds;
+    const bool budget_spent = s_.max_evaluations > 0 && static_cast<long long>(history_.size()) >= s_.max_evaluations;
+    const bool stop = control_.agree_stop ? control_.agree_stop(cancel || out_of_time) : cancel || out_of_time;
+    if (stop && (cancel || !out_of_time)) throw StopRequest{SearchStop::cancelled};  // another process's cancel too
+    if (budget_spent) throw StopRequest{SearchStop::max_evaluations};
+    if (stop) throw StopRequest{SearchStop::max_seconds};
 
     std::vector<double> zz(z, z + n);
     std::vector<double> values(vars_.size());

@@ -101,6 +101,10 @@ struct SearchProgress {
 struct SearchControl {
   const std::atomic<bool>* cancel = nullptr;  // checked before each evaluation
   std::function<void(const SearchProgress&)> progress;  // after each evaluation, on the calling thread
+  // Searches run in lockstep by several processes (MPI ranks): combines each
+  // process's stop wish (cancel, time limit) before an evaluation, so that
+  // all stop at the same one. Empty: this process decides alone.
+  std::function<bool(bool)> agree_stop;
 };
 
 struct SearchResult {

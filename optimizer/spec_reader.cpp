@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/util/error.hpp"
+#include "core/util/json_file.hpp"
 
 namespace ftclab::spec {
 namespace {
@@ -18,23 +19,6 @@ using nlohmann::json;
 
 std::string got_type(const json& v) { return std::string("got ") + v.type_name(); }
 
-json read_json_file(const std::string& file, const std::string& error_path, const std::string& what) {
-  const auto cannot_read = [&](int err) {
-    return SpecError(error_path, "cannot read " + what + " '" + file + "': " + std::strerror(err));
-  };
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) throw cannot_read(EISDIR);
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw cannot_read(errno);
-  std::stringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw cannot_read(errno);
-  try {
-    return json::parse(text.str());
-  } catch (const json::parse_error& e) {
-    throw SpecError(error_path, "invalid JSON in '" + file + "': " + e.what());
-  }
-}
 
 }  // namespace
 

@@ -7,6 +7,7 @@
 
 #include <nlopt.hpp>
 
+#include "core/montecarlo/ranks.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/util/atomic_file.hpp"
 #include "optimizer/nlopt_names.hpp"
@@ -119,6 +120,7 @@ TuneResult tune(const TuneSpec& spec, const TuneOptions& options) {
   run.threads = options.threads;
   run.cancel = options.cancel;
   run.simulator = options.simulator;
+  run.ranks = options.ranks;
 
   // The figures of every recorded evaluation, in history order.
   std::vector<BatchFigures> figures;
@@ -137,6 +139,7 @@ TuneResult tune(const TuneSpec& spec, const TuneOptions& options) {
   };
   SearchControl control;
   control.cancel = options.cancel;
+  if (options.ranks) control.agree_stop = [&options](bool stop) { return options.ranks->any(stop); };
   if (options.progress)
     control.progress = [&](const SearchProgress& p) {
       TuneProgress t;

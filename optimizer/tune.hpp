@@ -34,6 +34,10 @@ struct TuneOptions {
   // a runner thread; never two calls at once.
   std::function<void(const TuneProgress&)> progress;
   Simulator simulator;                        // empty: ftclab::simulate (tests inject a plant)
+  // Every rank runs the same search; each evaluation's samples are split
+  // across the ranks and gathered, so every rank sees the same objective
+  // values and the search path equals a one-process run's.
+  Ranks* ranks = nullptr;
 };
 
 struct TunePoint {

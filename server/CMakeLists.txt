@@ -10,7 +10,6 @@ add_library(ftclab_server
   jobs.cpp
   limits_check.cpp
   metrics.cpp
-  sample_codec.cpp
   static_files.cpp
   worker_pool.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp

@@ -10,12 +10,12 @@
 #include "core/montecarlo/dispersion.hpp"
 #include "core/montecarlo/results.hpp"
 #include "core/montecarlo/runner.hpp"
+#include "core/montecarlo/sample_codec.hpp"
 #include "core/montecarlo/sampling.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/sim/simulate.hpp"
 #include "server/limits_check.hpp"
 #include "server/optimizer_jobs.hpp"
-#include "server/sample_codec.hpp"
 
 namespace ftclab::server {
 

@@ -67,3 +67,14 @@ target_compile_definitions(optimizer_tune_spec_test PRIVATE FTCLAB_EXAMPLES_DIR=
 # ftclab tune and ftclab falsify end to end: outputs, errors with paths, determinism, SIGINT, replay.
 add_test(NAME optimizer_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/optimizer_test.sh $<TARGET_FILE:ftclab>
                                          ${PROJECT_SOURCE_DIR}/examples)
+
+# Campaigns beyond one process: ranks played by threads, shard files and their merge.
+add_executable(distributed_test distributed_test.cpp)
+target_link_libraries(distributed_test PRIVATE ftclab::distributed ftclab::optimizer GTest::gtest_main Threads::Threads)
+add_test(NAME distributed_test COMMAND distributed_test)
+# ftclab mc --shard and ftclab merge end to end; with MPI, mpirun -np 2 mc and
+# tune against one process. OpenMPI keeps memory until exit: no leak check.
+add_test(NAME distributed_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/distributed_test.sh $<TARGET_FILE:ftclab>
+                                           ${FTCLAB_MPI})
+set_tests_properties(distributed_cli_test PROPERTIES TIMEOUT 600
+                     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")

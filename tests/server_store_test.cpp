@@ -11,10 +11,10 @@
 
 #include "core/montecarlo/results.hpp"
 #include "core/montecarlo/runner.hpp"
+#include "core/montecarlo/sample_codec.hpp"
 #include "montecarlo_fixtures.hpp"
 #include "server/job_store.hpp"
 #include "server/jobs.hpp"
-#include "server/sample_codec.hpp"
 #include "server/static_files.hpp"
 #include "server_fixtures.hpp"
 
@@ -44,7 +44,7 @@ void expect_same_sample(const SampleOutcome& a, const SampleOutcome& b) {
 TEST(SampleCodec, RoundTripsEveryBit) {
   const CampaignSpec spec = campaign_from_json(short_campaign(6));
   const CampaignResult r = run_campaign(spec, {});
-  for (const SampleOutcome& s : r.samples) expect_same_sample(s, server::decode_sample(server::encode_sample(s)));
+  for (const SampleOutcome& s : r.samples) expect_same_sample(s, decode_sample(encode_sample(s)));
 
   SampleOutcome odd;
   odd.index = 123456789012LL;
@@ -57,20 +57,20 @@ TEST(SampleCodec, RoundTripsEveryBit) {
   odd.runs[1].error = std::string(error_text, sizeof error_text - 1);  // with its inner NUL
   odd.runs[2].metrics.success = true;
   odd.runs[2].metrics.max_error_after_settle = 0.1 + 0.2;
-  expect_same_sample(odd, server::decode_sample(server::encode_sample(odd)));
+  expect_same_sample(odd, decode_sample(encode_sample(odd)));
 }
 
 TEST(SampleCodec, RefusesDamagedData) {
   SampleOutcome s;
   s.codes = {1.0};
   s.runs.resize(1);
-  const std::string data = server::encode_sample(s);
-  EXPECT_THROW(server::decode_sample(data.substr(0, data.size() - 1)), std::runtime_error);
-  EXPECT_THROW(server::decode_sample(data + "x"), std::runtime_error);
-  EXPECT_THROW(server::decode_sample(""), std::runtime_error);
+  const std::string data = encode_sample(s);
+  EXPECT_THROW(decode_sample(data.substr(0, data.size() - 1)), std::runtime_error);
+  EXPECT_THROW(decode_sample(data + "x"), std::runtime_error);
+  EXPECT_THROW(decode_sample(""), std::runtime_error);
   std::string wrong_version = data;
   wrong_version[0] = 9;
-  EXPECT_THROW(server::decode_sample(wrong_version), std::runtime_error);
+  EXPECT_THROW(decode_sample(wrong_version), std::runtime_error);
 }
 
 // Stops a campaign after `n` new samples and returns the finished ones.
@@ -102,7 +102,7 @@ void expect_resume_equals_uninterrupted(const json& doc, int threads) {
   ASSERT_LT(stored.size(), static_cast<std::size_t>(spec.samples));
   // Encoded and decoded, as the store keeps them.
   std::vector<SampleOutcome> decoded;
-  for (const SampleOutcome& s : stored) decoded.push_back(server::decode_sample(server::encode_sample(s)));
+  for (const SampleOutcome& s : stored) decoded.push_back(decode_sample(encode_sample(s)));
 
   long long new_samples = 0;
   RunOptions o;

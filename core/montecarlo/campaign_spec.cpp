@@ -16,6 +16,7 @@
 #include "core/montecarlo/dispersion.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/util/error.hpp"
+#include "core/util/json_file.hpp"
 
 namespace ftclab {
 namespace {
@@ -221,23 +222,6 @@ json dispersion_to_json(const Dispersion& d) {
   return j;
 }
 
-json read_json_file(const std::string& file, const std::string& error_path, const std::string& what) {
-  const auto cannot_read = [&](int err) {
-    return SpecError(error_path, "cannot read " + what + " '" + file + "': " + std::strerror(err));
-  };
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) throw cannot_read(EISDIR);
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw cannot_read(errno);
-  std::stringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw cannot_read(errno);
-  try {
-    return json::parse(text.str());
-  } catch (const json::parse_error& e) {
-    throw SpecError(error_path, "invalid JSON in '" + file + "': " + e.what());
-  }
-}
 
 }  // namespace
 

@@ -331,6 +331,7 @@ json summary_json(const CampaignResult& r) {
           {"runs", r.runs()},
           {"errors", r.errors()},
           {"threads", r.threads},
+          {"processes", r.processes},
           {"wall_time_s", r.wall_s},
           {"sims_per_second", r.wall_s > 0 ? num(static_cast<double>(r.runs()) / r.wall_s) : json(nullptr)},
           {"controllers", controllers},

@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include "core/montecarlo/dispersion.hpp"
+#include "core/montecarlo/ranks.hpp"
 #include "core/montecarlo/statistics.hpp"
 #include "core/scenario/scenario_json.hpp"
 
@@ -70,9 +71,11 @@ long long CampaignResult::errors() const {
 std::string CampaignResult::brief() const {
   char buf[256];
   const double rate = wall_s > 0 ? static_cast<double>(runs()) / wall_s : 0.0;
-  std::snprintf(buf, sizeof buf, "%s: %zu of %lld samples x %zu controllers = %lld runs in %.1f s (%.0f sims/s, %d threads), %lld errors",
+  const std::string where = processes > 1 ? std::to_string(processes) + " processes x " + std::to_string(threads) + " threads"
+                                          : std::to_string(threads) + " threads";
+  std::snprintf(buf, sizeof buf, "%s: %zu of %lld samples x %zu controllers = %lld runs in %.1f s (%.0f sims/s, %s), %lld errors",
                 to_string(termination), samples.size(), samples_planned, spec.controllers.size(), runs(), wall_s, rate,
-                threads, errors());
+                where.c_str(), errors());
   return buf;
 }
 
@@ -120,6 +123,14 @@ SampleOutcome run_sample(const CampaignSpec& spec, const Sampler& sampler, long 
   return out;
 }
 
+long long early_stop_end(const CampaignSpec& spec, const std::vector<SampleOutcome>& by_index) {
+  const auto n = static_cast<long long>(by_index.size());
+  if (spec.stop.ci_halfwidth <= 0) return n;
+  for (long long end = spec.stop.check_every; end < n; end += spec.stop.check_every)
+    if (stop_rule_met(spec, by_index, end)) return end;
+  return n;
+}
+
 CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
@@ -130,6 +141,16 @@ CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options)
   const int threads = options.threads > 0 ? options.threads : spec.threads > 0 ? spec.threads : omp_get_max_threads();
   result.threads = threads;
 
+  const Shard shard = options.shard;
+  if (shard.count < 1 || shard.index < 0 || shard.index >= shard.count)
+    throw std::invalid_argument("shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) +
+                                ": needs 0 <= index < count");
+  if (!shard.whole() && options.ranks) throw std::invalid_argument("a campaign is either sharded or split across ranks");
+  Ranks* const ranks = options.ranks && options.ranks->size() > 1 ? options.ranks : nullptr;
+  const long long nranks = ranks ? ranks->size() : 1, rank = ranks ? ranks->rank() : 0;
+  const auto runs_here = [&](long long i) { return shard.holds(i) && i % nranks == rank; };
+  result.processes = static_cast<int>(nranks);
+
   const long long total = spec.samples;
   const auto nc = static_cast<long long>(spec.controllers.size());
   std::vector<SampleOutcome> slots(static_cast<std::size_t>(total));  // one slot per sample: no shared push_back
@@ -137,14 +158,15 @@ CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options)
   std::atomic<long long> samples_done{0};
   if (options.resume_from) {
     for (const SampleOutcome& s : *options.resume_from) {
-      if (s.index < 0 || s.index >= total || done[s.index] || s.runs.size() != spec.controllers.size() ||
-          s.codes.size() != spec.dispersions.size())
+      if (s.index < 0 || s.index >= total || done[s.index] || !shard.holds(s.index) ||
+          s.runs.size() != spec.controllers.size() || s.codes.size() != spec.dispersions.size())
         throw std::invalid_argument("resume_from: sample " + std::to_string(s.index) + " does not fit the campaign");
       slots[s.index] = s;
       done[s.index] = 1;
       samples_done.fetch_add(1);
     }
   }
+  const long long planned = shard.whole() ? total : (total - shard.index + shard.count - 1) / shard.count;
   std::mutex progress_mutex, sample_mutex;
   const auto cancelled = [&] { return options.cancel && options.cancel->load(std::memory_order_relaxed); };
   const auto report = [&](long long n) {
@@ -152,44 +174,70 @@ CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options)
     std::unique_lock<std::mutex> lock(progress_mutex, std::try_to_lock);
     if (!lock) return;  // someone is reporting already; the next sample will
     try {
-      options.progress({n, total, n * nc, elapsed()});
+      options.progress({n, planned, n * nc, elapsed()});
     } catch (...) {
     }
   };
 
-  // Without a stop rule the whole campaign is one block (no barrier to wait on).
-  const long long block = spec.stop.ci_halfwidth > 0 ? spec.stop.check_every : total;
+  // Without a stop rule (or in a shard) the whole campaign is one block: no
+  // barrier to wait on. Across ranks the blocks are cut into rounds, whose
+  // length does not depend on anything that may differ between ranks.
+  const bool stop_rule = spec.stop.ci_halfwidth > 0 && shard.whole();
+  const long long block = stop_rule ? spec.stop.check_every : total;
   Termination termination = Termination::completed;
-  for (long long b0 = 0; b0 < total; b0 += block) {
+  bool stopped = false;
+  for (long long b0 = 0; b0 < total && !stopped; b0 += block) {
     const long long b1 = std::min(total, b0 + block);
+    for (long long r0 = b0, r1 = b0; r0 < b1 && !stopped; r0 = r1) {
+      r1 = ranks ? std::min(b1, r0 + kRoundPerRank * nranks) : b1;
+      std::vector<char> fresh(static_cast<std::size_t>(r1 - r0), 0);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-    for (long long i = b0; i < b1; ++i) {
-      if (done[i] || cancelled()) continue;
-      try {
-        slots[i] = run_sample(spec, sampler, i, {}, options.simulator);
-      } catch (const std::exception& e) {
+      for (long long i = r0; i < r1; ++i) {
+        if (done[i] || !runs_here(i) || cancelled()) continue;
         try {
-          slots[i] = failed_sample(spec, i, message_of(e));
-        } catch (...) {
-          continue;  // out of memory even for the error row: leave the sample unfinished
+          slots[i] = run_sample(spec, sampler, i, {}, options.simulator);
+        } catch (const std::exception& e) {
+          try {
+            slots[i] = failed_sample(spec, i, message_of(e));
+          } catch (...) {
+            continue;  // out of memory even for the error row: leave the sample unfinished
+          }
         }
-      }
-      done[i] = 1;
-      if (options.on_sample) {
-        const std::lock_guard<std::mutex> lock(sample_mutex);
-        try {
-          options.on_sample(slots[i]);
-        } catch (...) {
+        done[i] = 1;
+        fresh[i - r0] = 1;
+        if (options.on_sample) {
+          const std::lock_guard<std::mutex> lock(sample_mutex);
+          try {
+            options.on_sample(slots[i]);
+          } catch (...) {
+          }
         }
+        const long long n = samples_done.fetch_add(1) + 1;
+        if (!ranks) report(n);
       }
-      report(samples_done.fetch_add(1) + 1);
+      if (ranks) {
+        std::vector<SampleOutcome> mine;
+        for (long long i = r0; i < r1; ++i)
+          if (fresh[i - r0]) mine.push_back(slots[i]);
+        for (SampleOutcome& s : ranks->all_gather(mine)) {
+          if (s.index < r0 || s.index >= r1 || done[s.index]) continue;  // ours, or not of this round
+          done[s.index] = 1;
+          slots[s.index] = std::move(s);
+          samples_done.fetch_add(1);
+        }
+        report(samples_done.load());
+        stopped = ranks->any(cancelled());
+      } else {
+        stopped = cancelled();
+      }
     }
-    if (cancelled()) {
-      const bool all_done = b1 == total && std::all_of(done.begin(), done.end(), [](char d) { return d != 0; });
+    if (stopped) {
+      bool all_done = true;
+      for (long long i = 0; i < total; ++i) all_done = all_done && (done[i] || !shard.holds(i));
       if (!all_done) termination = Termination::interrupted;
       break;
     }
-    if (spec.stop.ci_halfwidth > 0 && b1 < total && stop_rule_met(spec, slots, b1)) {
+    if (stop_rule && b1 < total && stop_rule_met(spec, slots, b1)) {
       termination = Termination::stopped_early;
       break;
     }
@@ -202,7 +250,7 @@ CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options)
   if (options.progress) {
     try {
       const auto n = static_cast<long long>(result.samples.size());
-      options.progress({n, total, n * nc, result.wall_s, true});
+      options.progress({n, planned, n * nc, result.wall_s, true});
     } catch (...) {
     }
   }

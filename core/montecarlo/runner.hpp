@@ -18,6 +18,8 @@
 
 namespace ftclab {
 
+class Ranks;  // core/montecarlo/ranks.hpp
+
 // One (sample, controller) run. A sample whose scenario cannot be built, or a
 // run that throws, has `error` set (its metrics are then meaningless).
 struct RunRecord {
@@ -45,6 +47,14 @@ struct CampaignProgress {
 enum class Termination { completed, stopped_early, interrupted };
 const char* to_string(Termination t);
 
+// Shard i of N holds the samples whose index is i modulo N (batch schedulers:
+// one job per shard, then core/distributed/shard_files.hpp merges them).
+struct Shard {
+  long long index = 0, count = 1;
+  bool whole() const { return count == 1; }
+  bool holds(long long sample) const { return sample % count == index; }
+};
+
 // The simulator the runner calls (simulate by default); tests inject faults.
 using Simulator = std::function<SimResult(const Scenario&, const SimOptions&)>;
 
@@ -65,14 +75,25 @@ struct RunOptions {
   // Called once per newly finished sample (not the resumed ones), from the
   // worker thread that ran it, never concurrently. Exceptions are swallowed.
   std::function<void(const SampleOutcome&)> on_sample;
+  // Only this shard's samples run, all of them: the early-stop rule is left
+  // to the merge, which sees every shard (early_stop_end).
+  Shard shard;
+  // Split the samples across these processes (every rank calls run_campaign
+  // with the same spec and options; each returns the whole result). Samples
+  // are exchanged in rounds of kRoundPerRank samples per rank; progress is
+  // then reported once per round, with every rank's samples counted.
+  Ranks* ranks = nullptr;
 };
+
+constexpr long long kRoundPerRank = 128;
 
 struct CampaignResult {
   CampaignSpec spec;
   std::vector<SampleOutcome> samples;  // the finished samples, by index
   Termination termination = Termination::completed;
   long long samples_planned = 0;  // spec.samples
-  int threads = 1;                // threads used
+  int threads = 1;                // threads used (per process)
+  int processes = 1;              // MPI ranks, or the shards merged
   double wall_s = 0.0;
   bool partial() const { return termination == Termination::interrupted; }
   long long runs() const;    // finished (sample, controller) runs
@@ -94,6 +115,11 @@ Scenario sample_scenario(const CampaignSpec& spec, const double* codes, std::uin
 SampleOutcome run_sample(const CampaignSpec& spec, const Sampler& sampler, long long i,
                          const SimOptions& options = {}, const Simulator& simulator = {},
                          std::vector<SimResult>* results = nullptr);
+
+// Where a campaign whose samples [0, n) all finished stops under the
+// early-stop rule: the first block end where the rule is met (or n). Samples
+// at and after it are not part of the result.
+long long early_stop_end(const CampaignSpec& spec, const std::vector<SampleOutcome>& by_index);
 
 // Runs the campaign. Early stop (spec.stop.ci_halfwidth > 0) is decided after
 // blocks of spec.stop.check_every samples, once every controller's Wilson 95%

@@ -18,6 +18,7 @@
 #include <string_view>
 
 #include "core/util/error.hpp"
+#include "core/util/json_file.hpp"
 
 namespace ftclab {
 namespace {
@@ -570,24 +571,7 @@ void validate(const Scenario& s) {
 }
 
 Scenario load_scenario_file(const std::string& file) {
-  const auto cannot_read = [&](int err) {
-    return SpecError("", "cannot read scenario file '" + file + "': " + std::strerror(err));
-  };
-  // A directory opens as a stream and then reads as empty: reject it by name.
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) throw cannot_read(EISDIR);
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw cannot_read(errno);
-  std::stringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw cannot_read(errno);
-  json doc;
-  try {
-    doc = json::parse(text.str());
-  } catch (const json::parse_error& e) {
-    throw SpecError("", "invalid JSON in '" + file + "': " + e.what());
-  }
-  return scenario_from_json(doc);
+  return scenario_from_json(read_json_file(file, "", "scenario file"));
 }
 
 void set_by_pointer(json& doc, const std::string& pointer, const json& value) {

@@ -1,10 +1,10 @@
-#include "server/sample_codec.hpp"
+#include "core/montecarlo/sample_codec.hpp"
 
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
 
-namespace ftclab::server {
+namespace ftclab {
 namespace {
 
 // Version 1 layout (host byte order, little-endian on the supported targets):
@@ -58,7 +58,7 @@ class Reader {
 
  private:
   void need(std::size_t n) const {
-    if (s_.size() - pos_ < n) throw std::runtime_error("stored sample is truncated");
+    if (s_.size() - pos_ < n) throw std::runtime_error("encoded sample is truncated");
   }
   const std::string& s_;
   std::size_t pos_ = 0;
@@ -89,16 +89,16 @@ std::string encode_sample(const SampleOutcome& s) {
 
 SampleOutcome decode_sample(const std::string& data) {
   Reader in(data);
-  if (in.get<std::uint32_t>() != kVersion) throw std::runtime_error("stored sample has an unknown version");
+  if (in.get<std::uint32_t>() != kVersion) throw std::runtime_error("encoded sample has an unknown version");
   SampleOutcome s;
   s.index = in.get<std::int64_t>();
   s.noise_seed = in.get<std::uint64_t>();
   const auto nd = in.get<std::uint32_t>();
-  if (nd > data.size() / 8) throw std::runtime_error("stored sample is truncated");
+  if (nd > data.size() / 8) throw std::runtime_error("encoded sample is truncated");
   s.codes.resize(nd);
   for (double& c : s.codes) c = in.get<double>();
   const auto nc = in.get<std::uint32_t>();
-  if (nc > data.size() / (kDoubles * 8)) throw std::runtime_error("stored sample is truncated");
+  if (nc > data.size() / (kDoubles * 8)) throw std::runtime_error("encoded sample is truncated");
   s.runs.resize(nc);
   for (RunRecord& r : s.runs) {
     double d[kDoubles];
@@ -108,8 +108,8 @@ SampleOutcome decode_sample(const std::string& data) {
     r.metrics.success = in.get<std::uint8_t>() != 0;
     r.error = in.bytes(in.get<std::uint32_t>());
   }
-  if (!in.at_end()) throw std::runtime_error("stored sample has trailing bytes");
+  if (!in.at_end()) throw std::runtime_error("encoded sample has trailing bytes");
   return s;
 }
 
-}  // namespace ftclab::server
+}  // namespace ftclab

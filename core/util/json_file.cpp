@@ -1,0 +1,37 @@
+#include "core/util/json_file.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/util/error.hpp"
+
+namespace ftclab {
+
+std::string read_file_text(const std::string& file, const std::string& error_path, const std::string& what) {
+  const auto cannot_read = [&](int err) {
+    return SpecError(error_path, "cannot read " + what + " '" + file + "': " + std::strerror(err));
+  };
+  // A directory opens as a stream and then reads as empty: reject it by name.
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) throw cannot_read(EISDIR);
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw cannot_read(errno);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw cannot_read(errno);
+  return text.str();
+}
+
+nlohmann::json read_json_file(const std::string& file, const std::string& error_path, const std::string& what) {
+  const std::string text = read_file_text(file, error_path, what);
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw SpecError(error_path, "invalid JSON in '" + file + "': " + e.what());
+  }
+}
+
+}  // namespace ftclab

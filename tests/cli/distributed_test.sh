@@ -1,0 +1,138 @@
+#!/usr/bin/env bash
+# Campaigns beyond one process, end to end: `ftclab mc --shard i/N` then
+# `ftclab merge` equal to one run (byte for byte, timing fields aside), merge
+# refusing shards that do not belong together, and, when ftclab was built
+# with MPI (third argument ON), `mpirun -np 2 ftclab mc` and `ftclab tune`
+# equal to one process, refusals of the commands that do not split, and
+# SIGINT under mpirun (partial outputs).
+set -u
+ftclab="$1"
+with_mpi="${2:-OFF}"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+pass=0
+check() {  # check NAME CONDITION...
+  local name="$1"; shift
+  if "$@"; then pass=$((pass + 1)); else echo "FAIL: $name"; failures=$((failures + 1)); fi
+}
+# The summary without the fields that say how it ran.
+run_facts='del(.threads, .processes, .wall_time_s, .sims_per_second)'
+same_summary() { cmp -s <(jq -S "$run_facts" "$1/summary.json") <(jq -S "$run_facts" "$2/summary.json"); }
+same_outputs() { cmp -s "$1/samples.csv" "$2/samples.csv" && same_summary "$1" "$2"; }
+
+# Short runs, AFTC succeeding on about half of the samples, and an early
+# stop after some blocks: the stop point must not depend on the split.
+cat >"$work/campaign.json" <<'EOF'
+{
+  "scenario": {
+    "simulation": {"duration": 1.2, "dt": 0.001},
+    "evaluation": {"settle_time": 0.6, "tolerance": 0.0735},
+    "faults": [{"actuator": 0, "start": 0.5, "effectiveness": 0.7}, {"actuator": 1, "start": 0.8, "effectiveness": 0.8}]
+  },
+  "controllers": ["aftc", "ctc"],
+  "samples": 600,
+  "seed": 7,
+  "dispersions": [
+    {"path": "/faults/0/effectiveness", "distribution": "uniform", "low": 0.2, "high": 1.0},
+    {"path": "/faults/1/start", "distribution": "uniform", "low": 0.2, "high": 1.5},
+    {"path": "/plant/base_mass_scale", "distribution": "normal", "mean": 1, "std": 0.05, "low": 0.8, "high": 1.2}
+  ],
+  "stop": {"ci_halfwidth": 0.05, "check_every": 64}
+}
+EOF
+
+"$ftclab" mc "$work/campaign.json" --threads 1 --quiet --out "$work/one" >/dev/null
+check "one process exits 0" test $? -eq 0
+check "the fixture stops early" grep -q '"termination": "stopped_early"' "$work/one/summary.json"
+
+# --- shards and merge ---------------------------------------------------------
+for i in 2 0 1; do
+  "$ftclab" mc "$work/campaign.json" --threads 1 --quiet --shard "$i/3" --out "$work/shard$i" >"$work/shard$i.txt"
+  check "shard $i/3 exits 0" test $? -eq 0
+done
+check "a shard says what it wrote" grep -q 'shard.json, shard.bin and samples.csv' "$work/shard0.txt"
+check "a shard runs all its samples" grep -q '"samples_run": 200' "$work/shard1/shard.json"
+"$ftclab" merge "$work/shard1" "$work/shard2" "$work/shard0" --out "$work/merged" >"$work/merge.txt"
+check "merge exits 0" test $? -eq 0
+check "merge prints the table" grep -q '^aftc ' "$work/merge.txt"
+check "merge equals one process" same_outputs "$work/one" "$work/merged"
+check "merged summary counts the shards" grep -q '"processes": 3' "$work/merged/summary.json"
+
+"$ftclab" merge "$work/shard0" "$work/shard1" --out "$work/bad" 2>"$work/err.txt"
+check "merge of a missing shard exits 2" test $? -eq 2
+check "merge names the missing shard" grep -q 'shard 2/3 is missing' "$work/err.txt"
+"$ftclab" mc "$work/campaign.json" --seed 8 --threads 1 --quiet --shard 2/3 --out "$work/reseeded" >/dev/null
+"$ftclab" merge "$work/shard0" "$work/shard1" "$work/reseeded" --out "$work/bad" 2>"$work/err.txt"
+check "merge of another seed exits 2" test $? -eq 2
+check "merge names the differing field" grep -q "is a shard of a different campaign than '$work/shard0': /seed is 8 here and 7 in the first shard" "$work/err.txt"
+check "a refused merge writes nothing" test ! -e "$work/bad"
+"$ftclab" mc "$work/campaign.json" --quiet --shard 3/3 --out "$work/x" 2>"$work/err.txt"
+check "--shard 3/3 exits 2" test $? -eq 2
+check "--shard error says the form" grep -q -- "--shard expects i/N with 0 <= i < N, got '3/3'" "$work/err.txt"
+
+# --- MPI ------------------------------------------------------------------------
+if [ "$with_mpi" = "ON" ]; then
+  # Two ranks on this machine, whoever runs the tests (CI runs as root).
+  mpirun=(mpirun --allow-run-as-root --oversubscribe -np 2)
+  export OMPI_MCA_rmaps_base_oversubscribe=1
+  "${mpirun[@]}" "$ftclab" mc "$work/campaign.json" --threads 1 --quiet --out "$work/mpi" >"$work/mpi.txt" 2>&1
+  check "mpirun -np 2 mc exits 0" test $? -eq 0
+  check "mpirun -np 2 mc equals one process" same_outputs "$work/one" "$work/mpi"
+  check "the summary counts the ranks" grep -q '"processes": 2' "$work/mpi/summary.json"
+  check "only rank 0 prints" test "$(grep -c '^wrote ' "$work/mpi.txt")" -eq 1
+
+  # Tuning: the same search path (history and result, timing aside).
+  cat >"$work/tune.json" <<'EOF'
+{
+  "campaign": {
+    "scenario": {
+      "simulation": {"duration": 1.0, "dt": 0.002},
+      "evaluation": {"settle_time": 0.5},
+      "faults": [{"actuator": 0, "start": 0.3, "effectiveness": 0.6}]
+    },
+    "seed": 3,
+    "dispersions": [{"path": "/faults/0/effectiveness", "distribution": "uniform", "low": 0.3, "high": 1.0}]
+  },
+  "controller": "aftc",
+  "parameters": [{"name": "k1", "low": 0.01, "high": 5, "scale": "log"}, {"name": "lambda", "low": 0.3, "high": 10, "scale": "log"}],
+  "objective": {"metric": "max_error_after_settle", "aggregate": "mean"},
+  "algorithm": "LN_BOBYQA",
+  "max_evaluations": 10,
+  "train_samples": 12,
+  "validation_samples": 12
+}
+EOF
+  "$ftclab" tune "$work/tune.json" --threads 1 --quiet --out "$work/tune1" >/dev/null
+  check "tune exits 0" test $? -eq 0
+  "${mpirun[@]}" "$ftclab" tune "$work/tune.json" --threads 1 --quiet --out "$work/tune2" >/dev/null 2>&1
+  check "mpirun -np 2 tune exits 0" test $? -eq 0
+  tune_facts='del(.wall_s) | .history |= map(del(.seconds))'
+  check "mpirun tune result equals one process" \
+    cmp -s <(jq -S "$tune_facts" "$work/tune1/result.json") <(jq -S "$tune_facts" "$work/tune2/result.json")
+  check "mpirun tune history equals one process" \
+    cmp -s <(sed 's/,[^,]*$//' "$work/tune1/history.csv") <(sed 's/,[^,]*$//' "$work/tune2/history.csv")  # without seconds
+  check "the history has the evaluations" test "$(wc -l <"$work/tune1/history.csv")" -eq 11
+
+  "${mpirun[@]}" "$ftclab" simulate "$work/campaign.json" >/dev/null 2>"$work/err.txt"
+  check "simulate under mpirun is refused" grep -q 'ftclab simulate does not split across MPI ranks' "$work/err.txt"
+  "${mpirun[@]}" "$ftclab" mc "$work/campaign.json" --shard 0/2 --out "$work/x" >/dev/null 2>"$work/err.txt"
+  check "--shard under mpirun is refused" grep -q -- '--shard splits a campaign without MPI' "$work/err.txt"
+
+  # SIGINT to mpirun: every rank stops, rank 0 writes the finished samples.
+  jq '.samples = 200000 | del(.stop)' "$work/campaign.json" >"$work/long.json"
+  "${mpirun[@]}" "$ftclab" mc "$work/long.json" --threads 1 --out "$work/int" >/dev/null 2>&1 &
+  pid=$!
+  sleep 3
+  kill -INT "$pid"
+  wait "$pid"
+  check "mpirun after SIGINT exits non-zero" test $? -ne 0
+  check "partial summary after SIGINT" grep -q '"termination": "interrupted"' "$work/int/summary.json"
+  run=$(jq .samples_run "$work/int/summary.json")
+  check "some samples finished, not all" test "$run" -gt 0 -a "$run" -lt 200000
+  check "rows of every finished sample" test "$(($(wc -l <"$work/int/samples.csv") - 1))" -eq $((2 * run))
+  check "no temporary left after SIGINT" test -z "$(ls -a "$work/int" | grep tmp)"
+fi
+
+echo "distributed_test: $pass passed, $failures failed"
+test "$failures" -eq 0

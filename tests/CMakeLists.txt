@@ -75,6 +75,6 @@ add_test(NAME distributed_test COMMAND distributed_test)
 # ftclab mc --shard and ftclab merge end to end; with MPI, mpirun -np 2 mc and
 # tune against one process. OpenMPI keeps memory until exit: no leak check.
 add_test(NAME distributed_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/distributed_test.sh $<TARGET_FILE:ftclab>
-                                           ${FTCLAB_MPI})
+                                           ${PROJECT_SOURCE_DIR}/examples ${FTCLAB_MPI})
 set_tests_properties(distributed_cli_test PROPERTIES TIMEOUT 600
                      ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")

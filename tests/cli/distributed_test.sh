@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Campaigns beyond one process, end to end: `ftclab mc --shard i/N` then
 # `ftclab merge` equal to one run (byte for byte, timing fields aside), merge
-# refusing shards that do not belong together, and, when ftclab was built
-# with MPI (third argument ON), `mpirun -np 2 ftclab mc` and `ftclab tune`
+# refusing shards that do not belong together, the Slurm scripts of
+# examples/slurm run as Slurm would, and, when ftclab was built with MPI
+# (third argument ON), `mpirun -np 2 ftclab mc` and `ftclab tune`
 # equal to one process, refusals of the commands that do not split, and
 # SIGINT under mpirun (partial outputs).
 set -u
 ftclab="$1"
-with_mpi="${2:-OFF}"
+examples="$2"
+with_mpi="${3:-OFF}"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 failures=0
@@ -17,7 +19,7 @@ check() {  # check NAME CONDITION...
   if "$@"; then pass=$((pass + 1)); else echo "FAIL: $name"; failures=$((failures + 1)); fi
 }
 # The summary without the fields that say how it ran.
-run_facts='del(.threads, .processes, .wall_time_s, .sims_per_second)'
+run_facts='del(.threads, .processes, .wall_time_s, .sims_per_second, .spec.threads)'
 same_summary() { cmp -s <(jq -S "$run_facts" "$1/summary.json") <(jq -S "$run_facts" "$2/summary.json"); }
 same_outputs() { cmp -s "$1/samples.csv" "$2/samples.csv" && same_summary "$1" "$2"; }
 
@@ -71,6 +73,16 @@ check "a refused merge writes nothing" test ! -e "$work/bad"
 check "--shard 3/3 exits 2" test $? -eq 2
 check "--shard error says the form" grep -q -- "--shard expects i/N with 0 <= i < N, got '3/3'" "$work/err.txt"
 
+# The job-array scripts, run as Slurm would run them (its variables set).
+for i in 0 1 2 3; do
+  SLURM_ARRAY_TASK_ID=$i SLURM_ARRAY_TASK_COUNT=4 SLURM_CPUS_PER_TASK=1 FTCLAB="$ftclab" \
+    bash "$examples/slurm/mc-array.sbatch" "$work/campaign.json" "$work/array" >/dev/null
+  check "array task $i exits 0" test $? -eq 0
+done
+FTCLAB="$ftclab" bash "$examples/slurm/mc-merge.sbatch" "$work/array" >/dev/null
+check "the merge script exits 0" test $? -eq 0
+check "array + merge scripts equal one process" same_outputs "$work/one" "$work/array"
+
 # --- MPI ------------------------------------------------------------------------
 if [ "$with_mpi" = "ON" ]; then
   # Two ranks on this machine, whoever runs the tests (CI runs as root).
@@ -113,6 +125,12 @@ EOF
   check "mpirun tune history equals one process" \
     cmp -s <(sed 's/,[^,]*$//' "$work/tune1/history.csv") <(sed 's/,[^,]*$//' "$work/tune2/history.csv")  # without seconds
   check "the history has the evaluations" test "$(wc -l <"$work/tune1/history.csv")" -eq 11
+
+  # The MPI batch script outside Slurm: mpirun takes this machine's cores.
+  OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 SLURM_CPUS_PER_TASK=1 FTCLAB="$ftclab" \
+    bash "$examples/slurm/mc-mpi.sbatch" "$work/campaign.json" "$work/mpi-script" >/dev/null 2>&1
+  check "the MPI batch script exits 0" test $? -eq 0
+  check "the MPI batch script equals one process" same_outputs "$work/one" "$work/mpi-script"
 
   "${mpirun[@]}" "$ftclab" simulate "$work/campaign.json" >/dev/null 2>"$work/err.txt"
   check "simulate under mpirun is refused" grep -q 'ftclab simulate does not split across MPI ranks' "$work/err.txt"

@@ -1,42 +1,14 @@
-// Reading the tune and falsify spec documents: typed reads that throw
-// SpecError with the JSON Pointer of the field, in the words the scenario and
-// campaign parsers use ("expected a number, got string", "unknown key").
+// Reading the tune and falsify spec files: the typed reads are the core's
+// (core/util/json_reader.hpp); this adds the scenario_file indirection.
 #pragma once
 
-#include <cstdint>
-#include <initializer_list>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "core/util/json_reader.hpp"
+
 namespace ftclab::spec {
-
-// Shortest text that reads back as the same double.
-std::string fmt(double v);
-
-// RFC 6901 pointer token: "/" + key with '~' as "~0" and '/' as "~1".
-std::string join(const std::string& path, const std::string& key);
-std::string join(const std::string& path, std::size_t index);
-
-double finite_number(const nlohmann::json& v, const std::string& path);
-long long integer(const nlohmann::json& v, const std::string& path, long long lo, long long hi);
-std::uint64_t seed(const nlohmann::json& v, const std::string& path);
-const std::string& string(const nlohmann::json& v, const std::string& path);
-bool boolean(const nlohmann::json& v, const std::string& path);
-
-// An object whose keys were checked against `keys` (unknown key: SpecError at it).
-class Object {
- public:
-  Object(const nlohmann::json& j, std::string path, std::initializer_list<const char*> keys);
-  const nlohmann::json* find(const char* key) const;  // nullptr when absent or JSON null
-  const nlohmann::json& required(const char* key) const;  // SpecError "required" when absent
-  std::string path(const char* key) const { return join(path_, key); }
-  const std::string& path() const { return path_; }
-
- private:
-  const nlohmann::json& j_;
-  std::string path_;
-};
 
 // Reads a JSON spec file (SpecError at "" when unreadable or not JSON) and,
 // if the object at `at` (a JSON Pointer, "" for the top) has "scenario_file",

@@ -3,31 +3,22 @@
 #include "core/montecarlo/campaign_spec.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <set>
-#include <sstream>
 
 #include "core/montecarlo/dispersion.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/util/error.hpp"
 #include "core/util/json_file.hpp"
+#include "core/util/json_reader.hpp"
 
 namespace ftclab {
 namespace {
 
 using nlohmann::json;
-
-std::string fmt(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 std::string got_type(const json& v) { return std::string("got ") + v.type_name(); }
 
@@ -44,40 +35,9 @@ const json* find(const json& j, const char* key) {
   return it == j.end() ? nullptr : &*it;
 }
 
-double as_finite(const json& v, const std::string& path) {
-  if (!v.is_number()) throw SpecError(path, "expected a number, " + got_type(v));
-  const double d = v.get<double>();
-  if (!std::isfinite(d)) throw SpecError(path, "must be finite, got " + fmt(d));
-  return d;
-}
-
-long long as_integer(const json& v, const std::string& path, long long lo, long long hi) {
-  if (!v.is_number()) throw SpecError(path, "expected an integer, " + got_type(v));
-  const double d = v.get<double>();
-  if (v.is_number_float() && d != std::floor(d)) throw SpecError(path, "expected an integer, got " + fmt(d));
-  const bool too_big = v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(hi);
-  if (too_big || d < static_cast<double>(lo) || d > static_cast<double>(hi))
-    throw SpecError(path, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + v.dump());
-  return v.is_number_float() ? static_cast<long long>(d) : v.get<long long>();
-}
-
-std::uint64_t as_seed(const json& v, const std::string& path) {
-  if (v.is_number_unsigned()) return v.get<std::uint64_t>();
-  if (!v.is_number()) throw SpecError(path, "expected an integer, " + got_type(v));
-  const double d = v.get<double>();
-  if (v.is_number_float() && d != std::floor(d)) throw SpecError(path, "expected an integer, got " + fmt(d));
-  if (d < 0 || d >= 0x1p64) throw SpecError(path, "must be a non-negative integer, got " + v.dump());
-  return static_cast<std::uint64_t>(d);
-}
-
-const std::string& as_string(const json& v, const std::string& path) {
-  if (!v.is_string()) throw SpecError(path, "expected a string, " + got_type(v));
-  return v.get_ref<const std::string&>();
-}
-
 template <class Enum, std::size_t N>
 Enum as_enum(const json& v, const std::string& path, const Enum (&values)[N]) {
-  const std::string& s = as_string(v, path);
+  const std::string& s = spec::string(v, path);
   std::string allowed;
   for (Enum e : values) {
     if (s == to_string(e)) return e;
@@ -96,7 +56,7 @@ constexpr ControllerType kControllers[] = {ControllerType::aftc, ControllerType:
 double required_number(const json& j, const char* key, const std::string& path) {
   const json* v = find(j, key);
   if (!v) throw SpecError(path + "/" + key, "required");
-  return as_finite(*v, path + "/" + key);
+  return spec::finite_number(*v, path + "/" + key);
 }
 
 bool is_scalar(const json& v) { return v.is_number() || v.is_string() || v.is_boolean(); }
@@ -106,7 +66,7 @@ Dispersion read_dispersion(const json& j, const std::string& path) {
   Dispersion d;
   const json* p = find(j, "path");
   if (!p) throw SpecError(path + "/path", "required");
-  d.path = as_string(*p, path + "/path");
+  d.path = spec::string(*p, path + "/path");
   const json* dist = find(j, "distribution");
   if (!dist) throw SpecError(path + "/distribution", "required");
   d.distribution = as_enum(*dist, path + "/distribution", kDistributions);
@@ -117,9 +77,9 @@ Dispersion read_dispersion(const json& j, const std::string& path) {
       d.low = required_number(j, "low", path);
       d.high = required_number(j, "high", path);
       if (d.distribution == Distribution::loguniform && !(d.low > 0))
-        throw SpecError(path + "/low", "must be > 0 for a loguniform distribution, got " + fmt(d.low));
+        throw SpecError(path + "/low", "must be > 0 for a loguniform distribution, got " + spec::fmt(d.low));
       if (!(d.high > d.low))
-        throw SpecError(path + "/high", "must be > low = " + fmt(d.low) + ", got " + fmt(d.high) +
+        throw SpecError(path + "/high", "must be > low = " + spec::fmt(d.low) + ", got " + spec::fmt(d.high) +
                                             " (use \"constant\" for a fixed value)");
       break;
     }
@@ -127,15 +87,15 @@ Dispersion read_dispersion(const json& j, const std::string& path) {
       check_keys(j, path, {"path", "distribution", "mean", "std", "low", "high"});
       d.mean = required_number(j, "mean", path);
       d.std = required_number(j, "std", path);
-      if (!(d.std > 0)) throw SpecError(path + "/std", "must be > 0, got " + fmt(d.std));
-      if (const json* v = find(j, "low"); v && !v->is_null()) d.low = as_finite(*v, path + "/low");
-      if (const json* v = find(j, "high"); v && !v->is_null()) d.high = as_finite(*v, path + "/high");
-      if (!(d.high > d.low)) throw SpecError(path + "/high", "must be > low = " + fmt(d.low) + ", got " + fmt(d.high));
+      if (!(d.std > 0)) throw SpecError(path + "/std", "must be > 0, got " + spec::fmt(d.std));
+      if (const json* v = find(j, "low"); v && !v->is_null()) d.low = spec::finite_number(*v, path + "/low");
+      if (const json* v = find(j, "high"); v && !v->is_null()) d.high = spec::finite_number(*v, path + "/high");
+      if (!(d.high > d.low)) throw SpecError(path + "/high", "must be > low = " + spec::fmt(d.low) + ", got " + spec::fmt(d.high));
       // An interval in the far tail would make every draw its end point.
       const double a = (d.low - d.mean) / d.std, b = (d.high - d.mean) / d.std;
       const double mass = a > 0 ? normal_ccdf(a) - normal_ccdf(b) : normal_cdf(b) - normal_cdf(a);
       if (!(mass >= 1e-12))
-        throw SpecError(path, "the interval [low, high] holds almost none of the normal's probability (" + fmt(mass) +
+        throw SpecError(path, "the interval [low, high] holds almost none of the normal's probability (" + spec::fmt(mass) +
                                   ")");
       break;
     }
@@ -196,7 +156,7 @@ void check_dispersion_support(const Dispersion& d, const json& scenario, const s
         throw SpecError(path, std::string("a normal without \"") + point.where + "\" is unbounded " +
                                   (point.where == "low" ? "below" : "above") + ", but " + field + " " +
                                   bound_only(e.message()) + "; add \"" + point.where + "\"");
-      const std::string value = point.value.is_number_float() ? fmt(point.value.get<double>()) : point.value.dump();
+      const std::string value = point.value.is_number_float() ? spec::fmt(point.value.get<double>()) : point.value.dump();
       if (point.where.empty())
         throw SpecError(path, "the interior value " + value + " would make " + field + ": " + e.message() +
                                   (is_continuous(d) ? " (a continuous distribution cannot disperse this field; use \"choice\")"
@@ -290,20 +250,20 @@ CampaignSpec campaign_from_json(const json& doc) {
     spec.controllers = {scenario.controller.type};
   }
 
-  if (const json* v = find(doc, "samples")) spec.samples = as_integer(*v, "/samples", 1, kMaxSamples);
-  if (const json* v = find(doc, "seed")) spec.seed = as_seed(*v, "/seed");
+  if (const json* v = find(doc, "samples")) spec.samples = spec::integer(*v, "/samples", 1, kMaxSamples);
+  if (const json* v = find(doc, "seed")) spec.seed = spec::seed(*v, "/seed");
   if (const json* v = find(doc, "sampler")) spec.sampler = as_enum(*v, "/sampler", kSamplers);
-  if (const json* v = find(doc, "threads")) spec.threads = static_cast<int>(as_integer(*v, "/threads", 0, 1024));
+  if (const json* v = find(doc, "threads")) spec.threads = static_cast<int>(spec::integer(*v, "/threads", 0, 1024));
   if (const json* v = find(doc, "noise_seed")) spec.noise_seed = as_enum(*v, "/noise_seed", kNoiseSeeds);
 
   if (const json* v = find(doc, "stop"); v && !v->is_null()) {
     check_keys(*v, "/stop", {"ci_halfwidth", "check_every"});
     if (const json* h = find(*v, "ci_halfwidth"); h && !h->is_null()) {
-      spec.stop.ci_halfwidth = as_finite(*h, "/stop/ci_halfwidth");
+      spec.stop.ci_halfwidth = spec::finite_number(*h, "/stop/ci_halfwidth");
       if (!(spec.stop.ci_halfwidth > 0 && spec.stop.ci_halfwidth <= 0.5))
-        throw SpecError("/stop/ci_halfwidth", "must be in (0, 0.5], got " + fmt(spec.stop.ci_halfwidth));
+        throw SpecError("/stop/ci_halfwidth", "must be in (0, 0.5], got " + spec::fmt(spec.stop.ci_halfwidth));
     }
-    if (const json* c = find(*v, "check_every")) spec.stop.check_every = as_integer(*c, "/stop/check_every", 1, kMaxSamples);
+    if (const json* c = find(*v, "check_every")) spec.stop.check_every = spec::integer(*c, "/stop/check_every", 1, kMaxSamples);
   }
 
   if (const json* v = find(doc, "dispersions")) {
@@ -342,12 +302,12 @@ CampaignSpec campaign_from_json(const json& doc) {
       const json* a = find(*v, axis);
       if (!a) continue;
       const std::string p = std::string("/robustness_map/") + axis;
-      const std::string& path = as_string(*a, p);
+      const std::string& path = spec::string(*a, p);
       if (std::find(varying.begin(), varying.end(), path) == varying.end())
         throw SpecError(p, "\"" + path + "\" is not the path of a dispersion that varies");
       (axis[0] == 'x' ? spec.robustness_map.x : spec.robustness_map.y) = path;
     }
-    if (const json* b = find(*v, "bins")) spec.robustness_map.bins = static_cast<int>(as_integer(*b, "/robustness_map/bins", 1, 100));
+    if (const json* b = find(*v, "bins")) spec.robustness_map.bins = static_cast<int>(spec::integer(*b, "/robustness_map/bins", 1, 100));
     if (spec.robustness_map.x.empty() != spec.robustness_map.y.empty())
       throw SpecError("/robustness_map", "needs both x and y (a campaign with fewer than two varying dispersions has no map)");
     if (!spec.robustness_map.x.empty() && spec.robustness_map.x == spec.robustness_map.y)
@@ -385,7 +345,7 @@ json load_campaign_document(const std::string& file) {
   json doc = read_json_file(file, "", "campaign file");
   if (!doc.is_object()) throw SpecError("", "expected an object, " + got_type(doc));
   if (const json* sf = find(doc, "scenario_file")) {
-    const std::string& name = as_string(*sf, "/scenario_file");
+    const std::string& name = spec::string(*sf, "/scenario_file");
     if (doc.contains("scenario")) throw SpecError("/scenario_file", "give either \"scenario\" or \"scenario_file\", not both");
     std::filesystem::path p(name);
     if (p.is_relative()) p = std::filesystem::path(file).parent_path() / p;

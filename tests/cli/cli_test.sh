@@ -6,12 +6,7 @@ ftclab="$1"
 examples="$2"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-failures=0
-pass=0
-check() {  # check NAME CONDITION...
-  local name="$1"; shift
-  if "$@"; then pass=$((pass + 1)); else echo "FAIL: $name"; failures=$((failures + 1)); fi
-}
+source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
 
 # simulate prints {"metrics": ...} and writes the trace.
 "$ftclab" simulate "$examples/paper/fault1.json" --set /simulation/duration=6 --trace "$work/t.csv" >"$work/out.json"

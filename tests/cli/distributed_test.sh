@@ -12,12 +12,7 @@ examples="$2"
 with_mpi="${3:-OFF}"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-failures=0
-pass=0
-check() {  # check NAME CONDITION...
-  local name="$1"; shift
-  if "$@"; then pass=$((pass + 1)); else echo "FAIL: $name"; failures=$((failures + 1)); fi
-}
+source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
 # The summary without the fields that say how it ran.
 run_facts='del(.threads, .processes, .wall_time_s, .sims_per_second, .spec.threads)'
 same_summary() { cmp -s <(jq -S "$run_facts" "$1/summary.json") <(jq -S "$run_facts" "$2/summary.json"); }

@@ -8,12 +8,7 @@ ftclab="$1"
 examples="$2"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-failures=0
-pass=0
-check() {  # check NAME CONDITION...
-  local name="$1"; shift
-  if "$@"; then pass=$((pass + 1)); else echo "FAIL: $name"; failures=$((failures + 1)); fi
-}
+source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
 # The history without its last column (the wall-clock seconds).
 without_seconds() { rev "$1" | cut -d, -f2- | rev; }
 

@@ -15,12 +15,7 @@ cleanup() {
   rm -rf "$work"
 }
 trap cleanup EXIT
-failures=0
-pass=0
-check() {  # check NAME CONDITION...
-  local name="$1"; shift
-  if "$@"; then pass=$((pass + 1)); else echo "FAIL: $name"; failures=$((failures + 1)); fi
-}
+source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
 
 "$ftclab" serve --port 0 --data "$work/data" --web "$work/no-web" >"$work/serve.log" 2>&1 &
 pid=$!

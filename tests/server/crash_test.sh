@@ -14,12 +14,7 @@ cleanup() {
   rm -rf "$work"
 }
 trap cleanup EXIT
-failures=0
-pass=0
-check() {  # check NAME CONDITION...
-  local name="$1"; shift
-  if "$@"; then pass=$((pass + 1)); else echo "FAIL: $name"; failures=$((failures + 1)); fi
-}
+source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
 for tool in curl jq; do
   command -v "$tool" >/dev/null || { echo "crash_test: needs $tool (scripts/install-deps)"; exit 1; }
 done

@@ -127,8 +127,8 @@ int replay(const McArgs& args, CampaignSpec spec) {
 }
 
 int campaign(const McArgs& args, const CampaignSpec& spec) {
-  const Shard shard = args.shard.empty() ? Shard{} : parse_shard(args.shard);
-  if (!shard.whole() && process_ranks())
+  const std::optional<Shard> shard = args.shard.empty() ? std::nullopt : std::optional(parse_shard(args.shard));
+  if (shard && process_ranks())
     throw SpecError("", "--shard splits a campaign without MPI: under mpirun the ranks split it already");
   if (process_ranks()) {
     nlohmann::json same = campaign_to_json(spec);
@@ -150,8 +150,8 @@ int campaign(const McArgs& args, const CampaignSpec& spec) {
   const int code = result.partial() ? kExitInterrupted : kExitOk;
   if (!root) return code;
   const char* partial = result.partial() ? " (partial: interrupted)" : "";
-  if (!shard.whole()) {
-    write_shard_outputs(args.out, result, shard);
+  if (shard) {
+    write_shard_outputs(args.out, result, *shard);
     std::cout << "shard " << args.shard << ": " << result.brief() << "\n";
     std::cout << "wrote " << args.out << "/shard.json, shard.bin and samples.csv" << partial << "\n";
     return code;

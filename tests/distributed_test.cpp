@@ -188,10 +188,10 @@ class Shards : public ::testing::Test {
   // Runs shard i of n of the spec into its own folder; returns the folder.
   std::string write_shard(const CampaignSpec& spec, long long i, long long n, const std::string& name = "") {
     RunOptions o = one_thread();
-    o.shard = {i, n};
+    o.shard = Shard{i, n};
     const CampaignResult r = run_campaign(spec, o);
     const std::string dir = (root_ / (name.empty() ? "shard" + std::to_string(i) : name)).string();
-    write_shard_outputs(dir, r, o.shard);
+    write_shard_outputs(dir, r, *o.shard);
     return dir;
   }
   std::vector<std::string> write_all(const CampaignSpec& spec, long long n) {
@@ -228,6 +228,10 @@ TEST_F(Shards, MergeAppliesTheEarlyStopOfAOneProcessRun) {
   const CampaignSpec spec = stopping_campaign();
   const CampaignResult one = run_campaign(spec, one_thread());
   ASSERT_EQ(one.termination, Termination::stopped_early);
+  // One shard alone (a job array of one task) is a shard too.
+  expect_same_result(one, merge_shards(write_all(spec, 1)));
+  std::filesystem::remove_all(root_);
+
   const std::vector<std::string> dirs = write_all(spec, 2);
   // Each shard ran all its samples: the stop rule needs every shard.
   const json meta = json::parse(std::ifstream(std::filesystem::path(dirs[0]) / "shard.json"));
@@ -265,11 +269,11 @@ TEST_F(Shards, MergeRefusesAnUnfinishedOrDamagedShard) {
   const std::vector<std::string> dirs = write_all(spec, 3);
 
   RunOptions o = one_thread();
-  o.shard = {0, 3};
+  o.shard = Shard{0, 3};
   std::atomic<bool> cancel{true};
   o.cancel = &cancel;
   const std::string interrupted = (root_ / "interrupted").string();
-  write_shard_outputs(interrupted, run_campaign(spec, o), o.shard);
+  write_shard_outputs(interrupted, run_campaign(spec, o), *o.shard);
   EXPECT_NE(merge_error({dirs[0], dirs[1], interrupted}).find("did not finish (interrupted, 0 of 3 samples): run shard 0/3 again"),
             std::string::npos);
 

@@ -141,11 +141,11 @@ CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options)
   const int threads = options.threads > 0 ? options.threads : spec.threads > 0 ? spec.threads : omp_get_max_threads();
   result.threads = threads;
 
-  const Shard shard = options.shard;
+  const Shard shard = options.shard.value_or(Shard{});
   if (shard.count < 1 || shard.index < 0 || shard.index >= shard.count)
     throw std::invalid_argument("shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) +
                                 ": needs 0 <= index < count");
-  if (!shard.whole() && options.ranks) throw std::invalid_argument("a campaign is either sharded or split across ranks");
+  if (options.shard && options.ranks) throw std::invalid_argument("a campaign is either sharded or split across ranks");
   Ranks* const ranks = options.ranks && options.ranks->size() > 1 ? options.ranks : nullptr;
   const long long nranks = ranks ? ranks->size() : 1, rank = ranks ? ranks->rank() : 0;
   const auto runs_here = [&](long long i) { return shard.holds(i) && i % nranks == rank; };
@@ -182,7 +182,7 @@ CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options)
   // Without a stop rule (or in a shard) the whole campaign is one block: no
   // barrier to wait on. Across ranks the blocks are cut into rounds, whose
   // length does not depend on anything that may differ between ranks.
-  const bool stop_rule = spec.stop.ci_halfwidth > 0 && shard.whole();
+  const bool stop_rule = spec.stop.ci_halfwidth > 0 && !options.shard;
   const long long block = stop_rule ? spec.stop.check_every : total;
   Termination termination = Termination::completed;
   bool stopped = false;

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -75,9 +76,9 @@ struct RunOptions {
   // Called once per newly finished sample (not the resumed ones), from the
   // worker thread that ran it, never concurrently. Exceptions are swallowed.
   std::function<void(const SampleOutcome&)> on_sample;
-  // Only this shard's samples run, all of them: the early-stop rule is left
-  // to the merge, which sees every shard (early_stop_end).
-  Shard shard;
+  // Only this shard's samples run, all of them (also for a shard 0/1): the
+  // early-stop rule is left to the merge, which sees every shard (early_stop_end).
+  std::optional<Shard> shard;
   // Split the samples across these processes (every rank calls run_campaign
   // with the same spec and options; each returns the whole result). Samples
   // are exchanged in rounds of kRoundPerRank samples per rank; progress is

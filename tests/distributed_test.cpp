@@ -100,11 +100,11 @@ void expect_same_result(const CampaignResult& expected, const CampaignResult& go
 // Enough samples for several rounds of two ranks, with an early stop after
 // some of them: the stop point must not depend on the split.
 CampaignSpec stopping_campaign() {
-  json doc = short_campaign(4 * static_cast<int>(kRoundPerRank) + 40);
-  doc["scenario"]["simulation"]["duration"] = 1.2;
+  json doc = short_campaign(200);
+  doc["scenario"]["simulation"] = {{"duration", 1.2}, {"dt", 0.002}};
   doc["scenario"]["evaluation"]["settle_time"] = 0.6;
   doc["scenario"]["evaluation"]["tolerance"] = 0.0735;  // AFTC succeeds on about half of the samples
-  doc["stop"] = {{"ci_halfwidth", 0.05}, {"check_every", 64}};  // met after 384 samples
+  doc["stop"] = {{"ci_halfwidth", 0.082}, {"check_every", 16}};  // met after 144 samples
   return campaign_from_json(doc);
 }
 

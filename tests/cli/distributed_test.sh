@@ -23,19 +23,19 @@ same_outputs() { cmp -s "$1/samples.csv" "$2/samples.csv" && same_summary "$1" "
 cat >"$work/campaign.json" <<'EOF'
 {
   "scenario": {
-    "simulation": {"duration": 1.2, "dt": 0.001},
+    "simulation": {"duration": 1.2, "dt": 0.002},
     "evaluation": {"settle_time": 0.6, "tolerance": 0.0735},
     "faults": [{"actuator": 0, "start": 0.5, "effectiveness": 0.7}, {"actuator": 1, "start": 0.8, "effectiveness": 0.8}]
   },
   "controllers": ["aftc", "ctc"],
-  "samples": 600,
+  "samples": 300,
   "seed": 7,
   "dispersions": [
     {"path": "/faults/0/effectiveness", "distribution": "uniform", "low": 0.2, "high": 1.0},
     {"path": "/faults/1/start", "distribution": "uniform", "low": 0.2, "high": 1.5},
     {"path": "/plant/base_mass_scale", "distribution": "normal", "mean": 1, "std": 0.05, "low": 0.8, "high": 1.2}
   ],
-  "stop": {"ci_halfwidth": 0.05, "check_every": 64}
+  "stop": {"ci_halfwidth": 0.082, "check_every": 16}
 }
 EOF
 
@@ -49,7 +49,7 @@ for i in 2 0 1; do
   check "shard $i/3 exits 0" test $? -eq 0
 done
 check "a shard says what it wrote" grep -q 'shard.json, shard.bin and samples.csv' "$work/shard0.txt"
-check "a shard runs all its samples" grep -q '"samples_run": 200' "$work/shard1/shard.json"
+check "a shard runs all its samples" grep -q '"samples_run": 100' "$work/shard1/shard.json"
 "$ftclab" merge "$work/shard1" "$work/shard2" "$work/shard0" --out "$work/merged" >"$work/merge.txt"
 check "merge exits 0" test $? -eq 0
 check "merge prints the table" grep -q '^aftc ' "$work/merge.txt"

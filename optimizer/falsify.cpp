@@ -100,6 +100,7 @@ FalsifyResult falsify(const FalsifySpec& spec, const FalsifyOptions& options) {
   };
   SearchControl control;
   control.cancel = options.cancel;
+  control.on_record = options.on_evaluation;
   if (options.progress)
     control.progress = [&](SearchProgress p) {
       p.best_objective = -p.best_objective;  // the worst metric value so far
@@ -209,25 +210,36 @@ json falsify_result_json(const FalsifyResult& r) {
   };
 }
 
-std::string falsify_history_csv(const FalsifyResult& r) {
+std::string falsify_history_header(const FalsifySpec& spec) {
   std::string out = "evaluation";
+  for (const BoxDimension& d : spec.box) {
+    out += ',';
+    out += csv_field(d.path);
+  }
+  out += ',';
+  out += spec.metric;
+  out += ",diverged,error,seconds\n";
+  return out;
+}
+
+std::string falsify_history_row(const SearchRecord& rec) {
+  std::string out = std::to_string(rec.evaluation);
   const auto field = [&out](const std::string& text) {
     out += ',';
     out += text;
   };
-  for (const BoxDimension& d : r.spec.box) field(csv_field(d.path));
-  field(r.spec.metric);
-  out += ",diverged,error,seconds\n";
-  for (const SearchRecord& rec : r.search.history) {
-    out += std::to_string(rec.evaluation);
-    for (double v : rec.values) field(csv_number(v));
-    const json& value = rec.value.details["value"];
-    field(value.is_number() ? csv_number(value.get<double>()) : std::string());
-    field(rec.value.details.value("diverged", false) ? "true" : "false");
-    field(csv_field(rec.value.details.value("error", std::string())));
-    field(csv_number(rec.seconds));
-    out += '\n';
-  }
+  for (double v : rec.values) field(csv_number(v));
+  const json value = rec.value.details.value("value", json());
+  field(value.is_number() ? csv_number(value.get<double>()) : std::string());
+  field(rec.value.details.value("diverged", false) ? "true" : "false");
+  field(csv_field(rec.value.details.value("error", std::string())));
+  field(csv_number(rec.seconds));
+  return out + '\n';
+}
+
+std::string falsify_history_csv(const FalsifyResult& r) {
+  std::string out = falsify_history_header(r.spec);
+  for (const SearchRecord& rec : r.search.history) out += falsify_history_row(rec);
   return out;
 }
 

@@ -24,6 +24,7 @@ struct FalsifyOptions {
   const std::atomic<bool>* cancel = nullptr;  // checked between simulations
   std::function<void(const SearchProgress&)> progress;  // after each search evaluation
   Simulator simulator;                        // empty: ftclab::simulate (tests plant a worst case)
+  std::function<void(const SearchRecord&)> on_evaluation;  // SearchControl::on_record
 };
 
 // One case: where in the box, what the metric was.
@@ -61,6 +62,9 @@ nlohmann::json falsify_result_json(const FalsifyResult& result);
 
 // history.csv: evaluation, one column per box path, the metric, diverged, error, seconds.
 std::string falsify_history_csv(const FalsifyResult& result);
+// Its header line and one record's line (each with its '\n').
+std::string falsify_history_header(const FalsifySpec& spec);
+std::string falsify_history_row(const SearchRecord& record);
 
 // Writes DIR/history.csv, DIR/worst_trace.csv, DIR/worst_scenario.json, then
 // DIR/result.json, each atomically. Returns the result document.

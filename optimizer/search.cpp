@@ -172,6 +172,7 @@ class Run {
     units_.push_back(std::vector<double>(z, z + n));  // keyed by what NLopt asked for, before clamping
     if (best_ < 0 || better(history_.back(), history_[static_cast<std::size_t>(best_)]))
       best_ = static_cast<long long>(history_.size()) - 1;
+    if (control_.on_record) control_.on_record(history_.back());
     report();
     return history_.size() - 1;
   }

@@ -101,6 +101,9 @@ struct SearchProgress {
 struct SearchControl {
   const std::atomic<bool>* cancel = nullptr;  // checked before each evaluation
   std::function<void(const SearchProgress&)> progress;  // after each evaluation, on the calling thread
+  // Each new record as soon as it is in the history (before `progress`), on
+  // the calling thread: a job store keeps the history of a run that dies.
+  std::function<void(const SearchRecord&)> on_record;
   // Searches run in lockstep by several processes (MPI ranks): combines each
   // process's stop wish (cancel, time limit) before an evaluation, so that
   // all stop at the same one. Empty: this process decides alone.

@@ -139,6 +139,7 @@ TuneResult tune(const TuneSpec& spec, const TuneOptions& options) {
   };
   SearchControl control;
   control.cancel = options.cancel;
+  control.on_record = options.on_evaluation;
   if (options.ranks) control.agree_stop = [&options](bool stop) { return options.ranks->any(stop); };
   if (options.progress)
     control.progress = [&](const SearchProgress& p) {
@@ -271,29 +272,42 @@ json tune_result_json(const TuneResult& r) {
   };
 }
 
-std::string tune_history_csv(const TuneResult& r) {
-  const TuneSpec& spec = r.spec;
+std::string tune_history_header(const TuneSpec& spec) {
   std::string out = "evaluation";
+  for (const TuneParameter& p : spec.parameters) {
+    out += ',';
+    out += p.name;
+  }
+  out += ",objective";
+  for (std::size_t k = 0; k < spec.constraints.size(); ++k) {
+    out += ",constraint";
+    out += std::to_string(k);
+    out += '_';
+    out += spec.constraints[k].value.metric;
+  }
+  out += ",success_rate,feasible,gradient_probe,seconds\n";
+  return out;
+}
+
+std::string tune_history_row(const TuneSpec& spec, const SearchRecord& rec) {
+  std::string out = std::to_string(rec.evaluation);
   const auto field = [&out](const std::string& text) {
     out += ',';
     out += text;
   };
-  for (const TuneParameter& p : spec.parameters) field(p.name);
-  field("objective");
-  for (std::size_t k = 0; k < spec.constraints.size(); ++k)
-    field("constraint" + std::to_string(k) + "_" + spec.constraints[k].value.metric);
-  out += ",success_rate,feasible,gradient_probe,seconds\n";
-  for (const SearchRecord& rec : r.search.history) {
-    out += std::to_string(rec.evaluation);
-    for (double v : rec.values) field(csv_number(v));
-    field(csv_number(rec.value.objective));
-    for (std::size_t k = 0; k < spec.constraints.size(); ++k) field(csv_number(constraint_value(spec, rec, k)));
-    field(csv_number(rec.value.details.value("success_rate", kNaN)));
-    field(rec.feasible ? "true" : "false");
-    field(rec.gradient_probe ? "true" : "false");
-    field(csv_number(rec.seconds));
-    out += '\n';
-  }
+  for (double v : rec.values) field(csv_number(v));
+  field(csv_number(rec.value.objective));
+  for (std::size_t k = 0; k < spec.constraints.size(); ++k) field(csv_number(constraint_value(spec, rec, k)));
+  field(csv_number(rec.value.details.value("success_rate", kNaN)));
+  field(rec.feasible ? "true" : "false");
+  field(rec.gradient_probe ? "true" : "false");
+  field(csv_number(rec.seconds));
+  return out + '\n';
+}
+
+std::string tune_history_csv(const TuneResult& r) {
+  std::string out = tune_history_header(r.spec);
+  for (const SearchRecord& rec : r.search.history) out += tune_history_row(r.spec, rec);
   return out;
 }
 

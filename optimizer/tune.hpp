@@ -34,6 +34,7 @@ struct TuneOptions {
   // a runner thread; never two calls at once.
   std::function<void(const TuneProgress&)> progress;
   Simulator simulator;                        // empty: ftclab::simulate (tests inject a plant)
+  std::function<void(const SearchRecord&)> on_evaluation;  // SearchControl::on_record
   // Every rank runs the same search; each evaluation's samples are split
   // across the ranks and gathered, so every rank sees the same objective
   // values and the search path equals a one-process run's.
@@ -88,6 +89,10 @@ nlohmann::json tune_result_json(const TuneResult& result);
 // history.csv: evaluation, one column per parameter, objective, one column
 // per constraint aggregate, success_rate, feasible, gradient_probe, seconds.
 std::string tune_history_csv(const TuneResult& result);
+// Its header line and one record's line (each with its '\n'), as the job
+// store keeps them while the search runs.
+std::string tune_history_header(const TuneSpec& spec);
+std::string tune_history_row(const TuneSpec& spec, const SearchRecord& record);
 
 // The campaign's nominal scenario with the best gains (normalised document).
 nlohmann::json tuned_scenario_json(const TuneResult& result);

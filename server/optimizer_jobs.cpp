@@ -52,6 +52,21 @@ void store_history(JobStore& store, long long id, const std::string& csv, long l
   store.append_history(id, rows, progress_done);
 }
 
+// Starts an attempt's history: its header, no rows yet.
+void start_history(JobStore& store, long long id, const std::string& header) {
+  store.put_artifact(id, "history_header", header);
+  store.clear_history(id);
+}
+
+// Stores each evaluation as it is recorded, so that a server killed in the
+// middle keeps every finished evaluation of the attempt.
+std::function<void(const SearchRecord&)> history_writer(JobStore& store, long long id,
+                                                        std::function<std::string(const SearchRecord&)> row) {
+  return [&store, id, row = std::move(row)](const SearchRecord& rec) {
+    store.append_history(id, {{rec.evaluation, row(rec)}}, rec.evaluation + 1);
+  };
+}
+
 int threads_for(const RunSettings& settings) {
   return settings.threads > 0 ? settings.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
@@ -106,6 +121,8 @@ JobOutcome run_optimizer_job(const JobRecord& job, JobStore& store, JobControl& 
     o.progress = [&control](const TuneProgress& p) {
       if (p.phase == TuneProgress::Phase::search) control.set_done(p.search.evaluations);
     };
+    start_history(store, job.id, tune_history_header(spec));
+    o.on_evaluation = history_writer(store, job.id, [&spec](const SearchRecord& rec) { return tune_history_row(spec, rec); });
     const TuneResult r = tune(spec, o);
     store_history(store, job.id, tune_history_csv(r), r.search.evaluations());
     control.set_done(r.search.evaluations());
@@ -121,6 +138,8 @@ JobOutcome run_optimizer_job(const JobRecord& job, JobStore& store, JobControl& 
   o.cancel = &control.stop;
   o.simulator = counting(settings.metrics);
   o.progress = [&control](const SearchProgress& p) { control.set_done(p.evaluations); };
+  start_history(store, job.id, falsify_history_header(spec));
+  o.on_evaluation = history_writer(store, job.id, falsify_history_row);
   const FalsifyResult r = falsify(spec, o);
   store_history(store, job.id, falsify_history_csv(r), r.search.evaluations());
   control.set_done(r.search.evaluations());

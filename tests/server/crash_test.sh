@@ -123,6 +123,9 @@ if curl -s "http://127.0.0.1:$port/api/v1/health" | jq -e '.kinds | index("tune"
   start_server 4
   check "killed tuning is interrupted" test "$(field "$tune" .status)" = interrupted
   check "interrupted has its error code" test "$(field "$tune" .error.code)" = interrupted
+  done_before=$(field "$tune" .progress.done)
+  check "the killed attempt's evaluations are kept" \
+    test "$(api "/jobs/$tune/history.csv" | tail -n +2 | wc -l)" -ge "$done_before" -a "$done_before" -ge 3
   check "retry queues it again" test "$(api "/jobs/$tune/retry" -X POST | jq -r .status)" = queued
   check "the retried tuning runs" wait_progress "$tune" 2
   api "/jobs/$tune/cancel" -X POST >/dev/null

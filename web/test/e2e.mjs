@@ -261,6 +261,37 @@ try {
       'and a simulation job\'s view below (reproduction) stands in');
   }
 
+  // 5b. A worst-case search's view (real server only: the mock has no falsify job),
+  // and its worst case replayed as a simulate job.
+  if (!useMock && kinds && kinds.includes('falsify')) {
+    const spec = JSON.parse(fs.readFileSync(path.join(here, '..', '..', 'examples', 'falsify', 'aftc-faults.json'), 'utf8'));
+    spec.scenario.simulation.duration = 10;
+    spec.box = spec.box.filter((b) => !b.path.endsWith('/start'));  // faults at 5 and 8 s stay inside the run
+    spec.algorithm = 'GN_DIRECT_L';
+    spec.max_evaluations = 10;
+    const res = await fetch(`${server.url}/api/v1/jobs`, { method: 'POST', headers: { 'Content-Type': 'application/json' },
+      body: JSON.stringify({ kind: 'falsify', name: 'e2e worst case', spec }) });
+    const falsify = await res.json();
+    if (check(res.status === 201, 'a falsify job is accepted', JSON.stringify(falsify))) {
+      await page.goto(`${server.url}/#/job/${falsify.id}`);
+      await waitReady(page, '.job-view', 180000);
+      const d = await plotData(page, 'plot-falsify');
+      check(d && d.traces.length === 3 && d.traces[0].finiteY === 10 && d.traces[1].y === 10 && d.traces[2].y === 2,
+        'falsify plot: 10 evaluations, the worst so far, random sampling\'s worst', JSON.stringify(d));
+      const cases = await page.textContent('.falsify-view table');
+      check(/search worst/.test(cases) && /random sampling worst/.test(cases) && /nominal/.test(cases) && /\/faults\/0\/effectiveness/.test(cases),
+        'worst cases table with the box coordinates');
+      check(/random sampling/.test(await page.textContent('[data-role=falsify-verdict]')), 'the verdict against random sampling is shown');
+      await shot(page, '05b-falsify');
+      await page.click('[data-role=simulate-worst]');
+      await page.waitForFunction((fid) => /^#\/job\/\d+$/.test(location.hash) && location.hash !== `#/job/${fid}`, falsify.id);
+      await waitReady(page, '.job-view', 120000);
+      const angles = await plotData(page, 'plot-angles');
+      check(angles && angles.traces.length > 0 && angles.traces.every((t) => t.x > 50) && angles.shapes >= 1,
+        'the worst case replayed as a simulate job: time series with its fault times marked', JSON.stringify(angles));
+    }
+  }
+
   // 6. Reproduction: nine simulate jobs, the 3x3 table beside the claims, one run's plots.
   await page.goto(`${server.url}/#/reproduction`);
   await page.click('[data-role=run-reproduction]');

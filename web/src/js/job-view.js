@@ -9,6 +9,7 @@ import { csvObjects, cellNumber } from './csv.js';
 import { simulationView } from './simulation-view.js';
 import { campaignView } from './campaign-view.js';
 import { tuningView } from './tuning-view.js';
+import { falsifyView } from './falsify-view.js';
 import { downloads, linkDownload } from './download.js';
 
 const ACTIVE = new Set(['queued', 'running']);
@@ -59,16 +60,10 @@ async function resultView(job, result) {
       if (err && !Array.isArray(result.history)) v.prepend(errorBox(err, 'history.csv'));
       return v;
     }
-    default: {
-      const v = h('div', downloads(linkDownload('result JSON', links.result(job.id), `${job.kind}-${job.id}-result.json`)));
-      const trace = result.trace || result.worst?.trace;
-      if (trace) {
-        const sim = simulationView(normaliseTrace(trace), { title: 'Worst case found' });
-        v.append(sim);
-        v.draw = sim.draw;
-      }
-      return v;
-    }
+    case 'falsify':
+      return falsifyView(job, result);
+    default:
+      return h('div', downloads(linkDownload('result JSON', links.result(job.id), `${job.kind}-${job.id}-result.json`)));
   }
 }
 export function jobView(id) {

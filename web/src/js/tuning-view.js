@@ -44,8 +44,8 @@ export function tuningView(job, result, csvText) {
 
   wrap.append(h('p.summary-line',
     `${result.controller || result.spec?.controller || ''} · ${result.evaluations ?? rows.length} evaluations · `,
-    `termination: ${result.termination ?? '–'} · ${duration(result.wall_time_s)} wall · `,
-    `improvement on validation: ${typeof result.improvement === 'number' ? pct(result.improvement) : '–'}`));
+    `termination: ${result.termination?.reason ?? result.termination ?? '–'} · ${duration(result.wall_s ?? result.wall_time_s)} wall · `,
+    `improvement on validation: ${pct(typeof result.improvement === 'number' ? result.improvement : result.improvement?.validation)}`));
   wrap.append(downloads(
     linkDownload('result.json', links.result(job.id), `tune-${job.id}-result.json`),
     linkDownload('history.csv', links.historyCsv(job.id), `tune-${job.id}-history.csv`)));
@@ -68,14 +68,21 @@ export function tuningView(job, result, csvText) {
   }
   const evals = rows.map((r, i) => (Number.isFinite(r.evaluation) ? r.evaluation : i + 1));
   const objective = rows.map((r) => r.objective);
+  // The best point is the best feasible one (ftclab's rule): a lower objective
+  // that violates a constraint does not lower the line.
+  const infeasible = rows.map((r) => r.feasible === 0 || r.feasible === false);
+  const constrained = infeasible.some(Boolean);
 
   {
-    const { el, box } = plotBox('plot-objective', `Objective per evaluation (${objName}) and best so far`, 320);
+    const { el, box } = plotBox('plot-objective', `Objective per evaluation (${objName}) and best ${constrained ? 'feasible ' : ''}so far`, 320);
     const positive = objective.filter(Number.isFinite).every((v) => v > 0);
     plots.push(() => render(el, [
-      { type: 'scatter', mode: 'markers', x: evals, y: objective, name: 'evaluation', marker: { size: 6, color: '#1f77b4' },
-        hovertemplate: 'evaluation %{x}<br>objective %{y:.5g}<extra></extra>' },
-      { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: '#d62728' }, x: evals, y: bestSoFar(objective), name: 'best so far',
+      { type: 'scatter', mode: 'markers', x: evals, y: objective, name: constrained ? 'evaluation (red: violates a constraint)' : 'evaluation',
+        marker: { size: 6, color: infeasible.map((bad) => (bad ? '#d62728' : '#1f77b4')) },
+        text: infeasible.map((bad) => (bad ? 'violates a constraint' : '')),
+        hovertemplate: 'evaluation %{x}<br>objective %{y:.5g}<br>%{text}<extra></extra>' },
+      { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: '#444' }, x: evals,
+        y: bestSoFar(objective.map((v, i) => (infeasible[i] ? NaN : v))), name: constrained ? 'best feasible so far' : 'best so far',
         hovertemplate: 'evaluation %{x}<br>best %{y:.5g}<extra></extra>' },
     ], { xaxis: { title: { text: 'evaluation' } }, yaxis: { title: { text: 'objective' }, type: positive ? 'log' : 'linear', tickformat: '.2~g' } }));
     wrap.append(box);

@@ -1,0 +1,129 @@
+// A worst-case search (the falsify result.json): the metric per evaluation
+// with the worst so far, against the worst that random sampling found on the
+// same budget; the worst cases side by side with the nominal scenario; the
+// history with its numbers.
+import { h, table, section } from './dom.js';
+import { num, duration } from './format.js';
+import { plotBox, render } from './plots.js';
+import { api, links } from './api.js';
+import { errorBox } from './errors.js';
+import { downloads, linkDownload } from './download.js';
+
+// Running maximum over the finite values (NaN until the first one).
+export function worstSoFar(values) {
+  let worst = -Infinity;
+  return values.map((v) => (Number.isFinite(v) && v > worst ? (worst = v) : worst === -Infinity ? NaN : worst));
+}
+
+// One value per history entry: the metric with the divergence penalty.
+export function falsifyRows(result) {
+  return (Array.isArray(result.history) ? result.history : []).map((r, i) => ({
+    evaluation: Number.isFinite(r.evaluation) ? r.evaluation : i,
+    value: typeof r.value === 'number' ? r.value : NaN,
+    diverged: !!r.diverged,
+    error: r.error || '',
+    values: r.values || {},
+  }));
+}
+
+// doc with value set at the JSON Pointer (the member or element must exist,
+// as the box paths do in the normalised scenario).
+export function setPointer(doc, pointer, value) {
+  const out = structuredClone(doc);
+  const keys = pointer.split('/').slice(1).map((k) => k.replace(/~1/g, '/').replace(/~0/g, '~'));
+  let at = out;
+  for (const k of keys.slice(0, -1)) at = at[Array.isArray(at) ? Number(k) : k];
+  const last = keys[keys.length - 1];
+  at[Array.isArray(at) ? Number(last) : last] = value;
+  return out;
+}
+
+// The scenario of a case: the spec's scenario with the case's box values.
+export function caseScenario(result, c) {
+  let doc = result.spec.scenario;
+  for (const b of result.spec.box) doc = setPointer(doc, b.path, c.values[b.path]);
+  return doc;
+}
+
+function verdict(result) {
+  const s = result.search_beat_sampling;
+  if (s === true) return `the search found a worse case than random sampling (by ${num(result.margin, 4)})`;
+  if (s === false) return `random sampling found a case at least as bad as the search's (margin ${num(result.margin, 4)})`;
+  return 'no comparison with random sampling (one of them found nothing or did not run)';
+}
+
+export function falsifyView(job, result) {
+  const rows = falsifyRows(result);
+  const paths = (result.spec?.box || []).map((b) => b.path);
+  const metric = result.metric || result.spec?.metric || 'metric';
+  const random = result.random_sampling || {};
+  const wrap = h('div.falsify-view');
+  const plots = [];
+
+  wrap.append(h('p.summary-line',
+    `${result.controller || ''} · worst ${metric} · ${result.evaluations ?? rows.length} evaluations · `,
+    `termination: ${result.termination?.reason ?? '–'} · ${duration(result.wall_s)} wall`));
+  wrap.append(h('p', { 'data-role': 'falsify-verdict' }, verdict(result)));
+  if (result.worst?.found && result.spec?.scenario) {
+    const status = h('span.muted');
+    const button = h('button', { type: 'button', 'data-role': 'simulate-worst' }, 'Simulate the worst case');
+    button.addEventListener('click', async () => {
+      button.disabled = true;
+      status.textContent = ' submitting…';
+      try {
+        const sim = await api.submit('simulate', caseScenario(result, result.worst), `worst case of falsify job ${job.id}`);
+        location.hash = `#/job/${sim.id}`;
+      } catch (e) {
+        status.replaceChildren(errorBox(e, 'the simulate job'));
+        button.disabled = false;
+      }
+    });
+    wrap.append(h('p', button, status, h('span.muted', ' (a simulate job with the worst case\'s scenario: its time series and fault marks)')));
+  }
+  wrap.append(downloads(
+    linkDownload('result.json', links.result(job.id), `falsify-${job.id}-result.json`),
+    linkDownload('history.csv', links.historyCsv(job.id), `falsify-${job.id}-history.csv`)));
+
+  // The worst cases and the nominal scenario, each at its point of the box.
+  const caseRow = (name, c) => [name, c?.found ? num(c.value, 5) : '–', ...paths.map((p) => (c?.found ? num(c.values?.[p], 4) : '–'))];
+  wrap.append(section('Worst cases (the metric with the divergence penalty; the box coordinates)',
+    h('div.scroll-x', table(['', metric, ...paths], [
+      caseRow('search worst', result.worst),
+      caseRow(`random sampling worst (${random.samples ?? 0} samples)`, random.worst),
+      caseRow('nominal scenario', result.nominal),
+    ]))));
+
+  if (!rows.length) {
+    wrap.append(h('p.error.inline', 'no search history in this result'));
+    wrap.draw = () => Promise.resolve();
+    return wrap;
+  }
+  const evals = rows.map((r) => r.evaluation);
+  const values = rows.map((r) => r.value);
+  {
+    const { el, box } = plotBox('plot-falsify', `${metric} per evaluation, the worst so far, and random sampling's worst`, 320);
+    const traces = [
+      { type: 'scatter', mode: 'markers', x: evals, y: values, name: 'evaluation',
+        marker: { size: 6, color: rows.map((r) => (r.diverged ? '#d62728' : '#1f77b4')) },
+        text: rows.map((r) => (r.diverged ? 'diverged' : r.error ? `error: ${r.error}` : '')),
+        hovertemplate: `evaluation %{x}<br>${metric} %{y:.5g}<br>%{text}<extra></extra>` },
+      { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: '#444' }, x: evals, y: worstSoFar(values), name: 'worst so far',
+        hovertemplate: 'evaluation %{x}<br>worst %{y:.5g}<extra></extra>' },
+    ];
+    if (random.worst?.found) {
+      traces.push({ type: 'scatter', mode: 'lines', line: { dash: 'dash', color: '#2ca02c' }, x: [evals[0], evals[evals.length - 1]],
+        y: [random.worst.value, random.worst.value], name: `random sampling worst (${random.samples} samples)`,
+        hovertemplate: `random sampling worst %{y:.5g}<extra></extra>` });
+    }
+    const positive = values.filter(Number.isFinite).every((v) => v > 0);
+    plots.push(() => render(el, traces, { xaxis: { title: { text: 'evaluation' } },
+      yaxis: { title: { text: metric }, type: positive ? 'log' : 'linear', tickformat: '.2~g' } }));
+    wrap.append(box);
+  }
+  wrap.append(h('details.card', h('summary', `History table (${rows.length} evaluations, red markers: diverged)`),
+    h('div.scroll', table(['evaluation', ...paths, metric, 'diverged', 'error'],
+      rows.map((r) => [r.evaluation, ...paths.map((p) => num(r.values[p], 4)), num(r.value, 5), r.diverged ? 'yes' : '', r.error]),
+      'data compact'))));
+  wrap.draw = () => Promise.all(plots.map((p) => p()));
+  return wrap;
+}

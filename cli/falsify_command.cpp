@@ -10,6 +10,7 @@
 #include "core/util/atomic_file.hpp"
 #include "optimizer/falsify.hpp"
 #include "optimizer/spec_reader.hpp"
+#include "core/util/json_text.hpp"
 
 namespace ftclab::cli {
 namespace {
@@ -81,7 +82,7 @@ int run(const FalsifyArgs& args) {
   printer.finish();
   write_falsify_outputs(args.out, result);
   if (!args.write_scenario.empty() && result.worst.found)
-    write_file_atomic(args.write_scenario, result.worst_scenario.dump(2) + "\n");
+    write_file_atomic(args.write_scenario, json_text(result.worst_scenario, 2) + "\n");
   std::printf("worst case of %s (higher %s is worse):\n", to_string(spec.controller), spec.metric.c_str());
   print_case("nominal", spec, result.nominal);
   print_case("search", spec, result.worst);

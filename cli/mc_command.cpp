@@ -22,6 +22,7 @@
 #include "core/sim/trace.hpp"
 #include "core/util/atomic_file.hpp"
 #include "core/util/error.hpp"
+#include "core/util/json_text.hpp"
 
 namespace ftclab::cli {
 namespace {
@@ -115,7 +116,7 @@ int replay(const McArgs& args, CampaignSpec spec) {
   std::vector<SimResult> results;
   const SampleOutcome sample = run_sample(spec, sampler, i, options, {}, &results);
   if (args.format == "csv") std::cout << samples_csv_header(spec) << sample_csv_rows(spec, sample);
-  else std::cout << sample_json(spec, sample).dump(2) << "\n";
+  else std::cout << json_text(sample_json(spec, sample), 2) << "\n";
   if (!args.trace.empty()) {
     if (!sample.runs[0].ok()) {
       std::cerr << "ftclab: sample " << i << " has no trace: " << sample.runs[0].error << "\n";
@@ -133,7 +134,7 @@ int campaign(const McArgs& args, const CampaignSpec& spec) {
   if (process_ranks()) {
     nlohmann::json same = campaign_to_json(spec);
     same.erase("threads");
-    require_same_on_every_rank(same.dump(), "campaign spec");
+    require_same_on_every_rank(json_text(same), "campaign spec");
   }
   const bool root = is_root_process();
   ProgressPrinter printer(5.0);

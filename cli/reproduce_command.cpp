@@ -7,6 +7,7 @@
 #include "core/reproduce/paper.hpp"
 #include "core/sim/metrics.hpp"
 #include "core/util/atomic_file.hpp"
+#include "core/util/json_text.hpp"
 
 namespace ftclab::cli {
 namespace {
@@ -44,7 +45,7 @@ int run(const std::string& out) {
                        {"claim_holds", paper_claim_holds(runs, i)},
                        {"trace", trace_file}});
   }
-  write_file_atomic((std::filesystem::path(out) / "summary.json").string(), summary.dump(2) + "\n");
+  write_file_atomic((std::filesystem::path(out) / "summary.json").string(), json_text(summary, 2) + "\n");
   print_table(runs);
   std::printf("\nwrote %s/summary.json and one trace CSV per run\n", out.c_str());
   return kExitOk;

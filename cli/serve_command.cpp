@@ -69,7 +69,9 @@ Action add_serve_command(CLI::App& app) {
   sub->add_option("--token", o->token, "Bearer token required on every /api/ route except health")->envname("FTCLAB_TOKEN");
   sub->add_option("--job-threads", o->job_threads, "OpenMP threads of a campaign whose spec says threads 0 (0: cores / workers)")
       ->capture_default_str()->check(CLI::Range(0, 1024));
-  sub->add_option("--http-threads", o->http_threads, "Connections served at once")->capture_default_str()->check(CLI::Range(2, 1024));
+  sub->add_option("--http-threads", o->http_threads, "Requests processed at once (complete request heads)")->capture_default_str()->check(CLI::Range(2, 1024));
+  sub->add_option("--max-connections", o->connections.max_connections, "Open connections at most (503 above)")->capture_default_str()->check(CLI::Range(4, 65536));
+  sub->add_option("--header-timeout", o->connections.head_seconds, "Seconds for a request line and headers to arrive whole (408 after)")->capture_default_str()->check(CLI::Range(0.1, 3600.0));
   sub->add_option("--max-queued", o->limits.max_queued, "Queued jobs accepted at most (429 above)")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--max-samples", o->limits.max_samples, "Samples of a campaign at most")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--max-steps", o->limits.max_steps, "Steps (duration / dt) of one simulation at most")->capture_default_str()->check(CLI::PositiveNumber);

@@ -6,6 +6,7 @@
 #include "core/sim/simulate.hpp"
 #include "core/util/atomic_file.hpp"
 #include "core/util/error.hpp"
+#include "core/util/json_text.hpp"
 
 namespace ftclab::cli {
 namespace {
@@ -48,7 +49,7 @@ int run(const SimulateArgs& args) {
   options.record_trace = !args.trace.empty();
   const SimResult result = simulate(scenario, options);
   if (!args.trace.empty()) write_file_atomic(args.trace, trace_to_csv(result.trace));
-  std::cout << nlohmann::json{{"metrics", metrics_to_json(result.metrics)}}.dump(2) << "\n";
+  std::cout << json_text(nlohmann::json{{"metrics", metrics_to_json(result.metrics)}}, 2) << "\n";
   return kExitOk;
 }
 

@@ -15,6 +15,7 @@
 #include "core/util/atomic_file.hpp"
 #include "optimizer/spec_reader.hpp"
 #include "optimizer/tune.hpp"
+#include "core/util/json_text.hpp"
 
 namespace ftclab::cli {
 namespace {
@@ -109,7 +110,7 @@ int run(const TuneArgs& args) {
   if (args.validation_samples) doc["validation_samples"] = *args.validation_samples;
   const TuneSpec spec = tune_from_json(doc);
 
-  if (process_ranks()) require_same_on_every_rank(tune_to_json(spec).dump(), "tune spec");
+  if (process_ranks()) require_same_on_every_rank(json_text(tune_to_json(spec)), "tune spec");
   const bool root = is_root_process();
   TuneOptions options;
   if (args.threads) options.threads = *args.threads;
@@ -125,7 +126,7 @@ int run(const TuneArgs& args) {
   if (!root) return result.cancelled ? kExitInterrupted : kExitOk;
   printer.finish();
   write_tune_outputs(args.out, result);
-  if (!args.write_scenario.empty()) write_file_atomic(args.write_scenario, tuned_scenario_json(result).dump(2) + "\n");
+  if (!args.write_scenario.empty()) write_file_atomic(args.write_scenario, json_text(tuned_scenario_json(result), 2) + "\n");
   print_table(result);
   std::printf("%s\n", result.brief().c_str());
   if (result.validated && !result.improved_on_validation())

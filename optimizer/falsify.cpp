@@ -1,4 +1,5 @@
 #include "optimizer/falsify.hpp"
+#include "core/util/json_text.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -248,9 +249,9 @@ json write_falsify_outputs(const std::string& dir, const FalsifyResult& r) {
   write_file_atomic(dir + "/history.csv", falsify_history_csv(r));
   if (r.worst.found) {
     write_file_atomic(dir + "/worst_trace.csv", trace_to_csv(r.worst_run.trace));
-    write_file_atomic(dir + "/worst_scenario.json", r.worst_scenario.dump(2) + "\n");
+    write_file_atomic(dir + "/worst_scenario.json", json_text(r.worst_scenario, 2) + "\n");
   }
-  write_file_atomic(dir + "/result.json", doc.dump(2) + "\n");
+  write_file_atomic(dir + "/result.json", json_text(doc, 2) + "\n");
   return doc;
 }
 

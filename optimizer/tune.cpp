@@ -1,4 +1,5 @@
 #include "optimizer/tune.hpp"
+#include "core/util/json_text.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -316,7 +317,7 @@ json tuned_scenario_json(const TuneResult& r) { return scenario_to_json(scenario
 json write_tune_outputs(const std::string& dir, const TuneResult& r) {
   const json doc = tune_result_json(r);
   write_file_atomic(dir + "/history.csv", tune_history_csv(r));
-  write_file_atomic(dir + "/result.json", doc.dump(2) + "\n");
+  write_file_atomic(dir + "/result.json", json_text(doc, 2) + "\n");
   return doc;
 }
 

@@ -4,12 +4,17 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/openapi.json FTCLAB_OPENAPI_JSON)
 configure_file(openapi_document.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp @ONLY)
 
 add_library(ftclab_server
+  api_routes.cpp
+  connection_gate.cpp
   errors.cpp
   http_api.cpp
+  http_exchange.cpp
   job_store.cpp
+  job_view.cpp
   jobs.cpp
   limits_check.cpp
   metrics.cpp
+  service.cpp
   static_files.cpp
   worker_pool.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp

@@ -22,7 +22,10 @@ std::string default_code(int status) {
     case 409: return "conflict";
     case 413: return "payload_too_large";
     case 414: return "uri_too_long";
+    case 408: return "request_timeout";
+    case 415: return "unsupported_media_type";
     case 416: return "range_not_satisfiable";
+    case 431: return "header_too_large";
     case 429: return "too_many_requests";
     case 503: return "unavailable";
     default: return status >= 500 ? "internal" : "error";

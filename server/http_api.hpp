@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "server/connection_gate.hpp"
 #include "server/jobs.hpp"
 
 namespace ftclab::server {
@@ -22,7 +23,8 @@ struct ServerOptions {
   int workers = 1;                   // jobs running at once
   std::string token;                 // "": no authentication; else Bearer token on /api/ (not health)
   Limits limits;
-  int http_threads = 32;             // connections served at once
+  int http_threads = 32;             // requests processed at once (complete heads; see ConnectionGate)
+  ConnectionLimits connections;      // deadlines and sizes of connections and request heads
   int job_threads = 0;               // OpenMP threads of a job whose spec says 0 (0: cores / workers)
   double flush_seconds = 0.25;       // campaign rows are committed at least this often
   bool full_sync = true;             // SQLite synchronous=FULL (power-cut safe) or NORMAL (crash safe)
@@ -58,6 +60,9 @@ class Server {
   // Stops serving and the workers (running campaigns go back to the queue
   // with their stored rows). Thread-safe; run() then returns.
   void stop();
+
+  // Connections open now (waiting for a head, or being answered).
+  int open_connections() const;
 
   // Every route the server answers (the static files aside: GET / only).
   static const std::vector<RouteInfo>& routes();

@@ -1,4 +1,5 @@
 #include "server/jobs.hpp"
+#include "core/util/json_text.hpp"
 
 #include <algorithm>
 #include <climits>
@@ -51,7 +52,7 @@ JobOutcome run_simulate(const JobRecord& job, JobControl& control, const RunSett
   }
   JobOutcome out;
   out.status = JobStatus::succeeded;
-  out.result = json{{"metrics", metrics_to_json(r.metrics)}}.dump(2) + "\n";
+  out.result = json_text(json{{"metrics", metrics_to_json(r.metrics)}}, 2) + "\n";
   char brief[160];
   std::snprintf(brief, sizeof brief, "%s: %s, max error after settle %s rad", to_string(scenario.controller.type),
                 r.metrics.diverged ? "diverged" : r.metrics.success ? "success" : "no success",
@@ -113,9 +114,9 @@ JobOutcome run_montecarlo(const JobRecord& job, JobStore& store, JobControl& con
     if (control.shutdown.load()) return {JobStatus::queued, "", "", {}};
     // Cancelled by the user: the finished samples and a partial summary, as
     // `ftclab mc` writes on SIGINT.
-    return {JobStatus::cancelled, summary_json(r).dump(2) + "\n", r.brief(), {}};
+    return {JobStatus::cancelled, json_text(summary_json(r), 2) + "\n", r.brief(), {}};
   }
-  return {JobStatus::succeeded, summary_json(r).dump(2) + "\n", r.brief(), {}};
+  return {JobStatus::succeeded, json_text(summary_json(r), 2) + "\n", r.brief(), {}};
 }
 
 ControllerType controller_named(const std::string& name) {

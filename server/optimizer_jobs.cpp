@@ -1,4 +1,5 @@
 #include "server/optimizer_jobs.hpp"
+#include "core/util/json_text.hpp"
 
 #include <thread>
 
@@ -126,7 +127,7 @@ JobOutcome run_optimizer_job(const JobRecord& job, JobStore& store, JobControl& 
     const TuneResult r = tune(spec, o);
     store_history(store, job.id, tune_history_csv(r), r.search.evaluations());
     control.set_done(r.search.evaluations());
-    const std::string doc = tune_result_json(r).dump(2) + "\n";
+    const std::string doc = json_text(tune_result_json(r), 2) + "\n";
     if (r.cancelled && control.shutdown.load())
       return {JobStatus::interrupted, doc, r.brief(),
               {"interrupted", "the server stopped while the job ran; its history is kept; POST .../retry starts it again", ""}};
@@ -143,8 +144,8 @@ JobOutcome run_optimizer_job(const JobRecord& job, JobStore& store, JobControl& 
   const FalsifyResult r = falsify(spec, o);
   store_history(store, job.id, falsify_history_csv(r), r.search.evaluations());
   control.set_done(r.search.evaluations());
-  if (r.worst.found) store.put_artifact(job.id, "worst_scenario.json", r.worst_scenario.dump(2) + "\n");
-  const std::string doc = falsify_result_json(r).dump(2) + "\n";
+  if (r.worst.found) store.put_artifact(job.id, "worst_scenario.json", json_text(r.worst_scenario, 2) + "\n");
+  const std::string doc = json_text(falsify_result_json(r), 2) + "\n";
   if (r.cancelled && control.shutdown.load())
     return {JobStatus::interrupted, doc, r.brief(),
             {"interrupted", "the server stopped while the job ran; its history is kept; POST .../retry starts it again", ""}};

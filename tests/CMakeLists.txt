@@ -39,7 +39,7 @@ add_test(NAME mc_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mc_test.sh $<
 
 # The job service (server/): in-process tests against a real server on an
 # ephemeral loopback port and a real SQLite store in a temporary folder.
-foreach(test server_store_test server_api_test server_load_test)
+foreach(test server_store_test server_api_test server_load_test server_hostile_test)
   add_executable(${test} ${test}.cpp)
   target_link_libraries(${test} PRIVATE ftclab::server ftclab::montecarlo GTest::gtest_main
                                         PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads)

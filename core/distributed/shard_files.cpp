@@ -1,4 +1,5 @@
 #include "core/distributed/shard_files.hpp"
+#include "core/util/json_text.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -93,7 +94,7 @@ ShardFolder read_shard(const std::string& dir) {
     const std::string data = read_file_text(bin_file, "", "shard samples");
     if (data.size() != meta.at("samples_bytes").get<std::uint64_t>())
       throw bad("does not match '" + bin_file + "' (" + std::to_string(data.size()) + " bytes, expected " +
-                meta.at("samples_bytes").dump() + ")");
+                json_text(meta.at("samples_bytes")) + ")");
     f.result.samples = decode_samples(data, bin_file);
     const auto run = static_cast<long long>(f.result.samples.size());
     if (run != meta.at("samples_run").get<long long>())
@@ -125,7 +126,7 @@ std::string first_difference(const json& a, const json& b) {
   if (patch.empty()) return "";
   const std::string path = patch[0].at("path").get<std::string>();
   const json::json_pointer ptr(path);
-  const auto at = [&](const json& doc) { return doc.contains(ptr) ? doc.at(ptr).dump() : std::string("absent"); };
+  const auto at = [&](const json& doc) { return doc.contains(ptr) ? json_text(doc.at(ptr)) : std::string("absent"); };
   return path + " is " + at(b) + " here and " + at(a) + " in the first shard";
 }
 
@@ -163,7 +164,7 @@ json write_shard_outputs(const std::string& dir, const CampaignResult& result, c
                      {"threads", result.threads},
                      {"wall_time_s", result.wall_s},
                      {"spec", campaign_to_json(result.spec)}};
-  write_file_atomic((fs::path(dir) / "shard.json").string(), meta.dump(2) + "\n");
+  write_file_atomic((fs::path(dir) / "shard.json").string(), json_text(meta, 2) + "\n");
   return meta;
 }
 

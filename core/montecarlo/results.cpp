@@ -1,4 +1,5 @@
 #include "core/montecarlo/results.hpp"
+#include "core/util/json_text.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -333,7 +334,7 @@ json summary_json(const CampaignResult& r) {
           {"threads", r.threads},
           {"processes", r.processes},
           {"wall_time_s", r.wall_s},
-          {"sims_per_second", r.wall_s > 0 ? num(static_cast<double>(r.runs()) / r.wall_s) : json(nullptr)},
+          {"sims_per_second", r.wall_s > 0 ? num(static_cast<double>(r.runs_this_attempt()) / r.wall_s) : json(nullptr)},
           {"controllers", controllers},
           {"paired", paired}};
 }
@@ -370,7 +371,7 @@ json write_campaign_outputs(const std::string& dir, const CampaignResult& result
   const std::filesystem::path d(dir);
   json summary = summary_json(result);
   write_file_atomic((d / "samples.csv").string(), samples_csv(result));
-  write_file_atomic((d / "summary.json").string(), summary.dump(2) + "\n");
+  write_file_atomic((d / "summary.json").string(), json_text(summary, 2) + "\n");
   return summary;
 }
 

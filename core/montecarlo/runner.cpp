@@ -61,6 +61,10 @@ long long CampaignResult::runs() const {
   return static_cast<long long>(samples.size() * spec.controllers.size());
 }
 
+long long CampaignResult::runs_this_attempt() const {
+  return runs() - resumed_samples * static_cast<long long>(spec.controllers.size());
+}
+
 long long CampaignResult::errors() const {
   long long e = 0;
   for (const SampleOutcome& s : samples)
@@ -70,12 +74,15 @@ long long CampaignResult::errors() const {
 
 std::string CampaignResult::brief() const {
   char buf[256];
-  const double rate = wall_s > 0 ? static_cast<double>(runs()) / wall_s : 0.0;
+  const double rate = wall_s > 0 ? static_cast<double>(runs_this_attempt()) / wall_s : 0.0;
   const std::string where = processes > 1 ? std::to_string(processes) + " processes x " + std::to_string(threads) + " threads"
                                           : std::to_string(threads) + " threads";
-  std::snprintf(buf, sizeof buf, "%s: %zu of %lld samples x %zu controllers = %lld runs in %.1f s (%.0f sims/s, %s), %lld errors",
-                to_string(termination), samples.size(), samples_planned, spec.controllers.size(), runs(), wall_s, rate,
-                where.c_str(), errors());
+  char resumed[96] = "";
+  if (resumed_samples > 0)
+    std::snprintf(resumed, sizeof resumed, " (%lld resumed, %lld run now)", runs() - runs_this_attempt(), runs_this_attempt());
+  std::snprintf(buf, sizeof buf, "%s: %zu of %lld samples x %zu controllers = %lld runs%s in %.1f s (%.0f sims/s, %s), %lld errors",
+                to_string(termination), samples.size(), samples_planned, spec.controllers.size(), runs(), resumed, wall_s,
+                rate, where.c_str(), errors());
   return buf;
 }
 
@@ -154,7 +161,7 @@ CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options)
   const long long total = spec.samples;
   const auto nc = static_cast<long long>(spec.controllers.size());
   std::vector<SampleOutcome> slots(static_cast<std::size_t>(total));  // one slot per sample: no shared push_back
-  std::vector<char> done(static_cast<std::size_t>(total), 0);
+  std::vector<char> done(static_cast<std::size_t>(total), 0);  // 1: run now, 2: resumed
   std::atomic<long long> samples_done{0};
   if (options.resume_from) {
     for (const SampleOutcome& s : *options.resume_from) {
@@ -162,7 +169,7 @@ CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options)
           s.runs.size() != spec.controllers.size() || s.codes.size() != spec.dispersions.size())
         throw std::invalid_argument("resume_from: sample " + std::to_string(s.index) + " does not fit the campaign");
       slots[s.index] = s;
-      done[s.index] = 1;
+      done[s.index] = 2;
       samples_done.fetch_add(1);
     }
   }
@@ -243,8 +250,11 @@ CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options)
     }
   }
 
-  for (long long i = 0; i < total; ++i)
-    if (done[i]) result.samples.push_back(std::move(slots[i]));
+  for (long long i = 0; i < total; ++i) {
+    if (!done[i]) continue;
+    result.samples.push_back(std::move(slots[i]));
+    if (done[i] == 2) ++result.resumed_samples;
+  }
   result.termination = termination;
   result.wall_s = elapsed();
   if (options.progress) {

@@ -96,10 +96,13 @@ struct CampaignResult {
   int threads = 1;                // threads used (per process)
   int processes = 1;              // MPI ranks, or the shards merged
   double wall_s = 0.0;
+  long long resumed_samples = 0;  // of `samples`, taken from RunOptions::resume_from (not run by this attempt)
   bool partial() const { return termination == Termination::interrupted; }
   long long runs() const;    // finished (sample, controller) runs
   long long errors() const;  // runs with an error
-  // "completed: 1000 samples x 3 controllers in 12.3 s (243 sims/s), 2 errors"
+  long long runs_this_attempt() const;  // runs() less the resumed samples' runs: what wall_s was spent on
+  // "completed: 1000 of 1000 samples x 3 controllers = 3000 runs in 12.3 s (243 sims/s, 2 threads), 2 errors";
+  // a resumed run says how many runs it resumed and rates only its own.
   std::string brief() const;
 };
 

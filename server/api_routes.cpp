@@ -1,0 +1,298 @@
+// The API's handlers and their one route table. Each handler answers one
+// route from the shared Service; it throws ApiError (or SpecError) for a bad
+// request, and the caller turns that into the JSON error body.
+#include "server/api_routes.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+#include "core/util/json_text.hpp"
+#include "server/http_exchange.hpp"
+#include "server/job_view.hpp"
+
+#ifndef FTCLAB_VERSION
+#define FTCLAB_VERSION "0.0.0"
+#endif
+
+namespace ftclab::server {
+
+using nlohmann::json;
+
+namespace {
+
+JobRecord job_or_404(Service& s, long long id) {
+  auto r = id >= 0 ? s.store.get(id) : std::nullopt;
+  if (!r) throw ApiError(404, "job_not_found", "no job " + (id >= 0 ? std::to_string(id) : std::string("with that id")));
+  return *r;
+}
+
+// {"kind", "spec", "name"?}: the kind, checked; unknown keys refused.
+JobKind read_kind(const json& body) {
+  for (const auto& [key, value] : body.items())
+    if (key != "kind" && key != "spec" && key != "name")
+      throw ApiError(400, "invalid_request", "unknown key '" + key + "' (expected kind, spec, name)", "/" + key);
+  const auto k = body.find("kind");
+  if (k == body.end()) throw ApiError(400, "invalid_request", "missing \"kind\"", "/kind");
+  if (!k->is_string()) throw ApiError(400, "invalid_request", "kind must be a string", "/kind");
+  const auto kind = parse_kind(k->get<std::string>());
+  if (!kind)
+    throw ApiError(400, "invalid_request",
+                   "kind must be simulate, montecarlo, tune or falsify, got '" + k->get<std::string>() + "'", "/kind");
+  if (!kind_available(*kind))
+    throw ApiError(400, "unavailable_kind", std::string(to_string(*kind)) + " jobs are not available in this build",
+                   "/kind");
+  if (!body.contains("spec")) throw ApiError(400, "invalid_request", "missing \"spec\"", "/spec");
+  return *kind;
+}
+
+NormalisedSpec read_spec(Service& s, JobKind kind, const json& body) {
+  const json& spec = body.at("spec");
+  if (!spec.is_object()) throw ApiError(400, "invalid_spec", "spec must be a JSON object", "/spec");
+  try {
+    return normalise_spec(kind, spec, s.options.limits);
+  } catch (const SpecError& e) {
+    throw invalid_spec(e, "/spec");
+  }
+}
+
+void health(Service& s, const httplib::Request&, const std::string&, httplib::Response& res) {
+  send_json(res, 200,
+            {{"status", "ok"},
+             {"version", FTCLAB_VERSION},
+             {"uptime_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - s.started).count()},
+             {"workers", s.pool.workers()},
+             {"kinds", [] {
+                json k = json::array();
+                for (JobKind kind : all_kinds())
+                  if (kind_available(kind)) k.push_back(to_string(kind));
+                return k;
+              }()}});
+}
+
+void openapi(Service&, const httplib::Request&, const std::string&, httplib::Response& res) {
+  res.status = 200;
+  res.set_content(openapi_document(), kJsonType);
+}
+
+void validate(Service& s, const httplib::Request&, const std::string& body, httplib::Response& res) {
+  const json doc = parse_body(body, s.options.limits);
+  const JobKind kind = read_kind(doc);
+  const NormalisedSpec spec = read_spec(s, kind, doc);
+  send_json(res, 200, {{"kind", to_string(kind)}, {"spec", spec.doc}, {"work", {{"total", spec.work_total}, {"unit", spec.unit}}}});
+}
+
+void submit(Service& s, const httplib::Request&, const std::string& body, httplib::Response& res) {
+  const json doc = parse_body(body, s.options.limits);
+  const JobKind kind = read_kind(doc);
+  std::string name;
+  if (const auto n = doc.find("name"); n != doc.end() && !n->is_null()) {
+    if (!n->is_string()) throw ApiError(400, "invalid_request", "name must be a string", "/name");
+    name = n->get<std::string>();
+    if (name.size() > s.options.limits.max_name_length)
+      throw ApiError(400, "invalid_request", "name is longer than " + std::to_string(s.options.limits.max_name_length) + " bytes", "/name");
+  }
+  const NormalisedSpec spec = read_spec(s, kind, doc);
+  JobRecord job;
+  try {
+    job = s.store.insert(kind, name, json_text(spec.doc), spec.work_total, s.options.limits.max_queued);
+  } catch (const QueueFull& e) {
+    throw ApiError(429, "queue_full", e.what());
+  }
+  s.metrics.count_submitted();
+  s.pool.notify();
+  res.set_header("Location", "/api/v1/jobs/" + std::to_string(job.id));
+  send_json(res, 201, job_json(s.pool, job, true));
+}
+
+void list(Service& s, const httplib::Request& req, const std::string&, httplib::Response& res) {
+  JobFilter f;
+  if (req.has_param("status") && !req.get_param_value("status").empty()) {
+    f.status = parse_status(req.get_param_value("status"));
+    if (!f.status)
+      throw ApiError(400, "invalid_parameter", "status must be queued, running, succeeded, failed, cancelled or interrupted, got '" +
+                                                   req.get_param_value("status") + "'");
+  }
+  if (req.has_param("kind") && !req.get_param_value("kind").empty()) {
+    f.kind = parse_kind(req.get_param_value("kind"));
+    if (!f.kind)
+      throw ApiError(400, "invalid_parameter",
+                     "kind must be simulate, montecarlo, tune or falsify, got '" + req.get_param_value("kind") + "'");
+  }
+  f.limit = query_int(req, "limit", 50, 1, 1000);
+  f.offset = query_int(req, "offset", 0, 0, std::numeric_limits<long long>::max() / 2);
+  long long total = 0;
+  json jobs = json::array();
+  for (const JobRecord& r : s.store.list(f, &total)) jobs.push_back(job_json(s.pool, r, false));
+  send_json(res, 200, {{"jobs", jobs}, {"total", total}, {"limit", f.limit}, {"offset", f.offset}});
+}
+
+void get(Service& s, const httplib::Request& req, const std::string&, httplib::Response& res) {
+  send_json(res, 200, job_json(s.pool, job_or_404(s, path_id(req, 1)), true));
+}
+
+void result(Service& s, const httplib::Request& req, const std::string&, httplib::Response& res) {
+  const JobRecord job = job_or_404(s, path_id(req, 1));
+  if (!is_finished(job.status))
+    throw ApiError(409, "not_finished", "job " + std::to_string(job.id) + " is " + to_string(job.status) + "; its result comes when it has finished");
+  auto doc = s.store.result(job.id);
+  if (!doc)
+    throw ApiError(409, "no_result", "job " + std::to_string(job.id) + " ended " + to_string(job.status) + " without a result" +
+                                         (job.error.empty() ? std::string() : ": " + job.error.message));
+  res.status = 200;
+  res.set_content(*doc, kJsonType);
+}
+
+void samples_csv(Service& s, const httplib::Request& req, const std::string&, httplib::Response& res) {
+  const JobRecord job = job_or_404(s, path_id(req, 1));
+  if (job.kind != JobKind::montecarlo)
+    throw ApiError(404, "not_found", std::string("a ") + to_string(job.kind) + " job has no samples.csv");
+  res.status = 200;
+  res.set_header("Content-Disposition", "inline; filename=\"samples.csv\"");
+  JobStore* st = &s.store;
+  res.set_chunked_content_provider("text/csv; charset=utf-8", [job, st](std::size_t, httplib::DataSink& sink) {
+    try {
+      write_samples_csv(job, *st, [&](const std::string& text) { return sink.write(text.data(), text.size()); });
+    } catch (const std::exception& e) {
+      std::cerr << "ftclab serve: samples.csv of job " << job.id << ": " << e.what() << std::endl;
+      return false;
+    }
+    sink.done();
+    return true;
+  });
+}
+
+void history_csv(Service& s, const httplib::Request& req, const std::string&, httplib::Response& res) {
+  const JobRecord job = job_or_404(s, path_id(req, 1));
+  if (job.kind != JobKind::tune && job.kind != JobKind::falsify)
+    throw ApiError(404, "not_found", std::string("a ") + to_string(job.kind) + " job has no history.csv");
+  const auto header = s.store.artifact(job.id, "history_header");
+  std::string out = header.value_or("");
+  s.store.read_history(job.id, 0, std::numeric_limits<long long>::max(),
+                     [&](long long, const std::string& row) { out += row; });
+  res.status = 200;
+  res.set_content(out, "text/csv; charset=utf-8");
+}
+
+void trace(Service& s, const httplib::Request& req, const std::string&, httplib::Response& res) {
+  const JobRecord job = job_or_404(s, path_id(req, 1));
+  const long long sample = path_id(req, 2);
+  const std::string controller = req.has_param("controller") ? req.get_param_value("controller") : "";
+  const int every = static_cast<int>(query_int(req, "every", 0, 1, 1'000'000'000));
+  // A replay computes in the handler: bounded in number, steps and rows.
+  if (s.replays_running.fetch_add(1) >= s.options.limits.max_concurrent_replays) {
+    s.replays_running.fetch_sub(1);
+    throw ApiError(429, "busy", "too many trace replays at once (at most " +
+                                    std::to_string(s.options.limits.max_concurrent_replays) + "); try again shortly");
+  }
+  struct Release {
+    std::atomic<int>& n;
+    ~Release() { n.fetch_sub(1); }
+  } release{s.replays_running};
+  const json doc = replay_trace(job, sample < 0 ? std::numeric_limits<long long>::max() : sample, controller, every,
+                                s.options.limits, s.replays);
+  s.metrics.add_simulations(1);
+  res.status = 200;
+  res.set_content(json_text(doc), kJsonType);
+}
+
+void cancel(Service& s, const httplib::Request& req, const std::string&, httplib::Response& res) {
+  const JobRecord job = job_or_404(s, path_id(req, 1));
+  if (is_finished(job.status))
+    throw ApiError(409, "already_finished", "job " + std::to_string(job.id) + " has already finished (" + to_string(job.status) + ")");
+  switch (s.pool.cancel(job.id)) {
+    case WorkerPool::Cancel::cancelled: send_json(res, 200, job_json(s.pool, job_or_404(s, job.id), true)); return;
+    case WorkerPool::Cancel::requested: send_json(res, 202, job_json(s.pool, job_or_404(s, job.id), true)); return;
+    case WorkerPool::Cancel::not_active: break;
+  }
+  const JobRecord now = job_or_404(s, job.id);  // it finished meanwhile
+  throw ApiError(409, "already_finished", "job " + std::to_string(now.id) + " has already finished (" + to_string(now.status) + ")");
+}
+
+void retry(Service& s, const httplib::Request& req, const std::string&, httplib::Response& res) {
+  const JobRecord job = job_or_404(s, path_id(req, 1));
+  bool ok = false;
+  try {
+    ok = s.store.retry(job.id, job.kind == JobKind::montecarlo, s.options.limits.max_queued);
+  } catch (const QueueFull& e) {
+    throw ApiError(429, "queue_full", e.what());
+  }
+  if (!ok)
+    throw ApiError(409, "not_retryable", "job " + std::to_string(job.id) + " is " + to_string(job.status) +
+                                             "; only failed, cancelled or interrupted jobs can be retried");
+  s.pool.notify();
+  send_json(res, 200, job_json(s.pool, job_or_404(s, job.id), true));
+}
+
+void remove(Service& s, const httplib::Request& req, const std::string&, httplib::Response& res) {
+  const JobRecord job = job_or_404(s, path_id(req, 1));
+  if (!is_finished(job.status))
+    throw ApiError(409, "not_finished", "job " + std::to_string(job.id) + " is " + to_string(job.status) + "; cancel it first");
+  if (!s.store.remove(job.id)) {
+    const auto now = s.store.get(job.id);
+    if (!now) throw ApiError(404, "job_not_found", "no job " + std::to_string(job.id));
+    throw ApiError(409, "not_finished", "job " + std::to_string(job.id) + " is " + to_string(now->status));
+  }
+  s.replays.forget(job.id);
+  send_json(res, 200, {{"deleted", job.id}});
+}
+
+void prometheus(Service& s, const httplib::Request&, const std::string&, httplib::Response& res) {
+  ServiceMetrics::Gauges g;
+  g.jobs = s.store.count_by_status();
+  g.workers = s.pool.workers();
+  g.workers_busy = s.pool.busy();
+  g.queue_limit = s.options.limits.max_queued;
+  res.status = 200;
+  res.set_content(s.metrics.render(g), "text/plain; version=0.0.4; charset=utf-8");
+}
+
+void static_file(Service& s, const httplib::Request& req, const std::string&, httplib::Response& res) {
+  if (req.path == "/api" || req.path.rfind("/api/", 0) == 0)
+    throw ApiError(404, "not_found", "no route " + req.method + " " + req.path);
+  StaticFile f;
+  switch (s.web.lookup(req.path, f)) {
+    case StaticLookup::bad_path: throw ApiError(400, "invalid_path", "the path may not contain . or .. segments, NUL or backslashes");
+    case StaticLookup::not_found:
+      throw ApiError(404, "not_found", s.web.enabled() ? "no file " + req.path
+                                                     : "no results page: ftclab serve was started without a web folder (--web)");
+    case StaticLookup::found: break;
+  }
+  std::ifstream in(f.path, std::ios::binary);
+  if (!in) throw ApiError(404, "not_found", "no file " + req.path);
+  std::ostringstream content;
+  content << in.rdbuf();
+  res.status = 200;
+  res.set_content(content.str(), f.content_type);
+  res.set_header("Cache-Control", f.content_type.rfind("text/html", 0) == 0 ? "no-cache" : "max-age=300");
+  res.set_header("X-Content-Type-Options", "nosniff");
+}
+
+}  // namespace
+
+const std::vector<ApiRoute>& api_routes() {
+  static const std::vector<ApiRoute> r = {
+      {{"GET", "/api/v1/health"}, &health},
+      {{"GET", "/api/v1/openapi.json"}, &openapi},
+      {{"POST", "/api/v1/validate"}, &validate},
+      {{"POST", "/api/v1/jobs"}, &submit},
+      {{"GET", "/api/v1/jobs"}, &list},
+      {{"GET", "/api/v1/jobs/{id}"}, &get},
+      {{"DELETE", "/api/v1/jobs/{id}"}, &remove},
+      {{"GET", "/api/v1/jobs/{id}/result"}, &result},
+      {{"GET", "/api/v1/jobs/{id}/samples.csv"}, &samples_csv},
+      {{"GET", "/api/v1/jobs/{id}/history.csv"}, &history_csv},
+      {{"GET", "/api/v1/jobs/{id}/samples/{sample}/trace"}, &trace},
+      {{"POST", "/api/v1/jobs/{id}/cancel"}, &cancel},
+      {{"POST", "/api/v1/jobs/{id}/retry"}, &retry},
+      {{"GET", "/metrics"}, &prometheus},
+      {{"GET", "/"}, &static_file},
+  };
+  return r;
+}
+
+ApiHandler static_file_handler() { return &static_file; }
+
+}  // namespace ftclab::server

@@ -1,0 +1,55 @@
+#include "server/job_view.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ftclab::server {
+
+using nlohmann::json;
+
+json job_json(WorkerPool& pool, const JobRecord& r, bool detail) {
+  json progress;
+  long long done = r.progress_done, total = r.progress_total;
+  json rate = nullptr, eta = nullptr;
+  if (r.status == JobStatus::running) {
+    if (auto live = pool.live(r.id)) {
+      done = live->done;
+      total = live->total;
+      rate = live->rate;
+      if (live->rate > 0) eta = static_cast<double>(std::max(0LL, total - done)) / live->rate;
+    }
+  } else if (is_finished(r.status)) {
+    eta = 0.0;
+  }
+  progress = {{"done", done},
+              {"total", total},
+              {"fraction", total > 0 ? std::min(1.0, static_cast<double>(done) / static_cast<double>(total)) : 0.0},
+              {"rate", rate},
+              {"eta_seconds", eta},
+              {"unit", work_unit(r.kind)}};
+  const auto time = [](double t) { return std::isfinite(t) ? json(iso8601(t)) : json(nullptr); };
+  const std::string self = "/api/v1/jobs/" + std::to_string(r.id);
+  json links = {{"self", self}, {"result", self + "/result"}};
+  if (r.kind == JobKind::montecarlo) links["samples_csv"] = self + "/samples.csv";
+  if (r.kind == JobKind::tune || r.kind == JobKind::falsify) links["history_csv"] = self + "/history.csv";
+  json j = {{"id", r.id},
+            {"kind", to_string(r.kind)},
+            {"name", r.name},
+            {"status", to_string(r.status)},
+            {"progress", progress},
+            {"created_at", time(r.created_at)},
+            {"started_at", time(r.started_at)},
+            {"finished_at", time(r.finished_at)},
+            {"error", r.error.empty() ? json(nullptr)
+                                      : json{{"code", r.error.code}, {"message", r.error.message}, {"path", r.error.path}}},
+            {"attempts", r.attempts},
+            {"resumed_from", r.resumed_from},
+            {"cancel_requested", r.status == JobStatus::running && pool.cancel_requested(r.id)},
+            {"brief", r.brief},
+            {"has_result", r.has_result},
+            {"links", links}};
+  if (detail) j["spec"] = json::parse(r.spec);
+  return j;
+}
+
+}  // namespace ftclab::server

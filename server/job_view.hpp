@@ -1,0 +1,15 @@
+// A job's JSON document, as GET /api/v1/jobs/{id} answers it: status,
+// progress (live from the workers while it runs), times, error, links.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "server/job_store.hpp"
+#include "server/worker_pool.hpp"
+
+namespace ftclab::server {
+
+// `detail`: with the normalised spec (the list leaves it out).
+nlohmann::json job_json(WorkerPool& pool, const JobRecord& r, bool detail);
+
+}  // namespace ftclab::server

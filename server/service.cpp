@@ -1,0 +1,28 @@
+#include "server/service.hpp"
+
+#include <algorithm>
+#include <thread>
+
+namespace ftclab::server {
+
+namespace {
+
+RunSettings run_settings(const ServerOptions& o, ServiceMetrics& metrics) {
+  RunSettings s;
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  s.threads = o.job_threads > 0 ? o.job_threads : std::max(1, cores / std::max(1, o.workers));
+  s.flush_seconds = o.flush_seconds;
+  s.metrics = &metrics;
+  return s;
+}
+
+}  // namespace
+
+Service::Service(const ServerOptions& o, const std::string& db_file)
+    : options(o),
+      store(db_file, o.full_sync),
+      pool(store, run_settings(o, metrics), o.workers),
+      web(o.web_dir),
+      started(std::chrono::steady_clock::now()) {}
+
+}  // namespace ftclab::server

@@ -1,0 +1,313 @@
+// The service against hostile clients (docs/server.md, "What the service
+// promises"): each test reproduces a reported defect on a real server on
+// loopback, with a raw socket that sends exactly the bytes of the report.
+#include <unistd.h>
+
+#include <atomic>
+#include <fstream>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "raw_http.hpp"
+#include "server_fixtures.hpp"
+
+namespace ftclab::testing {
+namespace {
+
+// The body of an error answer: valid UTF-8 JSON with {"error": {code, ...}}.
+json error_body(const RawResponse& r) {
+  json j;
+  try {
+    j = json::parse(r.body);  // throws on bytes that are not UTF-8
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not valid JSON (" << e.what() << "): " << r.body.substr(0, 200);
+    return json();
+  }
+  EXPECT_TRUE(j.contains("error") && j["error"].contains("code")) << r.body;
+  return j.contains("error") ? j["error"] : json();
+}
+
+bool healthy(int port) {
+  const RawResponse r = raw_request(port, "GET /api/v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  return r.status == 200;
+}
+
+std::string request(const std::string& method, const std::string& target, const std::string& extra = "") {
+  return method + " " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n" + extra +
+         (method == "POST" || method == "PUT" || method == "PATCH" ? "Content-Length: 0\r\n" : "") + "\r\n";
+}
+
+class Hostile : public ::testing::Test {
+ protected:
+  void start(server::ServerOptions o) { srv = std::make_unique<RunningServer>(std::move(o)); }
+  void start() { start(options_for(dir)); }
+  TempDir dir;
+  std::unique_ptr<RunningServer> srv;
+};
+
+const char* const kMethods[] = {"GET", "POST", "PUT", "PATCH", "DELETE", "OPTIONS"};
+const char* const kBadTargets[] = {"/x%ff", "/api/v1/jobs/%ff", "/api/v1/%ff%fe", "/%c0%ae%c0%ae/etc/passwd",
+                                   "/api/v1/jobs/1/%80", "/%ed%a0%80", "/api/v1/jobs?status=%ff",
+                                   "/api/v1/jobs?%ff=1"};
+
+// Defect 1: `DELETE /x%ff` aborted the server (a JSON error body that held
+// the request's bytes could not be serialised, outside any handler).
+TEST_F(Hostile, InvalidUtf8InTheTargetIsAJsonErrorNeverACrash) {
+  start();
+  for (const char* method : kMethods) {
+    for (const char* target : kBadTargets) {
+      SCOPED_TRACE(std::string(method) + " " + target);
+      const RawResponse r = raw_request(srv->port(), request(method, target));
+      ASSERT_NE(r.status, -1) << "no answer: the server is down";
+      // An unknown query parameter is ignored (200); everything else is a
+      // JSON 4xx.
+      if (r.status == 200) EXPECT_EQ(target, std::string("/api/v1/jobs?%ff=1"));
+      else EXPECT_TRUE(r.status == 400 || r.status == 404 || r.status == 405) << r.status;
+      if (r.status != 200) error_body(r);
+      else EXPECT_NO_THROW(json::parse(r.body));
+    }
+  }
+  EXPECT_TRUE(healthy(srv->port()));
+}
+
+TEST_F(Hostile, InvalidUtf8WithATokenAndNoneSentIs401Or404) {
+  server::ServerOptions o = options_for(dir);
+  o.token = "s3cret";
+  start(o);
+  for (const char* method : kMethods) {
+    for (const char* target : kBadTargets) {
+      SCOPED_TRACE(std::string(method) + " " + target);
+      const RawResponse r = raw_request(srv->port(), request(method, target));
+      ASSERT_NE(r.status, -1) << "no answer: the server is down";
+      const bool api = std::string(target).rfind("/api/", 0) == 0;
+      if (api) EXPECT_EQ(r.status, 401);
+      else EXPECT_TRUE(r.status == 400 || r.status == 404 || r.status == 405) << r.status;
+      error_body(r);
+    }
+  }
+  EXPECT_TRUE(healthy(srv->port()));
+}
+
+TEST_F(Hostile, InvalidUtf8InABodyIs400) {
+  start();
+  for (const std::string& body : {std::string("{\"kind\": \"simulate\", \"name\": \"\xff\"}"),
+                                 std::string("{\"kind\": \"simulate\", \"spec\": {\"\xc0\xae\": 1}}"),
+                                 std::string("\xff\xfe{}")}) {
+    for (const char* target : {"/api/v1/jobs", "/api/v1/validate"}) {
+      const std::string req = std::string("POST ") + target + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n" +
+                              "Content-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
+                              "\r\n\r\n" + body;
+      const RawResponse r = raw_request(srv->port(), req);
+      ASSERT_NE(r.status, -1) << "no answer: the server is down";
+      EXPECT_EQ(r.status, 400) << target << " " << r.body;
+      EXPECT_EQ(error_body(r)["code"], "invalid_json") << r.body;
+    }
+  }
+  EXPECT_TRUE(healthy(srv->port()));
+}
+
+// A query parameter is echoed in the error; it must come back as valid UTF-8.
+TEST_F(Hostile, InvalidUtf8InAQueryParameterIsEchoedAsValidUtf8) {
+  start();
+  const RawResponse r = raw_request(srv->port(), request("GET", "/api/v1/jobs?status=ab%ffcd"));
+  EXPECT_EQ(r.status, 400);
+  const json e = error_body(r);
+  EXPECT_NE(e.value("message", "").find("ab\xef\xbf\xbd" "cd"), std::string::npos) << e.dump();
+}
+
+}  // namespace
+}  // namespace ftclab::testing
+
+namespace ftclab::testing {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+long resident_kib() {
+  std::ifstream in("/proc/self/statm");
+  long pages = 0, resident = 0;
+  in >> pages >> resident;
+  return resident * (sysconf(_SC_PAGESIZE) / 1024);
+}
+
+server::ServerOptions quick_deadlines(const TempDir& dir) {
+  server::ServerOptions o = options_for(dir);
+  o.connections.head_seconds = 2.0;
+  o.connections.keep_alive_seconds = 1.0;
+  return o;
+}
+
+// Defect 2: 40 clients that trickle a request line kept every health check
+// from being answered, and one of them stayed connected past 36 s.
+TEST_F(Hostile, TricklingClientsDoNotStarveTheServiceAndAreCutAtTheHeadDeadline) {
+  start(quick_deadlines(dir));
+  std::vector<std::unique_ptr<RawConnection>> slow;
+  for (int i = 0; i < 40; ++i) {
+    slow.push_back(std::make_unique<RawConnection>(srv->port()));
+    ASSERT_TRUE(slow.back()->send("GET /api/v1/health HTTP/1.1\r\nHost: x\r\n"));
+  }
+  const auto begin = Clock::now();
+  int answered = 0, asked = 0;
+  double worst = 0;
+  while (seconds_since(begin) < 3.5) {
+    // One byte each, as the report's clients did (until shortly before the
+    // deadline: bytes sent to a closed socket would reset it, and the reset
+    // would discard the 408 before this test reads it).
+    if (seconds_since(begin) < 1.5)
+      for (auto& c : slow) c->send("X");
+    const auto t = Clock::now();
+    ++asked;
+    if (healthy(srv->port())) ++answered;
+    worst = std::max(worst, seconds_since(t));
+    std::this_thread::sleep_for(milliseconds(250));
+  }
+  EXPECT_EQ(answered, asked);
+  EXPECT_LT(worst, 1.0);
+  // The head deadline (2 s from the first byte) has passed: every trickling
+  // connection has been answered 408 and closed.
+  for (auto& c : slow) {
+    const RawResponse r = parse_raw_response(c->receive_all(milliseconds(2000)));
+    EXPECT_EQ(r.status, 408);
+    EXPECT_TRUE(c->closed_by_peer(milliseconds(1000)));
+  }
+}
+
+TEST_F(Hostile, SilentPartialConnectionsDoNotDelayOthers) {
+  start(quick_deadlines(dir));
+  std::vector<std::unique_ptr<RawConnection>> silent;
+  for (int i = 0; i < 40; ++i) {
+    silent.push_back(std::make_unique<RawConnection>(srv->port()));
+    ASSERT_TRUE(silent.back()->send("POST /api/v1/jobs HTTP/1.1\r\nHost"));
+  }
+  const auto t = Clock::now();
+  EXPECT_TRUE(healthy(srv->port()));
+  EXPECT_LT(seconds_since(t), 1.0);
+}
+
+TEST_F(Hostile, ConnectionsBeyondTheLimitAre503AtOnce) {
+  server::ServerOptions o = quick_deadlines(dir);
+  o.connections.max_connections = 8;
+  start(o);
+  std::vector<std::unique_ptr<RawConnection>> held;
+  for (int i = 0; i < 8; ++i) {
+    held.push_back(std::make_unique<RawConnection>(srv->port()));
+    held.back()->send("GET / HTTP/1.1\r\n");
+  }
+  std::this_thread::sleep_for(milliseconds(200));
+  EXPECT_EQ(srv->server().open_connections(), 8);
+  const auto t = Clock::now();
+  const RawResponse r = raw_request(srv->port(), request("GET", "/api/v1/health"), milliseconds(3000));
+  EXPECT_EQ(r.status, 503);
+  EXPECT_LT(seconds_since(t), 1.0);
+  EXPECT_EQ(error_body(r)["code"], "unavailable");
+  held.clear();  // the clients leave: the service answers again
+  std::this_thread::sleep_for(milliseconds(300));
+  EXPECT_TRUE(healthy(srv->port()));
+}
+
+// Defect 3: 10,000 headers of 8,000 bytes got 200, and four such requests
+// raised the resident memory by more than 600 MB.
+TEST_F(Hostile, HeaderFloodsAre431AndCostNoMemory) {
+  start();
+  std::string many = "GET /api/v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n";
+  for (int i = 0; i < 150; ++i) many += "X-Fill-" + std::to_string(i) + ": 1\r\n";
+  RawResponse r = raw_request(srv->port(), many + "\r\n");
+  EXPECT_EQ(r.status, 431);
+  EXPECT_EQ(error_body(r)["code"], "header_too_large");
+
+  std::string large = "GET /api/v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n";
+  for (int i = 0; i < 20; ++i) large += "X-Fill-" + std::to_string(i) + ": " + std::string(4000, 'a') + "\r\n";
+  r = raw_request(srv->port(), large + "\r\n");
+  EXPECT_EQ(r.status, 431);
+
+  const long before = resident_kib();
+  const std::string line = "X-Flood: " + std::string(8000, 'b') + "\r\n";
+  std::vector<std::thread> floods;
+  std::atomic<int> refused{0};
+  for (int k = 0; k < 4; ++k) {
+    floods.emplace_back([&] {
+      RawConnection c(srv->port());
+      c.send("GET /api/v1/health HTTP/1.1\r\nHost: x\r\n");
+      for (int i = 0; i < 10000; ++i)
+        if (!c.send(line)) {
+          refused.fetch_add(1);  // the server closed the connection: it stopped reading
+          return;
+        }
+      const RawResponse got = parse_raw_response(c.receive_all(milliseconds(3000)));
+      if (got.status == 431 || got.status == -1) refused.fetch_add(1);
+    });
+  }
+  for (std::thread& t : floods) t.join();
+  EXPECT_EQ(refused.load(), 4);
+  EXPECT_LT(resident_kib() - before, 32 * 1024) << "resident memory grew by more than 32 MiB";
+  EXPECT_TRUE(healthy(srv->port()));
+}
+
+TEST_F(Hostile, LongRequestLinesAre414) {
+  start();
+  const RawResponse r = raw_request(srv->port(), request("GET", "/api/v1/jobs?x=" + std::string(9000, 'a')));
+  EXPECT_EQ(r.status, 414);
+  error_body(r);
+}
+
+// Defect 8: `Content-Length: -1` got 413 after a 10-s wait.
+TEST_F(Hostile, BadContentLengthsAreAnsweredAtOnce) {
+  start();
+  for (const char* length : {"-1", "abc", "1 2", "", "99999999999999999999999"}) {
+    SCOPED_TRACE(length);
+    const auto t = Clock::now();
+    const RawResponse r = raw_request(
+        srv->port(), std::string("POST /api/v1/jobs HTTP/1.1\r\nHost: x\r\nConnection: close\r\nContent-Type: application/json\r\n") +
+                         "Content-Length: " + length + "\r\n\r\n");
+    EXPECT_EQ(r.status, 400);
+    EXPECT_LT(seconds_since(t), 1.0);
+    error_body(r);
+  }
+  const auto t = Clock::now();
+  const RawResponse r = raw_request(srv->port(), "POST /api/v1/jobs HTTP/1.1\r\nHost: x\r\nConnection: close\r\n"
+                                                 "Content-Type: application/json\r\nContent-Length: 1000000000000\r\n\r\n");
+  EXPECT_EQ(r.status, 413);
+  EXPECT_LT(seconds_since(t), 1.0);
+  const RawResponse both = raw_request(srv->port(), "POST /api/v1/jobs HTTP/1.1\r\nHost: x\r\nConnection: close\r\n"
+                                                    "Content-Length: 2\r\nTransfer-Encoding: chunked\r\n\r\n{}");
+  EXPECT_EQ(both.status, 400);
+}
+
+// Defect 8: a body sent as text/plain was accepted.
+TEST_F(Hostile, BodiesThatAreNotJsonAre415) {
+  start();
+  auto c = srv->client();
+  const std::string body = json{{"kind", "simulate"}, {"spec", json::object()}}.dump();
+  for (const char* type : {"text/plain", "application/x-www-form-urlencoded", "multipart/form-data; boundary=x"}) {
+    auto r = c->Post("/api/v1/validate", body, type);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 415) << type;
+  }
+  for (const char* type : {"application/json", "application/json; charset=utf-8", "Application/JSON"}) {
+    auto r = c->Post("/api/v1/validate", body, type);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200) << type << " " << r->body;
+  }
+}
+
+TEST_F(Hostile, PipelinedAndKeptAliveRequestsAreAllAnswered) {
+  start(quick_deadlines(dir));
+  RawConnection c(srv->port());
+  const std::string one = "GET /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\n";
+  ASSERT_TRUE(c.send(one + one + one));
+  const std::string got = c.receive_all(milliseconds(700));
+  std::size_t answers = 0;
+  for (std::size_t at = got.find("HTTP/1.1 200"); at != std::string::npos; at = got.find("HTTP/1.1 200", at + 1)) ++answers;
+  EXPECT_EQ(answers, 3u);
+  ASSERT_TRUE(c.send(one));  // the same connection, idle for 0.7 s: still open
+  EXPECT_NE(c.receive_all(milliseconds(500)).find("HTTP/1.1 200"), std::string::npos);
+  EXPECT_TRUE(c.closed_by_peer(milliseconds(2000)));  // idle past keep_alive_seconds: closed
+}
+
+}  // namespace
+}  // namespace ftclab::testing

@@ -13,8 +13,9 @@
 
 namespace {
 
-// An error about the command line or a file has no field to point at.
-std::string error_text(const ftclab::SpecError& e) { return e.path().empty() ? e.message() : e.what(); }
+// An error about the command line or an unreadable file has no field to
+// point at; one about a whole document is printed at "/".
+std::string error_text(const ftclab::SpecError& e) { return e.names_field() ? e.what() : e.message(); }
 
 // Commands that split their work across MPI ranks; the others refuse to run
 // as several processes rather than repeat the whole job in each.

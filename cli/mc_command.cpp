@@ -22,6 +22,7 @@
 #include "core/sim/trace.hpp"
 #include "core/util/atomic_file.hpp"
 #include "core/util/error.hpp"
+#include "core/util/json_parse.hpp"
 
 namespace ftclab::cli {
 namespace {
@@ -85,9 +86,13 @@ CampaignSpec load_spec(const McArgs& args) {
   if (args.samples) doc["samples"] = *args.samples;
   if (args.threads) doc["threads"] = *args.threads;
   if (args.seed) {
-    const nlohmann::json seed = nlohmann::json::parse(*args.seed, nullptr, false);
-    if (seed.is_discarded() || !seed.is_number())
-      throw SpecError("/seed", "--seed expects a non-negative integer, got '" + *args.seed + "'");
+    nlohmann::json seed;
+    try {
+      seed = parse_json_text(*args.seed);
+    } catch (const SpecError&) {
+    }
+    if (!seed.is_number())
+      throw SpecError("/seed", "--seed expects a non-negative integer, got '" + escape_invalid_utf8(*args.seed) + "'");
     doc["seed"] = seed;
   }
   return campaign_from_json(doc);

@@ -73,6 +73,9 @@ Action add_serve_command(CLI::App& app) {
   sub->add_option("--max-queued", o->limits.max_queued, "Queued jobs accepted at most (429 above)")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--max-samples", o->limits.max_samples, "Samples of a campaign at most")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--max-steps", o->limits.max_steps, "Steps (duration / dt) of one simulation at most")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--max-total-steps", o->limits.max_total_steps,
+                  "Steps of all the simulations of one job at most, at its worst case (see docs/server.md)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--min-dt", o->limits.min_dt, "Smallest time step [s]")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--max-links", o->limits.max_links, "Manipulator links at most")->capture_default_str()->check(CLI::Range(1, 20));
   sub->add_option("--max-evaluations", o->limits.max_evaluations, "Tuning and falsification evaluations at most")->capture_default_str()->check(CLI::PositiveNumber);

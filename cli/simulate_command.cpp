@@ -6,6 +6,7 @@
 #include "core/sim/simulate.hpp"
 #include "core/util/atomic_file.hpp"
 #include "core/util/error.hpp"
+#include "core/util/json_parse.hpp"
 
 namespace ftclab::cli {
 namespace {
@@ -24,15 +25,27 @@ ControllerType parse_controller(const std::string& name) {
   throw SpecError("/controller/type", "--controller must be aftc, ntsmc or ctc, got '" + name + "'");
 }
 
-// "--set /a/b=JSON": the value is JSON text; a bare word is taken as a string.
+// "--set /a/b=JSON": the value is JSON text, read by the one strict parser
+// (a number beyond a double or a duplicate key is an error at the pointer);
+// text that is not JSON at all is taken as a string.
 void apply_set(nlohmann::json& doc, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw SpecError("", "--set expects /json/pointer=JSON, got '" + assignment + "'");
+    throw SpecError("", "--set expects /json/pointer=JSON, got '" + escape_invalid_utf8(assignment) + "'");
   const std::string pointer = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
-  nlohmann::json value = nlohmann::json::parse(text, nullptr, false);
-  if (value.is_discarded()) value = text;
+  JsonTextOptions options;
+  options.path_prefix = pointer;
+  options.source = "--set " + escape_invalid_utf8(pointer);
+  nlohmann::json value;
+  try {
+    value = parse_json_text(text, options);
+  } catch (const JsonTextError& e) {
+    if (e.problem() != JsonTextProblem::syntax) throw;
+    if (!is_valid_utf8(text))
+      throw SpecError(pointer, "--set value is neither JSON nor UTF-8 text: '" + escape_invalid_utf8(text) + "'");
+    value = text;
+  }
   set_by_pointer(doc, pointer, value);
 }
 

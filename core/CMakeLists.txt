@@ -13,6 +13,7 @@ add_library(ftclab_core
   sim/trace.cpp
   util/atomic_file.cpp
   util/json_file.cpp
+  util/json_parse.cpp
   util/json_reader.cpp
 )
 add_library(ftclab::core ALIAS ftclab_core)

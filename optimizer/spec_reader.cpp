@@ -11,7 +11,7 @@ using nlohmann::json;
 
 json load_document(const std::string& file, const std::string& at) {
   json doc = read_json_file(file, "", "spec file");
-  if (!doc.is_object()) throw SpecError("", std::string("expected an object, got ") + doc.type_name());
+  if (!doc.is_object()) throw SpecError("", std::string("expected an object, got ") + doc.type_name(), /*whole_document=*/true);
   const json::json_pointer pointer(at);
   if (!doc.contains(pointer)) return doc;
   json& holder = doc[pointer];
@@ -21,7 +21,7 @@ json load_document(const std::string& file, const std::string& at) {
   if (holder.contains("scenario")) throw SpecError(sf_path, "give either \"scenario\" or \"scenario_file\", not both");
   std::filesystem::path p(name);
   if (p.is_relative()) p = std::filesystem::path(file).parent_path() / p;
-  json scenario = read_json_file(p.string(), sf_path, "scenario file");
+  json scenario = read_json_file(p.string(), sf_path, "scenario file", at + "/scenario");
   holder.erase("scenario_file");
   holder["scenario"] = std::move(scenario);
   return doc;

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/util/json_parse.hpp"
 #include "server/errors.hpp"
 #include "server/job_store.hpp"
 #include "server/metrics.hpp"
@@ -44,27 +45,6 @@ void send_error(httplib::Response& res, const ApiError& e) {
   res.status = e.status();
   res.set_content(error_json(e).dump(2) + "\n", kJson);
   if (e.status() == 401) res.set_header("WWW-Authenticate", "Bearer realm=\"ftclab\"");
-}
-
-// Deepest nesting of arrays and objects in JSON text (strings skipped), so
-// that a deeply nested body is refused before it is parsed.
-int json_depth(const std::string& text, int stop_above) {
-  int depth = 0, max_depth = 0;
-  bool in_string = false, escaped = false;
-  for (char c : text) {
-    if (in_string) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') in_string = false;
-      continue;
-    }
-    if (c == '"') in_string = true;
-    else if (c == '[' || c == '{') {
-      max_depth = std::max(max_depth, ++depth);
-      if (max_depth > stop_above) return max_depth;
-    } else if (c == ']' || c == '}') --depth;
-  }
-  return max_depth;
 }
 
 // Constant-time comparison of the presented token with the expected one.
@@ -246,13 +226,11 @@ struct Server::Impl {
   json parse_body(const std::string& text) {
     if (text.size() > options.limits.max_body_bytes)
       throw ApiError(413, "payload_too_large", "the body is larger than " + std::to_string(options.limits.max_body_bytes) + " bytes");
-    if (json_depth(text, options.limits.max_json_depth) > options.limits.max_json_depth)
-      throw ApiError(400, "invalid_json", "the body nests deeper than " + std::to_string(options.limits.max_json_depth) + " levels");
     json body;
     try {
-      body = json::parse(text);
-    } catch (const json::parse_error& e) {
-      throw ApiError(400, "invalid_json", std::string("the body is not JSON: ") + e.what());
+      body = parse_json_text(text, {"", "the body", options.limits.max_json_depth});
+    } catch (const SpecError& e) {
+      throw ApiError(400, "invalid_json", e.message(), e.path());
     }
     if (!body.is_object()) throw ApiError(400, "invalid_request", "the body must be a JSON object");
     return body;

@@ -144,7 +144,7 @@ NormalisedSpec normalise_spec(JobKind kind, const json& spec, const Limits& limi
   switch (kind) {
     case JobKind::simulate: {
       const Scenario s = scenario_from_json(spec);
-      check_scenario_limits(s, "", limits);
+      check_total_work(check_worst_simulation(s, "", {}, limits), {{{1, "simulation", ""}}}, limits);
       return {scenario_to_json(s), 1, work_unit(kind)};
     }
     case JobKind::montecarlo: {
@@ -153,7 +153,10 @@ NormalisedSpec normalise_spec(JobKind kind, const json& spec, const Limits& limi
                         "refused over HTTP: no request reads a path on the server; send the scenario document "
                         "inline as \"scenario\"");
       const CampaignSpec c = campaign_from_json(spec);
-      check_campaign_limits(c, limits);
+      check_total_work(check_campaign_limits(c, limits),
+                       {{{static_cast<double>(c.samples), "samples", "/samples"},
+                         {static_cast<double>(c.controllers.size()), "controllers", "/controllers"}}},
+                       limits);
       return {campaign_to_json(c), c.samples, work_unit(kind)};
     }
     case JobKind::tune:

@@ -27,6 +27,7 @@ namespace ftclab::server {
 struct Limits {
   long long max_samples = 1'000'000;      // campaign samples
   long long max_steps = 20'000'000;       // duration / dt of one simulation
+  long long max_total_steps = 20'000'000'000;  // steps of all the simulations of one job, at the worst case
   double min_dt = 1e-6;                   // [s]
   int max_links = 20;                     // manipulator links
   long long max_evaluations = 100'000;    // tuning and falsification evaluations

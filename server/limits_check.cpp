@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <optional>
 
 #include "core/montecarlo/dispersion.hpp"
 #include "core/scenario/scenario_json.hpp"
@@ -11,27 +10,21 @@
 namespace ftclab::server {
 namespace {
 
+constexpr const char* kDuration = "/simulation/duration";
+constexpr const char* kDt = "/simulation/dt";
+
 std::string fmt(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", v);
   return buf;
 }
 
-// The extreme numeric support point of a dispersion (largest or smallest),
-// with its key; nullopt when no point is a number.
-struct Extreme {
-  double value;
-  std::string where;
-};
-std::optional<Extreme> extreme(const Dispersion& d, bool largest) {
-  std::optional<Extreme> e;
-  for (const SupportPoint& p : support_points(d)) {
-    if (!p.value.is_number()) continue;
-    double v = p.value.get<double>();
-    if (p.unbounded) v = largest ? INFINITY : -INFINITY;
-    if (!e || (largest ? v > e->value : v < e->value)) e = Extreme{v, p.where};
-  }
-  return e;
+// A count (of steps or simulations) as an integer while a double holds it exactly.
+std::string count_text(double v) {
+  if (v >= 0 && v < 0x1p53) return std::to_string(std::llround(v));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
 }
 
 }  // namespace
@@ -42,49 +35,93 @@ void check_scenario_limits(const Scenario& s, const std::string& prefix, const L
     throw SpecError(prefix + "/robot/links", "this service takes at most " + std::to_string(limits.max_links) +
                                                  " links, got " + std::to_string(s.n()));
   if (s.simulation.dt < limits.min_dt)
-    throw SpecError(prefix + "/simulation/dt",
-                    "this service takes dt >= " + fmt(limits.min_dt) + " s, got " + fmt(s.simulation.dt));
+    throw SpecError(prefix + kDt, "this service takes dt >= " + fmt(limits.min_dt) + " s, got " + fmt(s.simulation.dt));
   if (s.steps() > limits.max_steps)
-    throw SpecError(prefix + "/simulation/duration",
-                    "duration / dt = " + std::to_string(s.steps()) + " steps, this service takes at most " +
-                        std::to_string(limits.max_steps) + " per simulation");
+    throw SpecError(prefix + kDuration, "duration / dt = " + std::to_string(s.steps()) +
+                                            " steps, this service takes at most " + std::to_string(limits.max_steps) +
+                                            " per simulation");
 }
 
-// Dispersions of duration and dt can raise the steps of a sample above the
-// limit or dt below it: checked at the ends of their supports.
-void check_campaign_limits(const CampaignSpec& spec, const Limits& limits, const std::string& prefix) {
-  if (spec.samples > limits.max_samples)
-    throw SpecError(prefix + "/samples", "this service takes at most " + std::to_string(limits.max_samples) +
-                                    " samples, got " + std::to_string(spec.samples));
-  const Scenario nominal = scenario_from_json(spec.scenario);
-  check_scenario_limits(nominal, prefix + "/scenario", limits);
+WorstSimulation check_worst_simulation(const Scenario& nominal, const std::string& scenario_at,
+                                       const std::vector<ReachableValue>& reachable, const Limits& limits) {
+  check_scenario_limits(nominal, scenario_at, limits);
   double duration = nominal.simulation.duration, dt = nominal.simulation.dt;
-  std::string duration_at = prefix + "/scenario/simulation/duration", dt_at = prefix + "/scenario/simulation/dt";
-  const auto key = [&prefix](std::size_t i, const std::string& where) {
-    return prefix + "/dispersions/" + std::to_string(i) + (where.empty() ? "" : "/" + where);
-  };
-  for (std::size_t i = 0; i < spec.dispersions.size(); ++i) {
-    const Dispersion& d = spec.dispersions[i];
-    if (d.path == "/simulation/duration") {
-      if (auto e = extreme(d, true)) {
-        duration = e->value;
-        duration_at = key(i, e->where);
-      }
-    } else if (d.path == "/simulation/dt") {
-      if (auto e = extreme(d, false)) {
-        dt = e->value;
-        dt_at = key(i, e->where);
-        if (dt < limits.min_dt)
-          throw SpecError(dt_at, "the support reaches dt = " + fmt(dt) + " s, this service takes dt >= " +
-                                     fmt(limits.min_dt));
-      }
+  std::string duration_at = scenario_at + kDuration, dt_at = scenario_at + kDt;
+  bool duration_reached = false, dt_reached = false;
+  for (const ReachableValue& r : reachable) {
+    if (r.field == kDuration && (!duration_reached || r.value > duration)) {
+      duration = r.value;
+      duration_at = r.at;
+      duration_reached = true;
+    } else if (r.field == kDt && (!dt_reached || r.value < dt)) {
+      dt = r.value;
+      dt_at = r.at;
+      dt_reached = true;
     }
   }
-  const double steps = duration / dt;
+  if (dt_reached && !(dt >= limits.min_dt))
+    throw SpecError(dt_at, "reaches dt = " + fmt(dt) + " s, this service takes dt >= " + fmt(limits.min_dt) + " s");
+  // Blame the field that lengthens the simulation most from the nominal one.
+  const double longer = duration / nominal.simulation.duration, finer = nominal.simulation.dt / dt;
+  std::string at = duration_at;
+  if (dt_reached && (!duration_reached || finer > longer)) at = dt_at;
+  const double steps = std::round(duration / dt);  // as Scenario::steps()
   if (!(steps <= static_cast<double>(limits.max_steps)))
-    throw SpecError(duration_at == prefix + "/scenario/simulation/duration" ? dt_at : duration_at,
-                    "a sample can reach duration / dt = " + fmt(steps) + " steps, this service takes at most " +
-                        std::to_string(limits.max_steps) + " per simulation");
+    throw SpecError(at, "a simulation can reach duration / dt = " + fmt(duration) + " / " + fmt(dt) + " = " +
+                            count_text(steps) + " steps, this service takes at most " +
+                            std::to_string(limits.max_steps) + " per simulation");
+  return {steps, at};
+}
+
+std::vector<ReachableValue> reachable_values(const CampaignSpec& spec, const std::string& prefix) {
+  std::vector<ReachableValue> out;
+  for (std::size_t i = 0; i < spec.dispersions.size(); ++i) {
+    const Dispersion& d = spec.dispersions[i];
+    if (d.path != kDuration && d.path != kDt) continue;
+    const std::string at = prefix + "/dispersions/" + std::to_string(i);
+    for (const SupportPoint& p : support_points(d))
+      if (p.value.is_number()) out.push_back({d.path, p.value.get<double>(), p.where.empty() ? at : at + "/" + p.where});
+  }
+  return out;
+}
+
+WorstSimulation check_campaign_limits(const CampaignSpec& spec, const Limits& limits, const std::string& prefix) {
+  if (spec.samples > limits.max_samples)
+    throw SpecError(prefix + "/samples", "this service takes at most " + std::to_string(limits.max_samples) +
+                                             " samples, got " + std::to_string(spec.samples));
+  const Scenario nominal = scenario_from_json(spec.scenario);
+  return check_worst_simulation(nominal, prefix + "/scenario", reachable_values(spec, prefix), limits);
+}
+
+void check_total_work(const WorstSimulation& worst, const std::vector<std::vector<WorkFactor>>& terms,
+                      const Limits& limits) {
+  double simulations = 0, largest = -1;
+  std::string count_text_all, blame;
+  for (const std::vector<WorkFactor>& term : terms) {
+    double product = 1, most = -1;
+    std::string text, at;
+    for (const WorkFactor& f : term) {
+      product *= f.count;
+      text += (text.empty() ? "" : " x ") + count_text(f.count) + " " + f.what;
+      if (!f.at.empty() && f.count > most) {
+        most = f.count;
+        at = f.at;
+      }
+    }
+    simulations += product;
+    count_text_all += (count_text_all.empty() ? "" : " + ") + text;
+    if (product > largest) {
+      largest = product;
+      blame = at;
+    }
+  }
+  if (blame.empty()) blame = worst.at;  // one simulation: its length is the work
+  const double total = simulations * worst.steps;
+  if (!(total <= static_cast<double>(limits.max_total_steps)))
+    throw SpecError(blame, "the job can run " + count_text_all + " = " + count_text(simulations) +
+                               " simulations of up to " + count_text(worst.steps) + " steps (at " + worst.at +
+                               ") = " + count_text(total) + " steps, this service takes at most " +
+                               std::to_string(limits.max_total_steps) + " steps per job");
 }
 
 }  // namespace ftclab::server

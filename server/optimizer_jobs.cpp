@@ -86,7 +86,14 @@ NormalisedSpec normalise_optimizer_spec(JobKind kind, const json& spec, const Li
     check_evaluations(t.search.max_evaluations, limits);
     check_samples(t.train_samples, "/train_samples", limits);
     check_samples(t.validation_samples, "/validation_samples", limits);
-    check_campaign_limits(t.campaign, limits, "/campaign");
+    // Every evaluation runs the training samples; the validation runs the
+    // initial and the best gains on the validation samples.
+    std::vector<std::vector<WorkFactor>> terms = {
+        {{static_cast<double>(t.search.max_evaluations), "evaluations", "/max_evaluations"},
+         {static_cast<double>(t.train_samples), "training samples", "/train_samples"}}};
+    if (t.validation_samples > 0)
+      terms.push_back({{2, "gains", ""}, {static_cast<double>(t.validation_samples), "validation samples", "/validation_samples"}});
+    check_total_work(check_campaign_limits(t.campaign, limits, "/campaign"), terms, limits);
     return {tune_to_json(t), t.search.max_evaluations, work_unit(kind)};
   }
   if (kind == JobKind::falsify) {
@@ -96,16 +103,20 @@ NormalisedSpec normalise_optimizer_spec(JobKind kind, const json& spec, const Li
                       "as \"scenario\"");
     const FalsifySpec f = falsify_from_json(spec);
     check_evaluations(f.search.max_evaluations, limits);
-    const Scenario nominal = scenario_from_json(f.scenario);
-    check_scenario_limits(nominal, "/scenario", limits);
+    // Every corner of the box may be evaluated; each evaluation is one
+    // simulation, and the random baseline runs as many.
+    std::vector<ReachableValue> reachable;
     for (std::size_t i = 0; i < f.box.size(); ++i) {
       const BoxDimension& b = f.box[i];
       const std::string at = "/box/" + std::to_string(i);
-      if (b.path == "/simulation/duration" && b.high / nominal.simulation.dt > static_cast<double>(limits.max_steps))
-        throw SpecError(at + "/high", "the box reaches duration / dt above " + std::to_string(limits.max_steps) + " steps");
-      if (b.path == "/simulation/dt" && b.low < limits.min_dt)
-        throw SpecError(at + "/low", "the box reaches dt below this service's limit");
+      reachable.push_back({b.path, b.low, at + "/low"});
+      reachable.push_back({b.path, b.high, at + "/high"});
     }
+    const WorstSimulation worst = check_worst_simulation(scenario_from_json(f.scenario), "/scenario", reachable, limits);
+    check_total_work(worst,
+                     {{{static_cast<double>(f.search.max_evaluations), "evaluations", "/max_evaluations"},
+                       {2, "simulations each (the search and the random baseline)", ""}}},
+                     limits);
     return {falsify_to_json(f), f.search.max_evaluations, work_unit(kind)};
   }
   throw SpecError("", "not an optimizer kind");

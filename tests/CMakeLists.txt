@@ -7,6 +7,7 @@ set(FTCLAB_UNIT_TESTS
   dynamics_test
   fast_sincos_test
   faults_test
+  json_parse_test
   metrics_test
   montecarlo_results_test
   montecarlo_runner_test
@@ -33,13 +34,18 @@ target_compile_definitions(reproduction_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJ
 add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:ftclab>
                                     ${PROJECT_SOURCE_DIR}/examples)
 
+# Hostile documents on the command line: numbers beyond a double, duplicate
+# keys, invalid UTF-8, deep nesting, in files and in --set: exit 2 with the path.
+add_test(NAME cli_input_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/input_test.sh $<TARGET_FILE:ftclab>
+                                          ${PROJECT_SOURCE_DIR}/examples)
+
 # ftclab mc end to end: outputs, determinism across threads, replay, errors, SIGINT.
 add_test(NAME mc_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mc_test.sh $<TARGET_FILE:ftclab>
                                    ${PROJECT_SOURCE_DIR}/examples)
 
 # The job service (server/): in-process tests against a real server on an
 # ephemeral loopback port and a real SQLite store in a temporary folder.
-foreach(test server_store_test server_api_test server_load_test)
+foreach(test server_store_test server_api_test server_input_test server_load_test)
   add_executable(${test} ${test}.cpp)
   target_link_libraries(${test} PRIVATE ftclab::server ftclab::montecarlo GTest::gtest_main
                                         PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads)

@@ -220,7 +220,7 @@ bool CampaignSpec::draws_noise_seed() const {
 }
 
 CampaignSpec campaign_from_json(const json& doc) {
-  if (!doc.is_object()) throw SpecError("", "expected an object, " + got_type(doc));
+  if (!doc.is_object()) throw SpecError("", "expected an object, " + got_type(doc), /*whole_document=*/true);
   if (doc.contains("scenario_file"))
     throw SpecError("/scenario_file",
                     "only a campaign file read by the CLI may name a scenario file; give the \"scenario\" itself");
@@ -343,13 +343,13 @@ json campaign_to_json(const CampaignSpec& spec) {
 
 json load_campaign_document(const std::string& file) {
   json doc = read_json_file(file, "", "campaign file");
-  if (!doc.is_object()) throw SpecError("", "expected an object, " + got_type(doc));
+  if (!doc.is_object()) throw SpecError("", "expected an object, " + got_type(doc), /*whole_document=*/true);
   if (const json* sf = find(doc, "scenario_file")) {
     const std::string& name = spec::string(*sf, "/scenario_file");
     if (doc.contains("scenario")) throw SpecError("/scenario_file", "give either \"scenario\" or \"scenario_file\", not both");
     std::filesystem::path p(name);
     if (p.is_relative()) p = std::filesystem::path(file).parent_path() / p;
-    doc["scenario"] = read_json_file(p.string(), "/scenario_file", "scenario file");
+    doc["scenario"] = read_json_file(p.string(), "/scenario_file", "scenario file", "/scenario");
     doc.erase("scenario_file");
   }
   return doc;

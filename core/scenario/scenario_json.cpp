@@ -124,7 +124,7 @@ std::vector<double> as_per_joint(const json& v, const std::string& path, int n) 
 class Fields {
  public:
   Fields(const json& j, std::string path, std::initializer_list<const char*> keys) : j_(j), path_(std::move(path)) {
-    if (!j.is_object()) throw SpecError(path_, "expected an object, " + got_type(j));
+    if (!j.is_object()) throw SpecError(path_, "expected an object, " + got_type(j), path_.empty());
     for (const auto& item : j.items()) {
       const auto known = [&](const char* k) { return item.key() == k; };
       if (std::none_of(keys.begin(), keys.end(), known)) throw SpecError(join(path_, item.key()), "unknown key");

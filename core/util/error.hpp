@@ -9,16 +9,23 @@ namespace ftclab {
 
 class SpecError : public std::runtime_error {
  public:
-  SpecError(std::string path, const std::string& message)
+  // `path` "" is the whole document when `whole_document`; otherwise the
+  // error is about no field at all (a command-line argument, an unreadable
+  // file), and the CLI prints no path for it.
+  SpecError(std::string path, const std::string& message, bool whole_document = false)
       : std::runtime_error((path.empty() ? std::string("/") : path) + ": " + message),
         path_(std::move(path)),
-        message_(message) {}
+        message_(message),
+        whole_document_(whole_document) {}
   const std::string& path() const { return path_; }       // JSON Pointer, "" for the whole document
   const std::string& message() const { return message_; }  // without the path
+  // Whether path() names a place in a document, "" (printed "/") included.
+  bool names_field() const { return !path_.empty() || whole_document_; }
 
  private:
   std::string path_;
   std::string message_;
+  bool whole_document_;
 };
 
 }  // namespace ftclab

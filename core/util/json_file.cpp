@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/util/error.hpp"
+#include "core/util/json_parse.hpp"
 
 namespace ftclab {
 
@@ -25,13 +26,13 @@ std::string read_file_text(const std::string& file, const std::string& error_pat
   return text.str();
 }
 
-nlohmann::json read_json_file(const std::string& file, const std::string& error_path, const std::string& what) {
+nlohmann::json read_json_file(const std::string& file, const std::string& error_path, const std::string& what,
+                              const std::string& document_path) {
   const std::string text = read_file_text(file, error_path, what);
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw SpecError(error_path, "invalid JSON in '" + file + "': " + e.what());
-  }
+  JsonTextOptions options;
+  options.path_prefix = document_path;
+  options.source = '\'' + escape_invalid_utf8(file) + '\'';
+  return parse_json_text(text, options);
 }
 
 }  // namespace ftclab

@@ -13,7 +13,12 @@ namespace ftclab {
 // the pointer the error carries ("" for a command-line argument).
 std::string read_file_text(const std::string& file, const std::string& error_path, const std::string& what);
 
-// The file parsed as JSON (invalid JSON is a SpecError with the parser's message).
-nlohmann::json read_json_file(const std::string& file, const std::string& error_path, const std::string& what);
+// The file parsed as JSON by parse_json_text (json_parse.hpp): invalid JSON,
+// a duplicate key, a number beyond a double or too deep a nesting is a
+// JsonTextError that names the file, at the JSON Pointer of the place in the
+// document, under `document_path` (where the document sits in the one that
+// named it: "/scenario" for a campaign's scenario_file; "" for a file of its own).
+nlohmann::json read_json_file(const std::string& file, const std::string& error_path, const std::string& what,
+                              const std::string& document_path = "");
 
 }  // namespace ftclab

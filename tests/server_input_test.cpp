@@ -1,0 +1,290 @@
+// Hostile input against a real server on loopback: request bodies with
+// numbers beyond a double, duplicate keys, invalid UTF-8 and deep nesting
+// are 400 with the JSON Pointer of the place; specs whose worst case
+// exceeds the work limits are refused at /validate and at submission with
+// the pointer of the field that breaks them.
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/util/json_parse.hpp"
+#include "montecarlo_fixtures.hpp"
+#include "server_fixtures.hpp"
+
+namespace ftclab::testing {
+namespace {
+
+struct Answer {
+  int status = 0;
+  json error;  // {"code", "message", "path"}
+};
+
+class Input : public ::testing::Test {
+ protected:
+  TempDir dir;
+  std::unique_ptr<RunningServer> srv;
+  std::unique_ptr<httplib::Client> c;
+
+  void start(server::ServerOptions o) {
+    srv = std::make_unique<RunningServer>(std::move(o));
+    c = srv->client();
+  }
+  void start() { start(options_for(dir)); }
+  void TearDown() override {
+    c.reset();
+    if (srv) srv->stop();
+  }
+
+  // `body` posted to `route` as it is (bytes, not a json value).
+  Answer post(const std::string& route, const std::string& body) {
+    auto r = c->Post(route.c_str(), body, "application/json");
+    if (!r) {
+      ADD_FAILURE() << "no response to " << body.substr(0, 200);
+      return {};
+    }
+    EXPECT_TRUE(is_valid_utf8(r->body)) << r->body;
+    const json j = json::parse(r->body, nullptr, false);
+    EXPECT_FALSE(j.is_discarded()) << r->body;
+    return {r->status, j.is_object() ? j.value("error", json::object()) : json::object()};
+  }
+
+  // Refused with 400 both at /validate and at submission; the error's path.
+  std::string refused(const std::string& body, const std::string& code) {
+    std::string path = "<none>";
+    for (const char* route : {"/api/v1/validate", "/api/v1/jobs"}) {
+      const Answer a = post(route, body);
+      EXPECT_EQ(a.status, 400) << route << " " << body.substr(0, 300);
+      EXPECT_EQ(a.error.value("code", ""), code) << a.error.dump();
+      const std::string message = a.error.value("message", "");
+      EXPECT_EQ(message.find("json.exception"), std::string::npos) << message;
+      path = a.error.value("path", "<none>");
+    }
+    return path;
+  }
+
+  std::string refused_spec(const std::string& kind, const json& spec) {
+    return refused(json{{"kind", kind}, {"spec", spec}}.dump(), "invalid_spec");
+  }
+
+  int validate_status(const json& body) { return post("/api/v1/validate", body.dump()).status; }
+
+  long long stored_jobs() {
+    auto r = c->Get("/api/v1/jobs");
+    return r ? json::parse(r->body).value("total", -1LL) : -1;
+  }
+};
+
+const std::string k400Digits(400, '9');
+
+TEST_F(Input, NumbersBeyondADoubleAre400AtTheNumber) {
+  start();
+  EXPECT_EQ(refused(R"({"kind": "simulate", "spec": {"simulation": {"dt": 1e999}}})", "invalid_json"), "/spec/simulation/dt");
+  EXPECT_EQ(refused(R"({"kind": "simulate", "spec": {"simulation": {"duration": 2, "dt": -1e999}}})", "invalid_json"),
+            "/spec/simulation/dt");
+  EXPECT_EQ(refused(R"({"kind": "montecarlo", "spec": {"samples": )" + k400Digits + "}}", "invalid_json"), "/spec/samples");
+  EXPECT_EQ(refused(R"({"kind": "montecarlo", "spec": {"dispersions": [{"path": "/simulation/dt", "low": -)" + k400Digits +
+                        "}]}}",
+                    "invalid_json"),
+            "/spec/dispersions/0/low");
+  const Answer a = post("/api/v1/validate", R"({"kind": "simulate", "spec": {"simulation": {"dt": 1e999}}})");
+  EXPECT_EQ(a.error.value("message", ""), "number out of range of a double: 1e999 (in the body)");
+  EXPECT_EQ(stored_jobs(), 0);
+}
+
+TEST_F(Input, DuplicateKeysAre400AtTheKey) {
+  start();
+  EXPECT_EQ(refused(R"({"kind": "simulate", "spec": {"simulation": {"dt": 0.001, "dt": 0.002}}})", "invalid_json"),
+            "/spec/simulation/dt");
+  EXPECT_EQ(refused(R"({"kind": "simulate", "spec": {"faults": [{"actuator": 0}, {"actuator": 1, "start": 2, "actuator": 0}]}})",
+                    "invalid_json"),
+            "/spec/faults/1/actuator");
+  EXPECT_EQ(refused(R"({"kind": "simulate", "spec": {}, "kind": "montecarlo"})", "invalid_json"), "/kind");
+  EXPECT_EQ(refused(R"({"kind": "montecarlo", "spec": {"dispersions": [{"path": "/faults/0/start", "path": "/simulation/dt"}]}})",
+                    "invalid_json"),
+            "/spec/dispersions/0/path");
+  const Answer a = post("/api/v1/jobs", R"({"kind": "simulate", "spec": {"simulation": {"dt": 0.001, "dt": 0.002}}})");
+  EXPECT_EQ(a.error.value("message", ""), "duplicate key \"dt\" (in the body)");
+  EXPECT_EQ(stored_jobs(), 0);
+}
+
+TEST_F(Input, InvalidUtf8Is400AtTheInnermostContainer) {
+  start();
+  EXPECT_EQ(refused("{\"kind\": \"simulate\", \"spec\": {}, \"name\": \"run \xff\"}", "invalid_json"), "");
+  EXPECT_EQ(refused("{\"kind\": \"simulate\", \"spec\": {\"faults\": [{\"kind\": \"st\xc0\xaep\"}]}}", "invalid_json"),
+            "/spec/faults/0");
+  EXPECT_EQ(refused("{\"kind\": \"simulate\", \"spec\": {\"\xed\xa0\x80\": 1}}", "invalid_json"), "/spec");
+  const Answer a = post("/api/v1/jobs", "{\"kind\": \"simulate\", \"spec\": {}, \"name\": \"\xfe\"}");
+  const std::string message = a.error.value("message", "");
+  EXPECT_NE(message.find("ill-formed UTF-8"), std::string::npos) << message;
+  EXPECT_NE(message.find("at byte 41"), std::string::npos) << message;
+  EXPECT_NE(message.find("\\xFE"), std::string::npos) << message;  // what was read, escaped
+  // A syntax error inside the spec, and after the document.
+  EXPECT_EQ(refused(R"({"kind": "simulate", "spec": {"simulation": {"dt": 0.001,}}})", "invalid_json"), "/spec/simulation");
+  EXPECT_EQ(refused(R"({"kind": "simulate", "spec": {}} {})", "invalid_json"), "");
+  auto health = c->Get("/api/v1/health");
+  ASSERT_TRUE(health);
+  EXPECT_EQ(health->status, 200);
+  EXPECT_EQ(stored_jobs(), 0);
+}
+
+TEST_F(Input, DeepNestingIs400AtTheContainerTooDeep) {
+  server::ServerOptions o = options_for(dir);
+  o.limits.max_json_depth = 10;
+  start(o);
+  std::string body = R"({"kind": "simulate", "spec": )";
+  for (int i = 0; i < 20; ++i) body += R"({"a": )";
+  body += "1" + std::string(20, '}') + "}";
+  // The body is level 1, the spec 2: the 11th level is the spec's 9th "a".
+  std::string at = "/spec";
+  for (int i = 0; i < 9; ++i) at += "/a";
+  EXPECT_EQ(refused(body, "invalid_json"), at);
+  EXPECT_EQ(post("/api/v1/validate", body).error.value("message", ""), "nests deeper than 10 levels (in the body)");
+  EXPECT_EQ(refused(std::string(100000, '[') + std::string(100000, ']'), "invalid_json"), "/0/0/0/0/0/0/0/0/0/0");
+  EXPECT_EQ(validate_status({{"kind", "simulate"}, {"spec", {{"faults", {{{"actuator", 0}}}}}}}), 200);  // 4 levels
+}
+
+// ---- work limits at the worst corner ------------------------------------------
+
+json six_second_scenario() {
+  json s = short_scenario();
+  s["simulation"] = {{"duration", 6.0}, {"dt", 0.001}};
+  s["evaluation"] = {{"settle_time", 1.0}};
+  return s;
+}
+
+json falsify_on_dt(double low, double high, const json& scenario) {
+  return {{"scenario", scenario},
+          {"box", {{{"path", "/simulation/dt"}, {"low", low}, {"high", high}}}},
+          {"metric", "max_error_after_settle"},
+          {"algorithm", "GN_DIRECT_L"},
+          {"max_evaluations", 15}};
+}
+
+// A tune of one gain over `duration`-second runs at dt 1 ms.
+json tune_spec(long long evaluations, long long train, long long validation, double duration = 2.0) {
+  json scenario = short_scenario();
+  scenario["simulation"]["duration"] = duration;
+  return {{"campaign",
+           {{"scenario", scenario},
+            {"dispersions", {{{"path", "/faults/0/effectiveness"}, {"distribution", "uniform"}, {"low", 0.3}, {"high", 1.0}}}}}},
+          {"controller", "aftc"},
+          {"parameters", {{{"name", "k1"}, {"low", 0.01}, {"high", 5}, {"scale", "log"}}}},
+          {"objective", {{"metric", "max_error_after_settle"}, {"aggregate", "mean"}}},
+          {"algorithm", "LN_BOBYQA"},
+          {"max_evaluations", evaluations},
+          {"train_samples", train},
+          {"validation_samples", validation}};
+}
+
+TEST_F(Input, FalsifyBoxesOnTheTimeStepAreCheckedAtTheirCorner) {
+  if (!server::kind_available(server::JobKind::falsify)) GTEST_SKIP() << "built without the optimizer";
+  server::ServerOptions o = options_for(dir);
+  o.limits.max_steps = 20000;
+  start(o);
+  // 6 s at dt 1e-5 is 600,000 steps per simulation.
+  EXPECT_EQ(refused_spec("falsify", falsify_on_dt(1e-5, 3e-5, six_second_scenario())), "/spec/box/0/low");
+  // Within the limit at its finest step (6 s / 4e-4 = 15,000): accepted.
+  EXPECT_EQ(validate_status({{"kind", "falsify"}, {"spec", falsify_on_dt(4e-4, 1e-3, six_second_scenario())}}), 200);
+  // A box on the duration, at its high end.
+  json longer = falsify_on_dt(1e-3, 2e-3, six_second_scenario());
+  longer["box"].push_back({{"path", "/simulation/duration"}, {"low", 5}, {"high", 21}});
+  EXPECT_EQ(refused_spec("falsify", longer), "/spec/box/1/high");
+  EXPECT_EQ(stored_jobs(), 0);
+}
+
+TEST_F(Input, FalsifyBoxOfMicrosecondStepsOnALongRunIsRefused) {
+  if (!server::kind_available(server::JobKind::falsify)) GTEST_SKIP() << "built without the optimizer";
+  start();  // default limits: 2e7 steps per simulation
+  json s = six_second_scenario();
+  s["simulation"] = {{"duration", 600.0}, {"dt", 0.001}};
+  EXPECT_EQ(refused_spec("falsify", falsify_on_dt(1e-6, 3e-6, s)), "/spec/box/0/low");
+  const Answer a = post("/api/v1/validate", json{{"kind", "falsify"}, {"spec", falsify_on_dt(1e-6, 3e-6, s)}}.dump());
+  EXPECT_EQ(a.error.value("message", ""),
+            "a simulation can reach duration / dt = 600 / 1e-06 = 600000000 steps, this service takes at most "
+            "20000000 per simulation");
+}
+
+TEST_F(Input, TotalWorkOfACampaignIsLimited) {
+  start();
+  // 1e6 samples x 3 controllers x 2e7 steps: every factor within its own limit.
+  json campaign = {{"scenario", short_scenario()}, {"controllers", {"aftc", "ntsmc", "ctc"}}, {"samples", 1'000'000}};
+  campaign["scenario"]["simulation"] = {{"duration", 20000.0}, {"dt", 0.001}};
+  EXPECT_EQ(refused_spec("montecarlo", campaign), "/spec/samples");
+  const Answer a = post("/api/v1/validate", json{{"kind", "montecarlo"}, {"spec", campaign}}.dump());
+  EXPECT_EQ(a.error.value("message", ""),
+            "the job can run 1000000 samples x 3 controllers = 3000000 simulations of up to 20000000 steps (at "
+            "/scenario/simulation/duration) = 60000000000000 steps, this service takes at most 20000000000 steps per job");
+  // A dispersion of dt reaching 1e-6 on 20 s: 2e7 steps per simulation, 1000 samples x 2 = 4e10 steps.
+  json fine = short_campaign(1000);
+  fine["scenario"]["simulation"] = {{"duration", 20.0}, {"dt", 0.001}};
+  fine["dispersions"].push_back({{"path", "/simulation/dt"}, {"distribution", "loguniform"}, {"low", 1e-6}, {"high", 1e-3}});
+  EXPECT_EQ(refused_spec("montecarlo", fine), "/spec/samples");
+  fine["samples"] = 500;  // exactly 2e10
+  EXPECT_EQ(validate_status({{"kind", "montecarlo"}, {"spec", fine}}), 200);
+  EXPECT_EQ(stored_jobs(), 0);
+}
+
+TEST_F(Input, CampaignStepsAreCheckedAtTheCornerOfTheDispersions) {
+  server::ServerOptions o = options_for(dir);
+  o.limits.max_steps = 1'000'000;
+  start(o);
+  // Nominal 2 s at 1 ms; the corner 3 s at 1 us is 3e6 steps.
+  json dispersed = short_campaign(4);
+  dispersed["dispersions"].push_back({{"path", "/simulation/duration"}, {"distribution", "uniform"}, {"low", 2}, {"high", 3}});
+  dispersed["dispersions"].push_back({{"path", "/simulation/dt"}, {"distribution", "uniform"}, {"low", 1e-6}, {"high", 1e-3}});
+  EXPECT_EQ(refused_spec("montecarlo", dispersed), "/spec/dispersions/5/low");  // dt lengthens it most
+  dispersed["dispersions"][5]["low"] = 5e-6;  // 6e5 steps
+  EXPECT_EQ(validate_status({{"kind", "montecarlo"}, {"spec", dispersed}}), 200);
+  dispersed["dispersions"][4]["high"] = 6;  // 1.2e6 steps
+  EXPECT_EQ(refused_spec("montecarlo", dispersed), "/spec/dispersions/5/low");
+  dispersed["dispersions"][5] = {{"path", "/simulation/dt"}, {"distribution", "choice"}, {"values", {0.001, 0.0005}}};
+  dispersed["dispersions"][4]["high"] = 600;  // 600 / 5e-4 = 1.2e6 steps: the duration moved more
+  EXPECT_EQ(refused_spec("montecarlo", dispersed), "/spec/dispersions/4/high");
+}
+
+TEST_F(Input, TotalWorkOfTuningIsLimited) {
+  if (!server::kind_available(server::JobKind::tune)) GTEST_SKIP() << "built without the optimizer";
+  start();
+  // 1e5 evaluations x 1e6 training samples of 2000 steps: 2e14 steps.
+  EXPECT_EQ(refused_spec("tune", tune_spec(100'000, 1'000'000, 1000)), "/spec/train_samples");
+  // (1e5 x 128 + 2 x 1000) x 2000 = 2.56e10 steps: the evaluations count most.
+  EXPECT_EQ(refused_spec("tune", tune_spec(100'000, 128, 1000)), "/spec/max_evaluations");
+  EXPECT_EQ(validate_status({{"kind", "tune"}, {"spec", tune_spec(100'000, 64, 1000)}}), 200);  // 1.28e10
+  // (20 x 64 + 2 x 1e6) x 20,000 = 4e10 steps: the validation counts most.
+  EXPECT_EQ(refused_spec("tune", tune_spec(20, 64, 1'000'000, 20.0)), "/spec/validation_samples");
+  EXPECT_EQ(validate_status({{"kind", "tune"}, {"spec", tune_spec(20, 64, 400'000, 20.0)}}), 200);
+  // A dispersion of dt inside the tune's campaign.
+  json fine = tune_spec(20, 8, 16);
+  fine["campaign"]["dispersions"].push_back({{"path", "/simulation/dt"}, {"distribution", "uniform"}, {"low", 1e-7}, {"high", 1e-3}});
+  EXPECT_EQ(refused_spec("tune", fine), "/spec/campaign/dispersions/1/low");
+}
+
+TEST_F(Input, TotalWorkOfFalsificationIsLimited) {
+  if (!server::kind_available(server::JobKind::falsify)) GTEST_SKIP() << "built without the optimizer";
+  server::ServerOptions o = options_for(dir);
+  o.limits.max_total_steps = 1'000'000;
+  start(o);
+  // 15 evaluations, each one simulation and one random sample, at 6 s / 1e-4 = 60,000 steps: 1.8e6.
+  EXPECT_EQ(refused_spec("falsify", falsify_on_dt(1e-4, 1e-3, six_second_scenario())), "/spec/max_evaluations");
+  json fewer = falsify_on_dt(1e-4, 1e-3, six_second_scenario());
+  fewer["max_evaluations"] = 8;  // 960,000
+  EXPECT_EQ(validate_status({{"kind", "falsify"}, {"spec", fewer}}), 200);
+  // One simulation's steps are a job's work too.
+  json sim = six_second_scenario();
+  sim["simulation"]["duration"] = 1001.0;
+  EXPECT_EQ(refused_spec("simulate", sim), "/spec/simulation/duration");
+}
+
+TEST_F(Input, TheHttpExamplesAreAccepted) {
+  start();
+  for (const char* name : {"simulate", "montecarlo", "long-campaign", "tune"}) {
+    std::ifstream in(std::string(FTCLAB_EXAMPLES_DIR) + "/http/" + name + ".json");
+    const json body = json::parse(in);
+    if (!server::kind_available(server::parse_kind(body["kind"].get<std::string>()).value())) continue;
+    EXPECT_EQ(validate_status(body), 200) << name;
+  }
+}
+
+}  // namespace
+}  // namespace ftclab::testing

@@ -491,9 +491,9 @@ TEST(ScenarioFile, InvalidJson) {
     load_scenario_file(file);
     ADD_FAILURE() << "no error";
   } catch (const SpecError& e) {
-    EXPECT_EQ(e.path(), "");
-    EXPECT_EQ(e.message().rfind("invalid JSON in '" + file + "': ", 0), 0u) << e.what();
-    EXPECT_NE(e.message().find("parse error"), std::string::npos) << e.what();
+    EXPECT_EQ(e.path(), "/simulation");  // the innermost object being read
+    EXPECT_EQ(e.message().rfind("invalid JSON in '" + file + "' at byte 29 (line 1, column 29): ", 0), 0u) << e.what();
+    EXPECT_NE(e.message().find("syntax error"), std::string::npos) << e.what();
   }
 }
 

@@ -25,6 +25,7 @@ class Input : public ::testing::Test {
   TempDir dir;
   std::unique_ptr<RunningServer> srv;
   std::unique_ptr<httplib::Client> c;
+  std::string last_message;  // of the last refusal, for failure reports
 
   void start(server::ServerOptions o) {
     srv = std::make_unique<RunningServer>(std::move(o));
@@ -59,6 +60,7 @@ class Input : public ::testing::Test {
       const std::string message = a.error.value("message", "");
       EXPECT_EQ(message.find("json.exception"), std::string::npos) << message;
       path = a.error.value("path", "<none>");
+      last_message = message;
     }
     return path;
   }
@@ -67,7 +69,11 @@ class Input : public ::testing::Test {
     return refused(json{{"kind", kind}, {"spec", spec}}.dump(), "invalid_spec");
   }
 
-  int validate_status(const json& body) { return post("/api/v1/validate", body.dump()).status; }
+  int validate_status(const json& body) {
+    const Answer a = post("/api/v1/validate", body.dump());
+    if (a.status != 200) last_message = a.error.dump();
+    return a.status;
+  }
 
   long long stored_jobs() {
     auto r = c->Get("/api/v1/jobs");
@@ -117,7 +123,7 @@ TEST_F(Input, InvalidUtf8Is400AtTheInnermostContainer) {
   const Answer a = post("/api/v1/jobs", "{\"kind\": \"simulate\", \"spec\": {}, \"name\": \"\xfe\"}");
   const std::string message = a.error.value("message", "");
   EXPECT_NE(message.find("ill-formed UTF-8"), std::string::npos) << message;
-  EXPECT_NE(message.find("at byte 41"), std::string::npos) << message;
+  EXPECT_NE(message.find("at byte 43"), std::string::npos) << message;
   EXPECT_NE(message.find("\\xFE"), std::string::npos) << message;  // what was read, escaped
   // A syntax error inside the spec, and after the document.
   EXPECT_EQ(refused(R"({"kind": "simulate", "spec": {"simulation": {"dt": 0.001,}}})", "invalid_json"), "/spec/simulation");
@@ -141,7 +147,7 @@ TEST_F(Input, DeepNestingIs400AtTheContainerTooDeep) {
   EXPECT_EQ(refused(body, "invalid_json"), at);
   EXPECT_EQ(post("/api/v1/validate", body).error.value("message", ""), "nests deeper than 10 levels (in the body)");
   EXPECT_EQ(refused(std::string(100000, '[') + std::string(100000, ']'), "invalid_json"), "/0/0/0/0/0/0/0/0/0/0");
-  EXPECT_EQ(validate_status({{"kind", "simulate"}, {"spec", {{"faults", {{{"actuator", 0}}}}}}}), 200);  // 4 levels
+  EXPECT_EQ(validate_status({{"kind", "simulate"}, {"spec", {{"faults", {{{"actuator", 0}}}}}}}), 200) << last_message;  // 4 levels
 }
 
 // ---- work limits at the worst corner ------------------------------------------
@@ -183,13 +189,13 @@ TEST_F(Input, FalsifyBoxesOnTheTimeStepAreCheckedAtTheirCorner) {
   o.limits.max_steps = 20000;
   start(o);
   // 6 s at dt 1e-5 is 600,000 steps per simulation.
-  EXPECT_EQ(refused_spec("falsify", falsify_on_dt(1e-5, 3e-5, six_second_scenario())), "/spec/box/0/low");
-  // Within the limit at its finest step (6 s / 4e-4 = 15,000): accepted.
-  EXPECT_EQ(validate_status({{"kind", "falsify"}, {"spec", falsify_on_dt(4e-4, 1e-3, six_second_scenario())}}), 200);
+  EXPECT_EQ(refused_spec("falsify", falsify_on_dt(1e-5, 3e-5, six_second_scenario())), "/spec/box/0/low") << last_message;
+  // Within the limit at its finest step (6 s / 5e-4 = 12,000): accepted.
+  EXPECT_EQ(validate_status({{"kind", "falsify"}, {"spec", falsify_on_dt(5e-4, 1e-3, six_second_scenario())}}), 200) << last_message;
   // A box on the duration, at its high end.
   json longer = falsify_on_dt(1e-3, 2e-3, six_second_scenario());
   longer["box"].push_back({{"path", "/simulation/duration"}, {"low", 5}, {"high", 21}});
-  EXPECT_EQ(refused_spec("falsify", longer), "/spec/box/1/high");
+  EXPECT_EQ(refused_spec("falsify", longer), "/spec/box/1/high") << last_message;
   EXPECT_EQ(stored_jobs(), 0);
 }
 
@@ -198,7 +204,7 @@ TEST_F(Input, FalsifyBoxOfMicrosecondStepsOnALongRunIsRefused) {
   start();  // default limits: 2e7 steps per simulation
   json s = six_second_scenario();
   s["simulation"] = {{"duration", 600.0}, {"dt", 0.001}};
-  EXPECT_EQ(refused_spec("falsify", falsify_on_dt(1e-6, 3e-6, s)), "/spec/box/0/low");
+  EXPECT_EQ(refused_spec("falsify", falsify_on_dt(1e-6, 3e-6, s)), "/spec/box/0/low") << last_message;
   const Answer a = post("/api/v1/validate", json{{"kind", "falsify"}, {"spec", falsify_on_dt(1e-6, 3e-6, s)}}.dump());
   EXPECT_EQ(a.error.value("message", ""),
             "a simulation can reach duration / dt = 600 / 1e-06 = 600000000 steps, this service takes at most "
@@ -210,18 +216,19 @@ TEST_F(Input, TotalWorkOfACampaignIsLimited) {
   // 1e6 samples x 3 controllers x 2e7 steps: every factor within its own limit.
   json campaign = {{"scenario", short_scenario()}, {"controllers", {"aftc", "ntsmc", "ctc"}}, {"samples", 1'000'000}};
   campaign["scenario"]["simulation"] = {{"duration", 20000.0}, {"dt", 0.001}};
-  EXPECT_EQ(refused_spec("montecarlo", campaign), "/spec/samples");
+  EXPECT_EQ(refused_spec("montecarlo", campaign), "/spec/samples") << last_message;
   const Answer a = post("/api/v1/validate", json{{"kind", "montecarlo"}, {"spec", campaign}}.dump());
   EXPECT_EQ(a.error.value("message", ""),
             "the job can run 1000000 samples x 3 controllers = 3000000 simulations of up to 20000000 steps (at "
             "/scenario/simulation/duration) = 60000000000000 steps, this service takes at most 20000000000 steps per job");
   // A dispersion of dt reaching 1e-6 on 20 s: 2e7 steps per simulation, 1000 samples x 2 = 4e10 steps.
+  // (dt must divide the duration: only a choice can disperse it.)
   json fine = short_campaign(1000);
   fine["scenario"]["simulation"] = {{"duration", 20.0}, {"dt", 0.001}};
-  fine["dispersions"].push_back({{"path", "/simulation/dt"}, {"distribution", "loguniform"}, {"low", 1e-6}, {"high", 1e-3}});
-  EXPECT_EQ(refused_spec("montecarlo", fine), "/spec/samples");
+  fine["dispersions"].push_back({{"path", "/simulation/dt"}, {"distribution", "choice"}, {"values", {1e-3, 1e-6}}});
+  EXPECT_EQ(refused_spec("montecarlo", fine), "/spec/samples") << last_message;
   fine["samples"] = 500;  // exactly 2e10
-  EXPECT_EQ(validate_status({{"kind", "montecarlo"}, {"spec", fine}}), 200);
+  EXPECT_EQ(validate_status({{"kind", "montecarlo"}, {"spec", fine}}), 200) << last_message;
   EXPECT_EQ(stored_jobs(), 0);
 }
 
@@ -232,32 +239,36 @@ TEST_F(Input, CampaignStepsAreCheckedAtTheCornerOfTheDispersions) {
   // Nominal 2 s at 1 ms; the corner 3 s at 1 us is 3e6 steps.
   json dispersed = short_campaign(4);
   dispersed["dispersions"].push_back({{"path", "/simulation/duration"}, {"distribution", "uniform"}, {"low", 2}, {"high", 3}});
-  dispersed["dispersions"].push_back({{"path", "/simulation/dt"}, {"distribution", "uniform"}, {"low", 1e-6}, {"high", 1e-3}});
-  EXPECT_EQ(refused_spec("montecarlo", dispersed), "/spec/dispersions/5/low");  // dt lengthens it most
-  dispersed["dispersions"][5]["low"] = 5e-6;  // 6e5 steps
-  EXPECT_EQ(validate_status({{"kind", "montecarlo"}, {"spec", dispersed}}), 200);
+  dispersed["dispersions"].push_back({{"path", "/simulation/dt"}, {"distribution", "choice"}, {"values", {1e-3, 1e-6}}});
+  EXPECT_EQ(refused_spec("montecarlo", dispersed), "/spec/dispersions/5/values/1") << last_message;  // dt lengthens it most
+  dispersed["dispersions"][5]["values"][1] = 5e-6;  // 6e5 steps
+  EXPECT_EQ(validate_status({{"kind", "montecarlo"}, {"spec", dispersed}}), 200) << last_message;
   dispersed["dispersions"][4]["high"] = 6;  // 1.2e6 steps
-  EXPECT_EQ(refused_spec("montecarlo", dispersed), "/spec/dispersions/5/low");
+  EXPECT_EQ(refused_spec("montecarlo", dispersed), "/spec/dispersions/5/values/1") << last_message;
   dispersed["dispersions"][5] = {{"path", "/simulation/dt"}, {"distribution", "choice"}, {"values", {0.001, 0.0005}}};
   dispersed["dispersions"][4]["high"] = 600;  // 600 / 5e-4 = 1.2e6 steps: the duration moved more
-  EXPECT_EQ(refused_spec("montecarlo", dispersed), "/spec/dispersions/4/high");
+  EXPECT_EQ(refused_spec("montecarlo", dispersed), "/spec/dispersions/4/high") << last_message;
 }
 
 TEST_F(Input, TotalWorkOfTuningIsLimited) {
   if (!server::kind_available(server::JobKind::tune)) GTEST_SKIP() << "built without the optimizer";
   start();
   // 1e5 evaluations x 1e6 training samples of 2000 steps: 2e14 steps.
-  EXPECT_EQ(refused_spec("tune", tune_spec(100'000, 1'000'000, 1000)), "/spec/train_samples");
+  EXPECT_EQ(refused_spec("tune", tune_spec(100'000, 1'000'000, 1000)), "/spec/train_samples") << last_message;
   // (1e5 x 128 + 2 x 1000) x 2000 = 2.56e10 steps: the evaluations count most.
-  EXPECT_EQ(refused_spec("tune", tune_spec(100'000, 128, 1000)), "/spec/max_evaluations");
-  EXPECT_EQ(validate_status({{"kind", "tune"}, {"spec", tune_spec(100'000, 64, 1000)}}), 200);  // 1.28e10
+  EXPECT_EQ(refused_spec("tune", tune_spec(100'000, 128, 1000)), "/spec/max_evaluations") << last_message;
+  EXPECT_EQ(validate_status({{"kind", "tune"}, {"spec", tune_spec(100'000, 64, 1000)}}), 200) << last_message;  // 1.28e10
   // (20 x 64 + 2 x 1e6) x 20,000 = 4e10 steps: the validation counts most.
-  EXPECT_EQ(refused_spec("tune", tune_spec(20, 64, 1'000'000, 20.0)), "/spec/validation_samples");
-  EXPECT_EQ(validate_status({{"kind", "tune"}, {"spec", tune_spec(20, 64, 400'000, 20.0)}}), 200);
+  EXPECT_EQ(refused_spec("tune", tune_spec(20, 64, 1'000'000, 20.0)), "/spec/validation_samples") << last_message;
+  EXPECT_EQ(validate_status({{"kind", "tune"}, {"spec", tune_spec(20, 64, 400'000, 20.0)}}), 200) << last_message;
   // A dispersion of dt inside the tune's campaign.
   json fine = tune_spec(20, 8, 16);
-  fine["campaign"]["dispersions"].push_back({{"path", "/simulation/dt"}, {"distribution", "uniform"}, {"low", 1e-7}, {"high", 1e-3}});
-  EXPECT_EQ(refused_spec("tune", fine), "/spec/campaign/dispersions/1/low");
+  fine["campaign"]["dispersions"].push_back({{"path", "/simulation/dt"}, {"distribution", "choice"}, {"values", {1e-3, 1e-7}}});
+  EXPECT_EQ(refused_spec("tune", fine), "/spec/campaign/dispersions/1/values/1") << last_message;  // below min_dt
+  fine["campaign"]["dispersions"][1]["values"][1] = 1e-6;  // 2e6 steps x (20 x 8 + 2 x 16) = 3.84e8
+  EXPECT_EQ(validate_status({{"kind", "tune"}, {"spec", fine}}), 200) << last_message;
+  fine["validation_samples"] = 10'000;  // 2e6 x 20,160 = 4.03e10
+  EXPECT_EQ(refused_spec("tune", fine), "/spec/validation_samples") << last_message;
 }
 
 TEST_F(Input, TotalWorkOfFalsificationIsLimited) {
@@ -266,14 +277,14 @@ TEST_F(Input, TotalWorkOfFalsificationIsLimited) {
   o.limits.max_total_steps = 1'000'000;
   start(o);
   // 15 evaluations, each one simulation and one random sample, at 6 s / 1e-4 = 60,000 steps: 1.8e6.
-  EXPECT_EQ(refused_spec("falsify", falsify_on_dt(1e-4, 1e-3, six_second_scenario())), "/spec/max_evaluations");
-  json fewer = falsify_on_dt(1e-4, 1e-3, six_second_scenario());
+  EXPECT_EQ(refused_spec("falsify", falsify_on_dt(1e-4, 2e-4, six_second_scenario())), "/spec/max_evaluations") << last_message;
+  json fewer = falsify_on_dt(1e-4, 2e-4, six_second_scenario());
   fewer["max_evaluations"] = 8;  // 960,000
-  EXPECT_EQ(validate_status({{"kind", "falsify"}, {"spec", fewer}}), 200);
+  EXPECT_EQ(validate_status({{"kind", "falsify"}, {"spec", fewer}}), 200) << last_message;
   // One simulation's steps are a job's work too.
   json sim = six_second_scenario();
   sim["simulation"]["duration"] = 1001.0;
-  EXPECT_EQ(refused_spec("simulate", sim), "/spec/simulation/duration");
+  EXPECT_EQ(refused_spec("simulate", sim), "/spec/simulation/duration") << last_message;
 }
 
 TEST_F(Input, TheHttpExamplesAreAccepted) {

@@ -93,10 +93,9 @@ refused "mc scenario_file" "ftclab: invalid input: /scenario/simulation/duration
 refused "mc --seed" "ftclab: invalid input: /seed: --seed expects a non-negative integer, got '1e999'" "$ftclab" mc "$examples/http/../mc/paper-robustness.json" --seed 1e999 --out "$work/mc"
 if "$ftclab" tune --help >/dev/null 2>&1; then
   python3 - "$examples/tune/aftc-paper.json" "$work/tune.json" <<'EOF'
-import sys
+import re, sys
 text = open(sys.argv[1]).read()
-i = text.rindex("}")
-open(sys.argv[2], "w").write(text[:i].rstrip() + ',\n  "train_samples": -1e999\n}\n')
+open(sys.argv[2], "w").write(re.sub(r'"train_samples": *[0-9]+', '"train_samples": -1e999', text))
 EOF
   refused "tune train_samples" "ftclab: invalid input: /train_samples: number out of range of a double: -1e999 (in '$work/tune.json')" "$ftclab" tune "$work/tune.json" --out "$work/tune"
   echo '{"scenario_file": "scenario.json", "box": [], "box": []}' >"$work/falsify.json"

@@ -49,15 +49,15 @@ class StrictBuilder {
 
   explicit StrictBuilder(const JsonTextOptions& options) : options_(options) {}
 
-  bool null() { return put(nullptr) != nullptr; }
-  bool boolean(bool v) { return put(v) != nullptr; }
-  bool number_integer(number_integer_t v) { return put(v) != nullptr; }
-  bool number_unsigned(number_unsigned_t v) { return put(v) != nullptr; }
+  bool null() { return put(nullptr); }
+  bool boolean(bool v) { return put(v); }
+  bool number_integer(number_integer_t v) { return put(v); }
+  bool number_unsigned(number_unsigned_t v) { return put(v); }
   bool number_float(number_float_t v, const string_t& text) {
     if (!std::isfinite(v)) return out_of_range(text);  // the parser reports these itself; never let one through
-    return put(v) != nullptr;
+    return put(v);
   }
-  bool string(string_t& v) { return put(std::move(v)) != nullptr; }
+  bool string(string_t& v) { return put(std::move(v)); }
   bool binary(binary_t&) {  // JSON text has no binary values
     return fail(JsonTextProblem::syntax, container_path(), "invalid JSON: a binary value");
   }
@@ -117,10 +117,15 @@ class StrictBuilder {
     return false;
   }
 
-  // Places a value where the parser is; the address of the stored value.
-  // Pointers to open containers stay valid: an array gets no new element
-  // while one of its elements is open.
-  json* put(json&& v) {
+  // Places a value where the parser is.
+  bool put(json&& v) {
+    place(std::move(v));
+    return true;
+  }
+
+  // The stored value. Pointers to open containers stay valid: an array gets
+  // no new element while one of its elements is open.
+  json* place(json&& v) {
     if (open_.empty()) {
       root_ = std::move(v);
       return &root_;
@@ -140,8 +145,7 @@ class StrictBuilder {
     if (static_cast<int>(open_.size()) >= options_.max_depth)
       return fail(JsonTextProblem::too_deep, path,
                   "nests deeper than " + std::to_string(options_.max_depth) + " levels" + in_source());
-    json* placed = put(std::move(container));
-    open_.push_back({placed, path});
+    open_.push_back({place(std::move(container)), path});
     return true;
   }
 

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <stdexcept>
 
+#include "core/util/json_parse.hpp"
 #include "core/util/json_text.hpp"
 
 namespace ftclab::server {
@@ -11,27 +12,6 @@ namespace ftclab::server {
 using nlohmann::json;
 
 namespace {
-
-// Deepest nesting of arrays and objects in JSON text (strings skipped), so
-// that a deeply nested body is refused before it is parsed.
-int json_depth(const std::string& text, int stop_above) {
-  int depth = 0, max_depth = 0;
-  bool in_string = false, escaped = false;
-  for (char c : text) {
-    if (in_string) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') in_string = false;
-      continue;
-    }
-    if (c == '"') in_string = true;
-    else if (c == '[' || c == '{') {
-      max_depth = std::max(max_depth, ++depth);
-      if (max_depth > stop_above) return max_depth;
-    } else if (c == ']' || c == '}') --depth;
-  }
-  return max_depth;
-}
 
 // application/json, or any application/...+json, with or without parameters.
 bool is_json_media_type(std::string type) {
@@ -67,13 +47,11 @@ void require_json_content_type(const httplib::Request& req) {
 json parse_body(const std::string& text, const Limits& limits) {
   if (text.size() > limits.max_body_bytes)
     throw ApiError(413, "payload_too_large", "the body is larger than " + std::to_string(limits.max_body_bytes) + " bytes");
-  if (json_depth(text, limits.max_json_depth) > limits.max_json_depth)
-    throw ApiError(400, "invalid_json", "the body nests deeper than " + std::to_string(limits.max_json_depth) + " levels");
   json body;
   try {
-    body = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw ApiError(400, "invalid_json", std::string("the body is not JSON: ") + e.what());
+    body = parse_json_text(text, {"", "the body", limits.max_json_depth});
+  } catch (const SpecError& e) {
+    throw ApiError(400, "invalid_json", e.message(), e.path());
   }
   if (!body.is_object()) throw ApiError(400, "invalid_request", "the body must be a JSON object");
   return body;

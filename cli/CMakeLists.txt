@@ -7,6 +7,7 @@ add_executable(ftclab
   reproduce_command.cpp
   serve_command.cpp
   simulate_command.cpp
+  store_command.cpp
   stop_signals.cpp
   tune_command.cpp
 )

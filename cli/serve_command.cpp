@@ -80,6 +80,9 @@ Action add_serve_command(CLI::App& app) {
   sub->add_option("--max-trace-rows", o->limits.max_trace_rows, "Rows of a replayed trace at most")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--sync", *sync, "SQLite sync: full (a commit survives a power cut) or normal (survives kill -9; faster)")
       ->capture_default_str()->check(CLI::IsMember({"full", "normal"}));
+  sub->add_flag("--accept-lost-jobs", o->accept_lost_jobs,
+                "Start on a store that lacks jobs its high-water marker names (a backup restored on purpose); "
+                "the marker is reset");
   sub->add_flag("--log-requests", o->log_requests, "One line per request on stderr");
   return [o, sync] {
     o->full_sync = *sync == "full";

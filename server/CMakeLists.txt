@@ -7,6 +7,10 @@ add_library(ftclab_server
   errors.cpp
   http_api.cpp
   job_store.cpp
+  store_checksum.cpp
+  store_marker.cpp
+  store_schema.cpp
+  store_maintenance.cpp
   jobs.cpp
   limits_check.cpp
   metrics.cpp

@@ -12,6 +12,12 @@ ApiError invalid_spec(const SpecError& e, const std::string& prefix) {
   return ApiError(400, "invalid_spec", e.message(), prefix + e.path());
 }
 
+ApiError store_corrupt_error(const StoreCorrupt& e) {
+  const std::string whose = e.job_id > 0 ? "the stored data of job " + std::to_string(e.job_id) : std::string("the job store");
+  return ApiError(500, "store_corrupt", whose + " is damaged and is not served; the server log has the details, and "
+                                                "ftclab store check lists what is damaged");
+}
+
 std::string default_code(int status) {
   switch (status) {
     case 400: return "bad_request";

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/util/error.hpp"
+#include "server/job_store.hpp"
 
 namespace ftclab::server {
 
@@ -36,6 +37,10 @@ nlohmann::json error_json(const ApiError& e);
 // A SpecError about a document that sits at `prefix` in the request body
 // (e.g. "/spec"): 400 invalid_spec with the path prefixed.
 ApiError invalid_spec(const SpecError& e, const std::string& prefix);
+
+// 500 store_corrupt for damaged stored data: names the job (when one) and
+// points to `ftclab store check`, never the damaged bytes.
+ApiError store_corrupt_error(const StoreCorrupt& e);
 
 // The code word for a status without a more specific one ("not_found", ...).
 std::string default_code(int status);

@@ -162,7 +162,7 @@ struct Server::Impl {
   Impl(const ServerOptions& o, const fs::path& data)
       : options(o),
         lock(data.string()),
-        store((data / "ftclab.db").string(), o.full_sync),
+        store((data / "ftclab.db").string(), StoreOptions{o.full_sync, o.accept_lost_jobs}),
         pool(store, settings(o, metrics), o.workers),
         web(o.web_dir),
         started(std::chrono::steady_clock::now()) {}
@@ -382,6 +382,7 @@ struct Server::Impl {
       throw ApiError(404, "not_found", std::string("a ") + to_string(job.kind) + " job has no samples.csv");
     res.status = 200;
     res.set_header("Content-Disposition", "inline; filename=\"samples.csv\"");
+    store.check_samples(job.id);  // damage is a 500 before the 200 starts
     JobStore* st = &store;
     res.set_chunked_content_provider("text/csv; charset=utf-8", [job, st](std::size_t, httplib::DataSink& sink) {
       try {
@@ -564,6 +565,9 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {
         send_error(res, e);
       } catch (const SpecError& e) {
         send_error(res, invalid_spec(e, ""));
+      } catch (const StoreCorrupt& e) {
+        std::cerr << "ftclab serve: " << req.method << " " << req.path << ": store damaged: " << e.what() << std::endl;
+        send_error(res, store_corrupt_error(e));
       } catch (const std::exception& e) {
         std::cerr << "ftclab serve: " << req.method << " " << req.path << ": " << e.what() << std::endl;
         send_error(res, ApiError(500, "internal", "internal error (details in the server log)"));

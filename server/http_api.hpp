@@ -26,6 +26,7 @@ struct ServerOptions {
   int job_threads = 0;               // OpenMP threads of a job whose spec says 0 (0: cores / workers)
   double flush_seconds = 0.25;       // campaign rows are committed at least this often
   bool full_sync = true;             // SQLite synchronous=FULL (power-cut safe) or NORMAL (crash safe)
+  bool accept_lost_jobs = false;     // start on a store that lacks jobs its high-water marker names (a restored backup)
   bool log_requests = false;         // one line per request on stderr
 };
 

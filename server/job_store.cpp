@@ -5,59 +5,22 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
+#include <iostream>
 #include <stdexcept>
 
+#include "server/sqlite_statement.hpp"
+#include "server/store_checksum.hpp"
+#include "server/store_marker.hpp"
+#include "server/store_schema.hpp"
+
 namespace ftclab::server {
+
+using sqlite::Statement;
+using sqlite::Transaction;
+namespace fs = std::filesystem;
+
 namespace {
-
-constexpr int kSchemaVersion = 1;
-
-// The schema; docs/server.md explains each column.
-constexpr const char* kSchema = R"sql(
-CREATE TABLE IF NOT EXISTS meta(
-  key TEXT PRIMARY KEY,
-  value TEXT NOT NULL
-);
-CREATE TABLE IF NOT EXISTS jobs(
-  id INTEGER PRIMARY KEY AUTOINCREMENT,
-  kind TEXT NOT NULL,
-  name TEXT NOT NULL DEFAULT '',
-  status TEXT NOT NULL CHECK(status IN ('queued','running','succeeded','failed','cancelled','interrupted')),
-  spec TEXT NOT NULL,
-  created_at REAL NOT NULL,
-  started_at REAL,
-  finished_at REAL,
-  progress_done INTEGER NOT NULL DEFAULT 0,
-  progress_total INTEGER NOT NULL DEFAULT 0,
-  attempts INTEGER NOT NULL DEFAULT 0,
-  resumed_from INTEGER NOT NULL DEFAULT 0,
-  error_code TEXT,
-  error_message TEXT,
-  error_path TEXT,
-  brief TEXT NOT NULL DEFAULT '',
-  result TEXT
-);
-CREATE INDEX IF NOT EXISTS jobs_by_status ON jobs(status, id);
-CREATE INDEX IF NOT EXISTS jobs_by_kind ON jobs(kind, id);
-CREATE TABLE IF NOT EXISTS samples(
-  job_id INTEGER NOT NULL REFERENCES jobs(id) ON DELETE CASCADE,
-  idx INTEGER NOT NULL,
-  data BLOB NOT NULL,
-  PRIMARY KEY(job_id, idx)
-) WITHOUT ROWID;
-CREATE TABLE IF NOT EXISTS history(
-  job_id INTEGER NOT NULL REFERENCES jobs(id) ON DELETE CASCADE,
-  evaluation INTEGER NOT NULL,
-  row TEXT NOT NULL,
-  PRIMARY KEY(job_id, evaluation)
-) WITHOUT ROWID;
-CREATE TABLE IF NOT EXISTS artifacts(
-  job_id INTEGER NOT NULL REFERENCES jobs(id) ON DELETE CASCADE,
-  name TEXT NOT NULL,
-  content BLOB NOT NULL,
-  PRIMARY KEY(job_id, name)
-) WITHOUT ROWID;
-)sql";
 
 constexpr const char* kJobColumns =
     "id, kind, name, status, spec, created_at, started_at, finished_at, progress_done, progress_total, attempts, "
@@ -133,102 +96,6 @@ std::string iso8601(double t) {
   return buf;
 }
 
-// A prepared statement, finalised on scope exit. Errors throw with SQLite's message.
-class JobStore::Statement {
- public:
-  Statement(sqlite3* db, const std::string& sql) : db_(db) {
-    if (sqlite3_prepare_v2(db, sql.c_str(), static_cast<int>(sql.size()), &stmt_, nullptr) != SQLITE_OK)
-      throw std::runtime_error(std::string("sqlite prepare: ") + sqlite3_errmsg(db));
-  }
-  ~Statement() { sqlite3_finalize(stmt_); }
-  Statement(const Statement&) = delete;
-  Statement& operator=(const Statement&) = delete;
-
-  Statement& bind(int i, long long v) {
-    check(sqlite3_bind_int64(stmt_, i, v));
-    return *this;
-  }
-  Statement& bind(int i, double v) {
-    if (std::isfinite(v)) check(sqlite3_bind_double(stmt_, i, v));
-    else check(sqlite3_bind_null(stmt_, i));
-    return *this;
-  }
-  Statement& bind(int i, const std::string& v) {
-    check(sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
-    return *this;
-  }
-  Statement& bind_blob(int i, const std::string& v) {
-    check(sqlite3_bind_blob(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
-    return *this;
-  }
-  Statement& bind_null(int i) {
-    check(sqlite3_bind_null(stmt_, i));
-    return *this;
-  }
-  // true: a row is ready; false: done.
-  bool step() {
-    const int rc = sqlite3_step(stmt_);
-    if (rc == SQLITE_ROW) return true;
-    if (rc == SQLITE_DONE) return false;
-    throw std::runtime_error(std::string("sqlite step: ") + sqlite3_errmsg(db_));
-  }
-  void run() {
-    while (step()) {
-    }
-  }
-  void reset() {
-    sqlite3_reset(stmt_);
-    sqlite3_clear_bindings(stmt_);
-  }
-  long long integer(int c) const { return sqlite3_column_int64(stmt_, c); }
-  double real(int c) const {
-    return sqlite3_column_type(stmt_, c) == SQLITE_NULL ? JobRecord::kNoTime : sqlite3_column_double(stmt_, c);
-  }
-  bool is_null(int c) const { return sqlite3_column_type(stmt_, c) == SQLITE_NULL; }
-  std::string text(int c) const {
-    const auto* p = static_cast<const char*>(sqlite3_column_blob(stmt_, c));
-    const int n = sqlite3_column_bytes(stmt_, c);
-    return p ? std::string(p, static_cast<std::size_t>(n)) : std::string();
-  }
-
- private:
-  void check(int rc) {
-    if (rc != SQLITE_OK) throw std::runtime_error(std::string("sqlite bind: ") + sqlite3_errmsg(db_));
-  }
-  sqlite3* db_;
-  sqlite3_stmt* stmt_ = nullptr;
-};
-
-namespace {
-
-// BEGIN IMMEDIATE ... COMMIT; rolled back when the scope is left by an exception.
-class Transaction {
- public:
-  // IMMEDIATE: takes the write lock at once (the writer); DEFERRED: a read snapshot.
-  explicit Transaction(sqlite3* db, bool write = true) : db_(db) { exec(write ? "BEGIN IMMEDIATE" : "BEGIN DEFERRED"); }
-  ~Transaction() {
-    if (!committed_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-  }
-  void commit() {
-    exec("COMMIT");
-    committed_ = true;
-  }
-
- private:
-  void exec(const char* sql) {
-    char* err = nullptr;
-    if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
-      const std::string m = err ? err : "unknown";
-      sqlite3_free(err);
-      throw std::runtime_error(std::string("sqlite ") + sql + ": " + m);
-    }
-  }
-  sqlite3* db_;
-  bool committed_ = false;
-};
-
-}  // namespace
-
 // A read-only connection from the pool (opened when none is idle), returned
 // to the pool at scope exit.
 class JobStore::Reader {
@@ -262,55 +129,141 @@ class JobStore::Reader {
   sqlite3* db_ = nullptr;
 };
 
-JobStore::JobStore(const std::string& file, bool full_sync) : file_(file) {
-  if (sqlite3_open_v2(file.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr) !=
-      SQLITE_OK) {
-    const std::string m = db_ ? sqlite3_errmsg(db_) : "out of memory";
-    sqlite3_close(db_);
-    db_ = nullptr;
+namespace {
+
+constexpr const char* kSeeDocs = " (docs/server.md, \"Integrity\")";
+
+[[noreturn]] void refuse(const std::string& file, const std::string& why) {
+  throw std::runtime_error("refusing the job store " + file + ": " + why + kSeeDocs);
+}
+
+sqlite3* open_connection(const std::string& file, int flags) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(file.c_str(), &db, flags | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
+    const std::string m = db ? sqlite3_errmsg(db) : "out of memory";
+    sqlite3_close(db);
     throw std::runtime_error("cannot open the job store " + file + ": " + m);
   }
+  sqlite3_busy_timeout(db, 5000);
+  return db;
+}
+
+void use_wal(sqlite3* db) {
+  Statement wal(db, "PRAGMA journal_mode=WAL");
+  if (!wal.step() || wal.text(0) != "wal") throw std::runtime_error("WAL mode is not available");
+}
+
+// A new, empty store: made under FILE.new and renamed into place, so that
+// FILE exists only as a whole store (an empty FILE is then never ours).
+void create_store(const std::string& file) {
+  const std::string tmp = file + ".new";
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(tmp + suffix);
+  sqlite3* db = open_connection(tmp, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   try {
-    sqlite3_busy_timeout(db_, 5000);
-    {
-      Statement wal(db_, "PRAGMA journal_mode=WAL");
-      if (!wal.step() || wal.text(0) != "wal") throw std::runtime_error("WAL mode is not available");
-    }
-    exec(full_sync ? "PRAGMA synchronous=FULL" : "PRAGMA synchronous=NORMAL");
-    exec("PRAGMA foreign_keys=ON");
-    Transaction t(db_);
-    exec(kSchema);
-    Statement get(db_, "SELECT value FROM meta WHERE key='schema_version'");
-    if (get.step()) {
-      const std::string v = get.text(0);
-      if (v != std::to_string(kSchemaVersion))
-        throw std::runtime_error("the job store " + file + " has schema version " + v + ", this build reads " +
-                                 std::to_string(kSchemaVersion));
-    } else {
-      Statement put(db_, "INSERT INTO meta(key, value) VALUES('schema_version', ?)");
-      put.bind(1, std::to_string(kSchemaVersion)).run();
-    }
+    use_wal(db);
+    Transaction t(db);
+    schema::create(db);
     t.commit();
+  } catch (...) {
+    sqlite3_close(db);
+    throw;
+  }
+  // The last connection's close checkpoints the WAL into the file and removes it.
+  if (sqlite3_close(db) != SQLITE_OK) throw std::runtime_error("cannot close the new job store " + tmp);
+  std::filesystem::rename(tmp, file);
+  sync_parent_folder(file);
+}
+
+}  // namespace
+
+JobStore::JobStore(const std::string& file, const StoreOptions& options) : file_(file), full_sync_(options.full_sync) {
+  try {
+    open_checked(options);
   } catch (const std::exception& e) {
+    for (sqlite3* r : readers_) sqlite3_close(r);
+    readers_.clear();
     sqlite3_close(db_);
     db_ = nullptr;
-    throw std::runtime_error("job store " + file + ": " + e.what());
+    const std::string what = e.what();
+    const std::string named = what.find(file) == std::string::npos ? "the job store " + file + ": " + what : what;
+    if (dynamic_cast<const StoreCorrupt*>(&e)) throw StoreCorrupt(named);
+    throw std::runtime_error(named);
   }
 }
 
+void JobStore::open_checked(const StoreOptions& options) {
+  const std::string& file = file_;
+  const std::string marker_file = high_water_file(file);
+  const std::optional<HighWater> mark = read_high_water(file);
+  std::error_code ec;
+  const bool existed = fs::exists(file, ec);
+  if (!existed) {
+    if (fs::exists(file + "-wal", ec) && fs::file_size(file + "-wal", ec) > 0)
+      refuse(file, "the file is missing but its write-ahead log " + file +
+                       "-wal is there (changes not yet in the file); put the file back or restore a backup");
+    if (mark && mark->job_id > 0 && !options.accept_lost_jobs)
+      refuse(file, "the file is missing but the high-water marker " + marker_file + " says jobs up to " +
+                       std::to_string(mark->job_id) +
+                       " were issued: they would all be lost; put the file back or restore a backup, or start "
+                       "with --accept-lost-jobs to begin an empty store");
+    create_store(file);
+  } else if (fs::is_regular_file(file, ec) && fs::file_size(file, ec) == 0) {
+    refuse(file, "the file is empty (0 bytes), which no ftclab store ever is (a new store is made only where no "
+                 "file exists); restore it from a backup, or move it away to begin an empty store");
+  }
+
+  db_ = open_connection(file, SQLITE_OPEN_READWRITE);
+  try {
+    use_wal(db_);
+  } catch (const StoreCorrupt& e) {
+    throw StoreCorrupt("the job store " + file + " is damaged or is not a database (" + e.what() +
+                       "); restore it from a backup" + kSeeDocs);
+  }
+  exec(full_sync_ ? "PRAGMA synchronous=FULL" : "PRAGMA synchronous=NORMAL");
+  exec("PRAGMA foreign_keys=ON");
+  register_checksum_function(db_);
+  if (const auto errors = schema::integrity_errors(db_, 10); !errors.empty()) {
+    std::string list;
+    for (const std::string& m : errors) list += (list.empty() ? "" : "; ") + m;
+    throw StoreCorrupt("the job store " + file + " fails SQLite's integrity check (" + list +
+                       "); restore it from a backup" + kSeeDocs);
+  }
+  long long highest = 0;
+  {
+    Transaction t(db_);
+    const int version = schema::check_ours(db_, file);
+    if (version != schema::kVersion) {
+      schema::migrate(db_, version);
+      std::cerr << "ftclab: migrated the job store " << file << " from schema version " << version << " to "
+                << schema::kVersion << " (checksums computed)" << std::endl;
+    }
+    store_id_ = schema::store_id(db_);
+    highest = schema::highest_issued_id(db_);
+    t.commit();
+  }
+
+  if (existed && mark && !options.accept_lost_jobs) {
+    if (mark->store_id != store_id_)
+      refuse(file, "the high-water marker " + marker_file + " was written by store " + mark->store_id +
+                       ", this file is store " + store_id_ +
+                       ": the file was replaced by another store; put the right file back, or start with "
+                       "--accept-lost-jobs to go on with this one");
+    if (mark->job_id > highest)
+      refuse(file, "the high-water marker " + marker_file + " says jobs up to " + std::to_string(mark->job_id) +
+                       " were issued, but the store's highest is " + std::to_string(highest) + ": jobs " +
+                       std::to_string(highest + 1) + " to " + std::to_string(mark->job_id) +
+                       " are lost (the file was replaced by an older copy or an empty store, or lost its last "
+                       "commits); restore the latest backup, or start with --accept-lost-jobs to go on without them");
+  }
+  if (!mark || mark->store_id != store_id_ || mark->job_id != highest)
+    write_high_water(file, {store_id_, highest}, full_sync_);
+}
 JobStore::~JobStore() {
   for (sqlite3* r : readers_) sqlite3_close(r);
   if (db_) sqlite3_close(db_);
 }
 
-void JobStore::exec(const char* sql) {
-  char* err = nullptr;
-  if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
-    const std::string m = err ? err : "unknown";
-    sqlite3_free(err);
-    throw std::runtime_error("sqlite: " + m);
-  }
-}
+void JobStore::exec(const char* sql) { sqlite::exec(db_, sql); }
 
 namespace {
 
@@ -332,6 +285,19 @@ JobRecord read_job(const auto& s) {
   r.brief = s.text(15);
   r.has_result = s.integer(16) != 0;
   return r;
+}
+
+}  // namespace
+
+namespace {
+
+// Throws StoreCorrupt unless `data` matches the checksum stored with it.
+void verify(const Statement& s, int sum_column, std::string_view table, long long job_id, std::string_view key,
+            const std::string& data, const std::string& what) {
+  if (!s.is_null(sum_column) && s.integer(sum_column) == row_checksum(table, job_id, key, data)) return;
+  throw StoreCorrupt("job " + std::to_string(job_id) + ": the stored " + what +
+                         " fails its checksum: the store is damaged (ftclab store check lists what is)",
+                     job_id);
 }
 
 }  // namespace
@@ -360,6 +326,14 @@ JobRecord JobStore::insert(JobKind kind, const std::string& name, const std::str
   const long long id = sqlite3_last_insert_rowid(db_);
   auto job = get_locked(db_, id);
   t.commit();
+  // After the commit: the marker never names a job the store lacks. A failed
+  // write only leaves the marker behind, which no check mistakes for a loss.
+  try {
+    write_high_water(file_, {store_id_, id}, full_sync_);
+  } catch (const std::exception& e) {
+    std::cerr << "ftclab: job " << id << " is stored but the high-water marker was not updated: " << e.what()
+              << std::endl;
+  }
   return *job;
 }
 
@@ -447,14 +421,14 @@ void JobStore::finish(long long id, JobStatus status, const std::string& result,
   Transaction t(db_);
   Statement s(db_,
               "UPDATE jobs SET status=?, finished_at=?, result=?, brief=?, error_code=?, error_message=?, error_path=?, "
-              "progress_done=? WHERE id=?");
+              "progress_done=?, result_sum=? WHERE id=?");
   s.bind(1, std::string(to_string(status))).bind(2, unix_now());
-  if (result.empty()) s.bind_null(3);
-  else s.bind(3, result);
+  if (result.empty()) s.bind_null(3).bind_null(9);
+  else s.bind(3, result).bind(9, row_checksum("jobs", id, "result", result));
   s.bind(4, brief);
   if (error.empty()) s.bind_null(5).bind_null(6).bind_null(7);
   else s.bind(5, error.code).bind(6, error.message).bind(7, error.path);
-  s.bind(8, progress_done).bind(9, id).run();
+  s.bind(8, progress_done).bind(10, id).run();
   t.commit();
 }
 
@@ -508,7 +482,7 @@ bool JobStore::retry(long long id, bool keep_samples, int max_queued) {
   Statement a(db_, "DELETE FROM artifacts WHERE job_id=?");
   a.bind(1, id).run();
   Statement u(db_,
-              "UPDATE jobs SET status='queued', finished_at=NULL, result=NULL, brief='', error_code=NULL, "
+              "UPDATE jobs SET status='queued', finished_at=NULL, result=NULL, result_sum=NULL, brief='', error_code=NULL, "
               "error_message=NULL, error_path=NULL, progress_done=0 WHERE id=?");
   u.bind(1, id).run();
   t.commit();
@@ -528,19 +502,21 @@ bool JobStore::remove(long long id) {
 std::optional<std::string> JobStore::result(long long id) {
   const Reader reader(*this);
   sqlite3* const db = reader.db();
-  Statement s(db, "SELECT result FROM jobs WHERE id=? AND result IS NOT NULL");
+  Statement s(db, "SELECT result, result_sum FROM jobs WHERE id=? AND result IS NOT NULL");
   s.bind(1, id);
   if (!s.step()) return std::nullopt;
-  return s.text(0);
+  std::string doc = s.text(0);
+  verify(s, 1, "jobs", id, "result", doc, "result document");
+  return doc;
 }
 
 void JobStore::append_samples(long long id, const std::vector<std::pair<long long, std::string>>& rows,
                               long long progress_done) {
   const std::lock_guard<std::mutex> lock(mutex_);
   Transaction t(db_);
-  Statement s(db_, "INSERT OR REPLACE INTO samples(job_id, idx, data) VALUES(?, ?, ?)");
+  Statement s(db_, "INSERT OR REPLACE INTO samples(job_id, idx, data, sum) VALUES(?, ?, ?, ?)");
   for (const auto& [index, data] : rows) {
-    s.bind(1, id).bind(2, index).bind_blob(3, data).run();
+    s.bind(1, id).bind(2, index).bind_blob(3, data).bind(4, row_checksum("samples", id, std::to_string(index), data)).run();
     s.reset();
   }
   Statement p(db_, "UPDATE jobs SET progress_done=? WHERE id=?");
@@ -560,27 +536,38 @@ void JobStore::read_samples(long long id, long long from, long long limit,
                             const std::function<void(long long, const std::string&)>& f) {
   const Reader reader(*this);
   sqlite3* const db = reader.db();
-  Statement s(db, "SELECT idx, data FROM samples WHERE job_id=? AND idx>=? ORDER BY idx LIMIT ?");
+  Statement s(db, "SELECT idx, data, sum FROM samples WHERE job_id=? AND idx>=? ORDER BY idx LIMIT ?");
   s.bind(1, id).bind(2, from).bind(3, limit);
-  while (s.step()) f(s.integer(0), s.text(1));
+  while (s.step()) {
+    const long long index = s.integer(0);
+    const std::string data = s.text(1);
+    verify(s, 2, "samples", id, std::to_string(index), data, "sample " + std::to_string(index));
+    f(index, data);
+  }
+}
+
+void JobStore::check_samples(long long id) {
+  read_samples(id, 0, std::numeric_limits<long long>::max(), [](long long, const std::string&) {});
 }
 
 std::optional<std::string> JobStore::sample(long long id, long long index) {
   const Reader reader(*this);
   sqlite3* const db = reader.db();
-  Statement s(db, "SELECT data FROM samples WHERE job_id=? AND idx=?");
+  Statement s(db, "SELECT data, sum FROM samples WHERE job_id=? AND idx=?");
   s.bind(1, id).bind(2, index);
   if (!s.step()) return std::nullopt;
-  return s.text(0);
+  std::string data = s.text(0);
+  verify(s, 1, "samples", id, std::to_string(index), data, "sample " + std::to_string(index));
+  return data;
 }
 
 void JobStore::append_history(long long id, const std::vector<std::pair<long long, std::string>>& rows,
                               long long progress_done) {
   const std::lock_guard<std::mutex> lock(mutex_);
   Transaction t(db_);
-  Statement s(db_, "INSERT OR REPLACE INTO history(job_id, evaluation, row) VALUES(?, ?, ?)");
+  Statement s(db_, "INSERT OR REPLACE INTO history(job_id, evaluation, row, sum) VALUES(?, ?, ?, ?)");
   for (const auto& [evaluation, row] : rows) {
-    s.bind(1, id).bind(2, evaluation).bind(3, row).run();
+    s.bind(1, id).bind(2, evaluation).bind(3, row).bind(4, row_checksum("history", id, std::to_string(evaluation), row)).run();
     s.reset();
   }
   Statement p(db_, "UPDATE jobs SET progress_done=? WHERE id=?");
@@ -592,9 +579,14 @@ void JobStore::read_history(long long id, long long from, long long limit,
                             const std::function<void(long long, const std::string&)>& f) {
   const Reader reader(*this);
   sqlite3* const db = reader.db();
-  Statement s(db, "SELECT evaluation, row FROM history WHERE job_id=? AND evaluation>=? ORDER BY evaluation LIMIT ?");
+  Statement s(db, "SELECT evaluation, row, sum FROM history WHERE job_id=? AND evaluation>=? ORDER BY evaluation LIMIT ?");
   s.bind(1, id).bind(2, from).bind(3, limit);
-  while (s.step()) f(s.integer(0), s.text(1));
+  while (s.step()) {
+    const long long evaluation = s.integer(0);
+    const std::string row = s.text(1);
+    verify(s, 2, "history", id, std::to_string(evaluation), row, "history row " + std::to_string(evaluation));
+    f(evaluation, row);
+  }
 }
 
 void JobStore::clear_history(long long id) {
@@ -608,18 +600,20 @@ void JobStore::clear_history(long long id) {
 void JobStore::put_artifact(long long id, const std::string& name, const std::string& content) {
   const std::lock_guard<std::mutex> lock(mutex_);
   Transaction t(db_);
-  Statement s(db_, "INSERT OR REPLACE INTO artifacts(job_id, name, content) VALUES(?, ?, ?)");
-  s.bind(1, id).bind(2, name).bind_blob(3, content).run();
+  Statement s(db_, "INSERT OR REPLACE INTO artifacts(job_id, name, content, sum) VALUES(?, ?, ?, ?)");
+  s.bind(1, id).bind(2, name).bind_blob(3, content).bind(4, row_checksum("artifacts", id, name, content)).run();
   t.commit();
 }
 
 std::optional<std::string> JobStore::artifact(long long id, const std::string& name) {
   const Reader reader(*this);
   sqlite3* const db = reader.db();
-  Statement s(db, "SELECT content FROM artifacts WHERE job_id=? AND name=?");
+  Statement s(db, "SELECT content, sum FROM artifacts WHERE job_id=? AND name=?");
   s.bind(1, id).bind(2, name);
   if (!s.step()) return std::nullopt;
-  return s.text(0);
+  std::string content = s.text(0);
+  verify(s, 1, "artifacts", id, name, content, "artifact " + name);
+  return content;
 }
 
 }  // namespace ftclab::server

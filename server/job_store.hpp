@@ -71,14 +71,35 @@ struct QueueFull : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The store's bytes are damaged: a stored row fails its checksum, or SQLite
+// finds the file malformed. `job_id`: the job whose data is damaged (0: not
+// one job's).
+struct StoreCorrupt : std::runtime_error {
+  explicit StoreCorrupt(const std::string& what, long long job = 0) : std::runtime_error(what), job_id(job) {}
+  long long job_id;
+};
+
+struct StoreOptions {
+  // synchronous=FULL: a committed change survives a power cut too (one fsync
+  // per commit); else NORMAL: it survives a crash of the process (kill -9)
+  // but the last commits may be lost with the machine.
+  bool full_sync = true;
+  // Open a store that holds fewer jobs than its high-water marker names (a
+  // backup restored on purpose) and reset the marker to the store's highest id.
+  bool accept_lost_jobs = false;
+};
+
 class JobStore {
  public:
-  // Opens (creating when absent) the database file and its schema. Throws
-  // std::runtime_error when the file cannot be opened or is not ours.
-  // `full_sync`: synchronous=FULL, a committed change survives a power cut
-  // too (one fsync per commit); else NORMAL: it survives a crash of the
-  // process (kill -9) but the last commits may be lost with the machine.
-  explicit JobStore(const std::string& file, bool full_sync = true);
+  // Opens the database file, or creates a new store when no file exists
+  // (built under FILE.new and renamed into place, so that a crash never
+  // leaves a half-made store). Throws std::runtime_error naming the file
+  // when it cannot be opened, is empty (0 bytes), is not an ftclab store, is
+  // a newer schema, has lost jobs (high-water marker), or fails SQLite's
+  // integrity check (StoreCorrupt). A version-1 store is migrated: its
+  // checksums are computed once.
+  JobStore(const std::string& file, const StoreOptions& options);
+  explicit JobStore(const std::string& file, bool full_sync = true) : JobStore(file, StoreOptions{full_sync, false}) {}
   ~JobStore();
   JobStore(const JobStore&) = delete;
   JobStore& operator=(const JobStore&) = delete;
@@ -119,6 +140,7 @@ class JobStore {
   // Deletes a finished job and all its data; false when not finished or absent.
   bool remove(long long id);
 
+  // The result document, verified against its checksum (StoreCorrupt).
   std::optional<std::string> result(long long id);
 
   // Campaign samples: opaque encoded rows (sample_codec.hpp) keyed by index.
@@ -126,11 +148,16 @@ class JobStore {
   void append_samples(long long id, const std::vector<std::pair<long long, std::string>>& rows, long long progress_done);
   long long sample_count(long long id);
   // Rows with index >= from, ascending, at most `limit`; `f(index, data)`.
+  // Every row read is verified against its checksum (StoreCorrupt).
   void read_samples(long long id, long long from, long long limit,
                     const std::function<void(long long, const std::string&)>& f);
   std::optional<std::string> sample(long long id, long long index);
+  // Verifies every stored sample of the job (StoreCorrupt at the first bad
+  // one), before a response that streams them commits to a 200.
+  void check_samples(long long id);
 
-  // Tuning history: CSV lines (without the header) keyed by evaluation.
+  // Tuning history: CSV lines (without the header) keyed by evaluation;
+  // verified when read, as artifacts are.
   void append_history(long long id, const std::vector<std::pair<long long, std::string>>& rows, long long progress_done);
   void read_history(long long id, long long from, long long limit,
                     const std::function<void(long long, const std::string&)>& f);
@@ -141,14 +168,18 @@ class JobStore {
   std::optional<std::string> artifact(long long id, const std::string& name);
 
   const std::string& file() const { return file_; }
+  // meta.store_id: fixed when the store was created.
+  const std::string& store_id() const { return store_id_; }
 
  private:
-  class Statement;
   class Reader;
+  void open_checked(const StoreOptions& options);
   void exec(const char* sql);
   static std::optional<JobRecord> get_locked(sqlite3* db, long long id);
 
   std::string file_;
+  bool full_sync_ = true;
+  std::string store_id_;
   sqlite3* db_ = nullptr;  // the writer
   std::mutex mutex_;       // serialises the writer
   std::mutex pool_mutex_;

@@ -181,6 +181,9 @@ JobOutcome run_job(const JobRecord& job, JobStore& store, JobControl& control, c
   } catch (const SpecError& e) {
     // The spec was validated when it was stored; this build disagrees.
     return {JobStatus::failed, "", "", {"invalid_spec", e.message(), "/spec" + e.path()}};
+  } catch (const StoreCorrupt& e) {
+    std::cerr << "ftclab serve: job " << job.id << " (" << to_string(job.kind) << "): store damaged: " << e.what() << std::endl;
+    return {JobStatus::failed, "", "", {"store_corrupt", e.what(), ""}};
   } catch (const std::exception& e) {
     return {JobStatus::failed, "", "", internal_error(job, e)};
   }

@@ -1,11 +1,15 @@
-// The job store on a real SQLite file, the stored-sample codec, the runner's
-// resume hooks, and the static file lookup.
+// The job store on a real SQLite file (its integrity checks, checksums,
+// lost-job detection, check and backup too), the stored-sample codec, the
+// runner's resume hooks, and the static file lookup.
 #include <sqlite3.h>
 
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <random>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -16,6 +20,8 @@
 #include "server/job_store.hpp"
 #include "server/jobs.hpp"
 #include "server/static_files.hpp"
+#include "server/store_maintenance.hpp"
+#include "server/store_marker.hpp"
 #include "server_fixtures.hpp"
 
 namespace ftclab::testing {
@@ -331,6 +337,375 @@ TEST_F(StoreTest, DatabaseIsInWalModeAndSurvivesReopening) {
 TEST_F(StoreTest, RefusesAFileThatIsNotADatabase) {
   std::ofstream(file()) << "this is not sqlite, just some text that fills the header page of a database file......";
   EXPECT_THROW(JobStore{file()}, std::runtime_error);
+}
+
+// ---- integrity ------------------------------------------------------------
+
+std::string read_bytes(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void write_bytes_at(const std::string& file, std::size_t offset, const std::string& bytes) {
+  std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekp(static_cast<std::streamoff>(offset));
+  f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  ASSERT_TRUE(f.good());
+}
+
+// The message of the exception that opening `file` throws ("" when it opens).
+std::string open_error(const std::string& file, server::StoreOptions o = {}) {
+  try {
+    JobStore store(file, o);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string server_start_error(const TempDir& dir) {
+  try {
+    server::Server srv(options_for(dir));
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// `n` finished jobs with a result of about `bytes` each, and a campaign's worth of sample rows.
+std::vector<long long> fill(JobStore& store, int n, std::size_t bytes, int samples) {
+  std::vector<long long> ids;
+  for (int i = 0; i < n; ++i) {
+    const long long id = store.insert(JobKind::montecarlo, "job " + std::to_string(i), "{}", samples, 1000).id;
+    store.claim_next();
+    std::vector<std::pair<long long, std::string>> rows;
+    for (int k = 0; k < samples; ++k) rows.emplace_back(k, std::string(200, static_cast<char>('a' + (k + i) % 26)));
+    store.append_samples(id, rows, samples);
+    store.finish(id, JobStatus::succeeded, "{\"job\": " + std::to_string(id) + ", \"pad\": \"" + std::string(bytes, 'r') + "\"}\n",
+                 "done", {}, samples);
+    ids.push_back(id);
+  }
+  return ids;
+}
+
+TEST_F(StoreTest, ABrandNewFolderStartsAnEmptyStoreWithItsMarker) {
+  {
+    JobStore store(file());
+    EXPECT_EQ(store.list({}, nullptr).size(), 0u);
+    EXPECT_EQ(store.store_id().size(), 32u);
+    store.insert(JobKind::simulate, "", "{}", 1, 100);
+  }
+  EXPECT_FALSE(fs::exists(file() + ".new"));
+  const auto mark = server::read_high_water(file());
+  ASSERT_TRUE(mark);
+  EXPECT_EQ(mark->job_id, 1);
+  EXPECT_EQ(open_error(file()), "");
+  EXPECT_TRUE(server::check_store(dir.str()).ok()) << server::check_store(dir.str()).text();
+}
+
+TEST_F(StoreTest, AZeroByteFileIsRefusedNamingIt) {
+  std::ofstream(file()).close();
+  ASSERT_EQ(fs::file_size(file()), 0u);
+  const std::string e = open_error(file());
+  EXPECT_NE(e.find(file()), std::string::npos) << e;
+  EXPECT_NE(e.find("empty (0 bytes)"), std::string::npos) << e;
+  EXPECT_EQ(fs::file_size(file()), 0u);  // left as it was
+  EXPECT_FALSE(server::check_store(dir.str()).ok());
+
+  // ftclab serve on such a folder does not start.
+  TempDir served;
+  fs::create_directories(served.path() / "data");
+  std::ofstream(served.path() / "data" / "ftclab.db").close();
+  const std::string s = server_start_error(served);
+  EXPECT_NE(s.find((served.path() / "data" / "ftclab.db").string()), std::string::npos) << s;
+}
+
+TEST_F(StoreTest, ASqliteFileThatIsNotOursIsRefusedAndLeftAlone) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(file().c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "CREATE TABLE notes(t TEXT); INSERT INTO notes VALUES('mine')", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+  const std::string before = read_bytes(file());
+  const std::string e = open_error(file());
+  EXPECT_NE(e.find("not an ftclab job store"), std::string::npos) << e;
+  EXPECT_NE(e.find(file()), std::string::npos) << e;
+  EXPECT_EQ(read_bytes(file()), before);  // no tables were added to it
+
+  // An ftclab store of a newer version.
+  fs::remove(file());
+  fs::remove(server::high_water_file(file()));
+  { JobStore store(file()); }
+  ASSERT_EQ(sqlite3_open(file().c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "UPDATE meta SET value='99' WHERE key='schema_version'", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+  EXPECT_NE(open_error(file()).find("schema version 99"), std::string::npos) << open_error(file());
+}
+
+TEST_F(StoreTest, GarbageInTheMiddleIsRefusedAtOpenAndByTheCheck) {
+  {
+    JobStore store(file());
+    fill(store, 40, 3000, 100);
+  }
+  const std::size_t size = fs::file_size(file());
+  ASSERT_GT(size, 1'000'000u);
+  std::mt19937 rng(7);
+  std::string garbage(8192, '\0');
+  for (char& c : garbage) c = static_cast<char>(rng());
+  write_bytes_at(file(), size / 2, garbage);
+
+  const std::string e = open_error(file());
+  EXPECT_NE(e.find(file()), std::string::npos) << e;
+  EXPECT_NE(e.find("integrity check"), std::string::npos) << e;
+  const std::string s = [&] {
+    TempDir served;
+    fs::create_directories(served.path() / "data");
+    fs::copy_file(file(), served.path() / "data" / "ftclab.db");
+    return server_start_error(served);
+  }();
+  EXPECT_NE(s.find("integrity check"), std::string::npos) << s;
+  const server::StoreCheckReport report = server::check_store(dir.str());
+  EXPECT_FALSE(report.ok());
+  EXPECT_NE(report.text().find("integrity_check"), std::string::npos) << report.text();
+}
+
+// Flips bytes in the middle of the only occurrence of `marker` in the file.
+void damage(const std::string& file, const std::string& marker) {
+  const std::string bytes = read_bytes(file);
+  const std::size_t at = bytes.find(marker);
+  ASSERT_NE(at, std::string::npos) << marker;
+  ASSERT_EQ(bytes.find(marker, at + 1), std::string::npos) << marker;
+  std::string flipped = marker.substr(4, 8);
+  for (char& c : flipped) c = static_cast<char>(c ^ 0x20);
+  write_bytes_at(file, at + 4, flipped);
+}
+
+TEST_F(StoreTest, DamagedStoredBytesAreNeverServed) {
+  long long id = 0, other = 0;
+  {
+    JobStore store(file());
+    other = fill(store, 3, 100, 10).front();
+    id = store.insert(JobKind::tune, "", "{}", 10, 100).id;
+    store.claim_next();
+    store.append_samples(id, {{0, "SAMPLE-MARKER-0123456789"}}, 1);
+    store.append_history(id, {{0, "0,HISTORY-MARKER-0123456789\n"}}, 1);
+    store.put_artifact(id, "history_header", "ARTIFACT-MARKER-0123456789\n");
+    // The last write: the result lives in the file's last pages.
+    store.finish(id, JobStatus::succeeded, "{\"x\": \"RESULT-MARKER-0123456789\"}\n", "", {}, 1);
+  }
+  for (const char* m : {"RESULT-MARKER-0123456789", "SAMPLE-MARKER-0123456789", "HISTORY-MARKER-0123456789",
+                        "ARTIFACT-MARKER-0123456789"})
+    damage(file(), m);
+
+  // SQLite's structure is intact: the store opens; each damaged row is refused when read.
+  JobStore store(file());
+  const auto corrupt_job = [&](const std::function<void()>& read) -> long long {
+    try {
+      read();
+    } catch (const server::StoreCorrupt& e) {
+      EXPECT_NE(std::string(e.what()).find("job " + std::to_string(id)), std::string::npos) << e.what();
+      return e.job_id;
+    }
+    return -1;
+  };
+  EXPECT_EQ(corrupt_job([&] { store.result(id); }), id);
+  EXPECT_EQ(corrupt_job([&] { store.sample(id, 0); }), id);
+  EXPECT_EQ(corrupt_job([&] { store.read_samples(id, 0, 10, [](long long, const std::string&) {}); }), id);
+  EXPECT_EQ(corrupt_job([&] { store.check_samples(id); }), id);
+  EXPECT_EQ(corrupt_job([&] { store.read_history(id, 0, 10, [](long long, const std::string&) {}); }), id);
+  EXPECT_EQ(corrupt_job([&] { store.artifact(id, "history_header"); }), id);
+  EXPECT_TRUE(store.result(other).has_value());  // the rest is served
+  store.check_samples(other);
+
+  const server::StoreCheckReport report = server::check_store(dir.str());
+  EXPECT_FALSE(report.ok());
+  ASSERT_EQ(report.damaged.size(), 4u) << report.text();
+  const std::string text = report.text();
+  for (const std::string what : {"result", "sample 0", "history row 0", "artifact history_header"})
+    EXPECT_NE(text.find("damaged: job " + std::to_string(id) + " " + what), std::string::npos) << text;
+  EXPECT_EQ(report.results, 4);
+  EXPECT_EQ(report.samples, 31);
+}
+
+// A real server on a store whose job result was damaged in the file's last
+// page: the result is a 500 store_corrupt, never the damaged bytes as a 200.
+TEST(StoreServed, ADamagedResultIsA500StoreCorrupt) {
+  TempDir dir;
+  const std::string data = (dir.path() / "data").string();
+  long long good = 0, bad = 0, campaign = 0;
+  {
+    fs::create_directories(data);
+    JobStore store(server::store_file_in(data));
+    campaign = store.insert(JobKind::montecarlo, "", short_campaign(2).dump(), 2, 100).id;
+    store.claim_next();
+    const CampaignResult r = run_campaign(campaign_from_json(short_campaign(2)), {});
+    store.append_samples(campaign, {{0, encode_sample(r.samples[0])}, {1, encode_sample(r.samples[1])}}, 2);
+    store.finish(campaign, JobStatus::succeeded, "{}\n", "", {}, 2);
+    good = store.insert(JobKind::simulate, "", "{}", 1, 100).id;
+    bad = store.insert(JobKind::simulate, "", "{}", 1, 100).id;
+    store.claim_next();
+    store.claim_next();
+    // Longer than a page: the result's tail goes to overflow pages at the end of the file.
+    const std::string pad(6000, 'p');
+    store.finish(good, JobStatus::succeeded, "{\"metrics\": \"" + pad + "GOOD-RESULT-0123456789\"}\n", "", {}, 1);
+    store.finish(bad, JobStatus::succeeded, "{\"metrics\": \"" + pad + "SERVED-RESULT-0123456789\"}\n", "", {}, 1);
+  }
+  const std::string file = server::store_file_in(data);
+  const std::string bytes = read_bytes(file);
+  const std::size_t at = bytes.rfind("SERVED-RESULT-0123456789");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_GE(at, bytes.size() - 4096) << "the result is not in the last page";
+  damage(file, "SERVED-RESULT-0123456789");
+  damage(file, std::string(encode_sample(run_campaign(campaign_from_json(short_campaign(2)), {}).samples[1])).substr(0, 40));
+
+  RunningServer srv(options_for(dir));
+  auto c = srv.client();
+  auto r = c->Get(("/api/v1/jobs/" + std::to_string(bad) + "/result").c_str());
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 500);
+  const json e = body_json(r);
+  EXPECT_EQ(e["error"]["code"], "store_corrupt");
+  EXPECT_NE(e["error"]["message"].get<std::string>().find("job " + std::to_string(bad)), std::string::npos);
+  EXPECT_EQ(r->body.find("RESULT"), std::string::npos);
+  EXPECT_EQ(c->Get(("/api/v1/jobs/" + std::to_string(good) + "/result").c_str())->status, 200);
+  EXPECT_EQ(c->Get(("/api/v1/jobs/" + std::to_string(bad)).c_str())->status, 200);  // the job itself is listed
+  auto csv = c->Get(("/api/v1/jobs/" + std::to_string(campaign) + "/samples.csv").c_str());
+  ASSERT_TRUE(csv);
+  EXPECT_EQ(csv->status, 500);
+  EXPECT_EQ(body_json(csv)["error"]["code"], "store_corrupt");
+}
+
+TEST_F(StoreTest, LostJobsAreDetected) {
+  TempDir old_copy;
+  {
+    JobStore store(file());
+    fill(store, 2, 10, 1);
+  }
+  fs::copy_file(file(), old_copy.path() / "ftclab.db");  // a backup taken after job 2 (the WAL is checkpointed on close)
+  {
+    JobStore store(file());
+    fill(store, 1, 10, 1);
+    const long long last = store.insert(JobKind::simulate, "", "{}", 1, 100).id;
+    store.claim_next();
+    store.finish(last, JobStatus::succeeded, "{}", "", {}, 1);
+    ASSERT_TRUE(store.remove(last));  // a deleted job still counts as issued
+  }
+  ASSERT_EQ(server::read_high_water(file())->job_id, 4);
+
+  // Replaced by the older copy.
+  fs::copy_file(old_copy.path() / "ftclab.db", file(), fs::copy_options::overwrite_existing);
+  std::string e = open_error(file());
+  EXPECT_NE(e.find("jobs up to 4 were issued, but the store's highest is 2"), std::string::npos) << e;
+  EXPECT_NE(e.find(file()), std::string::npos) << e;
+  EXPECT_NE(server::check_store(dir.str()).text().find("lost jobs"), std::string::npos);
+  EXPECT_FALSE(server::check_store(dir.str()).ok());
+
+  // Deleted: a new empty store would lose every job.
+  const std::string older = read_bytes(file());
+  fs::remove(file());
+  e = open_error(file());
+  EXPECT_NE(e.find("missing"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(file()));
+
+  // Replaced by another store that has more jobs.
+  {
+    TempDir other;
+    {
+      JobStore s((other.path() / "ftclab.db").string());
+      fill(s, 6, 10, 1);
+    }
+    fs::copy_file(other.path() / "ftclab.db", file());
+  }
+  e = open_error(file());
+  EXPECT_NE(e.find("replaced by another store"), std::string::npos) << e;
+
+  // The operator restores the older copy on purpose.
+  fs::remove(file());
+  std::ofstream(file(), std::ios::binary) << older;
+  server::StoreOptions accept;
+  accept.accept_lost_jobs = true;
+  EXPECT_EQ(open_error(file(), accept), "");
+  EXPECT_EQ(server::read_high_water(file())->job_id, 2);
+  EXPECT_EQ(open_error(file()), "");
+  JobStore store(file());
+  EXPECT_EQ(store.insert(JobKind::simulate, "", "{}", 1, 100).id, 3);
+}
+
+TEST_F(StoreTest, AVersion1StoreIsMigratedWithItsChecksums) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(file().c_str(), &db), SQLITE_OK);
+  const char* v1 = R"sql(
+PRAGMA journal_mode=WAL;
+CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE jobs(id INTEGER PRIMARY KEY AUTOINCREMENT, kind TEXT NOT NULL, name TEXT NOT NULL DEFAULT '',
+  status TEXT NOT NULL, spec TEXT NOT NULL, created_at REAL NOT NULL, started_at REAL, finished_at REAL,
+  progress_done INTEGER NOT NULL DEFAULT 0, progress_total INTEGER NOT NULL DEFAULT 0, attempts INTEGER NOT NULL DEFAULT 0,
+  resumed_from INTEGER NOT NULL DEFAULT 0, error_code TEXT, error_message TEXT, error_path TEXT,
+  brief TEXT NOT NULL DEFAULT '', result TEXT);
+CREATE TABLE samples(job_id INTEGER NOT NULL, idx INTEGER NOT NULL, data BLOB NOT NULL, PRIMARY KEY(job_id, idx)) WITHOUT ROWID;
+CREATE TABLE history(job_id INTEGER NOT NULL, evaluation INTEGER NOT NULL, row TEXT NOT NULL, PRIMARY KEY(job_id, evaluation)) WITHOUT ROWID;
+CREATE TABLE artifacts(job_id INTEGER NOT NULL, name TEXT NOT NULL, content BLOB NOT NULL, PRIMARY KEY(job_id, name)) WITHOUT ROWID;
+INSERT INTO meta VALUES('schema_version', '1');
+INSERT INTO jobs(kind, status, spec, created_at, result) VALUES('montecarlo', 'succeeded', '{}', 0, '{"old": 1}');
+INSERT INTO samples VALUES(1, 0, x'00ff10'), (1, 1, 'one');
+INSERT INTO history VALUES(1, 0, '0,1.5');
+INSERT INTO artifacts VALUES(1, 'history_header', 'evaluation,cost');
+)sql";
+  ASSERT_EQ(sqlite3_exec(db, v1, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  sqlite3_close(db);
+  EXPECT_EQ(server::check_store(dir.str()).schema_version, 1);
+  {
+    JobStore store(file());
+    EXPECT_EQ(*store.result(1), "{\"old\": 1}");
+    EXPECT_EQ(*store.sample(1, 0), std::string("\x00\xff\x10", 3));
+    EXPECT_EQ(*store.artifact(1, "history_header"), "evaluation,cost");
+    std::string h;
+    store.read_history(1, 0, 10, [&](long long, const std::string& r) { h += r; });
+    EXPECT_EQ(h, "0,1.5");
+  }
+  const server::StoreCheckReport report = server::check_store(dir.str());
+  EXPECT_TRUE(report.ok()) << report.text();
+  EXPECT_EQ(report.schema_version, 2);
+  EXPECT_EQ(report.results + report.samples + report.history_rows + report.artifacts, 5);
+  damage(file(), "evaluation,cost");
+  EXPECT_FALSE(server::check_store(dir.str()).ok());
+}
+
+// A backup taken while the store is being written is a consistent store
+// that passes its check, and a server can start on its folder.
+TEST_F(StoreTest, OnlineBackupWhileWritingPassesItsCheck) {
+  TempDir backup;
+  JobStore store(file());
+  const auto ids = fill(store, 20, 2000, 50);
+  std::atomic<bool> stop{false};
+  std::thread writer([&] {
+    while (!stop.load()) fill(store, 1, 500, 20);
+  });
+  server::StoreCheckReport report;
+  ASSERT_NO_THROW(report = server::backup_store(dir.str(), backup.str()));
+  stop.store(true);
+  writer.join();
+  EXPECT_TRUE(report.ok()) << report.text();
+  EXPECT_GE(report.results, 20);
+  const server::StoreCheckReport again = server::check_store(backup.str());
+  EXPECT_TRUE(again.ok()) << again.text();
+  EXPECT_EQ(again.marker->job_id, again.highest_job_id);
+  EXPECT_FALSE(fs::exists(server::store_file_in(backup.str()) + ".partial"));
+  JobStore copy(server::store_file_in(backup.str()));
+  for (long long id : ids) EXPECT_EQ(*copy.result(id), *store.result(id));
+  // A second backup into the same folder replaces the first.
+  EXPECT_TRUE(server::backup_store(dir.str(), backup.str()).ok());
+  // A damaged store is not backed up.
+  TempDir refused;
+  {
+    JobStore s((refused.path() / "ftclab.db").string());
+    s.insert(JobKind::simulate, "", "{}", 1, 100);
+    s.claim_next();
+    s.finish(1, JobStatus::succeeded, "{\"BACKUP-MARKER-0123456789\": 1}", "", {}, 1);
+  }
+  damage((refused.path() / "ftclab.db").string(), "BACKUP-MARKER-0123456789");
+  TempDir nowhere;
+  EXPECT_THROW(server::backup_store(refused.str(), nowhere.str()), std::runtime_error);
+  EXPECT_FALSE(fs::exists(server::store_file_in(nowhere.str())));
 }
 
 TEST(Iso8601, FormatsUtcWithMilliseconds) {

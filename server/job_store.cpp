@@ -212,26 +212,35 @@ void JobStore::open_checked(const StoreOptions& options) {
                  "file exists); restore it from a backup, or move it away to begin an empty store");
   }
 
+  // Only reads until the file is known to be a sound ftclab store: a foreign
+  // file is left exactly as it was (not even switched to WAL).
   db_ = open_connection(file, SQLITE_OPEN_READWRITE);
+  std::vector<std::string> errors;
   try {
-    use_wal(db_);
+    errors = schema::integrity_errors(db_, 10);
   } catch (const StoreCorrupt& e) {
     throw StoreCorrupt("the job store " + file + " is damaged or is not a database (" + e.what() +
                        "); restore it from a backup" + kSeeDocs);
   }
-  exec(full_sync_ ? "PRAGMA synchronous=FULL" : "PRAGMA synchronous=NORMAL");
-  exec("PRAGMA foreign_keys=ON");
-  register_checksum_function(db_);
-  if (const auto errors = schema::integrity_errors(db_, 10); !errors.empty()) {
+  if (!errors.empty()) {
     std::string list;
     for (const std::string& m : errors) list += (list.empty() ? "" : "; ") + m;
     throw StoreCorrupt("the job store " + file + " fails SQLite's integrity check (" + list +
                        "); restore it from a backup" + kSeeDocs);
   }
+  int version = 0;
+  {
+    Transaction snapshot(db_, false);
+    version = schema::check_ours(db_, file);
+    snapshot.commit();
+  }
+  use_wal(db_);
+  exec(full_sync_ ? "PRAGMA synchronous=FULL" : "PRAGMA synchronous=NORMAL");
+  exec("PRAGMA foreign_keys=ON");
+  register_checksum_function(db_);
   long long highest = 0;
   {
     Transaction t(db_);
-    const int version = schema::check_ours(db_, file);
     if (version != schema::kVersion) {
       schema::migrate(db_, version);
       std::cerr << "ftclab: migrated the job store " << file << " from schema version " << version << " to "

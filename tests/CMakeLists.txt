@@ -51,6 +51,9 @@ set_tests_properties(server_load_test PROPERTIES LABELS load TIMEOUT 600)
 # and compare with `ftclab mc` on the same spec.
 add_test(NAME server_crash_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/crash_test.sh $<TARGET_FILE:ftclab>)
 set_tests_properties(server_crash_test PROPERTIES TIMEOUT 600)
+# Damaged stores refused or reported; store check and backup beside a running server.
+add_test(NAME server_store_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/store_test.sh $<TARGET_FILE:ftclab>)
+set_tests_properties(server_store_cli_test PROPERTIES TIMEOUT 600)
 # docs/api.md's curl examples, run against a fresh `ftclab serve`.
 add_test(NAME server_api_doc_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/api_doc_test.sh $<TARGET_FILE:ftclab>
                                           ${PROJECT_SOURCE_DIR}/docs/api.md ${PROJECT_SOURCE_DIR})

@@ -429,7 +429,7 @@ TEST_F(StoreTest, ASqliteFileThatIsNotOursIsRefusedAndLeftAlone) {
   const std::string e = open_error(file());
   EXPECT_NE(e.find("not an ftclab job store"), std::string::npos) << e;
   EXPECT_NE(e.find(file()), std::string::npos) << e;
-  EXPECT_EQ(read_bytes(file()), before);  // no tables were added to it
+  EXPECT_TRUE(read_bytes(file()) == before);  // no tables added, journal mode unchanged
 
   // An ftclab store of a newer version.
   fs::remove(file());
@@ -526,8 +526,8 @@ TEST_F(StoreTest, DamagedStoredBytesAreNeverServed) {
   EXPECT_EQ(report.samples, 31);
 }
 
-// A real server on a store whose job result was damaged in the file's last
-// page: the result is a 500 store_corrupt, never the damaged bytes as a 200.
+// A real server on a store whose job result was damaged at the end of the
+// file: the result is a 500 store_corrupt, never the damaged bytes as a 200.
 TEST(StoreServed, ADamagedResultIsA500StoreCorrupt) {
   TempDir dir;
   const std::string data = (dir.path() / "data").string();
@@ -544,16 +544,17 @@ TEST(StoreServed, ADamagedResultIsA500StoreCorrupt) {
     bad = store.insert(JobKind::simulate, "", "{}", 1, 100).id;
     store.claim_next();
     store.claim_next();
-    // Longer than a page: the result's tail goes to overflow pages at the end of the file.
+    // Longer than a page: the result's tail goes to an overflow page, the
+    // last page of the file (the rows are small enough that no leaf splits).
     const std::string pad(6000, 'p');
-    store.finish(good, JobStatus::succeeded, "{\"metrics\": \"" + pad + "GOOD-RESULT-0123456789\"}\n", "", {}, 1);
+    store.finish(good, JobStatus::succeeded, "{\"metrics\": \"GOOD-RESULT-0123456789\"}\n", "", {}, 1);
     store.finish(bad, JobStatus::succeeded, "{\"metrics\": \"" + pad + "SERVED-RESULT-0123456789\"}\n", "", {}, 1);
   }
   const std::string file = server::store_file_in(data);
   const std::string bytes = read_bytes(file);
   const std::size_t at = bytes.rfind("SERVED-RESULT-0123456789");
   ASSERT_NE(at, std::string::npos);
-  EXPECT_GE(at, bytes.size() - 4096) << "the result is not in the last page";
+  EXPECT_GE(at, bytes.size() - 4096) << "the result is not in the file's last page";
   damage(file, "SERVED-RESULT-0123456789");
   damage(file, std::string(encode_sample(run_campaign(campaign_from_json(short_campaign(2)), {}).samples[1])).substr(0, 40));
 
@@ -690,8 +691,10 @@ TEST_F(StoreTest, OnlineBackupWhileWritingPassesItsCheck) {
   EXPECT_TRUE(again.ok()) << again.text();
   EXPECT_EQ(again.marker->job_id, again.highest_job_id);
   EXPECT_FALSE(fs::exists(server::store_file_in(backup.str()) + ".partial"));
-  JobStore copy(server::store_file_in(backup.str()));
-  for (long long id : ids) EXPECT_EQ(*copy.result(id), *store.result(id));
+  {
+    JobStore copy(server::store_file_in(backup.str()));
+    for (long long id : ids) EXPECT_EQ(*copy.result(id), *store.result(id));
+  }
   // A second backup into the same folder replaces the first.
   EXPECT_TRUE(server::backup_store(dir.str(), backup.str()).ok());
   // A damaged store is not backed up.

@@ -1,0 +1,114 @@
+#!/usr/bin/env bash
+# Damaged stores, for real: `ftclab serve` refuses a 0-byte store file naming
+# it; `ftclab store check` and `ftclab store backup` run while a server works
+# on the folder; a server started on the backup serves the same result; a
+# flipped byte of a stored result is named by `store check` (exit 1) and is a
+# 500 store_corrupt, not a 200.
+set -u
+ftclab="$1"
+work=$(mktemp -d)
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null && wait "$p" 2>/dev/null; done
+  rm -rf "$work"
+}
+trap cleanup EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
+for tool in curl jq; do
+  command -v "$tool" >/dev/null || { echo "store_test: needs $tool (scripts/install-deps)"; exit 1; }
+done
+
+port=""
+start_server() {  # start_server DATA LOG: serve DATA on a free port; sets $port and $pid
+  "$ftclab" serve --port 0 --data "$1" --workers 1 --job-threads 1 >"$2" 2>&1 &
+  pid=$!
+  pids+=("$pid")
+  for _ in $(seq 1 500); do
+    port=$(sed -n 's|^ftclab serve: listening on http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$2")
+    [ -n "$port" ] && return 0
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.02
+  done
+  echo "store_test: the server did not start:"; cat "$2"
+  exit 1
+}
+stop_server() { kill -TERM "$1"; wait "$1" 2>/dev/null; }
+api() { curl -s --max-time 30 "http://127.0.0.1:$port/api/v1$1" "${@:2}"; }
+status_of() { curl -s -o /dev/null -w '%{http_code}' --max-time 30 "http://127.0.0.1:$port/api/v1$1"; }
+wait_done() {
+  for _ in $(seq 1 3000); do
+    case "$(api "/jobs/$1" | jq -r .status)" in queued|running) sleep 0.02 ;; *) return 0 ;; esac
+  done
+  return 1
+}
+
+# A 0-byte store file: refused, naming it, exit 1; the file is left alone.
+mkdir -p "$work/empty"
+: >"$work/empty/ftclab.db"
+"$ftclab" serve --port 0 --data "$work/empty" >"$work/empty.log" 2>&1
+check "a 0-byte store: serve exits 1" test $? -eq 1
+check "a 0-byte store: the message names the file" grep -q "$work/empty/ftclab.db: the file is empty (0 bytes)" "$work/empty.log"
+check "a 0-byte store: the file is left as it was" test ! -s "$work/empty/ftclab.db"
+"$ftclab" store check --data "$work/empty" >"$work/empty-check.log" 2>&1
+check "a 0-byte store: store check exits 1" test $? -eq 1
+
+# A server with a finished job; check and backup while it runs.
+start_server "$work/data" "$work/serve-1.log"
+server1=$pid
+spec='{"kind": "simulate", "spec": {"simulation": {"duration": 1.0, "dt": 0.001}}}'
+id=$(api /jobs -X POST -H 'Content-Type: application/json' --data-binary "$spec" | jq -r .id)
+check "the job finishes" wait_done "$id"
+api "/jobs/$id/result" >"$work/result.json"
+check "the result is served" jq -e .metrics "$work/result.json" >/dev/null
+# A campaign keeps writing while the backup runs.
+campaign='{"kind": "montecarlo", "spec": {"scenario": {"simulation": {"duration": 1.0, "dt": 0.001}}, "samples": 400, "seed": 3}}'
+api /jobs -X POST -H 'Content-Type: application/json' --data-binary "$campaign" >/dev/null
+"$ftclab" store check --data "$work/data" >"$work/check.log" 2>&1
+check "store check on the live folder: exit 0" test $? -eq 0
+check "store check says ok" test "$(tail -1 "$work/check.log")" = ok
+"$ftclab" store backup --data "$work/data" "$work/backup" >"$work/backup.log" 2>&1
+check "store backup while the server runs: exit 0" test $? -eq 0 || cat "$work/backup.log"
+check "the backup has its marker" test -s "$work/backup/ftclab.db.high-water"
+"$ftclab" store check --data "$work/backup" >"$work/check-backup.log" 2>&1
+check "the backup passes store check" test $? -eq 0 || cat "$work/check-backup.log"
+stop_server "$server1"
+
+# A server on the backup serves the same result.
+start_server "$work/backup" "$work/serve-2.log"
+check "the backup serves the same result" test "$(api "/jobs/$id/result")" = "$(cat "$work/result.json")"
+stop_server "$pid"
+
+# Flip bytes of the stored result in a copy of the backup (no server on it).
+cp -r "$work/backup" "$work/damaged"
+at=$(grep -obaF '"max_error_after_settle"' "$work/damaged/ftclab.db" | head -1 | cut -d: -f1)
+check "the result's bytes are in the file" test -n "$at"
+printf 'MAX' | dd of="$work/damaged/ftclab.db" bs=1 seek=$((at + 1)) conv=notrunc status=none
+"$ftclab" store check --data "$work/damaged" >"$work/check-damaged.log" 2>&1
+check "store check on the damaged copy: exit 1" test $? -eq 1
+check "store check names the job and the row" grep -q "damaged: job $id result" "$work/check-damaged.log"
+"$ftclab" store backup --data "$work/damaged" "$work/backup-of-damaged" >"$work/backup-damaged.log" 2>&1
+check "a damaged store is not backed up: exit 1" test $? -eq 1
+check "nothing is left in the backup folder" test ! -e "$work/backup-of-damaged/ftclab.db"
+start_server "$work/damaged" "$work/serve-3.log"
+check "the damaged result is a 500" test "$(status_of "/jobs/$id/result")" = 500
+check "with code store_corrupt" test "$(api "/jobs/$id/result" | jq -r .error.code)" = store_corrupt
+check "the log names the job" grep -q "store damaged: job $id" "$work/serve-3.log"
+stop_server "$pid"
+
+# The backup's ftclab.db alone copied over the live folder's: lost jobs.
+start_server "$work/data" "$work/serve-4.log"
+api /jobs -X POST -H 'Content-Type: application/json' --data-binary "$spec" >/dev/null
+stop_server "$pid"
+cp "$work/backup/ftclab.db" "$work/data/ftclab.db"
+rm -f "$work/data/ftclab.db-wal" "$work/data/ftclab.db-shm"
+"$ftclab" serve --port 0 --data "$work/data" >"$work/serve-5.log" 2>&1
+check "an older store in the folder: serve exits 1" test $? -eq 1
+check "the message says which jobs are lost" grep -q "are lost" "$work/serve-5.log"
+start_server_accepting() { "$ftclab" serve --port 0 --data "$work/data" --accept-lost-jobs >"$work/serve-6.log" 2>&1 & pid=$!; pids+=("$pid"); }
+start_server_accepting
+for _ in $(seq 1 500); do grep -q "listening on" "$work/serve-6.log" && break; sleep 0.02; done
+check "--accept-lost-jobs starts on it" grep -q "listening on" "$work/serve-6.log"
+stop_server "$pid"
+
+echo "store_test: $pass passed, $failures failed"
+[ "$failures" -eq 0 ]

@@ -189,11 +189,15 @@ StoreCheckReport backup_store(const std::string& data_dir, const std::string& de
     }
     sqlite3_backup_finish(b);
     if (rc != SQLITE_DONE) throw std::runtime_error(std::string("the backup failed: ") + sqlite3_errstr(rc));
+    // The copy keeps the source's WAL flag; as a rollback-journal file it is
+    // one self-contained file (a server switches it back to WAL when it opens it).
+    sqlite::exec(to.get(), "PRAGMA journal_mode=DELETE");
   } catch (...) {
     fs::remove(tmp, ec);
     throw;
   }
   StoreCheckReport report = check_file(tmp, std::nullopt);
+  for (const char* suffix : {"-journal", "-wal", "-shm"}) fs::remove(tmp + suffix, ec);
   if (!report.ok()) {
     fs::remove(tmp, ec);
     throw std::runtime_error("the copy of " + source + " fails its check, so it was not kept:\n" + report.text() +

@@ -690,7 +690,8 @@ TEST_F(StoreTest, OnlineBackupWhileWritingPassesItsCheck) {
   const server::StoreCheckReport again = server::check_store(backup.str());
   EXPECT_TRUE(again.ok()) << again.text();
   EXPECT_EQ(again.marker->job_id, again.highest_job_id);
-  EXPECT_FALSE(fs::exists(server::store_file_in(backup.str()) + ".partial"));
+  for (const char* left : {".partial", ".partial-wal", ".partial-shm", "-wal"})
+    EXPECT_FALSE(fs::exists(server::store_file_in(backup.str()) + left)) << left;
   {
     JobStore copy(server::store_file_in(backup.str()));
     for (long long id : ids) EXPECT_EQ(*copy.result(id), *store.result(id));

@@ -55,14 +55,19 @@ check "a 0-byte store: store check exits 1" test $? -eq 1
 # A server with a finished job; check and backup while it runs.
 start_server "$work/data" "$work/serve-1.log"
 server1=$pid
-spec='{"kind": "simulate", "spec": {"simulation": {"duration": 1.0, "dt": 0.001}}}'
+scenario='{"simulation": {"duration": 2.0, "dt": 0.001}, "evaluation": {"settle_time": 1.0}}'
+spec="{\"kind\": \"simulate\", \"spec\": $scenario}"
 id=$(api /jobs -X POST -H 'Content-Type: application/json' --data-binary "$spec" | jq -r .id)
+check "the job is accepted (id $id)" test "$id" -gt 0
 check "the job finishes" wait_done "$id"
+check "the job succeeded" test "$(api "/jobs/$id" | jq -r .status)" = succeeded
 api "/jobs/$id/result" >"$work/result.json"
-check "the result is served" jq -e .metrics "$work/result.json" >/dev/null
+has_metrics() { jq -e .metrics "$1" >/dev/null; }
+check "the result is served" has_metrics "$work/result.json"
 # A campaign keeps writing while the backup runs.
-campaign='{"kind": "montecarlo", "spec": {"scenario": {"simulation": {"duration": 1.0, "dt": 0.001}}, "samples": 400, "seed": 3}}'
-api /jobs -X POST -H 'Content-Type: application/json' --data-binary "$campaign" >/dev/null
+campaign="{\"kind\": \"montecarlo\", \"spec\": {\"scenario\": $scenario, \"controllers\": [\"aftc\"], \"samples\": 400, \"seed\": 3}}"
+mc=$(api /jobs -X POST -H 'Content-Type: application/json' --data-binary "$campaign" | jq -r .id)
+check "the campaign is accepted (id $mc)" test "$mc" -gt 0
 "$ftclab" store check --data "$work/data" >"$work/check.log" 2>&1
 check "store check on the live folder: exit 0" test $? -eq 0
 check "store check says ok" test "$(tail -1 "$work/check.log")" = ok

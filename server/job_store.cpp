@@ -335,10 +335,12 @@ JobRecord JobStore::insert(JobKind kind, const std::string& name, const std::str
   const long long id = sqlite3_last_insert_rowid(db_);
   auto job = get_locked(db_, id);
   t.commit();
-  // After the commit: the marker never names a job the store lacks. A failed
-  // write only leaves the marker behind, which no check mistakes for a loss.
+  // After the commit: the marker never names a job the store lacks. Not
+  // fsynced (two fsyncs would double the cost of a submit): a marker that a
+  // power cut sets back, or a failed write, only lags behind the store, which
+  // no check mistakes for a loss.
   try {
-    write_high_water(file_, {store_id_, id}, full_sync_);
+    write_high_water(file_, {store_id_, id}, false);
   } catch (const std::exception& e) {
     std::cerr << "ftclab: job " << id << " is stored but the high-water marker was not updated: " << e.what()
               << std::endl;

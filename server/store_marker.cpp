@@ -34,7 +34,9 @@ std::string high_water_file(const std::string& store_file) { return store_file +
 std::optional<HighWater> read_high_water(const std::string& store_file) {
   const std::string file = high_water_file(store_file);
   std::error_code ec;
-  if (!std::filesystem::exists(file, ec)) return std::nullopt;
+  // Empty: a rename that a power cut kept without its data (some file
+  // systems); no better than no marker.
+  if (!std::filesystem::exists(file, ec) || std::filesystem::file_size(file, ec) == 0) return std::nullopt;
   std::ifstream in(file);
   if (!in) fail("cannot read", file);
   std::string header, id_key, job_key;

@@ -18,7 +18,7 @@ struct HighWater {
 // FILE + ".high-water".
 std::string high_water_file(const std::string& store_file);
 
-// The marker of `store_file`; nothing when there is none. Throws
+// The marker of `store_file`; nothing when there is none (or it is empty). Throws
 // std::runtime_error naming the marker when it cannot be read or parsed.
 std::optional<HighWater> read_high_water(const std::string& store_file);
 

@@ -11,6 +11,10 @@ add_library(ftclab_server
   http_exchange.cpp
   job_store.cpp
   job_view.cpp
+  store_checksum.cpp
+  store_marker.cpp
+  store_schema.cpp
+  store_maintenance.cpp
   jobs.cpp
   limits_check.cpp
   metrics.cpp

@@ -151,6 +151,7 @@ void samples_csv(Service& s, const httplib::Request& req, const std::string&, ht
     throw ApiError(404, "not_found", std::string("a ") + to_string(job.kind) + " job has no samples.csv");
   res.status = 200;
   res.set_header("Content-Disposition", "inline; filename=\"samples.csv\"");
+  s.store.check_samples(job.id);  // damage is a 500 before the 200 starts
   JobStore* st = &s.store;
   res.set_chunked_content_provider("text/csv; charset=utf-8", [job, st](std::size_t, httplib::DataSink& sink) {
     try {

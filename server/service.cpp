@@ -20,7 +20,7 @@ RunSettings run_settings(const ServerOptions& o, ServiceMetrics& metrics) {
 
 Service::Service(const ServerOptions& o, const std::string& db_file)
     : options(o),
-      store(db_file, o.full_sync),
+      store(db_file, StoreOptions{o.full_sync, o.accept_lost_jobs}),
       pool(store, run_settings(o, metrics), o.workers),
       web(o.web_dir),
       started(std::chrono::steady_clock::now()) {}

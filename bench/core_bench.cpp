@@ -2,7 +2,7 @@
 // work of one RK4 stage) and whole paper runs (20 s at 1 ms, one thread).
 #include <benchmark/benchmark.h>
 
-#include "core/controllers/aftc.hpp"
+#include "core/controllers/registry.hpp"
 #include "core/dynamics/dynamics.hpp"
 #include "core/reproduce/paper.hpp"
 
@@ -14,11 +14,11 @@ namespace {
 void BM_StageEvaluation(benchmark::State& state) {
   using D2 = Dims<2>;
   const DynamicsModel<2> model(make_robot_model(RobotParams{}));
-  const AftcController<2> aftc(AftcGains{}, 2);
+  const auto aftc = make_controller<2>(Scenario{}.controller, 2);  // the default controller
   PlantScratch<2> plant;
   ControlInput<2> in;
-  D2::VecX x, dx;
-  aftc.initial_state(x);
+  ControllerState x(aftc->state_size()), dx(aftc->state_size());
+  aftc->initial_state(x);
   D2::VecQ q(0.01, 0.3, 0.9), dq(0.0, 0.2, -0.1), ddq;
   D2::VecN tau;
   in.qd << 0.31, 0.95;
@@ -32,7 +32,7 @@ void BM_StageEvaluation(benchmark::State& state) {
     reduced_inertia<2>(plant.D, plant.M);
     in.M = plant.M;
     christoffel<2>(model, plant.trig, plant.D, in.dqr, in.C);
-    aftc.compute(in, x, tau, dx);
+    aftc->compute(in, x, tau, dx);
     bias_vector<2>(model, plant.trig, dq, plant.h);
     solve_accelerations<2>(plant.D, plant.M, plant.h, tau, ddq);
     benchmark::DoNotOptimize(ddq);
@@ -44,20 +44,16 @@ void BM_StageEvaluation(benchmark::State& state) {
 BENCHMARK(BM_StageEvaluation);
 
 void BM_PaperRun(benchmark::State& state) {
-  const auto controller = static_cast<ControllerType>(state.range(0));
+  const std::string& controller = paper_controllers().at(static_cast<std::size_t>(state.range(0)));
   const Scenario s = paper_scenario("fault2", controller);
   for (auto _ : state) {
     SimResult r = simulate(s);
     benchmark::DoNotOptimize(r.metrics.max_error_after_settle);
   }
-  state.SetLabel(to_string(controller));
+  state.SetLabel(controller);
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_PaperRun)
-    ->Arg(static_cast<int>(ControllerType::aftc))
-    ->Arg(static_cast<int>(ControllerType::ntsmc))
-    ->Arg(static_cast<int>(ControllerType::ctc))
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperRun)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);  // the paper's three laws
 
 }  // namespace
 }  // namespace ftclab

@@ -42,8 +42,8 @@ double process_cpu_seconds() {
 }
 
 CampaignSpec bench_spec(long long samples, bool dispersed = true) {
-  nlohmann::json doc = {{"scenario", scenario_to_json(paper_scenario("fault2", ControllerType::aftc))},
-                        {"controllers", {"aftc"}},
+  nlohmann::json doc = {{"scenario", scenario_to_json(paper_scenario("fault2"))},
+                        {"controllers", {paper_controllers().front()}},
                         {"samples", samples},
                         {"seed", 42}};
   doc["dispersions"] = nlohmann::json::parse(R"([

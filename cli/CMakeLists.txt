@@ -1,4 +1,5 @@
 add_executable(ftclab
+  controllers_command.cpp
   falsify_command.cpp
   main.cpp
   mc_command.cpp

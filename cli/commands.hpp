@@ -17,6 +17,7 @@ Action add_merge_command(CLI::App& app);
 Action add_tune_command(CLI::App& app);
 Action add_falsify_command(CLI::App& app);
 Action add_serve_command(CLI::App& app);
+Action add_controllers_command(CLI::App& app);
 
 // Exit codes shared by every subcommand.
 inline constexpr int kExitOk = 0;

@@ -82,7 +82,7 @@ int run(const FalsifyArgs& args) {
   write_falsify_outputs(args.out, result);
   if (!args.write_scenario.empty() && result.worst.found)
     write_file_atomic(args.write_scenario, result.worst_scenario.dump(2) + "\n");
-  std::printf("worst case of %s (higher %s is worse):\n", to_string(spec.controller), spec.metric.c_str());
+  std::printf("worst case of %s (higher %s is worse):\n", spec.controller.c_str(), spec.metric.c_str());
   print_case("nominal", spec, result.nominal);
   print_case("search", spec, result.worst);
   print_case("random", spec, result.random_worst);

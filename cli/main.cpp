@@ -32,6 +32,7 @@ int run(int argc, char** argv) {
       {"tune", add_tune_command(app)},
       {"falsify", add_falsify_command(app)},
       {"serve", add_serve_command(app)},
+      {"controllers", add_controllers_command(app)},
   };
 
   try {

@@ -74,12 +74,6 @@ class ProgressPrinter {
   double last_ = -1e9;
 };
 
-ControllerType parse_controller(const std::string& name) {
-  for (ControllerType c : {ControllerType::aftc, ControllerType::ntsmc, ControllerType::ctc})
-    if (name == to_string(c)) return c;
-  throw SpecError("", "--controller must be aftc, ntsmc or ctc, got '" + name + "'");
-}
-
 CampaignSpec load_spec(const McArgs& args) {
   nlohmann::json doc = load_campaign_document(args.spec_file);
   if (args.samples) doc["samples"] = *args.samples;
@@ -99,10 +93,9 @@ int replay(const McArgs& args, CampaignSpec spec) {
     throw SpecError("", "--replay " + std::to_string(i) + ": the campaign has samples 0 to " +
                             std::to_string(spec.samples - 1));
   if (!args.controller.empty()) {
-    const ControllerType c = parse_controller(args.controller);
-    if (std::find(spec.controllers.begin(), spec.controllers.end(), c) == spec.controllers.end())
+    if (std::find(spec.controllers.begin(), spec.controllers.end(), args.controller) == spec.controllers.end())
       throw SpecError("/controllers", "--controller " + args.controller + " is not one of the campaign's controllers");
-    spec.controllers = {c};  // the draws do not depend on the controllers
+    spec.controllers = {args.controller};  // the draws do not depend on the controllers
   }
   if (!args.trace.empty() && spec.controllers.size() != 1)
     throw SpecError("", "--trace needs --controller when the campaign has several controllers");

@@ -24,7 +24,7 @@ void print_table(const std::vector<PaperRun>& runs) {
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const PaperRun& r = runs[i];
     const Metrics& m = r.result.metrics;
-    std::printf("%-8s %-6s %-13s %-13.3e %-8s %-28s %s\n", r.scenario.c_str(), to_string(r.controller),
+    std::printf("%-8s %-6s %-13s %-13.3e %-8s %-28s %s\n", r.scenario.c_str(), r.controller.c_str(),
                 format_error(m).c_str(), m.rms_error_after_settle, m.success ? "yes" : "no",
                 paper_claim(r.scenario, r.controller).c_str(), paper_claim_holds(runs, i) ? "yes" : "NO");
   }
@@ -35,10 +35,10 @@ int run(const std::string& out) {
   nlohmann::json summary = nlohmann::json::array();
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const PaperRun& r = runs[i];
-    const std::string trace_file = r.scenario + "-" + to_string(r.controller) + ".csv";
+    const std::string trace_file = r.scenario + "-" + r.controller + ".csv";
     write_file_atomic((std::filesystem::path(out) / trace_file).string(), trace_to_csv(r.result.trace));
     summary.push_back({{"scenario", r.scenario},
-                       {"controller", to_string(r.controller)},
+                       {"controller", r.controller},
                        {"metrics", metrics_to_json(r.result.metrics)},
                        {"source_claim", paper_claim(r.scenario, r.controller)},
                        {"claim_holds", paper_claim_holds(runs, i)},

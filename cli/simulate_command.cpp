@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "core/controllers/registry.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/sim/simulate.hpp"
 #include "core/util/atomic_file.hpp"
@@ -17,13 +18,6 @@ struct SimulateArgs {
   std::string trace;
 };
 
-ControllerType parse_controller(const std::string& name) {
-  if (name == "aftc") return ControllerType::aftc;
-  if (name == "ntsmc") return ControllerType::ntsmc;
-  if (name == "ctc") return ControllerType::ctc;
-  throw SpecError("/controller/type", "--controller must be aftc, ntsmc or ctc, got '" + name + "'");
-}
-
 // "--set /a/b=JSON": the value is JSON text; a bare word is taken as a string.
 void apply_set(nlohmann::json& doc, const std::string& assignment) {
   const auto eq = assignment.find('=');
@@ -38,7 +32,8 @@ void apply_set(nlohmann::json& doc, const std::string& assignment) {
 
 int run(const SimulateArgs& args) {
   Scenario scenario = load_scenario_file(args.file);
-  if (!args.controller.empty()) scenario.controller.type = parse_controller(args.controller);
+  if (!args.controller.empty())  // that controller with its default gains
+    scenario.controller = default_controller_params(controller_named(args.controller, "/controller/type"), scenario.n());
   if (!args.sets.empty()) {
     nlohmann::json doc = scenario_to_json(scenario);
     for (const std::string& s : args.sets) apply_set(doc, s);
@@ -58,7 +53,7 @@ Action add_simulate_command(CLI::App& app) {
   auto args = std::make_shared<SimulateArgs>();
   CLI::App* sub = app.add_subcommand("simulate", "Run one closed-loop simulation and print its metrics as JSON");
   sub->add_option("file", args->file, "Scenario JSON file")->required();
-  sub->add_option("--controller", args->controller, "Override the controller: aftc, ntsmc or ctc");
+  sub->add_option("--controller", args->controller, "Override the controller (one of `ftclab controllers`), with its default gains");
   sub->add_option("--set", args->sets, "Override a field: /json/pointer=JSON (repeatable)");
   sub->add_option("--trace", args->trace, "Write the time series to this CSV file");
   return [args] { return run(*args); };

@@ -79,7 +79,7 @@ std::string percent(double x) {
 void print_table(const TuneResult& r) {
   const TuneSpec& spec = r.spec;
   std::printf("%s %s of %s (lower is better), success rate, constraints\n", to_string(spec.objective.aggregate),
-              spec.objective.metric.c_str(), to_string(spec.controller));
+              spec.objective.metric.c_str(), spec.controller.c_str());
   const auto row = [&](const char* name, const char* set, bool has, const BatchFigures& f) {
     if (!has) {
       std::printf("  %-8s %-10s %14s\n", name, set, "-");

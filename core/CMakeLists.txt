@@ -1,8 +1,7 @@
+# Every law under controllers/ is built: a new law needs no line here.
+file(GLOB FTCLAB_CONTROLLER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/controllers/*.cpp)
 add_library(ftclab_core
-  controllers/aftc.cpp
-  controllers/ctc.cpp
-  controllers/factory.cpp
-  controllers/ntsmc.cpp
+  ${FTCLAB_CONTROLLER_SOURCES}
   faults/actuator_faults.cpp
   model/robot_model.cpp
   reproduce/paper.cpp

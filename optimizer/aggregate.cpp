@@ -5,6 +5,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "core/controllers/registry.hpp"
 #include "core/montecarlo/statistics.hpp"
 #include "core/sim/metrics.hpp"
 #include "core/util/error.hpp"
@@ -24,7 +25,7 @@ const char* to_string(AggregateKind a) {
 
 double penalised_value(const MetricAggregate& m, const RunRecord& run) {
   if (!run.ok() || run.metrics.diverged) return m.divergence_penalty;
-  const double v = metric_value(run.metrics, m.metric_index);
+  const double v = metric_value(run.metrics, m.metric);
   return std::isnan(v) ? m.divergence_penalty : v;
 }
 
@@ -54,23 +55,22 @@ double aggregate_runs(const MetricAggregate& m, const std::vector<SampleOutcome>
   return aggregate(m.aggregate, m.alpha, std::move(values));
 }
 
-std::size_t checked_metric_index(const std::string& name, const std::string& path, ControllerType controller) {
-  const auto& names = metric_names();
-  const auto it = std::find(names.begin(), names.end(), name);
-  if (it == names.end()) {
+void check_metric(const std::string& name, const std::string& path, const std::string& controller) {
+  std::vector<std::string> names = metric_names();
+  for (const EstimateDescription& e : controller_description(controller).estimates) names.push_back(e.metric);
+  if (std::find(names.begin(), names.end(), name) == names.end()) {
     std::string list;
     for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-    throw SpecError(path, "unknown metric \"" + name + "\"; the metrics are " + list);
+    for (const ControllerDescription* c : registered_controllers())
+      for (const EstimateDescription& e : c->estimates)
+        if (e.metric == name) throw SpecError(path, name + " is an estimate of " + c->name + ", undefined for " + controller);
+    throw SpecError(path, "unknown metric \"" + name + "\"; the metrics of " + controller + " are " + list);
   }
   if (name == "diverged_at")
     throw SpecError(path, "diverged_at is undefined unless the run diverges; use \"diverged\" (0/1) instead");
-  const bool aftc_only = name == "b_hat_final" || name == "k_hat_final" || name == "effectiveness_estimate_final";
-  if (aftc_only && controller != ControllerType::aftc)
-    throw SpecError(path, name + " is an AFTC estimate, undefined for " + to_string(controller));
-  return static_cast<std::size_t>(it - names.begin());
 }
 
-MetricAggregate read_metric_aggregate(const nlohmann::json& j, const std::string& path, ControllerType controller,
+MetricAggregate read_metric_aggregate(const nlohmann::json& j, const std::string& path, const std::string& controller,
                                       double default_penalty) {
   MetricAggregate m;
   m.divergence_penalty = default_penalty;
@@ -81,7 +81,7 @@ MetricAggregate read_metric_aggregate(const nlohmann::json& j, const std::string
   const nlohmann::json* metric = find("metric");
   if (!metric) throw SpecError(path + "/metric", "required");
   m.metric = spec::string(*metric, path + "/metric");
-  m.metric_index = checked_metric_index(m.metric, path + "/metric", controller);
+  check_metric(m.metric, path + "/metric", controller);
 
   if (const nlohmann::json* a = find("aggregate")) {
     const std::string& name = spec::string(*a, path + "/aggregate");

@@ -19,8 +19,7 @@ enum class AggregateKind { mean, quantile, cvar, max };
 const char* to_string(AggregateKind a);
 
 struct MetricAggregate {
-  std::string metric = "max_error_after_settle";  // a name from metric_names()
-  std::size_t metric_index = 0;                    // its index in metric_names()
+  std::string metric = "max_error_after_settle";  // from metric_names() or the controller's estimates
   AggregateKind aggregate = AggregateKind::mean;
   // quantile: the level p in [0, 1]; cvar: the mean of the worst 1 - alpha
   // (alpha in [0, 1)); unused for mean and max.
@@ -44,14 +43,14 @@ double aggregate_runs(const MetricAggregate& m, const std::vector<SampleOutcome>
 
 // Parses {"metric", "aggregate", "alpha", "divergence_penalty"} from an object
 // whose other keys the caller has checked (Object in spec_reader.hpp). The
-// metric must be defined for `controller` (the AFTC estimates are not defined
-// for NTSMC and CTC; diverged_at is undefined unless diverged). `penalty` is
+// metric must be defined for `controller` (one of metric_names() or of the
+// controller's estimates; diverged_at is undefined unless diverged). `penalty` is
 // the default divergence penalty. Throws SpecError with `path` + "/key".
-MetricAggregate read_metric_aggregate(const nlohmann::json& j, const std::string& path, ControllerType controller,
+MetricAggregate read_metric_aggregate(const nlohmann::json& j, const std::string& path, const std::string& controller,
                                       double default_penalty);
 nlohmann::json metric_aggregate_json(const MetricAggregate& m);
 
-// The metric index of `name` in metric_names(), checked as above.
-std::size_t checked_metric_index(const std::string& name, const std::string& path, ControllerType controller);
+// Checks that metric `name` is defined for `controller`, as above.
+void check_metric(const std::string& name, const std::string& path, const std::string& controller);
 
 }  // namespace ftclab

@@ -24,7 +24,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 MetricAggregate metric_of(const FalsifySpec& spec) {
   MetricAggregate m;
   m.metric = spec.metric;
-  m.metric_index = spec.metric_index;
   m.aggregate = AggregateKind::max;
   m.divergence_penalty = spec.divergence_penalty;
   return m;
@@ -183,7 +182,7 @@ json falsify_result_json(const FalsifyResult& r) {
   const bool compared = r.worst.found && r.random_done && r.random_worst.found;
   return {
       {"spec", falsify_to_json(spec)},
-      {"controller", to_string(spec.controller)},
+      {"controller", spec.controller},
       {"metric", spec.metric},
       {"worst", case_json(spec, r.worst)},
       {"nominal", case_json(spec, r.nominal)},

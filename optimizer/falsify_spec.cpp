@@ -3,6 +3,7 @@
 #include <cmath>
 #include <set>
 
+#include "core/controllers/registry.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/util/error.hpp"
 #include "optimizer/aggregate.hpp"
@@ -77,20 +78,14 @@ FalsifySpec falsify_from_json(const json& doc) {
   }
   spec.controller = scenario.controller.type;
   if (const json* c = o.find("controller")) {
-    const std::string& name = spec::string(*c, "/controller");
-    bool found = false;
-    for (ControllerType t : {ControllerType::aftc, ControllerType::ntsmc, ControllerType::ctc})
-      if (name == to_string(t)) {
-        spec.controller = t;
-        found = true;
-      }
-    if (!found) throw SpecError("/controller", "must be one of \"aftc\", \"ntsmc\", \"ctc\", got \"" + name + "\"");
+    spec.controller = controller_named(*c, "/controller").name;
     if (spec.controller != scenario.controller.type && raw.is_object() && raw.contains("controller") &&
         raw["controller"].is_object() && raw["controller"].contains("gains"))
-      throw SpecError("/scenario/controller/gains", std::string("gains for ") + to_string(scenario.controller.type) +
-                                                        ", but /controller is " + name);
+      throw SpecError("/scenario/controller/gains", "gains for " + scenario.controller.type + ", but /controller is " +
+                                                        spec.controller);
   }
-  scenario.controller.type = spec.controller;
+  if (scenario.controller.type != spec.controller)  // the scenario gave no gains: the controller's defaults
+    scenario.controller = default_controller_params(controller_description(spec.controller), scenario.n());
   spec.scenario = scenario_to_json(scenario);
 
   const json& box = o.required("box");
@@ -105,7 +100,7 @@ FalsifySpec falsify_from_json(const json& doc) {
   }
 
   if (const json* m = o.find("metric")) spec.metric = spec::string(*m, "/metric");
-  spec.metric_index = checked_metric_index(spec.metric, "/metric", spec.controller);
+  check_metric(spec.metric, "/metric", spec.controller);
   if (const json* p = o.find("divergence_penalty")) spec.divergence_penalty = spec::finite_number(*p, "/divergence_penalty");
   if (const json* s = o.find("random_seed")) spec.random_seed = spec::seed(*s, "/random_seed");
   if (const json* t = o.find("threads")) spec.threads = static_cast<int>(spec::integer(*t, "/threads", 0, 1024));
@@ -131,7 +126,7 @@ json falsify_to_json(const FalsifySpec& spec) {
   for (const BoxDimension& d : spec.box)
     box.push_back({{"path", d.path}, {"low", d.low}, {"high", d.high}, {"scale", d.log ? "log" : "linear"}});
   json out = {{"scenario", spec.scenario},
-              {"controller", to_string(spec.controller)},
+              {"controller", spec.controller},
               {"box", box},
               {"metric", spec.metric},
               {"divergence_penalty", spec.divergence_penalty},
@@ -168,7 +163,7 @@ CampaignSpec random_baseline_campaign(const FalsifySpec& spec, long long samples
           {{"path", d.path}, {"distribution", d.log ? "loguniform" : "uniform"}, {"low", d.low}, {"high", d.high}});
   }
   const json doc = {{"scenario", spec.scenario},
-                    {"controllers", {to_string(spec.controller)}},
+                    {"controllers", {spec.controller}},
                     {"samples", samples},
                     {"seed", spec.random_seed},
                     {"sampler", "random"},

@@ -24,10 +24,9 @@ struct BoxDimension {
 
 struct FalsifySpec {
   nlohmann::json scenario;  // normalised, its controller block of type `controller`
-  ControllerType controller = ControllerType::aftc;
+  std::string controller;  // a registered controller; default: the scenario's
   std::vector<BoxDimension> box;
   std::string metric = "max_error_after_settle";  // maximised
-  std::size_t metric_index = 0;
   double divergence_penalty = 10.0;  // what a diverged run counts as
   SearchSettings search;             // a global algorithm
   std::uint64_t random_seed = 1;     // the random-sampling baseline's campaign seed

@@ -250,7 +250,7 @@ json tune_result_json(const TuneResult& r) {
   }
   return {
       {"spec", tune_to_json(spec)},
-      {"controller", to_string(spec.controller)},
+      {"controller", spec.controller},
       {"initial", point_json(r, r.initial)},
       {"best", point_json(r, r.best)},
       {"improvement", improvement},

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <set>
 
+#include "core/controllers/registry.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/util/error.hpp"
 #include "core/util/random.hpp"
@@ -21,16 +22,9 @@ using nlohmann::json;
 
 constexpr std::uint64_t kValidationStream = 0x76616c6964617465ULL;  // "validate"
 
-ControllerType read_controller(const json& v, const std::string& path) {
-  const std::string& name = spec::string(v, path);
-  for (ControllerType c : {ControllerType::aftc, ControllerType::ntsmc, ControllerType::ctc})
-    if (name == to_string(c)) return c;
-  throw SpecError(path, "must be one of \"aftc\", \"ntsmc\", \"ctc\", got \"" + name + "\"");
-}
-
 // The campaign block with the tune-owned keys rejected, the scenario's
 // controller set to the tuned one, and the training sample count.
-CampaignSpec read_campaign(const json& doc, ControllerType controller, long long train_samples) {
+CampaignSpec read_campaign(const json& doc, const std::string& controller, long long train_samples) {
   if (!doc.is_object()) throw SpecError("/campaign", std::string("expected an object, got ") + doc.type_name());
   const std::pair<const char*, const char*> owned[] = {
       {"samples", "set by /train_samples and /validation_samples"},
@@ -53,11 +47,12 @@ CampaignSpec read_campaign(const json& doc, ControllerType controller, long long
   if (scenario.controller.type != controller && raw.is_object() && raw.contains("controller") &&
       raw["controller"].is_object() && raw["controller"].contains("gains"))
     throw SpecError("/campaign/scenario/controller/gains",
-                    std::string("gains for ") + to_string(scenario.controller.type) + ", but /controller is " +
-                        to_string(controller) + " (give that controller's gains, or none for its defaults)");
-  scenario.controller.type = controller;  // the other type's block takes its defaults
+                    "gains for " + scenario.controller.type + ", but /controller is " + controller +
+                        " (give that controller's gains, or none for its defaults)");
+  if (scenario.controller.type != controller)  // the scenario gave no gains: the controller's defaults
+    scenario.controller = default_controller_params(controller_description(controller), scenario.n());
   campaign["scenario"] = scenario_to_json(scenario);
-  campaign["controllers"] = json::array({to_string(controller)});
+  campaign["controllers"] = json::array({controller});
   campaign["samples"] = train_samples;
   try {
     return campaign_from_json(campaign);
@@ -73,7 +68,7 @@ TuneParameter read_parameter(const json& j, const std::string& path, const TuneS
   if (!is_gain(spec.controller, p.name)) {
     std::string list;
     for (const std::string& g : gain_names(spec.controller)) list += (list.empty() ? "" : ", ") + g;
-    throw SpecError(o.path("name"), "\"" + p.name + "\" is not a gain of " + to_string(spec.controller) + "; its gains are " + list);
+    throw SpecError(o.path("name"), "\"" + p.name + "\" is not a gain of " + spec.controller + "; its gains are " + list);
   }
   p.low = spec::finite_number(o.required("low"), o.path("low"));
   p.high = spec::finite_number(o.required("high"), o.path("high"));
@@ -83,6 +78,9 @@ TuneParameter read_parameter(const json& j, const std::string& path, const TuneS
     const std::string& scale = spec::string(*s, o.path("scale"));
     if (scale == "log") p.log = true;
     else if (scale != "linear") throw SpecError(o.path("scale"), "must be \"linear\" or \"log\", got \"" + scale + "\"");
+  } else {
+    // The gain's own hint, where a log scale is possible.
+    p.log = controller_description(spec.controller).find_gain(p.name)->log_scale && p.low > 0;
   }
   if (p.log && !(p.low > 0))
     throw SpecError(o.path("low"), "must be > 0 for scale \"log\", got " + spec::fmt(p.low));
@@ -91,7 +89,7 @@ TuneParameter read_parameter(const json& j, const std::string& path, const TuneS
   // everything between them is valid too.
   for (const char* end : {"low", "high"}) {
     Scenario probe = scenario;
-    set_gain(probe.controller, spec.controller, p.name, end[0] == 'l' ? p.low : p.high);
+    set_gain(probe.controller, p.name, end[0] == 'l' ? p.low : p.high);
     try {
       validate(probe);
     } catch (const SpecError& e) {
@@ -107,10 +105,10 @@ TuneParameter read_parameter(const json& j, const std::string& path, const TuneS
   } else if (p.low == p.high) {
     p.initial = p.low;  // fixed at that value
   } else {
-    p.initial = gain_value(scenario.controller, spec.controller, p.name);
+    p.initial = gain_value(scenario.controller, p.name);
     if (std::isnan(p.initial))
-      throw SpecError(o.path("initial"), "required: the scenario's chi0 differs between joints, and the tuned chi0 is one "
-                                         "value for all of them");
+      throw SpecError(o.path("initial"), "required: the scenario's " + p.name + " differs between joints, and the tuned " +
+                                             p.name + " is one value for all of them");
     if (!(p.initial >= p.low && p.initial <= p.high))
       throw SpecError(o.path("initial"), "required: the scenario's " + p.name + " = " + spec::fmt(p.initial) +
                                              " is outside [low, high] = [" + spec::fmt(p.low) + ", " + spec::fmt(p.high) + "]");
@@ -118,7 +116,7 @@ TuneParameter read_parameter(const json& j, const std::string& path, const TuneS
   return p;
 }
 
-TuneConstraint read_constraint(const json& j, const std::string& path, ControllerType controller) {
+TuneConstraint read_constraint(const json& j, const std::string& path, const std::string& controller) {
   const spec::Object o(j, path, {"metric", "aggregate", "alpha", "divergence_penalty", "max", "min", "margin"});
   TuneConstraint c;
   const json* max = o.find("max");
@@ -166,11 +164,13 @@ TuneSpec tune_from_json(const json& doc) {
 
   // The tuned controller: given, or the campaign scenario's.
   if (const json* c = o.find("controller")) {
-    spec.controller = read_controller(*c, "/controller");
+    spec.controller = controller_named(*c, "/controller").name;
   } else if (campaign_doc.is_object() && campaign_doc.contains("scenario") && campaign_doc["scenario"].is_object() &&
              campaign_doc["scenario"].contains("controller") && campaign_doc["scenario"]["controller"].is_object() &&
              campaign_doc["scenario"]["controller"].contains("type")) {
-    spec.controller = read_controller(campaign_doc["scenario"]["controller"]["type"], "/campaign/scenario/controller/type");
+    spec.controller = controller_named(campaign_doc["scenario"]["controller"]["type"], "/campaign/scenario/controller/type").name;
+  } else {
+    spec.controller = default_controller().name;
   }
 
   if (const json* v = o.find("train_samples")) spec.train_samples = spec::integer(*v, "/train_samples", 1, kMaxSamples);
@@ -238,7 +238,7 @@ json tune_to_json(const TuneSpec& spec) {
   }
   json out = {
       {"campaign", campaign},
-      {"controller", to_string(spec.controller)},
+      {"controller", spec.controller},
       {"parameters", params},
       {"objective", metric_aggregate_json(spec.objective)},
       {"constraints", constraints},
@@ -267,7 +267,7 @@ std::vector<Variable> tune_variables(const TuneSpec& spec) {
 
 Scenario scenario_with_gains(const TuneSpec& spec, const std::vector<double>& gains) {
   Scenario s = scenario_from_json(spec.campaign.scenario);
-  for (std::size_t k = 0; k < spec.parameters.size(); ++k) set_gain(s.controller, spec.controller, spec.parameters[k].name, gains.at(k));
+  for (std::size_t k = 0; k < spec.parameters.size(); ++k) set_gain(s.controller, spec.parameters[k].name, gains.at(k));
   validate(s);
   return s;
 }

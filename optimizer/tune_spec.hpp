@@ -19,7 +19,7 @@ namespace ftclab {
 struct TuneParameter {
   std::string name;              // a gain of the controller (gains.hpp)
   double low = 0.0, high = 0.0;  // low == high: fixed at that value, not searched
-  bool log = false;              // optimise log(gain)
+  bool log = false;              // optimise log(gain); default: the gain's registry hint (when low > 0)
   double initial = 0.0;          // default: the scenario's gain
 };
 
@@ -40,7 +40,7 @@ struct TuneSpec {
   // The training campaign: samples = train_samples, controllers = {controller},
   // its scenario's controller block of type `controller`.
   CampaignSpec campaign;
-  ControllerType controller = ControllerType::aftc;
+  std::string controller;  // a registered controller; default: the campaign scenario's
   std::vector<TuneParameter> parameters;
   MetricAggregate objective;
   std::vector<TuneConstraint> constraints;

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/controllers/registry_json.hpp"
 #include "server/errors.hpp"
 #include "server/job_store.hpp"
 #include "server/metrics.hpp"
@@ -303,6 +304,10 @@ struct Server::Impl {
                 }()}});
   }
 
+  void controllers(const httplib::Request&, const std::string&, httplib::Response& res) {
+    send_json(res, 200, registry_json());
+  }
+
   void openapi(const httplib::Request&, const std::string&, httplib::Response& res) {
     res.status = 200;
     res.set_content(openapi_document(), kJson);
@@ -514,6 +519,7 @@ const std::vector<RouteInfo>& Server::routes() {
   static const std::vector<RouteInfo> r = {
       {"GET", "/api/v1/health"},
       {"GET", "/api/v1/openapi.json"},
+      {"GET", "/api/v1/controllers"},
       {"POST", "/api/v1/validate"},
       {"POST", "/api/v1/jobs"},
       {"GET", "/api/v1/jobs"},
@@ -542,6 +548,7 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {
   const std::map<std::pair<std::string, std::string>, Member> handlers = {
       {{"GET", "/api/v1/health"}, &Impl::health},
       {{"GET", "/api/v1/openapi.json"}, &Impl::openapi},
+      {{"GET", "/api/v1/controllers"}, &Impl::controllers},
       {{"POST", "/api/v1/validate"}, &Impl::validate},
       {{"POST", "/api/v1/jobs"}, &Impl::submit},
       {{"GET", "/api/v1/jobs"}, &Impl::list},

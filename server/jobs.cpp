@@ -6,6 +6,7 @@
 #include <iostream>
 #include <thread>
 
+#include "core/controllers/registry.hpp"
 #include "core/montecarlo/campaign_spec.hpp"
 #include "core/montecarlo/dispersion.hpp"
 #include "core/montecarlo/results.hpp"
@@ -53,7 +54,7 @@ JobOutcome run_simulate(const JobRecord& job, JobControl& control, const RunSett
   out.status = JobStatus::succeeded;
   out.result = json{{"metrics", metrics_to_json(r.metrics)}}.dump(2) + "\n";
   char brief[160];
-  std::snprintf(brief, sizeof brief, "%s: %s, max error after settle %s rad", to_string(scenario.controller.type),
+  std::snprintf(brief, sizeof brief, "%s: %s, max error after settle %s rad", scenario.controller.type.c_str(),
                 r.metrics.diverged ? "diverged" : r.metrics.success ? "success" : "no success",
                 std::isfinite(r.metrics.max_error_after_settle) ? fmt(r.metrics.max_error_after_settle).c_str() : "-");
   out.brief = brief;
@@ -116,12 +117,6 @@ JobOutcome run_montecarlo(const JobRecord& job, JobStore& store, JobControl& con
     return {JobStatus::cancelled, summary_json(r).dump(2) + "\n", r.brief(), {}};
   }
   return {JobStatus::succeeded, summary_json(r).dump(2) + "\n", r.brief(), {}};
-}
-
-ControllerType controller_named(const std::string& name) {
-  for (ControllerType c : {ControllerType::aftc, ControllerType::ntsmc, ControllerType::ctc})
-    if (name == to_string(c)) return c;
-  throw ApiError(400, "invalid_parameter", "controller must be aftc, ntsmc or ctc, got '" + name + "'");
 }
 
 }  // namespace
@@ -253,12 +248,16 @@ json replay_trace(const JobRecord& job, long long sample, const std::string& con
     if (sample != 0)
       throw ApiError(404, "not_found", "a simulate job has one sample, 0; got " + std::to_string(sample));
     Scenario s = scenario_from_json(json::parse(job.spec));
-    if (!controller.empty()) s.controller.type = controller_named(controller);
+    if (!controller.empty()) {  // that controller with its default gains
+      const ControllerDescription* c = find_controller(controller);
+      if (!c) throw ApiError(400, "invalid_parameter", "controller must be one of " + controller_names_text() + ", got '" + controller + "'");
+      s.controller = default_controller_params(*c, s.n());
+    }
     if (every > 0) s.simulation.record_every = every;
     check_rows(s);
     const SimResult r = simulate(s, options);
     json out = {{"sample", 0},
-                {"controller", to_string(s.controller.type)},
+                {"controller", s.controller.type},
                 {"metrics", metrics_to_json(r.metrics)},
                 {"error", nullptr}};
     json t = trace_to_json(r.trace);
@@ -279,10 +278,9 @@ json replay_trace(const JobRecord& job, long long sample, const std::string& con
       throw ApiError(400, "invalid_parameter",
                      "the campaign has several controllers: choose one with ?controller=C");
   } else {
-    const ControllerType c = controller_named(controller);
-    if (std::find(spec.controllers.begin(), spec.controllers.end(), c) == spec.controllers.end())
+    if (std::find(spec.controllers.begin(), spec.controllers.end(), controller) == spec.controllers.end())
       throw ApiError(400, "invalid_parameter", "controller " + controller + " is not one of the campaign's controllers");
-    spec.controllers = {c};  // the draws do not depend on the controllers
+    spec.controllers = {controller};  // the draws do not depend on the controllers
   }
   if (every > 0) spec.scenario["simulation"]["record_every"] = every;
   std::vector<SimResult> results;
@@ -300,7 +298,7 @@ json replay_trace(const JobRecord& job, long long sample, const std::string& con
   if (refused) throw *refused;
   const RunRecord& run = out.runs.at(0);
   json doc = {{"sample", sample},
-              {"controller", to_string(spec.controllers[0])},
+              {"controller", spec.controllers[0]},
               {"values", sample_values_json(spec, out)},
               {"metrics", run.ok() ? metrics_to_json(run.metrics) : json(nullptr)},
               {"error", run.ok() ? json(nullptr) : json(run.error)}};

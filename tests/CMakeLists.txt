@@ -33,6 +33,10 @@ target_compile_definitions(reproduction_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJ
 add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:ftclab>
                                     ${PROJECT_SOURCE_DIR}/examples)
 
+# The controller registry end to end: ftclab controllers, the pd law in simulate, mc and tune.
+add_test(NAME controllers_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/controllers_test.sh $<TARGET_FILE:ftclab>
+                                            ${PROJECT_SOURCE_DIR}/examples)
+
 # ftclab mc end to end: outputs, determinism across threads, replay, errors, SIGINT.
 add_test(NAME mc_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mc_test.sh $<TARGET_FILE:ftclab>
                                    ${PROJECT_SOURCE_DIR}/examples)

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "core/controllers/registry.hpp"
 #include "core/sim/simulate.hpp"
 
 namespace {
@@ -57,9 +58,9 @@ void expect_loop_allocation_free(const Scenario& s) {
 }
 
 TEST(Allocation, TimeStepLoopIsAllocationFreeForEveryController) {
-  for (ControllerType c : {ControllerType::aftc, ControllerType::ntsmc, ControllerType::ctc}) {
+  for (const ControllerDescription* c : registered_controllers()) {
     Scenario s;
-    s.controller.type = c;
+    s.controller = default_controller_params(*c, s.n());
     FaultEvent f;
     f.start = 2.0;
     f.effectiveness = 0.6;
@@ -76,7 +77,7 @@ TEST(Allocation, NoisePlantScalesSaturationAndSampledControl) {
   s.actuators.torque_limit = {50.0, 50.0};
   expect_loop_allocation_free(s);
   s.simulation.control_period = 0.002;
-  s.controller.type = ControllerType::ctc;
+  s.controller = default_controller_params("ctc", 2);
   expect_loop_allocation_free(s);
 }
 
@@ -94,8 +95,9 @@ TEST(Allocation, DynamicSizePath) {
   s.disturbance.amplitude.assign(n, 0.01);
   s.disturbance.frequency.assign(n, 1.0);
   s.disturbance.phase.assign(n, 0.0);
-  s.controller.type = ControllerType::ctc;
-  s.controller.ctc = {4.0, 4.0};
+  s.controller = default_controller_params("ctc", n);
+  s.controller.set_gain("kv", 4.0);
+  s.controller.set_gain("kp", 4.0);
   expect_loop_allocation_free(s);
 }
 

@@ -1,17 +1,22 @@
-// Each control law against the equations written out independently
-// here, plus the adaptive law's projection and sgn(0) = 0.
+// Each control law, made from the registry with its default gains, against the
+// equations written out independently here, plus the adaptive law's
+// projection, sgn(0) = 0 and the registry's own rules.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/controllers/aftc.hpp"
-#include "core/controllers/ctc.hpp"
-#include "core/controllers/ntsmc.hpp"
+#include <stdexcept>
+
+#include "core/controllers/registry.hpp"
+#include "core/sim/simulate.hpp"
 
 namespace ftclab {
 namespace {
 
 using D2 = Dims<2>;
+
+// The law `name` with its default gains for the 2-link robot.
+std::unique_ptr<Controller<2>> law(const char* name) { return make_controller<2>(default_controller_params(name, 2), 2); }
 
 ControlInput<2> sample_input() {
   ControlInput<2> in;
@@ -28,12 +33,12 @@ ControlInput<2> sample_input() {
 
 TEST(Controllers, ComputedTorque) {
   const ControlInput<2> in = sample_input();
-  CtcGains g;
-  CtcController<2> ctc(g);
-  D2::VecX x, dx;
-  ctc.initial_state(x);
+  const auto ctc = law("ctc");
+  ASSERT_EQ(ctc->state_size(), 0);
+  ControllerState x, dx;
+  ctc->initial_state(x);
   D2::VecN tau;
-  ctc.compute(in, x, tau, dx);
+  ctc->compute(in, x, tau, dx);
   for (int i = 0; i < 2; ++i) {
     double expected = 0;
     for (int j = 0; j < 2; ++j) {
@@ -47,10 +52,10 @@ TEST(Controllers, ComputedTorque) {
 
 TEST(Controllers, TerminalSlidingMode) {
   const ControlInput<2> in = sample_input();
-  NtsmcController<2> ntsmc{NtsmcGains{}};
-  D2::VecX x, dx;
+  const auto ntsmc = law("ntsmc");
+  ControllerState x, dx;
   D2::VecN tau;
-  ntsmc.compute(in, x, tau, dx);
+  ntsmc->compute(in, x, tau, dx);
   const double alpha = 1.8, phi = 3, s1 = 2, s2 = 3, a = 2, b = 5.0 / 3.0, c1 = 1.1, c2 = 0.1;
   auto sig = [](double v, double p) { return v == 0 ? 0.0 : std::copysign(std::pow(std::fabs(v), p), v); };
   double v[2];
@@ -68,16 +73,21 @@ TEST(Controllers, TerminalSlidingModeOnTheReferenceOnlyCompensatesModel) {
   ControlInput<2> in = sample_input();
   in.qr = in.qd;
   in.dqr = in.dqd;
-  NtsmcController<2> ntsmc{NtsmcGains{}};
-  D2::VecX x, dx;
+  const auto ntsmc = law("ntsmc");
+  ControllerState x, dx;
   D2::VecN tau;
-  ntsmc.compute(in, x, tau, dx);
+  ntsmc->compute(in, x, tau, dx);
   const D2::VecN expected = in.M * in.ddqd + in.C * in.dqr;
   EXPECT_LT((tau - expected).cwiseAbs().maxCoeff(), 1e-12);
 }
 
 struct AftcExpected {
   double tau[2], b_dot, k_dot, chi_dot[2];
+};
+
+// The paper's AFTC gains, written out here.
+struct AftcGains {
+  double k1 = 0.15, k2 = 0.2, mu = 0.5, beta = 0.001, epsilon = 1.0, lambda = 3.0, b_max = 0.95;
 };
 
 AftcExpected aftc_by_hand(const ControlInput<2>& in, const double x[4], const AftcGains& g) {
@@ -107,16 +117,16 @@ AftcExpected aftc_by_hand(const ControlInput<2>& in, const double x[4], const Af
 TEST(Controllers, AdaptiveFaultTolerant) {
   const ControlInput<2> in = sample_input();
   AftcGains g;
-  AftcController<2> aftc(g, 2);
-  D2::VecX x, dx;
-  aftc.initial_state(x);
-  ASSERT_EQ(x.size(), 4);
+  const auto aftc = law("aftc");
+  ASSERT_EQ(aftc->state_size(), 4);
+  ControllerState x(4), dx(4);
+  aftc->initial_state(x);
   EXPECT_EQ(x[0], 0.0);  // b_hat(0)
   EXPECT_EQ(x[1], 0.0);  // K_hat(0)
   EXPECT_EQ(x[2], 0.1);  // chi0
   x << 0.3, 1.7, 0.05, -0.02;
   D2::VecN tau;
-  aftc.compute(in, x, tau, dx);
+  aftc->compute(in, x, tau, dx);
   const double xs[4] = {x[0], x[1], x[2], x[3]};
   const AftcExpected e = aftc_by_hand(in, xs, g);
   EXPECT_NEAR(tau[0], e.tau[0], 1e-12);
@@ -126,25 +136,25 @@ TEST(Controllers, AdaptiveFaultTolerant) {
   EXPECT_NEAR(dx[1], e.k_dot, 1e-12);
   EXPECT_NEAR(dx[2], e.chi_dot[0], 1e-12);
   EXPECT_NEAR(dx[3], e.chi_dot[1], 1e-12);
-  EXPECT_EQ(aftc.state_names(), (std::vector<std::string>{"b_hat", "k_hat", "chi1", "chi2"}));
+  EXPECT_EQ(aftc->state_names(), (std::vector<std::string>{"b_hat", "k_hat", "chi1", "chi2"}));
 }
 
 TEST(Controllers, AdaptiveLawProjectionKeepsBHatInRange) {
   const ControlInput<2> in = sample_input();
   AftcGains g;
-  AftcController<2> aftc(g, 2);
-  D2::VecX x(4), dx;
+  const auto aftc = law("aftc");
+  ControllerState x(4), dx(4);
   D2::VecN tau;
   x << 0.3, 1.7, 0.05, -0.02;
   const double xs[4] = {x[0], x[1], x[2], x[3]};
   const double b_dot = aftc_by_hand(in, xs, g).b_dot;
   // Put b_hat on the boundary that b_dot points out of: the derivative is held at 0.
   x[0] = b_dot > 0 ? g.b_max : 0.0;
-  aftc.compute(in, x, tau, dx);
+  aftc->compute(in, x, tau, dx);
   EXPECT_EQ(dx[0], 0.0);
   // On the other boundary the same sign of b_dot is allowed.
   x[0] = b_dot > 0 ? 0.0 : g.b_max;
-  aftc.compute(in, x, tau, dx);
+  aftc->compute(in, x, tau, dx);
   EXPECT_NE(dx[0], 0.0);
 }
 
@@ -159,14 +169,90 @@ TEST(Controllers, SignOfZeroIsZero) {
   ControlInput<2> in = sample_input();
   in.qr = in.qd;
   in.dqr = in.dqd;
-  AftcController<2> aftc(AftcGains{}, 2);
-  D2::VecX x(4), dx;
+  const auto aftc = law("aftc");
+  ControllerState x(4), dx(4);
   x << 0.0, 0.0, 0.0, 0.0;
   D2::VecN tau;
-  aftc.compute(in, x, tau, dx);
+  aftc->compute(in, x, tau, dx);
   EXPECT_EQ(dx[2], 0.0);
   EXPECT_EQ(dx[3], 0.0);
   EXPECT_EQ(dx[1], 0.0);
+}
+
+TEST(Controllers, ProportionalDerivative) {
+  ControlInput<2> in = sample_input();
+  ControllerParams p = default_controller_params("pd", 2);
+  p.gain("kp") = {120.0, 45.0};
+  p.gain("kd") = {9.0, 3.5};
+  const auto pd = make_controller<2>(p, 2);
+  ASSERT_EQ(pd->state_size(), 0);
+  ControllerState x, dx;
+  D2::VecN tau;
+  pd->compute(in, x, tau, dx);
+  const double kp[2] = {120.0, 45.0}, kd[2] = {9.0, 3.5};
+  for (int i = 0; i < 2; ++i)  // no model: M and C do not enter
+    EXPECT_DOUBLE_EQ(tau[i], -kp[i] * (in.qr[i] - in.qd[i]) - kd[i] * (in.dqr[i] - in.dqd[i]));
+}
+
+TEST(Controllers, ProportionalDerivativeDefaultsTrackTheHealthyPaperRobot) {
+  Scenario s;
+  s.controller = default_controller_params("pd", s.n());
+  const SimResult r = simulate(s);
+  EXPECT_FALSE(r.metrics.diverged);
+  EXPECT_TRUE(r.metrics.success);  // max error after 5 s within 0.01 rad
+  EXPECT_LT(r.metrics.final_error, 0.005);
+  EXPECT_TRUE(r.metrics.estimates.empty());
+}
+
+TEST(Registry, DescribesEveryBuiltInLawOnce) {
+  std::vector<std::string> names;
+  for (const ControllerDescription* c : registered_controllers()) {
+    names.push_back(c->name);
+    EXPECT_EQ(c->source, "built-in");
+    EXPECT_FALSE(c->description.empty());
+    for (const GainDescription& g : c->gains) EXPECT_TRUE(g.range.contains(g.default_value)) << c->name << " " << g.name;
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"aftc", "ntsmc", "ctc", "pd"}));
+  EXPECT_EQ(default_controller().name, "aftc");
+  EXPECT_EQ(controller_description("aftc").state_names(3),
+            (std::vector<std::string>{"b_hat", "k_hat", "chi1", "chi2", "chi3"}));
+  EXPECT_THROW(controller_description("pid"), std::invalid_argument);
+}
+
+TEST(Registry, AdaptiveEstimatesComeFromTheFinalState) {
+  const auto& estimates = controller_description("aftc").estimates;
+  ASSERT_EQ(estimates.size(), 3u);
+  const double x[4] = {0.25, 1.5, 0.0, 0.0};
+  EXPECT_EQ(estimates[0].metric, "b_hat_final");
+  EXPECT_EQ(estimates[0].value(x), 0.25);
+  EXPECT_EQ(estimates[1].metric, "k_hat_final");
+  EXPECT_EQ(estimates[1].value(x), 1.5);
+  EXPECT_EQ(estimates[2].metric, "effectiveness_estimate_final");
+  EXPECT_EQ(estimates[2].value(x), 0.75);
+}
+
+TEST(Registry, RangesSayWhatTheValidatorSays) {
+  EXPECT_EQ((GainRange{0.0, INFINITY, true, false}).requirement(), "must be > 0");
+  EXPECT_EQ((GainRange{0.0, INFINITY, false, false}).requirement(), "must be >= 0");
+  EXPECT_EQ((GainRange{1.0, 2.0, true, true}).requirement(), "must be in (1, 2)");
+  EXPECT_EQ((GainRange{0.0, 1.0, false, true}).requirement(), "must be in [0, 1)");
+  EXPECT_EQ(GainRange{}.requirement(), "");
+  EXPECT_TRUE(GainRange{}.contains(-1e300));
+  EXPECT_FALSE(GainRange{}.contains(INFINITY));
+  EXPECT_FALSE((GainRange{0.0, 1.0, true, true}).contains(1.0));
+}
+
+TEST(Registry, RefusesAClashAndAnInvalidDefault) {
+  ControllerDescription clash = controller_description("ctc");
+  EXPECT_THROW(register_controller(clash), std::invalid_argument);
+  ControllerDescription bad = controller_description("ctc");
+  bad.name = "ctc_with_a_bad_default";
+  bad.gains[0].default_value = -1.0;  // kv must be >= 0
+  EXPECT_THROW(register_controller(bad), std::invalid_argument);
+  bad.gains[0].default_value = 0.0;
+  bad.gains[0].range = {2.0, 1.0};  // low > high
+  EXPECT_THROW(register_controller(bad), std::invalid_argument);
+  EXPECT_EQ(find_controller("ctc_with_a_bad_default"), nullptr);
 }
 
 }  // namespace

@@ -300,7 +300,7 @@ TEST(ParseShard, AcceptsIndexOverCountOnly) {
 // search is the thing compared, not the physics.
 SimResult bowl(const Scenario& s, const SimOptions&) {
   SimResult r;
-  const double a = std::log(s.controller.aftc.k1 / 0.8), b = s.controller.aftc.lambda - 2.5;
+  const double a = std::log(s.controller.gain("k1")[0] / 0.8), b = s.controller.gain("lambda")[0] - 2.5;
   r.metrics.max_error_after_settle = a * a + 0.1 * b * b + 0.01 * s.disturbance.amplitude[0];
   r.metrics.success = r.metrics.max_error_after_settle <= s.evaluation.tolerance;
   return r;

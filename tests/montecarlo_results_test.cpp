@@ -25,7 +25,7 @@ using nlohmann::json;
 // success when that error is below 0.5; samples whose start is above 1.4 diverge.
 SimResult synthetic(const Scenario& s, const SimOptions&) {
   SimResult r;
-  const double e = 1.0 - s.faults[0].effectiveness + (s.controller.type == ControllerType::ctc ? 0.1 : 0.0);
+  const double e = 1.0 - s.faults[0].effectiveness + (s.controller.type == "ctc" ? 0.1 : 0.0);
   r.metrics.diverged = s.faults[1].start > 1.4;
   r.metrics.max_error_after_settle = r.metrics.diverged ? Metrics::kNaN : e;
   r.metrics.success = !r.metrics.diverged && e < 0.5;
@@ -56,7 +56,11 @@ TEST(SamplesCsv, HeaderAndRows) {
   std::string expected = "sample,controller,/faults/0/effectiveness,/faults/1/start,/disturbance/amplitude/0,"
                          "/plant/base_mass_scale,/simulation/seed";
   for (const std::string& m : metric_names()) expected += "," + m;
+  // The estimate columns: the union over the campaign's controllers (AFTC's; CTC has none), named and ordered as ever.
+  const std::vector<std::string> estimates = {"b_hat_final", "k_hat_final", "effectiveness_estimate_final"};
+  for (const std::string& m : estimates) expected += "," + m;
   EXPECT_EQ(rows[0], expected + ",error");
+  EXPECT_NE(rows[0].find(",success,b_hat_final,k_hat_final,effectiveness_estimate_final,error"), std::string::npos);
   EXPECT_EQ(rows[1].rfind("0,aftc,", 0), 0u);
   EXPECT_EQ(rows[2].rfind("0,ctc,", 0), 0u);
   EXPECT_EQ(rows[9].rfind("4,aftc,", 0), 0u);
@@ -66,16 +70,28 @@ TEST(SamplesCsv, HeaderAndRows) {
   std::stringstream row(rows[1]);
   for (std::string x; std::getline(row, x, ',');) f.push_back(x);
   if (rows[1].back() == ',') f.push_back("");
-  ASSERT_EQ(f.size(), 2 + 4 + 1 + metric_names().size() + 1);
+  ASSERT_EQ(f.size(), 2 + 4 + 1 + metric_names().size() + estimates.size() + 1);
   EXPECT_EQ(std::stod(f[2]), s.codes[0]);
   EXPECT_EQ(std::stoull(f[6]), s.noise_seed);
+  std::vector<std::string> columns = metric_names();
+  columns.insert(columns.end(), estimates.begin(), estimates.end());
   const auto col = [&](const std::string& name) {
-    return f[7 + (std::find(metric_names().begin(), metric_names().end(), name) - metric_names().begin())];
+    return f[7 + (std::find(columns.begin(), columns.end(), name) - columns.begin())];
   };
   EXPECT_EQ(std::stod(col("max_torque")), s.runs[0].metrics.max_torque);
   EXPECT_EQ(col("diverged"), s.runs[0].metrics.diverged ? "true" : "false");
   EXPECT_EQ(col("b_hat_final"), "");  // NaN
   EXPECT_EQ(f.back(), "");           // no error
+  // The CTC row leaves AFTC's estimate cells empty.
+  const std::string ctc_tail = rows[2].substr(rows[2].size() - 4);
+  EXPECT_EQ(ctc_tail, ",,,,");
+}
+
+TEST(SamplesCsv, ControllersWithoutEstimatesHaveNoEstimateColumns) {
+  const CampaignSpec spec = campaign_from_json({{"samples", 1}, {"controllers", {"ctc", "pd"}}});
+  const std::string header = samples_csv_header(spec);
+  EXPECT_EQ(header.find("b_hat_final"), std::string::npos);
+  EXPECT_NE(header.find(",success,error\n"), std::string::npos);
 }
 
 TEST(SamplesCsv, ErrorsAreQuotedAndTheirMetricsEmpty) {
@@ -87,7 +103,7 @@ TEST(SamplesCsv, ErrorsAreQuotedAndTheirMetricsEmpty) {
   s.runs[0].error = "bad, very \"bad\"\nindeed";
   const std::string rows = sample_csv_rows(spec, s);
   std::string expected = "0,aftc";
-  for (std::size_t m = 0; m < metric_names().size(); ++m) expected += ",";
+  for (std::size_t m = 0; m < metric_names().size() + 3; ++m) expected += ",";  // + AFTC's 3 estimates
   EXPECT_EQ(rows, expected + ",\"bad, very \"\"bad\"\"\nindeed\"\n");
   EXPECT_EQ(sample_json(spec, s)["runs"][0]["metrics"], nullptr);
   EXPECT_EQ(sample_json(spec, s)["runs"][0]["error"], s.runs[0].error);

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/controllers/registry.hpp"
 #include "core/montecarlo/results.hpp"
 #include "core/montecarlo/statistics.hpp"
 #include "core/scenario/scenario_json.hpp"
@@ -77,7 +78,7 @@ TEST(Runner, AnySampleAloneInAnyOrderEqualsItsCampaignRow) {
   }
   // Replay of one controller (what `ftclab mc --replay I --controller ctc` does) with a trace.
   CampaignSpec only_ctc = spec;
-  only_ctc.controllers = {ControllerType::ctc};
+  only_ctc.controllers = {"ctc"};
   std::vector<SimResult> results;
   SimOptions with_trace;
   with_trace.record_trace = true;
@@ -232,7 +233,7 @@ TEST(Runner, EarlyStopAtADeterministicCheckpoint) {
   RunOptions options;
   options.simulator = [](const Scenario& s, const SimOptions& o) {
     SimResult r = coin_run(s, o);
-    if (s.controller.type == ControllerType::ctc) r.metrics.success = s.simulation.seed % 2 == 0;
+    if (s.controller.type == "ctc") r.metrics.success = s.simulation.seed % 2 == 0;
     return r;
   };
   const CampaignResult r = run_campaign(two, options);
@@ -287,7 +288,7 @@ TEST(Runner, EachControllerUsesItsOwnGains) {
   Scenario aftc = scenario_from_json(testing::short_scenario());  // the default block is AFTC's
   EXPECT_TRUE(same_bits(r.samples[0].runs[0].metrics, simulate(ctc).metrics));
   EXPECT_TRUE(same_bits(r.samples[0].runs[1].metrics, simulate(aftc).metrics));
-  ctc.controller.ctc.kp = CtcGains{}.kp;
+  ctc.controller.set_gain("kp", controller_description("ctc").find_gain("kp")->default_value);
   EXPECT_FALSE(same_bits(r.samples[0].runs[0].metrics, simulate(ctc).metrics));
 }
 

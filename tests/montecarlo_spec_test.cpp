@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/controllers/registry.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "tests/montecarlo_fixtures.hpp"
 
@@ -31,7 +32,7 @@ TEST(CampaignSpec, EmptyDocumentTakesTheDefaults) {
   const CampaignSpec s = campaign_from_json(json::object());
   EXPECT_EQ(s.scenario, scenario_to_json(Scenario{}));
   ASSERT_EQ(s.controllers.size(), 1u);
-  EXPECT_EQ(s.controllers[0], ControllerType::aftc);
+  EXPECT_EQ(s.controllers[0], "aftc");
   EXPECT_EQ(s.samples, 1000);
   EXPECT_EQ(s.seed, 1u);
   EXPECT_EQ(s.sampler, SamplerKind::random);
@@ -47,7 +48,7 @@ TEST(CampaignSpec, EmptyDocumentTakesTheDefaults) {
 TEST(CampaignSpec, DefaultControllerIsTheScenarios) {
   const CampaignSpec s = campaign_from_json({{"scenario", {{"controller", {{"type", "ntsmc"}}}}}});
   ASSERT_EQ(s.controllers.size(), 1u);
-  EXPECT_EQ(s.controllers[0], ControllerType::ntsmc);
+  EXPECT_EQ(s.controllers[0], "ntsmc");
 }
 
 TEST(CampaignSpec, ReadsEveryField) {
@@ -79,7 +80,7 @@ TEST(CampaignSpec, ReadsEveryField) {
   EXPECT_EQ(n.low, 0.8);
   EXPECT_EQ(n.high, 1.2);
   ASSERT_EQ(s.controllers.size(), 2u);
-  EXPECT_EQ(s.controllers[1], ControllerType::ctc);
+  EXPECT_EQ(s.controllers[1], "ctc");
 }
 
 TEST(CampaignSpec, NormalisedDocumentIsExplicitAndStable) {
@@ -294,15 +295,14 @@ TEST(CampaignSpec, ScenarioFileOnlyThroughTheFileLoader) {
 
 TEST(CampaignSpec, ControllerGainsComeFromTheMatchingBlockOnly) {
   Scenario s;
-  s.controller.type = ControllerType::ctc;
-  s.controller.ctc.kp = 0.9;
-  const Scenario as_ctc = campaign_scenario_for(s, ControllerType::ctc);
-  EXPECT_EQ(as_ctc.controller.ctc.kp, 0.9);
+  s.controller = default_controller_params("ctc", s.n());
+  s.controller.set_gain("kp", 0.9);
+  const Scenario as_ctc = campaign_scenario_for(s, "ctc");
+  EXPECT_EQ(as_ctc.controller.gain("kp")[0], 0.9);
   const Scenario parsed = scenario_from_json({{"controller", {{"type", "ctc"}, {"gains", {{"kp", 0.9}}}}}});
-  const Scenario as_aftc = campaign_scenario_for(parsed, ControllerType::aftc);
-  EXPECT_EQ(as_aftc.controller.type, ControllerType::aftc);
-  EXPECT_EQ(as_aftc.controller.aftc.k1, AftcGains{}.k1);  // the parser leaves other types at their defaults
-  EXPECT_EQ(as_aftc.controller.ctc.kp, 0.9);             // (unused by the AFTC law)
+  const Scenario as_aftc = campaign_scenario_for(parsed, "aftc");
+  EXPECT_EQ(as_aftc.controller.type, "aftc");
+  EXPECT_EQ(as_aftc.controller.gains, default_controller_params("aftc", 2).gains);  // another type: its defaults
 }
 
 }  // namespace

@@ -15,7 +15,7 @@ namespace {
 
 using nlohmann::json;
 
-SpecError read_error(const json& j, ControllerType c = ControllerType::aftc) {
+SpecError read_error(const json& j, const std::string& c = "aftc") {
   try {
     read_metric_aggregate(j, "/objective", c, 10.0);
   } catch (const SpecError& e) {
@@ -49,7 +49,6 @@ TEST(Aggregate, TheMeanDoesNotDependOnTheOrder) {
 TEST(Aggregate, DivergedErroredAndUndefinedRunsCountAsThePenalty) {
   MetricAggregate m;
   m.metric = "max_error_after_settle";
-  m.metric_index = 0;
   m.divergence_penalty = 7.5;
   RunRecord ok;
   ok.metrics.max_error_after_settle = 0.02;
@@ -72,13 +71,13 @@ TEST(Aggregate, DivergedErroredAndUndefinedRunsCountAsThePenalty) {
 
 TEST(Aggregate, ParsesAndWritesBack) {
   const json j = {{"metric", "max_torque"}, {"aggregate", "quantile"}, {"alpha", 0.99}, {"divergence_penalty", 500}};
-  const MetricAggregate m = read_metric_aggregate(j, "/constraints/0", ControllerType::ctc, 10.0);
-  EXPECT_EQ(metric_names()[m.metric_index], "max_torque");
+  const MetricAggregate m = read_metric_aggregate(j, "/constraints/0", "ctc", 10.0);
+  EXPECT_EQ(m.metric, "max_torque");
   EXPECT_EQ(m.aggregate, AggregateKind::quantile);
   EXPECT_EQ(m.alpha, 0.99);
   EXPECT_EQ(m.divergence_penalty, 500);
   EXPECT_EQ(metric_aggregate_json(m), j);
-  const MetricAggregate d = read_metric_aggregate({{"metric", "iae"}}, "/objective", ControllerType::aftc, 10.0);
+  const MetricAggregate d = read_metric_aggregate({{"metric", "iae"}}, "/objective", "aftc", 10.0);
   EXPECT_EQ(d.aggregate, AggregateKind::mean);
   EXPECT_EQ(d.divergence_penalty, 10.0);
   EXPECT_TRUE(metric_aggregate_json(d)["alpha"].is_null());
@@ -95,7 +94,7 @@ TEST(Aggregate, ErrorsNameTheField) {
   EXPECT_EQ(read_error({{"metric", "iae"}, {"aggregate", "quantile"}, {"alpha", -0.1}}).path(), "/objective/alpha");
   EXPECT_EQ(read_error({{"metric", "iae"}, {"aggregate", "mean"}, {"alpha", 0.5}}).path(), "/objective/alpha");
   EXPECT_EQ(read_error({{"metric", "iae"}, {"divergence_penalty", "big"}}).path(), "/objective/divergence_penalty");
-  EXPECT_EQ(read_error({{"metric", "b_hat_final"}}, ControllerType::ctc).path(), "/objective/metric");
+  EXPECT_EQ(read_error({{"metric", "b_hat_final"}}, "ctc").path(), "/objective/metric");
   EXPECT_EQ(read_error({{"metric", "diverged_at"}}).path(), "/objective/metric");
 }
 

@@ -63,9 +63,9 @@ std::string falsify_error(const json& doc) { return error_path(doc, falsify_from
 
 TEST(TuneSpec, DefaultsAndTheNormalisedRoundTrip) {
   const TuneSpec s = tune_from_json(small_tune());
-  EXPECT_EQ(s.controller, ControllerType::aftc);
+  EXPECT_EQ(s.controller, "aftc");
   EXPECT_EQ(s.campaign.samples, 8);
-  EXPECT_EQ(s.campaign.controllers, std::vector<ControllerType>{ControllerType::aftc});
+  EXPECT_EQ(s.campaign.controllers, std::vector<std::string>{"aftc"});
   EXPECT_EQ(s.validation_samples, 16);
   ASSERT_EQ(s.parameters.size(), 3u);
   EXPECT_EQ(s.parameters[0].initial, 0.15);  // the scenario's (the paper's) k1
@@ -88,12 +88,12 @@ TEST(TuneSpec, DefaultsAndTheNormalisedRoundTrip) {
 TEST(TuneSpec, ScalarChi0IsEveryJointAndGainsApplyToTheScenario) {
   const TuneSpec s = tune_from_json(small_tune());
   const Scenario sc = scenario_with_gains(s, {0.7, 4.0, -0.3});
-  EXPECT_EQ(sc.controller.type, ControllerType::aftc);
-  EXPECT_EQ(sc.controller.aftc.k1, 0.7);
-  EXPECT_EQ(sc.controller.aftc.lambda, 4.0);
-  EXPECT_EQ(sc.controller.aftc.chi0, (std::vector<double>{-0.3, -0.3}));
-  EXPECT_EQ(sc.controller.aftc.mu, AftcGains{}.mu);  // untouched gains keep the scenario's
-  EXPECT_EQ(gain_value(sc.controller, ControllerType::aftc, "chi0"), -0.3);
+  EXPECT_EQ(sc.controller.type, "aftc");
+  EXPECT_EQ(sc.controller.gain("k1")[0], 0.7);
+  EXPECT_EQ(sc.controller.gain("lambda")[0], 4.0);
+  EXPECT_EQ(sc.controller.gain("chi0"), (std::vector<double>{-0.3, -0.3}));
+  EXPECT_EQ(sc.controller.gain("mu")[0], 0.5);  // untouched gains keep the scenario's
+  EXPECT_EQ(gain_value(sc.controller, "chi0"), -0.3);
 }
 
 TEST(TuneSpec, TheControllerDefaultsToTheScenariosAndOtherTypesTakeTheirDefaults) {
@@ -102,9 +102,9 @@ TEST(TuneSpec, TheControllerDefaultsToTheScenariosAndOtherTypesTakeTheirDefaults
   doc["campaign"]["scenario"]["controller"] = {{"type", "ctc"}, {"gains", {{"kp", 0.9}}}};
   doc["parameters"] = json::parse(R"([{"name": "kv", "low": 0.1, "high": 5}])");
   const TuneSpec s = tune_from_json(doc);
-  EXPECT_EQ(s.controller, ControllerType::ctc);
+  EXPECT_EQ(s.controller, "ctc");
   EXPECT_EQ(s.parameters[0].initial, 0.28);  // the paper's kv
-  EXPECT_EQ(scenario_with_gains(s, {1.0}).controller.ctc.kp, 0.9);  // the scenario's kp kept
+  EXPECT_EQ(scenario_with_gains(s, {1.0}).controller.gain("kp")[0], 0.9);  // the scenario's kp kept
 
   doc["controller"] = "ntsmc";
   doc["parameters"] = json::parse(R"([{"name": "phi", "low": 0.5, "high": 5}])");

@@ -24,7 +24,7 @@ using nlohmann::json;
 // dispersed disturbance amplitude; "max_torque" is k1 * 100.
 SimResult synthetic(const Scenario& s, const SimOptions&) {
   SimResult r;
-  const double k1 = s.controller.aftc.k1, lambda = s.controller.aftc.lambda;
+  const double k1 = s.controller.gain("k1")[0], lambda = s.controller.gain("lambda")[0];
   const double a = std::log(k1 / 0.8), b = lambda - 2.5;
   r.metrics.max_error_after_settle = a * a + 0.1 * b * b + 0.01 * s.disturbance.amplitude[0];
   r.metrics.max_torque = 100 * k1;
@@ -147,8 +147,8 @@ TEST(Tune, ImprovesADeliberatelyBadAftcGainSetOnValidation) {
   EXPECT_GT(r.paired.best_better, 0.99);
   // The tuned scenario replays: its nominal run uses the tuned gains.
   const Scenario tuned = scenario_from_json(tuned_scenario_json(r));
-  EXPECT_EQ(tuned.controller.aftc.k1, r.best.gains[0]);
-  EXPECT_EQ(tuned.controller.aftc.lambda, r.best.gains[1]);
+  EXPECT_EQ(tuned.controller.gain("k1")[0], r.best.gains[0]);
+  EXPECT_EQ(tuned.controller.gain("lambda")[0], r.best.gains[1]);
 }
 
 TEST(Tune, ASeedGivesOneHistoryForAnyThreadCount) {

@@ -24,12 +24,12 @@ TEST(Reproduction, MatchesTheIndependentImplementation) {
   ASSERT_EQ(runs.size(), 9u);
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const auto& r = runs[i];
-    const auto [value, rel] = expected.at({r.scenario, to_string(r.controller)});
+    const auto [value, rel] = expected.at({r.scenario, r.controller});
     EXPECT_FALSE(r.result.metrics.diverged);
-    EXPECT_NEAR(r.result.metrics.max_error_after_settle, value, rel * value) << r.scenario << " " << to_string(r.controller);
+    EXPECT_NEAR(r.result.metrics.max_error_after_settle, value, rel * value) << r.scenario << " " << r.controller;
     // Every source claim holds except NTSMC turning unstable under fault 1 (docs/reproduction.md).
-    const bool expected_to_hold = !(r.scenario == "fault1" && r.controller == ControllerType::ntsmc);
-    EXPECT_EQ(paper_claim_holds(runs, i), expected_to_hold) << r.scenario << " " << to_string(r.controller);
+    const bool expected_to_hold = !(r.scenario == "fault1" && r.controller == "ntsmc");
+    EXPECT_EQ(paper_claim_holds(runs, i), expected_to_hold) << r.scenario << " " << r.controller;
   }
 }
 

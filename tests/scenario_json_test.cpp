@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/controllers/registry.hpp"
 #include "core/util/error.hpp"
 
 namespace ftclab {
@@ -29,9 +30,6 @@ auto fields(const DisturbanceParams& d) { return std::tie(d.amplitude, d.frequen
 auto fields(const FaultEvent& e) {
   return std::tie(e.actuator, e.start, e.effectiveness, e.kind, e.duration, e.period, e.duty, e.bias);
 }
-auto fields(const AftcGains& g) { return std::tie(g.k1, g.k2, g.mu, g.beta, g.epsilon, g.lambda, g.chi0, g.b_max); }
-auto fields(const NtsmcGains& g) { return std::tie(g.alpha, g.phi, g.sigma1, g.sigma2, g.a, g.b, g.c1, g.c2); }
-auto fields(const CtcGains& g) { return std::tie(g.kv, g.kp); }
 auto fields(const SimulationParams& s) {
   return std::tie(s.duration, s.dt, s.control_period, s.record_every, s.seed);
 }
@@ -51,9 +49,7 @@ void expect_same(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.sensors.angle_noise_std, b.sensors.angle_noise_std);
   EXPECT_EQ(a.sensors.rate_noise_std, b.sensors.rate_noise_std);
   EXPECT_EQ(a.controller.type, b.controller.type);
-  EXPECT_TRUE(fields(a.controller.aftc) == fields(b.controller.aftc));
-  EXPECT_TRUE(fields(a.controller.ntsmc) == fields(b.controller.ntsmc));
-  EXPECT_TRUE(fields(a.controller.ctc) == fields(b.controller.ctc));
+  EXPECT_EQ(a.controller.gains, b.controller.gains);
   EXPECT_TRUE(fields(a.simulation) == fields(b.simulation));
   EXPECT_TRUE(fields(a.evaluation) == fields(b.evaluation));
 }
@@ -98,11 +94,12 @@ TEST(ScenarioDefaults, ArePaperSetup) {
   EXPECT_EQ(s.reference.phase, (std::vector<double>{0.0, M_PI / 2}));
   EXPECT_EQ(s.reference.frequency, (std::vector<double>{0.2 * M_PI, 0.2 * M_PI}));
   EXPECT_EQ(s.disturbance.amplitude, (std::vector<double>{0.05, 0.05}));
-  EXPECT_EQ(s.controller.type, ControllerType::aftc);
-  EXPECT_TRUE(fields(s.controller.aftc) ==
-              fields(AftcGains{0.15, 0.2, 0.5, 0.001, 1.0, 3.0, {0.1, 0.1}, 0.95}));
-  EXPECT_TRUE(fields(s.controller.ntsmc) == fields(NtsmcGains{1.8, 3.0, 2.0, 3.0, 2.0, 5.0 / 3.0, 1.1, 0.1}));
-  EXPECT_TRUE(fields(s.controller.ctc) == fields(CtcGains{0.28, 0.4}));
+  // The paper's gains, in the order of each law's description.
+  EXPECT_EQ(s.controller.type, "aftc");
+  EXPECT_EQ(s.controller.gains, (std::vector<std::vector<double>>{{0.15}, {0.2}, {0.5}, {0.001}, {1.0}, {3.0}, {0.1, 0.1}, {0.95}}));
+  EXPECT_EQ(default_controller_params("ntsmc", 2).gains,
+            (std::vector<std::vector<double>>{{1.8}, {3.0}, {2.0}, {3.0}, {2.0}, {5.0 / 3.0}, {1.1}, {0.1}}));
+  EXPECT_EQ(default_controller_params("ctc", 2).gains, (std::vector<std::vector<double>>{{0.28}, {0.4}}));
   EXPECT_EQ(s.steps(), 20000);
   EXPECT_NO_THROW(validate(s));
 }
@@ -132,7 +129,7 @@ TEST(ScenarioDefaults, ThreeLinksDeriveFromTwoLinkDefaults) {
   EXPECT_EQ(s.disturbance.amplitude, (std::vector<double>(3, 0.05)));
   EXPECT_EQ(s.plant.link_mass_scale, (std::vector<double>(3, 1.0)));
   EXPECT_EQ(s.initial.joint_rates, (std::vector<double>(3, 0.0)));
-  EXPECT_EQ(s.controller.aftc.chi0, (std::vector<double>(3, 0.1)));
+  EXPECT_EQ(s.controller.gain("chi0"), (std::vector<double>(3, 0.1)));
   // Joint angles start on the reference: sin(phase) = (0, 1, 0).
   ASSERT_EQ(s.initial.joint_angles.size(), 3u);
   EXPECT_DOUBLE_EQ(s.initial.joint_angles[0], 0.0);
@@ -171,9 +168,10 @@ Scenario a_busy_scenario() {
               {0, 30.0, 0.5, FaultKind::intermittent, 0.0, 0.4, 0.25, -0.2}};
   s.actuators.torque_limit = {5, 6, 7};
   s.sensors = {1e-4, 2e-4};
-  s.controller.aftc.chi0 = {0.1, 0.1, 0.1};  // the default for n = 3 (inactive gains are not written)
-  s.controller.type = ControllerType::ntsmc;
-  s.controller.ntsmc = {1.5, 2.0, 2.5, 3.5, 1.5, 1.5, 1.0, 0.2};
+  s.controller = default_controller_params("ntsmc", 3);
+  const std::pair<const char*, double> gains[] = {{"alpha", 1.5}, {"phi", 2.0}, {"sigma1", 2.5}, {"sigma2", 3.5},
+                                                  {"a", 1.5},     {"b", 1.5},   {"c1", 1.0},     {"c2", 0.2}};
+  for (const auto& [name, value] : gains) s.controller.set_gain(name, value);
   s.simulation = {10.0, 2e-3, 0.01, 5, 18446744073709551615ull};
   s.evaluation = {2.0, 0.02};
   return s;
@@ -215,13 +213,19 @@ TEST(ScenarioJson, RoundTripReproducesEveryField) {
 
 TEST(ScenarioJson, RoundTripForEachControllerType) {
   Scenario s;
-  s.controller.type = ControllerType::ctc;
-  s.controller.ctc = {0.0, 1.25};
+  s.controller = default_controller_params("ctc", 2);
+  s.controller.set_gain("kv", 0.0);
+  s.controller.set_gain("kp", 1.25);
   expect_same(scenario_from_json(scenario_to_json(s)), s);
   s = Scenario{};
-  s.controller.aftc.k1 = 0.3;
-  s.controller.aftc.chi0 = {0.2, -0.1};
+  s.controller.set_gain("k1", 0.3);
+  s.controller.gain("chi0") = {0.2, -0.1};
   expect_same(scenario_from_json(scenario_to_json(s)), s);
+  for (const ControllerDescription* c : registered_controllers()) {  // every law's defaults, written and read back
+    s = Scenario{};
+    s.controller = default_controller_params(*c, 2);
+    expect_same(scenario_from_json(scenario_to_json(s)), s);
+  }
 }
 
 // --------------------------------------------------------------- shape errors
@@ -246,9 +250,8 @@ TEST(ScenarioErrors, GainKeyOfAnotherControllerTypeIsUnknown) {
                "unknown key");
   // With the matching type the same key is accepted and the other types keep their defaults.
   const Scenario s = scenario_from_json(parse(R"({"controller": {"type": "ctc", "gains": {"kv": 1}}})"));
-  EXPECT_EQ(s.controller.ctc.kv, 1.0);
-  EXPECT_EQ(s.controller.ctc.kp, CtcGains{}.kp);
-  EXPECT_TRUE(fields(s.controller.aftc) == fields(AftcGains{}));
+  EXPECT_EQ(s.controller.gain("kv")[0], 1.0);
+  EXPECT_EQ(s.controller.gain("kp")[0], 0.4);
 }
 
 TEST(ScenarioErrors, WrongTypes) {
@@ -262,7 +265,7 @@ TEST(ScenarioErrors, WrongTypes) {
   expect_error(parse(R"({"reference": {"phase": [0, "x"]}})"), "/reference/phase/1", "expected a number, got string");
   expect_error(parse(R"({"controller": {"type": 1}})"), "/controller/type", "expected a string, got number");
   expect_error(parse(R"({"controller": {"type": "pid"}})"), "/controller/type",
-               R"(must be one of "aftc", "ntsmc", "ctc", got "pid")");
+               R"(must be one of "aftc", "ntsmc", "ctc", "pd", got "pid")");
   expect_error(parse(R"({"faults": [{"kind": "sine"}]})"), "/faults/0/kind",
                R"(must be one of "step", "ramp", "intermittent", got "sine")");
 }
@@ -382,7 +385,7 @@ TEST(ScenarioErrors, ValidateChecksStructsBuiltInCode) {
   s.reference.phase.push_back(0);
   expect_invalid(s, "/reference/phase", "expected 2 entries (one per link), got 3");
   s = Scenario{};
-  s.controller.aftc.chi0 = {0.1, std::nan("")};
+  s.controller.gain("chi0") = {0.1, std::nan("")};
   expect_invalid(s, "/controller/gains/chi0/1", "must be finite");
   s = Scenario{};
   s.robot.links.clear();
@@ -422,7 +425,7 @@ TEST(ScenarioSetByPointer, ReplacesAnExistingField) {
   const Scenario s = scenario_from_json(doc);
   EXPECT_EQ(s.faults[0].start, 4.5);
   EXPECT_EQ(s.simulation.dt, 0.002);
-  EXPECT_EQ(s.controller.aftc.chi0, (std::vector<double>{0.1, 0.3}));
+  EXPECT_EQ(s.controller.gain("chi0"), (std::vector<double>{0.1, 0.3}));
   EXPECT_EQ(s.actuators.torque_limit, (std::vector<double>{8, 8}));
   // The value is checked when the document is parsed, with the same pointer.
   set_by_pointer(doc, "/faults/0/effectiveness", 1.3);

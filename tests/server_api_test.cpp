@@ -17,6 +17,8 @@
 #include <chrono>
 #include <thread>
 
+#include "core/controllers/registry.hpp"
+#include "core/controllers/registry_json.hpp"
 #include "core/montecarlo/results.hpp"
 #include "core/montecarlo/runner.hpp"
 #include "core/montecarlo/sampling.hpp"
@@ -545,7 +547,7 @@ TEST_F(Api, TraceReplaysASampleColumnar) {
   // The replay's metrics are the campaign row's.
   CampaignSpec spec = campaign_from_json(doc);
   const Sampler sampler(spec.sampler, spec.seed, spec.samples, static_cast<int>(spec.dispersions.size()));
-  spec.controllers = {ControllerType::ctc};
+  spec.controllers = {"ctc"};
   const SampleOutcome s = run_sample(spec, sampler, 3);
   EXPECT_EQ(t["metrics"], metrics_to_json(s.runs[0].metrics));
   EXPECT_EQ(t["values"], sample_values_json(spec, s));
@@ -716,6 +718,35 @@ TEST_F(Api, MetricsArePrometheusText) {
     EXPECT_EQ(line.rfind("ftclab_", 0), 0u) << line;
     EXPECT_NO_THROW((void)std::stod(line.substr(space + 1))) << line;
   }
+}
+
+TEST_F(Api, ControllersRouteServesTheRegistry) {
+  start();
+  const json doc = get("/api/v1/controllers");
+  EXPECT_EQ(doc, registry_json());
+  std::vector<std::string> names;
+  for (const json& c : doc["controllers"]) names.push_back(c["name"]);
+  EXPECT_EQ(names, (std::vector<std::string>{"aftc", "ntsmc", "ctc", "pd"}));
+  const json& pd = doc["controllers"][3];
+  EXPECT_EQ(pd["source"], "built-in");
+  EXPECT_EQ(pd["gains"][0]["name"], "kp");
+  EXPECT_EQ(pd["gains"][0]["kind"], "per_joint");
+  EXPECT_EQ(doc["controllers"][0]["estimates"][2]["metric"], "effectiveness_estimate_final");
+  EXPECT_EQ(doc["controllers"][0]["gains"][0]["high"], nullptr);  // k1 > 0, no upper end
+}
+
+TEST_F(Api, OpenApiControllerEnumIsTheRegistry) {
+  start();
+  const json doc = get("/api/v1/openapi.json");
+  json names = json::array();
+  for (const ControllerDescription* c : registered_controllers()) names.push_back(c->name);
+  bool found = false;
+  for (const json& p : doc["paths"]["/api/v1/jobs/{id}/samples/{sample}/trace"]["parameters"])
+    if (p.value("name", "") == "controller") {
+      EXPECT_EQ(p["schema"]["enum"], names);
+      found = true;
+    }
+  EXPECT_TRUE(found);
 }
 
 TEST_F(Api, OpenApiDocumentIsInStepWithTheRoutes) {

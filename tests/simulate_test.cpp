@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/controllers/registry.hpp"
 #include "core/sim/simulate.hpp"
 
 namespace ftclab {
@@ -12,7 +13,7 @@ namespace {
 // Smooth closed loop: CTC, sinusoidal disturbance, no faults.
 Scenario smooth_ctc(double dt, double duration) {
   Scenario s;
-  s.controller.type = ControllerType::ctc;
+  s.controller = default_controller_params("ctc", s.n());
   s.simulation.dt = dt;
   s.simulation.duration = duration;
   s.simulation.record_every = 1000000;
@@ -95,9 +96,9 @@ TEST(Simulate, TraceLayoutAndRows) {
 
 TEST(Simulate, DivergingRunIsAResult) {
   Scenario s;
-  s.controller.type = ControllerType::ctc;
-  s.controller.ctc.kp = 1e7;  // far beyond RK4's stability region at this dt
-  s.controller.ctc.kv = 1e4;
+  s.controller = default_controller_params("ctc", 2);
+  s.controller.set_gain("kp", 1e7);  // far beyond RK4's stability region at this dt
+  s.controller.set_gain("kv", 1e4);
   s.simulation.dt = 0.01;
   SimOptions opt;
   opt.record_trace = true;
@@ -130,9 +131,10 @@ TEST(Simulate, FaultShowsInTheTraceAndAftcEstimatesIt) {
     EXPECT_EQ(t.at(k, t.column("rho1")), 1.0);
   }
   // The adaptive gain grows once the fault bites: 1 - b_hat falls.
-  EXPECT_GT(r.metrics.b_hat_final, 0.2);
-  EXPECT_LE(r.metrics.b_hat_final, s.controller.aftc.b_max + 1e-9);
-  EXPECT_NEAR(r.metrics.effectiveness_estimate_final, 1.0 - r.metrics.b_hat_final, 1e-15);
+  const double b_hat = metric_value(r.metrics, "b_hat_final");
+  EXPECT_GT(b_hat, 0.2);
+  EXPECT_LE(b_hat, s.controller.gain("b_max")[0] + 1e-9);
+  EXPECT_NEAR(metric_value(r.metrics, "effectiveness_estimate_final"), 1.0 - b_hat, 1e-15);
   EXPECT_TRUE(r.metrics.success);
 }
 
@@ -188,8 +190,9 @@ TEST(Simulate, GeneralLinkCountsRunOnTheDynamicPath) {
     s.disturbance.amplitude.assign(n, 0.0);
     s.disturbance.frequency.assign(n, 1.0);
     s.disturbance.phase.assign(n, 0.0);
-    s.controller.type = ControllerType::ctc;
-    s.controller.ctc = {4.0, 4.0};
+    s.controller = default_controller_params("ctc", n);
+    s.controller.set_gain("kv", 4.0);
+    s.controller.set_gain("kp", 4.0);
     s.simulation.duration = 6.0;
     const SimResult r = simulate(s);
     EXPECT_FALSE(r.metrics.diverged) << n;
@@ -200,7 +203,7 @@ TEST(Simulate, GeneralLinkCountsRunOnTheDynamicPath) {
 
 TEST(Simulate, PlantScalesMakeTheModelUncertain) {
   Scenario s;
-  s.controller.type = ControllerType::ctc;
+  s.controller = default_controller_params("ctc", s.n());
   s.disturbance.amplitude = {0.0, 0.0};
   s.initial.joint_rates = {0.2 * M_PI, 0.0};  // start on the reference: q_d'(0)
   s.simulation.duration = 8.0;

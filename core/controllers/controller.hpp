@@ -1,11 +1,15 @@
 // The controller interface: a law is one class with a state vector, its
 // initial value, and a function giving the commanded torque and the state
-// derivative. A new law is one new file plus a line in factory.cpp.
+// derivative. A law is made from the registry (registry.hpp), which also
+// describes its gains, states and estimates.
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "core/model/dims.hpp"
 #include "core/scenario/scenario.hpp"
@@ -23,6 +27,10 @@ struct ControlInput {
   typename D::MatN C;            // nominal Christoffel matrix C_hat(q_r, qdot_r)
 };
 
+// A controller's state: its size is the law's own (state_size()); the
+// simulator sizes every state vector once, before the time-step loop.
+using ControllerState = Eigen::VectorXd;
+
 template <int N>
 class Controller {
  public:
@@ -33,17 +41,15 @@ class Controller {
   virtual int state_size() const = 0;
   // Names of the states, in order, for traces.
   virtual std::vector<std::string> state_names() const = 0;
-  // Writes the initial state (size state_size()).
-  virtual void initial_state(typename D::VecX& x) const = 0;
-  // Commanded torque tau (n) [N m] and state derivative xdot (state_size()).
-  // Must not allocate: it runs inside the time-step loop.
-  virtual void compute(const ControlInput<N>& in, const typename D::VecX& x, typename D::VecN& tau,
-                       typename D::VecX& xdot) const = 0;
+  // Writes the initial state (x has state_size() entries).
+  virtual void initial_state(ControllerState& x) const = 0;
+  // Commanded torque tau (n) [N m] and state derivative xdot (state_size()
+  // entries, sized by the caller). Must not allocate: it runs inside the
+  // time-step loop. A law that cannot give a torque throws (a plugin's
+  // nonzero code): the run fails with that error.
+  virtual void compute(const ControlInput<N>& in, const ControllerState& x, typename D::VecN& tau,
+                      ControllerState& xdot) const = 0;
 };
-
-// The controller of type params.type for a robot of n links.
-template <int N>
-std::unique_ptr<Controller<N>> make_controller(const ControllerParams& params, int n);
 
 // sgn with sgn(0) = 0.
 inline double sgn(double x) { return static_cast<double>((x > 0.0) - (x < 0.0)); }

@@ -15,13 +15,11 @@ struct Dims {
   static constexpr int Q = kDynamic ? Eigen::Dynamic : N + 1;  // base + joints
   static constexpr int MaxN = kDynamic ? kMaxLinks : N;
   static constexpr int MaxQ = MaxN + 1;
-  static constexpr int MaxX = MaxN + 2;  // controller states (AFTC: chi, K_hat, b_hat)
 
   using VecN = Eigen::Matrix<double, N, 1, 0, MaxN, 1>;
   using VecQ = Eigen::Matrix<double, Q, 1, 0, MaxQ, 1>;
   using MatN = Eigen::Matrix<double, N, N, 0, MaxN, MaxN>;
   using MatQ = Eigen::Matrix<double, Q, Q, 0, MaxQ, MaxQ>;
-  using VecX = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, MaxX, 1>;
 };
 
 // Calls f.template operator()<N>() with N fixed for the common small robots and

@@ -9,6 +9,7 @@
 #include <initializer_list>
 #include <set>
 
+#include "core/controllers/registry.hpp"
 #include "core/montecarlo/dispersion.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/util/error.hpp"
@@ -50,7 +51,6 @@ constexpr Distribution kDistributions[] = {Distribution::uniform, Distribution::
                                            Distribution::choice, Distribution::constant};
 constexpr SamplerKind kSamplers[] = {SamplerKind::random, SamplerKind::lhs, SamplerKind::sobol};
 constexpr NoiseSeed kNoiseSeeds[] = {NoiseSeed::per_sample, NoiseSeed::scenario};
-constexpr ControllerType kControllers[] = {ControllerType::aftc, ControllerType::ntsmc, ControllerType::ctc};
 
 // The mandatory number `key` of a dispersion object.
 double required_number(const json& j, const char* key, const std::string& path) {
@@ -241,9 +241,9 @@ CampaignSpec campaign_from_json(const json& doc) {
     if (v->empty()) throw SpecError("/controllers", "expected at least one controller");
     for (std::size_t k = 0; k < v->size(); ++k) {
       const std::string p = "/controllers/" + std::to_string(k);
-      const ControllerType c = as_enum((*v)[k], p, kControllers);
+      const std::string& c = controller_named((*v)[k], p).name;
       if (std::find(spec.controllers.begin(), spec.controllers.end(), c) != spec.controllers.end())
-        throw SpecError(p, std::string("\"") + to_string(c) + "\" is listed twice");
+        throw SpecError(p, "\"" + c + "\" is listed twice");
       spec.controllers.push_back(c);
     }
   } else {
@@ -318,7 +318,7 @@ CampaignSpec campaign_from_json(const json& doc) {
 
 json campaign_to_json(const CampaignSpec& spec) {
   json controllers = json::array();
-  for (ControllerType c : spec.controllers) controllers.push_back(to_string(c));
+  for (const std::string& c : spec.controllers) controllers.push_back(c);
   json dispersions = json::array();
   for (const Dispersion& d : spec.dispersions) dispersions.push_back(dispersion_to_json(d));
   const auto path_or_null = [](const std::string& p) { return p.empty() ? json(nullptr) : json(p); };
@@ -355,9 +355,9 @@ json load_campaign_document(const std::string& file) {
   return doc;
 }
 
-Scenario campaign_scenario_for(const Scenario& sample_scenario, ControllerType type) {
+Scenario campaign_scenario_for(const Scenario& sample_scenario, const std::string& type) {
   Scenario s = sample_scenario;
-  s.controller.type = type;  // the other types' gains are their defaults: the parser reads only the active block
+  if (s.controller.type != type) s.controller = default_controller_params(controller_description(type), s.n());
   return s;
 }
 

@@ -52,7 +52,7 @@ struct RobustnessMapSpec {
 
 struct CampaignSpec {
   nlohmann::json scenario;  // normalised scenario document (every field explicit)
-  std::vector<ControllerType> controllers;
+  std::vector<std::string> controllers;  // registered controller names
   long long samples = 1000;
   std::uint64_t seed = 1;
   SamplerKind sampler = SamplerKind::random;
@@ -92,6 +92,6 @@ nlohmann::json load_campaign_document(const std::string& file);
 
 // The parsed scenario with controller `type` active: the campaign scenario's
 // gains if its controller block is of that type, else that type's defaults.
-Scenario campaign_scenario_for(const Scenario& sample_scenario, ControllerType type);
+Scenario campaign_scenario_for(const Scenario& sample_scenario, const std::string& type);
 
 }  // namespace ftclab

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <numeric>
 
+#include "core/controllers/registry.hpp"
 #include "core/montecarlo/dispersion.hpp"
 #include "core/montecarlo/statistics.hpp"
 #include "core/sim/metrics.hpp"
@@ -36,20 +37,19 @@ std::string csv_field(const std::string& s) {
   return out + "\"";
 }
 
-// Which metrics are booleans, from the core's own JSON form.
-const std::vector<bool>& boolean_metrics() {
-  static const std::vector<bool> flags = [] {
-    const json j = metrics_to_json(Metrics{});
-    std::vector<bool> f;
-    for (const std::string& name : metric_names()) f.push_back(j.at(name).is_boolean());
-    return f;
-  }();
-  return flags;
-}
-
 std::size_t metric_index(const std::string& name) {
   const auto& names = metric_names();
   return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+
+// The estimate columns of a campaign: the union of its controllers' estimates,
+// in the order of the controllers and of each description.
+std::vector<std::string> estimate_columns(const CampaignSpec& spec) {
+  std::vector<std::string> out;
+  for (const std::string& c : spec.controllers)
+    for (const EstimateDescription& e : controller_description(c).estimates)
+      if (std::find(out.begin(), out.end(), e.metric) == out.end()) out.push_back(e.metric);
+  return out;
 }
 
 json describe_json(const Describe& d) {
@@ -151,11 +151,17 @@ json controller_summary(const CampaignResult& r, std::size_t c) {
   j["success_rate"] = n_ok > 0 ? num(static_cast<double>(successes) / static_cast<double>(n_ok)) : json(nullptr);
   j["success_ci95"] = interval(wilson_interval(successes, n_ok));
 
-  std::vector<std::vector<double>> columns(names.size(), std::vector<double>(ok.size()));
-  for (std::size_t k = 0; k < ok.size(); ++k)
-    for (std::size_t m = 0; m < names.size(); ++m) columns[m][k] = metric_value(ok[k]->runs[c].metrics, m);
+  const auto& estimates = controller_description(spec.controllers[c]).estimates;
+  std::vector<std::vector<double>> columns(names.size() + estimates.size(), std::vector<double>(ok.size()));
+  for (std::size_t k = 0; k < ok.size(); ++k) {
+    const Metrics& m = ok[k]->runs[c].metrics;
+    for (std::size_t i = 0; i < names.size(); ++i) columns[i][k] = metric_value(m, i);
+    for (std::size_t i = 0; i < estimates.size(); ++i) columns[names.size() + i][k] = metric_value(m, estimates[i].metric);
+  }
   json metrics = json::object();
-  for (std::size_t m = 0; m < names.size(); ++m) metrics[names[m]] = describe_json(describe(columns[m]));
+  for (std::size_t i = 0; i < names.size(); ++i) metrics[names[i]] = describe_json(describe(columns[i]));
+  for (std::size_t i = 0; i < estimates.size(); ++i)
+    metrics[estimates[i].metric] = describe_json(describe(columns[names.size() + i]));
   j["metrics"] = metrics;
 
   const std::size_t err = metric_index("max_error_after_settle");
@@ -240,8 +246,8 @@ json paired_summary(const CampaignResult& r, std::size_t a, std::size_t b) {
   succ["b_only"] = num(p.b_only_success);
   succ["both"] = num(p.both_success);
   succ["neither"] = num(p.neither_success);
-  return {{"a", to_string(r.spec.controllers[a])},
-          {"b", to_string(r.spec.controllers[b])},
+  return {{"a", r.spec.controllers[a]},
+          {"b", r.spec.controllers[b]},
           {"common_samples", p.common},
           {"max_error_after_settle", err},
           {"success", succ}};
@@ -261,11 +267,13 @@ std::string samples_csv_header(const CampaignSpec& spec) {
   for (const Dispersion& d : spec.dispersions) h.append(",").append(csv_field(d.path));
   if (spec.draws_noise_seed()) h += ",/simulation/seed";
   for (const std::string& m : metric_names()) h.append(",").append(m);
+  for (const std::string& m : estimate_columns(spec)) h.append(",").append(m);
   return h + ",error\n";
 }
 
 std::string sample_csv_rows(const CampaignSpec& spec, const SampleOutcome& s) {
-  const auto& flags = boolean_metrics();
+  const std::size_t core_metrics = metric_names().size();
+  const std::vector<std::string> estimates = estimate_columns(spec);
   std::string values;
   for (std::size_t d = 0; d < spec.dispersions.size(); ++d)
     values.append(",").append(csv_field(draw_text(spec.dispersions[d], s.codes[d])));
@@ -275,14 +283,19 @@ std::string sample_csv_rows(const CampaignSpec& spec, const SampleOutcome& s) {
     const RunRecord& r = s.runs[c];
     out += std::to_string(s.index);
     out += ',';
-    out += to_string(spec.controllers[c]);
+    out += spec.controllers[c];
     out += values;
-    for (std::size_t m = 0; m < flags.size(); ++m) {
+    for (std::size_t m = 0; m < core_metrics; ++m) {
       out += ',';
       if (!r.ok()) continue;
       const double v = metric_value(r.metrics, m);
-      if (flags[m]) out += v != 0 ? "true" : "false";
+      if (is_boolean_metric(m)) out += v != 0 ? "true" : "false";
       else if (std::isfinite(v)) out += shortest(v);
+    }
+    for (const std::string& name : estimates) {  // empty where this controller has no such estimate
+      out += ',';
+      const double v = metric_value(r.metrics, name);
+      if (r.ok() && std::isfinite(v)) out += shortest(v);
     }
     out += ',';
     out += csv_field(r.error);
@@ -309,7 +322,7 @@ json sample_json(const CampaignSpec& spec, const SampleOutcome& s) {
   json runs = json::array();
   for (std::size_t c = 0; c < spec.controllers.size(); ++c) {
     const RunRecord& r = s.runs[c];
-    runs.push_back({{"controller", to_string(spec.controllers[c])},
+    runs.push_back({{"controller", spec.controllers[c]},
                     {"metrics", r.ok() ? metrics_to_json(r.metrics) : json(nullptr)},
                     {"error", r.ok() ? json(nullptr) : json(r.error)}});
   }
@@ -319,7 +332,7 @@ json sample_json(const CampaignSpec& spec, const SampleOutcome& s) {
 json summary_json(const CampaignResult& r) {
   json controllers = json::object();
   for (std::size_t c = 0; c < r.spec.controllers.size(); ++c)
-    controllers[to_string(r.spec.controllers[c])] = controller_summary(r, c);
+    controllers[r.spec.controllers[c]] = controller_summary(r, c);
   json paired = json::array();
   for (std::size_t a = 0; a < r.spec.controllers.size(); ++a)
     for (std::size_t b = a + 1; b < r.spec.controllers.size(); ++b) paired.push_back(paired_summary(r, a, b));

@@ -16,7 +16,9 @@ const std::vector<std::string>& sensitivity_metrics();
 
 // samples.csv: "sample,controller," each dispersion's path (then
 // "/simulation/seed" when the campaign draws one), every metric in
-// metric_names() order, "error". Numbers are the shortest text that reads
+// metric_names() order, the estimates of the campaign's controllers (their
+// union, in the controllers' order; empty for a controller without one),
+// "error". Numbers are the shortest text that reads
 // back the same double, booleans true/false, undefined values and the metrics
 // of a run with an error are empty; fields with ',', '"' or a line break are
 // quoted (RFC 4180).

@@ -7,28 +7,28 @@
 namespace ftclab {
 namespace {
 
-// Version 1 layout (host byte order, little-endian on the supported targets):
+// Version 2 layout (host byte order, little-endian on the supported targets):
 //   u32 version, i64 index, u64 noise_seed, u32 D, f64 codes[D], u32 C, then
-//   per run: 14 f64 metrics, u8 diverged, u8 success, u32 length, error bytes.
-constexpr std::uint32_t kVersion = 1;
+//   per run: 11 f64 metrics, u8 diverged, u8 success, u32 E, E times (u32
+//   length, name bytes, f64 estimate), u32 length, error bytes.
+constexpr std::uint32_t kVersion = 2;
 
 // A new Metrics field must be added here (and the version bumped): the size
 // check fails the build when the struct changes.
-static_assert(sizeof(Metrics) == 16 * sizeof(double), "Metrics changed: update sample_codec.cpp");
+static_assert(sizeof(Metrics) == 13 * sizeof(double) + sizeof(std::vector<Estimate>),
+              "Metrics changed: update sample_codec.cpp");
 
-constexpr int kDoubles = 14;
+constexpr int kDoubles = 11;
 void doubles_of(const Metrics& m, double* d) {
   const double v[kDoubles] = {m.max_error_after_settle, m.rms_error_after_settle, m.final_error, m.iae, m.itae,
                               m.max_torque, m.control_energy, m.torque_variation, m.base_angle_max,
-                              m.base_angle_final, m.diverged_at, m.b_hat_final, m.k_hat_final,
-                              m.effectiveness_estimate_final};
+                              m.base_angle_final, m.diverged_at};
   std::memcpy(d, v, sizeof v);
 }
 void set_doubles(Metrics& m, const double* d) {
   double* p[kDoubles] = {&m.max_error_after_settle, &m.rms_error_after_settle, &m.final_error, &m.iae, &m.itae,
                          &m.max_torque, &m.control_energy, &m.torque_variation, &m.base_angle_max,
-                         &m.base_angle_final, &m.diverged_at, &m.b_hat_final, &m.k_hat_final,
-                         &m.effectiveness_estimate_final};
+                         &m.base_angle_final, &m.diverged_at};
   for (int k = 0; k < kDoubles; ++k) *p[k] = d[k];
 }
 
@@ -81,6 +81,12 @@ std::string encode_sample(const SampleOutcome& s) {
     for (double v : d) put(out, v);
     put(out, static_cast<std::uint8_t>(r.metrics.diverged));
     put(out, static_cast<std::uint8_t>(r.metrics.success));
+    put(out, static_cast<std::uint32_t>(r.metrics.estimates.size()));
+    for (const Estimate& e : r.metrics.estimates) {
+      put(out, static_cast<std::uint32_t>(e.metric.size()));
+      out += e.metric;
+      put(out, e.value);
+    }
     put(out, static_cast<std::uint32_t>(r.error.size()));
     out += r.error;
   }
@@ -106,6 +112,13 @@ SampleOutcome decode_sample(const std::string& data) {
     set_doubles(r.metrics, d);
     r.metrics.diverged = in.get<std::uint8_t>() != 0;
     r.metrics.success = in.get<std::uint8_t>() != 0;
+    const auto ne = in.get<std::uint32_t>();
+    if (ne > data.size() / 12) throw std::runtime_error("encoded sample is truncated");
+    r.metrics.estimates.resize(ne);
+    for (Estimate& e : r.metrics.estimates) {
+      e.metric = in.bytes(in.get<std::uint32_t>());
+      e.value = in.get<double>();
+    }
     r.error = in.bytes(in.get<std::uint32_t>());
   }
   if (!in.at_end()) throw std::runtime_error("encoded sample has trailing bytes");

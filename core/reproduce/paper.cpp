@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "core/controllers/registry.hpp"
+
 namespace ftclab {
 
 const std::vector<std::string>& paper_scenario_names() {
@@ -9,9 +11,14 @@ const std::vector<std::string>& paper_scenario_names() {
   return names;
 }
 
-Scenario paper_scenario(const std::string& name, ControllerType controller) {
+const std::vector<std::string>& paper_controllers() {
+  static const std::vector<std::string> names{"aftc", "ntsmc", "ctc"};
+  return names;
+}
+
+Scenario paper_scenario(const std::string& name, const std::string& controller) {
   Scenario s;
-  s.controller.type = controller;
+  s.controller = default_controller_params(controller_description(controller), s.n());
   auto fault = [](int actuator, double start, double effectiveness) {
     FaultEvent e;
     e.actuator = actuator;
@@ -30,14 +37,13 @@ Scenario paper_scenario(const std::string& name, ControllerType controller) {
   return s;
 }
 
-std::string paper_claim(const std::string& scenario, ControllerType controller) {
-  switch (controller) {
-    case ControllerType::aftc: return "error within 0.01 rad";
-    case ControllerType::ctc: return "error does not converge";
-    case ControllerType::ntsmc:
-      if (scenario == "healthy") return "error within 0.01 rad";
-      if (scenario == "fault1") return "closed loop turns unstable";
-      return "worse than in fault 1";
+std::string paper_claim(const std::string& scenario, const std::string& controller) {
+  if (controller == "aftc") return "error within 0.01 rad";
+  if (controller == "ctc") return "error does not converge";
+  if (controller == "ntsmc") {
+    if (scenario == "healthy") return "error within 0.01 rad";
+    if (scenario == "fault1") return "closed loop turns unstable";
+    return "worse than in fault 1";
   }
   return "";
 }
@@ -46,17 +52,15 @@ bool paper_claim_holds(const std::vector<PaperRun>& runs, std::size_t index) {
   const PaperRun& run = runs.at(index);
   const Metrics& m = run.result.metrics;
   const bool within = !m.diverged && m.max_error_after_settle < 0.01;
-  switch (run.controller) {
-    case ControllerType::aftc: return within;
-    case ControllerType::ctc: return !within;
-    case ControllerType::ntsmc:
-      if (run.scenario == "healthy") return within;
-      if (run.scenario == "fault1") return !within;
-      for (const PaperRun& other : runs)
-        if (other.scenario == "fault1" && other.controller == ControllerType::ntsmc)
-          return m.diverged || (!other.result.metrics.diverged &&
-                                m.max_error_after_settle > other.result.metrics.max_error_after_settle);
-      return false;
+  if (run.controller == "aftc") return within;
+  if (run.controller == "ctc") return !within;
+  if (run.controller == "ntsmc") {
+    if (run.scenario == "healthy") return within;
+    if (run.scenario == "fault1") return !within;
+    for (const PaperRun& other : runs)
+      if (other.scenario == "fault1" && other.controller == run.controller)
+        return m.diverged || (!other.result.metrics.diverged &&
+                              m.max_error_after_settle > other.result.metrics.max_error_after_settle);
   }
   return false;
 }
@@ -66,7 +70,7 @@ std::vector<PaperRun> run_paper_reproduction(bool record_traces) {
   SimOptions options;
   options.record_trace = record_traces;
   for (const std::string& name : paper_scenario_names())
-    for (ControllerType c : {ControllerType::aftc, ControllerType::ntsmc, ControllerType::ctc})
+    for (const std::string& c : paper_controllers())
       runs.push_back({name, c, simulate(paper_scenario(name, c), options)});
   return runs;
 }

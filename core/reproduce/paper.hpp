@@ -13,18 +13,21 @@ namespace ftclab {
 // "healthy", "fault1", "fault2".
 const std::vector<std::string>& paper_scenario_names();
 
+// The controllers the paper compares, in its order: AFTC, NTSMC, CTC.
+const std::vector<std::string>& paper_controllers();
+
 // The paper setup (the scenario defaults) with the named fault case:
 // fault1: actuator 0 -> 0.7 at 5 s, actuator 1 -> 0.8 at 8 s;
 // fault2: actuator 0 -> 0.48 at 5 s, actuator 1 -> 0.32 at 8 s.
 // Throws std::invalid_argument for another name.
-Scenario paper_scenario(const std::string& name, ControllerType controller = ControllerType::aftc);
+Scenario paper_scenario(const std::string& name, const std::string& controller = paper_controllers().front());
 
 // The source's claim for one run, in words.
-std::string paper_claim(const std::string& scenario, ControllerType controller);
+std::string paper_claim(const std::string& scenario, const std::string& controller);
 
 struct PaperRun {
   std::string scenario;
-  ControllerType controller;
+  std::string controller;
   SimResult result;
 };
 

@@ -3,15 +3,6 @@
 namespace ftclab {
 
 // These spellings are the JSON enum values; scenario_json.cpp parses by them.
-const char* to_string(ControllerType t) {
-  switch (t) {
-    case ControllerType::aftc: return "aftc";
-    case ControllerType::ntsmc: return "ntsmc";
-    case ControllerType::ctc: return "ctc";
-  }
-  return "unknown";
-}
-
 const char* to_string(FaultKind k) {
   switch (k) {
     case FaultKind::step: return "step";

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace ftclab {
@@ -85,28 +86,21 @@ struct SensorParams {
   double rate_noise_std = 0.0;   // [rad/s], held per step
 };
 
-enum class ControllerType { aftc, ntsmc, ctc };
-
-struct AftcGains {
-  double k1 = 0.15, k2 = 0.2, mu = 0.5, beta = 0.001, epsilon = 1.0, lambda = 3.0;
-  std::vector<double> chi0{0.1, 0.1};
-  double b_max = 0.95;
-};
-
-struct NtsmcGains {
-  double alpha = 1.8, phi = 3.0, sigma1 = 2.0, sigma2 = 3.0;
-  double a = 2.0, b = 5.0 / 3.0, c1 = 1.1, c2 = 0.1;
-};
-
-struct CtcGains {
-  double kv = 0.28, kp = 0.4;
-};
-
+// The controller: a type registered in core/controllers/registry.hpp and its
+// gains in the order of that type's description, one value for a scalar gain
+// and n for a per-joint gain. The default is the registry's default controller
+// (the paper's AFTC) with its default gains for 2 links.
 struct ControllerParams {
-  ControllerType type = ControllerType::aftc;
-  AftcGains aftc;
-  NtsmcGains ntsmc;
-  CtcGains ctc;
+  ControllerParams();
+  std::string type;
+  std::vector<std::vector<double>> gains;
+
+  // The values of gain `name` of this type; throws std::invalid_argument when
+  // the type has no such gain.
+  const std::vector<double>& gain(std::string_view name) const;
+  std::vector<double>& gain(std::string_view name);
+  // Sets every value of gain `name` (each joint of a per-joint gain).
+  void set_gain(std::string_view name, double value);
 };
 
 struct SimulationParams {
@@ -139,7 +133,6 @@ struct Scenario {
   long long steps() const { return std::llround(simulation.duration / simulation.dt); }
 };
 
-const char* to_string(ControllerType t);
 const char* to_string(FaultKind k);
 
 }  // namespace ftclab

@@ -17,6 +17,7 @@
 #include <sstream>
 #include <string_view>
 
+#include "core/controllers/registry.hpp"
 #include "core/util/error.hpp"
 #include "core/util/json_file.hpp"
 
@@ -55,7 +56,6 @@ std::string entries_message(int n, std::size_t got) {
          std::to_string(got);
 }
 
-constexpr std::array kControllerTypes{ControllerType::aftc, ControllerType::ntsmc, ControllerType::ctc};
 constexpr std::array kFaultKinds{FaultKind::step, FaultKind::ramp, FaultKind::intermittent};
 
 // ---------------------------------------------------------------- typed reads
@@ -124,11 +124,10 @@ std::vector<double> as_per_joint(const json& v, const std::string& path, int n) 
 class Fields {
  public:
   Fields(const json& j, std::string path, std::initializer_list<const char*> keys) : j_(j), path_(std::move(path)) {
-    if (!j.is_object()) throw SpecError(path_, "expected an object, " + got_type(j));
-    for (const auto& item : j.items()) {
-      const auto known = [&](const char* k) { return item.key() == k; };
-      if (std::none_of(keys.begin(), keys.end(), known)) throw SpecError(join(path_, item.key()), "unknown key");
-    }
+    check_keys(keys);
+  }
+  Fields(const json& j, std::string path, const std::vector<std::string>& keys) : j_(j), path_(std::move(path)) {
+    check_keys(keys);
   }
 
   std::string path(const char* key) const { return join(path_, key); }
@@ -151,9 +150,19 @@ class Fields {
   }
 
  private:
+  template <class Keys>
+  void check_keys(const Keys& keys) const {
+    if (!j_.is_object()) throw SpecError(path_, "expected an object, " + got_type(j_));
+    for (const auto& item : j_.items()) {
+      const auto known = [&](const auto& k) { return item.key() == k; };
+      if (std::none_of(keys.begin(), keys.end(), known)) throw SpecError(join(path_, item.key()), "unknown key");
+    }
+  }
+
   const json& j_;
   std::string path_;
 };
+
 
 // ---------------------------------------------------------------- readers
 
@@ -285,32 +294,16 @@ SensorParams read_sensors(const json& j) {
 // that a gain meant for another controller is not silently ignored.
 ControllerParams read_controller(const json& j, int n) {
   const Fields f(j, "/controller", {"type", "gains"});
-  ControllerParams c;
-  c.aftc.chi0 = per_joint_default(c.aftc.chi0, n);  // sized for n even when inactive
-  if (const json* v = f.find("type")) c.type = as_enum(*v, f.path("type"), kControllerTypes);
-  const json& g = f.object("gains");
-  const std::string p = f.path("gains");
-  switch (c.type) {
-    case ControllerType::aftc: {
-      const Fields a(g, p, {"k1", "k2", "mu", "beta", "epsilon", "lambda", "chi0", "b_max"});
-      AftcGains& k = c.aftc;
-      a.get("k1", k.k1); a.get("k2", k.k2); a.get("mu", k.mu); a.get("beta", k.beta);
-      a.get("epsilon", k.epsilon); a.get("lambda", k.lambda); a.get("b_max", k.b_max);
-      k.chi0 = a.per_joint("chi0", n, AftcGains{}.chi0);
-      break;
-    }
-    case ControllerType::ntsmc: {
-      const Fields a(g, p, {"alpha", "phi", "sigma1", "sigma2", "a", "b", "c1", "c2"});
-      NtsmcGains& k = c.ntsmc;
-      a.get("alpha", k.alpha); a.get("phi", k.phi); a.get("sigma1", k.sigma1); a.get("sigma2", k.sigma2);
-      a.get("a", k.a); a.get("b", k.b); a.get("c1", k.c1); a.get("c2", k.c2);
-      break;
-    }
-    case ControllerType::ctc: {
-      const Fields a(g, p, {"kv", "kp"});
-      a.get("kv", c.ctc.kv); a.get("kp", c.ctc.kp);
-      break;
-    }
+  const ControllerDescription* type = &default_controller();
+  if (const json* v = f.find("type")) type = &controller_named(*v, f.path("type"));
+  ControllerParams c = default_controller_params(*type, n);
+  std::vector<std::string> names;
+  for (const GainDescription& g : type->gains) names.push_back(g.name);
+  const Fields a(f.object("gains"), f.path("gains"), names);
+  for (std::size_t k = 0; k < type->gains.size(); ++k) {
+    const GainDescription& g = type->gains[k];
+    if (g.kind == GainKind::scalar) a.get(g.name.c_str(), c.gains[k][0]);
+    else c.gains[k] = a.per_joint(g.name.c_str(), n, {g.default_value});
   }
   return c;
 }
@@ -352,23 +345,11 @@ json to_json(const FaultEvent& e) {
 }
 
 json to_json(const ControllerParams& c) {
-  json gains;
-  switch (c.type) {
-    case ControllerType::aftc: {
-      const AftcGains& k = c.aftc;
-      gains = {{"k1", k.k1},           {"k2", k.k2},         {"mu", k.mu},     {"beta", k.beta},
-               {"epsilon", k.epsilon}, {"lambda", k.lambda}, {"chi0", k.chi0}, {"b_max", k.b_max}};
-      break;
-    }
-    case ControllerType::ntsmc: {
-      const NtsmcGains& k = c.ntsmc;
-      gains = {{"alpha", k.alpha}, {"phi", k.phi}, {"sigma1", k.sigma1}, {"sigma2", k.sigma2},
-               {"a", k.a},         {"b", k.b},     {"c1", k.c1},         {"c2", k.c2}};
-      break;
-    }
-    case ControllerType::ctc: gains = {{"kv", c.ctc.kv}, {"kp", c.ctc.kp}}; break;
-  }
-  return {{"type", to_string(c.type)}, {"gains", gains}};
+  const ControllerDescription& type = controller_description(c.type);
+  json gains = json::object();
+  for (std::size_t k = 0; k < type.gains.size(); ++k)
+    gains[type.gains[k].name] = type.gains[k].kind == GainKind::scalar ? json(c.gains.at(k).at(0)) : json(c.gains.at(k));
+  return {{"type", c.type}, {"gains", gains}};
 }
 
 // ---------------------------------------------------------------- checks
@@ -441,25 +422,25 @@ void validate_fault(const FaultEvent& e, int n, const std::string& p) {
 }
 
 void validate_controller(const ControllerParams& c, int n) {
+  const ControllerDescription* type = find_controller(c.type);
+  if (!type) throw SpecError("/controller/type", "must be one of " + controller_names_text() + ", got \"" + c.type + "\"");
   const std::string p = "/controller/gains/";
-  switch (c.type) {
-    case ControllerType::aftc: {
-      const AftcGains& k = c.aftc;
-      check_gt(k.k1, 0, p + "k1"); check_gt(k.k2, 0, p + "k2"); check_gt(k.mu, 0, p + "mu");
-      check_gt(k.beta, 0, p + "beta"); check_ge(k.epsilon, 0, p + "epsilon"); check_gt(k.lambda, 0, p + "lambda");
-      check_joints(k.chi0, n, p + "chi0", finite);
-      check_in(k.b_max, 0, 1, p + "b_max", true, true);
-      break;
+  if (c.gains.size() != type->gains.size())
+    throw SpecError("/controller/gains", "expected the " + std::to_string(type->gains.size()) + " gains of " + c.type +
+                                             ", got " + std::to_string(c.gains.size()));
+  for (std::size_t k = 0; k < type->gains.size(); ++k) {
+    const GainDescription& g = type->gains[k];
+    const auto in_range = [&](double v, const std::string& path) {
+      check_finite(v, path);
+      if (!g.range.contains(v)) throw SpecError(path, g.range.requirement() + ", got " + fmt(v));
+    };
+    if (g.kind == GainKind::per_joint) {
+      check_joints(c.gains[k], n, p + g.name, in_range);
+    } else {
+      if (c.gains[k].size() != 1)
+        throw SpecError(p + g.name, "expected one value, got " + std::to_string(c.gains[k].size()));
+      in_range(c.gains[k][0], p + g.name);
     }
-    case ControllerType::ntsmc: {
-      const NtsmcGains& k = c.ntsmc;
-      check_gt(k.alpha, 0, p + "alpha"); check_gt(k.phi, 0, p + "phi");
-      check_gt(k.sigma1, 0, p + "sigma1"); check_gt(k.sigma2, 0, p + "sigma2");
-      check_gt(k.a, 1, p + "a"); check_in(k.b, 1, 2, p + "b", true, true);
-      check_gt(k.c1, 0, p + "c1"); check_gt(k.c2, 0, p + "c2");
-      break;
-    }
-    case ControllerType::ctc: check_ge(c.ctc.kv, 0, p + "kv"); check_ge(c.ctc.kp, 0, p + "kp"); break;
   }
 }
 

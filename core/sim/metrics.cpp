@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ftclab {
 namespace {
@@ -27,9 +28,6 @@ const std::vector<Field>& fields() {
       {"diverged", nullptr, &Metrics::diverged},
       {"diverged_at", &Metrics::diverged_at},
       {"success", nullptr, &Metrics::success},
-      {"b_hat_final", &Metrics::b_hat_final},
-      {"k_hat_final", &Metrics::k_hat_final},
-      {"effectiveness_estimate_final", &Metrics::effectiveness_estimate_final},
   };
   return f;
 }
@@ -45,9 +43,20 @@ const std::vector<std::string>& metric_names() {
   return names;
 }
 
+bool is_boolean_metric(std::size_t index) { return fields().at(index).flag != nullptr; }
+
 double metric_value(const Metrics& m, std::size_t index) {
   const Field& f = fields().at(index);
   return f.number ? m.*f.number : (m.*f.flag ? 1.0 : 0.0);
+}
+
+double metric_value(const Metrics& m, std::string_view name) {
+  const auto& f = fields();
+  for (std::size_t k = 0; k < f.size(); ++k)
+    if (name == f[k].name) return metric_value(m, k);
+  for (const Estimate& e : m.estimates)
+    if (e.metric == name) return e.value;
+  return std::numeric_limits<double>::quiet_NaN();
 }
 
 nlohmann::json metrics_to_json(const Metrics& m) {
@@ -60,6 +69,8 @@ nlohmann::json metrics_to_json(const Metrics& m) {
       j[f.name] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
     }
   }
+  for (const Estimate& e : m.estimates)
+    j[e.metric] = std::isfinite(e.value) ? nlohmann::json(e.value) : nlohmann::json(nullptr);
   return j;
 }
 

@@ -5,11 +5,18 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 namespace ftclab {
+
+// A controller's estimate at the end of a run (its registry description names them).
+struct Estimate {
+  std::string metric;  // e.g. "b_hat_final"
+  double value;
+};
 
 struct Metrics {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -26,17 +33,20 @@ struct Metrics {
   bool diverged = false;
   double diverged_at = kNaN;             // [s], NaN (JSON null) unless diverged
   bool success = false;                  // !diverged && max_error_after_settle <= tolerance
-  double b_hat_final = kNaN;             // AFTC only
-  double k_hat_final = kNaN;             // AFTC only
-  double effectiveness_estimate_final = kNaN;  // AFTC only: 1 - b_hat_final
+  std::vector<Estimate> estimates;       // the controller's estimates, in its description's order
 };
 
-// Every metric by name, in a fixed order (the JSON and CSV order). Booleans
-// read as 0/1; undefined values are NaN.
+// The metrics every run has, by name, in a fixed order (the JSON and CSV
+// order; a controller's estimates follow them). Booleans read as 0/1;
+// undefined values are NaN.
 const std::vector<std::string>& metric_names();
+bool is_boolean_metric(std::size_t index);
 double metric_value(const Metrics& m, std::size_t index);
+// A metric of metric_names() or an estimate by name; NaN when the run has none of that name.
+double metric_value(const Metrics& m, std::string_view name);
 
-// {"max_error_after_settle": ..., ...}; NaN becomes null, booleans stay booleans.
+// {"max_error_after_settle": ..., ..., then the estimates}; NaN becomes null,
+// booleans stay booleans.
 nlohmann::json metrics_to_json(const Metrics& m);
 
 // Accumulates the metrics one step end at a time; allocation-free after construction.

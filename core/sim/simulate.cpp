@@ -4,8 +4,7 @@
 #include <cmath>
 #include <memory>
 
-#include "core/controllers/aftc.hpp"
-#include "core/controllers/controller.hpp"
+#include "core/controllers/registry.hpp"
 #include "core/dynamics/dynamics.hpp"
 #include "core/faults/actuator_faults.hpp"
 #include "core/model/robot_model.hpp"
@@ -27,16 +26,17 @@ struct TimeSignals {
   typename Dims<N>::VecN qd, dqd, ddqd, disturbance, rho, bias;
 };
 
+// Controller states are sized once, before the time-step loop (the law's own size).
 template <int N>
 struct PlantState {
   typename Dims<N>::VecQ q, dq;
-  typename Dims<N>::VecX x;  // controller states
+  ControllerState x;
 };
 
 template <int N>
 struct StageRates {
   typename Dims<N>::VecQ dq, ddq;
-  typename Dims<N>::VecX dx;
+  ControllerState dx;
 };
 
 template <int N>
@@ -53,6 +53,7 @@ class Simulator {
         reference_(s.reference),
         disturbance_(s.disturbance),
         faults_(s.faults, s.n()),
+        description_(controller_description(s.controller.type)),
         controller_(make_controller<N>(s.controller, s.n())),
         metrics_(s.n(), s.simulation.dt, s.evaluation.settle_time, s.evaluation.tolerance) {
     auto all_one = [](const std::vector<double>& v) { return std::all_of(v.begin(), v.end(), [](double x) { return x == 1.0; }); };
@@ -90,7 +91,10 @@ class Simulator {
     typename D::VecN tau1, tau_held;
     tau_held.setZero(n());
     StageRates<N> k1, k2, k3, k4;
-    PlantState<N> stage;
+    PlantState<N> stage = x;
+    const Eigen::Index states = x.x.size();
+    for (StageRates<N>* k : {&k1, &k2, &k3, &k4}) k->dx.setZero(states);
+    ControllerState dx_held = ControllerState::Zero(states);  // sampled-data control
     double t_end = 0.0;
 
     for (long long k = 0; k < steps; ++k) {
@@ -115,9 +119,8 @@ class Simulator {
       } else {
         // Sampled-data control: tau held over the period, controller states by explicit Euler.
         if (k % period_steps == 0) {
-          typename D::VecX dx;
-          control(t, sig0, x.q, x.dq, x.x, tau_held, dx);
-          x.x += (period_steps * dt) * dx;
+          control(t, sig0, x.q, x.dq, x.x, tau_held, dx_held);
+          x.x += (period_steps * dt) * dx_held;
         }
         tau1 = tau_held;
         rates(t, sig0, x, &tau_held, k1, nullptr);
@@ -144,8 +147,7 @@ class Simulator {
     if (opt_.record_trace) {
       typename D::VecN tau_end;
       if (period_steps == 0) {
-        StageRates<N> unused;
-        rates(t_end, sig0, x, nullptr, unused, &tau_end);
+        rates(t_end, sig0, x, nullptr, k1, &tau_end);
       } else {
         tau_end = tau_held;
       }
@@ -153,11 +155,8 @@ class Simulator {
     }
 
     result.metrics = metrics_.finish();
-    if (s_.controller.type == ControllerType::aftc) {
-      result.metrics.b_hat_final = x.x[AftcController<N>::kBHat];
-      result.metrics.k_hat_final = x.x[AftcController<N>::kKHat];
-      result.metrics.effectiveness_estimate_final = 1.0 - result.metrics.b_hat_final;
-    }
+    for (const EstimateDescription& e : description_.estimates)
+      result.metrics.estimates.push_back({e.metric, e.value(x.x.data())});
     return result;
   }
 
@@ -178,6 +177,7 @@ class Simulator {
     body_trig<N>(x.q, plant_ws_.trig);
     inertia_matrix<N>(plant_, plant_ws_.trig, plant_ws_.D);
     x.dq[0] = zero_momentum_base_rate<N>(plant_ws_.D, x.dq.tail(n()));
+    x.x.resize(controller_->state_size());
     controller_->initial_state(x.x);
     return x;
   }
@@ -206,7 +206,7 @@ class Simulator {
 
   // Controller output at (t, true state): measurement, nominal model terms, law.
   void control(double t, const TimeSignals<N>& sig, const typename D::VecQ& q, const typename D::VecQ& dq,
-               const typename D::VecX& xc, typename D::VecN& tau, typename D::VecX& dx) {
+               const ControllerState& xc, typename D::VecN& tau, ControllerState& dx) {
     in_.t = t;
     in_.qr = q.tail(n()) + noise_.angle;
     in_.dqr = dq.tail(n()) + noise_.rate;
@@ -333,6 +333,7 @@ class Simulator {
   Reference reference_;
   Disturbance disturbance_;
   FaultSchedule faults_;
+  const ControllerDescription& description_;
   std::unique_ptr<Controller<N>> controller_;
   MetricsAccumulator metrics_;
   bool exact_measurement_ = false;

@@ -22,7 +22,7 @@ check "no temporary left" test -z "$(ls "$work" | grep tmp)"
   --set /controller/gains/kp=0.5 --trace "$work/ctc.csv" >"$work/ctc.json"
 check "ctc exits 0" test $? -eq 0
 check "ctc has no controller states" test "$(head -1 "$work/ctc.csv" | tr ',' '\n' | tail -1)" = rho2
-check "ctc has no aftc estimate" grep -q '"b_hat_final": null' "$work/ctc.json"
+check "ctc reports no aftc estimate" test -z "$(grep b_hat_final "$work/ctc.json")"
 
 # Every example scenario runs (n = 3 with ramp and intermittent faults, noise, saturation).
 for f in "$examples"/scenarios/*.json; do

@@ -1,0 +1,175 @@
+#include "core/controllers/registry.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <deque>
+#include <stdexcept>
+
+#include "core/util/error.hpp"
+
+namespace ftclab {
+
+// The built-in laws, one line each: X(name) means the law's own file defines
+// ControllerDescription name_controller(). The first is the default controller.
+#define FTCLAB_BUILT_IN_LAWS(X) \
+  X(aftc)                       \
+  X(ntsmc)                      \
+  X(ctc)                        \
+  X(pd)
+
+#define FTCLAB_DECLARE_LAW(name) ControllerDescription name##_controller();
+FTCLAB_BUILT_IN_LAWS(FTCLAB_DECLARE_LAW)
+#undef FTCLAB_DECLARE_LAW
+
+namespace {
+
+std::string shortest(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+// Descriptions live in a deque so that pointers to them stay valid as plugins register.
+struct Registry {
+  std::deque<ControllerDescription> storage;
+  std::vector<const ControllerDescription*> all;
+
+  Registry() {
+#define FTCLAB_ADD_LAW(name) add(name##_controller());
+    FTCLAB_BUILT_IN_LAWS(FTCLAB_ADD_LAW)
+#undef FTCLAB_ADD_LAW
+  }
+
+  void add(ControllerDescription d) {
+    if (d.name.empty()) throw std::invalid_argument("a controller needs a name");
+    for (const ControllerDescription* c : all)
+      if (c->name == d.name)
+        throw std::invalid_argument("controller name \"" + d.name + "\" is already registered (" + c->source + ")");
+    for (const GainDescription& g : d.gains) {
+      if (!(g.range.low <= g.range.high))
+        throw std::invalid_argument("controller \"" + d.name + "\": gain \"" + g.name + "\" has low " +
+                                    shortest(g.range.low) + " > high " + shortest(g.range.high));
+      if (!g.range.contains(g.default_value))
+        throw std::invalid_argument("controller \"" + d.name + "\": gain \"" + g.name + "\" default " +
+                                    shortest(g.default_value) + " is outside its range (" + g.range.requirement() + ")");
+      if (std::count_if(d.gains.begin(), d.gains.end(), [&](const GainDescription& o) { return o.name == g.name; }) > 1)
+        throw std::invalid_argument("controller \"" + d.name + "\": gain \"" + g.name + "\" is listed twice");
+    }
+    storage.push_back(std::move(d));
+    all.push_back(&storage.back());
+  }
+};
+
+std::vector<std::vector<double>> default_gains(const ControllerDescription& type, int n) {
+  std::vector<std::vector<double>> gains;
+  for (const GainDescription& g : type.gains)
+    gains.emplace_back(g.kind == GainKind::scalar ? 1 : static_cast<std::size_t>(n), g.default_value);
+  return gains;
+}
+
+Registry& registry() {
+  static Registry r;
+  return r;
+}
+
+}  // namespace
+
+bool GainRange::contains(double v) const {
+  return std::isfinite(v) && (low_open ? v > low : v >= low) && (high_open ? v < high : v <= high);
+}
+
+std::string GainRange::requirement() const {
+  const bool has_low = std::isfinite(low), has_high = std::isfinite(high);
+  if (has_low && has_high)
+    return std::string("must be in ") + (low_open ? "(" : "[") + shortest(low) + ", " + shortest(high) +
+           (high_open ? ")" : "]");
+  if (has_low) return std::string("must be ") + (low_open ? "> " : ">= ") + shortest(low);
+  if (has_high) return std::string("must be ") + (high_open ? "< " : "<= ") + shortest(high);
+  return "";
+}
+
+const GainDescription* ControllerDescription::find_gain(std::string_view gain) const {
+  for (const GainDescription& g : gains)
+    if (g.name == gain) return &g;
+  return nullptr;
+}
+
+std::size_t ControllerDescription::gain_index(std::string_view gain) const {
+  for (std::size_t k = 0; k < gains.size(); ++k)
+    if (gains[k].name == gain) return k;
+  throw std::invalid_argument("controller " + name + " has no gain '" + std::string(gain) + "'");
+}
+
+std::vector<std::string> ControllerDescription::state_names(int n) const {
+  std::vector<std::string> names;
+  for (const StateDescription& s : states) {
+    if (s.kind == GainKind::scalar) {
+      names.push_back(s.name);
+    } else {
+      for (int i = 1; i <= n; ++i) {
+        names.push_back(s.name);
+        names.back() += std::to_string(i);
+      }
+    }
+  }
+  return names;
+}
+
+const std::vector<const ControllerDescription*>& registered_controllers() { return registry().all; }
+
+const ControllerDescription* find_controller(std::string_view name) {
+  for (const ControllerDescription* c : registry().all)
+    if (c->name == name) return c;
+  return nullptr;
+}
+
+const ControllerDescription& controller_description(std::string_view name) {
+  if (const ControllerDescription* c = find_controller(name)) return *c;
+  throw std::invalid_argument("unknown controller '" + std::string(name) + "'; the controllers are " +
+                              controller_names_text());
+}
+
+std::string controller_names_text() {
+  std::string out;
+  for (const ControllerDescription* c : registry().all) out += (out.empty() ? "\"" : ", \"") + c->name + "\"";
+  return out;
+}
+
+const ControllerDescription& controller_named(const nlohmann::json& v, const std::string& path) {
+  if (!v.is_string()) throw SpecError(path, std::string("expected a string, got ") + v.type_name());
+  if (const ControllerDescription* c = find_controller(v.get_ref<const std::string&>())) return *c;
+  throw SpecError(path, "must be one of " + controller_names_text() + ", got " + v.dump());
+}
+
+const ControllerDescription& default_controller() { return *registry().all.front(); }
+
+void register_controller(ControllerDescription description) { registry().add(std::move(description)); }
+
+ControllerParams default_controller_params(const ControllerDescription& type, int n) {
+  ControllerParams p;
+  p.type = type.name;
+  p.gains = default_gains(type, n);
+  return p;
+}
+
+ControllerParams default_controller_params(std::string_view type, int n) {
+  return default_controller_params(controller_description(type), n);
+}
+
+// ControllerParams is declared with the scenario; its defaults come from here.
+ControllerParams::ControllerParams() : type(default_controller().name), gains(default_gains(default_controller(), 2)) {}
+
+const std::vector<double>& ControllerParams::gain(std::string_view name) const {
+  return gains.at(controller_description(type).gain_index(name));
+}
+
+std::vector<double>& ControllerParams::gain(std::string_view name) {
+  return gains.at(controller_description(type).gain_index(name));
+}
+
+void ControllerParams::set_gain(std::string_view name, double value) {
+  std::vector<double>& v = gain(name);
+  std::fill(v.begin(), v.end(), value);
+}
+
+}  // namespace ftclab

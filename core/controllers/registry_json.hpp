@@ -1,0 +1,22 @@
+// The registry as JSON: what `ftclab controllers` prints and
+// GET /api/v1/controllers returns (docs/controllers.md).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+namespace ftclab {
+
+// Declared only: this header stays free of Eigen (the HTTP layer includes it
+// after headers whose macros clash with Eigen's names).
+struct ControllerDescription;
+
+// {"name", "description", "source", "gains": [{"name", "description", "kind",
+// "default", "low", "high", "low_open", "high_open", "log_scale"}], "states":
+// [{"name", "kind"}] (null when the law sizes its state at run time),
+// "estimates": [{"metric", "description"}]}; infinite ends are null.
+nlohmann::json controller_json(const ControllerDescription& c);
+
+// {"controllers": [every registered controller, in registry order]}.
+nlohmann::json registry_json();
+
+}  // namespace ftclab

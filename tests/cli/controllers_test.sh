@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# The controller registry from the command line: `ftclab controllers` prints
+# every law with its gains; the pd law, added by its own file and one
+# registration line, runs in simulate, mc (with AFTC: the estimate columns are
+# AFTC's, empty on pd rows) and tune (its gain by name, validated).
+set -u
+ftclab="$1"
+examples="$2"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
+
+"$ftclab" controllers >"$work/registry.json"
+check "controllers exits 0" test $? -eq 0
+check "four built-in laws in order" test "$(jq -c '[.controllers[].name]' "$work/registry.json")" = '["aftc","ntsmc","ctc","pd"]'
+check "every one built-in" test "$(jq -r '[.controllers[].source] | unique | join(",")' "$work/registry.json")" = built-in
+check "pd gains per joint" test "$(jq -c '[.controllers[3].gains[] | [.name, .kind]]' "$work/registry.json")" = '[["kp","per_joint"],["kd","per_joint"]]'
+check "aftc states" test "$(jq -c '[.controllers[0].states[].name]' "$work/registry.json")" = '["b_hat","k_hat","chi"]'
+check "aftc estimates" test "$(jq -c '[.controllers[0].estimates[].metric]' "$work/registry.json")" = \
+  '["b_hat_final","k_hat_final","effectiveness_estimate_final"]'
+check "open lower end of k1" test "$(jq -c '.controllers[0].gains[0] | [.low, .low_open, .high]' "$work/registry.json")" = '[0,true,null]'
+
+"$ftclab" simulate "$examples/paper/healthy.json" --controller pd >"$work/pd.json"
+check "pd simulate exits 0" test $? -eq 0
+check "pd tracks the healthy paper robot" grep -q '"success": true' "$work/pd.json"
+"$ftclab" simulate "$examples/paper/healthy.json" --controller pd --set /controller/gains/kp/1=-1 >/dev/null 2>"$work/bad.txt"
+check "a bad pd gain exits 2" test $? -eq 2
+check "a bad pd gain names its joint" grep -q '/controller/gains/kp/1: must be >= 0, got -1' "$work/bad.txt"
+"$ftclab" simulate "$examples/paper/healthy.json" --controller pid >/dev/null 2>"$work/unknown.txt"
+check "an unknown controller exits 2" test $? -eq 2
+check "an unknown controller lists the registry" grep -q 'must be one of "aftc", "ntsmc", "ctc", "pd", got "pid"' "$work/unknown.txt"
+
+cat >"$work/campaign.json" <<'JSON'
+{
+  "scenario": {"simulation": {"duration": 2.0, "dt": 0.002}, "evaluation": {"settle_time": 1.0},
+               "faults": [{"actuator": 0, "start": 0.5, "effectiveness": 0.6}]},
+  "controllers": ["pd", "aftc"],
+  "samples": 6,
+  "seed": 2,
+  "dispersions": [{"path": "/faults/0/effectiveness", "distribution": "uniform", "low": 0.3, "high": 1.0}]
+}
+JSON
+"$ftclab" mc "$work/campaign.json" --threads 1 --quiet --out "$work/mc1" >/dev/null
+check "mc with pd exits 0" test $? -eq 0
+"$ftclab" mc "$work/campaign.json" --threads 2 --quiet --out "$work/mc2" >/dev/null
+check "pd campaign identical for 1 and 2 threads" cmp -s "$work/mc1/samples.csv" "$work/mc2/samples.csv"
+check "estimate columns are aftc's" grep -q ',success,b_hat_final,k_hat_final,effectiveness_estimate_final,error$' "$work/mc1/samples.csv"
+check "pd rows leave them empty" test "$(grep -c '^[0-9]*,pd,.*,,,,$' "$work/mc1/samples.csv")" -eq 6
+check "summary of pd has no estimates" test "$(jq '.controllers.pd.metrics | has("b_hat_final")' "$work/mc1/summary.json")" = false
+check "summary of aftc has them" test "$(jq '.controllers.aftc.metrics | has("b_hat_final")' "$work/mc1/summary.json")" = true
+
+cat >"$work/tune.json" <<'JSON'
+{
+  "campaign": {"scenario": {"simulation": {"duration": 2.0, "dt": 0.002}, "evaluation": {"settle_time": 1.0},
+                            "controller": {"type": "pd", "gains": {"kp": [200, 200]}}}, "seed": 1},
+  "parameters": [{"name": "kp", "low": 100, "high": 3000}],
+  "objective": {"metric": "max_error_after_settle"},
+  "algorithm": "LN_BOBYQA",
+  "max_evaluations": 6,
+  "train_samples": 2,
+  "validation_samples": 0
+}
+JSON
+"$ftclab" tune "$work/tune.json" --out "$work/tune" >/dev/null 2>&1
+check "tune pd exits 0" test $? -eq 0
+check "pd kp tuned by name on its hinted log scale" test "$(jq -r '.spec.parameters[0].scale' "$work/tune/result.json")" = log
+check "tuning lowered the error" test "$(jq '.best.train.objective < .initial.train.objective' "$work/tune/result.json")" = true
+sed 's/"name": "kp", "low": 100/"name": "kp", "low": -1/' "$work/tune.json" >"$work/bad-tune.json"
+"$ftclab" tune "$work/bad-tune.json" --out "$work/bad-tune" >/dev/null 2>"$work/bad-tune.txt"
+check "an invalid pd bound exits 2" test $? -eq 2
+check "it names the gain's range" grep -q '/parameters/0/low: /controller/gains/kp/0 must be >= 0, got -1' "$work/bad-tune.txt"
+
+echo "$pass passed, $failures failed"
+test "$failures" -eq 0

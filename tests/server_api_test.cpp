@@ -740,10 +740,11 @@ TEST_F(Api, OpenApiControllerEnumIsTheRegistry) {
   const json doc = get("/api/v1/openapi.json");
   json names = json::array();
   for (const ControllerDescription* c : registered_controllers()) names.push_back(c->name);
+  EXPECT_EQ(doc["components"]["schemas"]["Controller"]["enum"], names);  // filled in from the registry
   bool found = false;
   for (const json& p : doc["paths"]["/api/v1/jobs/{id}/samples/{sample}/trace"]["parameters"])
     if (p.value("name", "") == "controller") {
-      EXPECT_EQ(p["schema"]["enum"], names);
+      EXPECT_EQ(p["schema"]["$ref"], "#/components/schemas/Controller");
       found = true;
     }
   EXPECT_TRUE(found);

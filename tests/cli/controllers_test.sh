@@ -70,5 +70,10 @@ sed 's/"name": "kp", "low": 100/"name": "kp", "low": -1/' "$work/tune.json" >"$w
 check "an invalid pd bound exits 2" test $? -eq 2
 check "it names the gain's range" grep -q '/parameters/0/low: /controller/gains/kp/0 must be >= 0, got -1' "$work/bad-tune.txt"
 
+# docs/scenario.md's gain table is the registry's (regenerate: ftclab controllers --markdown).
+"$ftclab" controllers --markdown >"$work/table.md"
+sed -n '/^<!-- gain table: ftclab controllers --markdown -->$/,/^<!-- end of gain table -->$/p' "$examples/../docs/scenario.md" | sed '1d;$d' >"$work/doc-table.md"
+check "docs/scenario.md gain table equals the registry" cmp -s "$work/table.md" "$work/doc-table.md"
+
 echo "$pass passed, $failures failed"
 test "$failures" -eq 0

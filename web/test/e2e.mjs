@@ -162,6 +162,12 @@ try {
   check(await page.isVisible('text=No jobs yet'), 'empty jobs list says so');
   check(await page.getAttribute('#health', 'class') !== 'health bad', 'health indicator not red');
 
+  // The submit page lists the server's controllers from GET /api/v1/controllers.
+  await page.goto(`${server.url}/#/submit`);
+  await page.waitForSelector('[data-role=controllers] [data-controller=pd]', { state: 'attached' });
+  const listed = await page.$$eval('[data-role=controllers] [data-controller]', (els) => els.map((e) => e.dataset.controller));
+  check(JSON.stringify(listed) === JSON.stringify(['aftc', 'ntsmc', 'ctc', 'pd']), 'the page lists the registry\'s controllers', listed.join(','));
+
   // 2. Submit form: a validation error lands next to its field, then a small campaign.
   const campaign = await loadExample(page, 'mc-paper-robustness', (s) => { s.dispersions[0].high = 1.3; });
   await page.click('[data-role=validate]');

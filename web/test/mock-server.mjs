@@ -37,6 +37,14 @@ function validate(kind, spec) {
 }
 
 const reproduction = JSON.parse(fx('reproduction.json'));
+// The registry as `ftclab controllers` prints it, cut to what the page reads.
+const scalar = (name, dflt, low) => ({ name, description: '', kind: 'scalar', default: dflt, low, high: null, low_open: low === 0, high_open: false, log_scale: false });
+const mockControllers = { controllers: [
+  { name: 'aftc', description: 'adaptive fault-tolerant control', source: 'built-in', gains: [scalar('k1', 0.15, 0)], states: [], estimates: [{ metric: 'b_hat_final', description: '' }] },
+  { name: 'ntsmc', description: 'terminal sliding mode', source: 'built-in', gains: [scalar('alpha', 1.8, 0)], states: [], estimates: [] },
+  { name: 'ctc', description: 'computed torque', source: 'built-in', gains: [scalar('kv', 0.28, 0), scalar('kp', 0.4, 0)], states: [], estimates: [] },
+  { name: 'pd', description: 'proportional-derivative', source: 'built-in', gains: [{ ...scalar('kp', 1000, 0), kind: 'per_joint' }], states: [], estimates: [] },
+] };
 const paperFaults = { healthy: [], fault1: [0.7, 0.8], fault2: [0.48, 0.32] };
 function simulateResult(spec) {
   const eff = (spec.faults || []).map((f) => f.effectiveness);
@@ -85,6 +93,7 @@ export function startMock({ port = 0, web = path.join(here, '..', 'dist'), jobSe
   async function api(req, res, parts, query) {
     const [route, id, sub, k, sub2] = parts;
     if (route === 'health') return send(res, 200, { status: 'ok', kinds: ['simulate', 'montecarlo', 'tune'] });
+    if (route === 'controllers') return send(res, 200, mockControllers);
     if (route === 'validate' && req.method === 'POST') {
       let body;
       try { body = JSON.parse(await readBody(req)); } catch { return fail(res, 400, 'bad_json', 'the body is not JSON'); }

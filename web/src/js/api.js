@@ -51,6 +51,7 @@ async function request(method, path, { body, query, as = 'json' } = {}) {
 
 export const api = {
   health: () => request('GET', '/health'),
+  controllers: () => request('GET', '/controllers'),
   listJobs: (query = {}) => request('GET', '/jobs', { query }),
   getJob: (id) => request('GET', `/jobs/${encodeURIComponent(id)}`),
   result: (id) => request('GET', `/jobs/${encodeURIComponent(id)}/result`),

@@ -2,6 +2,7 @@
 // #/reproduction, #/reproduction/local/SCENARIO/CONTROLLER.
 import { h } from './dom.js';
 import { api, getToken, setToken } from './api.js';
+import { loadControllers } from './controllers.js';
 import { showError, clearErrors, errorBox } from './errors.js';
 import { jobsView } from './jobs-view.js';
 import { submitView } from './submit-view.js';
@@ -71,6 +72,7 @@ async function health() {
 document.getElementById('token').replaceWith(tokenControl());
 window.addEventListener('hashchange', show);
 window.addEventListener('unhandledrejection', (ev) => showError(ev.reason, 'unexpected'));
-show();
+// The registry first, so that each controller has its colour from the first plot on.
+loadControllers().catch(() => { /* no server: the plots' own colours */ }).finally(show);
 health();
 setInterval(health, 15000);

@@ -1,12 +1,16 @@
 // Plotly with the page's look. Plotly is loaded by index.html as a classic
 // script (vendor/plotly.min.js, copied from npm by build.mjs): window.Plotly.
 import { h } from './dom.js';
+import { controllerIndex } from './controllers.js';
 
-export const COLORS = { aftc: '#1f77b4', ntsmc: '#d62728', ctc: '#2ca02c' };
 const PALETTE = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#8c564b', '#e377c2', '#17becf'];
 // Success rate: red at 0, amber at 0.5, green at 1.
 export const SUCCESS_SCALE = [[0, '#c62828'], [0.5, '#f9d55b'], [1, '#1a9850']];
-export const color = (name, k = 0) => COLORS[name] || PALETTE[k % PALETTE.length];
+// A controller's colour follows its place in the registry; other series take the k-th.
+export const color = (name, k = 0) => {
+  const i = controllerIndex(name);
+  return PALETTE[(i >= 0 ? i : k) % PALETTE.length];
+};
 
 const BASE_LAYOUT = {
   margin: { l: 64, r: 16, t: 36, b: 44 },

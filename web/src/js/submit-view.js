@@ -5,6 +5,7 @@ import { api, ApiError } from './api.js';
 import { loadExamples } from './examples.js';
 import { locatePointer } from './jsonlocate.js';
 import { errorBox } from './errors.js';
+import { loadControllers, rangeText } from './controllers.js';
 
 const KINDS = ['simulate', 'montecarlo', 'tune', 'falsify'];
 
@@ -143,12 +144,25 @@ export function submitView({ onSubmitted }) {
     validate();
   });
 
+  // What a spec may name in controller.type and controllers, from the registry.
+  const controllersBox = h('details', { 'data-role': 'controllers' }, h('summary', 'Controllers on this server'));
+  loadControllers().then((list) => {
+    for (const c of list) {
+      controllersBox.append(h('div.controller', { 'data-controller': c.name },
+        h('div', h('strong', c.name), ` — ${c.description}`, c.source === 'built-in' ? null : h('span.muted', ` (${c.source})`)),
+        h('table.gains', h('tr', h('th', 'gain'), h('th', 'default'), h('th', 'valid'), h('th', 'scale')),
+          c.gains.map((g) => h('tr', { title: g.description }, h('td', g.kind === 'per_joint' ? `${g.name} (per joint)` : g.name),
+            h('td', String(g.default)), h('td', rangeText(g)), h('td', g.log_scale ? 'log' : 'linear')))),
+        c.estimates.length ? h('div.muted', `estimates: ${c.estimates.map((e) => e.metric).join(', ')}`) : null));
+    }
+  }).catch((e) => controllersBox.append(errorBox(e, 'loading the controllers')));
+
   const view = h('div.submit-view',
     h('h2', 'Submit a job'),
     h('div.controls', h('label', 'kind ', kind), example, name,
       h('button', { 'data-role': 'validate', onclick: validate }, 'Validate'),
       h('button.primary', { 'data-role': 'submit', onclick: submit }, 'Submit')),
-    h('div.submit-grid', h('div.editor-wrap', gutter, editor), h('div.side', status, normBox)));
+    h('div.submit-grid', h('div.editor-wrap', gutter, editor), h('div.side', status, normBox, controllersBox)));
 
   // The job kinds this server runs (GET /api/v1/health lists them).
   api.health().then((hl) => {

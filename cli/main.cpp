@@ -34,6 +34,7 @@ int run(int argc, char** argv) {
       {"falsify", add_falsify_command(app)},
       {"serve", add_serve_command(app)},
       {"store", add_store_command(app)},
+      {"controllers", add_controllers_command(app)},
   };
 
   try {

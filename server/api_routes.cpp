@@ -9,6 +9,7 @@
 #include <limits>
 #include <sstream>
 
+#include "core/controllers/registry_json.hpp"
 #include "core/util/json_text.hpp"
 #include "server/http_exchange.hpp"
 #include "server/job_view.hpp"
@@ -70,6 +71,10 @@ void health(Service& s, const httplib::Request&, const std::string&, httplib::Re
                   if (kind_available(kind)) k.push_back(to_string(kind));
                 return k;
               }()}});
+}
+
+void controllers(Service&, const httplib::Request&, const std::string&, httplib::Response& res) {
+  send_json(res, 200, registry_json());
 }
 
 void openapi(Service&, const httplib::Request&, const std::string&, httplib::Response& res) {
@@ -277,6 +282,7 @@ const std::vector<ApiRoute>& api_routes() {
   static const std::vector<ApiRoute> r = {
       {{"GET", "/api/v1/health"}, &health},
       {{"GET", "/api/v1/openapi.json"}, &openapi},
+      {{"GET", "/api/v1/controllers"}, &controllers},
       {{"POST", "/api/v1/validate"}, &validate},
       {{"POST", "/api/v1/jobs"}, &submit},
       {{"GET", "/api/v1/jobs"}, &list},

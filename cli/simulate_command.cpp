@@ -2,6 +2,8 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "cli/stop_signals.hpp"
+#include "cli/csv_trace_file.hpp"
 #include "core/controllers/registry.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/sim/simulate.hpp"
@@ -53,10 +55,23 @@ int run(const SimulateArgs& args) {
     for (const std::string& s : args.sets) apply_set(doc, s);
     scenario = scenario_from_json(doc);
   }
+  // The trace is streamed to its file (published whole at the end), so a
+  // long run's trace costs disk, not memory.
+  std::unique_ptr<CsvTraceFile> trace;
+  if (!args.trace.empty()) trace = std::make_unique<CsvTraceFile>(args.trace);
   SimOptions options;
-  options.record_trace = !args.trace.empty();
-  const SimResult result = simulate(scenario, options);
-  if (!args.trace.empty()) write_file_atomic(args.trace, trace_to_csv(result.trace));
+  options.trace_sink = trace.get();
+  options.cancel = &stop_requested();
+  SimResult result;
+  {
+    const StopSignals signals;
+    result = simulate(scenario, options);
+  }
+  if (result.interrupted) {
+    std::cerr << "ftclab simulate: interrupted; nothing written\n";
+    return kExitInterrupted;
+  }
+  if (trace) trace->commit();
   std::cout << json_text(nlohmann::json{{"metrics", metrics_to_json(result.metrics)}}, 2) << "\n";
   return kExitOk;
 }

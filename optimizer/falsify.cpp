@@ -83,7 +83,11 @@ FalsifyResult falsify(const FalsifySpec& spec, const FalsifyOptions& options) {
     Metrics m;
     std::string error;
     try {
-      m = sim(falsify_scenario(spec, values), {}).metrics;
+      SimOptions run;
+      run.cancel = options.cancel;  // a cancel request also ends the simulation in flight
+      const SimResult r = sim(falsify_scenario(spec, values), run);
+      if (r.interrupted) error = "cancelled before this simulation finished";
+      m = r.metrics;
     } catch (const std::exception& e) {
       error = e.what();
     }

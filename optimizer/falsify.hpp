@@ -21,7 +21,7 @@ namespace ftclab {
 
 struct FalsifyOptions {
   int threads = 0;                            // > 0 overrides the spec's (random baseline)
-  const std::atomic<bool>* cancel = nullptr;  // checked between simulations
+  const std::atomic<bool>* cancel = nullptr;  // checked between simulations and every kCancelCheckSteps steps of one
   std::function<void(const SearchProgress&)> progress;  // after each search evaluation
   Simulator simulator;                        // empty: ftclab::simulate (tests plant a worst case)
   std::function<void(const SearchRecord&)> on_evaluation;  // SearchControl::on_record

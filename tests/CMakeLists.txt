@@ -76,6 +76,10 @@ foreach(test optimizer_aggregate_test optimizer_falsify_test optimizer_nlopt_nam
 endforeach()
 target_compile_definitions(optimizer_tune_spec_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 
+# Runaway work from the CLI: streamed traces, campaign memory, SIGINT/SIGTERM inside one simulation.
+add_test(NAME cli_runaway_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/runaway_test.sh $<TARGET_FILE:ftclab>)
+set_tests_properties(cli_runaway_test PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+
 # ftclab tune and ftclab falsify end to end: outputs, errors with paths, determinism, SIGINT, replay.
 add_test(NAME optimizer_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/optimizer_test.sh $<TARGET_FILE:ftclab>
                                          ${PROJECT_SOURCE_DIR}/examples)

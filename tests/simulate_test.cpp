@@ -6,6 +6,7 @@
 
 #include "core/controllers/registry.hpp"
 #include "core/sim/simulate.hpp"
+#include "core/util/error.hpp"
 
 namespace ftclab {
 namespace {
@@ -60,6 +61,7 @@ TEST(Simulate, RungeKuttaIsFourthOrder) {
 TEST(Simulate, RepeatedRunsAreBitIdentical) {
   Scenario s;
   s.simulation.duration = 2.0;
+  s.evaluation.settle_time = 1.0;
   s.disturbance.noise_std = 0.01;
   s.sensors.angle_noise_std = 1e-4;
   s.sensors.rate_noise_std = 1e-3;
@@ -75,6 +77,7 @@ TEST(Simulate, RepeatedRunsAreBitIdentical) {
 TEST(Simulate, TraceLayoutAndRows) {
   Scenario s;
   s.simulation.duration = 0.105;  // 105 steps at 1 ms
+  s.evaluation.settle_time = 0.05;
   s.simulation.record_every = 10;
   SimOptions opt;
   opt.record_trace = true;
@@ -165,6 +168,7 @@ TEST(Simulate, SampledDataControlHoldsTorqueOverThePeriod) {
 TEST(Simulate, TorqueLimitSaturatesAppliedTorque) {
   Scenario s;
   s.simulation.duration = 3.0;
+  s.evaluation.settle_time = 1.0;
   SimOptions opt;
   opt.record_trace = true;
   const SimResult free_run = simulate(s, opt);
@@ -198,6 +202,40 @@ TEST(Simulate, GeneralLinkCountsRunOnTheDynamicPath) {
     EXPECT_FALSE(r.metrics.diverged) << n;
     // Nominal model, no disturbance: CTC tracks exactly from a matched start.
     EXPECT_LT(r.metrics.max_error_after_settle, 1e-9) << n;
+  }
+}
+
+// Reported: a 5-link AFTC scenario built in code, its per-joint arrays left
+// at the paper's 2 entries, read past chi0. simulate() validates what it is
+// given: a SpecError with the path of the first short array.
+TEST(Simulate, AScenarioBuiltInCodeWithShortArraysIsRefusedWithItsPath) {
+  Scenario s;  // the paper's 2-link defaults, AFTC
+  s.robot.links.assign(5, LinkParams{});
+  try {
+    simulate(s);
+    FAIL() << "a 5-link scenario with 2-entry arrays ran";
+  } catch (const SpecError& e) {
+    EXPECT_FALSE(e.path().empty());
+    EXPECT_NE(e.message().find("expected 5"), std::string::npos) << e.what();
+  }
+  // The same with every array but the controller's gains made whole.
+  const int n = 5;
+  s.plant.link_mass_scale.assign(n, 1.0);
+  s.plant.link_inertia_scale.assign(n, 1.0);
+  s.initial.joint_rates.assign(n, 0.0);
+  s.initial.joint_angles.assign(n, 0.0);
+  s.reference.amplitude.assign(n, 0.5);
+  s.reference.frequency.assign(n, 0.5);
+  s.reference.phase.assign(n, 0.0);
+  s.reference.offset.assign(n, 0.0);
+  s.disturbance.amplitude.assign(n, 0.0);
+  s.disturbance.frequency.assign(n, 1.0);
+  s.disturbance.phase.assign(n, 0.0);
+  try {
+    simulate(s);
+    FAIL() << "an AFTC with a 2-entry chi0 ran on 5 links";
+  } catch (const SpecError& e) {
+    EXPECT_EQ(e.path().rfind("/controller/gains/", 0), 0u) << e.what();
   }
 }
 

@@ -8,6 +8,7 @@
 
 #include "core/montecarlo/dispersion.hpp"
 #include "core/montecarlo/ranks.hpp"
+#include "core/montecarlo/sample_slots.hpp"
 #include "core/montecarlo/statistics.hpp"
 #include "core/scenario/scenario_json.hpp"
 
@@ -31,7 +32,9 @@ SampleOutcome failed_sample(const CampaignSpec& spec, long long i, const std::st
 }
 
 // Whether every controller's success interval over samples[0, end) is narrow enough.
-bool stop_rule_met(const CampaignSpec& spec, const std::vector<SampleOutcome>& slots, long long end) {
+// `slots[i]` for i < end: every sample finished (a vector by index, or SampleSlots).
+template <class Slots>
+bool stop_rule_met(const CampaignSpec& spec, const Slots& slots, long long end) {
   for (std::size_t c = 0; c < spec.controllers.size(); ++c) {
     long long n = 0, successes = 0;
     for (long long i = 0; i < end; ++i) {
@@ -119,6 +122,10 @@ SampleOutcome run_sample(const CampaignSpec& spec, const Sampler& sampler, long 
     try {
       const Scenario s = campaign_scenario_for(base, spec.controllers[c]);
       SimResult r = simulator ? simulator(s, options) : simulate(s, options);
+      if (r.interrupted) {
+        out.interrupted = true;
+        return out;
+      }
       rec.metrics = r.metrics;
       if (results) (*results)[c] = std::move(r);
     } catch (const std::exception& e) {
@@ -160,16 +167,14 @@ CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options)
 
   const long long total = spec.samples;
   const auto nc = static_cast<long long>(spec.controllers.size());
-  std::vector<SampleOutcome> slots(static_cast<std::size_t>(total));  // one slot per sample: no shared push_back
-  std::vector<char> done(static_cast<std::size_t>(total), 0);  // 1: run now, 2: resumed
+  SampleSlots slots(total);  // one slot per sample: no shared push_back
   std::atomic<long long> samples_done{0};
   if (options.resume_from) {
     for (const SampleOutcome& s : *options.resume_from) {
-      if (s.index < 0 || s.index >= total || done[s.index] || !shard.holds(s.index) ||
+      if (s.index < 0 || s.index >= total || slots.done(s.index) || !shard.holds(s.index) ||
           s.runs.size() != spec.controllers.size() || s.codes.size() != spec.dispersions.size())
         throw std::invalid_argument("resume_from: sample " + std::to_string(s.index) + " does not fit the campaign");
-      slots[s.index] = s;
-      done[s.index] = 2;
+      slots.put(s.index, s, SampleSlots::resumed);
       samples_done.fetch_add(1);
     }
   }
@@ -197,21 +202,26 @@ CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options)
     const long long b1 = std::min(total, b0 + block);
     for (long long r0 = b0, r1 = b0; r0 < b1 && !stopped; r0 = r1) {
       r1 = ranks ? std::min(b1, r0 + kRoundPerRank * nranks) : b1;
-      std::vector<char> fresh(static_cast<std::size_t>(r1 - r0), 0);
+      std::vector<char> fresh(ranks ? static_cast<std::size_t>(r1 - r0) : 0, 0);  // this rank's, to exchange
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
       for (long long i = r0; i < r1; ++i) {
-        if (done[i] || !runs_here(i) || cancelled()) continue;
+        if (slots.done(i) || !runs_here(i) || cancelled()) continue;
         try {
-          slots[i] = run_sample(spec, sampler, i, {}, options.simulator);
+          // A cancel request also ends the simulations in flight (within
+          // kCancelCheckSteps steps); their samples stay unfinished.
+          SimOptions sim;
+          sim.cancel = options.cancel;
+          SampleOutcome outcome = run_sample(spec, sampler, i, sim, options.simulator);
+          if (outcome.interrupted) continue;
+          slots.put(i, std::move(outcome), SampleSlots::run_now);
         } catch (const std::exception& e) {
           try {
-            slots[i] = failed_sample(spec, i, message_of(e));
+            slots.put(i, failed_sample(spec, i, message_of(e)), SampleSlots::run_now);
           } catch (...) {
             continue;  // out of memory even for the error row: leave the sample unfinished
           }
         }
-        done[i] = 1;
-        fresh[i - r0] = 1;
+        if (ranks) fresh[i - r0] = 1;
         if (options.on_sample) {
           const std::lock_guard<std::mutex> lock(sample_mutex);
           try {
@@ -227,9 +237,9 @@ CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options)
         for (long long i = r0; i < r1; ++i)
           if (fresh[i - r0]) mine.push_back(slots[i]);
         for (SampleOutcome& s : ranks->all_gather(mine)) {
-          if (s.index < r0 || s.index >= r1 || done[s.index]) continue;  // ours, or not of this round
-          done[s.index] = 1;
-          slots[s.index] = std::move(s);
+          if (s.index < r0 || s.index >= r1 || slots.done(s.index)) continue;  // ours, or not of this round
+          const long long index = s.index;
+          slots.put(index, std::move(s), SampleSlots::run_now);
           samples_done.fetch_add(1);
         }
         report(samples_done.load());
@@ -240,7 +250,7 @@ CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options)
     }
     if (stopped) {
       bool all_done = true;
-      for (long long i = 0; i < total; ++i) all_done = all_done && (done[i] || !shard.holds(i));
+      for (long long i = 0; i < total; ++i) all_done = all_done && (slots.done(i) || !shard.holds(i));
       if (!all_done) termination = Termination::interrupted;
       break;
     }
@@ -251,9 +261,9 @@ CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options)
   }
 
   for (long long i = 0; i < total; ++i) {
-    if (!done[i]) continue;
-    result.samples.push_back(std::move(slots[i]));
-    if (done[i] == 2) ++result.resumed_samples;
+    if (!slots.done(i)) continue;
+    if (slots.state(i) == SampleSlots::resumed) ++result.resumed_samples;
+    result.samples.push_back(slots.take(i));
   }
   result.termination = termination;
   result.wall_s = elapsed();

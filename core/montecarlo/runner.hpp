@@ -35,6 +35,7 @@ struct SampleOutcome {
   std::vector<double> codes;  // draw codes, one per dispersion (dispersion.hpp)
   std::uint64_t noise_seed = 0;  // its /simulation/seed when the campaign draws one
   std::vector<RunRecord> runs;   // one per spec.controllers entry
+  bool interrupted = false;      // a run was cut short by a cancel request: not a finished sample, never kept
 };
 
 struct CampaignProgress {
@@ -61,7 +62,7 @@ using Simulator = std::function<SimResult(const Scenario&, const SimOptions&)>;
 
 struct RunOptions {
   int threads = 0;                          // > 0 overrides spec.threads; both 0: OpenMP's default
-  const std::atomic<bool>* cancel = nullptr;  // checked before each sample starts
+  const std::atomic<bool>* cancel = nullptr;  // checked before each sample starts and every kCancelCheckSteps steps of a run
   // Called after samples finish, from a worker thread, never concurrently,
   // and skipped while another call is running; then once with `finished`
   // from the calling thread. Exceptions are swallowed.

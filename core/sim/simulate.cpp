@@ -8,6 +8,7 @@
 #include "core/dynamics/dynamics.hpp"
 #include "core/faults/actuator_faults.hpp"
 #include "core/model/robot_model.hpp"
+#include "core/scenario/scenario_json.hpp"
 #include "core/signals/disturbance.hpp"
 #include "core/signals/reference.hpp"
 #include "core/util/random.hpp"
@@ -84,7 +85,18 @@ class Simulator {
 
     PlantState<N> x = initial_state();
     SimResult result;
-    if (opt_.record_trace) start_trace(result.trace, steps / record_every + 2);
+    // A streamed trace keeps one row in memory, handed to the sink when made.
+    const bool tracing = opt_.record_trace || opt_.trace_sink;
+    if (tracing) {
+      start_trace(result.trace, opt_.trace_sink ? 1 : steps / record_every + 2);
+      if (opt_.trace_sink) opt_.trace_sink->begin(result.trace.columns);
+    }
+    const auto emit = [&](double t, const PlantState<N>& at, const TimeSignals<N>& sig, const typename D::VecN& tau) {
+      record(result.trace, t, at, sig, tau);
+      if (!opt_.trace_sink) return;
+      opt_.trace_sink->row(result.trace.values.data(), result.trace.values.size());
+      result.trace.values.clear();  // keeps its capacity: no allocation per row
+    };
 
     TimeSignals<N> sig0, sig_mid, sig1;
     signals_at(0.0, sig0);
@@ -98,6 +110,10 @@ class Simulator {
     double t_end = 0.0;
 
     for (long long k = 0; k < steps; ++k) {
+      if (opt_.cancel && k % kCancelCheckSteps == 0 && opt_.cancel->load(std::memory_order_relaxed)) {
+        result.interrupted = true;
+        break;
+      }
       const double t = static_cast<double>(k) * dt;
       const double t_mid = t + 0.5 * dt;
       const double t_next = static_cast<double>(k + 1) * dt;
@@ -108,7 +124,7 @@ class Simulator {
       if (period_steps == 0) {
         // Continuous control: the controller is part of the RK4 state.
         rates(t, sig0, x, nullptr, k1, &tau1);
-        if (opt_.record_trace && k % record_every == 0) record(result.trace, t, x, sig0, tau1);
+        if (tracing && k % record_every == 0) emit(t, x, sig0, tau1);
         combine(x, k1, 0.5 * dt, stage);
         rates(t_mid, sig_mid, stage, nullptr, k2, nullptr);
         combine(x, k2, 0.5 * dt, stage);
@@ -124,7 +140,7 @@ class Simulator {
         }
         tau1 = tau_held;
         rates(t, sig0, x, &tau_held, k1, nullptr);
-        if (opt_.record_trace && k % record_every == 0) record(result.trace, t, x, sig0, tau1);
+        if (tracing && k % record_every == 0) emit(t, x, sig0, tau1);
         combine(x, k1, 0.5 * dt, stage);
         rates(t_mid, sig_mid, stage, &tau_held, k2, nullptr);
         combine(x, k2, 0.5 * dt, stage);
@@ -144,14 +160,15 @@ class Simulator {
       metrics_.add(t_next, e.data(), tau1.data(), x.q[0]);
     }
 
-    if (opt_.record_trace) {
+    if (tracing) {
       typename D::VecN tau_end;
       if (period_steps == 0) {
         rates(t_end, sig0, x, nullptr, k1, &tau_end);
       } else {
         tau_end = tau_held;
       }
-      record(result.trace, t_end, x, sig0, tau_end);
+      emit(t_end, x, sig0, tau_end);
+      if (opt_.trace_sink) result.trace = Trace{};
     }
 
     result.metrics = metrics_.finish();
@@ -352,6 +369,9 @@ class Simulator {
 }  // namespace
 
 SimResult simulate(const Scenario& scenario, const SimOptions& options) {
+  // A scenario built in code gets the checks of one read from JSON (per-joint
+  // arrays of length n among them): nothing below reads past an array.
+  validate(scenario);
   return dispatch_links(scenario.n(), [&]<int N>() {
     Simulator<N> sim(scenario, options);
     return sim.run();

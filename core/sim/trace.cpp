@@ -12,25 +12,31 @@ std::size_t Trace::column(const std::string& name) const {
   throw std::out_of_range("trace has no column '" + name + "'");
 }
 
-std::string trace_to_csv(const Trace& trace) {
-  std::string out;
-  const std::size_t nc = trace.columns.size();
-  for (std::size_t c = 0; c < nc; ++c) {
+void append_csv_header(std::string& out, const std::vector<std::string>& columns) {
+  for (std::size_t c = 0; c < columns.size(); ++c) {
     if (c) out += ',';
-    out += trace.columns[c];
+    out += columns[c];
   }
   out += '\n';
-  out.reserve(out.size() + trace.values.size() * 24);
+}
+
+void append_csv_row(std::string& out, const double* values, std::size_t count) {
   char buf[32];
-  for (std::size_t r = 0; r < trace.rows(); ++r) {
-    for (std::size_t c = 0; c < nc; ++c) {
-      if (c) out += ',';
-      // Shortest text that round-trips to the same double.
-      const auto res = std::to_chars(buf, buf + sizeof buf, trace.at(r, c));
-      out.append(buf, res.ptr);
-    }
-    out += '\n';
+  for (std::size_t c = 0; c < count; ++c) {
+    if (c) out += ',';
+    // Shortest text that round-trips to the same double.
+    const auto res = std::to_chars(buf, buf + sizeof buf, values[c]);
+    out.append(buf, res.ptr);
   }
+  out += '\n';
+}
+
+std::string trace_to_csv(const Trace& trace) {
+  std::string out;
+  append_csv_header(out, trace.columns);
+  out.reserve(out.size() + trace.values.size() * 24);
+  const std::size_t nc = trace.columns.size();
+  for (std::size_t r = 0; r < trace.rows(); ++r) append_csv_row(out, trace.values.data() + r * nc, nc);
   return out;
 }
 

@@ -18,8 +18,22 @@ struct Trace {
   std::size_t column(const std::string& name) const;
 };
 
-// CSV text: header line, then one line per row, 17 significant digits.
+// Receives a run's trace row by row as the run makes it (SimOptions::
+// trace_sink), so that a trace can go to a file while memory stays
+// independent of its length.
+class TraceSink {
+ public:
+  virtual ~TraceSink() = default;
+  virtual void begin(const std::vector<std::string>& columns) = 0;
+  virtual void row(const double* values, std::size_t count) = 0;
+};
+
+// CSV text: header line, then one line per row, each number the shortest
+// text that reads back as the same double.
 std::string trace_to_csv(const Trace& trace);
+// The same text piece by piece (appended to `out`), for a streamed trace.
+void append_csv_header(std::string& out, const std::vector<std::string>& columns);
+void append_csv_row(std::string& out, const double* values, std::size_t count);
 // Columnar JSON: {"columns": [...], "data": {"t": [...], ...}}; NaN becomes null.
 nlohmann::json trace_to_json(const Trace& trace);
 

@@ -9,6 +9,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/process_ranks.hpp"
+#include "core/plugins/plugin_loader.hpp"
 #include "core/util/error.hpp"
 
 namespace {
@@ -35,6 +36,11 @@ int run(int argc, char** argv) {
       {"controllers", add_controllers_command(app)},
   };
 
+  // Controllers from shared libraries, loaded before the command runs (on every MPI rank alike).
+  std::vector<std::string> plugins;
+  for (const char* name : {"simulate", "mc", "tune", "falsify", "serve", "controllers"})
+    app.get_subcommand(name)->add_option("--plugin", plugins, "Load controllers from this shared library (repeatable; docs/plugins.md)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -47,6 +53,7 @@ int run(int argc, char** argv) {
       if (process_ranks() && !splits_across_ranks(name))
         throw ftclab::SpecError("", "ftclab " + name + " does not split across MPI ranks: run it without mpirun "
                                     "(mc and tune do)");
+      ftclab::load_controller_plugins(plugins);
       return action();
     }
   } catch (const ftclab::SpecError& e) {

@@ -4,6 +4,7 @@ add_library(ftclab_core
   ${FTCLAB_CONTROLLER_SOURCES}
   faults/actuator_faults.cpp
   model/robot_model.cpp
+  plugins/plugin_loader.cpp
   reproduce/paper.cpp
   scenario/scenario.cpp
   scenario/scenario_json.cpp
@@ -15,8 +16,8 @@ add_library(ftclab_core
   util/json_reader.cpp
 )
 add_library(ftclab::core ALIAS ftclab_core)
-target_include_directories(ftclab_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ftclab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_include_directories(ftclab_core PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(ftclab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS})
 # Eigen's packet code on 2- and 3-vectors costs more than it saves (partial
 # stores then packed reloads stall store forwarding): scalar code is ~40%
 # faster per stage (docs/performance.md). PUBLIC, so that every translation

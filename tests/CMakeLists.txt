@@ -35,7 +35,8 @@ add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh 
 
 # The controller registry end to end: ftclab controllers, the pd law in simulate, mc and tune.
 add_test(NAME controllers_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/controllers_test.sh $<TARGET_FILE:ftclab>
-                                            ${PROJECT_SOURCE_DIR}/examples)
+                                            ${PROJECT_SOURCE_DIR}/examples $<TARGET_FILE:test_plugin_good>
+                                            $<TARGET_FILE:test_plugin_BAD_ABI>)
 
 # ftclab mc end to end: outputs, determinism across threads, replay, errors, SIGINT.
 add_test(NAME mc_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mc_test.sh $<TARGET_FILE:ftclab>
@@ -82,3 +83,22 @@ add_test(NAME distributed_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/
                                            ${PROJECT_SOURCE_DIR}/examples ${FTCLAB_MPI})
 set_tests_properties(distributed_cli_test PROPERTIES TIMEOUT 600
                      ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+
+# Controller plugins (include/ftclab/controller_plugin.h): a test plugin that
+# re-implements CTC and a stateful law through the ABI, and broken variants of
+# it for every refusal of the loader.
+enable_language(C)
+foreach(variant good BAD_ABI BAD_NAME_CLASH BAD_GAIN_RANGE BAD_GAIN_DEFAULT BAD_NULL_COMPUTE BAD_NO_SYMBOL)
+  add_library(test_plugin_${variant} MODULE plugins/ctc_plugin.c)
+  target_include_directories(test_plugin_${variant} PRIVATE ${PROJECT_SOURCE_DIR}/include)
+  if(NOT variant STREQUAL "good")
+    target_compile_definitions(test_plugin_${variant} PRIVATE ${variant})
+  endif()
+  list(APPEND FTCLAB_TEST_PLUGIN_PATHS "FTCLAB_PLUGIN_${variant}=\"$<TARGET_FILE:test_plugin_${variant}>\"")
+  list(APPEND FTCLAB_TEST_PLUGIN_TARGETS test_plugin_${variant})
+endforeach()
+add_executable(plugin_test plugin_test.cpp)
+target_link_libraries(plugin_test PRIVATE ftclab::montecarlo GTest::gtest_main)
+target_compile_definitions(plugin_test PRIVATE ${FTCLAB_TEST_PLUGIN_PATHS})
+add_dependencies(plugin_test ${FTCLAB_TEST_PLUGIN_TARGETS})
+add_test(NAME plugin_test COMMAND plugin_test)

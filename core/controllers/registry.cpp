@@ -42,9 +42,6 @@ struct Registry {
 
   void add(ControllerDescription d) {
     if (d.name.empty()) throw std::invalid_argument("a controller needs a name");
-    for (const ControllerDescription* c : all)
-      if (c->name == d.name)
-        throw std::invalid_argument("controller name \"" + d.name + "\" is already registered (" + c->source + ")");
     for (const GainDescription& g : d.gains) {
       if (!(g.range.low <= g.range.high))
         throw std::invalid_argument("controller \"" + d.name + "\": gain \"" + g.name + "\" has low " +
@@ -55,6 +52,9 @@ struct Registry {
       if (std::count_if(d.gains.begin(), d.gains.end(), [&](const GainDescription& o) { return o.name == g.name; }) > 1)
         throw std::invalid_argument("controller \"" + d.name + "\": gain \"" + g.name + "\" is listed twice");
     }
+    for (const ControllerDescription* c : all)
+      if (c->name == d.name)
+        throw std::invalid_argument("controller name \"" + d.name + "\" is already registered (" + c->source + ")");
     storage.push_back(std::move(d));
     all.push_back(&storage.back());
   }

@@ -6,6 +6,8 @@
 set -u
 ftclab="$1"
 examples="$2"
+plugin="$3"      # tests/plugins/ctc_plugin.c: plugin_ctc and plugin_pid
+bad_plugin="$4"  # the same with ABI version 99
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
@@ -69,6 +71,22 @@ sed 's/"name": "kp", "low": 100/"name": "kp", "low": -1/' "$work/tune.json" >"$w
 "$ftclab" tune "$work/bad-tune.json" --out "$work/bad-tune" >/dev/null 2>"$work/bad-tune.txt"
 check "an invalid pd bound exits 2" test $? -eq 2
 check "it names the gain's range" grep -q '/parameters/0/low: /controller/gains/kp/0 must be >= 0, got -1' "$work/bad-tune.txt"
+
+# --plugin: the plugin's controllers join the registry, a bad plugin exits 2 before any run.
+"$ftclab" controllers --plugin "$plugin" >"$work/with-plugin.json"
+check "controllers --plugin exits 0" test $? -eq 0
+check "plugin controllers listed after the built-in laws" test "$(jq -c '[.controllers[].name]' "$work/with-plugin.json")" = '["aftc","ntsmc","ctc","pd","plugin_ctc","plugin_pid"]'
+check "plugin source is its path" test "$(jq -r '.controllers[4].source' "$work/with-plugin.json")" = "$plugin"
+"$ftclab" simulate "$examples/paper/fault2.json" --plugin "$plugin" --controller plugin_ctc --set /simulation/duration=6 >"$work/p.json"
+check "simulate --plugin exits 0" test $? -eq 0
+"$ftclab" simulate "$examples/paper/fault2.json" --controller ctc --set /simulation/duration=6 >"$work/c.json"
+check "plugin ctc prints the built-in ctc's metrics" test "$(jq -c '.metrics.success' "$work/p.json")" = "$(jq -c '.metrics.success' "$work/c.json")"
+"$ftclab" simulate "$examples/paper/fault2.json" --plugin "$bad_plugin" >/dev/null 2>"$work/bad-plugin.txt"
+check "a bad plugin exits 2" test $? -eq 2
+check "a bad plugin says both ABI versions" grep -q 'has ABI version 99, this ftclab speaks version 1' "$work/bad-plugin.txt"
+"$ftclab" mc "$work/campaign.json" --plugin /nonexistent.so --out "$work/none" >/dev/null 2>"$work/missing.txt"
+check "a missing plugin exits 2" test $? -eq 2
+check "a missing plugin is named" grep -q 'plugin /nonexistent.so: no such file' "$work/missing.txt"
 
 # docs/scenario.md's gain table is the registry's (regenerate: ftclab controllers --markdown).
 "$ftclab" controllers --markdown >"$work/table.md"

@@ -1,0 +1,131 @@
+#include "core/plugins/plugin_loader.hpp"
+
+#include <dlfcn.h>
+
+#include <charconv>
+#include <filesystem>
+#include <stdexcept>
+
+#include "core/controllers/registry.hpp"
+#include "core/util/error.hpp"
+#include "ftclab/controller_plugin.h"
+
+namespace ftclab {
+namespace {
+
+std::string shortest(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+// A plugin controller as a law: the ABI's row-major matrices and plain arrays
+// are filled from the simulator's Eigen types in buffers sized once per run.
+template <int N>
+class PluginLaw final : public Controller<N> {
+ public:
+  using D = Dims<N>;
+  PluginLaw(const ftclab_controller* c, std::string source, const ControllerParams& p, int n)
+      : c_(c), source_(std::move(source)), n_(n), M_(static_cast<std::size_t>(n * n)), C_(M_.size()) {
+    for (const std::vector<double>& g : p.gains) gains_.push_back(g.at(0));
+    size_ = c_->state_size(n, gains_.data());
+    if (size_ < 0)
+      throw std::runtime_error("controller " + std::string(c_->name) + " (" + source_ + "): state_size returned " +
+                               std::to_string(size_));
+  }
+  int state_size() const override { return size_; }
+  std::vector<std::string> state_names() const override {
+    std::vector<std::string> names;
+    for (int k = 1; k <= size_; ++k) names.push_back("x" + std::to_string(k));
+    return names;
+  }
+  void initial_state(ControllerState& x) const override {
+    x.setZero(size_);
+    c_->initial_state(n_, gains_.data(), x.data());
+  }
+  void compute(const ControlInput<N>& in, const ControllerState& x, typename D::VecN& tau,
+               ControllerState& xdot) const override {
+    for (int i = 0; i < n_; ++i)
+      for (int j = 0; j < n_; ++j) {
+        M_[static_cast<std::size_t>(i * n_ + j)] = in.M(i, j);
+        C_[static_cast<std::size_t>(i * n_ + j)] = in.C(i, j);
+      }
+    const ftclab_control_input ci{in.t,          n_,        in.qr.data(), in.dqr.data(), in.qd.data(),
+                                  in.dqd.data(), in.ddqd.data(), M_.data(), C_.data(),  x.data()};
+    tau.resize(n_);
+    const int code = c_->compute(&ci, gains_.data(), tau.data(), xdot.data());
+    if (code != 0)
+      throw std::runtime_error("controller " + std::string(c_->name) + " (" + source_ + ") failed at t = " +
+                               shortest(in.t) + " s: compute returned " + std::to_string(code));
+  }
+
+ private:
+  const ftclab_controller* c_;
+  std::string source_;
+  int n_, size_ = 0;
+  std::vector<double> gains_;
+  mutable std::vector<double> M_, C_;  // per run: a law object is never shared between threads
+};
+
+template <int N>
+LawFactory<N> plugin_factory(const ftclab_controller* c, const std::string& source) {
+  return [c, source](const ControllerParams& p, int n) -> std::unique_ptr<Controller<N>> {
+    return std::make_unique<PluginLaw<N>>(c, source, p, n);
+  };
+}
+
+ControllerDescription describe(const ftclab_controller& c, const std::string& path, int index) {
+  const std::string who = "plugin " + path + ": controller " + std::to_string(index);
+  if (c.abi_version != FTCLAB_CONTROLLER_ABI_VERSION)
+    throw SpecError("", who + " has ABI version " + std::to_string(c.abi_version) + ", this ftclab speaks version " +
+                            std::to_string(FTCLAB_CONTROLLER_ABI_VERSION));
+  if (!c.name || !*c.name) throw SpecError("", who + " has no name");
+  const std::string named = "plugin " + path + ": controller \"" + c.name + "\"";
+  if (!c.state_size) throw SpecError("", named + " has a null state_size");
+  if (!c.initial_state) throw SpecError("", named + " has a null initial_state");
+  if (!c.compute) throw SpecError("", named + " has a null compute");
+  if (c.gain_count < 0 || (c.gain_count > 0 && !c.gains))
+    throw SpecError("", named + " has gain_count " + std::to_string(c.gain_count) + " and no gains");
+  ControllerDescription d;
+  d.name = c.name;
+  d.description = c.description ? c.description : "";
+  d.source = path;
+  d.states_from_law = true;
+  for (int k = 0; k < c.gain_count; ++k) {
+    const ftclab_gain_info& g = c.gains[k];
+    if (!g.name || !*g.name) throw SpecError("", named + ": gain " + std::to_string(k) + " has no name");
+    d.gains.push_back({g.name, "", GainKind::scalar, g.default_value, {g.low, g.high, false, false}, g.log_scale != 0});
+  }
+  d.law = {plugin_factory<1>(&c, path), plugin_factory<2>(&c, path), plugin_factory<3>(&c, path),
+           plugin_factory<Eigen::Dynamic>(&c, path)};
+  return d;
+}
+
+}  // namespace
+
+void load_controller_plugins(const std::vector<std::string>& paths) {
+  for (const std::string& path : paths) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) throw SpecError("", "plugin " + path + ": no such file");
+    void* lib = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);  // kept open: its laws live as long as the process
+    if (!lib) throw SpecError("", "plugin " + path + ": not a loadable shared library (" + dlerror() + ")");
+    using Entry = const ftclab_controller* (*)(int*);
+    const auto entry = reinterpret_cast<Entry>(dlsym(lib, "ftclab_controllers"));
+    if (!entry) throw SpecError("", "plugin " + path + ": no symbol ftclab_controllers");
+    int count = 0;
+    const ftclab_controller* controllers = entry(&count);
+    if (!controllers || count < 1)
+      throw SpecError("", "plugin " + path + ": ftclab_controllers returned " + std::to_string(count) + " controllers");
+    std::vector<ControllerDescription> found;
+    for (int k = 0; k < count; ++k) found.push_back(describe(controllers[k], path, k));
+    for (ControllerDescription& d : found) {
+      try {
+        register_controller(std::move(d));
+      } catch (const std::invalid_argument& e) {
+        throw SpecError("", "plugin " + path + ": " + e.what());
+      }
+    }
+  }
+}
+
+}  // namespace ftclab

@@ -1,0 +1,123 @@
+// Controllers through the C plugin ABI: CTC re-implemented in a plugin gives
+// the built-in CTC's metrics and trace to 1e-12 (so M, C, references and
+// state reach it row-major and right), a stateful plugin law runs a campaign
+// identically on 1 and 2 threads, a failing compute is that sample's error,
+// and every broken plugin is refused with its reason.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/controllers/registry.hpp"
+#include "core/montecarlo/campaign_spec.hpp"
+#include "core/montecarlo/results.hpp"
+#include "core/montecarlo/runner.hpp"
+#include "core/plugins/plugin_loader.hpp"
+#include "core/reproduce/paper.hpp"
+#include "core/util/error.hpp"
+
+namespace ftclab {
+namespace {
+
+void load_good_plugin() {
+  static const bool loaded = [] {
+    load_controller_plugins({FTCLAB_PLUGIN_good});
+    return true;
+  }();
+  (void)loaded;
+}
+
+std::string refusal(const char* path) {
+  try {
+    load_controller_plugins({path});
+  } catch (const SpecError& e) {
+    EXPECT_EQ(e.path(), "");
+    return e.message();
+  }
+  return "(loaded)";
+}
+
+TEST(Plugins, RegistersItsControllersWithItsPathAsSource) {
+  load_good_plugin();
+  const ControllerDescription& c = controller_description("plugin_ctc");
+  EXPECT_EQ(c.source, FTCLAB_PLUGIN_good);
+  ASSERT_EQ(c.gains.size(), 2u);
+  EXPECT_EQ(c.gains[1].name, "kp");
+  EXPECT_TRUE(c.gains[1].log_scale);
+  EXPECT_TRUE(c.states_from_law);
+  EXPECT_NE(find_controller("plugin_pid"), nullptr);
+}
+
+TEST(Plugins, CtcThroughTheAbiEqualsTheBuiltInLaw) {
+  load_good_plugin();
+  for (const char* name : {"healthy", "fault1", "fault2"}) {
+    Scenario built_in = paper_scenario(name, "ctc");
+    Scenario plugin = built_in;
+    plugin.controller = default_controller_params("plugin_ctc", plugin.n());
+    SimOptions o;
+    o.record_trace = true;
+    const SimResult a = simulate(built_in, o), b = simulate(plugin, o);
+    EXPECT_EQ(a.metrics.diverged, b.metrics.diverged) << name;
+    for (std::size_t m = 0; m < metric_names().size(); ++m) {
+      const double x = metric_value(a.metrics, m), y = metric_value(b.metrics, m);
+      if (std::isnan(x)) EXPECT_TRUE(std::isnan(y)) << name << " " << metric_names()[m];
+      else EXPECT_NEAR(x, y, 1e-12 * std::max(1.0, std::abs(x))) << name << " " << metric_names()[m];
+    }
+    ASSERT_EQ(a.trace.values.size(), b.trace.values.size());
+    for (std::size_t k = 0; k < a.trace.values.size(); ++k)
+      ASSERT_NEAR(a.trace.values[k], b.trace.values[k], 1e-12 * std::max(1.0, std::abs(a.trace.values[k]))) << name;
+  }
+}
+
+TEST(Plugins, StatefulPluginCampaignIsTheSameOnOneAndTwoThreads) {
+  load_good_plugin();
+  nlohmann::json doc = {{"samples", 8}, {"seed", 4}, {"controllers", {"plugin_pid", "aftc"}}};
+  doc["scenario"] = {{"simulation", {{"duration", 2.0}, {"dt", 0.002}}}, {"evaluation", {{"settle_time", 1.0}}},
+                     {"faults", {{{"actuator", 0}, {"start", 0.5}, {"effectiveness", 0.6}}}}};
+  doc["dispersions"] = {{{"path", "/faults/0/effectiveness"}, {"distribution", "uniform"}, {"low", 0.3}, {"high", 1.0}}};
+  CampaignSpec spec = campaign_from_json(doc);
+  RunOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const CampaignResult a = run_campaign(spec, one), b = run_campaign(spec, two);
+  EXPECT_EQ(samples_csv(a), samples_csv(b));
+  EXPECT_EQ(a.errors(), 0);
+  // Its trace names its states x1..xn.
+  Scenario s;
+  s.controller = default_controller_params("plugin_pid", 2);
+  s.simulation.duration = 1.0;
+  SimOptions o;
+  o.record_trace = true;
+  const SimResult r = simulate(s, o);
+  EXPECT_EQ(r.trace.columns.back(), "x2");
+  EXPECT_NE(r.trace.at(r.trace.rows() - 1, r.trace.column("x1")), 0.0);  // the integral moved
+}
+
+TEST(Plugins, ANonzeroCodeFailsThatRunOnly) {
+  load_good_plugin();
+  nlohmann::json doc = {{"samples", 2}, {"controllers", {"plugin_ctc", "ctc"}}};
+  doc["scenario"] = {{"simulation", {{"duration", 1.0}}}, {"evaluation", {{"settle_time", 0.5}}},
+                     {"controller", {{"type", "plugin_ctc"}, {"gains", {{"kp", 123}}}}}};
+  const CampaignResult r = run_campaign(campaign_from_json(doc), RunOptions{});
+  ASSERT_EQ(r.samples.size(), 2u);
+  for (const SampleOutcome& s : r.samples) {
+    EXPECT_NE(s.runs[0].error.find("compute returned 42"), std::string::npos) << s.runs[0].error;
+    EXPECT_TRUE(s.runs[1].ok());  // the campaign goes on
+  }
+}
+
+TEST(Plugins, BrokenPluginsAreRefusedWithTheirReason) {
+  load_good_plugin();
+  EXPECT_NE(refusal("/nonexistent/plugin.so").find("no such file"), std::string::npos);
+  EXPECT_NE(refusal(__FILE__).find("not a loadable shared library"), std::string::npos);
+  EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_NO_SYMBOL).find("no symbol ftclab_controllers"), std::string::npos);
+  EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_ABI).find("ABI version 99, this ftclab speaks version 1"), std::string::npos);
+  EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_NAME_CLASH).find("\"ctc\" is already registered (built-in)"), std::string::npos);
+  EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_GAIN_RANGE).find("gain \"kp\" has low 1 > high 0.5"), std::string::npos);
+  EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_GAIN_DEFAULT).find("gain \"kp\" default -0.4 is outside its range"),
+            std::string::npos);
+  EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_NULL_COMPUTE).find("has a null compute"), std::string::npos);
+  EXPECT_NE(refusal(FTCLAB_PLUGIN_good).find("already registered"), std::string::npos);  // loaded twice
+}
+
+}  // namespace
+}  // namespace ftclab

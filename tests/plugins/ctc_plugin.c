@@ -1,0 +1,98 @@
+/* Computed torque control through the plugin ABI, written from the equation
+ *   tau = M (qdd_d - kv edot - kp e) + C qdot
+ * so that a test can compare it with the built-in ctc law to 1e-12. Built with
+ * -D flags into the bad plugins of the loader tests as well (BAD_*). */
+#include <math.h>
+#include <stddef.h>
+
+#include "ftclab/controller_plugin.h"
+
+/* Some BAD_* variants leave a function or the table unreferenced. */
+#define MAYBE_UNUSED __attribute__((unused))
+
+static int no_state(int n, const double *gains) {
+  (void)n;
+  (void)gains;
+  return 0;
+}
+
+static void no_initial_state(int n, const double *gains, double *x) {
+  (void)n;
+  (void)gains;
+  (void)x;
+}
+
+MAYBE_UNUSED static int ctc_compute(const ftclab_control_input *in, const double *gains, double *tau, double *xdot) {
+  (void)xdot;
+  const int n = in->n;
+  double v[64];
+  if (n > 64) return 7;
+  for (int j = 0; j < n; ++j) v[j] = in->ddqd[j] - gains[0] * (in->dq[j] - in->dqd[j]) - gains[1] * (in->q[j] - in->qd[j]);
+  for (int i = 0; i < n; ++i) {
+    double mv = 0.0, cq = 0.0;
+    for (int j = 0; j < n; ++j) mv += in->M[i * n + j] * v[j];
+    for (int j = 0; j < n; ++j) cq += in->C[i * n + j] * in->dq[j];
+    tau[i] = mv + cq;
+  }
+  /* A failing law, for the per-sample error test: kp = 123 makes compute fail. */
+  return gains[1] == 123.0 ? 42 : 0;
+}
+
+/* Integral action: x_i = integral of e_i, tau = -kp e - kd edot - ki x. */
+static int pid_state(int n, const double *gains) {
+  (void)gains;
+  return n;
+}
+
+static int pid_compute(const ftclab_control_input *in, const double *gains, double *tau, double *xdot) {
+  for (int i = 0; i < in->n; ++i) {
+    const double e = in->q[i] - in->qd[i];
+    tau[i] = -gains[0] * e - gains[1] * (in->dq[i] - in->dqd[i]) - gains[2] * in->x[i];
+    xdot[i] = e;
+  }
+  return 0;
+}
+
+static const ftclab_gain_info ctc_gains[] = {
+    {"kv", 0.28, 0.0, INFINITY, 1},
+#ifdef BAD_GAIN_RANGE
+    {"kp", 0.4, 1.0, 0.5, 1},
+#elif defined(BAD_GAIN_DEFAULT)
+    {"kp", -0.4, 0.0, INFINITY, 1},
+#else
+    {"kp", 0.4, 0.0, INFINITY, 1},
+#endif
+};
+
+static const ftclab_gain_info pid_gains[] = {
+    {"kp", 1000.0, 0.0, INFINITY, 1}, {"kd", 60.0, 0.0, INFINITY, 1}, {"ki", 100.0, 0.0, INFINITY, 0}};
+
+MAYBE_UNUSED static const ftclab_controller controllers[] = {
+    {
+#ifdef BAD_ABI
+        99,
+#else
+        FTCLAB_CONTROLLER_ABI_VERSION,
+#endif
+#ifdef BAD_NAME_CLASH
+        "ctc",
+#else
+        "plugin_ctc",
+#endif
+        "computed torque control through the plugin ABI", 2, ctc_gains, no_state, no_initial_state,
+#ifdef BAD_NULL_COMPUTE
+        NULL,
+#else
+        ctc_compute,
+#endif
+    },
+    {FTCLAB_CONTROLLER_ABI_VERSION, "plugin_pid", "PD plus integral action, one state per joint", 3, pid_gains,
+     pid_state, no_initial_state, pid_compute},
+};
+
+#ifndef BAD_NO_SYMBOL
+const ftclab_controller *ftclab_controllers(int *count) {
+  *count = 2;
+  return controllers;
+}
+#endif

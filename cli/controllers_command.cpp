@@ -1,22 +1,17 @@
 // ftclab controllers [--markdown]: the controller registry as JSON (the
 // document GET /api/v1/controllers serves), or as the gain table of
 // docs/scenario.md (a test keeps the page equal to it).
-#include <charconv>
 #include <iostream>
 #include <memory>
 
 #include "cli/commands.hpp"
 #include "core/controllers/registry.hpp"
 #include "core/controllers/registry_json.hpp"
+#include "core/util/json_reader.hpp"
 
 namespace ftclab::cli {
 namespace {
 
-std::string shortest(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 std::string gain_table() {
   std::string out = "| type | key | kind | default | valid | tuning scale |\n|---|---|---|---|---|---|\n";
@@ -25,7 +20,7 @@ std::string gain_table() {
     for (const GainDescription& g : c->gains) {
       const std::string valid = g.range.requirement().empty() ? "finite" : g.range.requirement().substr(8);  // "must be "
       out += "| " + (first ? "`" + c->name + "`" : std::string()) + " | `" + g.name + "` | " +
-             (g.kind == GainKind::scalar ? "scalar" : "per joint") + " | " + shortest(g.default_value) + " | " + valid +
+             (g.kind == GainKind::scalar ? "scalar" : "per joint") + " | " + spec::fmt(g.default_value) + " | " + valid +
              " | " + (g.log_scale ? "log" : "linear") + " |\n";
       first = false;
     }

@@ -1,11 +1,11 @@
 #include "core/controllers/registry.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <deque>
 #include <stdexcept>
 
 #include "core/util/error.hpp"
+#include "core/util/json_reader.hpp"
 
 namespace ftclab {
 
@@ -23,11 +23,6 @@ FTCLAB_BUILT_IN_LAWS(FTCLAB_DECLARE_LAW)
 
 namespace {
 
-std::string shortest(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 // Descriptions live in a deque so that pointers to them stay valid as plugins register.
 struct Registry {
@@ -45,10 +40,10 @@ struct Registry {
     for (const GainDescription& g : d.gains) {
       if (!(g.range.low <= g.range.high))
         throw std::invalid_argument("controller \"" + d.name + "\": gain \"" + g.name + "\" has low " +
-                                    shortest(g.range.low) + " > high " + shortest(g.range.high));
+                                    spec::fmt(g.range.low) + " > high " + spec::fmt(g.range.high));
       if (!g.range.contains(g.default_value))
         throw std::invalid_argument("controller \"" + d.name + "\": gain \"" + g.name + "\" default " +
-                                    shortest(g.default_value) + " is outside its range (" + g.range.requirement() + ")");
+                                    spec::fmt(g.default_value) + " is outside its range (" + g.range.requirement() + ")");
       if (std::count_if(d.gains.begin(), d.gains.end(), [&](const GainDescription& o) { return o.name == g.name; }) > 1)
         throw std::invalid_argument("controller \"" + d.name + "\": gain \"" + g.name + "\" is listed twice");
     }
@@ -81,10 +76,10 @@ bool GainRange::contains(double v) const {
 std::string GainRange::requirement() const {
   const bool has_low = std::isfinite(low), has_high = std::isfinite(high);
   if (has_low && has_high)
-    return std::string("must be in ") + (low_open ? "(" : "[") + shortest(low) + ", " + shortest(high) +
+    return std::string("must be in ") + (low_open ? "(" : "[") + spec::fmt(low) + ", " + spec::fmt(high) +
            (high_open ? ")" : "]");
-  if (has_low) return std::string("must be ") + (low_open ? "> " : ">= ") + shortest(low);
-  if (has_high) return std::string("must be ") + (high_open ? "< " : "<= ") + shortest(high);
+  if (has_low) return std::string("must be ") + (low_open ? "> " : ">= ") + spec::fmt(low);
+  if (has_high) return std::string("must be ") + (high_open ? "< " : "<= ") + spec::fmt(high);
   return "";
 }
 

@@ -2,22 +2,17 @@
 
 #include <dlfcn.h>
 
-#include <charconv>
 #include <filesystem>
 #include <stdexcept>
 
 #include "core/controllers/registry.hpp"
 #include "core/util/error.hpp"
+#include "core/util/json_reader.hpp"
 #include "ftclab/controller_plugin.h"
 
 namespace ftclab {
 namespace {
 
-std::string shortest(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 // A plugin controller as a law: the ABI's row-major matrices and plain arrays
 // are filled from the simulator's Eigen types in buffers sized once per run.
@@ -36,7 +31,10 @@ class PluginLaw final : public Controller<N> {
   int state_size() const override { return size_; }
   std::vector<std::string> state_names() const override {
     std::vector<std::string> names;
-    for (int k = 1; k <= size_; ++k) names.push_back("x" + std::to_string(k));
+    for (int k = 1; k <= size_; ++k) {  // appended: GCC 12 warns falsely on "literal" + std::string
+      names.emplace_back("x");
+      names.back() += std::to_string(k);
+    }
     return names;
   }
   void initial_state(ControllerState& x) const override {
@@ -56,7 +54,7 @@ class PluginLaw final : public Controller<N> {
     const int code = c_->compute(&ci, gains_.data(), tau.data(), xdot.data());
     if (code != 0)
       throw std::runtime_error("controller " + std::string(c_->name) + " (" + source_ + ") failed at t = " +
-                               shortest(in.t) + " s: compute returned " + std::to_string(code));
+                               spec::fmt(in.t) + " s: compute returned " + std::to_string(code));
   }
 
  private:

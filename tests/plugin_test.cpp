@@ -85,6 +85,7 @@ TEST(Plugins, StatefulPluginCampaignIsTheSameOnOneAndTwoThreads) {
   Scenario s;
   s.controller = default_controller_params("plugin_pid", 2);
   s.simulation.duration = 1.0;
+  s.evaluation.settle_time = 0.5;
   SimOptions o;
   o.record_trace = true;
   const SimResult r = simulate(s, o);

@@ -38,7 +38,8 @@ add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh 
 # keys, invalid UTF-8, deep nesting, in files and in --set: exit 2 with the path.
 add_test(NAME cli_input_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/input_test.sh $<TARGET_FILE:ftclab>
                                           ${PROJECT_SOURCE_DIR}/examples)
-# The controller registry end to end: ftclab controllers, the pd law in simulate, mc and tune.
+# The controller registry end to end: ftclab controllers, the pd law in simulate, mc and tune; a
+# plugin in simulate, tune, and in simulate, montecarlo and tune jobs of `ftclab serve --plugin`.
 add_test(NAME controllers_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/controllers_test.sh $<TARGET_FILE:ftclab>
                                             ${PROJECT_SOURCE_DIR}/examples $<TARGET_FILE:test_plugin_good>
                                             $<TARGET_FILE:test_plugin_BAD_ABI>)

@@ -93,5 +93,47 @@ check "a missing plugin is named" grep -q 'plugin /nonexistent.so: no such file'
 sed -n '/^<!-- gain table: ftclab controllers --markdown -->$/,/^<!-- end of gain table -->$/p' "$examples/../docs/scenario.md" | sed '1d;$d' >"$work/doc-table.md"
 check "docs/scenario.md gain table equals the registry" cmp -s "$work/table.md" "$work/doc-table.md"
 
+# tune takes a plugin's gains by name, and the service runs simulate,
+# montecarlo and tune jobs of a plugin controller loaded at its start.
+cat >"$work/tune-plugin.json" <<'JSON'
+{"campaign": {"scenario": {"simulation": {"duration": 3.0, "dt": 0.002}, "evaluation": {"settle_time": 1.5}},
+              "seed": 3, "dispersions": [{"path": "/plant/base_mass_scale", "distribution": "uniform", "low": 0.8, "high": 1.2}]},
+ "controller": "plugin_pid", "parameters": [{"name": "kp", "low": 100, "high": 3000}],
+ "objective": {"metric": "max_error_after_settle", "aggregate": "mean"}, "algorithm": "LN_BOBYQA",
+ "max_evaluations": 6, "train_samples": 2, "validation_samples": 2}
+JSON
+"$ftclab" tune "$work/tune-plugin.json" --plugin "$plugin" --out "$work/tune-plugin" --quiet >/dev/null 2>"$work/tune-plugin.err"
+check "tune --plugin exits 0 ($(tail -c 200 "$work/tune-plugin.err"))" test $? -eq 0
+check "tune tuned the plugin's kp" test "$(jq -r '.tuned.gains.kp // .best.gains.kp // empty' "$work/tune-plugin/result.json" | head -c 1)" != ""
+
+"$ftclab" serve --port 0 --data "$work/data" --plugin "$plugin" >"$work/serve.out" 2>"$work/serve.err" &
+serve_pid=$!
+port=""
+for _ in $(seq 100); do
+  port=$(sed -n 's|.*listening on http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$work/serve.out")
+  [ -n "$port" ] && break
+  sleep 0.1
+done
+api="http://127.0.0.1:$port/api/v1"
+check "serve --plugin lists the plugin's controllers" test "$(curl -s "$api/controllers" | jq -r '[.controllers[].name] | index("plugin_pid")')" != null
+submit() { curl -s -X POST "$api/jobs" -H 'Content-Type: application/json' -d "$1" | jq -r .id; }
+wait_job() {  # prints the final status of job $1
+  local s=""
+  for _ in $(seq 600); do
+    s=$(curl -s "$api/jobs/$1" | jq -r .status)
+    case "$s" in queued|running) sleep 0.1 ;; *) break ;; esac
+  done
+  echo "$s"
+}
+sim=$(submit '{"kind": "simulate", "spec": {"controller": {"type": "plugin_ctc"}, "simulation": {"duration": 3.0}, "evaluation": {"settle_time": 1.5}}}')
+mc=$(submit '{"kind": "montecarlo", "spec": {"scenario": {"simulation": {"duration": 3.0, "dt": 0.002}, "evaluation": {"settle_time": 1.5}}, "controllers": ["plugin_pid", "aftc"], "samples": 4, "seed": 1, "dispersions": [{"path": "/plant/base_mass_scale", "distribution": "uniform", "low": 0.8, "high": 1.2}, {"path": "/plant/base_inertia_scale", "distribution": "uniform", "low": 0.8, "high": 1.2}]}}')
+tune=$(submit "{\"kind\": \"tune\", \"spec\": $(cat "$work/tune-plugin.json")}")
+check "service: the plugin's simulate job succeeds" test "$(wait_job "$sim")" = succeeded
+check "service: the plugin's montecarlo job succeeds" test "$(wait_job "$mc")" = succeeded
+check "service: the plugin's tune job succeeds" test "$(wait_job "$tune")" = succeeded
+check "service: plugin rows in samples.csv" test "$(curl -s "$api/jobs/$mc/samples.csv" | grep -c ',plugin_pid,')" -eq 4
+kill -TERM "$serve_pid"
+wait "$serve_pid"
+
 echo "$pass passed, $failures failed"
 test "$failures" -eq 0

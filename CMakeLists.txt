@@ -14,6 +14,10 @@ option(FTCLAB_NATIVE "Compile for the building machine's CPU (-march=native)" ON
 option(FTCLAB_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(FTCLAB_BUILD_TESTS "Build the tests" ON)
 option(FTCLAB_BUILD_BENCH "Build the benchmarks" ON)
+# The libFuzzer harnesses of tests/fuzz (docs/fuzzing.md): clang only. Builds
+# the libraries they need with -fsanitize=fuzzer-no-link,address,undefined and
+# nothing else (no CLI, tests, benchmarks, page or MPI).
+option(FTCLAB_FUZZ "Build only the libFuzzer harnesses (tests/fuzz; needs clang++)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # GCC 12 reports Eigen's fixed-size AVX-512 packet code as out of bounds or
@@ -24,6 +28,19 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 if(FTCLAB_NATIVE)
   add_compile_options(-march=native)
+endif()
+if(FTCLAB_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FTCLAB_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(FTCLAB_SANITIZE OFF)
+  set(FTCLAB_MPI OFF CACHE BOOL "" FORCE)
+  # -O1 and line tables only, as OSS-Fuzz builds: quicker to compile, and
+  # stack traces still name lines. Configure with CMAKE_BUILD_TYPE=Debug to
+  # keep asserts on (these options come after the build type's).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined -O1 -gline-tables-only)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 if(FTCLAB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -46,7 +63,9 @@ find_package(NLopt 2.7 REQUIRED CONFIG HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTU
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
 # MPI for campaigns across machines (docs/distributed.md): on when found.
-find_package(MPI COMPONENTS CXX QUIET)
+if(NOT FTCLAB_FUZZ)
+  find_package(MPI COMPONENTS CXX QUIET)
+endif()
 option(FTCLAB_MPI "Build the MPI backend of ftclab mc and ftclab tune" ${MPI_CXX_FOUND})
 if(FTCLAB_MPI AND NOT MPI_CXX_FOUND)
   message(FATAL_ERROR "FTCLAB_MPI is ON but no MPI was found (Debian: libopenmpi-dev openmpi-bin)")
@@ -58,6 +77,10 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_subdirectory(core)
 add_subdirectory(optimizer)
 add_subdirectory(server)  # after optimizer/ once it exists: the server links it
+if(FTCLAB_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(cli)
 
 if(FTCLAB_BUILD_TESTS)

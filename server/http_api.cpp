@@ -342,4 +342,6 @@ void Server::stop() {
 
 int Server::open_connections() const { return impl_->gate.open_connections(); }
 
+void Server::serve_connection(int fd) { impl_->gate.admit(fd); }
+
 }  // namespace ftclab::server

@@ -64,6 +64,10 @@ class Server {
 
   // Connections open now (waiting for a head, or being answered).
   int open_connections() const;
+  // Serves a connected socket as if it had been accepted on the port: the
+  // connection gate takes it (and closes it). Works without run(), so that an
+  // in-process harness (tests/fuzz) can feed requests through a socketpair.
+  void serve_connection(int fd);
 
   // Every route the server answers (the static files aside: GET / only).
   static const std::vector<RouteInfo>& routes();

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Runs the libFuzzer harnesses one after the other, each for SECONDS
+# (default 20), on a copy of its seed corpus (tests/fuzz/corpus/<name>), so
+# that the repository is not modified. Fails on the first crash, contract
+# failure, leak or timeout, leaving the input that caused it in the work
+# folder (printed) and its path in the log.
+#
+#   tests/fuzz/run.sh [SECONDS] [BUILD_DIR] [HARNESS...]
+#
+# BUILD_DIR (default build-fuzz) is a build configured with -DFTCLAB_FUZZ=ON
+# and clang (scripts/test's fuzz stage makes one). HARNESS: json_parse,
+# scenario, campaign, tune, falsify, http (default: all). FUZZ_KEEP=DIR keeps
+# each grown corpus in DIR/<name> (to merge new inputs into the seed corpus
+# by hand: <binary> -merge=1 tests/fuzz/corpus/<name> DIR/<name>).
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+seconds="${1:-20}"
+build="${2:-$root/build-fuzz}"
+shift 2 || shift $# || true
+harnesses=("$@")
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(json_parse scenario campaign tune falsify http)
+
+work="$(mktemp -d /tmp/ftclab-fuzz-run-XXXXXX)"
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:allocator_may_return_null=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+
+status=0
+for h in "${harnesses[@]}"; do
+  bin="$build/tests/fuzz/fuzz_$h"
+  [ -x "$bin" ] || { echo "run.sh: no harness $bin (build the 'fuzzers' target of a -DFTCLAB_FUZZ=ON build)" >&2; exit 2; }
+  dict="$here/json.dict"
+  [ "$h" = http ] && dict="$here/http.dict"
+  corpus="$work/$h/corpus"
+  mkdir -p "$corpus" "$work/$h/artifacts"
+  cp "$here/corpus/$h/"* "$corpus/"
+  log="$work/$h/log"
+  start=$(date +%s)
+  if "$bin" -max_total_time="$seconds" -timeout=25 -rss_limit_mb=2560 -max_len=65536 -dict="$dict" \
+       -print_final_stats=1 -artifact_prefix="$work/$h/artifacts/" "$corpus" >"$log" 2>&1; then
+    execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+    cov=$(grep -oE 'cov: [0-9]+ ft: [0-9]+ corp: [0-9]+/[^ ]+' "$log" | tail -1 || true)
+    echo "fuzz_$h: ok, ${execs:-?} executions in $(( $(date +%s) - start )) s ($cov)"
+    if [ -n "${FUZZ_KEEP:-}" ]; then mkdir -p "$FUZZ_KEEP/$h" && cp "$corpus/"* "$FUZZ_KEEP/$h/"; fi
+  else
+    echo "fuzz_$h: FAILED (log $log, inputs in $work/$h/artifacts):" >&2
+    grep -E 'ERROR|contract broken|SUMMARY|Test unit written|==[0-9]+==' "$log" | head -20 >&2 || true
+    tail -40 "$log" >&2
+    status=1
+    break
+  fi
+done
+[ $status -eq 0 ] && rm -rf "$work"
+exit $status

@@ -243,6 +243,11 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {
     const std::string accepted = req.get_header_value("Accept-Encoding");
     headers.erase("Accept-Encoding");
     if (accepted.find("gzip") != std::string::npos) headers.emplace("Accept-Encoding", "gzip");
+    // Range is ignored (RFC 9110 14.2 allows it): every answer is the whole
+    // document. cpp-httplib 0.11 answers a Range on a streamed body
+    // (samples.csv, history.csv) with a multipart/byteranges header and no
+    // body at all, a malformed response (found by tests/fuzz/fuzz_http).
+    headers.erase("Range");
     if (token.empty() || req.path.rfind("/api/", 0) != 0 || req.path == "/api/v1/health")
       return httplib::Server::HandlerResponse::Unhandled;
     const std::string auth = req.get_header_value("Authorization");

@@ -102,6 +102,22 @@ TEST(CampaignSpec, NormalisedDocumentIsExplicitAndStable) {
   EXPECT_EQ(campaign_to_json(campaign_from_json(norm)), norm);
 }
 
+// A campaign without a map (fewer than two varying dispersions) is written
+// with null axes, and must read back: the service re-reads every stored spec
+// (its montecarlo jobs with one dispersion failed; found by tests/fuzz).
+TEST(CampaignSpec, NormalisedDocumentWithoutAMapReadsBack) {
+  for (int varying = 0; varying < 2; ++varying) {
+    json doc = short_campaign();
+    doc["dispersions"] = json::array();
+    if (varying == 1)
+      doc["dispersions"].push_back({{"path", "/faults/0/effectiveness"}, {"distribution", "uniform"}, {"low", 0.2}, {"high", 0.9}});
+    const json norm = campaign_to_json(campaign_from_json(doc));
+    EXPECT_EQ(norm["robustness_map"]["x"], nullptr);
+    EXPECT_EQ(norm["robustness_map"]["y"], nullptr);
+    EXPECT_EQ(campaign_to_json(campaign_from_json(norm)), norm);
+  }
+}
+
 TEST(CampaignSpec, DefaultMapAxesSkipConstants) {
   json doc = with_dispersion({{"path", "/faults/0/start"}, {"distribution", "constant"}, {"value", 1.0}});
   doc["dispersions"].push_back({{"path", "/faults/0/effectiveness"}, {"distribution", "uniform"}, {"low", 0}, {"high", 1}});
@@ -121,6 +137,9 @@ TEST(CampaignSpec, ScenarioErrorsAreUnderScenario) {
 TEST(CampaignSpec, ShapeErrorsNameTheirPath) {
   expect_error(json::array(), "", "expected an object");
   expect_error({{"sample", 10}}, "/sample", "unknown key");
+  // RFC 6901: "~" and "/" in an unknown key are escaped (found by fuzz_campaign).
+  expect_error({{"si~mulation", 1}}, "/si~0mulation", "unknown key");
+  expect_error({{"stop", {{"a/b", 1}}}}, "/stop/a~1b", "unknown key");
   expect_error({{"samples", 0}}, "/samples", "must be in [1, 10000000], got 0");
   expect_error({{"samples", 2.5}}, "/samples", "expected an integer, got 2.5");
   expect_error({{"samples", "many"}}, "/samples", "expected an integer, got string");

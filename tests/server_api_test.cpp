@@ -199,6 +199,20 @@ TEST_F(Api, MontecarloJobGivesTheCliSummaryAndRows) {
   EXPECT_EQ(csv->status, 200);
   EXPECT_EQ(csv->get_header_value("Content-Type"), "text/csv; charset=utf-8");
   EXPECT_EQ(csv->body, samples_csv(expected));
+
+  // Range is ignored: the whole document, 200 (cpp-httplib answered a Range
+  // on the streamed CSV with no body at all; found by tests/fuzz/fuzz_http).
+  for (const char* range : {"bytes=5-10,20-", "bytes=0-3", "bytes=-5", "bytes=999999-"}) {
+    for (const char* route : {"/samples.csv", "/result"}) {
+      auto r = c->Get(path(id, route).c_str(), httplib::Headers{{"Range", range}});
+      ASSERT_TRUE(r) << route << " " << range;
+      EXPECT_EQ(r->status, 200) << route << " " << range;
+      EXPECT_EQ(r->get_header_value("Content-Type").rfind("multipart", 0), std::string::npos) << route << " " << range;
+      auto whole = c->Get(path(id, route).c_str());
+      ASSERT_TRUE(whole);
+      EXPECT_EQ(r->body, whole->body) << route << " " << range;
+    }
+  }
 }
 
 TEST_F(Api, ValidateNormalisesAndRunsNothing) {

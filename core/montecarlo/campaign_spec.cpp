@@ -27,7 +27,7 @@ void check_keys(const json& j, const std::string& path, std::initializer_list<co
   if (!j.is_object()) throw SpecError(path, "expected an object, " + got_type(j));
   for (const auto& item : j.items()) {
     const auto known = [&](const char* k) { return item.key() == k; };
-    if (std::none_of(keys.begin(), keys.end(), known)) throw SpecError(path + "/" + item.key(), "unknown key");
+    if (std::none_of(keys.begin(), keys.end(), known)) throw SpecError(spec::join(path, item.key()), "unknown key");
   }
 }
 
@@ -300,7 +300,7 @@ CampaignSpec campaign_from_json(const json& doc) {
     check_keys(*v, "/robustness_map", {"x", "y", "bins"});
     for (const char* axis : {"x", "y"}) {
       const json* a = find(*v, axis);
-      if (!a) continue;
+      if (!a || a->is_null()) continue;  // null: no map (what campaign_to_json writes then)
       const std::string p = std::string("/robustness_map/") + axis;
       const std::string& path = spec::string(*a, p);
       if (std::find(varying.begin(), varying.end(), path) == varying.end())

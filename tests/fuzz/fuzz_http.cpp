@@ -77,13 +77,13 @@ void make_finished_jobs(const server::ServerOptions& o) {
   httplib::Client c("127.0.0.1", s.port());
   c.set_bearer_token_auth(kToken);
   const char* jobs[] = {
-      R"({"kind":"simulate","name":"fuzz seed","spec":{"simulation":{"duration":0.5,"dt":0.001}}})",
-      R"({"kind":"montecarlo","spec":{"samples":4,"scenario":{"simulation":{"duration":0.3,"dt":0.001}},)"
+      R"({"kind":"simulate","name":"fuzz seed","spec":{"simulation":{"duration":1,"dt":0.001},"evaluation":{"settle_time":0.5}}})",
+      R"({"kind":"montecarlo","spec":{"samples":4,"scenario":{"simulation":{"duration":1,"dt":0.001},"evaluation":{"settle_time":0.5},"faults":[{"actuator":0,"start":0.2,"effectiveness":0.7}]},)"
       R"("dispersions":[{"path":"/faults/0/effectiveness","distribution":"uniform","low":0.2,"high":0.9}]}})",
   };
   for (const char* body : jobs) {
     const auto r = c.Post("/api/v1/jobs", body, "application/json");
-    if (!r || r->status != 202) {
+    if (!r || r->status / 100 != 2) {
       std::fprintf(stderr, "fuzz_http: setup job refused: %d %s\n", r ? r->status : -1, r ? r->body.c_str() : "");
       std::abort();
     }
@@ -199,7 +199,7 @@ std::string gunzip(const std::string& in) {
 std::size_t dechunk(const std::string& a, std::size_t at, std::string& body) {
   for (;;) {
     const std::size_t eol = a.find("\r\n", at);
-    FTCLAB_FUZZ_CHECK(eol != std::string::npos, a.substr(at, 200));
+    FTCLAB_FUZZ_CHECK(eol != std::string::npos, "a chunk size line cut short: " + a);
     const unsigned long n = std::strtoul(a.substr(at, eol - at).c_str(), nullptr, 16);
     at = eol + 2;
     if (n == 0) {

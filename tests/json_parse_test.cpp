@@ -41,6 +41,26 @@ TEST(JsonParse, GivesWhatNlohmannGives) {
   EXPECT_EQ(parse_json_text("12345678901234567890123"), json(1.2345678901234568e22));  // beyond int64, within double
 }
 
+// nlohmann's lexer stops at a NUL byte; what follows one must not be ignored
+// (found by tests/fuzz/fuzz_json_parse: "999...\0<garbage>" read as a number).
+TEST(JsonParse, ANulByteIsNeverTheEndOfTheText) {
+  using namespace std::string_literals;
+  Refusal r = refusal("1\0garbage"s);
+  EXPECT_EQ(r.problem, JsonTextProblem::syntax);
+  EXPECT_EQ(r.path, "");
+  EXPECT_TRUE(r.names_field);
+  EXPECT_NE(r.message.find("NUL byte"), std::string::npos) << r.message;
+  r = refusal("{\"a\":{\"b\":1}}\0\xff"s, JsonTextOptions{"/spec", "the body"});
+  EXPECT_EQ(r.path, "/spec");
+  EXPECT_NE(r.message.find("in the body at byte 14"), std::string::npos) << r.message;
+  r = refusal("{\"a\":[1,\0]}"s);  // inside a value: an unfinished value, at its container
+  EXPECT_EQ(r.problem, JsonTextProblem::syntax);
+  EXPECT_EQ(r.path, "/a");
+  r = refusal("[\"x\0y\"]"s);
+  EXPECT_EQ(r.problem, JsonTextProblem::syntax);
+  EXPECT_EQ(r.path, "");
+}
+
 TEST(JsonParse, NumbersBeyondADoubleAreRefusedAtTheNumber) {
   Refusal r = refusal(R"({"simulation": {"dt": 1e999}})");
   EXPECT_EQ(r.problem, JsonTextProblem::number_range);

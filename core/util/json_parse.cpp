@@ -190,10 +190,22 @@ std::size_t utf8_sequence(std::string_view text, std::size_t i) {
 }  // namespace
 
 json parse_json_text(std::string_view text, const JsonTextOptions& options) {
+  // nlohmann's lexer takes a NUL byte for the end of the input, so that
+  // "1\0<anything>" would read as 1 (found by tests/fuzz/fuzz_json_parse).
+  // No JSON text holds a raw NUL: the text before it is parsed (its errors,
+  // an unfinished value among them, reported as usual), and a complete value
+  // followed by a NUL is refused at the whole document.
+  const std::size_t nul = text.find('\0');
   StrictBuilder builder(options);
-  const bool ok = json::sax_parse(text, &builder, json::input_format_t::json, /*strict=*/true);
+  const bool ok = json::sax_parse(text.substr(0, nul), &builder, json::input_format_t::json, /*strict=*/true);
   if (builder.error()) throw *builder.error();
   if (!ok) throw JsonTextError(JsonTextProblem::syntax, options.path_prefix, "invalid JSON");  // not expected
+  if (nul != std::string_view::npos) {
+    std::string message = "invalid JSON";
+    if (!options.source.empty()) message += " in " + options.source;
+    throw JsonTextError(JsonTextProblem::syntax, options.path_prefix,
+                        message + " at byte " + std::to_string(nul + 1) + ": a NUL byte after the value");
+  }
   return builder.take();
 }
 

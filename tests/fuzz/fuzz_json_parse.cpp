@@ -5,8 +5,9 @@
 //    parse_json_text equal;
 //  - refused: a JsonTextError whose path is a JSON Pointer (under the
 //    path_prefix given), whose message is valid UTF-8; and when nlohmann's own
-//    parser accepts the text, the refusal is one that parser does not make
-//    (a duplicate key at a place that exists in nlohmann's value, or depth).
+//    parser accepts the text (and it holds no NUL byte, where that parser
+//    stops), the refusal is one that parser does not make (a duplicate key
+//    at a place that exists in nlohmann's value, or depth).
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -44,7 +45,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       FTCLAB_FUZZ_CHECK(p.path() == "/spec/a~1b" + e.path(), p.path() + " vs " + e.path());
       fuzz::check_spec_error(p, "/spec/a~1b");
     }
-    if (reference_ok) {
+    // nlohmann's lexer ends the text at a NUL byte; parse_json_text refuses one.
+    if (reference_ok && text.find('\0') == std::string_view::npos) {
       FTCLAB_FUZZ_CHECK(e.problem() == JsonTextProblem::duplicate_key || e.problem() == JsonTextProblem::too_deep, e.what());
       if (e.problem() == JsonTextProblem::duplicate_key) {
         FTCLAB_FUZZ_CHECK(!e.path().empty(), e.what());

@@ -248,6 +248,7 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {
     // (samples.csv, history.csv) with a multipart/byteranges header and no
     // body at all, a malformed response (found by tests/fuzz/fuzz_http).
     headers.erase("Range");
+    const_cast<httplib::Request&>(req).ranges.clear();  // parsed from the header before this handler
     if (token.empty() || req.path.rfind("/api/", 0) != 0 || req.path == "/api/v1/health")
       return httplib::Server::HandlerResponse::Unhandled;
     const std::string auth = req.get_header_value("Authorization");

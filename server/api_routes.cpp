@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/controllers/registry_json.hpp"
+#include "core/util/json_reader.hpp"
 #include "core/util/json_text.hpp"
 #include "server/http_exchange.hpp"
 #include "server/job_view.hpp"
@@ -34,7 +35,7 @@ JobRecord job_or_404(Service& s, long long id) {
 JobKind read_kind(const json& body) {
   for (const auto& [key, value] : body.items())
     if (key != "kind" && key != "spec" && key != "name")
-      throw ApiError(400, "invalid_request", "unknown key '" + key + "' (expected kind, spec, name)", "/" + key);
+      throw ApiError(400, "invalid_request", "unknown key '" + key + "' (expected kind, spec, name)", spec::join("", key));
   const auto k = body.find("kind");
   if (k == body.end()) throw ApiError(400, "invalid_request", "missing \"kind\"", "/kind");
   if (!k->is_string()) throw ApiError(400, "invalid_request", "kind must be a string", "/kind");

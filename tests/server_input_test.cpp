@@ -114,6 +114,14 @@ TEST_F(Input, DuplicateKeysAre400AtTheKey) {
   EXPECT_EQ(stored_jobs(), 0);
 }
 
+// An unknown key of the request document is named by a JSON Pointer:
+// "~" and "/" escaped (found by tests/fuzz/fuzz_http).
+TEST_F(Input, UnknownRequestKeysAreEscapedInThePath) {
+  start();
+  EXPECT_EQ(refused(R"({"ki~d": "simulate", "spec": {}})", "invalid_request"), "/ki~0d");
+  EXPECT_EQ(refused(R"({"kind": "simulate", "spec": {}, "a/b": 1})", "invalid_request"), "/a~1b");
+}
+
 TEST_F(Input, InvalidUtf8Is400AtTheInnermostContainer) {
   start();
   EXPECT_EQ(refused("{\"kind\": \"simulate\", \"spec\": {}, \"name\": \"run \xff\"}", "invalid_json"), "");

@@ -518,7 +518,9 @@ TEST_F(Api, CancelARunningCampaignThenRetryItResumes) {
   r = c->Post(path(id, "/retry").c_str());
   ASSERT_TRUE(r);
   ASSERT_EQ(r->status, 200) << r->body;
-  EXPECT_EQ(json::parse(r->body)["status"], "queued");
+  // Queued again; a free worker may already have taken it when the answer is written.
+  const json retried = json::parse(r->body);
+  EXPECT_TRUE(retried["status"] == "queued" || retried["status"] == "running") << retried["status"];
   const json done = wait_finished(*c, id);
   ASSERT_EQ(done["status"], "succeeded");
   EXPECT_EQ(done["attempts"], 2);

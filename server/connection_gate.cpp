@@ -214,20 +214,24 @@ void ConnectionGate::admit(int fd) {
   ::close(fd);
 }
 
-void ConnectionGate::to_poller(std::unique_ptr<Connection> c) {
+void ConnectionGate::watch(std::unique_ptr<Connection> c) {
   const std::lock_guard<std::mutex> lock(mutex_);
   if (stopping_) {
     ready_.push_back(std::move(c));  // closed by stop()
     return;
   }
-  c->head_started = c->pos < c->buffer.size();
-  c->deadline = after(c->head_started ? limits_.head_seconds : limits_.keep_alive_seconds);
   const int fd = c->fd;
   epoll_event ev{};
   ev.events = EPOLLIN | EPOLLRDHUP;
   ev.data.fd = fd;
   polled_[fd] = std::move(c);
   ::epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, fd, &ev);
+}
+
+void ConnectionGate::to_poller(std::unique_ptr<Connection> c) {
+  c->head_started = c->pos < c->buffer.size();
+  c->deadline = after(c->head_started ? limits_.head_seconds : limits_.keep_alive_seconds);
+  watch(std::move(c));
 }
 
 void ConnectionGate::close_connection(std::unique_ptr<Connection> c) {
@@ -259,17 +263,7 @@ void ConnectionGate::linger(std::unique_ptr<Connection> c) {
   c->pos = 0;
   c->head_started = false;
   c->deadline = after(2.0);
-  const std::lock_guard<std::mutex> lock(mutex_);
-  if (stopping_) {
-    ready_.push_back(std::move(c));  // closed by stop()
-    return;
-  }
-  const int fd = c->fd;
-  epoll_event ev{};
-  ev.events = EPOLLIN | EPOLLRDHUP;
-  ev.data.fd = fd;
-  polled_[fd] = std::move(c);
-  ::epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, fd, &ev);
+  watch(std::move(c));
 }
 
 // Reads and drops input of a lingering connection; false when it is done.

@@ -76,6 +76,8 @@ class ConnectionGate {
   void on_readable(Connection& c);
   // A complete head, or the status that refuses it (0: not complete yet).
   int check_head(Connection& c) const;
+  // Hands a connection to the poller (closed by stop() when stopping).
+  void watch(std::unique_ptr<Connection> c);
   void to_poller(std::unique_ptr<Connection> c);
   // Answers `status` with a JSON error and shuts down the sending side.
   void reject(Connection& c, int status, const char* code, const char* message);

@@ -9,6 +9,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)  # install layout: bin/, include/, lib/cmake/ftclab, share/ftclab/web
 
 option(FTCLAB_NATIVE "Compile for the building machine's CPU (-march=native)" ON)
 option(FTCLAB_SANITIZE "Build with -fsanitize=address,undefined" OFF)
@@ -27,7 +28,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_compile_options(-Wno-array-bounds -Wno-stringop-overread -Wno-maybe-uninitialized)
 endif()
 if(FTCLAB_NATIVE)
-  add_compile_options(-march=native)
+  # C++ only: the C of plugins (tests/plugins, examples/plugins) is built as a
+  # plugin author would build it, portable and without it.
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-march=native>)
 endif()
 if(FTCLAB_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -82,6 +85,28 @@ if(FTCLAB_FUZZ)
   return()
 endif()
 add_subdirectory(cli)
+
+# The controller plugin ABI (include/ftclab/controller_plugin.h, docs/plugins.md)
+# as an interface target, installed with the executable and the page as a CMake
+# package: plugin authors build with find_package(ftclab) against an installed
+# ftclab (examples/plugins), and ftclab's own build uses the same target.
+include(CMakePackageConfigHelpers)
+add_library(ftclab_controller_plugin INTERFACE)
+add_library(ftclab::controller_plugin ALIAS ftclab_controller_plugin)
+set_target_properties(ftclab_controller_plugin PROPERTIES EXPORT_NAME controller_plugin)
+target_include_directories(ftclab_controller_plugin INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+install(TARGETS ftclab EXPORT ftclabTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ftclab_controller_plugin EXPORT ftclabTargets)
+install(DIRECTORY include/ftclab DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(ftclab_package_dir ${CMAKE_INSTALL_LIBDIR}/cmake/ftclab)
+install(EXPORT ftclabTargets NAMESPACE ftclab:: DESTINATION ${ftclab_package_dir})
+configure_package_config_file(cmake/ftclabConfig.cmake.in ${PROJECT_BINARY_DIR}/ftclabConfig.cmake
+                              INSTALL_DESTINATION ${ftclab_package_dir})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/ftclabConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/ftclabConfig.cmake ${PROJECT_BINARY_DIR}/ftclabConfigVersion.cmake
+        DESTINATION ${ftclab_package_dir})
+add_subdirectory(examples/plugins)
 
 if(FTCLAB_BUILD_TESTS)
   enable_testing()

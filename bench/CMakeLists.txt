@@ -4,3 +4,12 @@ target_link_libraries(ftclab_bench PRIVATE ftclab::core benchmark::benchmark)
 # Monte-Carlo throughput and parallel efficiency (runs/s for 1 and 2 threads).
 add_executable(montecarlo_bench montecarlo_bench.cpp)
 target_link_libraries(montecarlo_bench PRIVATE ftclab::montecarlo benchmark::benchmark)
+
+# The plugin ABI's overhead: built-in CTC against the same law as a plugin.
+enable_language(C)
+add_library(bench_ctc_plugin MODULE ${PROJECT_SOURCE_DIR}/tests/plugins/ctc_plugin.c)
+target_link_libraries(bench_ctc_plugin PRIVATE ftclab::controller_plugin)
+add_executable(plugin_bench plugin_bench.cpp)
+target_link_libraries(plugin_bench PRIVATE ftclab::core benchmark::benchmark)
+target_compile_definitions(plugin_bench PRIVATE FTCLAB_BENCH_CTC_PLUGIN="$<TARGET_FILE:bench_ctc_plugin>")
+add_dependencies(plugin_bench bench_ctc_plugin)

@@ -37,7 +37,10 @@ else()
 endif()
 target_compile_definitions(ftclab_server PRIVATE FTCLAB_VERSION="${PROJECT_VERSION}")
 # Where `ftclab serve` looks for the results page when --web is not given:
+# the installed page beside the executable (web/CMakeLists.txt installs it),
 # the built page, then the source tree's web/dist.
+file(RELATIVE_PATH ftclab_web_from_bin ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/ftclab/web)
 target_compile_definitions(ftclab_server PRIVATE
+  FTCLAB_WEB_INSTALL_FROM_BIN="${ftclab_web_from_bin}"
   FTCLAB_WEB_BUILD_DIR="${PROJECT_BINARY_DIR}/web/dist"
   FTCLAB_WEB_SOURCE_DIR="${PROJECT_SOURCE_DIR}/web/dist")

@@ -16,6 +16,7 @@
 #include <iostream>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 #include "core/util/json_text.hpp"
 #include "server/api_routes.hpp"
@@ -141,10 +142,14 @@ struct Server::Impl {
 };
 
 std::string default_web_dir() {
-  for (const char* dir : {FTCLAB_WEB_BUILD_DIR, FTCLAB_WEB_SOURCE_DIR}) {
-    std::error_code ec;
-    if (fs::is_regular_file(fs::path(dir) / "index.html", ec)) return dir;
-  }
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  std::vector<fs::path> candidates;
+  if (!ec) candidates.push_back((exe.parent_path() / FTCLAB_WEB_INSTALL_FROM_BIN).lexically_normal());
+  candidates.emplace_back(FTCLAB_WEB_BUILD_DIR);
+  candidates.emplace_back(FTCLAB_WEB_SOURCE_DIR);
+  for (const fs::path& dir : candidates)
+    if (fs::is_regular_file(dir / "index.html", ec)) return dir.string();
   return "";
 }
 

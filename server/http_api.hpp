@@ -80,8 +80,9 @@ class Server {
   std::vector<long long> recovered_;
 };
 
-// The results page folder used when --web is not given: the built page, else
-// the source tree's web/dist, else "" (none).
+// The results page folder used when --web is not given: the installed page
+// beside the running executable, else the built page, else the source tree's
+// web/dist, else "" (none).
 std::string default_web_dir();
 
 // The OpenAPI 3 document served at /api/v1/openapi.json (server/openapi.json).

@@ -44,6 +44,12 @@ add_test(NAME controllers_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/
                                             ${PROJECT_SOURCE_DIR}/examples $<TARGET_FILE:test_plugin_good>
                                             $<TARGET_FILE:test_plugin_BAD_ABI>)
 
+# A plugin author's path: cmake --install into a temporary prefix, the example
+# plugin built out of tree with find_package(ftclab), run by the installed ftclab.
+add_test(NAME install_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_test.sh ${PROJECT_BINARY_DIR}
+                                        ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_test PROPERTIES TIMEOUT 600)
+
 # ftclab mc end to end: outputs, determinism across threads, replay, errors, SIGINT.
 add_test(NAME mc_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mc_test.sh $<TARGET_FILE:ftclab>
                                    ${PROJECT_SOURCE_DIR}/examples)
@@ -93,7 +99,7 @@ add_test(NAME distributed_test COMMAND distributed_test)
 # ftclab mc --shard and ftclab merge end to end; with MPI, mpirun -np 2 mc and
 # tune against one process. OpenMPI keeps memory until exit: no leak check.
 add_test(NAME distributed_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/distributed_test.sh $<TARGET_FILE:ftclab>
-                                           ${PROJECT_SOURCE_DIR}/examples ${FTCLAB_MPI})
+                                           ${PROJECT_SOURCE_DIR}/examples ${FTCLAB_MPI} $<TARGET_FILE:adaptive_smc>)
 set_tests_properties(distributed_cli_test PROPERTIES TIMEOUT 600
                      ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 
@@ -103,7 +109,7 @@ set_tests_properties(distributed_cli_test PROPERTIES TIMEOUT 600
 enable_language(C)
 foreach(variant good BAD_ABI BAD_NAME_CLASH BAD_GAIN_RANGE BAD_GAIN_DEFAULT BAD_NULL_COMPUTE BAD_NO_SYMBOL)
   add_library(test_plugin_${variant} MODULE plugins/ctc_plugin.c)
-  target_include_directories(test_plugin_${variant} PRIVATE ${PROJECT_SOURCE_DIR}/include)
+  target_link_libraries(test_plugin_${variant} PRIVATE ftclab::controller_plugin)
   if(NOT variant STREQUAL "good")
     target_compile_definitions(test_plugin_${variant} PRIVATE ${variant})
   endif()

@@ -25,6 +25,8 @@ add_custom_command(
   DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/npm-ci.stamp ${CMAKE_CURRENT_SOURCE_DIR}/build.mjs ${web_sources} ${web_examples}
   COMMENT "web: building the results page into ${FTCLAB_WEB_DIST}")
 add_custom_target(web ALL DEPENDS ${FTCLAB_WEB_DIST}/index.html)
+# Beside the installed executable, where `ftclab serve` looks first (server/CMakeLists.txt).
+install(DIRECTORY ${FTCLAB_WEB_DIST}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ftclab/web)
 
 if(NOT FTCLAB_BUILD_TESTS)
   return()
@@ -42,10 +44,12 @@ if(NOT FTCLAB_SANITIZE)
   set_tests_properties(web_e2e_mock PROPERTIES TIMEOUT 600 RESOURCE_LOCK chromium)
 endif()
 
-# The page against the real `ftclab serve` (temporary data folder, free port);
+# The page against the real `ftclab serve --plugin` (the example plugin of
+# examples/plugins; temporary data folder, free port);
 # screenshots in ${CMAKE_CURRENT_BINARY_DIR}/e2e. Skipped (exit 77) only while
 # the ftclab binary has no serve subcommand.
 add_test(NAME web_e2e
          COMMAND ${FTCLAB_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/test/e2e.mjs --ftclab $<TARGET_FILE:ftclab> --web ${FTCLAB_WEB_DIST}
+                 --plugin $<TARGET_FILE:adaptive_smc>
                  --out ${CMAKE_CURRENT_BINARY_DIR}/e2e --chromium ${chromium_path})
 set_tests_properties(web_e2e PROPERTIES TIMEOUT 900 RESOURCE_LOCK chromium SKIP_RETURN_CODE 77)

@@ -15,13 +15,14 @@ namespace {
 
 
 // A plugin controller as a law: the ABI's row-major matrices and plain arrays
-// are filled from the simulator's Eigen types in buffers sized once per run.
+// are filled from the simulator's Eigen types in fixed-capacity members (no
+// allocation in the time-step loop; fixed-size copies for the common sizes).
 template <int N>
 class PluginLaw final : public Controller<N> {
  public:
   using D = Dims<N>;
   PluginLaw(const ftclab_controller* c, std::string source, const ControllerParams& p, int n)
-      : c_(c), source_(std::move(source)), n_(n), M_(static_cast<std::size_t>(n * n)), C_(M_.size()) {
+      : c_(c), source_(std::move(source)), n_(n), M_(n, n), C_(n, n) {
     for (const std::vector<double>& g : p.gains) gains_.push_back(g.at(0));
     size_ = c_->state_size(n, gains_.data());
     if (size_ < 0)
@@ -43,11 +44,8 @@ class PluginLaw final : public Controller<N> {
   }
   void compute(const ControlInput<N>& in, const ControllerState& x, typename D::VecN& tau,
                ControllerState& xdot) const override {
-    for (int i = 0; i < n_; ++i)
-      for (int j = 0; j < n_; ++j) {
-        M_[static_cast<std::size_t>(i * n_ + j)] = in.M(i, j);
-        C_[static_cast<std::size_t>(i * n_ + j)] = in.C(i, j);
-      }
+    M_ = in.M;  // Eigen's column-major to the ABI's row-major
+    C_ = in.C;
     const ftclab_control_input ci{in.t,          n_,        in.qr.data(), in.dqr.data(), in.qd.data(),
                                   in.dqd.data(), in.ddqd.data(), M_.data(), C_.data(),  x.data()};
     tau.resize(n_);
@@ -62,7 +60,9 @@ class PluginLaw final : public Controller<N> {
   std::string source_;
   int n_, size_ = 0;
   std::vector<double> gains_;
-  mutable std::vector<double> M_, C_;  // per run: a law object is never shared between threads
+  // Row-major n x n (a 1 x 1 matrix must be column-major in Eigen: the same bytes).
+  using RowMajorMat = Eigen::Matrix<double, N, N, N == 1 ? Eigen::ColMajor : Eigen::RowMajor, D::MaxN, D::MaxN>;
+  mutable RowMajorMat M_, C_;  // per run: a law object is never shared between threads
 };
 
 template <int N>

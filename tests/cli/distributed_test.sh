@@ -10,6 +10,7 @@ set -u
 ftclab="$1"
 examples="$2"
 with_mpi="${3:-OFF}"
+plugin="${4:-}"  # examples/plugins' adaptive_smc (one state), for a plugin campaign under mpirun
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
@@ -88,6 +89,21 @@ if [ "$with_mpi" = "ON" ]; then
   check "mpirun -np 2 mc equals one process" same_outputs "$work/one" "$work/mpi"
   check "the summary counts the ranks" grep -q '"processes": 2' "$work/mpi/summary.json"
   check "only rank 0 prints" test "$(grep -c '^wrote ' "$work/mpi.txt")" -eq 1
+
+  # A plugin controller: every rank loads the same file; rows equal one process's.
+  if [ -n "$plugin" ]; then
+    jq '.controllers = ["adaptive_smc", "aftc"]' "$work/campaign.json" >"$work/plugin-campaign.json"
+    "$ftclab" mc "$work/plugin-campaign.json" --plugin "$plugin" --threads 2 --quiet --out "$work/plugin-one" >/dev/null
+    check "a plugin campaign in one process exits 0" test $? -eq 0
+    "${mpirun[@]}" "$ftclab" mc "$work/plugin-campaign.json" --plugin "$plugin" --threads 1 --quiet \
+      --out "$work/plugin-mpi" >/dev/null 2>&1
+    check "mpirun -np 2 mc --plugin exits 0" test $? -eq 0
+    check "mpirun -np 2 mc --plugin equals one process" same_outputs "$work/plugin-one" "$work/plugin-mpi"
+    check "the plugin's rows are there" test "$(grep -c ',adaptive_smc,' "$work/plugin-mpi/samples.csv")" -gt 0
+    "${mpirun[@]}" "$ftclab" mc "$work/plugin-campaign.json" --plugin /nonexistent.so --out "$work/plugin-bad" \
+      >/dev/null 2>"$work/plugin-bad.txt"
+    check "a missing plugin under mpirun exits 2" test $? -eq 2
+  fi
 
   # Tuning: the same search path (history and result, timing aside).
   cat >"$work/tune.json" <<'EOF'

@@ -25,17 +25,18 @@ static void no_initial_state(int n, const double *gains, double *x) {
 MAYBE_UNUSED static int ctc_compute(const ftclab_control_input *in, const double *gains, double *tau, double *xdot) {
   (void)xdot;
   const int n = in->n;
-  double v[64];
-  if (n > 64) return 7;
-  for (int j = 0; j < n; ++j) v[j] = in->ddqd[j] - gains[0] * (in->dq[j] - in->dqd[j]) - gains[1] * (in->q[j] - in->qd[j]);
+  const double kv = gains[0], kp = gains[1];
   for (int i = 0; i < n; ++i) {
     double mv = 0.0, cq = 0.0;
-    for (int j = 0; j < n; ++j) mv += in->M[i * n + j] * v[j];
-    for (int j = 0; j < n; ++j) cq += in->C[i * n + j] * in->dq[j];
+    for (int j = 0; j < n; ++j) {
+      const double v = in->ddqd[j] - kv * (in->dq[j] - in->dqd[j]) - kp * (in->q[j] - in->qd[j]);
+      mv += in->M[i * n + j] * v;
+      cq += in->C[i * n + j] * in->dq[j];
+    }
     tau[i] = mv + cq;
   }
   /* A failing law, for the per-sample error test: kp = 123 makes compute fail. */
-  return gains[1] == 123.0 ? 42 : 0;
+  return kp == 123.0 ? 42 : 0;
 }
 
 /* Integral action: x_i = integral of e_i, tau = -kp e - kd edot - ki x. */

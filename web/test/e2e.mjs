@@ -15,6 +15,8 @@ const here = path.dirname(fileURLToPath(import.meta.url));
 const arg = (n, d) => { const i = process.argv.indexOf(n); return i > 0 && process.argv[i + 1] ? process.argv[i + 1] : d; };
 const useMock = process.argv.includes('--mock');
 const ftclab = arg('--ftclab', '');
+// Controller plugins for the real server (`ftclab serve --plugin`, repeatable): their controllers must be listed and run.
+const plugins = useMock ? [] : process.argv.flatMap((a, i) => (a === '--plugin' && process.argv[i + 1] ? [process.argv[i + 1]] : []));
 const web = path.resolve(arg('--web', path.join(here, '..', 'dist')));
 const outDir = path.resolve(arg('--out', path.join(os.tmpdir(), 'ftclab-web-e2e')));
 const chromiumPath = arg('--chromium', process.env.CHROMIUM || '/usr/bin/chromium');
@@ -54,7 +56,8 @@ async function startServer() {
   const data = fs.mkdtempSync(path.join(os.tmpdir(), 'ftclab-e2e-data-'));
   const port = await freePort();
   const serverLog = fs.openSync(path.join(outDir, 'server.log'), 'w');
-  const proc = spawn(ftclab, ['serve', '--host', '127.0.0.1', '--port', String(port), '--data', data, '--web', web, '--workers', '1'],
+  const proc = spawn(ftclab, ['serve', '--host', '127.0.0.1', '--port', String(port), '--data', data, '--web', web, '--workers', '1',
+    ...plugins.flatMap((p) => ['--plugin', p])],
     { stdio: ['ignore', serverLog, serverLog] });
   const url = `http://127.0.0.1:${port}`;
   let exited = null;
@@ -166,10 +169,24 @@ try {
   await page.goto(`${server.url}/#/submit`);
   await page.waitForSelector('[data-role=controllers] [data-controller=pd]', { state: 'attached' });
   const listed = await page.$$eval('[data-role=controllers] [data-controller]', (els) => els.map((e) => e.dataset.controller));
-  check(JSON.stringify(listed) === JSON.stringify(['aftc', 'ntsmc', 'ctc', 'pd']), 'the page lists the registry\'s controllers', listed.join(','));
+  const builtIn = ['aftc', 'ntsmc', 'ctc', 'pd'];
+  check(JSON.stringify(listed.slice(0, 4)) === JSON.stringify(builtIn), 'the page lists the registry\'s built-in controllers', listed.join(','));
+  // A plugin's controllers follow, with their gains and the file they came from; one of them joins the campaign below.
+  const pluginControllers = listed.slice(4);
+  check(plugins.length === 0 || pluginControllers.length > 0, 'the page lists the plugin controllers', listed.join(','));
+  for (const name of pluginControllers) {
+    const box = `[data-role=controllers] [data-controller="${name}"]`;
+    const gainRows = await page.$$eval(`${box} table.gains tr`, (rows) => rows.length - 1);
+    const text = await page.textContent(box);
+    check(gainRows > 0 && plugins.some((p) => text.includes(p)), `plugin controller ${name} shows its gains and its file`, text);
+  }
+  const pluginInCampaign = pluginControllers[0];
 
   // 2. Submit form: a validation error lands next to its field, then a small campaign.
-  const campaign = await loadExample(page, 'mc-paper-robustness', (s) => { s.dispersions[0].high = 1.3; });
+  const campaign = await loadExample(page, 'mc-paper-robustness', (s) => {
+    s.dispersions[0].high = 1.3;
+    if (pluginInCampaign) s.controllers.push(pluginInCampaign);
+  });
   await page.click('[data-role=validate]');
   await settled(page);
   const errPath = await page.getAttribute('[data-role=field-error]', 'data-path');

@@ -79,7 +79,7 @@ std::string percent(double x) {
 
 void print_table(const TuneResult& r) {
   const TuneSpec& spec = r.spec;
-  std::printf("%s %s of %s (lower is better), success rate, constraints\n", to_string(spec.objective.aggregate),
+  std::printf("%s %s of %s (lower is better), success rate >= its 95%% lower bound, constraints\n", to_string(spec.objective.aggregate),
               spec.objective.metric.c_str(), spec.controller.c_str());
   const auto row = [&](const char* name, const char* set, bool has, const BatchFigures& f) {
     if (!has) {
@@ -87,10 +87,16 @@ void print_table(const TuneResult& r) {
       return;
     }
     std::string constraints;
-    for (std::size_t k = 0; k < f.constraints.size(); ++k)
-      constraints += std::string(k ? ", " : "") + spec.constraints[k].value.metric + " " + spec::fmt(f.constraints[k]) +
-                     (f.satisfied[k] ? " ok" : " VIOLATED");
-    std::printf("  %-8s %-10s %14.6g %8s  %s\n", name, set, f.objective, percent(f.success_rate).c_str(), constraints.c_str());
+    for (std::size_t k = 0; k < f.constraints.size(); ++k) {
+      const ConstraintFigures& c = f.constraints[k];
+      constraints += std::string(k ? ", " : "") + spec.constraints[k].value.metric + " " + spec::fmt(c.estimate) +
+                     (c.satisfied ? " ok" : " VIOLATED");
+      if (spec.constraints[k].value.aggregate == AggregateKind::quantile)
+        constraints += std::isfinite(c.bound_95) ? " (95% bound " + spec::fmt(c.bound_95) + (c.holds_with_confidence ? " ok)" : " VIOLATED)")
+                                                 : std::string(" (too few samples for a 95% bound)");
+    }
+    std::printf("  %-8s %-10s %14.6g %8s >= %-6s %s\n", name, set, f.objective, percent(f.success_rate).c_str(),
+                std::isfinite(f.success_lower_95) ? percent(f.success_lower_95).c_str() : "-", constraints.c_str());
   };
   row("initial", "train", r.initial.has_train, r.initial.train);
   row("best", "train", r.best.has_train, r.best.train);
@@ -130,10 +136,7 @@ int run(const TuneArgs& args) {
   print_table(result);
   std::printf("%s\n", result.brief().c_str());
   if (result.validated && !result.improved_on_validation())
-    std::printf("no improvement is claimed: on the validation samples the tuned gains %s\n",
-                result.best.validation.objective < result.initial.validation.objective
-                    ? "have a lower objective but violate a constraint"
-                    : "are not better than the initial ones");
+    std::printf("no improvement is claimed: %s\n", result.validation_verdict().c_str());
   std::printf("wrote %s/result.json and %s/history.csv%s%s%s\n", args.out.c_str(), args.out.c_str(),
               args.write_scenario.empty() ? "" : " and ", args.write_scenario.c_str(),
               result.cancelled ? " (cancelled: best so far)" : "");

@@ -48,11 +48,15 @@ double aggregate(AggregateKind kind, double alpha, std::vector<double> values) {
   throw std::invalid_argument("aggregate: unknown kind");
 }
 
-double aggregate_runs(const MetricAggregate& m, const std::vector<SampleOutcome>& samples, std::size_t c) {
+std::vector<double> penalised_values(const MetricAggregate& m, const std::vector<SampleOutcome>& samples, std::size_t c) {
   std::vector<double> values;
   values.reserve(samples.size());
   for (const SampleOutcome& s : samples) values.push_back(penalised_value(m, s.runs.at(c)));
-  return aggregate(m.aggregate, m.alpha, std::move(values));
+  return values;
+}
+
+double aggregate_runs(const MetricAggregate& m, const std::vector<SampleOutcome>& samples, std::size_t c) {
+  return aggregate(m.aggregate, m.alpha, penalised_values(m, samples, c));
 }
 
 void check_metric(const std::string& name, const std::string& path, const std::string& controller) {

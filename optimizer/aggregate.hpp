@@ -38,6 +38,9 @@ double penalised_value(const MetricAggregate& m, const RunRecord& run);
 //   max. Throws std::invalid_argument for an empty input.
 double aggregate(AggregateKind kind, double alpha, std::vector<double> values);
 
+// penalised_value of the runs of controller `c` of every sample, by sample index.
+std::vector<double> penalised_values(const MetricAggregate& m, const std::vector<SampleOutcome>& samples, std::size_t c = 0);
+
 // penalised_value over the runs of controller `c` of every sample, aggregated.
 double aggregate_runs(const MetricAggregate& m, const std::vector<SampleOutcome>& samples, std::size_t c = 0);
 

@@ -1,7 +1,11 @@
 #include "optimizer/objective.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <set>
+
+#include "core/montecarlo/statistics.hpp"
 
 #include "core/montecarlo/sampling.hpp"
 #include "core/scenario/scenario_json.hpp"
@@ -9,28 +13,53 @@
 namespace ftclab {
 
 bool BatchFigures::feasible() const {
-  return std::all_of(satisfied.begin(), satisfied.end(), [](bool s) { return s; });
+  return std::all_of(constraints.begin(), constraints.end(), [](const ConstraintFigures& c) { return c.satisfied; });
 }
+
+bool BatchFigures::feasible_with_confidence() const {
+  return std::all_of(constraints.begin(), constraints.end(),
+                     [](const ConstraintFigures& c) { return c.holds_with_confidence; });
+}
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+ConstraintFigures constraint_figures(const TuneConstraint& c, const std::vector<SampleOutcome>& samples) {
+  std::vector<double> values = penalised_values(c.value, samples);
+  ConstraintFigures f;
+  f.estimate = aggregate(c.value.aggregate, c.value.alpha, values);
+  f.satisfied = c.slack(f.estimate) <= 0;
+  f.bound_95 = kNaN;
+  f.holds_with_confidence = f.satisfied;
+  f.searched = f.estimate;
+  if (c.value.aggregate != AggregateKind::quantile) return f;
+  std::sort(values.begin(), values.end());
+  const auto n = static_cast<long long>(values.size());
+  const long long rank = c.upper ? quantile_upper_rank(n, c.value.alpha) : quantile_lower_rank(n, c.value.alpha);
+  if (rank > 0) f.bound_95 = values[static_cast<std::size_t>(rank - 1)];
+  f.holds_with_confidence = rank > 0 && c.slack(f.bound_95) <= 0;
+  f.searched = rank > 0 ? f.bound_95 : (c.upper ? values.back() : values.front());
+  return f;
+}
+
+}  // namespace
 
 BatchFigures batch_figures(const TuneSpec& spec, const std::vector<SampleOutcome>& samples) {
   BatchFigures f;
   f.samples = static_cast<long long>(samples.size());
-  long long successes = 0;
   f.objective_values.reserve(samples.size());
   for (const SampleOutcome& s : samples) {
     const RunRecord& r = s.runs.at(0);
     if (!r.ok()) ++f.errors;
     else if (r.metrics.diverged) ++f.diverged;
-    if (r.ok() && r.metrics.success) ++successes;
-    f.objective_values.push_back(penalised_value(spec.objective, r));
+    if (r.ok() && r.metrics.success) ++f.successes;
   }
+  f.objective_values = penalised_values(spec.objective, samples);
   f.objective = aggregate(spec.objective.aggregate, spec.objective.alpha, f.objective_values);
-  for (const TuneConstraint& c : spec.constraints) {
-    const double v = aggregate_runs(c.value, samples);
-    f.constraints.push_back(v);
-    f.satisfied.push_back(c.slack(v) <= 0);
-  }
-  f.success_rate = f.samples > 0 ? static_cast<double>(successes) / static_cast<double>(f.samples) : 0.0;
+  for (const TuneConstraint& c : spec.constraints) f.constraints.push_back(constraint_figures(c, samples));
+  f.success_rate = f.samples > 0 ? static_cast<double>(f.successes) / static_cast<double>(f.samples) : 0.0;
+  f.success_lower_95 = f.samples > 0 ? clopper_pearson_lower(f.successes, f.samples) : kNaN;
   return f;
 }
 
@@ -45,17 +74,33 @@ bool evaluate_gains(const TuneSpec& spec, const CampaignSpec& campaign, const st
 }
 
 nlohmann::json batch_figures_json(const TuneSpec& spec, const BatchFigures& f) {
+  const auto number_or_null = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   nlohmann::json constraints = nlohmann::json::array();
   for (std::size_t k = 0; k < spec.constraints.size(); ++k) {
     const TuneConstraint& c = spec.constraints[k];
+    const ConstraintFigures& cf = f.constraints.at(k);
     nlohmann::json j = metric_aggregate_json(c.value);
     j[c.upper ? "max" : "min"] = c.bound;
-    j["value"] = f.constraints.at(k);
-    j["satisfied"] = static_cast<bool>(f.satisfied.at(k));
+    j["value"] = cf.estimate;
+    j["satisfied"] = cf.satisfied;
+    if (c.value.aggregate == AggregateKind::quantile) {
+      j["estimate"] = cf.estimate;
+      j[c.upper ? "upper_95" : "lower_95"] = number_or_null(cf.bound_95);
+      j["searched"] = cf.searched;
+    }
+    j["holds_with_confidence"] = cf.holds_with_confidence;
     constraints.push_back(std::move(j));
   }
-  return {{"objective", f.objective},   {"constraints", constraints}, {"feasible", f.feasible()},
-          {"success_rate", f.success_rate}, {"samples", f.samples},     {"diverged", f.diverged},
+  return {{"objective", f.objective},
+          {"constraints", constraints},
+          {"feasible", f.feasible()},
+          {"feasible_with_confidence", f.feasible_with_confidence()},
+          {"runs", f.samples},
+          {"successes", f.successes},
+          {"success_rate", f.success_rate},
+          {"success_lower_95", number_or_null(f.success_lower_95)},
+          {"samples", f.samples},
+          {"diverged", f.diverged},
           {"errors", f.errors}};
 }
 

@@ -17,15 +17,33 @@
 
 namespace ftclab {
 
+// One constraint on one batch (docs/optimizer.md, "Confidence").
+struct ConstraintFigures {
+  double estimate = 0.0;   // the aggregate
+  bool satisfied = false;  // the estimate within the bound
+  // Quantile aggregates: the distribution-free one-sided 95% confidence
+  // bound of the quantile on the side the bound limits (upper for a max,
+  // lower for a min) from the batch's order statistics; NaN when the batch
+  // is too small to give one (the 0.99-quantile needs 299 samples), and for
+  // the other aggregates, whose point value stands alone.
+  double bound_95 = 0.0;
+  bool holds_with_confidence = false;  // bound_95 within the bound; other aggregates: = satisfied
+  // What the search constrains: bound_95, or when the batch is too small the
+  // most conservative order statistic (its max for a max); the estimate for
+  // the other aggregates.
+  double searched = 0.0;
+};
+
 // The figures of one gain vector on one batch.
 struct BatchFigures {
-  double objective = 0.0;               // the objective's aggregate
-  std::vector<double> constraints;      // each constraint's aggregate (not its slack)
-  std::vector<bool> satisfied;          // aggregate within its bound
-  double success_rate = 0.0;            // successful runs / samples (a run with an error is a failure)
-  long long samples = 0, diverged = 0, errors = 0;
+  double objective = 0.0;                     // the objective's aggregate
+  std::vector<ConstraintFigures> constraints;  // one per spec constraint
+  long long samples = 0, successes = 0, diverged = 0, errors = 0;
+  double success_rate = 0.0;      // successes / samples (a run with an error is a failure)
+  double success_lower_95 = 0.0;  // Clopper-Pearson one-sided 95% lower bound on P(success)
   std::vector<double> objective_values;  // the penalised objective metric per sample, by sample index
-  bool feasible() const;
+  bool feasible() const;                     // every constraint satisfied (point estimates)
+  bool feasible_with_confidence() const;     // every constraint holds with confidence
 };
 
 // The figures of a finished campaign (controller 0 of each sample).
@@ -39,7 +57,10 @@ bool evaluate_gains(const TuneSpec& spec, const CampaignSpec& campaign, const st
                     const RunOptions& options, BatchFigures& figures);
 
 // {"objective", "constraints": [{"metric", "aggregate", "alpha", "max"|"min",
-// "value", "satisfied"}], "feasible", "success_rate", "samples", "diverged", "errors"}.
+// "value", "satisfied", and for quantiles "estimate", "upper_95"|"lower_95",
+// "searched"; "holds_with_confidence"}], "feasible", "feasible_with_confidence",
+// "runs", "successes", "success_rate", "success_lower_95", "samples",
+// "diverged", "errors"}.
 nlohmann::json batch_figures_json(const TuneSpec& spec, const BatchFigures& figures);
 
 // How many samples of campaign `b` draw exactly the dispersion values of some

@@ -83,8 +83,23 @@ double TuneResult::train_improvement() const {
   return relative_improvement(initial.train.objective, best.train.objective);
 }
 
+bool TuneResult::improvement_significant() const {
+  return validated && paired.samples >= 2 && paired.difference.ci95.hi < 0;
+}
+
 bool TuneResult::improved_on_validation() const {
-  return validated && best.validation.objective < initial.validation.objective && best.validation.feasible();
+  return validated && best.validation.objective < initial.validation.objective && improvement_significant() &&
+         best.validation.feasible_with_confidence();
+}
+
+std::string TuneResult::validation_verdict() const {
+  if (!validated) return "not validated";
+  if (improved_on_validation()) return spec::fmt(std::round(validation_improvement() * 1000) / 10) + "% better";
+  if (!(best.validation.objective < initial.validation.objective)) return "no improvement";
+  if (!best.validation.feasible()) return "lower, but a constraint is violated on validation";
+  if (!best.validation.feasible_with_confidence())
+    return "lower, but a constraint does not hold with 95% confidence on validation";
+  return "lower, but the paired 95% interval of the difference does not exclude 0";
 }
 
 std::string TuneResult::brief() const {
@@ -94,11 +109,7 @@ std::string TuneResult::brief() const {
   std::string out(buf, static_cast<std::size_t>(n));
   const char* agg = to_string(spec.objective.aggregate);
   if (validated) {
-    const double rel = validation_improvement();
-    std::string verdict;
-    if (improved_on_validation()) verdict = spec::fmt(std::round(rel * 1000) / 10) + "% better";
-    else if (best.validation.objective < initial.validation.objective) verdict = "lower, but a constraint is violated on validation";
-    else verdict = "no improvement";
+    const std::string verdict = validation_verdict();
     std::snprintf(buf, sizeof buf, "; validation %s %s %.6g -> %.6g (%s), success %.1f%% -> %.1f%%", agg,
                   spec.objective.metric.c_str(), initial.validation.objective, best.validation.objective, verdict.c_str(),
                   100 * initial.validation.success_rate, 100 * best.validation.success_rate);
@@ -131,7 +142,9 @@ TuneResult tune(const TuneSpec& spec, const TuneOptions& options) {
     result.simulations += f.samples;
     PointValue v;
     v.objective = f.objective;
-    for (std::size_t k = 0; k < spec.constraints.size(); ++k) v.constraints.push_back(spec.constraints[k].slack(f.constraints[k]));
+    // Quantile constraints are searched on their confidence bound (objective.hpp).
+    for (std::size_t k = 0; k < spec.constraints.size(); ++k)
+      v.constraints.push_back(spec.constraints[k].slack(f.constraints[k].searched));
     v.details = {{"success_rate", f.success_rate}, {"diverged", f.diverged}, {"errors", f.errors}};
     f.objective_values.clear();  // kept for the validation runs only
     f.objective_values.shrink_to_fit();
@@ -220,6 +233,8 @@ json tune_result_json(const TuneResult& r) {
       {"validation", number_or_null(r.validation_improvement())},
       {"train", number_or_null(r.train_improvement())},
       {"improved_on_validation", r.improved_on_validation()},
+      {"significant", r.improvement_significant()},
+      {"verdict", r.validation_verdict()},
   };
   if (r.validated) {
     const PairedDifference& p = r.paired;

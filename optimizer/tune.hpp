@@ -70,8 +70,14 @@ struct TuneResult {
   // (initial - best) / |initial| of the validation objective; NaN without validation.
   double validation_improvement() const;
   double train_improvement() const;
-  // Lower validation objective and the best gains feasible on validation.
+  // The paired 95% interval of best - initial on validation lies below 0.
+  bool improvement_significant() const;
+  // Lower validation objective, a significant paired improvement, and every
+  // constraint of the best gains holding with 95% confidence on validation.
   bool improved_on_validation() const;
+  // "20.3% better", or why no improvement is claimed ("no improvement",
+  // "lower, but a constraint is violated on validation", ...).
+  std::string validation_verdict() const;
   // "xtol: 87 evaluations, 5568 simulations in 41.2 s; validation cvar 0.0123 -> 0.0098 (20.3% better)"
   std::string brief() const;
 };

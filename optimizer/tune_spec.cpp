@@ -128,7 +128,8 @@ TuneConstraint read_constraint(const json& j, const std::string& path, const std
   // Default: a diverged sample counts as far on the violating side of the bound.
   const double far = 10.0 * std::max(std::abs(c.bound), 1.0);
   c.value = read_metric_aggregate(j, path, controller, c.upper ? c.bound + far : c.bound - far);
-  c.margin = 0.01 * std::abs(c.bound);
+  // Quantiles are searched on their confidence bound instead (objective.hpp).
+  c.margin = c.value.aggregate == AggregateKind::quantile ? 0.0 : 0.01 * std::abs(c.bound);
   if (const json* m = o.find("margin")) {
     c.margin = spec::finite_number(*m, path + "/margin");
     if (c.margin < 0) throw SpecError(path + "/margin", "must be >= 0, got " + spec::fmt(c.margin));

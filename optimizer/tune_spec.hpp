@@ -28,7 +28,8 @@ struct TuneConstraint {
   MetricAggregate value;
   double bound = 0.0;
   bool upper = true;
-  // The search aims this far inside the bound (default 1% of |bound|), so
+  // The search aims this far inside the bound (default 1% of |bound|; 0 for
+  // a quantile, which is searched on its 95% confidence bound instead), so
   // that a method converging from outside ends feasible; feasibility itself
   // is judged against the bound.
   double margin = 0.0;

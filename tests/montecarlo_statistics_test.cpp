@@ -3,9 +3,12 @@
 // it (average ranks for ties), Student-t intervals, paired comparisons.
 #include "core/montecarlo/statistics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -143,6 +146,108 @@ TEST(Paired, CountsWinsAndDifferencesOnCommonSamples) {
   EXPECT_DOUBLE_EQ(q.error_difference.ci95.hi, -0.25);
   EXPECT_NEAR(q.success_difference.mean, 1.0 / 3, 1e-15);
   EXPECT_THROW(compare_paired({1}, {1, 2}, {true}, {true}), std::invalid_argument);
+}
+
+// P(Binomial(n, p) <= k) by a direct sum of the probabilities in long double
+// (log-gamma coefficients): an independent check of Boost's cdf and beta inverse.
+long double binomial_cdf(long long n, double p, long long k) {
+  if (k < 0) return 0;
+  long double sum = 0;
+  for (long long i = 0; i <= std::min(k, n); ++i) {
+    const long double log_term = std::lgamma(static_cast<long double>(n) + 1) - std::lgamma(static_cast<long double>(i) + 1) -
+                                 std::lgamma(static_cast<long double>(n - i) + 1) + i * std::log(static_cast<long double>(p)) +
+                                 (n - i) * std::log1p(-static_cast<long double>(p));
+    sum += std::exp(log_term);
+  }
+  return sum;
+}
+
+// The Clopper-Pearson lower bound by bisection on P(B(n, p) >= k) = 1 - confidence.
+double clopper_pearson_by_bisection(long long k, long long n, double confidence) {
+  double lo = 0, hi = 1;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (1 - binomial_cdf(n, mid, k - 1) < 1 - confidence ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+TEST(ClopperPearson, AgreesWithTheBinomialTail) {
+  for (const auto& [k, n] : std::vector<std::pair<long long, long long>>{{1, 1}, {3, 10}, {5, 10}, {9, 10}, {10, 10}, {57, 59},
+                                                                         {90, 100}, {950, 1000}, {999, 1000}, {1, 1000}}) {
+    for (double confidence : {0.9, 0.95, 0.99}) {
+      const double lower = clopper_pearson_lower(k, n, confidence);
+      EXPECT_NEAR(lower, clopper_pearson_by_bisection(k, n, confidence), 1e-9) << k << " of " << n << " at " << confidence;
+      // The defining property: at the bound, k or more successes have probability 1 - confidence.
+      EXPECT_NEAR(static_cast<double>(1 - binomial_cdf(n, lower, k - 1)), 1 - confidence, 1e-9);
+    }
+  }
+}
+
+TEST(ClopperPearson, ClosedFormsAndTheRuleOf59) {
+  EXPECT_EQ(clopper_pearson_lower(0, 10), 0.0);
+  EXPECT_TRUE(std::isnan(clopper_pearson_lower(0, 0)));
+  // Every run succeeded: (1 - confidence)^(1/n); 59 runs are the fewest that claim 0.95.
+  EXPECT_DOUBLE_EQ(clopper_pearson_lower(20, 20), std::pow(0.05, 1.0 / 20));
+  EXPECT_GE(clopper_pearson_lower(59, 59), 0.95);
+  EXPECT_LT(clopper_pearson_lower(58, 58), 0.95);
+  EXPECT_EQ(min_samples_for_quantile_bound(0.95), 59);
+  EXPECT_EQ(min_samples_for_quantile_bound(0.99), 299);
+  EXPECT_EQ(min_samples_for_quantile_bound(0.9), 29);
+  EXPECT_EQ(min_samples_for_quantile_bound(0.99, 0.99), 459);
+  // Published: R's binom.test(5, 10, alternative = "greater") gives 0.2224411.
+  EXPECT_NEAR(clopper_pearson_lower(5, 10), 0.2224411, 1e-7);
+  EXPECT_THROW(clopper_pearson_lower(11, 10), std::invalid_argument);
+  EXPECT_THROW(clopper_pearson_lower(1, 10, 1.0), std::invalid_argument);
+}
+
+TEST(QuantileBounds, RanksFromTheBinomialDistribution) {
+  // n = 20, median: P(B <= 13) = 0.9423, P(B <= 14) = 0.9793, so X_(15) bounds
+  // it from above; P(B >= 7) = 0.9423, P(B >= 6) = 0.9793, so X_(6) from below.
+  EXPECT_EQ(quantile_upper_rank(20, 0.5), 15);
+  EXPECT_EQ(quantile_lower_rank(20, 0.5), 6);
+  // The 0.99-quantile needs 299 samples for the maximum to bound it.
+  EXPECT_EQ(quantile_upper_rank(298, 0.99), 0);
+  EXPECT_EQ(quantile_upper_rank(299, 0.99), 299);
+  EXPECT_EQ(quantile_upper_rank(64, 0.99), 0);
+  EXPECT_EQ(quantile_lower_rank(299, 0.01), 1);
+  EXPECT_EQ(quantile_lower_rank(298, 0.01), 0);
+  for (long long n : {10LL, 59LL, 64LL, 200LL, 1000LL, 5000LL})
+    for (double p : {0.05, 0.5, 0.9, 0.95, 0.99})
+      for (double confidence : {0.9, 0.95}) {
+        const long long k = quantile_upper_rank(n, p, confidence);
+        if (k == 0) {
+          EXPECT_LT(binomial_cdf(n, p, n - 1), confidence) << n << " " << p;  // not even X_(n)
+          continue;
+        }
+        EXPECT_GE(binomial_cdf(n, p, k - 1), confidence) << n << " " << p;  // X_(k) covers
+        EXPECT_LT(binomial_cdf(n, p, k - 2), confidence) << n << " " << p;  // X_(k-1) does not: the smallest
+        const long long j = quantile_lower_rank(n, p, confidence);
+        if (j > 0) {
+          EXPECT_GE(1 - binomial_cdf(n, p, j - 1), confidence) << n << " " << p;
+          EXPECT_LT(1 - binomial_cdf(n, p, j), confidence) << n << " " << p;  // the largest
+        }
+      }
+}
+
+TEST(QuantileBounds, CoverTheTrueQuantileAsOftenAsClaimed) {
+  // Exponential samples: xi_0.9 = ln 10. Over 4000 batches of 100 the upper
+  // bound must lie above it in at least 95% of them (up to sampling error).
+  std::mt19937_64 rng(7);
+  std::exponential_distribution<double> exp1(1.0);
+  const long long n = 100, k = quantile_upper_rank(n, 0.9);
+  const double xi = std::log(10.0);
+  int covered = 0;
+  const int batches = 4000;
+  std::vector<double> x(n);
+  for (int b = 0; b < batches; ++b) {
+    for (double& v : x) v = exp1(rng);
+    std::sort(x.begin(), x.end());
+    covered += x[static_cast<std::size_t>(k - 1)] >= xi ? 1 : 0;
+  }
+  const double exact = static_cast<double>(binomial_cdf(n, 0.9, k - 1));  // the coverage of X_(k)
+  EXPECT_GE(exact, 0.95);
+  EXPECT_NEAR(static_cast<double>(covered) / batches, exact, 4 * std::sqrt(exact * (1 - exact) / batches));
 }
 
 TEST(Bins, LinearAndLogEdges) {

@@ -174,8 +174,12 @@ TEST(TuneSpec, ErrorsNameTheField) {
   EXPECT_TRUE(s.constraints[0].upper);
   EXPECT_EQ(s.constraints[0].value.divergence_penalty, 80 + 800);  // default: far on the violating side
   EXPECT_EQ(s.search.constraints, 1);
-  EXPECT_EQ(s.constraints[0].margin, 0.8);  // 1% of the bound
-  EXPECT_EQ(s.search.constraint_margins, std::vector<double>{0.8});
+  EXPECT_EQ(s.constraints[0].margin, 0.0);  // a quantile: searched on its confidence bound, no margin
+  EXPECT_EQ(s.search.constraint_margins, std::vector<double>{0.0});
+  json mean_torque = cobyla;
+  mean_torque["constraints"][0]["aggregate"] = "mean";
+  mean_torque["constraints"][0].erase("alpha");
+  EXPECT_EQ(tune_from_json(mean_torque).constraints[0].margin, 0.8);  // others: 1% of the bound
   cobyla["constraints"][0]["margin"] = -1;
   EXPECT_EQ(tune_error(cobyla), "/constraints/0/margin");
   cobyla["constraints"][0].erase("margin");

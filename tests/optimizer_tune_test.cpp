@@ -131,8 +131,72 @@ TEST(Tune, AConstraintBindsTheSolution) {
   EXPECT_LE(r.best.gains[0], 0.5);
   EXPECT_NEAR(r.best.gains[1], 2.5, 0.05);
   EXPECT_TRUE(r.best.train.feasible());
-  EXPECT_LE(r.best.train.constraints[0], 50.0);
+  EXPECT_LE(r.best.train.constraints[0].estimate, 50.0);
   EXPECT_TRUE(r.best.validation.feasible());
+}
+
+// A batch whose max_torque values are 1..n (shuffled) and whose first
+// `successes` samples succeed.
+std::vector<SampleOutcome> torque_batch(int n, int successes) {
+  std::vector<SampleOutcome> samples(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    RunRecord r;
+    r.metrics.max_torque = static_cast<double>((i * 37) % n + 1);  // 37 is prime to the n used: a permutation
+    r.metrics.max_error_after_settle = 0.01;
+    r.metrics.success = i < successes;
+    samples[static_cast<std::size_t>(i)].runs = {r};
+  }
+  return samples;
+}
+
+TEST(Tune, QuantileConstraintsCarryTheirConfidenceBound) {
+  json doc = synthetic_spec();
+  doc["algorithm"] = "LN_COBYLA";
+  doc["constraints"] = json::parse(R"([{"metric": "max_torque", "aggregate": "quantile", "alpha": 0.9, "max": 95},
+                                      {"metric": "max_torque", "aggregate": "quantile", "alpha": 0.99, "max": 95},
+                                      {"metric": "max_torque", "aggregate": "quantile", "alpha": 0.1, "min": 5},
+                                      {"metric": "max_torque", "aggregate": "max", "max": 95}])");
+  const TuneSpec spec = tune_from_json(doc);
+  EXPECT_EQ(spec.constraints[0].margin, 0.0);   // quantiles: the bound replaces the margin
+  EXPECT_DOUBLE_EQ(spec.constraints[3].margin, 0.95);  // others: 1% of the bound
+
+  const BatchFigures f = batch_figures(spec, torque_batch(100, 90));
+  EXPECT_EQ(f.successes, 90);
+  EXPECT_DOUBLE_EQ(f.success_lower_95, clopper_pearson_lower(90, 100));
+  EXPECT_LT(f.success_lower_95, 0.9);
+  // 0.9-quantile of 1..100: the estimate 90.1 is within 95, but its upper
+  // bound X_(k) = k is not.
+  const long long k = quantile_upper_rank(100, 0.9);
+  ASSERT_GT(k, 95);
+  EXPECT_DOUBLE_EQ(f.constraints[0].estimate, 90.1);
+  EXPECT_TRUE(f.constraints[0].satisfied);
+  EXPECT_EQ(f.constraints[0].bound_95, static_cast<double>(k));
+  EXPECT_FALSE(f.constraints[0].holds_with_confidence);
+  EXPECT_EQ(f.constraints[0].searched, static_cast<double>(k));
+  // 100 samples cannot bound the 0.99-quantile: no bound, the search takes the max.
+  EXPECT_TRUE(std::isnan(f.constraints[1].bound_95));
+  EXPECT_FALSE(f.constraints[1].holds_with_confidence);
+  EXPECT_EQ(f.constraints[1].searched, 100.0);
+  // A lower bound on the 0.1-quantile: X_(j), j = quantile_lower_rank.
+  const long long j = quantile_lower_rank(100, 0.1);
+  ASSERT_GT(j, 0);
+  EXPECT_EQ(f.constraints[2].bound_95, static_cast<double>(j));
+  EXPECT_EQ(f.constraints[2].holds_with_confidence, j >= 5);
+  // Not a quantile: the point value decides.
+  EXPECT_TRUE(std::isnan(f.constraints[3].bound_95));
+  EXPECT_FALSE(f.constraints[3].satisfied);
+  EXPECT_EQ(f.constraints[3].holds_with_confidence, f.constraints[3].satisfied);
+  EXPECT_FALSE(f.feasible());
+  EXPECT_FALSE(f.feasible_with_confidence());
+
+  const json j_doc = batch_figures_json(spec, f);
+  EXPECT_EQ(j_doc["runs"], 100);
+  EXPECT_EQ(j_doc["successes"], 90);
+  EXPECT_EQ(j_doc["constraints"][0]["upper_95"], static_cast<double>(k));
+  EXPECT_DOUBLE_EQ(j_doc["constraints"][0]["estimate"].get<double>(), 90.1);
+  EXPECT_TRUE(j_doc["constraints"][1]["upper_95"].is_null());
+  EXPECT_EQ(j_doc["constraints"][2]["lower_95"], static_cast<double>(j));
+  EXPECT_FALSE(j_doc["constraints"][3].contains("upper_95"));
 }
 
 TEST(Tune, ImprovesADeliberatelyBadAftcGainSetOnValidation) {

@@ -6,7 +6,9 @@
 #include <numeric>
 #include <stdexcept>
 
+#include <boost/math/distributions/binomial.hpp>
 #include <boost/math/distributions/students_t.hpp>
+#include <boost/math/special_functions/beta.hpp>
 
 namespace ftclab {
 namespace {
@@ -20,7 +22,53 @@ double mean_of(const std::vector<double>& v) {
   return s / static_cast<double>(v.size());
 }
 
+void check_confidence(long long n, double p, double confidence) {
+  if (n < 0 || !(p >= 0 && p <= 1) || !(confidence > 0 && confidence < 1))
+    throw std::invalid_argument("confidence bound: needs n >= 0, p in [0, 1], confidence in (0, 1)");
+}
+
 }  // namespace
+
+double clopper_pearson_lower(long long successes, long long n, double confidence) {
+  check_confidence(n, 0.5, confidence);
+  if (successes < 0 || successes > n) throw std::invalid_argument("clopper_pearson_lower: successes outside [0, n]");
+  if (n == 0) return std::numeric_limits<double>::quiet_NaN();
+  if (successes == 0) return 0.0;
+  if (successes == n) return std::pow(1 - confidence, 1.0 / static_cast<double>(n));  // exact, and Beta(n, 1)'s quantile
+  return boost::math::ibeta_inv(static_cast<double>(successes), static_cast<double>(n - successes + 1), 1 - confidence);
+}
+
+long long quantile_upper_rank(long long n, double p, double confidence) {
+  check_confidence(n, p, confidence);
+  if (n == 0 || p >= 1) return 0;
+  const boost::math::binomial_distribution<double> b(static_cast<double>(n), p);
+  // P(B <= k - 1) grows with k: start below the mean and walk up.
+  long long k = std::max<long long>(1, static_cast<long long>(std::floor(static_cast<double>(n) * p)) - 1);
+  while (k > 1 && boost::math::cdf(b, static_cast<double>(k - 2)) >= confidence) --k;
+  for (; k <= n; ++k)
+    if (boost::math::cdf(b, static_cast<double>(k - 1)) >= confidence) return k;
+  return 0;
+}
+
+long long quantile_lower_rank(long long n, double p, double confidence) {
+  check_confidence(n, p, confidence);
+  if (n == 0 || p <= 0) return 0;
+  // By symmetry: X_(k) <= xi_p with P(B(n, p) >= k) = P(B(n, 1 - p) <= n - k),
+  // the upper bound of xi_{1-p} of -X read from the other end.
+  const long long k_up = quantile_upper_rank(n, 1 - p, confidence);
+  return k_up == 0 ? 0 : n + 1 - k_up;
+}
+
+long long min_samples_for_quantile_bound(double p, double confidence) {
+  check_confidence(1, p, confidence);
+  if (p <= 0) return 1;
+  if (p >= 1) return std::numeric_limits<long long>::max();
+  // The smallest n with p^n <= 1 - confidence; the guard keeps rounding honest.
+  auto n = static_cast<long long>(std::ceil(std::log(1 - confidence) / std::log(p)));
+  while (n > 1 && std::pow(p, static_cast<double>(n - 1)) <= 1 - confidence) --n;
+  while (std::pow(p, static_cast<double>(n)) > 1 - confidence) ++n;
+  return n;
+}
 
 Interval wilson_interval(long long successes, long long n, double z) {
   if (n <= 0) return {kNaN, kNaN};

@@ -19,6 +19,32 @@ struct Interval {
 // the two-sided level of z (default 95%). n = 0 gives NaN.
 Interval wilson_interval(long long successes, long long n, double z = kZ95);
 
+// One-sided confidence statements (a validation's success probability, a
+// quantile constraint), at `confidence` (0.95 unless told otherwise).
+
+// Clopper-Pearson one-sided lower confidence bound on a success probability
+// from `successes` of `n` independent runs: the p at which
+// P(Binomial(n, p) >= successes) = 1 - confidence, i.e. the
+// (1 - confidence)-quantile of Beta(successes, n - successes + 1). 0 without
+// successes; (1 - confidence)^(1/n) when every run succeeded; NaN for n = 0.
+double clopper_pearson_lower(long long successes, long long n, double confidence = 0.95);
+
+// Distribution-free one-sided confidence bounds on the p-quantile xi_p of a
+// continuous distribution from the order statistics X_(1) <= ... <= X_(n) of
+// n independent samples, as 1-based ranks:
+//   upper: the smallest k with P(Binomial(n, p) <= k - 1) >= confidence, so
+//          that P(X_(k) >= xi_p) >= confidence;
+//   lower: the largest k with P(Binomial(n, p) >= k) >= confidence, so that
+//          P(X_(k) <= xi_p) >= confidence.
+// 0 when no rank of n samples gives that confidence (for the upper bound:
+// n < min_samples_for_quantile_bound(p, confidence)).
+long long quantile_upper_rank(long long n, double p, double confidence = 0.95);
+long long quantile_lower_rank(long long n, double p, double confidence = 0.95);
+// The fewest samples whose maximum bounds xi_p from above (and whose minimum
+// bounds xi_{1-p} from below) at `confidence`: ceil(log(1 - confidence) / log p).
+// The same count claims P(success) >= p when no run fails (p 0.95: 59).
+long long min_samples_for_quantile_bound(double p, double confidence = 0.95);
+
 // Quantile p in [0, 1] of ascending `sorted` values by linear interpolation
 // between order statistics (Hyndman-Fan type 7, R's and NumPy's default):
 // h = (n - 1) p, x[floor h] + (h - floor h) (x[floor h + 1] - x[floor h]).

@@ -278,6 +278,11 @@ try {
     check(pc && pc.traces[0].dims && pc.traces[0].dims.length >= 2 && pc.traces[0].dims.every((n) => n === obj.traces[0].y), 'parallel coordinates over the evaluated gains', JSON.stringify(pc));
     const table = await page.textContent('.tuning-view table');
     check(/initial/.test(table) && /best/.test(table) && /validation/.test(table), 'initial vs best table with train and validation');
+    if (!useMock) {
+      const verdict = await page.textContent('.tuning-view [data-role=verdict]');
+      check(/on validation: (.*better|no improvement|lower, but)/.test(verdict), 'the validation verdict is shown', verdict);
+      check(/≥ \d/.test(table), 'validation success with its 95% lower bound', table);
+    }
     await shot(page, '05-tuning');
   } else {
     log(`NOTE: the server refused the tune job (${tune.error}); the tuning view is checked against the mock only, ` +

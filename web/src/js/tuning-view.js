@@ -54,10 +54,17 @@ export function tuningView(job, result, csvText) {
   const side = (name, s) => {
     const g = s?.gains || {};
     return [name, ...params.map((p) => num(g[p], 4)),
-      num(s?.train?.objective, 4), pct(s?.train?.success_rate), num(s?.validation?.objective, 4), pct(s?.validation?.success_rate)];
+      num(s?.train?.objective, 4), success(s?.train), num(s?.validation?.objective, 4), success(s?.validation)];
   };
-  wrap.append(section('Initial versus best gains (improvement is claimed on validation only)',
-    h('p.muted', `objective: ${objName}`),
+  // The success rate with its one-sided 95% Clopper-Pearson lower bound, when the server reports it.
+  function success(f) {
+    if (!f) return pct(undefined);
+    return Number.isFinite(f.success_lower_95) ? `${pct(f.success_rate)} (≥ ${pct(f.success_lower_95)})` : pct(f.success_rate);
+  }
+  const verdict = result.improvement?.verdict;
+  wrap.append(section('Initial versus best gains (improvement is claimed on validation only, with 95% confidence)',
+    h('p.muted', `objective: ${objName}; success: rate (≥ its one-sided 95% lower bound)`),
+    verdict ? h('p', { 'data-role': 'verdict' }, `on validation: ${verdict}`) : null,
     h('div.scroll-x', table(['', ...params, 'train objective', 'train success', 'validation objective', 'validation success'],
       [side('initial', result.initial), side('best', result.best)]))));
 

@@ -1,4 +1,5 @@
 add_executable(ftclab
+  compare_command.cpp
   controllers_command.cpp
   falsify_command.cpp
   main.cpp

@@ -15,6 +15,7 @@ Action add_reproduce_command(CLI::App& app);
 Action add_mc_command(CLI::App& app);
 Action add_merge_command(CLI::App& app);
 Action add_tune_command(CLI::App& app);
+Action add_compare_command(CLI::App& app);
 Action add_falsify_command(CLI::App& app);
 Action add_serve_command(CLI::App& app);
 Action add_store_command(CLI::App& app);

@@ -1,6 +1,6 @@
 // ftclab: Monte-Carlo robustness and gain tuning for fault-tolerant control of
 // free-floating space robots. Exit codes: 0 done, 2 invalid input, 1 otherwise.
-// Under mpirun, `mc` and `tune` split their samples across the ranks; rank 0
+// Under mpirun, `mc`, `tune` and `compare` split their samples across the ranks; rank 0
 // prints and writes.
 #include <iostream>
 #include <string>
@@ -20,7 +20,9 @@ std::string error_text(const ftclab::SpecError& e) { return e.names_field() ? e.
 
 // Commands that split their work across MPI ranks; the others refuse to run
 // as several processes rather than repeat the whole job in each.
-bool splits_across_ranks(const std::string& command) { return command == "mc" || command == "tune"; }
+bool splits_across_ranks(const std::string& command) {
+  return command == "mc" || command == "tune" || command == "compare";
+}
 
 int run(int argc, char** argv) {
   using namespace ftclab::cli;
@@ -32,6 +34,7 @@ int run(int argc, char** argv) {
       {"mc", add_mc_command(app)},
       {"merge", add_merge_command(app)},
       {"tune", add_tune_command(app)},
+      {"compare", add_compare_command(app)},
       {"falsify", add_falsify_command(app)},
       {"serve", add_serve_command(app)},
       {"store", add_store_command(app)},
@@ -40,7 +43,7 @@ int run(int argc, char** argv) {
 
   // Controllers from shared libraries, loaded before the command runs (on every MPI rank alike).
   std::vector<std::string> plugins;
-  for (const char* name : {"simulate", "mc", "tune", "falsify", "serve", "controllers"})
+  for (const char* name : {"simulate", "mc", "tune", "compare", "falsify", "serve", "controllers"})
     app.get_subcommand(name)->add_option("--plugin", plugins, "Load controllers from this shared library (repeatable; docs/plugins.md)");
 
   try {
@@ -54,7 +57,7 @@ int run(int argc, char** argv) {
       if (!app.got_subcommand(name)) continue;
       if (process_ranks() && !splits_across_ranks(name))
         throw ftclab::SpecError("", "ftclab " + name + " does not split across MPI ranks: run it without mpirun "
-                                    "(mc and tune do)");
+                                    "(mc, tune and compare do)");
       ftclab::load_controller_plugins(plugins);
       return action();
     }

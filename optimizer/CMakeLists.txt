@@ -1,6 +1,8 @@
 # Gain tuning and worst-case search over Monte-Carlo objectives (NLopt).
 add_library(ftclab_optimizer
   aggregate.cpp
+  compare.cpp
+  compare_spec.cpp
   falsify.cpp
   falsify_spec.cpp
   gains.cpp

@@ -48,12 +48,14 @@ ConstraintFigures constraint_figures(const TuneConstraint& c, const std::vector<
 BatchFigures batch_figures(const TuneSpec& spec, const std::vector<SampleOutcome>& samples) {
   BatchFigures f;
   f.samples = static_cast<long long>(samples.size());
-  f.objective_values.reserve(samples.size());
+  f.success_values.reserve(samples.size());
   for (const SampleOutcome& s : samples) {
     const RunRecord& r = s.runs.at(0);
     if (!r.ok()) ++f.errors;
     else if (r.metrics.diverged) ++f.diverged;
-    if (r.ok() && r.metrics.success) ++f.successes;
+    const bool success = r.ok() && r.metrics.success;
+    f.successes += success ? 1 : 0;
+    f.success_values.push_back(success ? 1 : 0);
   }
   f.objective_values = penalised_values(spec.objective, samples);
   f.objective = aggregate(spec.objective.aggregate, spec.objective.alpha, f.objective_values);

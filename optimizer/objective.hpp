@@ -42,6 +42,7 @@ struct BatchFigures {
   double success_rate = 0.0;      // successes / samples (a run with an error is a failure)
   double success_lower_95 = 0.0;  // Clopper-Pearson one-sided 95% lower bound on P(success)
   std::vector<double> objective_values;  // the penalised objective metric per sample, by sample index
+  std::vector<char> success_values;      // per sample, by sample index: 1 when the run succeeded
   bool feasible() const;                     // every constraint satisfied (point estimates)
   bool feasible_with_confidence() const;     // every constraint holds with confidence
 };

@@ -146,8 +146,8 @@ TuneResult tune(const TuneSpec& spec, const TuneOptions& options) {
     for (std::size_t k = 0; k < spec.constraints.size(); ++k)
       v.constraints.push_back(spec.constraints[k].slack(f.constraints[k].searched));
     v.details = {{"success_rate", f.success_rate}, {"diverged", f.diverged}, {"errors", f.errors}};
-    f.objective_values.clear();  // kept for the validation runs only
-    f.objective_values.shrink_to_fit();
+    f.objective_values = {};  // the per-sample values are kept for the validation runs only
+    f.success_values = {};
     figures.push_back(std::move(f));
     return v;
   };

@@ -77,7 +77,7 @@ add_test(NAME server_api_doc_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/serve
 set_tests_properties(server_api_doc_test PROPERTIES TIMEOUT 600)
 
 # The optimizer: NLopt engine, specs, tune and falsify (each links ftclab::optimizer).
-foreach(test optimizer_aggregate_test optimizer_falsify_test optimizer_nlopt_names_test optimizer_search_test optimizer_tune_spec_test optimizer_tune_test)
+foreach(test optimizer_aggregate_test optimizer_compare_test optimizer_falsify_test optimizer_nlopt_names_test optimizer_search_test optimizer_tune_spec_test optimizer_tune_test)
   add_executable(${test} ${test}.cpp)
   target_link_libraries(${test} PRIVATE ftclab::optimizer GTest::gtest_main)
   add_test(NAME ${test} COMMAND ${test})
@@ -107,7 +107,7 @@ set_tests_properties(distributed_cli_test PROPERTIES TIMEOUT 600
 # re-implements CTC and a stateful law through the ABI, and broken variants of
 # it for every refusal of the loader.
 enable_language(C)
-foreach(variant good BAD_ABI BAD_NAME_CLASH BAD_GAIN_RANGE BAD_GAIN_DEFAULT BAD_NULL_COMPUTE BAD_NO_SYMBOL)
+foreach(variant good BAD_ABI BAD_NAME_CLASH BAD_NAME_CHARS BAD_GAIN_RANGE BAD_GAIN_DEFAULT BAD_NULL_COMPUTE BAD_NO_SYMBOL)
   add_library(test_plugin_${variant} MODULE plugins/ctc_plugin.c)
   target_link_libraries(test_plugin_${variant} PRIVATE ftclab::controller_plugin)
   if(NOT variant STREQUAL "good")

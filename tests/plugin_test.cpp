@@ -113,6 +113,8 @@ TEST(Plugins, BrokenPluginsAreRefusedWithTheirReason) {
   EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_NO_SYMBOL).find("no symbol ftclab_controllers"), std::string::npos);
   EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_ABI).find("ABI version 99, this ftclab speaks version 1"), std::string::npos);
   EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_NAME_CLASH).find("\"ctc\" is already registered (built-in)"), std::string::npos);
+  // A name goes into JSON Pointers, CSV headers and file names: identifiers only.
+  EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_NAME_CHARS).find("\"plugin/ctc\" is not an identifier"), std::string::npos);
   EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_GAIN_RANGE).find("gain \"kp\" has low 1 > high 0.5"), std::string::npos);
   EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_GAIN_DEFAULT).find("gain \"kp\" default -0.4 is outside its range"),
             std::string::npos);

@@ -1,6 +1,7 @@
 #include "core/controllers/registry.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <deque>
 #include <stdexcept>
 
@@ -23,6 +24,13 @@ FTCLAB_BUILT_IN_LAWS(FTCLAB_DECLARE_LAW)
 
 namespace {
 
+// Controller and gain names appear in JSON Pointers, CSV headers and file
+// names (compare's history-<controller>.csv): identifiers only.
+constexpr const char* kIdentifierRule = "(a letter or '_', then letters, digits or '_', at most 64)";
+bool is_identifier(const std::string& s) {
+  if (s.empty() || s.size() > 64 || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+}
 
 // Descriptions live in a deque so that pointers to them stay valid as plugins register.
 struct Registry {
@@ -36,8 +44,12 @@ struct Registry {
   }
 
   void add(ControllerDescription d) {
-    if (d.name.empty()) throw std::invalid_argument("a controller needs a name");
+    if (!is_identifier(d.name))
+      throw std::invalid_argument("controller name \"" + d.name + "\" is not an identifier " + kIdentifierRule);
     for (const GainDescription& g : d.gains) {
+      if (!is_identifier(g.name))
+        throw std::invalid_argument("controller \"" + d.name + "\": gain name \"" + g.name + "\" is not an identifier " +
+                                    kIdentifierRule);
       if (!(g.range.low <= g.range.high))
         throw std::invalid_argument("controller \"" + d.name + "\": gain \"" + g.name + "\" has low " +
                                     spec::fmt(g.range.low) + " > high " + spec::fmt(g.range.high));

@@ -77,6 +77,8 @@ MAYBE_UNUSED static const ftclab_controller controllers[] = {
 #endif
 #ifdef BAD_NAME_CLASH
         "ctc",
+#elif defined(BAD_NAME_CHARS)
+        "plugin/ctc",
 #else
         "plugin_ctc",
 #endif

@@ -1,0 +1,67 @@
+// `ftclab compare`: every contender of a compare spec tuned in turn with the
+// tune engine (the same training samples, the same budget), then every
+// contender's initial and tuned gains on the same validation samples
+// (tune() validates both), and each pair of contenders compared sample by
+// sample on the objective metric there.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "optimizer/compare_spec.hpp"
+#include "optimizer/tune.hpp"
+
+namespace ftclab {
+
+struct CompareOptions {
+  int threads = 0;                            // > 0 overrides the campaign's threads
+  const std::atomic<bool>* cancel = nullptr;  // stops the running contender; the later ones do not start
+  std::function<void(std::size_t contender, const TuneProgress&)> progress;
+  std::function<void(std::size_t contender, const SearchRecord&)> on_evaluation;
+  Simulator simulator;   // empty: ftclab::simulate (tests inject a plant)
+  Ranks* ranks = nullptr;  // as for tune: each evaluation's samples split across the ranks
+};
+
+// Contender a against contender b on the validation samples, with the
+// initial or the tuned gains of both: per sample, the penalised objective
+// metric of a minus b's.
+struct ComparePair {
+  std::size_t a = 0, b = 0;
+  bool tuned = true;
+  long long samples = 0;
+  double a_lower_share = 0.0, b_lower_share = 0.0;  // fractions of samples where one is strictly lower
+  MeanInterval difference;                          // mean of a - b with its 95% t interval
+  double success_only_a = 0.0, success_only_b = 0.0;  // fractions where only one succeeded
+  bool significant() const;                         // the interval excludes 0
+};
+
+struct CompareResult {
+  CompareSpec spec;
+  std::vector<TuneResult> contenders;  // those that ran, in spec order (a cancel leaves the later ones out)
+  std::vector<ComparePair> paired;     // every pair of validated contenders, initial then tuned gains
+  bool cancelled = false;
+  long long simulations = 0;
+  double wall_s = 0.0;
+
+  // One sentence per pair of validated contenders, on the tuned gains.
+  std::vector<std::string> verdicts() const;
+  // "3 contenders, 360 evaluations, 21120 simulations in 95.1 s"
+  std::string brief() const;
+};
+
+CompareResult compare(const CompareSpec& spec, const CompareOptions& options = {});
+
+// result.json: the normalised spec, contenders [{controller, evaluations,
+// termination, initial: {gains, train, validation}, tuned: {...}, improvement}],
+// paired [...], verdict [...], counts and wall time.
+nlohmann::json compare_result_json(const CompareResult& result);
+
+// DIR/history-<controller>.csv for each contender that ran, then
+// DIR/result.json, each atomically. Returns the result document.
+nlohmann::json write_compare_outputs(const std::string& dir, const CompareResult& result);
+
+}  // namespace ftclab

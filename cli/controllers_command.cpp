@@ -7,7 +7,7 @@
 #include "cli/commands.hpp"
 #include "core/controllers/registry.hpp"
 #include "core/controllers/registry_json.hpp"
-#include "core/util/json_reader.hpp"
+#include "core/util/number_text.hpp"
 
 namespace ftclab::cli {
 namespace {
@@ -20,7 +20,7 @@ std::string gain_table() {
     for (const GainDescription& g : c->gains) {
       const std::string valid = g.range.requirement().empty() ? "finite" : g.range.requirement().substr(8);  // "must be "
       out += "| " + (first ? "`" + c->name + "`" : std::string()) + " | `" + g.name + "` | " +
-             (g.kind == GainKind::scalar ? "scalar" : "per joint") + " | " + spec::fmt(g.default_value) + " | " + valid +
+             (g.kind == GainKind::scalar ? "scalar" : "per joint") + " | " + number_text(g.default_value) + " | " + valid +
              " | " + (g.log_scale ? "log" : "linear") + " |\n";
       first = false;
     }

@@ -8,8 +8,8 @@
 #include "cli/commands.hpp"
 #include "cli/stop_signals.hpp"
 #include "core/util/atomic_file.hpp"
+#include "core/util/number_text.hpp"
 #include "optimizer/falsify.hpp"
-#include "optimizer/spec_reader.hpp"
 #include "core/util/json_text.hpp"
 
 namespace ftclab::cli {
@@ -60,7 +60,7 @@ void print_case(const char* name, const FalsifySpec& spec, const FalsifyCase& c)
   }
   std::printf("  %-8s %s %.6g%s at", name, spec.metric.c_str(), c.value, c.metrics.diverged ? " (diverged)" : "");
   for (std::size_t k = 0; k < spec.box.size(); ++k)
-    std::printf(" %s=%s", spec.box[k].path.c_str(), spec::fmt(c.values[k]).c_str());
+    std::printf(" %s=%s", spec.box[k].path.c_str(), number_text(c.values[k]).c_str());
   std::printf("\n");
 }
 

@@ -13,7 +13,7 @@
 #include "cli/process_ranks.hpp"
 #include "cli/stop_signals.hpp"
 #include "core/util/atomic_file.hpp"
-#include "optimizer/spec_reader.hpp"
+#include "core/util/number_text.hpp"
 #include "optimizer/tune.hpp"
 #include "core/util/json_text.hpp"
 
@@ -88,7 +88,7 @@ void print_table(const TuneResult& r) {
     }
     std::string constraints;
     for (std::size_t k = 0; k < f.constraints.size(); ++k)
-      constraints += std::string(k ? ", " : "") + spec.constraints[k].value.metric + " " + spec::fmt(f.constraints[k]) +
+      constraints += std::string(k ? ", " : "") + spec.constraints[k].value.metric + " " + number_text(f.constraints[k]) +
                      (f.satisfied[k] ? " ok" : " VIOLATED");
     std::printf("  %-8s %-10s %14.6g %8s  %s\n", name, set, f.objective, percent(f.success_rate).c_str(), constraints.c_str());
   };
@@ -98,8 +98,8 @@ void print_table(const TuneResult& r) {
   row("best", "validation", r.best.has_validation, r.best.validation);
   std::printf("gains:");
   for (std::size_t k = 0; k < spec.parameters.size(); ++k)
-    std::printf(" %s %s -> %s", spec.parameters[k].name.c_str(), spec::fmt(r.initial.gains[k]).c_str(),
-                spec::fmt(r.best.gains[k]).c_str());
+    std::printf(" %s %s -> %s", spec.parameters[k].name.c_str(), number_text(r.initial.gains[k]).c_str(),
+                number_text(r.best.gains[k]).c_str());
   std::printf("\n");
 }
 

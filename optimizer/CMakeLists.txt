@@ -8,7 +8,6 @@ add_library(ftclab_optimizer
   objective.cpp
   search.cpp
   search_spec.cpp
-  spec_reader.cpp
   tune.cpp
   tune_spec.cpp
 )

@@ -1,6 +1,7 @@
 #include "optimizer/aggregate.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -9,7 +10,7 @@
 #include "core/montecarlo/statistics.hpp"
 #include "core/sim/metrics.hpp"
 #include "core/util/error.hpp"
-#include "optimizer/spec_reader.hpp"
+#include "core/util/number_text.hpp"
 
 namespace ftclab {
 
@@ -70,44 +71,30 @@ void check_metric(const std::string& name, const std::string& path, const std::s
     throw SpecError(path, "diverged_at is undefined unless the run diverges; use \"diverged\" (0/1) instead");
 }
 
-MetricAggregate read_metric_aggregate(const nlohmann::json& j, const std::string& path, const std::string& controller,
-                                      double default_penalty) {
+MetricAggregate read_metric_aggregate(const spec::Object& o, const std::string& controller, double default_penalty) {
   MetricAggregate m;
   m.divergence_penalty = default_penalty;
-  const auto find = [&](const char* key) -> const nlohmann::json* {
-    const auto it = j.find(key);
-    return it == j.end() || it->is_null() ? nullptr : &*it;
-  };
-  const nlohmann::json* metric = find("metric");
-  if (!metric) throw SpecError(path + "/metric", "required");
-  m.metric = spec::string(*metric, path + "/metric");
-  check_metric(m.metric, path + "/metric", controller);
-
-  if (const nlohmann::json* a = find("aggregate")) {
-    const std::string& name = spec::string(*a, path + "/aggregate");
-    bool found = false;
-    for (AggregateKind k : {AggregateKind::mean, AggregateKind::quantile, AggregateKind::cvar, AggregateKind::max})
-      if (name == to_string(k)) {
-        m.aggregate = k;
-        found = true;
-      }
-    if (!found)
-      throw SpecError(path + "/aggregate", "must be one of \"mean\", \"quantile\", \"cvar\", \"max\", got \"" + name + "\"");
-  }
-  const nlohmann::json* alpha = find("alpha");
+  m.metric = spec::string(o.required("metric"), o.path("metric"));
+  check_metric(m.metric, o.path("metric"), controller);
+  if (const nlohmann::json* a = o.find("aggregate"))
+    m.aggregate = spec::enum_value<AggregateKind>(
+        *a, o.path("aggregate"),
+        std::array{AggregateKind::mean, AggregateKind::quantile, AggregateKind::cvar, AggregateKind::max});
+  // null: no alpha (what metric_aggregate_json writes for mean and max).
+  const nlohmann::json* alpha = o.find_nullable("alpha");
   if (m.aggregate == AggregateKind::quantile || m.aggregate == AggregateKind::cvar) {
-    if (!alpha) throw SpecError(path + "/alpha", std::string("required for the ") + to_string(m.aggregate) + " aggregate");
-    m.alpha = spec::finite_number(*alpha, path + "/alpha");
+    if (!alpha) throw SpecError(o.path("alpha"), std::string("required for the ") + to_string(m.aggregate) + " aggregate");
+    m.alpha = spec::number(*alpha, o.path("alpha"));
     if (m.aggregate == AggregateKind::quantile && !(m.alpha >= 0 && m.alpha <= 1))
-      throw SpecError(path + "/alpha", "must be in [0, 1], got " + spec::fmt(m.alpha));
+      throw SpecError::out_of_range(o.path("alpha"), "must be in [0, 1]", number_text(m.alpha));
     if (m.aggregate == AggregateKind::cvar && !(m.alpha >= 0 && m.alpha < 1))
-      throw SpecError(path + "/alpha", "must be in [0, 1), got " + spec::fmt(m.alpha));
+      throw SpecError::out_of_range(o.path("alpha"), "must be in [0, 1)", number_text(m.alpha));
   } else if (alpha) {
-    throw SpecError(path + "/alpha", std::string("only the quantile and cvar aggregates take alpha, not ") +
+    throw SpecError(o.path("alpha"), std::string("only the quantile and cvar aggregates take alpha, not ") +
                                          to_string(m.aggregate));
   }
-  if (const nlohmann::json* p = find("divergence_penalty"))
-    m.divergence_penalty = spec::finite_number(*p, path + "/divergence_penalty");
+  if (const nlohmann::json* p = o.find("divergence_penalty"))
+    m.divergence_penalty = spec::number(*p, o.path("divergence_penalty"));
   return m;
 }
 

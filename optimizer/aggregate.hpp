@@ -12,6 +12,7 @@
 
 #include "core/montecarlo/runner.hpp"
 #include "core/scenario/scenario.hpp"
+#include "core/util/json_reader.hpp"
 
 namespace ftclab {
 
@@ -41,13 +42,15 @@ double aggregate(AggregateKind kind, double alpha, std::vector<double> values);
 // penalised_value over the runs of controller `c` of every sample, aggregated.
 double aggregate_runs(const MetricAggregate& m, const std::vector<SampleOutcome>& samples, std::size_t c = 0);
 
-// Parses {"metric", "aggregate", "alpha", "divergence_penalty"} from an object
-// whose other keys the caller has checked (Object in spec_reader.hpp). The
-// metric must be defined for `controller` (one of metric_names() or of the
-// controller's estimates; diverged_at is undefined unless diverged). `penalty` is
-// the default divergence penalty. Throws SpecError with `path` + "/key".
-MetricAggregate read_metric_aggregate(const nlohmann::json& j, const std::string& path, const std::string& controller,
-                                      double default_penalty);
+// The keys of a metric aggregate, for Object's key list.
+#define FTCLAB_METRIC_AGGREGATE_KEYS "metric", "aggregate", "alpha", "divergence_penalty"
+
+// Reads the keys above from `o` (an object that may have others, checked by
+// its caller). The metric must be defined for `controller` (one of
+// metric_names() or of the controller's estimates; diverged_at is undefined
+// unless diverged). `default_penalty` is the divergence penalty when none is
+// given. Throws SpecError at o.path(key).
+MetricAggregate read_metric_aggregate(const spec::Object& o, const std::string& controller, double default_penalty);
 nlohmann::json metric_aggregate_json(const MetricAggregate& m);
 
 // Checks that metric `name` is defined for `controller`, as above.

@@ -10,9 +10,9 @@
 #include "core/scenario/scenario_json.hpp"
 #include "core/sim/simulate.hpp"
 #include "core/util/atomic_file.hpp"
+#include "core/util/number_text.hpp"
 #include "optimizer/aggregate.hpp"
 #include "optimizer/nlopt_names.hpp"
-#include "optimizer/spec_reader.hpp"
 
 namespace ftclab {
 namespace {
@@ -52,7 +52,7 @@ std::string csv_field(const std::string& s) {
   return out + "\"";
 }
 
-std::string csv_number(double v) { return std::isfinite(v) ? spec::fmt(v) : std::string(); }
+std::string csv_number(double v) { return std::isfinite(v) ? number_text(v) : std::string(); }
 
 }  // namespace
 

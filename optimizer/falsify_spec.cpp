@@ -6,10 +6,12 @@
 #include "core/controllers/registry.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/util/error.hpp"
+#include "core/util/json_file.hpp"
+#include "core/util/number_text.hpp"
 #include "optimizer/aggregate.hpp"
 #include "optimizer/nlopt_names.hpp"
 #include "optimizer/search_spec.hpp"
-#include "optimizer/spec_reader.hpp"
+#include "core/util/json_reader.hpp"
 
 namespace ftclab {
 namespace {
@@ -36,15 +38,13 @@ BoxDimension read_dimension(const json& j, const std::string& path, const json& 
     if (!current.is_number())
       throw SpecError(o.path("path"), d.path + " holds " + current.type_name() + ", not a number; the box spans numbers only");
   }
-  d.low = spec::finite_number(o.required("low"), o.path("low"));
-  d.high = spec::finite_number(o.required("high"), o.path("high"));
-  if (!(d.high >= d.low)) throw SpecError(o.path("high"), "must be >= low = " + spec::fmt(d.low) + ", got " + spec::fmt(d.high));
-  if (const json* s = o.find("scale")) {
-    const std::string& scale = spec::string(*s, o.path("scale"));
-    if (scale == "log") d.log = true;
-    else if (scale != "linear") throw SpecError(o.path("scale"), "must be \"linear\" or \"log\", got \"" + scale + "\"");
-  }
-  if (d.log && !(d.low > 0)) throw SpecError(o.path("low"), "must be > 0 for scale \"log\", got " + spec::fmt(d.low));
+  d.low = spec::number(o.required("low"), o.path("low"));
+  d.high = spec::number(o.required("high"), o.path("high"));
+  if (!(d.high >= d.low))
+    throw SpecError::out_of_range(o.path("high"), "must be >= low = " + number_text(d.low), number_text(d.high));
+  if (const json* s = o.find("scale")) d.log = read_log_scale(*s, o.path("scale"));
+  if (d.log && !(d.low > 0))
+    throw SpecError::out_of_range(o.path("low"), "must be > 0 for scale \"log\"", number_text(d.low));
   // Low, high and the middle must each give a valid scenario (other fields nominal).
   for (const auto& [where, value] : {std::pair<const char*, double>{"low", d.low}, {"high", d.high}, {"", middle(d)}}) {
     json probe = scenario;
@@ -54,8 +54,8 @@ BoxDimension read_dimension(const json& j, const std::string& path, const json& 
     } catch (const SpecError& e) {
       const std::string field = e.path().empty() ? std::string("/") : e.path();
       if (*where == '\0')
-        throw SpecError(path, "the middle of the box, " + spec::fmt(value) + ", would make " + field + ": " + e.message());
-      throw SpecError(o.path(where), "the box reaches " + spec::fmt(value) + ", where " + field + ": " + e.message());
+        throw SpecError(path, "the middle of the box, " + number_text(value) + ", would make " + field + ": " + e.message());
+      throw SpecError(o.path(where), "the box reaches " + number_text(value) + ", where " + field + ": " + e.message());
     }
   }
   return d;
@@ -69,7 +69,7 @@ FalsifySpec falsify_from_json(const json& doc) {
   if (o.find("scenario_file"))
     throw SpecError("/scenario_file", "only a falsify file read by the CLI may name a scenario file; give the \"scenario\" itself");
   FalsifySpec spec;
-  const json raw = o.find("scenario") ? *o.find("scenario") : json::object();
+  const json& raw = o.object_or_empty("scenario");
   Scenario scenario;
   try {
     scenario = scenario_from_json(raw);
@@ -88,12 +88,11 @@ FalsifySpec falsify_from_json(const json& doc) {
     scenario.controller = default_controller_params(controller_description(spec.controller), scenario.n());
   spec.scenario = scenario_to_json(scenario);
 
-  const json& box = o.required("box");
-  if (!box.is_array()) throw SpecError("/box", std::string("expected an array, got ") + box.type_name());
+  const json& box = spec::array(o.required("box"), "/box");
   if (box.empty()) throw SpecError("/box", "expected at least one dimension");
   std::set<std::string> seen;
   for (std::size_t k = 0; k < box.size(); ++k) {
-    const std::string path = "/box/" + std::to_string(k);
+    const std::string path = spec::join("/box", k);
     BoxDimension d = read_dimension(box[k], path, spec.scenario);
     if (!seen.insert(d.path).second) throw SpecError(path + "/path", "\"" + d.path + "\" is in the box twice");
     spec.box.push_back(std::move(d));
@@ -101,7 +100,7 @@ FalsifySpec falsify_from_json(const json& doc) {
 
   if (const json* m = o.find("metric")) spec.metric = spec::string(*m, "/metric");
   check_metric(spec.metric, "/metric", spec.controller);
-  if (const json* p = o.find("divergence_penalty")) spec.divergence_penalty = spec::finite_number(*p, "/divergence_penalty");
+  if (const json* p = o.find("divergence_penalty")) spec.divergence_penalty = spec::number(*p, "/divergence_penalty");
   if (const json* s = o.find("random_seed")) spec.random_seed = spec::seed(*s, "/random_seed");
   if (const json* t = o.find("threads")) spec.threads = static_cast<int>(spec::integer(*t, "/threads", 0, 1024));
 
@@ -136,7 +135,7 @@ json falsify_to_json(const FalsifySpec& spec) {
   return out;
 }
 
-json load_falsify_document(const std::string& file) { return spec::load_document(file, ""); }
+json load_falsify_document(const std::string& file) { return read_spec_file(file, "spec file", ""); }
 
 std::vector<Variable> falsify_variables(const FalsifySpec& spec) {
   std::vector<Variable> vars;

@@ -10,8 +10,8 @@
 #include <nlopt.hpp>  // nlopt::forced_stop, the objective's way to stop the search
 
 #include "core/util/error.hpp"
+#include "core/util/number_text.hpp"
 #include "optimizer/nlopt_names.hpp"
-#include "optimizer/spec_reader.hpp"
 
 namespace ftclab {
 namespace {
@@ -359,15 +359,15 @@ double from_unit(const Variable& var, double z) {
 std::string describe_stop(SearchStop stop, const SearchSettings& s, nlopt_result code) {
   switch (stop) {
     case SearchStop::ftol:
-      return "converged: the objective changed by less than ftol_rel = " + spec::fmt(s.ftol_rel) + " of its value";
+      return "converged: the objective changed by less than ftol_rel = " + number_text(s.ftol_rel) + " of its value";
     case SearchStop::xtol:
-      return "converged: the last step moved less than xtol_abs = " + spec::fmt(s.xtol_abs) +
+      return "converged: the last step moved less than xtol_abs = " + number_text(s.xtol_abs) +
              " in every unit-cube coordinate";
     case SearchStop::success:
       return code == NLOPT_STOPVAL_REACHED ? "the objective reached stopval" : "NLopt reports success";
     case SearchStop::max_evaluations:
       return "evaluation budget used (" + std::to_string(s.max_evaluations) + " evaluations)";
-    case SearchStop::max_seconds: return "time limit reached (" + spec::fmt(s.max_seconds) + " s)";
+    case SearchStop::max_seconds: return "time limit reached (" + number_text(s.max_seconds) + " s)";
     case SearchStop::cancelled: return "cancelled: the best point so far is kept";
     case SearchStop::roundoff_limited: return "stopped by roundoff: NLopt can make no further progress in double precision";
     case SearchStop::failure: return "NLopt failed (" + nlopt_result_name(code) + ")";
@@ -403,7 +403,7 @@ void check_search_setup(const SearchSettings& s, int free_variables) {
     throw SpecError("/max_evaluations", "the global algorithm " + name +
                                             " needs a budget: max_evaluations > 0 or max_seconds > 0");
   if (!(s.gradient_step > 0 && s.gradient_step <= 0.5))
-    throw SpecError("/gradient_step", "must be in (0, 0.5], got " + spec::fmt(s.gradient_step));
+    throw SpecError("/gradient_step", "must be in (0, 0.5], got " + number_text(s.gradient_step));
   if (!s.constraint_margins.empty() && static_cast<int>(s.constraint_margins.size()) != s.constraints)
     throw std::invalid_argument("check_search_setup: one margin per constraint");
   if (free_variables <= 0) return;

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "optimizer/search.hpp"
-#include "optimizer/spec_reader.hpp"
+#include "core/util/json_reader.hpp"
 
 namespace ftclab {
 
@@ -19,6 +19,9 @@ namespace ftclab {
 // against NLopt; numbers range-checked). check_search_setup is the caller's,
 // once it knows the number of free variables and constraints.
 SearchSettings read_search_settings(const spec::Object& doc, const SearchSettings& defaults);
+
+// A "scale" key of a searched variable: "linear" (false) or "log" (true).
+bool read_log_scale(const nlohmann::json& v, const std::string& path);
 
 // Writes the keys into `out`.
 void write_search_settings(const SearchSettings& s, nlohmann::json& out);

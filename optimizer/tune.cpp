@@ -11,8 +11,8 @@
 #include "core/montecarlo/ranks.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/util/atomic_file.hpp"
+#include "core/util/number_text.hpp"
 #include "optimizer/nlopt_names.hpp"
-#include "optimizer/spec_reader.hpp"
 
 namespace ftclab {
 namespace {
@@ -63,7 +63,7 @@ PairedDifference paired(const std::vector<double>& initial, const std::vector<do
   return p;
 }
 
-std::string csv_number(double v) { return std::isfinite(v) ? spec::fmt(v) : std::string(); }
+std::string csv_number(double v) { return std::isfinite(v) ? number_text(v) : std::string(); }
 
 // The constraint's aggregate from the record's slack.
 double constraint_value(const TuneSpec& spec, const SearchRecord& rec, std::size_t k) {
@@ -96,7 +96,7 @@ std::string TuneResult::brief() const {
   if (validated) {
     const double rel = validation_improvement();
     std::string verdict;
-    if (improved_on_validation()) verdict = spec::fmt(std::round(rel * 1000) / 10) + "% better";
+    if (improved_on_validation()) verdict = number_text(std::round(rel * 1000) / 10) + "% better";
     else if (best.validation.objective < initial.validation.objective) verdict = "lower, but a constraint is violated on validation";
     else verdict = "no improvement";
     std::snprintf(buf, sizeof buf, "; validation %s %s %.6g -> %.6g (%s), success %.1f%% -> %.1f%%", agg,

@@ -1,6 +1,8 @@
 // Tune JSON: shape and range checks while reading, then the checks that need
 // the scenario (each parameter's bounds give a valid controller, no dispersion
 // overrides a tuned gain) and NLopt's (check_search_setup).
+#include "core/util/json_file.hpp"
+#include "core/util/number_text.hpp"
 #include "optimizer/tune_spec.hpp"
 
 #include <algorithm>
@@ -13,7 +15,7 @@
 #include "core/util/random.hpp"
 #include "optimizer/gains.hpp"
 #include "optimizer/search_spec.hpp"
-#include "optimizer/spec_reader.hpp"
+#include "core/util/json_reader.hpp"
 
 namespace ftclab {
 namespace {
@@ -25,7 +27,7 @@ constexpr std::uint64_t kValidationStream = 0x76616c6964617465ULL;  // "validate
 // The campaign block with the tune-owned keys rejected, the scenario's
 // controller set to the tuned one, and the training sample count.
 CampaignSpec read_campaign(const json& doc, const std::string& controller, long long train_samples) {
-  if (!doc.is_object()) throw SpecError("/campaign", std::string("expected an object, got ") + doc.type_name());
+  if (!doc.is_object()) spec::wrong_type("/campaign", "an object", doc);
   const std::pair<const char*, const char*> owned[] = {
       {"samples", "set by /train_samples and /validation_samples"},
       {"controllers", "set by /controller (one controller is tuned at a time)"},
@@ -70,20 +72,18 @@ TuneParameter read_parameter(const json& j, const std::string& path, const TuneS
     for (const std::string& g : gain_names(spec.controller)) list += (list.empty() ? "" : ", ") + g;
     throw SpecError(o.path("name"), "\"" + p.name + "\" is not a gain of " + spec.controller + "; its gains are " + list);
   }
-  p.low = spec::finite_number(o.required("low"), o.path("low"));
-  p.high = spec::finite_number(o.required("high"), o.path("high"));
+  p.low = spec::number(o.required("low"), o.path("low"));
+  p.high = spec::number(o.required("high"), o.path("high"));
   if (!(p.high >= p.low))
-    throw SpecError(o.path("high"), "must be >= low = " + spec::fmt(p.low) + ", got " + spec::fmt(p.high));
+    throw SpecError::out_of_range(o.path("high"), "must be >= low = " + number_text(p.low), number_text(p.high));
   if (const json* s = o.find("scale")) {
-    const std::string& scale = spec::string(*s, o.path("scale"));
-    if (scale == "log") p.log = true;
-    else if (scale != "linear") throw SpecError(o.path("scale"), "must be \"linear\" or \"log\", got \"" + scale + "\"");
+    p.log = read_log_scale(*s, o.path("scale"));
   } else {
     // The gain's own hint, where a log scale is possible.
     p.log = controller_description(spec.controller).find_gain(p.name)->log_scale && p.low > 0;
   }
   if (p.log && !(p.low > 0))
-    throw SpecError(o.path("low"), "must be > 0 for scale \"log\", got " + spec::fmt(p.low));
+    throw SpecError::out_of_range(o.path("low"), "must be > 0 for scale \"log\"", number_text(p.low));
 
   // Both ends must give a valid controller; the valid sets are intervals, so
   // everything between them is valid too.
@@ -98,10 +98,11 @@ TuneParameter read_parameter(const json& j, const std::string& path, const TuneS
   }
 
   if (const json* v = o.find("initial")) {
-    p.initial = spec::finite_number(*v, o.path("initial"));
+    p.initial = spec::number(*v, o.path("initial"));
     if (!(p.initial >= p.low && p.initial <= p.high))
-      throw SpecError(o.path("initial"), "must be in [low, high] = [" + spec::fmt(p.low) + ", " + spec::fmt(p.high) +
-                                             "], got " + spec::fmt(p.initial));
+      throw SpecError::out_of_range(o.path("initial"),
+                                    "must be in [low, high] = [" + number_text(p.low) + ", " + number_text(p.high) + "]",
+                                    number_text(p.initial));
   } else if (p.low == p.high) {
     p.initial = p.low;  // fixed at that value
   } else {
@@ -110,28 +111,28 @@ TuneParameter read_parameter(const json& j, const std::string& path, const TuneS
       throw SpecError(o.path("initial"), "required: the scenario's " + p.name + " differs between joints, and the tuned " +
                                              p.name + " is one value for all of them");
     if (!(p.initial >= p.low && p.initial <= p.high))
-      throw SpecError(o.path("initial"), "required: the scenario's " + p.name + " = " + spec::fmt(p.initial) +
-                                             " is outside [low, high] = [" + spec::fmt(p.low) + ", " + spec::fmt(p.high) + "]");
+      throw SpecError(o.path("initial"), "required: the scenario's " + p.name + " = " + number_text(p.initial) +
+                                             " is outside [low, high] = [" + number_text(p.low) + ", " + number_text(p.high) + "]");
   }
   return p;
 }
 
 TuneConstraint read_constraint(const json& j, const std::string& path, const std::string& controller) {
-  const spec::Object o(j, path, {"metric", "aggregate", "alpha", "divergence_penalty", "max", "min", "margin"});
+  const spec::Object o(j, path, {FTCLAB_METRIC_AGGREGATE_KEYS, "max", "min", "margin"});
   TuneConstraint c;
   const json* max = o.find("max");
   const json* min = o.find("min");
-  if (max && min) throw SpecError(path + "/min", "give either \"max\" or \"min\", not both");
-  if (!max && !min) throw SpecError(path + "/max", "required: the bound, \"max\" (aggregate <= max) or \"min\"");
+  if (max && min) throw SpecError(o.path("min"), "give either \"max\" or \"min\", not both");
+  if (!max && !min) throw SpecError(o.path("max"), "required: the bound, \"max\" (aggregate <= max) or \"min\"");
   c.upper = max != nullptr;
-  c.bound = spec::finite_number(max ? *max : *min, path + (max ? "/max" : "/min"));
+  c.bound = spec::number(max ? *max : *min, o.path(max ? "max" : "min"));
   // Default: a diverged sample counts as far on the violating side of the bound.
   const double far = 10.0 * std::max(std::abs(c.bound), 1.0);
-  c.value = read_metric_aggregate(j, path, controller, c.upper ? c.bound + far : c.bound - far);
+  c.value = read_metric_aggregate(o, controller, c.upper ? c.bound + far : c.bound - far);
   c.margin = 0.01 * std::abs(c.bound);
   if (const json* m = o.find("margin")) {
-    c.margin = spec::finite_number(*m, path + "/margin");
-    if (c.margin < 0) throw SpecError(path + "/margin", "must be >= 0, got " + spec::fmt(c.margin));
+    c.margin = spec::number(*m, o.path("margin"));
+    if (c.margin < 0) throw SpecError::out_of_range(o.path("margin"), "must be >= 0", number_text(c.margin));
   }
   return c;
 }
@@ -142,7 +143,7 @@ void check_dispersions_keep_gains(const TuneSpec& spec) {
     for (const TuneParameter& p : spec.parameters) {
       const std::string gain = "/controller/gains/" + p.name;
       if (path == gain || path.rfind(gain + "/", 0) == 0)
-        throw SpecError("/campaign/dispersions/" + std::to_string(k) + "/path",
+        throw SpecError(spec::join("/campaign/dispersions", k) + "/path",
                         "disperses the tuned gain " + p.name + "; a sample would override the tuned value");
     }
   }
@@ -185,27 +186,22 @@ TuneSpec tune_from_json(const json& doc) {
   }
 
   const Scenario scenario = scenario_from_json(spec.campaign.scenario);
-  const json& params = o.required("parameters");
-  if (!params.is_array()) throw SpecError("/parameters", std::string("expected an array, got ") + params.type_name());
+  const json& params = spec::array(o.required("parameters"), "/parameters");
   if (params.empty()) throw SpecError("/parameters", "expected at least one parameter");
   std::set<std::string> seen;
   for (std::size_t k = 0; k < params.size(); ++k) {
-    const std::string path = "/parameters/" + std::to_string(k);
+    const std::string path = spec::join("/parameters", k);
     TuneParameter p = read_parameter(params[k], path, spec, scenario);
     if (!seen.insert(p.name).second) throw SpecError(path + "/name", "\"" + p.name + "\" is listed twice");
     spec.parameters.push_back(std::move(p));
   }
   check_dispersions_keep_gains(spec);
 
-  const json& objective = o.required("objective");
-  {
-    const spec::Object ob(objective, "/objective", {"metric", "aggregate", "alpha", "divergence_penalty"});
-    spec.objective = read_metric_aggregate(objective, "/objective", spec.controller, 10.0);
-  }
+  spec.objective = read_metric_aggregate(spec::Object(o.required("objective"), "/objective", {FTCLAB_METRIC_AGGREGATE_KEYS}),
+                                         spec.controller, 10.0);
   if (const json* v = o.find("constraints")) {
-    if (!v->is_array()) throw SpecError("/constraints", std::string("expected an array, got ") + v->type_name());
-    for (std::size_t k = 0; k < v->size(); ++k)
-      spec.constraints.push_back(read_constraint((*v)[k], "/constraints/" + std::to_string(k), spec.controller));
+    for (std::size_t k = 0; k < spec::array(*v, "/constraints").size(); ++k)
+      spec.constraints.push_back(read_constraint((*v)[k], spec::join("/constraints", k), spec.controller));
   }
 
   SearchSettings defaults;
@@ -250,7 +246,7 @@ json tune_to_json(const TuneSpec& spec) {
   return out;
 }
 
-json load_tune_document(const std::string& file) { return spec::load_document(file, "/campaign"); }
+json load_tune_document(const std::string& file) { return read_spec_file(file, "spec file", "/campaign"); }
 
 CampaignSpec validation_campaign(const TuneSpec& spec) {
   CampaignSpec v = spec.campaign;

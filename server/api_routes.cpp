@@ -31,23 +31,30 @@ JobRecord job_or_404(Service& s, long long id) {
   return *r;
 }
 
-// {"kind", "spec", "name"?}: the kind, checked; unknown keys refused.
-JobKind read_kind(const json& body) {
-  for (const auto& [key, value] : body.items())
-    if (key != "kind" && key != "spec" && key != "name")
-      throw ApiError(400, "invalid_request", "unknown key '" + key + "' (expected kind, spec, name)", spec::join("", key));
-  const auto k = body.find("kind");
-  if (k == body.end()) throw ApiError(400, "invalid_request", "missing \"kind\"", "/kind");
-  if (!k->is_string()) throw ApiError(400, "invalid_request", "kind must be a string", "/kind");
-  const auto kind = parse_kind(k->get<std::string>());
-  if (!kind)
-    throw ApiError(400, "invalid_request",
-                   "kind must be simulate, montecarlo, tune or falsify, got '" + k->get<std::string>() + "'", "/kind");
-  if (!kind_available(*kind))
-    throw ApiError(400, "unavailable_kind", std::string(to_string(*kind)) + " jobs are not available in this build",
+// The request document {"kind", "spec", "name"?}, read like every document:
+// a bad field is invalid_request at its JSON Pointer.
+struct JobRequest {
+  JobKind kind;
+  std::string name;
+};
+
+JobRequest read_request(const json& body, const Limits& limits) {
+  JobRequest r;
+  try {
+    const spec::Object o(body, "", {"kind", "spec", "name"});
+    r.kind = spec::enum_value<JobKind>(o.required("kind"), "/kind", all_kinds());
+    o.required("spec");
+    if (const json* n = o.find("name")) r.name = spec::string(*n, "/name");
+  } catch (const SpecError& e) {
+    throw ApiError(400, "invalid_request", e.message(), e.path());
+  }
+  if (!kind_available(r.kind))
+    throw ApiError(400, "unavailable_kind", std::string(to_string(r.kind)) + " jobs are not available in this build",
                    "/kind");
-  if (!body.contains("spec")) throw ApiError(400, "invalid_request", "missing \"spec\"", "/spec");
-  return *kind;
+  if (r.name.size() > limits.max_name_length)
+    throw ApiError(400, "invalid_request", "name is longer than " + std::to_string(limits.max_name_length) + " bytes",
+                   "/name");
+  return r;
 }
 
 NormalisedSpec read_spec(Service& s, JobKind kind, const json& body) {
@@ -85,25 +92,18 @@ void openapi(Service&, const httplib::Request&, const std::string&, httplib::Res
 
 void validate(Service& s, const httplib::Request&, const std::string& body, httplib::Response& res) {
   const json doc = parse_body(body, s.options.limits);
-  const JobKind kind = read_kind(doc);
+  const JobKind kind = read_request(doc, s.options.limits).kind;
   const NormalisedSpec spec = read_spec(s, kind, doc);
   send_json(res, 200, {{"kind", to_string(kind)}, {"spec", spec.doc}, {"work", {{"total", spec.work_total}, {"unit", spec.unit}}}});
 }
 
 void submit(Service& s, const httplib::Request&, const std::string& body, httplib::Response& res) {
   const json doc = parse_body(body, s.options.limits);
-  const JobKind kind = read_kind(doc);
-  std::string name;
-  if (const auto n = doc.find("name"); n != doc.end() && !n->is_null()) {
-    if (!n->is_string()) throw ApiError(400, "invalid_request", "name must be a string", "/name");
-    name = n->get<std::string>();
-    if (name.size() > s.options.limits.max_name_length)
-      throw ApiError(400, "invalid_request", "name is longer than " + std::to_string(s.options.limits.max_name_length) + " bytes", "/name");
-  }
-  const NormalisedSpec spec = read_spec(s, kind, doc);
+  const JobRequest request = read_request(doc, s.options.limits);
+  const NormalisedSpec spec = read_spec(s, request.kind, doc);
   JobRecord job;
   try {
-    job = s.store.insert(kind, name, json_text(spec.doc), spec.work_total, s.options.limits.max_queued);
+    job = s.store.insert(request.kind, request.name, json_text(spec.doc), spec.work_total, s.options.limits.max_queued);
   } catch (const QueueFull& e) {
     throw ApiError(429, "queue_full", e.what());
   }

@@ -15,9 +15,13 @@ namespace {
 
 using nlohmann::json;
 
+MetricAggregate read(const json& j, const std::string& path, const std::string& controller) {
+  return read_metric_aggregate(spec::Object(j, path, {FTCLAB_METRIC_AGGREGATE_KEYS}), controller, 10.0);
+}
+
 SpecError read_error(const json& j, const std::string& c = "aftc") {
   try {
-    read_metric_aggregate(j, "/objective", c, 10.0);
+    read(j, "/objective", c);
   } catch (const SpecError& e) {
     return e;
   }
@@ -71,13 +75,13 @@ TEST(Aggregate, DivergedErroredAndUndefinedRunsCountAsThePenalty) {
 
 TEST(Aggregate, ParsesAndWritesBack) {
   const json j = {{"metric", "max_torque"}, {"aggregate", "quantile"}, {"alpha", 0.99}, {"divergence_penalty", 500}};
-  const MetricAggregate m = read_metric_aggregate(j, "/constraints/0", "ctc", 10.0);
+  const MetricAggregate m = read(j, "/constraints/0", "ctc");
   EXPECT_EQ(m.metric, "max_torque");
   EXPECT_EQ(m.aggregate, AggregateKind::quantile);
   EXPECT_EQ(m.alpha, 0.99);
   EXPECT_EQ(m.divergence_penalty, 500);
   EXPECT_EQ(metric_aggregate_json(m), j);
-  const MetricAggregate d = read_metric_aggregate({{"metric", "iae"}}, "/objective", "aftc", 10.0);
+  const MetricAggregate d = read({{"metric", "iae"}}, "/objective", "aftc");
   EXPECT_EQ(d.aggregate, AggregateKind::mean);
   EXPECT_EQ(d.divergence_penalty, 10.0);
   EXPECT_TRUE(metric_aggregate_json(d)["alpha"].is_null());

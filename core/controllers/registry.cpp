@@ -6,6 +6,7 @@
 
 #include "core/util/error.hpp"
 #include "core/util/json_reader.hpp"
+#include "core/util/number_text.hpp"
 
 namespace ftclab {
 
@@ -40,10 +41,10 @@ struct Registry {
     for (const GainDescription& g : d.gains) {
       if (!(g.range.low <= g.range.high))
         throw std::invalid_argument("controller \"" + d.name + "\": gain \"" + g.name + "\" has low " +
-                                    spec::fmt(g.range.low) + " > high " + spec::fmt(g.range.high));
+                                    number_text(g.range.low) + " > high " + number_text(g.range.high));
       if (!g.range.contains(g.default_value))
         throw std::invalid_argument("controller \"" + d.name + "\": gain \"" + g.name + "\" default " +
-                                    spec::fmt(g.default_value) + " is outside its range (" + g.range.requirement() + ")");
+                                    number_text(g.default_value) + " is outside its range (" + g.range.requirement() + ")");
       if (std::count_if(d.gains.begin(), d.gains.end(), [&](const GainDescription& o) { return o.name == g.name; }) > 1)
         throw std::invalid_argument("controller \"" + d.name + "\": gain \"" + g.name + "\" is listed twice");
     }
@@ -76,10 +77,10 @@ bool GainRange::contains(double v) const {
 std::string GainRange::requirement() const {
   const bool has_low = std::isfinite(low), has_high = std::isfinite(high);
   if (has_low && has_high)
-    return std::string("must be in ") + (low_open ? "(" : "[") + spec::fmt(low) + ", " + spec::fmt(high) +
+    return std::string("must be in ") + (low_open ? "(" : "[") + number_text(low) + ", " + number_text(high) +
            (high_open ? ")" : "]");
-  if (has_low) return std::string("must be ") + (low_open ? "> " : ">= ") + spec::fmt(low);
-  if (has_high) return std::string("must be ") + (high_open ? "< " : "<= ") + spec::fmt(high);
+  if (has_low) return std::string("must be ") + (low_open ? "> " : ">= ") + number_text(low);
+  if (has_high) return std::string("must be ") + (high_open ? "< " : "<= ") + number_text(high);
   return "";
 }
 
@@ -124,16 +125,18 @@ const ControllerDescription& controller_description(std::string_view name) {
                               controller_names_text());
 }
 
-std::string controller_names_text() {
-  std::string out;
-  for (const ControllerDescription* c : registry().all) out += (out.empty() ? "\"" : ", \"") + c->name + "\"";
-  return out;
+namespace {
+std::vector<std::string> controller_names() {
+  std::vector<std::string> names;
+  for (const ControllerDescription* c : registry().all) names.push_back(c->name);
+  return names;
 }
+}  // namespace
+
+std::string controller_names_text() { return spec::quoted_list(controller_names()); }
 
 const ControllerDescription& controller_named(const nlohmann::json& v, const std::string& path) {
-  if (!v.is_string()) throw SpecError(path, std::string("expected a string, got ") + v.type_name());
-  if (const ControllerDescription* c = find_controller(v.get_ref<const std::string&>())) return *c;
-  throw SpecError(path, "must be one of " + controller_names_text() + ", got " + v.dump());
+  return *registry().all.at(spec::one_of(v, path, controller_names()));
 }
 
 const ControllerDescription& default_controller() { return *registry().all.front(); }

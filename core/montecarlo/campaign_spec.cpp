@@ -3,7 +3,6 @@
 #include "core/montecarlo/campaign_spec.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <initializer_list>
@@ -15,120 +14,87 @@
 #include "core/util/error.hpp"
 #include "core/util/json_file.hpp"
 #include "core/util/json_reader.hpp"
+#include "core/util/number_text.hpp"
 
 namespace ftclab {
 namespace {
 
 using nlohmann::json;
 
-std::string got_type(const json& v) { return std::string("got ") + v.type_name(); }
-
-void check_keys(const json& j, const std::string& path, std::initializer_list<const char*> keys) {
-  if (!j.is_object()) throw SpecError(path, "expected an object, " + got_type(j));
-  for (const auto& item : j.items()) {
-    const auto known = [&](const char* k) { return item.key() == k; };
-    if (std::none_of(keys.begin(), keys.end(), known)) throw SpecError(spec::join(path, item.key()), "unknown key");
-  }
-}
-
-const json* find(const json& j, const char* key) {
-  const auto it = j.find(key);
-  return it == j.end() ? nullptr : &*it;
-}
-
-template <class Enum, std::size_t N>
-Enum as_enum(const json& v, const std::string& path, const Enum (&values)[N]) {
-  const std::string& s = spec::string(v, path);
-  std::string allowed;
-  for (Enum e : values) {
-    if (s == to_string(e)) return e;
-    allowed += (allowed.empty() ? "\"" : ", \"") + std::string(to_string(e)) + "\"";
-  }
-  throw SpecError(path, "must be one of " + allowed + ", got " + v.dump());
-}
-
 constexpr Distribution kDistributions[] = {Distribution::uniform, Distribution::normal, Distribution::loguniform,
                                            Distribution::choice, Distribution::constant};
 constexpr SamplerKind kSamplers[] = {SamplerKind::random, SamplerKind::lhs, SamplerKind::sobol};
 constexpr NoiseSeed kNoiseSeeds[] = {NoiseSeed::per_sample, NoiseSeed::scenario};
 
-// The mandatory number `key` of a dispersion object.
-double required_number(const json& j, const char* key, const std::string& path) {
-  const json* v = find(j, key);
-  if (!v) throw SpecError(path + "/" + key, "required");
-  return spec::finite_number(*v, path + "/" + key);
-}
-
 bool is_scalar(const json& v) { return v.is_number() || v.is_string() || v.is_boolean(); }
 
+json scalar(const json& v, const std::string& path) {
+  if (!is_scalar(v)) spec::wrong_type(path, "a number, string or boolean", v);
+  return v;
+}
+
+// A dispersion's keys: its distribution's parameters.
+std::vector<std::string> dispersion_keys(Distribution d) {
+  switch (d) {
+    case Distribution::uniform:
+    case Distribution::loguniform: return {"path", "distribution", "low", "high"};
+    case Distribution::normal: return {"path", "distribution", "mean", "std", "low", "high"};
+    case Distribution::choice: return {"path", "distribution", "values"};
+    case Distribution::constant: return {"path", "distribution", "value"};
+  }
+  return {};
+}
+
 Dispersion read_dispersion(const json& j, const std::string& path) {
-  if (!j.is_object()) throw SpecError(path, "expected an object, " + got_type(j));
   Dispersion d;
-  const json* p = find(j, "path");
-  if (!p) throw SpecError(path + "/path", "required");
-  d.path = spec::string(*p, path + "/path");
-  const json* dist = find(j, "distribution");
-  if (!dist) throw SpecError(path + "/distribution", "required");
-  d.distribution = as_enum(*dist, path + "/distribution", kDistributions);
+  {
+    // The distribution decides which keys are known; first the keys of any distribution.
+    const spec::Object any(j, path, {"path", "distribution", "mean", "std", "low", "high", "values", "value"});
+    d.path = spec::string(any.required("path"), any.path("path"));
+    d.distribution =
+        spec::enum_value<Distribution>(any.required("distribution"), any.path("distribution"), kDistributions);
+  }
+  const spec::Object o(j, path, dispersion_keys(d.distribution));
+  const auto required_number = [&](const char* key) { return spec::number(o.required(key), o.path(key)); };
   switch (d.distribution) {
     case Distribution::uniform:
     case Distribution::loguniform: {
-      check_keys(j, path, {"path", "distribution", "low", "high"});
-      d.low = required_number(j, "low", path);
-      d.high = required_number(j, "high", path);
+      d.low = required_number("low");
+      d.high = required_number("high");
       if (d.distribution == Distribution::loguniform && !(d.low > 0))
-        throw SpecError(path + "/low", "must be > 0 for a loguniform distribution, got " + spec::fmt(d.low));
+        throw SpecError::out_of_range(o.path("low"), "must be > 0 for a loguniform distribution", number_text(d.low));
       if (!(d.high > d.low))
-        throw SpecError(path + "/high", "must be > low = " + spec::fmt(d.low) + ", got " + spec::fmt(d.high) +
+        throw SpecError(o.path("high"), "must be > low = " + number_text(d.low) + ", got " + number_text(d.high) +
                                             " (use \"constant\" for a fixed value)");
       break;
     }
     case Distribution::normal: {
-      check_keys(j, path, {"path", "distribution", "mean", "std", "low", "high"});
-      d.mean = required_number(j, "mean", path);
-      d.std = required_number(j, "std", path);
-      if (!(d.std > 0)) throw SpecError(path + "/std", "must be > 0, got " + spec::fmt(d.std));
-      if (const json* v = find(j, "low"); v && !v->is_null()) d.low = spec::finite_number(*v, path + "/low");
-      if (const json* v = find(j, "high"); v && !v->is_null()) d.high = spec::finite_number(*v, path + "/high");
-      if (!(d.high > d.low)) throw SpecError(path + "/high", "must be > low = " + spec::fmt(d.low) + ", got " + spec::fmt(d.high));
+      d.mean = required_number("mean");
+      d.std = required_number("std");
+      if (!(d.std > 0)) throw SpecError::out_of_range(o.path("std"), "must be > 0", number_text(d.std));
+      // null: that side untruncated (what dispersion_to_json writes then).
+      if (const json* v = o.find_nullable("low")) d.low = spec::number(*v, o.path("low"));
+      if (const json* v = o.find_nullable("high")) d.high = spec::number(*v, o.path("high"));
+      if (!(d.high > d.low))
+        throw SpecError::out_of_range(o.path("high"), "must be > low = " + number_text(d.low), number_text(d.high));
       // An interval in the far tail would make every draw its end point.
       const double a = (d.low - d.mean) / d.std, b = (d.high - d.mean) / d.std;
       const double mass = a > 0 ? normal_ccdf(a) - normal_ccdf(b) : normal_cdf(b) - normal_cdf(a);
       if (!(mass >= 1e-12))
-        throw SpecError(path, "the interval [low, high] holds almost none of the normal's probability (" + spec::fmt(mass) +
-                                  ")");
+        throw SpecError(path, "the interval [low, high] holds almost none of the normal's probability (" +
+                                  number_text(mass) + ")");
       break;
     }
     case Distribution::choice: {
-      check_keys(j, path, {"path", "distribution", "values"});
-      const json* v = find(j, "values");
-      if (!v) throw SpecError(path + "/values", "required");
-      if (!v->is_array()) throw SpecError(path + "/values", "expected an array, " + got_type(*v));
-      if (v->empty()) throw SpecError(path + "/values", "expected at least one value");
-      for (std::size_t k = 0; k < v->size(); ++k) {
-        const json& x = (*v)[k];
-        if (!is_scalar(x))
-          throw SpecError(path + "/values/" + std::to_string(k), "expected a number, string or boolean, " + got_type(x));
-        d.values.push_back(x);
-      }
+      const json& values = spec::array(o.required("values"), o.path("values"));
+      if (values.empty()) throw SpecError(o.path("values"), "expected at least one value");
+      for (std::size_t k = 0; k < values.size(); ++k)
+        d.values.push_back(scalar(values[k], spec::join(o.path("values"), k)));
       break;
     }
-    case Distribution::constant: {
-      check_keys(j, path, {"path", "distribution", "value"});
-      const json* v = find(j, "value");
-      if (!v) throw SpecError(path + "/value", "required");
-      if (!is_scalar(*v)) throw SpecError(path + "/value", "expected a number, string or boolean, " + got_type(*v));
-      d.values.push_back(*v);
-      break;
-    }
+    case Distribution::constant: d.values.push_back(scalar(o.required("value"), o.path("value"))); break;
   }
   return d;
-}
-
-// "must be > 0, got -1.8e+308" -> "must be > 0": the bound without the probe value.
-std::string bound_only(const std::string& message) {
-  const auto at = message.find(", got ");
-  return at == std::string::npos ? message : message.substr(0, at);
 }
 
 // The dispersion's path must exist in the normalised scenario and every
@@ -155,8 +121,8 @@ void check_dispersion_support(const Dispersion& d, const json& scenario, const s
       if (point.unbounded)
         throw SpecError(path, std::string("a normal without \"") + point.where + "\" is unbounded " +
                                   (point.where == "low" ? "below" : "above") + ", but " + field + " " +
-                                  bound_only(e.message()) + "; add \"" + point.where + "\"");
-      const std::string value = point.value.is_number_float() ? spec::fmt(point.value.get<double>()) : point.value.dump();
+                                  (e.requirement().empty() ? e.message() : e.requirement()) + "; add \"" + point.where + "\"");
+      const std::string value = point.value.is_number_float() ? number_text(point.value.get<double>()) : point.value.dump();
       if (point.where.empty())
         throw SpecError(path, "the interior value " + value + " would make " + field + ": " + e.message() +
                                   (is_continuous(d) ? " (a continuous distribution cannot disperse this field; use \"choice\")"
@@ -220,27 +186,25 @@ bool CampaignSpec::draws_noise_seed() const {
 }
 
 CampaignSpec campaign_from_json(const json& doc) {
-  if (!doc.is_object()) throw SpecError("", "expected an object, " + got_type(doc), /*whole_document=*/true);
-  if (doc.contains("scenario_file"))
+  if (doc.is_object() && doc.contains("scenario_file"))
     throw SpecError("/scenario_file",
                     "only a campaign file read by the CLI may name a scenario file; give the \"scenario\" itself");
-  check_keys(doc, "", {"scenario", "controllers", "samples", "seed", "sampler", "dispersions", "threads", "stop",
-                       "noise_seed", "robustness_map"});
+  const spec::Object o(doc, "", {"scenario", "controllers", "samples", "seed", "sampler", "dispersions", "threads",
+                                 "stop", "noise_seed", "robustness_map"});
   CampaignSpec spec;
 
   Scenario scenario;
   try {
-    scenario = scenario_from_json(doc.contains("scenario") ? doc["scenario"] : json::object());
+    scenario = scenario_from_json(o.object_or_empty("scenario"));
   } catch (const SpecError& e) {
     throw SpecError("/scenario" + e.path(), e.message());
   }
   spec.scenario = scenario_to_json(scenario);
 
-  if (const json* v = find(doc, "controllers")) {
-    if (!v->is_array()) throw SpecError("/controllers", "expected an array, " + got_type(*v));
-    if (v->empty()) throw SpecError("/controllers", "expected at least one controller");
+  if (const json* v = o.find("controllers")) {
+    if (spec::array(*v, "/controllers").empty()) throw SpecError("/controllers", "expected at least one controller");
     for (std::size_t k = 0; k < v->size(); ++k) {
-      const std::string p = "/controllers/" + std::to_string(k);
+      const std::string p = spec::join("/controllers", k);
       const std::string& c = controller_named((*v)[k], p).name;
       if (std::find(spec.controllers.begin(), spec.controllers.end(), c) != spec.controllers.end())
         throw SpecError(p, "\"" + c + "\" is listed twice");
@@ -250,30 +214,30 @@ CampaignSpec campaign_from_json(const json& doc) {
     spec.controllers = {scenario.controller.type};
   }
 
-  if (const json* v = find(doc, "samples")) spec.samples = spec::integer(*v, "/samples", 1, kMaxSamples);
-  if (const json* v = find(doc, "seed")) spec.seed = spec::seed(*v, "/seed");
-  if (const json* v = find(doc, "sampler")) spec.sampler = as_enum(*v, "/sampler", kSamplers);
-  if (const json* v = find(doc, "threads")) spec.threads = static_cast<int>(spec::integer(*v, "/threads", 0, 1024));
-  if (const json* v = find(doc, "noise_seed")) spec.noise_seed = as_enum(*v, "/noise_seed", kNoiseSeeds);
+  if (const json* v = o.find("samples")) spec.samples = spec::integer(*v, "/samples", 1, kMaxSamples);
+  if (const json* v = o.find("seed")) spec.seed = spec::seed(*v, "/seed");
+  if (const json* v = o.find("sampler")) spec.sampler = spec::enum_value<SamplerKind>(*v, "/sampler", kSamplers);
+  if (const json* v = o.find("threads")) spec.threads = static_cast<int>(spec::integer(*v, "/threads", 0, 1024));
+  if (const json* v = o.find("noise_seed")) spec.noise_seed = spec::enum_value<NoiseSeed>(*v, "/noise_seed", kNoiseSeeds);
 
-  if (const json* v = find(doc, "stop"); v && !v->is_null()) {
-    check_keys(*v, "/stop", {"ci_halfwidth", "check_every"});
-    if (const json* h = find(*v, "ci_halfwidth"); h && !h->is_null()) {
-      spec.stop.ci_halfwidth = spec::finite_number(*h, "/stop/ci_halfwidth");
+  if (const json* v = o.find_nullable("stop")) {  // null: no early stop
+    const spec::Object stop(*v, "/stop", {"ci_halfwidth", "check_every"});
+    if (const json* h = stop.find_nullable("ci_halfwidth")) {  // null: off (what campaign_to_json writes then)
+      spec.stop.ci_halfwidth = spec::number(*h, "/stop/ci_halfwidth");
       if (!(spec.stop.ci_halfwidth > 0 && spec.stop.ci_halfwidth <= 0.5))
-        throw SpecError("/stop/ci_halfwidth", "must be in (0, 0.5], got " + spec::fmt(spec.stop.ci_halfwidth));
+        throw SpecError::out_of_range("/stop/ci_halfwidth", "must be in (0, 0.5]", number_text(spec.stop.ci_halfwidth));
     }
-    if (const json* c = find(*v, "check_every")) spec.stop.check_every = spec::integer(*c, "/stop/check_every", 1, kMaxSamples);
+    if (const json* c = stop.find("check_every"))
+      spec.stop.check_every = spec::integer(*c, "/stop/check_every", 1, kMaxSamples);
   }
 
-  if (const json* v = find(doc, "dispersions")) {
-    if (!v->is_array()) throw SpecError("/dispersions", "expected an array, " + got_type(*v));
-    if (v->size() > static_cast<std::size_t>(kMaxDispersions))
+  if (const json* v = o.find("dispersions")) {
+    if (spec::array(*v, "/dispersions").size() > static_cast<std::size_t>(kMaxDispersions))
       throw SpecError("/dispersions", "expected at most " + std::to_string(kMaxDispersions) + " dispersions, got " +
                                           std::to_string(v->size()));
     std::set<std::string> seen;
     for (std::size_t k = 0; k < v->size(); ++k) {
-      const std::string p = "/dispersions/" + std::to_string(k);
+      const std::string p = spec::join("/dispersions", k);
       Dispersion d = read_dispersion((*v)[k], p);
       if (!seen.insert(d.path).second) throw SpecError(p + "/path", "\"" + d.path + "\" is dispersed twice");
       check_dispersion_support(d, spec.scenario, p);
@@ -296,18 +260,19 @@ CampaignSpec campaign_from_json(const json& doc) {
     spec.robustness_map.x = varying[0];
     spec.robustness_map.y = varying[1];
   }
-  if (const json* v = find(doc, "robustness_map"); v && !v->is_null()) {
-    check_keys(*v, "/robustness_map", {"x", "y", "bins"});
+  if (const json* v = o.find_nullable("robustness_map")) {  // null: the default axes
+    const spec::Object map(*v, "/robustness_map", {"x", "y", "bins"});
     for (const char* axis : {"x", "y"}) {
-      const json* a = find(*v, axis);
-      if (!a || a->is_null()) continue;  // null: no map (what campaign_to_json writes then)
-      const std::string p = std::string("/robustness_map/") + axis;
+      const json* a = map.find_nullable(axis);
+      if (!a) continue;  // null: no map (what campaign_to_json writes then)
+      const std::string p = map.path(axis);
       const std::string& path = spec::string(*a, p);
       if (std::find(varying.begin(), varying.end(), path) == varying.end())
         throw SpecError(p, "\"" + path + "\" is not the path of a dispersion that varies");
       (axis[0] == 'x' ? spec.robustness_map.x : spec.robustness_map.y) = path;
     }
-    if (const json* b = find(*v, "bins")) spec.robustness_map.bins = static_cast<int>(spec::integer(*b, "/robustness_map/bins", 1, 100));
+    if (const json* b = map.find("bins"))
+      spec.robustness_map.bins = static_cast<int>(spec::integer(*b, "/robustness_map/bins", 1, 100));
     if (spec.robustness_map.x.empty() != spec.robustness_map.y.empty())
       throw SpecError("/robustness_map", "needs both x and y (a campaign with fewer than two varying dispersions has no map)");
     if (!spec.robustness_map.x.empty() && spec.robustness_map.x == spec.robustness_map.y)
@@ -341,19 +306,7 @@ json campaign_to_json(const CampaignSpec& spec) {
   };
 }
 
-json load_campaign_document(const std::string& file) {
-  json doc = read_json_file(file, "", "campaign file");
-  if (!doc.is_object()) throw SpecError("", "expected an object, " + got_type(doc), /*whole_document=*/true);
-  if (const json* sf = find(doc, "scenario_file")) {
-    const std::string& name = spec::string(*sf, "/scenario_file");
-    if (doc.contains("scenario")) throw SpecError("/scenario_file", "give either \"scenario\" or \"scenario_file\", not both");
-    std::filesystem::path p(name);
-    if (p.is_relative()) p = std::filesystem::path(file).parent_path() / p;
-    doc["scenario"] = read_json_file(p.string(), "/scenario_file", "scenario file", "/scenario");
-    doc.erase("scenario_file");
-  }
-  return doc;
-}
+json load_campaign_document(const std::string& file) { return read_spec_file(file, "campaign file", ""); }
 
 Scenario campaign_scenario_for(const Scenario& sample_scenario, const std::string& type) {
   Scenario s = sample_scenario;

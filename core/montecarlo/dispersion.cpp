@@ -2,19 +2,14 @@
 
 #include <algorithm>
 #include <cfloat>
-#include <charconv>
 #include <cmath>
 
 #include <boost/math/special_functions/erf.hpp>
 
+#include "core/util/number_text.hpp"
+
 namespace ftclab {
 namespace {
-
-std::string shortest(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 // Truncated standard normal on [a, b] at probability u. The upper tail is
 // mirrored to the lower one, where the CDF keeps full relative precision.
@@ -73,10 +68,10 @@ double draw_number(const Dispersion& d, double code) {
 }
 
 std::string draw_text(const Dispersion& d, double code) {
-  if (is_continuous(d)) return shortest(code);
+  if (is_continuous(d)) return number_text(code);
   const nlohmann::json& v = d.values.at(static_cast<std::size_t>(code));
   if (v.is_string()) return v.get<std::string>();
-  if (v.is_number_float()) return shortest(v.get<double>());
+  if (v.is_number_float()) return number_text(v.get<double>());
   return v.dump();  // integers, booleans, null
 }
 

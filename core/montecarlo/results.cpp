@@ -2,7 +2,6 @@
 #include "core/util/json_text.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +12,7 @@
 #include "core/montecarlo/statistics.hpp"
 #include "core/sim/metrics.hpp"
 #include "core/util/atomic_file.hpp"
+#include "core/util/number_text.hpp"
 
 namespace ftclab {
 namespace {
@@ -21,12 +21,6 @@ using nlohmann::json;
 
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 json interval(const Interval& i) { return json::array({num(i.lo), num(i.hi)}); }
-
-std::string shortest(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
@@ -291,12 +285,12 @@ std::string sample_csv_rows(const CampaignSpec& spec, const SampleOutcome& s) {
       if (!r.ok()) continue;
       const double v = metric_value(r.metrics, m);
       if (is_boolean_metric(m)) out += v != 0 ? "true" : "false";
-      else if (std::isfinite(v)) out += shortest(v);
+      else if (std::isfinite(v)) out += number_text(v);
     }
     for (const std::string& name : estimates) {  // empty where this controller has no such estimate
       out += ',';
       const double v = metric_value(r.metrics, name);
-      if (r.ok() && std::isfinite(v)) out += shortest(v);
+      if (r.ok() && std::isfinite(v)) out += number_text(v);
     }
     out += ',';
     out += csv_field(r.error);

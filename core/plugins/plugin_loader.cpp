@@ -7,8 +7,8 @@
 
 #include "core/controllers/registry.hpp"
 #include "core/util/error.hpp"
-#include "core/util/json_reader.hpp"
 #include "ftclab/controller_plugin.h"
+#include "core/util/number_text.hpp"
 
 namespace ftclab {
 namespace {
@@ -54,7 +54,7 @@ class PluginLaw final : public Controller<N> {
     const int code = c_->compute(&ci, gains_.data(), tau.data(), xdot.data());
     if (code != 0)
       throw std::runtime_error("controller " + std::string(c_->name) + " (" + source_ + ") failed at t = " +
-                               spec::fmt(in.t) + " s: compute returned " + std::to_string(code));
+                               number_text(in.t) + " s: compute returned " + std::to_string(code));
   }
 
  private:

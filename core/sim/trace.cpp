@@ -1,8 +1,9 @@
 #include "core/sim/trace.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <stdexcept>
+
+#include "core/util/number_text.hpp"
 
 namespace ftclab {
 
@@ -21,12 +22,9 @@ void append_csv_header(std::string& out, const std::vector<std::string>& columns
 }
 
 void append_csv_row(std::string& out, const double* values, std::size_t count) {
-  char buf[32];
   for (std::size_t c = 0; c < count; ++c) {
     if (c) out += ',';
-    // Shortest text that round-trips to the same double.
-    const auto res = std::to_chars(buf, buf + sizeof buf, values[c]);
-    out.append(buf, res.ptr);
+    append_number_text(out, values[c]);
   }
   out += '\n';
 }

@@ -17,14 +17,26 @@ class SpecError : public std::runtime_error {
         path_(std::move(path)),
         message_(message),
         whole_document_(whole_document) {}
+
+  // A value outside its valid set, kept in its two parts so that a caller can
+  // quote the bound without the value: message() is "must be > 0, got -1".
+  static SpecError out_of_range(std::string path, std::string requirement, const std::string& got) {
+    SpecError e(std::move(path), requirement + ", got " + got);
+    e.requirement_ = std::move(requirement);
+    return e;
+  }
+
   const std::string& path() const { return path_; }       // JSON Pointer, "" for the whole document
   const std::string& message() const { return message_; }  // without the path
+  // "must be > 0" for an out_of_range error, else "".
+  const std::string& requirement() const { return requirement_; }
   // Whether path() names a place in a document, "" (printed "/") included.
   bool names_field() const { return !path_.empty() || whole_document_; }
 
  private:
   std::string path_;
   std::string message_;
+  std::string requirement_;
   bool whole_document_;
 };
 

@@ -21,4 +21,10 @@ std::string read_file_text(const std::string& file, const std::string& error_pat
 nlohmann::json read_json_file(const std::string& file, const std::string& error_path, const std::string& what,
                               const std::string& document_path = "");
 
+// A spec document (campaign, tune, falsify; `what` says which): an object,
+// in which the object at `at` (a JSON Pointer, "" for the top) may name a
+// "scenario_file" instead of giving its "scenario". That file, read relative
+// to the spec file's folder, replaces it (SpecError at at + "/scenario_file").
+nlohmann::json read_spec_file(const std::string& file, const std::string& what, const std::string& at);
+
 }  // namespace ftclab

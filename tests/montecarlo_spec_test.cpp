@@ -2,6 +2,7 @@
 // spec error with the JSON Pointer it names.
 #include "core/montecarlo/campaign_spec.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -246,6 +247,55 @@ TEST(CampaignSpec, SupportMustStayInTheFieldsValidRange) {
                "/dispersions/0/value", "/faults/0/start: expected a number, got string");
   expect_error(with_dispersion({{"path", "/faults"}, {"distribution", "constant"}, {"value", 1}}), "/dispersions/0/value",
                "/faults: expected an array");
+}
+
+// Keys with "~" or "/" are named by RFC 6901 pointers at every level.
+TEST(CampaignSpec, UnknownKeysAreEscapedInThePath) {
+  json d = {{"path", "/faults/0/start"}, {"distribution", "uniform"}, {"low", 0}, {"high", 1}};
+  d["a/b"] = 1;
+  expect_error(with_dispersion(d), "/dispersions/0/a~1b", "unknown key");
+  d.erase("a/b");
+  d["x~y"] = 1;
+  expect_error(with_dispersion(d), "/dispersions/0/x~0y", "unknown key");
+  expect_error({{"robustness_map", {{"a/b~", 1}}}}, "/robustness_map/a~1b~0", "unknown key");
+  expect_error({{"scenario", {{"faults", {{{"a/b", 1}}}}}}}, "/scenario/faults/0/a~1b", "unknown key");
+}
+
+// null is a type error but where docs/montecarlo.md gives it a meaning: stop
+// (and its ci_halfwidth), robustness_map (and its axes), a normal's low/high.
+TEST(CampaignSpec, NullIsATypeErrorExceptWhereDocumented) {
+  expect_error({{"samples", nullptr}}, "/samples", "expected an integer, got null");
+  expect_error({{"sampler", nullptr}}, "/sampler", "expected a string, got null");
+  expect_error({{"controllers", nullptr}}, "/controllers", "expected an array, got null");
+  expect_error({{"scenario", nullptr}}, "/scenario", "expected an object, got null");
+  expect_error({{"stop", {{"check_every", nullptr}}}}, "/stop/check_every", "expected an integer, got null");
+  expect_error({{"robustness_map", {{"bins", nullptr}}}}, "/robustness_map/bins", "expected an integer, got null");
+  expect_error(with_dispersion({{"path", "/faults/0/start"}, {"distribution", "uniform"}, {"low", nullptr}, {"high", 1}}),
+               "/dispersions/0/low", "expected a number, got null");
+  expect_error(with_dispersion({{"path", nullptr}, {"distribution", "uniform"}, {"low", 0}, {"high", 1}}),
+               "/dispersions/0/path", "expected a string, got null");
+  const CampaignSpec s = campaign_from_json({{"stop", nullptr}, {"robustness_map", nullptr}});
+  EXPECT_EQ(s.stop.ci_halfwidth, 0.0);
+  EXPECT_NO_THROW(campaign_from_json({{"stop", {{"ci_halfwidth", nullptr}}}, {"robustness_map", {{"x", nullptr}, {"y", nullptr}}}}));
+  const CampaignSpec n = campaign_from_json(with_dispersion(
+      {{"path", "/initial/base_angle"}, {"distribution", "normal"}, {"mean", 0}, {"std", 0.1}, {"low", nullptr}, {"high", nullptr}}));
+  EXPECT_TRUE(std::isinf(n.dispersions.at(0).low) && std::isinf(n.dispersions.at(0).high));
+}
+
+// The bound of an unbounded normal's message is the scenario error's
+// requirement, not text cut from its message.
+TEST(CampaignSpec, AnUnboundedNormalQuotesTheFieldsBound) {
+  const auto message = [](const std::string& path) {
+    return spec_error(with_dispersion({{"path", path}, {"distribution", "normal"}, {"mean", 1}, {"std", 0.05}})).message();
+  };
+  EXPECT_EQ(message("/plant/base_mass_scale"),
+            R"(a normal without "low" is unbounded below, but /plant/base_mass_scale must be > 0; add "low")");
+  EXPECT_EQ(message("/faults/0/duty"),
+            R"(a normal without "low" is unbounded below, but /faults/0/duty must be in (0, 1]; add "low")");
+  EXPECT_EQ(message("/simulation/duration"),
+            R"(a normal without "low" is unbounded below, but /simulation/duration must be > 0; add "low")");
+  EXPECT_EQ(message("/controller/gains/k1"),
+            R"(a normal without "low" is unbounded below, but /controller/gains/k1 must be > 0; add "low")");
 }
 
 TEST(CampaignSpec, RobustnessMapAxesMustBeVaryingDispersions) {

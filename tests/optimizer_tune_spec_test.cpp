@@ -240,6 +240,64 @@ TEST(FalsifySpec, ErrorsNameTheField) {
   EXPECT_NO_THROW(falsify_from_json(mlsl));
 }
 
+// Keys with "~" or "/" are named by RFC 6901 pointers.
+TEST(TuneSpec, UnknownKeysAreEscapedInThePath) {
+  json doc = small_tune();
+  doc["parameters"][0]["a/b"] = 1;
+  EXPECT_EQ(tune_error(doc), "/parameters/0/a~1b");
+  doc = small_tune();
+  doc["objective"]["x~y"] = 1;
+  EXPECT_EQ(tune_error(doc), "/objective/x~0y");
+  doc = small_tune();
+  doc["campaign"]["dispersions"][0]["a/b"] = 1;
+  EXPECT_EQ(tune_error(doc), "/campaign/dispersions/0/a~1b");
+}
+
+TEST(FalsifySpec, UnknownKeysAreEscapedInThePath) {
+  json doc = small_falsify();
+  doc["box"][0]["a/b"] = 1;
+  EXPECT_EQ(falsify_error(doc), "/box/0/a~1b");
+  doc = small_falsify();
+  doc["~"] = 1;
+  EXPECT_EQ(falsify_error(doc), "/~0");
+}
+
+// `doc` with null at `pointer` is a type error there ("..., got null").
+template <class Parse>
+void expect_null_refused(json doc, const std::string& pointer, Parse parse) {
+  doc[json::json_pointer(pointer)] = nullptr;
+  try {
+    parse(doc);
+    ADD_FAILURE() << "null accepted at " << pointer;
+  } catch (const SpecError& e) {
+    EXPECT_EQ(e.path(), pointer);
+    EXPECT_NE(e.message().find(", got null"), std::string::npos) << e.what();
+  }
+}
+
+// null is a type error but where docs/optimizer.md gives it a meaning:
+// local_algorithm (none) and an aggregate's alpha (none, for mean and max).
+TEST(TuneSpec, NullIsATypeErrorExceptWhereDocumented) {
+  for (const char* pointer : {"/train_samples", "/controller", "/parameters/0/scale", "/parameters/1/initial",
+                              "/objective/divergence_penalty", "/algorithm", "/max_evaluations", "/campaign/seed"})
+    expect_null_refused(small_tune(), pointer, tune_from_json);
+  json cvar = small_tune();
+  cvar["objective"]["alpha"] = nullptr;
+  EXPECT_EQ(tune_error(cvar), "/objective/alpha");  // cvar requires one
+  json mean = small_tune();
+  mean["local_algorithm"] = nullptr;
+  mean["objective"] = {{"metric", "iae"}, {"aggregate", "mean"}, {"alpha", nullptr}};
+  EXPECT_NO_THROW(tune_from_json(mean));
+}
+
+TEST(FalsifySpec, NullIsATypeErrorExceptWhereDocumented) {
+  for (const char* pointer : {"/metric", "/random_seed", "/threads", "/box/0/low", "/box/1/scale", "/scenario"})
+    expect_null_refused(small_falsify(), pointer, falsify_from_json);
+  json none = small_falsify();
+  none["local_algorithm"] = nullptr;
+  EXPECT_NO_THROW(falsify_from_json(none));
+}
+
 TEST(Examples, EveryTuneAndFalsifyExampleParses) {
   int tune = 0, falsify = 0;
   for (const char* folder : {"tune", "falsify"}) {

@@ -270,6 +270,37 @@ TEST(ScenarioErrors, WrongTypes) {
                R"(must be one of "step", "ramp", "intermittent", got "sine")");
 }
 
+// JSON null is a value of its own type (docs/scenario.md, "Errors"): a type
+// error everywhere but actuators.torque_limit, where it means no saturation.
+TEST(ScenarioErrors, NullIsATypeErrorExceptTheTorqueLimit) {
+  expect_error(parse(R"({"robot": null})"), "/robot", "expected an object, got null");
+  expect_error(parse(R"({"faults": null})"), "/faults", "expected an array, got null");
+  expect_error(parse(R"({"faults": [{"kind": null}]})"), "/faults/0/kind", "expected a string, got null");
+  expect_error(parse(R"({"simulation": {"seed": null}})"), "/simulation/seed", "expected an integer, got null");
+  expect_error(parse(R"({"reference": {"phase": [0, null]}})"), "/reference/phase/1", "expected a number, got null");
+  expect_error(parse(R"({"controller": {"type": null}})"), "/controller/type", "expected a string, got null");
+  EXPECT_TRUE(scenario_from_json(parse(R"({"actuators": {"torque_limit": null}})")).actuators.torque_limit.empty());
+}
+
+// A range error carries its requirement apart from the value, so that a
+// caller (the campaign's support check) can quote the bound alone.
+TEST(ScenarioErrors, RangeErrorsKeepTheRequirementApart) {
+  try {
+    scenario_from_json(parse(R"({"plant": {"base_mass_scale": -1.7e308}})"));
+    ADD_FAILURE() << "no error";
+  } catch (const SpecError& e) {
+    EXPECT_EQ(e.path(), "/plant/base_mass_scale");
+    EXPECT_EQ(e.message(), "must be > 0, got -1.7e+308");
+    EXPECT_EQ(e.requirement(), "must be > 0");
+  }
+  try {
+    scenario_from_json(parse(R"({"robot": {"links": []}})"));
+    ADD_FAILURE() << "no error";
+  } catch (const SpecError& e) {
+    EXPECT_EQ(e.requirement(), "");  // not a value out of its range
+  }
+}
+
 TEST(ScenarioErrors, IntegerFields) {
   expect_error(parse(R"({"faults": [{"actuator": 1.5}]})"), "/faults/0/actuator", "expected an integer, got 1.5");
   expect_error(parse(R"({"simulation": {"record_every": 2.5}})"), "/simulation/record_every",

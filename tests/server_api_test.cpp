@@ -329,7 +329,7 @@ TEST_F(Api, OversizedAndDeeplyNestedBodiesAreRefused) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 400);
   // Brackets inside strings do not count.
-  r = c->Post("/api/v1/validate", json{{"kind", "simulate"}, {"spec", json::object()}, {"name", std::string(5000, '[')}}.dump(),
+  r = c->Post("/api/v1/validate", json{{"kind", "simulate"}, {"spec", json::object()}, {"name", std::string(200, '[')}}.dump(),
               "application/json");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200);

@@ -122,6 +122,16 @@ TEST_F(Input, UnknownRequestKeysAreEscapedInThePath) {
   EXPECT_EQ(refused(R"({"kind": "simulate", "spec": {}, "a/b": 1})", "invalid_request"), "/a~1b");
 }
 
+// The request document is read like every other: null is a type error.
+TEST_F(Input, RequestFieldsAreTypedReads) {
+  start();
+  EXPECT_EQ(refused(R"({"kind": "simulate", "spec": {}, "name": null})", "invalid_request"), "/name");
+  EXPECT_EQ(refused(R"({"kind": null, "spec": {}})", "invalid_request"), "/kind");
+  EXPECT_EQ(refused(R"({"kind": "simulat", "spec": {}})", "invalid_request"), "/kind");
+  EXPECT_EQ(refused(R"({"kind": "simulate"})", "invalid_request"), "/spec");
+  EXPECT_EQ(stored_jobs(), 0);
+}
+
 TEST_F(Input, InvalidUtf8Is400AtTheInnermostContainer) {
   start();
   EXPECT_EQ(refused("{\"kind\": \"simulate\", \"spec\": {}, \"name\": \"run \xff\"}", "invalid_json"), "");

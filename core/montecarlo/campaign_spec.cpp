@@ -118,10 +118,13 @@ void check_dispersion_support(const Dispersion& d, const json& scenario, const s
       scenario_from_json(probe);
     } catch (const SpecError& e) {
       const std::string field = e.path().empty() ? std::string("/") : e.path();
-      if (point.unbounded)
+      if (point.unbounded) {
+        // The bound alone: the probe value (+-DBL_MAX) is no value the user gave.
+        const std::string& bound = e.requirement().empty() ? e.message() : e.requirement();
         throw SpecError(path, std::string("a normal without \"") + point.where + "\" is unbounded " +
-                                  (point.where == "low" ? "below" : "above") + ", but " + field + " " +
-                                  (e.requirement().empty() ? e.message() : e.requirement()) + "; add \"" + point.where + "\"");
+                                  (point.where == "low" ? "below" : "above") + ", but " + field + " " + bound +
+                                  "; add \"" + point.where + "\"");
+      }
       const std::string value = point.value.is_number_float() ? number_text(point.value.get<double>()) : point.value.dump();
       if (point.where.empty())
         throw SpecError(path, "the interior value " + value + " would make " + field + ": " + e.message() +
@@ -218,7 +221,8 @@ CampaignSpec campaign_from_json(const json& doc) {
   if (const json* v = o.find("seed")) spec.seed = spec::seed(*v, "/seed");
   if (const json* v = o.find("sampler")) spec.sampler = spec::enum_value<SamplerKind>(*v, "/sampler", kSamplers);
   if (const json* v = o.find("threads")) spec.threads = static_cast<int>(spec::integer(*v, "/threads", 0, 1024));
-  if (const json* v = o.find("noise_seed")) spec.noise_seed = spec::enum_value<NoiseSeed>(*v, "/noise_seed", kNoiseSeeds);
+  if (const json* v = o.find("noise_seed"))
+    spec.noise_seed = spec::enum_value<NoiseSeed>(*v, "/noise_seed", kNoiseSeeds);
 
   if (const json* v = o.find_nullable("stop")) {  // null: no early stop
     const spec::Object stop(*v, "/stop", {"ci_halfwidth", "check_every"});

@@ -31,7 +31,8 @@ std::vector<double> per_joint_default(const std::vector<double>& two_link, int n
   return out;
 }
 
-std::vector<double> per_joint(const spec::Object& f, const char* key, int n, const std::vector<double>& two_link_default) {
+std::vector<double> per_joint(const spec::Object& f, const char* key, int n,
+                              const std::vector<double>& two_link_default) {
   const json* v = f.find(key);
   return v ? spec::per_joint(*v, f.path(key), n) : per_joint_default(two_link_default, n);
 }
@@ -127,7 +128,8 @@ FaultEvent read_fault(const json& j, const std::string& path) {
 std::vector<FaultEvent> read_faults(const json* j) {
   std::vector<FaultEvent> faults;
   if (!j) return faults;
-  for (std::size_t i = 0; i < spec::array(*j, "/faults").size(); ++i) faults.push_back(read_fault((*j)[i], join("/faults", i)));
+  for (std::size_t i = 0; i < spec::array(*j, "/faults").size(); ++i)
+    faults.push_back(read_fault((*j)[i], join("/faults", i)));
   return faults;
 }
 
@@ -294,7 +296,8 @@ void validate_fault(const FaultEvent& e, int n, const std::string& p) {
 
 void validate_controller(const ControllerParams& c, int n) {
   const ControllerDescription* type = find_controller(c.type);
-  if (!type) throw SpecError::out_of_range("/controller/type", "must be one of " + controller_names_text(), json(c.type).dump());
+  if (!type)
+    throw SpecError::out_of_range("/controller/type", "must be one of " + controller_names_text(), json(c.type).dump());
   const std::string p = "/controller/gains/";
   if (c.gains.size() != type->gains.size())
     throw SpecError("/controller/gains", "expected the " + std::to_string(type->gains.size()) + " gains of " + c.type +

@@ -13,7 +13,7 @@
 #include "cli/process_ranks.hpp"
 #include "cli/stop_signals.hpp"
 #include "core/util/atomic_file.hpp"
-#include "optimizer/spec_reader.hpp"
+#include "core/util/number_text.hpp"
 #include "optimizer/tune.hpp"
 #include "core/util/json_text.hpp"
 
@@ -89,10 +89,10 @@ void print_table(const TuneResult& r) {
     std::string constraints;
     for (std::size_t k = 0; k < f.constraints.size(); ++k) {
       const ConstraintFigures& c = f.constraints[k];
-      constraints += std::string(k ? ", " : "") + spec.constraints[k].value.metric + " " + spec::fmt(c.estimate) +
+      constraints += std::string(k ? ", " : "") + spec.constraints[k].value.metric + " " + number_text(c.estimate) +
                      (c.satisfied ? " ok" : " VIOLATED");
       if (spec.constraints[k].value.aggregate == AggregateKind::quantile)
-        constraints += std::isfinite(c.bound_95) ? " (95% bound " + spec::fmt(c.bound_95) + (c.holds_with_confidence ? " ok)" : " VIOLATED)")
+        constraints += std::isfinite(c.bound_95) ? " (95% bound " + number_text(c.bound_95) + (c.holds_with_confidence ? " ok)" : " VIOLATED)")
                                                  : std::string(" (too few samples for a 95% bound)");
     }
     std::printf("  %-8s %-10s %14.6g %8s >= %-6s %s\n", name, set, f.objective, percent(f.success_rate).c_str(),
@@ -104,8 +104,8 @@ void print_table(const TuneResult& r) {
   row("best", "validation", r.best.has_validation, r.best.validation);
   std::printf("gains:");
   for (std::size_t k = 0; k < spec.parameters.size(); ++k)
-    std::printf(" %s %s -> %s", spec.parameters[k].name.c_str(), spec::fmt(r.initial.gains[k]).c_str(),
-                spec::fmt(r.best.gains[k]).c_str());
+    std::printf(" %s %s -> %s", spec.parameters[k].name.c_str(), number_text(r.initial.gains[k]).c_str(),
+                number_text(r.best.gains[k]).c_str());
   std::printf("\n");
 }
 

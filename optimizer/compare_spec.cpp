@@ -3,7 +3,8 @@
 #include <set>
 
 #include "core/util/error.hpp"
-#include "optimizer/spec_reader.hpp"
+#include "core/util/json_file.hpp"
+#include "core/util/json_reader.hpp"
 
 namespace ftclab {
 namespace {
@@ -75,6 +76,6 @@ json compare_to_json(const CompareSpec& spec) {
   return out;
 }
 
-json load_compare_document(const std::string& file) { return spec::load_document(file, "/campaign"); }
+json load_compare_document(const std::string& file) { return read_spec_file(file, "spec file", "/campaign"); }
 
 }  // namespace ftclab

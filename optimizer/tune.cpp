@@ -11,8 +11,8 @@
 #include "core/montecarlo/ranks.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/util/atomic_file.hpp"
+#include "core/util/number_text.hpp"
 #include "optimizer/nlopt_names.hpp"
-#include "optimizer/spec_reader.hpp"
 
 namespace ftclab {
 namespace {
@@ -63,7 +63,7 @@ PairedDifference paired(const std::vector<double>& initial, const std::vector<do
   return p;
 }
 
-std::string csv_number(double v) { return std::isfinite(v) ? spec::fmt(v) : std::string(); }
+std::string csv_number(double v) { return std::isfinite(v) ? number_text(v) : std::string(); }
 
 // The constraint's aggregate from the record's slack.
 double constraint_value(const TuneSpec& spec, const SearchRecord& rec, std::size_t k) {
@@ -94,7 +94,7 @@ bool TuneResult::improved_on_validation() const {
 
 std::string TuneResult::validation_verdict() const {
   if (!validated) return "not validated";
-  if (improved_on_validation()) return spec::fmt(std::round(validation_improvement() * 1000) / 10) + "% better";
+  if (improved_on_validation()) return number_text(std::round(validation_improvement() * 1000) / 10) + "% better";
   if (!(best.validation.objective < initial.validation.objective)) return "no improvement";
   if (!best.validation.feasible()) return "lower, but a constraint is violated on validation";
   if (!best.validation.feasible_with_confidence())

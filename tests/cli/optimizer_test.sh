@@ -130,5 +130,27 @@ sed 's/"GN_DIRECT_L"/"LN_BOBYQA"/' "$work/falsify.json" >"$work/bad.json"
 check "falsify local algorithm exits 2" test $? -eq 2
 check "falsify local algorithm named" grep -q "invalid input: /algorithm: " "$work/err.txt"
 
+# compare: the shipped example on a small budget; every contender tuned and
+# validated on the same samples, a verdict per pair, a history per contender;
+# 1 and 2 threads give the same result; a contender's error names its place.
+"$ftclab" compare "$examples/compare/paper-controllers.json" --max-evaluations 4 --train-samples 6 \
+  --validation-samples 12 --threads 1 --quiet --out "$work/c1" >"$work/compare.txt" 2>&1
+check "compare exits 0 ($(tail -c 300 "$work/compare.txt"))" test $? -eq 0
+check "compare: four contenders" test "$(jq -c '[.contenders[].controller]' "$work/c1/result.json")" = '["aftc","ntsmc","ctc","pd"]'
+check "compare: the same validation samples" test "$(jq '[.contenders[].tuned.validation.runs] | unique | length' "$work/c1/result.json")" -eq 1
+check "compare: six pairs, initial and tuned" test "$(jq '.paired | length' "$work/c1/result.json")" -eq 12
+check "compare: a verdict per pair" test "$(jq '.verdict | length' "$work/c1/result.json")" -eq 6
+check "compare: confidence figures" test "$(jq '.contenders[0].tuned.validation | has("success_lower_95")' "$work/c1/result.json")" = true
+check "compare: a history per contender" test -s "$work/c1/history-pd.csv" -a -s "$work/c1/history-aftc.csv"
+"$ftclab" compare "$examples/compare/paper-controllers.json" --max-evaluations 4 --train-samples 6 \
+  --validation-samples 12 --threads 2 --quiet --out "$work/c2" >/dev/null 2>&1
+check "compare: 1 and 2 threads agree" cmp -s <(jq -S 'del(.wall_s) | .contenders |= map(del(.wall_s))' "$work/c1/result.json") \
+  <(jq -S 'del(.wall_s) | .contenders |= map(del(.wall_s))' "$work/c2/result.json")
+jq '.contenders[1].parameters[0].name = "k1"' "$examples/compare/paper-controllers.json" >"$work/bad-compare.json"
+"$ftclab" compare "$work/bad-compare.json" --out "$work/cbad" >/dev/null 2>"$work/err.txt"
+check "compare: a bad contender exits 2" test $? -eq 2
+check "compare: its place is named" grep -q "invalid input: /contenders/1/parameters/0/name: " "$work/err.txt"
+check "compare: nothing written" test ! -e "$work/cbad"
+
 echo "$pass passed, $failures failed"
 test "$failures" -eq 0

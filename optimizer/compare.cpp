@@ -7,6 +7,7 @@
 #include "core/util/atomic_file.hpp"
 #include "core/util/json_reader.hpp"
 #include "core/util/json_text.hpp"
+#include "core/util/number_text.hpp"
 
 namespace ftclab {
 namespace {
@@ -14,6 +15,13 @@ namespace {
 using nlohmann::json;
 
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json values_or_null(const TunePoint& p) {
+  if (!p.has_validation) return nullptr;
+  json out = json::array();
+  for (double v : p.validation.objective_values) out.push_back(number_or_null(v));
+  return out;
+}
 
 const TunePoint& point(const TuneResult& r, bool tuned) { return tuned ? r.best : r.initial; }
 
@@ -146,6 +154,9 @@ json compare_result_json(const CompareResult& r) {
                           {"tuned", doc["best"]},
                           {"improvement", doc["improvement"]},
                           {"validation", doc["validation"]},
+                          // Per validation sample (by index), the penalised objective metric: the page's ECDFs.
+                          {"validation_values",
+                           {{"initial", values_or_null(t.initial)}, {"tuned", values_or_null(t.best)}}},
                           {"wall_s", doc["wall_s"]}});
   }
   json paired = json::array();
@@ -172,6 +183,22 @@ json compare_result_json(const CompareResult& r) {
           {"evaluations", evaluations},
           {"simulations", r.simulations},
           {"wall_s", r.wall_s}};
+}
+
+std::string compare_history_header() { return "contender,evaluation,objective,feasible,success_rate,seconds\n"; }
+
+std::string compare_history_row(const std::string& controller, const SearchRecord& rec) {
+  const auto number = [](double v) { return std::isfinite(v) ? number_text(v) : std::string(); };
+  return controller + "," + std::to_string(rec.evaluation) + "," + number(rec.value.objective) + "," +
+         (rec.feasible ? "1" : "0") + "," + number(rec.value.details.value("success_rate", std::nan(""))) + "," +
+         number(rec.seconds) + "\n";
+}
+
+std::string compare_history_csv(const CompareResult& r) {
+  std::string out = compare_history_header();
+  for (const TuneResult& t : r.contenders)
+    for (const SearchRecord& rec : t.search.history) out += compare_history_row(t.spec.controller, rec);
+  return out;
 }
 
 json write_compare_outputs(const std::string& dir, const CompareResult& r) {

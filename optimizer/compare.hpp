@@ -60,6 +60,13 @@ CompareResult compare(const CompareSpec& spec, const CompareOptions& options = {
 // paired [...], verdict [...], counts and wall time.
 nlohmann::json compare_result_json(const CompareResult& result);
 
+// The service's one history of a compare job: every contender's evaluations
+// in turn, "contender,evaluation,objective,feasible,success_rate,seconds"
+// (the gains are in each contender's history-<controller>.csv and result).
+std::string compare_history_header();
+std::string compare_history_row(const std::string& controller, const SearchRecord& record);
+std::string compare_history_csv(const CompareResult& result);
+
 // DIR/history-<controller>.csv for each contender that ran, then
 // DIR/result.json, each atomically. Returns the result document.
 nlohmann::json write_compare_outputs(const std::string& dir, const CompareResult& result);

@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include "core/controllers/registry.hpp"
 #include "core/util/error.hpp"
 #include "core/util/json_file.hpp"
 #include "core/util/json_reader.hpp"
@@ -49,6 +50,13 @@ CompareSpec compare_from_json(const json& doc) {
     json tune_doc = shared;
     tune_doc["controller"] = c["controller"];
     tune_doc["parameters"] = c["parameters"];
+    // The scenario's controller block (gains) belongs to the contender of its
+    // type; the others start from their registry defaults.
+    if (spec.scenario_controller.is_object() && c["controller"].is_string()) {
+      const json& type = spec.scenario_controller.contains("type") ? spec.scenario_controller["type"]
+                                                                   : json(default_controller().name);
+      if (type != c["controller"]) tune_doc[controller_at].erase("gains");
+    }
     try {
       spec.contenders.push_back(tune_from_json(tune_doc));
     } catch (const SpecError& e) {

@@ -25,6 +25,13 @@ using nlohmann::json;
 
 namespace {
 
+// "simulate, montecarlo, ...": every kind, from all_kinds().
+std::string kind_list() {
+  std::string out;
+  for (JobKind k : all_kinds()) out += (out.empty() ? "" : ", ") + std::string(to_string(k));
+  return out;
+}
+
 JobRecord job_or_404(Service& s, long long id) {
   auto r = id >= 0 ? s.store.get(id) : std::nullopt;
   if (!r) throw ApiError(404, "job_not_found", "no job " + (id >= 0 ? std::to_string(id) : std::string("with that id")));
@@ -125,7 +132,7 @@ void list(Service& s, const httplib::Request& req, const std::string&, httplib::
     f.kind = parse_kind(req.get_param_value("kind"));
     if (!f.kind)
       throw ApiError(400, "invalid_parameter",
-                     "kind must be simulate, montecarlo, tune or falsify, got '" + req.get_param_value("kind") + "'");
+                     "kind must be one of " + kind_list() + ", got '" + req.get_param_value("kind") + "'");
   }
   f.limit = query_int(req, "limit", 50, 1, 1000);
   f.offset = query_int(req, "offset", 0, 0, std::numeric_limits<long long>::max() / 2);
@@ -173,7 +180,7 @@ void samples_csv(Service& s, const httplib::Request& req, const std::string&, ht
 
 void history_csv(Service& s, const httplib::Request& req, const std::string&, httplib::Response& res) {
   const JobRecord job = job_or_404(s, path_id(req, 1));
-  if (job.kind != JobKind::tune && job.kind != JobKind::falsify)
+  if (job.kind != JobKind::tune && job.kind != JobKind::compare && job.kind != JobKind::falsify)
     throw ApiError(404, "not_found", std::string("a ") + to_string(job.kind) + " job has no history.csv");
   const auto header = s.store.artifact(job.id, "history_header");
   std::string out = header.value_or("");

@@ -29,7 +29,8 @@ constexpr const char* kJobColumns =
 }  // namespace
 
 const std::vector<JobKind>& all_kinds() {
-  static const std::vector<JobKind> k = {JobKind::simulate, JobKind::montecarlo, JobKind::tune, JobKind::falsify};
+  static const std::vector<JobKind> k = {JobKind::simulate, JobKind::montecarlo, JobKind::tune, JobKind::compare,
+                                          JobKind::falsify};
   return k;
 }
 
@@ -44,6 +45,7 @@ const char* to_string(JobKind k) {
     case JobKind::simulate: return "simulate";
     case JobKind::montecarlo: return "montecarlo";
     case JobKind::tune: return "tune";
+    case JobKind::compare: return "compare";
     case JobKind::falsify: return "falsify";
   }
   return "unknown";

@@ -25,7 +25,7 @@ struct sqlite3;
 
 namespace ftclab::server {
 
-enum class JobKind { simulate, montecarlo, tune, falsify };
+enum class JobKind { simulate, montecarlo, tune, compare, falsify };
 enum class JobStatus { queued, running, succeeded, failed, cancelled, interrupted };
 
 const char* to_string(JobKind k);

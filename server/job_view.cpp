@@ -31,7 +31,7 @@ json job_json(WorkerPool& pool, const JobRecord& r, bool detail) {
   const std::string self = "/api/v1/jobs/" + std::to_string(r.id);
   json links = {{"self", self}, {"result", self + "/result"}};
   if (r.kind == JobKind::montecarlo) links["samples_csv"] = self + "/samples.csv";
-  if (r.kind == JobKind::tune || r.kind == JobKind::falsify) links["history_csv"] = self + "/history.csv";
+  if (r.kind == JobKind::tune || r.kind == JobKind::compare || r.kind == JobKind::falsify) links["history_csv"] = self + "/history.csv";
   json j = {{"id", r.id},
             {"kind", to_string(r.kind)},
             {"name", r.name},

@@ -131,6 +131,7 @@ const char* work_unit(JobKind kind) {
     case JobKind::simulate: return "simulations";
     case JobKind::montecarlo: return "samples";
     case JobKind::tune:
+    case JobKind::compare:
     case JobKind::falsify: return "evaluations";
   }
   return "";
@@ -156,6 +157,7 @@ NormalisedSpec normalise_spec(JobKind kind, const json& spec, const Limits& limi
       return {campaign_to_json(c), c.samples, work_unit(kind)};
     }
     case JobKind::tune:
+    case JobKind::compare:
     case JobKind::falsify: return normalise_optimizer_spec(kind, spec, limits);
   }
   throw SpecError("", std::string(to_string(kind)) + " jobs are not available in this build");
@@ -174,6 +176,7 @@ JobOutcome run_job(const JobRecord& job, JobStore& store, JobControl& control, c
       case JobKind::simulate: return run_simulate(job, control, settings);
       case JobKind::montecarlo: return run_montecarlo(job, store, control, settings);
       case JobKind::tune:
+      case JobKind::compare:
       case JobKind::falsify: return run_optimizer_job(job, store, control, settings);
     }
     return {JobStatus::failed, "", "", {"unavailable", std::string(to_string(job.kind)) + " jobs are not available in this build", ""}};

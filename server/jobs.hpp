@@ -4,7 +4,7 @@
 //
 //   simulate    spec: a scenario document        result: {"metrics": {...}} as `ftclab simulate` prints
 //   montecarlo  spec: a campaign document        result: summary.json as `ftclab mc` writes, plus samples.csv
-//   tune, falsify: the optimizer's documents (available when the optimizer is built in)
+//   tune, compare, falsify: the optimizer's documents (available when the optimizer is built in)
 #pragma once
 
 #include <atomic>
@@ -39,7 +39,7 @@ struct Limits {
   std::size_t max_name_length = 200;      // a job's name
 };
 
-// Whether this build can run jobs of the kind (tune and falsify need the optimizer).
+// Whether this build can run jobs of the kind (tune, compare and falsify need the optimizer).
 bool kind_available(JobKind kind);
 
 // A validated, normalised spec: every key explicit, so that running it again

@@ -5,6 +5,7 @@
 
 #include "core/scenario/scenario_json.hpp"
 #include "core/sim/simulate.hpp"
+#include "optimizer/compare.hpp"
 #include "optimizer/falsify.hpp"
 #include "optimizer/tune.hpp"
 #include "server/limits_check.hpp"
@@ -68,6 +69,22 @@ std::function<void(const SearchRecord&)> history_writer(JobStore& store, long lo
   };
 }
 
+// Tune and compare documents name their scenario inside "campaign".
+void refuse_scenario_file(const json& spec) {
+  if (spec.is_object() && spec.contains("campaign") && spec["campaign"].is_object() &&
+      spec["campaign"].contains("scenario_file"))
+    throw SpecError("/campaign/scenario_file",
+                    "refused over HTTP: no request reads a path on the server; send the scenario document inline "
+                    "as \"scenario\"");
+}
+
+JobOutcome optimizer_outcome(bool cancelled, const JobControl& control, std::string doc, std::string brief) {
+  if (cancelled && control.shutdown.load())
+    return {JobStatus::interrupted, std::move(doc), std::move(brief),
+            {"interrupted", "the server stopped while the job ran; its history is kept; POST .../retry starts it again", ""}};
+  return {cancelled ? JobStatus::cancelled : JobStatus::succeeded, std::move(doc), std::move(brief), {}};
+}
+
 int threads_for(const RunSettings& settings) {
   return settings.threads > 0 ? settings.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
@@ -78,11 +95,7 @@ bool optimizer_available() { return true; }
 
 NormalisedSpec normalise_optimizer_spec(JobKind kind, const json& spec, const Limits& limits) {
   if (kind == JobKind::tune) {
-    if (spec.is_object() && spec.contains("campaign") && spec["campaign"].is_object() &&
-        spec["campaign"].contains("scenario_file"))
-      throw SpecError("/campaign/scenario_file",
-                      "refused over HTTP: no request reads a path on the server; send the scenario document inline "
-                      "as \"scenario\"");
+    refuse_scenario_file(spec);
     const TuneSpec t = tune_from_json(spec);
     check_evaluations(t.search.max_evaluations, limits);
     check_samples(t.train_samples, "/train_samples", limits);
@@ -96,6 +109,25 @@ NormalisedSpec normalise_optimizer_spec(JobKind kind, const json& spec, const Li
       terms.push_back({{2, "gains", ""}, {static_cast<double>(t.validation_samples), "validation samples", "/validation_samples"}});
     check_total_work(check_campaign_limits(t.campaign, limits, "/campaign"), terms, limits);
     return {tune_to_json(t), t.search.max_evaluations, work_unit(kind)};
+  }
+  if (kind == JobKind::compare) {
+    refuse_scenario_file(spec);
+    const CompareSpec c = compare_from_json(spec);
+    const TuneSpec& t = c.contenders.at(0);  // the budget and the samples are shared
+    check_evaluations(t.search.max_evaluations, limits);
+    check_samples(t.train_samples, "/train_samples", limits);
+    check_samples(t.validation_samples, "/validation_samples", limits);
+    const auto contenders = static_cast<double>(c.contenders.size());
+    std::vector<std::vector<WorkFactor>> terms = {
+        {{contenders, "contenders", "/contenders"},
+         {static_cast<double>(t.search.max_evaluations), "evaluations", "/max_evaluations"},
+         {static_cast<double>(t.train_samples), "training samples", "/train_samples"}}};
+    if (t.validation_samples > 0)
+      terms.push_back({{contenders, "contenders", "/contenders"},
+                       {2, "gains", ""},
+                       {static_cast<double>(t.validation_samples), "validation samples", "/validation_samples"}});
+    check_total_work(check_campaign_limits(t.campaign, limits, "/campaign"), terms, limits);
+    return {compare_to_json(c), t.search.max_evaluations * static_cast<long long>(c.contenders.size()), work_unit(kind)};
   }
   if (kind == JobKind::falsify) {
     if (spec.is_object() && spec.contains("scenario_file"))
@@ -138,11 +170,32 @@ JobOutcome run_optimizer_job(const JobRecord& job, JobStore& store, JobControl& 
     const TuneResult r = tune(spec, o);
     store_history(store, job.id, tune_history_csv(r), r.search.evaluations());
     control.set_done(r.search.evaluations());
-    const std::string doc = json_text(tune_result_json(r), 2) + "\n";
-    if (r.cancelled && control.shutdown.load())
-      return {JobStatus::interrupted, doc, r.brief(),
-              {"interrupted", "the server stopped while the job ran; its history is kept; POST .../retry starts it again", ""}};
-    return {r.cancelled ? JobStatus::cancelled : JobStatus::succeeded, doc, r.brief(), {}};
+    return optimizer_outcome(r.cancelled, control, json_text(tune_result_json(r), 2) + "\n", r.brief());
+  }
+  if (job.kind == JobKind::compare) {
+    const CompareSpec spec = compare_from_json(json::parse(job.spec));
+    CompareOptions o;
+    o.threads = threads_for(settings);
+    o.cancel = &control.stop;
+    o.simulator = counting(settings.metrics);
+    // Progress and history run over all contenders: evaluation k of contender i is row done_before[i] + k.
+    const long long per_contender = spec.contenders.at(0).search.max_evaluations;
+    o.progress = [&control, per_contender](std::size_t i, const TuneProgress& p) {
+      if (p.phase == TuneProgress::Phase::search)
+        control.set_done(static_cast<long long>(i) * per_contender + p.search.evaluations);
+    };
+    start_history(store, job.id, compare_history_header());
+    long long row = 0;
+    o.on_evaluation = [&store, &spec, &row, id = job.id](std::size_t i, const SearchRecord& rec) {
+      store.append_history(id, {{row, compare_history_row(spec.contenders[i].controller, rec)}}, row + 1);
+      ++row;
+    };
+    const CompareResult r = compare(spec, o);
+    store_history(store, job.id, compare_history_csv(r), row);
+    long long evaluations = 0;
+    for (const TuneResult& t : r.contenders) evaluations += t.search.evaluations();
+    control.set_done(r.cancelled ? evaluations : per_contender * static_cast<long long>(spec.contenders.size()));
+    return optimizer_outcome(r.cancelled, control, json_text(compare_result_json(r), 2) + "\n", r.brief());
   }
   const FalsifySpec spec = falsify_from_json(json::parse(job.spec));
   FalsifyOptions o;
@@ -156,11 +209,7 @@ JobOutcome run_optimizer_job(const JobRecord& job, JobStore& store, JobControl& 
   store_history(store, job.id, falsify_history_csv(r), r.search.evaluations());
   control.set_done(r.search.evaluations());
   if (r.worst.found) store.put_artifact(job.id, "worst_scenario.json", json_text(r.worst_scenario, 2) + "\n");
-  const std::string doc = json_text(falsify_result_json(r), 2) + "\n";
-  if (r.cancelled && control.shutdown.load())
-    return {JobStatus::interrupted, doc, r.brief(),
-            {"interrupted", "the server stopped while the job ran; its history is kept; POST .../retry starts it again", ""}};
-  return {r.cancelled ? JobStatus::cancelled : JobStatus::succeeded, doc, r.brief(), {}};
+  return optimizer_outcome(r.cancelled, control, json_text(falsify_result_json(r), 2) + "\n", r.brief());
 }
 
 }  // namespace ftclab::server

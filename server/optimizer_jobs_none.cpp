@@ -1,4 +1,4 @@
-// Without the optimizer: tune and falsify are refused by name at validation.
+// Without the optimizer: tune, compare and falsify are refused by name at validation.
 #include "server/optimizer_jobs.hpp"
 
 namespace ftclab::server {

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/scenario/scenario_json.hpp"
 #include "core/util/error.hpp"
 
 namespace ftclab {
@@ -103,6 +104,14 @@ TEST(CompareSpec, ErrorsNameTheField) {
   d = spec_doc();
   d["max_evaluations"] = -3;
   EXPECT_EQ(error_path(d), "/max_evaluations");  // a shared field keeps its own path
+  // The scenario's controller block belongs to the contender of its type; the
+  // others start from their defaults.
+  d = spec_doc();
+  d["campaign"]["scenario"]["controller"] = {{"type", "aftc"}, {"gains", {{"k2", 0.7}}}};
+  const CompareSpec with_gains = compare_from_json(d);
+  EXPECT_EQ(scenario_from_json(with_gains.contenders[0].campaign.scenario).controller.gain("k2")[0], 0.7);
+  EXPECT_EQ(scenario_from_json(with_gains.contenders[1].campaign.scenario).controller.type, "ctc");
+  EXPECT_EQ(compare_to_json(compare_from_json(compare_to_json(with_gains))), compare_to_json(with_gains));
   // The normalised document reads back as the same spec.
   const CompareSpec s = compare_from_json(spec_doc());
   EXPECT_EQ(compare_to_json(compare_from_json(compare_to_json(s))), compare_to_json(s));

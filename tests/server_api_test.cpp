@@ -937,9 +937,79 @@ TEST_F(Api, TuneCancelInterruptAndRetry) {
   EXPECT_EQ(done["attempts"], 2);
 }
 
+// A compare job: small_tune's campaign with two contenders.
+json small_compare(long long evaluations) {
+  json t = small_tune(evaluations);
+  t.erase("controller");
+  json params = t["parameters"];
+  t.erase("parameters");
+  t["contenders"] = {{{"controller", "aftc"}, {"parameters", params}},
+                     {{"controller", "pd"}, {"parameters", {{{"name", "kp"}, {"low", 100}, {"high", 3000}, {"scale", "log"}}}}}};
+  return t;
+}
+
+// A compare job: progress over all contenders, one history with a contender
+// column, the result with both contenders and their pairs; limits and paths;
+// cancel, a server stop (interrupted, history kept) and retry.
+TEST_F(Api, CompareJobs) {
+  if (!server::kind_available(server::JobKind::compare)) GTEST_SKIP() << "built without the optimizer";
+  start();
+  const long long id = submit(*c, "compare", small_compare(5), "aftc vs pd");
+  json done = wait_finished(*c, id);
+  ASSERT_EQ(done["status"], "succeeded") << done.dump();
+  EXPECT_EQ(done["progress"]["total"], 10);
+  EXPECT_EQ(done["progress"]["done"], 10);
+  EXPECT_EQ(done["progress"]["unit"], "evaluations");
+  const json result = get(path(id, "/result"));
+  ASSERT_EQ(result["contenders"].size(), 2u);
+  EXPECT_EQ(result["contenders"][1]["controller"], "pd");
+  EXPECT_EQ(result["contenders"][0]["validation_values"]["tuned"].size(), 8u);
+  EXPECT_EQ(result["paired"].size(), 2u);
+  EXPECT_EQ(result["verdict"].size(), 1u);
+  const std::string h = c->Get(path(id, "/history.csv").c_str())->body;
+  EXPECT_EQ(h.substr(0, h.find('\n')), "contender,evaluation,objective,feasible,success_rate,seconds");
+  EXPECT_EQ(lines(h), 1u + result["contenders"][0]["evaluations"].get<std::size_t>() +
+                          result["contenders"][1]["evaluations"].get<std::size_t>());
+  EXPECT_NE(h.find("\npd,0,"), std::string::npos);
+
+  const auto refused = [&](const json& spec) {
+    int status = 0;
+    const json e = post_json(*c, "/api/v1/validate", {{"kind", "compare"}, {"spec", spec}}, &status);
+    EXPECT_EQ(status, 400) << e.dump();
+    return e["error"].value("path", std::string("<none>"));
+  };
+  json bad = small_compare(5);
+  bad["contenders"][1]["parameters"][0]["name"] = "k1";
+  EXPECT_EQ(refused(bad), "/spec/contenders/1/parameters/0/name");
+  EXPECT_EQ(refused(small_compare(100001)), "/spec/max_evaluations");
+  int status = 0;
+  const json v = post_json(*c, "/api/v1/validate", {{"kind", "compare"}, {"spec", small_compare(7)}}, &status);
+  EXPECT_EQ(status, 200);
+  EXPECT_EQ(v["work"], (json{{"total", 14}, {"unit", "evaluations"}}));
+
+  const long long a = submit(*c, "compare", small_compare(100000));
+  wait_running(a);
+  ASSERT_EQ(c->Post(path(a, "/cancel").c_str())->status, 202);
+  done = wait_finished(*c, a);
+  ASSERT_EQ(done["status"], "cancelled");
+  EXPECT_EQ(get(path(a, "/result"))["cancelled"], true);
+
+  const long long b = submit(*c, "compare", small_compare(100000));
+  wait_running(b);
+  srv->stop();
+  start();
+  done = get(path(b));
+  ASSERT_EQ(done["status"], "interrupted") << done.dump();
+  EXPECT_GE(lines(c->Get(path(b, "/history.csv").c_str())->body), 2u);  // kept
+  ASSERT_EQ(c->Post(path(b, "/retry").c_str())->status, 200);
+  wait_running(b);
+  c->Post(path(b, "/cancel").c_str());
+  EXPECT_EQ(wait_finished(*c, b)["status"], "cancelled");
+}
+
 TEST_F(Api, UnavailableKindsAreRefusedByName) {
   start();
-  for (const char* kind : {"tune", "falsify"}) {
+  for (const char* kind : {"tune", "compare", "falsify"}) {
     if (server::kind_available(*server::parse_kind(kind))) continue;
     int status = 0;
     const json e = post_json(*c, "/api/v1/jobs", {{"kind", kind}, {"spec", json::object()}}, &status);

@@ -51,6 +51,7 @@ const wanted = [
   { id: 'mc-paper-robustness', title: 'Campaign: paper robustness', kind: 'montecarlo', files: ['mc/paper-robustness.json'] },
   // The optimizer's own example when it exists; else the page's copy of issue 4's spec.
   { id: 'tune-aftc', title: 'Tuning: AFTC gains', kind: 'tune', files: ['tune/aftc-paper.json', path.join(here, 'examples', 'aftc-tune.json')] },
+  { id: 'compare-paper', title: 'Comparison: the four laws tuned on equal budgets', kind: 'compare', files: ['compare/paper-controllers.json'] },
 ];
 const examples = [];
 for (const w of wanted) {

@@ -289,6 +289,31 @@ try {
       'and a simulation job\'s view below (reproduction) stands in');
   }
 
+  // 5a. A fair comparison's view (real server only: the mock has no compare job).
+  if (!useMock && kinds && kinds.includes('compare')) {
+    const spec = JSON.parse(fs.readFileSync(path.join(here, '..', '..', 'examples', 'compare', 'paper-controllers.json'), 'utf8'));
+    Object.assign(spec, { max_evaluations: 4, train_samples: 4, validation_samples: 12 });
+    spec.contenders = spec.contenders.filter((c) => c.controller === 'aftc' || c.controller === 'pd');
+    const res = await fetch(`${server.url}/api/v1/jobs`, { method: 'POST', headers: { 'Content-Type': 'application/json' },
+      body: JSON.stringify({ kind: 'compare', name: 'e2e compare', spec }) });
+    const cmp = await res.json();
+    check(res.status === 201 && cmp.id, 'compare job submitted', JSON.stringify(cmp));
+    await page.goto(`${server.url}/#/jobs`);
+    const st = await waitJobInList(page, cmp.id, 300000);
+    check(st === 'succeeded', 'compare job succeeded', st);
+    await page.click(`tr[data-job="${cmp.id}"] [data-role=open]`);
+    await waitReady(page, '.job-view');
+    const verdicts = await page.$$eval('.compare-view [data-role=verdicts] li', (els) => els.map((e) => e.textContent));
+    check(verdicts.length === 1 && /aftc|pd/.test(verdicts[0]), 'compare view shows the verdict of the pair', JSON.stringify(verdicts));
+    const conv = await plotData(page, 'plot-compare-convergence');
+    check(conv && conv.traces.length === 2 && conv.traces.every((t) => t.y > 0), 'a convergence curve per contender', JSON.stringify(conv));
+    const ec = await plotData(page, 'plot-compare-ecdf');
+    check(ec && ec.traces.length === 4 && ec.traces.every((t) => t.x === 12), 'ECDFs: initial and tuned per contender on the 12 validation samples', JSON.stringify(ec));
+    const pairedRows = await page.$$eval('.compare-view table.paired tr', (rows) => rows.length - 1);
+    check(pairedRows === 2, 'the paired table has the pair, initial and tuned', String(pairedRows));
+    await shot(page, '05a-compare');
+  }
+
   // 5b. A worst-case search's view (real server only: the mock has no falsify job),
   // and its worst case replayed as a simulate job.
   if (!useMock && kinds && kinds.includes('falsify')) {

@@ -10,6 +10,7 @@ import { simulationView } from './simulation-view.js';
 import { campaignView } from './campaign-view.js';
 import { tuningView } from './tuning-view.js';
 import { falsifyView } from './falsify-view.js';
+import { compareView } from './compare-view.js';
 import { downloads, linkDownload } from './download.js';
 
 const ACTIVE = new Set(['queued', 'running']);
@@ -58,6 +59,13 @@ async function resultView(job, result) {
       const csv = await api.historyCsv(job.id).catch((e) => { err = e; return null; });
       const v = tuningView(job, result, csv);
       if (err && !Array.isArray(result.history)) v.prepend(errorBox(err, 'history.csv'));
+      return v;
+    }
+    case 'compare': {
+      let err = null;
+      const csv = await api.historyCsv(job.id).catch((e) => { err = e; return null; });
+      const v = compareView(job, result, csv);
+      if (err) v.prepend(errorBox(err, 'history.csv'));
       return v;
     }
     case 'falsify':

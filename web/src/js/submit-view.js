@@ -7,7 +7,7 @@ import { locatePointer } from './jsonlocate.js';
 import { errorBox } from './errors.js';
 import { loadControllers, rangeText } from './controllers.js';
 
-const KINDS = ['simulate', 'montecarlo', 'tune', 'falsify'];
+const KINDS = ['simulate', 'montecarlo', 'tune', 'compare', 'falsify'];
 
 // The server names fields of the request body (/spec/...); the editor holds the spec.
 export function specPointer(path) {

@@ -1,0 +1,86 @@
+// A fair comparison (`ftclab compare`, job kind compare): per contender the
+// objective per evaluation with the best feasible so far, overlaid ECDFs of
+// the objective metric on the shared validation samples (initial dashed,
+// tuned solid), the contenders' table, the paired table and the verdicts.
+import { h, table, section } from './dom.js';
+import { num, pct } from './format.js';
+import { plotBox, render, color } from './plots.js';
+import { bestSoFar, ecdf } from './stats.js';
+import { csvObjects, cellNumber } from './csv.js';
+import { links } from './api.js';
+import { downloads, linkDownload } from './download.js';
+
+// history.csv of a compare job: contender,evaluation,objective,feasible,success_rate,seconds.
+export function compareHistory(csvText) {
+  const byContender = new Map();
+  if (!csvText) return byContender;
+  for (const r of csvObjects(csvText)) {
+    const row = Object.fromEntries(Object.entries(r).map(([k, v]) => [k, k === 'contender' ? v : cellNumber(v)]));
+    if (!byContender.has(row.contender)) byContender.set(row.contender, []);
+    byContender.get(row.contender).push(row);
+  }
+  return byContender;
+}
+
+const success = (f) => (f ? `${pct(f.success_rate)}${Number.isFinite(f.success_lower_95) ? ` (≥ ${pct(f.success_lower_95)})` : ''}` : '–');
+
+export function compareView(job, result, csvText) {
+  const plots = [];
+  const contenders = result.contenders || [];
+  const names = contenders.map((c) => c.controller);
+  const obj = result.spec?.objective || {};
+  const metric = obj.metric || 'objective metric';
+  const objName = `${obj.aggregate || ''}${obj.alpha != null ? '(' + obj.alpha + ')' : ''} of ${metric}`;
+  const wrap = h('div.compare-view');
+  wrap.append(h('p.summary-line', `${names.length} contenders (${names.join(', ')}) · ${result.evaluations ?? '–'} evaluations · `,
+    `${result.simulations ?? '–'} simulations${result.cancelled ? ' · cancelled: the contenders that finished' : ''}`));
+  wrap.append(downloads(
+    linkDownload('result.json', links.result(job.id), `compare-${job.id}-result.json`),
+    linkDownload('history.csv', links.historyCsv(job.id), `compare-${job.id}-history.csv`)));
+
+  const verdicts = result.verdict || [];
+  wrap.append(section('Verdicts (tuned gains, validation samples, 95% confidence)',
+    verdicts.length ? h('ul', { 'data-role': 'verdicts' }, verdicts.map((v) => h('li', v))) : h('p.muted', 'no pair was validated')));
+
+  wrap.append(section(`Contenders: validation ${objName}, initial → tuned (same training samples, same budget, same validation samples)`,
+    h('div.scroll-x', table(['controller', 'evaluations', 'stop', 'initial objective', 'tuned objective', 'initial success', 'tuned success', 'constraints hold (95%)'],
+      contenders.map((c) => [c.controller, String(c.evaluations ?? '–'), c.termination?.reason ?? '–',
+        num(c.initial?.validation?.objective, 4), num(c.tuned?.validation?.objective, 4),
+        success(c.initial?.validation), success(c.tuned?.validation),
+        c.tuned?.validation ? (c.tuned.validation.feasible_with_confidence ? 'yes' : 'no') : '–']), 'data compact'))));
+
+  // Convergence per contender.
+  const history = compareHistory(csvText);
+  if (history.size) {
+    const { el, box } = plotBox('plot-compare-convergence', `Best feasible ${objName} so far, per contender (training samples)`, 320);
+    plots.push(() => render(el, names.filter((n) => history.has(n)).map((n, k) => {
+      const rows = history.get(n);
+      const y = bestSoFar(rows.map((r) => (r.feasible === 0 ? NaN : r.objective)));
+      return { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: color(n, k) }, x: rows.map((r) => r.evaluation), y, name: n,
+        hovertemplate: `${n}<br>evaluation %{x}<br>best %{y:.5g}<extra></extra>` };
+    }), { xaxis: { title: { text: 'evaluation' } }, yaxis: { title: { text: 'objective' }, type: 'log', tickformat: '.2~g' } }));
+    wrap.append(box);
+  }
+
+  // ECDFs of the per-sample objective metric on validation.
+  const withValues = contenders.filter((c) => c.validation_values?.tuned);
+  if (withValues.length) {
+    const { el, box } = plotBox('plot-compare-ecdf', `Empirical CDF of ${metric} on the validation samples (dashed: initial gains, solid: tuned)`, 340);
+    plots.push(() => render(el, withValues.flatMap((c, k) => ['initial', 'tuned'].filter((g) => c.validation_values[g]).map((g) => {
+      const v = c.validation_values[g].map((x) => (x === null ? NaN : x));
+      const { x, y } = ecdf(v, v.length);
+      return { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: color(c.controller, k), dash: g === 'initial' ? 'dot' : 'solid' },
+        x, y, name: `${c.controller} ${g}`, hovertemplate: `${c.controller} ${g}<br>%{x:.4g}<br>P ≤ x: %{y:.3f}<extra></extra>` };
+    })), { xaxis: { type: 'log', title: { text: metric }, exponentformat: 'power' }, yaxis: { range: [0, 1.02], title: { text: 'fraction of samples' } } }));
+    wrap.append(box);
+  }
+
+  const paired = result.paired || [];
+  wrap.append(section('Paired comparison per validation sample (a − b of the penalised objective metric)',
+    h('div.scroll-x', table(['a', 'b', 'gains', 'a lower', 'b lower', 'mean a − b', '95% interval', 'significant', 'only a succeeds', 'only b succeeds'],
+      paired.map((p) => [p.a, p.b, p.gains, pct(p.a_lower_share), pct(p.b_lower_share), num(p.mean_difference, 4),
+        p.ci95 ? `[${num(p.ci95[0], 4)}, ${num(p.ci95[1], 4)}]` : '–', p.significant ? 'yes' : 'no',
+        pct(p.success_only_a), pct(p.success_only_b)]), 'data compact paired'))));
+  wrap.draw = () => Promise.all(plots.map((p) => p()));
+  return wrap;
+}

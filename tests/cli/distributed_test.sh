@@ -137,6 +137,18 @@ EOF
     cmp -s <(sed 's/,[^,]*$//' "$work/tune1/history.csv") <(sed 's/,[^,]*$//' "$work/tune2/history.csv")  # without seconds
   check "the history has the evaluations" test "$(wc -l <"$work/tune1/history.csv")" -eq 11
 
+  # compare: every contender's search split across the ranks, the same result as one process.
+  jq '{campaign, objective, algorithm, max_evaluations: 4, train_samples, validation_samples,
+       contenders: [{controller: "aftc", parameters: .parameters}, {controller: "pd", parameters: [{name: "kp", low: 100, high: 3000, scale: "log"}]}]}' \
+    "$work/tune.json" >"$work/compare.json"
+  "$ftclab" compare "$work/compare.json" --threads 1 --quiet --out "$work/compare1" >/dev/null
+  check "compare exits 0" test $? -eq 0
+  "${mpirun[@]}" "$ftclab" compare "$work/compare.json" --threads 1 --quiet --out "$work/compare2" >/dev/null 2>&1
+  check "mpirun -np 2 compare exits 0" test $? -eq 0
+  compare_facts='del(.wall_s) | .contenders |= map(del(.wall_s))'
+  check "mpirun compare result equals one process" \
+    cmp -s <(jq -S "$compare_facts" "$work/compare1/result.json") <(jq -S "$compare_facts" "$work/compare2/result.json")
+
   # The MPI batch script outside Slurm: mpirun takes this machine's cores.
   OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 SLURM_CPUS_PER_TASK=1 FTCLAB="$ftclab" \
     bash "$examples/slurm/mc-mpi.sbatch" "$work/campaign.json" "$work/mpi-script" >/dev/null 2>&1

@@ -188,10 +188,9 @@ json compare_result_json(const CompareResult& r) {
 std::string compare_history_header() { return "contender,evaluation,objective,feasible,success_rate,seconds\n"; }
 
 std::string compare_history_row(const std::string& controller, const SearchRecord& rec) {
-  const auto number = [](double v) { return std::isfinite(v) ? number_text(v) : std::string(); };
-  return controller + "," + std::to_string(rec.evaluation) + "," + number(rec.value.objective) + "," +
-         (rec.feasible ? "1" : "0") + "," + number(rec.value.details.value("success_rate", std::nan(""))) + "," +
-         number(rec.seconds) + "\n";
+  return controller + "," + std::to_string(rec.evaluation) + "," + csv_cell(rec.value.objective) + "," +
+         (rec.feasible ? "true" : "false") + "," + csv_cell(rec.value.details.value("success_rate", std::nan(""))) + "," +
+         csv_cell(rec.seconds) + "\n";
 }
 
 std::string compare_history_csv(const CompareResult& r) {

@@ -52,7 +52,6 @@ std::string csv_field(const std::string& s) {
   return out + "\"";
 }
 
-std::string csv_number(double v) { return std::isfinite(v) ? number_text(v) : std::string(); }
 
 }  // namespace
 
@@ -232,12 +231,12 @@ std::string falsify_history_row(const SearchRecord& rec) {
     out += ',';
     out += text;
   };
-  for (double v : rec.values) field(csv_number(v));
+  for (double v : rec.values) field(csv_cell(v));
   const json value = rec.value.details.value("value", json());
-  field(value.is_number() ? csv_number(value.get<double>()) : std::string());
+  field(value.is_number() ? csv_cell(value.get<double>()) : std::string());
   field(rec.value.details.value("diverged", false) ? "true" : "false");
   field(csv_field(rec.value.details.value("error", std::string())));
-  field(csv_number(rec.seconds));
+  field(csv_cell(rec.seconds));
   return out + '\n';
 }
 

@@ -63,7 +63,6 @@ PairedDifference paired(const std::vector<double>& initial, const std::vector<do
   return p;
 }
 
-std::string csv_number(double v) { return std::isfinite(v) ? number_text(v) : std::string(); }
 
 // The constraint's aggregate from the record's slack.
 double constraint_value(const TuneSpec& spec, const SearchRecord& rec, std::size_t k) {
@@ -311,13 +310,13 @@ std::string tune_history_row(const TuneSpec& spec, const SearchRecord& rec) {
     out += ',';
     out += text;
   };
-  for (double v : rec.values) field(csv_number(v));
-  field(csv_number(rec.value.objective));
-  for (std::size_t k = 0; k < spec.constraints.size(); ++k) field(csv_number(constraint_value(spec, rec, k)));
-  field(csv_number(rec.value.details.value("success_rate", kNaN)));
+  for (double v : rec.values) field(csv_cell(v));
+  field(csv_cell(rec.value.objective));
+  for (std::size_t k = 0; k < spec.constraints.size(); ++k) field(csv_cell(constraint_value(spec, rec, k)));
+  field(csv_cell(rec.value.details.value("success_rate", kNaN)));
   field(rec.feasible ? "true" : "false");
   field(rec.gradient_probe ? "true" : "false");
-  field(csv_number(rec.seconds));
+  field(csv_cell(rec.seconds));
   return out + '\n';
 }
 

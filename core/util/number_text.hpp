@@ -4,6 +4,7 @@
 #pragma once
 
 #include <charconv>
+#include <cmath>
 #include <string>
 
 namespace ftclab {
@@ -19,5 +20,8 @@ inline std::string number_text(double v) {
   append_number_text(out, v);
   return out;
 }
+
+// A CSV cell: the number, or empty when it is NaN or infinite (no value).
+inline std::string csv_cell(double v) { return std::isfinite(v) ? number_text(v) : std::string(); }
 
 }  // namespace ftclab

@@ -55,7 +55,7 @@ export function compareView(job, result, csvText) {
     const { el, box } = plotBox('plot-compare-convergence', `Best feasible ${objName} so far, per contender (training samples)`, 320);
     plots.push(() => render(el, names.filter((n) => history.has(n)).map((n, k) => {
       const rows = history.get(n);
-      const y = bestSoFar(rows.map((r) => (r.feasible === 0 ? NaN : r.objective)));
+      const y = bestSoFar(rows.map((r) => (r.feasible === 0 || r.feasible === false ? NaN : r.objective)));
       return { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: color(n, k) }, x: rows.map((r) => r.evaluation), y, name: n,
         hovertemplate: `${n}<br>evaluation %{x}<br>best %{y:.5g}<extra></extra>` };
     }), { xaxis: { title: { text: 'evaluation' } }, yaxis: { title: { text: 'objective' }, type: 'log', tickformat: '.2~g' } }));

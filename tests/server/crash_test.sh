@@ -133,6 +133,28 @@ if curl -s "http://127.0.0.1:$port/api/v1/health" | jq -e '.kinds | index("tune"
   check "cancelled tuning keeps a history" test "$(api "/jobs/$tune/history.csv" | wc -l)" -ge 2
 fi
 
+# A comparison killed outright: the same, with the history of every contender's evaluations so far.
+if curl -s "http://127.0.0.1:$port/api/v1/health" | jq -e '.kinds | index("compare")' >/dev/null; then
+  jq -c '{kind: "compare", name: "killed comparison", spec: (.spec | del(.controller, .parameters) |
+          .contenders = [{controller: "aftc", parameters: [{name: "k1", low: 0.01, high: 5, scale: "log"}]},
+                         {controller: "pd", parameters: [{name: "kp", low: 100, high: 3000, scale: "log"}]}])}' \
+    "$work/tune.json" >"$work/compare.json"
+  cmp_id=$(api /jobs -X POST -H 'Content-Type: application/json' --data-binary @"$work/compare.json" | jq -r .id)
+  check "comparison running before the kill" wait_progress "$cmp_id" 3
+  kill -9 "$pid"; wait "$pid" 2>/dev/null
+  start_server 5
+  check "killed comparison is interrupted" test "$(field "$cmp_id" .status)" = interrupted
+  done_before=$(field "$cmp_id" .progress.done)
+  check "the killed comparison's evaluations are kept" \
+    test "$(api "/jobs/$cmp_id/history.csv" | tail -n +2 | wc -l)" -ge "$done_before" -a "$done_before" -ge 3
+  check "its history names the contender" test "$(api "/jobs/$cmp_id/history.csv" | sed -n 2p | cut -d, -f1)" = aftc
+  check "retry queues the comparison again" test "$(api "/jobs/$cmp_id/retry" -X POST | jq -r .status)" = queued
+  check "the retried comparison runs" wait_progress "$cmp_id" 2
+  api "/jobs/$cmp_id/cancel" -X POST >/dev/null
+  check "the retried comparison stops on cancel" wait_done "$cmp_id"
+  check "a cancelled comparison has a result" test "$(api "/jobs/$cmp_id/result" | jq -r .cancelled)" = true
+fi
+
 kill -TERM "$pid"
 wait "$pid"
 check "SIGTERM stops the server with exit 0" test $? -eq 0

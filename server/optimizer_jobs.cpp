@@ -89,6 +89,16 @@ int threads_for(const RunSettings& settings) {
   return settings.threads > 0 ? settings.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
+// What every optimizer run of the service shares: its threads, the job's stop flag, the counting simulator.
+template <class Options>
+Options service_options(JobControl& control, const RunSettings& settings) {
+  Options o;
+  o.threads = threads_for(settings);
+  o.cancel = &control.stop;
+  o.simulator = counting(settings.metrics);
+  return o;
+}
+
 }  // namespace
 
 bool optimizer_available() { return true; }
@@ -158,10 +168,7 @@ NormalisedSpec normalise_optimizer_spec(JobKind kind, const json& spec, const Li
 JobOutcome run_optimizer_job(const JobRecord& job, JobStore& store, JobControl& control, const RunSettings& settings) {
   if (job.kind == JobKind::tune) {
     const TuneSpec spec = tune_from_json(json::parse(job.spec));
-    TuneOptions o;
-    o.threads = threads_for(settings);
-    o.cancel = &control.stop;
-    o.simulator = counting(settings.metrics);
+    auto o = service_options<TuneOptions>(control, settings);
     o.progress = [&control](const TuneProgress& p) {
       if (p.phase == TuneProgress::Phase::search) control.set_done(p.search.evaluations);
     };
@@ -174,10 +181,7 @@ JobOutcome run_optimizer_job(const JobRecord& job, JobStore& store, JobControl& 
   }
   if (job.kind == JobKind::compare) {
     const CompareSpec spec = compare_from_json(json::parse(job.spec));
-    CompareOptions o;
-    o.threads = threads_for(settings);
-    o.cancel = &control.stop;
-    o.simulator = counting(settings.metrics);
+    auto o = service_options<CompareOptions>(control, settings);
     // Progress and history run over all contenders: evaluation k of contender i is row done_before[i] + k.
     const long long per_contender = spec.contenders.at(0).search.max_evaluations;
     o.progress = [&control, per_contender](std::size_t i, const TuneProgress& p) {
@@ -198,10 +202,7 @@ JobOutcome run_optimizer_job(const JobRecord& job, JobStore& store, JobControl& 
     return optimizer_outcome(r.cancelled, control, json_text(compare_result_json(r), 2) + "\n", r.brief());
   }
   const FalsifySpec spec = falsify_from_json(json::parse(job.spec));
-  FalsifyOptions o;
-  o.threads = threads_for(settings);
-  o.cancel = &control.stop;
-  o.simulator = counting(settings.metrics);
+  auto o = service_options<FalsifyOptions>(control, settings);
   o.progress = [&control](const SearchProgress& p) { control.set_done(p.evaluations); };
   start_history(store, job.id, falsify_history_header(spec));
   o.on_evaluation = history_writer(store, job.id, falsify_history_row);

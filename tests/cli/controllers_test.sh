@@ -11,6 +11,7 @@ bad_plugin="$4"  # the same with ABI version 99
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
+source "$(dirname "${BASH_SOURCE[0]}")/../serve.sh"  # start_serve DIR ARGS...
 
 "$ftclab" controllers >"$work/registry.json"
 check "controllers exits 0" test $? -eq 0
@@ -106,14 +107,7 @@ JSON
 check "tune --plugin exits 0 ($(tail -c 200 "$work/tune-plugin.err"))" test $? -eq 0
 check "tune tuned the plugin's kp" test "$(jq -r '.tuned.gains.kp // .best.gains.kp // empty' "$work/tune-plugin/result.json" | head -c 1)" != ""
 
-"$ftclab" serve --port 0 --data "$work/data" --plugin "$plugin" >"$work/serve.out" 2>"$work/serve.err" &
-serve_pid=$!
-port=""
-for _ in $(seq 100); do
-  port=$(sed -n 's|.*listening on http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$work/serve.out")
-  [ -n "$port" ] && break
-  sleep 0.1
-done
+start_serve "$work" --plugin "$plugin"
 api="http://127.0.0.1:$port/api/v1"
 check "serve --plugin lists the plugin's controllers" test "$(curl -s "$api/controllers" | jq -r '[.controllers[].name] | index("plugin_pid")')" != null
 submit() { curl -s -X POST "$api/jobs" -H 'Content-Type: application/json' -d "$1" | jq -r .id; }

@@ -11,6 +11,7 @@ work=$(mktemp -d)
 serve_pid=""
 trap '[ -n "$serve_pid" ] && kill "$serve_pid" 2>/dev/null; rm -rf "$work"' EXIT
 source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
+source "$(dirname "${BASH_SOURCE[0]}")/../serve.sh"  # start_serve DIR ARGS...
 prefix="$work/prefix"
 
 cmake --install "$build" --prefix "$prefix" >"$work/install.log" 2>&1
@@ -42,14 +43,7 @@ check "the adapted gain moves: eta ends above eta0 on a faulty run" \
           --trace "$work/t.csv" >/dev/null && tail -1 "$work/t.csv" | awk -F, '{print ($NF > 1.0)}')" = 1
 
 # The installed server finds the installed page without --web.
-"$ftclab" serve --port 0 --data "$work/data" --plugin "$plugin" >"$work/serve.out" 2>"$work/serve.err" &
-serve_pid=$!
-port=""
-for _ in $(seq 100); do
-  port=$(sed -n 's|.*listening on http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$work/serve.out")
-  [ -n "$port" ] && break
-  sleep 0.1
-done
+start_serve "$work" --plugin "$plugin"
 check "the installed server serves the installed page" curl -sf -o "$work/index.html" "http://127.0.0.1:$port/"
 check "it is the results page" grep -q '<html' "$work/index.html"
 kill -TERM "$serve_pid"

@@ -61,7 +61,7 @@ CompareSpec compare_from_json(const json& doc) {
       spec.contenders.push_back(tune_from_json(tune_doc));
     } catch (const SpecError& e) {
       if (!is_contender_path(e.path())) throw;
-      throw SpecError(at + e.path(), e.message());
+      throw e.under(at);
     }
     if (!seen.insert(spec.contenders.back().controller).second)
       throw SpecError(at + "/controller", "\"" + spec.contenders.back().controller + "\" is already a contender");

@@ -74,7 +74,7 @@ FalsifySpec falsify_from_json(const json& doc) {
   try {
     scenario = scenario_from_json(raw);
   } catch (const SpecError& e) {
-    throw SpecError("/scenario" + e.path(), e.message());
+    throw e.under("/scenario");
   }
   spec.controller = scenario.controller.type;
   if (const json* c = o.find("controller")) {

@@ -44,7 +44,7 @@ CampaignSpec read_campaign(const json& doc, const std::string& controller, long 
   try {
     scenario = scenario_from_json(raw);
   } catch (const SpecError& e) {
-    throw SpecError("/campaign/scenario" + e.path(), e.message());
+    throw e.under("/campaign/scenario");
   }
   if (scenario.controller.type != controller && raw.is_object() && raw.contains("controller") &&
       raw["controller"].is_object() && raw["controller"].contains("gains"))
@@ -59,7 +59,7 @@ CampaignSpec read_campaign(const json& doc, const std::string& controller, long 
   try {
     return campaign_from_json(campaign);
   } catch (const SpecError& e) {
-    throw SpecError("/campaign" + e.path(), e.message());
+    throw e.under("/campaign");
   }
 }
 

@@ -292,6 +292,11 @@ TEST(ScenarioErrors, RangeErrorsKeepTheRequirementApart) {
     EXPECT_EQ(e.path(), "/plant/base_mass_scale");
     EXPECT_EQ(e.message(), "must be > 0, got -1.7e+308");
     EXPECT_EQ(e.requirement(), "must be > 0");
+    // Re-raised for an embedding document (a campaign's scenario): all parts kept.
+    const SpecError outer = e.under("/campaign/scenario");
+    EXPECT_EQ(outer.path(), "/campaign/scenario/plant/base_mass_scale");
+    EXPECT_EQ(outer.message(), e.message());
+    EXPECT_EQ(outer.requirement(), "must be > 0");
   }
   try {
     scenario_from_json(parse(R"({"robot": {"links": []}})"));

@@ -200,7 +200,7 @@ CampaignSpec campaign_from_json(const json& doc) {
   try {
     scenario = scenario_from_json(o.object_or_empty("scenario"));
   } catch (const SpecError& e) {
-    throw SpecError("/scenario" + e.path(), e.message());
+    throw e.under("/scenario");
   }
   spec.scenario = scenario_to_json(scenario);
 

@@ -26,6 +26,14 @@ class SpecError : public std::runtime_error {
     return e;
   }
 
+  // The same error for a document embedded at `prefix` ("/campaign"): the
+  // path gains the prefix, the message and the requirement stay.
+  SpecError under(const std::string& prefix) const {
+    SpecError e(prefix + path_, message_);
+    e.requirement_ = requirement_;
+    return e;
+  }
+
   const std::string& path() const { return path_; }       // JSON Pointer, "" for the whole document
   const std::string& message() const { return message_; }  // without the path
   // "must be > 0" for an out_of_range error, else "".

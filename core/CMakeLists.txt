@@ -1,6 +1,6 @@
 # Every law under controllers/ is built: a new law needs no line here.
 file(GLOB FTCLAB_CONTROLLER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/controllers/*.cpp)
-add_library(ftclab_core
+add_library(ftclab_core STATIC
   ${FTCLAB_CONTROLLER_SOURCES}
   faults/actuator_faults.cpp
   model/robot_model.cpp
@@ -27,7 +27,7 @@ target_compile_definitions(ftclab_core PUBLIC EIGEN_DONT_VECTORIZE)
 
 # The Monte-Carlo engine: its own target so that only it is built with OpenMP
 # (a PRIVATE dependency: the runtime is linked into whatever uses it).
-add_library(ftclab_montecarlo
+add_library(ftclab_montecarlo STATIC
   montecarlo/campaign_spec.cpp
   montecarlo/dispersion.cpp
   montecarlo/results.cpp
@@ -41,7 +41,7 @@ target_link_libraries(ftclab_montecarlo PUBLIC ftclab::core Boost::headers PRIVA
 
 # Campaigns beyond one process: shard files and their merge (always), the MPI
 # ranks (with FTCLAB_MPI; FTCLAB_WITH_MPI tells the users).
-add_library(ftclab_distributed distributed/shard_files.cpp)
+add_library(ftclab_distributed STATIC distributed/shard_files.cpp)
 add_library(ftclab::distributed ALIAS ftclab_distributed)
 target_link_libraries(ftclab_distributed PUBLIC ftclab::montecarlo)
 if(FTCLAB_MPI)

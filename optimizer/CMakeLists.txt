@@ -1,5 +1,5 @@
 # Gain tuning and worst-case search over Monte-Carlo objectives (NLopt).
-add_library(ftclab_optimizer
+add_library(ftclab_optimizer STATIC
   aggregate.cpp
   compare.cpp
   compare_spec.cpp

@@ -55,6 +55,13 @@ ComparePair compare_pair(const CompareResult& r, std::size_t a, std::size_t b, b
   return p;
 }
 
+// The verdict's caveat when the winner's tuned gains do not keep their
+// constraints with 95% confidence on validation (tune would claim nothing).
+std::string unconfirmed_constraints(const TuneResult& winner) {
+  if (!winner.best.has_validation || winner.best.validation.feasible_with_confidence()) return "";
+  return "; but " + winner.spec.controller + "'s tuned gains do not keep every constraint with 95% confidence";
+}
+
 // Four significant digits: a sentence, not a data file (result.json has every digit).
 std::string short_number(double v) {
   char buf[32];
@@ -128,7 +135,8 @@ std::vector<std::string> CompareResult::verdicts() const {
     out.push_back(winner + " is better than " + loser + ", both tuned: " + metric + " lower by " +
                   short_number(std::abs(p.difference.mean)) + " per validation sample on average (" + a + " - " + b +
                   " 95% interval " + interval + ", excludes 0), lower on " +
-                  percent(a_better ? p.a_lower_share : p.b_lower_share) + " of the " + n + " samples");
+                  percent(a_better ? p.a_lower_share : p.b_lower_share) + " of the " + n + " samples" +
+                  unconfirmed_constraints(contenders[a_better ? p.a : p.b]));
   }
   return out;
 }

@@ -47,9 +47,11 @@ struct CompareResult {
   long long simulations = 0;
   double wall_s = 0.0;
 
-  // One sentence per pair of validated contenders, on the tuned gains.
+  // One sentence per pair of validated contenders, on the tuned gains; each
+  // at 95% on its own (no correction for the number of pairs), with a caveat
+  // when the winner's constraints do not hold with 95% confidence.
   std::vector<std::string> verdicts() const;
-  // "3 contenders, 360 evaluations, 21120 simulations in 95.1 s"
+  // "3 of 3 contenders, 360 evaluations, 21120 simulations in 95.1 s"
   std::string brief() const;
 };
 

@@ -3,7 +3,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_S
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/openapi.json FTCLAB_OPENAPI_JSON)
 configure_file(openapi_document.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp @ONLY)
 
-add_library(ftclab_server
+add_library(ftclab_server STATIC
   api_routes.cpp
   connection_gate.cpp
   errors.cpp

@@ -182,23 +182,24 @@ JobOutcome run_optimizer_job(const JobRecord& job, JobStore& store, JobControl& 
   if (job.kind == JobKind::compare) {
     const CompareSpec spec = compare_from_json(json::parse(job.spec));
     auto o = service_options<CompareOptions>(control, settings);
-    // Progress and history run over all contenders: evaluation k of contender i is row done_before[i] + k.
+    // Progress counts over all contenders: after evaluation k (from 0) of contender i it is
+    // i * max_evaluations + k + 1, live, in the stored history and after a cancel alike.
     const long long per_contender = spec.contenders.at(0).search.max_evaluations;
     o.progress = [&control, per_contender](std::size_t i, const TuneProgress& p) {
       if (p.phase == TuneProgress::Phase::search)
         control.set_done(static_cast<long long>(i) * per_contender + p.search.evaluations);
     };
     start_history(store, job.id, compare_history_header());
-    long long row = 0;
-    o.on_evaluation = [&store, &spec, &row, id = job.id](std::size_t i, const SearchRecord& rec) {
-      store.append_history(id, {{row, compare_history_row(spec.contenders[i].controller, rec)}}, row + 1);
+    long long row = 0, done = 0;  // done: the progress formula above at the last evaluation
+    o.on_evaluation = [&store, &spec, &row, &done, per_contender, id = job.id](std::size_t i, const SearchRecord& rec) {
+      done = static_cast<long long>(i) * per_contender + rec.evaluation + 1;
+      store.append_history(id, {{row, compare_history_row(spec.contenders[i].controller, rec)}}, done);
       ++row;
     };
     const CompareResult r = compare(spec, o);
-    store_history(store, job.id, compare_history_csv(r), row);
-    long long evaluations = 0;
-    for (const TuneResult& t : r.contenders) evaluations += t.search.evaluations();
-    control.set_done(r.cancelled ? evaluations : per_contender * static_cast<long long>(spec.contenders.size()));
+    if (!r.cancelled) done = per_contender * static_cast<long long>(spec.contenders.size());
+    store_history(store, job.id, compare_history_csv(r), done);
+    control.set_done(done);
     return optimizer_outcome(r.cancelled, control, json_text(compare_result_json(r), 2) + "\n", r.brief());
   }
   const FalsifySpec spec = falsify_from_json(json::parse(job.spec));

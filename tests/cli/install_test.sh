@@ -42,13 +42,19 @@ check "the adapted gain moves: eta ends above eta0 on a faulty run" \
   test "$("$ftclab" simulate "$source_dir/examples/paper/fault2.json" --plugin "$plugin" --controller adaptive_smc \
           --trace "$work/t.csv" >/dev/null && tail -1 "$work/t.csv" | awk -F, '{print ($NF > 1.0)}')" = 1
 
-# The installed server finds the installed page without --web.
-start_serve "$work" --plugin "$plugin"
-check "the installed server serves the installed page" curl -sf -o "$work/index.html" "http://127.0.0.1:$port/"
-check "it is the results page" grep -q '<html' "$work/index.html"
-kill -TERM "$serve_pid"
-wait "$serve_pid"
-serve_pid=""
+# The installed server finds the installed page without --web (when the
+# build has a page: node and npm present).
+if [ -f "$build/web/dist/index.html" ]; then
+  start_serve "$work" --plugin "$plugin"
+  check "the installed server uses the installed page" grep -q "web $prefix/share/ftclab/web," "$work/serve.out"
+  check "and serves it" curl -sf -o "$work/index.html" "http://127.0.0.1:$port/"
+  check "it is the results page" grep -q '<html' "$work/index.html"
+  kill -TERM "$serve_pid"
+  wait "$serve_pid"
+  serve_pid=""
+else
+  echo "install_test: no built page in $build/web/dist: the installed page is not checked"
+fi
 
 mkdir -p "$work/too-new"
 cat >"$work/too-new/CMakeLists.txt" <<'CMAKE'

@@ -12,6 +12,7 @@ add_executable(ftclab
   store_command.cpp
   stop_signals.cpp
   tune_command.cpp
+  tune_progress_text.cpp
 )
 target_link_libraries(ftclab PRIVATE ftclab::core CLI11::CLI11)
 target_link_libraries(ftclab PRIVATE ftclab::montecarlo ftclab::distributed)

@@ -11,6 +11,7 @@
 #include "cli/commands.hpp"
 #include "cli/process_ranks.hpp"
 #include "cli/stop_signals.hpp"
+#include "cli/tune_progress_text.hpp"
 #include "core/util/json_text.hpp"
 #include "optimizer/compare.hpp"
 
@@ -34,21 +35,16 @@ class CompareProgressPrinter {
     drawn_ = false;
   }
   void operator()(std::size_t contender, const TuneProgress& p) {
-    const bool changed = contender != last_contender_ || p.phase != last_phase_;
+    const bool changed = contender != last_contender_ || p.phase != last_phase_ || p.round != last_round_;
     if (!changed && p.elapsed_s - last_ < (tty_ ? 0.1 : 5.0)) return;
     if (contender != last_contender_) finish();
     last_ = p.elapsed_s;
     last_contender_ = contender;
     last_phase_ = p.phase;
-    char line[256];
-    const std::string& name = spec_.contenders[contender].controller;
-    if (p.phase == TuneProgress::Phase::search)
-      std::snprintf(line, sizeof line, "compare: %s (%zu/%zu) %lld/%lld evaluations  best %.6g  elapsed %s", name.c_str(),
-                    contender + 1, spec_.contenders.size(), p.search.evaluations, p.search.max_evaluations,
-                    p.search.best_objective, duration_text(p.search.elapsed_s).c_str());
-    else
-      std::snprintf(line, sizeof line, "compare: %s (%zu/%zu) validating the %s gains  %lld/%lld samples", name.c_str(),
-                    contender + 1, spec_.contenders.size(), p.validating.c_str(), p.samples_done, p.samples_total);
+    const TuneSpec& t = spec_.contenders[contender];
+    const std::string text = "compare: " + t.controller + " (" + std::to_string(contender + 1) + "/" +
+                             std::to_string(spec_.contenders.size()) + ") " + tune_progress_text(p, t.robust.has_value());
+    const char* line = text.c_str();
     if (tty_) std::fprintf(stderr, "\r%s\033[K", line);
     else std::fprintf(stderr, "%s\n", line);
     drawn_ = true;
@@ -60,6 +56,7 @@ class CompareProgressPrinter {
   bool tty_, drawn_ = false;
   double last_ = -1e9;
   std::size_t last_contender_ = static_cast<std::size_t>(-1);
+  int last_round_ = 0;
   TuneProgress::Phase last_phase_ = TuneProgress::Phase::search;
 };
 

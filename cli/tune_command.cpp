@@ -12,6 +12,7 @@
 #include "cli/commands.hpp"
 #include "cli/process_ranks.hpp"
 #include "cli/stop_signals.hpp"
+#include "cli/tune_progress_text.hpp"
 #include "core/util/atomic_file.hpp"
 #include "core/util/number_text.hpp"
 #include "optimizer/tune.hpp"
@@ -32,7 +33,7 @@ struct TuneArgs {
 // Progress on stderr: a redrawn line on a terminal, otherwise a line every few seconds.
 class TuneProgressPrinter {
  public:
-  TuneProgressPrinter() : tty_(isatty(STDERR_FILENO) == 1) {}
+  explicit TuneProgressPrinter(bool robust) : tty_(isatty(STDERR_FILENO) == 1), robust_(robust) {}
   // Ends the redrawn line (terminal only).
   void finish() {
     if (tty_ && drawn_) std::fprintf(stderr, "\n");
@@ -41,22 +42,14 @@ class TuneProgressPrinter {
 
   void operator()(const TuneProgress& p) {
     const double gap = tty_ ? 0.1 : 5.0;
-    const bool phase_changed = p.phase != last_phase_ || p.validating != last_validating_;
+    const bool phase_changed = p.phase != last_phase_ || p.validating != last_validating_ || p.round != last_round_;
     if (!phase_changed && p.elapsed_s - last_ < gap) return;
     last_ = p.elapsed_s;
     last_phase_ = p.phase;
     last_validating_ = p.validating;
-    char line[256];
-    if (p.phase == TuneProgress::Phase::search) {
-      const SearchProgress& s = p.search;
-      const std::string total = s.max_evaluations > 0 ? "/" + std::to_string(s.max_evaluations) : "";
-      std::snprintf(line, sizeof line, "tune: %lld%s evaluations  best %.6g%s  elapsed %s  ETA %s", s.evaluations,
-                    total.c_str(), s.best_objective, s.best_feasible ? "" : " (infeasible)",
-                    duration_text(s.elapsed_s).c_str(), duration_text(s.eta_s).c_str());
-    } else {
-      std::snprintf(line, sizeof line, "tune: validating the %s gains  %lld/%lld samples  elapsed %s", p.validating.c_str(),
-                    p.samples_done, p.samples_total, duration_text(p.elapsed_s).c_str());
-    }
+    last_round_ = p.round;
+    const std::string text = "tune: " + tune_progress_text(p, robust_);
+    const char* line = text.c_str();
     if (tty_) std::fprintf(stderr, "\r%s\033[K", line);
     else std::fprintf(stderr, "%s\n", line);
     drawn_ = true;
@@ -65,7 +58,9 @@ class TuneProgressPrinter {
 
  private:
   bool tty_;
+  bool robust_;
   bool drawn_ = false;
+  int last_round_ = 0;
   double last_ = -1e9;
   TuneProgress::Phase last_phase_ = TuneProgress::Phase::search;
   std::string last_validating_;
@@ -107,6 +102,12 @@ void print_table(const TuneResult& r) {
     std::printf(" %s %s -> %s", spec.parameters[k].name.c_str(), number_text(r.initial.gains[k]).c_str(),
                 number_text(r.best.gains[k]).c_str());
   std::printf("\n");
+  if (!r.rounds.empty()) std::printf("adversarial rounds (%s), worst %s each round's gains leave:\n", r.robust_stop.c_str(),
+                                     spec.objective.metric.c_str());
+  for (const RobustRound& round : r.rounds)
+    std::printf("  round %d: %lld training cases, objective %.6g, worst %s, %zu case%s added\n", round.round,
+                round.train_cases, round.train_objective, round.worst.found ? number_text(round.worst.value).c_str() : "-",
+                round.added.size(), round.added.size() == 1 ? "" : "s");
 }
 
 int run(const TuneArgs& args) {
@@ -122,7 +123,7 @@ int run(const TuneArgs& args) {
   if (args.threads) options.threads = *args.threads;
   options.cancel = &stop_requested();
   options.ranks = process_ranks();
-  TuneProgressPrinter printer;
+  TuneProgressPrinter printer(spec.robust.has_value());
   if (!args.quiet && root) options.progress = [&printer](const TuneProgress& p) { printer(p); };
   TuneResult result;
   {

@@ -161,6 +161,7 @@ json compare_result_json(const CompareResult& r) {
                           {"initial", doc["initial"]},
                           {"tuned", doc["best"]},
                           {"improvement", doc["improvement"]},
+                          {"robust", doc["robust"]},
                           {"validation", doc["validation"]},
                           // Per validation sample (by index), the penalised objective metric: the page's ECDFs.
                           {"validation_values",
@@ -193,18 +194,23 @@ json compare_result_json(const CompareResult& r) {
           {"wall_s", r.wall_s}};
 }
 
-std::string compare_history_header() { return "contender,evaluation,objective,feasible,success_rate,seconds\n"; }
+std::string compare_history_header(const CompareSpec& spec) {
+  return spec.contenders.at(0).robust ? "contender,evaluation,round,objective,feasible,success_rate,seconds\n"
+                                      : "contender,evaluation,objective,feasible,success_rate,seconds\n";
+}
 
-std::string compare_history_row(const std::string& controller, const SearchRecord& rec) {
-  return controller + "," + std::to_string(rec.evaluation) + "," + csv_cell(rec.value.objective) + "," +
+std::string compare_history_row(const CompareSpec& spec, std::size_t contender, const SearchRecord& rec) {
+  const TuneSpec& t = spec.contenders.at(contender);
+  const std::string round = t.robust ? std::to_string(rec.value.details.value("round", 0)) + "," : "";
+  return t.controller + "," + std::to_string(rec.evaluation) + "," + round + csv_cell(rec.value.objective) + "," +
          (rec.feasible ? "true" : "false") + "," + csv_cell(rec.value.details.value("success_rate", std::nan(""))) + "," +
          csv_cell(rec.seconds) + "\n";
 }
 
 std::string compare_history_csv(const CompareResult& r) {
-  std::string out = compare_history_header();
-  for (const TuneResult& t : r.contenders)
-    for (const SearchRecord& rec : t.search.history) out += compare_history_row(t.spec.controller, rec);
+  std::string out = compare_history_header(r.spec);
+  for (std::size_t i = 0; i < r.contenders.size(); ++i)
+    for (const SearchRecord& rec : r.contenders[i].search.history) out += compare_history_row(r.spec, i, rec);
   return out;
 }
 

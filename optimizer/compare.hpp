@@ -58,15 +58,16 @@ struct CompareResult {
 CompareResult compare(const CompareSpec& spec, const CompareOptions& options = {});
 
 // result.json: the normalised spec, contenders [{controller, evaluations,
-// termination, initial: {gains, train, validation}, tuned: {...}, improvement}],
+// termination, initial: {gains, train, validation}, tuned: {...}, improvement,
+// robust}],
 // paired [...], verdict [...], counts and wall time.
 nlohmann::json compare_result_json(const CompareResult& result);
 
 // The service's one history of a compare job: every contender's evaluations
 // in turn, "contender,evaluation,objective,feasible,success_rate,seconds"
-// (the gains are in each contender's history-<controller>.csv and result).
-std::string compare_history_header();
-std::string compare_history_row(const std::string& controller, const SearchRecord& record);
+// ("round" after "evaluation" with a robust block; the gains are in each contender's history-<controller>.csv and result).
+std::string compare_history_header(const CompareSpec& spec);
+std::string compare_history_row(const CompareSpec& spec, std::size_t contender, const SearchRecord& record);
 std::string compare_history_csv(const CompareResult& result);
 
 // DIR/history-<controller>.csv for each contender that ran, then

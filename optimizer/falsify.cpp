@@ -1,6 +1,7 @@
 #include "optimizer/falsify.hpp"
 #include "core/util/json_text.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -68,7 +69,7 @@ std::string FalsifyResult::brief() const {
   return out;
 }
 
-FalsifyResult falsify(const FalsifySpec& spec, const FalsifyOptions& options) {
+FalsifyResult search_worst_case(const FalsifySpec& spec, const FalsifyOptions& options) {
   const auto start = Clock::now();
   FalsifyResult result;
   result.spec = spec;
@@ -104,6 +105,7 @@ FalsifyResult falsify(const FalsifySpec& spec, const FalsifyOptions& options) {
   SearchControl control;
   control.cancel = options.cancel;
   control.on_record = options.on_evaluation;
+  control.agree_stop = options.agree_stop;
   if (options.progress)
     control.progress = [&](SearchProgress p) {
       p.best_objective = -p.best_objective;  // the worst metric value so far
@@ -126,6 +128,50 @@ FalsifyResult falsify(const FalsifySpec& spec, const FalsifyOptions& options) {
     result.nominal = case_of(0);
     result.worst = case_of(result.search.best);
   }
+
+  result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  return result;
+}
+
+std::vector<FalsifyCase> worst_cases(const FalsifyResult& search, int k, const std::vector<std::vector<double>>& taken) {
+  const std::vector<Variable> vars = falsify_variables(search.spec);
+  const auto distinct = [&vars](const std::vector<double>& a, const std::vector<double>& b) {
+    for (std::size_t d = 0; d < vars.size(); ++d)
+      if (std::abs(to_unit(vars[d], a[d]) - to_unit(vars[d], b[d])) >= kDistinctCases) return true;
+    return false;
+  };
+  std::vector<long long> order;
+  for (long long i = 0; i < search.search.evaluations(); ++i)
+    if (std::isfinite(search.search.history[static_cast<std::size_t>(i)].value.objective)) order.push_back(i);
+  // Worst first (the lowest search objective); ties: the earlier evaluation.
+  std::stable_sort(order.begin(), order.end(), [&search](long long a, long long b) {
+    return search.search.history[static_cast<std::size_t>(a)].value.objective <
+           search.search.history[static_cast<std::size_t>(b)].value.objective;
+  });
+  std::vector<FalsifyCase> out;
+  std::vector<std::vector<double>> picked = taken;
+  for (long long i : order) {
+    if (static_cast<int>(out.size()) >= k) break;
+    const SearchRecord& rec = search.search.history[static_cast<std::size_t>(i)];
+    if (!std::all_of(picked.begin(), picked.end(), [&](const std::vector<double>& p) { return distinct(p, rec.values); }))
+      continue;
+    FalsifyCase c;
+    c.found = true;
+    c.index = i;
+    c.values = rec.values;
+    c.value = -rec.value.objective;
+    out.push_back(std::move(c));
+    picked.push_back(rec.values);
+  }
+  return out;
+}
+
+FalsifyResult falsify(const FalsifySpec& spec, const FalsifyOptions& options) {
+  const auto start = Clock::now();
+  FalsifyResult result = search_worst_case(spec, options);
+  const MetricAggregate metric = metric_of(spec);
+  const Simulator sim = options.simulator ? options.simulator : Simulator(
+                                                                    [](const Scenario& s, const SimOptions& o) { return simulate(s, o); });
 
   // The baseline: as many random points as the search evaluated.
   result.random_samples = result.search.evaluations();

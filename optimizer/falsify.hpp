@@ -25,6 +25,7 @@ struct FalsifyOptions {
   std::function<void(const SearchProgress&)> progress;  // after each search evaluation
   Simulator simulator;                        // empty: ftclab::simulate (tests plant a worst case)
   std::function<void(const SearchRecord&)> on_evaluation;  // SearchControl::on_record
+  std::function<bool(bool)> agree_stop;  // SearchControl::agree_stop (MPI ranks searching in lockstep)
 };
 
 // One case: where in the box, what the metric was.
@@ -57,6 +58,17 @@ struct FalsifyResult {
 
 // Runs the search, the baseline (skipped when cancelled) and the re-run.
 FalsifyResult falsify(const FalsifySpec& spec, const FalsifyOptions& options = {});
+
+// The search alone (search, worst, nominal and cancelled set; no baseline, no
+// re-run): what an adversarial tuning round runs.
+FalsifyResult search_worst_case(const FalsifySpec& spec, const FalsifyOptions& options = {});
+
+// Up to k found cases of the search, worst first, each at least
+// kDistinctCases apart (largest unit-cube coordinate difference) from the
+// cases picked before it and from `taken`, so that k cases are k places in
+// the box rather than one place k times.
+inline constexpr double kDistinctCases = 0.05;
+std::vector<FalsifyCase> worst_cases(const FalsifyResult& search, int k, const std::vector<std::vector<double>>& taken = {});
 
 nlohmann::json falsify_result_json(const FalsifyResult& result);
 

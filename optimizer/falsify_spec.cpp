@@ -63,6 +63,48 @@ BoxDimension read_dimension(const json& j, const std::string& path, const json& 
 
 }  // namespace
 
+std::vector<BoxDimension> box_from_json(const json& doc, const std::string& path, const json& scenario) {
+  const json& box = spec::array(doc, path);
+  if (box.empty()) throw SpecError(path, "expected at least one dimension");
+  std::vector<BoxDimension> out;
+  std::set<std::string> seen;
+  for (std::size_t k = 0; k < box.size(); ++k) {
+    const std::string at = spec::join(path, k);
+    BoxDimension d = read_dimension(box[k], at, scenario);
+    if (!seen.insert(d.path).second) throw SpecError(at + "/path", "\"" + d.path + "\" is in the box twice");
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+json box_to_json(const std::vector<BoxDimension>& box) {
+  json out = json::array();
+  for (const BoxDimension& d : box)
+    out.push_back({{"path", d.path}, {"low", d.low}, {"high", d.high}, {"scale", d.log ? "log" : "linear"}});
+  return out;
+}
+
+SearchSettings read_worst_case_search(const spec::Object& o, const std::vector<BoxDimension>& box) {
+  SearchSettings defaults;
+  defaults.algorithm = NLOPT_GN_DIRECT_L;
+  defaults.max_evaluations = 200;
+  defaults.xtol_abs = 1e-6;
+  defaults.ftol_rel = 0.0;
+  const SearchSettings s = read_search_settings(o, defaults);
+  if (!nlopt_is_global(s.algorithm))
+    throw SpecError(o.path("algorithm"), nlopt_name(s.algorithm) +
+                                             " is a local algorithm; a worst-case search needs a global one (GN_DIRECT_L, "
+                                             "GN_CRS2_LM, GN_ISRES, or G_MLSL_LDS with a local_algorithm)");
+  int free = 0;
+  for (const BoxDimension& d : box) free += d.low == d.high ? 0 : 1;
+  try {
+    check_search_setup(s, free);
+  } catch (const SpecError& e) {
+    throw e.under(o.path());  // its paths are the search keys'
+  }
+  return s;
+}
+
 FalsifySpec falsify_from_json(const json& doc) {
   const spec::Object o(doc, "", {"scenario", "scenario_file", "controller", "box", "metric", "divergence_penalty",
                                  "random_seed", "threads", FTCLAB_SEARCH_KEYS});
@@ -88,15 +130,7 @@ FalsifySpec falsify_from_json(const json& doc) {
     scenario.controller = default_controller_params(controller_description(spec.controller), scenario.n());
   spec.scenario = scenario_to_json(scenario);
 
-  const json& box = spec::array(o.required("box"), "/box");
-  if (box.empty()) throw SpecError("/box", "expected at least one dimension");
-  std::set<std::string> seen;
-  for (std::size_t k = 0; k < box.size(); ++k) {
-    const std::string path = spec::join("/box", k);
-    BoxDimension d = read_dimension(box[k], path, spec.scenario);
-    if (!seen.insert(d.path).second) throw SpecError(path + "/path", "\"" + d.path + "\" is in the box twice");
-    spec.box.push_back(std::move(d));
-  }
+  spec.box = box_from_json(o.required("box"), "/box", spec.scenario);
 
   if (const json* m = o.find("metric")) spec.metric = spec::string(*m, "/metric");
   check_metric(spec.metric, "/metric", spec.controller);
@@ -104,29 +138,14 @@ FalsifySpec falsify_from_json(const json& doc) {
   if (const json* s = o.find("random_seed")) spec.random_seed = spec::seed(*s, "/random_seed");
   if (const json* t = o.find("threads")) spec.threads = static_cast<int>(spec::integer(*t, "/threads", 0, 1024));
 
-  SearchSettings defaults;
-  defaults.algorithm = NLOPT_GN_DIRECT_L;
-  defaults.max_evaluations = 200;
-  defaults.xtol_abs = 1e-6;
-  defaults.ftol_rel = 0.0;
-  spec.search = read_search_settings(o, defaults);
-  if (!nlopt_is_global(spec.search.algorithm))
-    throw SpecError("/algorithm", nlopt_name(spec.search.algorithm) +
-                                      " is a local algorithm; a worst-case search needs a global one (GN_DIRECT_L, "
-                                      "GN_CRS2_LM, GN_ISRES, or G_MLSL_LDS with a local_algorithm)");
-  int free = 0;
-  for (const BoxDimension& d : spec.box) free += d.low == d.high ? 0 : 1;
-  check_search_setup(spec.search, free);
+  spec.search = read_worst_case_search(o, spec.box);
   return spec;
 }
 
 json falsify_to_json(const FalsifySpec& spec) {
-  json box = json::array();
-  for (const BoxDimension& d : spec.box)
-    box.push_back({{"path", d.path}, {"low", d.low}, {"high", d.high}, {"scale", d.log ? "log" : "linear"}});
   json out = {{"scenario", spec.scenario},
               {"controller", spec.controller},
-              {"box", box},
+              {"box", box_to_json(spec.box)},
               {"metric", spec.metric},
               {"divergence_penalty", spec.divergence_penalty},
               {"random_seed", spec.random_seed},

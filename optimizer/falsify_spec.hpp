@@ -12,6 +12,7 @@
 
 #include "core/montecarlo/campaign_spec.hpp"
 #include "core/scenario/scenario.hpp"
+#include "core/util/json_reader.hpp"
 #include "optimizer/search.hpp"
 
 namespace ftclab {
@@ -32,6 +33,17 @@ struct FalsifySpec {
   std::uint64_t random_seed = 1;     // the random-sampling baseline's campaign seed
   int threads = 0;                   // for the baseline; 0: OpenMP's default
 };
+
+// Reads a box (an array of {"path", "low", "high", "scale"}) at `path`:
+// each path must exist in the normalised `scenario` and hold a number, no
+// path twice, and low, high and the middle must each give a valid scenario.
+std::vector<BoxDimension> box_from_json(const nlohmann::json& box, const std::string& path, const nlohmann::json& scenario);
+nlohmann::json box_to_json(const std::vector<BoxDimension>& box);
+
+// The search keys of a worst-case search (FTCLAB_SEARCH_KEYS of `o`) with
+// their defaults (GN_DIRECT_L, 200 evaluations, xtol_abs 1e-6), checked: a
+// global algorithm that NLopt accepts for the box's free dimensions.
+SearchSettings read_worst_case_search(const spec::Object& o, const std::vector<BoxDimension>& box);
 
 // Parses and validates a falsify document (every error a SpecError with its
 // JSON Pointer). Each box path must exist in the normalised scenario and hold

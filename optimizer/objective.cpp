@@ -66,11 +66,24 @@ BatchFigures batch_figures(const TuneSpec& spec, const std::vector<SampleOutcome
 }
 
 bool evaluate_gains(const TuneSpec& spec, const CampaignSpec& campaign, const std::vector<double>& gains,
-                    const RunOptions& options, BatchFigures& figures) {
+                    const RunOptions& options, BatchFigures& figures, const std::vector<std::vector<double>>& fixed_cases) {
   CampaignSpec c = campaign;
   c.scenario = scenario_to_json(scenario_with_gains(spec, gains));
-  const CampaignResult result = run_campaign(c, options);
+  CampaignResult result = run_campaign(c, options);
   if (static_cast<long long>(result.samples.size()) != c.samples) return false;  // cancelled part-way
+  if (!fixed_cases.empty()) {
+    // Every MPI rank runs all of them: a few runs, identical on every rank.
+    const FalsifySpec cases = worst_case_spec(spec, gains);
+    std::vector<RunRecord> runs;
+    if (!run_scenarios(fixed_cases.size(), [&](std::size_t k) { return falsify_scenario(cases, fixed_cases[k]); }, options, runs))
+      return false;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      SampleOutcome s;
+      s.index = c.samples + static_cast<long long>(k);
+      s.runs = {std::move(runs[k])};
+      result.samples.push_back(std::move(s));
+    }
+  }
   figures = batch_figures(spec, result.samples);
   return true;
 }

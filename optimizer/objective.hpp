@@ -51,11 +51,13 @@ struct BatchFigures {
 BatchFigures batch_figures(const TuneSpec& spec, const std::vector<SampleOutcome>& samples);
 
 // Runs `campaign` (the training or the validation campaign of `spec`) with
-// the gains (one per spec parameter). Returns false when the run was
-// cancelled before every sample finished (figures then unset). Throws
-// SpecError when the gains make an invalid scenario.
+// the gains (one per spec parameter), then the fixed cases: points of the
+// robust box (worst_case_spec), which follow the samples in the batch.
+// Returns false when the run was cancelled before every sample finished
+// (figures then unset). Throws SpecError when the gains make an invalid scenario.
 bool evaluate_gains(const TuneSpec& spec, const CampaignSpec& campaign, const std::vector<double>& gains,
-                    const RunOptions& options, BatchFigures& figures);
+                    const RunOptions& options, BatchFigures& figures,
+                    const std::vector<std::vector<double>>& fixed_cases = {});
 
 // {"objective", "constraints": [{"metric", "aggregate", "alpha", "max"|"min",
 // "value", "satisfied", and for quantiles "estimate", "upper_95"|"lower_95",

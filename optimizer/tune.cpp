@@ -70,6 +70,39 @@ double constraint_value(const TuneSpec& spec, const SearchRecord& rec, std::size
   return c.upper ? rec.value.constraints[k] + c.bound : c.bound - rec.value.constraints[k];
 }
 
+json box_point_json(const TuneSpec& spec, const std::vector<double>& point) {
+  json j = json::object();
+  for (std::size_t k = 0; k < spec.robust->box.size(); ++k) j[spec.robust->box[k].path] = point.at(k);
+  return j;
+}
+
+json robust_json(const TuneResult& r) {
+  if (!r.spec.robust) return nullptr;
+  json rounds = json::array();
+  for (const RobustRound& round : r.rounds) {
+    json added = json::array();
+    for (const std::vector<double>& p : round.added) added.push_back(box_point_json(r.spec, p));
+    rounds.push_back({{"round", round.round},
+                      {"train_cases", round.train_cases},
+                      {"evaluations", round.evaluations},
+                      {"gains", gains_json(r.spec, round.gains)},
+                      {"train_objective", number_or_null(round.train_objective)},
+                      {"worst_found", round.worst.found ? json(round.worst.value) : json(nullptr)},
+                      {"worst_case", round.worst.found ? box_point_json(r.spec, round.worst.values) : json(nullptr)},
+                      {"worst_case_evaluations", round.worst_case_evaluations},
+                      {"added", added}});
+  }
+  // What the final gains leave: the last round's search.
+  const bool left = !r.rounds.empty() && r.rounds.back().worst.found;
+  return {{"rounds", rounds},
+          {"stop", r.robust_stop},
+          {"metric", r.spec.objective.metric},
+          {"worst_left", left ? json({{"value", r.rounds.back().worst.value},
+                                      {"case", box_point_json(r.spec, r.rounds.back().worst.values)}})
+                              : json(nullptr)},
+          {"worst_case_simulations", r.worst_case_simulations}};
+}
+
 }  // namespace
 
 double TuneResult::validation_improvement() const {
@@ -106,6 +139,11 @@ std::string TuneResult::brief() const {
   const int n = std::snprintf(buf, sizeof buf, "%s: %lld evaluations, %lld simulations in %.1f s", to_string(search.stop),
                               search.evaluations(), simulations, wall_s);
   std::string out(buf, static_cast<std::size_t>(n));
+  if (!rounds.empty() && rounds.back().worst.found) {
+    std::snprintf(buf, sizeof buf, "; %zu round%s (%s), worst %s left %.6g", rounds.size(), rounds.size() == 1 ? "" : "s",
+                  robust_stop.c_str(), spec.objective.metric.c_str(), rounds.back().worst.value);
+    out += buf;
+  }
   const char* agg = to_string(spec.objective.aggregate);
   if (validated) {
     const std::string verdict = validation_verdict();
@@ -135,9 +173,12 @@ TuneResult tune(const TuneSpec& spec, const TuneOptions& options) {
 
   // The figures of every recorded evaluation, in history order.
   std::vector<BatchFigures> figures;
+  std::vector<std::vector<double>> fixed_cases;  // robust: box points in the training set
+  int round = 0;
+  long long offset = 0;  // evaluations of the earlier rounds
   const PointFunction objective = [&](const std::vector<double>& gains) {
     BatchFigures f;
-    if (!evaluate_gains(spec, spec.campaign, gains, run, f)) throw nlopt::forced_stop();
+    if (!evaluate_gains(spec, spec.campaign, gains, run, f, fixed_cases)) throw nlopt::forced_stop();
     result.simulations += f.samples;
     PointValue v;
     v.objective = f.objective;
@@ -145,6 +186,7 @@ TuneResult tune(const TuneSpec& spec, const TuneOptions& options) {
     for (std::size_t k = 0; k < spec.constraints.size(); ++k)
       v.constraints.push_back(spec.constraints[k].slack(f.constraints[k].searched));
     v.details = {{"success_rate", f.success_rate}, {"diverged", f.diverged}, {"errors", f.errors}};
+    if (spec.robust) v.details["round"] = round;
     f.objective_values = {};  // the per-sample values are kept for the validation runs only
     f.success_values = {};
     figures.push_back(std::move(f));
@@ -152,19 +194,91 @@ TuneResult tune(const TuneSpec& spec, const TuneOptions& options) {
   };
   SearchControl control;
   control.cancel = options.cancel;
-  control.on_record = options.on_evaluation;
-  if (options.ranks) control.agree_stop = [&options](bool stop) { return options.ranks->any(stop); };
+  if (options.on_evaluation)
+    control.on_record = [&](const SearchRecord& rec) {
+      SearchRecord numbered = rec;
+      numbered.evaluation += offset;
+      options.on_evaluation(numbered);
+    };
+  const auto agree = [&options](bool stop) { return options.ranks->any(stop); };
+  if (options.ranks) control.agree_stop = agree;
   if (options.progress)
     control.progress = [&](const SearchProgress& p) {
       TuneProgress t;
       t.search = p;
+      t.search.evaluations += offset;
+      t.search.max_evaluations = spec.evaluation_budget();
+      t.round = round;
       t.elapsed_s = elapsed();
       options.progress(t);
     };
-  result.search = minimize_box(tune_variables(spec), spec.search, objective, control);
+
+  std::vector<Variable> variables = tune_variables(spec);
+  for (;; ++round) {
+    SearchResult s = minimize_box(variables, spec.search, objective, control);
+    for (SearchRecord& rec : s.history) {
+      rec.evaluation += offset;
+      result.search.history.push_back(std::move(rec));
+    }
+    result.search.best = s.best >= 0 ? offset + s.best : result.search.best;
+    result.search.stop = s.stop;
+    result.search.nlopt_code = s.nlopt_code;
+    result.search.message = s.message;
+    result.search.wall_s += s.wall_s;
+    const long long evaluations = s.evaluations();
+    offset += evaluations;
+    if (s.stop == SearchStop::cancelled) result.cancelled = true;
+    if (!spec.robust) break;
+    if (result.search.best < 0 || result.cancelled) {
+      result.robust_stop = "cancelled";
+      break;
+    }
+
+    // The worst case the round's best gains leave.
+    RobustRound r;
+    r.round = round;
+    r.train_cases = spec.train_samples + static_cast<long long>(fixed_cases.size());
+    r.evaluations = evaluations;
+    r.gains = result.search.best_record().values;
+    r.train_objective = figures[static_cast<std::size_t>(result.search.best)].objective;
+    FalsifyOptions w;
+    w.cancel = options.cancel;
+    w.simulator = options.simulator;
+    if (options.ranks) w.agree_stop = agree;
+    if (options.progress)
+      w.progress = [&](const SearchProgress& p) {
+        TuneProgress t;
+        t.phase = TuneProgress::Phase::worst_case;
+        t.search = p;
+        t.round = round;
+        t.elapsed_s = elapsed();
+        options.progress(t);
+      };
+    const FalsifyResult worst = search_worst_case(worst_case_spec(spec, r.gains), w);
+    r.worst_case_evaluations = worst.search.evaluations();
+    result.worst_case_simulations += r.worst_case_evaluations;
+    result.simulations += r.worst_case_evaluations;
+    r.worst = worst.worst;
+    const bool last = round == spec.robust->rounds;
+    if (worst.cancelled) result.robust_stop = "cancelled";
+    else if (!worst.worst.found) result.robust_stop = "no_case_found";
+    else if (spec.robust->stop_below && worst.worst.value < *spec.robust->stop_below) result.robust_stop = "stop_below";
+    else if (last) result.robust_stop = "rounds";
+    else {
+      for (const FalsifyCase& c : worst_cases(worst, spec.robust->add_worst, fixed_cases)) {
+        r.added.push_back(c.values);
+        fixed_cases.push_back(c.values);
+      }
+      if (r.added.empty()) result.robust_stop = "no_new_case";  // every case found is in the training set already
+    }
+    result.rounds.push_back(std::move(r));
+    if (worst.cancelled) result.cancelled = true;
+    if (!result.robust_stop.empty()) break;
+    // The next round starts from this round's best gains.
+    for (std::size_t k = 0; k < variables.size(); ++k) variables[k].initial = result.rounds.back().gains[k];
+  }
   if (figures.size() != result.search.history.size())
     throw std::logic_error("tune: the figures and the history are out of step");
-  result.cancelled = result.search.stop == SearchStop::cancelled;
 
   for (const TuneParameter& p : spec.parameters) result.initial.gains.push_back(p.initial);
   result.best.gains = result.initial.gains;
@@ -253,6 +367,7 @@ json tune_result_json(const TuneResult& r) {
     json constraints = json::array();
     for (std::size_t k = 0; k < spec.constraints.size(); ++k) constraints.push_back(number_or_null(constraint_value(spec, rec, k)));
     history.push_back({{"evaluation", rec.evaluation},
+                       {"round", rec.value.details.value("round", 0)},
                        {"gains", gains_json(spec, rec.values)},
                        {"objective", number_or_null(rec.value.objective)},
                        {"constraints", constraints},
@@ -280,6 +395,7 @@ json tune_result_json(const TuneResult& r) {
         {"message", r.search.message},
         {"nlopt_result", nlopt_result_name(r.search.nlopt_code)},
         {"cancelled", r.cancelled}}},
+      {"robust", robust_json(r)},
       {"evaluations", r.search.evaluations()},
       {"simulations", r.simulations},
       {"wall_s", r.wall_s},
@@ -288,7 +404,7 @@ json tune_result_json(const TuneResult& r) {
 }
 
 std::string tune_history_header(const TuneSpec& spec) {
-  std::string out = "evaluation";
+  std::string out = spec.robust ? "evaluation,round" : "evaluation";
   for (const TuneParameter& p : spec.parameters) {
     out += ',';
     out += p.name;
@@ -310,6 +426,7 @@ std::string tune_history_row(const TuneSpec& spec, const SearchRecord& rec) {
     out += ',';
     out += text;
   };
+  if (spec.robust) field(std::to_string(rec.value.details.value("round", 0)));
   for (double v : rec.values) field(csv_cell(v));
   field(csv_cell(rec.value.objective));
   for (std::size_t k = 0; k < spec.constraints.size(); ++k) field(csv_cell(constraint_value(spec, rec, k)));

@@ -13,6 +13,7 @@
 
 #include "core/montecarlo/runner.hpp"
 #include "core/montecarlo/statistics.hpp"
+#include "optimizer/falsify.hpp"
 #include "optimizer/objective.hpp"
 #include "optimizer/search.hpp"
 #include "optimizer/tune_spec.hpp"
@@ -20,8 +21,12 @@
 namespace ftclab {
 
 struct TuneProgress {
-  enum class Phase { search, validation } phase = Phase::search;
-  SearchProgress search;                 // phase search
+  enum class Phase { search, worst_case, validation } phase = Phase::search;
+  // Phase search: the tuning, evaluations counted over every round so far
+  // and max_evaluations the whole budget (TuneSpec::evaluation_budget).
+  // Phase worst_case: the round's worst-case search (best_objective: the worst value so far).
+  SearchProgress search;
+  int round = 0;                         // phases search and worst_case
   std::string validating;                // phase validation: "initial" or "best"
   long long samples_done = 0, samples_total = 0;  // phase validation
   double elapsed_s = 0.0;
@@ -55,9 +60,31 @@ struct PairedDifference {
   double best_better = 0.0, initial_better = 0.0, tie = 0.0;  // fractions of samples
 };
 
+// One round of adversarial tuning (spec.robust): its tuning on the training
+// samples plus the fixed cases added so far, then a worst-case search on its
+// best gains.
+struct RobustRound {
+  int round = 0;
+  long long train_cases = 0;     // training samples + fixed cases it tuned on
+  long long evaluations = 0;     // of its tuning
+  std::vector<double> gains;     // its best
+  double train_objective = 0.0;  // of its best gains on its training cases
+  FalsifyCase worst;             // the worst case its gains leave (worst.found: the search found one)
+  long long worst_case_evaluations = 0;
+  std::vector<std::vector<double>> added;  // box points added to the next round's training set
+};
+
 struct TuneResult {
   TuneSpec spec;
+  // Every round's evaluations in order (one round without robust), numbered
+  // on from round to round; search.best is the last round's best.
   SearchResult search;
+  std::vector<RobustRound> rounds;  // spec.robust: one per round that tuned
+  // Why the rounds ended: "rounds" (all ran), "stop_below", "no_case_found"
+  // (the search found no valid case), "no_new_case" (every case it found is
+  // in the training set already), "cancelled".
+  std::string robust_stop;
+  long long worst_case_simulations = 0;  // the worst-case searches' (also in `simulations`)
   TunePoint initial, best;
   bool validated = false;        // both points evaluated on the validation samples
   std::string validation_note;   // why not, when not
@@ -92,8 +119,9 @@ TuneResult tune(const TuneSpec& spec, const TuneOptions& options = {});
 // evaluation count, the wall time and the history.
 nlohmann::json tune_result_json(const TuneResult& result);
 
-// history.csv: evaluation, one column per parameter, objective, one column
-// per constraint aggregate, success_rate, feasible, gradient_probe, seconds.
+// history.csv: evaluation, (round: with spec.robust), one column per
+// parameter, objective, one column per constraint aggregate, success_rate,
+// feasible, gradient_probe, seconds.
 std::string tune_history_csv(const TuneResult& result);
 // Its header line and one record's line (each with its '\n'), as the job
 // store keeps them while the search runs.

@@ -138,16 +138,74 @@ TuneConstraint read_constraint(const json& j, const std::string& path, const std
   return c;
 }
 
-void check_dispersions_keep_gains(const TuneSpec& spec) {
-  for (std::size_t k = 0; k < spec.campaign.dispersions.size(); ++k) {
-    const std::string& path = spec.campaign.dispersions[k].path;
-    for (const TuneParameter& p : spec.parameters) {
-      const std::string gain = "/controller/gains/" + p.name;
-      if (path == gain || path.rfind(gain + "/", 0) == 0)
-        throw SpecError(spec::join("/campaign/dispersions", k) + "/path",
-                        "disperses the tuned gain " + p.name + "; a sample would override the tuned value");
-    }
+// The tuned parameter that a scenario field belongs to, if any.
+const TuneParameter* tuned_gain_at(const TuneSpec& spec, const std::string& path) {
+  for (const TuneParameter& p : spec.parameters) {
+    const std::string gain = "/controller/gains/" + p.name;
+    if (path == gain || path.rfind(gain + "/", 0) == 0) return &p;
   }
+  return nullptr;
+}
+
+void check_dispersions_keep_gains(const TuneSpec& spec) {
+  for (std::size_t k = 0; k < spec.campaign.dispersions.size(); ++k)
+    if (const TuneParameter* p = tuned_gain_at(spec, spec.campaign.dispersions[k].path))
+      throw SpecError(spec::join("/campaign/dispersions", k) + "/path",
+                      "disperses the tuned gain " + p->name + "; a sample would override the tuned value");
+}
+
+// The default box: the campaign's continuous dispersions over their ranges.
+json default_box(const CampaignSpec& campaign) {
+  json box = json::array();
+  for (const Dispersion& d : campaign.dispersions) {
+    double low = d.low, high = d.high;
+    if (d.distribution == Distribution::normal) {
+      low = std::max(low, d.mean - 3 * d.std);
+      high = std::min(high, d.mean + 3 * d.std);
+    } else if (d.distribution != Distribution::uniform && d.distribution != Distribution::loguniform) {
+      continue;  // choice, constant: no interval to search
+    }
+    box.push_back({{"path", d.path}, {"low", low}, {"high", high},
+                   {"scale", d.distribution == Distribution::loguniform ? "log" : "linear"}});
+  }
+  return box;
+}
+
+RobustSettings read_robust(const json& doc, const TuneSpec& spec) {
+  const spec::Object o(doc, "/robust", {"rounds", "falsify", "add_worst", "stop_below"});
+  RobustSettings r;
+  if (const json* v = o.find("rounds")) r.rounds = static_cast<int>(spec::integer(*v, "/robust/rounds", 0, kMaxRobustRounds));
+  if (const json* v = o.find("add_worst"))
+    r.add_worst = static_cast<int>(spec::integer(*v, "/robust/add_worst", 1, kMaxAddWorst));
+  if (const json* v = o.find_nullable("stop_below")) r.stop_below = spec::number(*v, "/robust/stop_below");
+  const spec::Object f(o.object_or_empty("falsify"), "/robust/falsify", {"box", FTCLAB_SEARCH_KEYS});
+  if (const json* b = f.find("box")) {
+    for (std::size_t k = 0; b->is_array() && k < b->size(); ++k) {
+      const json& d = (*b)[k];
+      if (!d.is_object() || !d.contains("path") || !d["path"].is_string()) continue;  // box_from_json says what is wrong
+      if (const TuneParameter* p = tuned_gain_at(spec, d["path"].get<std::string>()))
+        throw SpecError(spec::join("/robust/falsify/box", k) + "/path",
+                        "varies the tuned gain " + p->name + "; the worst case is searched over the scenario, not the gains");
+    }
+    r.box = box_from_json(*b, "/robust/falsify/box", spec.campaign.scenario);
+  } else {
+    const json box = default_box(spec.campaign);
+    if (box.empty())
+      throw SpecError("/robust/falsify/box", "required: the campaign has no uniform, loguniform or normal dispersion to "
+                                             "take the default box from");
+    r.box = box_from_json(box, "/robust/falsify/box", spec.campaign.scenario);
+  }
+  r.search = read_worst_case_search(f, r.box);
+  return r;
+}
+
+json robust_to_json(const RobustSettings& r) {
+  json falsify = {{"box", box_to_json(r.box)}};
+  write_search_settings(r.search, falsify);
+  return {{"rounds", r.rounds},
+          {"falsify", falsify},
+          {"add_worst", r.add_worst},
+          {"stop_below", r.stop_below ? json(*r.stop_below) : json(nullptr)}};
 }
 
 }  // namespace
@@ -160,7 +218,7 @@ std::uint64_t validation_seed_for(std::uint64_t campaign_seed) {
 
 TuneSpec tune_from_json(const json& doc) {
   const spec::Object o(doc, "", {"campaign", "controller", "parameters", "objective", "constraints", "train_samples",
-                                 "validation_samples", "validation_seed", FTCLAB_SEARCH_KEYS});
+                                 "validation_samples", "validation_seed", "robust", FTCLAB_SEARCH_KEYS});
   TuneSpec spec;
   const json& campaign_doc = o.required("campaign");
 
@@ -216,6 +274,7 @@ TuneSpec tune_from_json(const json& doc) {
   int free = 0;
   for (const TuneParameter& p : spec.parameters) free += p.low == p.high ? 0 : 1;
   check_search_setup(spec.search, free);
+  if (const json* r = o.find_nullable("robust")) spec.robust = read_robust(*r, spec);  // null: none (as written)
   return spec;
 }
 
@@ -242,6 +301,7 @@ json tune_to_json(const TuneSpec& spec) {
       {"train_samples", spec.train_samples},
       {"validation_samples", spec.validation_samples},
       {"validation_seed", spec.validation_seed},
+      {"robust", spec.robust ? robust_to_json(*spec.robust) : json(nullptr)},
   };
   write_search_settings(spec.search, out);
   return out;
@@ -267,6 +327,18 @@ Scenario scenario_with_gains(const TuneSpec& spec, const std::vector<double>& ga
   for (std::size_t k = 0; k < spec.parameters.size(); ++k) set_gain(s.controller, spec.parameters[k].name, gains.at(k));
   validate(s);
   return s;
+}
+
+FalsifySpec worst_case_spec(const TuneSpec& spec, const std::vector<double>& gains) {
+  if (!spec.robust) throw std::logic_error("worst_case_spec: the tune spec has no robust block");
+  FalsifySpec f;
+  f.scenario = scenario_to_json(scenario_with_gains(spec, gains));
+  f.controller = spec.controller;
+  f.box = spec.robust->box;
+  f.metric = spec.objective.metric;
+  f.divergence_penalty = spec.objective.divergence_penalty;
+  f.search = spec.robust->search;
+  return f;
 }
 
 }  // namespace ftclab

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 
 #include "core/montecarlo/campaign_spec.hpp"
 #include "optimizer/aggregate.hpp"
+#include "optimizer/falsify_spec.hpp"
 #include "optimizer/search.hpp"
 
 namespace ftclab {
@@ -37,6 +39,24 @@ struct TuneConstraint {
   double slack(double aggregate) const { return upper ? aggregate - bound : bound - aggregate; }
 };
 
+// Adversarial rounds (docs/optimizer.md, "Adversarial rounds"): after each
+// tuning round a worst-case search over `box` on the round's best gains; its
+// `add_worst` worst cases join the training set as fixed scenarios and the
+// next round tunes from those gains. Round 0 is plain tuning; rounds 1..rounds
+// follow unless the worst case found falls below stop_below.
+struct RobustSettings {
+  int rounds = 1;
+  // Default: every uniform, loguniform or normal dispersion of the campaign
+  // over its range (a normal: its truncation within mean +- 3 std).
+  std::vector<BoxDimension> box;
+  SearchSettings search;  // a global algorithm; falsify's defaults
+  int add_worst = 1;
+  std::optional<double> stop_below;  // absent: always run every round
+};
+
+inline constexpr int kMaxRobustRounds = 100;
+inline constexpr int kMaxAddWorst = 100;
+
 struct TuneSpec {
   // The training campaign: samples = train_samples, controllers = {controller},
   // its scenario's controller block of type `controller`.
@@ -49,6 +69,12 @@ struct TuneSpec {
   long long train_samples = 64;
   long long validation_samples = 1000;  // 0: no validation (no improvement is claimed)
   std::uint64_t validation_seed = 0;    // default: derived from the campaign seed (validation_seed_for)
+  std::optional<RobustSettings> robust;  // absent: plain tuning
+
+  // Rounds of NLopt searches (1 without robust) and their evaluation budget
+  // together (0: no limit): what the service's progress counts to.
+  int tuning_rounds() const { return robust ? robust->rounds + 1 : 1; }
+  long long evaluation_budget() const { return search.max_evaluations * tuning_rounds(); }
 };
 
 // Parses and validates a tune document. Absent keys take defaults
@@ -78,5 +104,11 @@ std::vector<Variable> tune_variables(const TuneSpec& spec);
 // The campaign scenario (parsed) with the gains set, one value per parameter.
 // Throws SpecError when the gains make an invalid scenario.
 Scenario scenario_with_gains(const TuneSpec& spec, const std::vector<double>& gains);
+
+// The worst-case search of an adversarial round (spec.robust set): the
+// campaign scenario with the gains, over the robust box, maximising the
+// objective's metric with its divergence penalty. falsify_scenario of it and
+// a box point is that point's fixed training case.
+FalsifySpec worst_case_spec(const TuneSpec& spec, const std::vector<double>& gains);
 
 }  // namespace ftclab

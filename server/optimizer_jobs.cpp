@@ -16,9 +16,9 @@ using nlohmann::json;
 
 namespace {
 
-void check_evaluations(long long max_evaluations, const Limits& limits) {
+void check_evaluations(long long max_evaluations, const char* path, const Limits& limits) {
   if (max_evaluations <= 0 || max_evaluations > limits.max_evaluations)
-    throw SpecError("/max_evaluations", "this service takes 1 to " + std::to_string(limits.max_evaluations) +
+    throw SpecError(path, "this service takes 1 to " + std::to_string(limits.max_evaluations) +
                                             " evaluations, got " + std::to_string(max_evaluations) +
                                             (max_evaluations == 0 ? " (no limit)" : ""));
 }
@@ -27,6 +27,47 @@ void check_samples(long long n, const char* path, const Limits& limits) {
   if (n > limits.max_samples)
     throw SpecError(path, "this service takes at most " + std::to_string(limits.max_samples) + " samples, got " +
                               std::to_string(n));
+}
+
+// The limits of one tuning (of each contender of a compare: `contenders` > 1).
+// Every evaluation runs the training samples and the fixed cases added so
+// far; each adversarial round's worst-case search one simulation per
+// evaluation; the validation runs the initial and the tuned gains.
+void check_tuning(const TuneSpec& t, std::size_t contenders, const Limits& limits) {
+  check_evaluations(t.search.max_evaluations, "/max_evaluations", limits);
+  check_samples(t.train_samples, "/train_samples", limits);
+  check_samples(t.validation_samples, "/validation_samples", limits);
+  WorstSimulation worst = check_campaign_limits(t.campaign, limits, "/campaign");
+  const auto term = [contenders](std::vector<WorkFactor> factors) {
+    if (contenders > 1) factors.insert(factors.begin(), {static_cast<double>(contenders), "contenders", "/contenders"});
+    return factors;
+  };
+  std::vector<std::vector<WorkFactor>> terms;
+  const auto evaluations = static_cast<double>(t.search.max_evaluations);
+  if (t.robust) {
+    const RobustSettings& r = *t.robust;
+    check_evaluations(r.search.max_evaluations, "/robust/falsify/max_evaluations", limits);
+    std::vector<ReachableValue> reachable = reachable_values(t.campaign, "/campaign");
+    for (std::size_t i = 0; i < r.box.size(); ++i) {
+      const std::string at = "/robust/falsify/box/" + std::to_string(i);
+      reachable.push_back({r.box[i].path, r.box[i].low, at + "/low"});
+      reachable.push_back({r.box[i].path, r.box[i].high, at + "/high"});
+    }
+    worst = check_worst_simulation(scenario_from_json(t.campaign.scenario), "/campaign/scenario", reachable, limits);
+    const WorkFactor rounds{static_cast<double>(r.rounds + 1), "rounds", "/robust/rounds"};
+    terms.push_back(term({rounds,
+                          {evaluations, "evaluations", "/max_evaluations"},
+                          {static_cast<double>(t.train_samples + static_cast<long long>(r.rounds) * r.add_worst),
+                           "training cases (samples and added worst cases)", "/train_samples"}}));
+    terms.push_back(term({rounds, {static_cast<double>(r.search.max_evaluations), "worst-case evaluations",
+                                   "/robust/falsify/max_evaluations"}}));
+  } else {
+    terms.push_back(term({{evaluations, "evaluations", "/max_evaluations"},
+                          {static_cast<double>(t.train_samples), "training samples", "/train_samples"}}));
+  }
+  if (t.validation_samples > 0)
+    terms.push_back(term({{2, "gains", ""}, {static_cast<double>(t.validation_samples), "validation samples", "/validation_samples"}}));
+  check_total_work(worst, terms, limits);
 }
 
 // Counts every simulation of the run as it finishes (from any thread).
@@ -107,37 +148,15 @@ NormalisedSpec normalise_optimizer_spec(JobKind kind, const json& spec, const Li
   if (kind == JobKind::tune) {
     refuse_scenario_file(spec);
     const TuneSpec t = tune_from_json(spec);
-    check_evaluations(t.search.max_evaluations, limits);
-    check_samples(t.train_samples, "/train_samples", limits);
-    check_samples(t.validation_samples, "/validation_samples", limits);
-    // Every evaluation runs the training samples; the validation runs the
-    // initial and the best gains on the validation samples.
-    std::vector<std::vector<WorkFactor>> terms = {
-        {{static_cast<double>(t.search.max_evaluations), "evaluations", "/max_evaluations"},
-         {static_cast<double>(t.train_samples), "training samples", "/train_samples"}}};
-    if (t.validation_samples > 0)
-      terms.push_back({{2, "gains", ""}, {static_cast<double>(t.validation_samples), "validation samples", "/validation_samples"}});
-    check_total_work(check_campaign_limits(t.campaign, limits, "/campaign"), terms, limits);
-    return {tune_to_json(t), t.search.max_evaluations, work_unit(kind)};
+    check_tuning(t, 1, limits);
+    return {tune_to_json(t), t.evaluation_budget(), work_unit(kind)};
   }
   if (kind == JobKind::compare) {
     refuse_scenario_file(spec);
     const CompareSpec c = compare_from_json(spec);
     const TuneSpec& t = c.contenders.at(0);  // the budget and the samples are shared
-    check_evaluations(t.search.max_evaluations, limits);
-    check_samples(t.train_samples, "/train_samples", limits);
-    check_samples(t.validation_samples, "/validation_samples", limits);
-    const auto contenders = static_cast<double>(c.contenders.size());
-    std::vector<std::vector<WorkFactor>> terms = {
-        {{contenders, "contenders", "/contenders"},
-         {static_cast<double>(t.search.max_evaluations), "evaluations", "/max_evaluations"},
-         {static_cast<double>(t.train_samples), "training samples", "/train_samples"}}};
-    if (t.validation_samples > 0)
-      terms.push_back({{contenders, "contenders", "/contenders"},
-                       {2, "gains", ""},
-                       {static_cast<double>(t.validation_samples), "validation samples", "/validation_samples"}});
-    check_total_work(check_campaign_limits(t.campaign, limits, "/campaign"), terms, limits);
-    return {compare_to_json(c), t.search.max_evaluations * static_cast<long long>(c.contenders.size()), work_unit(kind)};
+    check_tuning(t, c.contenders.size(), limits);
+    return {compare_to_json(c), t.evaluation_budget() * static_cast<long long>(c.contenders.size()), work_unit(kind)};
   }
   if (kind == JobKind::falsify) {
     if (spec.is_object() && spec.contains("scenario_file"))
@@ -145,7 +164,7 @@ NormalisedSpec normalise_optimizer_spec(JobKind kind, const json& spec, const Li
                       "refused over HTTP: no request reads a path on the server; send the scenario document inline "
                       "as \"scenario\"");
     const FalsifySpec f = falsify_from_json(spec);
-    check_evaluations(f.search.max_evaluations, limits);
+    check_evaluations(f.search.max_evaluations, "/max_evaluations", limits);
     // Every corner of the box may be evaluated; each evaluation is one
     // simulation, and the random baseline runs as many.
     std::vector<ReachableValue> reachable;
@@ -184,16 +203,16 @@ JobOutcome run_optimizer_job(const JobRecord& job, JobStore& store, JobControl& 
     auto o = service_options<CompareOptions>(control, settings);
     // Progress counts over all contenders: after evaluation k (from 0) of contender i it is
     // i * max_evaluations + k + 1, live, in the stored history and after a cancel alike.
-    const long long per_contender = spec.contenders.at(0).search.max_evaluations;
+    const long long per_contender = spec.contenders.at(0).evaluation_budget();
     o.progress = [&control, per_contender](std::size_t i, const TuneProgress& p) {
       if (p.phase == TuneProgress::Phase::search)
         control.set_done(static_cast<long long>(i) * per_contender + p.search.evaluations);
     };
-    start_history(store, job.id, compare_history_header());
+    start_history(store, job.id, compare_history_header(spec));
     long long row = 0, done = 0;  // done: the progress formula above at the last evaluation
     o.on_evaluation = [&store, &spec, &row, &done, per_contender, id = job.id](std::size_t i, const SearchRecord& rec) {
       done = static_cast<long long>(i) * per_contender + rec.evaluation + 1;
-      store.append_history(id, {{row, compare_history_row(spec.contenders[i].controller, rec)}}, done);
+      store.append_history(id, {{row, compare_history_row(spec, i, rec)}}, done);
       ++row;
     };
     const CompareResult r = compare(spec, o);

@@ -137,6 +137,33 @@ SampleOutcome run_sample(const CampaignSpec& spec, const Sampler& sampler, long 
   return out;
 }
 
+bool run_scenarios(std::size_t count, const std::function<Scenario(std::size_t)>& scenario, const RunOptions& options,
+                   std::vector<RunRecord>& out) {
+  out.assign(count, RunRecord{});
+  std::vector<char> finished(count, 0);
+  SimOptions sim;
+  sim.cancel = options.cancel;
+  const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+  const auto n = static_cast<long long>(count);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (long long i = 0; i < n; ++i) {
+    if (options.cancel && options.cancel->load()) continue;
+    const auto k = static_cast<std::size_t>(i);
+    try {
+      const Scenario s = scenario(k);
+      const SimResult r = options.simulator ? options.simulator(s, sim) : simulate(s, sim);
+      if (r.interrupted) continue;
+      out[k].metrics = r.metrics;
+    } catch (const std::exception& e) {
+      out[k].error = message_of(e);
+    } catch (...) {
+      out[k].error = "unknown exception";
+    }
+    finished[k] = 1;
+  }
+  return std::all_of(finished.begin(), finished.end(), [](char f) { return f != 0; });
+}
+
 long long early_stop_end(const CampaignSpec& spec, const std::vector<SampleOutcome>& by_index) {
   const auto n = static_cast<long long>(by_index.size());
   if (spec.stop.ci_halfwidth <= 0) return n;

@@ -121,6 +121,14 @@ SampleOutcome run_sample(const CampaignSpec& spec, const Sampler& sampler, long 
                          const SimOptions& options = {}, const Simulator& simulator = {},
                          std::vector<SimResult>* results = nullptr);
 
+// Runs `count` scenarios once each (scenario(i) builds the i-th), in
+// parallel like a campaign's samples, with options.threads (0: OpenMP's
+// default), options.cancel and options.simulator. A scenario that cannot be
+// built, or a run that throws, has its error set. Returns false when a cancel
+// request came before every run finished (`out` is then incomplete).
+bool run_scenarios(std::size_t count, const std::function<Scenario(std::size_t)>& scenario, const RunOptions& options,
+                   std::vector<RunRecord>& out);
+
 // Where a campaign whose samples [0, n) all finished stops under the
 // early-stop rule: the first block end where the rule is met (or n). Samples
 // at and after it are not part of the result.

@@ -303,7 +303,7 @@ TEST(FalsifySpec, NullIsATypeErrorExceptWhereDocumented) {
 }
 
 TEST(Examples, EveryTuneAndFalsifyExampleParses) {
-  int tune = 0, falsify = 0;
+  int tune = 0, robust = 0, falsify = 0;
   for (const char* folder : {"tune", "falsify"}) {
     for (const auto& entry : std::filesystem::directory_iterator(std::string(FTCLAB_EXAMPLES_DIR) + "/" + folder)) {
       if (entry.path().extension() != ".json") continue;
@@ -311,7 +311,8 @@ TEST(Examples, EveryTuneAndFalsifyExampleParses) {
       if (std::string(folder) == "tune") {
         const TuneSpec s = tune_from_json(load_tune_document(entry.path().string()));
         EXPECT_EQ(s.train_samples, 64);
-        ++tune;
+        tune += s.robust ? 0 : 1;
+        robust += s.robust ? 1 : 0;
       } else {
         falsify_from_json(load_falsify_document(entry.path().string()));
         ++falsify;
@@ -319,6 +320,7 @@ TEST(Examples, EveryTuneAndFalsifyExampleParses) {
     }
   }
   EXPECT_EQ(tune, 3);  // aftc, ntsmc and ctc on the same budget
+  EXPECT_EQ(robust, 1);  // aftc with adversarial rounds at the same evaluation budget
   EXPECT_GE(falsify, 1);
 }
 

@@ -137,6 +137,16 @@ EOF
     cmp -s <(sed 's/,[^,]*$//' "$work/tune1/history.csv") <(sed 's/,[^,]*$//' "$work/tune2/history.csv")  # without seconds
   check "the history has the evaluations" test "$(wc -l <"$work/tune1/history.csv")" -eq 11
 
+  # Adversarial rounds: every rank runs the worst-case searches and the fixed cases itself.
+  jq '.max_evaluations = 5 | .robust = {rounds: 1, add_worst: 2, falsify: {max_evaluations: 12}}' "$work/tune.json" >"$work/robust.json"
+  "$ftclab" tune "$work/robust.json" --threads 1 --quiet --out "$work/robust1" >/dev/null
+  check "robust tune exits 0" test $? -eq 0
+  "${mpirun[@]}" "$ftclab" tune "$work/robust.json" --threads 1 --quiet --out "$work/robust2" >/dev/null 2>&1
+  check "mpirun -np 2 robust tune exits 0" test $? -eq 0
+  check "mpirun robust tune result equals one process" \
+    cmp -s <(jq -S "$tune_facts" "$work/robust1/result.json") <(jq -S "$tune_facts" "$work/robust2/result.json")
+  check "the robust tune added cases" test "$(jq '.robust.rounds[0].added | length' "$work/robust1/result.json")" -ge 1
+
   # compare: every contender's search split across the ranks, the same result as one process.
   jq '{campaign, objective, algorithm, max_evaluations: 4, train_samples, validation_samples,
        contenders: [{controller: "aftc", parameters: .parameters}, {controller: "pd", parameters: [{name: "kp", low: 100, high: 3000, scale: "log"}]}]}' \

@@ -130,6 +130,24 @@ sed 's/"GN_DIRECT_L"/"LN_BOBYQA"/' "$work/falsify.json" >"$work/bad.json"
 check "falsify local algorithm exits 2" test $? -eq 2
 check "falsify local algorithm named" grep -q "invalid input: /algorithm: " "$work/err.txt"
 
+# Adversarial rounds: the cases a round adds are in the next round's training
+# set, the history says each evaluation's round, a bad robust key exits 2 at its path.
+jq '.max_evaluations = 6 | .robust = {rounds: 2, add_worst: 2, falsify: {max_evaluations: 20}}' "$work/tune.json" >"$work/robust.json"
+"$ftclab" tune "$work/robust.json" --out "$work/r1" >"$work/out.txt" 2>"$work/err.txt"
+check "robust tune exits 0 ($(tail -c 300 "$work/err.txt"))" test $? -eq 0
+check "robust: three rounds" test "$(jq '.robust.rounds | length' "$work/r1/result.json")" -eq 3
+check "robust: round 1 trains on the cases round 0 added" \
+  test "$(jq '.robust.rounds[1].train_cases - .robust.rounds[0].train_cases == (.robust.rounds[0].added | length)' "$work/r1/result.json")" = true
+check "robust: the worst case left is reported" test "$(jq '.robust.worst_left.value | type' "$work/r1/result.json")" = '"number"'
+check "robust: the history has a round column" test "$(head -1 "$work/r1/history.csv" | cut -d, -f1-2)" = "evaluation,round"
+check "robust: the last evaluation is in round 2" test "$(tail -1 "$work/r1/history.csv" | cut -d, -f2)" = 2
+check "robust: the rounds are printed" grep -q '^  round 1: ' "$work/out.txt"
+check "robust: progress names the worst-case search" grep -q 'worst-case search' "$work/err.txt"
+jq '.robust.falsify.algorithm = "LN_BOBYQA"' "$work/robust.json" >"$work/bad.json"
+"$ftclab" tune "$work/bad.json" --out "$work/rbad" >/dev/null 2>"$work/err.txt"
+check "robust: a local algorithm exits 2" test $? -eq 2
+check "robust: its place is named" grep -q "invalid input: /robust/falsify/algorithm: " "$work/err.txt"
+
 # compare: the shipped example on a small budget; every contender tuned and
 # validated on the same samples, a verdict per pair, a history per contender;
 # 1 and 2 threads give the same result; a contender's error names its place.

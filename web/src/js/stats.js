@@ -83,3 +83,17 @@ export function robustnessMap(rows, controller, xPath, yPath, bins = 12, ranges 
   const strip = ({ path, bins: b, scale, edges }) => ({ path, bins: b, scale, edges });
   return { x: strip(ax), y: strip(ay), bins: cells };
 }
+
+// The best so far, restarted where the round changes (adversarial rounds
+// tune on growing training sets: objectives of two rounds do not compare).
+export function bestSoFarPerRound(values, rounds) {
+  const out = [];
+  let start = 0;
+  for (let i = 1; i <= values.length; i++) {
+    if (i === values.length || rounds[i] !== rounds[start]) {
+      out.push(...bestSoFar(values.slice(start, i)));
+      start = i;
+    }
+  }
+  return out;
+}

@@ -4,7 +4,7 @@
 import { h, table, section } from './dom.js';
 import { num, pct, duration } from './format.js';
 import { plotBox, render } from './plots.js';
-import { bestSoFar } from './stats.js';
+import { bestSoFarPerRound } from './stats.js';
 import { csvObjects, cellNumber } from './csv.js';
 import { links } from './api.js';
 import { downloads, linkDownload } from './download.js';
@@ -32,6 +32,19 @@ function isLog(result, name, values) {
   if (p && p.scale) return p.scale === 'log';
   const v = values.filter(Number.isFinite);
   return v.length > 1 && Math.min(...v) > 0 && Math.max(...v) / Math.min(...v) > 50;
+}
+
+// Adversarial rounds: per round its training cases, its best objective, the
+// worst case its gains leave and the cases it added.
+function robustSection(result) {
+  const r = result.robust;
+  if (!r || !Array.isArray(r.rounds)) return null;
+  const left = r.worst_left ? num(r.worst_left.value, 4) : '–';
+  return section(`Adversarial rounds (${r.rounds.length}, stop: ${r.stop})`,
+    h('p', { 'data-role': 'worst-left' }, `worst ${r.metric} the final gains leave: ${left}`),
+    h('div.scroll-x', table(['round', 'training cases', 'evaluations', 'train objective', `worst ${r.metric} found`, 'cases added'],
+      r.rounds.map((x) => [x.round, x.train_cases, x.evaluations, num(x.train_objective, 4), num(x.worst_found, 4), (x.added || []).length]),
+      'data compact')));
 }
 
 export function tuningView(job, result, csvText) {
@@ -68,6 +81,9 @@ export function tuningView(job, result, csvText) {
     h('div.scroll-x', table(['', ...params, 'train objective', 'train success', 'validation objective', 'validation success'],
       [side('initial', result.initial), side('best', result.best)]))));
 
+  const robust = robustSection(result);
+  if (robust) wrap.append(robust);
+
   if (!rows.length) {
     wrap.append(h('p.error.inline', 'no tuning history in this result'));
     wrap.draw = () => Promise.resolve();
@@ -89,7 +105,8 @@ export function tuningView(job, result, csvText) {
         text: infeasible.map((bad) => (bad ? 'violates a constraint' : '')),
         hovertemplate: 'evaluation %{x}<br>objective %{y:.5g}<br>%{text}<extra></extra>' },
       { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: '#444' }, x: evals,
-        y: bestSoFar(objective.map((v, i) => (infeasible[i] ? NaN : v))), name: constrained ? 'best feasible so far' : 'best so far',
+        y: bestSoFarPerRound(objective.map((v, i) => (infeasible[i] ? NaN : v)), rows.map((r) => r.round)),
+        name: `${constrained ? 'best feasible so far' : 'best so far'}${result.robust ? ' (per round: each has its own training set)' : ''}`,
         hovertemplate: 'evaluation %{x}<br>best %{y:.5g}<extra></extra>' },
     ], { xaxis: { title: { text: 'evaluation' } }, yaxis: { title: { text: 'objective' }, type: positive ? 'log' : 'linear', tickformat: '.2~g' } }));
     wrap.append(box);

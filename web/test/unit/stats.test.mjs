@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
-import { ecdf, decimate, bestSoFar, binIndex, robustnessMap } from '../../src/js/stats.js';
+import { ecdf, decimate, bestSoFar, bestSoFarPerRound, binIndex, robustnessMap } from '../../src/js/stats.js';
 import { csvObjects } from '../../src/js/csv.js';
 
 const fixture = (n) => fs.readFileSync(new URL(`../fixtures/${n}`, import.meta.url), 'utf8');
@@ -28,6 +28,11 @@ test('decimate keeps the first, last and every bucket extreme', () => {
 
 test('best so far', () => {
   assert.deepEqual(bestSoFar([NaN, 3, 4, 2, 5, 1]).slice(1), [3, 3, 2, 2, 1]);
+});
+
+test('best so far restarts with each round', () => {
+  assert.deepEqual(bestSoFarPerRound([3, 2, 5, 4, 6, 1], [0, 0, 1, 1, 2, 2]), [3, 2, 5, 4, 6, 1]);
+  assert.deepEqual(bestSoFarPerRound([3, 4, 2], [undefined, undefined, undefined]), [3, 3, 2]);  // no rounds: one run
 });
 
 test('bin index: edges, top edge in the last bin, log spacing', () => {

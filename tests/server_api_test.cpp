@@ -903,6 +903,44 @@ TEST_F(Api, TuneLimitsAndPaths) {
   EXPECT_EQ(v["work"], (json{{"total", 10}, {"unit", "evaluations"}}));
 }
 
+// Adversarial rounds over the API: progress counts every round's budget, the
+// history has the round column, the result the rounds; their limits have paths.
+TEST_F(Api, RobustTuneJobs) {
+  if (!server::kind_available(server::JobKind::tune)) GTEST_SKIP() << "built without the optimizer";
+  start();
+  json spec = small_tune(4);
+  spec["xtol_abs"] = 0;  // every round uses its budget
+  spec["robust"] = {{"rounds", 1}, {"add_worst", 1}, {"falsify", {{"max_evaluations", 8}}}};
+  int status = 0;
+  const json v = post_json(*c, "/api/v1/validate", {{"kind", "tune"}, {"spec", spec}}, &status);
+  EXPECT_EQ(status, 200) << v.dump();
+  EXPECT_EQ(v["work"], (json{{"total", 8}, {"unit", "evaluations"}}));
+  const long long id = submit(*c, "tune", spec);
+  const json done = wait_finished(*c, id);
+  ASSERT_EQ(done["status"], "succeeded") << done.dump();
+  EXPECT_EQ(done["progress"]["total"], 8);
+  EXPECT_EQ(done["progress"]["done"], 8);
+  const json result = get(path(id, "/result"));
+  ASSERT_EQ(result["robust"]["rounds"].size(), 2u) << result["robust"].dump();
+  EXPECT_EQ(result["robust"]["rounds"][1]["train_cases"], 5);
+  const std::string h = c->Get(path(id, "/history.csv").c_str())->body;
+  EXPECT_EQ(h.substr(0, h.find('\n')), "evaluation,round,k1,lambda,objective,success_rate,feasible,gradient_probe,seconds");
+  EXPECT_EQ(lines(h), 9u);
+  EXPECT_NE(h.find("\n7,1,"), std::string::npos);  // the last evaluation, in round 1
+
+  json big = spec;
+  big["robust"]["falsify"]["max_evaluations"] = 100001;
+  const json e = post_json(*c, "/api/v1/validate", {{"kind", "tune"}, {"spec", big}}, &status);
+  EXPECT_EQ(status, 400);
+  EXPECT_EQ(e["error"]["path"], "/spec/robust/falsify/max_evaluations");
+  json many = spec;
+  many["robust"]["rounds"] = 100;
+  many["max_evaluations"] = 50000;
+  const json w = post_json(*c, "/api/v1/validate", {{"kind", "tune"}, {"spec", many}}, &status);
+  EXPECT_EQ(status, 400);
+  EXPECT_NE(w["error"]["message"].get<std::string>().find("rounds"), std::string::npos) << w.dump();
+}
+
 // Cancel keeps the best so far; a server stop marks the run interrupted with
 // its history, and retry runs it again.
 TEST_F(Api, TuneCancelInterruptAndRetry) {

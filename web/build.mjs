@@ -52,6 +52,8 @@ const wanted = [
   // The optimizer's own example when it exists; else the page's copy of issue 4's spec.
   { id: 'tune-aftc', title: 'Tuning: AFTC gains', kind: 'tune', files: ['tune/aftc-paper.json', path.join(here, 'examples', 'aftc-tune.json')] },
   { id: 'compare-paper', title: 'Comparison: the four laws tuned on equal budgets', kind: 'compare', files: ['compare/paper-controllers.json'] },
+  { id: 'falsify-aftc', title: 'Worst case: AFTC under faults and disturbances', kind: 'falsify', files: ['falsify/aftc-faults.json'] },
+  { id: 'tune-aftc-robust', title: 'Tuning: AFTC with adversarial rounds', kind: 'tune', files: ['tune/aftc-robust.json'] },
 ];
 const examples = [];
 for (const w of wanted) {

@@ -163,7 +163,22 @@ try {
   await page.goto(`${server.url}/#/jobs`);
   await page.waitForSelector('table.jobs tbody tr');
   check(await page.isVisible('text=No jobs yet'), 'empty jobs list says so');
+  // A fresh server greets with three one-click starts (tried at the end, from the Jobs view).
+  const starts = await page.$$eval('[data-role=get-started][open] [data-role^=start-]', (b) => b.map((x) => x.dataset.role));
+  check(JSON.stringify(starts) === '["start-reproduce","start-campaign","start-tune"]', 'a fresh server shows the three one-click starts', starts.join(','));
+  await shot(page, '00-first-run', false);
   check(await page.getAttribute('#health', 'class') !== 'health bad', 'health indicator not red');
+
+  // The submit page opens on the selected kind's default document, not an empty box, and follows the kind while untouched.
+  await page.goto(`${server.url}/#/submit`);
+  await page.waitForFunction(() => document.querySelector('[data-role=spec]').value.length > 10);
+  check(await page.inputValue('[data-role=example]') === 'paper-healthy', 'simulate opens on the paper\'s scenario',
+    await page.inputValue('[data-role=example]'));
+  await page.selectOption('[data-role=kind]', 'tune');
+  await page.waitForFunction(() => /"parameters"/.test(document.querySelector('[data-role=spec]').value));
+  check(await page.inputValue('[data-role=example]') === 'tune-aftc', 'tune opens on the AFTC tuning example');
+  await settled(page);
+  check(await page.getAttribute('[data-role=validation]', 'data-state') === 'valid', 'the default tune document is valid');
 
   // The submit page lists the server's controllers from GET /api/v1/controllers.
   await page.goto(`${server.url}/#/submit`);
@@ -414,7 +429,29 @@ try {
   check(true, 'delete button removes the job');
   await shot(page, '08-jobs', false);
 
-  // 8. API errors are shown, not swallowed.
+  // 8. The one-click starts stay reachable from the Jobs view; each creates its jobs and opens its live view.
+  for (const [start, view] of [['tune', '.job-view'], ['campaign', '.job-view'], ['reproduce', null]]) {
+    await page.goto(`${server.url}/#/jobs`);
+    await page.waitForSelector('table.jobs tbody tr[data-job]');
+    if (!(await page.$('[data-role=get-started][open]'))) await page.click('[data-role=get-started] > summary');
+    const before = (await (await fetch(`${server.url}/api/v1/jobs?limit=1`)).json()).total;
+    await page.click(`[data-role=start-${start}]`);
+    if (view) {
+      await page.waitForFunction(() => /^#\/job\/\d+$/.test(location.hash));
+      await waitReady(page, view, 180000);
+      check(true, `the ${start} start opens its job's view`);
+    } else {
+      await page.waitForFunction(() => location.hash === '#/reproduction');
+      await page.waitForFunction(() => document.querySelectorAll('table.repro td.cell[data-scenario]').length === 9, null, { timeout: 180000, polling: 500 });
+      check(true, 'the reproduce start opens the reproduction view with its nine runs');
+    }
+    const after = (await (await fetch(`${server.url}/api/v1/jobs?limit=1`)).json()).total;
+    check(after - before === (start === 'reproduce' ? 9 : 1), `the ${start} start created its jobs`, `${before} -> ${after}`);
+  }
+  const tuned = await page.evaluate(async () => (await (await fetch('/api/v1/jobs?kind=tune&limit=1')).json()).jobs[0]);
+  check(tuned && tuned.name === 'first run: tune AFTC' && tuned.progress.total === 20, 'the tune start runs on a small budget', JSON.stringify(tuned?.progress));
+
+  // 9. API errors are shown, not swallowed.
   await page.goto(`${server.url}/#/job/999999`);
   await page.waitForSelector('.error');
   check(/404/.test(await page.textContent('.error')), 'a missing job shows the API\'s 404');

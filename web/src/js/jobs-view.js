@@ -4,6 +4,7 @@ import { h } from './dom.js';
 import { num, duration, time } from './format.js';
 import { api } from './api.js';
 import { showError, errorBox } from './errors.js';
+import { firstRunPanel } from './first-run.js';
 
 const ACTIVE = new Set(['queued', 'running']);
 const FINISHED = new Set(['succeeded', 'failed', 'cancelled', 'interrupted']);
@@ -41,7 +42,9 @@ export function jobsView({ highlight = null } = {}) {
   const body = h('tbody');
   const info = h('p.muted');
   const errBox = h('div');
-  let timer = null, disposed = false;
+  // Open on a fresh server (no job at all); a click away otherwise.
+  const starts = h('details.card.get-started', { 'data-role': 'get-started' }, h('summary', 'Get started: three one-click jobs'), firstRunPanel());
+  let timer = null, disposed = false, firstList = true;
 
   const row = (j) => h(highlight !== null && String(j.id) === highlight ? 'tr.new' : 'tr', { 'data-job': j.id, 'data-status': j.status, 'data-kind': j.kind },
     h('td', j.id), h('td', j.name || ''), h('td', j.kind),
@@ -62,7 +65,10 @@ export function jobsView({ highlight = null } = {}) {
       if (filters.kind) q.kind = filters.kind;
       const { jobs = [], total = jobs.length } = await api.listJobs(q);
       body.replaceChildren(...jobs.map(row));
-      if (!jobs.length) body.append(h('tr', h('td', { colspan: 9 }, h('span.muted', 'No jobs yet: submit one.'))));
+      const none = !jobs.length && !filters.status && !filters.kind;
+      if (!jobs.length) body.append(h('tr', h('td', { colspan: 9 }, h('span.muted', none ? 'No jobs yet: start with one of the jobs above, or submit your own.' : 'No jobs match.'))));
+      if (firstList) starts.open = none;
+      firstList = false;
       info.textContent = `${jobs.length} of ${total} jobs, newest first · updated ${new Date().toLocaleTimeString()}`;
       errBox.replaceChildren();
       active = jobs.some((j) => ACTIVE.has(j.status));
@@ -77,9 +83,10 @@ export function jobsView({ highlight = null } = {}) {
   const view = h('div.jobs-view',
     h('div.controls', h('h2', 'Jobs'),
       select('status', ['', 'queued', 'running', 'succeeded', 'failed', 'cancelled', 'interrupted']),
-      select('kind', ['', 'simulate', 'montecarlo', 'tune', 'falsify']),
+      select('kind', ['', 'simulate', 'montecarlo', 'tune', 'compare', 'falsify']),
       h('button', { onclick: refresh }, 'Refresh'), h('a.button.primary', { href: '#/submit' }, '+ New job')),
     errBox,
+    starts,
     h('table.data.jobs', h('thead', h('tr', ['id', 'name', 'kind', 'status', 'progress', 'rate', 'ETA', 'created', ''].map((c) => h('th', c)))), body),
     info);
   refresh();

@@ -52,19 +52,24 @@ async function serverRuns() {
   return runs;
 }
 
+// The nine simulate jobs of the reproduction (also the first-run page's start).
+export async function submitReproduction() {
+  const examples = await loadExamples();
+  for (const s of SCENARIOS) {
+    const ex = examples.find((e) => e.id === `paper-${s}`);
+    if (!ex) throw new Error(`no example for the ${s} scenario`);
+    for (const c of CONTROLLERS) {
+      const spec = structuredClone(ex.spec);
+      spec.controller = { ...(spec.controller || {}), type: c };
+      await api.submit('simulate', spec, `${JOB_PREFIX}${s}/${c}`);
+    }
+  }
+}
+
 async function submitAll(button) {
   button.disabled = true;
   try {
-    const examples = await loadExamples();
-    for (const s of SCENARIOS) {
-      const ex = examples.find((e) => e.id === `paper-${s}`);
-      if (!ex) throw new Error(`no example for the ${s} scenario`);
-      for (const c of CONTROLLERS) {
-        const spec = structuredClone(ex.spec);
-        spec.controller = { ...(spec.controller || {}), type: c };
-        await api.submit('simulate', spec, `${JOB_PREFIX}${s}/${c}`);
-      }
-    }
+    await submitReproduction();
   } finally {
     button.disabled = false;
   }

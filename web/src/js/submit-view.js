@@ -8,6 +8,8 @@ import { errorBox } from './errors.js';
 import { loadControllers, rangeText } from './controllers.js';
 
 const KINDS = ['simulate', 'montecarlo', 'tune', 'compare', 'falsify'];
+// The document each kind opens on (examples/index.json ids, from build.mjs).
+export const DEFAULT_EXAMPLE = { simulate: 'paper-healthy', montecarlo: 'mc-paper-robustness', tune: 'tune-aftc', compare: 'compare-paper', falsify: 'falsify-aftc' };
 
 // The server names fields of the request body (/spec/...); the editor holds the spec.
 export function specPointer(path) {
@@ -132,16 +134,26 @@ export function submitView({ onSubmitted }) {
     }
   }
 
-  editor.addEventListener('input', () => { clearTimeout(timer); timer = setTimeout(validate, 700); });
-  kind.addEventListener('change', () => validate());
-  example.addEventListener('change', () => {
-    const ex = examples.find((x) => x.id === example.value);
-    if (!ex) return;
+  // The text an example put in the editor: a kind change replaces it only while it is untouched.
+  let loadedText = '';
+  const openExample = (ex) => {
+    example.value = ex.id;
     kind.value = ex.kind;
-    editor.value = JSON.stringify(ex.spec, null, 2);
+    editor.value = loadedText = JSON.stringify(ex.spec, null, 2);
     editor.scrollTop = 0;
     if (!name.value || examples.some((x) => x.title === name.value)) name.value = ex.title;
     validate();
+  };
+  const openDefault = () => {
+    const ex = examples.find((x) => x.id === DEFAULT_EXAMPLE[kind.value]);
+    if (ex && (editor.value.trim() === '' || editor.value === loadedText)) openExample(ex);
+    else validate();
+  };
+  editor.addEventListener('input', () => { clearTimeout(timer); timer = setTimeout(validate, 700); });
+  kind.addEventListener('change', openDefault);
+  example.addEventListener('change', () => {
+    const ex = examples.find((x) => x.id === example.value);
+    if (ex) openExample(ex);
   });
 
   // What a spec may name in controller.type and controllers, from the registry.
@@ -172,6 +184,7 @@ export function submitView({ onSubmitted }) {
   loadExamples().then((list) => {
     examples = list;
     for (const ex of list) example.append(h('option', { value: ex.id }, `${ex.title} (${ex.kind})`));
+    openDefault();  // not an empty box: the selected kind's default document
   }).catch((e) => status.replaceChildren(errorBox(e, 'loading the examples')));
   view.dispose = () => clearTimeout(timer);
   return view;

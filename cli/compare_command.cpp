@@ -41,6 +41,7 @@ class CompareProgressPrinter {
     last_ = p.elapsed_s;
     last_contender_ = contender;
     last_phase_ = p.phase;
+    last_round_ = p.round;
     const TuneSpec& t = spec_.contenders[contender];
     const std::string text = "compare: " + t.controller + " (" + std::to_string(contender + 1) + "/" +
                              std::to_string(spec_.contenders.size()) + ") " + tune_progress_text(p, t.robust.has_value());

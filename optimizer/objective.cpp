@@ -5,6 +5,7 @@
 #include <limits>
 #include <set>
 
+#include "core/montecarlo/ranks.hpp"
 #include "core/montecarlo/statistics.hpp"
 
 #include "core/montecarlo/sampling.hpp"
@@ -75,8 +76,11 @@ bool evaluate_gains(const TuneSpec& spec, const CampaignSpec& campaign, const st
     // Every MPI rank runs all of them: a few runs, identical on every rank.
     const FalsifySpec cases = worst_case_spec(spec, gains);
     std::vector<RunRecord> runs;
-    if (!run_scenarios(fixed_cases.size(), [&](std::size_t k) { return falsify_scenario(cases, fixed_cases[k]); }, options, runs))
-      return false;
+    RunOptions o = options;
+    if (o.threads <= 0) o.threads = c.threads;
+    bool complete = run_scenarios(fixed_cases.size(), [&](std::size_t k) { return falsify_scenario(cases, fixed_cases[k]); }, o, runs);
+    if (options.ranks) complete = !options.ranks->any(!complete);  // every rank drops the evaluation, or none
+    if (!complete) return false;
     for (std::size_t k = 0; k < runs.size(); ++k) {
       SampleOutcome s;
       s.index = c.samples + static_cast<long long>(k);

@@ -92,8 +92,10 @@ json robust_json(const TuneResult& r) {
                       {"worst_case_evaluations", round.worst_case_evaluations},
                       {"added", added}});
   }
-  // What the final gains leave: the last round's search.
-  const bool left = !r.rounds.empty() && r.rounds.back().worst.found;
+  // What the final gains leave: the last round's search, when it ran to its
+  // end on them (a cancel may stop a round before its search, or the search).
+  const bool left = !r.rounds.empty() && r.rounds.back().searched && r.rounds.back().worst.found &&
+                    r.rounds.back().gains == r.best.gains;
   return {{"rounds", rounds},
           {"stop", r.robust_stop},
           {"metric", r.spec.objective.metric},
@@ -112,6 +114,7 @@ double TuneResult::validation_improvement() const {
 
 double TuneResult::train_improvement() const {
   if (!initial.has_train || !best.has_train) return kNaN;
+  if (best.train.samples != initial.train.samples) return kNaN;  // fixed cases joined: another training set
   return relative_improvement(initial.train.objective, best.train.objective);
 }
 
@@ -139,7 +142,7 @@ std::string TuneResult::brief() const {
   const int n = std::snprintf(buf, sizeof buf, "%s: %lld evaluations, %lld simulations in %.1f s", to_string(search.stop),
                               search.evaluations(), simulations, wall_s);
   std::string out(buf, static_cast<std::size_t>(n));
-  if (!rounds.empty() && rounds.back().worst.found) {
+  if (!rounds.empty() && rounds.back().searched && rounds.back().worst.found) {
     std::snprintf(buf, sizeof buf, "; %zu round%s (%s), worst %s left %.6g", rounds.size(), rounds.size() == 1 ? "" : "s",
                   robust_stop.c_str(), spec.objective.metric.c_str(), rounds.back().worst.value);
     out += buf;
@@ -151,7 +154,7 @@ std::string TuneResult::brief() const {
                   spec.objective.metric.c_str(), initial.validation.objective, best.validation.objective, verdict.c_str(),
                   100 * initial.validation.success_rate, 100 * best.validation.success_rate);
     out += buf;
-  } else if (initial.has_train && best.has_train) {
+  } else if (initial.has_train && best.has_train && initial.train.samples == best.train.samples) {
     std::snprintf(buf, sizeof buf, "; train %s %s %.6g -> %.6g; not validated (%s)", agg, spec.objective.metric.c_str(),
                   initial.train.objective, best.train.objective, validation_note.c_str());
     out += buf;
@@ -259,6 +262,7 @@ TuneResult tune(const TuneSpec& spec, const TuneOptions& options) {
     result.worst_case_simulations += r.worst_case_evaluations;
     result.simulations += r.worst_case_evaluations;
     r.worst = worst.worst;
+    r.searched = !worst.cancelled;
     const bool last = round == spec.robust->rounds;
     if (worst.cancelled) result.robust_stop = "cancelled";
     else if (!worst.worst.found) result.robust_stop = "no_case_found";

@@ -70,6 +70,7 @@ struct RobustRound {
   std::vector<double> gains;     // its best
   double train_objective = 0.0;  // of its best gains on its training cases
   FalsifyCase worst;             // the worst case its gains leave (worst.found: the search found one)
+  bool searched = false;         // that search ran to its end (not cancelled)
   long long worst_case_evaluations = 0;
   std::vector<std::vector<double>> added;  // box points added to the next round's training set
 };
@@ -96,6 +97,8 @@ struct TuneResult {
 
   // (initial - best) / |initial| of the validation objective; NaN without validation.
   double validation_improvement() const;
+  // The same on training; NaN when the best gains were tuned on another
+  // training set than round 0's (adversarial rounds added cases).
   double train_improvement() const;
   // The paired 95% interval of best - initial on validation lies below 0.
   bool improvement_significant() const;

@@ -89,10 +89,12 @@ TEST(RobustTune, AddedCasesAreTheReportedOnesAndRunInTheNextRound) {
   std::mutex m;
   std::set<std::pair<int, double>> seen;  // (round of the evaluation, amplitude) of every training simulation
   std::atomic<int> round{-1};
+  std::atomic<long long> calls{0};  // every simulation the tuning ran
   TuneOptions o;
   o.threads = 2;
   o.progress = [&](const TuneProgress& p) { round = p.phase == TuneProgress::Phase::search ? p.round : -1; };
   o.simulator = [&](const Scenario& s, const SimOptions& so) {
+    ++calls;
     {
       const std::lock_guard<std::mutex> lock(m);
       seen.insert({round.load(), s.disturbance.amplitude[0]});
@@ -114,7 +116,8 @@ TEST(RobustTune, AddedCasesAreTheReportedOnesAndRunInTheNextRound) {
       ASSERT_EQ(round_i.added.size(), 2u) << i;
       EXPECT_EQ(round_i.added[0], round_i.worst.values);  // the worst found comes first
       EXPECT_GE(std::abs(round_i.added[0][0] - round_i.added[1][0]), kDistinctCases);
-      // The next round's evaluations ran each added case (progress reports the round before its first evaluation).
+      // The next round's evaluations ran each added case. (Progress reports a round's evaluation after it
+      // ran: the first evaluation of a round is labelled -1, the later ones with the round.)
       for (const std::vector<double>& a : round_i.added)
         EXPECT_TRUE(seen.count({static_cast<int>(i) + 1, a[0]})) << "round " << i + 1 << " did not run a = " << a[0];
       fixed += 2;
@@ -127,6 +130,7 @@ TEST(RobustTune, AddedCasesAreTheReportedOnesAndRunInTheNextRound) {
         EXPECT_FALSE(seen.count({static_cast<int>(i), a[0]})) << "round " << i << " ran a later case a = " << a[0];
   }
   EXPECT_EQ(r.simulations, expected + 2 * 16);
+  EXPECT_EQ(calls.load(), expected + 2 * 16);  // each evaluation really ran its samples and every fixed case so far
   EXPECT_EQ(r.worst_case_simulations, r.rounds[0].worst_case_evaluations + r.rounds[1].worst_case_evaluations +
                                           r.rounds[2].worst_case_evaluations);
 
@@ -197,6 +201,8 @@ TEST(RobustTune, ACancelInTheWorstCaseSearchKeepsTheRoundsSoFar) {
   EXPECT_TRUE(r.rounds[1].added.empty());
   EXPECT_FALSE(r.validated);
   EXPECT_EQ(tune_result_json(r)["robust"]["stop"], "cancelled");
+  EXPECT_FALSE(r.rounds[1].searched);
+  EXPECT_TRUE(tune_result_json(r)["robust"]["worst_left"].is_null());  // the final gains' search did not finish
 }
 
 TEST(RobustTune, SpecChecksDefaultsAndRoundTrip) {

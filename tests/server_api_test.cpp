@@ -923,6 +923,8 @@ TEST_F(Api, RobustTuneJobs) {
   const json result = get(path(id, "/result"));
   ASSERT_EQ(result["robust"]["rounds"].size(), 2u) << result["robust"].dump();
   EXPECT_EQ(result["robust"]["rounds"][1]["train_cases"], 5);
+  // Round 0: 4 evaluations of 4 samples; round 1: 4 of 4 samples and the added case; two searches; validation.
+  EXPECT_EQ(result["simulations"], 4 * 4 + 4 * 5 + result["robust"]["worst_case_simulations"].get<long long>() + 2 * 8);
   const std::string h = c->Get(path(id, "/history.csv").c_str())->body;
   EXPECT_EQ(h.substr(0, h.find('\n')), "evaluation,round,k1,lambda,objective,success_rate,feasible,gradient_probe,seconds");
   EXPECT_EQ(lines(h), 9u);

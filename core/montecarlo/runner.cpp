@@ -149,17 +149,20 @@ bool run_scenarios(std::size_t count, const std::function<Scenario(std::size_t)>
   for (long long i = 0; i < n; ++i) {
     if (options.cancel && options.cancel->load()) continue;
     const auto k = static_cast<std::size_t>(i);
-    try {
-      const Scenario s = scenario(k);
-      const SimResult r = options.simulator ? options.simulator(s, sim) : simulate(s, sim);
-      if (r.interrupted) continue;
-      out[k].metrics = r.metrics;
-    } catch (const std::exception& e) {
-      out[k].error = message_of(e);
+    try {  // nothing may leave the parallel region: a failure here leaves the case unfinished
+      try {
+        const Scenario s = scenario(k);
+        const SimResult r = options.simulator ? options.simulator(s, sim) : simulate(s, sim);
+        if (r.interrupted) continue;
+        out[k].metrics = r.metrics;
+      } catch (const std::exception& e) {
+        out[k].error = message_of(e);
+      } catch (...) {
+        out[k].error = "unknown exception";
+      }
+      finished[k] = 1;
     } catch (...) {
-      out[k].error = "unknown exception";
     }
-    finished[k] = 1;
   }
   return std::all_of(finished.begin(), finished.end(), [](char f) { return f != 0; });
 }

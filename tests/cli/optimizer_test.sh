@@ -138,6 +138,8 @@ check "robust tune exits 0 ($(tail -c 300 "$work/err.txt"))" test $? -eq 0
 check "robust: three rounds" test "$(jq '.robust.rounds | length' "$work/r1/result.json")" -eq 3
 check "robust: round 1 trains on the cases round 0 added" \
   test "$(jq '.robust.rounds[1].train_cases - .robust.rounds[0].train_cases == (.robust.rounds[0].added | length)' "$work/r1/result.json")" = true
+check "robust: every evaluation ran its training cases" \
+  test "$(jq '.simulations == ([.robust.rounds[] | .evaluations * .train_cases] | add) + .robust.worst_case_simulations + 2 * .validation.samples' "$work/r1/result.json")" = true
 check "robust: the worst case left is reported" test "$(jq '.robust.worst_left.value | type' "$work/r1/result.json")" = '"number"'
 check "robust: the history has a round column" test "$(head -1 "$work/r1/history.csv" | cut -d, -f1-2)" = "evaluation,round"
 check "robust: the last evaluation is in round 2" test "$(tail -1 "$work/r1/history.csv" | cut -d, -f2)" = 2

@@ -1,6 +1,7 @@
 add_executable(ftclab
   compare_command.cpp
   controllers_command.cpp
+  schema_command.cpp
   falsify_command.cpp
   main.cpp
   mc_command.cpp
@@ -18,3 +19,10 @@ target_link_libraries(ftclab PRIVATE ftclab::core CLI11::CLI11)
 target_link_libraries(ftclab PRIVATE ftclab::montecarlo ftclab::distributed)
 target_link_libraries(ftclab PRIVATE ftclab::server)
 target_link_libraries(ftclab PRIVATE ftclab::optimizer)
+
+# The JSON Schemas of the documents, for editors: build/schemas/<kind>.json
+# (the examples' "$schema" points here; docs/scenario.md, "Schema").
+add_custom_command(TARGET ftclab POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/schemas
+  COMMAND sh -c "for k in $($<TARGET_FILE:ftclab> schema --list); do $<TARGET_FILE:ftclab> schema $k > ${PROJECT_BINARY_DIR}/schemas/$k.json.tmp && mv ${PROJECT_BINARY_DIR}/schemas/$k.json.tmp ${PROJECT_BINARY_DIR}/schemas/$k.json; done"
+  VERBATIM)

@@ -18,7 +18,7 @@ std::string gain_table() {
   for (const ControllerDescription* c : registered_controllers()) {
     bool first = true;
     for (const GainDescription& g : c->gains) {
-      const std::string valid = g.range.requirement().empty() ? "finite" : g.range.requirement().substr(8);  // "must be "
+      const std::string valid = g.range.text();
       out += "| " + (first ? "`" + c->name + "`" : std::string()) + " | `" + g.name + "` | " +
              (g.kind == GainKind::scalar ? "scalar" : "per joint") + " | " + number_text(g.default_value) + " | " + valid +
              " | " + (g.log_scale ? "log" : "linear") + " |\n";

@@ -39,11 +39,12 @@ int run(int argc, char** argv) {
       {"serve", add_serve_command(app)},
       {"store", add_store_command(app)},
       {"controllers", add_controllers_command(app)},
+      {"schema", add_schema_command(app)},
   };
 
   // Controllers from shared libraries, loaded before the command runs (on every MPI rank alike).
   std::vector<std::string> plugins;
-  for (const char* name : {"simulate", "mc", "tune", "compare", "falsify", "serve", "controllers"})
+  for (const char* name : {"simulate", "mc", "tune", "compare", "falsify", "serve", "controllers", "schema"})
     app.get_subcommand(name)->add_option("--plugin", plugins, "Load controllers from this shared library (repeatable; docs/plugins.md)");
 
   try {

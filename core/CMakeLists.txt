@@ -7,7 +7,9 @@ add_library(ftclab_core STATIC
   plugins/plugin_loader.cpp
   reproduce/paper.cpp
   scenario/scenario.cpp
+  scenario/scenario_fields.cpp
   scenario/scenario_json.cpp
+  scenario/scenario_schema.cpp
   sim/metrics.cpp
   sim/simulate.cpp
   sim/trace.cpp
@@ -15,6 +17,7 @@ add_library(ftclab_core STATIC
   util/json_file.cpp
   util/json_parse.cpp
   util/json_reader.cpp
+  util/value_range.cpp
 )
 add_library(ftclab::core ALIAS ftclab_core)
 target_include_directories(ftclab_core PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)

@@ -6,6 +6,7 @@ configure_file(openapi_document.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_docum
 add_library(ftclab_server STATIC
   api_routes.cpp
   connection_gate.cpp
+  document_schemas.cpp
   errors.cpp
   http_api.cpp
   http_exchange.cpp

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/controllers/registry_json.hpp"
+#include "server/document_schemas.hpp"
 #include "core/util/json_reader.hpp"
 #include "core/util/json_text.hpp"
 #include "server/http_exchange.hpp"
@@ -90,6 +91,24 @@ void health(Service& s, const httplib::Request&, const std::string&, httplib::Re
 
 void controllers(Service&, const httplib::Request&, const std::string&, httplib::Response& res) {
   send_json(res, 200, registry_json());
+}
+
+void schemas(Service&, const httplib::Request&, const std::string&, httplib::Response& res) {
+  json list = json::array();
+  for (const std::string& k : schema_kinds()) list.push_back({{"kind", k}, {"url", "/api/v1/schemas/" + k}});
+  send_json(res, 200, {{"schemas", list}});
+}
+
+void schema(Service&, const httplib::Request& req, const std::string&, httplib::Response& res) {
+  const std::string kind = req.matches[1];
+  const std::optional<json> doc = document_schema(kind);
+  if (!doc) {
+    std::string known;
+    for (const std::string& k : schema_kinds()) known += (known.empty() ? "" : ", ") + k;
+    throw ApiError(404, "not_found", "no schema for \"" + kind + "\"; the schemas are " + known);
+  }
+  res.status = 200;
+  res.set_content(doc->dump(2), kJsonType);
 }
 
 void openapi(Service&, const httplib::Request&, const std::string&, httplib::Response& res) {
@@ -291,6 +310,8 @@ const std::vector<ApiRoute>& api_routes() {
       {{"GET", "/api/v1/health"}, &health},
       {{"GET", "/api/v1/openapi.json"}, &openapi},
       {{"GET", "/api/v1/controllers"}, &controllers},
+      {{"GET", "/api/v1/schemas"}, &schemas},
+      {{"GET", "/api/v1/schemas/{kind}"}, &schema},
       {{"POST", "/api/v1/validate"}, &validate},
       {{"POST", "/api/v1/jobs"}, &submit},
       {{"GET", "/api/v1/jobs"}, &list},

@@ -45,8 +45,10 @@ std::string route_regex(const std::string& path) {
   for (std::size_t i = 0; i < path.size(); ++i) {
     const char c = path[i];
     if (c == '{') {
-      i = path.find('}', i);
-      out += "([0-9]+)";
+      const std::size_t end = path.find('}', i);
+      const std::string name = path.substr(i + 1, end - i - 1);
+      i = end;
+      out += name == "kind" ? "([A-Za-z0-9_-]+)" : "([0-9]+)";  // a name, or a number (id, sample)
     } else if (c == '.') {
       out += "\\.";
     } else {

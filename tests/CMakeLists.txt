@@ -44,6 +44,10 @@ add_test(NAME controllers_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/
                                             ${PROJECT_SOURCE_DIR}/examples $<TARGET_FILE:test_plugin_good>
                                             $<TARGET_FILE:test_plugin_BAD_ABI>)
 
+# The scenario's JSON Schema checked by a real validator against the parser.
+add_test(NAME schema_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/schema_test.sh $<TARGET_FILE:ftclab>
+                                       ${PROJECT_SOURCE_DIR}/examples $<TARGET_FILE:test_plugin_good>)
+
 # A plugin author's path: cmake --install into a temporary prefix, the example
 # plugin built out of tree with find_package(ftclab), run by the installed ftclab.
 add_test(NAME install_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_test.sh ${PROJECT_BINARY_DIR}

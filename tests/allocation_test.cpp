@@ -51,6 +51,7 @@ long long allocations_of_run(Scenario s, double duration) {
 }
 
 void expect_loop_allocation_free(const Scenario& s) {
+  allocations_of_run(s, 6.0);  // the first run also builds one-time tables (the scenario's field list)
   const long long short_run = allocations_of_run(s, 6.0);
   const long long long_run = allocations_of_run(s, 20.0);
   EXPECT_GT(short_run, 0);  // the counter works: setup does allocate

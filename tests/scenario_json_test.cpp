@@ -384,7 +384,7 @@ TEST(ScenarioErrors, GainRanges) {
 }
 
 TEST(ScenarioErrors, SimulationTiming) {
-  expect_error(parse(R"({"simulation": {"dt": -1}})"), "/simulation/dt", "must be > 0, got -1");
+  expect_error(parse(R"({"simulation": {"dt": -1}})"), "/simulation/dt", "must be >= 1e-06, got -1");
   expect_error(parse(R"({"simulation": {"dt": 1e-7}})"), "/simulation/dt", "must be >= 1e-06, got 1e-07");
   expect_error(parse(R"({"simulation": {"duration": 0}})"), "/simulation/duration", "must be > 0, got 0");
   expect_error(parse(R"({"simulation": {"duration": 20.0005}})"), "/simulation/duration",

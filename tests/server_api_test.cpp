@@ -19,6 +19,7 @@
 
 #include "core/controllers/registry.hpp"
 #include "core/controllers/registry_json.hpp"
+#include "core/scenario/scenario_schema.hpp"
 #include "core/montecarlo/results.hpp"
 #include "core/montecarlo/runner.hpp"
 #include "core/montecarlo/sampling.hpp"
@@ -749,6 +750,21 @@ TEST_F(Api, ControllersRouteServesTheRegistry) {
   EXPECT_EQ(pd["gains"][0]["kind"], "per_joint");
   EXPECT_EQ(doc["controllers"][0]["estimates"][2]["metric"], "effectiveness_estimate_final");
   EXPECT_EQ(doc["controllers"][0]["gains"][0]["high"], nullptr);  // k1 > 0, no upper end
+}
+
+TEST_F(Api, SchemaRoutesServeWhatTheCliPrints) {
+  start();
+  const json list = get("/api/v1/schemas");
+  EXPECT_EQ(list["schemas"][0], (json{{"kind", "scenario"}, {"url", "/api/v1/schemas/scenario"}}));
+  const json schema = get("/api/v1/schemas/scenario");
+  EXPECT_EQ(schema, scenario_schema());
+  EXPECT_EQ(schema["$schema"], "https://json-schema.org/draft/2020-12/schema");
+  json names = json::array();
+  for (const ControllerDescription* c : registered_controllers()) names.push_back(c->name);
+  EXPECT_EQ(schema["properties"]["controller"]["properties"]["type"]["enum"], names);
+  const json missing = get("/api/v1/schemas/campaign-x", 404);
+  EXPECT_NE(missing["error"]["message"].get<std::string>().find("the schemas are scenario"), std::string::npos);
+  get("/api/v1/schemas/..%2Fetc", 404);
 }
 
 TEST_F(Api, OpenApiControllerEnumIsTheRegistry) {

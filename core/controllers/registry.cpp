@@ -82,20 +82,6 @@ Registry& registry() {
 
 }  // namespace
 
-bool GainRange::contains(double v) const {
-  return std::isfinite(v) && (low_open ? v > low : v >= low) && (high_open ? v < high : v <= high);
-}
-
-std::string GainRange::requirement() const {
-  const bool has_low = std::isfinite(low), has_high = std::isfinite(high);
-  if (has_low && has_high)
-    return std::string("must be in ") + (low_open ? "(" : "[") + number_text(low) + ", " + number_text(high) +
-           (high_open ? ")" : "]");
-  if (has_low) return std::string("must be ") + (low_open ? "> " : ">= ") + number_text(low);
-  if (has_high) return std::string("must be ") + (high_open ? "< " : "<= ") + number_text(high);
-  return "";
-}
-
 const GainDescription* ControllerDescription::find_gain(std::string_view gain) const {
   for (const GainDescription& g : gains)
     if (g.name == gain) return &g;

@@ -18,22 +18,15 @@
 
 #include "core/controllers/controller.hpp"
 
+#include "core/util/value_range.hpp"
+
 namespace ftclab {
 
 // A gain is one number, or one per joint (n values in controller.gains).
 enum class GainKind { scalar, per_joint };
 
-// The valid values of a gain: finite, within [low, high] where either end may
-// be open or infinite.
-struct GainRange {
-  double low = -INFINITY, high = INFINITY;
-  bool low_open = false, high_open = false;
-
-  bool contains(double v) const;
-  // The validator's wording: "must be > 0", "must be >= 0", "must be in (1, 2)";
-  // "" when every finite value is valid.
-  std::string requirement() const;
-};
+// The valid values of a gain (core/util/value_range.hpp).
+using GainRange = ValueRange;
 
 struct GainDescription {
   std::string name;  // the key in controller.gains

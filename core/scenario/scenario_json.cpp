@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "core/controllers/registry.hpp"
+#include "core/scenario/scenario_fields.hpp"
 #include "core/util/error.hpp"
 #include "core/util/json_file.hpp"
 #include "core/util/json_reader.hpp"
@@ -40,7 +41,7 @@ std::vector<double> per_joint(const spec::Object& f, const char* key, int n,
 // ---------------------------------------------------------------- readers
 
 LinkParams read_link(const json& j, const std::string& path) {
-  const spec::Object f(j, path, {"length", "mass", "inertia", "com"});
+  const spec::Object f(j, path, scenario_keys("/robot/links/*"));
   LinkParams l;
   f.read("length", l.length);
   f.read("mass", l.mass);
@@ -51,9 +52,9 @@ LinkParams read_link(const json& j, const std::string& path) {
 }
 
 RobotParams read_robot(const json& j) {
-  const spec::Object f(j, "/robot", {"base", "links"});
+  const spec::Object f(j, "/robot", scenario_keys("/robot"));
   RobotParams r;
-  const spec::Object b(f.object_or_empty("base"), f.path("base"), {"mass", "inertia", "joint_offset"});
+  const spec::Object b(f.object_or_empty("base"), f.path("base"), scenario_keys("/robot/base"));
   b.read("mass", r.base.mass);
   b.read("inertia", r.base.inertia);
   b.read("joint_offset", r.base.joint_offset);
@@ -68,7 +69,7 @@ RobotParams read_robot(const json& j) {
 }
 
 PlantScales read_plant(const json& j, int n) {
-  const spec::Object f(j, "/plant", {"base_mass_scale", "base_inertia_scale", "link_mass_scale", "link_inertia_scale"});
+  const spec::Object f(j, "/plant", scenario_keys("/plant"));
   PlantScales p;
   f.read("base_mass_scale", p.base_mass_scale);
   f.read("base_inertia_scale", p.base_inertia_scale);
@@ -78,7 +79,7 @@ PlantScales read_plant(const json& j, int n) {
 }
 
 ReferenceParams read_reference(const json& j, int n) {
-  const spec::Object f(j, "/reference", {"amplitude", "frequency", "phase", "offset"});
+  const spec::Object f(j, "/reference", scenario_keys("/reference"));
   ReferenceParams r;
   r.amplitude = per_joint(f, "amplitude", n, r.amplitude);
   r.frequency = per_joint(f, "frequency", n, r.frequency);
@@ -89,7 +90,7 @@ ReferenceParams read_reference(const json& j, int n) {
 
 // The default start is on the reference, q(0) = q_d(0), so no initial error.
 InitialState read_initial(const json& j, int n, const ReferenceParams& ref) {
-  const spec::Object f(j, "/initial", {"base_angle", "joint_angles", "joint_rates"});
+  const spec::Object f(j, "/initial", scenario_keys("/initial"));
   InitialState s;
   f.read("base_angle", s.base_angle);
   std::vector<double> on_reference(n);
@@ -100,7 +101,7 @@ InitialState read_initial(const json& j, int n, const ReferenceParams& ref) {
 }
 
 DisturbanceParams read_disturbance(const json& j, int n) {
-  const spec::Object f(j, "/disturbance", {"amplitude", "frequency", "phase", "noise_std"});
+  const spec::Object f(j, "/disturbance", scenario_keys("/disturbance"));
   DisturbanceParams d;
   d.amplitude = per_joint(f, "amplitude", n, d.amplitude);
   d.frequency = per_joint(f, "frequency", n, d.frequency);
@@ -110,7 +111,7 @@ DisturbanceParams read_disturbance(const json& j, int n) {
 }
 
 FaultEvent read_fault(const json& j, const std::string& path) {
-  const spec::Object f(j, path, {"actuator", "start", "effectiveness", "kind", "duration", "period", "duty", "bias"});
+  const spec::Object f(j, path, scenario_keys("/faults/*"));
   FaultEvent e;
   // The range [0, n-1] is checked by validate(); here it only has to be an int.
   if (const json* v = f.find("actuator"))
@@ -136,7 +137,7 @@ std::vector<FaultEvent> read_faults(const json* j) {
 // torque_limit: null (no saturation), one positive number for all actuators,
 // or one per actuator. Element ranges are checked by validate().
 ActuatorParams read_actuators(const json& j, int n) {
-  const spec::Object f(j, "/actuators", {"torque_limit"});
+  const spec::Object f(j, "/actuators", scenario_keys("/actuators"));
   ActuatorParams a;
   const json* v = f.find_nullable("torque_limit");
   const std::string p = f.path("torque_limit");
@@ -144,7 +145,8 @@ ActuatorParams read_actuators(const json& j, int n) {
   if (v->is_number()) {
     const double limit = spec::number(*v, p);
     // Checked here because the scalar form has no per-element path to report.
-    if (!(limit > 0)) throw SpecError::out_of_range(p, "must be > 0", number_text(limit));
+    const ValueRange& range = scenario_field("/actuators/torque_limit").range;
+    if (!range.contains(limit)) throw SpecError::out_of_range(p, range.requirement(), number_text(limit));
     a.torque_limit.assign(n, limit);
   } else if (v->is_array()) {
     a.torque_limit = spec::per_joint(*v, p, n);
@@ -155,7 +157,7 @@ ActuatorParams read_actuators(const json& j, int n) {
 }
 
 SensorParams read_sensors(const json& j) {
-  const spec::Object f(j, "/sensors", {"angle_noise_std", "rate_noise_std"});
+  const spec::Object f(j, "/sensors", scenario_keys("/sensors"));
   SensorParams s;
   f.read("angle_noise_std", s.angle_noise_std);
   f.read("rate_noise_std", s.rate_noise_std);
@@ -165,7 +167,7 @@ SensorParams read_sensors(const json& j) {
 // Only the active type's gains are read; a key of another type is unknown, so
 // that a gain meant for another controller is not silently ignored.
 ControllerParams read_controller(const json& j, int n) {
-  const spec::Object f(j, "/controller", {"type", "gains"});
+  const spec::Object f(j, "/controller", scenario_keys("/controller"));
   const ControllerDescription* type = &default_controller();
   if (const json* v = f.find("type")) type = &controller_named(*v, f.path("type"));
   ControllerParams c = default_controller_params(*type, n);
@@ -181,7 +183,7 @@ ControllerParams read_controller(const json& j, int n) {
 }
 
 SimulationParams read_simulation(const json& j) {
-  const spec::Object f(j, "/simulation", {"duration", "dt", "control_period", "record_every", "seed"});
+  const spec::Object f(j, "/simulation", scenario_keys("/simulation"));
   SimulationParams s;
   f.read("duration", s.duration);
   f.read("dt", s.dt);
@@ -193,7 +195,7 @@ SimulationParams read_simulation(const json& j) {
 }
 
 EvaluationParams read_evaluation(const json& j) {
-  const spec::Object f(j, "/evaluation", {"settle_time", "tolerance"});
+  const spec::Object f(j, "/evaluation", scenario_keys("/evaluation"));
   EvaluationParams e;
   f.read("settle_time", e.settle_time);
   f.read("tolerance", e.tolerance);
@@ -229,32 +231,29 @@ json to_json(const ControllerParams& c) {
 void check_finite(double v, const std::string& p) {
   if (!std::isfinite(v)) throw SpecError::out_of_range(p, "must be finite", number_text(v));
 }
-void check_gt(double v, double lo, const std::string& p) {
-  check_finite(v, p);
-  if (!(v > lo)) throw SpecError::out_of_range(p, "must be > " + number_text(lo), number_text(v));
-}
-void check_ge(double v, double lo, const std::string& p) {
-  check_finite(v, p);
-  if (!(v >= lo)) throw SpecError::out_of_range(p, "must be >= " + number_text(lo), number_text(v));
-}
 // In [lo, hi], with either end open; the message shows the interval as written.
 void check_in(double v, double lo, double hi, const std::string& p, bool lo_open = false, bool hi_open = false) {
   check_finite(v, p);
-  const bool ok = (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  if (!ok)
-    throw SpecError::out_of_range(p, std::string("must be in ") + (lo_open ? "(" : "[") + number_text(lo) + ", " +
-                                         number_text(hi) + (hi_open ? ")" : "]"),
-                                  number_text(v));
+  const ValueRange range{lo, hi, lo_open, hi_open};
+  if (!range.contains(v)) throw SpecError::out_of_range(p, range.requirement(), number_text(v));
 }
 
-template <class Check>
-void check_joints(const std::vector<double>& v, int n, const std::string& p, Check check) {
-  if (v.size() != static_cast<std::size_t>(n)) throw SpecError(p, spec::per_joint_count_message(n, v.size()));
-  for (int i = 0; i < n; ++i) check(v[i], join(p, i));
+// The field's own range (scenario_fields.cpp): one number at `p`, or each
+// entry of the per-joint array at `p` (which must have n entries).
+void check_field(double v, const std::string& p) {
+  check_finite(v, p);
+  const ValueRange& range = scenario_field(field_pattern(p)).range;
+  if (!range.contains(v)) throw SpecError::out_of_range(p, range.requirement(), number_text(v));
 }
-const auto positive = [](double v, const std::string& p) { check_gt(v, 0, p); };
-const auto non_negative = [](double v, const std::string& p) { check_ge(v, 0, p); };
-const auto finite = [](double v, const std::string& p) { check_finite(v, p); };
+void check_joints(const std::vector<double>& v, int n, const std::string& p) {
+  if (v.size() != static_cast<std::size_t>(n)) throw SpecError(p, spec::per_joint_count_message(n, v.size()));
+  const ValueRange& range = scenario_field(field_pattern(p)).range;
+  for (int i = 0; i < n; ++i) {
+    const std::string at = join(p, i);
+    check_finite(v[i], at);
+    if (!range.contains(v[i])) throw SpecError::out_of_range(at, range.requirement(), number_text(v[i]));
+  }
+}
 
 // x / dt is an integer k >= 1 within 1e-9 relative (x and dt already finite, > 0).
 bool is_multiple_of(double x, double dt) {
@@ -267,16 +266,16 @@ void validate_robot(const RobotParams& r) {
   const int n = r.n();
   if (n < 1 || n > kMaxLinks)
     throw SpecError("/robot/links", "expected 1 to " + std::to_string(kMaxLinks) + " links, got " + std::to_string(n));
-  check_gt(r.base.mass, 0, "/robot/base/mass");
-  check_gt(r.base.inertia, 0, "/robot/base/inertia");
-  check_ge(r.base.joint_offset, 0, "/robot/base/joint_offset");
+  check_field(r.base.mass, "/robot/base/mass");
+  check_field(r.base.inertia, "/robot/base/inertia");
+  check_field(r.base.joint_offset, "/robot/base/joint_offset");
   for (int i = 0; i < n; ++i) {
     const LinkParams& l = r.links[i];
     const std::string p = join("/robot/links", i);
-    check_gt(l.length, 0, p + "/length");
-    check_gt(l.mass, 0, p + "/mass");
-    check_gt(l.inertia, 0, p + "/inertia");
-    check_in(l.com, 0, l.length, p + "/com");
+    check_field(l.length, p + "/length");
+    check_field(l.mass, p + "/mass");
+    check_field(l.inertia, p + "/inertia");
+    check_in(l.com, 0, l.length, p + "/com");  // a rule between two fields
   }
 }
 
@@ -284,14 +283,14 @@ void validate_fault(const FaultEvent& e, int n, const std::string& p) {
   if (e.actuator < 0 || e.actuator >= n)
     throw SpecError::out_of_range(p + "/actuator", "must be in [0, " + std::to_string(n - 1) + "]",
                                   std::to_string(e.actuator));
-  check_ge(e.start, 0, p + "/start");  // a start beyond the duration is allowed: the fault never occurs
-  check_in(e.effectiveness, 0, 1, p + "/effectiveness");
-  check_ge(e.duration, 0, p + "/duration");
+  check_field(e.start, p + "/start");  // a start beyond the duration is allowed: the fault never occurs
+  check_field(e.effectiveness, p + "/effectiveness");
+  check_field(e.duration, p + "/duration");
   if (e.kind == FaultKind::ramp && !(e.duration > 0))
     throw SpecError::out_of_range(p + "/duration", "must be > 0 for a ramp fault", number_text(e.duration));
-  check_gt(e.period, 0, p + "/period");
-  check_in(e.duty, 0, 1, p + "/duty", true, false);
-  check_finite(e.bias, p + "/bias");
+  check_field(e.period, p + "/period");
+  check_field(e.duty, p + "/duty");
+  check_field(e.bias, p + "/bias");
 }
 
 void validate_controller(const ControllerParams& c, int n) {
@@ -309,7 +308,9 @@ void validate_controller(const ControllerParams& c, int n) {
       if (!g.range.contains(v)) throw SpecError::out_of_range(path, g.range.requirement(), number_text(v));
     };
     if (g.kind == GainKind::per_joint) {
-      check_joints(c.gains[k], n, p + g.name, in_range);
+      if (c.gains[k].size() != static_cast<std::size_t>(n))
+        throw SpecError(p + g.name, spec::per_joint_count_message(n, c.gains[k].size()));
+      for (int i = 0; i < n; ++i) in_range(c.gains[k][static_cast<std::size_t>(i)], join(p + g.name, static_cast<std::size_t>(i)));
     } else {
       if (c.gains[k].size() != 1)
         throw SpecError(p + g.name, "expected one value, got " + std::to_string(c.gains[k].size()));
@@ -319,24 +320,24 @@ void validate_controller(const ControllerParams& c, int n) {
 }
 
 void validate_simulation(const SimulationParams& s, const EvaluationParams& e) {
-  check_gt(s.dt, 0, "/simulation/dt");
-  check_ge(s.dt, 1e-6, "/simulation/dt");
-  check_gt(s.duration, 0, "/simulation/duration");
+  check_field(s.dt, "/simulation/dt");
+  check_field(s.duration, "/simulation/duration");
   if (!is_multiple_of(s.duration, s.dt))
     throw SpecError::out_of_range("/simulation/duration", "must be an integer multiple of dt = " + number_text(s.dt),
                                   number_text(s.duration));
-  check_ge(s.control_period, 0, "/simulation/control_period");
+  check_field(s.control_period, "/simulation/control_period");
   if (s.control_period > 0 && !is_multiple_of(s.control_period, s.dt))
     throw SpecError::out_of_range("/simulation/control_period",
                                   "must be 0 or an integer multiple of dt = " + number_text(s.dt),
                                   number_text(s.control_period));
-  if (s.record_every < 1)
-    throw SpecError::out_of_range("/simulation/record_every", "must be >= 1", std::to_string(s.record_every));
-  check_ge(e.settle_time, 0, "/evaluation/settle_time");
+  if (!scenario_field("/simulation/record_every").range.contains(s.record_every))
+    throw SpecError::out_of_range("/simulation/record_every", scenario_field("/simulation/record_every").range.requirement(),
+                                  std::to_string(s.record_every));
+  check_field(e.settle_time, "/evaluation/settle_time");
   if (!(e.settle_time < s.duration))
     throw SpecError::out_of_range("/evaluation/settle_time", "must be < duration = " + number_text(s.duration),
                                   number_text(e.settle_time));
-  check_gt(e.tolerance, 0, "/evaluation/tolerance");
+  check_field(e.tolerance, "/evaluation/tolerance");
 }
 
 }  // namespace
@@ -344,8 +345,7 @@ void validate_simulation(const SimulationParams& s, const EvaluationParams& e) {
 // ---------------------------------------------------------------- public API
 
 Scenario scenario_from_json(const json& doc) {
-  const spec::Object f(doc, "", {"robot", "plant", "initial", "reference", "disturbance", "faults", "actuators", "sensors",
-                           "controller", "simulation", "evaluation"});
+  const spec::Object f(doc, "", scenario_keys(""));
   Scenario s;
   s.robot = read_robot(f.object_or_empty("robot"));
   const int n = s.n();
@@ -403,25 +403,25 @@ void validate(const Scenario& s) {
   validate_robot(s.robot);
   const int n = s.n();
   const PlantScales& p = s.plant;
-  check_gt(p.base_mass_scale, 0, "/plant/base_mass_scale");
-  check_gt(p.base_inertia_scale, 0, "/plant/base_inertia_scale");
-  check_joints(p.link_mass_scale, n, "/plant/link_mass_scale", positive);
-  check_joints(p.link_inertia_scale, n, "/plant/link_inertia_scale", positive);
-  check_finite(s.initial.base_angle, "/initial/base_angle");
-  check_joints(s.initial.joint_angles, n, "/initial/joint_angles", finite);
-  check_joints(s.initial.joint_rates, n, "/initial/joint_rates", finite);
-  check_joints(s.reference.amplitude, n, "/reference/amplitude", finite);
-  check_joints(s.reference.frequency, n, "/reference/frequency", non_negative);
-  check_joints(s.reference.phase, n, "/reference/phase", finite);
-  check_joints(s.reference.offset, n, "/reference/offset", finite);
-  check_joints(s.disturbance.amplitude, n, "/disturbance/amplitude", finite);
-  check_joints(s.disturbance.frequency, n, "/disturbance/frequency", non_negative);
-  check_joints(s.disturbance.phase, n, "/disturbance/phase", finite);
-  check_ge(s.disturbance.noise_std, 0, "/disturbance/noise_std");
+  check_field(p.base_mass_scale, "/plant/base_mass_scale");
+  check_field(p.base_inertia_scale, "/plant/base_inertia_scale");
+  check_joints(p.link_mass_scale, n, "/plant/link_mass_scale");
+  check_joints(p.link_inertia_scale, n, "/plant/link_inertia_scale");
+  check_field(s.initial.base_angle, "/initial/base_angle");
+  check_joints(s.initial.joint_angles, n, "/initial/joint_angles");
+  check_joints(s.initial.joint_rates, n, "/initial/joint_rates");
+  check_joints(s.reference.amplitude, n, "/reference/amplitude");
+  check_joints(s.reference.frequency, n, "/reference/frequency");
+  check_joints(s.reference.phase, n, "/reference/phase");
+  check_joints(s.reference.offset, n, "/reference/offset");
+  check_joints(s.disturbance.amplitude, n, "/disturbance/amplitude");
+  check_joints(s.disturbance.frequency, n, "/disturbance/frequency");
+  check_joints(s.disturbance.phase, n, "/disturbance/phase");
+  check_field(s.disturbance.noise_std, "/disturbance/noise_std");
   for (std::size_t i = 0; i < s.faults.size(); ++i) validate_fault(s.faults[i], n, join("/faults", i));
-  if (!s.actuators.torque_limit.empty()) check_joints(s.actuators.torque_limit, n, "/actuators/torque_limit", positive);
-  check_ge(s.sensors.angle_noise_std, 0, "/sensors/angle_noise_std");
-  check_ge(s.sensors.rate_noise_std, 0, "/sensors/rate_noise_std");
+  if (!s.actuators.torque_limit.empty()) check_joints(s.actuators.torque_limit, n, "/actuators/torque_limit");
+  check_field(s.sensors.angle_noise_std, "/sensors/angle_noise_std");
+  check_field(s.sensors.rate_noise_std, "/sensors/rate_noise_std");
   validate_controller(s.controller, n);
   validate_simulation(s.simulation, s.evaluation);
 }

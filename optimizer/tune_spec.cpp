@@ -217,7 +217,7 @@ std::uint64_t validation_seed_for(std::uint64_t campaign_seed) {
 }
 
 TuneSpec tune_from_json(const json& doc) {
-  const spec::Object o(doc, "", {"campaign", "controller", "parameters", "objective", "constraints", "train_samples",
+  const spec::Object o(doc, "", {"$schema", "campaign", "controller", "parameters", "objective", "constraints", "train_samples",
                                  "validation_samples", "validation_seed", "robust", FTCLAB_SEARCH_KEYS});
   TuneSpec spec;
   const json& campaign_doc = o.required("campaign");

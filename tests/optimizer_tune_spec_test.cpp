@@ -326,3 +326,24 @@ TEST(Examples, EveryTuneAndFalsifyExampleParses) {
 
 }  // namespace
 }  // namespace ftclab
+
+namespace ftclab {
+namespace {
+
+// Editors find a document's schema by its "$schema" key; every parser ignores it.
+TEST(Documents, ASchemaKeyIsIgnored) {
+  json t = small_tune();
+  t["$schema"] = "../build/schemas/tune.json";
+  t["campaign"]["$schema"] = "../build/schemas/campaign.json";
+  t["campaign"]["scenario"]["$schema"] = "../build/schemas/scenario.json";
+  EXPECT_FALSE(tune_to_json(tune_from_json(t)).contains("$schema"));
+  json f = small_falsify();
+  f["$schema"] = "x";
+  EXPECT_NO_THROW(falsify_from_json(f));
+  json bad = small_tune();
+  bad["$schemas"] = "x";  // only that key
+  EXPECT_THROW(tune_from_json(bad), SpecError);
+}
+
+}  // namespace
+}  // namespace ftclab

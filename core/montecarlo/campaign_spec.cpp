@@ -192,7 +192,7 @@ CampaignSpec campaign_from_json(const json& doc) {
   if (doc.is_object() && doc.contains("scenario_file"))
     throw SpecError("/scenario_file",
                     "only a campaign file read by the CLI may name a scenario file; give the \"scenario\" itself");
-  const spec::Object o(doc, "", {"scenario", "controllers", "samples", "seed", "sampler", "dispersions", "threads",
+  const spec::Object o(doc, "", {"$schema", "scenario", "controllers", "samples", "seed", "sampler", "dispersions", "threads",
                                  "stop", "noise_seed", "robustness_map"});
   CampaignSpec spec;
 

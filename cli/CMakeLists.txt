@@ -21,8 +21,11 @@ target_link_libraries(ftclab PRIVATE ftclab::server)
 target_link_libraries(ftclab PRIVATE ftclab::optimizer)
 
 # The JSON Schemas of the documents, for editors: build/schemas/<kind>.json
-# (the examples' "$schema" points here; docs/scenario.md, "Schema").
-add_custom_command(TARGET ftclab POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/schemas
-  COMMAND sh -c "for k in $($<TARGET_FILE:ftclab> schema --list); do $<TARGET_FILE:ftclab> schema $k > ${PROJECT_BINARY_DIR}/schemas/$k.json.tmp && mv ${PROJECT_BINARY_DIR}/schemas/$k.json.tmp ${PROJECT_BINARY_DIR}/schemas/$k.json; done"
-  VERBATIM)
+# (the examples' "$schema" points here; docs/scenario.md, "Schema"). Not when
+# the build makes binaries this machine cannot run.
+if(NOT CMAKE_CROSSCOMPILING OR CMAKE_CROSSCOMPILING_EMULATOR)
+  add_custom_command(TARGET ftclab POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E make_directory "${PROJECT_BINARY_DIR}/schemas"
+    COMMAND ftclab schema --write-dir "${PROJECT_BINARY_DIR}/schemas"
+    VERBATIM)
+endif()

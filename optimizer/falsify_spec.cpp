@@ -108,6 +108,7 @@ SearchSettings read_worst_case_search(const spec::Object& o, const std::vector<B
 FalsifySpec falsify_from_json(const json& doc) {
   const spec::Object o(doc, "", {"$schema", "scenario", "scenario_file", "controller", "box", "metric", "divergence_penalty",
                                  "random_seed", "threads", FTCLAB_SEARCH_KEYS});
+  o.check_schema_key();
   if (o.find("scenario_file"))
     throw SpecError("/scenario_file", "only a falsify file read by the CLI may name a scenario file; give the \"scenario\" itself");
   FalsifySpec spec;

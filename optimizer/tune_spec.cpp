@@ -219,6 +219,7 @@ std::uint64_t validation_seed_for(std::uint64_t campaign_seed) {
 TuneSpec tune_from_json(const json& doc) {
   const spec::Object o(doc, "", {"$schema", "campaign", "controller", "parameters", "objective", "constraints", "train_samples",
                                  "validation_samples", "validation_seed", "robust", FTCLAB_SEARCH_KEYS});
+  o.check_schema_key();
   TuneSpec spec;
   const json& campaign_doc = o.required("campaign");
 

@@ -256,7 +256,8 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {
     // body at all, a malformed response (found by tests/fuzz/fuzz_http).
     headers.erase("Range");
     const_cast<httplib::Request&>(req).ranges.clear();  // parsed from the header before this handler
-    if (token.empty() || req.path.rfind("/api/", 0) != 0 || req.path == "/api/v1/health")
+    if (token.empty() || req.path.rfind("/api/", 0) != 0 || req.path == "/api/v1/health" ||
+        req.path == "/api/v1/schemas" || req.path.rfind("/api/v1/schemas/", 0) == 0)  // editors fetch schemas without a token
       return httplib::Server::HandlerResponse::Unhandled;
     const std::string auth = req.get_header_value("Authorization");
     const std::string prefix = "Bearer ";

@@ -310,7 +310,7 @@ TEST(ScenarioErrors, IntegerFields) {
   expect_error(parse(R"({"faults": [{"actuator": 1.5}]})"), "/faults/0/actuator", "expected an integer, got 1.5");
   expect_error(parse(R"({"simulation": {"record_every": 2.5}})"), "/simulation/record_every",
                "expected an integer, got 2.5");
-  expect_error(parse(R"({"simulation": {"record_every": 0}})"), "/simulation/record_every", "must be >= 1, got 0");
+  expect_error(parse(R"({"simulation": {"record_every": 0}})"), "/simulation/record_every", "must be in [1, 2147483647], got 0");
   expect_error(parse(R"({"simulation": {"seed": -1}})"), "/simulation/seed", "must be a non-negative integer, got -1");
   expect_error(parse(R"({"simulation": {"seed": "7"}})"), "/simulation/seed", "expected an integer, got string");
   // Integral floats are integers; the full unsigned 64-bit seed range is kept exactly.

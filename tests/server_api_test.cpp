@@ -627,6 +627,12 @@ TEST_F(Api, BearerTokenGuardsTheApi) {
     ASSERT_TRUE(r);
     EXPECT_EQ(r->status, 401) << p;
   }
+  // Editors fetch a document's "$schema" without a token.
+  for (const char* p : {"/api/v1/schemas", "/api/v1/schemas/scenario"}) {
+    r = c->Get(p);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200) << p;
+  }
   auto wrong = srv->client("s3cret-tokeN");
   r = wrong->Get("/api/v1/jobs");
   ASSERT_TRUE(r);

@@ -194,6 +194,7 @@ CampaignSpec campaign_from_json(const json& doc) {
                     "only a campaign file read by the CLI may name a scenario file; give the \"scenario\" itself");
   const spec::Object o(doc, "", {"$schema", "scenario", "controllers", "samples", "seed", "sampler", "dispersions", "threads",
                                  "stop", "noise_seed", "robustness_map"});
+  o.check_schema_key();
   CampaignSpec spec;
 
   Scenario scenario;

@@ -63,6 +63,7 @@ struct DisturbanceParams {
 };
 
 enum class FaultKind { step, ramp, intermittent };
+inline constexpr FaultKind kFaultKinds[] = {FaultKind::step, FaultKind::ramp, FaultKind::intermittent};
 
 // From `start` on, actuator `actuator` delivers rho * sat(tau) + bias.
 struct FaultEvent {

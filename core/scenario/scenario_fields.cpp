@@ -1,5 +1,6 @@
 #include "core/scenario/scenario_fields.hpp"
 
+#include <climits>
 #include <stdexcept>
 
 #include "core/scenario/scenario.hpp"
@@ -18,10 +19,16 @@ FieldDoc F(std::string pointer, FieldType type, std::string unit, std::string de
           std::move(default_text), min_items, max_items};
 }
 
+std::vector<std::string> fault_kind_names() {
+  std::vector<std::string> names;
+  for (FaultKind k : kFaultKinds) names.emplace_back(to_string(k));
+  return names;
+}
+
 std::vector<FieldDoc> make_fields() {
   std::vector<FieldDoc> f = {
       F("", T::object, "", "An ftclab scenario: the robot, its plant, the reference, disturbances, faults, actuators, sensors, the controller, the simulation and its evaluation. Every key is optional; absent keys take the paper's values."),
-      F("/$schema", T::string, "", "The JSON Schema this document follows (for editors; ignored by ftclab)."),
+      F("/$schema", T::string, "", "The JSON Schema this document follows (a path or URL, for editors; ignored by ftclab)."),
       F("/robot", T::object, "", "The nominal model: what the controllers know."),
       F("/robot/base", T::object, "", "The free-floating base spacecraft."),
       F("/robot/base/mass", T::number, "kg", "Base mass.", kPositive),
@@ -54,10 +61,10 @@ std::vector<FieldDoc> make_fields() {
       F("/disturbance/noise_std", T::number, "N m", "Standard deviation of the white torque noise, drawn once per step.", kNonNegative),
       F("/faults", T::objects, "", "Actuator fault events: the effectiveness of one joint's actuator drops from 1 to `effectiveness` at `start`.", kAny, {}, "none"),
       F("/faults/*", T::object, "", "One fault event."),
-      F("/faults/*/actuator", T::integer, "", "The faulty joint, 0-based (at most n - 1).", kNonNegative),
+      F("/faults/*/actuator", T::integer, "", "The faulty joint, 0-based (at most n - 1).", ValueRange::closed(0, kMaxLinks - 1)),
       F("/faults/*/start", T::number, "s", "When the fault begins (beyond the duration: never).", kNonNegative),
       F("/faults/*/effectiveness", T::number, "", "The actuator's remaining effectiveness rho (1: healthy, 0: dead).", ValueRange::closed(0, 1)),
-      F("/faults/*/kind", T::string, "", "step: at once; ramp: linearly over `duration`; intermittent: on and off with `period` and `duty`.", kAny, {"step", "ramp", "intermittent"}),
+      F("/faults/*/kind", T::string, "", "step: at once; ramp: linearly over `duration`; intermittent: on and off with `period` and `duty`.", kAny, fault_kind_names()),
       F("/faults/*/duration", T::number, "s", "Ramp: the time to reach `effectiveness` (> 0 for a ramp).", kNonNegative),
       F("/faults/*/period", T::number, "s", "Intermittent: the period.", kPositive),
       F("/faults/*/duty", T::number, "", "Intermittent: the faulty fraction of each period.", ValueRange{0, 1, true, false}),
@@ -74,7 +81,7 @@ std::vector<FieldDoc> make_fields() {
       F("/simulation/duration", T::number, "s", "Simulated time, an integer multiple of dt.", kPositive),
       F("/simulation/dt", T::number, "s", "RK4 step.", ValueRange::at_least(1e-6)),
       F("/simulation/control_period", T::number, "s", "Sampled-data control: the torque is held for this long (0: updated every RK4 stage); an integer multiple of dt.", kNonNegative),
-      F("/simulation/record_every", T::integer, "", "Trace every k-th step.", ValueRange::at_least(1)),
+      F("/simulation/record_every", T::integer, "", "Trace every k-th step.", ValueRange::closed(1, INT_MAX)),
       F("/simulation/seed", T::seed, "", "Seed of the noise streams."),
       F("/evaluation", T::object, "", "How a run is scored."),
       F("/evaluation/settle_time", T::number, "s", "Errors are scored after this time (less than the duration).", kNonNegative),
@@ -119,19 +126,6 @@ std::string field_pattern(std::string_view path) {
     i = next == std::string_view::npos ? path.size() : next;
   }
   return out;
-}
-
-const std::vector<std::string>& cross_field_rules() {
-  static const std::vector<std::string> rules = {
-      "per-joint arrays have n entries, n = the number of links (`/robot/links`)",
-      "`/robot/links/i/com` is at most that link's `length`",
-      "`/faults/k/actuator` is at most n - 1",
-      "`/faults/k/duration` is > 0 when `kind` is \"ramp\"",
-      "`/simulation/duration` is an integer multiple of `dt`",
-      "`/simulation/control_period` is 0 or an integer multiple of `dt`",
-      "`/evaluation/settle_time` is less than `/simulation/duration`",
-  };
-  return rules;
 }
 
 }  // namespace ftclab

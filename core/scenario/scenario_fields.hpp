@@ -1,10 +1,11 @@
 // The scenario's fields, described once. The reader takes every object's keys
 // from this list and validate() every field's own range; `ftclab schema
 // scenario` builds the JSON Schema from it (with the defaults of the
-// normalised default scenario and the controller registry's gains), and the
-// key tables of docs/scenario.md are generated from it. Rules between fields
-// (com <= length, duration a multiple of dt, ...) stay in validate() and are
-// listed in `cross_field_rules`.
+// normalised default scenario and the controller registry's gains). Rules
+// between fields (com <= length, duration a multiple of dt, ...) stay in
+// validate(); docs/scenario.md, "Schema", lists them and
+// tests/cli/schema_check.py checks that list. (The key tables of
+// docs/scenario.md are still written by hand.)
 #pragma once
 
 #include <string>
@@ -46,8 +47,5 @@ const FieldDoc& scenario_field(std::string_view pattern);
 std::vector<std::string> scenario_keys(std::string_view pattern);
 // `path` ("/robot/links/1/mass") with every array index replaced by "*".
 std::string field_pattern(std::string_view path);
-
-// The rules that tie fields together: validate() checks them, a schema cannot.
-const std::vector<std::string>& cross_field_rules();
 
 }  // namespace ftclab

@@ -22,7 +22,6 @@ using nlohmann::json;
 
 using spec::join;
 
-constexpr std::array kFaultKinds{FaultKind::step, FaultKind::ramp, FaultKind::intermittent};
 
 // Default for n joints from a 2-link default: joint i takes entry i % 2, so
 // alternating patterns (phases 0, pi/2) carry over to any n.
@@ -346,6 +345,7 @@ void validate_simulation(const SimulationParams& s, const EvaluationParams& e) {
 
 Scenario scenario_from_json(const json& doc) {
   const spec::Object f(doc, "", scenario_keys(""));
+  f.check_schema_key();
   Scenario s;
   s.robot = read_robot(f.object_or_empty("robot"));
   const int n = s.n();

@@ -1,5 +1,6 @@
 #include "core/scenario/scenario_schema.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 
@@ -55,7 +56,8 @@ json gains_schema(const ControllerDescription& c) {
   for (const GainDescription& g : c.gains) {
     json s = g.kind == GainKind::scalar ? number_schema("number", g.range) : per_joint_schema(g.range);
     s["description"] = g.description + (g.kind == GainKind::per_joint ? " One value per joint." : "");
-    s["default"] = g.kind == GainKind::scalar ? json(g.default_value) : json::array({g.default_value, g.default_value});
+    if (g.kind == GainKind::scalar) s["default"] = g.default_value;
+    else s["items"]["default"] = g.default_value;  // every joint's
     props[g.name] = std::move(s);
   }
   return {{"type", "object"}, {"properties", props}, {"additionalProperties", false},
@@ -90,6 +92,10 @@ json field_schema(const FieldDoc& f) {
       const std::string base = f.pointer;
       for (const std::string& key : scenario_keys(base)) props[key] = field_schema(scenario_field(base + "/" + key));
       s = {{"type", "object"}, {"properties", props}, {"additionalProperties", false}};
+      if (base == "/faults/*") {  // the one rule between fields a schema can say: a ramp takes time
+        s["if"] = {{"properties", {{"kind", {{"const", to_string(FaultKind::ramp)}}}}}, {"required", {"kind"}}};
+        s["then"] = {{"required", {"duration"}}, {"properties", {{"duration", {{"exclusiveMinimum", 0}}}}}};
+      }
       break;
     }
     case FieldType::objects:
@@ -113,8 +119,15 @@ json field_schema(const FieldDoc& f) {
     case FieldType::controller_gains: s = {{"type", "object"}}; break;
   }
   s["description"] = described(f);
-  if (const json* d = default_at(f.pointer); d && f.type != FieldType::object && f.type != FieldType::objects && f.default_text.empty())
+  const json* d = default_at(f.pointer);
+  if (!d || f.type == FieldType::object || f.type == FieldType::objects || !f.default_text.empty()) return s;
+  if (f.type != FieldType::per_joint) {
     s["default"] = *d;
+  } else if (std::all_of(d->begin(), d->end(), [&](const json& v) { return v == d->front(); })) {
+    s["items"]["default"] = d->front();  // every joint's
+  } else {
+    s["description"] = s["description"].get<std::string>() + " Default for 2 links: " + d->dump() + ".";
+  }
   return s;
 }
 

@@ -139,4 +139,8 @@ void Object::read(const char* key, double& out) const {
   if (const json* v = find(key)) out = number(*v, path(key));
 }
 
+void Object::check_schema_key() const {
+  if (const nlohmann::json* v = find("$schema")) string(*v, this->path("$schema"));
+}
+
 }  // namespace ftclab::spec

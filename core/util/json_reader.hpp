@@ -66,6 +66,8 @@ class Object {
   void read(const char* key, double& out) const;
 
   std::string path(const char* key) const { return join(path_, key); }
+  // A document's "$schema" (for editors; otherwise ignored) must be a string.
+  void check_schema_key() const;
   const std::string& path() const { return path_; }
 
  private:

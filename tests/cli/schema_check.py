@@ -66,7 +66,11 @@ for path in glob.glob(f"{examples}/mc/*.json") + glob.glob(f"{examples}/falsify/
     documents[path] = scenario_of(load(path), os.path.dirname(path))
 for path in glob.glob(f"{examples}/tune/*.json") + glob.glob(f"{examples}/compare/*.json"):
     documents[path] = scenario_of(load(path)["campaign"], os.path.dirname(path))
-check(len(documents) >= 10, "the examples' scenarios were found", str(len(documents)))
+for path in glob.glob(f"{examples}/http/*.json"):  # request bodies: a simulate spec is a scenario
+    body = load(path)
+    if body.get("kind") in ("simulate", "montecarlo"):
+        documents[path] = body["spec"] if body["kind"] == "simulate" else scenario_of(body["spec"], os.path.dirname(path))
+check(len(documents) >= 12, "the examples' scenarios were found", str(len(documents)))
 for path, doc in documents.items():
     check(not errors(doc), f"{os.path.relpath(path, examples)} validates", str(errors(doc)[:3]))
 for path in glob.glob(f"{examples}/paper/*.json"):
@@ -125,6 +129,11 @@ bad = [
     {"faults": [{"period": 0}]},
     {"faults": [{"start": -1}]},
     {"faults": [{"when": 3}]},
+    {"faults": [{"kind": "ramp"}]},
+    {"faults": [{"kind": "ramp", "duration": 0}]},
+    {"$schema": 5},
+    {"simulation": {"record_every": 3e9}},
+    {"faults": [{"actuator": 20}]},
     {"actuators": {"torque_limit": 0}},
     {"actuators": {"torque_limit": [10, -1]}},
     {"actuators": {"torque_limit": "none"}},
@@ -160,7 +169,6 @@ cross = [
     {"simulation": {"duration": 1.0005, "dt": 0.001}},
     {"simulation": {"control_period": 0.0015, "dt": 0.001}},
     {"faults": [{"actuator": 5}]},
-    {"faults": [{"kind": "ramp"}]},
     {"reference": {"amplitude": [1]}},
     {"robot": {"links": [{"length": 1, "com": 2}]}},
     {"evaluation": {"settle_time": 30}},
@@ -169,6 +177,10 @@ for k, doc in enumerate(cross):
     rejected, message = parser_rejects(doc, f"cross{k}")
     check(rejected, f"the parser rejects {json.dumps(doc)}", message)
     check(not errors(doc), f"the schema cannot express {json.dumps(doc)}", str(errors(doc)))
+
+# A per-joint default is every joint's (an editor inserting it makes no 2-link-only document).
+lms = validator.schema["properties"]["plant"]["properties"]["link_mass_scale"]
+check("default" not in lms and lms["items"]["default"] == 1, "per-joint defaults are per entry", json.dumps(lms))
 
 # A plugin's controller: its own branch, its gains checked.
 if plugin:

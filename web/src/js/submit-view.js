@@ -136,24 +136,26 @@ export function submitView({ onSubmitted }) {
 
   // The text an example put in the editor: a kind change replaces it only while it is untouched.
   let loadedText = '';
-  const openExample = (ex) => {
+  // A picked example names the job after itself; a kind's default document does not.
+  const openExample = (ex, picked) => {
     example.value = ex.id;
     kind.value = ex.kind;
     editor.value = loadedText = JSON.stringify(ex.spec, null, 2);
     editor.scrollTop = 0;
-    if (!name.value || examples.some((x) => x.title === name.value)) name.value = ex.title;
+    if (picked && (!name.value || examples.some((x) => x.title === name.value))) name.value = ex.title;
+    else if (!picked && examples.some((x) => x.title === name.value)) name.value = '';
     validate();
   };
   const openDefault = () => {
     const ex = examples.find((x) => x.id === DEFAULT_EXAMPLE[kind.value]);
-    if (ex && (editor.value.trim() === '' || editor.value === loadedText)) openExample(ex);
+    if (ex && (editor.value.trim() === '' || editor.value === loadedText)) openExample(ex, false);
     else validate();
   };
   editor.addEventListener('input', () => { clearTimeout(timer); timer = setTimeout(validate, 700); });
   kind.addEventListener('change', openDefault);
   example.addEventListener('change', () => {
     const ex = examples.find((x) => x.id === example.value);
-    if (ex) openExample(ex);
+    if (ex) openExample(ex, true);
   });
 
   // What a spec may name in controller.type and controllers, from the registry.

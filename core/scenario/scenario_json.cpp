@@ -231,27 +231,23 @@ void check_finite(double v, const std::string& p) {
   if (!std::isfinite(v)) throw SpecError::out_of_range(p, "must be finite", number_text(v));
 }
 // In [lo, hi], with either end open; the message shows the interval as written.
-void check_in(double v, double lo, double hi, const std::string& p, bool lo_open = false, bool hi_open = false) {
+// v finite and in `range`, else the validator's error at p.
+void check_range(double v, const ValueRange& range, const std::string& p) {
   check_finite(v, p);
-  const ValueRange range{lo, hi, lo_open, hi_open};
   if (!range.contains(v)) throw SpecError::out_of_range(p, range.requirement(), number_text(v));
+}
+
+void check_in(double v, double lo, double hi, const std::string& p, bool lo_open = false, bool hi_open = false) {
+  check_range(v, ValueRange{lo, hi, lo_open, hi_open}, p);
 }
 
 // The field's own range (scenario_fields.cpp): one number at `p`, or each
 // entry of the per-joint array at `p` (which must have n entries).
-void check_field(double v, const std::string& p) {
-  check_finite(v, p);
-  const ValueRange& range = scenario_field(field_pattern(p)).range;
-  if (!range.contains(v)) throw SpecError::out_of_range(p, range.requirement(), number_text(v));
-}
+void check_field(double v, const std::string& p) { check_range(v, scenario_field(field_pattern(p)).range, p); }
 void check_joints(const std::vector<double>& v, int n, const std::string& p) {
   if (v.size() != static_cast<std::size_t>(n)) throw SpecError(p, spec::per_joint_count_message(n, v.size()));
   const ValueRange& range = scenario_field(field_pattern(p)).range;
-  for (int i = 0; i < n; ++i) {
-    const std::string at = join(p, i);
-    check_finite(v[i], at);
-    if (!range.contains(v[i])) throw SpecError::out_of_range(at, range.requirement(), number_text(v[i]));
-  }
+  for (int i = 0; i < n; ++i) check_range(v[i], range, join(p, i));
 }
 
 // x / dt is an integer k >= 1 within 1e-9 relative (x and dt already finite, > 0).
@@ -302,10 +298,7 @@ void validate_controller(const ControllerParams& c, int n) {
                                              ", got " + std::to_string(c.gains.size()));
   for (std::size_t k = 0; k < type->gains.size(); ++k) {
     const GainDescription& g = type->gains[k];
-    const auto in_range = [&](double v, const std::string& path) {
-      check_finite(v, path);
-      if (!g.range.contains(v)) throw SpecError::out_of_range(path, g.range.requirement(), number_text(v));
-    };
+    const auto in_range = [&](double v, const std::string& path) { check_range(v, g.range, path); };
     if (g.kind == GainKind::per_joint) {
       if (c.gains[k].size() != static_cast<std::size_t>(n))
         throw SpecError(p + g.name, spec::per_joint_count_message(n, c.gains[k].size()));

@@ -1,4 +1,5 @@
-# The results page (static HTML/CSS/JS modules with plotly from npm), built
+# The results page (static HTML/CSS/JS modules with plotly and a CodeMirror
+# bundle made by esbuild, all from npm), built
 # into ${CMAKE_CURRENT_BINARY_DIR}/dist for `ftclab serve --web`, and its tests:
 # unit tests of the pure modules (node --test), the end-to-end test in Debian's
 # chromium against a mock server, and the same against the real `ftclab serve`.
@@ -10,7 +11,7 @@ if(NOT FTCLAB_NODE OR NOT FTCLAB_NPM)
 endif()
 
 set(FTCLAB_WEB_DIST ${CMAKE_CURRENT_BINARY_DIR}/dist CACHE INTERNAL "the built results page, for ftclab serve --web")
-file(GLOB_RECURSE web_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*)
+file(GLOB_RECURSE web_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/* ${CMAKE_CURRENT_SOURCE_DIR}/vendor-src/*)
 file(GLOB web_examples CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*/*.json ${CMAKE_CURRENT_SOURCE_DIR}/examples/*.json)
 
 add_custom_command(
@@ -33,9 +34,9 @@ if(NOT FTCLAB_BUILD_TESTS)
 endif()
 set(chromium_path /usr/bin/chromium)
 
-# Pure modules (CSV, traces, statistics, JSON Pointer location, claims) and
-# the browser run against the mock: the same in every build, so not repeated
-# in the sanitizer build.
+# Pure modules (CSV, traces, statistics, JSON Pointer location, claims, schema
+# assistance) and the browser run against the mock: the same in every build,
+# so not repeated in the sanitizer build.
 if(NOT FTCLAB_SANITIZE)
   add_test(NAME web_unit COMMAND ${FTCLAB_NODE} --test test/unit/ WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   add_test(NAME web_e2e_mock

@@ -1,6 +1,7 @@
 // Builds the static page: copies src/ and plotly (from node_modules, no CDN)
-// into the output folder, and gathers the submit form's examples from the
-// repository's examples/ into examples/index.json.
+// into the output folder, bundles CodeMirror (vendor-src/codemirror.js) into
+// vendor/codemirror.js with esbuild, and gathers the submit form's examples
+// from the repository's examples/ into examples/index.json.
 //   node build.mjs [--out DIR] [--examples DIR]
 import fs from 'node:fs';
 import path from 'node:path';
@@ -15,10 +16,13 @@ const out = arg('--out', path.join(here, 'dist'));
 const examplesDir = arg('--examples', path.join(here, '..', 'examples'));
 
 const plotly = path.join(here, 'node_modules', 'plotly.js-dist-min', 'plotly.min.js');
-if (!fs.existsSync(plotly)) {
-  console.error(`build.mjs: ${plotly} is missing: run \`npm ci\` in ${here} first`);
-  process.exit(1);
+for (const need of [plotly, path.join(here, 'node_modules', 'esbuild', 'package.json')]) {
+  if (!fs.existsSync(need)) {
+    console.error(`build.mjs: ${need} is missing: run \`npm ci\` in ${here} first`);
+    process.exit(1);
+  }
 }
+const esbuild = await import('esbuild');
 
 // Written next to the final folder, then swapped in: a failed build leaves the old page.
 const tmp = `${out}.tmp-${process.pid}`;
@@ -27,6 +31,19 @@ fs.cpSync(path.join(here, 'src'), tmp, { recursive: true });
 fs.mkdirSync(path.join(tmp, 'vendor'), { recursive: true });
 fs.copyFileSync(plotly, path.join(tmp, 'vendor', 'plotly.min.js'));
 fs.copyFileSync(path.join(here, 'node_modules', 'plotly.js-dist-min', 'LICENSE'), path.join(tmp, 'vendor', 'plotly.LICENSE'));
+
+// CodeMirror and its lezer parts: one minified ES module, with the licences of the packages in it.
+const cm = await esbuild.build({
+  entryPoints: [path.join(here, 'vendor-src', 'codemirror.js')], outfile: path.join(tmp, 'vendor', 'codemirror.js'),
+  bundle: true, format: 'esm', minify: true, target: 'es2020', metafile: true, logLevel: 'warning', legalComments: 'none',
+});
+const packages = [...new Set(Object.keys(cm.metafile.inputs).map((f) => /node_modules\/((?:@[^/]+\/)?[^/]+)\//.exec(f)?.[1]).filter(Boolean))].sort();
+fs.writeFileSync(path.join(tmp, 'vendor', 'codemirror.LICENSE'), packages.map((p) => {
+  const dir = path.join(here, 'node_modules', p);
+  const lic = fs.readdirSync(dir).find((f) => /^licen[cs]e/i.test(f));
+  const { version } = JSON.parse(fs.readFileSync(path.join(dir, 'package.json'), 'utf8'));
+  return `${p} ${version}\n\n${lic ? fs.readFileSync(path.join(dir, lic), 'utf8').trim() : 'MIT (no licence file in the package)'}\n`;
+}).join('\n----\n\n'));
 
 // A spec that names a file (scenario_file, campaign_file) gets it inlined:
 // the server refuses paths over HTTP.

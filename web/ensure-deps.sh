@@ -1,7 +1,8 @@
 #!/bin/sh
-# Installs web/node_modules (plotly.js-dist-min, playwright-core) with `npm ci`
-# only when it is missing or older than package-lock.json. Never downloads a
-# browser: the tests drive Debian's /usr/bin/chromium.
+# Installs web/node_modules (plotly.js-dist-min, CodeMirror, esbuild,
+# playwright-core) with `npm ci` only when it is missing or older than
+# package-lock.json. Never downloads a browser: the tests drive Debian's
+# /usr/bin/chromium.
 set -eu
 cd "$(dirname "$0")"
 if [ -f node_modules/.package-lock.json ] && [ ! package-lock.json -nt node_modules/.package-lock.json ]; then

@@ -106,14 +106,19 @@ async function waitReady(page, sel, timeout = 60000) {
   if (state !== 'ready') throw new Error(`${sel} ended in state ${state}: ${await page.textContent(sel)}`);
 }
 
+// The Submit view's editor (CodeMirror), through its test hook window.ftclabEditor.
+const specText = (page) => page.evaluate(() => window.ftclabEditor?.getText() ?? '');
+const waitSpec = (page, re) => page.waitForFunction((src) => new RegExp(src).test(window.ftclabEditor?.getText() ?? ''), re.source);
+const setSpec = (page, text) => page.evaluate((t) => window.ftclabEditor.setText(t), text);
+
 // Loads an example into the form, edits it with `edit`, and returns the text.
 async function loadExample(page, id, edit) {
   await page.goto(`${server.url}/#/submit`);
   await page.waitForSelector(`[data-role=example] option[value="${id}"]`, { state: 'attached' });
+  await waitSpec(page, /.{10}/s);  // the default document, before the example replaces it
   await page.selectOption('[data-role=example]', id);
-  await page.waitForFunction(() => document.querySelector('[data-role=spec]').value.length > 10);
-  const spec = JSON.parse(await page.inputValue('[data-role=spec]'));
-  if (edit) { edit(spec); await page.fill('[data-role=spec]', JSON.stringify(spec, null, 2)); }
+  const spec = JSON.parse(await specText(page));
+  if (edit) { edit(spec); await setSpec(page, JSON.stringify(spec, null, 2)); }
   return spec;
 }
 
@@ -171,14 +176,88 @@ try {
 
   // The submit page opens on the selected kind's default document, not an empty box, and follows the kind while untouched.
   await page.goto(`${server.url}/#/submit`);
-  await page.waitForFunction(() => document.querySelector('[data-role=spec]').value.length > 10);
+  await waitSpec(page, /.{10}/s);
   check(await page.inputValue('[data-role=example]') === 'paper-healthy', 'simulate opens on the paper\'s scenario',
     await page.inputValue('[data-role=example]'));
   await page.selectOption('[data-role=kind]', 'tune');
-  await page.waitForFunction(() => /"parameters"/.test(document.querySelector('[data-role=spec]').value));
+  await waitSpec(page, /"parameters"/);
   check(await page.inputValue('[data-role=example]') === 'tune-aftc', 'tune opens on the AFTC tuning example');
   await settled(page);
   check(await page.getAttribute('[data-role=validation]', 'data-state') === 'valid', 'the default tune document is valid');
+
+  // The editor's schema assistance (the scenario's JSON Schema from GET /api/v1/schemas/scenario).
+  await page.selectOption('[data-role=kind]', 'simulate');
+  await waitSpec(page, /"controller"/);
+  await page.waitForFunction(() => window.ftclabEditor?.getSchema()?.properties?.faults);
+  await setSpec(page, '{\n  "controller": {"type": "aftc"},\n  \n  "simulation": {"duration": 20.0, "dt": 0.001}\n}');
+  await page.click('.cm-content .cm-line:nth-child(3)');
+  await page.keyboard.press('End');
+  await page.keyboard.type('"');  // a key's quote opens the completion
+  await page.waitForSelector('.cm-tooltip-autocomplete li');
+  const offered = await page.$$eval('.cm-tooltip-autocomplete li .cm-completionLabel', (els) => els.map((e) => e.textContent));
+  check(offered.includes('faults') && !offered.includes('controller'), 'completion in the top-level object offers faults (not the keys it has)', offered.join(','));
+  await shot(page, '01-submit-completion', false);
+  await page.keyboard.type('fau');
+  await page.waitForFunction(() => document.querySelector('.cm-tooltip-autocomplete li[aria-selected] .cm-completionLabel')?.textContent === 'faults');
+  await page.keyboard.press('Enter');
+  check(/\n {2}"faults": \n/.test(await specText(page)), 'picking a property inserts its key', await specText(page));
+  // Ctrl-Space in the gains of an ntsmc controller: ntsmc's gains (if/then on the controller's type).
+  const gains = '{\n  "controller": {"type": "ntsmc", "gains": {}}\n}';
+  await setSpec(page, gains);
+  await page.evaluate((pos) => { const v = window.ftclabEditor.view; v.focus(); v.dispatch({ selection: { anchor: pos } }); }, gains.indexOf('{}') + 1);
+  await page.keyboard.press('Control+Space');
+  await page.waitForSelector('.cm-tooltip-autocomplete li');
+  const gainNames = await page.$$eval('.cm-tooltip-autocomplete li .cm-completionLabel', (els) => els.map((e) => e.textContent));
+  check(gainNames.includes('sigma1') && !gainNames.includes('k1'), 'Ctrl-Space in an ntsmc controller\'s gains offers ntsmc\'s gains', gainNames.join(','));
+  await page.keyboard.press('Escape');
+  // A campaign's schema holds the scenario under $defs: completion follows the $ref (when the server has it).
+  const schemaKinds = (await (await fetch(`${server.url}/api/v1/schemas`)).json()).schemas.map((x) => x.kind);
+  if (schemaKinds.includes('campaign')) {
+    await page.selectOption('[data-role=example]', 'mc-paper-robustness');
+    await page.waitForFunction(() => window.ftclabEditor?.getSchema()?.properties?.dispersions);
+    const mc = '{\n  "scenario": {"controller": {"type": "ntsmc", "gains": {}}},\n  "samples": 10\n}';
+    await setSpec(page, mc);
+    await page.evaluate((pos) => { const v = window.ftclabEditor.view; v.focus(); v.dispatch({ selection: { anchor: pos } }); }, mc.indexOf('{}') + 1);
+    await page.keyboard.press('Control+Space');
+    await page.waitForSelector('.cm-tooltip-autocomplete li');
+    const mcGains = await page.$$eval('.cm-tooltip-autocomplete li .cm-completionLabel', (els) => els.map((e) => e.textContent));
+    check(mcGains.includes('sigma1'), 'in a campaign, completion follows the $ref to the scenario (ntsmc\'s gains)', mcGains.join(','));
+    await page.keyboard.press('Escape');
+    await page.selectOption('[data-role=example]', 'paper-healthy');
+    await page.waitForFunction(() => window.ftclabEditor?.getSchema()?.properties?.faults);
+  } else log(`the server has no campaign schema (schemas: ${schemaKinds.join(', ')}): the campaign completion is not checked`);
+  // The server's error on /simulation/dt as a lint mark on that line, with its message at the line's end.
+  const badDt = JSON.stringify({ controller: { type: 'aftc' }, simulation: { duration: 20.0, dt: -1 }, faults: [] }, null, 2);
+  await setSpec(page, badDt);
+  await page.click('[data-role=validate]');
+  await settled(page);
+  const dtLine = badDt.split('\n').findIndex((l) => /"dt": -1/.test(l)) + 1;
+  await page.waitForSelector('.cm-lintRange-error');
+  const lint = await page.evaluate(() => {
+    const v = window.ftclabEditor.view;
+    const lineOf = (el) => el && v.state.doc.lineAt(v.posAtDOM(el)).number;
+    const marker = document.querySelector('.cm-gutter-lint .cm-lint-marker-error')?.closest('.cm-gutterElement');
+    const r = marker?.getBoundingClientRect();
+    const beside = r && v.posAtCoords({ x: v.contentDOM.getBoundingClientRect().left + 4, y: (r.top + r.bottom) / 2 });
+    return { range: lineOf(document.querySelector('.cm-lintRange-error')), marker: beside == null ? null : v.state.doc.lineAt(beside).number,
+      inline: document.querySelector('[data-role=inline-error]')?.textContent || '' };
+  });
+  check(lint.range === dtLine && lint.marker === dtLine && /simulation\/dt/.test(lint.inline),
+    'the server\'s error is a lint mark on the dt line (range, gutter, message)', `${JSON.stringify(lint)}, want line ${dtLine}`);
+  // Hovering a key shows its description from the schema.
+  const dtBox = await page.evaluate((pos) => { const c = window.ftclabEditor.view.coordsAtPos(pos); return { x: c.left, y: (c.top + c.bottom) / 2 }; }, badDt.indexOf('"dt"') + 2);
+  await page.mouse.move(dtBox.x, dtBox.y);
+  await page.waitForSelector('.cm-schema-hover', { timeout: 5000 }).catch(() => null);
+  const hoverText = (await page.$('.cm-schema-hover')) ? await page.textContent('.cm-schema-hover') : '';
+  check(/RK4 step/.test(hoverText), 'hovering a key shows its schema description', hoverText);
+  await shot(page, '01-submit-lint', false);
+  // A JSON syntax error is marked where the parse stops (line 2: the trailing comma's '}').
+  await setSpec(page, '{\n  "simulation": {"dt": 0.001,}\n}');
+  const synLine = await page.waitForFunction(() => {
+    const v = window.ftclabEditor.view, el = document.querySelector('.cm-lintRange-error');
+    return el && v.state.doc.lineAt(v.posAtDOM(el)).number;
+  }, null, { timeout: 5000 }).then((r) => r.jsonValue()).catch(() => null);
+  check(synLine === 2, 'a JSON syntax error is a lint mark on its line', `line ${synLine}`);
 
   // The submit page lists the server's controllers from GET /api/v1/controllers.
   await page.goto(`${server.url}/#/submit`);
@@ -210,7 +289,7 @@ try {
   check(/line \d+/.test(errText), 'validate error shows its line in the editor', errText);
   await shot(page, '02-submit-validation-error', false);
   const samples = 24;
-  await page.fill('[data-role=spec]', JSON.stringify({ ...campaign, dispersions: campaign.dispersions.map((d, i) => (i === 0 ? { ...d, high: 1.0 } : d)), samples }, null, 2));
+  await setSpec(page, JSON.stringify({ ...campaign, dispersions: campaign.dispersions.map((d, i) => (i === 0 ? { ...d, high: 1.0 } : d)), samples }, null, 2));
   const sub = await validateAndSubmit(page, 'e2e campaign');
   if (!check(sub.id, 'campaign submitted through the form', sub.error)) throw new Error('cannot go on without a campaign');
   await page.waitForSelector(`tr[data-job="${sub.id}"] .progress`);

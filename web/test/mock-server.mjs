@@ -21,6 +21,8 @@ function validate(kind, spec) {
   if (!spec || typeof spec !== 'object' || Array.isArray(spec)) throw new Invalid('/spec', 'must be an object');
   const scenario = kind === 'simulate' ? spec : kind === 'montecarlo' ? spec.scenario || {} : kind === 'tune' ? spec.campaign?.scenario || {} : spec.scenario || {};
   const base = kind === 'simulate' ? '/spec' : kind === 'montecarlo' ? '/spec/scenario' : '/spec/campaign/scenario';
+  const dt = scenario.simulation?.dt;
+  if (dt !== undefined && !(typeof dt === 'number' && dt >= 1e-6)) throw new Invalid(`${base}/simulation/dt`, `must be >= 1e-06, got ${JSON.stringify(dt)}`);
   (scenario.faults || []).forEach((f, i) => {
     if (typeof f.effectiveness === 'number' && (f.effectiveness < 0 || f.effectiveness > 1))
       throw new Invalid(`${base}/faults/${i}/effectiveness`, `must be in [0, 1], got ${f.effectiveness}`);
@@ -37,6 +39,9 @@ function validate(kind, spec) {
 }
 
 const reproduction = JSON.parse(fx('reproduction.json'));
+// The documents' JSON Schemas, as `ftclab schema KIND` prints them (fixtures/KIND.schema.json).
+const schemas = Object.fromEntries(fs.readdirSync(path.join(here, 'fixtures')).filter((f) => f.endsWith('.schema.json'))
+  .map((f) => [f.replace(/\.schema\.json$/, ''), JSON.parse(fx(f))]));
 // The registry as `ftclab controllers` prints it, cut to what the page reads.
 const scalar = (name, dflt, low) => ({ name, description: '', kind: 'scalar', default: dflt, low, high: null, low_open: low === 0, high_open: false, log_scale: false });
 const mockControllers = { controllers: [
@@ -94,6 +99,8 @@ export function startMock({ port = 0, web = path.join(here, '..', 'dist'), jobSe
     const [route, id, sub, k, sub2] = parts;
     if (route === 'health') return send(res, 200, { status: 'ok', kinds: ['simulate', 'montecarlo', 'tune'] });
     if (route === 'controllers') return send(res, 200, mockControllers);
+    if (route === 'schemas' && !id) return send(res, 200, { schemas: Object.keys(schemas).sort().map((kind) => ({ kind, url: `/api/v1/schemas/${kind}` })) });
+    if (route === 'schemas') return schemas[id] ? send(res, 200, schemas[id]) : fail(res, 404, 'not_found', `no schema for "${id}"`);
     if (route === 'validate' && req.method === 'POST') {
       let body;
       try { body = JSON.parse(await readBody(req)); } catch { return fail(res, 400, 'bad_json', 'the body is not JSON'); }

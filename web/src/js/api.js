@@ -52,6 +52,8 @@ async function request(method, path, { body, query, as = 'json' } = {}) {
 export const api = {
   health: () => request('GET', '/health'),
   controllers: () => request('GET', '/controllers'),
+  schemas: () => request('GET', '/schemas'),
+  schema: (kind) => request('GET', `/schemas/${encodeURIComponent(kind)}`),
   listJobs: (query = {}) => request('GET', '/jobs', { query }),
   getJob: (id) => request('GET', `/jobs/${encodeURIComponent(id)}`),
   result: (id) => request('GET', `/jobs/${encodeURIComponent(id)}/result`),

@@ -55,3 +55,9 @@ export function locatePointer(text, pointer) {
   const line = text.slice(0, best.start).split('\n').length;
   return { start: best.start, end: best.end, line, exact: best.depth === want.length };
 }
+
+// The server names fields of the request body (/spec/...); the editor holds the spec.
+export function specPointer(path) {
+  if (!path) return '';
+  return path === '/spec' ? '' : path.startsWith('/spec/') ? path.slice(5) : path;
+}

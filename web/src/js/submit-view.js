@@ -1,88 +1,61 @@
-// Submit: start from an example, edit the JSON, see /api/v1/validate's error
-// next to the field it names, submit.
+// Submit: start from an example, edit the JSON (with the kind's JSON Schema
+// for completion and hover text), see /api/v1/validate's error on the field it
+// names, submit.
 import { h } from './dom.js';
 import { api, ApiError } from './api.js';
 import { loadExamples } from './examples.js';
-import { locatePointer } from './jsonlocate.js';
+import { locatePointer, specPointer } from './jsonlocate.js';
 import { errorBox } from './errors.js';
 import { loadControllers, rangeText } from './controllers.js';
+import { createJsonEditor } from './json-editor.js';
+import { loadSchema } from './schemas.js';
 
 const KINDS = ['simulate', 'montecarlo', 'tune', 'compare', 'falsify'];
 // The document each kind opens on (examples/index.json ids, from build.mjs).
 export const DEFAULT_EXAMPLE = { simulate: 'paper-healthy', montecarlo: 'mc-paper-robustness', tune: 'tune-aftc', compare: 'compare-paper', falsify: 'falsify-aftc' };
 
-// The server names fields of the request body (/spec/...); the editor holds the spec.
-export function specPointer(path) {
-  if (!path) return '';
-  return path === '/spec' ? '' : path.startsWith('/spec/') ? path.slice(5) : path;
-}
-
 export function submitView({ onSubmitted }) {
   const kind = h('select', { id: 'submit-kind', 'data-role': 'kind' }, KINDS.map((k) => h('option', { value: k }, k)));
   const example = h('select', { id: 'submit-example', 'data-role': 'example' }, h('option', { value: '' }, 'start from an example…'));
   const name = h('input', { id: 'submit-name', 'data-role': 'name', type: 'text', placeholder: 'name (optional)', size: 28 });
-  const editor = h('textarea', { id: 'submit-spec', 'data-role': 'spec', spellcheck: 'false', rows: 28 });
-  const gutter = h('div.gutter');
+  const host = h('div.json-editor', { id: 'submit-spec', 'data-role': 'spec' });
   const status = h('div.validation', { 'data-role': 'validation', 'aria-live': 'polite' });
   const normalised = h('pre.normalised');
   const normBox = h('details', { 'data-role': 'normalised' }, h('summary', 'Normalised spec from the server (defaults filled in)'), normalised);
   normBox.hidden = true;
   let examples = [];
   let timer = null, seq = 0;
-
-  const lineHeight = () => parseFloat(getComputedStyle(editor).lineHeight) || 18;
-  // A marker and the message beside the offending line, kept in place while the editor scrolls.
-  let mark = null;
-  const placeMark = () => {
-    gutter.replaceChildren();
-    if (!mark) return;
-    const top = (mark.line - 1) * lineHeight() - editor.scrollTop + 6;
-    if (top < -lineHeight() || top > editor.clientHeight) return;
-    gutter.append(h('div.gutter-mark', { style: `top:${top}px` }, '▶'),
-      mark.text ? h('div.inline-error', { 'data-role': 'inline-error', style: `top:${top}px` }, mark.text) : null);
-  };
-  const markLine = (line, text = '') => {
-    mark = line ? { line, text } : null;
-    if (mark) {
-      const lh = lineHeight(), y = (line - 1) * lh;
-      if (y < editor.scrollTop || y > editor.scrollTop + editor.clientHeight - 2 * lh) editor.scrollTop = Math.max(0, y - editor.clientHeight / 3);
-    }
-    placeMark();
-  };
-  editor.addEventListener('scroll', placeMark);
-
-  const selectSpan = (loc) => {
-    editor.focus();
-    editor.setSelectionRange(loc.start, loc.end);
-    markLine(loc.line, mark && mark.text);
-  };
+  const editor = createJsonEditor(host, { label: 'spec (JSON)', onChange: () => { clearTimeout(timer); timer = setTimeout(validate, 700); } });
+  window.ftclabEditor = editor;  // for the e2e test and the console
+  // The kind's schema for completion and hover text (none while the server has none).
+  const useSchema = () => { const k = kind.value; loadSchema(k).then((s) => { if (kind.value === k) editor.setSchema(s); }); };
 
   // One error, placed: path, line, message; clicking selects the field.
   const setState = (st) => { status.dataset.state = st; };
   const showFieldError = (e, what) => {
     const ptr = specPointer(e.path);
-    const loc = e.path ? locatePointer(editor.value, ptr) : null;
+    const loc = e.path ? locatePointer(editor.getText(), ptr) : null;
     status.className = 'validation bad';
     status.replaceChildren(h('div.field-error', { 'data-role': 'field-error', 'data-path': e.path || '' },
       h('strong', what), ' ',
-      e.path ? h('code.path', { title: 'select this field in the editor', onclick: () => loc && selectSpan(loc) }, e.path) : null,
+      e.path ? h('code.path', { title: 'select this field in the editor', onclick: () => loc && editor.select(loc.start, loc.end) }, e.path) : null,
       loc ? h('span.muted', ` (line ${loc.line}${loc.exact ? '' : ', nearest existing field'})`) : null,
       h('div.message', e.message), e.code ? h('div.muted', `code ${e.code}${e.status ? ', HTTP ' + e.status : ''}`) : null));
-    markLine(loc ? loc.line : 0, `${e.path}: ${e.message}`);
+    editor.setDiagnostics(loc ? [{ path: ptr, message: `${e.path}: ${e.message}` }] : []);
     normBox.hidden = true;
     setState('invalid');
   };
 
   const parse = () => {
     try {
-      return { spec: JSON.parse(editor.value) };
+      return { spec: JSON.parse(editor.getText()) };
     } catch (err) {
       const m = /position (\d+)/.exec(err.message);
       const pos = m ? Number(m[1]) : -1;
-      const line = pos >= 0 ? editor.value.slice(0, pos).split('\n').length : 0;
+      const line = pos >= 0 ? editor.getText().slice(0, pos).split('\n').length : 0;
       status.className = 'validation bad';
       status.replaceChildren(h('div.field-error', { 'data-role': 'field-error' }, h('strong', 'Not JSON: '), err.message, line ? ` (line ${line})` : ''));
-      markLine(line, err.message);
+      editor.setDiagnostics([]);  // the editor marks the syntax error itself
       setState('invalid');
       return null;
     }
@@ -100,7 +73,7 @@ export function submitView({ onSubmitted }) {
       if (mine !== seq) return false;
       status.className = 'validation good';
       status.replaceChildren(h('span', { 'data-role': 'valid' }, `✔ valid ${kind.value} spec`));
-      markLine(0);
+      editor.setDiagnostics([]);
       normalised.textContent = JSON.stringify(res && res.spec !== undefined ? res.spec : res, null, 2);
       normBox.hidden = false;
       setState('valid');
@@ -140,18 +113,19 @@ export function submitView({ onSubmitted }) {
   const openExample = (ex, picked) => {
     example.value = ex.id;
     kind.value = ex.kind;
-    editor.value = loadedText = JSON.stringify(ex.spec, null, 2);
-    editor.scrollTop = 0;
+    editor.setText(loadedText = JSON.stringify(ex.spec, null, 2));
+    useSchema();
     if (picked && (!name.value || examples.some((x) => x.title === name.value))) name.value = ex.title;
     else if (!picked && examples.some((x) => x.title === name.value)) name.value = '';
     validate();
   };
   const openDefault = () => {
     const ex = examples.find((x) => x.id === DEFAULT_EXAMPLE[kind.value]);
-    if (ex && (editor.value.trim() === '' || editor.value === loadedText)) openExample(ex, false);
+    const text = editor.getText();
+    useSchema();
+    if (ex && (text.trim() === '' || text === loadedText)) openExample(ex, false);
     else validate();
   };
-  editor.addEventListener('input', () => { clearTimeout(timer); timer = setTimeout(validate, 700); });
   kind.addEventListener('change', openDefault);
   example.addEventListener('change', () => {
     const ex = examples.find((x) => x.id === example.value);
@@ -176,7 +150,7 @@ export function submitView({ onSubmitted }) {
     h('div.controls', h('label', 'kind ', kind), example, name,
       h('button', { 'data-role': 'validate', onclick: validate }, 'Validate'),
       h('button.primary', { 'data-role': 'submit', onclick: submit }, 'Submit')),
-    h('div.submit-grid', h('div.editor-wrap', gutter, editor), h('div.side', status, normBox, controllersBox)));
+    h('div.submit-grid', h('div.editor-wrap', host), h('div.side', status, normBox, controllersBox)));
 
   // The job kinds this server runs (GET /api/v1/health lists them).
   api.health().then((hl) => {
@@ -188,6 +162,11 @@ export function submitView({ onSubmitted }) {
     for (const ex of list) example.append(h('option', { value: ex.id }, `${ex.title} (${ex.kind})`));
     openDefault();  // not an empty box: the selected kind's default document
   }).catch((e) => status.replaceChildren(errorBox(e, 'loading the examples')));
-  view.dispose = () => clearTimeout(timer);
+  useSchema();
+  view.dispose = () => {
+    clearTimeout(timer);
+    editor.destroy();
+    if (window.ftclabEditor === editor) window.ftclabEditor = null;
+  };
   return view;
 }

@@ -1,9 +1,8 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
-import { locatePointer } from '../../src/js/jsonlocate.js';
+import { locatePointer, specPointer } from '../../src/js/jsonlocate.js';
 import { claim, claimHolds, SCENARIOS, CONTROLLERS } from '../../src/js/claims.js';
-import { specPointer } from '../../src/js/submit-view.js';
 import { num, pct, duration, interval } from '../../src/js/format.js';
 
 const fixture = (n) => fs.readFileSync(new URL(`../fixtures/${n}`, import.meta.url), 'utf8');

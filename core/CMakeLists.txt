@@ -7,6 +7,7 @@ add_library(ftclab_core STATIC
   plugins/plugin_loader.cpp
   reproduce/paper.cpp
   scenario/scenario.cpp
+  scenario/field_schema.cpp
   scenario/scenario_fields.cpp
   scenario/scenario_json.cpp
   scenario/scenario_schema.cpp
@@ -17,6 +18,7 @@ add_library(ftclab_core STATIC
   util/json_file.cpp
   util/json_parse.cpp
   util/json_reader.cpp
+  util/document_fields.cpp
   util/value_range.cpp
 )
 add_library(ftclab::core ALIAS ftclab_core)
@@ -31,6 +33,8 @@ target_compile_definitions(ftclab_core PUBLIC EIGEN_DONT_VECTORIZE)
 # The Monte-Carlo engine: its own target so that only it is built with OpenMP
 # (a PRIVATE dependency: the runtime is linked into whatever uses it).
 add_library(ftclab_montecarlo STATIC
+  montecarlo/campaign_fields.cpp
+  montecarlo/campaign_schema.cpp
   montecarlo/campaign_spec.cpp
   montecarlo/dispersion.cpp
   montecarlo/results.cpp

@@ -10,6 +10,8 @@ add_library(ftclab_optimizer STATIC
   objective.cpp
   search.cpp
   search_spec.cpp
+  spec_fields.cpp
+  spec_schemas.cpp
   tune.cpp
   tune_spec.cpp
 )

@@ -75,15 +75,30 @@ void check_metric(const std::string& name, const std::string& path, const std::s
     throw SpecError(path, "diverged_at is undefined unless the run diverges; use \"diverged\" (0/1) instead");
 }
 
+const DocumentFields& metric_aggregate_fields() {
+  using T = FieldType;
+  static const DocumentFields fields = [] {
+    std::string metrics;
+    for (const std::string& m : metric_names()) metrics += (metrics.empty() ? "" : ", ") + m;
+    std::vector<std::string> aggregates;
+    for (AggregateKind a : kAggregateKinds) aggregates.emplace_back(to_string(a));
+    return DocumentFields({
+        required(field("/metric", T::string, "", "The per-sample metric: " + metrics + ", or an estimate the controller reports (ftclab controllers).")),
+        field("/aggregate", T::string, "", "Over the samples: mean; quantile at alpha; cvar, the mean of the worst 1 - alpha; max.", {}, aggregates),
+        nullable(field("/alpha", T::number, "", "quantile: the level, in [0, 1]; cvar: in [0, 1); required for both (null for mean and max).", ValueRange::closed(0, 1))),
+        field("/divergence_penalty", T::number, "", "What a diverged run counts as, in the metric's unit."),
+    });
+  }();
+  return fields;
+}
+
 MetricAggregate read_metric_aggregate(const spec::Object& o, const std::string& controller, double default_penalty) {
   MetricAggregate m;
   m.divergence_penalty = default_penalty;
   m.metric = spec::string(o.required("metric"), o.path("metric"));
   check_metric(m.metric, o.path("metric"), controller);
   if (const nlohmann::json* a = o.find("aggregate"))
-    m.aggregate = spec::enum_value<AggregateKind>(
-        *a, o.path("aggregate"),
-        std::array{AggregateKind::mean, AggregateKind::quantile, AggregateKind::cvar, AggregateKind::max});
+    m.aggregate = spec::enum_value<AggregateKind>(*a, o.path("aggregate"), kAggregateKinds);
   // null: no alpha (what metric_aggregate_json writes for mean and max).
   const nlohmann::json* alpha = o.find_nullable("alpha");
   if (m.aggregate == AggregateKind::quantile || m.aggregate == AggregateKind::cvar) {

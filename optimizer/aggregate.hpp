@@ -12,11 +12,14 @@
 
 #include "core/montecarlo/runner.hpp"
 #include "core/scenario/scenario.hpp"
+#include "core/util/document_fields.hpp"
 #include "core/util/json_reader.hpp"
 
 namespace ftclab {
 
 enum class AggregateKind { mean, quantile, cvar, max };
+inline constexpr AggregateKind kAggregateKinds[] = {AggregateKind::mean, AggregateKind::quantile, AggregateKind::cvar,
+                                                    AggregateKind::max};
 const char* to_string(AggregateKind a);
 
 struct MetricAggregate {
@@ -45,10 +48,11 @@ std::vector<double> penalised_values(const MetricAggregate& m, const std::vector
 // penalised_value over the runs of controller `c` of every sample, aggregated.
 double aggregate_runs(const MetricAggregate& m, const std::vector<SampleOutcome>& samples, std::size_t c = 0);
 
-// The keys of a metric aggregate, for Object's key list.
-#define FTCLAB_METRIC_AGGREGATE_KEYS "metric", "aggregate", "alpha", "divergence_penalty"
+// The fields of a metric aggregate ("/metric", "/aggregate", "/alpha",
+// "/divergence_penalty"): a document lists them at its own place with prefixed().
+const DocumentFields& metric_aggregate_fields();
 
-// Reads the keys above from `o` (an object that may have others, checked by
+// Reads those keys from `o` (an object that may have others, checked by
 // its caller). The metric must be defined for `controller` (one of
 // metric_names() or of the controller's estimates; diverged_at is undefined
 // unless diverged). `default_penalty` is the divergence penalty when none is

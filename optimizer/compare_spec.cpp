@@ -6,6 +6,7 @@
 #include "core/util/error.hpp"
 #include "core/util/json_file.hpp"
 #include "core/util/json_reader.hpp"
+#include "optimizer/spec_fields.hpp"
 
 namespace ftclab {
 namespace {
@@ -13,11 +14,11 @@ namespace {
 using nlohmann::json;
 
 // The keys of a contender; everything else of a tune spec is shared.
-constexpr const char* kContenderKeys[] = {"controller", "parameters"};
+std::vector<std::string> contender_keys() { return compare_fields().keys("/contenders/*"); }
 
 bool is_contender_path(const std::string& path) {
-  for (const char* key : kContenderKeys) {
-    const std::string k = std::string("/") + key;
+  for (const std::string& key : contender_keys()) {
+    const std::string k = "/" + key;
     if (path == k || path.rfind(k + "/", 0) == 0) return true;
   }
   return false;
@@ -27,9 +28,9 @@ bool is_contender_path(const std::string& path) {
 
 CompareSpec compare_from_json(const json& doc) {
   if (!doc.is_object()) throw SpecError("", std::string("expected an object, got ") + doc.type_name(), true);
-  for (const char* key : kContenderKeys)
+  for (const std::string& key : contender_keys())
     if (doc.contains(key))
-      throw SpecError(std::string("/") + key, "a compare spec gives \"controller\" and \"parameters\" per contender, in \"contenders\"");
+      throw SpecError("/" + key, "a compare spec gives \"controller\" and \"parameters\" per contender, in \"contenders\"");
   const auto it = doc.find("contenders");
   if (it == doc.end()) throw SpecError("/contenders", "required: the controllers to compare, [{\"controller\", \"parameters\"}, ...]");
   if (!it->is_array()) throw SpecError("/contenders", std::string("expected an array, got ") + it->type_name());
@@ -44,7 +45,7 @@ CompareSpec compare_from_json(const json& doc) {
   for (std::size_t i = 0; i < it->size(); ++i) {
     const std::string at = spec::join("/contenders", i);
     const json& c = (*it)[i];
-    const spec::Object o(c, at, {"controller", "parameters"});
+    const spec::Object o(c, at, contender_keys());
     o.required("controller");
     o.required("parameters");
     json tune_doc = shared;
@@ -71,7 +72,7 @@ CompareSpec compare_from_json(const json& doc) {
 
 json compare_to_json(const CompareSpec& spec) {
   json out = tune_to_json(spec.contenders.at(0));
-  for (const char* key : kContenderKeys) out.erase(key);
+  for (const std::string& key : contender_keys()) out.erase(key);
   json& scenario = out["campaign"]["scenario"];
   if (spec.scenario_controller.is_null()) scenario.erase("controller");
   else scenario["controller"] = spec.scenario_controller;

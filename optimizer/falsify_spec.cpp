@@ -11,6 +11,7 @@
 #include "optimizer/aggregate.hpp"
 #include "optimizer/nlopt_names.hpp"
 #include "optimizer/search_spec.hpp"
+#include "optimizer/spec_fields.hpp"
 #include "core/util/json_reader.hpp"
 
 namespace ftclab {
@@ -21,7 +22,7 @@ using nlohmann::json;
 double middle(const BoxDimension& d) { return d.log ? std::sqrt(d.low * d.high) : 0.5 * (d.low + d.high); }
 
 BoxDimension read_dimension(const json& j, const std::string& path, const json& scenario) {
-  const spec::Object o(j, path, {"path", "low", "high", "scale"});
+  const spec::Object o(j, path, box_fields().keys("/*"));
   BoxDimension d;
   d.path = spec::string(o.required("path"), o.path("path"));
   if (d.path.empty()) throw SpecError(o.path("path"), "must point to a field of the scenario, got \"\"");
@@ -106,8 +107,7 @@ SearchSettings read_worst_case_search(const spec::Object& o, const std::vector<B
 }
 
 FalsifySpec falsify_from_json(const json& doc) {
-  const spec::Object o(doc, "", {"$schema", "scenario", "scenario_file", "controller", "box", "metric", "divergence_penalty",
-                                 "random_seed", "threads", FTCLAB_SEARCH_KEYS});
+  const spec::Object o(doc, "", falsify_fields().keys(""));
   o.check_schema_key();
   if (o.find("scenario_file"))
     throw SpecError("/scenario_file", "only a falsify file read by the CLI may name a scenario file; give the \"scenario\" itself");
@@ -137,7 +137,7 @@ FalsifySpec falsify_from_json(const json& doc) {
   check_metric(spec.metric, "/metric", spec.controller);
   if (const json* p = o.find("divergence_penalty")) spec.divergence_penalty = spec::number(*p, "/divergence_penalty");
   if (const json* s = o.find("random_seed")) spec.random_seed = spec::seed(*s, "/random_seed");
-  if (const json* t = o.find("threads")) spec.threads = static_cast<int>(spec::integer(*t, "/threads", 0, 1024));
+  if (const json* t = o.find("threads")) spec.threads = static_cast<int>(falsify_fields().integer(*t, "/threads"));
 
   spec.search = read_worst_case_search(o, spec.box);
   return spec;

@@ -40,7 +40,7 @@ struct FalsifySpec {
 std::vector<BoxDimension> box_from_json(const nlohmann::json& box, const std::string& path, const nlohmann::json& scenario);
 nlohmann::json box_to_json(const std::vector<BoxDimension>& box);
 
-// The search keys of a worst-case search (FTCLAB_SEARCH_KEYS of `o`) with
+// The search keys of a worst-case search (search_fields() keys of `o`) with
 // their defaults (GN_DIRECT_L, 200 evaluations, xtol_abs 1e-6), checked: a
 // global algorithm that NLopt accepts for the box's free dimensions.
 SearchSettings read_worst_case_search(const spec::Object& o, const std::vector<BoxDimension>& box);

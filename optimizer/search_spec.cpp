@@ -1,7 +1,6 @@
 #include "optimizer/search_spec.hpp"
 
 #include "core/util/error.hpp"
-#include "core/util/number_text.hpp"
 #include "optimizer/nlopt_names.hpp"
 
 namespace ftclab {
@@ -17,7 +16,36 @@ nlopt_algorithm read_algorithm(const nlohmann::json& v, const std::string& path)
   return a;
 }
 
+std::vector<std::string> compiled_algorithm_names() {
+  std::vector<std::string> names;
+  for (const std::string& n : nlopt_algorithm_names()) {
+    nlopt_algorithm a{};
+    if (nlopt_algorithm_by_name(n, a) && nlopt_algorithm_compiled(a)) names.push_back(n);
+  }
+  return names;
+}
+
+std::vector<FieldDoc> make_fields() {
+  using T = FieldType;
+  const std::vector<std::string> names = compiled_algorithm_names();
+  return {
+      field("/algorithm", T::string, "", "The NLopt algorithm, by NLopt's name (docs/optimizer.md).", {}, names),
+      nullable(field("/local_algorithm", T::string, "", "The local optimiser of G_MLSL, G_MLSL_LDS and the AUGLAG family (null: none).", {}, names)),
+      field("/max_evaluations", T::integer, "", "Stop after this many evaluations (0: no limit).", ValueRange::closed(0, 1'000'000'000)),
+      field("/max_seconds", T::number, "s", "Stop after this long (0: no limit).", ValueRange::at_least(0)),
+      field("/xtol_abs", T::number, "", "Stop when a step moves every coordinate of the unit cube by less than this (0: off).", ValueRange{0, 1, false, true}),
+      field("/ftol_rel", T::number, "", "Stop when the objective changes by less than this fraction (0: off).", ValueRange{0, 1, false, true}),
+      field("/gradient_step", T::number, "", "Forward-difference step in the unit cube, for the gradient-based algorithms.", ValueRange{0, 0.5, true, false}),
+      field("/algorithm_seed", T::seed, "", "Seed of NLopt's random choices (the stochastic algorithms)."),
+  };
+}
+
 }  // namespace
+
+const DocumentFields& search_fields() {
+  static const DocumentFields fields(make_fields());
+  return fields;
+}
 
 SearchSettings read_search_settings(const spec::Object& doc, const SearchSettings& defaults) {
   SearchSettings s = defaults;
@@ -26,28 +54,14 @@ SearchSettings read_search_settings(const spec::Object& doc, const SearchSetting
     s.has_local = true;
     s.local_algorithm = read_algorithm(*v, doc.path("local_algorithm"));
   }
+  const DocumentFields& f = search_fields();
   if (const auto* v = doc.find("max_evaluations"))
-    s.max_evaluations = spec::integer(*v, doc.path("max_evaluations"), 0, 1'000'000'000);
-  if (const auto* v = doc.find("max_seconds")) {
-    s.max_seconds = spec::number(*v, doc.path("max_seconds"));
-    if (s.max_seconds < 0) throw SpecError::out_of_range(doc.path("max_seconds"), "must be >= 0 (0: no limit)", number_text(s.max_seconds));
-  }
-  if (const auto* v = doc.find("xtol_abs")) {
-    s.xtol_abs = spec::number(*v, doc.path("xtol_abs"));
-    if (!(s.xtol_abs >= 0 && s.xtol_abs < 1))
-      throw SpecError::out_of_range(doc.path("xtol_abs"), "must be in [0, 1) (a step in the unit cube; 0: off)",
-                                    number_text(s.xtol_abs));
-  }
-  if (const auto* v = doc.find("ftol_rel")) {
-    s.ftol_rel = spec::number(*v, doc.path("ftol_rel"));
-    if (!(s.ftol_rel >= 0 && s.ftol_rel < 1))
-      throw SpecError::out_of_range(doc.path("ftol_rel"), "must be in [0, 1) (0: off)", number_text(s.ftol_rel));
-  }
-  if (const auto* v = doc.find("gradient_step")) {
-    s.gradient_step = spec::number(*v, doc.path("gradient_step"));
-    if (!(s.gradient_step > 0 && s.gradient_step <= 0.5))
-      throw SpecError::out_of_range(doc.path("gradient_step"), "must be in (0, 0.5]", number_text(s.gradient_step));
-  }
+    s.max_evaluations = read_integer(f.field("/max_evaluations"), *v, doc.path("max_evaluations"));
+  if (const auto* v = doc.find("max_seconds")) s.max_seconds = read_number(f.field("/max_seconds"), *v, doc.path("max_seconds"));
+  if (const auto* v = doc.find("xtol_abs")) s.xtol_abs = read_number(f.field("/xtol_abs"), *v, doc.path("xtol_abs"));
+  if (const auto* v = doc.find("ftol_rel")) s.ftol_rel = read_number(f.field("/ftol_rel"), *v, doc.path("ftol_rel"));
+  if (const auto* v = doc.find("gradient_step"))
+    s.gradient_step = read_number(f.field("/gradient_step"), *v, doc.path("gradient_step"));
   if (const auto* v = doc.find("algorithm_seed")) s.seed = spec::seed(*v, doc.path("algorithm_seed"));
   if (s.max_evaluations == 0 && s.max_seconds == 0 && s.xtol_abs == 0 && s.ftol_rel == 0)
     throw SpecError(doc.path("max_evaluations"),

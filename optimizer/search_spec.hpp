@@ -6,14 +6,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/util/document_fields.hpp"
 #include "optimizer/search.hpp"
 #include "core/util/json_reader.hpp"
 
 namespace ftclab {
 
-// The keys above, for Object's key list.
-#define FTCLAB_SEARCH_KEYS \
-  "algorithm", "local_algorithm", "max_evaluations", "max_seconds", "xtol_abs", "ftol_rel", "gradient_step", "algorithm_seed"
+// The search keys' fields ("/algorithm", ...): a document lists them at its
+// own place with prefixed() (document_fields.hpp).
+const DocumentFields& search_fields();
 
 // Reads the search keys of `doc` over `defaults` (algorithm names checked
 // against NLopt; numbers range-checked). check_search_setup is the caller's,

@@ -15,6 +15,7 @@
 #include "core/util/random.hpp"
 #include "optimizer/gains.hpp"
 #include "optimizer/search_spec.hpp"
+#include "optimizer/spec_fields.hpp"
 #include "core/util/json_reader.hpp"
 
 namespace ftclab {
@@ -28,15 +29,11 @@ constexpr std::uint64_t kValidationStream = 0x76616c6964617465ULL;  // "validate
 // controller set to the tuned one, and the training sample count.
 CampaignSpec read_campaign(const json& doc, const std::string& controller, long long train_samples) {
   if (!doc.is_object()) spec::wrong_type("/campaign", "an object", doc);
-  const std::pair<const char*, const char*> owned[] = {
-      {"samples", "set by /train_samples and /validation_samples"},
-      {"controllers", "set by /controller (one controller is tuned at a time)"},
-      {"stop", "tuning evaluates every point on the same training samples: no early stop"},
-      {"robustness_map", "tune draws no heat map"},
-      {"scenario_file", "only a tune file read by the CLI may name a scenario file; give the \"scenario\" itself"},
-  };
-  for (const auto& [key, why] : owned)
-    if (doc.contains(key)) throw SpecError(std::string("/campaign/") + key, why);
+  for (const auto& [key, why] : tune_owned_campaign_keys())
+    if (doc.contains(key)) throw SpecError("/campaign/" + key, why);
+  if (doc.contains("scenario_file"))  // load_tune_document resolves it in files
+    throw SpecError("/campaign/scenario_file",
+                    "only a tune file read by the CLI may name a scenario file; give the \"scenario\" itself");
 
   json campaign = doc;
   const json raw = doc.contains("scenario") ? doc["scenario"] : json::object();
@@ -64,7 +61,7 @@ CampaignSpec read_campaign(const json& doc, const std::string& controller, long 
 }
 
 TuneParameter read_parameter(const json& j, const std::string& path, const TuneSpec& spec, const Scenario& scenario) {
-  const spec::Object o(j, path, {"name", "low", "high", "scale", "initial"});
+  const spec::Object o(j, path, tune_fields().keys("/parameters/*"));
   TuneParameter p;
   p.name = spec::string(o.required("name"), o.path("name"));
   if (!is_gain(spec.controller, p.name)) {
@@ -118,7 +115,7 @@ TuneParameter read_parameter(const json& j, const std::string& path, const TuneS
 }
 
 TuneConstraint read_constraint(const json& j, const std::string& path, const std::string& controller) {
-  const spec::Object o(j, path, {FTCLAB_METRIC_AGGREGATE_KEYS, "max", "min", "margin"});
+  const spec::Object o(j, path, tune_fields().keys("/constraints/*"));
   TuneConstraint c;
   const json* max = o.find("max");
   const json* min = o.find("min");
@@ -132,8 +129,7 @@ TuneConstraint read_constraint(const json& j, const std::string& path, const std
   // Quantiles are searched on their confidence bound instead (objective.hpp).
   c.margin = c.value.aggregate == AggregateKind::quantile ? 0.0 : 0.01 * std::abs(c.bound);
   if (const json* m = o.find("margin")) {
-    c.margin = spec::number(*m, o.path("margin"));
-    if (c.margin < 0) throw SpecError::out_of_range(o.path("margin"), "must be >= 0", number_text(c.margin));
+    c.margin = tune_fields().number(*m, o.path("margin"));
   }
   return c;
 }
@@ -172,13 +168,13 @@ json default_box(const CampaignSpec& campaign) {
 }
 
 RobustSettings read_robust(const json& doc, const TuneSpec& spec) {
-  const spec::Object o(doc, "/robust", {"rounds", "falsify", "add_worst", "stop_below"});
+  const DocumentFields& fields = tune_fields();
+  const spec::Object o(doc, "/robust", fields.keys("/robust"));
   RobustSettings r;
-  if (const json* v = o.find("rounds")) r.rounds = static_cast<int>(spec::integer(*v, "/robust/rounds", 0, kMaxRobustRounds));
-  if (const json* v = o.find("add_worst"))
-    r.add_worst = static_cast<int>(spec::integer(*v, "/robust/add_worst", 1, kMaxAddWorst));
+  if (const json* v = o.find("rounds")) r.rounds = static_cast<int>(fields.integer(*v, "/robust/rounds"));
+  if (const json* v = o.find("add_worst")) r.add_worst = static_cast<int>(fields.integer(*v, "/robust/add_worst"));
   if (const json* v = o.find_nullable("stop_below")) r.stop_below = spec::number(*v, "/robust/stop_below");
-  const spec::Object f(o.object_or_empty("falsify"), "/robust/falsify", {"box", FTCLAB_SEARCH_KEYS});
+  const spec::Object f(o.object_or_empty("falsify"), "/robust/falsify", fields.keys("/robust/falsify"));
   if (const json* b = f.find("box")) {
     for (std::size_t k = 0; b->is_array() && k < b->size(); ++k) {
       const json& d = (*b)[k];
@@ -217,8 +213,8 @@ std::uint64_t validation_seed_for(std::uint64_t campaign_seed) {
 }
 
 TuneSpec tune_from_json(const json& doc) {
-  const spec::Object o(doc, "", {"$schema", "campaign", "controller", "parameters", "objective", "constraints", "train_samples",
-                                 "validation_samples", "validation_seed", "robust", FTCLAB_SEARCH_KEYS});
+  const DocumentFields& fields = tune_fields();
+  const spec::Object o(doc, "", fields.keys(""));
   o.check_schema_key();
   TuneSpec spec;
   const json& campaign_doc = o.required("campaign");
@@ -234,9 +230,9 @@ TuneSpec tune_from_json(const json& doc) {
     spec.controller = default_controller().name;
   }
 
-  if (const json* v = o.find("train_samples")) spec.train_samples = spec::integer(*v, "/train_samples", 1, kMaxSamples);
+  if (const json* v = o.find("train_samples")) spec.train_samples = fields.integer(*v, "/train_samples");
   if (const json* v = o.find("validation_samples"))
-    spec.validation_samples = spec::integer(*v, "/validation_samples", 0, kMaxSamples);
+    spec.validation_samples = fields.integer(*v, "/validation_samples");
   spec.campaign = read_campaign(campaign_doc, spec.controller, spec.train_samples);
   spec.validation_seed = validation_seed_for(spec.campaign.seed);
   if (const json* v = o.find("validation_seed")) {
@@ -257,7 +253,7 @@ TuneSpec tune_from_json(const json& doc) {
   }
   check_dispersions_keep_gains(spec);
 
-  spec.objective = read_metric_aggregate(spec::Object(o.required("objective"), "/objective", {FTCLAB_METRIC_AGGREGATE_KEYS}),
+  spec.objective = read_metric_aggregate(spec::Object(o.required("objective"), "/objective", fields.keys("/objective")),
                                          spec.controller, 10.0);
   if (const json* v = o.find("constraints")) {
     for (std::size_t k = 0; k < spec::array(*v, "/constraints").size(); ++k)

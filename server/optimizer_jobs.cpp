@@ -1,12 +1,13 @@
 #include "server/optimizer_jobs.hpp"
-#include "core/util/json_text.hpp"
 
 #include <thread>
 
 #include "core/scenario/scenario_json.hpp"
+#include "core/util/json_text.hpp"
 #include "core/sim/simulate.hpp"
 #include "optimizer/compare.hpp"
 #include "optimizer/falsify.hpp"
+#include "optimizer/spec_schemas.hpp"
 #include "optimizer/tune.hpp"
 #include "server/limits_check.hpp"
 
@@ -143,6 +144,13 @@ Options service_options(JobControl& control, const RunSettings& settings) {
 }  // namespace
 
 bool optimizer_available() { return true; }
+
+std::optional<nlohmann::json> optimizer_document_schema(const std::string& kind) {
+  if (kind == "tune") return tune_schema();
+  if (kind == "falsify") return falsify_schema();
+  if (kind == "compare") return compare_schema();
+  return std::nullopt;
+}
 
 NormalisedSpec normalise_optimizer_spec(JobKind kind, const json& spec, const Limits& limits) {
   if (kind == JobKind::tune) {

@@ -3,6 +3,9 @@
 // refused by name at validation.
 #pragma once
 
+#include <optional>
+#include <string>
+
 #include <nlohmann/json.hpp>
 
 #include "server/jobs.hpp"
@@ -10,6 +13,10 @@
 namespace ftclab::server {
 
 bool optimizer_available();
+
+// The JSON Schema of an optimizer document ("tune", "falsify", "compare"),
+// nullopt for another kind or without the optimizer.
+std::optional<nlohmann::json> optimizer_document_schema(const std::string& kind);
 
 // tune: a tune document (as `ftclab tune` reads, the campaign's scenario
 // inline); falsify: a falsify document. SpecError with the path on failure.

@@ -5,6 +5,8 @@ namespace ftclab::server {
 
 bool optimizer_available() { return false; }
 
+std::optional<nlohmann::json> optimizer_document_schema(const std::string&) { return std::nullopt; }
+
 NormalisedSpec normalise_optimizer_spec(JobKind kind, const nlohmann::json&, const Limits&) {
   throw SpecError("", std::string(to_string(kind)) + " jobs are not available in this build");
 }

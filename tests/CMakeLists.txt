@@ -44,7 +44,7 @@ add_test(NAME controllers_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/
                                             ${PROJECT_SOURCE_DIR}/examples $<TARGET_FILE:test_plugin_good>
                                             $<TARGET_FILE:test_plugin_BAD_ABI>)
 
-# The scenario's JSON Schema checked by a real validator against the parser.
+# The documents' JSON Schemas checked by a real validator against their parsers.
 add_test(NAME schema_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/schema_test.sh $<TARGET_FILE:ftclab>
                                        ${PROJECT_SOURCE_DIR}/examples $<TARGET_FILE:test_plugin_good>)
 

@@ -16,7 +16,7 @@ namespace {
 using nlohmann::json;
 
 MetricAggregate read(const json& j, const std::string& path, const std::string& controller) {
-  return read_metric_aggregate(spec::Object(j, path, {FTCLAB_METRIC_AGGREGATE_KEYS}), controller, 10.0);
+  return read_metric_aggregate(spec::Object(j, path, metric_aggregate_fields().keys("")), controller, 10.0);
 }
 
 SpecError read_error(const json& j, const std::string& c = "aftc") {

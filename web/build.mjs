@@ -80,6 +80,7 @@ for (const w of wanted) {
     continue;
   }
   const spec = inline(JSON.parse(fs.readFileSync(file, 'utf8')), path.dirname(file));
+  delete spec.$schema;  // a path into the build folder: the page's editor has the server's schema
   examples.push({ id: w.id, title: w.title, kind: w.kind, source: path.relative(path.join(here, '..'), file), spec });
 }
 fs.mkdirSync(path.join(tmp, 'examples'), { recursive: true });

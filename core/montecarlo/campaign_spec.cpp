@@ -9,6 +9,7 @@
 #include <set>
 
 #include "core/controllers/registry.hpp"
+#include "core/montecarlo/campaign_fields.hpp"
 #include "core/montecarlo/dispersion.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/util/error.hpp"
@@ -21,11 +22,6 @@ namespace {
 
 using nlohmann::json;
 
-constexpr Distribution kDistributions[] = {Distribution::uniform, Distribution::normal, Distribution::loguniform,
-                                           Distribution::choice, Distribution::constant};
-constexpr SamplerKind kSamplers[] = {SamplerKind::random, SamplerKind::lhs, SamplerKind::sobol};
-constexpr NoiseSeed kNoiseSeeds[] = {NoiseSeed::per_sample, NoiseSeed::scenario};
-
 bool is_scalar(const json& v) { return v.is_number() || v.is_string() || v.is_boolean(); }
 
 json scalar(const json& v, const std::string& path) {
@@ -33,23 +29,11 @@ json scalar(const json& v, const std::string& path) {
   return v;
 }
 
-// A dispersion's keys: its distribution's parameters.
-std::vector<std::string> dispersion_keys(Distribution d) {
-  switch (d) {
-    case Distribution::uniform:
-    case Distribution::loguniform: return {"path", "distribution", "low", "high"};
-    case Distribution::normal: return {"path", "distribution", "mean", "std", "low", "high"};
-    case Distribution::choice: return {"path", "distribution", "values"};
-    case Distribution::constant: return {"path", "distribution", "value"};
-  }
-  return {};
-}
-
 Dispersion read_dispersion(const json& j, const std::string& path) {
   Dispersion d;
   {
     // The distribution decides which keys are known; first the keys of any distribution.
-    const spec::Object any(j, path, {"path", "distribution", "mean", "std", "low", "high", "values", "value"});
+    const spec::Object any(j, path, campaign_fields().keys("/dispersions/*"));
     d.path = spec::string(any.required("path"), any.path("path"));
     d.distribution =
         spec::enum_value<Distribution>(any.required("distribution"), any.path("distribution"), kDistributions);
@@ -70,8 +54,7 @@ Dispersion read_dispersion(const json& j, const std::string& path) {
     }
     case Distribution::normal: {
       d.mean = required_number("mean");
-      d.std = required_number("std");
-      if (!(d.std > 0)) throw SpecError::out_of_range(o.path("std"), "must be > 0", number_text(d.std));
+      d.std = campaign_fields().number(o.required("std"), o.path("std"));
       // null: that side untruncated (what dispersion_to_json writes then).
       if (const json* v = o.find_nullable("low")) d.low = spec::number(*v, o.path("low"));
       if (const json* v = o.find_nullable("high")) d.high = spec::number(*v, o.path("high"));
@@ -192,8 +175,8 @@ CampaignSpec campaign_from_json(const json& doc) {
   if (doc.is_object() && doc.contains("scenario_file"))
     throw SpecError("/scenario_file",
                     "only a campaign file read by the CLI may name a scenario file; give the \"scenario\" itself");
-  const spec::Object o(doc, "", {"$schema", "scenario", "controllers", "samples", "seed", "sampler", "dispersions", "threads",
-                                 "stop", "noise_seed", "robustness_map"});
+  const DocumentFields& fields = campaign_fields();
+  const spec::Object o(doc, "", fields.keys(""));
   o.check_schema_key();
   CampaignSpec spec;
 
@@ -218,22 +201,18 @@ CampaignSpec campaign_from_json(const json& doc) {
     spec.controllers = {scenario.controller.type};
   }
 
-  if (const json* v = o.find("samples")) spec.samples = spec::integer(*v, "/samples", 1, kMaxSamples);
+  if (const json* v = o.find("samples")) spec.samples = fields.integer(*v, "/samples");
   if (const json* v = o.find("seed")) spec.seed = spec::seed(*v, "/seed");
   if (const json* v = o.find("sampler")) spec.sampler = spec::enum_value<SamplerKind>(*v, "/sampler", kSamplers);
-  if (const json* v = o.find("threads")) spec.threads = static_cast<int>(spec::integer(*v, "/threads", 0, 1024));
+  if (const json* v = o.find("threads")) spec.threads = static_cast<int>(fields.integer(*v, "/threads"));
   if (const json* v = o.find("noise_seed"))
     spec.noise_seed = spec::enum_value<NoiseSeed>(*v, "/noise_seed", kNoiseSeeds);
 
   if (const json* v = o.find_nullable("stop")) {  // null: no early stop
-    const spec::Object stop(*v, "/stop", {"ci_halfwidth", "check_every"});
-    if (const json* h = stop.find_nullable("ci_halfwidth")) {  // null: off (what campaign_to_json writes then)
-      spec.stop.ci_halfwidth = spec::number(*h, "/stop/ci_halfwidth");
-      if (!(spec.stop.ci_halfwidth > 0 && spec.stop.ci_halfwidth <= 0.5))
-        throw SpecError::out_of_range("/stop/ci_halfwidth", "must be in (0, 0.5]", number_text(spec.stop.ci_halfwidth));
-    }
-    if (const json* c = stop.find("check_every"))
-      spec.stop.check_every = spec::integer(*c, "/stop/check_every", 1, kMaxSamples);
+    const spec::Object stop(*v, "/stop", fields.keys("/stop"));
+    if (const json* h = stop.find_nullable("ci_halfwidth"))  // null: off (what campaign_to_json writes then)
+      spec.stop.ci_halfwidth = fields.number(*h, "/stop/ci_halfwidth");
+    if (const json* c = stop.find("check_every")) spec.stop.check_every = fields.integer(*c, "/stop/check_every");
   }
 
   if (const json* v = o.find("dispersions")) {
@@ -266,7 +245,7 @@ CampaignSpec campaign_from_json(const json& doc) {
     spec.robustness_map.y = varying[1];
   }
   if (const json* v = o.find_nullable("robustness_map")) {  // null: the default axes
-    const spec::Object map(*v, "/robustness_map", {"x", "y", "bins"});
+    const spec::Object map(*v, "/robustness_map", fields.keys("/robustness_map"));
     for (const char* axis : {"x", "y"}) {
       const json* a = map.find_nullable(axis);
       if (!a) continue;  // null: no map (what campaign_to_json writes then)
@@ -277,7 +256,7 @@ CampaignSpec campaign_from_json(const json& doc) {
       (axis[0] == 'x' ? spec.robustness_map.x : spec.robustness_map.y) = path;
     }
     if (const json* b = map.find("bins"))
-      spec.robustness_map.bins = static_cast<int>(spec::integer(*b, "/robustness_map/bins", 1, 100));
+      spec.robustness_map.bins = static_cast<int>(fields.integer(*b, "/robustness_map/bins"));
     if (spec.robustness_map.x.empty() != spec.robustness_map.y.empty())
       throw SpecError("/robustness_map", "needs both x and y (a campaign with fewer than two varying dispersions has no map)");
     if (!spec.robustness_map.x.empty() && spec.robustness_map.x == spec.robustness_map.y)

@@ -21,6 +21,11 @@ enum class SamplerKind { random, lhs, sobol };
 // (campaign seed, i); scenario: every sample keeps the scenario's seed.
 enum class NoiseSeed { per_sample, scenario };
 
+inline constexpr Distribution kDistributions[] = {Distribution::uniform, Distribution::normal, Distribution::loguniform,
+                                                  Distribution::choice, Distribution::constant};
+inline constexpr SamplerKind kSamplers[] = {SamplerKind::random, SamplerKind::lhs, SamplerKind::sobol};
+inline constexpr NoiseSeed kNoiseSeeds[] = {NoiseSeed::per_sample, NoiseSeed::scenario};
+
 const char* to_string(Distribution d);
 const char* to_string(SamplerKind s);
 const char* to_string(NoiseSeed n);

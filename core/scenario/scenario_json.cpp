@@ -40,7 +40,7 @@ std::vector<double> per_joint(const spec::Object& f, const char* key, int n,
 // ---------------------------------------------------------------- readers
 
 LinkParams read_link(const json& j, const std::string& path) {
-  const spec::Object f(j, path, scenario_keys("/robot/links/*"));
+  const spec::Object f(j, path, scenario_fields().keys("/robot/links/*"));
   LinkParams l;
   f.read("length", l.length);
   f.read("mass", l.mass);
@@ -51,9 +51,9 @@ LinkParams read_link(const json& j, const std::string& path) {
 }
 
 RobotParams read_robot(const json& j) {
-  const spec::Object f(j, "/robot", scenario_keys("/robot"));
+  const spec::Object f(j, "/robot", scenario_fields().keys("/robot"));
   RobotParams r;
-  const spec::Object b(f.object_or_empty("base"), f.path("base"), scenario_keys("/robot/base"));
+  const spec::Object b(f.object_or_empty("base"), f.path("base"), scenario_fields().keys("/robot/base"));
   b.read("mass", r.base.mass);
   b.read("inertia", r.base.inertia);
   b.read("joint_offset", r.base.joint_offset);
@@ -68,7 +68,7 @@ RobotParams read_robot(const json& j) {
 }
 
 PlantScales read_plant(const json& j, int n) {
-  const spec::Object f(j, "/plant", scenario_keys("/plant"));
+  const spec::Object f(j, "/plant", scenario_fields().keys("/plant"));
   PlantScales p;
   f.read("base_mass_scale", p.base_mass_scale);
   f.read("base_inertia_scale", p.base_inertia_scale);
@@ -78,7 +78,7 @@ PlantScales read_plant(const json& j, int n) {
 }
 
 ReferenceParams read_reference(const json& j, int n) {
-  const spec::Object f(j, "/reference", scenario_keys("/reference"));
+  const spec::Object f(j, "/reference", scenario_fields().keys("/reference"));
   ReferenceParams r;
   r.amplitude = per_joint(f, "amplitude", n, r.amplitude);
   r.frequency = per_joint(f, "frequency", n, r.frequency);
@@ -89,7 +89,7 @@ ReferenceParams read_reference(const json& j, int n) {
 
 // The default start is on the reference, q(0) = q_d(0), so no initial error.
 InitialState read_initial(const json& j, int n, const ReferenceParams& ref) {
-  const spec::Object f(j, "/initial", scenario_keys("/initial"));
+  const spec::Object f(j, "/initial", scenario_fields().keys("/initial"));
   InitialState s;
   f.read("base_angle", s.base_angle);
   std::vector<double> on_reference(n);
@@ -100,7 +100,7 @@ InitialState read_initial(const json& j, int n, const ReferenceParams& ref) {
 }
 
 DisturbanceParams read_disturbance(const json& j, int n) {
-  const spec::Object f(j, "/disturbance", scenario_keys("/disturbance"));
+  const spec::Object f(j, "/disturbance", scenario_fields().keys("/disturbance"));
   DisturbanceParams d;
   d.amplitude = per_joint(f, "amplitude", n, d.amplitude);
   d.frequency = per_joint(f, "frequency", n, d.frequency);
@@ -110,7 +110,7 @@ DisturbanceParams read_disturbance(const json& j, int n) {
 }
 
 FaultEvent read_fault(const json& j, const std::string& path) {
-  const spec::Object f(j, path, scenario_keys("/faults/*"));
+  const spec::Object f(j, path, scenario_fields().keys("/faults/*"));
   FaultEvent e;
   // The range [0, n-1] is checked by validate(); here it only has to be an int.
   if (const json* v = f.find("actuator"))
@@ -136,7 +136,7 @@ std::vector<FaultEvent> read_faults(const json* j) {
 // torque_limit: null (no saturation), one positive number for all actuators,
 // or one per actuator. Element ranges are checked by validate().
 ActuatorParams read_actuators(const json& j, int n) {
-  const spec::Object f(j, "/actuators", scenario_keys("/actuators"));
+  const spec::Object f(j, "/actuators", scenario_fields().keys("/actuators"));
   ActuatorParams a;
   const json* v = f.find_nullable("torque_limit");
   const std::string p = f.path("torque_limit");
@@ -144,7 +144,7 @@ ActuatorParams read_actuators(const json& j, int n) {
   if (v->is_number()) {
     const double limit = spec::number(*v, p);
     // Checked here because the scalar form has no per-element path to report.
-    const ValueRange& range = scenario_field("/actuators/torque_limit").range;
+    const ValueRange& range = scenario_fields().field("/actuators/torque_limit").range;
     if (!range.contains(limit)) throw SpecError::out_of_range(p, range.requirement(), number_text(limit));
     a.torque_limit.assign(n, limit);
   } else if (v->is_array()) {
@@ -156,7 +156,7 @@ ActuatorParams read_actuators(const json& j, int n) {
 }
 
 SensorParams read_sensors(const json& j) {
-  const spec::Object f(j, "/sensors", scenario_keys("/sensors"));
+  const spec::Object f(j, "/sensors", scenario_fields().keys("/sensors"));
   SensorParams s;
   f.read("angle_noise_std", s.angle_noise_std);
   f.read("rate_noise_std", s.rate_noise_std);
@@ -166,7 +166,7 @@ SensorParams read_sensors(const json& j) {
 // Only the active type's gains are read; a key of another type is unknown, so
 // that a gain meant for another controller is not silently ignored.
 ControllerParams read_controller(const json& j, int n) {
-  const spec::Object f(j, "/controller", scenario_keys("/controller"));
+  const spec::Object f(j, "/controller", scenario_fields().keys("/controller"));
   const ControllerDescription* type = &default_controller();
   if (const json* v = f.find("type")) type = &controller_named(*v, f.path("type"));
   ControllerParams c = default_controller_params(*type, n);
@@ -182,7 +182,7 @@ ControllerParams read_controller(const json& j, int n) {
 }
 
 SimulationParams read_simulation(const json& j) {
-  const spec::Object f(j, "/simulation", scenario_keys("/simulation"));
+  const spec::Object f(j, "/simulation", scenario_fields().keys("/simulation"));
   SimulationParams s;
   f.read("duration", s.duration);
   f.read("dt", s.dt);
@@ -194,7 +194,7 @@ SimulationParams read_simulation(const json& j) {
 }
 
 EvaluationParams read_evaluation(const json& j) {
-  const spec::Object f(j, "/evaluation", scenario_keys("/evaluation"));
+  const spec::Object f(j, "/evaluation", scenario_fields().keys("/evaluation"));
   EvaluationParams e;
   f.read("settle_time", e.settle_time);
   f.read("tolerance", e.tolerance);
@@ -243,10 +243,10 @@ void check_in(double v, double lo, double hi, const std::string& p, bool lo_open
 
 // The field's own range (scenario_fields.cpp): one number at `p`, or each
 // entry of the per-joint array at `p` (which must have n entries).
-void check_field(double v, const std::string& p) { check_range(v, scenario_field(field_pattern(p)).range, p); }
+void check_field(double v, const std::string& p) { check_range(v, scenario_fields().at(p).range, p); }
 void check_joints(const std::vector<double>& v, int n, const std::string& p) {
   if (v.size() != static_cast<std::size_t>(n)) throw SpecError(p, spec::per_joint_count_message(n, v.size()));
-  const ValueRange& range = scenario_field(field_pattern(p)).range;
+  const ValueRange& range = scenario_fields().at(p).range;
   for (int i = 0; i < n; ++i) check_range(v[i], range, join(p, i));
 }
 
@@ -322,8 +322,8 @@ void validate_simulation(const SimulationParams& s, const EvaluationParams& e) {
     throw SpecError::out_of_range("/simulation/control_period",
                                   "must be 0 or an integer multiple of dt = " + number_text(s.dt),
                                   number_text(s.control_period));
-  if (!scenario_field("/simulation/record_every").range.contains(s.record_every))
-    throw SpecError::out_of_range("/simulation/record_every", scenario_field("/simulation/record_every").range.requirement(),
+  if (!scenario_fields().field("/simulation/record_every").range.contains(s.record_every))
+    throw SpecError::out_of_range("/simulation/record_every", scenario_fields().field("/simulation/record_every").range.requirement(),
                                   std::to_string(s.record_every));
   check_field(e.settle_time, "/evaluation/settle_time");
   if (!(e.settle_time < s.duration))
@@ -337,7 +337,7 @@ void validate_simulation(const SimulationParams& s, const EvaluationParams& e) {
 // ---------------------------------------------------------------- public API
 
 Scenario scenario_from_json(const json& doc) {
-  const spec::Object f(doc, "", scenario_keys(""));
+  const spec::Object f(doc, "", scenario_fields().keys(""));
   f.check_schema_key();
   Scenario s;
   s.robot = read_robot(f.object_or_empty("robot"));

@@ -6,12 +6,18 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/util/document_fields.hpp"
+
 namespace ftclab {
 
 nlohmann::json scenario_schema();
 
-// The schema of one field (scenario_fields.hpp) with its description, unit
-// and default, for the documents that embed a scenario.
-nlohmann::json scenario_field_schema(const std::string& pattern);
+// The schemas of the types a scenario brings (field_schema.hpp's `custom`
+// hook) for every document: torque limits, controller names and gains, and
+// an embedded scenario ({"$ref": "#/$defs/scenario"}: the document then
+// needs with_scenario_defs).
+nlohmann::json scenario_type_schema(const FieldDoc& f);
+// Adds "$defs": {"scenario": ...} to a document's schema.
+void with_scenario_defs(nlohmann::json& schema);
 
 }  // namespace ftclab

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# ftclab schema: the kinds, the exit codes, and the scenario schema checked by
+# ftclab schema: the kinds, the exit codes, and every schema checked by
 # a real validator against the parser (schema_check.py).
 set -u
 ftclab="$1"

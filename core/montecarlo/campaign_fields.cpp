@@ -1,0 +1,65 @@
+#include "core/montecarlo/campaign_fields.hpp"
+
+namespace ftclab {
+namespace {
+
+using T = FieldType;
+
+template <class Enum, std::size_t N>
+std::vector<std::string> names_of(const Enum (&values)[N]) {
+  std::vector<std::string> names;
+  for (Enum e : values) names.emplace_back(to_string(e));
+  return names;
+}
+
+std::vector<FieldDoc> make_fields() {
+  return {
+      field("", T::object, "", "An ftclab Monte-Carlo campaign: a scenario, the controllers run on it, and the dispersions each sample draws (docs/montecarlo.md)."),
+      field("/$schema", T::string, "", "The JSON Schema this document follows (a path or URL, for editors; ignored by ftclab)."),
+      field("/scenario", T::scenario, "", "The nominal scenario every sample starts from (absent: the paper's).", {}, {}, "the paper's scenario"),
+      field("/scenario_file", T::string, "", "CLI only: a scenario file, relative to this file's folder, instead of \"scenario\" (the service refuses file names)."),
+      field("/controllers", T::controllers, "", "The controllers run on every sample (each sample's draws are the same for all).", {}, {}, "the scenario's controller", 1),
+      field("/samples", T::integer, "", "Number of samples.", ValueRange::closed(1, kMaxSamples)),
+      field("/seed", T::seed, "", "Seed of the draws: sample i's draws depend on (seed, i) only."),
+      field("/sampler", T::string, "", "random: independent draws; lhs: Latin hypercube; sobol: a scrambled Sobol' sequence.", {}, names_of(kSamplers)),
+      field("/dispersions", T::objects, "", "The dispersed scenario fields.", {}, {}, "none", 0, kMaxDispersions),
+      field("/dispersions/*", T::object, "", "One dispersed field and its distribution; the distribution decides which parameters it takes."),
+      required(field("/dispersions/*/path", T::string, "", "JSON Pointer of a field of the normalised scenario (\"/plant/link_mass_scale/0\"); not /controller/type.")),
+      required(field("/dispersions/*/distribution", T::string, "", "uniform [low, high]; loguniform [low, high] (low > 0); normal (mean, std) truncated to [low, high]; choice among values; constant value.", {}, names_of(kDistributions))),
+      field("/dispersions/*/mean", T::number, "", "normal: the mean."),
+      field("/dispersions/*/std", T::number, "", "normal: the standard deviation.", ValueRange::above(0)),
+      nullable(field("/dispersions/*/low", T::number, "", "uniform, loguniform: the lower end; normal: the truncation's (null or absent: none).")),
+      nullable(field("/dispersions/*/high", T::number, "", "uniform, loguniform: the upper end (> low); normal: the truncation's (null or absent: none).")),
+      field("/dispersions/*/values", T::scalars, "", "choice: the equally likely values.", {}, {}, "", 1),
+      field("/dispersions/*/value", T::scalar, "", "constant: the value."),
+      field("/threads", T::integer, "", "Worker threads (0: OpenMP's default, OMP_NUM_THREADS or every core).", ValueRange::closed(0, 1024)),
+      nullable(field("/stop", T::object, "", "Early stop on the success rates' confidence (null: none).")),
+      nullable(field("/stop/ci_halfwidth", T::number, "", "Stop once every controller's 95% success-rate interval is within ± this (null: never).", ValueRange{0, 0.5, true, false})),
+      field("/stop/check_every", T::integer, "", "Checkpoint period: the rule is checked every this many samples.", ValueRange::closed(1, kMaxSamples)),
+      field("/noise_seed", T::string, "", "per_sample: each sample draws its own noise seed; scenario: every sample keeps the scenario's.", {}, names_of(kNoiseSeeds)),
+      nullable(field("/robustness_map", T::object, "", "The success-rate heat map over two dispersions (null: the default axes).")),
+      nullable(field("/robustness_map/x", T::string, "", "The path of a varying dispersion (null: no map).", {}, {}, "the first varying dispersion")),
+      nullable(field("/robustness_map/y", T::string, "", "The path of another varying dispersion (null: no map).", {}, {}, "the second varying dispersion")),
+      field("/robustness_map/bins", T::integer, "", "Bins per axis.", ValueRange::closed(1, 100)),
+  };
+}
+
+}  // namespace
+
+const DocumentFields& campaign_fields() {
+  static const DocumentFields fields(make_fields());
+  return fields;
+}
+
+std::vector<std::string> dispersion_keys(Distribution d) {
+  switch (d) {
+    case Distribution::uniform:
+    case Distribution::loguniform: return {"path", "distribution", "low", "high"};
+    case Distribution::normal: return {"path", "distribution", "mean", "std", "low", "high"};
+    case Distribution::choice: return {"path", "distribution", "values"};
+    case Distribution::constant: return {"path", "distribution", "value"};
+  }
+  return {};
+}
+
+}  // namespace ftclab

@@ -1,0 +1,20 @@
+// The campaign document's fields, described once (core/util/document_fields.hpp):
+// campaign_from_json takes its keys and plain ranges from here, and
+// `ftclab schema campaign` its schema (campaign_schema.hpp).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/montecarlo/campaign_spec.hpp"
+#include "core/util/document_fields.hpp"
+
+namespace ftclab {
+
+const DocumentFields& campaign_fields();
+
+// The keys a dispersion of distribution `d` takes (its parameters); the
+// required ones are all but a normal's optional truncation (low, high).
+std::vector<std::string> dispersion_keys(Distribution d);
+
+}  // namespace ftclab

@@ -16,21 +16,25 @@ nlopt_algorithm read_algorithm(const nlohmann::json& v, const std::string& path)
   return a;
 }
 
-std::vector<std::string> compiled_algorithm_names() {
+enum class Algorithms { any, global, local };
+
+std::vector<std::string> compiled_algorithm_names(Algorithms which) {
   std::vector<std::string> names;
   for (const std::string& n : nlopt_algorithm_names()) {
     nlopt_algorithm a{};
-    if (nlopt_algorithm_by_name(n, a) && nlopt_algorithm_compiled(a)) names.push_back(n);
+    if (!nlopt_algorithm_by_name(n, a) || !nlopt_algorithm_compiled(a)) continue;
+    if (which == Algorithms::global && !nlopt_is_global(a)) continue;
+    if (which == Algorithms::local && n.rfind("L", 0) != 0) continue;  // LN_, LD_
+    names.push_back(n);
   }
   return names;
 }
 
-std::vector<FieldDoc> make_fields() {
+std::vector<FieldDoc> make_fields(Algorithms algorithms) {
   using T = FieldType;
-  const std::vector<std::string> names = compiled_algorithm_names();
   return {
-      field("/algorithm", T::string, "", "The NLopt algorithm, by NLopt's name (docs/optimizer.md).", {}, names),
-      nullable(field("/local_algorithm", T::string, "", "The local optimiser of G_MLSL, G_MLSL_LDS and the AUGLAG family (null: none).", {}, names)),
+      field("/algorithm", T::string, "", "The NLopt algorithm, by NLopt's name (docs/optimizer.md).", {}, compiled_algorithm_names(algorithms)),
+      nullable(field("/local_algorithm", T::string, "", "The local optimiser of G_MLSL, G_MLSL_LDS and the AUGLAG family (null: none).", {}, compiled_algorithm_names(Algorithms::local))),
       field("/max_evaluations", T::integer, "", "Stop after this many evaluations (0: no limit).", ValueRange::closed(0, 1'000'000'000)),
       field("/max_seconds", T::number, "s", "Stop after this long (0: no limit).", ValueRange::at_least(0)),
       field("/xtol_abs", T::number, "", "Stop when a step moves every coordinate of the unit cube by less than this (0: off).", ValueRange{0, 1, false, true}),
@@ -43,7 +47,12 @@ std::vector<FieldDoc> make_fields() {
 }  // namespace
 
 const DocumentFields& search_fields() {
-  static const DocumentFields fields(make_fields());
+  static const DocumentFields fields(make_fields(Algorithms::any));
+  return fields;
+}
+
+const DocumentFields& worst_case_search_fields() {
+  static const DocumentFields fields(make_fields(Algorithms::global));
   return fields;
 }
 

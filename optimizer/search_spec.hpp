@@ -15,6 +15,8 @@ namespace ftclab {
 // The search keys' fields ("/algorithm", ...): a document lists them at its
 // own place with prefixed() (document_fields.hpp).
 const DocumentFields& search_fields();
+// The same for a worst-case search: `algorithm` among the global algorithms.
+const DocumentFields& worst_case_search_fields();
 
 // Reads the search keys of `doc` over `defaults` (algorithm names checked
 // against NLopt; numbers range-checked). check_search_setup is the caller's,

@@ -15,9 +15,6 @@ void append(Fields& to, const DocumentFields& block, const std::string& prefix) 
   for (FieldDoc& f : prefixed(block.all(), prefix)) to.push_back(std::move(f));
 }
 
-const FieldDoc kSchemaKey =
-    field("/$schema", T::string, "", "The JSON Schema this document follows (a path or URL, for editors; ignored by ftclab).");
-
 Fields box_list() {
   return {
       field("", T::objects, "", "The box: scenario fields (JSON Pointers to numbers) and their ranges.", {}, {}, "", 1),
@@ -31,7 +28,7 @@ Fields box_list() {
 
 Fields parameter_list() {
   return {
-      field("/parameters", T::objects, "", "The tuned gains and their ranges.", {}, {}, "", 1),
+      required(field("/parameters", T::objects, "", "The tuned gains and their ranges.", {}, {}, "", 1)),
       field("/parameters/*", T::object, "", "One tuned gain: one value for every joint of a per-joint gain."),
       required(field("/parameters/*/name", T::string, "", "A gain of the tuned controller (ftclab controllers lists them).")),
       required(field("/parameters/*/low", T::number, "", "The lower end (low = high fixes the gain).")),
@@ -44,7 +41,7 @@ Fields parameter_list() {
 Fields tune_list() {
   Fields f = {
       field("", T::object, "", "An ftclab tuning spec: the gains of one controller tuned on the samples of a campaign, then validated on fresh samples (docs/optimizer.md)."),
-      kSchemaKey,
+      schema_key_field(),
       required(field("/campaign", T::campaign, "", "The training campaign: a campaign document without samples, controllers, stop and robustness_map (the tune spec sets them).")),
       field("/controller", T::controller, "", "The tuned controller.", {}, {}, "the campaign scenario's controller"),
   };
@@ -71,7 +68,7 @@ Fields tune_list() {
   Fields box = prefixed(box_list(), "/robust/falsify/box");
   box[0].default_text = "the campaign's uniform, loguniform and normal (mean ± 3 std) dispersions";
   for (FieldDoc& b : box) f.push_back(std::move(b));
-  append(f, search_fields(), "/robust/falsify");
+  append(f, worst_case_search_fields(), "/robust/falsify");
   append(f, search_fields(), "");
   return f;
 }
@@ -79,9 +76,9 @@ Fields tune_list() {
 Fields falsify_list() {
   Fields f = {
       field("", T::object, "", "An ftclab worst-case search: the scenario fields of a box searched for the controller's worst metric (docs/optimizer.md)."),
-      kSchemaKey,
+      schema_key_field(),
       field("/scenario", T::scenario, "", "The scenario searched around (absent: the paper's).", {}, {}, "the paper's scenario"),
-      field("/scenario_file", T::string, "", "CLI only: a scenario file, relative to this file's folder, instead of \"scenario\" (the service refuses file names)."),
+      scenario_file_field(),
       field("/controller", T::controller, "", "The controller whose worst case is searched.", {}, {}, "the scenario's controller"),
   };
   Fields box = prefixed(box_list(), "/box");
@@ -94,7 +91,7 @@ Fields falsify_list() {
       field("/threads", T::integer, "", "Threads of the baseline (0: OpenMP's default).", ValueRange::closed(0, 1024)),
   };
   for (FieldDoc& r : rest) f.push_back(std::move(r));
-  append(f, search_fields(), "");
+  append(f, worst_case_search_fields(), "");
   return f;
 }
 
@@ -111,7 +108,6 @@ Fields compare_list() {
     FieldDoc c = t;
     if (t.pointer.rfind("/parameters", 0) == 0) {
       c.pointer = "/contenders/*" + t.pointer;
-      if (t.pointer == "/parameters") c = required(c);
     }
     f.push_back(std::move(c));
   }

@@ -63,7 +63,8 @@ json parameters_of(const ControllerDescription& c) {
 
 // The condition that the member at `keys` (nested objects, each present) meets `leaf`.
 json nested(const std::vector<std::string>& keys, json leaf) {
-  for (auto k = keys.rbegin(); k != keys.rend(); ++k) leaf = {{"properties", {{*k, leaf}}}, {"required", {*k}}};
+  for (auto k = keys.rbegin(); k != keys.rend(); ++k)
+    leaf = {{"type", "object"}, {"properties", {{*k, leaf}}}, {"required", {*k}}};
   return leaf;
 }
 
@@ -80,7 +81,9 @@ void gain_names_by_controller(json& s, bool may_default) {
   if (!may_default) return;
   const json no_type = {{"not", nested(scenario_controller, {{"required", {"type"}}})}};
   defaulted.push_back({{"if", no_type}, {"then", parameters_of(default_controller())}});
-  add_rule(s, {{"if", {{"not", {{"required", {"controller"}}}}}}, {"then", {{"allOf", defaulted}}}});
+  // A campaign that names a scenario file: its controller is not in the document.
+  const json no_file = {{"not", nested({"campaign"}, {{"required", {"scenario_file"}}})}};
+  add_rule(s, {{"if", {{"allOf", {{{"not", {{"required", {"controller"}}}}}, no_file}}}}, {"then", {{"allOf", defaulted}}}});
 }
 
 void refine(const FieldDoc& f, json& s) {
@@ -93,6 +96,11 @@ void refine(const FieldDoc& f, json& s) {
     add_rule(s, {{"if", member_is("aggregate", "cvar")}, {"then", {{"properties", {{"alpha", {{"exclusiveMaximum", 1}}}}}}}});
   }
   if (p == "/constraints/*") s["oneOf"] = {{{"required", {"max"}}}, {{"required", {"min"}}}};
+  if (p.empty() && s["properties"].contains("scenario_file")) s["not"] = {{"required", {"scenario", "scenario_file"}}};
+  const bool box = p == "/box/*" || p == "/robust/falsify/box/*";
+  if (box || p == "/parameters/*" || p == "/contenders/*/parameters/*")  // a log scale needs low > 0
+    add_rule(s, {{"if", member_is("scale", "log")}, {"then", {{"properties", {{"low", {{"exclusiveMinimum", 0}}}}}}}});
+  if (p == "/box/*/path" || p == "/robust/falsify/box/*/path") not_the_controller_type(s);
 }
 
 json schema_of(const DocumentFields& fields, const json& defaults, const std::string& title, bool has_campaign) {

@@ -277,7 +277,7 @@ TuneSpec tune_from_json(const json& doc) {
 
 json tune_to_json(const TuneSpec& spec) {
   json campaign = campaign_to_json(spec.campaign);
-  for (const char* key : {"samples", "controllers", "stop", "robustness_map"}) campaign.erase(key);
+  for (const auto& [key, why] : tune_owned_campaign_keys()) campaign.erase(key);
   json params = json::array();
   for (const TuneParameter& p : spec.parameters)
     params.push_back({{"name", p.name}, {"low", p.low}, {"high", p.high}, {"scale", p.log ? "log" : "linear"},

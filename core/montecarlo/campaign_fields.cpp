@@ -15,9 +15,9 @@ std::vector<std::string> names_of(const Enum (&values)[N]) {
 std::vector<FieldDoc> make_fields() {
   return {
       field("", T::object, "", "An ftclab Monte-Carlo campaign: a scenario, the controllers run on it, and the dispersions each sample draws (docs/montecarlo.md)."),
-      field("/$schema", T::string, "", "The JSON Schema this document follows (a path or URL, for editors; ignored by ftclab)."),
+      schema_key_field(),
       field("/scenario", T::scenario, "", "The nominal scenario every sample starts from (absent: the paper's).", {}, {}, "the paper's scenario"),
-      field("/scenario_file", T::string, "", "CLI only: a scenario file, relative to this file's folder, instead of \"scenario\" (the service refuses file names)."),
+      scenario_file_field(),
       field("/controllers", T::controllers, "", "The controllers run on every sample (each sample's draws are the same for all).", {}, {}, "the scenario's controller", 1),
       field("/samples", T::integer, "", "Number of samples.", ValueRange::closed(1, kMaxSamples)),
       field("/seed", T::seed, "", "Seed of the draws: sample i's draws depend on (seed, i) only."),

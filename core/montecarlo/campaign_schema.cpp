@@ -16,6 +16,8 @@ const json& defaults() {
 
 // A dispersion's parameters follow its distribution (dispersion_keys).
 void refine(const FieldDoc& f, json& s) {
+  if (f.pointer.empty()) s["not"] = {{"required", {"scenario", "scenario_file"}}};
+  if (f.pointer == "/dispersions/*/path") not_the_controller_type(s);
   if (f.pointer != "/dispersions/*") return;
   json branches = json::array();
   for (Distribution d : kDistributions) {
@@ -50,7 +52,6 @@ json campaign_block_schema(const std::vector<std::string>& without) {
   for (const std::string& key : without) {
     s["properties"].erase(key);
   }
-  s["properties"].erase("$schema");
   return s;
 }
 

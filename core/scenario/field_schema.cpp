@@ -106,15 +106,23 @@ json member_is(const std::string& key, const json& value) {
   return {{"properties", {{key, {{"const", value}}}}}, {"required", {key}}};
 }
 
+void not_the_controller_type(json& s) {
+  s["minLength"] = 1;
+  s["not"] = {{"pattern", "^/controller/type(/|$)"}};
+}
+
 json field_schema(const SchemaSource& source, const std::string& pattern) {
   const FieldDoc& f = source.fields.field(pattern);
   json s = plain_schema(source, f);
   if (source.refine) source.refine(f, s);
   if (f.nullable) allow_null(s);
   if (!s.contains("description")) s["description"] = described(f);
+  if (f.cli_only) s["x-ftclab-cli-only"] = true;  // the page leaves it out
   const json* d = default_at(source.defaults, f.pointer);
-  if (!d || (d->is_null() && !f.nullable) || f.type == FieldType::object || f.type == FieldType::objects || !f.default_text.empty() ||
-      f.type == FieldType::scenario || f.type == FieldType::campaign)
+  // A required field's "default" would be the placeholder the default document was made with.
+  if (!d || (d->is_null() && !f.nullable) || f.required || !f.default_text.empty() || f.type == FieldType::object ||
+      f.type == FieldType::objects || f.type == FieldType::scenario || f.type == FieldType::campaign ||
+      f.type == FieldType::controller_gains)
     return s;
   if (f.type != FieldType::per_joint) {
     s["default"] = *d;

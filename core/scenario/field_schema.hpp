@@ -35,5 +35,8 @@ nlohmann::json number_schema(const char* type, const ValueRange& range);
 nlohmann::json per_joint_schema(const ValueRange& range);
 // An object schema's "if" on a member: {"properties": {key: {"const": value}}, "required": [key]}.
 nlohmann::json member_is(const std::string& key, const nlohmann::json& value);
+// A scenario field's JSON Pointer (a dispersion's, a box's path): not "" and
+// not the controller type, which no draw may change.
+void not_the_controller_type(nlohmann::json& path_schema);
 
 }  // namespace ftclab

@@ -22,7 +22,7 @@ std::vector<std::string> fault_kind_names() {
 std::vector<FieldDoc> make_fields() {
   std::vector<FieldDoc> f = {
       field("", T::object, "", "An ftclab scenario: the robot, its plant, the reference, disturbances, faults, actuators, sensors, the controller, the simulation and its evaluation. Every key is optional; absent keys take the paper's values."),
-      field("/$schema", T::string, "", "The JSON Schema this document follows (a path or URL, for editors; ignored by ftclab)."),
+      schema_key_field(),
       field("/robot", T::object, "", "The nominal model: what the controllers know."),
       field("/robot/base", T::object, "", "The free-floating base spacecraft."),
       field("/robot/base/mass", T::number, "kg", "Base mass.", kPositive),

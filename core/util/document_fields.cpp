@@ -21,8 +21,21 @@ long long integer_bound(double v, long long infinite) {
 
 FieldDoc field(std::string pointer, FieldType type, std::string unit, std::string description, ValueRange range,
                std::vector<std::string> values, std::string default_text, int min_items, int max_items) {
-  return {std::move(pointer), type,      std::move(unit), std::move(description), range, std::move(values),
-          std::move(default_text), min_items, max_items,       false,                  false};
+  return {std::move(pointer),      type,      std::move(unit), std::move(description), range, std::move(values),
+          std::move(default_text), min_items, max_items,       false,                  false, false};
+}
+
+FieldDoc schema_key_field() {
+  return field("/$schema", FieldType::string, "",
+               "The JSON Schema this document follows (a path or URL, for editors; ignored by ftclab).");
+}
+
+FieldDoc scenario_file_field() {
+  FieldDoc f = field("/scenario_file", FieldType::string, "",
+                     "CLI only: a scenario file, relative to this file's folder, instead of \"scenario\" (the service "
+                     "refuses file names).");
+  f.cli_only = true;
+  return f;
 }
 
 DocumentFields::DocumentFields(std::vector<FieldDoc> fields) : fields_(std::move(fields)) {}

@@ -46,6 +46,7 @@ struct FieldDoc {
   int min_items = 0, max_items = 0;  // arrays: 0 = no bound
   bool required = false;
   bool nullable = false;  // null is a value with a meaning (docs say which)
+  bool cli_only = false;  // a key only the CLI takes (a file name); the service refuses it
 };
 
 class DocumentFields {
@@ -80,6 +81,11 @@ inline FieldDoc nullable(FieldDoc f) {
   f.nullable = true;
   return f;
 }
+
+// The fields several documents have: "/$schema", and a CLI-only
+// "/scenario_file" instead of "/scenario".
+FieldDoc schema_key_field();
+FieldDoc scenario_file_field();
 
 // Typed reads of `v` at document path `path` within field f's range
 // (SpecError at the path otherwise).

@@ -137,6 +137,12 @@ for kind, source in [("tune", "tune/aftc-paper.json"), ("tune", "tune/aftc-robus
     if kind == "tune":
         tuned = load(os.path.join(work, f"{name}-tuned.json"))
         check(not errors(tuned), f"tune's normalised --write-scenario of {name} validates", str(errors(tuned)[:3]))
+def with_(base, **changes):
+    doc = copy.deepcopy(base)
+    doc.update(changes)
+    return doc
+
+
 # The smallest valid document of each kind: a $schema key is allowed in every one.
 BOX = [{"path": "/plant/base_mass_scale", "low": 0.9, "high": 1.1}]
 UNIFORM = {"path": "/plant/base_mass_scale", "distribution": "uniform", "low": 0.9, "high": 1.1}
@@ -148,6 +154,32 @@ MINIMAL = {"scenario": {}, "campaign": {}, "tune": TUNE, "falsify": {"box": BOX}
 for kind in KINDS:
     doc = dict(MINIMAL[kind], **{"$schema": f"../build/schemas/{kind}.json"})
     check(not errors(doc, kind), f"a minimal {kind} with a $schema key validates", str(errors(doc, kind)))
+# Valid documents a schema must not flag: the parser accepts them (their own checks elsewhere).
+for kind, doc in [("tune", with_(TUNE, campaign={"$schema": "c.json"})),
+                  ("tune", with_(TUNE, campaign={"scenario_file": "ctc.json"}, parameters=[{"name": "kp", "low": 1, "high": 2}])),
+                  ("falsify", {"box": BOX, "algorithm": "G_MLSL_LDS", "local_algorithm": "LN_BOBYQA", "max_evaluations": 10})]:
+    check(not errors(doc, kind), f"the {kind} schema accepts {json.dumps(doc)}", str(errors(doc, kind)))
+
+
+def placeholder_defaults(node, at=""):
+    """Where a schema gives a required property, or a controller's gains block, a "default"."""
+    if isinstance(node, dict):
+        for key in node.get("required", []) if isinstance(node.get("required"), list) else []:
+            if isinstance(node.get("properties", {}).get(key), dict) and "default" in node["properties"][key]:
+                yield f"{at}/properties/{key}"
+        if isinstance(node.get("properties", {}).get("gains"), dict) and "default" in node["properties"]["gains"]:
+            yield f"{at}/properties/gains"
+        for k, v in node.items():
+            yield from placeholder_defaults(v, f"{at}/{k}")
+    elif isinstance(node, list):
+        for k, v in enumerate(node):
+            yield from placeholder_defaults(v, f"{at}/{k}")
+
+
+# No default for a required field (it would be the placeholder the default document was made with) nor for gains.
+for kind in KINDS:
+    placeholders = list(placeholder_defaults(validators[kind].schema))
+    check(not placeholders, f"the {kind} schema has no placeholder defaults", str(placeholders[:4]))
 
 
 def parser_rejects(doc, kind, name):
@@ -157,12 +189,6 @@ def parser_rejects(doc, kind, name):
     extra = [] if kind == "scenario" else ["--quiet", "--out", os.path.join(work, f"{name}-out")]
     r = run(PARSER[kind], path, *extra, timeout=60)
     return r.returncode == 2, r.stderr.strip()[-300:]
-
-
-def with_(base, **changes):
-    doc = copy.deepcopy(base)
-    doc.update(changes)
-    return doc
 
 
 def dispersion(**changes):
@@ -240,6 +266,8 @@ BAD = {
         {"dispersions": [{"path": "/plant/base_mass_scale", "distribution": "constant"}]},
         {"dispersions": [{"path": "/plant/base_mass_scale", "distribution": "constant", "value": 1, "low": 0}]},
         {"dispersions": {}}, [], "campaign",
+        {"controllers": ["aftc"], "dispersions": [{"path": "/controller/type", "distribution": "constant", "value": "ctc"}]},
+        dispersion(path=""), {"scenario": {}, "scenario_file": "s.json"},
     ],
     "tune": [
         with_(TUNE, campaign={"samples": 3}), with_(TUNE, campaign={"controllers": ["aftc"]}),
@@ -267,6 +295,11 @@ BAD = {
         with_(TUNE, robust={"falsify": {"box": BOX, "max_evaluations": -5}}),
         with_(TUNE, robust={"falsify": {"box": [{"path": "/plant/base_mass_scale", "low": 0.9}]}}),
         with_(TUNE, colour=1), {k: v for k, v in TUNE.items() if k != "campaign"}, [],
+        {k: v for k, v in TUNE.items() if k != "parameters"},
+        with_(TUNE, parameters=[{"name": "k1", "low": 0, "high": 2, "scale": "log"}]),
+        with_(TUNE, algorithm="G_MLSL_LDS", local_algorithm="GN_DIRECT"),
+        with_(TUNE, campaign={"dispersions": [UNIFORM]}, robust={"falsify": {"algorithm": "LN_BOBYQA"}}),
+        with_(TUNE, campaign={"scenario": {}, "scenario_file": "s.json"}),
     ],
     "falsify": [
         {}, {"box": []}, {"box": [{"path": "/plant/base_mass_scale", "low": 0.9}]},
@@ -275,6 +308,8 @@ BAD = {
         {"box": BOX, "random_seed": -1}, {"box": BOX, "divergence_penalty": "big"}, {"box": BOX, "algorithm": "GN_NOPE"},
         {"box": BOX, "max_evaluations": 2e9}, {"box": BOX, "colour": 1},
         {"box": BOX, "scenario": {"simulation": {"dt": 0}}}, [],
+        {"box": BOX, "algorithm": "LN_BOBYQA"}, {"box": [dict(BOX[0], low=0, scale="log")]},
+        {"box": [dict(BOX[0], path="/controller/type")]}, {"box": BOX, "scenario": {}, "scenario_file": "s.json"},
     ],
     "compare": [
         with_(MINIMAL["compare"], contenders=MINIMAL["compare"]["contenders"][:1]),
@@ -307,7 +342,6 @@ CROSS = {
     "campaign": [
         dispersion(path="/robot/nope"), dispersion(high=0.5), dispersion(low=-1),
         {"dispersions": [UNIFORM, UNIFORM]}, {"robustness_map": {"x": "/plant/base_mass_scale", "y": "/plant/base_inertia_scale"}},
-        {"controllers": ["aftc"], "dispersions": [{"path": "/controller/type", "distribution": "constant", "value": "ctc"}]},
     ],
     "tune": [
         with_(TUNE, parameters=[{"name": "k1", "low": 2, "high": 1}]), with_(TUNE, parameters=[TUNE["parameters"][0]] * 2),

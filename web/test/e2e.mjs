@@ -223,6 +223,21 @@ try {
     const mcGains = await page.$$eval('.cm-tooltip-autocomplete li .cm-completionLabel', (els) => els.map((e) => e.textContent));
     check(mcGains.includes('sigma1'), 'in a campaign, completion follows the $ref to the scenario (ntsmc\'s gains)', mcGains.join(','));
     await page.keyboard.press('Escape');
+    // A uniform dispersion is offered what its distribution's propertyNames allow; the CLI-only scenario_file is never offered.
+    const disp = '{\n  "dispersions": [{"distribution": "uniform", }],\n  "samples": 10\n}';
+    const offeredAt = async (pos) => {
+      await page.evaluate((p) => { const v = window.ftclabEditor.view; v.focus(); v.dispatch({ selection: { anchor: p } }); }, pos);
+      await page.keyboard.press('Control+Space');
+      await page.waitForSelector('.cm-tooltip-autocomplete li');
+      const labels = await page.$$eval('.cm-tooltip-autocomplete li .cm-completionLabel', (els) => els.map((e) => e.textContent));
+      await page.keyboard.press('Escape');
+      return labels;
+    };
+    await setSpec(page, disp);
+    const dispKeys = await offeredAt(disp.indexOf('}]'));
+    check(dispKeys.slice().sort().join() === 'high,low,path', 'a uniform dispersion is offered path, low and high only (propertyNames)', dispKeys.join(','));
+    const topKeys = await offeredAt(1);
+    check(topKeys.includes('scenario') && !topKeys.includes('scenario_file'), 'the CLI-only scenario_file is not offered', topKeys.join(','));
     await page.selectOption('[data-role=example]', 'paper-healthy');
     await page.waitForFunction(() => window.ftclabEditor?.getSchema()?.properties?.faults);
   } else log(`the server has no campaign schema (schemas: ${schemaKinds.join(', ')}): the campaign completion is not checked`);
@@ -258,6 +273,12 @@ try {
     return el && v.state.doc.lineAt(v.posAtDOM(el)).number;
   }, null, { timeout: 5000 }).then((r) => r.jsonValue()).catch(() => null);
   check(synLine === 2, 'a JSON syntax error is a lint mark on its line', `line ${synLine}`);
+  // A diagnostic with neither a path nor offsets is skipped, not thrown on; offsets past the end are clamped.
+  const diagErr = await page.evaluate(() => {
+    try { window.ftclabEditor.setDiagnostics([{ message: 'nowhere' }, { from: 1e9, message: 'past the end' }]); return ''; } catch (e) { return String(e); }
+  });
+  check(diagErr === '', 'setDiagnostics skips an entry without a place and clamps offsets', diagErr);
+  await page.evaluate(() => window.ftclabEditor.setDiagnostics([]));
 
   // The submit page lists the server's controllers from GET /api/v1/controllers.
   await page.goto(`${server.url}/#/submit`);

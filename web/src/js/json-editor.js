@@ -10,7 +10,7 @@ import {
   linter, lintGutter, lintKeymap, forceLinting, json, classHighlighter,
 } from '../vendor/codemirror.js';
 import { locate, pathAt, propertyOptions, valueOptions, describe, hoverText } from './schema-assist.js';
-import { locatePointer } from './jsonlocate.js';
+import { placeDiagnostics } from './jsonlocate.js';
 
 const external = Annotation.define();  // setText: not the user's edit
 
@@ -150,20 +150,10 @@ export function createJsonEditor(parent, { onChange = () => {}, text = '', label
     // The JSON Schema that completion and hover use; null: none.
     setSchema(s) { schema = s || null; },
     getSchema: () => schema,
-    // [{path | from,to, message}]: a path is a JSON Pointer into the document (its nearest existing field when absent).
+    // [{path | from,to, message}]: a path is a JSON Pointer into the document (its nearest existing field when absent);
+    // from/to are clamped to the text, and an entry with neither is skipped.
     setDiagnostics(list) {
-      const text = getText();
-      const diags = [];
-      for (const d of list) {
-        let { from, to } = d;
-        if (d.path !== undefined) {
-          const loc = locatePointer(text, d.path);
-          if (!loc) continue;
-          from = loc.start;
-          to = loc.exact ? loc.end : Math.min(loc.start + 1, text.length);
-        }
-        diags.push({ from, to: Math.max(from, to), severity: d.severity || 'error', message: d.message, source: 'server' });
-      }
+      const diags = placeDiagnostics(getText(), list);
       view.dispatch({ effects: setExternal.of(diags) });
       forceLinting(view);
       if (diags.length) {

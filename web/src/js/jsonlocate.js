@@ -61,3 +61,28 @@ export function specPointer(path) {
   if (!path) return '';
   return path === '/spec' ? '' : path.startsWith('/spec/') ? path.slice(5) : path;
 }
+
+// The editor's marks for the caller's diagnostics [{path | from,to, message,
+// severity}]: a path (a JSON Pointer) is placed on its value, or on the start
+// of its nearest existing field; from/to are clamped to the text. An entry
+// with neither a path that the text has nor a numeric `from` is skipped.
+export function placeDiagnostics(text, list) {
+  const out = [];
+  const clamp = (x) => Math.max(0, Math.min(Math.round(x), text.length));
+  for (const d of list || []) {
+    if (!d || typeof d !== 'object') continue;
+    let from, to;
+    if (typeof d.path === 'string') {
+      const loc = locatePointer(text, d.path);
+      if (!loc) continue;
+      from = loc.start;
+      to = loc.exact ? loc.end : Math.min(loc.start + 1, text.length);
+    } else {
+      if (!Number.isFinite(d.from)) continue;
+      from = clamp(d.from);
+      to = Number.isFinite(d.to) ? clamp(d.to) : from;
+    }
+    out.push({ from, to: Math.max(from, to), severity: d.severity || 'error', message: String(d.message ?? ''), source: 'server' });
+  }
+  return out;
+}

@@ -40,6 +40,12 @@ function tokenize(text) {
 
 const literal = (w) => { try { return JSON.parse(w); } catch { return undefined; } };
 
+const has = (o, k) => Object.prototype.hasOwnProperty.call(o, k);
+const isObject = (v) => v !== null && typeof v === 'object' && !Array.isArray(v);
+// A key written as JSON.parse writes it: an own property, so "__proto__" is a
+// key like any other and the object keeps its prototype.
+const setKey = (o, k, v) => Object.defineProperty(o, k, { value: v, writable: true, enumerable: true, configurable: true });
+
 // A stack machine over the tokens that builds the partial document; `snap`
 // is called before each token with the innermost container's state.
 function run(toks, before) {
@@ -47,7 +53,7 @@ function run(toks, before) {
   const stack = [root];
   const top = () => stack[stack.length - 1];
   const put = (f, v) => {
-    if (f.type === 'obj') { f.value[f.key] = v; f.state = 'comma'; }
+    if (f.type === 'obj') { setKey(f.value, f.key, v); f.state = 'comma'; }
     else if (f.type === 'arr') { if (f.state === 'comma') f.index++; f.value[f.index] = v; f.state = 'comma'; }
     else { f.value = v; f.state = 'done'; }
   };
@@ -131,7 +137,7 @@ export function pathAt(text, pos) {
 export function valueAt(doc, path) {
   let v = doc;
   for (const seg of path) {
-    if (v === null || typeof v !== 'object') return undefined;
+    if (v === null || typeof v !== 'object' || !has(v, seg) || (Array.isArray(v) && !/^\d+$/.test(seg))) return undefined;
     v = v[seg];
   }
   return v;
@@ -144,7 +150,7 @@ function resolveRef(root, ref) {
   let s = root;
   for (const raw of ref.slice(1).split('/').filter(Boolean)) {
     const seg = decodeURIComponent(raw).replace(/~1/g, '/').replace(/~0/g, '~');
-    if (!s || typeof s !== 'object') return null;
+    if (!s || typeof s !== 'object' || !has(s, seg)) return null;
     s = s[seg];
   }
   return s && typeof s === 'object' ? s : null;
@@ -158,8 +164,21 @@ const typeOk = (type, v) => {
 };
 const same = (a, b) => JSON.stringify(a) === JSON.stringify(b);
 
+// The schema's regular expression, or null when this engine cannot compile it.
+const regexes = new Map();
+function regex(re) {
+  if (typeof re !== 'string') return null;
+  if (!regexes.has(re)) {
+    let r = null;
+    try { r = new RegExp(re, 'u'); } catch { /* not ours to judge */ }
+    regexes.set(re, r);
+  }
+  return regexes.get(re);
+}
+
 // Whether `v` passes the keywords that tell branches apart (type, const, enum,
-// required, properties, allOf, anyOf, not, $ref). Others are taken as passed.
+// required, properties, allOf, anyOf, not, $ref) and the plain bounds (pattern,
+// lengths, numeric ranges). Others are taken as passed.
 function matches(root, s, v, depth = 0) {
   if (s === true || s === undefined) return true;
   if (s === false || !s || typeof s !== 'object' || depth > 32) return s !== false;
@@ -167,9 +186,26 @@ function matches(root, s, v, depth = 0) {
   if (s.type !== undefined && !typeOk(s.type, v)) return false;
   if ('const' in s && !same(s.const, v)) return false;
   if (Array.isArray(s.enum) && !s.enum.some((e) => same(e, v))) return false;
-  if (v && typeof v === 'object' && !Array.isArray(v)) {
-    if (Array.isArray(s.required) && s.required.some((k) => !(k in v))) return false;
-    if (s.properties) for (const [k, ps] of Object.entries(s.properties)) if (k in v && !matches(root, ps, v[k], depth + 1)) return false;
+  if (isObject(v)) {
+    if (Array.isArray(s.required) && s.required.some((k) => !has(v, k))) return false;
+    if (s.properties) for (const [k, ps] of Object.entries(s.properties)) if (has(v, k) && !matches(root, ps, v[k], depth + 1)) return false;
+  }
+  if (typeof v === 'string') {
+    const re = regex(s.pattern);
+    if (re && !re.test(v)) return false;
+    const len = [...v].length;
+    if (typeof s.minLength === 'number' && len < s.minLength) return false;
+    if (typeof s.maxLength === 'number' && len > s.maxLength) return false;
+  }
+  if (typeof v === 'number') {
+    if (typeof s.minimum === 'number' && v < s.minimum) return false;
+    if (typeof s.maximum === 'number' && v > s.maximum) return false;
+    if (typeof s.exclusiveMinimum === 'number' && v <= s.exclusiveMinimum) return false;
+    if (typeof s.exclusiveMaximum === 'number' && v >= s.exclusiveMaximum) return false;
+  }
+  if (Array.isArray(v)) {
+    if (typeof s.minItems === 'number' && v.length < s.minItems) return false;
+    if (typeof s.maxItems === 'number' && v.length > s.maxItems) return false;
   }
   if (Array.isArray(s.allOf) && !s.allOf.every((b) => matches(root, b, v, depth + 1))) return false;
   if (Array.isArray(s.anyOf) && !s.anyOf.some((b) => matches(root, b, v, depth + 1))) return false;
@@ -186,9 +222,9 @@ function compatible(root, s, v) {
   const type = s.type ?? r.type;
   if (type !== undefined && !typeOk(type, v)) return false;
   const props = { ...r.properties, ...s.properties };
-  if (v && typeof v === 'object' && !Array.isArray(v)) {
+  if (isObject(v)) {
     for (const [k, ps] of Object.entries(props)) {
-      if (!(k in v) || !ps || typeof ps !== 'object') continue;
+      if (!has(v, k) || !ps || typeof ps !== 'object') continue;
       if ('const' in ps && !same(ps.const, v[k])) return false;
       if (Array.isArray(ps.enum) && !ps.enum.some((e) => same(e, v[k]))) return false;
     }
@@ -223,11 +259,12 @@ export function schemasAt(root, path, doc) {
     const parent = valueAt(doc, path.slice(0, i));
     const next = [];
     for (const s of cur) {
-      if (s.properties && seg in s.properties) next.push(s.properties[seg]);
-      else if (s.patternProperties) {
-        for (const [re, ps] of Object.entries(s.patternProperties)) if (new RegExp(re, 'u').test(seg)) next.push(ps);
+      const named = isObject(s.properties) && has(s.properties, seg);
+      if (named) next.push(s.properties[seg]);
+      else if (isObject(s.patternProperties)) {
+        for (const [re, ps] of Object.entries(s.patternProperties)) if (regex(re)?.test(seg)) next.push(ps);
       }
-      if (s.additionalProperties && typeof s.additionalProperties === 'object' && !(s.properties && seg in s.properties)) next.push(s.additionalProperties);
+      if (s.additionalProperties && typeof s.additionalProperties === 'object' && !named) next.push(s.additionalProperties);
       if (/^\d+$/.test(seg) && (parent === undefined || Array.isArray(parent))) {
         const n = Number(seg);
         if (Array.isArray(s.prefixItems) && n < s.prefixItems.length) next.push(s.prefixItems[n]);
@@ -255,26 +292,69 @@ function typeText(root, schemas) {
   return [...types].join('|');
 }
 
+// The keys a schema requires when that is all it says ({required: [...]},
+// perhaps with a description), else null.
+function keysOnly(root, b) {
+  const r = b && typeof b === 'object' && b.$ref ? resolveRef(root, b.$ref) : b;
+  if (!r || typeof r !== 'object' || !Array.isArray(r.required)) return null;
+  return Object.keys(r).every((k) => ['required', 'description', 'title', '$comment'].includes(k)) ? r.required : null;
+}
+
+// Keys whose addition the schemas forbid outright: the key that would make a
+// second `oneOf` branch {required: [k]} match when one already does, and the
+// last missing key of a `not: {required: [...]}`.
+function forbiddenKeys(root, schemas, obj) {
+  const out = new Set();
+  const lastMissing = (req) => { const miss = req.filter((k) => !has(obj, k)); return miss.length === 1 ? miss[0] : null; };
+  for (const s of schemas) {
+    if (Array.isArray(s.oneOf)) {
+      const now = s.oneOf.filter((b) => matches(root, b, obj));
+      if (now.length) {
+        for (const b of s.oneOf) {
+          const req = now.includes(b) ? null : keysOnly(root, b);
+          const k = req && lastMissing(req);
+          if (k !== null && k !== undefined) out.add(k);
+        }
+      }
+    }
+    const req = keysOnly(root, s.not);
+    const k = req && lastMissing(req);
+    if (k !== null && k !== undefined) out.add(k);
+  }
+  return out;
+}
+
 // The properties the object at `path` may still get: [{name, description,
 // type, default, values}], in the schema's order ($schema and other $ keys
 // last); keys already in the object are left out, except `except` (the key
-// being edited).
+// being edited). Left out too: keys that an applicable `propertyNames` does
+// not allow, keys that `oneOf` or `not: {required}` forbid next to the present
+// ones, and keys marked "x-ftclab-cli-only" (the service refuses them).
 export function propertyOptions(root, path, doc, { except } = {}) {
   if (!root) return [];
   const here = valueAt(doc, path);
-  const present = here && typeof here === 'object' && !Array.isArray(here) ? here : {};
-  const seen = new Map();
-  for (const s of schemasAt(root, path, doc)) {
-    for (const name of Object.keys(s.properties || {})) {
-      if ((name in present && name !== except) || seen.has(name)) continue;
-      seen.set(name, true);
+  const present = isObject(here) ? here : {};
+  // The object as it would be without the key being edited.
+  const obj = {};
+  for (const k of Object.keys(present)) if (k !== except) setKey(obj, k, present[k]);
+  const schemas = schemasAt(root, path, doc);
+  const forbidden = forbiddenKeys(root, schemas, obj);
+  const namesOk = schemas.filter((s) => s.propertyNames !== undefined).map((s) => s.propertyNames);
+  const seen = new Set();
+  for (const s of schemas) {
+    if (!isObject(s.properties)) continue;
+    for (const name of Object.keys(s.properties)) {
+      if (has(obj, name) || seen.has(name) || forbidden.has(name)) continue;
+      if (!namesOk.every((pn) => matches(root, pn, name))) continue;
+      seen.add(name);
     }
   }
-  const keys = [...seen.keys()];
-  return [...keys.filter((k) => !k.startsWith('$')), ...keys.filter((k) => k.startsWith('$'))].map((name) => {
+  const keys = [...seen];
+  return [...keys.filter((k) => !k.startsWith('$')), ...keys.filter((k) => k.startsWith('$'))].flatMap((name) => {
     const p = [...path, name];
     const ss = schemasAt(root, p, doc);
-    return { name, description: first(ss, 'description') || '', type: typeText(root, ss), default: first(ss, 'default'), values: valueOptions(root, p, doc).length > 0 };
+    if (ss.some((s) => s['x-ftclab-cli-only'] === true)) return [];
+    return [{ name, description: first(ss, 'description') || '', type: typeText(root, ss), default: first(ss, 'default'), values: valueOptions(root, p, doc).length > 0 }];
   });
 }
 
@@ -295,7 +375,9 @@ export function valueOptions(root, path, doc) {
     if (types.includes('boolean')) { add(true); add(false); }
     if (types.includes('null')) add(null);
   }
-  return [...out.values()];
+  // A value that an applicable `not` rules out is not offered.
+  const nots = ss.filter((s) => s.not !== undefined).map((s) => s.not);
+  return [...out.values()].filter((o) => !nots.some((n) => matches(root, n, o.value)));
 }
 
 // What the schema says of the value at `path`: {description, type, default,

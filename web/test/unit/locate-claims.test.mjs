@@ -1,11 +1,31 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
-import { locatePointer, specPointer } from '../../src/js/jsonlocate.js';
+import { locatePointer, specPointer, placeDiagnostics } from '../../src/js/jsonlocate.js';
 import { claim, claimHolds, SCENARIOS, CONTROLLERS } from '../../src/js/claims.js';
 import { num, pct, duration, interval } from '../../src/js/format.js';
 
 const fixture = (n) => fs.readFileSync(new URL(`../fixtures/${n}`, import.meta.url), 'utf8');
+
+test('the editor\'s marks: by path or by offsets, clamped; an entry with neither skipped', () => {
+  const text = '{"a": 1, "b": {"c": 2}}';
+  const at = placeDiagnostics(text, [{ path: '/b/c', message: 'bad' }])[0];
+  assert.equal(text.slice(at.from, at.to), '2');
+  assert.deepEqual({ severity: at.severity, message: at.message, source: at.source }, { severity: 'error', message: 'bad', source: 'server' });
+  // A missing field: the start of its nearest existing one.
+  const near = placeDiagnostics(text, [{ path: '/b/zz', message: 'm' }])[0];
+  assert.equal(near.from, text.indexOf('{"c"'));
+  assert.equal(near.to, near.from + 1);
+  // No path: the offsets, clamped to the text; to defaults to from and is never before it.
+  assert.deepEqual(placeDiagnostics(text, [{ from: -5, to: 1e9, message: 'm' }]).map((d) => [d.from, d.to]), [[0, text.length]]);
+  assert.deepEqual(placeDiagnostics(text, [{ from: 3, message: 'm' }, { from: 9, to: 2, message: 'm' }]).map((d) => [d.from, d.to]), [[3, 3], [9, 9]]);
+  // Neither a usable path nor a numeric from (Decoration.range would throw on undefined): skipped.
+  const none = placeDiagnostics(text, [{ message: 'no place' }, { from: NaN, message: 'm' }, { from: '3', message: 'm' },
+    { path: null, message: 'm' }, null, { path: '/x', message: 'm' }]);
+  assert.deepEqual(none.map((d) => [d.from, d.to]), [[0, 1]]);  // only /x, at its nearest field (the root)
+  assert.deepEqual(placeDiagnostics('{"a": [1,', [{ path: '/a', message: 'm' }]), []);  // text the scan cannot read
+  assert.deepEqual(placeDiagnostics(text, undefined), []);
+});
 
 test('locate a JSON Pointer in pretty JSON text', () => {
   const text = JSON.stringify({ a: 1, dispersions: [{ path: '/x', low: 0.2, high: 1.3 }], 'b/c': { '~k': true } }, null, 2);

@@ -3,8 +3,11 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import { locate, pathAt, valueAt, schemasAt, propertyOptions, valueOptions, describe, hoverText } from '../../src/js/schema-assist.js';
 
-// The server's own scenario schema (`ftclab schema scenario`).
-const scenario = JSON.parse(fs.readFileSync(new URL('../fixtures/scenario.schema.json', import.meta.url), 'utf8'));
+// The server's own schemas (`ftclab schema KIND`).
+const fixture = (kind) => JSON.parse(fs.readFileSync(new URL(`../fixtures/${kind}.schema.json`, import.meta.url), 'utf8'));
+const scenario = fixture('scenario');
+const served = { campaign: fixture('campaign'), tune: fixture('tune'), falsify: fixture('falsify'), compare: fixture('compare') };
+const values = (opts) => opts.map((o) => o.value);
 const names = (opts) => opts.map((o) => o.name);
 // Text with a `|` where the cursor is.
 const at = (t) => ({ text: t.replace('|', ''), pos: t.indexOf('|') });
@@ -181,4 +184,133 @@ test('the editor\'s flow: text in, options out', () => {
   const lv = locate(v.text, v.pos);
   assert.equal(valueOptions(scenario, lv.path, lv.doc).length, 4);
   assert.equal(propertyOptions(null, [], {}).length, 0);
+});
+
+test('a "__proto__" key is a key: the partial document keeps its prototype', () => {
+  const l = loc('{"__proto__": {"polluted": 1}, "constructor": 2, "a": |}');
+  assert.equal(Object.getPrototypeOf(l.doc), Object.prototype);
+  assert.deepEqual(Object.keys(l.doc), ['__proto__', 'constructor']);
+  assert.equal(l.doc.polluted, undefined);
+  assert.equal(valueAt(l.doc, ['__proto__', 'polluted']), 1);
+  assert.equal(Object.getPrototypeOf(loc('{"x": {"__proto__": []}, |}').doc.x), Object.prototype);
+  // Inherited names are not the document's.
+  assert.equal(valueAt({}, ['__proto__']), undefined);
+  assert.equal(valueAt({}, ['constructor']), undefined);
+  assert.equal(valueAt([], ['length']), undefined);
+  assert.equal(schemasAt(scenario, ['constructor'], {}).length, 0);
+  assert.ok(names(propertyOptions(scenario, [], { __proto__: null, toString: 1 })).includes('faults'));
+  const p = JSON.parse('{"__proto__": {"x": 1}}');
+  assert.equal(propertyOptions(scenario, ['__proto__'], p).length, 0);
+});
+
+test('served campaign: a dispersion is offered only the keys its distribution\'s propertyNames allow', () => {
+  const { campaign } = served;
+  const disp = (d, rest = {}) => names(propertyOptions(campaign, ['dispersions', '0'], { dispersions: [{ distribution: d, ...rest }] }));
+  assert.deepEqual(disp('uniform'), ['high', 'low', 'path']);
+  assert.deepEqual(disp('loguniform'), ['high', 'low', 'path']);
+  assert.deepEqual(disp('normal'), ['high', 'low', 'mean', 'path', 'std']);
+  assert.deepEqual(disp('choice'), ['path', 'values']);
+  assert.deepEqual(disp('constant', { path: '/x' }), ['value']);
+  // Through the editor's flow, with the key being typed.
+  const { text, pos } = at('{"dispersions": [{"distribution": "uniform", "|"}]}');
+  const l = locate(text, pos);
+  assert.deepEqual(names(propertyOptions(campaign, l.path, l.doc, { except: l.key })), ['high', 'low', 'path']);
+  // No distribution yet: nothing decided, everything offered.
+  const open = names(propertyOptions(campaign, ['dispersions', '0'], { dispersions: [{}] }));
+  assert.ok(open.includes('distribution') && open.includes('values') && open.includes('mean'), open.join());
+  // The path's `not: {pattern}` and minLength: no values, a description, nothing thrown.
+  const doc = { dispersions: [{ path: '/controller/type', distribution: 'uniform' }] };
+  assert.deepEqual(valueOptions(campaign, ['dispersions', '0', 'path'], doc), []);
+  assert.match(describe(campaign, ['dispersions', '0', 'path'], doc).description, /JSON Pointer/);
+  assert.deepEqual(values(valueOptions(campaign, ['dispersions', '0', 'distribution'], { dispersions: [{}] })), ['uniform', 'normal', 'loguniform', 'choice', 'constant']);
+});
+
+test('served schemas: CLI-only keys are not offered, but hover describes them', () => {
+  const { campaign, falsify, tune, compare } = served;
+  const top = names(propertyOptions(campaign, [], {}));
+  assert.ok(top.includes('scenario') && top.includes('dispersions') && !top.includes('scenario_file'), top.join());
+  assert.ok(!names(propertyOptions(falsify, [], {})).includes('scenario_file'));
+  for (const s of [tune, compare]) {
+    const block = names(propertyOptions(s, ['campaign'], { campaign: {} }));
+    assert.ok(block.includes('scenario') && !block.includes('scenario_file'), block.join());
+  }
+  assert.match(describe(campaign, ['scenario_file'], {}).description, /CLI only/);
+  // The root's `not: {required: [scenario, scenario_file]}` throws nowhere.
+  assert.ok(names(propertyOptions(campaign, [], { scenario_file: 'a.json' })).includes('samples'));
+  assert.ok(names(propertyOptions(campaign, ['scenario'], { scenario: {}, scenario_file: 'a.json' })).includes('faults'));
+});
+
+test('served tune: a constraint with max is not offered min (oneOf of required), and the other way round', () => {
+  const { tune, compare } = served;
+  for (const s of [tune, compare]) {
+    const opts = (c, o) => names(propertyOptions(s, ['constraints', '0'], { constraints: [c] }, o));
+    assert.ok(!opts({ metric: 'iae', max: 1 }).includes('min') && opts({ max: 1 }).includes('aggregate'), opts({ max: 1 }).join());
+    assert.ok(!opts({ min: 0 }).includes('max'));
+    const none = opts({ metric: 'iae' });
+    assert.ok(none.includes('max') && none.includes('min'), none.join());
+    // Rewriting the key `max` itself: min is a choice again.
+    const edit = opts({ max: 1 }, { except: 'max' });
+    assert.ok(edit.includes('max') && edit.includes('min'), edit.join());
+  }
+});
+
+test('oneOf and not with required keys, propertyNames, not on values (a made-up schema)', () => {
+  const s = {
+    type: 'object',
+    properties: { a: {}, b: {}, c: {}, d: {}, mode: { enum: ['x', 'y', 'z'], not: { const: 'y' } } },
+    oneOf: [{ required: ['a'] }, { required: ['b'], description: 'b' }, { required: ['c'], properties: { c: { type: 'number' } } }],
+    not: { required: ['c', 'd'] },
+    propertyNames: { pattern: '^[a-c]|mode' },
+  };
+  // propertyNames leaves out d (not matched); a present: b is left out, c is not of the form {required:[k]}.
+  assert.deepEqual(names(propertyOptions(s, [], { a: 1 })), ['c', 'mode']);
+  assert.deepEqual(names(propertyOptions(s, [], {})), ['a', 'b', 'c', 'mode']);
+  assert.deepEqual(names(propertyOptions({ ...s, propertyNames: undefined }, [], { c: 1 })), ['mode']);
+  assert.deepEqual(names(propertyOptions({ ...s, propertyNames: false }, [], {})), []);
+  assert.deepEqual(values(valueOptions(s, ['mode'], {})), ['x', 'z']);
+  // `if` decided by a pattern, a length and a bound (a `not` of them is decided too).
+  const t = {
+    type: 'object', properties: { path: { type: 'string' }, n: { type: 'number' } },
+    allOf: [
+      { if: { properties: { path: { not: { pattern: '^/controller/' } } }, required: ['path'] }, then: { properties: { plain: {} } }, else: { properties: { ctl: {} } } },
+      { if: { properties: { n: { exclusiveMinimum: 0, maximum: 10 } }, required: ['n'] }, then: { properties: { small: {} } } },
+    ],
+  };
+  assert.ok(names(propertyOptions(t, [], { path: '/plant/x' })).includes('plain'));
+  assert.ok(names(propertyOptions(t, [], { path: '/controller/type' })).includes('ctl'));
+  assert.ok(names(propertyOptions(t, [], { n: 5 })).includes('small'));
+  assert.ok(!names(propertyOptions(t, [], { n: 0 })).includes('small'));
+  assert.ok(!names(propertyOptions(t, [], { n: 11 })).includes('small'));
+  // A pattern this engine cannot compile is taken as passed.
+  assert.ok(names(propertyOptions({ properties: { a: {} }, patternProperties: { '(': {} }, propertyNames: { pattern: '(' } }, [], {})).includes('a'));
+});
+
+test('served schemas: each algorithm field offers its own list (global, local), log scale needs low > 0', () => {
+  const { tune, falsify, compare } = served;
+  const global = values(valueOptions(falsify, ['algorithm'], {}));
+  assert.ok(global.includes('GN_DIRECT_L') && !global.includes('LN_BOBYQA'), global.join());
+  assert.ok(valueOptions(falsify, ['algorithm'], {}).find((o) => o.value === 'GN_DIRECT_L').isDefault);
+  for (const [s, at] of [[tune, []], [compare, ['contenders', '0']]]) {
+    const local = values(valueOptions(s, ['local_algorithm'], {}));
+    assert.ok(local.includes('LN_BOBYQA') && !local.includes('GN_DIRECT_L') && local.includes(null), local.join());
+    const any = values(valueOptions(s, ['algorithm'], {}));
+    assert.ok(any.includes('LN_BOBYQA') && any.includes('GN_DIRECT_L'));
+    const robust = values(valueOptions(s, ['robust', 'falsify', 'algorithm'], { robust: { falsify: {} } }));
+    assert.ok(robust.includes('GN_DIRECT_L') && !robust.includes('LN_BOBYQA'), robust.join());
+    const robustLocal = values(valueOptions(s, ['robust', 'falsify', 'local_algorithm'], { robust: { falsify: {} } }));
+    assert.ok(robustLocal.includes('LN_BOBYQA') && !robustLocal.includes('GN_DIRECT_L'));
+    // A log-scale parameter (a compare's under its contender) or box entry: its if/then (low > 0) applies,
+    // nothing thrown, keys and values as before.
+    const tuned = { controller: 'ntsmc', parameters: [{ name: 'phi', scale: 'log', low: 0 }] };
+    const doc = { ...(at.length ? { contenders: [tuned] } : tuned), robust: { falsify: { box: [{ path: '/x', scale: 'log' }] } } };
+    const par = [...at, 'parameters', '0'];
+    assert.deepEqual(names(propertyOptions(s, par, doc)), ['high', 'initial']);
+    assert.deepEqual(values(valueOptions(s, [...par, 'scale'], doc)), ['linear', 'log']);
+    assert.ok(values(valueOptions(s, [...par, 'name'], doc)).includes('sigma1'));
+    assert.match(describe(s, [...par, 'low'], doc).description, /lower end/);
+    assert.deepEqual(names(propertyOptions(s, ['robust', 'falsify', 'box', '0'], doc)), ['high', 'low']);
+    assert.match(describe(s, ['robust', 'falsify', 'box', '0', 'path'], doc).description, /JSON Pointer/);
+  }
+  const fbox = names(propertyOptions(falsify, ['box', '0'], { box: [{ scale: 'log' }] }));
+  assert.deepEqual(fbox, ['high', 'low', 'path']);
 });

@@ -3,16 +3,37 @@
 #include <signal.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <thread>
 
 #include "cli/commands.hpp"
 #include "server/http_api.hpp"
+#include "server/slurm_client.hpp"
 
 namespace ftclab::cli {
 namespace {
 
+// --executor slurm: the Slurm commands answer and the workdir is writable, before anything starts.
+bool slurm_ready(server::ServerOptions& options) {
+  if (options.executor != "slurm") return true;
+  if (options.slurm.executable.empty()) {
+    std::error_code ec;
+    options.slurm.executable = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+  }
+  options.slurm.executable = std::filesystem::absolute(options.slurm.executable).string();
+  options.slurm.workdir = options.slurm.workdir.empty() ? "" : std::filesystem::absolute(options.slurm.workdir).string();
+  try {
+    server::SlurmClient(options.slurm).check_ready();
+    return true;
+  } catch (const std::exception& e) {
+    std::cerr << "ftclab serve: --executor slurm: " << e.what() << "\n";
+    return false;
+  }
+}
+
 int serve(server::ServerOptions options) {
+  if (!slurm_ready(options)) return kExitInvalidInput;
   if (options.web_dir.empty()) options.web_dir = server::default_web_dir();
   // SIGINT and SIGTERM are taken by this thread with sigwait; every thread
   // started from here on inherits the blocked mask.
@@ -38,6 +59,9 @@ int serve(server::ServerOptions options) {
               srv.port(), options.data_dir.c_str(), options.web_dir.empty() ? "none" : options.web_dir.c_str(),
               options.workers, options.workers == 1 ? "" : "s",
               options.token.empty() ? "no authentication" : "bearer token required on /api/");
+  if (options.executor == "slurm")
+    std::printf("ftclab serve: campaigns run on Slurm: %d shards each, workdir %s, nodes run %s\n", options.slurm.shards,
+                options.slurm.workdir.c_str(), options.slurm.executable.c_str());
   if (!srv.recovered().empty()) {
     std::printf("ftclab serve: %zu job(s) were running when the last server stopped:", srv.recovered().size());
     for (long long id : srv.recovered()) std::printf(" %lld", id);
@@ -89,6 +113,19 @@ Action add_serve_command(CLI::App& app) {
                 "Start on a store that lacks jobs its high-water marker names (a backup restored on purpose); "
                 "the marker is reset");
   sub->add_flag("--log-requests", o->log_requests, "One line per request on stderr");
+  sub->add_option("--executor", o->executor, "Where montecarlo jobs run: local (the workers) or slurm (docs/server.md)")
+      ->capture_default_str()->check(CLI::IsMember({"local", "slurm"}));
+  sub->add_option("--slurm-workdir", o->slurm.workdir, "With --executor slurm: a folder every node sees at the same path (required)");
+  sub->add_option("--slurm-shards", o->slurm.shards, "Shards (array tasks) of a campaign")->capture_default_str()->check(CLI::Range(1, 10000));
+  sub->add_option("--slurm-partition", o->slurm.partition, "sbatch --partition (default: the cluster's)");
+  sub->add_option("--slurm-cpus-per-task", o->slurm.cpus_per_task, "sbatch --cpus-per-task, also a shard's threads")
+      ->capture_default_str()->check(CLI::Range(1, 1024));
+  sub->add_option("--slurm-time", o->slurm.time, "sbatch --time of a shard (default: the partition's)");
+  sub->add_option("--slurm-extra", o->slurm.extra, "More sbatch arguments, separated by spaces");
+  sub->add_option("--slurm-ftclab", o->slurm.executable, "The ftclab executable the nodes run (default: this one)");
+  sub->add_option("--slurm-poll", o->slurm.poll_seconds, "Seconds between looks at the Slurm jobs")->capture_default_str()->check(CLI::Range(0.05, 600.0));
+  sub->add_option("--slurm-retries", o->slurm.max_retries, "Resubmissions of a failed shard (or merge) before the job fails")
+      ->capture_default_str()->check(CLI::Range(0, 100));
   return [o, sync] {
     o->full_sync = *sync == "full";
     return serve(*o);

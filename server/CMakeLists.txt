@@ -5,6 +5,7 @@ configure_file(openapi_document.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_docum
 
 add_library(ftclab_server STATIC
   api_routes.cpp
+  child_process.cpp
   connection_gate.cpp
   document_schemas.cpp
   errors.cpp
@@ -20,13 +21,15 @@ add_library(ftclab_server STATIC
   limits_check.cpp
   metrics.cpp
   service.cpp
+  slurm_campaign.cpp
+  slurm_client.cpp
   static_files.cpp
   worker_pool.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp
 )
 add_library(ftclab::server ALIAS ftclab_server)
 target_link_libraries(ftclab_server
-  PUBLIC ftclab::core ftclab::montecarlo
+  PUBLIC ftclab::core ftclab::montecarlo ftclab::distributed
   PRIVATE PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads)
 # tune and falsify jobs when the optimizer is built (add_subdirectory(optimizer)
 # before this folder); without it they are refused by name.

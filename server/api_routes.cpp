@@ -81,6 +81,7 @@ void health(Service& s, const httplib::Request&, const std::string&, httplib::Re
              {"version", FTCLAB_VERSION},
              {"uptime_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - s.started).count()},
              {"workers", s.pool.workers()},
+             {"executor", s.slurm ? "slurm" : "local"},
              {"kinds", [] {
                 json k = json::array();
                 for (JobKind kind : all_kinds())
@@ -136,7 +137,7 @@ void submit(Service& s, const httplib::Request&, const std::string& body, httpli
   s.metrics.count_submitted();
   s.pool.notify();
   res.set_header("Location", "/api/v1/jobs/" + std::to_string(job.id));
-  send_json(res, 201, job_json(s.pool, job, true));
+  send_json(res, 201, job_json(s.pool, s.store, job, true));
 }
 
 void list(Service& s, const httplib::Request& req, const std::string&, httplib::Response& res) {
@@ -157,12 +158,12 @@ void list(Service& s, const httplib::Request& req, const std::string&, httplib::
   f.offset = query_int(req, "offset", 0, 0, std::numeric_limits<long long>::max() / 2);
   long long total = 0;
   json jobs = json::array();
-  for (const JobRecord& r : s.store.list(f, &total)) jobs.push_back(job_json(s.pool, r, false));
+  for (const JobRecord& r : s.store.list(f, &total)) jobs.push_back(job_json(s.pool, s.store, r, false));
   send_json(res, 200, {{"jobs", jobs}, {"total", total}, {"limit", f.limit}, {"offset", f.offset}});
 }
 
 void get(Service& s, const httplib::Request& req, const std::string&, httplib::Response& res) {
-  send_json(res, 200, job_json(s.pool, job_or_404(s, path_id(req, 1)), true));
+  send_json(res, 200, job_json(s.pool, s.store, job_or_404(s, path_id(req, 1)), true));
 }
 
 void result(Service& s, const httplib::Request& req, const std::string&, httplib::Response& res) {
@@ -236,8 +237,8 @@ void cancel(Service& s, const httplib::Request& req, const std::string&, httplib
   if (is_finished(job.status))
     throw ApiError(409, "already_finished", "job " + std::to_string(job.id) + " has already finished (" + to_string(job.status) + ")");
   switch (s.pool.cancel(job.id)) {
-    case WorkerPool::Cancel::cancelled: send_json(res, 200, job_json(s.pool, job_or_404(s, job.id), true)); return;
-    case WorkerPool::Cancel::requested: send_json(res, 202, job_json(s.pool, job_or_404(s, job.id), true)); return;
+    case WorkerPool::Cancel::cancelled: send_json(res, 200, job_json(s.pool, s.store, job_or_404(s, job.id), true)); return;
+    case WorkerPool::Cancel::requested: send_json(res, 202, job_json(s.pool, s.store, job_or_404(s, job.id), true)); return;
     case WorkerPool::Cancel::not_active: break;
   }
   const JobRecord now = job_or_404(s, job.id);  // it finished meanwhile
@@ -256,7 +257,7 @@ void retry(Service& s, const httplib::Request& req, const std::string&, httplib:
     throw ApiError(409, "not_retryable", "job " + std::to_string(job.id) + " is " + to_string(job.status) +
                                              "; only failed, cancelled or interrupted jobs can be retried");
   s.pool.notify();
-  send_json(res, 200, job_json(s.pool, job_or_404(s, job.id), true));
+  send_json(res, 200, job_json(s.pool, s.store, job_or_404(s, job.id), true));
 }
 
 void remove(Service& s, const httplib::Request& req, const std::string&, httplib::Response& res) {

@@ -30,6 +30,8 @@ struct ServerOptions {
   bool full_sync = true;             // SQLite synchronous=FULL (power-cut safe) or NORMAL (crash safe)
   bool accept_lost_jobs = false;     // start on a store that lacks jobs its high-water marker names (a restored backup)
   bool log_requests = false;         // one line per request on stderr
+  std::string executor = "local";    // where montecarlo jobs run: "local" (the workers) or "slurm"
+  SlurmOptions slurm;                // with executor "slurm"
 };
 
 // One route of the API, with its path as an OpenAPI template.

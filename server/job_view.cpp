@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "server/slurm_campaign.hpp"
+
 namespace ftclab::server {
 
 using nlohmann::json;
 
-json job_json(WorkerPool& pool, const JobRecord& r, bool detail) {
+json job_json(WorkerPool& pool, JobStore& store, const JobRecord& r, bool detail) {
   json progress;
   long long done = r.progress_done, total = r.progress_total;
   json rate = nullptr, eta = nullptr;
@@ -48,6 +50,10 @@ json job_json(WorkerPool& pool, const JobRecord& r, bool detail) {
             {"brief", r.brief},
             {"has_result", r.has_result},
             {"links", links}};
+  if (r.kind == JobKind::montecarlo) {
+    json slurm = slurm_executor_json(store, r.id);
+    j["executor"] = slurm.is_null() ? json{{"kind", "local"}} : slurm;
+  }
   if (detail) j["spec"] = json::parse(r.spec);
   return j;
 }

@@ -10,6 +10,8 @@
 namespace ftclab::server {
 
 // `detail`: with the normalised spec (the list leaves it out).
-nlohmann::json job_json(WorkerPool& pool, const JobRecord& r, bool detail);
+// A montecarlo job says where it runs: "executor": {"kind": "local"} or the
+// Slurm jobs of slurm_executor_json.
+nlohmann::json job_json(WorkerPool& pool, JobStore& store, const JobRecord& r, bool detail);
 
 }  // namespace ftclab::server

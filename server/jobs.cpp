@@ -18,6 +18,7 @@
 #include "core/sim/simulate.hpp"
 #include "server/limits_check.hpp"
 #include "server/optimizer_jobs.hpp"
+#include "server/slurm_campaign.hpp"
 
 namespace ftclab::server {
 
@@ -174,7 +175,9 @@ JobOutcome run_job(const JobRecord& job, JobStore& store, JobControl& control, c
   try {
     switch (job.kind) {
       case JobKind::simulate: return run_simulate(job, control, settings);
-      case JobKind::montecarlo: return run_montecarlo(job, store, control, settings);
+      case JobKind::montecarlo:
+        return settings.slurm ? run_montecarlo_on_slurm(job, store, control, *settings.slurm)
+                              : run_montecarlo(job, store, control, settings);
       case JobKind::tune:
       case JobKind::compare:
       case JobKind::falsify: return run_optimizer_job(job, store, control, settings);

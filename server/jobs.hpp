@@ -19,6 +19,7 @@
 #include "server/errors.hpp"
 #include "server/job_store.hpp"
 #include "server/metrics.hpp"
+#include "server/slurm_client.hpp"
 
 namespace ftclab::server {
 
@@ -89,6 +90,7 @@ struct RunSettings {
   double flush_seconds = 0.25;  // campaign rows are committed at least this often
   int flush_samples = 256;      // and at least every this many samples
   ServiceMetrics* metrics = nullptr;  // counts the simulations run
+  const SlurmClient* slurm = nullptr;  // montecarlo jobs run on Slurm (ftclab serve --executor slurm)
 };
 
 // How a run ended. `status` queued means: stopped by the server's shutdown,

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <memory>
 
 #include "server/http_api.hpp"
 #include "server/job_store.hpp"
@@ -18,6 +19,7 @@ struct Service {
   Service(const ServerOptions& o, const std::string& db_file);
 
   ServerOptions options;
+  std::unique_ptr<SlurmClient> slurm;  // with --executor slurm
   ServiceMetrics metrics;
   JobStore store;
   WorkerPool pool;

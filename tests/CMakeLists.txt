@@ -72,6 +72,11 @@ set_tests_properties(server_load_test PROPERTIES LABELS load TIMEOUT 600)
 # and compare with `ftclab mc` on the same spec.
 add_test(NAME server_crash_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/crash_test.sh $<TARGET_FILE:ftclab>)
 set_tests_properties(server_crash_test PROPERTIES TIMEOUT 600)
+# `ftclab serve --executor slurm` against a real single-node Slurm that the
+# test starts and stops (scripts/slurm-cluster): rows, progress, cancel,
+# kill -9 and re-attach, retries, failure reasons.
+add_test(NAME server_slurm_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/slurm_test.sh $<TARGET_FILE:ftclab>)
+set_tests_properties(server_slurm_test PROPERTIES TIMEOUT 900 RESOURCE_LOCK slurm)
 # Damaged stores refused or reported; store check and backup beside a running server.
 add_test(NAME server_store_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/store_test.sh $<TARGET_FILE:ftclab>)
 set_tests_properties(server_store_cli_test PROPERTIES TIMEOUT 600)

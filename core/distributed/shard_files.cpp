@@ -210,4 +210,6 @@ CampaignResult merge_shards(const std::vector<std::string>& dirs) {
   return merged;
 }
 
+std::vector<SampleOutcome> read_shard_samples(const std::string& dir) { return read_shard(dir).result.samples; }
+
 }  // namespace ftclab

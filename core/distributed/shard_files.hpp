@@ -34,4 +34,7 @@ nlohmann::json write_shard_outputs(const std::string& dir, const CampaignResult&
 // shard.json.
 CampaignResult merge_shards(const std::vector<std::string>& dirs);
 
+// The samples of one finished shard folder (checked as merge_shards checks it).
+std::vector<SampleOutcome> read_shard_samples(const std::string& dir);
+
 }  // namespace ftclab

@@ -176,7 +176,7 @@ JobOutcome run_job(const JobRecord& job, JobStore& store, JobControl& control, c
     switch (job.kind) {
       case JobKind::simulate: return run_simulate(job, control, settings);
       case JobKind::montecarlo:
-        return settings.slurm ? run_montecarlo_on_slurm(job, store, control, *settings.slurm)
+        return settings.slurm ? run_montecarlo_on_slurm(job, store, control, *settings.slurm, settings.metrics)
                               : run_montecarlo(job, store, control, settings);
       case JobKind::tune:
       case JobKind::compare:

@@ -69,8 +69,13 @@ std::string log_tail(const std::string& file) {
 
 class Campaign {
  public:
-  Campaign(const JobRecord& job, JobStore& store, JobControl& control, const SlurmClient& slurm)
-      : job_(job), store_(store), control_(control), slurm_(slurm), spec_(campaign_from_json(json::parse(job.spec))) {}
+  Campaign(const JobRecord& job, JobStore& store, JobControl& control, const SlurmClient& slurm, ServiceMetrics* metrics)
+      : job_(job),
+        store_(store),
+        control_(control),
+        slurm_(slurm),
+        metrics_(metrics),
+        spec_(campaign_from_json(json::parse(job.spec))) {}
 
   JobOutcome run() {
     try {
@@ -225,6 +230,7 @@ class Campaign {
     for (const SampleOutcome& s : samples) {
       if (stored.count(s.index)) continue;
       batch.emplace_back(s.index, encode_sample(s));
+      if (metrics_) metrics_->add_simulations(static_cast<long long>(s.runs.size()));
       if (batch.size() >= kImportBatch) {
         count += static_cast<long long>(batch.size());
         store_.append_samples(job_.id, batch, count);
@@ -269,14 +275,16 @@ class Campaign {
   JobStore& store_;
   JobControl& control_;
   const SlurmClient& slurm_;
+  ServiceMetrics* metrics_;
   CampaignSpec spec_;
   State state_;
 };
 
 }  // namespace
 
-JobOutcome run_montecarlo_on_slurm(const JobRecord& job, JobStore& store, JobControl& control, const SlurmClient& slurm) {
-  return Campaign(job, store, control, slurm).run();
+JobOutcome run_montecarlo_on_slurm(const JobRecord& job, JobStore& store, JobControl& control, const SlurmClient& slurm,
+                                   ServiceMetrics* metrics) {
+  return Campaign(job, store, control, slurm, metrics).run();
 }
 
 json slurm_executor_json(JobStore& store, long long job_id) {

@@ -15,8 +15,9 @@
 
 namespace ftclab::server {
 
+// `metrics` (may be null) counts the imported rows' simulations, as a local run counts its own.
 JobOutcome run_montecarlo_on_slurm(const JobRecord& job, JobStore& store, JobControl& control,
-                                   const SlurmClient& slurm);
+                                   const SlurmClient& slurm, ServiceMetrics* metrics);
 
 // The job document's "executor" for a job with a "slurm" artifact:
 // {"kind": "slurm", "jobs": [ids], "workdir", "shards"}; null when it has none.

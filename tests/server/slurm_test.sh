@@ -118,6 +118,8 @@ check "the result counts every sample" test "$(api "/jobs/$id/result" | jq .samp
 check "progress moved while the shards ran (0 < done < 96 seen)" \
   awk '$1 > 0 && $1 < 96 { found = 1 } END { exit !found }' "$work/progress-$id.txt"
 check "the merge ran on Slurm (merged/summary.json)" test -f "$(field "$id" .executor.workdir)/merged/summary.json"
+sims=$(curl -s "http://127.0.0.1:$port/metrics" | sed -n 's/^ftclab_simulations_total //p')
+check "/metrics counts the imported simulations (96 x 2)" test "$sims" = 192
 trace=$(api "/jobs/$id/samples/7/trace?controller=aftc" | jq '.data | length')
 check "a sample's trace replays" test "${trace:-0}" -gt 0
 awk -v a="$t0" -v b="$t1" -v c="$t2" -v d="$t3" 'BEGIN { printf "overhead: local ftclab mc %.2f s, the same campaign on Slurm %.2f s (4 shards)\n", b - a, d - c }'

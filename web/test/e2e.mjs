@@ -348,6 +348,10 @@ try {
   check(dl.length === 2 && dl.every((d) => d.status === 200 && d.bytes > 100), 'downloads (summary.json, samples.csv) are served', JSON.stringify(dl));
   const worstRows = await page.$$eval('table.worst tbody tr', (r) => r.length);
   check(worstRows >= ctrls, 'worst-samples tables have rows', String(worstRows));
+  if (useMock) {
+    const slurm = await page.$eval('[data-role=executor]', (e) => e.textContent).catch(() => '');
+    check(/on Slurm: 4 shards · Slurm jobs 41, 42/.test(slurm), 'a campaign on Slurm shows its shards and Slurm jobs', slurm);
+  }
   await shot(page, '03-campaign');
   await page.screenshot({ path: path.join(outDir, '03-campaign-top.png') });
 

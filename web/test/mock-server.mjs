@@ -114,6 +114,8 @@ export function startMock({ port = 0, web = path.join(here, '..', 'dist'), jobSe
       const j = { id: String(next++), kind: body.kind, name: body.name || '', status: 'queued', spec: body.spec,
         progress: { done: 0, total: total(body.kind, body.spec), fraction: 0, rate: 0, eta_seconds: null },
         created_at: now(), started_at: null, finished_at: null, error: null };
+      // Campaigns as a server with --executor slurm shows them.
+      if (body.kind === 'montecarlo') j.executor = { kind: 'slurm', jobs: ['41', '42'], workdir: '/shared/ftclab/x-job-' + j.id, shards: 4 };
       jobs.set(j.id, j);
       schedule(j);
       return send(res, 201, view(j), 'application/json', { Location: `/api/v1/jobs/${j.id}` });

@@ -15,6 +15,14 @@ import { downloads, linkDownload } from './download.js';
 
 const ACTIVE = new Set(['queued', 'running']);
 
+// A campaign on Slurm: its shards and Slurm job ids (docs/server.md, "Slurm executor").
+function slurmCell(executor) {
+  if (!executor || executor.kind !== 'slurm') return null;
+  const jobs = Array.isArray(executor.jobs) ? executor.jobs.join(', ') : '';
+  return h('span.muted', { 'data-role': 'executor', title: executor.workdir || '' },
+    `on Slurm: ${executor.shards} shards · Slurm jobs ${jobs || '–'}`);
+}
+
 function header(job) {
   const p = job.progress || {};
   return h('div.job-header',
@@ -23,7 +31,8 @@ function header(job) {
       h('span', h(`span.status.${job.status}`, { 'data-role': 'job-status' }, job.status)),
       progressCell(job),
       h('span.muted', `rate ${typeof p.rate === 'number' ? num(p.rate) + '/s' : '–'} · ETA ${ACTIVE.has(job.status) ? duration(p.eta_seconds) : '–'}`),
-      h('span.muted', `created ${time(job.created_at ?? job.created)} · started ${time(job.started_at ?? job.started)} · finished ${time(job.finished_at ?? job.finished)}`)),
+      h('span.muted', `created ${time(job.created_at ?? job.created)} · started ${time(job.started_at ?? job.started)} · finished ${time(job.finished_at ?? job.finished)}`),
+      slurmCell(job.executor)),
     job.error ? h('div.error.inline', { role: 'alert' }, 'Job error: ', errorMessage(job.error)) : null);
 }
 

@@ -16,7 +16,11 @@ namespace {
 
 // --executor slurm: the Slurm commands answer and the workdir is writable, before anything starts.
 bool slurm_ready(server::ServerOptions& options) {
-  if (options.executor != "slurm") return true;
+  if (options.executor != "slurm") {
+    if (options.slurm.workdir.empty()) return true;
+    std::cerr << "ftclab serve: --slurm-workdir needs --executor slurm\n";
+    return false;
+  }
   if (options.slurm.executable.empty()) {
     std::error_code ec;
     options.slurm.executable = std::filesystem::read_symlink("/proc/self/exe", ec).string();
@@ -116,7 +120,7 @@ Action add_serve_command(CLI::App& app) {
   sub->add_option("--executor", o->executor, "Where montecarlo jobs run: local (the workers) or slurm (docs/server.md)")
       ->capture_default_str()->check(CLI::IsMember({"local", "slurm"}));
   sub->add_option("--slurm-workdir", o->slurm.workdir, "With --executor slurm: a folder every node sees at the same path (required)");
-  sub->add_option("--slurm-shards", o->slurm.shards, "Shards (array tasks) of a campaign")->capture_default_str()->check(CLI::Range(1, 10000));
+  sub->add_option("--slurm-shards", o->slurm.shards, "Shards (array tasks) of a campaign (Slurm's default MaxArraySize is 1001)")->capture_default_str()->check(CLI::Range(1, 1000));
   sub->add_option("--slurm-partition", o->slurm.partition, "sbatch --partition (default: the cluster's)");
   sub->add_option("--slurm-cpus-per-task", o->slurm.cpus_per_task, "sbatch --cpus-per-task, also a shard's threads")
       ->capture_default_str()->check(CLI::Range(1, 1024));

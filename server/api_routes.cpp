@@ -249,7 +249,8 @@ void retry(Service& s, const httplib::Request& req, const std::string&, httplib:
   const JobRecord job = job_or_404(s, path_id(req, 1));
   bool ok = false;
   try {
-    ok = s.store.retry(job.id, job.kind == JobKind::montecarlo, s.options.limits.max_queued);
+    // A campaign keeps its rows to resume from, but not on Slurm, which runs it afresh.
+    ok = s.store.retry(job.id, job.kind == JobKind::montecarlo && !s.slurm, s.options.limits.max_queued);
   } catch (const QueueFull& e) {
     throw ApiError(429, "queue_full", e.what());
   }

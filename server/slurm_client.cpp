@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
+#include <chrono>
 
 #include "server/child_process.hpp"
 
@@ -112,11 +114,14 @@ std::map<std::string, SlurmJobState> SlurmClient::states(const std::vector<std::
   }
   for (const std::string& id : ids) {
     if (out.count(id)) continue;
+    if (!answered) {  // the controller does not answer: nothing is known to have changed
+      out[id] = {SlurmState::pending, failure_text("squeue", q)};
+      continue;
+    }
     const ChildResult s = run_child({"scontrol", "show", "job", "-o", id}, kCommandSeconds);
     const std::string state = s.ok() ? field(s.out, "JobState") : "";
     if (state.empty()) {
-      out[id] = {answered ? SlurmState::gone : SlurmState::pending,  // no answer: assume nothing changed
-                 answered ? "no longer known to Slurm" : failure_text("squeue", q)};
+      out[id] = {SlurmState::gone, "no longer known to Slurm"};
       continue;
     }
     std::string detail = state;
@@ -127,12 +132,28 @@ std::map<std::string, SlurmJobState> SlurmClient::states(const std::vector<std::
   return out;
 }
 
-void SlurmClient::cancel(const std::vector<std::string>& ids) const {
-  if (ids.empty()) return;
+namespace {
+
+// scancel exits 0 also for ids that finished; non-zero when it could not ask.
+bool scancel(const std::vector<std::string>& argv) {
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    const ChildResult r = run_child(argv, kCommandSeconds);
+    if (r.ok() || (r.started && r.err.find("Invalid job id") != std::string::npos)) return true;
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+  }
+  return false;
+}
+
+}  // namespace
+
+bool SlurmClient::cancel(const std::vector<std::string>& ids) const {
+  if (ids.empty()) return true;
   std::vector<std::string> argv = {"scancel"};
   argv.insert(argv.end(), ids.begin(), ids.end());
-  run_child(argv, kCommandSeconds);
+  return scancel(argv);
 }
+
+bool SlurmClient::cancel_named(const std::string& name) const { return scancel({"scancel", "--name=" + name}); }
 
 std::vector<std::string> split_words(const std::string& text) {
   std::vector<std::string> words;

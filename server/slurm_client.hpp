@@ -51,8 +51,11 @@ class SlurmClient {
   // Slurm has it queued or running, scontrol while it remembers it, else gone.
   std::map<std::string, SlurmJobState> states(const std::vector<std::string>& ids) const;
 
-  // scancel of every id (errors ignored: a finished job is fine).
-  void cancel(const std::vector<std::string>& ids) const;
+  // scancel of every id (a finished one is fine); tried three times while
+  // scancel fails (the controller busy or down). False when it never answered.
+  bool cancel(const std::vector<std::string>& ids) const;
+  // scancel --name=NAME: every job of that name (a submission whose id was lost).
+  bool cancel_named(const std::string& name) const;
 
   const SlurmOptions& options() const { return options_; }
 

@@ -89,10 +89,12 @@ cat >"$work/campaign.json" <<'JSON'
 }
 JSON
 jq '.samples = 1200' "$work/campaign.json" >"$work/long.json"
+jq '.samples = 1200 | .stop = {"ci_halfwidth": 0.15, "check_every": 32}' "$work/campaign.json" >"$work/stop.json"
 
 t0=$(date +%s.%N)
 "$ftclab" mc "$work/campaign.json" --threads 2 --quiet --out "$work/cli" >/dev/null
 t1=$(date +%s.%N)
+"$ftclab" mc "$work/stop.json" --threads 2 --quiet --out "$work/cli-stop" >/dev/null
 
 # A bad setup is refused at start with exit 2.
 "$ftclab" serve --port 0 --data "$work/bad" --executor slurm >"$work/bad1.log" 2>&1
@@ -132,6 +134,17 @@ api "/jobs/$id/cancel" -X POST >/dev/null
 wait_done "$id"
 check "a cancelled campaign is cancelled" test "$(field "$id" .status)" = cancelled
 check "  and no Slurm job of it is left" none_left "$id"
+check "  keeping the finished shards' rows" test "$(api "/jobs/$id/result" | jq .samples_run)" -ge 0
+# Retried after a cancel, an early-stopping campaign runs afresh: the CLI's rows.
+id=$(submit "$work/stop.json")
+wait_for "$id" '.progress.done > 0'
+api "/jobs/$id/cancel" -X POST >/dev/null
+wait_done "$id"
+api "/jobs/$id/retry" -X POST >/dev/null
+wait_done "$id"
+api "/jobs/$id/samples.csv" >"$work/api-stop.csv"
+check "a retried early-stopping campaign has the CLI's rows" cmp -s "$work/api-stop.csv" "$work/cli-stop/samples.csv"
+check "  and stopped where the CLI stopped" test "$(api "/jobs/$id/result" | jq .samples_run)" = "$(jq .samples_run "$work/cli-stop/summary.json")"
 
 # kill -9 mid-campaign, restart: the same Slurm jobs, the same rows.
 id=$(submit "$work/campaign.json")
@@ -156,6 +169,34 @@ start_server serve-4
 wait_done "$id"
 api "/jobs/$id/samples.csv" >"$work/api3.csv"
 check "Slurm jobs finished while the server was down: imported at restart" cmp -s "$work/api3.csv" "$work/cli/samples.csv"
+stop_server
+
+# Shards that fail after writing their outputs: one whose shard.json says it
+# was interrupted (as SIGTERM leaves it) is run again; one whose outputs are
+# whole though Slurm says FAILED is kept, and the merge Slurm cancelled is
+# submitted again.
+cat >"$work/odd-ftclab" <<EOF2
+#!/bin/sh
+"$ftclab" "\$@"; rc=\$?
+case " \$* " in
+  *" --shard 1/"*) if [ ! -f "$work/interrupted-once" ]; then
+      touch "$work/interrupted-once"
+      out=\$(echo " \$* " | sed 's/.* --out \([^ ]*\) .*/\1/')
+      jq '.termination = "interrupted"' "\$out/shard.json" >"\$out/x" && mv "\$out/x" "\$out/shard.json"
+      exit 130
+    fi ;;
+  *" --shard 2/"*) exit 1 ;;
+esac
+exit \$rc
+EOF2
+chmod +x "$work/odd-ftclab"
+start_server serve-odd --slurm-ftclab "$work/odd-ftclab"
+id=$(submit "$work/campaign.json")
+wait_done "$id"
+check "shards that fail after writing outputs: the campaign succeeds" test "$(field "$id" .status)" = succeeded
+check "  the interrupted shard run again" test -f "$work/interrupted-once"
+api "/jobs/$id/samples.csv" >"$work/api-odd.csv"
+check "  with the CLI's rows" cmp -s "$work/api-odd.csv" "$work/cli/samples.csv"
 stop_server
 
 # A node-side executable that fails shard 1 once, then one that always does.

@@ -10,6 +10,10 @@ work=$(mktemp -d)
 trap "rm -rf \"$work\"" EXIT
 source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
 
+# Under AddressSanitizer, freed buffers wait in its quarantine (256 MB by
+# default) and count as peak memory: keep it small, so that the peaks measure
+# what the code holds.
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}quarantine_size_mb=8"
 peak_kib() { awk '/^VmHWM/ { print $2 }' "/proc/$1/status" 2>/dev/null || echo 0; }
 now_ms() { date +%s%3N; }
 # stop PID SIGNAL: sends it, waits; sets $code and $stop_ms (time to exit).

@@ -10,11 +10,18 @@ work=$(mktemp -d)
 trap "rm -rf \"$work\"" EXIT
 source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
 
-# Under AddressSanitizer, freed buffers wait in its quarantine (256 MB by
-# default) and count as peak memory: keep it small, so that the peaks measure
-# what the code holds.
-export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}quarantine_size_mb=8"
 peak_kib() { awk '/^VmHWM/ { print $2 }' "/proc/$1/status" 2>/dev/null || echo 0; }
+# The peak of the same executable doing a small run of the same kind, 1 s in:
+# what the process holds whatever the size of the work (a sanitizer build
+# holds about 100 MB more than a release build). The bounds below are above it.
+baseline_kib() {
+  "$ftclab" "$@" >/dev/null 2>&1 &
+  local p=$! b
+  sleep 1
+  b=$(peak_kib "$p")
+  kill -9 "$p" 2>/dev/null; wait "$p" 2>/dev/null
+  echo "${b:-0}"
+}
 now_ms() { date +%s%3N; }
 # stop PID SIGNAL: sends it, waits; sets $code and $stop_ms (time to exit).
 stop() {
@@ -31,14 +38,15 @@ stop() {
 cat >"$work/long.json" <<'JSON'
 {"simulation": {"duration": 1e7, "dt": 0.001, "record_every": 1}}
 JSON
+base=$(baseline_kib simulate "$work/long.json")
 "$ftclab" simulate "$work/long.json" --trace "$work/out/long.csv" >"$work/long.txt" 2>"$work/long.err" &
 pid=$!
 sleep 3
 peak=$(peak_kib "$pid")
 tmp_size=$(cat "$work"/out/long.csv.tmp.* 2>/dev/null | wc -c)
 stop "$pid" INT
-echo "simulate 1e7 s with a streamed trace: peak ${peak} KiB, ${tmp_size} bytes of trace after 3 s, stopped in ${stop_ms} ms"
-check "simulate: a streamed trace keeps memory small (peak ${peak} KiB < 100 MiB)" test "${peak:-0}" -lt 102400
+echo "simulate 1e7 s with a streamed trace: peak ${peak} KiB (${base} KiB without a trace), ${tmp_size} bytes of trace after 3 s, stopped in ${stop_ms} ms"
+check "simulate: a streamed trace keeps memory small (peak ${peak} KiB < ${base} KiB + 64 MiB)" test "${peak:-0}" -lt $((base + 65536))
 check "simulate: the trace was being written ($tmp_size bytes after 3 s)" test "$tmp_size" -gt 1000000
 check "simulate: SIGINT exits 130 (got $code)" test "$code" -eq 130
 check "simulate: SIGINT honoured within a second (${stop_ms} ms)" test "$stop_ms" -lt 1000
@@ -62,13 +70,15 @@ cat >"$work/huge.json" <<'JSON'
 {"scenario": {"simulation": {"duration": 6.0, "dt": 0.002}}, "controllers": ["aftc"], "samples": 10000000,
  "seed": 1, "dispersions": [{"path": "/plant/base_mass_scale", "distribution": "uniform", "low": 0.8, "high": 1.2}]}
 JSON
+jq '.samples = 2 | .scenario.simulation.duration = 1e6' "$work/huge.json" >"$work/small.json"
+base=$(baseline_kib mc "$work/small.json" --threads 2 --out "$work/small")
 "$ftclab" mc "$work/huge.json" --threads 2 --out "$work/huge" >"$work/huge.txt" 2>"$work/huge.err" &
 pid=$!
 sleep 3
 peak=$(peak_kib "$pid")
 stop "$pid" TERM
-echo "mc of 1e7 samples: peak ${peak} KiB after 3 s, stopped in ${stop_ms} ms"
-check "mc: 1e7 samples do not allocate up front (peak ${peak} KiB < 150 MiB)" test "${peak:-0}" -lt 153600
+echo "mc of 1e7 samples: peak ${peak} KiB after 3 s (2 samples: ${base} KiB), stopped in ${stop_ms} ms"
+check "mc: 1e7 samples do not allocate up front (peak ${peak} KiB < ${base} KiB + 128 MiB)" test "${peak:-0}" -lt $((base + 131072))
 check "mc: SIGTERM exits 130 (got $code)" test "$code" -eq 130
 check "mc: SIGTERM honoured within a second (${stop_ms} ms)" test "$stop_ms" -lt 1000
 check "mc: a partial summary" grep -q '"partial": true' "$work/huge/summary.json"

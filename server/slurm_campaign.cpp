@@ -112,13 +112,11 @@ class Campaign {
     control_.set_total(spec_.samples);
     for (;;) {
       if (control_.stop.load()) return stopped();
-      int done = 0;
       long long samples_done = 0;
       std::vector<int> waiting;
       for (int i = 0; i < state_.shards; ++i) {
         const long long n = completed_shard_samples(state_, i);
         if (n >= 0) {
-          ++done;
           samples_done += n;
         } else {
           waiting.push_back(i);

@@ -74,6 +74,10 @@ if(FTCLAB_MPI AND NOT MPI_CXX_FOUND)
   message(FATAL_ERROR "FTCLAB_MPI is ON but no MPI was found (Debian: libopenmpi-dev openmpi-bin)")
 endif()
 message(STATUS "ftclab: MPI backend ${FTCLAB_MPI}")
+# Spatial robots from URDF: urdfdom (Debian liburdfdom-dev) and the TinyXML it
+# parses with, which also gives the joints' document order.
+find_package(urdfdom REQUIRED CONFIG HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/urdfdom/cmake)
+find_library(TINYXML_LIBRARY tinyxml REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 

@@ -4,6 +4,7 @@ add_library(ftclab_core STATIC
   ${FTCLAB_CONTROLLER_SOURCES}
   faults/actuator_faults.cpp
   model/robot_model.cpp
+  model/urdf_robot.cpp
   plugins/plugin_loader.cpp
   reproduce/paper.cpp
   scenario/scenario.cpp
@@ -23,7 +24,8 @@ add_library(ftclab_core STATIC
 )
 add_library(ftclab::core ALIAS ftclab_core)
 target_include_directories(ftclab_core PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(ftclab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(ftclab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+                                  PRIVATE ${CMAKE_DL_LIBS} urdfdom::urdfdom_model ${TINYXML_LIBRARY})
 # Eigen's packet code on 2- and 3-vectors costs more than it saves (partial
 # stores then packed reloads stall store forwarding): scalar code is ~40%
 # faster per stage (docs/performance.md). PUBLIC, so that every translation

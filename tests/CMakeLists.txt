@@ -17,6 +17,7 @@ set(FTCLAB_UNIT_TESTS
   reproduction_test
   scenario_json_test
   simulate_test
+  spatial_dynamics_test
 )
 foreach(test ${FTCLAB_UNIT_TESTS})
   add_executable(${test} ${test}.cpp)

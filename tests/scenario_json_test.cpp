@@ -445,7 +445,7 @@ TEST(ScenarioErrors, TorqueLimitForms) {
   expect_error(parse(R"({"actuators": {"torque_limit": [1]}})"), "/actuators/torque_limit",
                "expected 2 entries (one per link), got 1");
   expect_error(parse(R"({"actuators": {"torque_limit": "max"}})"), "/actuators/torque_limit",
-               "expected null, a number or an array, got string");
+               "must be null, a number, an array or \"urdf\", got \"max\"");
 }
 
 // --------------------------------------------------------------- set_by_pointer

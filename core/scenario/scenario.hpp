@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -26,10 +27,18 @@ struct LinkParams {
   double com = 1.5;      // c_i: joint to mass centre along the link [m] (JSON default l_i/2)
 };
 
+struct SpatialRobot;  // core/model/spatial_robot.hpp
+
+// A planar robot (base and links), or a spatial one given as URDF: then
+// `urdf` holds the document and `spatial` the robot read from it (shared by
+// every copy of the scenario), and base and links are unused.
 struct RobotParams {
   BaseParams base;
   std::vector<LinkParams> links{LinkParams{}, LinkParams{}};
-  int n() const { return static_cast<int>(links.size()); }
+  std::string urdf;
+  std::shared_ptr<const SpatialRobot> spatial;
+  bool is_spatial() const { return spatial != nullptr; }
+  int n() const;  // joints
 };
 
 // The true plant is the nominal robot with these factors on masses and inertias.

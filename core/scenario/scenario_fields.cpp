@@ -19,11 +19,21 @@ std::vector<std::string> fault_kind_names() {
   return names;
 }
 
+// CLI only, like scenario_file: the service never reads files a client names.
+FieldDoc urdf_file_field() {
+  FieldDoc f = field("/robot/urdf_file", T::string, "",
+                     "CLI only: a URDF file, relative to the scenario file's folder, read into \"urdf\" (the service refuses file names).");
+  f.cli_only = true;
+  return f;
+}
+
 std::vector<FieldDoc> make_fields() {
   std::vector<FieldDoc> f = {
       field("", T::object, "", "An ftclab scenario: the robot, its plant, the reference, disturbances, faults, actuators, sensors, the controller, the simulation and its evaluation. Every key is optional; absent keys take the paper's values."),
       schema_key_field(),
-      field("/robot", T::object, "", "The nominal model: what the controllers know."),
+      field("/robot", T::object, "", "The nominal model: what the controllers know. A planar robot (base and links) or a spatial one (urdf), not both."),
+      field("/robot/urdf", T::string, "", "A spatial robot: the URDF document itself. Its root link is the free-floating base; revolute and continuous joints are the actuated joints, in document order; fixed joints merge their child into the parent. Excludes base and links."),
+      urdf_file_field(),
       field("/robot/base", T::object, "", "The free-floating base spacecraft."),
       field("/robot/base/mass", T::number, "kg", "Base mass.", kPositive),
       field("/robot/base/inertia", T::number, "kg m²", "Base moment of inertia about its mass centre.", kPositive),
@@ -37,10 +47,10 @@ std::vector<FieldDoc> make_fields() {
       field("/plant", T::object, "", "The true plant: the nominal robot with these factors."),
       field("/plant/base_mass_scale", T::number, "", "True base mass / nominal.", kPositive),
       field("/plant/base_inertia_scale", T::number, "", "True base inertia / nominal.", kPositive),
-      field("/plant/link_mass_scale", T::per_joint, "", "True link masses / nominal, one per link.", kPositive),
-      field("/plant/link_inertia_scale", T::per_joint, "", "True link inertias / nominal, one per link.", kPositive),
+      field("/plant/link_mass_scale", T::per_joint, "", "True link masses / nominal, one per link (URDF: per actuated joint, the body it moves).", kPositive),
+      field("/plant/link_inertia_scale", T::per_joint, "", "True link inertias / nominal, one per link (URDF: per actuated joint, the body it moves).", kPositive),
       field("/initial", T::object, "", "The state at t = 0."),
-      field("/initial/base_angle", T::number, "rad", "Base attitude."),
+      field("/initial/base_angle", T::number, "rad", "Base attitude (URDF: a rotation of the base about its z axis)."),
       field("/initial/joint_angles", T::per_joint, "rad", "Joint angles; default: the reference at t = 0 (no initial error).", kAny, {}, "the reference at t = 0"),
       field("/initial/joint_rates", T::per_joint, "rad/s", "Joint rates."),
       field("/reference", T::object, "", "Desired joint angles q_d,i(t) = offset_i + amplitude_i sin(frequency_i t + phase_i)."),
@@ -64,7 +74,7 @@ std::vector<FieldDoc> make_fields() {
       field("/faults/*/duty", T::number, "", "Intermittent: the faulty fraction of each period.", ValueRange{0, 1, true, false}),
       field("/faults/*/bias", T::number, "N m", "A torque added while the event is active."),
       field("/actuators", T::object, "", "Actuator saturation."),
-      field("/actuators/torque_limit", T::torque_limit, "N m", "|tau_i| <= limit: null (no saturation), one number for every actuator, or one per actuator.", kPositive, {}, "null (no saturation)"),
+      field("/actuators/torque_limit", T::torque_limit, "N m", "|tau_i| <= limit: null (no saturation), one number for every actuator, one per actuator, or \"urdf\": the URDF's effort limits.", kPositive, {}, "null (no saturation)"),
       field("/sensors", T::object, "", "Measurement noise, drawn once per step and held."),
       field("/sensors/angle_noise_std", T::number, "rad", "Standard deviation of the joint angle noise.", kNonNegative),
       field("/sensors/rate_noise_std", T::number, "rad/s", "Standard deviation of the joint rate noise.", kNonNegative),

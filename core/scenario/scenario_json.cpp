@@ -7,8 +7,10 @@
 #include <array>
 #include <climits>
 #include <cmath>
+#include <filesystem>
 
 #include "core/controllers/registry.hpp"
+#include "core/model/spatial_robot.hpp"
 #include "core/scenario/scenario_fields.hpp"
 #include "core/util/error.hpp"
 #include "core/util/json_file.hpp"
@@ -53,6 +55,16 @@ LinkParams read_link(const json& j, const std::string& path) {
 RobotParams read_robot(const json& j) {
   const spec::Object f(j, "/robot", scenario_fields().keys("/robot"));
   RobotParams r;
+  if (f.find("urdf_file"))
+    throw SpecError(f.path("urdf_file"), "only a scenario file read by the CLI may name a URDF file; give \"urdf\", the document itself");
+  if (const json* urdf = f.find("urdf")) {
+    if (f.find("base") || f.find("links"))
+      throw SpecError(f.path("urdf"), "give either \"urdf\" or the planar \"base\" and \"links\", not both");
+    r.urdf = spec::string(*urdf, f.path("urdf"));
+    r.spatial = read_urdf(r.urdf, f.path("urdf"));
+    r.links.clear();
+    return r;
+  }
   const spec::Object b(f.object_or_empty("base"), f.path("base"), scenario_fields().keys("/robot/base"));
   b.read("mass", r.base.mass);
   b.read("inertia", r.base.inertia);
@@ -135,13 +147,22 @@ std::vector<FaultEvent> read_faults(const json* j) {
 
 // torque_limit: null (no saturation), one positive number for all actuators,
 // or one per actuator. Element ranges are checked by validate().
-ActuatorParams read_actuators(const json& j, int n) {
+ActuatorParams read_actuators(const json& j, const RobotParams& robot) {
   const spec::Object f(j, "/actuators", scenario_fields().keys("/actuators"));
+  const int n = robot.n();
   ActuatorParams a;
   const json* v = f.find_nullable("torque_limit");
   const std::string p = f.path("torque_limit");
   if (!v) return a;
-  if (v->is_number()) {
+  if (v->is_string()) {
+    if (v->get<std::string>() != "urdf")
+      throw SpecError::out_of_range(p, "must be null, a number, an array or \"urdf\"", v->dump());
+    if (!robot.is_spatial()) throw SpecError(p, "\"urdf\" takes a URDF robot's effort limits; this robot is planar");
+    for (int i = 0; i < n; ++i)
+      if (std::isnan(robot.spatial->effort_limit[i]))
+        throw SpecError(p, "joint '" + robot.spatial->joint_names[i] + "' has no effort limit (> 0) in the URDF");
+    a.torque_limit = robot.spatial->effort_limit;
+  } else if (v->is_number()) {
     const double limit = spec::number(*v, p);
     // Checked here because the scalar form has no per-element path to report.
     const ValueRange& range = scenario_fields().field("/actuators/torque_limit").range;
@@ -150,7 +171,7 @@ ActuatorParams read_actuators(const json& j, int n) {
   } else if (v->is_array()) {
     a.torque_limit = spec::per_joint(*v, p, n);
   } else {
-    spec::wrong_type(p, "null, a number or an array", *v);
+    spec::wrong_type(p, "null, a number, an array or \"urdf\"", *v);
   }
   return a;
 }
@@ -204,6 +225,7 @@ EvaluationParams read_evaluation(const json& j) {
 // ---------------------------------------------------------------- writers
 
 json to_json(const RobotParams& r) {
+  if (r.is_spatial()) return {{"urdf", r.urdf}};
   json links = json::array();
   for (const LinkParams& l : r.links)
     links.push_back({{"length", l.length}, {"mass", l.mass}, {"inertia", l.inertia}, {"com", l.com}});
@@ -258,6 +280,7 @@ bool is_multiple_of(double x, double dt) {
 }
 
 void validate_robot(const RobotParams& r) {
+  if (r.is_spatial()) return;  // read_urdf checked it
   const int n = r.n();
   if (n < 1 || n > kMaxLinks)
     throw SpecError("/robot/links", "expected 1 to " + std::to_string(kMaxLinks) + " links, got " + std::to_string(n));
@@ -347,7 +370,7 @@ Scenario scenario_from_json(const json& doc) {
   s.initial = read_initial(f.object_or_empty("initial"), n, s.reference);  // its default needs the reference
   s.disturbance = read_disturbance(f.object_or_empty("disturbance"), n);
   s.faults = read_faults(f.find("faults"));
-  s.actuators = read_actuators(f.object_or_empty("actuators"), n);
+  s.actuators = read_actuators(f.object_or_empty("actuators"), s.robot);
   s.sensors = read_sensors(f.object_or_empty("sensors"));
   s.controller = read_controller(f.object_or_empty("controller"), n);
   s.simulation = read_simulation(f.object_or_empty("simulation"));
@@ -420,7 +443,9 @@ void validate(const Scenario& s) {
 }
 
 Scenario load_scenario_file(const std::string& file) {
-  return scenario_from_json(read_json_file(file, "", "scenario file"));
+  json doc = read_json_file(file, "", "scenario file");
+  inline_urdf_file(doc, std::filesystem::path(file).parent_path(), "");
+  return scenario_from_json(doc);
 }
 
 void set_by_pointer(json& doc, const std::string& pointer, const json& value) {

@@ -41,6 +41,12 @@ void refine(const FieldDoc& f, json& s) {
     branches.push_back({{"if", {{"not", {{"required", {"type"}}}}}},
                         {"then", {{"properties", {{"gains", gains_schema(default_controller())}}}}}});
     s["allOf"] = branches;
+  } else if (f.pointer == "/robot") {  // planar or spatial, and a URDF given once
+    json nots = json::array();
+    for (const char* a : {"urdf", "urdf_file"})
+      for (const char* b : {"base", "links"}) nots.push_back({{"not", {{"required", {a, b}}}}});
+    nots.push_back({{"not", {{"required", {"urdf", "urdf_file"}}}}});
+    s["allOf"] = nots;
   } else if (f.pointer == "/faults/*") {  // a ramp takes time
     s["if"] = member_is("kind", to_string(FaultKind::ramp));
     s["then"] = {{"required", {"duration"}}, {"properties", {{"duration", {{"exclusiveMinimum", 0}}}}}};
@@ -57,7 +63,7 @@ const SchemaSource& source() {
 json scenario_type_schema(const FieldDoc& f) {
   switch (f.type) {
     case FieldType::torque_limit:
-      return {{"anyOf", {{{"type", "null"}}, number_schema("number", f.range), per_joint_schema(f.range)}}};
+      return {{"anyOf", {{{"type", "null"}}, number_schema("number", f.range), per_joint_schema(f.range), {{"const", "urdf"}}}}};
     case FieldType::controller_gains: return {{"type", "object"}};
     case FieldType::controller:
     case FieldType::controllers: {

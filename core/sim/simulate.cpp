@@ -5,10 +5,10 @@
 #include <memory>
 
 #include "core/controllers/registry.hpp"
-#include "core/dynamics/dynamics.hpp"
 #include "core/faults/actuator_faults.hpp"
-#include "core/model/robot_model.hpp"
 #include "core/scenario/scenario_json.hpp"
+#include "core/sim/planar_plant.hpp"
+#include "core/sim/spatial_plant.hpp"
 #include "core/signals/disturbance.hpp"
 #include "core/signals/reference.hpp"
 #include "core/util/random.hpp"
@@ -28,43 +28,39 @@ struct TimeSignals {
 };
 
 // Controller states are sized once, before the time-step loop (the law's own size).
-template <int N>
+template <class Plant>
 struct PlantState {
-  typename Dims<N>::VecQ q, dq;
+  typename Plant::Pos q;   // positions
+  typename Plant::Vel dq;  // velocities
   ControllerState x;
 };
 
-template <int N>
+template <class Plant>
 struct StageRates {
-  typename Dims<N>::VecQ dq, ddq;
+  typename Plant::Pos dq;   // position rates
+  typename Plant::Vel ddq;  // accelerations
   ControllerState dx;
 };
 
-template <int N>
+// The closed loop around a plant: PlanarPlant<N> or SpatialPlant<N>.
+template <int N, class Plant>
 class Simulator {
  public:
   using D = Dims<N>;
+  using State = PlantState<Plant>;
+  using Rates = StageRates<Plant>;
 
   Simulator(const Scenario& s, const SimOptions& opt)
       : s_(s),
         opt_(opt),
         n_(s.n()),
-        plant_(make_robot_model(s.robot, s.plant)),
-        nominal_(make_robot_model(s.robot)),
+        plant_(s, s.sensors.angle_noise_std == 0.0 && s.sensors.rate_noise_std == 0.0),
         reference_(s.reference),
         disturbance_(s.disturbance),
         faults_(s.faults, s.n()),
         description_(controller_description(s.controller.type)),
         controller_(make_controller<N>(s.controller, s.n())),
         metrics_(s.n(), s.simulation.dt, s.evaluation.settle_time, s.evaluation.tolerance) {
-    auto all_one = [](const std::vector<double>& v) { return std::all_of(v.begin(), v.end(), [](double x) { return x == 1.0; }); };
-    const bool nominal_plant = s.plant.base_mass_scale == 1.0 && s.plant.base_inertia_scale == 1.0 &&
-                               all_one(s.plant.link_mass_scale) && all_one(s.plant.link_inertia_scale);
-    // Without sensor noise the controller evaluates its model where the plant
-    // is: the trigonometry is computed once per stage; with a nominal plant
-    // too, so are the inertia matrix and M.
-    exact_measurement_ = s.sensors.angle_noise_std == 0.0 && s.sensors.rate_noise_std == 0.0;
-    share_model_ = nominal_plant && exact_measurement_;
     const auto& limits = s.actuators.torque_limit;
     limit_.resize(n_);
     for (int i = 0; i < n_; ++i) limit_[i] = limits.empty() ? INFINITY : limits[i];
@@ -83,7 +79,7 @@ class Simulator {
                                  : 0;
     const int record_every = s_.simulation.record_every;
 
-    PlantState<N> x = initial_state();
+    State x = initial_state();
     SimResult result;
     // A streamed trace keeps one row in memory, handed to the sink when made.
     const bool tracing = opt_.record_trace || opt_.trace_sink;
@@ -91,7 +87,7 @@ class Simulator {
       start_trace(result.trace, opt_.trace_sink ? 1 : steps / record_every + 2);
       if (opt_.trace_sink) opt_.trace_sink->begin(result.trace.columns);
     }
-    const auto emit = [&](double t, const PlantState<N>& at, const TimeSignals<N>& sig, const typename D::VecN& tau) {
+    const auto emit = [&](double t, const State& at, const TimeSignals<N>& sig, const typename D::VecN& tau) {
       record(result.trace, t, at, sig, tau);
       if (!opt_.trace_sink) return;
       opt_.trace_sink->row(result.trace.values.data(), result.trace.values.size());
@@ -102,10 +98,10 @@ class Simulator {
     signals_at(0.0, sig0);
     typename D::VecN tau1, tau_held;
     tau_held.setZero(n());
-    StageRates<N> k1, k2, k3, k4;
-    PlantState<N> stage = x;
+    Rates k1, k2, k3, k4;
+    State stage = x;
     const Eigen::Index states = x.x.size();
-    for (StageRates<N>* k : {&k1, &k2, &k3, &k4}) k->dx.setZero(states);
+    for (Rates* k : {&k1, &k2, &k3, &k4}) k->dx.setZero(states);
     ControllerState dx_held = ControllerState::Zero(states);  // sampled-data control
     double t_end = 0.0;
 
@@ -157,7 +153,7 @@ class Simulator {
         break;
       }
       typename D::VecN e = x.q.tail(n()) - sig1.qd;
-      metrics_.add(t_next, e.data(), tau1.data(), x.q[0]);
+      metrics_.add(t_next, e.data(), tau1.data(), Plant::base_angle(x.q));
     }
 
     if (tracing) {
@@ -182,18 +178,9 @@ class Simulator {
     typename D::VecN disturbance, angle, rate;
   };
 
-  PlantState<N> initial_state() {
-    PlantState<N> x;
-    x.q.resize(n() + 1);
-    x.dq.resize(n() + 1);
-    x.q[0] = s_.initial.base_angle;
-    for (int i = 0; i < n(); ++i) {
-      x.q[i + 1] = s_.initial.joint_angles[i];
-      x.dq[i + 1] = s_.initial.joint_rates[i];
-    }
-    body_trig<N>(x.q, plant_ws_.trig);
-    inertia_matrix<N>(plant_, plant_ws_.trig, plant_ws_.D);
-    x.dq[0] = zero_momentum_base_rate<N>(plant_ws_.D, x.dq.tail(n()));
+  State initial_state() {
+    State x;
+    plant_.initial(s_, x.q, x.dq);
     x.x.resize(controller_->state_size());
     controller_->initial_state(x.x);
     return x;
@@ -222,7 +209,7 @@ class Simulator {
   }
 
   // Controller output at (t, true state): measurement, nominal model terms, law.
-  void control(double t, const TimeSignals<N>& sig, const typename D::VecQ& q, const typename D::VecQ& dq,
+  void control(double t, const TimeSignals<N>& sig, const typename Plant::Pos& q, const typename Plant::Vel& dq,
                const ControllerState& xc, typename D::VecN& tau, ControllerState& dx) {
     in_.t = t;
     in_.qr = q.tail(n()) + noise_.angle;
@@ -230,35 +217,14 @@ class Simulator {
     in_.qd = sig.qd;
     in_.dqd = sig.dqd;
     in_.ddqd = sig.ddqd;
-    // Exact measurement: the controller's trig is the plant's at this state.
-    BodyTrig<N>* trig = &plant_ws_.trig;
-    if (exact_measurement_) {
-      body_trig<N>(q, plant_ws_.trig);
-    } else {
-      meas_q_.resize(n() + 1);
-      meas_q_[0] = q[0];
-      meas_q_.tail(n()) = in_.qr;
-      body_trig<N>(meas_q_, nominal_trig_);
-      trig = &nominal_trig_;
-    }
-    if (share_model_) {
-      // Plant and nominal model coincide too: D and M at this state serve both.
-      inertia_matrix<N>(plant_, *trig, plant_ws_.D);
-      reduced_inertia<N>(plant_ws_.D, plant_ws_.M);
-      in_.M = plant_ws_.M;
-      christoffel<N>(plant_, *trig, plant_ws_.D, in_.dqr, in_.C);
-    } else {
-      inertia_matrix<N>(nominal_, *trig, nominal_D_);
-      reduced_inertia<N>(nominal_D_, in_.M);
-      christoffel<N>(nominal_, *trig, nominal_D_, in_.dqr, in_.C);
-    }
+    plant_.controller_model(q, in_.qr, in_.dqr, in_.M, in_.C);
     controller_->compute(in_, xc, tau, dx);
   }
 
   // Stage derivatives at (t, x). With held == nullptr the controller runs at
   // this stage (continuous control) and its torque goes to *tau_out if given.
-  void rates(double t, const TimeSignals<N>& sig, const PlantState<N>& x, const typename D::VecN* held,
-             StageRates<N>& out, typename D::VecN* tau_out) {
+  void rates(double t, const TimeSignals<N>& sig, const State& x, const typename D::VecN* held, Rates& out,
+             typename D::VecN* tau_out) {
     const typename D::VecN* tau = held;
     if (held == nullptr) {
       control(t, sig, x.q, x.dq, x.x, tau_, out.dx);
@@ -271,37 +237,27 @@ class Simulator {
       const double saturated = std::clamp((*tau)[i], -limit_[i], limit_[i]);
       joint_torque_[i] = sig.rho[i] * saturated + sig.bias[i] + sig.disturbance[i] + noise_.disturbance[i];
     }
-    if (held != nullptr || !exact_measurement_) {
-      forward_dynamics<N>(plant_, x.q, x.dq, joint_torque_, out.ddq, plant_ws_);
-    } else if (share_model_) {
-      // trig, D and M at x are already in plant_ws_ from control().
-      bias_vector<N>(plant_, plant_ws_.trig, x.dq, plant_ws_.h);
-      solve_accelerations<N>(plant_ws_.D, plant_ws_.M, plant_ws_.h, joint_torque_, out.ddq);
-    } else {
-      forward_dynamics_from_trig<N>(plant_, x.dq, joint_torque_, out.ddq, plant_ws_);  // trig from control()
-    }
-    out.dq = x.dq;
+    plant_.accelerations(x.q, x.dq, joint_torque_, held == nullptr, out.ddq);
+    Plant::position_rate(x.q, x.dq, out.dq);
   }
 
-  static void combine(const PlantState<N>& x, const StageRates<N>& k, double h, PlantState<N>& out) {
+  static void combine(const State& x, const Rates& k, double h, State& out) {
     out.q = x.q + h * k.dq;
     out.dq = x.dq + h * k.ddq;
     out.x = x.x + h * k.dx;
   }
 
-  static void advance(PlantState<N>& x, const StageRates<N>& k1, const StageRates<N>& k2, const StageRates<N>& k3,
-                      const StageRates<N>& k4, double dt, bool with_controller) {
+  static void advance(State& x, const Rates& k1, const Rates& k2, const Rates& k3, const Rates& k4, double dt,
+                      bool with_controller) {
     const double h6 = dt / 6.0;
     x.q += h6 * (k1.dq + 2.0 * k2.dq + 2.0 * k3.dq + k4.dq);
     x.dq += h6 * (k1.ddq + 2.0 * k2.ddq + 2.0 * k3.ddq + k4.ddq);
     if (with_controller) x.x += h6 * (k1.dx + 2.0 * k2.dx + 2.0 * k3.dx + k4.dx);
+    Plant::normalize(x.q);
   }
 
-  bool diverged(const PlantState<N>& x) const {
-    if (!x.x.allFinite()) return true;
-    for (int i = 0; i <= n(); ++i)
-      if (!(std::abs(x.q[i]) <= kDivergenceBound) || !(std::abs(x.dq[i]) <= kDivergenceBound)) return true;
-    return false;
+  bool diverged(const State& x) const {
+    return !x.x.allFinite() || plant_.diverged(x.q, x.dq, kDivergenceBound);
   }
 
   void start_trace(Trace& trace, long long rows) const {
@@ -314,6 +270,7 @@ class Simulator {
       return name;
     };
     c = {"t", "base_angle"};
+    for (const std::string& name : Plant::pose_columns()) c.push_back(name);
     for (const char* g : {"q", "dq"})
       for (int i = 1; i <= n(); ++i) c.push_back(column(g, i, ""));
     for (int i = 1; i <= n(); ++i) c.push_back(column("q", i, "_ref"));
@@ -323,15 +280,17 @@ class Simulator {
     trace.values.reserve(static_cast<std::size_t>(rows) * c.size());
   }
 
-  void record(Trace& trace, double t, const PlantState<N>& x, const TimeSignals<N>& sig,
-              const typename D::VecN& tau) const {
+  void record(Trace& trace, double t, const State& x, const TimeSignals<N>& sig, const typename D::VecN& tau) const {
     auto& v = trace.values;
+    const auto q = x.q.tail(n());
+    const auto dq = x.dq.tail(n());
     v.push_back(t);
-    v.push_back(x.q[0]);
-    for (int i = 0; i < n(); ++i) v.push_back(x.q[i + 1]);
-    for (int i = 0; i < n(); ++i) v.push_back(x.dq[i + 1]);
+    v.push_back(Plant::base_angle(x.q));
+    Plant::pose_values(x.q, v);
+    for (int i = 0; i < n(); ++i) v.push_back(q[i]);
+    for (int i = 0; i < n(); ++i) v.push_back(dq[i]);
     for (int i = 0; i < n(); ++i) v.push_back(sig.qd[i]);
-    for (int i = 0; i < n(); ++i) v.push_back(x.q[i + 1] - sig.qd[i]);
+    for (int i = 0; i < n(); ++i) v.push_back(q[i] - sig.qd[i]);
     for (int i = 0; i < n(); ++i) v.push_back(tau[i]);
     for (int i = 0; i < n(); ++i) v.push_back(sig.rho[i]);
     for (int i = 0; i < x.x.size(); ++i) v.push_back(x.x[i]);
@@ -346,22 +305,16 @@ class Simulator {
   const Scenario& s_;
   SimOptions opt_;
   int n_;
-  DynamicsModel<N> plant_, nominal_;
+  Plant plant_;
   Reference reference_;
   Disturbance disturbance_;
   FaultSchedule faults_;
   const ControllerDescription& description_;
   std::unique_ptr<Controller<N>> controller_;
   MetricsAccumulator metrics_;
-  bool exact_measurement_ = false;
-  bool share_model_ = false;
   typename D::VecN limit_;
   Noise noise_;
   // Scratch, reused by every stage.
-  PlantScratch<N> plant_ws_;
-  BodyTrig<N> nominal_trig_;
-  typename D::MatQ nominal_D_;
-  typename D::VecQ meas_q_;
   ControlInput<N> in_;
   typename D::VecN tau_, joint_torque_;
 };
@@ -373,8 +326,8 @@ SimResult simulate(const Scenario& scenario, const SimOptions& options) {
   // arrays of length n among them): nothing below reads past an array.
   validate(scenario);
   return dispatch_links(scenario.n(), [&]<int N>() {
-    Simulator<N> sim(scenario, options);
-    return sim.run();
+    if (scenario.robot.is_spatial()) return Simulator<N, SpatialPlant<N>>(scenario, options).run();
+    return Simulator<N, PlanarPlant<N>>(scenario, options).run();
   });
 }
 

@@ -36,19 +36,36 @@ nlohmann::json read_json_file(const std::string& file, const std::string& error_
   return parse_json_text(text, options);
 }
 
+void inline_urdf_file(nlohmann::json& scenario, const std::filesystem::path& dir, const std::string& at) {
+  if (!scenario.is_object() || !scenario.contains("robot") || !scenario["robot"].is_object()) return;
+  nlohmann::json& robot = scenario["robot"];
+  if (!robot.contains("urdf_file")) return;
+  const std::string path = at + "/robot/urdf_file";
+  if (robot.contains("urdf")) throw SpecError(path, "give either \"urdf\" or \"urdf_file\", not both");
+  const std::filesystem::path name = spec::string(robot["urdf_file"], path);
+  const std::filesystem::path p = name.is_relative() ? dir / name : name;
+  robot["urdf"] = read_file_text(p.string(), path, "URDF file");
+  robot.erase("urdf_file");
+}
+
 nlohmann::json read_spec_file(const std::string& file, const std::string& what, const std::string& at) {
   nlohmann::json doc = read_json_file(file, "", what);
   if (!doc.is_object()) spec::wrong_type("", "an object", doc);
   const nlohmann::json::json_pointer pointer(at);
   if (!doc.contains(pointer)) return doc;
   nlohmann::json& holder = doc[pointer];
-  if (!holder.is_object() || !holder.contains("scenario_file")) return doc;
-  const std::string sf_path = at + "/scenario_file";
-  const std::filesystem::path name = spec::string(holder["scenario_file"], sf_path);
-  if (holder.contains("scenario")) throw SpecError(sf_path, "give either \"scenario\" or \"scenario_file\", not both");
-  const std::filesystem::path p = name.is_relative() ? std::filesystem::path(file).parent_path() / name : name;
-  holder["scenario"] = read_json_file(p.string(), sf_path, "scenario file", at + "/scenario");
-  holder.erase("scenario_file");
+  if (!holder.is_object()) return doc;
+  std::filesystem::path scenario_dir = std::filesystem::path(file).parent_path();
+  if (holder.contains("scenario_file")) {
+    const std::string sf_path = at + "/scenario_file";
+    const std::filesystem::path name = spec::string(holder["scenario_file"], sf_path);
+    if (holder.contains("scenario")) throw SpecError(sf_path, "give either \"scenario\" or \"scenario_file\", not both");
+    const std::filesystem::path p = name.is_relative() ? scenario_dir / name : name;
+    holder["scenario"] = read_json_file(p.string(), sf_path, "scenario file", at + "/scenario");
+    holder.erase("scenario_file");
+    scenario_dir = p.parent_path();
+  }
+  if (holder.contains("scenario")) inline_urdf_file(holder["scenario"], scenario_dir, at + "/scenario");
   return doc;
 }
 

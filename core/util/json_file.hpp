@@ -3,6 +3,7 @@
 // Pointer of the field that named it.
 #pragma once
 
+#include <filesystem>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -21,10 +22,16 @@ std::string read_file_text(const std::string& file, const std::string& error_pat
 nlohmann::json read_json_file(const std::string& file, const std::string& error_path, const std::string& what,
                               const std::string& document_path = "");
 
+// A scenario document whose robot names a "urdf_file" (read relative to
+// `dir`) gets the file's text as its "urdf" instead (SpecError at
+// at + "/robot/urdf_file"). The service never reads such files.
+void inline_urdf_file(nlohmann::json& scenario, const std::filesystem::path& dir, const std::string& at);
+
 // A spec document (campaign, tune, falsify; `what` says which): an object,
 // in which the object at `at` (a JSON Pointer, "" for the top) may name a
 // "scenario_file" instead of giving its "scenario". That file, read relative
-// to the spec file's folder, replaces it (SpecError at at + "/scenario_file").
+// to the spec file's folder, replaces it (SpecError at at + "/scenario_file");
+// then the scenario's urdf_file is inlined (relative to its own file's folder).
 nlohmann::json read_spec_file(const std::string& file, const std::string& what, const std::string& at);
 
 }  // namespace ftclab

@@ -1,10 +1,12 @@
-// ftclab simulate FILE [--controller C] [--set /pointer=JSON ...] [--trace out.csv]
+// ftclab simulate FILE [--controller C] [--set /pointer=JSON ...] [--trace out.csv] [--describe]
+#include <cstdio>
 #include <iostream>
 
 #include "cli/commands.hpp"
 #include "cli/stop_signals.hpp"
 #include "cli/csv_trace_file.hpp"
 #include "core/controllers/registry.hpp"
+#include "core/model/robot_geometry.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/sim/simulate.hpp"
 #include "core/util/atomic_file.hpp"
@@ -20,7 +22,33 @@ struct SimulateArgs {
   std::string controller;
   std::vector<std::string> sets;
   std::string trace;
+  bool describe = false;
 };
+
+// The robot's actuated joints in the order every per-joint array follows.
+void describe_robot(const Scenario& s) {
+  const nlohmann::json g = robot_geometry(s.robot);
+  const auto& bodies = g["bodies"];
+  double mass = 0;
+  for (const auto& b : bodies) mass += b["mass"].get<double>();
+  std::printf("%s robot: %d actuated joints, %zu bodies, total mass %g kg\n", g["kind"].get<std::string>().c_str(),
+              s.n(), bodies.size(), mass);
+  std::printf("%-3s %-20s %-20s %-20s %-26s %s\n", "#", "joint", "moves", "parent body", "axis (joint frame)",
+              "effort limit [N m]");
+  for (int j = 0; j < s.n(); ++j) {
+    for (const auto& b : bodies) {
+      if (b["joint"] != j) continue;
+      const auto& a = b["axis"];
+      char axis[64];
+      std::snprintf(axis, sizeof axis, "(%.4g, %.4g, %.4g)", a[0].get<double>(), a[1].get<double>(), a[2].get<double>());
+      const auto& effort = g["effort_limit"][j];
+      std::printf("%-3d %-20s %-20s %-20s %-26s %s\n", j, g["joints"][j].get<std::string>().c_str(),
+                  b["name"].get<std::string>().c_str(),
+                  bodies[b["parent"].get<int>()]["name"].get<std::string>().c_str(), axis,
+                  effort.is_null() ? "-" : json_text(effort).c_str());
+    }
+  }
+}
 
 // "--set /a/b=JSON": the value is JSON text, read by the one strict parser
 // (a number beyond a double or a duplicate key is an error at the pointer);
@@ -55,6 +83,10 @@ int run(const SimulateArgs& args) {
     for (const std::string& s : args.sets) apply_set(doc, s);
     scenario = scenario_from_json(doc);
   }
+  if (args.describe) {
+    describe_robot(scenario);
+    return kExitOk;
+  }
   // The trace is streamed to its file (published whole at the end), so a
   // long run's trace costs disk, not memory.
   std::unique_ptr<CsvTraceFile> trace;
@@ -85,6 +117,8 @@ Action add_simulate_command(CLI::App& app) {
   sub->add_option("--controller", args->controller, "Override the controller (one of `ftclab controllers`), with its default gains");
   sub->add_option("--set", args->sets, "Override a field: /json/pointer=JSON (repeatable)");
   sub->add_option("--trace", args->trace, "Write the time series to this CSV file");
+  sub->add_flag("--describe", args->describe,
+                "Print the robot's actuated joints in the order per-joint arrays follow (with their names), and exit");
   return [args] { return run(*args); };
 }
 

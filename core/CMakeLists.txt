@@ -3,6 +3,7 @@ file(GLOB FTCLAB_CONTROLLER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_library(ftclab_core STATIC
   ${FTCLAB_CONTROLLER_SOURCES}
   faults/actuator_faults.cpp
+  model/robot_geometry.cpp
   model/robot_model.cpp
   model/urdf_robot.cpp
   plugins/plugin_loader.cpp

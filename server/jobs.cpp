@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "core/controllers/registry.hpp"
+#include "core/model/robot_geometry.hpp"
 #include "core/montecarlo/campaign_spec.hpp"
 #include "core/montecarlo/dispersion.hpp"
 #include "core/montecarlo/results.hpp"
@@ -276,6 +277,7 @@ json replay_trace(const JobRecord& job, long long sample, const std::string& con
     json t = trace_to_json(r.trace);
     out["columns"] = std::move(t["columns"]);
     out["data"] = std::move(t["data"]);
+    out["robot"] = robot_geometry(s.robot);
     return out;
   }
   if (job.kind != JobKind::montecarlo)
@@ -298,6 +300,7 @@ json replay_trace(const JobRecord& job, long long sample, const std::string& con
   if (every > 0) spec.scenario["simulation"]["record_every"] = every;
   std::vector<SimResult> results;
   std::optional<ApiError> refused;
+  json robot;  // the sample's own: dispersions may change the robot
   const Simulator checked = [&](const Scenario& s, const SimOptions& o) {
     try {
       check_rows(s);
@@ -305,6 +308,7 @@ json replay_trace(const JobRecord& job, long long sample, const std::string& con
       refused = e;
       throw;
     }
+    robot = robot_geometry(s.robot);
     return simulate(s, o);
   };
   const SampleOutcome out = run_sample(spec, entry->sampler, sample, options, checked, &results);
@@ -319,6 +323,7 @@ json replay_trace(const JobRecord& job, long long sample, const std::string& con
   json t = trace_to_json(results.at(0).trace);
   doc["columns"] = std::move(t["columns"]);
   doc["data"] = std::move(t["data"]);
+  doc["robot"] = std::move(robot);
   return doc;
 }
 

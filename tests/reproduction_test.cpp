@@ -5,8 +5,11 @@
 
 #include <map>
 
+#include "core/model/spatial_robot.hpp"
 #include "core/reproduce/paper.hpp"
 #include "core/scenario/scenario_json.hpp"
+#include "core/sim/simulate.hpp"
+#include "core/util/json_file.hpp"
 
 namespace ftclab {
 namespace {
@@ -37,6 +40,30 @@ TEST(Reproduction, ExampleFilesAreThePaperScenarios) {
   for (const std::string& name : paper_scenario_names()) {
     const Scenario from_file = load_scenario_file(std::string(FTCLAB_EXAMPLES_DIR) + "/paper/" + name + ".json");
     EXPECT_EQ(scenario_to_json(from_file), scenario_to_json(paper_scenario(name))) << name;
+  }
+}
+
+// The paper's robot as URDF (all axes parallel) through the spatial dynamics:
+// the nine runs give the planar path's figures.
+TEST(Reproduction, PaperRobotAsUrdfGivesTheSameNineRuns) {
+  const std::string urdf =
+      read_file_text(std::string(FTCLAB_EXAMPLES_DIR) + "/robots/paper_planar.urdf", "", "URDF file");
+  const auto runs = run_paper_reproduction(false);
+  ASSERT_EQ(runs.size(), 9u);
+  for (const auto& r : runs) {
+    Scenario s = paper_scenario(r.scenario, r.controller);
+    s.robot.urdf = urdf;
+    s.robot.spatial = read_urdf(urdf);
+    const Metrics spatial = simulate(s).metrics;
+    const auto planar = metrics_to_json(r.result.metrics), got = metrics_to_json(spatial);
+    for (const auto& [key, value] : planar.items()) {
+      if (!value.is_number_float()) {
+        EXPECT_EQ(got[key], value) << r.scenario << " " << r.controller << " " << key;
+        continue;
+      }
+      const double a = value.get<double>(), b = got[key].get<double>();
+      EXPECT_LE(std::abs(a - b), 1e-9 * std::max(std::abs(a), 1e-12)) << r.scenario << " " << r.controller << " " << key;
+    }
   }
 }
 

@@ -10,6 +10,7 @@
 #include "core/dynamics/dynamics.hpp"
 #include "core/dynamics/spatial_dynamics.hpp"
 #include "core/model/robot_model.hpp"
+#include "core/sim/spatial_plant.hpp"
 #include "tests/spatial_robots.hpp"
 
 namespace ftclab {
@@ -177,6 +178,115 @@ TEST_P(SpatialRobots, ChristoffelMatrixMatchesFiniteDifferencesAndIsConsistent) 
     EXPECT_LT((C * qd - cstar).norm(), 1e-10 * std::max(1.0, cstar.norm()));
     EXPECT_LT(spatial_momentum<Dyn>(m, k, nu_b, qd).norm(), 1e-12 * std::max(1.0, H.norm() * qd.norm()));
   }
+}
+
+// The plant integrated by its own RK4 (the simulator's scheme, written again
+// here): x and v advance by dt under joint torques tau(t, x, v).
+using Plant = SpatialPlant<Dyn>;
+struct Motion {
+  Plant::Pos x;
+  Plant::Vel v;
+};
+
+template <class Torque>
+void rk4_step(Plant& p, Motion& m, double t, double dt, Torque torque) {
+  const auto rates = [&](double at, const Motion& s, Motion& d) {
+    const Dims<Dyn>::VecN tau = torque(at, s);
+    p.accelerations(s.x, s.v, tau, false, d.v);
+    Plant::position_rate(s.x, s.v, d.x);
+  };
+  Motion k1, k2, k3, k4, s;
+  rates(t, m, k1);
+  s = {m.x + 0.5 * dt * k1.x, m.v + 0.5 * dt * k1.v};
+  rates(t + 0.5 * dt, s, k2);
+  s = {m.x + 0.5 * dt * k2.x, m.v + 0.5 * dt * k2.v};
+  rates(t + 0.5 * dt, s, k3);
+  s = {m.x + dt * k3.x, m.v + dt * k3.v};
+  rates(t + dt, s, k4);
+  m.x += dt / 6 * (k1.x + 2 * k2.x + 2 * k3.x + k4.x);
+  m.v += dt / 6 * (k1.v + 2 * k2.v + 2 * k3.v + k4.v);
+  Plant::normalize(m.x);
+}
+
+Scenario scenario_of(const SpatialRobot& r, unsigned seed) {
+  Scenario s;
+  const int n = r.n();
+  s.robot.spatial = std::make_shared<const SpatialRobot>(r);
+  s.robot.links.clear();
+  s.plant.link_mass_scale.assign(n, 1.0);
+  s.plant.link_inertia_scale.assign(n, 1.0);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  s.initial.base_angle = 0.3;
+  s.initial.joint_angles.resize(n);
+  s.initial.joint_rates.resize(n);
+  for (int i = 0; i < n; ++i) s.initial.joint_angles[i] = 2 * u(rng), s.initial.joint_rates[i] = 0.5 * u(rng);
+  return s;
+}
+
+Motion start(Plant& p, const Scenario& s) {
+  Motion m;
+  p.initial(s, m.x, m.v);
+  return m;
+}
+
+TEST_P(SpatialRobots, MomentumIsConservedUnderJointTorques) {
+  const Scenario s = scenario_of(robot_for(GetParam()), 9);
+  const int n = s.n();
+  Plant p(s, true);
+  Motion m = start(p, s);
+  EXPECT_LT(p.world_momentum(m.x, m.v).norm(), 1e-12 * (1 + m.v.norm()));  // zero at t = 0
+  m.v.head<6>() << 0.05, -0.02, 0.03, 0.1, 0.0, -0.05;  // and any momentum stays what it is
+  const Vec6 h0 = p.world_momentum(m.x, m.v);
+  const auto torque = [&](double t, const Motion& at) {
+    Dims<Dyn>::VecN tau(n);
+    for (int i = 0; i < n; ++i) tau[i] = 2.0 * std::sin((0.5 + 0.3 * i) * t + i) - 3.0 * at.v[6 + i];
+    return tau;
+  };
+  double worst = 0;
+  for (int k = 0; k < 20000; ++k) {
+    rk4_step(p, m, k * 1e-3, 1e-3, torque);
+    if (k % 100 == 99) worst = std::max(worst, (p.world_momentum(m.x, m.v) - h0).norm() / h0.norm());
+  }
+  EXPECT_LT(worst, 1e-10);
+}
+
+TEST_P(SpatialRobots, EnergyIsConservedWithoutTorques) {
+  const Scenario s = scenario_of(robot_for(GetParam()), 4);
+  Plant p(s, true);
+  Motion m = start(p, s);
+  const double e0 = p.energy(m.x, m.v);
+  const auto none = [&](double, const Motion&) { return Dims<Dyn>::VecN::Zero(s.n()).eval(); };
+  double worst = 0;
+  for (int k = 0; k < 20000; ++k) {
+    rk4_step(p, m, k * 1e-3, 1e-3, none);
+    if (k % 100 == 99) worst = std::max(worst, std::abs(p.energy(m.x, m.v) - e0) / e0);
+  }
+  EXPECT_LT(worst, 1e-10);
+}
+
+TEST_P(SpatialRobots, Rk4ConvergesWithOrderFour) {
+  const Scenario s = scenario_of(robot_for(GetParam()), 2);
+  const int n = s.n();
+  const auto torque = [&](double t, const Motion&) {
+    Dims<Dyn>::VecN tau(n);
+    for (int i = 0; i < n; ++i) tau[i] = std::sin(t + i);
+    return tau;
+  };
+  const auto final_state = [&](int steps) {
+    Plant p(s, true);
+    Motion m = start(p, s);
+    const double dt = 2.0 / steps;
+    for (int k = 0; k < steps; ++k) rk4_step(p, m, k * dt, dt, torque);
+    Eigen::VectorXd out(m.x.size() + m.v.size());
+    out << m.x, m.v;
+    return out;
+  };
+  const Eigen::VectorXd reference = final_state(1600);
+  const double e1 = (final_state(50) - reference).norm(), e2 = (final_state(100) - reference).norm(),
+               e3 = (final_state(200) - reference).norm();
+  EXPECT_NEAR(std::log2(e1 / e2), 4.0, 0.3);
+  EXPECT_NEAR(std::log2(e2 / e3), 4.0, 0.3);
 }
 
 INSTANTIATE_TEST_SUITE_P(ChainAndTree, SpatialRobots, ::testing::Values(0, 1));

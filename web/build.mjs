@@ -1,7 +1,8 @@
 // Builds the static page: copies src/ and plotly (from node_modules, no CDN)
-// into the output folder, bundles CodeMirror (vendor-src/codemirror.js) into
-// vendor/codemirror.js with esbuild, and gathers the submit form's examples
-// from the repository's examples/ into examples/index.json.
+// into the output folder, bundles CodeMirror (vendor-src/codemirror.js) and
+// three.js (vendor-src/three.js) into vendor/codemirror.js and vendor/three.js
+// with esbuild, and gathers the submit form's examples from the repository's
+// examples/ into examples/index.json.
 //   node build.mjs [--out DIR] [--examples DIR]
 import fs from 'node:fs';
 import path from 'node:path';
@@ -16,7 +17,7 @@ const out = arg('--out', path.join(here, 'dist'));
 const examplesDir = arg('--examples', path.join(here, '..', 'examples'));
 
 const plotly = path.join(here, 'node_modules', 'plotly.js-dist-min', 'plotly.min.js');
-for (const need of [plotly, path.join(here, 'node_modules', 'esbuild', 'package.json')]) {
+for (const need of [plotly, ...['esbuild', 'three'].map((p) => path.join(here, 'node_modules', p, 'package.json'))]) {
   if (!fs.existsSync(need)) {
     console.error(`build.mjs: ${need} is missing: run \`npm ci\` in ${here} first`);
     process.exit(1);
@@ -32,20 +33,25 @@ fs.mkdirSync(path.join(tmp, 'vendor'), { recursive: true });
 fs.copyFileSync(plotly, path.join(tmp, 'vendor', 'plotly.min.js'));
 fs.copyFileSync(path.join(here, 'node_modules', 'plotly.js-dist-min', 'LICENSE'), path.join(tmp, 'vendor', 'plotly.LICENSE'));
 
-// CodeMirror and its lezer parts: one minified ES module, with the licences of the packages in it.
-const cm = await esbuild.build({
-  entryPoints: [path.join(here, 'vendor-src', 'codemirror.js')], outfile: path.join(tmp, 'vendor', 'codemirror.js'),
-  bundle: true, format: 'esm', minify: true, target: 'es2020', metafile: true, logLevel: 'warning', legalComments: 'none',
-});
-const packages = [...new Set(Object.keys(cm.metafile.inputs).map((f) => /node_modules\/((?:@[^/]+\/)?[^/]+)\//.exec(f)?.[1]).filter(Boolean))].sort();
-fs.writeFileSync(path.join(tmp, 'vendor', 'codemirror.LICENSE'), packages.map((p) => {
-  const dir = path.join(here, 'node_modules', p);
-  const lic = fs.readdirSync(dir).find((f) => /^licen[cs]e/i.test(f));
-  const { version } = JSON.parse(fs.readFileSync(path.join(dir, 'package.json'), 'utf8'));
-  return `${p} ${version}\n\n${lic ? fs.readFileSync(path.join(dir, lic), 'utf8').trim() : 'MIT (no licence file in the package)'}\n`;
-}).join('\n----\n\n'));
+// Each vendor-src/NAME.js becomes one minified ES module vendor/NAME.js, with
+// the licences of the packages in it in vendor/NAME.LICENSE: CodeMirror and its
+// lezer parts (the Submit editor), three.js (the 3-D robot view, loaded only for
+// a spatial robot).
+for (const name of ['codemirror', 'three']) {
+  const built = await esbuild.build({
+    entryPoints: [path.join(here, 'vendor-src', `${name}.js`)], outfile: path.join(tmp, 'vendor', `${name}.js`),
+    bundle: true, format: 'esm', minify: true, target: 'es2020', metafile: true, logLevel: 'warning', legalComments: 'none',
+  });
+  const packages = [...new Set(Object.keys(built.metafile.inputs).map((f) => /node_modules\/((?:@[^/]+\/)?[^/]+)\//.exec(f)?.[1]).filter(Boolean))].sort();
+  fs.writeFileSync(path.join(tmp, 'vendor', `${name}.LICENSE`), packages.map((p) => {
+    const dir = path.join(here, 'node_modules', p);
+    const lic = fs.readdirSync(dir).find((f) => /^licen[cs]e/i.test(f));
+    const { version } = JSON.parse(fs.readFileSync(path.join(dir, 'package.json'), 'utf8'));
+    return `${p} ${version}\n\n${lic ? fs.readFileSync(path.join(dir, lic), 'utf8').trim() : 'MIT (no licence file in the package)'}\n`;
+  }).join('\n----\n\n'));
+}
 
-// A spec that names a file (scenario_file, campaign_file) gets it inlined:
+// A spec that names a file (scenario_file, campaign_file, urdf_file) gets it inlined:
 // the server refuses paths over HTTP.
 function inline(doc, dir) {
   if (Array.isArray(doc)) return doc.map((d) => inline(d, dir));
@@ -55,7 +61,9 @@ function inline(doc, dir) {
     const m = /^(.*)_file$/.exec(k);
     if (m && typeof v === 'string') {
       const file = path.resolve(dir, v);
-      outDoc[m[1]] = inline(JSON.parse(fs.readFileSync(file, 'utf8')), path.dirname(file));
+      // urdf_file names XML: the scenario carries its text under "urdf".
+      outDoc[m[1]] = m[1] === 'urdf' ? fs.readFileSync(file, 'utf8')
+        : inline(JSON.parse(fs.readFileSync(file, 'utf8')), path.dirname(file));
     } else outDoc[k] = inline(v, dir);
   }
   return outDoc;
@@ -65,6 +73,8 @@ const wanted = [
   { id: 'paper-healthy', title: 'Paper scenario: healthy', kind: 'simulate', files: ['paper/healthy.json'] },
   { id: 'paper-fault1', title: 'Paper scenario: fault 1', kind: 'simulate', files: ['paper/fault1.json'] },
   { id: 'paper-fault2', title: 'Paper scenario: fault 2', kind: 'simulate', files: ['paper/fault2.json'] },
+  { id: 'urdf-arm7', title: 'Spatial robot: 7-joint arm on a spacecraft, two faults', kind: 'simulate', files: ['robots/arm7_fault.json'] },
+  { id: 'urdf-dual-arm', title: 'Spatial robot: two arms on one spacecraft', kind: 'simulate', files: ['robots/dual_arm_fault.json'] },
   { id: 'mc-paper-robustness', title: 'Campaign: paper robustness', kind: 'montecarlo', files: ['mc/paper-robustness.json'] },
   // The optimizer's own example when it exists; else the page's copy of issue 4's spec.
   { id: 'tune-aftc', title: 'Tuning: AFTC gains', kind: 'tune', files: ['tune/aftc-paper.json', path.join(here, 'examples', 'aftc-tune.json')] },

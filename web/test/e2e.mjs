@@ -10,6 +10,8 @@ import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
+import { normaliseTrace, faultTimes, rowAt } from '../src/js/trace.js';
+import { scaleColor, SUCCESS_SCALE } from '../src/js/plots.js';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const arg = (n, d) => { const i = process.argv.indexOf(n); return i > 0 && process.argv[i + 1] ? process.argv[i + 1] : d; };
@@ -90,9 +92,89 @@ const plotData = (page, id) => page.evaluate((pid) => {
       zFilled: Array.isArray(t.z) ? t.z.flat().filter((v) => v !== null && Number.isFinite(v)).length : 0,
       dims: t.dimensions ? t.dimensions.map((d) => len(d.values)) : null,
       finiteY: Array.isArray(t.y) ? t.y.filter((v) => v !== null && Number.isFinite(v)).length : 0 })),
-    shapes: (gd.layout.shapes || []).length,
+    faultMarks: (gd.layout.shapes || []).filter((s) => s.line && s.line.dash === 'dash').length,
   };
 }, id);
+
+// A screenshot's pixels, decoded by the page itself: distinct colours, the
+// share of pixels far from the top-left one's colour (the background) and a hash.
+const pixels = (page, png) => page.evaluate(async (b64) => {
+  const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+  const bmp = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
+  const g = new OffscreenCanvas(bmp.width, bmp.height).getContext('2d');
+  g.drawImage(bmp, 0, 0);
+  const d = g.getImageData(0, 0, bmp.width, bmp.height).data;
+  const colours = new Set();
+  let ink = 0, hash = 2166136261;
+  for (let i = 0; i < d.length; i += 4) {
+    const v = (d[i] << 16) | (d[i + 1] << 8) | d[i + 2];
+    colours.add(v);
+    if (Math.abs(d[i] - d[0]) + Math.abs(d[i + 1] - d[1]) + Math.abs(d[i + 2] - d[2]) > 100) ink++;
+    hash = Math.imul(hash ^ v, 16777619) >>> 0;
+  }
+  return { colours: colours.size, ink: ink / (d.length / 4), hash };
+}, png.toString('base64'));
+
+// The trace a simulate job's view shows: in its result, or as its sample 0.
+async function jobTrace(id) {
+  const result = await (await fetch(`${server.url}/api/v1/jobs/${id}/result`)).json();
+  return normaliseTrace(result.trace ? result.trace : await (await fetch(`${server.url}/api/v1/jobs/${id}/samples/0/trace`)).json());
+}
+
+// The robot view of the open simulation (`trace` is what it shows): drawn, a
+// new picture at another slider time with every plot's cursor there, the
+// faulty joint's colour turning at the first fault time, play and pause.
+async function checkRobotView(page, kind, trace, name) {
+  const sel = `[data-role=robot-view][data-kind=${kind}]`;
+  await page.waitForSelector(`${sel}:not([data-state=loading])`, { timeout: 30000 });
+  const state = await page.getAttribute(sel, 'data-state');
+  if (!check(state === 'ready', `${name}: the ${kind} robot view is drawn`, `${state}: ${await page.textContent(sel)}`)) return;
+  const stage = await page.$(`${sel} [data-role=robot-stage]`);
+  const setRow = async (i) => {
+    await page.fill(`${sel} [data-role=robot-time]`, String(i));
+    await page.waitForFunction((s) => {
+      const t = Number(document.querySelector(s).dataset.t);
+      const plots = [...document.querySelectorAll('.sim-view .js-plotly-plot')];
+      return plots.length > 0 && plots.every((gd) => (gd.layout.shapes || []).at(-1)?.x0 === t);
+    }, sel, { timeout: 10000 }).catch(() => null);
+    const plotsAt = await page.evaluate((s) => {
+      const t = Number(document.querySelector(s).dataset.t);
+      return [...document.querySelectorAll('.sim-view .js-plotly-plot')].map((gd) => (gd.layout.shapes || []).at(-1)?.x0 === t);
+    }, sel);
+    await stage.evaluate((e) => e.scrollIntoView({ block: 'center' }));  // clear of the sticky header
+    const png = await stage.screenshot({ animations: 'disabled' });
+    return { png, px: await pixels(page, png), t: Number(await page.getAttribute(sel, 'data-t')),
+      colors: (await page.getAttribute(sel, 'data-colors')).split(','), plotsAt };
+  };
+  const first = faultTimes(trace).sort((x, y) => x.t - y.t)[0];
+  const last = trace.data.t.length - 1;
+  const after = first ? rowAt(trace, first.t) : last;
+  const a = await setRow(0);
+  check(a.px.colours > 16 && a.px.ink > 0.003, `${name}: the robot is drawn (not blank)`, JSON.stringify(a.px));
+  const b = await setRow(first ? after - 1 : Math.round(last / 2));
+  check(b.px.hash !== a.px.hash, `${name}: the picture changes with the slider`, `t ${a.t} and ${b.t}`);
+  check(b.plotsAt.length >= 5 && b.plotsAt.every(Boolean), `${name}: every plot's cursor follows the slider to t = ${b.t}`, JSON.stringify(b.plotsAt));
+  fs.writeFileSync(path.join(outDir, `${name}-robot-before-fault.png`), b.png);
+  if (first) {
+    const c = await setRow(after);
+    fs.writeFileSync(path.join(outDir, `${name}-robot-after-fault.png`), c.png);
+    const j = first.joint - 1;
+    check(b.colors[j] === scaleColor(SUCCESS_SCALE, 1) && c.colors[j] === scaleColor(SUCCESS_SCALE, first.to) && c.px.hash !== b.px.hash,
+      `${name}: joint ${first.joint} turns from healthy to ρ = ${first.to} at the fault time ${first.t} s`, `${b.colors[j]} at ${b.t} s, ${c.colors[j]} at ${c.t} s`);
+    if (kind === 'planar') {
+      const fill = await page.getAttribute(`${sel} [data-role=robot-joint][data-joint="${j}"]`, 'fill');
+      check(fill === c.colors[j], `${name}: the joint's marker is drawn in that colour`, fill);
+    }
+  }
+  await page.fill(`${sel} [data-role=robot-time]`, '0');
+  await page.click(`${sel} [data-role=robot-play]`);
+  await page.waitForFunction((s) => Number(document.querySelector(s).dataset.index) > 2, sel, { timeout: 10000 }).catch(() => null);
+  await page.click(`${sel} [data-role=robot-play]`);
+  const played = await page.$eval(sel, (e) => ({ index: Number(e.dataset.index), playing: e.dataset.playing }));
+  check(played.index > 2 && played.playing === 'false', `${name}: play advances the time, pause stops it`, JSON.stringify(played));
+  log(`${name}: robot view screenshots in ${outDir}`);
+  return stage;
+}
 
 async function shot(page, name, fullPage = true) {
   const file = path.join(outDir, `${name}.png`);
@@ -156,8 +238,9 @@ try {
   userData = fs.mkdtempSync(path.join(os.tmpdir(), 'ftclab-e2e-chromium-'));
   context = await chromium.launchPersistentContext(userData, {
     executablePath: chromiumPath, headless: true, viewport: { width: 1280, height: 800 },
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
-      '--disable-component-update', '--disable-sync'],
+    // --enable-unsafe-swiftshader: WebGL (the 3-D robot view) on the CPU, with no GPU; playwright adds it too.
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--enable-unsafe-swiftshader', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
   });
   const page = context.pages()[0] || await context.newPage();
   page.on('pageerror', (e) => pageErrors.push(String(e)));
@@ -366,7 +449,7 @@ try {
     const d = await plotData(page, id);
     check(d && d.traces.length > 0 && d.traces.every((t) => t.x > 50 && t.x === t.y), `replay ${id} holds time series`, JSON.stringify(d));
     if (id === 'plot-angles') check(d && d.traces.length === 4, 'joint angles: q1, q1_ref, q2, q2_ref', JSON.stringify(d));
-    if (id === 'plot-errors') check(d && d.shapes >= 1, 'fault times marked on the plots', JSON.stringify(d));
+    if (id === 'plot-errors') check(d && d.faultMarks >= 1, 'fault times marked on the plots', JSON.stringify(d));
   }
   const traceInfo = await page.evaluate(() => {
     const gd = document.getElementById('plot-errors');
@@ -378,6 +461,10 @@ try {
   check(Number.isFinite(worstError) ? traceInfo.max <= worstError * 1.0001 && traceInfo.max >= worstError * 0.7 : true,
     'replayed tracking error matches the worst-samples table', `trace max |e| after 5 s ${traceInfo.max}, table ${worstError}`);
   log(`replayed sample ${k} with ${ctrl} (${expectRows} rows expected at most, decimated for plotting)`);
+  // The replayed document's robot geometry is drawn; a document without one (an older server) has no robot view.
+  const replayDoc = await (await fetch(server.url + await page.getAttribute('.sample-view a.download[href*="/samples/"]', 'href'))).json();
+  if (replayDoc.robot) await checkRobotView(page, replayDoc.robot.kind, normaliseTrace(replayDoc), '04-replay');
+  else check(!(await page.$('[data-role=robot-view]')), 'a replay without robot geometry shows no robot view');
   await shot(page, '04-replay-worst-sample');
 
   // 5. A tuning job's view (or, when the server has no tune kind, a simulation).
@@ -459,7 +546,7 @@ try {
       await page.waitForFunction((fid) => /^#\/job\/\d+$/.test(location.hash) && location.hash !== `#/job/${fid}`, falsify.id);
       await waitReady(page, '.job-view', 120000);
       const angles = await plotData(page, 'plot-angles');
-      check(angles && angles.traces.length > 0 && angles.traces.every((t) => t.x > 50) && angles.shapes >= 1,
+      check(angles && angles.traces.length > 0 && angles.traces.every((t) => t.x > 50) && angles.faultMarks >= 1,
         'the worst case replayed as a simulate job: time series with its fault times marked', JSON.stringify(angles));
     }
   }
@@ -482,8 +569,51 @@ try {
     const d = await plotData(page, id);
     check(d && d.traces.length > 0 && d.traces.every((t) => t.x > 50), `simulation ${id} holds time series`, JSON.stringify(d));
   }
-  check((await plotData(page, 'plot-angles')).shapes === 2, 'fault 2 scenario: two fault times marked');
+  check((await plotData(page, 'plot-angles')).faultMarks === 2, 'fault 2 scenario: two fault times marked');
+  // The server describes the paper's planar 2-link robot with the run: it is animated beside the plots.
+  const fault2Id = (await page.evaluate(() => location.hash)).split('/')[2];
+  await checkRobotView(page, 'planar', await jobTrace(fault2Id), '07-fault2-aftc');
   await shot(page, '07-simulation-fault2-aftc');
+
+  // 6a. A spatial robot in 3-D (mock only: its jobs named *spatial* carry a 3-joint arm), orbiting with
+  // the mouse; without WebGL a message instead; a result without geometry (named *legacy*) has no robot view.
+  if (useMock) {
+    const submit = async (name) => (await (await fetch(`${server.url}/api/v1/jobs`, { method: 'POST', headers: { 'Content-Type': 'application/json' },
+      body: JSON.stringify({ kind: 'simulate', name, spec: {} }) })).json()).id;
+    const [spatial, legacy] = [await submit('e2e spatial arm'), await submit('e2e legacy result')];
+    await page.goto(`${server.url}/#/job/${spatial}`);
+    await waitReady(page, '.job-view');
+    const stage = await checkRobotView(page, 'spatial', await jobTrace(spatial), '07a-spatial');
+    if (stage) {
+      await stage.evaluate((e) => e.scrollIntoView({ block: 'center' }));
+      const box = await stage.boundingBox();
+      const before = await pixels(page, await stage.screenshot());
+      await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+      await page.mouse.down();
+      await page.mouse.move(box.x + box.width / 2 + 160, box.y + box.height / 2 + 40, { steps: 8 });
+      await page.mouse.up();
+      const orbited = await stage.screenshot();
+      fs.writeFileSync(path.join(outDir, '07a-spatial-robot-orbited.png'), orbited);
+      check((await pixels(page, orbited)).hash !== before.hash, '07a-spatial: dragging orbits the camera');
+    }
+    await shot(page, '07a-simulation-spatial');
+    // No WebGL: the page's canvases refuse it (set in the page, kept across the hash change).
+    await page.evaluate(() => {
+      const own = HTMLCanvasElement.prototype.getContext;
+      window.ftclabRestoreGetContext = () => { HTMLCanvasElement.prototype.getContext = own; };
+      HTMLCanvasElement.prototype.getContext = function (type, ...rest) { return /webgl/.test(type) ? null : own.call(this, type, ...rest); };
+    });
+    await page.goto(`${server.url}/#/job/${legacy}`);
+    await waitReady(page, '.job-view');
+    check(!(await page.$('[data-role=robot-view]')) && (await plotData(page, 'plot-angles'))?.traces.length === 4,
+      'a result without robot geometry: plots and no robot view');
+    await page.goto(`${server.url}/#/job/${spatial}`);
+    await waitReady(page, '.job-view');
+    const noGl = await page.$eval('[data-role=robot-view]', (e) => ({ state: e.dataset.state, text: e.querySelector('.robot-message')?.textContent || '' }));
+    check(noGl.state === 'no-webgl' && /needs WebGL/.test(noGl.text) && (await plotData(page, 'plot-angles'))?.traces.length === 6,
+      'without WebGL the 3-D view says so, and the plots are drawn', JSON.stringify(noGl));
+    await page.evaluate(() => window.ftclabRestoreGetContext());
+  }
 
   // 6b. The same table from the files `ftclab reproduce --out DIR` writes, opened from disk.
   if (ftclab && !useMock) {

@@ -51,11 +51,16 @@ const mockControllers = { controllers: [
   { name: 'pd', description: 'proportional-derivative', source: 'built-in', gains: [{ ...scalar('kp', 1000, 0), kind: 'per_joint' }], states: [], estimates: [] },
 ] };
 const paperFaults = { healthy: [], fault1: [0.7, 0.8], fault2: [0.48, 0.32] };
-function simulateResult(spec) {
-  const eff = (spec.faults || []).map((f) => f.effectiveness);
+// The paper's planar 2-link robot, as the server describes it (`robot` of a result or a replayed trace).
+const { robot: paperRobot, metrics: fault2Metrics } = JSON.parse(fx('simulate-fault2-result.json'));
+// A job named *spatial* is the 3-D arm of make-spatial-fixture.mjs (result with its trace);
+// one named *legacy* is a result from a server before the robot view (no `robot`).
+function simulateResult(j) {
+  if (/spatial/.test(j.name)) return JSON.parse(fx('simulate-spatial-result.json'));
+  const eff = (j.spec.faults || []).map((f) => f.effectiveness);
   const scenario = Object.keys(paperFaults).find((s) => JSON.stringify(paperFaults[s]) === JSON.stringify(eff));
-  const run = reproduction.find((r) => r.scenario === scenario && r.controller === (spec.controller?.type || 'aftc'));
-  return { metrics: run ? run.metrics : JSON.parse(fx('simulate-fault2-result.json')).metrics };
+  const run = reproduction.find((r) => r.scenario === scenario && r.controller === (j.spec.controller?.type || 'aftc'));
+  return { metrics: run ? run.metrics : fault2Metrics, ...(/legacy/.test(j.name) ? {} : { robot: paperRobot }) };
 }
 
 export function startMock({ port = 0, web = path.join(here, '..', 'dist'), jobSeconds = 2 } = {}) {
@@ -150,21 +155,21 @@ export function startMock({ port = 0, web = path.join(here, '..', 'dist'), jobSe
     if (!finished || j.status !== 'succeeded') return fail(res, 409, 'not_finished', `job ${id} is ${j.status}`);
     if (sub === 'result') {
       if (j.kind === 'montecarlo') return send(res, 200, fx('campaign-summary.json'));
-      if (j.kind === 'simulate') return send(res, 200, simulateResult(j.spec));
+      if (j.kind === 'simulate') return send(res, 200, simulateResult(j));
       if (j.kind === 'tune') return send(res, 200, fx('tune-result.json'));
       return send(res, 200, { kind: j.kind, note: 'the mock has no falsify result' });
     }
     if (sub === 'samples.csv' && j.kind === 'montecarlo') return send(res, 200, fx('campaign-samples.csv'), 'text/csv');
     if (sub === 'history.csv' && j.kind === 'tune') return send(res, 200, fx('tune-history.csv'), 'text/csv');
     if (sub === 'samples' && sub2 === 'trace') {
-      if (j.kind === 'simulate') return send(res, 200, { sample: 0, ...simulateResult(j.spec), ...traceFromCsv(fx('simulate-fault2.csv')) });
+      if (j.kind === 'simulate') return send(res, 200, { sample: 0, ...simulateResult(j), ...traceFromCsv(fx('simulate-fault2.csv')) });
       if (j.kind !== 'montecarlo') return fail(res, 404, 'not_found', 'no samples');
       if (!/^\d+$/.test(k) || Number(k) >= 40) return fail(res, 404, 'not_found', `no sample ${k}`);
       if (!['aftc', 'ntsmc', 'ctc'].includes(query.get('controller'))) return fail(res, 400, 'invalid_request', 'controller must be aftc, ntsmc or ctc', '/controller');
       const row = fx('campaign-samples.csv').split('\n');
       const header = row[0].split(','), cells = (row.find((l) => l.startsWith(`${k},${query.get('controller')},`)) || '').split(',');
       const values = Object.fromEntries(header.map((h, i) => [h, Number(cells[i])]).filter(([h]) => h.startsWith('/')));
-      return send(res, 200, { sample: Number(k), controller: query.get('controller'), values, ...traceFromCsv(fx('replay-aftc.csv')) });
+      return send(res, 200, { sample: Number(k), controller: query.get('controller'), values, robot: paperRobot, ...traceFromCsv(fx('replay-aftc.csv')) });
     }
     return fail(res, 404, 'not_found', `no route ${req.url}`);
   }

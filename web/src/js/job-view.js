@@ -41,17 +41,19 @@ function rawResult(result) {
   return h('details.card', h('summary', 'Raw result JSON'), h('pre.raw', text.length > 200000 ? text.slice(0, 200000) + '\n…' : text));
 }
 
-// The trace of a simulate job: in its result, or as its sample 0.
+// The trace of a simulate job and its robot's geometry (null from a server
+// before the robot view): in its result, or as its sample 0.
 async function simulateTrace(job, result) {
-  if (result && result.trace && typeof result.trace === 'object') return normaliseTrace(result.trace);
-  return normaliseTrace(await api.sampleTrace(job.id, 0));
+  if (result && result.trace && typeof result.trace === 'object') return { trace: normaliseTrace(result.trace), robot: result.robot || null };
+  const doc = await api.sampleTrace(job.id, 0);
+  return { trace: normaliseTrace(doc), robot: doc.robot || result?.robot || null };
 }
 
 async function resultView(job, result) {
   switch (job.kind) {
     case 'simulate': {
-      const trace = await simulateTrace(job, result).catch((e) => { throw new Error(`this simulate job's time series did not load (${e})`); });
-      return simulationView(trace, { title: 'Simulation', metrics: result.metrics, fileBase: `simulate-${job.id}`,
+      const { trace, robot } = await simulateTrace(job, result).catch((e) => { throw new Error(`this simulate job's time series did not load (${e})`); });
+      return simulationView(trace, { title: 'Simulation', metrics: result.metrics, fileBase: `simulate-${job.id}`, robot,
         extraDownloads: [linkDownload('result JSON', links.result(job.id), `simulate-${job.id}-result.json`)] });
     }
     case 'montecarlo': {
@@ -133,7 +135,7 @@ export function sampleView(id, k, controller) {
       if (csv) row = csvObjects(csv).find((r) => String(r.sample) === String(k) && r.controller === controller) || null;
       if (!metrics && row) metrics = rowMetrics(row);
       const sim = simulationView(trace, {
-        title: `Sample ${k} of campaign ${id}, replayed with ${controller}`, metrics,
+        title: `Sample ${k} of campaign ${id}, replayed with ${controller}`, metrics, robot: doc.robot || null,
         fileBase: `campaign-${id}-sample-${k}-${controller}`,
         extraDownloads: [linkDownload('trace (server JSON)', links.sampleTrace(id, k, controller), `campaign-${id}-sample-${k}-${controller}.json`)],
       });

@@ -6,6 +6,16 @@ import { controllerIndex } from './controllers.js';
 const PALETTE = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#8c564b', '#e377c2', '#17becf'];
 // Success rate: red at 0, amber at 0.5, green at 1.
 export const SUCCESS_SCALE = [[0, '#c62828'], [0.5, '#f9d55b'], [1, '#1a9850']];
+// The colour of v in [0, 1] on such a scale, linear between its stops (#rrggbb).
+export function scaleColor(scale, v) {
+  const x = Math.min(1, Math.max(0, v));
+  const k = Math.max(1, scale.findIndex(([s]) => s >= x));
+  const [[s0, c0], [s1, c1]] = [scale[k - 1], scale[k]];
+  const f = s1 > s0 ? (x - s0) / (s1 - s0) : 0;
+  const rgb = (c) => [1, 3, 5].map((i) => parseInt(c.slice(i, i + 2), 16));
+  const a = rgb(c0), b = rgb(c1);
+  return '#' + a.map((ch, i) => Math.round(ch + (b[i] - ch) * f).toString(16).padStart(2, '0')).join('');
+}
 // A controller's colour follows its place in the registry; other series take the k-th.
 export const color = (name, k = 0) => {
   const i = controllerIndex(name);

@@ -1,12 +1,15 @@
 // One run's figures, as in the source paper: joint angles against their
 // references, tracking errors (linear and log), torques, base attitude, and for
-// AFTC the estimates 1 − b̂ and K̂; fault times marked on every plot.
+// AFTC the estimates 1 − b̂ and K̂; fault times marked on every plot. With the
+// robot's geometry, the robot animated along the trace above them, its time a
+// cursor on every plot (a click on a plot moves it there).
 import { h, table, section } from './dom.js';
 import { num } from './format.js';
 import { plotBox, render, faultShapes, color } from './plots.js';
 import { jointCount, hasColumns, faultTimes, traceToCsv } from './trace.js';
 import { decimate } from './stats.js';
 import { downloads, blobDownload } from './download.js';
+import { robotView } from './robot-view.js';
 
 const line = (x, y, name, extra = {}) => ({
   type: 'scatter', mode: 'lines', x, y, name,
@@ -14,8 +17,9 @@ const line = (x, y, name, extra = {}) => ({
 });
 
 // The figures of one trace; returns the container. `title` names the run,
-// `metrics` (optional) is the core's metrics object, `extraDownloads` adds links.
-export function simulationView(trace, { title = 'Simulation', metrics = null, extraDownloads = [], fileBase = 'trace' } = {}) {
+// `metrics` (optional) is the core's metrics object, `extraDownloads` adds links,
+// `robot` (optional) the geometry the robot view draws (docs/web.md, "Robot view").
+export function simulationView(trace, { title = 'Simulation', metrics = null, extraDownloads = [], fileBase = 'trace', robot = null } = {}) {
   const n = jointCount(trace);
   const marks = faultTimes(trace);
   const { shapes, annotations } = faultShapes(marks);
@@ -39,13 +43,22 @@ export function simulationView(trace, { title = 'Simulation', metrics = null, ex
   top.append(wrap.side);
   wrap.append(top);
 
+  const cursor = robot ? timeCursor(shapes.length) : null;
+  const panel = robot ? robotView(trace, robot, { onTime: (t) => cursor.move(t) }) : null;
+  if (panel) wrap.append(panel);
+
   const grid = h('div.plot-grid');
   wrap.append(grid);
   const plots = [];
   const add = (id, title, traces, yaxis = {}, more = {}) => {
     const { el, box } = plotBox(id, title);
     grid.append(box);
-    plots.push(() => render(el, traces, { shapes, annotations, xaxis: { title: { text: 't [s]' } }, yaxis, ...more }));
+    plots.push(async () => {
+      await render(el, traces, { shapes: cursor ? [...shapes, cursor.shape(panel.time())] : shapes, annotations, xaxis: { title: { text: 't [s]' } }, yaxis, ...more });
+      if (!cursor) return;
+      cursor.plots.push(el);
+      el.on('plotly_click', (ev) => ev.points.length && panel.setTime(ev.points[0].x));
+    });
   };
   const dec = (cols) => decimate(D.t, cols.map((c) => D[c]));
 
@@ -76,8 +89,30 @@ export function simulationView(trace, { title = 'Simulation', metrics = null, ex
       { range: [-0.05, 1.05] });
   }
   // Plotly needs the elements in the document to size them: draw on the next frame.
-  wrap.draw = () => Promise.all(plots.map((p) => p()));
+  wrap.draw = () => Promise.all([...plots.map((p) => p()), panel && panel.start()]);
   return wrap;
+}
+
+// The robot view's time as a vertical line on every time plot: the shape after
+// the fault marks. Plotly takes a few ms a plot, so while one move is drawn the
+// next waits, and only the latest is drawn.
+function timeCursor(at) {
+  const key = `shapes[${at}]`;
+  const plots = [];
+  let next = null, moving = false;
+  async function move(t) {
+    next = t;
+    if (moving) return;
+    moving = true;
+    while (next !== null) {
+      const x = next;
+      next = null;
+      await Promise.all(plots.map((el) => window.Plotly.relayout(el, { [`${key}.x0`]: x, [`${key}.x1`]: x })));
+    }
+    moving = false;
+  }
+  const shape = (x) => ({ type: 'line', xref: 'x', yref: 'paper', x0: x, x1: x, y0: 0, y1: 1, line: { color: '#1d2330', width: 1.5 } });
+  return { plots, move, shape };
 }
 
 export function metricsTable(m) {

@@ -57,3 +57,14 @@ export function faultTimes(trace, cap = 8) {
   }
   return marks;
 }
+
+// The last row at or before time t (the first row before the trace starts).
+export function rowAt(trace, t) {
+  const ts = trace.data.t;
+  let lo = 0, hi = ts.length - 1;
+  while (lo < hi) {
+    const mid = (lo + hi + 1) >> 1;
+    if (ts[mid] <= t) lo = mid; else hi = mid - 1;
+  }
+  return lo;
+}

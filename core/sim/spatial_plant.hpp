@@ -70,9 +70,13 @@ class SpatialPlant {
   // RK4 keeps |Q| = 1 only to its order: renormalised after each step.
   static void normalize(Pos& x) { x.template segment<4>(kQuat).normalize(); }
 
-  // The base's rotation angle from the world axes, in [0, pi].
+  // The base's rotation angle from the world axes, in [-pi, pi]: negative
+  // when the rotation axis points below the x-y plane, so that a rotation
+  // about z is theta0 of the planar model.
   static double base_angle(const Pos& x) {
-    return 2.0 * std::atan2(x.template segment<3>(kQuat + 1).norm(), std::abs(x[kQuat]));
+    const double w = x[kQuat];
+    const double angle = 2.0 * std::atan2(x.template segment<3>(kQuat + 1).norm(), std::abs(w));
+    return (w < 0 ? -x[kQuat + 3] : x[kQuat + 3]) < 0 ? -angle : angle;
   }
 
   bool diverged(const Pos& x, const Vel& v, double bound) const {

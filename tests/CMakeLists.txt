@@ -18,6 +18,7 @@ set(FTCLAB_UNIT_TESTS
   scenario_json_test
   simulate_test
   spatial_dynamics_test
+  urdf_robot_test
 )
 foreach(test ${FTCLAB_UNIT_TESTS})
   add_executable(${test} ${test}.cpp)
@@ -30,6 +31,7 @@ foreach(test montecarlo_results_test montecarlo_runner_test montecarlo_sampling_
 endforeach()
 target_compile_definitions(scenario_json_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 target_compile_definitions(reproduction_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+target_compile_definitions(urdf_robot_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 
 # The CLI, end to end: exit codes, outputs, atomicity.
 add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:ftclab>

@@ -244,7 +244,6 @@ std::shared_ptr<const SpatialRobot> read_urdf(const std::string& xml, const std:
   const urdf::ModelInterfaceSharedPtr model = parse_with_urdfdom(xml, error);
   if (!model || !model->getRoot())
     throw SpecError(path, "not a valid URDF robot" + (error.empty() ? std::string() : ": " + error));
-  if (order.empty()) throw SpecError(path, "the robot has no revolute or continuous joint: nothing to control");
   if (order.size() > static_cast<std::size_t>(kMaxLinks))
     throw SpecError(path, "the robot has " + std::to_string(order.size()) + " actuated joints, more than the " +
                               std::to_string(kMaxLinks) + " allowed");
@@ -252,6 +251,7 @@ std::shared_ptr<const SpatialRobot> read_urdf(const std::string& xml, const std:
     for (std::size_t k = 0; k < i; ++k)
       if (order[i] == order[k]) throw SpecError(path, "joint '" + order[i] + "' is defined twice");
   SpatialRobot robot = TreeBuilder(order, path).build(*model->getRoot());
+  if (order.empty()) throw SpecError(path, "the robot has no revolute or continuous joint: nothing to control");
   for (std::size_t j = 0; j < order.size(); ++j)
     if (robot.body_of_joint[j] < 0)
       throw SpecError(path, "joint '" + order[j] + "' does not connect the robot's tree");

@@ -2,7 +2,7 @@
 # clang: the libraries are compiled with -fsanitize=fuzzer-no-link,address,
 # undefined (top-level CMakeLists.txt), the harnesses linked with
 # -fsanitize=fuzzer. Run them with tests/fuzz/run.sh.
-set(FTCLAB_FUZZERS fuzz_json_parse fuzz_scenario fuzz_campaign fuzz_tune fuzz_falsify fuzz_http)
+set(FTCLAB_FUZZERS fuzz_json_parse fuzz_scenario fuzz_campaign fuzz_tune fuzz_falsify fuzz_http fuzz_urdf)
 foreach(f ${FTCLAB_FUZZERS})
   add_executable(${f} ${f}.cpp)
   target_link_options(${f} PRIVATE -fsanitize=fuzzer)

@@ -9,7 +9,7 @@
 #
 # BUILD_DIR (default build-fuzz) is a build configured with -DFTCLAB_FUZZ=ON
 # and clang (scripts/test's fuzz stage makes one). HARNESS: json_parse,
-# scenario, campaign, tune, falsify, http (default: all). FUZZ_KEEP=DIR keeps
+# scenario, campaign, tune, falsify, http, urdf (default: all). FUZZ_KEEP=DIR keeps
 # each grown corpus in DIR/<name> (to merge new inputs into the seed corpus
 # by hand: <binary> -merge=1 tests/fuzz/corpus/<name> DIR/<name>).
 set -euo pipefail
@@ -19,7 +19,7 @@ seconds="${1:-20}"
 build="${2:-$root/build-fuzz}"
 shift 2 || shift $# || true
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(json_parse scenario campaign tune falsify http)
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(json_parse scenario campaign tune falsify http urdf)
 
 work="$(mktemp -d /tmp/ftclab-fuzz-run-XXXXXX)"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:allocator_may_return_null=1}"
@@ -31,6 +31,7 @@ for h in "${harnesses[@]}"; do
   [ -x "$bin" ] || { echo "run.sh: no harness $bin (build the 'fuzzers' target of a -DFTCLAB_FUZZ=ON build)" >&2; exit 2; }
   dict="$here/json.dict"
   [ "$h" = http ] && dict="$here/http.dict"
+  [ "$h" = urdf ] && dict="$here/urdf.dict"
   corpus="$work/$h/corpus"
   mkdir -p "$corpus" "$work/$h/artifacts"
   cp "$here/corpus/$h/"* "$corpus/"

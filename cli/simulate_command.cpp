@@ -42,10 +42,11 @@ void describe_robot(const Scenario& s) {
       char axis[64];
       std::snprintf(axis, sizeof axis, "(%.4g, %.4g, %.4g)", a[0].get<double>(), a[1].get<double>(), a[2].get<double>());
       const auto& effort = g["effort_limit"][j];
+      char limit[32] = "-";
+      if (!effort.is_null()) std::snprintf(limit, sizeof limit, "%g", effort.get<double>());
       std::printf("%-3d %-20s %-20s %-20s %-26s %s\n", j, g["joints"][j].get<std::string>().c_str(),
                   b["name"].get<std::string>().c_str(),
-                  bodies[b["parent"].get<int>()]["name"].get<std::string>().c_str(), axis,
-                  effort.is_null() ? "-" : json_text(effort).c_str());
+                  bodies[b["parent"].get<int>()]["name"].get<std::string>().c_str(), axis, limit);
     }
   }
 }

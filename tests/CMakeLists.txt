@@ -58,6 +58,9 @@ add_test(NAME install_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_
 set_tests_properties(install_test PROPERTIES TIMEOUT 600)
 
 # ftclab mc end to end: outputs, determinism across threads, replay, errors, SIGINT.
+add_test(NAME urdf_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/urdf_test.sh $<TARGET_FILE:ftclab>
+                                     ${PROJECT_SOURCE_DIR}/examples ${FTCLAB_MPI})
+set_tests_properties(urdf_cli_test PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 add_test(NAME mc_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mc_test.sh $<TARGET_FILE:ftclab>
                                    ${PROJECT_SOURCE_DIR}/examples)
 

@@ -24,7 +24,7 @@ KINDS = ["scenario", "campaign", "tune", "falsify", "compare"]
 # The command that parses each kind (a rejected document exits 2 before anything runs).
 PARSER = {"scenario": "simulate", "campaign": "mc", "tune": "tune", "falsify": "falsify", "compare": "compare"}
 FOLDER_KIND = {"paper": "scenario", "scenarios": "scenario", "mc": "campaign", "tune": "tune", "falsify": "falsify",
-               "compare": "compare"}
+               "compare": "compare", "robots": None}  # None: the kind its "$schema" names
 JOB_KIND = {"simulate": "scenario", "montecarlo": "campaign", "tune": "tune", "falsify": "falsify", "compare": "compare"}
 
 
@@ -75,7 +75,8 @@ def inlined(doc, folder):
 documents = []
 for folder, kind in FOLDER_KIND.items():
     for path in sorted(glob.glob(f"{examples}/{folder}/*.json")):
-        documents.append((path, kind, load(path)))
+        doc = load(path)
+        documents.append((path, kind or os.path.basename(doc.get("$schema", "?.json"))[:-5], doc))
 for path in sorted(glob.glob(f"{examples}/http/*.json")):
     body = load(path)
     if body.get("kind") in JOB_KIND and "invalid" not in path:
@@ -198,6 +199,10 @@ def dispersion(**changes):
 # Wrong types, out-of-range values, unknown keys, gains of another type, per-joint arrays the schema can bound.
 BAD = {
     "scenario": [
+    {"robot": {"urdf": "<robot name='r'/>", "links": [{"length": 1}]}},
+    {"robot": {"urdf_file": "r.urdf", "base": {"mass": 1}}},
+    {"robot": {"urdf": 5}},
+    {"actuators": {"torque_limit": "max"}},
     {"robot": {"base": {"mass": -1}}},
     {"robot": {"base": {"mass": "heavy"}}},
     {"robot": {"links": []}},
@@ -332,6 +337,8 @@ for kind, corpus in BAD.items():
 # What a schema cannot say (docs/scenario.md, "Schema"): accepted by it, rejected by the parser.
 CROSS = {
     "scenario": [
+    {"robot": {"urdf": "<robot name='r'><link name='base'/></robot>"}},
+    {"actuators": {"torque_limit": "urdf"}},
     {"simulation": {"duration": 1.0005, "dt": 0.001}},
     {"simulation": {"control_period": 0.0015, "dt": 0.001}},
     {"faults": [{"actuator": 5}]},

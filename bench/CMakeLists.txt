@@ -13,3 +13,8 @@ add_executable(plugin_bench plugin_bench.cpp)
 target_link_libraries(plugin_bench PRIVATE ftclab::core benchmark::benchmark)
 target_compile_definitions(plugin_bench PRIVATE FTCLAB_BENCH_CTC_PLUGIN="$<TARGET_FILE:bench_ctc_plugin>")
 add_dependencies(plugin_bench bench_ctc_plugin)
+
+# The spatial path on the 7-joint example arm: the parts of a stage and a whole run.
+add_executable(spatial_bench spatial_bench.cpp)
+target_link_libraries(spatial_bench PRIVATE ftclab::core benchmark::benchmark)
+target_compile_definitions(spatial_bench PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

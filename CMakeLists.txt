@@ -74,10 +74,10 @@ if(FTCLAB_MPI AND NOT MPI_CXX_FOUND)
   message(FATAL_ERROR "FTCLAB_MPI is ON but no MPI was found (Debian: libopenmpi-dev openmpi-bin)")
 endif()
 message(STATUS "ftclab: MPI backend ${FTCLAB_MPI}")
-# Spatial robots from URDF: urdfdom (Debian liburdfdom-dev) and the TinyXML it
-# parses with, which also gives the joints' document order.
-find_package(urdfdom REQUIRED CONFIG HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/urdfdom/cmake)
+# Spatial robots from URDF, read with TinyXML (Debian libtinyxml-dev; the
+# parser urdfdom uses, without urdfdom's leaking error paths: core/model/urdf_robot.cpp).
 find_library(TINYXML_LIBRARY tinyxml REQUIRED)
+find_path(TINYXML_INCLUDE_DIR tinyxml.h REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 

@@ -92,9 +92,22 @@ TEST(Urdf, RefusesWhatTheDynamicsCannotTake) {
   EXPECT_NE(refusal(robot(base + link("a", R"(<inertial><mass value="nan"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>)") +
                           joint("ja", "continuous", "base", "a"))).find("link 'a'"), std::string::npos);
   // A loop: a link with two parents; a joint naming a missing link.
-  refusal(robot(base + link("a") + link("b") + joint("ja", "continuous", "base", "a") + joint("jb", "continuous", "a", "b") +
-                joint("jc", "continuous", "b", "a")));
-  refusal(robot(base + link("a") + joint("ja", "continuous", "base", "ghost")));
+  EXPECT_NE(refusal(robot(base + link("a") + link("b") + joint("ja", "continuous", "base", "a") + joint("jb", "continuous", "a", "b") +
+                          joint("jc", "continuous", "b", "a"))).find("link 'a' has two parent joints"), std::string::npos);
+  EXPECT_NE(refusal(robot(base + link("a") + joint("ja", "continuous", "base", "ghost"))).find("names the link 'ghost'"), std::string::npos);
+  // Malformed elements and trees, each named.
+  EXPECT_NE(refusal(robot(base + link("a", R"(<inertial><mass value="1"/></inertial>)") + joint("ja", "continuous", "base", "a")))
+                .find("link 'a': <inertial> needs <mass> and <inertia>"), std::string::npos);  // urdfdom leaked here
+  EXPECT_NE(refusal(one("continuous", R"(<origin xyz="1 2"/>)")).find("joint 'ja': <origin> \"xyz\" must be 3 finite numbers"), std::string::npos);
+  EXPECT_NE(refusal(one("continuous", R"(<origin xyz="1 2 3 4"/>)")).find("must be 3 finite numbers"), std::string::npos);
+  EXPECT_NE(refusal(one("revolute")).find("joint 'ja' is revolute and needs a <limit>"), std::string::npos);
+  EXPECT_NE(refusal(one("hinge")).find("joint 'ja' has the unknown type \"hinge\""), std::string::npos);
+  EXPECT_NE(refusal(robot(base + link("a") + link("b") + joint("ja", "continuous", "base", "a"))).find("2 root links"), std::string::npos);
+  EXPECT_NE(refusal(robot(base + link("a") + link("a") + joint("ja", "continuous", "base", "a"))).find("link 'a' is defined twice"), std::string::npos);
+  EXPECT_NE(refusal(robot(base + link("a") + joint("ja", "continuous", "base", "a") + joint("ja", "continuous", "a", "base")))
+                .find("joint 'ja' is defined twice"), std::string::npos);
+  EXPECT_NE(refusal(robot(base + link("a") + link("b") + joint("ja", "continuous", "base", "a") + joint("jb", "continuous", "b", "b")))
+                .find("link 'b' is not connected"), std::string::npos);
   // More than 20 actuated joints.
   std::string chain = base;
   for (int i = 0; i <= kMaxLinks; ++i) {

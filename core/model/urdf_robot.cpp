@@ -1,14 +1,20 @@
-// URDF to SpatialRobot: urdfdom parses the document and builds its link tree;
-// this file merges fixed joints, orders the bodies, and checks everything the
-// dynamics needs, naming the joint or link at fault.
+// URDF to SpatialRobot. TinyXML (the XML parser urdfdom itself uses) reads
+// the document; this file reads the URDF elements the dynamics needs (links'
+// <inertial>, joints' type, parent, child, <origin>, <axis>, <limit effort>),
+// builds the tree, merges fixed joints, orders the bodies, and checks
+// everything, naming the joint or link at fault. urdfdom is not used: its
+// error paths leak memory (744 bytes for a document whose <inertial> lacks
+// <inertia>, found by tests/fuzz/fuzz_urdf.cpp), which a service fed hostile
+// documents cannot afford. docs/model.md section 9 lists what is read.
 #include <tinyxml.h>
-#include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <cerrno>
 #include <cmath>
-#include <console_bridge/console.h>
-#include <mutex>
+#include <cstdlib>
+#include <map>
+#include <optional>
 
 #include "core/model/spatial_robot.hpp"
 #include "core/util/error.hpp"
@@ -48,78 +54,91 @@ int xml_depth(const std::string& x) {
   return deepest;
 }
 
-// urdfdom reports why a document failed through console_bridge: keep the
-// first error instead of printing it. The handler is global, hence the lock.
-class ErrorCapture final : public console_bridge::OutputHandler {
+// Reads the attributes of one element; errors name `where` (a link or joint).
+class Attributes {
  public:
-  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first.empty()) first = text;
+  Attributes(const TiXmlElement& e, std::string where, const std::string& path)
+      : e_(e), where_(std::move(where)), path_(path) {}
+
+  std::optional<std::string> text(const char* name) const {
+    const char* v = e_.Attribute(name);
+    return v ? std::optional<std::string>(v) : std::nullopt;
   }
-  std::string first;
+  std::string required_text(const char* name) const {
+    const auto v = text(name);
+    if (!v || v->empty()) fail(std::string("needs a \"") + name + "\" attribute");
+    return *v;
+  }
+  // n finite numbers separated by white space.
+  std::vector<double> numbers(const char* name, int n) const {
+    const std::string s = required_text(name);
+    std::vector<double> out;
+    const char* p = s.c_str();
+    for (int i = 0; i < n; ++i) {
+      char* end = nullptr;
+      errno = 0;
+      const double v = std::strtod(p, &end);
+      if (end == p || errno == ERANGE || !std::isfinite(v)) break;
+      out.push_back(v);
+      p = end;
+    }
+    while (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r') ++p;
+    if (static_cast<int>(out.size()) != n || *p != '\0')
+      fail(std::string("\"") + name + "\" must be " + std::to_string(n) + " finite number" + (n > 1 ? "s" : "") +
+           ", got \"" + s.substr(0, 60) + "\"");
+    return out;
+  }
+  double number(const char* name) const { return numbers(name, 1)[0]; }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw SpecError(path_, where_ + ": <" + e_.Value() + "> " + what);
+  }
+
+ private:
+  const TiXmlElement& e_;
+  std::string where_;
+  const std::string& path_;
 };
 
-urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const std::string& xml, std::string& error) {
-  static std::mutex lock;
-  const std::lock_guard<std::mutex> guard(lock);
-  ErrorCapture capture;
-  console_bridge::useOutputHandler(&capture);
-  urdf::ModelInterfaceSharedPtr model;
-  try {
-    model = urdf::parseURDF(xml);
-  } catch (const std::exception& e) {
-    capture.first = e.what();
-  }
-  console_bridge::restorePreviousOutputHandler();
-  error = capture.first;
-  return model;
-}
-
-// The actuated joints' names in document order (urdfdom keeps them in a map).
-std::vector<std::string> joint_order(const std::string& xml, const std::string& path) {
-  TiXmlDocument doc;
-  doc.Parse(xml.c_str());
-  if (doc.Error())
-    throw SpecError(path, std::string("malformed XML: ") + doc.ErrorDesc() + " (line " +
-                              std::to_string(doc.ErrorRow()) + ")");
-  const TiXmlElement* robot = doc.RootElement();
-  if (!robot || std::string(robot->Value()) != "robot") throw SpecError(path, "the document's root element must be <robot>");
-  std::vector<std::string> names;
-  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
-    const char* type = j->Attribute("type");
-    const char* name = j->Attribute("name");
-    if (type && name && (std::string(type) == "revolute" || std::string(type) == "continuous")) names.emplace_back(name);
-  }
-  return names;
-}
-
-Eigen::Isometry3d to_isometry(const urdf::Pose& p) {
+// <origin xyz rpy>: absent parts are zero; R = Rz(yaw) Ry(pitch) Rx(roll).
+Eigen::Isometry3d read_origin(const TiXmlElement* parent, const std::string& where, const std::string& path) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  const Eigen::Quaterniond q(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z);
-  T.linear() = q.normalized().toRotationMatrix();
-  T.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  const TiXmlElement* o = parent->FirstChildElement("origin");
+  if (!o) return T;
+  const Attributes a(*o, where, path);
+  if (a.text("xyz")) {
+    const auto v = a.numbers("xyz", 3);
+    T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+  }
+  if (a.text("rpy")) {
+    const auto r = a.numbers("rpy", 3);
+    T.linear() = (Eigen::AngleAxisd(r[2], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(r[1], Eigen::Vector3d::UnitY()) *
+                  Eigen::AngleAxisd(r[0], Eigen::Vector3d::UnitX()))
+                     .toRotationMatrix();
+  }
   return T;
 }
 
-bool finite(const Eigen::Isometry3d& T) { return T.matrix().allFinite(); }
-
-// The mass properties of one URDF link in a body frame (T: link frame in body frame).
+// The mass properties of one link in its own frame (zero without <inertial>).
 struct MassPart {
   double mass = 0.0;
   Eigen::Vector3d com = Eigen::Vector3d::Zero();
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // about com
 };
 
-MassPart link_mass(const urdf::Link& link, const Eigen::Isometry3d& T, const std::string& path) {
+MassPart read_inertial(const TiXmlElement& link, const std::string& where, const std::string& path) {
   MassPart part;
-  if (!link.inertial) return part;
-  const urdf::Inertial& in = *link.inertial;
-  const std::string where = "link '" + link.name + "'";
+  const TiXmlElement* in = link.FirstChildElement("inertial");
+  if (!in) return part;
+  const TiXmlElement* mass = in->FirstChildElement("mass");
+  const TiXmlElement* inertia = in->FirstChildElement("inertia");
+  if (!mass || !inertia) throw SpecError(path, where + ": <inertial> needs <mass> and <inertia>");
+  part.mass = Attributes(*mass, where, path).number("value");
+  if (part.mass < 0) throw SpecError(path, where + ": negative mass " + std::to_string(part.mass));
+  const Attributes ia(*inertia, where, path);
+  const double ixx = ia.number("ixx"), ixy = ia.number("ixy"), ixz = ia.number("ixz"), iyy = ia.number("iyy"),
+               iyz = ia.number("iyz"), izz = ia.number("izz");
   Eigen::Matrix3d I;
-  I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-  const Eigen::Isometry3d frame = T * to_isometry(in.origin);
-  if (!std::isfinite(in.mass) || !I.allFinite() || !finite(frame))
-    throw SpecError(path, where + ": its <inertial> has a value that is not a finite number");
-  if (in.mass < 0) throw SpecError(path, where + ": negative mass " + std::to_string(in.mass));
+  I << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
   // A physical inertia: principal moments >= 0 satisfying the triangle inequality.
   const Eigen::Vector3d m = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I, Eigen::EigenvaluesOnly).eigenvalues();
   const double tol = 1e-12 * std::max(1.0, m.cwiseAbs().maxCoeff());
@@ -127,17 +146,17 @@ MassPart link_mass(const urdf::Link& link, const Eigen::Isometry3d& T, const std
     throw SpecError(path, where + ": its inertia tensor is not physical (principal moments " + std::to_string(m[0]) +
                               ", " + std::to_string(m[1]) + ", " + std::to_string(m[2]) +
                               " must be >= 0 and satisfy the triangle inequality)");
-  part.mass = in.mass;
+  const Eigen::Isometry3d frame = read_origin(in, where, path);
   part.com = frame.translation();
   part.inertia = frame.linear() * I * frame.linear().transpose();
   return part;
 }
 
-// Adds a part to a body: the combined mass centre, and inertias moved to it
-// by the parallel-axis theorem.
+// Adds a part (given in body b's frame) to a body: the combined mass centre,
+// and inertias moved to it by the parallel-axis theorem.
 void merge_mass(SpatialBody& b, const MassPart& p) {
-  const double m = b.mass + p.mass;
   if (p.mass == 0.0 && p.inertia.isZero()) return;
+  const double m = b.mass + p.mass;
   const Eigen::Vector3d c = m > 0 ? ((b.mass * b.com + p.mass * p.com) / m).eval() : b.com;
   const auto shift = [&](double mass, const Eigen::Vector3d& at) {
     const Eigen::Vector3d d = at - c;
@@ -148,60 +167,121 @@ void merge_mass(SpatialBody& b, const MassPart& p) {
   b.com = c;
 }
 
+MassPart in_frame(const MassPart& p, const Eigen::Isometry3d& T) {
+  return {p.mass, T * p.com, T.linear() * p.inertia * T.linear().transpose()};
+}
+
+struct Joint {
+  std::string name, type, parent, child;
+  Eigen::Isometry3d origin;
+  Eigen::Vector3d axis;
+  double effort = NAN;
+};
+
+struct Link {
+  std::string name;
+  MassPart mass;
+  std::vector<int> child_joints;  // document order
+  int parent_joint = -1;
+};
+
+Joint read_joint(const TiXmlElement& e, const std::string& path) {
+  Joint j;
+  j.name = Attributes(e, "a <joint>", path).required_text("name");
+  const std::string where = "joint '" + j.name + "'";
+  const Attributes a(e, where, path);
+  j.type = a.required_text("type");
+  if (j.type != "revolute" && j.type != "continuous" && j.type != "fixed") {
+    if (j.type == "prismatic" || j.type == "floating" || j.type == "planar")
+      throw SpecError(path, where + " is " + j.type +
+                                ": only revolute and continuous (actuated) and fixed joints are supported");
+    throw SpecError(path, where + " has the unknown type \"" + j.type + "\"");
+  }
+  const TiXmlElement* parent = e.FirstChildElement("parent");
+  const TiXmlElement* child = e.FirstChildElement("child");
+  if (!parent || !child) throw SpecError(path, where + " needs <parent> and <child>");
+  j.parent = Attributes(*parent, where, path).required_text("link");
+  j.child = Attributes(*child, where, path).required_text("link");
+  j.origin = read_origin(&e, where, path);
+  j.axis = Eigen::Vector3d::UnitX();  // URDF's default
+  if (const TiXmlElement* axis = e.FirstChildElement("axis")) {
+    const auto v = Attributes(*axis, where, path).numbers("xyz", 3);
+    j.axis = Eigen::Vector3d(v[0], v[1], v[2]);
+  }
+  if (j.type != "fixed" && !(j.axis.norm() > 1e-12)) throw SpecError(path, where + ": its <axis> must be a non-zero vector");
+  const TiXmlElement* limit = e.FirstChildElement("limit");
+  if (j.type == "revolute" && !limit) throw SpecError(path, where + " is revolute and needs a <limit>");
+  if (limit) {
+    const Attributes la(*limit, where, path);
+    if (la.text("effort")) {
+      const double effort = la.number("effort");
+      if (effort > 0) j.effort = effort;
+    }
+  }
+  return j;
+}
+
 class TreeBuilder {
  public:
-  TreeBuilder(const std::vector<std::string>& order, const std::string& path) : order_(order), path_(path) {
-    robot_.joint_names = order;
-    robot_.body_of_joint.assign(order.size(), -1);
-    robot_.effort_limit.assign(order.size(), NAN);
+  TreeBuilder(std::map<std::string, Link>& links, const std::vector<Joint>& joints, const std::string& path)
+      : links_(links), joints_(joints), path_(path) {
+    for (const Joint& j : joints)
+      if (j.type != "fixed") {
+        robot_.joint_names.push_back(j.name);
+        robot_.effort_limit.push_back(j.effort);
+      }
+    robot_.body_of_joint.assign(robot_.joint_names.size(), -1);
   }
 
-  SpatialRobot build(const urdf::Link& root) {
+  SpatialRobot build(Link& root) {
     SpatialBody base;
     base.name = root.name;
     robot_.bodies.push_back(base);
     visit(root, 0, Eigen::Isometry3d::Identity());
+    if (visited_ != static_cast<int>(links_.size()))
+      for (const auto& [name, link] : links_)
+        if (link.parent_joint >= 0 && !reached_.count(name))
+          throw SpecError(path_, "link '" + name + "' is not connected to the root link '" + root.name +
+                                     "' (the joints form a loop)");
     for (std::size_t b = 0; b < robot_.bodies.size(); ++b) check_body(robot_.bodies[b], b == 0);
     return std::move(robot_);
   }
 
  private:
   // Adds `link` (whose frame is T in body b's frame) and its subtree.
-  void visit(const urdf::Link& link, int b, const Eigen::Isometry3d& T) {
-    if (++links_ > kMaxUrdfLinks) throw SpecError(path_, "more than " + std::to_string(kMaxUrdfLinks) + " links");
-    merge_mass(robot_.bodies[b], link_mass(link, T, path_));
-    for (std::size_t c = 0; c < link.child_joints.size(); ++c) {
-      const urdf::Joint& j = *link.child_joints[c];
-      const urdf::Link& child = *link.child_links.at(c);
-      const std::string where = "joint '" + j.name + "'";
-      const Eigen::Isometry3d origin = T * to_isometry(j.parent_to_joint_origin_transform);
-      if (!finite(origin)) throw SpecError(path_, where + ": its <origin> is not finite");
-      if (j.type == urdf::Joint::FIXED) {
+  void visit(Link& link, int b, const Eigen::Isometry3d& T) {
+    ++visited_;
+    reached_[link.name] = true;
+    merge_mass(robot_.bodies[b], in_frame(link.mass, T));
+    for (int ji : link.child_joints) {
+      const Joint& j = joints_[ji];
+      Link& child = links_.at(j.child);
+      const Eigen::Isometry3d origin = T * j.origin;
+      if (j.type == "fixed") {
         if (!origin.translation().isZero()) robot_.bodies[b].ends.push_back(origin.translation());
         visit(child, b, origin);
         continue;
       }
-      if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::CONTINUOUS)
-        throw SpecError(path_, where + " is " + type_name(j.type) +
-                                   ": only revolute and continuous (actuated) and fixed joints are supported");
-      const auto at = std::find(order_.begin(), order_.end(), j.name);
-      if (at == order_.end()) throw SpecError(path_, where + " is not a top-level <joint> of the document");
-      const int joint = static_cast<int>(at - order_.begin());
-      const Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
-      if (!axis.allFinite() || axis.norm() < 1e-12) throw SpecError(path_, where + ": its <axis> must be a non-zero vector");
+      const int joint = actuated_index(ji);
       SpatialBody body;
       body.name = child.name;
       body.parent = b;
       body.joint = joint;
       body.rotation = origin.linear();
       body.translation = origin.translation();
-      body.axis = axis.normalized();
-      if (j.limits && std::isfinite(j.limits->effort) && j.limits->effort > 0) robot_.effort_limit[joint] = j.limits->effort;
+      body.axis = j.axis.normalized();
       robot_.bodies[b].ends.push_back(origin.translation());
       robot_.body_of_joint[joint] = static_cast<int>(robot_.bodies.size());
       robot_.bodies.push_back(body);
       visit(child, static_cast<int>(robot_.bodies.size()) - 1, Eigen::Isometry3d::Identity());
     }
+  }
+
+  // The actuated index of joint ji: its place among the non-fixed joints of the document.
+  int actuated_index(int ji) const {
+    int k = 0;
+    for (int i = 0; i < ji; ++i) k += joints_[i].type != "fixed";
+    return k;
   }
 
   void check_body(SpatialBody& b, bool base) const {
@@ -215,19 +295,12 @@ class TreeBuilder {
     if (b.ends.empty() && !b.com.isZero()) b.ends.push_back(b.com);
   }
 
-  static std::string type_name(int type) {
-    switch (type) {
-      case urdf::Joint::PRISMATIC: return "prismatic";
-      case urdf::Joint::FLOATING: return "floating";
-      case urdf::Joint::PLANAR: return "planar";
-      default: return "of an unknown type";
-    }
-  }
-
-  const std::vector<std::string>& order_;
+  std::map<std::string, Link>& links_;
+  const std::vector<Joint>& joints_;
   const std::string& path_;
   SpatialRobot robot_;
-  int links_ = 0;
+  int visited_ = 0;
+  std::map<std::string, bool> reached_;
 };
 
 }  // namespace
@@ -239,23 +312,53 @@ std::shared_ptr<const SpatialRobot> read_urdf(const std::string& xml, const std:
   if (xml.find('\0') != std::string::npos) throw SpecError(path, "the URDF document contains a NUL character");
   if (xml_depth(xml) > kMaxXmlDepth)
     throw SpecError(path, "the URDF document nests elements deeper than " + std::to_string(kMaxXmlDepth) + " levels");
-  const std::vector<std::string> order = joint_order(xml, path);
-  std::string error;
-  const urdf::ModelInterfaceSharedPtr model = parse_with_urdfdom(xml, error);
-  if (!model || !model->getRoot())
-    throw SpecError(path, "not a valid URDF robot" + (error.empty() ? std::string() : ": " + error));
-  if (order.size() > static_cast<std::size_t>(kMaxLinks))
-    throw SpecError(path, "the robot has " + std::to_string(order.size()) + " actuated joints, more than the " +
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  if (doc.Error())
+    throw SpecError(path, std::string("malformed XML: ") + doc.ErrorDesc() + " (line " + std::to_string(doc.ErrorRow()) + ")");
+  const TiXmlElement* robot = doc.RootElement();
+  if (!robot || std::string(robot->Value()) != "robot") throw SpecError(path, "the document's root element must be <robot>");
+
+  std::map<std::string, Link> links;
+  for (const TiXmlElement* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
+    if (links.size() >= static_cast<std::size_t>(kMaxUrdfLinks))
+      throw SpecError(path, "more than " + std::to_string(kMaxUrdfLinks) + " links");
+    Link l;
+    l.name = Attributes(*e, "a <link>", path).required_text("name");
+    l.mass = read_inertial(*e, "link '" + l.name + "'", path);
+    if (!links.emplace(l.name, l).second) throw SpecError(path, "link '" + l.name + "' is defined twice");
+  }
+  std::vector<Joint> joints;
+  for (const TiXmlElement* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
+    Joint j = read_joint(*e, path);
+    for (const Joint& other : joints)
+      if (other.name == j.name) throw SpecError(path, "joint '" + j.name + "' is defined twice");
+    for (const std::string* l : {&j.parent, &j.child})
+      if (!links.count(*l)) throw SpecError(path, "joint '" + j.name + "' names the link '" + *l + "', which is not defined");
+    Link& child = links.at(j.child);
+    if (child.parent_joint >= 0)
+      throw SpecError(path, "link '" + j.child + "' has two parent joints ('" + joints[child.parent_joint].name +
+                                "' and '" + j.name + "'): a URDF robot is a tree");
+    child.parent_joint = static_cast<int>(joints.size());
+    links.at(j.parent).child_joints.push_back(static_cast<int>(joints.size()));
+    joints.push_back(std::move(j));
+  }
+  if (links.empty()) throw SpecError(path, "the robot has no <link>");
+  std::vector<std::string> roots;
+  for (const auto& [name, link] : links)
+    if (link.parent_joint < 0) roots.push_back(name);
+  if (roots.size() != 1)
+    throw SpecError(path, roots.empty() ? std::string("every link has a parent joint: the joints form a loop")
+                                        : "the robot has " + std::to_string(roots.size()) + " root links ('" + roots[0] +
+                                              "', '" + roots[1] + "', ...): one, the base, is needed");
+  std::size_t actuated = 0;
+  for (const Joint& j : joints) actuated += j.type != "fixed";
+  if (actuated > static_cast<std::size_t>(kMaxLinks))
+    throw SpecError(path, "the robot has " + std::to_string(actuated) + " actuated joints, more than the " +
                               std::to_string(kMaxLinks) + " allowed");
-  for (std::size_t i = 0; i < order.size(); ++i)
-    for (std::size_t k = 0; k < i; ++k)
-      if (order[i] == order[k]) throw SpecError(path, "joint '" + order[i] + "' is defined twice");
-  SpatialRobot robot = TreeBuilder(order, path).build(*model->getRoot());
-  if (order.empty()) throw SpecError(path, "the robot has no revolute or continuous joint: nothing to control");
-  for (std::size_t j = 0; j < order.size(); ++j)
-    if (robot.body_of_joint[j] < 0)
-      throw SpecError(path, "joint '" + order[j] + "' does not connect the robot's tree");
-  return std::make_shared<const SpatialRobot>(std::move(robot));
+  SpatialRobot r = TreeBuilder(links, joints, path).build(links.at(roots[0]));
+  if (r.n() == 0) throw SpecError(path, "the robot has no revolute or continuous joint: nothing to control");
+  return std::make_shared<const SpatialRobot>(std::move(r));
 }
 
 SpatialRobot scaled(const SpatialRobot& robot, const PlantScales& s) {

@@ -123,7 +123,8 @@ async function jobTrace(id) {
 
 // The robot view of the open simulation (`trace` is what it shows): drawn, a
 // new picture at another slider time with every plot's cursor there, the
-// faulty joint's colour turning at the first fault time, play and pause.
+// faulty joint's colour turning at the first fault time, play and pause; in
+// 3-D, orbiting with the mouse.
 async function checkRobotView(page, kind, trace, name) {
   const sel = `[data-role=robot-view][data-kind=${kind}]`;
   await page.waitForSelector(`${sel}:not([data-state=loading])`, { timeout: 30000 });
@@ -172,8 +173,19 @@ async function checkRobotView(page, kind, trace, name) {
   await page.click(`${sel} [data-role=robot-play]`);
   const played = await page.$eval(sel, (e) => ({ index: Number(e.dataset.index), playing: e.dataset.playing }));
   check(played.index > 2 && played.playing === 'false', `${name}: play advances the time, pause stops it`, JSON.stringify(played));
+  if (kind === 'spatial') {
+    await stage.evaluate((e) => e.scrollIntoView({ block: 'center' }));
+    const box = await stage.boundingBox();
+    const before = await pixels(page, await stage.screenshot());
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    await page.mouse.down();
+    await page.mouse.move(box.x + box.width / 2 + 160, box.y + box.height / 2 + 40, { steps: 8 });
+    await page.mouse.up();
+    const orbited = await stage.screenshot();
+    fs.writeFileSync(path.join(outDir, `${name}-robot-orbited.png`), orbited);
+    check((await pixels(page, orbited)).hash !== before.hash, `${name}: dragging orbits the camera`);
+  }
   log(`${name}: robot view screenshots in ${outDir}`);
-  return stage;
 }
 
 async function shot(page, name, fullPage = true) {
@@ -575,28 +587,28 @@ try {
   await checkRobotView(page, 'planar', await jobTrace(fault2Id), '07-fault2-aftc');
   await shot(page, '07-simulation-fault2-aftc');
 
-  // 6a. A spatial robot in 3-D (mock only: its jobs named *spatial* carry a 3-joint arm), orbiting with
-  // the mouse; without WebGL a message instead; a result without geometry (named *legacy*) has no robot view.
-  if (useMock) {
-    const submit = async (name) => (await (await fetch(`${server.url}/api/v1/jobs`, { method: 'POST', headers: { 'Content-Type': 'application/json' },
-      body: JSON.stringify({ kind: 'simulate', name, spec: {} }) })).json()).id;
-    const [spatial, legacy] = [await submit('e2e spatial arm'), await submit('e2e legacy result')];
-    await page.goto(`${server.url}/#/job/${spatial}`);
+  // 6a. A spatial robot in 3-D: the page's dual-arm example (URDF), shortened to run in about a second with its
+  // faults moved inside the run (the mock answers a job named *spatial* with its own 3-joint arm).
+  await loadExample(page, 'urdf-dual-arm', (s) => {
+    s.simulation = { duration: 4.0, dt: 0.002 };
+    s.evaluation.settle_time = 2;
+    s.faults.forEach((f, i) => { f.start = 1.5 + i; });
+  });
+  const spatial = await validateAndSubmit(page, 'e2e spatial dual arm');
+  if (check(spatial.id, 'the dual-arm example (URDF) submitted through the form', spatial.error)) {
+    const st = await waitJobInList(page, spatial.id);
+    check(st === 'succeeded', 'the dual-arm simulation succeeded', st);
+    await page.click(`tr[data-job="${spatial.id}"] [data-role=open]`);
     await waitReady(page, '.job-view');
-    const stage = await checkRobotView(page, 'spatial', await jobTrace(spatial), '07a-spatial');
-    if (stage) {
-      await stage.evaluate((e) => e.scrollIntoView({ block: 'center' }));
-      const box = await stage.boundingBox();
-      const before = await pixels(page, await stage.screenshot());
-      await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
-      await page.mouse.down();
-      await page.mouse.move(box.x + box.width / 2 + 160, box.y + box.height / 2 + 40, { steps: 8 });
-      await page.mouse.up();
-      const orbited = await stage.screenshot();
-      fs.writeFileSync(path.join(outDir, '07a-spatial-robot-orbited.png'), orbited);
-      check((await pixels(page, orbited)).hash !== before.hash, '07a-spatial: dragging orbits the camera');
-    }
+    await checkRobotView(page, 'spatial', await jobTrace(spatial.id), '07a-spatial');
     await shot(page, '07a-simulation-spatial');
+  }
+
+  // 6b. Mock only: a result without geometry (a job named *legacy*) has no robot view; without WebGL a message instead.
+  if (useMock && spatial.id) {
+    const legacy = (await (await fetch(`${server.url}/api/v1/jobs`, { method: 'POST', headers: { 'Content-Type': 'application/json' },
+      body: JSON.stringify({ kind: 'simulate', name: 'e2e legacy result', spec: {} }) })).json()).id;
+    await waitJobInList(page, legacy);
     // No WebGL: the page's canvases refuse it (set in the page, kept across the hash change).
     await page.evaluate(() => {
       const own = HTMLCanvasElement.prototype.getContext;
@@ -607,7 +619,7 @@ try {
     await waitReady(page, '.job-view');
     check(!(await page.$('[data-role=robot-view]')) && (await plotData(page, 'plot-angles'))?.traces.length === 4,
       'a result without robot geometry: plots and no robot view');
-    await page.goto(`${server.url}/#/job/${spatial}`);
+    await page.goto(`${server.url}/#/job/${spatial.id}`);
     await waitReady(page, '.job-view');
     const noGl = await page.$eval('[data-role=robot-view]', (e) => ({ state: e.dataset.state, text: e.querySelector('.robot-message')?.textContent || '' }));
     check(noGl.state === 'no-webgl' && /needs WebGL/.test(noGl.text) && (await plotData(page, 'plot-angles'))?.traces.length === 6,
@@ -615,7 +627,7 @@ try {
     await page.evaluate(() => window.ftclabRestoreGetContext());
   }
 
-  // 6b. The same table from the files `ftclab reproduce --out DIR` writes, opened from disk.
+  // 6c. The same table from the files `ftclab reproduce --out DIR` writes, opened from disk.
   if (ftclab && !useMock) {
     const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'ftclab-e2e-repro-'));
     const r = spawnSync(ftclab, ['reproduce', '--out', dir], { encoding: 'utf8' });

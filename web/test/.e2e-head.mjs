@@ -1,0 +1,711 @@
+// End-to-end test of the results page in Debian's chromium (playwright-core,
+// no downloaded browser). Against the real server:
+//   node test/e2e.mjs --ftclab build/cli/ftclab --web build/web/dist --out build/web/e2e
+// or against the mock (test/mock-server.mjs): node test/e2e.mjs --mock --web dist --out /tmp/e2e
+// Exit 0 passed, 1 failed, 77 skipped (the ftclab binary has no `serve`).
+import { spawn, spawnSync } from 'node:child_process';
+import fs from 'node:fs';
+import net from 'node:net';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+import { normaliseTrace, faultTimes, rowAt } from '../src/js/trace.js';
+import { scaleColor, SUCCESS_SCALE } from '../src/js/plots.js';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const arg = (n, d) => { const i = process.argv.indexOf(n); return i > 0 && process.argv[i + 1] ? process.argv[i + 1] : d; };
+const useMock = process.argv.includes('--mock');
+const ftclab = arg('--ftclab', '');
+// Controller plugins for the real server (`ftclab serve --plugin`, repeatable): their controllers must be listed and run.
+const plugins = useMock ? [] : process.argv.flatMap((a, i) => (a === '--plugin' && process.argv[i + 1] ? [process.argv[i + 1]] : []));
+const web = path.resolve(arg('--web', path.join(here, '..', 'dist')));
+const outDir = path.resolve(arg('--out', path.join(os.tmpdir(), 'ftclab-web-e2e')));
+const chromiumPath = arg('--chromium', process.env.CHROMIUM || '/usr/bin/chromium');
+const SKIP = 77;
+const t0 = Date.now();
+const log = (...a) => console.log(`[${((Date.now() - t0) / 1000).toFixed(1)}s]`, ...a);
+const checks = { passed: 0, failed: 0 };
+function check(cond, what, detail = '') {
+  if (cond) { checks.passed++; log(`ok   ${what}`); } else { checks.failed++; log(`FAIL ${what}${detail ? ': ' + detail : ''}`); }
+  return cond;
+}
+
+if (!fs.existsSync(path.join(web, 'index.html'))) { console.error(`e2e: no built page in ${web} (run node build.mjs)`); process.exit(1); }
+if (!fs.existsSync(chromiumPath)) { console.error(`e2e: no chromium at ${chromiumPath} (scripts/install-deps installs Debian's chromium)`); process.exit(1); }
+
+const freePort = () => new Promise((resolve, reject) => {
+  const s = net.createServer();
+  s.on('error', reject);
+  s.listen(0, '127.0.0.1', () => { const p = s.address().port; s.close(() => resolve(p)); });
+});
+
+// The server: the real `ftclab serve` on a free port with a temporary data folder, or the mock.
+async function startServer() {
+  if (useMock) {
+    const { startMock } = await import('./mock-server.mjs');
+    const m = await startMock({ web });
+    return { url: m.url, stop: m.close, kindMock: true };
+  }
+  if (!ftclab) { console.error('e2e: give --ftclab BIN or --mock'); process.exit(1); }
+  // Without the subcommand, CLI11 prints the main help (exit 0) or refuses (exit 109): look for serve's own usage line.
+  const help = spawnSync(ftclab, ['serve', '--help'], { encoding: 'utf8' });
+  if (help.status !== 0 || !/Usage: \S+ serve\b/.test(help.stdout)) {
+    console.log(`SKIP: ${ftclab} has no \`serve\` subcommand yet (\`ftclab serve --help\` exited ${help.status} ` +
+      'without serve\'s usage); the page is checked against the mock server by the web_e2e_mock test meanwhile');
+    process.exit(SKIP);
+  }
+  const data = fs.mkdtempSync(path.join(os.tmpdir(), 'ftclab-e2e-data-'));
+  const port = await freePort();
+  const serverLog = fs.openSync(path.join(outDir, 'server.log'), 'w');
+  const proc = spawn(ftclab, ['serve', '--host', '127.0.0.1', '--port', String(port), '--data', data, '--web', web, '--workers', '1',
+    ...plugins.flatMap((p) => ['--plugin', p])],
+    { stdio: ['ignore', serverLog, serverLog] });
+  const url = `http://127.0.0.1:${port}`;
+  let exited = null;
+  proc.on('exit', (code, sig) => { exited = `exit ${code ?? sig}`; });
+  for (let i = 0; ; i++) {
+    const fail = (why) => { if (!exited) proc.kill('SIGKILL'); fs.rmSync(data, { recursive: true, force: true }); return new Error(why); };
+    if (exited) throw fail(`ftclab serve stopped before it was ready (${exited}); see ${outDir}/server.log`);
+    try { if ((await fetch(`${url}/api/v1/health`)).ok) break; } catch { /* not yet */ }
+    if (i > 300) throw fail('ftclab serve not ready after 30 s');
+    await new Promise((r) => setTimeout(r, 100));
+  }
+  log(`ftclab serve on ${url}, data in ${data}`);
+  return {
+    url,
+    stop: async () => {
+      if (!exited) { proc.kill('SIGTERM'); await new Promise((r) => { const k = setTimeout(() => { proc.kill('SIGKILL'); r(); }, 5000); proc.on('exit', () => { clearTimeout(k); r(); }); }); }
+      fs.rmSync(data, { recursive: true, force: true });
+    },
+  };
+}
+
+// What a Plotly graph div holds: trace count and points per trace.
+const plotData = (page, id) => page.evaluate((pid) => {
+  const gd = document.getElementById(pid);
+  if (!gd || !gd.data) return null;
+  const len = (a) => (Array.isArray(a) ? a.length : a && a.length) || 0;
+  return {
+    traces: gd.data.map((t) => ({ type: t.type, name: t.name, x: len(t.x), y: len(t.y),
+      z: Array.isArray(t.z) ? [t.z.length, len(t.z[0])] : null,
+      zFilled: Array.isArray(t.z) ? t.z.flat().filter((v) => v !== null && Number.isFinite(v)).length : 0,
+      dims: t.dimensions ? t.dimensions.map((d) => len(d.values)) : null,
+      finiteY: Array.isArray(t.y) ? t.y.filter((v) => v !== null && Number.isFinite(v)).length : 0 })),
+    faultMarks: (gd.layout.shapes || []).filter((s) => s.line && s.line.dash === 'dash').length,
+  };
+}, id);
+
+// A screenshot's pixels, decoded by the page itself: distinct colours, the
+// share of pixels far from the top-left one's colour (the background) and a hash.
+const pixels = (page, png) => page.evaluate(async (b64) => {
+  const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+  const bmp = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
+  const g = new OffscreenCanvas(bmp.width, bmp.height).getContext('2d');
+  g.drawImage(bmp, 0, 0);
+  const d = g.getImageData(0, 0, bmp.width, bmp.height).data;
+  const colours = new Set();
+  let ink = 0, hash = 2166136261;
+  for (let i = 0; i < d.length; i += 4) {
+    const v = (d[i] << 16) | (d[i + 1] << 8) | d[i + 2];
+    colours.add(v);
+    if (Math.abs(d[i] - d[0]) + Math.abs(d[i + 1] - d[1]) + Math.abs(d[i + 2] - d[2]) > 100) ink++;
+    hash = Math.imul(hash ^ v, 16777619) >>> 0;
+  }
+  return { colours: colours.size, ink: ink / (d.length / 4), hash };
+}, png.toString('base64'));
+
+// The trace a simulate job's view shows: in its result, or as its sample 0.
+async function jobTrace(id) {
+  const result = await (await fetch(`${server.url}/api/v1/jobs/${id}/result`)).json();
+  return normaliseTrace(result.trace ? result.trace : await (await fetch(`${server.url}/api/v1/jobs/${id}/samples/0/trace`)).json());
+}
+
+// The robot view of the open simulation (`trace` is what it shows): drawn, a
+// new picture at another slider time with every plot's cursor there, the
+// faulty joint's colour turning at the first fault time, play and pause.
+async function checkRobotView(page, kind, trace, name) {
+  const sel = `[data-role=robot-view][data-kind=${kind}]`;
+  await page.waitForSelector(`${sel}:not([data-state=loading])`, { timeout: 30000 });
+  const state = await page.getAttribute(sel, 'data-state');
+  if (!check(state === 'ready', `${name}: the ${kind} robot view is drawn`, `${state}: ${await page.textContent(sel)}`)) return;
+  const stage = await page.$(`${sel} [data-role=robot-stage]`);
+  const setRow = async (i) => {
+    await page.fill(`${sel} [data-role=robot-time]`, String(i));
+    await page.waitForFunction((s) => {
+      const t = Number(document.querySelector(s).dataset.t);
+      const plots = [...document.querySelectorAll('.sim-view .js-plotly-plot')];
+      return plots.length > 0 && plots.every((gd) => (gd.layout.shapes || []).at(-1)?.x0 === t);
+    }, sel, { timeout: 10000 }).catch(() => null);
+    const plotsAt = await page.evaluate((s) => {
+      const t = Number(document.querySelector(s).dataset.t);
+      return [...document.querySelectorAll('.sim-view .js-plotly-plot')].map((gd) => (gd.layout.shapes || []).at(-1)?.x0 === t);
+    }, sel);
+    await stage.evaluate((e) => e.scrollIntoView({ block: 'center' }));  // clear of the sticky header
+    const png = await stage.screenshot({ animations: 'disabled' });
+    return { png, px: await pixels(page, png), t: Number(await page.getAttribute(sel, 'data-t')),
+      colors: (await page.getAttribute(sel, 'data-colors')).split(','), plotsAt };
+  };
+  const first = faultTimes(trace).sort((x, y) => x.t - y.t)[0];
+  const last = trace.data.t.length - 1;
+  const after = first ? rowAt(trace, first.t) : last;
+  const a = await setRow(0);
+  check(a.px.colours > 16 && a.px.ink > 0.003, `${name}: the robot is drawn (not blank)`, JSON.stringify(a.px));
+  const b = await setRow(first ? after - 1 : Math.round(last / 2));
+  check(b.px.hash !== a.px.hash, `${name}: the picture changes with the slider`, `t ${a.t} and ${b.t}`);
+  check(b.plotsAt.length >= 5 && b.plotsAt.every(Boolean), `${name}: every plot's cursor follows the slider to t = ${b.t}`, JSON.stringify(b.plotsAt));
+  fs.writeFileSync(path.join(outDir, `${name}-robot-before-fault.png`), b.png);
+  if (first) {
+    const c = await setRow(after);
+    fs.writeFileSync(path.join(outDir, `${name}-robot-after-fault.png`), c.png);
+    const j = first.joint - 1;
+    check(b.colors[j] === scaleColor(SUCCESS_SCALE, 1) && c.colors[j] === scaleColor(SUCCESS_SCALE, first.to) && c.px.hash !== b.px.hash,
+      `${name}: joint ${first.joint} turns from healthy to ρ = ${first.to} at the fault time ${first.t} s`, `${b.colors[j]} at ${b.t} s, ${c.colors[j]} at ${c.t} s`);
+    if (kind === 'planar') {
+      const fill = await page.getAttribute(`${sel} [data-role=robot-joint][data-joint="${j}"]`, 'fill');
+      check(fill === c.colors[j], `${name}: the joint's marker is drawn in that colour`, fill);
+    }
+  }
+  await page.fill(`${sel} [data-role=robot-time]`, '0');
+  await page.click(`${sel} [data-role=robot-play]`);
+  await page.waitForFunction((s) => Number(document.querySelector(s).dataset.index) > 2, sel, { timeout: 10000 }).catch(() => null);
+  await page.click(`${sel} [data-role=robot-play]`);
+  const played = await page.$eval(sel, (e) => ({ index: Number(e.dataset.index), playing: e.dataset.playing }));
+  check(played.index > 2 && played.playing === 'false', `${name}: play advances the time, pause stops it`, JSON.stringify(played));
+  log(`${name}: robot view screenshots in ${outDir}`);
+  return stage;
+}
+
+async function shot(page, name, fullPage = true) {
+  const file = path.join(outDir, `${name}.png`);
+  await page.screenshot({ path: file, fullPage });
+  log(`screenshot ${file}`);
+}
+
+async function waitReady(page, sel, timeout = 60000) {
+  await page.waitForSelector(`${sel}[data-state]`, { timeout });
+  const state = await page.getAttribute(sel, 'data-state');
+  if (state !== 'ready') throw new Error(`${sel} ended in state ${state}: ${await page.textContent(sel)}`);
+}
+
+// The Submit view's editor (CodeMirror), through its test hook window.ftclabEditor.
+const specText = (page) => page.evaluate(() => window.ftclabEditor?.getText() ?? '');
+const waitSpec = (page, re) => page.waitForFunction((src) => new RegExp(src).test(window.ftclabEditor?.getText() ?? ''), re.source);
+const setSpec = (page, text) => page.evaluate((t) => window.ftclabEditor.setText(t), text);
+
+// Loads an example into the form, edits it with `edit`, and returns the text.
+async function loadExample(page, id, edit) {
+  await page.goto(`${server.url}/#/submit`);
+  await page.waitForSelector(`[data-role=example] option[value="${id}"]`, { state: 'attached' });
+  await waitSpec(page, /.{10}/s);  // the default document, before the example replaces it
+  await page.selectOption('[data-role=example]', id);
+  const spec = JSON.parse(await specText(page));
+  if (edit) { edit(spec); await setSpec(page, JSON.stringify(spec, null, 2)); }
+  return spec;
+}
+
+const settled = (page) => page.waitForSelector('[data-role=validation]:is([data-state=valid], [data-state=invalid], [data-state=submitted])');
+const fieldError = async (page) => (await page.$('[data-role=field-error]')) ? page.textContent('[data-role=field-error]') : null;
+
+// Validates, then submits through the form; returns {id} from the jobs list it lands on, or {error}.
+async function validateAndSubmit(page, name) {
+  await page.click('[data-role=validate]');
+  await settled(page);
+  if (await page.getAttribute('[data-role=validation]', 'data-state') !== 'valid') return { error: await fieldError(page) };
+  await page.fill('[data-role=name]', name);
+  await page.click('[data-role=submit]');
+  await Promise.race([page.waitForFunction(() => location.hash.startsWith('#/jobs?new=')), settled(page)]);
+  const hash = await page.evaluate(() => location.hash);
+  if (!hash.startsWith('#/jobs?new=')) return { error: await fieldError(page) };
+  return { id: decodeURIComponent(hash.split('=')[1]) };
+}
+
+async function waitJobInList(page, id, timeout = 180000) {
+  if (!(await page.evaluate(() => location.hash)).startsWith('#/jobs')) await page.goto(`${server.url}/#/jobs`);
+  await page.waitForSelector(`tr[data-job="${id}"]`, { timeout: 20000 });
+  await page.waitForFunction((jid) => {
+    const tr = document.querySelector(`tr[data-job="${jid}"]`);
+    return tr && ['succeeded', 'failed', 'cancelled', 'interrupted'].includes(tr.dataset.status);
+  }, id, { timeout, polling: 250 });
+  return page.getAttribute(`tr[data-job="${id}"]`, 'data-status');
+}
+
+fs.mkdirSync(outDir, { recursive: true });
+let server, context, userData;
+const pageErrors = [];
+try {
+  server = await startServer();
+  userData = fs.mkdtempSync(path.join(os.tmpdir(), 'ftclab-e2e-chromium-'));
+  context = await chromium.launchPersistentContext(userData, {
+    executablePath: chromiumPath, headless: true, viewport: { width: 1280, height: 800 },
+    // --enable-unsafe-swiftshader: WebGL (the 3-D robot view) on the CPU, with no GPU; playwright adds it too.
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--enable-unsafe-swiftshader', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+  const page = context.pages()[0] || await context.newPage();
+  page.on('pageerror', (e) => pageErrors.push(String(e)));
+  page.on('dialog', (d) => d.accept());
+  log(`chromium ${context.browser()?.version() ?? ''} up`);
+
+  // 1. The jobs list, empty.
+  await page.goto(`${server.url}/#/jobs`);
+  await page.waitForSelector('table.jobs tbody tr');
+  check(await page.isVisible('text=No jobs yet'), 'empty jobs list says so');
+  // A fresh server greets with three one-click starts (tried at the end, from the Jobs view).
+  const starts = await page.$$eval('[data-role=get-started][open] [data-role^=start-]', (b) => b.map((x) => x.dataset.role));
+  check(JSON.stringify(starts) === '["start-reproduce","start-campaign","start-tune"]', 'a fresh server shows the three one-click starts', starts.join(','));
+  await shot(page, '00-first-run', false);
+  check(await page.getAttribute('#health', 'class') !== 'health bad', 'health indicator not red');
+
+  // The submit page opens on the selected kind's default document, not an empty box, and follows the kind while untouched.
+  await page.goto(`${server.url}/#/submit`);
+  await waitSpec(page, /.{10}/s);
+  check(await page.inputValue('[data-role=example]') === 'paper-healthy', 'simulate opens on the paper\'s scenario',
+    await page.inputValue('[data-role=example]'));
+  await page.selectOption('[data-role=kind]', 'tune');
+  await waitSpec(page, /"parameters"/);
+  check(await page.inputValue('[data-role=example]') === 'tune-aftc', 'tune opens on the AFTC tuning example');
+  await settled(page);
+  check(await page.getAttribute('[data-role=validation]', 'data-state') === 'valid', 'the default tune document is valid');
+
+  // The editor's schema assistance (the scenario's JSON Schema from GET /api/v1/schemas/scenario).
+  await page.selectOption('[data-role=kind]', 'simulate');
+  await waitSpec(page, /"controller"/);
+  await page.waitForFunction(() => window.ftclabEditor?.getSchema()?.properties?.faults);
+  await setSpec(page, '{\n  "controller": {"type": "aftc"},\n  \n  "simulation": {"duration": 20.0, "dt": 0.001}\n}');
+  await page.click('.cm-content .cm-line:nth-child(3)');
+  await page.keyboard.press('End');
+  await page.keyboard.type('"');  // a key's quote opens the completion
+  await page.waitForSelector('.cm-tooltip-autocomplete li');
+  const offered = await page.$$eval('.cm-tooltip-autocomplete li .cm-completionLabel', (els) => els.map((e) => e.textContent));
+  check(offered.includes('faults') && !offered.includes('controller'), 'completion in the top-level object offers faults (not the keys it has)', offered.join(','));
+  await shot(page, '01-submit-completion', false);
+  await page.keyboard.type('fau');
+  await page.waitForFunction(() => document.querySelector('.cm-tooltip-autocomplete li[aria-selected] .cm-completionLabel')?.textContent === 'faults');
+  await page.keyboard.press('Enter');
+  check(/\n {2}"faults": \n/.test(await specText(page)), 'picking a property inserts its key', await specText(page));
+  // Ctrl-Space in the gains of an ntsmc controller: ntsmc's gains (if/then on the controller's type).
+  const gains = '{\n  "controller": {"type": "ntsmc", "gains": {}}\n}';
+  await setSpec(page, gains);
+  await page.evaluate((pos) => { const v = window.ftclabEditor.view; v.focus(); v.dispatch({ selection: { anchor: pos } }); }, gains.indexOf('{}') + 1);
+  await page.keyboard.press('Control+Space');
+  await page.waitForSelector('.cm-tooltip-autocomplete li');
+  const gainNames = await page.$$eval('.cm-tooltip-autocomplete li .cm-completionLabel', (els) => els.map((e) => e.textContent));
+  check(gainNames.includes('sigma1') && !gainNames.includes('k1'), 'Ctrl-Space in an ntsmc controller\'s gains offers ntsmc\'s gains', gainNames.join(','));
+  await page.keyboard.press('Escape');
+  // A campaign's schema holds the scenario under $defs: completion follows the $ref (when the server has it).
+  const schemaKinds = (await (await fetch(`${server.url}/api/v1/schemas`)).json()).schemas.map((x) => x.kind);
+  if (schemaKinds.includes('campaign')) {
+    await page.selectOption('[data-role=example]', 'mc-paper-robustness');
+    await page.waitForFunction(() => window.ftclabEditor?.getSchema()?.properties?.dispersions);
+    const mc = '{\n  "scenario": {"controller": {"type": "ntsmc", "gains": {}}},\n  "samples": 10\n}';
+    await setSpec(page, mc);
+    await page.evaluate((pos) => { const v = window.ftclabEditor.view; v.focus(); v.dispatch({ selection: { anchor: pos } }); }, mc.indexOf('{}') + 1);
+    await page.keyboard.press('Control+Space');
+    await page.waitForSelector('.cm-tooltip-autocomplete li');
+    const mcGains = await page.$$eval('.cm-tooltip-autocomplete li .cm-completionLabel', (els) => els.map((e) => e.textContent));
+    check(mcGains.includes('sigma1'), 'in a campaign, completion follows the $ref to the scenario (ntsmc\'s gains)', mcGains.join(','));
+    await page.keyboard.press('Escape');
+    // A uniform dispersion is offered what its distribution's propertyNames allow; the CLI-only scenario_file is never offered.
+    const disp = '{\n  "dispersions": [{"distribution": "uniform", }],\n  "samples": 10\n}';
+    const offeredAt = async (pos) => {
+      await page.evaluate((p) => { const v = window.ftclabEditor.view; v.focus(); v.dispatch({ selection: { anchor: p } }); }, pos);
+      await page.keyboard.press('Control+Space');
+      await page.waitForSelector('.cm-tooltip-autocomplete li');
+      const labels = await page.$$eval('.cm-tooltip-autocomplete li .cm-completionLabel', (els) => els.map((e) => e.textContent));
+      await page.keyboard.press('Escape');
+      return labels;
+    };
+    await setSpec(page, disp);
+    const dispKeys = await offeredAt(disp.indexOf('}]'));
+    check(dispKeys.slice().sort().join() === 'high,low,path', 'a uniform dispersion is offered path, low and high only (propertyNames)', dispKeys.join(','));
+    const topKeys = await offeredAt(1);
+    check(topKeys.includes('scenario') && !topKeys.includes('scenario_file'), 'the CLI-only scenario_file is not offered', topKeys.join(','));
+    await page.selectOption('[data-role=example]', 'paper-healthy');
+    await page.waitForFunction(() => window.ftclabEditor?.getSchema()?.properties?.faults);
+  } else log(`the server has no campaign schema (schemas: ${schemaKinds.join(', ')}): the campaign completion is not checked`);
+  // The server's error on /simulation/dt as a lint mark on that line, with its message at the line's end.
+  const badDt = JSON.stringify({ controller: { type: 'aftc' }, simulation: { duration: 20.0, dt: -1 }, faults: [] }, null, 2);
+  await setSpec(page, badDt);
+  await page.click('[data-role=validate]');
+  await settled(page);
+  const dtLine = badDt.split('\n').findIndex((l) => /"dt": -1/.test(l)) + 1;
+  await page.waitForSelector('.cm-lintRange-error');
+  const lint = await page.evaluate(() => {
+    const v = window.ftclabEditor.view;
+    const lineOf = (el) => el && v.state.doc.lineAt(v.posAtDOM(el)).number;
+    const marker = document.querySelector('.cm-gutter-lint .cm-lint-marker-error')?.closest('.cm-gutterElement');
+    const r = marker?.getBoundingClientRect();
+    const beside = r && v.posAtCoords({ x: v.contentDOM.getBoundingClientRect().left + 4, y: (r.top + r.bottom) / 2 });
+    return { range: lineOf(document.querySelector('.cm-lintRange-error')), marker: beside == null ? null : v.state.doc.lineAt(beside).number,
+      inline: document.querySelector('[data-role=inline-error]')?.textContent || '' };
+  });
+  check(lint.range === dtLine && lint.marker === dtLine && /simulation\/dt/.test(lint.inline),
+    'the server\'s error is a lint mark on the dt line (range, gutter, message)', `${JSON.stringify(lint)}, want line ${dtLine}`);
+  // Hovering a key shows its description from the schema.
+  const dtBox = await page.evaluate((pos) => { const c = window.ftclabEditor.view.coordsAtPos(pos); return { x: c.left, y: (c.top + c.bottom) / 2 }; }, badDt.indexOf('"dt"') + 2);
+  await page.mouse.move(dtBox.x, dtBox.y);
+  await page.waitForSelector('.cm-schema-hover', { timeout: 5000 }).catch(() => null);
+  const hoverText = (await page.$('.cm-schema-hover')) ? await page.textContent('.cm-schema-hover') : '';
+  check(/RK4 step/.test(hoverText), 'hovering a key shows its schema description', hoverText);
+  await shot(page, '01-submit-lint', false);
+  // A JSON syntax error is marked where the parse stops (line 2: the trailing comma's '}').
+  await setSpec(page, '{\n  "simulation": {"dt": 0.001,}\n}');
+  const synLine = await page.waitForFunction(() => {
+    const v = window.ftclabEditor.view, el = document.querySelector('.cm-lintRange-error');
+    return el && v.state.doc.lineAt(v.posAtDOM(el)).number;
+  }, null, { timeout: 5000 }).then((r) => r.jsonValue()).catch(() => null);
+  check(synLine === 2, 'a JSON syntax error is a lint mark on its line', `line ${synLine}`);
+  // A diagnostic with neither a path nor offsets is skipped, not thrown on; offsets past the end are clamped.
+  const diagErr = await page.evaluate(() => {
+    try { window.ftclabEditor.setDiagnostics([{ message: 'nowhere' }, { from: 1e9, message: 'past the end' }]); return ''; } catch (e) { return String(e); }
+  });
+  check(diagErr === '', 'setDiagnostics skips an entry without a place and clamps offsets', diagErr);
+  await page.evaluate(() => window.ftclabEditor.setDiagnostics([]));
+
+  // The submit page lists the server's controllers from GET /api/v1/controllers.
+  await page.goto(`${server.url}/#/submit`);
+  await page.waitForSelector('[data-role=controllers] [data-controller=pd]', { state: 'attached' });
+  const listed = await page.$$eval('[data-role=controllers] [data-controller]', (els) => els.map((e) => e.dataset.controller));
+  const builtIn = ['aftc', 'ntsmc', 'ctc', 'pd'];
+  check(JSON.stringify(listed.slice(0, 4)) === JSON.stringify(builtIn), 'the page lists the registry\'s built-in controllers', listed.join(','));
+  // A plugin's controllers follow, with their gains and the file they came from; one of them joins the campaign below.
+  const pluginControllers = listed.slice(4);
+  check(plugins.length === 0 || pluginControllers.length > 0, 'the page lists the plugin controllers', listed.join(','));
+  for (const name of pluginControllers) {
+    const box = `[data-role=controllers] [data-controller="${name}"]`;
+    const gainRows = await page.$$eval(`${box} table.gains tr`, (rows) => rows.length - 1);
+    const text = await page.textContent(box);
+    check(gainRows > 0 && plugins.some((p) => text.includes(p)), `plugin controller ${name} shows its gains and its file`, text);
+  }
+  const pluginInCampaign = pluginControllers[0];
+
+  // 2. Submit form: a validation error lands next to its field, then a small campaign.
+  const campaign = await loadExample(page, 'mc-paper-robustness', (s) => {
+    s.dispersions[0].high = 1.3;
+    if (pluginInCampaign) s.controllers.push(pluginInCampaign);
+  });
+  await page.click('[data-role=validate]');
+  await settled(page);
+  const errPath = await page.getAttribute('[data-role=field-error]', 'data-path');
+  const errText = await page.textContent('[data-role=field-error]');
+  check(/dispersions\/0\/high/.test(errPath), 'validate error names the field', `path=${errPath} text=${errText}`);
+  check(/line \d+/.test(errText), 'validate error shows its line in the editor', errText);
+  await shot(page, '02-submit-validation-error', false);
+  const samples = 24;
+  await setSpec(page, JSON.stringify({ ...campaign, dispersions: campaign.dispersions.map((d, i) => (i === 0 ? { ...d, high: 1.0 } : d)), samples }, null, 2));
+  const sub = await validateAndSubmit(page, 'e2e campaign');
+  if (!check(sub.id, 'campaign submitted through the form', sub.error)) throw new Error('cannot go on without a campaign');
+  await page.waitForSelector(`tr[data-job="${sub.id}"] .progress`);
+  check(true, 'campaign shows in the jobs list with a progress bar');
+  const status = await waitJobInList(page, sub.id);
+  check(status === 'succeeded', 'campaign succeeded in the jobs list', status);
+  const progressText = await page.textContent(`tr[data-job="${sub.id}"] .progress`);
+  check(/100%/.test(progressText), 'finished campaign shows 100%', progressText);
+
+  // 3. The campaign view: every plot holds data.
+  await page.click(`tr[data-job="${sub.id}"] [data-role=open]`);
+  await waitReady(page, '.job-view');
+  const ctrls = campaign.controllers.length;
+  const nDisp = campaign.dispersions.length;
+  const success = await plotData(page, 'plot-success');
+  check(success && success.traces[0].y === ctrls && success.traces[0].finiteY === ctrls, 'success-rate plot has a bar per controller', JSON.stringify(success));
+  const ecdf = await plotData(page, 'plot-ecdf');
+  // (runs per controller from the legend: the mock serves a canned 40-sample campaign)
+  check(ecdf && ecdf.traces.length === ctrls && ecdf.traces.every((t) => t.x > 0 && t.x <= Number(/\((\d+) runs\)/.exec(t.name)[1])) &&
+    (useMock || ecdf.traces.every((t) => t.name.includes(`(${samples} runs)`))), 'ECDF plot has a curve per controller with points', JSON.stringify(ecdf));
+  const map = await plotData(page, 'plot-robustness');
+  check(map && map.traces[0].z && map.traces[0].z[0] === 12 && map.traces[0].z[1] === 12 && map.traces[0].zFilled > 0, 'robustness map is 12x12 with filled cells', JSON.stringify(map));
+  await page.selectOption('[data-role=map-y]', '/faults/0/start');
+  await page.waitForFunction(() => /samples\.csv/.test(document.querySelector('#plot-robustness').closest('section').textContent));
+  const map2 = await plotData(page, 'plot-robustness');
+  check(map2 && map2.traces[0].zFilled > 0, 'robustness map re-binned over another dispersion', JSON.stringify(map2));
+  const sens = await plotData(page, 'plot-sensitivity');
+  check(sens && sens.traces.length === ctrls && sens.traces.every((t) => t.y === nDisp), 'sensitivity bars per controller and dispersion', JSON.stringify(sens));
+  const paired = await plotData(page, 'plot-paired');
+  check(paired && paired.traces.length === 3 && paired.traces[0].y === (ctrls * (ctrls - 1)) / 2, 'paired comparison plot has every pair', JSON.stringify(paired));
+  const dl = await page.evaluate(async () => Promise.all([...document.querySelectorAll('a.download[href^="/api/"]')].map(async (a) => {
+    const r = await fetch(a.getAttribute('href'));
+    return { href: a.getAttribute('href'), status: r.status, bytes: (await r.text()).length };
+  })));
+  check(dl.length === 2 && dl.every((d) => d.status === 200 && d.bytes > 100), 'downloads (summary.json, samples.csv) are served', JSON.stringify(dl));
+  const worstRows = await page.$$eval('table.worst tbody tr', (r) => r.length);
+  check(worstRows >= ctrls, 'worst-samples tables have rows', String(worstRows));
+  if (useMock) {
+    const slurm = await page.$eval('[data-role=executor]', (e) => e.textContent).catch(() => '');
+    check(/on Slurm: 4 shards · Slurm jobs 41, 42/.test(slurm), 'a campaign on Slurm shows its shards and Slurm jobs', slurm);
+  }
+  await shot(page, '03-campaign');
+  await page.screenshot({ path: path.join(outDir, '03-campaign-top.png') });
+
+  // 4. Replay the worst AFTC sample: its time series.
+  const replay = await page.$('table.worst [data-role=replay][data-controller=aftc]') || await page.$('table.worst [data-role=replay]');
+  const k = await replay.getAttribute('data-sample'), ctrl = await replay.getAttribute('data-controller');
+  const worstError = Number((await replay.evaluate((b) => b.closest('tr').children[1].textContent)));
+  await replay.click();
+  await waitReady(page, '.sample-view');
+  const expectRows = Math.round(campaign.scenario.simulation.duration / campaign.scenario.simulation.dt / (campaign.scenario.simulation.record_every || 10));
+  for (const id of ['plot-angles', 'plot-errors', 'plot-errors-log', 'plot-torques', 'plot-base', ...(ctrl === 'aftc' ? ['plot-aftc'] : []), 'plot-rho']) {
+    const d = await plotData(page, id);
+    check(d && d.traces.length > 0 && d.traces.every((t) => t.x > 50 && t.x === t.y), `replay ${id} holds time series`, JSON.stringify(d));
+    if (id === 'plot-angles') check(d && d.traces.length === 4, 'joint angles: q1, q1_ref, q2, q2_ref', JSON.stringify(d));
+    if (id === 'plot-errors') check(d && d.faultMarks >= 1, 'fault times marked on the plots', JSON.stringify(d));
+  }
+  const traceInfo = await page.evaluate(() => {
+    const gd = document.getElementById('plot-errors');
+    let max = 0;
+    for (const t of gd.data) t.x.forEach((x, i) => { if (x >= 5) max = Math.max(max, Math.abs(t.y[i])); });
+    return { max, tEnd: gd.data[0].x[gd.data[0].x.length - 1] };
+  });
+  check(Math.abs(traceInfo.tEnd - campaign.scenario.simulation.duration) < 1e-6, 'replayed trace runs to the end of the scenario', JSON.stringify(traceInfo));
+  check(Number.isFinite(worstError) ? traceInfo.max <= worstError * 1.0001 && traceInfo.max >= worstError * 0.7 : true,
+    'replayed tracking error matches the worst-samples table', `trace max |e| after 5 s ${traceInfo.max}, table ${worstError}`);
+  log(`replayed sample ${k} with ${ctrl} (${expectRows} rows expected at most, decimated for plotting)`);
+  // The replayed document's robot geometry is drawn; a document without one (an older server) has no robot view.
+  const replayDoc = await (await fetch(server.url + await page.getAttribute('.sample-view a.download[href*="/samples/"]', 'href'))).json();
+  if (replayDoc.robot) await checkRobotView(page, replayDoc.robot.kind, normaliseTrace(replayDoc), '04-replay');
+  else check(!(await page.$('[data-role=robot-view]')), 'a replay without robot geometry shows no robot view');
+  await shot(page, '04-replay-worst-sample');
+
+  // 5. A tuning job's view (or, when the server has no tune kind, a simulation).
+  const kinds = (await (await fetch(`${server.url}/api/v1/health`)).json()).kinds;
+  log(`job kinds on this server: ${kinds ? kinds.join(', ') : '(not listed)'}`);
+  await loadExample(page, 'tune-aftc', (s) => { s.max_evaluations = 6; s.train_samples = 4; s.validation_samples = 8; });
+  const tune = await validateAndSubmit(page, 'e2e tuning');
+  if (kinds && !kinds.includes('tune')) check(!tune.id, 'a tune job is refused by a server without the tune kind', tune.error);
+  if (tune.id) {
+    const st = await waitJobInList(page, tune.id, 300000);
+    check(st === 'succeeded', 'tuning job succeeded', st);
+    await page.click(`tr[data-job="${tune.id}"] [data-role=open]`);
+    await waitReady(page, '.job-view');
+    const obj = await plotData(page, 'plot-objective');
+    check(obj && obj.traces.length === 2 && obj.traces[0].y > 0 && obj.traces[0].y === obj.traces[1].y, 'objective per evaluation and best so far', JSON.stringify(obj));
+    const pc = await plotData(page, 'plot-parcoords');
+    check(pc && pc.traces[0].dims && pc.traces[0].dims.length >= 2 && pc.traces[0].dims.every((n) => n === obj.traces[0].y), 'parallel coordinates over the evaluated gains', JSON.stringify(pc));
+    const table = await page.textContent('.tuning-view table');
+    check(/initial/.test(table) && /best/.test(table) && /validation/.test(table), 'initial vs best table with train and validation');
+    if (!useMock) {
+      const verdict = await page.textContent('.tuning-view [data-role=verdict]');
+      check(/on validation: (.*better|no improvement|lower, but)/.test(verdict), 'the validation verdict is shown', verdict);
+      check(/≥ \d/.test(table), 'validation success with its 95% lower bound', table);
+    }
+    await shot(page, '05-tuning');
+  } else {
+    log(`NOTE: the server refused the tune job (${tune.error}); the tuning view is checked against the mock only, ` +
+      'and a simulation job\'s view below (reproduction) stands in');
+  }
+
+  // 5a. A fair comparison's view (real server only: the mock has no compare job).
+  if (!useMock && kinds && kinds.includes('compare')) {
+    const spec = JSON.parse(fs.readFileSync(path.join(here, '..', '..', 'examples', 'compare', 'paper-controllers.json'), 'utf8'));
+    Object.assign(spec, { max_evaluations: 4, train_samples: 4, validation_samples: 12 });
+    spec.contenders = spec.contenders.filter((c) => c.controller === 'aftc' || c.controller === 'pd');
+    const res = await fetch(`${server.url}/api/v1/jobs`, { method: 'POST', headers: { 'Content-Type': 'application/json' },
+      body: JSON.stringify({ kind: 'compare', name: 'e2e compare', spec }) });
+    const cmp = await res.json();
+    check(res.status === 201 && cmp.id, 'compare job submitted', JSON.stringify(cmp));
+    await page.goto(`${server.url}/#/jobs`);
+    const st = await waitJobInList(page, cmp.id, 300000);
+    check(st === 'succeeded', 'compare job succeeded', st);
+    await page.click(`tr[data-job="${cmp.id}"] [data-role=open]`);
+    await waitReady(page, '.job-view');
+    const verdicts = await page.$$eval('.compare-view [data-role=verdicts] li', (els) => els.map((e) => e.textContent));
+    check(verdicts.length === 1 && /aftc|pd/.test(verdicts[0]), 'compare view shows the verdict of the pair', JSON.stringify(verdicts));
+    const conv = await plotData(page, 'plot-compare-convergence');
+    check(conv && conv.traces.length === 2 && conv.traces.every((t) => t.y > 0), 'a convergence curve per contender', JSON.stringify(conv));
+    const ec = await plotData(page, 'plot-compare-ecdf');
+    check(ec && ec.traces.length === 4 && ec.traces.every((t) => t.x === 12), 'ECDFs: initial and tuned per contender on the 12 validation samples', JSON.stringify(ec));
+    const pairedRows = await page.$$eval('.compare-view table.paired tr', (rows) => rows.length - 1);
+    check(pairedRows === 2, 'the paired table has the pair, initial and tuned', String(pairedRows));
+    await shot(page, '05a-compare');
+  }
+
+  // 5b. A worst-case search's view (real server only: the mock has no falsify job),
+  // and its worst case replayed as a simulate job.
+  if (!useMock && kinds && kinds.includes('falsify')) {
+    const spec = JSON.parse(fs.readFileSync(path.join(here, '..', '..', 'examples', 'falsify', 'aftc-faults.json'), 'utf8'));
+    spec.scenario.simulation.duration = 10;
+    spec.box = spec.box.filter((b) => !b.path.endsWith('/start'));  // faults at 5 and 8 s stay inside the run
+    spec.algorithm = 'GN_DIRECT_L';
+    spec.max_evaluations = 10;
+    const res = await fetch(`${server.url}/api/v1/jobs`, { method: 'POST', headers: { 'Content-Type': 'application/json' },
+      body: JSON.stringify({ kind: 'falsify', name: 'e2e worst case', spec }) });
+    const falsify = await res.json();
+    if (check(res.status === 201, 'a falsify job is accepted', JSON.stringify(falsify))) {
+      await page.goto(`${server.url}/#/job/${falsify.id}`);
+      await waitReady(page, '.job-view', 180000);
+      const d = await plotData(page, 'plot-falsify');
+      check(d && d.traces.length === 3 && d.traces[0].finiteY === 10 && d.traces[1].y === 10 && d.traces[2].y === 2,
+        'falsify plot: 10 evaluations, the worst so far, random sampling\'s worst', JSON.stringify(d));
+      const cases = await page.textContent('.falsify-view table');
+      check(/search worst/.test(cases) && /random sampling worst/.test(cases) && /nominal/.test(cases) && /\/faults\/0\/effectiveness/.test(cases),
+        'worst cases table with the box coordinates');
+      check(/random sampling/.test(await page.textContent('[data-role=falsify-verdict]')), 'the verdict against random sampling is shown');
+      await shot(page, '05b-falsify');
+      await page.click('[data-role=simulate-worst]');
+      await page.waitForFunction((fid) => /^#\/job\/\d+$/.test(location.hash) && location.hash !== `#/job/${fid}`, falsify.id);
+      await waitReady(page, '.job-view', 120000);
+      const angles = await plotData(page, 'plot-angles');
+      check(angles && angles.traces.length > 0 && angles.traces.every((t) => t.x > 50) && angles.faultMarks >= 1,
+        'the worst case replayed as a simulate job: time series with its fault times marked', JSON.stringify(angles));
+    }
+  }
+
+  // 6. Reproduction: nine simulate jobs, the 3x3 table beside the claims, one run's plots.
+  await page.goto(`${server.url}/#/reproduction`);
+  await page.click('[data-role=run-reproduction]');
+  await page.waitForFunction(() => document.querySelectorAll('table.repro td.cell[data-scenario]').length === 9, null, { timeout: 180000, polling: 500 })
+    .catch(async () => {
+      for (let i = 0; i < 120 && (await page.$$('table.repro td.cell[data-scenario]')).length < 9; i++) { await page.click('text=Refresh'); await page.waitForTimeout(1000); }
+    });
+  const cells = await page.$$eval('table.repro td.cell[data-scenario]', (c) => c.length);
+  check(cells === 9, 'reproduction table has 9 runs', String(cells));
+  const verdicts = await page.$$eval('table.repro .verdict', (v) => v.map((x) => x.textContent));
+  check(verdicts.length === 9 && verdicts.every((v) => /agrees|disagrees/.test(v)), 'each run is set beside the source\'s claim', verdicts.join(' | '));
+  await shot(page, '06-reproduction');
+  await page.click('table.repro td.cell[data-scenario=fault2][data-controller=aftc] [data-role=run-plots]');
+  await waitReady(page, '.job-view');
+  for (const id of ['plot-angles', 'plot-errors', 'plot-errors-log', 'plot-torques', 'plot-base', 'plot-aftc']) {
+    const d = await plotData(page, id);
+    check(d && d.traces.length > 0 && d.traces.every((t) => t.x > 50), `simulation ${id} holds time series`, JSON.stringify(d));
+  }
+  check((await plotData(page, 'plot-angles')).faultMarks === 2, 'fault 2 scenario: two fault times marked');
+  // The server describes the paper's planar 2-link robot with the run: it is animated beside the plots.
+  const fault2Id = (await page.evaluate(() => location.hash)).split('/')[2];
+  await checkRobotView(page, 'planar', await jobTrace(fault2Id), '07-fault2-aftc');
+  await shot(page, '07-simulation-fault2-aftc');
+
+  // 6a. A spatial robot in 3-D (mock only: its jobs named *spatial* carry a 3-joint arm), orbiting with
+  // the mouse; without WebGL a message instead; a result without geometry (named *legacy*) has no robot view.
+  if (useMock) {
+    const submit = async (name) => (await (await fetch(`${server.url}/api/v1/jobs`, { method: 'POST', headers: { 'Content-Type': 'application/json' },
+      body: JSON.stringify({ kind: 'simulate', name, spec: {} }) })).json()).id;
+    const [spatial, legacy] = [await submit('e2e spatial arm'), await submit('e2e legacy result')];
+    await page.goto(`${server.url}/#/job/${spatial}`);
+    await waitReady(page, '.job-view');
+    const stage = await checkRobotView(page, 'spatial', await jobTrace(spatial), '07a-spatial');
+    if (stage) {
+      await stage.evaluate((e) => e.scrollIntoView({ block: 'center' }));
+      const box = await stage.boundingBox();
+      const before = await pixels(page, await stage.screenshot());
+      await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+      await page.mouse.down();
+      await page.mouse.move(box.x + box.width / 2 + 160, box.y + box.height / 2 + 40, { steps: 8 });
+      await page.mouse.up();
+      const orbited = await stage.screenshot();
+      fs.writeFileSync(path.join(outDir, '07a-spatial-robot-orbited.png'), orbited);
+      check((await pixels(page, orbited)).hash !== before.hash, '07a-spatial: dragging orbits the camera');
+    }
+    await shot(page, '07a-simulation-spatial');
+    // No WebGL: the page's canvases refuse it (set in the page, kept across the hash change).
+    await page.evaluate(() => {
+      const own = HTMLCanvasElement.prototype.getContext;
+      window.ftclabRestoreGetContext = () => { HTMLCanvasElement.prototype.getContext = own; };
+      HTMLCanvasElement.prototype.getContext = function (type, ...rest) { return /webgl/.test(type) ? null : own.call(this, type, ...rest); };
+    });
+    await page.goto(`${server.url}/#/job/${legacy}`);
+    await waitReady(page, '.job-view');
+    check(!(await page.$('[data-role=robot-view]')) && (await plotData(page, 'plot-angles'))?.traces.length === 4,
+      'a result without robot geometry: plots and no robot view');
+    await page.goto(`${server.url}/#/job/${spatial}`);
+    await waitReady(page, '.job-view');
+    const noGl = await page.$eval('[data-role=robot-view]', (e) => ({ state: e.dataset.state, text: e.querySelector('.robot-message')?.textContent || '' }));
+    check(noGl.state === 'no-webgl' && /needs WebGL/.test(noGl.text) && (await plotData(page, 'plot-angles'))?.traces.length === 6,
+      'without WebGL the 3-D view says so, and the plots are drawn', JSON.stringify(noGl));
+    await page.evaluate(() => window.ftclabRestoreGetContext());
+  }
+
+  // 6b. The same table from the files `ftclab reproduce --out DIR` writes, opened from disk.
+  if (ftclab && !useMock) {
+    const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'ftclab-e2e-repro-'));
+    const r = spawnSync(ftclab, ['reproduce', '--out', dir], { encoding: 'utf8' });
+    if (check(r.status === 0, 'ftclab reproduce wrote its files', r.stderr)) {
+      await page.goto(`${server.url}/#/reproduction`);
+      await page.setInputFiles('[data-role=repro-files]', fs.readdirSync(dir).map((f) => path.join(dir, f)));
+      await page.waitForFunction(() => document.querySelectorAll('table.repro').length === 2 &&
+        document.querySelectorAll('table.repro')[1].querySelectorAll('td.cell[data-scenario]').length === 9);
+      const local = await page.$$eval('table.repro', (t) => t[1].querySelectorAll('.verdict').length);
+      check(local === 9, 'reproduction files from disk: 3x3 table with verdicts', String(local));
+      await page.click('table.repro >> nth=1 >> td.cell[data-scenario=fault1][data-controller=ntsmc] [data-role=run-plots]');
+      await page.waitForSelector('.sim-view[data-state=ready]');
+      const d = await plotData(page, 'plot-errors');
+      check(d && d.traces.length === 2 && d.traces[0].x > 1000, 'a reproduction run from disk opens its plots', JSON.stringify(d));
+    }
+    fs.rmSync(dir, { recursive: true, force: true });
+  }
+
+  // 7. Jobs list actions: cancel, retry, delete on a long campaign.
+  await loadExample(page, 'mc-paper-robustness', (s) => { s.samples = 200000; });
+  const long = await validateAndSubmit(page, 'e2e long campaign');
+  check(long.id, 'long campaign submitted', long.error);
+  await page.waitForSelector(`tr[data-job="${long.id}"] [data-role=cancel]`);
+  // Running, with some progress: the bar, the rate and the ETA are live.
+  const live = await page.waitForFunction((id) => {
+    const tr = document.querySelector(`tr[data-job="${id}"]`);
+    return tr && tr.dataset.status === 'running' && /· [1-9]\d*\//.test(tr.querySelector('.progress').textContent) && /\/s$/.test(tr.children[5].textContent) && tr.children[6].textContent !== '–';
+  }, long.id, { timeout: 30000, polling: 250 }).then(() => true, () => false);
+  check(live, 'a running job shows progress, rate and ETA', await page.textContent(`tr[data-job="${long.id}"]`));
+  await shot(page, '01-jobs-running', false);
+  await page.click(`tr[data-job="${long.id}"] [data-role=cancel]`);
+  await page.waitForSelector(`tr[data-job="${long.id}"][data-status=cancelled]`, { timeout: 30000 });
+  check(true, 'cancel button cancels a running job');
+  const retry = await page.$(`tr[data-job="${long.id}"] [data-role=retry]`);
+  if (retry) {
+    await retry.click();
+    await page.waitForSelector(`tr[data-job="${long.id}"][data-status=queued], tr[data-job="${long.id}"][data-status=running]`, { timeout: 30000 })
+      .then(() => check(true, 'retry button queues the job again'))
+      .catch(async () => check(false, 'retry button queues the job again', await page.textContent('#errors')));
+    await page.click(`tr[data-job="${long.id}"] [data-role=cancel]`);
+    await page.waitForSelector(`tr[data-job="${long.id}"][data-status=cancelled]`, { timeout: 30000 });
+  } else log('NOTE: no retry button on a cancelled job');
+  await page.click(`tr[data-job="${long.id}"] [data-role=delete]`);
+  await page.waitForSelector(`tr[data-job="${long.id}"]`, { state: 'detached', timeout: 30000 });
+  check(true, 'delete button removes the job');
+  await shot(page, '08-jobs', false);
+
+  // 8. The one-click starts stay reachable from the Jobs view; each creates its jobs and opens its live view.
+  for (const [start, view] of [['tune', '.job-view'], ['campaign', '.job-view'], ['reproduce', null]]) {
+    await page.goto(`${server.url}/#/jobs`);
+    await page.waitForSelector('table.jobs tbody tr[data-job]');
+    if (!(await page.$('[data-role=get-started][open]'))) await page.click('[data-role=get-started] > summary');
+    const before = (await (await fetch(`${server.url}/api/v1/jobs?limit=1`)).json()).total;
+    await page.click(`[data-role=start-${start}]`);
+    if (view) {
+      await page.waitForFunction(() => /^#\/job\/\d+$/.test(location.hash));
+      await waitReady(page, view, 180000);
+      check(true, `the ${start} start opens its job's view`);
+    } else {
+      await page.waitForFunction(() => location.hash === '#/reproduction');
+      await page.waitForFunction(() => document.querySelectorAll('table.repro td.cell[data-scenario]').length === 9, null, { timeout: 180000, polling: 500 });
+      check(true, 'the reproduce start opens the reproduction view with its nine runs');
+    }
+    const after = (await (await fetch(`${server.url}/api/v1/jobs?limit=1`)).json()).total;
+    check(after - before === (start === 'reproduce' ? 9 : 1), `the ${start} start created its jobs`, `${before} -> ${after}`);
+  }
+  const tuned = await page.evaluate(async () => (await (await fetch('/api/v1/jobs?kind=tune&limit=1')).json()).jobs[0]);
+  check(tuned && tuned.name === 'first run: tune AFTC' && tuned.progress.total === 20, 'the tune start runs on a small budget', JSON.stringify(tuned?.progress));
+
+  // 9. API errors are shown, not swallowed.
+  await page.goto(`${server.url}/#/job/999999`);
+  await page.waitForSelector('.error');
+  check(/404/.test(await page.textContent('.error')), 'a missing job shows the API\'s 404');
+  await page.goto(`${server.url}/#/job/${sub.id}/sample/0/?controller=nope`);
+  await page.waitForSelector('.sample-view[data-state]');
+  check(/HTTP 4\d\d/.test(await page.textContent('.sample-view')), 'a bad replay shows the API\'s error', await page.textContent('.sample-view'));
+
+  check(pageErrors.length === 0, 'no uncaught error in the page', pageErrors.join('\n'));
+} catch (e) {
+  checks.failed++;
+  log(`FAIL ${e.stack || e}`);
+  if (context) {
+    const p = context.pages()[0];
+    if (p) await p.screenshot({ path: path.join(outDir, 'failure.png'), fullPage: true }).catch(() => {});
+  }
+} finally {
+  if (context) await context.close().catch(() => {});
+  if (server) await server.stop().catch(() => {});
+  if (userData) fs.rmSync(userData, { recursive: true, force: true });
+}
+log(`${useMock ? 'mock' : 'ftclab serve'} e2e: screenshots in ${outDir}`);
+console.log(`${checks.passed} passed, ${checks.failed} failed`);
+process.exit(checks.failed ? 1 : 0);

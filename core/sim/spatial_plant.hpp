@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "core/dynamics/spatial_dynamics.hpp"
@@ -25,8 +26,13 @@ class SpatialPlant {
   static constexpr int kQuat = 3;    // Pos: r (0..2), Q (3..6), q (7..)
   static constexpr int kJoints = 7;
 
-  SpatialPlant(const Scenario& s, bool)
-      : n_(s.n()), plant_(scaled(*s.robot.spatial, s.plant)), nominal_(*s.robot.spatial) {}
+  SpatialPlant(const Scenario& s, bool exact_measurement)
+      : n_(s.n()), plant_(scaled(*s.robot.spatial, s.plant)), nominal_(*s.robot.spatial) {
+    auto all_one = [](const std::vector<double>& v) { return std::all_of(v.begin(), v.end(), [](double x) { return x == 1.0; }); };
+    // Exact sensors on the nominal plant: the controller's kinematics are the plant's.
+    share_kinematics_ = exact_measurement && s.plant.base_mass_scale == 1.0 && s.plant.base_inertia_scale == 1.0 &&
+                        all_one(s.plant.link_mass_scale) && all_one(s.plant.link_inertia_scale);
+  }
 
   // The base turned by base_angle about its z axis, the system's mass centre
   // at the world origin, joint rates as given and the base twist that makes
@@ -47,12 +53,14 @@ class SpatialPlant {
 
   void controller_model(const Pos&, const typename D::VecN& qr, const typename D::VecN& dqr, typename D::MatN& M,
                         typename D::MatN& C) {
-    spatial_kinematics<N>(nominal_, qr, nominal_kin_);
-    spatial_reduced_model<N>(nominal_, nominal_kin_, dqr, M, C);
+    SpatialKinematics<N>& k = share_kinematics_ ? ws_.kin : nominal_kin_;
+    spatial_kinematics<N>(nominal_, qr, k);
+    spatial_reduced_model<N>(nominal_, k, dqr, M, C);
   }
 
-  void accelerations(const Pos& x, const Vel& v, const typename D::VecN& joint_torque, bool, Vel& a) {
-    spatial_kinematics<N>(plant_, x.tail(n()), ws_.kin);
+  // `after_control`: controller_model ran at this state just before.
+  void accelerations(const Pos& x, const Vel& v, const typename D::VecN& joint_torque, bool after_control, Vel& a) {
+    if (!(after_control && share_kinematics_)) spatial_kinematics<N>(plant_, x.tail(n()), ws_.kin);
     spatial_accelerations<N>(plant_, v.template head<6>(), v.tail(n()), joint_torque, ws_, a);
   }
 
@@ -131,6 +139,7 @@ class SpatialPlant {
 
   int n_;
   SpatialModel<N> plant_, nominal_;
+  bool share_kinematics_ = false;
   SpatialScratch<N> ws_;
   SpatialKinematics<N> nominal_kin_;
 };

@@ -32,6 +32,7 @@ endforeach()
 target_compile_definitions(scenario_json_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 target_compile_definitions(reproduction_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 target_compile_definitions(urdf_robot_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+target_compile_definitions(allocation_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 
 # The CLI, end to end: exit codes, outputs, atomicity.
 add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:ftclab>

@@ -8,6 +8,7 @@
 #include <new>
 
 #include "core/controllers/registry.hpp"
+#include "core/scenario/scenario_json.hpp"
 #include "core/sim/simulate.hpp"
 
 namespace {
@@ -100,6 +101,24 @@ TEST(Allocation, DynamicSizePath) {
   s.controller.set_gain("kv", 4.0);
   s.controller.set_gain("kp", 4.0);
   expect_loop_allocation_free(s);
+}
+
+// Spatial robots from URDF: the two-arm robot with every controller, then
+// with noise, a scaled plant (kinematics not shared) and sampled-data
+// control; the 7-joint arm (the dynamic-size path) with its AFTC.
+TEST(Allocation, SpatialRobots) {
+  const std::string dir = std::string(FTCLAB_EXAMPLES_DIR) + "/robots/";
+  Scenario s = load_scenario_file(dir + "dual_arm_fault.json");
+  for (const ControllerDescription* c : registered_controllers()) {
+    s.controller = default_controller_params(*c, s.n());
+    if (c->name == "aftc") s.controller.set_gain("epsilon", 0.1);
+    expect_loop_allocation_free(s);
+  }
+  s.sensors.angle_noise_std = 1e-5;
+  s.plant.link_mass_scale.assign(s.n(), 1.05);
+  s.simulation.control_period = 0.002;
+  expect_loop_allocation_free(s);
+  expect_loop_allocation_free(load_scenario_file(dir + "arm7_fault.json"));
 }
 
 }  // namespace

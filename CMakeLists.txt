@@ -74,10 +74,9 @@ if(FTCLAB_MPI AND NOT MPI_CXX_FOUND)
   message(FATAL_ERROR "FTCLAB_MPI is ON but no MPI was found (Debian: libopenmpi-dev openmpi-bin)")
 endif()
 message(STATUS "ftclab: MPI backend ${FTCLAB_MPI}")
-# Spatial robots from URDF, read with TinyXML (Debian libtinyxml-dev; the
-# parser urdfdom uses, without urdfdom's leaking error paths: core/model/urdf_robot.cpp).
-find_library(TINYXML_LIBRARY tinyxml REQUIRED)
-find_path(TINYXML_INCLUDE_DIR tinyxml.h REQUIRED)
+# Spatial robots from URDF, read with TinyXML-2 (Debian libtinyxml2-dev; why
+# not urdfdom: core/model/urdf_robot.cpp).
+find_package(tinyxml2 REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 

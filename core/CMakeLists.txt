@@ -26,8 +26,7 @@ add_library(ftclab_core STATIC
 add_library(ftclab::core ALIAS ftclab_core)
 target_include_directories(ftclab_core PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(ftclab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-                                  PRIVATE ${CMAKE_DL_LIBS} ${TINYXML_LIBRARY})
-target_include_directories(ftclab_core PRIVATE ${TINYXML_INCLUDE_DIR})
+                                  PRIVATE ${CMAKE_DL_LIBS} tinyxml2::tinyxml2)
 # Eigen's packet code on 2- and 3-vectors costs more than it saves (partial
 # stores then packed reloads stall store forwarding): scalar code is ~40%
 # faster per stage (docs/performance.md). PUBLIC, so that every translation

@@ -1,12 +1,13 @@
-// URDF to SpatialRobot. TinyXML (the XML parser urdfdom itself uses) reads
-// the document; this file reads the URDF elements the dynamics needs (links'
-// <inertial>, joints' type, parent, child, <origin>, <axis>, <limit effort>),
-// builds the tree, merges fixed joints, orders the bodies, and checks
-// everything, naming the joint or link at fault. urdfdom is not used: its
-// error paths leak memory (744 bytes for a document whose <inertial> lacks
-// <inertia>, found by tests/fuzz/fuzz_urdf.cpp), which a service fed hostile
-// documents cannot afford. docs/model.md section 9 lists what is read.
-#include <tinyxml.h>
+// URDF to SpatialRobot. TinyXML-2 parses the document; this file reads the
+// URDF elements the dynamics needs (links' <inertial>, joints' type, parent,
+// child, <origin>, <axis>, <limit effort>), builds the tree, merges fixed
+// joints, orders the bodies, and checks everything, naming the joint or link
+// at fault. Neither urdfdom nor the TinyXML 2.6 it is built on is used:
+// tests/fuzz/fuzz_urdf.cpp found urdfdom's error paths leaking (744 bytes for
+// an <inertial> without <inertia>) and TinyXML 2.6 reading past its buffer on
+// a malformed document, which a service fed hostile documents cannot afford.
+// docs/model.md section 9 lists what is read.
+#include <tinyxml2.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -57,7 +58,7 @@ int xml_depth(const std::string& x) {
 // Reads the attributes of one element; errors name `where` (a link or joint).
 class Attributes {
  public:
-  Attributes(const TiXmlElement& e, std::string where, const std::string& path)
+  Attributes(const tinyxml2::XMLElement& e, std::string where, const std::string& path)
       : e_(e), where_(std::move(where)), path_(path) {}
 
   std::optional<std::string> text(const char* name) const {
@@ -90,19 +91,19 @@ class Attributes {
   }
   double number(const char* name) const { return numbers(name, 1)[0]; }
   [[noreturn]] void fail(const std::string& what) const {
-    throw SpecError(path_, where_ + ": <" + e_.Value() + "> " + what);
+    throw SpecError(path_, where_ + ": <" + e_.Name() + "> " + what);
   }
 
  private:
-  const TiXmlElement& e_;
+  const tinyxml2::XMLElement& e_;
   std::string where_;
   const std::string& path_;
 };
 
 // <origin xyz rpy>: absent parts are zero; R = Rz(yaw) Ry(pitch) Rx(roll).
-Eigen::Isometry3d read_origin(const TiXmlElement* parent, const std::string& where, const std::string& path) {
+Eigen::Isometry3d read_origin(const tinyxml2::XMLElement* parent, const std::string& where, const std::string& path) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  const TiXmlElement* o = parent->FirstChildElement("origin");
+  const tinyxml2::XMLElement* o = parent->FirstChildElement("origin");
   if (!o) return T;
   const Attributes a(*o, where, path);
   if (a.text("xyz")) {
@@ -125,12 +126,12 @@ struct MassPart {
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // about com
 };
 
-MassPart read_inertial(const TiXmlElement& link, const std::string& where, const std::string& path) {
+MassPart read_inertial(const tinyxml2::XMLElement& link, const std::string& where, const std::string& path) {
   MassPart part;
-  const TiXmlElement* in = link.FirstChildElement("inertial");
+  const tinyxml2::XMLElement* in = link.FirstChildElement("inertial");
   if (!in) return part;
-  const TiXmlElement* mass = in->FirstChildElement("mass");
-  const TiXmlElement* inertia = in->FirstChildElement("inertia");
+  const tinyxml2::XMLElement* mass = in->FirstChildElement("mass");
+  const tinyxml2::XMLElement* inertia = in->FirstChildElement("inertia");
   if (!mass || !inertia) throw SpecError(path, where + ": <inertial> needs <mass> and <inertia>");
   part.mass = Attributes(*mass, where, path).number("value");
   if (part.mass < 0) throw SpecError(path, where + ": negative mass " + std::to_string(part.mass));
@@ -185,7 +186,7 @@ struct Link {
   int parent_joint = -1;
 };
 
-Joint read_joint(const TiXmlElement& e, const std::string& path) {
+Joint read_joint(const tinyxml2::XMLElement& e, const std::string& path) {
   Joint j;
   j.name = Attributes(e, "a <joint>", path).required_text("name");
   const std::string where = "joint '" + j.name + "'";
@@ -197,19 +198,19 @@ Joint read_joint(const TiXmlElement& e, const std::string& path) {
                                 ": only revolute and continuous (actuated) and fixed joints are supported");
     throw SpecError(path, where + " has the unknown type \"" + j.type + "\"");
   }
-  const TiXmlElement* parent = e.FirstChildElement("parent");
-  const TiXmlElement* child = e.FirstChildElement("child");
+  const tinyxml2::XMLElement* parent = e.FirstChildElement("parent");
+  const tinyxml2::XMLElement* child = e.FirstChildElement("child");
   if (!parent || !child) throw SpecError(path, where + " needs <parent> and <child>");
   j.parent = Attributes(*parent, where, path).required_text("link");
   j.child = Attributes(*child, where, path).required_text("link");
   j.origin = read_origin(&e, where, path);
   j.axis = Eigen::Vector3d::UnitX();  // URDF's default
-  if (const TiXmlElement* axis = e.FirstChildElement("axis")) {
+  if (const tinyxml2::XMLElement* axis = e.FirstChildElement("axis")) {
     const auto v = Attributes(*axis, where, path).numbers("xyz", 3);
     j.axis = Eigen::Vector3d(v[0], v[1], v[2]);
   }
   if (j.type != "fixed" && !(j.axis.norm() > 1e-12)) throw SpecError(path, where + ": its <axis> must be a non-zero vector");
-  const TiXmlElement* limit = e.FirstChildElement("limit");
+  const tinyxml2::XMLElement* limit = e.FirstChildElement("limit");
   if (j.type == "revolute" && !limit) throw SpecError(path, where + " is revolute and needs a <limit>");
   if (limit) {
     const Attributes la(*limit, where, path);
@@ -312,15 +313,15 @@ std::shared_ptr<const SpatialRobot> read_urdf(const std::string& xml, const std:
   if (xml.find('\0') != std::string::npos) throw SpecError(path, "the URDF document contains a NUL character");
   if (xml_depth(xml) > kMaxXmlDepth)
     throw SpecError(path, "the URDF document nests elements deeper than " + std::to_string(kMaxXmlDepth) + " levels");
-  TiXmlDocument doc;
-  doc.Parse(xml.c_str());
-  if (doc.Error())
-    throw SpecError(path, std::string("malformed XML: ") + doc.ErrorDesc() + " (line " + std::to_string(doc.ErrorRow()) + ")");
-  const TiXmlElement* robot = doc.RootElement();
-  if (!robot || std::string(robot->Value()) != "robot") throw SpecError(path, "the document's root element must be <robot>");
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS)
+    throw SpecError(path, std::string("malformed XML: ") + tinyxml2::XMLDocument::ErrorIDToName(doc.ErrorID()) +
+                              " (line " + std::to_string(doc.ErrorLineNum()) + ")");
+  const tinyxml2::XMLElement* robot = doc.RootElement();
+  if (!robot || std::string(robot->Name()) != "robot") throw SpecError(path, "the document's root element must be <robot>");
 
   std::map<std::string, Link> links;
-  for (const TiXmlElement* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
+  for (const tinyxml2::XMLElement* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
     if (links.size() >= static_cast<std::size_t>(kMaxUrdfLinks))
       throw SpecError(path, "more than " + std::to_string(kMaxUrdfLinks) + " links");
     Link l;
@@ -329,7 +330,7 @@ std::shared_ptr<const SpatialRobot> read_urdf(const std::string& xml, const std:
     if (!links.emplace(l.name, l).second) throw SpecError(path, "link '" + l.name + "' is defined twice");
   }
   std::vector<Joint> joints;
-  for (const TiXmlElement* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
+  for (const tinyxml2::XMLElement* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
     Joint j = read_joint(*e, path);
     for (const Joint& other : joints)
       if (other.name == j.name) throw SpecError(path, "joint '" + j.name + "' is defined twice");

@@ -120,6 +120,46 @@ TEST(SpatialDynamics, PaperRobotWithParallelAxesEqualsThePlanarModel) {
   }
 }
 
+// The fixed sizes N = 1, 2, 3 (what dispatch_links runs for small robots)
+// give the dynamic-size kernels' M, C and accelerations.
+template <int N>
+void expect_fixed_size_equals_dynamic(const SpatialRobot& r) {
+  const SpatialModel<N> fm(r);
+  const SpatialModel<Dyn> dm(r);
+  typename Dims<N>::VecN q, qd, tau;
+  q.resize(N);
+  qd.resize(N);
+  tau.resize(N);
+  for (int i = 0; i < N; ++i) q[i] = 0.4 * i - 0.7, qd[i] = 0.3 - 0.2 * i, tau[i] = 1.0 + i;
+  const VecX qx = q, qdx = qd, taux = tau;
+  SpatialKinematics<N> fk;
+  SpatialKinematics<Dyn> dk;
+  spatial_kinematics<N>(fm, q, fk);
+  spatial_kinematics<Dyn>(dm, qx, dk);
+  typename Dims<N>::MatN fM, fC;
+  Dims<Dyn>::MatN dM, dC;
+  spatial_reduced_model<N>(fm, fk, qd, fM, fC);
+  spatial_reduced_model<Dyn>(dm, dk, qdx, dM, dC);
+  EXPECT_LT(rel(MatX(fM), MatX(dM)), 1e-14) << N;
+  EXPECT_LT(rel(MatX(fC), MatX(dC)), 1e-14) << N;
+  const Vec6 nu = zero_momentum_twist<N>(fm, fk, qd);
+  SpatialScratch<N> fws;
+  SpatialScratch<Dyn> dws;
+  fws.kin = fk;
+  dws.kin = dk;
+  typename SpatialDims<N>::VecV fa;
+  SpatialDims<Dyn>::VecV da;
+  spatial_accelerations<N>(fm, nu, qd, tau, fws, fa);
+  spatial_accelerations<Dyn>(dm, nu, qdx, taux, dws, da);
+  EXPECT_LT((VecX(fa) - VecX(da)).norm(), 1e-12 * VecX(da).norm()) << N;
+}
+
+TEST(SpatialDynamics, FixedSizesEqualTheDynamicSize) {
+  expect_fixed_size_equals_dynamic<1>(random_chain(1, 31));
+  expect_fixed_size_equals_dynamic<2>(random_tree(2, 32));
+  expect_fixed_size_equals_dynamic<3>(random_tree(3, 33));
+}
+
 class SpatialRobots : public ::testing::TestWithParam<int> {};
 
 SpatialRobot robot_for(int which) { return which == 0 ? random_chain(7, 11) : random_tree(6, 23); }

@@ -64,7 +64,7 @@ inline SpatialRobot random_robot(int n, unsigned seed, bool tree) {
     SpatialBody b;
     b.name = "body" + std::to_string(i + 1);
     b.parent = tree && i > 0 ? static_cast<int>(rng() % (i + 1)) : i;
-    b.joint = i;  // a tree's joints listed in another order than its bodies
+    b.joint = tree ? n - 1 - i : i;  // a tree's joints listed in another order than its bodies
     b.rotation = Eigen::Quaterniond::UnitRandom().toRotationMatrix();
     b.translation = Eigen::Vector3d(s(rng), s(rng), s(rng));
     b.axis = Eigen::Vector3d(s(rng), s(rng), s(rng)).normalized();

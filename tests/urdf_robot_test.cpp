@@ -98,8 +98,8 @@ TEST(Urdf, RefusesWhatTheDynamicsCannotTake) {
   // Malformed elements and trees, each named.
   EXPECT_NE(refusal(robot(base + link("a", R"(<inertial><mass value="1"/></inertial>)") + joint("ja", "continuous", "base", "a")))
                 .find("link 'a': <inertial> needs <mass> and <inertia>"), std::string::npos);  // urdfdom leaked here
-  EXPECT_NE(refusal(one("continuous", R"(<origin xyz="1 2"/>)")).find("joint 'ja': <origin> \"xyz\" must be 3 finite numbers"), std::string::npos);
-  EXPECT_NE(refusal(one("continuous", R"(<origin xyz="1 2 3 4"/>)")).find("must be 3 finite numbers"), std::string::npos);
+  EXPECT_NE(refusal(one("continuous", R"(<origin xyz="1 2"/>)")).find("joint 'ja': <origin> \"xyz\" must be 3 numbers"), std::string::npos);
+  EXPECT_NE(refusal(one("continuous", R"(<origin xyz="1 2 3 4"/>)")).find("must be 3 numbers"), std::string::npos);
   EXPECT_NE(refusal(one("revolute")).find("joint 'ja' is revolute and needs a <limit>"), std::string::npos);
   EXPECT_NE(refusal(one("hinge")).find("joint 'ja' has the unknown type \"hinge\""), std::string::npos);
   EXPECT_NE(refusal(robot(base + link("a") + link("b") + joint("ja", "continuous", "base", "a"))).find("2 root links"), std::string::npos);
@@ -108,6 +108,12 @@ TEST(Urdf, RefusesWhatTheDynamicsCannotTake) {
                 .find("joint 'ja' is defined twice"), std::string::npos);
   EXPECT_NE(refusal(robot(base + link("a") + link("b") + joint("ja", "continuous", "base", "a") + joint("jb", "continuous", "b", "b")))
                 .find("link 'b' is not connected"), std::string::npos);
+  // A point mass on its joint axis (H singular), and numbers beyond 1e9 (overflow).
+  EXPECT_NE(refusal(robot(base + link("a", R"(<inertial><mass value="1"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>)") +
+                          joint("ja", "continuous", "base", "a"))).find("no moment of inertia about its joint axis"), std::string::npos);
+  EXPECT_NE(refusal(one("continuous", R"(<axis xyz="1e200 0 0"/>)")).find("magnitude at most 1e9"), std::string::npos);
+  EXPECT_NE(refusal(robot(base + link("a", R"(<inertial><mass value="1e308"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>)") +
+                          joint("ja", "continuous", "base", "a"))).find("magnitude at most 1e9"), std::string::npos);
   // More than 20 actuated joints.
   std::string chain = base;
   for (int i = 0; i <= kMaxLinks; ++i) {

@@ -22,6 +22,7 @@
 #include <Eigen/Geometry>  // cross products
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include "core/model/dims.hpp"
 #include "core/model/spatial_robot.hpp"
@@ -226,6 +227,8 @@ inline void spatial_accelerations(const SpatialModel<N>& m, const Vec6& nu_b, co
   ws.rhs -= ws.c;
   ws.llt.compute(ws.H);
   nudot = ws.llt.solve(ws.rhs);
+  // H not positive definite (a degenerate plant): NaN accelerations end the run as diverged.
+  if (ws.llt.info() != Eigen::Success) nudot.setConstant(6 + n, std::numeric_limits<double>::quiet_NaN());
 }
 
 // M(q) and its Christoffel matrix C(q, qd) of the reduced joint dynamics,

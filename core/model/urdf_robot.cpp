@@ -24,6 +24,9 @@ namespace ftclab {
 namespace {
 
 constexpr int kMaxXmlDepth = 64;  // element nesting: the XML parser recurses
+// Any number of a URDF, in magnitude: sums and products of a thousand links
+// stay finite (a kilometre-sized, 1e9-kg robot is still a robot).
+constexpr double kMaxMagnitude = 1e9;
 
 // Element nesting depth of an XML text, counted without parsing it, so that a
 // hostile document cannot exhaust the stack of the recursive parser.
@@ -79,14 +82,14 @@ class Attributes {
       char* end = nullptr;
       errno = 0;
       const double v = std::strtod(p, &end);
-      if (end == p || errno == ERANGE || !std::isfinite(v)) break;
+      if (end == p || errno == ERANGE || !(std::abs(v) <= kMaxMagnitude)) break;
       out.push_back(v);
       p = end;
     }
     while (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r') ++p;
     if (static_cast<int>(out.size()) != n || *p != '\0')
-      fail(std::string("\"") + name + "\" must be " + std::to_string(n) + " finite number" + (n > 1 ? "s" : "") +
-           ", got \"" + s.substr(0, 60) + "\"");
+      fail(std::string("\"") + name + "\" must be " + std::to_string(n) + " number" + (n > 1 ? "s" : "") +
+           " of magnitude at most 1e9, got \"" + s.substr(0, 60) + "\"");
     return out;
   }
   double number(const char* name) const { return numbers(name, 1)[0]; }
@@ -293,8 +296,18 @@ class TreeBuilder {
                                  " needs an <inertial> with a mass > 0");
     if (base && !(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(b.inertia, Eigen::EigenvaluesOnly).eigenvalues().minCoeff() > 0))
       throw SpecError(path_, what + " needs an inertia tensor with all principal moments > 0");
+    if (!base) {
+      // A moment about its own axis: a point mass on the axis would make H singular.
+      const double axial = b.axis.dot(b.inertia * b.axis) + b.mass * b.com.cross(b.axis).squaredNorm();
+      const double scale = b.inertia.trace() + b.mass * b.com.squaredNorm();
+      if (!(axial > 1e-12 * scale))
+        throw SpecError(path_, what + " has no moment of inertia about its joint axis (a point mass on the axis)");
+    }
+    if (!(std::isfinite(b.mass) && b.inertia.allFinite() && b.com.allFinite() && b.translation.allFinite()))
+      throw SpecError(path_, what + ": its mass properties or frame overflow");
     if (b.ends.empty() && !b.com.isZero()) b.ends.push_back(b.com);
   }
+
 
   std::map<std::string, Link>& links_;
   const std::vector<Joint>& joints_;

@@ -1,40 +1,14 @@
-// Spatial robots for the tests, built in code: the planar model's robot with
-// parallel axes, and random chains and trees with rotated joint frames.
+// Spatial robots for the tests, built in code: random chains and trees with
+// rotated joint frames (the planar robot: planar_as_spatial).
 #pragma once
 
 #include <Eigen/Geometry>
 #include <random>
 
+#include "core/model/robot_geometry.hpp"  // planar_as_spatial
 #include "core/model/spatial_robot.hpp"
 
 namespace ftclab {
-
-// The planar robot as a spatial one: all axes along z, the base frame at the
-// base's mass centre, joint 1 at a0 along x, each link along its x axis.
-inline SpatialRobot planar_as_spatial(const RobotParams& p) {
-  SpatialRobot r;
-  SpatialBody base;
-  base.name = "base";
-  base.mass = p.base.mass;
-  base.inertia = p.base.inertia * Eigen::Matrix3d::Identity();
-  r.bodies.push_back(base);
-  for (int i = 0; i < p.n(); ++i) {
-    const LinkParams& l = p.links[i];
-    SpatialBody b;
-    b.name = "link" + std::to_string(i + 1);
-    b.parent = i;
-    b.joint = i;
-    b.translation = Eigen::Vector3d(i == 0 ? p.base.joint_offset : p.links[i - 1].length, 0, 0);
-    b.mass = l.mass;
-    b.com = Eigen::Vector3d(l.com, 0, 0);
-    b.inertia = l.inertia * Eigen::Matrix3d::Identity();
-    r.bodies.push_back(b);
-    r.joint_names.push_back("joint" + std::to_string(i + 1));
-    r.body_of_joint.push_back(i + 1);
-    r.effort_limit.push_back(NAN);
-  }
-  return r;
-}
 
 // A random physical body: mass in [1, 10], a rotated diagonal inertia whose
 // principal moments satisfy the triangle inequality.

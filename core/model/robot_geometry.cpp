@@ -27,12 +27,14 @@ json body_json(const SpatialBody& b) {
           {"ends", ends}};
 }
 
-// The planar robot drawn as a spatial one: links along their x axes, joints about z.
-SpatialRobot planar_bodies(const RobotParams& p) {
+}  // namespace
+
+SpatialRobot planar_as_spatial(const RobotParams& p) {
   SpatialRobot r;
   SpatialBody base;
   base.name = "base";
   base.mass = p.base.mass;
+  base.inertia = p.base.inertia * Eigen::Matrix3d::Identity();
   base.ends = {Eigen::Vector3d(p.base.joint_offset, 0, 0)};
   r.bodies.push_back(base);
   for (int i = 0; i < p.n(); ++i) {
@@ -44,17 +46,18 @@ SpatialRobot planar_bodies(const RobotParams& p) {
     b.translation = Eigen::Vector3d(i == 0 ? p.base.joint_offset : p.links[i - 1].length, 0, 0);
     b.mass = l.mass;
     b.com = Eigen::Vector3d(l.com, 0, 0);
+    b.inertia = l.inertia * Eigen::Matrix3d::Identity();
     b.ends = {Eigen::Vector3d(l.length, 0, 0)};
     r.bodies.push_back(b);
     r.joint_names.push_back("joint" + std::to_string(i + 1));
+    r.body_of_joint.push_back(i + 1);
+    r.effort_limit.push_back(NAN);
   }
   return r;
 }
 
-}  // namespace
-
 json robot_geometry(const RobotParams& robot) {
-  const SpatialRobot planar = robot.is_spatial() ? SpatialRobot{} : planar_bodies(robot);
+  const SpatialRobot planar = robot.is_spatial() ? SpatialRobot{} : planar_as_spatial(robot);
   const SpatialRobot& r = robot.is_spatial() ? *robot.spatial : planar;
   json bodies = json::array();
   for (const SpatialBody& b : r.bodies) bodies.push_back(body_json(b));

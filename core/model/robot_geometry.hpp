@@ -4,9 +4,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/model/spatial_robot.hpp"
 #include "core/scenario/scenario.hpp"
 
 namespace ftclab {
+
+// The planar robot as a spatial one: all axes along z, the base frame at the
+// base's mass centre, joint 1 at a0 along x, each link along its x axis.
+SpatialRobot planar_as_spatial(const RobotParams& planar);
 
 // {"kind": "planar"|"spatial", "joints": [names], "effort_limit": [N m or
 // null, per joint], "bodies": [{name, parent,

@@ -11,7 +11,10 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 include(GNUInstallDirs)  # install layout: bin/, include/, lib/cmake/ftclab, share/ftclab/web
 
-option(FTCLAB_NATIVE "Compile for the building machine's CPU (-march=native)" ON)
+# Off by default: a binary built on a login node must run on every node of a
+# cluster. The lane kernels pick their instruction set at run time
+# (core/lanes/simd_target.hpp) whatever this says.
+option(FTCLAB_NATIVE "Compile for the building machine's CPU (-march=native)" OFF)
 option(FTCLAB_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(FTCLAB_BUILD_TESTS "Build the tests" ON)
 option(FTCLAB_BUILD_BENCH "Build the benchmarks" ON)
@@ -21,6 +24,10 @@ option(FTCLAB_BUILD_BENCH "Build the benchmarks" ON)
 option(FTCLAB_FUZZ "Build only the libFuzzer harnesses (tests/fuzz; needs clang++)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# No multiply-add contraction anywhere: a lone run and its SIMD lane must do
+# the same roundings (core/lanes/lane_ops.hpp), and -march=native must not
+# change results.
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
 # GCC 12 reports Eigen's fixed-size AVX-512 packet code as out of bounds or
 # uninitialised (false positives, known upstream); the sanitizer build checks
 # the real thing.

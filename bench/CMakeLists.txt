@@ -18,3 +18,7 @@ add_dependencies(plugin_bench bench_ctc_plugin)
 add_executable(spatial_bench spatial_bench.cpp)
 target_link_libraries(spatial_bench PRIVATE ftclab::core benchmark::benchmark)
 target_compile_definitions(spatial_bench PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+
+# SIMD lanes: a batch of 8 paper runs against 8 lone runs, per controller and instruction set.
+add_executable(lanes_bench lanes_bench.cpp)
+target_link_libraries(lanes_bench PRIVATE ftclab::core benchmark::benchmark)

@@ -29,3 +29,4 @@ if(NOT CMAKE_CROSSCOMPILING OR CMAKE_CROSSCOMPILING_EMULATOR)
     COMMAND ftclab schema --write-dir "${PROJECT_BINARY_DIR}/schemas"
     VERBATIM)
 endif()
+target_compile_definitions(ftclab PRIVATE FTCLAB_VERSION="${PROJECT_VERSION}")

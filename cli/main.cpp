@@ -9,6 +9,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/process_ranks.hpp"
+#include "core/lanes/simd_target.hpp"
 #include "core/plugins/plugin_loader.hpp"
 #include "core/util/error.hpp"
 
@@ -28,6 +29,7 @@ int run(int argc, char** argv) {
   using namespace ftclab::cli;
   CLI::App app{"ftclab: robustness and gain tuning for fault-tolerant control of free-floating space robots"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("ftclab ") + FTCLAB_VERSION + "\nsimd: " + ftclab::simd_summary());
   const std::vector<std::pair<std::string, Action>> actions = {
       {"simulate", add_simulate_command(app)},
       {"reproduce", add_reproduce_command(app)},
@@ -52,6 +54,12 @@ int run(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = is_root_process() ? app.exit(e) : (e.get_exit_code() == 0 ? 0 : 1);
     return code == 0 ? kExitOk : kExitInvalidInput;
+  }
+  try {
+    ftclab::active_simd_target();  // an FTCLAB_SIMD this CPU lacks is refused before any work
+  } catch (const std::exception& e) {
+    if (is_root_process()) std::cerr << "ftclab: invalid input: " << e.what() << "\n";
+    return kExitInvalidInput;
   }
   try {
     for (const auto& [name, action] : actions) {

@@ -3,6 +3,9 @@ file(GLOB FTCLAB_CONTROLLER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_library(ftclab_core STATIC
   ${FTCLAB_CONTROLLER_SOURCES}
   faults/actuator_faults.cpp
+  lanes/lane_kernels_scalar.cpp
+  lanes/lane_simulate.cpp
+  lanes/simd_target.cpp
   model/robot_geometry.cpp
   model/robot_model.cpp
   model/urdf_robot.cpp
@@ -32,6 +35,27 @@ target_link_libraries(ftclab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_j
 # faster per stage (docs/performance.md). PUBLIC, so that every translation
 # unit sees the same Eigen types.
 target_compile_definitions(ftclab_core PUBLIC EIGEN_DONT_VECTORIZE)
+
+# The SIMD lane kernels, one file per x86 instruction set, each compiled with
+# that set's flags only (the rest of the build stays portable) and called
+# only on a CPU that has it (lanes/simd_target.cpp).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  find_path(XSIMD_INCLUDE_DIR xsimd/xsimd.hpp REQUIRED)
+  set(FTCLAB_LANE_FLAGS_sse2 "")
+  set(FTCLAB_LANE_FLAGS_avx2 -mavx2)
+  # GCC 12 reports its own _mm512_undefined_* as uninitialised (a false positive).
+  set(FTCLAB_LANE_FLAGS_avx512 -mavx512f -mavx512cd -mavx512dq -mavx512bw -mavx512vl
+      $<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized>)
+  foreach(target sse2 avx2 avx512)
+    add_library(ftclab_lanes_${target} OBJECT lanes/lane_kernels_${target}.cpp)
+    target_include_directories(ftclab_lanes_${target} PRIVATE ${PROJECT_SOURCE_DIR} ${XSIMD_INCLUDE_DIR})
+    target_link_libraries(ftclab_lanes_${target} PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
+    target_compile_definitions(ftclab_lanes_${target} PRIVATE EIGEN_DONT_VECTORIZE)
+    target_compile_options(ftclab_lanes_${target} PRIVATE ${FTCLAB_LANE_FLAGS_${target}})
+    target_sources(ftclab_core PRIVATE $<TARGET_OBJECTS:ftclab_lanes_${target}>)
+  endforeach()
+  target_compile_definitions(ftclab_core PRIVATE FTCLAB_LANES_X86)
+endif()
 
 # The Monte-Carlo engine: its own target so that only it is built with OpenMP
 # (a PRIVATE dependency: the runtime is linked into whatever uses it).

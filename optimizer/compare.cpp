@@ -94,6 +94,7 @@ CompareResult compare(const CompareSpec& spec, const CompareOptions& options) {
     t.threads = options.threads;
     t.cancel = options.cancel;
     t.simulator = options.simulator;
+    t.count_runs = options.count_runs;
     t.ranks = options.ranks;
     if (options.progress) t.progress = [&options, i](const TuneProgress& p) { options.progress(i, p); };
     if (options.on_evaluation) t.on_evaluation = [&options, i](const SearchRecord& r) { options.on_evaluation(i, r); };

@@ -23,6 +23,8 @@ struct CompareOptions {
   std::function<void(std::size_t contender, const TuneProgress&)> progress;
   std::function<void(std::size_t contender, const SearchRecord&)> on_evaluation;
   Simulator simulator;   // empty: ftclab::simulate (tests inject a plant)
+  // Told the number of simulations each time some finish (RunOptions::count_runs).
+  std::function<void(long long runs)> count_runs;
   Ranks* ranks = nullptr;  // as for tune: each evaluation's samples split across the ranks
 };
 

@@ -86,6 +86,7 @@ FalsifyResult search_worst_case(const FalsifySpec& spec, const FalsifyOptions& o
       SimOptions run;
       run.cancel = options.cancel;  // a cancel request also ends the simulation in flight
       const SimResult r = sim(falsify_scenario(spec, values), run);
+      if (options.count_runs) options.count_runs(1);
       if (r.interrupted) error = "cancelled before this simulation finished";
       m = r.metrics;
     } catch (const std::exception& e) {
@@ -181,6 +182,7 @@ FalsifyResult falsify(const FalsifySpec& spec, const FalsifyOptions& options) {
     run.threads = options.threads > 0 ? options.threads : spec.threads;
     run.cancel = options.cancel;
     run.simulator = options.simulator;
+    run.count_runs = options.count_runs;
     const CampaignResult r = run_campaign(campaign, run);
     if (r.partial()) {
       result.cancelled = true;
@@ -212,6 +214,7 @@ FalsifyResult falsify(const FalsifySpec& spec, const FalsifyOptions& options) {
     SimOptions traced;
     traced.record_trace = true;
     result.worst_run = sim(s, traced);
+    if (options.count_runs) options.count_runs(1);
     const double again = penalised_value(metric, RunRecord{result.worst_run.metrics, ""});
     result.replay_matches = again == result.worst.value;
   }

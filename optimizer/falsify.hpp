@@ -24,6 +24,8 @@ struct FalsifyOptions {
   const std::atomic<bool>* cancel = nullptr;  // checked between simulations and every kCancelCheckSteps steps of one
   std::function<void(const SearchProgress&)> progress;  // after each search evaluation
   Simulator simulator;                        // empty: ftclab::simulate (tests plant a worst case)
+  // Told the number of simulations each time some finish (RunOptions::count_runs).
+  std::function<void(long long runs)> count_runs;
   std::function<void(const SearchRecord&)> on_evaluation;  // SearchControl::on_record
   std::function<bool(bool)> agree_stop;  // SearchControl::agree_stop (MPI ranks searching in lockstep)
 };

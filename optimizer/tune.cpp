@@ -172,6 +172,7 @@ TuneResult tune(const TuneSpec& spec, const TuneOptions& options) {
   run.threads = options.threads;
   run.cancel = options.cancel;
   run.simulator = options.simulator;
+  run.count_runs = options.count_runs;
   run.ranks = options.ranks;
 
   // The figures of every recorded evaluation, in history order.
@@ -247,6 +248,7 @@ TuneResult tune(const TuneSpec& spec, const TuneOptions& options) {
     FalsifyOptions w;
     w.cancel = options.cancel;
     w.simulator = options.simulator;
+    w.count_runs = options.count_runs;
     if (options.ranks) w.agree_stop = agree;
     if (options.progress)
       w.progress = [&](const SearchProgress& p) {

@@ -39,6 +39,8 @@ struct TuneOptions {
   // a runner thread; never two calls at once.
   std::function<void(const TuneProgress&)> progress;
   Simulator simulator;                        // empty: ftclab::simulate (tests inject a plant)
+  // Told the number of simulations each time some finish (RunOptions::count_runs).
+  std::function<void(long long runs)> count_runs;
   std::function<void(const SearchRecord&)> on_evaluation;  // SearchControl::on_record
   // Every rank runs the same search; each evaluation's samples are split
   // across the ranks and gathered, so every rank sees the same objective

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/controllers/registry_json.hpp"
+#include "core/lanes/simd_target.hpp"
 #include "server/document_schemas.hpp"
 #include "core/util/json_reader.hpp"
 #include "core/util/json_text.hpp"
@@ -75,6 +76,14 @@ NormalisedSpec read_spec(Service& s, JobKind kind, const json& body) {
   }
 }
 
+// The lane kernels' instruction set (core/lanes/simd_target.hpp).
+json simd_json() {
+  json available = json::array();
+  for (SimdTarget t : available_simd_targets()) available.push_back(to_string(t));
+  const SimdTarget t = active_simd_target();
+  return {{"target", to_string(t)}, {"lanes_per_register", lane_kernels(t).width}, {"available", available}};
+}
+
 void health(Service& s, const httplib::Request&, const std::string&, httplib::Response& res) {
   send_json(res, 200,
             {{"status", "ok"},
@@ -82,6 +91,7 @@ void health(Service& s, const httplib::Request&, const std::string&, httplib::Re
              {"uptime_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - s.started).count()},
              {"workers", s.pool.workers()},
              {"executor", s.slurm ? "slurm" : "local"},
+             {"simd", simd_json()},
              {"kinds", [] {
                 json k = json::array();
                 for (JobKind kind : all_kinds())

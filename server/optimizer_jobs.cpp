@@ -72,11 +72,9 @@ void check_tuning(const TuneSpec& t, std::size_t contenders, const Limits& limit
 }
 
 // Counts every simulation of the run as it finishes (from any thread).
-Simulator counting(ServiceMetrics* metrics) {
-  return [metrics](const Scenario& s, const SimOptions& o) {
-    SimResult r = simulate(s, o);
-    if (metrics) metrics->add_simulations(1);
-    return r;
+std::function<void(long long)> counting(ServiceMetrics* metrics) {
+  return [metrics](long long runs) {
+    if (metrics) metrics->add_simulations(runs);
   };
 }
 
@@ -131,13 +129,13 @@ int threads_for(const RunSettings& settings) {
   return settings.threads > 0 ? settings.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
-// What every optimizer run of the service shares: its threads, the job's stop flag, the counting simulator.
+// What every optimizer run of the service shares: its threads, the job's stop flag, the simulation counter.
 template <class Options>
 Options service_options(JobControl& control, const RunSettings& settings) {
   Options o;
   o.threads = threads_for(settings);
   o.cancel = &control.stop;
-  o.simulator = counting(settings.metrics);
+  o.count_runs = counting(settings.metrics);
   return o;
 }
 

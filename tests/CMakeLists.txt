@@ -8,6 +8,7 @@ set(FTCLAB_UNIT_TESTS
   fast_sincos_test
   faults_test
   json_parse_test
+  lanes_test
   metrics_test
   montecarlo_results_test
   montecarlo_runner_test
@@ -25,7 +26,7 @@ foreach(test ${FTCLAB_UNIT_TESTS})
   target_link_libraries(${test} PRIVATE ftclab::core GTest::gtest_main)
   add_test(NAME ${test} COMMAND ${test})
 endforeach()
-foreach(test montecarlo_results_test montecarlo_runner_test montecarlo_sampling_test montecarlo_spec_test
+foreach(test lanes_test montecarlo_results_test montecarlo_runner_test montecarlo_sampling_test montecarlo_spec_test
              montecarlo_statistics_test)
   target_link_libraries(${test} PRIVATE ftclab::montecarlo)
 endforeach()

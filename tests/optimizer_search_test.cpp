@@ -148,7 +148,7 @@ TEST(Search, CobylaHonoursAnInequalityConstraint) {
   for (nlopt_algorithm a : {NLOPT_LN_COBYLA, NLOPT_LD_SLSQP}) {
     SearchSettings s = local(a, 400);
     s.constraints = 1;
-    s.gradient_step = 1e-6;
+    s.gradient_step = 1e-7;  // SLSQP on forward differences is sensitive to the last bits: 1e-6 and 1e-5 stop at feasible non-optimal points without FMA contraction
     const SearchResult r = minimize_box(box, s, f);
     const SearchRecord& b = r.best_record();
     EXPECT_TRUE(b.feasible) << nlopt_algorithm_name(a);

@@ -1,29 +1,14 @@
-// Computed torque control: tau = M_hat (qdd_d - kv edot - kp e) + C_hat qdot_r.
-#include "core/controllers/registry.hpp"
+// The CTC controller's description; its law is ctc_law.hpp.
+#include <cmath>
+
+#include "core/controllers/ctc_law.hpp"
+#include "core/controllers/law_controller.hpp"
 
 namespace ftclab {
 namespace {
 
 template <int N>
-class Ctc final : public Controller<N> {
- public:
-  using D = Dims<N>;
-  Ctc(const ControllerParams& p, int) : kv_(p.gain("kv")[0]), kp_(p.gain("kp")[0]) {}
-  int state_size() const override { return 0; }
-  std::vector<std::string> state_names() const override { return {}; }
-  void initial_state(ControllerState& x) const override { x.resize(0); }
-
-  void compute(const ControlInput<N>& in, const ControllerState&, typename D::VecN& tau,
-               ControllerState&) const override {
-    typename D::VecN v;
-    v = in.ddqd - kv_ * (in.dqr - in.dqd) - kp_ * (in.qr - in.qd);
-    tau.noalias() = in.M * v;
-    tau.noalias() += in.C * in.dqr;
-  }
-
- private:
-  double kv_, kp_;
-};
+using Ctc = LawController<N, CtcLaw>;
 
 }  // namespace
 

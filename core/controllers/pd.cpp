@@ -1,36 +1,14 @@
-// Proportional-derivative control, the model-free baseline:
-//   tau = -Kp e - Kd edot,  e = q - q_d,  Kp = diag(kp), Kd = diag(kd).
-#include "core/controllers/registry.hpp"
+// The PD controller's description; its law is pd_law.hpp.
+#include <cmath>
+
+#include "core/controllers/pd_law.hpp"
+#include "core/controllers/law_controller.hpp"
 
 namespace ftclab {
 namespace {
 
 template <int N>
-class Pd final : public Controller<N> {
- public:
-  using D = Dims<N>;
-  Pd(const ControllerParams& p, int n) {
-    const std::vector<double>& kp = p.gain("kp");
-    const std::vector<double>& kd = p.gain("kd");
-    kp_.resize(n);
-    kd_.resize(n);
-    for (int i = 0; i < n; ++i) {
-      kp_[i] = kp[i];
-      kd_[i] = kd[i];
-    }
-  }
-  int state_size() const override { return 0; }
-  std::vector<std::string> state_names() const override { return {}; }
-  void initial_state(ControllerState& x) const override { x.resize(0); }
-
-  void compute(const ControlInput<N>& in, const ControllerState&, typename D::VecN& tau,
-               ControllerState&) const override {
-    tau = -(kp_.cwiseProduct(in.qr - in.qd) + kd_.cwiseProduct(in.dqr - in.dqd));
-  }
-
- private:
-  typename D::VecN kp_, kd_;
-};
+using Pd = LawController<N, PdLaw>;
 
 }  // namespace
 

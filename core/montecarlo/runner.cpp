@@ -11,14 +11,11 @@
 #include "core/montecarlo/sample_slots.hpp"
 #include "core/montecarlo/statistics.hpp"
 #include "core/scenario/scenario_json.hpp"
+#include "core/util/error.hpp"
+#include "core/lanes/lane_simulate.hpp"
 
 namespace ftclab {
 namespace {
-
-std::string message_of(const std::exception& e) {
-  const std::string m = e.what();
-  return m.empty() ? std::string("exception without a message") : m;
-}
 
 // A sample that failed outside any run (should not happen: run_sample records
 // its errors; this is the last line so that nothing leaves the OpenMP region).
@@ -137,6 +134,92 @@ SampleOutcome run_sample(const CampaignSpec& spec, const Sampler& sampler, long 
   return out;
 }
 
+std::vector<SampleOutcome> run_samples(const CampaignSpec& spec, const Sampler& sampler,
+                                       const std::vector<long long>& indices, const SimOptions& options,
+                                       const Simulator& simulator) {
+  std::vector<SampleOutcome> outs;
+  if (simulator) {
+    for (long long i : indices) outs.push_back(run_sample(spec, sampler, i, options, simulator));
+    return outs;
+  }
+  const std::size_t count = indices.size();
+  outs.resize(count);
+  std::vector<Scenario> bases(count);
+  std::vector<std::string> build_errors(count);
+  for (std::size_t j = 0; j < count; ++j) {
+    SampleOutcome& out = outs[j];
+    out.index = indices[j];
+    out.codes.assign(spec.dispersions.size(), 0.0);
+    out.runs.resize(spec.controllers.size());
+    try {
+      draw_sample(spec, sampler, out.index, out.codes.data());
+      if (spec.draws_noise_seed()) out.noise_seed = sample_noise_seed(spec.seed, out.index);
+      bases[j] = sample_scenario(spec, out.codes.data(), out.noise_seed);
+    } catch (const std::exception& e) {
+      build_errors[j] = message_of(e);
+    }
+  }
+  for (std::size_t c = 0; c < spec.controllers.size(); ++c) {
+    std::vector<Scenario> scenarios;
+    std::vector<std::size_t> of;  // scenarios[k] is sample of[k]'s
+    scenarios.reserve(count);
+    for (std::size_t j = 0; j < count; ++j) {
+      RunRecord& rec = outs[j].runs[c];
+      if (!build_errors[j].empty()) {
+        rec.error = build_errors[j];
+        continue;
+      }
+      try {
+        scenarios.push_back(campaign_scenario_for(bases[j], spec.controllers[c]));
+        of.push_back(j);
+      } catch (const std::exception& e) {
+        rec.error = message_of(e);
+      }
+    }
+    std::vector<const Scenario*> pointers;
+    for (const Scenario& s : scenarios) pointers.push_back(&s);
+    std::vector<BatchRun> runs = simulate_batch(pointers, options);
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      SampleOutcome& out = outs[of[k]];
+      if (runs[k].result.interrupted) out.interrupted = true;
+      out.runs[c].error = std::move(runs[k].error);
+      out.runs[c].metrics = std::move(runs[k].result.metrics);
+    }
+  }
+  return outs;
+}
+
+namespace {
+
+// Samples [begin, end) of which every `step`-th (from begin) runs here, cut
+// into batches of at most kBatchLanes such samples, small enough that every
+// thread gets work. Batch b is computed when it runs: nothing is allocated
+// per sample.
+struct BatchPlan {
+  long long begin = 0, end = 0, step = 1, size = 1;
+  long long count() const { return (end - begin + size * step - 1) / (size * step); }
+  long long first(long long b) const { return begin + b * size * step; }
+  long long last(long long b) const { return std::min(end, first(b) + size * step); }  // exclusive
+};
+
+BatchPlan plan_batches(long long begin, long long end, long long step, int threads) {
+  BatchPlan p{begin, end, std::max(1LL, step), 1};
+  const long long here = (end - begin + p.step - 1) / p.step;
+  const long long per_thread = (here + threads - 1) / std::max(1, threads);
+  p.size = std::clamp<long long>(per_thread, 1, kBatchLanes);
+  return p;
+}
+
+void report_runs(const RunOptions& options, long long runs) {
+  if (!options.count_runs || runs == 0) return;
+  try {
+    options.count_runs(runs);
+  } catch (...) {
+  }
+}
+
+}  // namespace
+
 bool run_scenarios(std::size_t count, const std::function<Scenario(std::size_t)>& scenario, const RunOptions& options,
                    std::vector<RunRecord>& out) {
   out.assign(count, RunRecord{});
@@ -144,23 +227,56 @@ bool run_scenarios(std::size_t count, const std::function<Scenario(std::size_t)>
   SimOptions sim;
   sim.cancel = options.cancel;
   const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
-  const auto n = static_cast<long long>(count);
+  const BatchPlan plan = plan_batches(0, static_cast<long long>(count), 1, threads);
+  const long long nb = plan.count();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (long long i = 0; i < n; ++i) {
+  for (long long b = 0; b < nb; ++b) {
     if (options.cancel && options.cancel->load()) continue;
-    const auto k = static_cast<std::size_t>(i);
-    try {  // nothing may leave the parallel region: a failure here leaves the case unfinished
-      try {
-        const Scenario s = scenario(k);
-        const SimResult r = options.simulator ? options.simulator(s, sim) : simulate(s, sim);
-        if (r.interrupted) continue;
-        out[k].metrics = r.metrics;
-      } catch (const std::exception& e) {
-        out[k].error = message_of(e);
-      } catch (...) {
-        out[k].error = "unknown exception";
+    try {  // nothing may leave the parallel region: a failure here leaves its cases unfinished
+      std::vector<Scenario> scenarios;
+      std::vector<std::size_t> of;
+      for (long long i = plan.first(b); i < plan.last(b); ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        try {
+          scenarios.push_back(scenario(k));
+          of.push_back(k);
+        } catch (const std::exception& e) {
+          out[k].error = message_of(e);
+          finished[k] = 1;
+        } catch (...) {
+          out[k].error = "unknown exception";
+          finished[k] = 1;
+        }
       }
-      finished[k] = 1;
+      long long runs = 0;
+      if (options.simulator) {
+        for (std::size_t j = 0; j < scenarios.size(); ++j) {
+          RunRecord& rec = out[of[j]];
+          try {
+            const SimResult r = options.simulator(scenarios[j], sim);
+            if (r.interrupted) continue;
+            rec.metrics = r.metrics;
+          } catch (const std::exception& e) {
+            rec.error = message_of(e);
+          } catch (...) {
+            rec.error = "unknown exception";
+          }
+          finished[of[j]] = 1;
+          ++runs;
+        }
+      } else {
+        std::vector<const Scenario*> pointers;
+        for (const Scenario& s : scenarios) pointers.push_back(&s);
+        std::vector<BatchRun> results = simulate_batch(pointers, sim);
+        for (std::size_t j = 0; j < results.size(); ++j) {
+          if (results[j].result.interrupted) continue;
+          out[of[j]].metrics = std::move(results[j].result.metrics);
+          out[of[j]].error = std::move(results[j].error);
+          finished[of[j]] = 1;
+          ++runs;
+        }
+      }
+      report_runs(options, runs);
     } catch (...) {
     }
   }
@@ -233,34 +349,55 @@ CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options)
     for (long long r0 = b0, r1 = b0; r0 < b1 && !stopped; r0 = r1) {
       r1 = ranks ? std::min(b1, r0 + kRoundPerRank * nranks) : b1;
       std::vector<char> fresh(ranks ? static_cast<std::size_t>(r1 - r0) : 0, 0);  // this rank's, to exchange
+      // The samples of this process are every (shards x ranks)-th from its own first one.
+      long long first_here = r0;
+      while (first_here < r1 && !runs_here(first_here)) ++first_here;
+      const BatchPlan plan = plan_batches(first_here, r1, shard.count * nranks, threads);
+      const long long nb = plan.count();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-      for (long long i = r0; i < r1; ++i) {
-        if (slots.done(i) || !runs_here(i) || cancelled()) continue;
+      for (long long bi = 0; bi < nb; ++bi) {
+        if (cancelled()) continue;
+        std::vector<long long> batch;
+        for (long long i = plan.first(bi); i < plan.last(bi); i += plan.step)
+          if (!slots.done(i) && runs_here(i)) batch.push_back(i);
+        if (batch.empty()) continue;
+        std::vector<SampleOutcome> outcomes;
         try {
           // A cancel request also ends the simulations in flight (within
           // kCancelCheckSteps steps); their samples stay unfinished.
           SimOptions sim;
           sim.cancel = options.cancel;
-          SampleOutcome outcome = run_sample(spec, sampler, i, sim, options.simulator);
-          if (outcome.interrupted) continue;
-          slots.put(i, std::move(outcome), SampleSlots::run_now);
+          outcomes = run_samples(spec, sampler, batch, sim, options.simulator);
         } catch (const std::exception& e) {
-          try {
-            slots.put(i, failed_sample(spec, i, message_of(e)), SampleSlots::run_now);
-          } catch (...) {
-            continue;  // out of memory even for the error row: leave the sample unfinished
+          outcomes.clear();
+          for (long long i : batch) {
+            try {
+              outcomes.push_back(failed_sample(spec, i, message_of(e)));
+            } catch (...) {
+              // out of memory even for the error row: leave the sample unfinished
+            }
           }
         }
-        if (ranks) fresh[i - r0] = 1;
-        if (options.on_sample) {
-          const std::lock_guard<std::mutex> lock(sample_mutex);
+        for (SampleOutcome& outcome : outcomes) {
+          if (outcome.interrupted) continue;
+          const long long i = outcome.index;
           try {
-            options.on_sample(slots[i]);
+            slots.put(i, std::move(outcome), SampleSlots::run_now);
           } catch (...) {
+            continue;
           }
+          report_runs(options, nc);
+          if (ranks) fresh[i - r0] = 1;
+          if (options.on_sample) {
+            const std::lock_guard<std::mutex> lock(sample_mutex);
+            try {
+              options.on_sample(slots[i]);
+            } catch (...) {
+            }
+          }
+          const long long n = samples_done.fetch_add(1) + 1;
+          if (!ranks) report(n);
         }
-        const long long n = samples_done.fetch_add(1) + 1;
-        if (!ranks) report(n);
       }
       if (ranks) {
         std::vector<SampleOutcome> mine;

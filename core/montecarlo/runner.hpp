@@ -67,7 +67,13 @@ struct RunOptions {
   // and skipped while another call is running; then once with `finished`
   // from the calling thread. Exceptions are swallowed.
   std::function<void(const CampaignProgress&)> progress;
-  Simulator simulator;  // empty: ftclab::simulate
+  // Empty: the lane batches of core/lanes (simulate_batch), whose results
+  // are those of ftclab::simulate. A simulator given here runs every
+  // scenario alone.
+  Simulator simulator;
+  // Told the number of simulations each time some finish (the service's
+  // counters), from worker threads, possibly concurrently. Exceptions are swallowed.
+  std::function<void(long long runs)> count_runs;
   // Resuming: samples finished by an earlier run of the same spec (each index
   // in [0, spec.samples) at most once, any order). They are not run again and
   // enter the result, the progress counts and the early-stop rule as if they
@@ -120,6 +126,13 @@ Scenario sample_scenario(const CampaignSpec& spec, const double* codes, std::uin
 SampleOutcome run_sample(const CampaignSpec& spec, const Sampler& sampler, long long i,
                          const SimOptions& options = {}, const Simulator& simulator = {},
                          std::vector<SimResult>* results = nullptr);
+
+// run_sample for several samples at once: their runs go through
+// simulate_batch (SIMD lanes) unless a simulator is given. The outcomes are
+// those of run_sample, sample by sample.
+std::vector<SampleOutcome> run_samples(const CampaignSpec& spec, const Sampler& sampler,
+                                       const std::vector<long long>& indices, const SimOptions& options = {},
+                                       const Simulator& simulator = {});
 
 // Runs `count` scenarios once each (scenario(i) builds the i-th), in
 // parallel like a campaign's samples, with options.threads (0: OpenMP's

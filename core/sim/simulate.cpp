@@ -6,6 +6,7 @@
 
 #include "core/controllers/registry.hpp"
 #include "core/faults/actuator_faults.hpp"
+#include "core/lanes/lane_simulate.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/sim/planar_plant.hpp"
 #include "core/sim/spatial_plant.hpp"
@@ -69,6 +70,7 @@ class Simulator {
     noise_.disturbance.setZero(n_);
     noise_.angle.setZero(n_);
     noise_.rate.setZero(n_);
+    pose_.reserve(8);
   }
 
   SimResult run() {
@@ -261,39 +263,27 @@ class Simulator {
   }
 
   void start_trace(Trace& trace, long long rows) const {
-    auto& c = trace.columns;
-    // Built with += (GCC 12 warns falsely on "literal" + std::string).
-    auto column = [](const char* prefix, int i, const char* suffix) {
-      std::string name(prefix);
-      name += std::to_string(i);
-      name += suffix;
-      return name;
-    };
-    c = {"t", "base_angle"};
-    for (const std::string& name : Plant::pose_columns()) c.push_back(name);
-    for (const char* g : {"q", "dq"})
-      for (int i = 1; i <= n(); ++i) c.push_back(column(g, i, ""));
-    for (int i = 1; i <= n(); ++i) c.push_back(column("q", i, "_ref"));
-    for (const char* g : {"e", "tau", "rho"})
-      for (int i = 1; i <= n(); ++i) c.push_back(column(g, i, ""));
-    for (const std::string& name : controller_->state_names()) c.push_back(name);
-    trace.values.reserve(static_cast<std::size_t>(rows) * c.size());
+    trace.columns = trace_columns(n(), Plant::pose_columns(), controller_->state_names());
+    trace.values.reserve(static_cast<std::size_t>(rows) * trace.columns.size());
   }
 
   void record(Trace& trace, double t, const State& x, const TimeSignals<N>& sig, const typename D::VecN& tau) const {
-    auto& v = trace.values;
-    const auto q = x.q.tail(n());
-    const auto dq = x.dq.tail(n());
-    v.push_back(t);
-    v.push_back(Plant::base_angle(x.q));
-    Plant::pose_values(x.q, v);
-    for (int i = 0; i < n(); ++i) v.push_back(q[i]);
-    for (int i = 0; i < n(); ++i) v.push_back(dq[i]);
-    for (int i = 0; i < n(); ++i) v.push_back(sig.qd[i]);
-    for (int i = 0; i < n(); ++i) v.push_back(q[i] - sig.qd[i]);
-    for (int i = 0; i < n(); ++i) v.push_back(tau[i]);
-    for (int i = 0; i < n(); ++i) v.push_back(sig.rho[i]);
-    for (int i = 0; i < x.x.size(); ++i) v.push_back(x.x[i]);
+    pose_.clear();
+    Plant::pose_values(x.q, pose_);
+    TraceRow row;
+    row.t = t;
+    row.base_angle = Plant::base_angle(x.q);
+    row.pose = pose_.data();
+    row.pose_count = static_cast<int>(pose_.size());
+    row.q = x.q.data() + (x.q.size() - n());
+    row.dq = x.dq.data() + (x.dq.size() - n());
+    row.q_ref = sig.qd.data();
+    row.tau = tau.data();
+    row.rho = sig.rho.data();
+    row.n = n();
+    row.x = x.x.data();
+    row.states = static_cast<int>(x.x.size());
+    append_trace_row(trace.values, row);
   }
 
   // Links, a compile-time constant for fixed N so that loops unroll.
@@ -315,6 +305,7 @@ class Simulator {
   typename D::VecN limit_;
   Noise noise_;
   // Scratch, reused by every stage.
+  mutable std::vector<double> pose_;
   ControlInput<N> in_;
   typename D::VecN tau_, joint_torque_;
 };
@@ -325,6 +316,9 @@ SimResult simulate(const Scenario& scenario, const SimOptions& options) {
   // A scenario built in code gets the checks of one read from JSON (per-joint
   // arrays of length n among them): nothing below reads past an array.
   validate(scenario);
+  // Planar robots of 1 to 3 links under a built-in law run on the lane
+  // kernels' arithmetic (core/lanes), so that a lone run and its lane agree.
+  if (runs_in_lanes(scenario)) return simulate_lone(scenario, options);
   return dispatch_links(scenario.n(), [&]<int N>() {
     if (scenario.robot.is_spatial()) return Simulator<N, SpatialPlant<N>>(scenario, options).run();
     return Simulator<N, PlanarPlant<N>>(scenario, options).run();

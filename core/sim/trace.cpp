@@ -51,4 +51,37 @@ nlohmann::json trace_to_json(const Trace& trace) {
   return {{"columns", trace.columns}, {"data", std::move(data)}};
 }
 
+std::vector<std::string> trace_columns(int n, const std::vector<std::string>& pose_columns,
+                                       const std::vector<std::string>& state_names) {
+  // Built with += (GCC 12 warns falsely on "literal" + std::string).
+  auto column = [](const char* prefix, int i, const char* suffix) {
+    std::string name(prefix);
+    name += std::to_string(i);
+    name += suffix;
+    return name;
+  };
+  std::vector<std::string> c = {"t", "base_angle"};
+  for (const std::string& name : pose_columns) c.push_back(name);
+  for (const char* g : {"q", "dq"})
+    for (int i = 1; i <= n; ++i) c.push_back(column(g, i, ""));
+  for (int i = 1; i <= n; ++i) c.push_back(column("q", i, "_ref"));
+  for (const char* g : {"e", "tau", "rho"})
+    for (int i = 1; i <= n; ++i) c.push_back(column(g, i, ""));
+  for (const std::string& name : state_names) c.push_back(name);
+  return c;
+}
+
+void append_trace_row(std::vector<double>& v, const TraceRow& r) {
+  v.push_back(r.t);
+  v.push_back(r.base_angle);
+  for (int i = 0; i < r.pose_count; ++i) v.push_back(r.pose[i]);
+  for (int i = 0; i < r.n; ++i) v.push_back(r.q[i]);
+  for (int i = 0; i < r.n; ++i) v.push_back(r.dq[i]);
+  for (int i = 0; i < r.n; ++i) v.push_back(r.q_ref[i]);
+  for (int i = 0; i < r.n; ++i) v.push_back(r.q[i] - r.q_ref[i]);
+  for (int i = 0; i < r.n; ++i) v.push_back(r.tau[i]);
+  for (int i = 0; i < r.n; ++i) v.push_back(r.rho[i]);
+  for (int i = 0; i < r.states; ++i) v.push_back(r.x[i]);
+}
+
 }  // namespace ftclab

@@ -28,6 +28,22 @@ class TraceSink {
   virtual void row(const double* values, std::size_t count) = 0;
 };
 
+// The columns of a run's trace: t, base_angle, the pose columns, q1..qn,
+// dq1..dqn, q1_ref..qn_ref, e1..en, tau1..taun, rho1..rhon, the controller states.
+std::vector<std::string> trace_columns(int n, const std::vector<std::string>& pose_columns,
+                                       const std::vector<std::string>& state_names);
+// One row of those columns; e = q - q_ref. No allocation once `v` has capacity.
+struct TraceRow {
+  double t = 0.0, base_angle = 0.0;
+  const double* pose = nullptr;
+  int pose_count = 0;
+  const double *q = nullptr, *dq = nullptr, *q_ref = nullptr, *tau = nullptr, *rho = nullptr;
+  int n = 0;
+  const double* x = nullptr;
+  int states = 0;
+};
+void append_trace_row(std::vector<double>& v, const TraceRow& row);
+
 // CSV text: header line, then one line per row, each number the shortest
 // text that reads back as the same double.
 std::string trace_to_csv(const Trace& trace);

@@ -48,4 +48,10 @@ class SpecError : public std::runtime_error {
   bool whole_document_;
 };
 
+// An exception's message for a result row, never empty.
+inline std::string message_of(const std::exception& e) {
+  const std::string m = e.what();
+  return m.empty() ? std::string("exception without a message") : m;
+}
+
 }  // namespace ftclab

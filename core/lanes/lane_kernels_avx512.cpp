@@ -1,0 +1,14 @@
+// The lane kernels on xsimd::batch<double, xsimd::avx512bw>. Built with this
+// instruction set's flags (core/CMakeLists.txt) and called only when the CPU
+// has it (simd_target.cpp); everything it instantiates is on its own batch type.
+#include "core/lanes/lane_ops_xsimd.hpp"
+#include "core/lanes/planar_lanes.hpp"
+
+namespace ftclab {
+
+const LaneKernelTable& lane_kernels_avx512() {
+  static const LaneKernelTable table = lanes::make_lane_kernels<xsimd::batch<double, xsimd::avx512bw>>();
+  return table;
+}
+
+}  // namespace ftclab

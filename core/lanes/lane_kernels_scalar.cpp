@@ -1,0 +1,11 @@
+// The lane kernels on T = double: a lone run's arithmetic, and the "scalar" target.
+#include "core/lanes/planar_lanes.hpp"
+
+namespace ftclab {
+
+const LaneKernelTable& lane_kernels_scalar() {
+  static const LaneKernelTable table = lanes::make_lane_kernels<double>();
+  return table;
+}
+
+}  // namespace ftclab

@@ -1,0 +1,211 @@
+// Arithmetic written once for one run (T = double) and for a batch of runs in
+// SIMD lanes (T = xsimd::batch<double, Arch>, lane_ops_xsimd.hpp). Every
+// function here uses only IEEE-exact operations (+ - * / sqrt, comparisons,
+// selects and bit manipulation), in the same order for both types, so a lane
+// gives the same bits as a lone run on any instruction set. Build flags keep
+// the compiler from fusing a multiply and an add (-ffp-contract=off).
+//
+// Calls are unqualified: for double they find the overloads below, for a
+// batch argument-dependent lookup finds xsimd's select, any, abs and sqrt.
+#pragma once
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+
+namespace ftclab::lanes {
+
+// How a lane type is stored and seen as bits. Specialised for batches in
+// lane_ops_xsimd.hpp.
+template <class T>
+struct Lanes;
+
+template <>
+struct Lanes<double> {
+  static constexpr int width = 1;
+  using Bits = std::uint64_t;
+  static Bits bits(double x) { return std::bit_cast<Bits>(x); }
+  static double from_bits(Bits b) { return std::bit_cast<double>(b); }
+  static Bits bits_of(std::uint64_t v) { return v; }
+  static double load(const double* p) { return *p; }
+  static void store(double x, double* p) { *p = x; }
+};
+
+inline double select(bool m, double a, double b) { return m ? a : b; }
+inline bool any(bool m) { return m; }
+inline bool all(bool m) { return m; }
+
+// Applies a scalar function lane by lane (the rare paths: huge arguments).
+template <class T, class F>
+T map_lanes(const T& x, F f) {
+  constexpr int w = Lanes<T>::width;
+  alignas(64) double v[w];
+  Lanes<T>::store(x, v);
+  for (int i = 0; i < w; ++i) v[i] = f(v[i]);
+  return Lanes<T>::load(v);
+}
+
+// sgn with sgn(0) = 0 (and sgn(NaN) = 0).
+template <class T>
+T sgn(const T& x) {
+  return select(x > T(0.0), T(1.0), select(x < T(0.0), T(-1.0), T(0.0)));
+}
+
+// 1.5 * 2^52: x + kRoundMagic - kRoundMagic is x rounded to the nearest
+// integer (ties to even) for |x| < 2^51, and the low bits of x + kRoundMagic
+// hold that integer in two's complement.
+inline constexpr double kRoundMagic = 6755399441055744.0;
+
+// sin and cos of one angle together (see core/util/fast_sincos.hpp for the
+// method and its accuracy). Arguments beyond 1e5 rad, and non-finite ones, go
+// to the C library lane by lane.
+template <class T>
+void sincos(const T& x, T& s, T& c) {
+  using L = Lanes<T>;
+  using B = typename L::Bits;
+  constexpr double kTwoOverPi = 6.36619772367581382433e-01;
+  // pi/2 split so that k * kPio2_1 and k * kPio2_2 are exact for |k| < 2^20.
+  constexpr double kPio2_1 = 1.57079632673412561417e+00;
+  constexpr double kPio2_2 = 6.07710050630396597660e-11;
+  constexpr double kPio2_3 = 2.02226624871116645580e-21;
+  const T shifted = x * T(kTwoOverPi) + T(kRoundMagic);
+  const T k = shifted - T(kRoundMagic);
+  const B quadrant = L::bits(shifted) & L::bits_of(3);
+  const T r = ((x - k * T(kPio2_1)) - k * T(kPio2_2)) - k * T(kPio2_3);
+  const T r2 = r * r;
+  // sin r = r (1 - r^2/3! + r^4/5! - ... - r^14/15!)
+  T ps = T(-1.0 / 1307674368000.0);
+  ps = ps * r2 + T(1.0 / 6227020800.0);
+  ps = ps * r2 - T(1.0 / 39916800.0);
+  ps = ps * r2 + T(1.0 / 362880.0);
+  ps = ps * r2 - T(1.0 / 5040.0);
+  ps = ps * r2 + T(1.0 / 120.0);
+  ps = ps * r2 - T(1.0 / 6.0);
+  const T sr = r + r * r2 * ps;
+  // cos r = 1 - r^2/2! + r^4/4! - ... + r^16/16!
+  T pc = T(1.0 / 20922789888000.0);
+  pc = pc * r2 - T(1.0 / 87178291200.0);
+  pc = pc * r2 + T(1.0 / 479001600.0);
+  pc = pc * r2 - T(1.0 / 3628800.0);
+  pc = pc * r2 + T(1.0 / 40320.0);
+  pc = pc * r2 - T(1.0 / 720.0);
+  pc = pc * r2 + T(1.0 / 24.0);
+  const T cr = T(1.0) - T(0.5) * r2 + r2 * r2 * pc;
+  // Quadrant k mod 4: odd quadrants swap sin and cos; the sign bits follow
+  // (sin negative in quadrants 2, 3; cos in 1, 2). All of it on bits: exact.
+  const B odd = B(0) - (quadrant & L::bits_of(1));  // all ones when odd
+  const B sr_bits = L::bits(sr), cr_bits = L::bits(cr);
+  const B s_bits = (cr_bits & odd) | (sr_bits & ~odd);
+  const B c_bits = (sr_bits & odd) | (cr_bits & ~odd);
+  const B sin_sign = (quadrant & L::bits_of(2)) << 62;
+  const B cos_sign = ((quadrant + L::bits_of(1)) & L::bits_of(2)) << 62;
+  s = L::from_bits(s_bits ^ sin_sign);
+  c = L::from_bits(c_bits ^ cos_sign);
+  using std::abs;
+  using lanes::any;
+  const auto wide = !(abs(x) <= T(1e5));
+  if (any(wide)) {
+    s = select(wide, map_lanes(x, [](double v) { return std::sin(v); }), s);
+    c = select(wide, map_lanes(x, [](double v) { return std::cos(v); }), c);
+  }
+}
+
+// e^x within about 1 ulp. Cody-Waite reduction x = k ln2 + r, |r| <= ln2/2,
+// Taylor series of e^r to degree 13 (next term below 2^-60), then 2^k built
+// in the exponent bits. Results below 2^-1022 (x < -708.39) are flushed to
+// 0: the subnormal range is not needed by any law.
+template <class T>
+T exp(const T& x) {
+  using L = Lanes<T>;
+  using B = typename L::Bits;
+  constexpr double kLog2e = 1.44269504088896338700e+00;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01;  // 32 bits: k kLn2Hi exact for |k| < 2^21
+  constexpr double kLn2Lo = 1.90821492927058770002e-10;
+  constexpr double kMax = 7.09782712893383973096e+02;  // ln(DBL_MAX)
+  constexpr double kMin = -7.08396418532264106224e+02;  // ln(2^-1022)
+  const T xc = select(x > T(kMax), T(kMax), select(x < T(kMin), T(kMin), x));
+  const T shifted = xc * T(kLog2e) + T(kRoundMagic);
+  const T k = shifted - T(kRoundMagic);
+  const T r = (xc - k * T(kLn2Hi)) - k * T(kLn2Lo);
+  T p = T(1.0 / 6227020800.0);
+  p = p * r + T(1.0 / 479001600.0);
+  p = p * r + T(1.0 / 39916800.0);
+  p = p * r + T(1.0 / 3628800.0);
+  p = p * r + T(1.0 / 362880.0);
+  p = p * r + T(1.0 / 40320.0);
+  p = p * r + T(1.0 / 5040.0);
+  p = p * r + T(1.0 / 720.0);
+  p = p * r + T(1.0 / 120.0);
+  p = p * r + T(1.0 / 24.0);
+  p = p * r + T(1.0 / 6.0);
+  p = p * r + T(0.5);
+  const T er = T(1.0) + r + r * r * p;
+  // k in [-1022, 1024]: 2^k as two factors 2^(k - k/2) 2^(k/2), each a normal number.
+  const B kb = L::bits(shifted) - L::bits(T(kRoundMagic));  // k, two's complement
+  const B half = (kb + L::bits_of(1u << 11)) >> 1;          // floor(k/2) + 2^10, no sign shift needed
+  const B k1 = half - L::bits_of(1u << 10);
+  const B k2 = kb - k1;
+  const T f1 = L::from_bits((k1 + L::bits_of(1023)) << 52);
+  const T f2 = L::from_bits((k2 + L::bits_of(1023)) << 52);
+  T y = er * f1 * f2;
+  y = select(x > T(kMax), T(INFINITY), select(x < T(kMin), T(0.0), y));
+  return select(x != x, x, y);  // NaN stays NaN
+}
+
+// Natural logarithm within about 1 ulp for x > 0: x = m 2^e with m in
+// [sqrt(1/2), sqrt(2)), log m = 2 atanh(s), s = (m - 1)/(m + 1), the odd
+// series to s^23. log 0 = -inf, log of a negative number or NaN is NaN,
+// log inf = inf.
+template <class T>
+T log(const T& x) {
+  using L = Lanes<T>;
+  using B = typename L::Bits;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01;
+  constexpr double kLn2Lo = 1.90821492927058770002e-10;
+  constexpr double kTwo54 = 18014398509481984.0;
+  constexpr double kSqrt2 = 1.41421356237309504880;
+  // Subnormal inputs are scaled into the normal range first.
+  const auto tiny = x < T(2.2250738585072014e-308);
+  const T xs = select(tiny, x * T(kTwo54), x);
+  const B b = L::bits(xs);
+  // Exponent as a double, exactly: its bits placed in the mantissa of 2^52.
+  const T e_biased = L::from_bits((b >> 52) | L::bits(T(4503599627370496.0))) - T(4503599627370496.0);
+  T e = e_biased - T(1023.0) - select(tiny, T(54.0), T(0.0));
+  T m = L::from_bits((b & L::bits_of(0x000FFFFFFFFFFFFFull)) | L::bits(T(1.0)));
+  const auto big = m > T(kSqrt2);
+  m = select(big, m * T(0.5), m);
+  e = select(big, e + T(1.0), e);
+  const T s = (m - T(1.0)) / (m + T(1.0));
+  const T s2 = s * s;
+  T p = T(1.0 / 23.0);
+  p = p * s2 + T(1.0 / 21.0);
+  p = p * s2 + T(1.0 / 19.0);
+  p = p * s2 + T(1.0 / 17.0);
+  p = p * s2 + T(1.0 / 15.0);
+  p = p * s2 + T(1.0 / 13.0);
+  p = p * s2 + T(1.0 / 11.0);
+  p = p * s2 + T(1.0 / 9.0);
+  p = p * s2 + T(1.0 / 7.0);
+  p = p * s2 + T(1.0 / 5.0);
+  p = p * s2 + T(1.0 / 3.0);
+  const T log_m = T(2.0) * s + T(2.0) * s * s2 * p;
+  T y = e * T(kLn2Hi) + (log_m + e * T(kLn2Lo));
+  y = select(x == T(0.0), T(-INFINITY), y);
+  y = select(x == T(INFINITY), x, y);
+  return select(!(x >= T(0.0)), T(NAN), y);
+}
+
+// x^p for x >= 0 and p >= 0, exact for the exponents gains usually take
+// (p = 0, 1, 2, 1/2) and exp(p log x) otherwise.
+template <class T>
+T pow_nonnegative(const T& x, const T& p) {
+  using std::sqrt;
+  // Qualified: for a batch, argument-dependent lookup would find xsimd::exp and xsimd::log.
+  const T general = select(x == T(0.0), T(0.0), lanes::exp(p * lanes::log(x)));
+  T y = select(p == T(0.5), sqrt(x), general);
+  y = select(p == T(2.0), x * x, y);
+  y = select(p == T(1.0), x, y);
+  return select(p == T(0.0), T(1.0), y);
+}
+
+}  // namespace ftclab::lanes

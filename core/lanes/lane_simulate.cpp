@@ -1,0 +1,437 @@
+#include "core/lanes/lane_simulate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <tuple>
+
+#include "core/controllers/aftc_law.hpp"
+#include "core/controllers/ctc_law.hpp"
+#include "core/controllers/ntsmc_law.hpp"
+#include "core/controllers/pd_law.hpp"
+#include "core/controllers/registry.hpp"
+#include "core/faults/actuator_faults.hpp"
+#include "core/lanes/planar_lanes.hpp"
+#include "core/model/robot_model.hpp"
+#include "core/scenario/scenario_json.hpp"
+#include "core/signals/disturbance.hpp"
+#include "core/signals/reference.hpp"
+#include "core/util/error.hpp"
+#include "core/util/random.hpp"
+
+namespace ftclab {
+namespace {
+
+constexpr double kDivergenceBound = 1e3;  // |q_i| [rad], |qdot_i| [rad/s], as simulate.cpp
+// Noise streams of one run (counter = step index), as simulate.cpp.
+enum Stream : std::uint64_t { kDisturbanceNoise = 0, kAngleNoise = 1000, kRateNoise = 2000 };
+
+// The gain names of lane law `law`, scalar and per joint.
+struct GainNames {
+  std::span<const char* const> scalar, joint;
+};
+GainNames lane_law_gains(int law) {
+  switch (law) {
+    case 0: return {AftcLaw<double, 1>::kScalarGains, AftcLaw<double, 1>::kJointGains};
+    case 1: return {NtsmcLaw<double, 1>::kScalarGains, NtsmcLaw<double, 1>::kJointGains};
+    case 2: return {CtcLaw<double, 1>::kScalarGains, CtcLaw<double, 1>::kJointGains};
+    default: return {PdLaw<double, 1>::kScalarGains, PdLaw<double, 1>::kJointGains};
+  }
+}
+
+bool nominal_plant(const PlantScales& p) {
+  auto all_one = [](const std::vector<double>& v) { return std::all_of(v.begin(), v.end(), [](double x) { return x == 1.0; }); };
+  return p.base_mass_scale == 1.0 && p.base_inertia_scale == 1.0 && all_one(p.link_mass_scale) &&
+         all_one(p.link_inertia_scale);
+}
+
+// Lanes of one batch: same links, law, dt, steps and control period.
+template <int N>
+class LaneDriver {
+ public:
+  using Block = LaneBlock<N>;
+  using Vec = typename Dims<N>::VecN;
+  static constexpr int Q = N + 1;
+
+  LaneDriver(std::span<const Scenario* const> scenarios, const LaneKernelTable& kernels, const SimOptions& options)
+      : kernels_(kernels), options_(options), block_(std::make_unique<Block>()) {
+    std::memset(static_cast<void*>(block_.get()), 0, sizeof(Block));
+    for (const Scenario* s : scenarios) lanes_.push_back(std::make_unique<Lane>(*s));
+    width_ = static_cast<int>(lanes_.size());
+    const Scenario& s0 = *scenarios[0];
+    law_ = lane_law_index(s0.controller.type);
+    Block& b = *block_;
+    b.chunks = (width_ + kernels.width - 1) / kernels.width;
+    b.dt = s0.simulation.dt;
+    b.exact = true;
+    b.shared = true;
+    for (int l = 0; l < width_; ++l) {
+      const Scenario& s = *scenarios[l];
+      const bool exact = s.sensors.angle_noise_std == 0.0 && s.sensors.rate_noise_std == 0.0;
+      b.exact = b.exact && exact;
+      b.shared = b.shared && exact && nominal_plant(s.plant);
+      fill_lane(l, s);
+    }
+    // Lanes beyond the batch (up to the kernel's register width) copy lane 0:
+    // they compute harmless values nobody reads.
+    padded_ = b.chunks * kernels.width;
+    for (int l = width_; l < padded_; ++l) copy_lane(0, l);
+  }
+
+  std::vector<SimResult> run() {
+    Block& b = *block_;
+    const Scenario& s0 = lanes_[0]->s;
+    const double dt = s0.simulation.dt;
+    const long long steps = s0.steps();
+    const int period_steps = s0.simulation.control_period > 0.0
+                                 ? static_cast<int>(std::llround(s0.simulation.control_period / dt))
+                                 : 0;
+    const int record_every = s0.simulation.record_every;
+    std::vector<SimResult> results(width_);
+    const bool tracing = width_ == 1 && (options_.record_trace || options_.trace_sink);
+    Trace& trace = results[0].trace;
+    if (tracing) {
+      trace.columns = trace_columns(N, {}, lanes_[0]->controller->state_names());
+      trace.values.reserve(static_cast<std::size_t>(options_.trace_sink ? 1 : steps / record_every + 2) *
+                           trace.columns.size());
+      if (options_.trace_sink) options_.trace_sink->begin(trace.columns);
+    }
+    const auto step_fn = kernels_.step[N - 1][law_];
+    const auto control_fn = kernels_.control[N - 1][law_];
+
+    for (int l = 0; l < width_; ++l) signals_at(l, 0.0, 0);
+    double tau1[N][kBatchLanes];
+    double t_end = 0.0;
+    bool interrupted = false;
+    int active = width_;
+    Snapshot before;
+
+    for (long long k = 0; k < steps; ++k) {
+      if (options_.cancel && k % kCancelCheckSteps == 0 && options_.cancel->load(std::memory_order_relaxed)) {
+        interrupted = true;
+        break;
+      }
+      const double t = static_cast<double>(k) * dt;
+      const double t_mid = t + 0.5 * dt;
+      const double t_next = static_cast<double>(k + 1) * dt;
+      for (int l = 0; l < width_; ++l) {
+        if (!lanes_[l]->active) continue;
+        draw_noise(l, k);
+        signals_at(l, t_mid, 1);
+        signals_at(l, t_next, 2);
+      }
+      const bool emit_now = tracing && k % record_every == 0;
+      if (emit_now) before = snapshot(0);
+      if (period_steps == 0) {
+        step_fn(&b, false);
+        std::memcpy(tau1, b.tau, sizeof(tau1));
+      } else {
+        if (k % period_steps == 0) {
+          control_fn(&b);
+          const double held_for = period_steps * dt;
+          for (int l = 0; l < padded_; ++l) {
+            for (int i = 0; i < N; ++i) b.tau_held[i][l] = b.tau[i][l];
+            for (int i = 0; i < states_; ++i) b.x[i][l] += held_for * b.dx[i][l];
+          }
+          if (emit_now) before = snapshot(0);  // the controller states as the row shows them
+        }
+        std::memcpy(tau1, b.tau_held, sizeof(tau1));
+        step_fn(&b, true);
+      }
+      if (emit_now) emit(trace, t, before, 0, tau1);
+      t_end = t_next;
+      std::memcpy(&b.sig[0], &b.sig[2], sizeof(b.sig[0]));
+
+      for (int l = 0; l < width_; ++l) {
+        Lane& lane = *lanes_[l];
+        if (!lane.active) continue;
+        if (diverged(l)) {
+          lane.metrics.mark_diverged(t_next);
+          lane.active = false;
+          --active;
+          lane.final_x = states(l);
+          if (width_ > 1) restore_initial(l);  // harmless values for its batch mates' registers
+          continue;
+        }
+        double e[N], tau[N];
+        for (int i = 0; i < N; ++i) {
+          e[i] = b.q[i + 1][l] - b.sig[0].qd[i][l];
+          tau[i] = tau1[i][l];
+        }
+        lane.metrics.add(t_next, e, tau, b.q[0][l]);
+      }
+      if (active == 0) break;
+    }
+
+    if (tracing) {
+      double tau_end[N][kBatchLanes];
+      if (period_steps == 0) {
+        control_fn(&b);
+        std::memcpy(tau_end, b.tau, sizeof(tau_end));
+      } else {
+        std::memcpy(tau_end, b.tau_held, sizeof(tau_end));
+      }
+      emit(trace, t_end, snapshot(0), 0, tau_end);
+      if (options_.trace_sink) trace = Trace{};
+    }
+
+    for (int l = 0; l < width_; ++l) {
+      Lane& lane = *lanes_[l];
+      SimResult& r = results[l];
+      r.interrupted = interrupted;
+      r.metrics = lane.metrics.finish();
+      const std::vector<double> x = lane.active ? states(l) : lane.final_x;
+      for (const EstimateDescription& e : lane.description.estimates) r.metrics.estimates.push_back({e.metric, e.value(x.data())});
+    }
+    return results;
+  }
+
+ private:
+  struct Lane {
+    explicit Lane(const Scenario& sc)
+        : s(sc), reference(sc.reference), disturbance(sc.disturbance), faults(sc.faults, sc.n()),
+          description(controller_description(sc.controller.type)),
+          controller(make_controller<N>(sc.controller, sc.n())),
+          metrics(sc.n(), sc.simulation.dt, sc.evaluation.settle_time, sc.evaluation.tolerance) {}
+    const Scenario& s;
+    Reference reference;
+    Disturbance disturbance;
+    FaultSchedule faults;
+    const ControllerDescription& description;
+    std::unique_ptr<Controller<N>> controller;  // the law's initial state and state names
+    MetricsAccumulator metrics;
+    bool active = true;
+    double q0[Q], dq0[Q];
+    std::vector<double> x0, final_x;
+  };
+
+  struct Snapshot {
+    double q[Q], dq[Q], x[LaneBlock<N>::S], qd[N], rho[N];
+  };
+
+  void fill_lane(int l, const Scenario& s) {
+    Block& b = *block_;
+    Lane& lane = *lanes_[l];
+    const RobotModel plant = make_robot_model(s.robot, s.plant), nominal = make_robot_model(s.robot);
+    lanes::Model<double, N> model;
+    for (int k = 0; k < Q; ++k) {
+      b.J[k][l] = plant.J[k];
+      b.nominal_J[k][l] = nominal.J[k];
+      model.J[k] = plant.J[k];
+      for (int m = 0; m < Q; ++m) {
+        b.G[k][m][l] = plant.G(k, m);
+        b.nominal_G[k][m][l] = nominal.G(k, m);
+        model.G[k][m] = plant.G(k, m);
+      }
+    }
+    const auto& limits = s.actuators.torque_limit;
+    for (int i = 0; i < N; ++i) b.limit[i][l] = limits.empty() ? INFINITY : limits[i];
+    const GainNames names = lane_law_gains(law_);
+    for (std::size_t k = 0; k < names.scalar.size(); ++k) b.gain[k][l] = s.controller.gain(names.scalar[k])[0];
+    for (std::size_t k = 0; k < names.joint.size(); ++k)
+      for (int i = 0; i < N; ++i) b.joint_gain[k][i][l] = s.controller.gain(names.joint[k])[i];
+    // Initial state: the base rate from zero angular momentum.
+    lane.q0[0] = s.initial.base_angle;
+    lane.dq0[0] = 0.0;
+    for (int i = 0; i < N; ++i) {
+      lane.q0[i + 1] = s.initial.joint_angles[i];
+      lane.dq0[i + 1] = s.initial.joint_rates[i];
+    }
+    lanes::Trig<double, N> trig;
+    lanes::Dyn<double, N> dyn;
+    lanes::body_trig(lane.q0, trig);
+    lanes::inertia(model, trig, dyn);
+    double p = dyn.D[0][1] * lane.dq0[1];
+    for (int i = 1; i < N; ++i) p = p + dyn.D[0][i + 1] * lane.dq0[i + 1];
+    lane.dq0[0] = -p / dyn.D[0][0];
+    ControllerState x0;
+    lane.controller->initial_state(x0);
+    states_ = static_cast<int>(x0.size());
+    lane.x0.assign(x0.data(), x0.data() + x0.size());
+    restore_initial(l);
+  }
+
+  void restore_initial(int l) {
+    Block& b = *block_;
+    const Lane& lane = *lanes_[l];
+    for (int k = 0; k < Q; ++k) {
+      b.q[k][l] = lane.q0[k];
+      b.dq[k][l] = lane.dq0[k];
+    }
+    for (int k = 0; k < states_; ++k) b.x[k][l] = lane.x0[k];
+  }
+
+  // Copies every per-lane value of lane `from` to lane `to`.
+  void copy_lane(int from, int to) {
+    // The block is rows of kBatchLanes doubles (and a few scalars before them).
+    auto* base = reinterpret_cast<double*>(&block_->G[0][0][0]);
+    auto* end = reinterpret_cast<double*>(block_.get() + 1);
+    for (double* row = base; row + kBatchLanes <= end; row += kBatchLanes) row[to] = row[from];
+  }
+
+  std::vector<double> states(int l) const {
+    std::vector<double> x(states_);
+    for (int k = 0; k < states_; ++k) x[k] = block_->x[k][l];
+    return x;
+  }
+
+  void signals_at(int l, double t, int slot) {
+    Lane& lane = *lanes_[l];
+    typename Block::Signals& sig = block_->sig[slot];
+    Vec qd, dqd, ddqd, d;
+    lane.reference.at(t, qd, dqd, ddqd);
+    lane.disturbance.at(t, d);
+    for (int i = 0; i < N; ++i) {
+      sig.qd[i][l] = qd[i];
+      sig.dqd[i][l] = dqd[i];
+      sig.ddqd[i][l] = ddqd[i];
+      sig.disturbance[i][l] = d[i];
+      lane.faults.at(i, t, sig.rho[i][l], sig.bias[i][l]);
+    }
+  }
+
+  // Noise held over step k, a pure function of (seed, stream, k), as simulate.cpp.
+  void draw_noise(int l, long long k) {
+    const Scenario& s = lanes_[l]->s;
+    const auto seed = s.simulation.seed;
+    const auto step = static_cast<std::uint64_t>(k);
+    Block& b = *block_;
+    for (int i = 0; i < N; ++i) {
+      if (s.disturbance.noise_std > 0.0)
+        b.noise_disturbance[i][l] = s.disturbance.noise_std * random_normal(seed, kDisturbanceNoise + i, step);
+      if (s.sensors.angle_noise_std > 0.0)
+        b.noise_angle[i][l] = s.sensors.angle_noise_std * random_normal(seed, kAngleNoise + i, step);
+      if (s.sensors.rate_noise_std > 0.0)
+        b.noise_rate[i][l] = s.sensors.rate_noise_std * random_normal(seed, kRateNoise + i, step);
+    }
+  }
+
+  bool diverged(int l) const {
+    const Block& b = *block_;
+    for (int k = 0; k < states_; ++k)
+      if (!std::isfinite(b.x[k][l])) return true;
+    for (int k = 0; k < Q; ++k)
+      if (!(std::abs(b.q[k][l]) <= kDivergenceBound) || !(std::abs(b.dq[k][l]) <= kDivergenceBound)) return true;
+    return false;
+  }
+
+  Snapshot snapshot(int l) const {
+    const Block& b = *block_;
+    Snapshot s;
+    for (int k = 0; k < Q; ++k) {
+      s.q[k] = b.q[k][l];
+      s.dq[k] = b.dq[k][l];
+    }
+    for (int k = 0; k < states_; ++k) s.x[k] = b.x[k][l];
+    for (int i = 0; i < N; ++i) {
+      s.qd[i] = b.sig[0].qd[i][l];
+      s.rho[i] = b.sig[0].rho[i][l];
+    }
+    return s;
+  }
+
+  void emit(Trace& trace, double t, const Snapshot& at, int l, const double (&tau)[N][kBatchLanes]) {
+    double tau_l[N];
+    for (int i = 0; i < N; ++i) tau_l[i] = tau[i][l];
+    TraceRow row;
+    row.t = t;
+    row.base_angle = at.q[0];
+    row.q = at.q + 1;
+    row.dq = at.dq + 1;
+    row.q_ref = at.qd;
+    row.tau = tau_l;
+    row.rho = at.rho;
+    row.n = N;
+    row.x = at.x;
+    row.states = states_;
+    append_trace_row(trace.values, row);
+    if (!options_.trace_sink) return;
+    options_.trace_sink->row(trace.values.data(), trace.values.size());
+    trace.values.clear();  // keeps its capacity: no allocation per row
+  }
+
+  const LaneKernelTable& kernels_;
+  SimOptions options_;
+  std::unique_ptr<Block> block_;
+  std::vector<std::unique_ptr<Lane>> lanes_;
+  int width_ = 0, padded_ = 0, law_ = 0, states_ = 0;
+};
+
+template <class F>
+decltype(auto) dispatch_lane_links(int n, F&& f) {
+  switch (n) {
+    case 1: return f.template operator()<1>();
+    case 2: return f.template operator()<2>();
+    default: return f.template operator()<3>();
+  }
+}
+
+}  // namespace
+
+bool runs_in_lanes(const Scenario& s) {
+  return !s.robot.is_spatial() && s.n() >= 1 && s.n() <= kLaneMaxLinks && lane_law_index(s.controller.type) >= 0;
+}
+
+SimResult simulate_lone(const Scenario& s, const SimOptions& options) {
+  const Scenario* one[] = {&s};
+  return dispatch_lane_links(s.n(), [&]<int N>() {
+    return std::move(LaneDriver<N>(one, lane_kernels(SimdTarget::scalar), options).run()[0]);
+  });
+}
+
+std::vector<BatchRun> simulate_batch(std::span<const Scenario* const> scenarios, const SimOptions& options,
+                                     SimdTarget target) {
+  std::vector<BatchRun> out(scenarios.size());
+  SimOptions untraced = options;
+  untraced.record_trace = false;
+  untraced.trace_sink = nullptr;
+  // Batch shape -> the scenarios of that shape, in order.
+  std::map<std::tuple<int, int, double, long long, double>, std::vector<std::size_t>> shapes;
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    const Scenario& s = *scenarios[i];
+    try {
+      validate(s);
+      if (runs_in_lanes(s)) {
+        shapes[{s.n(), lane_law_index(s.controller.type), s.simulation.dt, s.steps(), s.simulation.control_period}]
+            .push_back(i);
+        continue;
+      }
+      out[i].result = simulate(s, untraced);
+    } catch (const std::exception& e) {
+      out[i].error = message_of(e);
+    } catch (...) {
+      out[i].error = "unknown exception";
+    }
+  }
+  const LaneKernelTable& kernels = lane_kernels(target);
+  for (const auto& [shape, members] : shapes) {
+    for (std::size_t b0 = 0; b0 < members.size(); b0 += kBatchLanes) {
+      const std::size_t b1 = std::min(members.size(), b0 + kBatchLanes);
+      std::vector<const Scenario*> batch;
+      for (std::size_t j = b0; j < b1; ++j) batch.push_back(scenarios[members[j]]);
+      try {
+        std::vector<SimResult> r = dispatch_lane_links(std::get<0>(shape), [&]<int N>() {
+          return LaneDriver<N>(batch, kernels, untraced).run();
+        });
+        for (std::size_t j = b0; j < b1; ++j) out[members[j]].result = std::move(r[j - b0]);
+      } catch (...) {
+        // A lane that cannot be set up does not take its batch mates with it:
+        // each runs alone and keeps its own error.
+        for (std::size_t j = b0; j < b1; ++j) {
+          try {
+            out[members[j]].result = simulate_lone(*scenarios[members[j]], untraced);
+          } catch (const std::exception& e) {
+            out[members[j]].error = message_of(e);
+          } catch (...) {
+            out[members[j]].error = "unknown exception";
+          }
+        }
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace ftclab

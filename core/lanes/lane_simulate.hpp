@@ -1,0 +1,38 @@
+// Runs in SIMD lanes: planar robots of 1 to 3 links under a built-in law
+// (lane_block.hpp's kLaneLaws) step in batches of up to kBatchLanes samples
+// on the kernels of the active instruction set (simd_target.hpp). A lone run
+// of such a scenario (simulate(), with or without a trace) is the same
+// driver on the T = double kernels, so a sample's metrics are the same bits
+// whichever way, and next to whichever samples, it ran.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/lanes/simd_target.hpp"
+#include "core/sim/simulate.hpp"
+
+namespace ftclab {
+
+// Whether `s` runs on the lane kernels (else on the general simulator).
+bool runs_in_lanes(const Scenario& s);
+
+// One run of a lane-capable scenario on the T = double kernels; what
+// simulate() does for it. `s` must have passed validate().
+SimResult simulate_lone(const Scenario& s, const SimOptions& options);
+
+struct BatchRun {
+  SimResult result;
+  std::string error;  // the run failed (an invalid scenario, a law that threw): its result is empty
+};
+
+// Runs every scenario once: those that share a batch shape (links, law, dt,
+// steps, control period) together in lanes of `target`, the rest one by one
+// through simulate(). Each result equals simulate(scenarios[i], options);
+// options.record_trace and trace_sink are not supported here (a trace is a
+// lone run). A cancel request interrupts the runs in flight.
+std::vector<BatchRun> simulate_batch(std::span<const Scenario* const> scenarios, const SimOptions& options,
+                                     SimdTarget target = active_simd_target());
+
+}  // namespace ftclab

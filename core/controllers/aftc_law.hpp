@@ -51,7 +51,8 @@ struct AftcLaw {
     for (int i = 0; i < n; ++i) u[i] = u[i] - (mu * J[i] + k_hat * J[i] / (abs(J[i]) + beta));
 
     const T effectiveness = T(1.0) - b_hat;
-    for (int i = 0; i < n; ++i) tau[i] = u[i] / effectiveness;
+    const T gain = T(1.0) / effectiveness;  // one division for every joint
+    for (int i = 0; i < n; ++i) tau[i] = u[i] * gain;
 
     T ju = J[0] * u[0], j1 = abs(J[0]);
     for (int i = 1; i < n; ++i) {

@@ -31,27 +31,32 @@ struct NtsmcLaw {
     const int n = in.size();
     const T &alpha = g.scalar[kAlpha], &phi = g.scalar[kPhi], &sigma1 = g.scalar[kSigma1];
     const T &sigma2 = g.scalar[kSigma2], &a = g.scalar[kA], &b = g.scalar[kB], &c1 = g.scalar[kC1], &c2 = g.scalar[kC2];
-    T v[kMax];
+    T v[kMax], e[kMax], de[kMax], abs_e[kMax], abs_de[kMax], e_pow_a1[kMax], de_pow_b[kMax], s[kMax];
     // Powers shared between terms (|e|^a = |e| |e|^(a-1), |de|^(2-b) = |de| / |de|^(b-1),
     // |s|^c = exp(c log|s|)): 2 powers, 1 log and 2 exp per joint instead of 6 powers.
+    // Each stage of the law runs for every joint before the next: the joints'
+    // transcendental functions are independent and overlap.
     for (int i = 0; i < n; ++i) {
-      const T e = in.qr[i] - in.qd[i];
-      const T de = in.dqr[i] - in.dqd[i];
-      const T abs_e = abs(e), abs_de = abs(de);
-      const T e_pow_a1 = lanes::pow_nonnegative(abs_e, a - T(1.0));  // a > 1: 0 at e = 0
-      const T de_pow_b = lanes::pow_nonnegative(abs_de, b);
-      const auto positive = de_pow_b > T(0.0);
-      T de_pow_2b = (abs_de / de_pow_b) * abs_de;
-      if (!all(positive)) de_pow_2b = select(positive, de_pow_2b, lanes::pow_nonnegative(abs_de, T(2.0) - b));
-      const T s = e + sgn(e) * abs_e * e_pow_a1 / alpha + sgn(de) * de_pow_b / phi;
-      const T equivalent = (phi / b) * sgn(de) * de_pow_2b * (T(1.0) + (a / alpha) * e_pow_a1);
-      const auto moving = s != T(0.0);
-      T reaching = T(0.0);
+      e[i] = in.qr[i] - in.qd[i];
+      de[i] = in.dqr[i] - in.dqd[i];
+      abs_e[i] = abs(e[i]);
+      abs_de[i] = abs(de[i]);
+    }
+    for (int i = 0; i < n; ++i) e_pow_a1[i] = lanes::pow_nonnegative(abs_e[i], a - T(1.0));  // a > 1: 0 at e = 0
+    for (int i = 0; i < n; ++i) de_pow_b[i] = lanes::pow_nonnegative(abs_de[i], b);
+    for (int i = 0; i < n; ++i) {
+      s[i] = e[i] + sgn(e[i]) * abs_e[i] * e_pow_a1[i] / alpha + sgn(de[i]) * de_pow_b[i] / phi;
+      const auto positive = de_pow_b[i] > T(0.0);
+      T de_pow_2b = (abs_de[i] / de_pow_b[i]) * abs_de[i];
+      if (!all(positive)) de_pow_2b = select(positive, de_pow_2b, lanes::pow_nonnegative(abs_de[i], T(2.0) - b));
+      v[i] = in.ddqd[i] - (phi / b) * sgn(de[i]) * de_pow_2b * (T(1.0) + (a / alpha) * e_pow_a1[i]);
+    }
+    for (int i = 0; i < n; ++i) {
+      const auto moving = s[i] != T(0.0);
       if (any(moving)) {
-        const T log_s = lanes::log(abs(s));
-        reaching = select(moving, sgn(s) * (sigma1 * lanes::exp(c1 * log_s) + sigma2 * lanes::exp(c2 * log_s)), T(0.0));
+        const T log_s = lanes::log(abs(s[i]));
+        v[i] = v[i] - select(moving, sgn(s[i]) * (sigma1 * lanes::exp(c1 * log_s) + sigma2 * lanes::exp(c2 * log_s)), T(0.0));
       }
-      v[i] = in.ddqd[i] - equivalent - reaching;
     }
     for (int i = 0; i < n; ++i) tau[i] = row_dot(in.M, v, i, n) + row_dot(in.C, in.dqr, i, n);
   }

@@ -32,7 +32,8 @@ struct LaneBlock {
   bool exact = false;      // no sensor noise in any lane: the controller's model is evaluated at the plant's state
   bool shared = false;     // exact, and every lane's plant equals its nominal model: one inertia matrix serves both
   double dt = 0.0;
-  // Per lane, constant over the run.
+  int slot[3] = {0, 1, 2};  // the driver swaps the first and last after a step instead of copying
+  // Per lane, constant over the run (from here on: rows of kBatchLanes doubles).
   alignas(64) double G[Q][Q][kBatchLanes];
   alignas(64) double J[Q][kBatchLanes];
   alignas(64) double nominal_G[Q][Q][kBatchLanes];
@@ -44,7 +45,8 @@ struct LaneBlock {
   alignas(64) double q[Q][kBatchLanes];
   alignas(64) double dq[Q][kBatchLanes];
   alignas(64) double x[S][kBatchLanes];
-  // What depends on time only, at t, t + dt/2 and t + dt of the step.
+  // What depends on time only, at t, t + dt/2 and t + dt of the step: in
+  // sig[slot[0]], sig[slot[1]], sig[slot[2]].
   struct Signals {
     alignas(64) double qd[N][kBatchLanes];
     alignas(64) double dqd[N][kBatchLanes];

@@ -59,8 +59,11 @@ inline constexpr double kRoundMagic = 6755399441055744.0;
 // sin and cos of one angle together (see core/util/fast_sincos.hpp for the
 // method and its accuracy). Arguments beyond 1e5 rad, and non-finite ones, go
 // to the C library lane by lane.
+// Inlined: the calls of a stage are independent chains the CPU can overlap.
+#define FTCLAB_LANE_INLINE inline __attribute__((always_inline))
+
 template <class T>
-void sincos(const T& x, T& s, T& c) {
+FTCLAB_LANE_INLINE void sincos(const T& x, T& s, T& c) {
   using L = Lanes<T>;
   using B = typename L::Bits;
   constexpr double kTwoOverPi = 6.36619772367581382433e-01;
@@ -111,11 +114,11 @@ void sincos(const T& x, T& s, T& c) {
 }
 
 // e^x within about 1 ulp. Cody-Waite reduction x = k ln2 + r, |r| <= ln2/2,
-// Taylor series of e^r to degree 13 (next term below 2^-60), then 2^k built
+// Taylor series of e^r to degree 13 (next term below 2^-57), then 2^k built
 // in the exponent bits. Results below 2^-1022 (x < -708.39) are flushed to
 // 0: the subnormal range is not needed by any law.
 template <class T>
-T exp(const T& x) {
+FTCLAB_LANE_INLINE T exp(const T& x) {
   using L = Lanes<T>;
   using B = typename L::Bits;
   constexpr double kLog2e = 1.44269504088896338700e+00;
@@ -127,19 +130,19 @@ T exp(const T& x) {
   const T shifted = xc * T(kLog2e) + T(kRoundMagic);
   const T k = shifted - T(kRoundMagic);
   const T r = (xc - k * T(kLn2Hi)) - k * T(kLn2Lo);
-  T p = T(1.0 / 6227020800.0);
-  p = p * r + T(1.0 / 479001600.0);
-  p = p * r + T(1.0 / 39916800.0);
-  p = p * r + T(1.0 / 3628800.0);
-  p = p * r + T(1.0 / 362880.0);
-  p = p * r + T(1.0 / 40320.0);
-  p = p * r + T(1.0 / 5040.0);
-  p = p * r + T(1.0 / 720.0);
-  p = p * r + T(1.0 / 120.0);
-  p = p * r + T(1.0 / 24.0);
-  p = p * r + T(1.0 / 6.0);
-  p = p * r + T(0.5);
-  const T er = T(1.0) + r + r * r * p;
+  // e^r = 1 + r + r^2 P(r), P's coefficients 1/2!, 1/3!, ..., 1/13!, by
+  // Estrin's scheme: a short dependency chain instead of Horner's 12 steps.
+  const T r2 = r * r;
+  const T r4 = r2 * r2;
+  const T r8 = r4 * r4;
+  const T q0 = T(1.0 / 2.0) + T(1.0 / 6.0) * r;
+  const T q1 = T(1.0 / 24.0) + T(1.0 / 120.0) * r;
+  const T q2 = T(1.0 / 720.0) + T(1.0 / 5040.0) * r;
+  const T q3 = T(1.0 / 40320.0) + T(1.0 / 362880.0) * r;
+  const T q4 = T(1.0 / 3628800.0) + T(1.0 / 39916800.0) * r;
+  const T q5 = T(1.0 / 479001600.0) + T(1.0 / 6227020800.0) * r;
+  const T p = ((q0 + q1 * r2) + (q2 + q3 * r2) * r4) + (q4 + q5 * r2) * r8;
+  const T er = T(1.0) + r + r2 * p;
   // k in [-1022, 1024]: 2^k as two factors 2^(k - k/2) 2^(k/2), each a normal number.
   const B kb = L::bits(shifted) - L::bits(T(kRoundMagic));  // k, two's complement
   const B half = (kb + L::bits_of(1u << 11)) >> 1;          // floor(k/2) + 2^10, no sign shift needed
@@ -157,7 +160,7 @@ T exp(const T& x) {
 // series to s^23. log 0 = -inf, log of a negative number or NaN is NaN,
 // log inf = inf.
 template <class T>
-T log(const T& x) {
+FTCLAB_LANE_INLINE T log(const T& x) {
   using L = Lanes<T>;
   using B = typename L::Bits;
   constexpr double kLn2Hi = 6.93147180369123816490e-01;
@@ -177,17 +180,16 @@ T log(const T& x) {
   e = select(big, e + T(1.0), e);
   const T s = (m - T(1.0)) / (m + T(1.0));
   const T s2 = s * s;
-  T p = T(1.0 / 23.0);
-  p = p * s2 + T(1.0 / 21.0);
-  p = p * s2 + T(1.0 / 19.0);
-  p = p * s2 + T(1.0 / 17.0);
-  p = p * s2 + T(1.0 / 15.0);
-  p = p * s2 + T(1.0 / 13.0);
-  p = p * s2 + T(1.0 / 11.0);
-  p = p * s2 + T(1.0 / 9.0);
-  p = p * s2 + T(1.0 / 7.0);
-  p = p * s2 + T(1.0 / 5.0);
-  p = p * s2 + T(1.0 / 3.0);
+  // The series' coefficients 1/3, 1/5, ..., 1/23 in s^2, by Estrin's scheme.
+  const T z2 = s2 * s2;
+  const T z4 = z2 * z2;
+  const T z8 = z4 * z4;
+  const T q0 = T(1.0 / 3.0) + T(1.0 / 5.0) * s2;
+  const T q1 = T(1.0 / 7.0) + T(1.0 / 9.0) * s2;
+  const T q2 = T(1.0 / 11.0) + T(1.0 / 13.0) * s2;
+  const T q3 = T(1.0 / 15.0) + T(1.0 / 17.0) * s2;
+  const T q4 = T(1.0 / 19.0) + T(1.0 / 21.0) * s2;
+  const T p = ((q0 + q1 * z2) + (q2 + q3 * z2) * z4) + (q4 + T(1.0 / 23.0) * z2) * z8;
   const T log_m = T(2.0) * s + T(2.0) * s * s2 * p;
   T y = e * T(kLn2Hi) + (log_m + e * T(kLn2Lo));
   y = select(x == T(0.0), T(-INFINITY), y);
@@ -198,10 +200,12 @@ T log(const T& x) {
 // x^p for x >= 0 and p >= 0, exact for the exponents gains usually take
 // (p = 0, 1, 2, 1/2) and exp(p log x) otherwise.
 template <class T>
-T pow_nonnegative(const T& x, const T& p) {
+FTCLAB_LANE_INLINE T pow_nonnegative(const T& x, const T& p) {
   using std::sqrt;
+  const auto exact = (p == T(0.0)) | (p == T(0.5)) | (p == T(1.0)) | (p == T(2.0));
+  T general = T(0.0);
   // Qualified: for a batch, argument-dependent lookup would find xsimd::exp and xsimd::log.
-  const T general = select(x == T(0.0), T(0.0), lanes::exp(p * lanes::log(x)));
+  if (!all(exact)) general = select(x == T(0.0), T(0.0), lanes::exp(p * lanes::log(x)));
   T y = select(p == T(0.5), sqrt(x), general);
   y = select(p == T(2.0), x * x, y);
   y = select(p == T(1.0), x, y);

@@ -57,7 +57,7 @@ class LaneDriver {
 
   LaneDriver(std::span<const Scenario* const> scenarios, const LaneKernelTable& kernels, const SimOptions& options)
       : kernels_(kernels), options_(options), block_(std::make_unique<Block>()) {
-    std::memset(static_cast<void*>(block_.get()), 0, sizeof(Block));
+    *block_ = Block{};  // every row zero, the defaults set
     for (const Scenario* s : scenarios) lanes_.push_back(std::make_unique<Lane>(*s));
     width_ = static_cast<int>(lanes_.size());
     const Scenario& s0 = *scenarios[0];
@@ -76,6 +76,15 @@ class LaneDriver {
     }
     // Lanes beyond the batch (up to the kernel's register width) copy lane 0:
     // they compute harmless values nobody reads.
+    for (int l = 0; l < width_; ++l) {
+      reference_leader_[l] = disturbance_leader_[l] = l;
+      for (int m = 0; m < l; ++m) {
+        if (reference_leader_[l] == l && lanes_[m]->reference.wave().same_phases(lanes_[l]->reference.wave()))
+          reference_leader_[l] = m;
+        if (disturbance_leader_[l] == l && lanes_[m]->disturbance.wave().same_phases(lanes_[l]->disturbance.wave()))
+          disturbance_leader_[l] = m;
+      }
+    }
     padded_ = b.chunks * kernels.width;
     for (int l = width_; l < padded_; ++l) copy_lane(0, l);
   }
@@ -101,7 +110,7 @@ class LaneDriver {
     const auto step_fn = kernels_.step[N - 1][law_];
     const auto control_fn = kernels_.control[N - 1][law_];
 
-    for (int l = 0; l < width_; ++l) signals_at(l, 0.0, 0);
+    signals_at(0.0, 0);
     double tau1[N][kBatchLanes];
     double t_end = 0.0;
     bool interrupted = false;
@@ -116,12 +125,10 @@ class LaneDriver {
       const double t = static_cast<double>(k) * dt;
       const double t_mid = t + 0.5 * dt;
       const double t_next = static_cast<double>(k + 1) * dt;
-      for (int l = 0; l < width_; ++l) {
-        if (!lanes_[l]->active) continue;
-        draw_noise(l, k);
-        signals_at(l, t_mid, 1);
-        signals_at(l, t_next, 2);
-      }
+      for (int l = 0; l < width_; ++l)
+        if (lanes_[l]->active) draw_noise(l, k);
+      signals_at(t_mid, 1);
+      signals_at(t_next, 2);
       const bool emit_now = tracing && k % record_every == 0;
       if (emit_now) before = snapshot(0);
       if (period_steps == 0) {
@@ -142,7 +149,8 @@ class LaneDriver {
       }
       if (emit_now) emit(trace, t, before, 0, tau1);
       t_end = t_next;
-      std::memcpy(&b.sig[0], &b.sig[2], sizeof(b.sig[0]));
+      std::swap(b.slot[0], b.slot[2]);  // the step's end is the next step's start
+      const typename Block::Signals& now = b.sig[b.slot[0]];
 
       for (int l = 0; l < width_; ++l) {
         Lane& lane = *lanes_[l];
@@ -157,7 +165,7 @@ class LaneDriver {
         }
         double e[N], tau[N];
         for (int i = 0; i < N; ++i) {
-          e[i] = b.q[i + 1][l] - b.sig[0].qd[i][l];
+          e[i] = b.q[i + 1][l] - now.qd[i][l];
           tau[i] = tau1[i][l];
         }
         lane.metrics.add(t_next, e, tau, b.q[0][l]);
@@ -277,18 +285,29 @@ class LaneDriver {
     return x;
   }
 
-  void signals_at(int l, double t, int slot) {
-    Lane& lane = *lanes_[l];
-    typename Block::Signals& sig = block_->sig[slot];
+  // The signals of every active lane at t into slot `slot`. Lanes whose
+  // waves have the same frequencies and phases share their trigonometry.
+  void signals_at(double t, int slot) {
+    for (int l = 0; l < width_; ++l) {
+      const Lane& lane = *lanes_[l];
+      if (reference_leader_[l] == l) lane.reference.wave().phases(t, reference_s_[l], reference_c_[l]);
+      if (disturbance_leader_[l] == l) lane.disturbance.wave().phases(t, disturbance_s_[l], disturbance_c_[l]);
+    }
+    typename Block::Signals& sig = block_->sig[block_->slot[slot]];
     Vec qd, dqd, ddqd, d;
-    lane.reference.at(t, qd, dqd, ddqd);
-    lane.disturbance.at(t, d);
-    for (int i = 0; i < N; ++i) {
-      sig.qd[i][l] = qd[i];
-      sig.dqd[i][l] = dqd[i];
-      sig.ddqd[i][l] = ddqd[i];
-      sig.disturbance[i][l] = d[i];
-      lane.faults.at(i, t, sig.rho[i][l], sig.bias[i][l]);
+    for (int l = 0; l < width_; ++l) {
+      Lane& lane = *lanes_[l];
+      if (!lane.active) continue;
+      const int r = reference_leader_[l], w = disturbance_leader_[l];
+      lane.reference.from_phases(reference_s_[r], reference_c_[r], qd, dqd, ddqd);
+      lane.disturbance.from_phases(disturbance_s_[w], disturbance_c_[w], d);
+      for (int i = 0; i < N; ++i) {
+        sig.qd[i][l] = qd[i];
+        sig.dqd[i][l] = dqd[i];
+        sig.ddqd[i][l] = ddqd[i];
+        sig.disturbance[i][l] = d[i];
+        lane.faults.at(i, t, sig.rho[i][l], sig.bias[i][l]);
+      }
     }
   }
 
@@ -326,8 +345,8 @@ class LaneDriver {
     }
     for (int k = 0; k < states_; ++k) s.x[k] = b.x[k][l];
     for (int i = 0; i < N; ++i) {
-      s.qd[i] = b.sig[0].qd[i][l];
-      s.rho[i] = b.sig[0].rho[i][l];
+      s.qd[i] = b.sig[b.slot[0]].qd[i][l];
+      s.rho[i] = b.sig[b.slot[0]].rho[i][l];
     }
     return s;
   }
@@ -357,6 +376,9 @@ class LaneDriver {
   std::unique_ptr<Block> block_;
   std::vector<std::unique_ptr<Lane>> lanes_;
   int width_ = 0, padded_ = 0, law_ = 0, states_ = 0;
+  int reference_leader_[kBatchLanes], disturbance_leader_[kBatchLanes];  // the lane whose phases a lane uses
+  double reference_s_[kBatchLanes][SinusoidBank::kMaxWaves], reference_c_[kBatchLanes][SinusoidBank::kMaxWaves];
+  double disturbance_s_[kBatchLanes][SinusoidBank::kMaxWaves], disturbance_c_[kBatchLanes][SinusoidBank::kMaxWaves];
 };
 
 template <class F>

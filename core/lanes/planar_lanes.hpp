@@ -30,11 +30,12 @@ struct Trig {
 template <class T, int N>
 struct Dyn {
   T D[N + 1][N + 1];  // inertia matrix
+  T inv_d11;          // 1 / D(0, 0)
   T M[N * N];         // reduced inertia, column-major
 };
 
 template <class T, int N>
-inline void body_trig(const T* q, Trig<T, N>& t) {
+FTCLAB_LANE_INLINE void body_trig(const T* q, Trig<T, N>& t) {
   t.c[0] = T(1.0);
   t.s[0] = T(0.0);
   T psi = T(0.0);
@@ -59,7 +60,7 @@ inline void congruence_by_s(T (&X)[Q][Q]) {
 }
 
 template <class T, int N>
-inline void inertia(const Model<T, N>& m, const Trig<T, N>& t, Dyn<T, N>& d) {
+FTCLAB_LANE_INLINE void inertia(const Model<T, N>& m, const Trig<T, N>& t, Dyn<T, N>& d) {
   constexpr int Q = N + 1;
   for (int k = 0; k < Q; ++k) {
     d.D[k][k] = m.G[k][k] + m.J[k];
@@ -70,13 +71,15 @@ inline void inertia(const Model<T, N>& m, const Trig<T, N>& t, Dyn<T, N>& d) {
     }
   }
   congruence_by_s(d.D);
-  const T inv_d11 = T(1.0) / d.D[0][0];
+  // Divisions cost several multiplications each: every quotient by D(0, 0)
+  // below is a product with its reciprocal.
+  d.inv_d11 = T(1.0) / d.D[0][0];
   for (int j = 0; j < N; ++j)
-    for (int i = 0; i < N; ++i) d.M[i + j * N] = d.D[i + 1][j + 1] - d.D[i + 1][0] * d.D[0][j + 1] * inv_d11;
+    for (int i = 0; i < N; ++i) d.M[i + j * N] = d.D[i + 1][j + 1] - d.D[i + 1][0] * d.D[0][j + 1] * d.inv_d11;
 }
 
 template <class T, int N>
-inline void bias(const Model<T, N>& m, const Trig<T, N>& t, const T* dq, T* h) {
+FTCLAB_LANE_INLINE void bias(const Model<T, N>& m, const Trig<T, N>& t, const T* dq, T* h) {
   constexpr int Q = N + 1;
   T w2[Q];
   T w = T(0.0);
@@ -97,11 +100,10 @@ inline void bias(const Model<T, N>& m, const Trig<T, N>& t, const T* dq, T* h) {
 
 // Christoffel matrix of M (column-major), as christoffel() in dynamics.hpp.
 template <class T, int N>
-inline void christoffel(const Model<T, N>& m, const Trig<T, N>& t, const Dyn<T, N>& d, const T* dqr, T* C) {
+FTCLAB_LANE_INLINE void christoffel(const Model<T, N>& m, const Trig<T, N>& t, const Dyn<T, N>& d, const T* dqr, T* C) {
   constexpr int Q = N + 1;
-  const T inv_d11 = T(1.0) / d.D[0][0];
   T r[N];
-  for (int i = 0; i < N; ++i) r[i] = d.D[i + 1][0] * inv_d11;
+  for (int i = 0; i < N; ++i) r[i] = d.D[i + 1][0] * d.inv_d11;
   T dM[N][N][N];  // dM/dq_j (j, row, column)
   for (int j = 0; j < N; ++j) {
     T dD[Q][Q];
@@ -140,10 +142,10 @@ inline void christoffel(const Model<T, N>& m, const Trig<T, N>& t, const Dyn<T, 
 }
 
 // D qdd + h = (0, f): M qdd_r = f - c*, qdd_0 = -(D12 qdd_r + h_0) / D11, with
-// M's inverse in closed form (cofactors).
+// M's inverse in closed form (cofactors over the determinant's reciprocal).
 template <class T, int N>
-inline void solve(const Dyn<T, N>& d, const T* h, const T* f, T* ddq) {
-  const T r0 = h[0] / d.D[0][0];
+FTCLAB_LANE_INLINE void solve(const Dyn<T, N>& d, const T* h, const T* f, T* ddq) {
+  const T r0 = h[0] * d.inv_d11;
   T rhs[N];
   for (int i = 0; i < N; ++i) rhs[i] = f[i] - (h[i + 1] - d.D[i + 1][0] * r0);
   const T* M = d.M;
@@ -152,15 +154,15 @@ inline void solve(const Dyn<T, N>& d, const T* h, const T* f, T* ddq) {
   if constexpr (N == 1) {
     a[0] = rhs[0] / m(0, 0);
   } else if constexpr (N == 2) {
-    const T det = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
-    a[0] = (m(1, 1) * rhs[0] - m(0, 1) * rhs[1]) / det;
-    a[1] = (m(0, 0) * rhs[1] - m(1, 0) * rhs[0]) / det;
+    const T inv_det = T(1.0) / (m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0));
+    a[0] = (m(1, 1) * rhs[0] - m(0, 1) * rhs[1]) * inv_det;
+    a[1] = (m(0, 0) * rhs[1] - m(1, 0) * rhs[0]) * inv_det;
   } else {
     static_assert(N == 3, "lanes run 1 to 3 links");
     const T c00 = m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1);
     const T c01 = m(1, 2) * m(2, 0) - m(1, 0) * m(2, 2);
     const T c02 = m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0);
-    const T det = m(0, 0) * c00 + m(0, 1) * c01 + m(0, 2) * c02;
+    const T inv_det = T(1.0) / (m(0, 0) * c00 + m(0, 1) * c01 + m(0, 2) * c02);
     const T c10 = m(0, 2) * m(2, 1) - m(0, 1) * m(2, 2);
     const T c11 = m(0, 0) * m(2, 2) - m(0, 2) * m(2, 0);
     const T c12 = m(0, 1) * m(2, 0) - m(0, 0) * m(2, 1);
@@ -168,13 +170,13 @@ inline void solve(const Dyn<T, N>& d, const T* h, const T* f, T* ddq) {
     const T c21 = m(0, 2) * m(1, 0) - m(0, 0) * m(1, 2);
     const T c22 = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
     // inverse = adjugate / det, adjugate(i, j) = cofactor(j, i)
-    a[0] = (c00 * rhs[0] + c10 * rhs[1] + c20 * rhs[2]) / det;
-    a[1] = (c01 * rhs[0] + c11 * rhs[1] + c21 * rhs[2]) / det;
-    a[2] = (c02 * rhs[0] + c12 * rhs[1] + c22 * rhs[2]) / det;
+    a[0] = (c00 * rhs[0] + c10 * rhs[1] + c20 * rhs[2]) * inv_det;
+    a[1] = (c01 * rhs[0] + c11 * rhs[1] + c21 * rhs[2]) * inv_det;
+    a[2] = (c02 * rhs[0] + c12 * rhs[1] + c22 * rhs[2]) * inv_det;
   }
   T s = d.D[0][1] * a[0];
   for (int l = 1; l < N; ++l) s = s + d.D[0][l + 1] * a[l];
-  ddq[0] = -(s + h[0]) / d.D[0][0];
+  ddq[0] = -(s + h[0]) * d.inv_d11;
 }
 
 // One lane chunk of a LaneBlock: loads its constants, steps, stores.
@@ -229,8 +231,8 @@ class Chunk {
   }
 
   // Controller output at the true state x with the signals of stage time `at`.
-  void control(int at, const State& x, T* tau, T* dx, Trig<T, N>& trig, Dyn<T, N>& dyn) const {
-    const typename LaneBlock<N>::Signals& sig = b_.sig[at];
+  FTCLAB_LANE_INLINE void control(int at, const State& x, T* tau, T* dx, Trig<T, N>& trig, Dyn<T, N>& dyn) const {
+    const typename LaneBlock<N>::Signals& sig = b_.sig[b_.slot[at]];
     T qr[N], dqr[N], qd[N], dqd[N], ddqd[N];
     for (int i = 0; i < N; ++i) {
       qr[i] = x.q[i + 1] + noise_q_[i];
@@ -273,8 +275,8 @@ class Chunk {
   // Stage derivatives at x with the signals of stage time `at`; held: the
   // torque held over the step (sampled-data), else the controller runs here
   // and its torque goes to tau_out if given.
-  void rates(int at, const State& x, const T* held, Rates& out, T* tau_out) const {
-    const typename LaneBlock<N>::Signals& sig = b_.sig[at];
+  FTCLAB_LANE_INLINE void rates(int at, const State& x, const T* held, Rates& out, T* tau_out) const {
+    const typename LaneBlock<N>::Signals& sig = b_.sig[b_.slot[at]];
     T tau[N];
     Trig<T, N> trig;
     Dyn<T, N> dyn;

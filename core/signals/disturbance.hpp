@@ -17,6 +17,14 @@ class Disturbance {
     wave_.at<Vec>(t, &out, nullptr, nullptr);
   }
 
+  // at() from the bank's phases() at t (shared by disturbances with the same waves).
+  template <class Vec>
+  void from_phases(const double* s, const double* c, Vec& out) const {
+    out.resize(wave_.size());
+    wave_.apply<Vec>(s, c, &out, nullptr, nullptr);
+  }
+  const SinusoidBank& wave() const { return wave_; }
+
  private:
   SinusoidBank wave_;
 };

@@ -20,6 +20,18 @@ class Reference {
     for (int i = 0; i < n; ++i) qd[i] += offset_[i];
   }
 
+  // at() from the bank's phases() at t (shared by references with the same waves).
+  template <class Vec>
+  void from_phases(const double* s, const double* c, Vec& qd, Vec& dqd, Vec& ddqd) const {
+    const int n = wave_.size();
+    qd.resize(n);
+    dqd.resize(n);
+    ddqd.resize(n);
+    wave_.apply(s, c, &qd, &dqd, &ddqd);
+    for (int i = 0; i < n; ++i) qd[i] += offset_[i];
+  }
+  const SinusoidBank& wave() const { return wave_; }
+
  private:
   std::vector<double> offset_;
   SinusoidBank wave_;

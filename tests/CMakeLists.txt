@@ -138,3 +138,10 @@ target_link_libraries(plugin_test PRIVATE ftclab::montecarlo GTest::gtest_main)
 target_compile_definitions(plugin_test PRIVATE ${FTCLAB_TEST_PLUGIN_PATHS})
 add_dependencies(plugin_test ${FTCLAB_TEST_PLUGIN_TARGETS})
 add_test(NAME plugin_test COMMAND plugin_test)
+
+# The wide-instruction-set lane kernels share no weak symbol with the portable code.
+if(TARGET ftclab_lanes_avx512)
+  add_test(NAME simd_isolation_test
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simd_isolation_test.sh
+                   "$<TARGET_OBJECTS:ftclab_lanes_avx2>:avx2" "$<TARGET_OBJECTS:ftclab_lanes_avx512>:avx512bw")
+endif()

@@ -44,8 +44,10 @@ struct NtsmcLaw {
     }
     for (int i = 0; i < n; ++i) e_pow_a1[i] = lanes::pow_nonnegative(abs_e[i], a - T(1.0));  // a > 1: 0 at e = 0
     for (int i = 0; i < n; ++i) de_pow_b[i] = lanes::pow_nonnegative(abs_de[i], b);
+    // Reciprocals once per evaluation: a division costs several multiplications.
+    const T inv_alpha = T(1.0) / alpha, inv_phi = T(1.0) / phi;
     for (int i = 0; i < n; ++i) {
-      s[i] = e[i] + sgn(e[i]) * abs_e[i] * e_pow_a1[i] / alpha + sgn(de[i]) * de_pow_b[i] / phi;
+      s[i] = e[i] + e[i] * e_pow_a1[i] * inv_alpha + sgn(de[i]) * de_pow_b[i] * inv_phi;  // sig(e)^a = e |e|^(a-1)
       const auto positive = de_pow_b[i] > T(0.0);
       T de_pow_2b = (abs_de[i] / de_pow_b[i]) * abs_de[i];
       if (!all(positive)) de_pow_2b = select(positive, de_pow_2b, lanes::pow_nonnegative(abs_de[i], T(2.0) - b));

@@ -143,9 +143,13 @@ FTCLAB_LANE_INLINE T exp(const T& x) {
   const T q5 = T(1.0 / 479001600.0) + T(1.0 / 6227020800.0) * r;
   const T p = ((q0 + q1 * r2) + (q2 + q3 * r2) * r4) + (q4 + q5 * r2) * r8;
   const T er = T(1.0) + r + r2 * p;
-  // k in [-1022, 1024]: 2^k as two factors 2^(k - k/2) 2^(k/2), each a normal number.
   const B kb = L::bits(shifted) - L::bits(T(kRoundMagic));  // k, two's complement
-  const B half = (kb + L::bits_of(1u << 11)) >> 1;          // floor(k/2) + 2^10, no sign shift needed
+  if (all((x >= T(-708.0)) & (x <= T(709.0)))) {
+    // k in [-1022, 1023]: 2^k is one normal number.
+    return er * L::from_bits((kb + L::bits_of(1023)) << 52);
+  }
+  // k up to 1024 (and NaN, infinities): 2^k as two factors 2^(k - k/2) 2^(k/2).
+  const B half = (kb + L::bits_of(1u << 11)) >> 1;  // floor(k/2) + 2^10, no sign shift needed
   const B k1 = half - L::bits_of(1u << 10);
   const B k2 = kb - k1;
   const T f1 = L::from_bits((k1 + L::bits_of(1023)) << 52);

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The lane kernels compiled for a wider instruction set (AVX2, AVX-512) must
+# not define a weak symbol another file could also define: the linker keeps
+# one copy, and if it kept the wide one, a CPU without that instruction set
+# would run it. Every weak symbol of those objects must be an instantiation on
+# that target's own batch type.
+# Usage: simd_isolation_test.sh OBJECT:ARCH...
+set -euo pipefail
+fail=0
+for pair in "$@"; do
+  obj="${pair%%:*}" arch="${pair#*:}"
+  weak=$(nm -C --defined-only "$obj" | awk '$2 ~ /^[WVu]$/ {$1=""; $2=""; print}' | grep -v "DW.ref.__gxx_personality_v0" || true)
+  strays=$(grep -v "xsimd::$arch" <<<"$weak" | grep -v '^\s*$' || true)
+  count=$(grep -c . <<<"$weak" || true)
+  if [[ -n "$strays" ]]; then
+    echo "FAIL: $obj defines weak symbols not on xsimd::$arch:"
+    echo "$strays" | head -20
+    fail=1
+  else
+    echo "ok: $obj: $count weak symbols, all on xsimd::$arch"
+  fi
+done
+exit $fail

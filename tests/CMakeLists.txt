@@ -63,6 +63,9 @@ set_tests_properties(install_test PROPERTIES TIMEOUT 600)
 add_test(NAME urdf_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/urdf_test.sh $<TARGET_FILE:ftclab>
                                      ${PROJECT_SOURCE_DIR}/examples ${FTCLAB_MPI})
 set_tests_properties(urdf_cli_test PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+# SIMD lanes end to end: --version and /health, FTCLAB_SIMD, rows equal on every target, thread count, rank count and --replay.
+add_test(NAME simd_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simd_test.sh $<TARGET_FILE:ftclab> ${FTCLAB_MPI})
+set_tests_properties(simd_cli_test PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 add_test(NAME mc_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mc_test.sh $<TARGET_FILE:ftclab>
                                    ${PROJECT_SOURCE_DIR}/examples)
 

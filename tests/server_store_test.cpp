@@ -79,8 +79,12 @@ TEST(SampleCodec, RefusesDamagedData) {
   EXPECT_THROW(decode_sample(wrong_version), std::runtime_error);
 }
 
-// Stops a campaign after `n` new samples and returns the finished ones.
+// Stops a campaign after `n` new samples and returns the finished ones. A
+// cancel finishes the lane batches in flight (up to kBatchLanes samples
+// each), so a short campaign may end before the cancel takes effect: then it
+// must have ended as the uninterrupted one did.
 std::vector<SampleOutcome> first_samples(const CampaignSpec& spec, long long n, int threads,
+                                         const CampaignResult& whole,
                                          const std::vector<SampleOutcome>* prior = nullptr) {
   std::atomic<bool> cancel{false};
   std::vector<SampleOutcome> got;
@@ -93,7 +97,7 @@ std::vector<SampleOutcome> first_samples(const CampaignSpec& spec, long long n, 
     if (static_cast<long long>(got.size()) >= n) cancel.store(true);
   };
   const CampaignResult r = run_campaign(spec, o);
-  EXPECT_TRUE(r.partial());
+  if (!r.partial()) EXPECT_EQ(r.termination, whole.termination);
   return got;
 }
 
@@ -102,8 +106,8 @@ void expect_resume_equals_uninterrupted(const json& doc, int threads) {
   const CampaignResult whole = run_campaign(spec, with_threads(threads));
 
   // Interrupted twice, resumed from what on_sample delivered each time.
-  std::vector<SampleOutcome> stored = first_samples(spec, 5, threads);
-  const auto more = first_samples(spec, 7, threads, &stored);
+  std::vector<SampleOutcome> stored = first_samples(spec, 5, threads, whole);
+  const auto more = first_samples(spec, 7, threads, whole, &stored);
   stored.insert(stored.end(), more.begin(), more.end());
   ASSERT_LT(stored.size(), static_cast<std::size_t>(spec.samples));
   // Encoded and decoded, as the store keeps them.

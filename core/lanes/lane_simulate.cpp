@@ -24,9 +24,6 @@
 namespace ftclab {
 namespace {
 
-constexpr double kDivergenceBound = 1e3;  // |q_i| [rad], |qdot_i| [rad/s], as simulate.cpp
-// Noise streams of one run (counter = step index), as simulate.cpp.
-enum Stream : std::uint64_t { kDisturbanceNoise = 0, kAngleNoise = 1000, kRateNoise = 2000 };
 
 // The gain names of lane law `law`, scalar and per joint.
 struct GainNames {
@@ -94,9 +91,7 @@ class LaneDriver {
     const Scenario& s0 = lanes_[0]->s;
     const double dt = s0.simulation.dt;
     const long long steps = s0.steps();
-    const int period_steps = s0.simulation.control_period > 0.0
-                                 ? static_cast<int>(std::llround(s0.simulation.control_period / dt))
-                                 : 0;
+    const int period_steps = control_period_steps(s0);
     const int record_every = s0.simulation.record_every;
     std::vector<SimResult> results(width_);
     const bool tracing = width_ == 1 && (options_.record_trace || options_.trace_sink);

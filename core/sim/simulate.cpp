@@ -17,10 +17,6 @@
 namespace ftclab {
 namespace {
 
-constexpr double kDivergenceBound = 1e3;  // |q_i| [rad], |qdot_i| [rad/s]
-
-// Noise streams of one run (counter = step index).
-enum Stream : std::uint64_t { kDisturbanceNoise = 0, kAngleNoise = 1000, kRateNoise = 2000 };
 
 // Everything that depends on time only, computed once per distinct stage time.
 template <int N>
@@ -76,9 +72,7 @@ class Simulator {
   SimResult run() {
     const double dt = s_.simulation.dt;
     const long long steps = s_.steps();
-    const int period_steps = s_.simulation.control_period > 0.0
-                                 ? static_cast<int>(std::llround(s_.simulation.control_period / dt))
-                                 : 0;
+    const int period_steps = control_period_steps(s_);
     const int record_every = s_.simulation.record_every;
 
     State x = initial_state();

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <atomic>
+#include <cmath>
+#include <cstdint>
 
 #include "core/scenario/scenario.hpp"
 #include "core/sim/metrics.hpp"
@@ -22,6 +24,19 @@ struct SimOptions {
 };
 
 inline constexpr long long kCancelCheckSteps = 1024;
+
+// What every simulator (simulate.cpp's and the lanes', core/lanes) shares:
+// a run diverges once |q_i| or |qdot_i| exceeds this bound [rad, rad/s], or a
+// controller state is not finite.
+inline constexpr double kDivergenceBound = 1e3;
+// The noise streams of one run: the draw for joint i at step k is
+// random_normal(seed, stream + i, k) (core/util/random.hpp).
+enum NoiseStream : std::uint64_t { kDisturbanceNoise = 0, kAngleNoise = 1000, kRateNoise = 2000 };
+// Steps per control period; 0 for continuous control.
+inline int control_period_steps(const Scenario& s) {
+  return s.simulation.control_period > 0.0 ? static_cast<int>(std::llround(s.simulation.control_period / s.simulation.dt))
+                                           : 0;
+}
 
 struct SimResult {
   Metrics metrics;

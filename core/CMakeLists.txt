@@ -56,6 +56,19 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   endforeach()
   target_compile_definitions(ftclab_core PRIVATE FTCLAB_LANES_X86)
 endif()
+# Sanitizer and fuzzing builds: the lane kernels without forced inlining and
+# with line tables only (-g1), which is all a sanitizer report needs; with
+# both, one kernel file took over ten minutes to compile.
+if(FTCLAB_SANITIZE OR FTCLAB_FUZZ)
+  target_compile_definitions(ftclab_core PRIVATE FTCLAB_LANES_NO_FORCED_INLINE)
+  set_source_files_properties(lanes/lane_kernels_scalar.cpp lanes/lane_simulate.cpp PROPERTIES COMPILE_OPTIONS -g1)
+  foreach(target sse2 avx2 avx512)
+    if(TARGET ftclab_lanes_${target})
+      target_compile_definitions(ftclab_lanes_${target} PRIVATE FTCLAB_LANES_NO_FORCED_INLINE)
+      target_compile_options(ftclab_lanes_${target} PRIVATE -g1)
+    endif()
+  endforeach()
+endif()
 
 # The Monte-Carlo engine: its own target so that only it is built with OpenMP
 # (a PRIVATE dependency: the runtime is linked into whatever uses it).

@@ -97,7 +97,9 @@ std::vector<SampleOutcome> first_samples(const CampaignSpec& spec, long long n, 
     if (static_cast<long long>(got.size()) >= n) cancel.store(true);
   };
   const CampaignResult r = run_campaign(spec, o);
-  if (!r.partial()) EXPECT_EQ(r.termination, whole.termination);
+  if (!r.partial()) {
+    EXPECT_EQ(r.termination, whole.termination);
+  }
   return got;
 }
 

@@ -12,6 +12,7 @@
 
 #include "core/controllers/registry.hpp"
 #include "core/lanes/lane_ops.hpp"
+#include "core/lanes/lane_ops_xsimd.hpp"
 #include "core/lanes/lane_simulate.hpp"
 #include "core/montecarlo/campaign_spec.hpp"
 #include "core/montecarlo/runner.hpp"
@@ -38,9 +39,12 @@ TEST(LaneMath, ExpLogPowAgainstTheCLibrary) {
     worst_exp = std::max(worst_exp, ulps(lanes::exp(x), std::exp(x)));
     const double y = std::exp(unit(rng));
     worst_log = std::max(worst_log, ulps(lanes::log(y), std::log(y)));
+    // Near 1, where log's result is small and a rounded s = (m-1)/(m+1) would show.
+    const double near_one = 1.0 + unit(rng) / 1000.0;
+    worst_log = std::max(worst_log, ulps(lanes::log(near_one), std::log(near_one)));
   }
-  EXPECT_LE(worst_exp, 2.0);
-  EXPECT_LE(worst_log, 2.0);
+  EXPECT_LE(worst_exp, 1.0);
+  EXPECT_LE(worst_log, 1.0);
   EXPECT_EQ(lanes::exp(0.0), 1.0);
   EXPECT_EQ(lanes::exp(-kInf), 0.0);
   EXPECT_EQ(lanes::exp(800.0), kInf);
@@ -58,6 +62,26 @@ TEST(LaneMath, ExpLogPowAgainstTheCLibrary) {
   EXPECT_EQ(lanes::pow_nonnegative(0.0, 5.0 / 3.0), 0.0);
   EXPECT_LE(ulps(lanes::pow_nonnegative(0.37, 5.0 / 3.0), std::pow(0.37, 5.0 / 3.0)), 4.0);
   EXPECT_LE(ulps(lanes::pow_nonnegative(1e-6, 1.1), std::pow(1e-6, 1.1)), 8.0);
+}
+
+// exp and log take a fast path when every lane is ordinary and the full one
+// otherwise: a lane gives the same bits either way, whatever its mate is.
+TEST(LaneMath, ALaneOfExpAndLogIsTheScalarWhateverItsMate) {
+  using Batch = xsimd::batch<double, xsimd::sse2>;
+  const double values[] = {0.0,   -0.0,   1.0,     1.0 + 1e-12, 0.37, 2.5,    -1.0,  1e-310, 4.9406564584124654e-324,
+                           708.5, -708.2, 709.5,   710.0,       -745.0, -800.0, 1e300, kInf,   -kInf,
+                           kNaN,  3.7e-5, -3.7e-5, 12.0};
+  for (const double a : values) {
+    for (const double b : values) {
+      alignas(16) double in[2] = {a, b}, e[2], l[2];
+      lanes::Lanes<Batch>::store(lanes::exp(Batch::load_aligned(in)), e);
+      lanes::Lanes<Batch>::store(lanes::log(Batch::load_aligned(in)), l);
+      for (int i = 0; i < 2; ++i) {
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(e[i]), std::bit_cast<std::uint64_t>(lanes::exp(in[i]))) << "exp " << in[i];
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(l[i]), std::bit_cast<std::uint64_t>(lanes::log(in[i]))) << "log " << in[i];
+      }
+    }
+  }
 }
 
 TEST(LaneMath, SinCosIsFastSinCos) {

@@ -121,41 +121,49 @@ FTCLAB_LANE_INLINE void sincos(const T& x, T& s, T& c) {
 }
 
 // e^x within about 1 ulp. Cody-Waite reduction x = k ln2 + r, |r| <= ln2/2,
-// Taylor series of e^r to degree 13 (next term below 2^-57), then 2^k built
-// in the exponent bits. Results below 2^-1022 (x < -708.39) are flushed to
-// 0: the subnormal range is not needed by any law.
+// e^r = 1 + r + r^2 P(r) with P the near-minimax polynomial of degree 9 of
+// scripts/fit-lane-math (relative error 0.15 ulp with these coefficients),
+// then 2^k built in the exponent bits. Results below 2^-1022
+// (x < -708.39) are flushed to 0: the subnormal range is not needed by any law.
+template <class T>
+FTCLAB_LANE_INLINE T exp_reduced(const T& x, typename Lanes<T>::Bits& k_bits) {
+  using L = Lanes<T>;
+  constexpr double kLog2e = 1.44269504088896338700e+00;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01;  // 32 bits: k kLn2Hi exact for |k| < 2^21
+  constexpr double kLn2Lo = 1.90821492927058770002e-10;
+  const T shifted = x * T(kLog2e) + T(kRoundMagic);
+  const T k = shifted - T(kRoundMagic);
+  const T r = (x - k * T(kLn2Hi)) - k * T(kLn2Lo);
+  k_bits = L::bits(shifted) - L::bits(T(kRoundMagic));  // k, two's complement
+  // Estrin's scheme: a short dependency chain instead of Horner's 9 steps.
+  const T r2 = r * r;
+  const T r4 = r2 * r2;
+  const T r8 = r4 * r4;
+  const T q0 = T(0x1.0000000000001p-1) + T(0x1.5555555555556p-3) * r;
+  const T q1 = T(0x1.5555555553d68p-5) + T(0x1.11111111109b5p-7) * r;
+  const T q2 = T(0x1.6c16c17889ef1p-10) + T(0x1.a01a01a7c2efep-13) * r;
+  const T q3 = T(0x1.a019b9149a41cp-16) + T(0x1.71de0db2f6b19p-19) * r;
+  const T q4 = T(0x1.28917c89a43a7p-22) + T(0x1.af389ecfc4b9cp-26) * r;
+  const T p = ((q0 + q1 * r2) + (q2 + q3 * r2) * r4) + q4 * r8;
+  return T(1.0) + r + r2 * p;
+}
+
 template <class T>
 FTCLAB_LANE_INLINE T exp(const T& x) {
   using L = Lanes<T>;
   using B = typename L::Bits;
-  constexpr double kLog2e = 1.44269504088896338700e+00;
-  constexpr double kLn2Hi = 6.93147180369123816490e-01;  // 32 bits: k kLn2Hi exact for |k| < 2^21
-  constexpr double kLn2Lo = 1.90821492927058770002e-10;
+  B kb;
+  if (all((x >= T(-708.0)) & (x <= T(709.0)))) {
+    // k in [-1022, 1023]: 2^k is one normal number.
+    const T er = exp_reduced(x, kb);
+    return er * L::from_bits((kb + L::bits_of(1023)) << 52);
+  }
+  // Near the ends of the range, infinities, NaN: k up to 1024 gives 2^k as
+  // two factors 2^(k - k/2) 2^(k/2).
   constexpr double kMax = 7.09782712893383973096e+02;  // ln(DBL_MAX)
   constexpr double kMin = -7.08396418532264106224e+02;  // ln(2^-1022)
   const T xc = select(x > T(kMax), T(kMax), select(x < T(kMin), T(kMin), x));
-  const T shifted = xc * T(kLog2e) + T(kRoundMagic);
-  const T k = shifted - T(kRoundMagic);
-  const T r = (xc - k * T(kLn2Hi)) - k * T(kLn2Lo);
-  // e^r = 1 + r + r^2 P(r), P's coefficients 1/2!, 1/3!, ..., 1/13!, by
-  // Estrin's scheme: a short dependency chain instead of Horner's 12 steps.
-  const T r2 = r * r;
-  const T r4 = r2 * r2;
-  const T r8 = r4 * r4;
-  const T q0 = T(1.0 / 2.0) + T(1.0 / 6.0) * r;
-  const T q1 = T(1.0 / 24.0) + T(1.0 / 120.0) * r;
-  const T q2 = T(1.0 / 720.0) + T(1.0 / 5040.0) * r;
-  const T q3 = T(1.0 / 40320.0) + T(1.0 / 362880.0) * r;
-  const T q4 = T(1.0 / 3628800.0) + T(1.0 / 39916800.0) * r;
-  const T q5 = T(1.0 / 479001600.0) + T(1.0 / 6227020800.0) * r;
-  const T p = ((q0 + q1 * r2) + (q2 + q3 * r2) * r4) + (q4 + q5 * r2) * r8;
-  const T er = T(1.0) + r + r2 * p;
-  const B kb = L::bits(shifted) - L::bits(T(kRoundMagic));  // k, two's complement
-  if (all((x >= T(-708.0)) & (x <= T(709.0)))) {
-    // k in [-1022, 1023]: 2^k is one normal number.
-    return er * L::from_bits((kb + L::bits_of(1023)) << 52);
-  }
-  // k up to 1024 (and NaN, infinities): 2^k as two factors 2^(k - k/2) 2^(k/2).
+  const T er = exp_reduced(xc, kb);
   const B half = (kb + L::bits_of(1u << 11)) >> 1;  // floor(k/2) + 2^10, no sign shift needed
   const B k1 = half - L::bits_of(1u << 10);
   const B k2 = kb - k1;
@@ -167,42 +175,49 @@ FTCLAB_LANE_INLINE T exp(const T& x) {
 }
 
 // Natural logarithm within about 1 ulp for x > 0: x = m 2^e with m in
-// [sqrt(1/2), sqrt(2)), log m = 2 atanh(s), s = (m - 1)/(m + 1), the odd
-// series to s^23. log 0 = -inf, log of a negative number or NaN is NaN,
-// log inf = inf.
+// [sqrt(1/2), sqrt(2)), log m = 2 atanh(s) = 2s + 2s s^2 P(s^2),
+// s = (m - 1)/(m + 1), P the near-minimax polynomial of degree 6 of
+// scripts/fit-lane-math (relative error 0.05 ulp with these coefficients). log 0 = -inf, log of a
+// negative number or NaN is NaN, log inf = inf.
 template <class T>
-FTCLAB_LANE_INLINE T log(const T& x) {
+FTCLAB_LANE_INLINE T log_normal(const T& x, const T& exponent_offset) {
   using L = Lanes<T>;
   using B = typename L::Bits;
   constexpr double kLn2Hi = 6.93147180369123816490e-01;
   constexpr double kLn2Lo = 1.90821492927058770002e-10;
-  constexpr double kTwo54 = 18014398509481984.0;
   constexpr double kSqrt2 = 1.41421356237309504880;
-  // Subnormal inputs are scaled into the normal range first.
-  const auto tiny = x < T(2.2250738585072014e-308);
-  const T xs = select(tiny, x * T(kTwo54), x);
-  const B b = L::bits(xs);
+  const B b = L::bits(x);
   // Exponent as a double, exactly: its bits placed in the mantissa of 2^52.
   const T e_biased = L::from_bits((b >> 52) | L::bits(T(4503599627370496.0))) - T(4503599627370496.0);
-  T e = e_biased - T(1023.0) - select(tiny, T(54.0), T(0.0));
+  T e = e_biased - T(1023.0) - exponent_offset;
   T m = L::from_bits((b & L::bits_of(0x000FFFFFFFFFFFFFull)) | L::bits(T(1.0)));
   const auto big = m > T(kSqrt2);
   m = select(big, m * T(0.5), m);
   e = select(big, e + T(1.0), e);
-  const T s = (m - T(1.0)) / (m + T(1.0));
-  const T s2 = s * s;
-  // The series' coefficients 1/3, 1/5, ..., 1/23 in s^2, by Estrin's scheme.
-  const T z2 = s2 * s2;
+  const T f = m - T(1.0);  // exact
+  const T s = f / (m + T(1.0));
+  const T z = s * s;
+  const T z2 = z * z;
   const T z4 = z2 * z2;
-  const T z8 = z4 * z4;
-  const T q0 = T(1.0 / 3.0) + T(1.0 / 5.0) * s2;
-  const T q1 = T(1.0 / 7.0) + T(1.0 / 9.0) * s2;
-  const T q2 = T(1.0 / 11.0) + T(1.0 / 13.0) * s2;
-  const T q3 = T(1.0 / 15.0) + T(1.0 / 17.0) * s2;
-  const T q4 = T(1.0 / 19.0) + T(1.0 / 21.0) * s2;
-  const T p = ((q0 + q1 * z2) + (q2 + q3 * z2) * z4) + (q4 + T(1.0 / 23.0) * z2) * z8;
-  const T log_m = T(2.0) * s + T(2.0) * s * s2 * p;
-  T y = e * T(kLn2Hi) + (log_m + e * T(kLn2Lo));
+  const T q0 = T(0x1.5555555555558p-2) + T(0x1.99999999952e2p-3) * z;
+  const T q1 = T(0x1.2492492df148dp-3) + T(0x1.c71c62e5800a1p-4) * z;
+  const T q2 = T(0x1.7462b4ab2ef6bp-4) + T(0x1.39fe606542ddep-4) * z;
+  const T p = (q0 + q1 * z2) + (q2 + T(0x1.2b584aae78a57p-4) * z2) * z4;
+  // 2s + 2s z P = f - (f^2/2 - s (f^2/2 + 2 z P)): the exact f leads, and
+  // the rounding of s only reaches the correction terms.
+  const T half_f2 = T(0.5) * f * f;
+  const T log_m = f - (half_f2 - s * (half_f2 + T(2.0) * z * p));
+  return e * T(kLn2Hi) + (log_m + e * T(kLn2Lo));
+}
+
+template <class T>
+FTCLAB_LANE_INLINE T log(const T& x) {
+  constexpr double kSmallestNormal = 2.2250738585072014e-308;
+  if (all((x >= T(kSmallestNormal)) & (x < T(INFINITY)))) return log_normal(x, T(0.0));
+  // Subnormal inputs are scaled into the normal range first.
+  constexpr double kTwo54 = 18014398509481984.0;
+  const auto tiny = x < T(kSmallestNormal);
+  T y = log_normal(select(tiny, x * T(kTwo54), x), select(tiny, T(54.0), T(0.0)));
   y = select(x == T(0.0), T(-INFINITY), y);
   y = select(x == T(INFINITY), x, y);
   return select(!(x >= T(0.0)), T(NAN), y);
@@ -217,7 +232,9 @@ FTCLAB_LANE_INLINE T pow_nonnegative(const T& x, const T& p) {
   T general = T(0.0);
   // Qualified: for a batch, argument-dependent lookup would find xsimd::exp and xsimd::log.
   if (!all(exact)) general = select(x == T(0.0), T(0.0), lanes::exp(p * lanes::log(x)));
-  T y = select(p == T(0.5), sqrt(x), general);
+  T y = general;
+  // sqrt only when a lane needs it: it costs as much as a few multiplications.
+  if (any(p == T(0.5))) y = select(p == T(0.5), sqrt(x), y);
   y = select(p == T(2.0), x * x, y);
   y = select(p == T(1.0), x, y);
   return select(p == T(0.0), T(1.0), y);

@@ -8,6 +8,8 @@
 #include <new>
 
 #include "core/controllers/registry.hpp"
+#include "core/lanes/lane_simulate.hpp"
+#include "core/lanes/simd_target.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/sim/simulate.hpp"
 
@@ -101,6 +103,37 @@ TEST(Allocation, DynamicSizePath) {
   s.controller.set_gain("kv", 4.0);
   s.controller.set_gain("kp", 4.0);
   expect_loop_allocation_free(s);
+}
+
+// A lane that diverges is masked inside the step loop: that costs no
+// allocation either. A batch of 8 with three lanes diverging at different
+// steps allocates exactly what the same batch without divergence does.
+TEST(Allocation, ADivergingLaneInABatch) {
+  const auto allocations_of_batch = [](const std::vector<double>& initial_rates) {
+    std::vector<Scenario> scenarios(kBatchLanes);
+    std::vector<const Scenario*> batch;
+    for (int l = 0; l < kBatchLanes; ++l) {
+      scenarios[l].simulation.duration = 6.0;
+      scenarios[l].initial.joint_rates = {initial_rates[l], 0.0};
+      batch.push_back(&scenarios[l]);
+    }
+    const long long before = g_allocations.load();
+    const std::vector<BatchRun> runs = simulate_batch(batch, {}, active_simd_target());
+    const long long count = g_allocations.load() - before;
+    int diverged = 0;
+    for (const BatchRun& r : runs) {
+      EXPECT_EQ(r.error, "");
+      diverged += r.result.metrics.diverged;
+    }
+    return std::pair(count, diverged);
+  };
+  allocations_of_batch(std::vector<double>(kBatchLanes, 0.0));  // one-time tables
+  const auto healthy = allocations_of_batch(std::vector<double>(kBatchLanes, 0.0));
+  // Rates beyond the divergence bound, or a large one the controller cannot catch.
+  const auto diverging = allocations_of_batch({0.0, 5e3, 0.0, 0.0, 2e3, 0.0, 1e9, 0.0});
+  EXPECT_EQ(healthy.second, 0);
+  EXPECT_EQ(diverging.second, 3);
+  EXPECT_EQ(healthy.first, diverging.first);
 }
 
 // Spatial robots from URDF: the two-arm robot with every controller, then

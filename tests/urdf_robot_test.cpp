@@ -116,9 +116,12 @@ TEST(Urdf, RefusesWhatTheDynamicsCannotTake) {
                           joint("ja", "continuous", "base", "a"))).find("magnitude at most 1e9"), std::string::npos);
   // More than 20 actuated joints.
   std::string chain = base;
+  std::string parent = "base";
   for (int i = 0; i <= kMaxLinks; ++i) {
-    chain += link("l" + std::to_string(i));
-    chain += joint("j" + std::to_string(i), "continuous", i == 0 ? "base" : "l" + std::to_string(i - 1), "l" + std::to_string(i));
+    const std::string name = std::to_string(i);
+    chain += link(std::string("l").append(name));
+    chain += joint(std::string("j").append(name), "continuous", parent, std::string("l").append(name));
+    parent = std::string("l").append(name);
   }
   EXPECT_NE(refusal(robot(chain)).find("21 actuated joints, more than the 20"), std::string::npos);
 }

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <tuple>
 
 #include "core/controllers/aftc_law.hpp"
@@ -19,7 +20,6 @@
 #include "core/signals/disturbance.hpp"
 #include "core/signals/reference.hpp"
 #include "core/util/error.hpp"
-#include "core/util/random.hpp"
 
 namespace ftclab {
 namespace {
@@ -154,7 +154,7 @@ class LaneDriver {
           lane.metrics.mark_diverged(t_next);
           lane.active = false;
           --active;
-          lane.final_x = states(l);
+          copy_states(l, lane.final_x);
           if (width_ > 1) restore_initial(l);  // harmless values for its batch mates' registers
           continue;
         }
@@ -185,8 +185,8 @@ class LaneDriver {
       SimResult& r = results[l];
       r.interrupted = interrupted;
       r.metrics = lane.metrics.finish();
-      const std::vector<double> x = lane.active ? states(l) : lane.final_x;
-      for (const EstimateDescription& e : lane.description.estimates) r.metrics.estimates.push_back({e.metric, e.value(x.data())});
+      if (lane.active) copy_states(l, lane.final_x);
+      for (const EstimateDescription& e : lane.description.estimates) r.metrics.estimates.push_back({e.metric, e.value(lane.final_x)});
     }
     return results;
   }
@@ -207,7 +207,7 @@ class LaneDriver {
     MetricsAccumulator metrics;
     bool active = true;
     double q0[Q], dq0[Q];
-    std::vector<double> x0, final_x;
+    double x0[LaneBlock<N>::S], final_x[LaneBlock<N>::S];  // controller states at the start and at the end
   };
 
   struct Snapshot {
@@ -252,7 +252,8 @@ class LaneDriver {
     ControllerState x0;
     lane.controller->initial_state(x0);
     states_ = static_cast<int>(x0.size());
-    lane.x0.assign(x0.data(), x0.data() + x0.size());
+    if (states_ > LaneBlock<N>::S) throw std::logic_error("lane law with more controller states than a lane block holds");
+    std::copy(x0.data(), x0.data() + states_, lane.x0);
     restore_initial(l);
   }
 
@@ -274,10 +275,9 @@ class LaneDriver {
     for (double* row = base; row + kBatchLanes <= end; row += kBatchLanes) row[to] = row[from];
   }
 
-  std::vector<double> states(int l) const {
-    std::vector<double> x(states_);
+  // Lane l's controller states into `x`: no allocation, it runs in the step loop.
+  void copy_states(int l, double* x) const {
     for (int k = 0; k < states_; ++k) x[k] = block_->x[k][l];
-    return x;
   }
 
   // The signals of every active lane at t into slot `slot`. Lanes whose
@@ -306,19 +306,14 @@ class LaneDriver {
     }
   }
 
-  // Noise held over step k, a pure function of (seed, stream, k), as simulate.cpp.
+  // Noise held over step k (simulate.hpp).
   void draw_noise(int l, long long k) {
-    const Scenario& s = lanes_[l]->s;
-    const auto seed = s.simulation.seed;
-    const auto step = static_cast<std::uint64_t>(k);
     Block& b = *block_;
     for (int i = 0; i < N; ++i) {
-      if (s.disturbance.noise_std > 0.0)
-        b.noise_disturbance[i][l] = s.disturbance.noise_std * random_normal(seed, kDisturbanceNoise + i, step);
-      if (s.sensors.angle_noise_std > 0.0)
-        b.noise_angle[i][l] = s.sensors.angle_noise_std * random_normal(seed, kAngleNoise + i, step);
-      if (s.sensors.rate_noise_std > 0.0)
-        b.noise_rate[i][l] = s.sensors.rate_noise_std * random_normal(seed, kRateNoise + i, step);
+      const StepNoise w = step_noise(lanes_[l]->s, i, k);
+      b.noise_disturbance[i][l] = w.disturbance;
+      b.noise_angle[i][l] = w.angle;
+      b.noise_rate[i][l] = w.rate;
     }
   }
 

@@ -12,7 +12,6 @@
 #include "core/sim/spatial_plant.hpp"
 #include "core/signals/disturbance.hpp"
 #include "core/signals/reference.hpp"
-#include "core/util/random.hpp"
 
 namespace ftclab {
 namespace {
@@ -190,17 +189,13 @@ class Simulator {
     for (int i = 0; i < n(); ++i) faults_.at(i, t, sig.rho[i], sig.bias[i]);
   }
 
-  // Noise held over step k, a pure function of (seed, stream, k).
+  // Noise held over step k (simulate.hpp).
   void draw_noise(long long k) {
-    const auto seed = s_.simulation.seed;
-    const auto step = static_cast<std::uint64_t>(k);
     for (int i = 0; i < n(); ++i) {
-      if (s_.disturbance.noise_std > 0.0)
-        noise_.disturbance[i] = s_.disturbance.noise_std * random_normal(seed, kDisturbanceNoise + i, step);
-      if (s_.sensors.angle_noise_std > 0.0)
-        noise_.angle[i] = s_.sensors.angle_noise_std * random_normal(seed, kAngleNoise + i, step);
-      if (s_.sensors.rate_noise_std > 0.0)
-        noise_.rate[i] = s_.sensors.rate_noise_std * random_normal(seed, kRateNoise + i, step);
+      const StepNoise w = step_noise(s_, i, k);
+      noise_.disturbance[i] = w.disturbance;
+      noise_.angle[i] = w.angle;
+      noise_.rate[i] = w.rate;
     }
   }
 

@@ -10,6 +10,7 @@
 #include "core/scenario/scenario.hpp"
 #include "core/sim/metrics.hpp"
 #include "core/sim/trace.hpp"
+#include "core/util/random.hpp"
 
 namespace ftclab {
 
@@ -32,6 +33,19 @@ inline constexpr double kDivergenceBound = 1e3;
 // The noise streams of one run: the draw for joint i at step k is
 // random_normal(seed, stream + i, k) (core/util/random.hpp).
 enum NoiseStream : std::uint64_t { kDisturbanceNoise = 0, kAngleNoise = 1000, kRateNoise = 2000 };
+// The noise held over step k on joint i (0 where a noise's std is 0).
+struct StepNoise {
+  double disturbance = 0.0, angle = 0.0, rate = 0.0;
+};
+inline StepNoise step_noise(const Scenario& s, int i, long long k) {
+  const auto seed = s.simulation.seed;
+  const auto step = static_cast<std::uint64_t>(k);
+  const auto draw = [&](double std_dev, NoiseStream stream) {
+    return std_dev > 0.0 ? std_dev * random_normal(seed, stream + static_cast<std::uint64_t>(i), step) : 0.0;
+  };
+  return {draw(s.disturbance.noise_std, kDisturbanceNoise), draw(s.sensors.angle_noise_std, kAngleNoise),
+          draw(s.sensors.rate_noise_std, kRateNoise)};
+}
 // Steps per control period; 0 for continuous control.
 inline int control_period_steps(const Scenario& s) {
   return s.simulation.control_period > 0.0 ? static_cast<int>(std::llround(s.simulation.control_period / s.simulation.dt))

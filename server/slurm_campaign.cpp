@@ -192,8 +192,8 @@ class Campaign {
     for (int i = 0; i < state_.shards; ++i)
       if (!shard_done(state_, i)) after += ":" + state_.tasks[static_cast<std::size_t>(i)];
     std::string command = shell_quote(slurm_.options().executable) + " merge";
-    for (int i = 0; i < state_.shards; ++i) command += " " + shell_quote(shard_dir(state_, i));
-    command += " --out " + shell_quote(merged_dir(state_));
+    for (int i = 0; i < state_.shards; ++i) command.append(" ").append(shell_quote(shard_dir(state_, i)));
+    command.append(" --out ").append(shell_quote(merged_dir(state_)));
     // A shard that fails makes the dependency unsatisfiable: Slurm then cancels the merge.
     std::vector<std::string> args = {"--job-name=" + state_.name, "--cpus-per-task=1", "--kill-on-invalid-dep=yes",
                                      "--output=" + (fs::path(state_.dir) / "logs" / "merge.log").string()};

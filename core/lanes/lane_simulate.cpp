@@ -121,7 +121,7 @@ class LaneDriver {
       const double t_mid = t + 0.5 * dt;
       const double t_next = static_cast<double>(k + 1) * dt;
       for (int l = 0; l < width_; ++l)
-        if (lanes_[l]->active) draw_noise(l, k);
+        if (lanes_[l]->active && lanes_[l]->noisy) draw_noise(l, k);
       signals_at(t_mid, 1);
       signals_at(t_next, 2);
       const bool emit_now = tracing && k % record_every == 0;
@@ -206,6 +206,7 @@ class LaneDriver {
     std::unique_ptr<Controller<N>> controller;  // the law's initial state and state names
     MetricsAccumulator metrics;
     bool active = true;
+    const bool noisy = has_noise(s);
     double q0[Q], dq0[Q];
     double x0[LaneBlock<N>::S], final_x[LaneBlock<N>::S];  // controller states at the start and at the end
   };

@@ -108,7 +108,7 @@ class Simulator {
       const double t = static_cast<double>(k) * dt;
       const double t_mid = t + 0.5 * dt;
       const double t_next = static_cast<double>(k + 1) * dt;
-      draw_noise(k);
+      if (noisy_) draw_noise(k);
       signals_at(t_mid, sig_mid);
       signals_at(t_next, sig1);
 
@@ -293,6 +293,7 @@ class Simulator {
   MetricsAccumulator metrics_;
   typename D::VecN limit_;
   Noise noise_;
+  const bool noisy_ = has_noise(s_);
   // Scratch, reused by every stage.
   mutable std::vector<double> pose_;
   ControlInput<N> in_;

@@ -33,6 +33,10 @@ inline constexpr double kDivergenceBound = 1e3;
 // The noise streams of one run: the draw for joint i at step k is
 // random_normal(seed, stream + i, k) (core/util/random.hpp).
 enum NoiseStream : std::uint64_t { kDisturbanceNoise = 0, kAngleNoise = 1000, kRateNoise = 2000 };
+// Whether a run has any noise: without, its draws are all 0 and are skipped.
+inline bool has_noise(const Scenario& s) {
+  return s.disturbance.noise_std > 0.0 || s.sensors.angle_noise_std > 0.0 || s.sensors.rate_noise_std > 0.0;
+}
 // The noise held over step k on joint i (0 where a noise's std is 0).
 struct StepNoise {
   double disturbance = 0.0, angle = 0.0, rate = 0.0;

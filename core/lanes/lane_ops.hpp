@@ -177,8 +177,8 @@ FTCLAB_LANE_INLINE T exp(const T& x) {
 // Natural logarithm within about 1 ulp for x > 0: x = m 2^e with m in
 // [sqrt(1/2), sqrt(2)), log m = 2 atanh(s) = 2s + 2s s^2 P(s^2),
 // s = (m - 1)/(m + 1), P the near-minimax polynomial of degree 6 of
-// scripts/fit-lane-math (relative error 0.05 ulp with these coefficients). log 0 = -inf, log of a
-// negative number or NaN is NaN, log inf = inf.
+// scripts/fit-lane-math (relative error 0.05 ulp with these coefficients).
+// log 0 = -inf, log of a negative number or NaN is NaN, log inf = inf.
 template <class T>
 FTCLAB_LANE_INLINE T log_normal(const T& x, const T& exponent_offset) {
   using L = Lanes<T>;

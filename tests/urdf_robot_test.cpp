@@ -118,10 +118,11 @@ TEST(Urdf, RefusesWhatTheDynamicsCannotTake) {
   std::string chain = base;
   std::string parent = "base";
   for (int i = 0; i <= kMaxLinks; ++i) {
-    const std::string name = std::to_string(i);
-    chain += link(std::string("l").append(name));
-    chain += joint(std::string("j").append(name), "continuous", parent, std::string("l").append(name));
-    parent = std::string("l").append(name);
+    // append, not "l" + ...: GCC 12 warns falsely (-Wrestrict) on that form.
+    const std::string child = std::string("l").append(std::to_string(i));
+    chain += link(child);
+    chain += joint(std::string("j").append(std::to_string(i)), "continuous", parent, child);
+    parent = child;
   }
   EXPECT_NE(refusal(robot(chain)).find("21 actuated joints, more than the 20"), std::string::npos);
 }

@@ -24,7 +24,6 @@
 namespace ftclab {
 namespace {
 
-
 // The gain names of lane law `law`, scalar and per joint.
 struct GainNames {
   std::span<const char* const> scalar, joint;

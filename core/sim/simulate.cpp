@@ -16,7 +16,6 @@
 namespace ftclab {
 namespace {
 
-
 // Everything that depends on time only, computed once per distinct stage time.
 template <int N>
 struct TimeSignals {

@@ -6,6 +6,7 @@ set(FTCLAB_UNIT_TESTS
   controllers_test
   dynamics_test
   fast_sincos_test
+  fault_events_test
   faults_test
   json_parse_test
   lanes_test

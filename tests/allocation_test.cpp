@@ -61,6 +61,18 @@ void expect_loop_allocation_free(const Scenario& s) {
   EXPECT_EQ(short_run, long_run);
 }
 
+// Pulses off the time grid from 1 s to the end: steps split at their edges (docs/model.md, "Events").
+FaultEvent split_steps() {
+  FaultEvent f;
+  f.actuator = 1;
+  f.kind = FaultKind::intermittent;
+  f.start = 1.00037;
+  f.period = 0.50013;
+  f.duty = 0.3;
+  f.effectiveness = 0.7;
+  return f;
+}
+
 TEST(Allocation, TimeStepLoopIsAllocationFreeForEveryController) {
   for (const ControllerDescription* c : registered_controllers()) {
     Scenario s;
@@ -68,7 +80,7 @@ TEST(Allocation, TimeStepLoopIsAllocationFreeForEveryController) {
     FaultEvent f;
     f.start = 2.0;
     f.effectiveness = 0.6;
-    s.faults = {f};
+    s.faults = {f, split_steps()};
     expect_loop_allocation_free(s);
   }
 }
@@ -102,6 +114,7 @@ TEST(Allocation, DynamicSizePath) {
   s.controller = default_controller_params("ctc", n);
   s.controller.set_gain("kv", 4.0);
   s.controller.set_gain("kp", 4.0);
+  s.faults = {split_steps()};
   expect_loop_allocation_free(s);
 }
 
@@ -150,6 +163,7 @@ TEST(Allocation, SpatialRobots) {
   s.sensors.angle_noise_std = 1e-5;
   s.plant.link_mass_scale.assign(s.n(), 1.05);
   s.simulation.control_period = 0.002;
+  s.faults.push_back(split_steps());
   expect_loop_allocation_free(s);
   expect_loop_allocation_free(load_scenario_file(dir + "arm7_fault.json"));
 }

@@ -111,7 +111,7 @@ void expect_same_bits(const Metrics& a, const Metrics& b, const std::string& wha
 }
 
 // Eight different samples of one batch shape: plant scales, initial angles,
-// fault times and sizes differ lane by lane.
+// fault times and sizes differ lane by lane (on the time grid and off it).
 std::vector<Scenario> samples(const std::string& controller, FaultKind kind, bool noise, bool sampled, int n = 2) {
   std::vector<Scenario> out;
   for (int l = 0; l < kBatchLanes; ++l) {
@@ -138,11 +138,11 @@ std::vector<Scenario> samples(const std::string& controller, FaultKind kind, boo
     s.faults.clear();
     FaultEvent f;
     f.actuator = l % n;
-    f.start = 0.4 + 0.13 * l;
+    f.start = 0.4 + 0.13 * l + (l % 2 ? 0.00037 : 0.0);  // odd lanes' events off the time grid: split steps
     f.effectiveness = 0.3 + 0.05 * l;
     f.kind = kind;
-    f.duration = 0.5;
-    f.period = 0.3;
+    f.duration = 0.5 + 0.0011 * l;
+    f.period = 0.3 + 0.0013 * l;
     f.duty = 0.4;
     f.bias = 0.1 * l;
     s.faults.push_back(f);

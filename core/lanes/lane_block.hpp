@@ -31,7 +31,6 @@ struct LaneBlock {
   int chunks = 1;          // lanes in use, in the kernel's own lane width, rounded up
   bool exact = false;      // no sensor noise in any lane: the controller's model is evaluated at the plant's state
   bool shared = false;     // exact, and every lane's plant equals its nominal model: one inertia matrix serves both
-  double dt = 0.0;
   int slot[3] = {0, 1, 2};  // the driver swaps the first and last after a step instead of copying
   // Per lane, constant over the run (from here on: rows of kBatchLanes doubles).
   alignas(64) double G[Q][Q][kBatchLanes];
@@ -45,7 +44,9 @@ struct LaneBlock {
   alignas(64) double q[Q][kBatchLanes];
   alignas(64) double dq[Q][kBatchLanes];
   alignas(64) double x[S][kBatchLanes];
-  // What depends on time only, at t, t + dt/2 and t + dt of the step: in
+  // Each lane's step length: dt, or shorter where a fault event splits a step (lane_simulate.cpp).
+  alignas(64) double h[kBatchLanes];
+  // What depends on time only, at the start, middle and end of the step: in
   // sig[slot[0]], sig[slot[1]], sig[slot[2]].
   struct Signals {
     alignas(64) double qd[N][kBatchLanes];

@@ -60,7 +60,7 @@ class LaneDriver {
     law_ = lane_law_index(s0.controller.type);
     Block& b = *block_;
     b.chunks = (width_ + kernels.width - 1) / kernels.width;
-    b.dt = s0.simulation.dt;
+    for (double& h : b.h) h = s0.simulation.dt;
     b.exact = true;
     b.shared = true;
     for (int l = 0; l < width_; ++l) {
@@ -104,7 +104,7 @@ class LaneDriver {
     const auto step_fn = kernels_.step[N - 1][law_];
     const auto control_fn = kernels_.control[N - 1][law_];
 
-    signals_at(0.0, 0);
+    signals_at(0.0, 0, 0.0);
     double tau1[N][kBatchLanes];
     double t_end = 0.0;
     bool interrupted = false;
@@ -121,26 +121,40 @@ class LaneDriver {
       const double t_next = static_cast<double>(k + 1) * dt;
       for (int l = 0; l < width_; ++l)
         if (lanes_[l]->active && lanes_[l]->noisy) draw_noise(l, k);
-      signals_at(t_mid, 1);
-      signals_at(t_next, 2);
+      // The step [t, t_next), one interval of length dt unless a lane's fault
+      // event falls inside it (docs/model.md, "Events").
+      // Every stage of an interval is on the fault piece inside it.
+      bool split = false;
+      for (int l = 0; l < width_; ++l) {
+        Lane& lane = *lanes_[l];
+        if (!lane.active) continue;
+        if (lane.upcoming <= t) lane.upcoming = lane.faults.next_event_after(t);
+        const bool inside = lane.upcoming < t_next;
+        split = split || inside;
+        faults_at(l, t, inside ? t + 0.5 * (lane.upcoming - t) : t_mid, 0);
+      }
+      if (!split) {
+        signals_at(t_mid, 1, t_mid);
+        signals_at(t_next, 2, t_mid);
+      }
       const bool emit_now = tracing && k % record_every == 0;
       if (emit_now) before = snapshot(0);
-      if (period_steps == 0) {
-        step_fn(&b, false);
-        std::memcpy(tau1, b.tau, sizeof(tau1));
-      } else {
-        if (k % period_steps == 0) {
-          control_fn(&b);
-          const double held_for = period_steps * dt;
-          for (int l = 0; l < padded_; ++l) {
-            for (int i = 0; i < N; ++i) b.tau_held[i][l] = b.tau[i][l];
-            for (int i = 0; i < states_; ++i) b.x[i][l] += held_for * b.dx[i][l];
-          }
-          if (emit_now) before = snapshot(0);  // the controller states as the row shows them
+      const bool continuous = period_steps == 0;
+      if (!continuous && k % period_steps == 0) {
+        control_fn(&b);
+        const double held_for = period_steps * dt;
+        for (int l = 0; l < padded_; ++l) {
+          for (int i = 0; i < N; ++i) b.tau_held[i][l] = b.tau[i][l];
+          for (int i = 0; i < states_; ++i) b.x[i][l] += held_for * b.dx[i][l];
         }
-        std::memcpy(tau1, b.tau_held, sizeof(tau1));
-        step_fn(&b, true);
+        if (emit_now) before = snapshot(0);  // the controller states as the row shows them
       }
+      if (split) {
+        split_step(t, t_next, dt, step_fn, !continuous);
+      } else {
+        step_fn(&b, !continuous);
+      }
+      std::memcpy(tau1, continuous ? b.tau : b.tau_held, sizeof(tau1));
       if (emit_now) emit(trace, t, before, 0, tau1);
       t_end = t_next;
       std::swap(b.slot[0], b.slot[2]);  // the step's end is the next step's start
@@ -168,6 +182,7 @@ class LaneDriver {
     }
 
     if (tracing) {
+      faults_at(0, t_end, t_end, 0);  // the row shows the value from t_end on
       double tau_end[N][kBatchLanes];
       if (period_steps == 0) {
         control_fn(&b);
@@ -196,7 +211,8 @@ class LaneDriver {
         : s(sc), reference(sc.reference), disturbance(sc.disturbance), faults(sc.faults, sc.n()),
           description(controller_description(sc.controller.type)),
           controller(make_controller<N>(sc.controller, sc.n())),
-          metrics(sc.n(), sc.simulation.dt, sc.evaluation.settle_time, sc.evaluation.tolerance) {}
+          metrics(sc.n(), sc.simulation.dt, sc.evaluation.settle_time, sc.evaluation.tolerance),
+          upcoming(faults.next_event_after(0.0)) {}
     const Scenario& s;
     Reference reference;
     Disturbance disturbance;
@@ -204,6 +220,7 @@ class LaneDriver {
     const ControllerDescription& description;
     std::unique_ptr<Controller<N>> controller;  // the law's initial state and state names
     MetricsAccumulator metrics;
+    double upcoming;  // the lane's first fault event after the current time
     bool active = true;
     const bool noisy = has_noise(s);
     double q0[Q], dq0[Q];
@@ -280,30 +297,101 @@ class LaneDriver {
     for (int k = 0; k < states_; ++k) x[k] = block_->x[k][l];
   }
 
-  // The signals of every active lane at t into slot `slot`. Lanes whose
-  // waves have the same frequencies and phases share their trigonometry.
-  void signals_at(double t, int slot) {
+  // The signals of every active lane at t into slot `slot`, the faults on the
+  // piece in force at `piece`. Lanes whose waves have the same frequencies and
+  // phases share their trigonometry.
+  void signals_at(double t, int slot, double piece) {
     for (int l = 0; l < width_; ++l) {
       const Lane& lane = *lanes_[l];
       if (reference_leader_[l] == l) lane.reference.wave().phases(t, reference_s_[l], reference_c_[l]);
       if (disturbance_leader_[l] == l) lane.disturbance.wave().phases(t, disturbance_s_[l], disturbance_c_[l]);
     }
-    typename Block::Signals& sig = block_->sig[block_->slot[slot]];
-    Vec qd, dqd, ddqd, d;
     for (int l = 0; l < width_; ++l) {
-      Lane& lane = *lanes_[l];
-      if (!lane.active) continue;
+      if (!lanes_[l]->active) continue;
       const int r = reference_leader_[l], w = disturbance_leader_[l];
-      lane.reference.from_phases(reference_s_[r], reference_c_[r], qd, dqd, ddqd);
-      lane.disturbance.from_phases(disturbance_s_[w], disturbance_c_[w], d);
-      for (int i = 0; i < N; ++i) {
-        sig.qd[i][l] = qd[i];
-        sig.dqd[i][l] = dqd[i];
-        sig.ddqd[i][l] = ddqd[i];
-        sig.disturbance[i][l] = d[i];
-        lane.faults.at(i, t, sig.rho[i][l], sig.bias[i][l]);
-      }
+      lane_signals(l, slot, reference_s_[r], reference_c_[r], disturbance_s_[w], disturbance_c_[w]);
+      faults_at(l, t, piece, slot);
     }
+  }
+
+  // Lane l's signals at a time of its own (a step split by its fault events).
+  void lane_signals_at(int l, double t, int slot, double piece) {
+    const Lane& lane = *lanes_[l];
+    double rs[SinusoidBank::kMaxWaves], rc[SinusoidBank::kMaxWaves], ds[SinusoidBank::kMaxWaves],
+        dc[SinusoidBank::kMaxWaves];
+    lane.reference.wave().phases(t, rs, rc);
+    lane.disturbance.wave().phases(t, ds, dc);
+    lane_signals(l, slot, rs, rc, ds, dc);
+    faults_at(l, t, piece, slot);
+  }
+
+  // Lane l's reference and disturbance into slot `slot`, from their waves' phases.
+  void lane_signals(int l, int slot, const double* rs, const double* rc, const double* ds, const double* dc) {
+    typename Block::Signals& sig = block_->sig[block_->slot[slot]];
+    Lane& lane = *lanes_[l];
+    lane.reference.from_phases(rs, rc, qd_, dqd_, ddqd_);
+    lane.disturbance.from_phases(ds, dc, d_);
+    for (int i = 0; i < N; ++i) {
+      sig.qd[i][l] = qd_[i];
+      sig.dqd[i][l] = dqd_[i];
+      sig.ddqd[i][l] = ddqd_[i];
+      sig.disturbance[i][l] = d_[i];
+    }
+  }
+
+  // Lane l's effectiveness and bias at t into slot `slot`, on the piece in force at `piece`.
+  void faults_at(int l, double t, double piece, int slot) {
+    typename Block::Signals& sig = block_->sig[block_->slot[slot]];
+    for (int i = 0; i < N; ++i) lanes_[l]->faults.at(i, t, piece, sig.rho[i][l], sig.bias[i][l]);
+  }
+
+  // A step in which some lane has a fault event: each lane integrates up to
+  // its events and on from them, in rounds of one interval per lane; a lane
+  // whose step is done sits a round out (its state is put back). A lane with
+  // no event inside the step takes one interval [t, t_next) of length dt,
+  // with the values of an unsplit step, so that its bits do not depend on its
+  // batch mates. The slots hold the first interval's start signals on entry
+  // and every lane's signals at t_next on return.
+  void split_step(double t, double t_next, double dt, LaneKernelTable::Step step_fn, bool held) {
+    Block& b = *block_;
+    double a[kBatchLanes];
+    for (int l = 0; l < width_; ++l) a[l] = t;
+    double tau_first[N][kBatchLanes];
+    for (bool first = true;; first = false) {
+      bool any = false;
+      bool idle[kBatchLanes] = {};
+      for (int l = 0; l < width_; ++l) {
+        Lane& lane = *lanes_[l];
+        if (!lane.active) continue;
+        idle[l] = a[l] == t_next;
+        if (idle[l]) {
+          b.h[l] = 0.0;
+          continue;
+        }
+        any = true;
+        if (lane.upcoming <= a[l]) lane.upcoming = lane.faults.next_event_after(a[l]);
+        const double end = lane.upcoming < t_next ? lane.upcoming : t_next;
+        const double h = a[l] == t && end == t_next ? dt : end - a[l];
+        const double mid = a[l] + 0.5 * h;
+        b.h[l] = h;
+        if (!first) lane_signals_at(l, a[l], 0, mid);  // the first round's start signals are in place
+        lane_signals_at(l, mid, 1, mid);
+        lane_signals_at(l, end, 2, mid);
+        a[l] = end;
+      }
+      if (!any) break;
+      for (int l = 0; l < width_; ++l)
+        if (idle[l]) saved_[l] = snapshot(l);
+      step_fn(&b, held);
+      if (first) std::memcpy(tau_first, b.tau, sizeof(tau_first));
+      for (int l = 0; l < width_; ++l)
+        if (idle[l]) restore(l, saved_[l]);
+    }
+    // Every lane's end signals at t_next; the first round's torque as the step's own.
+    for (int l = 0; l < width_; ++l)
+      if (lanes_[l]->active) lane_signals_at(l, t_next, 2, t_next);
+    std::memcpy(b.tau, tau_first, sizeof(tau_first));
+    for (double& h : b.h) h = dt;
   }
 
   // Noise held over step k (simulate.hpp).
@@ -324,6 +412,15 @@ class LaneDriver {
     for (int k = 0; k < Q; ++k)
       if (!(std::abs(b.q[k][l]) <= kDivergenceBound) || !(std::abs(b.dq[k][l]) <= kDivergenceBound)) return true;
     return false;
+  }
+
+  void restore(int l, const Snapshot& s) {
+    Block& b = *block_;
+    for (int k = 0; k < Q; ++k) {
+      b.q[k][l] = s.q[k];
+      b.dq[k][l] = s.dq[k];
+    }
+    for (int k = 0; k < states_; ++k) b.x[k][l] = s.x[k];
   }
 
   Snapshot snapshot(int l) const {
@@ -366,6 +463,8 @@ class LaneDriver {
   std::unique_ptr<Block> block_;
   std::vector<std::unique_ptr<Lane>> lanes_;
   int width_ = 0, padded_ = 0, law_ = 0, states_ = 0;
+  Snapshot saved_[kBatchLanes];  // split steps: the lanes that sit a round out
+  Vec qd_, dqd_, ddqd_, d_;       // one lane's signals, reused
   int reference_leader_[kBatchLanes], disturbance_leader_[kBatchLanes];  // the lane whose phases a lane uses
   double reference_s_[kBatchLanes][SinusoidBank::kMaxWaves], reference_c_[kBatchLanes][SinusoidBank::kMaxWaves];
   double disturbance_s_[kBatchLanes][SinusoidBank::kMaxWaves], disturbance_c_[kBatchLanes][SinusoidBank::kMaxWaves];

@@ -313,7 +313,7 @@ class Chunk {
 
   // One RK4 step of x; tau1 receives the first stage's torque (continuous control).
   void step(State& x, bool held_torque, T* tau1) const {
-    const T dt = T(b_.dt);
+    const T dt = ld(b_.h);
     const T half = T(0.5) * dt;
     T held[N];
     const T* h = nullptr;

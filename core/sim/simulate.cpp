@@ -92,12 +92,13 @@ class Simulator {
     signals_at(0.0, sig0);
     typename D::VecN tau1, tau_held;
     tau_held.setZero(n());
-    Rates k1, k2, k3, k4;
-    State stage = x;
     const Eigen::Index states = x.x.size();
-    for (Rates* k : {&k1, &k2, &k3, &k4}) k->dx.setZero(states);
+    for (Rates* k : {&k1_, &k2_, &k3_, &k4_}) k->dx.setZero(states);
+    stage_ = x;
+    State row_state = x;  // the state at a recorded row's time
     ControllerState dx_held = ControllerState::Zero(states);  // sampled-data control
     double t_end = 0.0;
+    double upcoming = faults_.next_event_after(0.0);  // the first fault event after the current time
 
     for (long long k = 0; k < steps; ++k) {
       if (opt_.cancel && k % kCancelCheckSteps == 0 && opt_.cancel->load(std::memory_order_relaxed)) {
@@ -105,39 +106,36 @@ class Simulator {
         break;
       }
       const double t = static_cast<double>(k) * dt;
-      const double t_mid = t + 0.5 * dt;
       const double t_next = static_cast<double>(k + 1) * dt;
       if (noisy_) draw_noise(k);
-      signals_at(t_mid, sig_mid);
-      signals_at(t_next, sig1);
-
-      if (period_steps == 0) {
-        // Continuous control: the controller is part of the RK4 state.
-        rates(t, sig0, x, nullptr, k1, &tau1);
-        if (tracing && k % record_every == 0) emit(t, x, sig0, tau1);
-        combine(x, k1, 0.5 * dt, stage);
-        rates(t_mid, sig_mid, stage, nullptr, k2, nullptr);
-        combine(x, k2, 0.5 * dt, stage);
-        rates(t_mid, sig_mid, stage, nullptr, k3, nullptr);
-        combine(x, k3, dt, stage);
-        rates(t_next, sig1, stage, nullptr, k4, nullptr);
-        advance(x, k1, k2, k3, k4, dt, true);
-      } else {
+      const bool continuous = period_steps == 0;
+      if (!continuous && k % period_steps == 0) {
         // Sampled-data control: tau held over the period, controller states by explicit Euler.
-        if (k % period_steps == 0) {
-          control(t, sig0, x.q, x.dq, x.x, tau_held, dx_held);
-          x.x += (period_steps * dt) * dx_held;
-        }
-        tau1 = tau_held;
-        rates(t, sig0, x, &tau_held, k1, nullptr);
-        if (tracing && k % record_every == 0) emit(t, x, sig0, tau1);
-        combine(x, k1, 0.5 * dt, stage);
-        rates(t_mid, sig_mid, stage, &tau_held, k2, nullptr);
-        combine(x, k2, 0.5 * dt, stage);
-        rates(t_mid, sig_mid, stage, &tau_held, k3, nullptr);
-        combine(x, k3, dt, stage);
-        rates(t_next, sig1, stage, &tau_held, k4, nullptr);
-        advance(x, k1, k2, k3, k4, dt, false);
+        control(t, sig0, x.q, x.dq, x.x, tau_held, dx_held);
+        x.x += (period_steps * dt) * dx_held;
+      }
+      const bool emit_now = tracing && k % record_every == 0;
+      if (emit_now) row_state = x;
+      // The step [t, t_next) in intervals between fault events (docs/model.md, "Events"):
+      // usually one, of length dt.
+      for (double a = t;;) {
+        if (upcoming <= a) upcoming = faults_.next_event_after(a);
+        const double b = upcoming < t_next ? upcoming : t_next;
+        const double h = a == t && b == t_next ? dt : b - a;
+        const double a_mid = a + 0.5 * h;
+        if (a != t) signals_at(a, sig0);
+        signals_at(a_mid, sig_mid, a_mid);
+        signals_at(b, sig1, a_mid);
+        faults_at(a, sig0, a_mid);  // the interval's own piece, also at its start
+        typename D::VecN* first_tau = a == t && continuous ? &tau1 : nullptr;
+        rk4(a, a_mid, b, h, sig0, sig_mid, sig1, x, continuous ? nullptr : &tau_held, first_tau);
+        if (b == t_next) break;
+        a = b;
+      }
+      if (!continuous) tau1 = tau_held;
+      if (emit_now) {
+        signals_at(t, sig_row_);
+        emit(t, row_state, sig_row_, tau1);
       }
       t_end = t_next;
       sig0 = sig1;
@@ -153,7 +151,8 @@ class Simulator {
     if (tracing) {
       typename D::VecN tau_end;
       if (period_steps == 0) {
-        rates(t_end, sig0, x, nullptr, k1, &tau_end);
+        signals_at(t_end, sig0);
+        rates(t_end, sig0, x, nullptr, k1_, &tau_end);
       } else {
         tau_end = tau_held;
       }
@@ -180,12 +179,33 @@ class Simulator {
     return x;
   }
 
-  void signals_at(double t, TimeSignals<N>& sig) const {
+  // The signals at t, with the faults on the piece in force at `piece` (default t: the value from t on).
+  void signals_at(double t, TimeSignals<N>& sig, double piece) const {
     reference_.at(t, sig.qd, sig.dqd, sig.ddqd);
     disturbance_.at(t, sig.disturbance);
+    faults_at(t, sig, piece);
+  }
+  void signals_at(double t, TimeSignals<N>& sig) const { signals_at(t, sig, t); }
+  void faults_at(double t, TimeSignals<N>& sig, double piece) const {
     sig.rho.resize(n());
     sig.bias.resize(n());
-    for (int i = 0; i < n(); ++i) faults_.at(i, t, sig.rho[i], sig.bias[i]);
+    for (int i = 0; i < n(); ++i) faults_.at(i, t, piece, sig.rho[i], sig.bias[i]);
+  }
+
+  // One RK4 step of x over [a, b] (h = b - a, a_mid its midpoint) with the
+  // signals at a, a_mid and b. held: the torque held over the step
+  // (sampled-data control), else the controller is part of the RK4 state and
+  // its first stage's torque goes to *tau_first if given.
+  void rk4(double a, double a_mid, double b, double h, const TimeSignals<N>& s0, const TimeSignals<N>& s_mid,
+           const TimeSignals<N>& s1, State& x, const typename D::VecN* held, typename D::VecN* tau_first) {
+    rates(a, s0, x, held, k1_, tau_first);
+    combine(x, k1_, 0.5 * h, stage_);
+    rates(a_mid, s_mid, stage_, held, k2_, nullptr);
+    combine(x, k2_, 0.5 * h, stage_);
+    rates(a_mid, s_mid, stage_, held, k3_, nullptr);
+    combine(x, k3_, h, stage_);
+    rates(b, s1, stage_, held, k4_, nullptr);
+    advance(x, k1_, k2_, k3_, k4_, h, held == nullptr);
   }
 
   // Noise held over step k (simulate.hpp).
@@ -297,6 +317,9 @@ class Simulator {
   mutable std::vector<double> pose_;
   ControlInput<N> in_;
   typename D::VecN tau_, joint_torque_;
+  Rates k1_, k2_, k3_, k4_;
+  State stage_;
+  TimeSignals<N> sig_row_;
 };
 
 }  // namespace

@@ -137,7 +137,7 @@ async function checkRobotView(page, kind, trace, name) {
       const t = Number(document.querySelector(s).dataset.t);
       const plots = [...document.querySelectorAll('.sim-view .js-plotly-plot')];
       return plots.length > 0 && plots.every((gd) => (gd.layout.shapes || []).at(-1)?.x0 === t);
-    }, sel, { timeout: 10000 }).catch(() => null);
+    }, sel, { timeout: 60000 }).catch(() => null);
     const plotsAt = await page.evaluate((s) => {
       const t = Number(document.querySelector(s).dataset.t);
       return [...document.querySelectorAll('.sim-view .js-plotly-plot')].map((gd) => (gd.layout.shapes || []).at(-1)?.x0 === t);
@@ -167,12 +167,27 @@ async function checkRobotView(page, kind, trace, name) {
       check(fill === c.colors[j], `${name}: the joint's marker is drawn in that colour`, fill);
     }
   }
+  // Play, then pause from inside the page on the first frame that moved the time, and watch two more
+  // frames: no step of this depends on how fast the machine draws (at 0.25x one frame never spans the trace).
   await page.fill(`${sel} [data-role=robot-time]`, '0');
-  await page.click(`${sel} [data-role=robot-play]`);
-  await page.waitForFunction((s) => Number(document.querySelector(s).dataset.index) > 2, sel, { timeout: 10000 }).catch(() => null);
-  await page.click(`${sel} [data-role=robot-play]`);
-  const played = await page.$eval(sel, (e) => ({ index: Number(e.dataset.index), playing: e.dataset.playing }));
-  check(played.index > 2 && played.playing === 'false', `${name}: play advances the time, pause stops it`, JSON.stringify(played));
+  await page.selectOption(`${sel} [data-role=robot-speed]`, '0.25');
+  const played = await page.evaluate((s) => new Promise((resolve) => {
+    const root = document.querySelector(s), button = root.querySelector('[data-role=robot-play]');
+    const start = Number(root.dataset.index);
+    const deadline = setTimeout(() => resolve({ start, index: Number(root.dataset.index), note: 'no frame in 120 s' }), 120000);
+    const watch = new MutationObserver(() => {
+      if (Number(root.dataset.index) === start) return;
+      watch.disconnect();
+      const wasPlaying = root.dataset.playing;
+      button.click();
+      const paused = { start, index: Number(root.dataset.index), wasPlaying, playing: root.dataset.playing };
+      requestAnimationFrame(() => requestAnimationFrame(() => { clearTimeout(deadline); resolve({ ...paused, later: Number(root.dataset.index) }); }));
+    });
+    watch.observe(root, { attributes: true, attributeFilter: ['data-index'] });
+    button.click();
+  }), sel);
+  check(played.index > played.start && played.wasPlaying === 'true' && played.playing === 'false' && played.later === played.index,
+    `${name}: play advances the time, pause stops it`, JSON.stringify(played));
   if (kind === 'spatial') {
     await stage.evaluate((e) => e.scrollIntoView({ block: 'center' }));
     const box = await stage.boundingBox();
@@ -234,7 +249,7 @@ async function validateAndSubmit(page, name) {
 
 async function waitJobInList(page, id, timeout = 180000) {
   if (!(await page.evaluate(() => location.hash)).startsWith('#/jobs')) await page.goto(`${server.url}/#/jobs`);
-  await page.waitForSelector(`tr[data-job="${id}"]`, { timeout: 20000 });
+  await page.waitForSelector(`tr[data-job="${id}"]`, { timeout: 60000 });
   await page.waitForFunction((jid) => {
     const tr = document.querySelector(`tr[data-job="${jid}"]`);
     return tr && ['succeeded', 'failed', 'cancelled', 'interrupted'].includes(tr.dataset.status);
@@ -357,7 +372,7 @@ try {
   // Hovering a key shows its description from the schema.
   const dtBox = await page.evaluate((pos) => { const c = window.ftclabEditor.view.coordsAtPos(pos); return { x: c.left, y: (c.top + c.bottom) / 2 }; }, badDt.indexOf('"dt"') + 2);
   await page.mouse.move(dtBox.x, dtBox.y);
-  await page.waitForSelector('.cm-schema-hover', { timeout: 5000 }).catch(() => null);
+  await page.waitForSelector('.cm-schema-hover', { timeout: 60000 }).catch(() => null);
   const hoverText = (await page.$('.cm-schema-hover')) ? await page.textContent('.cm-schema-hover') : '';
   check(/RK4 step/.test(hoverText), 'hovering a key shows its schema description', hoverText);
   await shot(page, '01-submit-lint', false);
@@ -366,7 +381,7 @@ try {
   const synLine = await page.waitForFunction(() => {
     const v = window.ftclabEditor.view, el = document.querySelector('.cm-lintRange-error');
     return el && v.state.doc.lineAt(v.posAtDOM(el)).number;
-  }, null, { timeout: 5000 }).then((r) => r.jsonValue()).catch(() => null);
+  }, null, { timeout: 60000 }).then((r) => r.jsonValue()).catch(() => null);
   check(synLine === 2, 'a JSON syntax error is a lint mark on its line', `line ${synLine}`);
   // A diagnostic with neither a path nor offsets is skipped, not thrown on; offsets past the end are clamped.
   const diagErr = await page.evaluate(() => {

@@ -18,10 +18,13 @@ option(FTCLAB_NATIVE "Compile for the building machine's CPU (-march=native)" OF
 option(FTCLAB_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(FTCLAB_BUILD_TESTS "Build the tests" ON)
 option(FTCLAB_BUILD_BENCH "Build the benchmarks" ON)
-# The libFuzzer harnesses of tests/fuzz (docs/fuzzing.md): clang only. Builds
-# the libraries they need with -fsanitize=fuzzer-no-link,address,undefined and
-# nothing else (no CLI, tests, benchmarks, page or MPI).
-option(FTCLAB_FUZZ "Build only the libFuzzer harnesses (tests/fuzz; needs clang++)" OFF)
+# The libFuzzer harnesses of tests/fuzz (docs/fuzzing.md): clang only. Alone,
+# the harnesses and the libraries they need, built with
+# -fsanitize=fuzzer-no-link,address,undefined and nothing else (no CLI, tests,
+# benchmarks, page or MPI). With FTCLAB_SANITIZE, everything else too, in the
+# same sanitized build: scripts/test compiles the libraries once for both the
+# fuzzing and the sanitizer tests (docs/testing.md).
+option(FTCLAB_FUZZ "Build the libFuzzer harnesses (tests/fuzz; needs clang++); alone, only them" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # No multiply-add contraction anywhere: a lone run and its SIMD lane must do
@@ -43,16 +46,18 @@ if(FTCLAB_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "FTCLAB_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
   endif()
-  set(FTCLAB_SANITIZE OFF)
-  set(FTCLAB_MPI OFF CACHE BOOL "" FORCE)
+  if(NOT FTCLAB_SANITIZE)
+    set(FTCLAB_MPI OFF CACHE BOOL "" FORCE)
+  endif()
   # -O1 and line tables only, as OSS-Fuzz builds: quicker to compile, and
   # stack traces still name lines. Configure with CMAKE_BUILD_TYPE=Debug to
-  # keep asserts on (these options come after the build type's).
+  # keep asserts on (these options come after the build type's). Code built
+  # with fuzzer-no-link also links into programs that are no fuzzer (the
+  # sanitizer runtime has the coverage hooks).
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined -O1 -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
-endif()
-if(FTCLAB_SANITIZE)
+elseif(FTCLAB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
@@ -73,7 +78,7 @@ find_package(NLopt 2.7 REQUIRED CONFIG HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTU
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
 # MPI for campaigns across machines (docs/distributed.md): on when found.
-if(NOT FTCLAB_FUZZ)
+if(NOT FTCLAB_FUZZ OR FTCLAB_SANITIZE)
   find_package(MPI COMPONENTS CXX QUIET)
 endif()
 option(FTCLAB_MPI "Build the MPI backend of ftclab mc and ftclab tune" ${MPI_CXX_FOUND})
@@ -87,12 +92,15 @@ find_package(tinyxml2 REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
+include(cmake/precompiled_headers.cmake)
 add_subdirectory(core)
 add_subdirectory(optimizer)
 add_subdirectory(server)  # after optimizer/ once it exists: the server links it
 if(FTCLAB_FUZZ)
   add_subdirectory(tests/fuzz)
-  return()
+  if(NOT FTCLAB_SANITIZE)
+    return()
+  endif()
 endif()
 add_subdirectory(cli)
 

@@ -22,3 +22,12 @@ target_compile_definitions(spatial_bench PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_
 # SIMD lanes: a batch of 8 paper runs against 8 lone runs, per controller and instruction set.
 add_executable(lanes_bench lanes_bench.cpp)
 target_link_libraries(lanes_bench PRIVATE ftclab::core benchmark::benchmark)
+
+# The benchmarks read the libraries' precompiled headers (cmake/precompiled_headers.cmake).
+get_property(ftclab_bench_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
+foreach(target ${ftclab_bench_targets})
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "EXECUTABLE")
+    ftclab_use_pch(${target})
+  endif()
+endforeach()

@@ -16,6 +16,7 @@ add_executable(ftclab
   tune_progress_text.cpp
 )
 target_link_libraries(ftclab PRIVATE ftclab::core CLI11::CLI11)
+ftclab_use_pch(ftclab)
 target_link_libraries(ftclab PRIVATE ftclab::montecarlo ftclab::distributed)
 target_link_libraries(ftclab PRIVATE ftclab::server)
 target_link_libraries(ftclab PRIVATE ftclab::optimizer)

@@ -54,7 +54,7 @@ void describe_robot(const Scenario& s) {
 // "--set /a/b=JSON": the value is JSON text, read by the one strict parser
 // (a number beyond a double or a duplicate key is an error at the pointer);
 // text that is not JSON at all is taken as a string.
-void apply_set(nlohmann::json& doc, const std::string& assignment) {
+void apply_set(nlohmann::json& doc, const std::string& assignment, bool as_written) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw SpecError("", "--set expects /json/pointer=JSON, got '" + escape_invalid_utf8(assignment) + "'");
@@ -72,18 +72,31 @@ void apply_set(nlohmann::json& doc, const std::string& assignment) {
       throw SpecError(pointer, "--set value is neither JSON nor UTF-8 text: '" + escape_invalid_utf8(text) + "'");
     value = text;
   }
-  set_by_pointer(doc, pointer, value);
+  set_by_pointer(doc, pointer, value, as_written);
+}
+
+// The file's scenario with --controller and the --set overrides, validated
+// once, after them: an override can repair an invalid file. On a file that is
+// valid as written (with --controller's defaults) the overrides address its
+// normalised document, where every field exists; on one that is not, the
+// document as written (a missing member is added and then validated).
+Scenario scenario_with_overrides(const SimulateArgs& args) {
+  nlohmann::json doc = read_scenario_document(args.file);
+  if (!args.controller.empty() && doc.is_object())  // that controller with its default gains
+    doc["controller"] = {{"type", controller_named(args.controller, "/controller/type").name}};
+  if (args.sets.empty()) return scenario_from_json(doc);
+  bool as_written = false;
+  try {
+    doc = scenario_to_json(scenario_from_json(doc));
+  } catch (const SpecError&) {
+    as_written = true;
+  }
+  for (const std::string& s : args.sets) apply_set(doc, s, as_written);
+  return scenario_from_json(doc);
 }
 
 int run(const SimulateArgs& args) {
-  Scenario scenario = load_scenario_file(args.file);
-  if (!args.controller.empty())  // that controller with its default gains
-    scenario.controller = default_controller_params(controller_named(args.controller, "/controller/type"), scenario.n());
-  if (!args.sets.empty()) {
-    nlohmann::json doc = scenario_to_json(scenario);
-    for (const std::string& s : args.sets) apply_set(doc, s);
-    scenario = scenario_from_json(doc);
-  }
+  const Scenario scenario = scenario_with_overrides(args);
   if (args.describe) {
     describe_robot(scenario);
     return kExitOk;

@@ -27,6 +27,7 @@ add_library(ftclab_core STATIC
   util/value_range.cpp
 )
 add_library(ftclab::core ALIAS ftclab_core)
+ftclab_use_pch(ftclab_core)
 target_include_directories(ftclab_core PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(ftclab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                                   PRIVATE ${CMAKE_DL_LIBS} tinyxml2::tinyxml2)
@@ -84,12 +85,14 @@ add_library(ftclab_montecarlo STATIC
   montecarlo/statistics.cpp
 )
 add_library(ftclab::montecarlo ALIAS ftclab_montecarlo)
+ftclab_use_pch(ftclab_montecarlo)
 target_link_libraries(ftclab_montecarlo PUBLIC ftclab::core Boost::headers PRIVATE OpenMP::OpenMP_CXX)
 
 # Campaigns beyond one process: shard files and their merge (always), the MPI
 # ranks (with FTCLAB_MPI; FTCLAB_WITH_MPI tells the users).
 add_library(ftclab_distributed STATIC distributed/shard_files.cpp)
 add_library(ftclab::distributed ALIAS ftclab_distributed)
+ftclab_use_pch(ftclab_distributed)
 target_link_libraries(ftclab_distributed PUBLIC ftclab::montecarlo)
 if(FTCLAB_MPI)
   target_sources(ftclab_distributed PRIVATE distributed/mpi_ranks.cpp)

@@ -16,4 +16,5 @@ add_library(ftclab_optimizer STATIC
   tune_spec.cpp
 )
 add_library(ftclab::optimizer ALIAS ftclab_optimizer)
+ftclab_use_pch(ftclab_optimizer)
 target_link_libraries(ftclab_optimizer PUBLIC ftclab::core ftclab::montecarlo ${NLOPT_LIBRARIES})

@@ -28,6 +28,7 @@ add_library(ftclab_server STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp
 )
 add_library(ftclab::server ALIAS ftclab_server)
+ftclab_use_pch(ftclab_server)
 target_link_libraries(ftclab_server
   PUBLIC ftclab::core ftclab::montecarlo ftclab::distributed
   PRIVATE PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads)

@@ -149,3 +149,24 @@ if(TARGET ftclab_lanes_avx512)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simd_isolation_test.sh
                    "$<TARGET_OBJECTS:ftclab_lanes_avx2>:avx2" "$<TARGET_OBJECTS:ftclab_lanes_avx512>:avx512bw")
 endif()
+
+# ctest -j starts the costliest tests first (COST), so that a long test does
+# not start last and leave one core idle; figures are the seconds each took in
+# the Release build (docs/testing.md). Without them a clean build, which has no
+# cost data of earlier runs, starts tests in the order above.
+foreach(cost_and_test 150:server_slurm_test 20:server_api_test 15:server_crash_test 15:distributed_cli_test
+                      13:cli_runaway_test 10:server_load_test 10:urdf_cli_test 7:allocation_test 6:server_hostile_test)
+  string(REPLACE ":" ";" pair ${cost_and_test})
+  list(GET pair 0 cost)
+  list(GET pair 1 test)
+  set_tests_properties(${test} PROPERTIES COST ${cost})
+endforeach()
+
+# Every test executable reads the tests' precompiled headers (cmake/precompiled_headers.cmake).
+get_property(ftclab_test_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
+foreach(target ${ftclab_test_targets})
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "EXECUTABLE")
+    ftclab_use_pch(${target} TESTS)
+  endif()
+endforeach()

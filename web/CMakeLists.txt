@@ -42,7 +42,7 @@ if(NOT FTCLAB_SANITIZE)
   add_test(NAME web_e2e_mock
            COMMAND ${FTCLAB_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/test/e2e.mjs --mock --web ${FTCLAB_WEB_DIST}
                    --out ${CMAKE_CURRENT_BINARY_DIR}/e2e-mock --chromium ${chromium_path})
-  set_tests_properties(web_e2e_mock PROPERTIES TIMEOUT 600 RESOURCE_LOCK chromium)
+  set_tests_properties(web_e2e_mock PROPERTIES TIMEOUT 600 RESOURCE_LOCK chromium COST 55)
 endif()
 
 # The page against the real `ftclab serve --plugin` (the example plugin of
@@ -53,4 +53,4 @@ add_test(NAME web_e2e
          COMMAND ${FTCLAB_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/test/e2e.mjs --ftclab $<TARGET_FILE:ftclab> --web ${FTCLAB_WEB_DIST}
                  --plugin $<TARGET_FILE:adaptive_smc>
                  --out ${CMAKE_CURRENT_BINARY_DIR}/e2e --chromium ${chromium_path})
-set_tests_properties(web_e2e PROPERTIES TIMEOUT 900 RESOURCE_LOCK chromium SKIP_RETURN_CODE 77)
+set_tests_properties(web_e2e PROPERTIES TIMEOUT 900 RESOURCE_LOCK chromium SKIP_RETURN_CODE 77 COST 60)

@@ -4,10 +4,12 @@
 // in code gets the same checks and the same paths as one read from JSON.
 #include "core/scenario/scenario_json.hpp"
 
+#include <algorithm>
 #include <array>
 #include <climits>
 #include <cmath>
 #include <filesystem>
+#include <vector>
 
 #include "core/controllers/registry.hpp"
 #include "core/model/spatial_robot.hpp"
@@ -442,19 +444,54 @@ void validate(const Scenario& s) {
   validate_simulation(s.simulation, s.evaluation);
 }
 
-Scenario load_scenario_file(const std::string& file) {
+json read_scenario_document(const std::string& file) {
   json doc = read_json_file(file, "", "scenario file");
   inline_urdf_file(doc, std::filesystem::path(file).parent_path(), "");
-  return scenario_from_json(doc);
+  return doc;
 }
 
-void set_by_pointer(json& doc, const std::string& pointer, const json& value) {
+Scenario load_scenario_file(const std::string& file) { return scenario_from_json(read_scenario_document(file)); }
+
+namespace {
+
+// A decimal array index of RFC 6901 ("0", or no leading zero) below `size`.
+bool array_index(const std::string& token, std::size_t size, std::size_t& index) {
+  if (token.empty() || token.size() > 9 || (token.size() > 1 && token[0] == '0') ||
+      !std::all_of(token.begin(), token.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return false;
+  index = std::stoul(token);
+  return index < size;
+}
+
+// set_by_pointer in a document as written: objects on the way are made, array elements must be there.
+void set_as_written(json& doc, const json::json_pointer& ptr, const std::string& pointer, const json& value) {
+  std::vector<std::string> tokens;
+  for (json::json_pointer p = ptr; !p.empty(); p = p.parent_pointer()) tokens.insert(tokens.begin(), p.back());
+  json* at = &doc;
+  for (const std::string& token : tokens) {
+    if (at->is_null()) *at = json::object();
+    std::size_t index = 0;
+    if (at->is_object()) {
+      at = &(*at)[token];
+    } else if (at->is_array() && array_index(token, at->size(), index)) {
+      at = &(*at)[index];
+    } else {
+      throw SpecError(pointer, "no such field in the scenario");
+    }
+  }
+  *at = value;
+}
+
+}  // namespace
+
+void set_by_pointer(json& doc, const std::string& pointer, const json& value, bool as_written) {
   json::json_pointer ptr;
   try {
     ptr = json::json_pointer(pointer);
   } catch (const json::exception&) {
     throw SpecError(pointer, "invalid JSON Pointer");
   }
+  if (as_written) return set_as_written(doc, ptr, pointer, value);
   bool exists = false;
   try {
     exists = doc.contains(ptr);

@@ -27,10 +27,16 @@ void validate(const Scenario& s);
 // Reads and parses a scenario file. Throws SpecError (path "") when the file
 // cannot be read or is not JSON.
 Scenario load_scenario_file(const std::string& file);
+// The file's document as written, its `urdf_file` read in: not yet validated.
+nlohmann::json read_scenario_document(const std::string& file);
 
-// Sets the field at `pointer` of the normalised document `doc` to `value`.
-// The pointer must exist in `doc` (throws SpecError otherwise); the value is
-// checked when the result is parsed.
-void set_by_pointer(nlohmann::json& doc, const std::string& pointer, const nlohmann::json& value);
+// Sets the field at `pointer` of `doc` to `value`; the value is checked when
+// the result is parsed. In the normalised document the pointer must exist
+// (throws SpecError otherwise). In a document as written (`as_written`), where
+// fields may be left to their defaults, a missing object member is added, with
+// the objects above it; an array index must exist, and a name that is no field
+// is refused by the parser with its path.
+void set_by_pointer(nlohmann::json& doc, const std::string& pointer, const nlohmann::json& value,
+                    bool as_written = false);
 
 }  // namespace ftclab

@@ -39,6 +39,21 @@ check "no partial trace" test ! -e "$work/bad.csv"
 "$ftclab" simulate "$examples/paper/healthy.json" --set /no/such=1 >/dev/null 2>"$work/err.txt"
 check "unknown pointer exits 2" test $? -eq 2
 check "unknown pointer named" grep -q '/no/such' "$work/err.txt"
+# --set applies before validation: an override repairs an invalid file, and on
+# a file as written a misspelt field is still refused with its path.
+jq '.evaluation.settle_time = -1 | del(.simulation.duration)' "$examples/paper/healthy.json" >"$work/invalid.json"
+"$ftclab" simulate "$work/invalid.json" >/dev/null 2>"$work/err.txt"
+check "an invalid file exits 2" test $? -eq 2
+check "its error names the field" grep -q '/evaluation/settle_time' "$work/err.txt"
+"$ftclab" simulate "$work/invalid.json" --set /evaluation/settle_time=1 --set /simulation/duration=2 >"$work/repaired.json"
+check "--set repairs an invalid file (and sets a field the file leaves to its default)" test $? -eq 0
+check "the repaired run's metrics" grep -q '"success"' "$work/repaired.json"
+"$ftclab" simulate "$work/invalid.json" --set /evaluation/settle_tme=1 >/dev/null 2>"$work/err.txt"
+check "a misspelt field on a file as written exits 2" test $? -eq 2
+check "and is named" grep -q '/evaluation/settle_tme' "$work/err.txt"
+"$ftclab" simulate "$work/invalid.json" --set /faults/7/start=1 >/dev/null 2>"$work/err.txt"
+check "an array element that is not there exits 2" test $? -eq 2
+check "and is named" grep -q '/faults/7/start: no such field' "$work/err.txt"
 "$ftclab" simulate "$work/missing.json" >/dev/null 2>&1
 check "missing file exits 2" test $? -eq 2
 "$ftclab" simulate "$examples/paper/healthy.json" --controller pid >/dev/null 2>&1

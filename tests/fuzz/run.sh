@@ -10,7 +10,7 @@
 #   tests/fuzz/run.sh [SECONDS] [BUILD_DIR] [HARNESS...]
 #
 # BUILD_DIR (default build-fuzz) is a build configured with -DFTCLAB_FUZZ=ON
-# and clang (scripts/test's fuzz stage makes one). HARNESS: json_parse,
+# and clang (scripts/test's sanitizer build, build-sanitize, is one). HARNESS: json_parse,
 # scenario, campaign, tune, falsify, http, urdf (default: all). FUZZ_KEEP=DIR keeps
 # each grown corpus in DIR/<name> (to merge new inputs into the seed corpus
 # by hand: <binary> -merge=1 tests/fuzz/corpus/<name> DIR/<name>).

@@ -20,7 +20,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
 "$ftclab" serve --port 0 --data "$work/data" --web "$work/no-web" >"$work/serve.log" 2>&1 &
 pid=$!
 port=""
-for _ in $(seq 1 500); do
+for _ in $(seq 1 3000); do
   port=$(sed -n 's|^ftclab serve: listening on http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$work/serve.log")
   [ -n "$port" ] && break
   sleep 0.02

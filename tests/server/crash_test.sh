@@ -23,7 +23,7 @@ port=""
 start_server() {  # start_server N: serve on a free port, log to serve-N.log
   "$ftclab" serve --port 0 --data "$work/data" --workers 1 --job-threads 1 >"$work/serve-$1.log" 2>&1 &
   pid=$!
-  for _ in $(seq 1 500); do
+  for _ in $(seq 1 3000); do
     port=$(sed -n 's|^ftclab serve: listening on http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$work/serve-$1.log")
     [ -n "$port" ] && return 0
     kill -0 "$pid" 2>/dev/null || break

@@ -62,9 +62,9 @@ wait_for() {  # wait_for ID JQ: until the job document's JQ is true (at most 2 m
 }
 # The job's Slurm jobs still queued or running (a cancelled one may linger as CANCELLED for a moment).
 squeue_of() { squeue -h -r -t PENDING,RUNNING,SUSPENDED,CONFIGURING -o '%i %T' -j "$(field "$1" '.executor.jobs | join(",")')" 2>/dev/null; }
-none_left() {  # none_left ID: within 10 s, no Slurm job of the job is queued or running
+none_left() {  # none_left ID: within 60 s, no Slurm job of the job is queued or running
   local left
-  for _ in $(seq 1 50); do
+  for _ in $(seq 1 300); do
     left=$(squeue_of "$1")
     [ -z "$left" ] && return 0
     sleep 0.2

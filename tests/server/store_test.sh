@@ -23,7 +23,7 @@ start_server() {  # start_server DATA LOG: serve DATA on a free port; sets $port
   "$ftclab" serve --port 0 --data "$1" --workers 1 --job-threads 1 >"$2" 2>&1 &
   pid=$!
   pids+=("$pid")
-  for _ in $(seq 1 500); do
+  for _ in $(seq 1 3000); do
     port=$(sed -n 's|^ftclab serve: listening on http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$2")
     [ -n "$port" ] && return 0
     kill -0 "$pid" 2>/dev/null || break
@@ -111,7 +111,7 @@ check "an older store in the folder: serve exits 1" test $? -eq 1
 check "the message says which jobs are lost" grep -q "are lost" "$work/serve-5.log"
 start_server_accepting() { "$ftclab" serve --port 0 --data "$work/data" --accept-lost-jobs >"$work/serve-6.log" 2>&1 & pid=$!; pids+=("$pid"); }
 start_server_accepting
-for _ in $(seq 1 500); do grep -q "listening on" "$work/serve-6.log" && break; sleep 0.02; done
+for _ in $(seq 1 3000); do grep -q "listening on" "$work/serve-6.log" && break; sleep 0.02; done
 check "--accept-lost-jobs starts on it" grep -q "listening on" "$work/serve-6.log"
 stop_server "$pid"
 

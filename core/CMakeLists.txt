@@ -85,7 +85,8 @@ add_library(ftclab_montecarlo STATIC
   montecarlo/statistics.cpp
 )
 add_library(ftclab::montecarlo ALIAS ftclab_montecarlo)
-ftclab_use_pch(ftclab_montecarlo)
+# No precompiled headers here: -fopenmp defines _OPENMP, which Eigen tests, so
+# GCC would refuse the shared ones (-Winvalid-pch) and read the headers as text.
 target_link_libraries(ftclab_montecarlo PUBLIC ftclab::core Boost::headers PRIVATE OpenMP::OpenMP_CXX)
 
 # Campaigns beyond one process: shard files and their merge (always), the MPI

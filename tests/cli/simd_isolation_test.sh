@@ -9,7 +9,10 @@ set -euo pipefail
 fail=0
 for pair in "$@"; do
   obj="${pair%%:*}" arch="${pair#*:}"
-  weak=$(nm -C --defined-only "$obj" | awk '$2 ~ /^[WVu]$/ {$1=""; $2=""; print}' | grep -v "DW.ref.__gxx_personality_v0" || true)
+  # RTTI objects are data, no instructions (clang's -fsanitize=function emits
+  # them for the kernels' function types): whichever copy is kept is harmless.
+  weak=$(nm -C --defined-only "$obj" | awk '$2 ~ /^[WVu]$/ {$1=""; $2=""; print}' |
+         grep -v -e "DW.ref.__gxx_personality_v0" -e '^ *typeinfo for ' -e '^ *typeinfo name for ' || true)
   strays=$(grep -v "xsimd::$arch" <<<"$weak" | grep -v '^\s*$' || true)
   count=$(grep -c . <<<"$weak" || true)
   if [[ -n "$strays" ]]; then

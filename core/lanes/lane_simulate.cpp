@@ -129,9 +129,8 @@ class LaneDriver {
         Lane& lane = *lanes_[l];
         if (!lane.active) continue;
         if (lane.upcoming <= t) lane.upcoming = lane.faults.next_event_after(t);
-        const bool inside = lane.upcoming < t_next;
-        split = split || inside;
-        faults_at(l, t, inside ? t + 0.5 * (lane.upcoming - t) : t_mid, 0);
+        split = split || lane.upcoming < t_next;
+        faults_at(l, t, step_interval(t, t, t_next, dt, lane.upcoming).mid, 0);
       }
       if (!split) {
         signals_at(t_mid, 1, t_mid);
@@ -370,9 +369,7 @@ class LaneDriver {
         }
         any = true;
         if (lane.upcoming <= a[l]) lane.upcoming = lane.faults.next_event_after(a[l]);
-        const double end = lane.upcoming < t_next ? lane.upcoming : t_next;
-        const double h = a[l] == t && end == t_next ? dt : end - a[l];
-        const double mid = a[l] + 0.5 * h;
+        const auto [end, h, mid] = step_interval(a[l], t, t_next, dt, lane.upcoming);
         b.h[l] = h;
         if (!first) lane_signals_at(l, a[l], 0, mid);  // the first round's start signals are in place
         lane_signals_at(l, mid, 1, mid);

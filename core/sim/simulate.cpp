@@ -120,9 +120,7 @@ class Simulator {
       // usually one, of length dt.
       for (double a = t;;) {
         if (upcoming <= a) upcoming = faults_.next_event_after(a);
-        const double b = upcoming < t_next ? upcoming : t_next;
-        const double h = a == t && b == t_next ? dt : b - a;
-        const double a_mid = a + 0.5 * h;
+        const auto [b, h, a_mid] = step_interval(a, t, t_next, dt, upcoming);
         if (a != t) signals_at(a, sig0);
         signals_at(a_mid, sig_mid, a_mid);
         signals_at(b, sig1, a_mid);

@@ -51,6 +51,19 @@ inline StepNoise step_noise(const Scenario& s, int i, long long k) {
           draw(s.sensors.rate_noise_std, kRateNoise)};
 }
 // Steps per control period; 0 for continuous control.
+// One interval of step [t, t_next) from a to the next fault event `upcoming`
+// or t_next (docs/model.md, "Events"): its end, its length h (exactly dt for
+// a whole step, so that a step's bits do not depend on whether others split)
+// and its midpoint, where the fault piece in force over it is read.
+struct StepInterval {
+  double end, h, mid;
+};
+inline StepInterval step_interval(double a, double t, double t_next, double dt, double upcoming) {
+  const double end = upcoming < t_next ? upcoming : t_next;
+  const double h = a == t && end == t_next ? dt : end - a;
+  return {end, h, a + 0.5 * h};
+}
+
 inline int control_period_steps(const Scenario& s) {
   return s.simulation.control_period > 0.0 ? static_cast<int>(std::llround(s.simulation.control_period / s.simulation.dt))
                                            : 0;

@@ -163,8 +163,10 @@ stop_server
 start_server serve-3
 id=$(submit "$work/campaign.json")
 wait_for "$id" '.executor.jobs | length == 2'
+job_dir=$(field "$id" .executor.workdir)
 kill -9 "$pid"; wait "$pid" 2>/dev/null; pid=""
-for _ in $(seq 1 600); do [ -f "$work/shared"/*-job-"$id"/merged/summary.json ] && break; sleep 0.2; done
+for _ in $(seq 1 600); do [ -f "$job_dir/merged/summary.json" ] && break; sleep 0.2; done
+check "  the merge finished while the server was down" test -f "$job_dir/merged/summary.json"
 start_server serve-4
 wait_done "$id"
 api "/jobs/$id/samples.csv" >"$work/api3.csv"

@@ -22,10 +22,19 @@ set(FTCLAB_UNIT_TESTS
   spatial_dynamics_test
   urdf_robot_test
 )
+# Long integrations that the sanitizer build leaves to the Release build:
+# under ASan and UBSan at -O1 they take minutes, and the code they run is run
+# there by shorter tests (docs/testing.md lists which).
+set(FTCLAB_SANITIZER_SKIPS_reproduction_test Reproduction.PaperRobotAsUrdfGivesTheSameNineRuns)
+set(FTCLAB_SANITIZER_SKIPS_spatial_dynamics_test "*.EnergyIsConservedWithoutTorques/*:*.MomentumIsConservedUnderJointTorques/*")
 foreach(test ${FTCLAB_UNIT_TESTS})
   add_executable(${test} ${test}.cpp)
   target_link_libraries(${test} PRIVATE ftclab::core GTest::gtest_main)
-  add_test(NAME ${test} COMMAND ${test})
+  if(FTCLAB_SANITIZE AND DEFINED FTCLAB_SANITIZER_SKIPS_${test})
+    add_test(NAME ${test} COMMAND ${test} --gtest_filter=-${FTCLAB_SANITIZER_SKIPS_${test}})
+  else()
+    add_test(NAME ${test} COMMAND ${test})
+  endif()
 endforeach()
 foreach(test lanes_test montecarlo_results_test montecarlo_runner_test montecarlo_sampling_test montecarlo_spec_test
              montecarlo_statistics_test)
@@ -139,7 +148,10 @@ foreach(variant good BAD_ABI BAD_NAME_CLASH BAD_NAME_CHARS BAD_GAIN_RANGE BAD_GA
 endforeach()
 add_executable(plugin_test plugin_test.cpp)
 target_link_libraries(plugin_test PRIVATE ftclab::montecarlo GTest::gtest_main)
-target_compile_definitions(plugin_test PRIVATE ${FTCLAB_TEST_PLUGIN_PATHS})
+# A file that exists and is no shared library: this test's own source, by its
+# absolute path (__FILE__ is relative to the build folder under Ninja).
+target_compile_definitions(plugin_test PRIVATE ${FTCLAB_TEST_PLUGIN_PATHS}
+                                               FTCLAB_NOT_A_LIBRARY="${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.cpp")
 add_dependencies(plugin_test ${FTCLAB_TEST_PLUGIN_TARGETS})
 add_test(NAME plugin_test COMMAND plugin_test)
 

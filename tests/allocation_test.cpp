@@ -1,8 +1,12 @@
 // The time-step loop does not allocate: a run's heap allocations (all in its
-// setup) are the same whether it takes 1,000 steps or 20,000, for every
-// controller, link count and option that changes the loop.
+// setup) are the same whether it takes 1,000 steps or 4,000, for every
+// controller, link count and option that changes the loop. Every fault event
+// and the settle time fall between the two ends, so the longer run has every
+// kind of step the shorter one lacks: fault onsets, split steps and the
+// metrics after the settle time.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -45,6 +49,8 @@ void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); 
 namespace ftclab {
 namespace {
 
+constexpr double kShortRun = 1.0, kLongRun = 4.0;  // [s], at dt = 1 ms
+
 long long allocations_of_run(Scenario s, double duration) {
   s.simulation.duration = duration;
   const long long before = g_allocations.load();
@@ -53,10 +59,28 @@ long long allocations_of_run(Scenario s, double duration) {
   return g_allocations.load() - before;
 }
 
-void expect_loop_allocation_free(const Scenario& s) {
-  allocations_of_run(s, 6.0);  // the first run also builds one-time tables (the scenario's field list)
-  const long long short_run = allocations_of_run(s, 6.0);
-  const long long long_run = allocations_of_run(s, 20.0);
+// The scenario with the settle time before the short run's end and every
+// fault starting between the two run lengths: a fault that starts elsewhere
+// (the examples' start after 4 s) is moved there, in its order, a ramp
+// shortened to end there too.
+Scenario events_between_the_run_lengths(Scenario s) {
+  s.evaluation.settle_time = 0.5 * kShortRun;
+  for (std::size_t i = 0; i < s.faults.size(); ++i) {
+    FaultEvent& f = s.faults[i];
+    if (f.start > kShortRun && f.start < kLongRun - 1.0) continue;
+    f.start = kShortRun + 0.5 + 0.25 * static_cast<double>(i);
+    if (f.kind == FaultKind::ramp) f.duration = std::min(f.duration, 1.0);
+  }
+  return s;
+}
+
+void expect_loop_allocation_free(const Scenario& scenario) {
+  const Scenario s = events_between_the_run_lengths(scenario);
+  // The first run also builds one-time tables (the scenario's field list); it
+  // is short, so that a table built lazily inside the loop counts as an allocation.
+  allocations_of_run(s, kShortRun);
+  const long long short_run = allocations_of_run(s, kShortRun);
+  const long long long_run = allocations_of_run(s, kLongRun);
   EXPECT_GT(short_run, 0);  // the counter works: setup does allocate
   EXPECT_EQ(short_run, long_run);
 }

@@ -3,7 +3,8 @@
 // split there, so a faulted run converges at RK4's fourth order, whatever the
 // fault kind, the plant kind and the control mode, with the event on the time
 // grid or off it. Each case is run at dt, dt/2 and dt/4 against a reference at
-// dt/64; halving dt must divide the final state's error by 2^4 (order in
+// dt/16 (whose own error, 4^4 = 256 times smaller than at dt/4, moves the
+// second order by under 0.01); halving dt must divide the final state's error by 2^4 (order in
 // [3.75, 4.25], an error ratio of 13.5 to 19; measured 3.91 to 4.03, and a
 // first-order onset error reads as order -0.9 to 2.2).
 #include <gtest/gtest.h>
@@ -100,7 +101,7 @@ std::pair<double, double> orders(Plant plant, FaultKind kind, bool bias, Onset o
     add_fault(s, kind, bias, onset);
     return simulate(s, opt);
   };
-  const SimResult ref = run(dt / 64);
+  const SimResult ref = run(dt / 16);
   const int n = base_scenario(plant, dt, sampled).n();
   const double e1 = final_state_error(run(dt), ref, n), e2 = final_state_error(run(dt / 2), ref, n),
                e3 = final_state_error(run(dt / 4), ref, n);

@@ -109,7 +109,7 @@ TEST(Plugins, ANonzeroCodeFailsThatRunOnly) {
 TEST(Plugins, BrokenPluginsAreRefusedWithTheirReason) {
   load_good_plugin();
   EXPECT_NE(refusal("/nonexistent/plugin.so").find("no such file"), std::string::npos);
-  EXPECT_NE(refusal(__FILE__).find("not a loadable shared library"), std::string::npos);
+  EXPECT_NE(refusal(FTCLAB_NOT_A_LIBRARY).find("not a loadable shared library"), std::string::npos);
   EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_NO_SYMBOL).find("no symbol ftclab_controllers"), std::string::npos);
   EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_ABI).find("ABI version 99, this ftclab speaks version 1"), std::string::npos);
   EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_NAME_CLASH).find("\"ctc\" is already registered (built-in)"), std::string::npos);

@@ -17,14 +17,16 @@ source "$here/../serve.sh"
 robots="$examples/robots"
 rows_of() { tail -n +2 "$1/samples.csv" | sort; }
 
-# A 2-s version of the two-arm scenario, its URDF by file name.
+# A 1-s version of the two-arm scenario (500 steps: what is tested here is
+# the path through every job kind, not the robot's behaviour over time), its
+# URDF by file name.
 cp "$robots/dual_arm.urdf" "$work/"
 python3 - "$robots/dual_arm_fault.json" "$work/scenario.json" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
-d["simulation"] = {"duration": 2.0, "dt": 0.002}
-d["evaluation"] = {"settle_time": 1.0, "tolerance": 0.05}
-d["faults"][0]["start"] = 0.5
+d["simulation"] = {"duration": 1.0, "dt": 0.002}
+d["evaluation"] = {"settle_time": 0.5, "tolerance": 0.05}
+d["faults"][0]["start"] = 0.3
 json.dump(d, open(sys.argv[2], "w"))
 PY
 
@@ -57,7 +59,7 @@ cat >"$work/campaign.json" <<'JSON'
 {
   "scenario_file": "scenario.json",
   "controllers": ["aftc", "ctc"],
-  "samples": 12,
+  "samples": 8,
   "seed": 3,
   "dispersions": [
     {"path": "/faults/0/effectiveness", "distribution": "uniform", "low": 0.3, "high": 1.0},

@@ -224,7 +224,8 @@ void check_body(int status, const std::string& head, const std::string& body) {
   try {
     doc = parse_json_text(body, JsonTextOptions{"", "a response", 512});
   } catch (const SpecError& e) {
-    fuzz::contract_broken("a JSON response body that does not parse", std::string(e.what()) + "\n  " + body.substr(0, 500));
+    fuzz::contract_broken("a JSON response body that does not parse",
+                          std::string(e.what()) + "\n  its head:\n" + head + "  its body:\n" + body.substr(0, 500));
   }
   if (status >= 400) {
     const json* error = doc.is_object() && doc.contains("error") ? &doc["error"] : nullptr;

@@ -58,13 +58,16 @@ fuzz_one() {
 status=0
 running=0
 for h in "${harnesses[@]}"; do
-  (fuzz_one "$h" >"$work/report-$h" 2>&1; echo $? >"$work/rc-$h") &
+  # A failing harness must neither end its subshell before its status is
+  # written nor, through wait, end this script (set -e) before every harness
+  # has run and every report is printed.
+  (rc=0; fuzz_one "$h" >"$work/report-$h" 2>&1 || rc=$?; echo "$rc" >"$work/rc-$h") &
   running=$((running + 1))
-  if [ "$running" -ge "${FUZZ_JOBS:-$(nproc)}" ]; then wait -n; running=$((running - 1)); fi
+  if [ "$running" -ge "${FUZZ_JOBS:-$(nproc)}" ]; then wait -n || true; running=$((running - 1)); fi
 done
-wait
+wait || true
 for h in "${harnesses[@]}"; do
-  cat "$work/report-$h"
+  cat "$work/report-$h" 2>/dev/null || echo "fuzz_$h: FAILED (no report: the harness's runner died)"
   [ "$(cat "$work/rc-$h" 2>/dev/null)" = 0 ] || status=1
 done
 [ $status -eq 0 ] && rm -rf "$work"

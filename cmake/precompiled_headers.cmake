@@ -1,16 +1,25 @@
-# Precompiled headers (FTCLAB_PCH, GCC only): Eigen, nlohmann/json and the
-# standard library headers that nearly every translation unit includes, and
-# GoogleTest for the tests, parsed once per build instead of once per file
+# Precompiled headers (FTCLAB_PCH; GCC and clang): Eigen, nlohmann/json and
+# the standard library headers that nearly every translation unit includes,
+# and GoogleTest for the tests, parsed once per build instead of once per file
 # (docs/testing.md measures the saving). Two small targets own the headers;
-# every other target reuses theirs (REUSE_FROM), which GCC accepts because all
-# of them are compiled with the same options. -Winvalid-pch names any file
-# that cannot use them (GCC then reads the headers as text: slower, never wrong).
-option(FTCLAB_PCH "Precompile the heaviest headers (GCC)" ON)
+# every other target reuses theirs (REUSE_FROM), which both compilers accept
+# because all of them are compiled with the same options. With GCC,
+# -Winvalid-pch names any file that cannot use them (GCC then reads the
+# headers as text: slower, never wrong); clang refuses a mismatch outright.
+option(FTCLAB_PCH "Precompile the heaviest headers" ON)
 set(FTCLAB_PCH_ACTIVE OFF)
-if(FTCLAB_PCH AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+if(FTCLAB_PCH AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set(FTCLAB_PCH_ACTIVE ON)
 endif()
 
+# What ccache needs to cache compiles that read a precompiled header
+# (scripts/ccache-env sets the matching sloppiness): GCC's -fpch-preprocess,
+# clang's precompiled header without its build time stamp.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(FTCLAB_PCH_FLAGS -Winvalid-pch -fpch-preprocess)
+else()
+  set(FTCLAB_PCH_FLAGS -Xclang -fno-pch-timestamp)
+endif()
 set(FTCLAB_PCH_HEADERS <algorithm> <cmath> <functional> <map> <memory> <optional> <stdexcept> <string>
                        <string_view> <vector> <Eigen/Dense> <nlohmann/json.hpp>)
 
@@ -20,7 +29,7 @@ if(FTCLAB_PCH_ACTIVE)
   add_library(ftclab_pch OBJECT ${CMAKE_BINARY_DIR}/ftclab_pch.cpp)
   target_link_libraries(ftclab_pch PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
   target_compile_definitions(ftclab_pch PRIVATE EIGEN_DONT_VECTORIZE)
-  target_compile_options(ftclab_pch PRIVATE -Winvalid-pch -fpch-preprocess)
+  target_compile_options(ftclab_pch PRIVATE ${FTCLAB_PCH_FLAGS})
   target_precompile_headers(ftclab_pch PRIVATE ${FTCLAB_PCH_HEADERS})
 endif()
 
@@ -37,11 +46,10 @@ function(ftclab_use_pch target)
       add_library(ftclab_test_pch OBJECT ${CMAKE_BINARY_DIR}/ftclab_test_pch.cpp)
       target_link_libraries(ftclab_test_pch PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json GTest::gtest)
       target_compile_definitions(ftclab_test_pch PRIVATE EIGEN_DONT_VECTORIZE)
-      target_compile_options(ftclab_test_pch PRIVATE -Winvalid-pch -fpch-preprocess)
+      target_compile_options(ftclab_test_pch PRIVATE ${FTCLAB_PCH_FLAGS})
       target_precompile_headers(ftclab_test_pch PRIVATE ${FTCLAB_PCH_HEADERS} <gtest/gtest.h>)
     endif()
   endif()
   target_precompile_headers(${target} REUSE_FROM ${owner})
-  # -fpch-preprocess: ccache hashes the precompiled header itself (scripts/ccache-env).
-  target_compile_options(${target} PRIVATE -Winvalid-pch -fpch-preprocess)
+  target_compile_options(${target} PRIVATE ${FTCLAB_PCH_FLAGS})
 endfunction()

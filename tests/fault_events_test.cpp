@@ -6,7 +6,7 @@
 // dt/16 (whose own error, 4^4 = 256 times smaller than at dt/4, moves the
 // second order by under 0.01); halving dt must divide the final state's error by 2^4 (order in
 // [3.75, 4.25], an error ratio of 13.5 to 19; measured 3.91 to 4.03, and a
-// first-order onset error reads as order -0.9 to 2.2).
+// first-order onset error read as order -0.9 to 2.2 against dt/64).
 #include <gtest/gtest.h>
 
 #include <cmath>

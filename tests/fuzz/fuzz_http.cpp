@@ -276,6 +276,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view request(reinterpret_cast<const char*>(data), size);
   const std::string answer = exchange(the_server(), request);
   const std::string l = lower(request);
-  check_answer(answer, l.rfind("head", 0) == 0 || l.find("\nhead") != std::string::npos);
+  // Any "head " may be a request line: the server can meet one after
+  // whitespace or bytes that a fuzzed request left behind.
+  check_answer(answer, l.find("head ") != std::string::npos);
   return 0;
 }

@@ -27,7 +27,15 @@ set(FTCLAB_UNIT_TESTS
 # there by shorter tests (docs/testing.md lists which).
 set(FTCLAB_SANITIZER_SKIPS_reproduction_test Reproduction.PaperRobotAsUrdfGivesTheSameNineRuns)
 set(FTCLAB_SANITIZER_SKIPS_spatial_dynamics_test "*.EnergyIsConservedWithoutTorques/*:*.MomentumIsConservedUnderJointTorques/*")
+# A test whose assertion the sanitizers cannot change, left whole to the
+# Release build: allocation_test counts heap allocations in the time-step
+# loop; the code it runs is run under the sanitizers by other tests
+# (docs/testing.md lists which).
+set(FTCLAB_RELEASE_ONLY_TESTS allocation_test)
 foreach(test ${FTCLAB_UNIT_TESTS})
+  if(FTCLAB_SANITIZE AND test IN_LIST FTCLAB_RELEASE_ONLY_TESTS)
+    continue()
+  endif()
   add_executable(${test} ${test}.cpp)
   target_link_libraries(${test} PRIVATE ftclab::core GTest::gtest_main)
   if(FTCLAB_SANITIZE AND DEFINED FTCLAB_SANITIZER_SKIPS_${test})
@@ -43,7 +51,9 @@ endforeach()
 target_compile_definitions(scenario_json_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 target_compile_definitions(reproduction_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 target_compile_definitions(urdf_robot_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
-target_compile_definitions(allocation_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+if(TARGET allocation_test)
+  target_compile_definitions(allocation_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+endif()
 
 # The CLI, end to end: exit codes, outputs, atomicity.
 add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:ftclab>
@@ -171,7 +181,9 @@ foreach(cost_and_test 30:server_slurm_test 20:server_api_test 15:server_crash_te
   string(REPLACE ":" ";" pair ${cost_and_test})
   list(GET pair 0 cost)
   list(GET pair 1 test)
-  set_tests_properties(${test} PROPERTIES COST ${cost})
+  if(TEST ${test})
+    set_tests_properties(${test} PROPERTIES COST ${cost})
+  endif()
 endforeach()
 
 # Every test executable reads the tests' precompiled headers (cmake/precompiled_headers.cmake).

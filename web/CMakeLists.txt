@@ -34,16 +34,20 @@ if(NOT FTCLAB_BUILD_TESTS)
 endif()
 set(chromium_path /usr/bin/chromium)
 
-# Pure modules (CSV, traces, statistics, JSON Pointer location, claims, schema
-# assistance) and the browser run against the mock: the same in every build,
-# so not repeated in the sanitizer build.
-if(NOT FTCLAB_SANITIZE)
-  add_test(NAME web_unit COMMAND ${FTCLAB_NODE} --test test/unit/ WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  add_test(NAME web_e2e_mock
-           COMMAND ${FTCLAB_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/test/e2e.mjs --mock --web ${FTCLAB_WEB_DIST}
-                   --out ${CMAKE_CURRENT_BINARY_DIR}/e2e-mock --chromium ${chromium_path})
-  set_tests_properties(web_e2e_mock PROPERTIES TIMEOUT 600 RESOURCE_LOCK chromium COST 55)
+# The page's tests run in the Release build only: the page is the same in
+# every build, and every route and job kind it calls is run under the
+# sanitizers by the server tests (docs/testing.md).
+if(FTCLAB_SANITIZE)
+  return()
 endif()
+
+# Pure modules (CSV, traces, statistics, JSON Pointer location, claims, schema
+# assistance), and the browser run against the mock.
+add_test(NAME web_unit COMMAND ${FTCLAB_NODE} --test test/unit/ WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME web_e2e_mock
+         COMMAND ${FTCLAB_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/test/e2e.mjs --mock --web ${FTCLAB_WEB_DIST}
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/e2e-mock --chromium ${chromium_path})
+set_tests_properties(web_e2e_mock PROPERTIES TIMEOUT 600 RESOURCE_LOCK chromium COST 55)
 
 # The page against the real `ftclab serve --plugin` (the example plugin of
 # examples/plugins; temporary data folder, free port);

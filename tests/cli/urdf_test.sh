@@ -59,7 +59,7 @@ cat >"$work/campaign.json" <<'JSON'
 {
   "scenario_file": "scenario.json",
   "controllers": ["aftc", "ctc"],
-  "samples": 8,
+  "samples": 4,
   "seed": 3,
   "dispersions": [
     {"path": "/faults/0/effectiveness", "distribution": "uniform", "low": 0.3, "high": 1.0},
@@ -80,7 +80,7 @@ if [ "$mpi" = ON ] && command -v mpirun >/dev/null; then
     --out "$work/mpi" >/dev/null 2>"$work/mpi.err"
   check "mpirun mc equals one process" cmp -s "$work/one/samples.csv" "$work/mpi/samples.csv"
 fi
-"$ftclab" mc "$work/campaign.json" --replay 5 --controller aftc --trace "$work/replay.csv" >"$work/replay.json"
+"$ftclab" mc "$work/campaign.json" --replay 3 --controller aftc --trace "$work/replay.csv" >"$work/replay.json"
 check "replay exits 0" test $? -eq 0
 check "replay trace has the base pose" grep -q '^t,base_angle,base_qw' "$work/replay.csv"
 

@@ -112,6 +112,10 @@ check "the last server ran only the missing samples: $sims = 2 x ($total - $resu
 api "/jobs/$first/result" >"$work/first-result-after.json"
 check "a finished result is unchanged across restarts" cmp -s "$work/first-result.json" "$work/first-result-after.json"
 
+# A retried job is queued again; a free worker may already have taken it when
+# the answer is written (the job read on stdin).
+queued_or_running() { jq -e '.status == "queued" or .status == "running"' >/dev/null; }
+
 # A tuning run killed outright is marked interrupted; retry starts it again.
 if curl -s "http://127.0.0.1:$port/api/v1/health" | jq -e '.kinds | index("tune")' >/dev/null; then
   jq -c '{kind: "tune", name: "killed tuning", spec: {campaign: {scenario: .scenario, seed: 3, dispersions: .dispersions[0:1]},
@@ -126,7 +130,7 @@ if curl -s "http://127.0.0.1:$port/api/v1/health" | jq -e '.kinds | index("tune"
   done_before=$(field "$tune" .progress.done)
   check "the killed attempt's evaluations are kept" \
     test "$(api "/jobs/$tune/history.csv" | tail -n +2 | wc -l)" -ge "$done_before" -a "$done_before" -ge 3
-  check "retry queues it again" test "$(api "/jobs/$tune/retry" -X POST | jq -r .status)" = queued
+  check "retry queues it again" queued_or_running <<<"$(api "/jobs/$tune/retry" -X POST)"
   check "the retried tuning runs" wait_progress "$tune" 2
   api "/jobs/$tune/cancel" -X POST >/dev/null
   check "the retried tuning stops on cancel" wait_done "$tune"
@@ -148,7 +152,7 @@ if curl -s "http://127.0.0.1:$port/api/v1/health" | jq -e '.kinds | index("compa
   check "the killed comparison's evaluations are kept" \
     test "$(api "/jobs/$cmp_id/history.csv" | tail -n +2 | wc -l)" -ge "$done_before" -a "$done_before" -ge 3
   check "its history names the contender" test "$(api "/jobs/$cmp_id/history.csv" | sed -n 2p | cut -d, -f1)" = aftc
-  check "retry queues the comparison again" test "$(api "/jobs/$cmp_id/retry" -X POST | jq -r .status)" = queued
+  check "retry queues the comparison again" queued_or_running <<<"$(api "/jobs/$cmp_id/retry" -X POST)"
   check "the retried comparison runs" wait_progress "$cmp_id" 2
   api "/jobs/$cmp_id/cancel" -X POST >/dev/null
   check "the retried comparison stops on cancel" wait_done "$cmp_id"

@@ -17,6 +17,7 @@ set(FTCLAB_UNIT_TESTS
   montecarlo_spec_test
   montecarlo_statistics_test
   reproduction_test
+  rk4_test
   scenario_json_test
   simulate_test
   spatial_dynamics_test

@@ -5,21 +5,15 @@
 #include <deque>
 #include <stdexcept>
 
+#include "core/controllers/built_in_laws.hpp"
 #include "core/util/error.hpp"
 #include "core/util/json_reader.hpp"
 #include "core/util/number_text.hpp"
 
 namespace ftclab {
 
-// The built-in laws, one line each: X(name) means the law's own file defines
-// ControllerDescription name_controller(). The first is the default controller.
-#define FTCLAB_BUILT_IN_LAWS(X) \
-  X(aftc)                       \
-  X(ntsmc)                      \
-  X(ctc)                        \
-  X(pd)
-
-#define FTCLAB_DECLARE_LAW(name) ControllerDescription name##_controller();
+// Each built-in law's description, defined in its own file (built_in_laws.hpp).
+#define FTCLAB_DECLARE_LAW(name, Law) ControllerDescription name##_controller();
 FTCLAB_BUILT_IN_LAWS(FTCLAB_DECLARE_LAW)
 #undef FTCLAB_DECLARE_LAW
 
@@ -39,7 +33,7 @@ struct Registry {
   std::vector<const ControllerDescription*> all;
 
   Registry() {
-#define FTCLAB_ADD_LAW(name) add(name##_controller());
+#define FTCLAB_ADD_LAW(name, Law) add(name##_controller());
     FTCLAB_BUILT_IN_LAWS(FTCLAB_ADD_LAW)
 #undef FTCLAB_ADD_LAW
   }

@@ -5,28 +5,20 @@
 // kernel for its own (lane_kernels_*.cpp).
 #pragma once
 
-#include <array>
-#include <string_view>
+#include "core/controllers/built_in_laws.hpp"
 
 namespace ftclab {
 
 inline constexpr int kBatchLanes = 8;  // samples per batch, whatever the instruction set
 inline constexpr int kLaneMaxLinks = 3;
 
-// The built-in laws that run in lanes, in kernel-table order.
-inline constexpr std::array<std::string_view, 4> kLaneLaws{"aftc", "ntsmc", "ctc", "pd"};
-inline int lane_law_index(std::string_view name) {
-  for (int k = 0; k < static_cast<int>(kLaneLaws.size()); ++k)
-    if (kLaneLaws[k] == name) return k;
-  return -1;
-}
-
 template <int N>
 struct LaneBlock {
   static constexpr int Q = N + 1;   // base + joints
-  static constexpr int S = N + 2;   // the largest built-in controller state (AFTC)
-  static constexpr int kGains = 8;  // the most scalar gains of a built-in law (NTSMC)
-  static constexpr int kJointGains = 2;
+  // Room for the most gains and controller states of any built-in law.
+  static constexpr int S = built_in_law_room(N).states;
+  static constexpr int kGains = built_in_law_room(N).scalar_gains;
+  static constexpr int kJointGains = built_in_law_room(N).joint_gains;
 
   int chunks = 1;          // lanes in use, in the kernel's own lane width, rounded up
   bool exact = false;      // no sensor noise in any lane: the controller's model is evaluated at the plant's state
@@ -68,15 +60,16 @@ struct LaneBlock {
   alignas(64) double dx[S][kBatchLanes];
 };
 
-// The kernels of one instruction set: step and control for N = 1..3 and each law.
+// The kernels of one instruction set: step and control for N = 1..3 and each
+// built-in law, in kBuiltInLaws' order (every built-in law runs in lanes).
 struct LaneKernelTable {
   using Step = void (*)(void* block, bool held);
   using Control = void (*)(void* block);
   // No default member initialisers: a trivial type has no constructor that a
   // kernel file, compiled for a wider instruction set, could emit for everyone.
   int width;  // lanes of one SIMD register
-  Step step[kLaneMaxLinks][kLaneLaws.size()];
-  Control control[kLaneMaxLinks][kLaneLaws.size()];
+  Step step[kLaneMaxLinks][kBuiltInLaws.size()];
+  Control control[kLaneMaxLinks][kBuiltInLaws.size()];
 };
 
 }  // namespace ftclab

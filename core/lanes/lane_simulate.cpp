@@ -8,10 +8,6 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "core/controllers/aftc_law.hpp"
-#include "core/controllers/ctc_law.hpp"
-#include "core/controllers/ntsmc_law.hpp"
-#include "core/controllers/pd_law.hpp"
 #include "core/controllers/registry.hpp"
 #include "core/faults/actuator_faults.hpp"
 #include "core/lanes/planar_lanes.hpp"
@@ -24,17 +20,17 @@
 namespace ftclab {
 namespace {
 
-// The gain names of lane law `law`, scalar and per joint.
+// The gain names of built-in law `law` (its kBuiltInLaws index), scalar and per joint.
 struct GainNames {
   std::span<const char* const> scalar, joint;
 };
 GainNames lane_law_gains(int law) {
-  switch (law) {
-    case 0: return {AftcLaw<double, 1>::kScalarGains, AftcLaw<double, 1>::kJointGains};
-    case 1: return {NtsmcLaw<double, 1>::kScalarGains, NtsmcLaw<double, 1>::kJointGains};
-    case 2: return {CtcLaw<double, 1>::kScalarGains, CtcLaw<double, 1>::kJointGains};
-    default: return {PdLaw<double, 1>::kScalarGains, PdLaw<double, 1>::kJointGains};
-  }
+  int k = 0;
+#define FTCLAB_LAW_GAINS(name, Law) \
+  if (law == k++) return {Law<double, 1>::kScalarGains, Law<double, 1>::kJointGains};
+  FTCLAB_BUILT_IN_LAWS(FTCLAB_LAW_GAINS)
+#undef FTCLAB_LAW_GAINS
+  throw std::logic_error("no built-in law " + std::to_string(law));
 }
 
 bool nominal_plant(const PlantScales& p) {
@@ -57,7 +53,7 @@ class LaneDriver {
     for (const Scenario* s : scenarios) lanes_.push_back(std::make_unique<Lane>(*s));
     width_ = static_cast<int>(lanes_.size());
     const Scenario& s0 = *scenarios[0];
-    law_ = lane_law_index(s0.controller.type);
+    law_ = built_in_law_index(s0.controller.type);
     Block& b = *block_;
     b.chunks = (width_ + kernels.width - 1) / kernels.width;
     for (double& h : b.h) h = s0.simulation.dt;
@@ -479,7 +475,7 @@ decltype(auto) dispatch_lane_links(int n, F&& f) {
 }  // namespace
 
 bool runs_in_lanes(const Scenario& s) {
-  return !s.robot.is_spatial() && s.n() >= 1 && s.n() <= kLaneMaxLinks && lane_law_index(s.controller.type) >= 0;
+  return !s.robot.is_spatial() && s.n() >= 1 && s.n() <= kLaneMaxLinks && built_in_law_index(s.controller.type) >= 0;
 }
 
 SimResult simulate_lone(const Scenario& s, const SimOptions& options) {
@@ -502,7 +498,7 @@ std::vector<BatchRun> simulate_batch(std::span<const Scenario* const> scenarios,
     try {
       validate(s);
       if (runs_in_lanes(s)) {
-        shapes[{s.n(), lane_law_index(s.controller.type), s.simulation.dt, s.steps(), s.simulation.control_period}]
+        shapes[{s.n(), built_in_law_index(s.controller.type), s.simulation.dt, s.steps(), s.simulation.control_period}]
             .push_back(i);
         continue;
       }

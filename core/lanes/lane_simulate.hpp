@@ -1,5 +1,5 @@
 // Runs in SIMD lanes: planar robots of 1 to 3 links under a built-in law
-// (lane_block.hpp's kLaneLaws) step in batches of up to kBatchLanes samples
+// (every built-in law, built_in_laws.hpp) step in batches of up to kBatchLanes samples
 // on the kernels of the active instruction set (simd_target.hpp). A lone run
 // of such a scenario (simulate(), with or without a trace) is the same
 // driver on the T = double kernels, so a sample's metrics are the same bits

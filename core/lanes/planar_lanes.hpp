@@ -7,12 +7,9 @@
 
 #include <cmath>
 
-#include "core/controllers/aftc_law.hpp"
-#include "core/controllers/ctc_law.hpp"
-#include "core/controllers/ntsmc_law.hpp"
-#include "core/controllers/pd_law.hpp"
 #include "core/lanes/lane_block.hpp"
 #include "core/lanes/lane_ops.hpp"
+#include "core/sim/rk4.hpp"
 
 namespace ftclab::lanes {
 
@@ -303,41 +300,40 @@ class Chunk {
     for (int k = 0; k < Q; ++k) out.dq[k] = x.dq[k];
   }
 
-  void combine(const State& x, const Rates& k, const T& h, State& out) const {
-    for (int i = 0; i < Q; ++i) {
-      out.q[i] = x.q[i] + h * k.dq[i];
-      out.dq[i] = x.dq[i] + h * k.ddq[i];
-    }
-    for (int i = 0; i < states_; ++i) out.x[i] = x.x[i] + h * k.dx[i];
-  }
+  // The chunk over one step, as the RK4 stepper sees it (core/sim/rk4.hpp):
+  // held, the torque held over the step (sampled-data), else the controller
+  // is part of the state and its first stage's torque goes to tau1.
+  struct Interval {
+    using Scalar = T;
+    using State = Chunk::State;
+    using Rates = Chunk::Rates;
+    const Chunk& chunk;
+    const T* held;
+    T* tau1;
 
-  // One RK4 step of x; tau1 receives the first stage's torque (continuous control).
+    FTCLAB_LANE_INLINE void rates(Rk4Stage at, const State& x, Rates& k) const {
+      chunk.rates(static_cast<int>(at), x, held, k, at == Rk4Stage::start ? tau1 : nullptr);
+    }
+    template <int... W, class... K>
+    FTCLAB_LANE_INLINE void update(const State& x, const T& h, State& out, const K&... k) const {
+      for (int i = 0; i < Q; ++i) {
+        out.q[i] = rk4_sum<W...>(x.q[i], h, k.dq[i]...);
+        out.dq[i] = rk4_sum<W...>(x.dq[i], h, k.ddq[i]...);
+      }
+      if (held == nullptr)
+        for (int i = 0; i < chunk.states_; ++i) out.x[i] = rk4_sum<W...>(x.x[i], h, k.dx[i]...);
+    }
+  };
+
+  // One RK4 step of x over the block's step length; tau1 receives the first
+  // stage's torque (continuous control).
   void step(State& x, bool held_torque, T* tau1) const {
-    const T dt = ld(b_.h);
-    const T half = T(0.5) * dt;
     T held[N];
-    const T* h = nullptr;
-    if (held_torque) {
+    if (held_torque)
       for (int i = 0; i < N; ++i) held[i] = ld(b_.tau_held[i]);
-      h = held;
-    }
-    Rates k1, k2, k3, k4;
-    State stage;
-    rates(0, x, h, k1, tau1);
-    combine(x, k1, half, stage);
-    rates(1, stage, h, k2, nullptr);
-    combine(x, k2, half, stage);
-    rates(1, stage, h, k3, nullptr);
-    combine(x, k3, dt, stage);
-    rates(2, stage, h, k4, nullptr);
-    const T h6 = dt / T(6.0);
-    for (int i = 0; i < Q; ++i) {
-      x.q[i] = x.q[i] + h6 * (k1.dq[i] + T(2.0) * k2.dq[i] + T(2.0) * k3.dq[i] + k4.dq[i]);
-      x.dq[i] = x.dq[i] + h6 * (k1.ddq[i] + T(2.0) * k2.ddq[i] + T(2.0) * k3.ddq[i] + k4.ddq[i]);
-    }
-    if (!held_torque)
-      for (int i = 0; i < states_; ++i)
-        x.x[i] = x.x[i] + h6 * (k1.dx[i] + T(2.0) * k2.dx[i] + T(2.0) * k3.dx[i] + k4.dx[i]);
+    Interval interval{*this, held_torque ? held : nullptr, tau1};
+    Rk4Scratch<Interval> scratch;
+    rk4_step(interval, x, ld(b_.h), scratch);
   }
 
   T ld(const double (&row)[kBatchLanes]) const { return L::load(row + lane_); }
@@ -387,20 +383,22 @@ void control_block(void* block) {
   }
 }
 
-// The kernel table of lane type T.
+// The kernel table of lane type T: every built-in law, in kBuiltInLaws' order.
 template <class T>
 LaneKernelTable make_lane_kernels() {
   LaneKernelTable t{};
   t.width = Lanes<T>::width;
   auto fill = [&]<int N>() {
-    t.step[N - 1][0] = &step_block<T, N, AftcLaw>;
-    t.step[N - 1][1] = &step_block<T, N, NtsmcLaw>;
-    t.step[N - 1][2] = &step_block<T, N, CtcLaw>;
-    t.step[N - 1][3] = &step_block<T, N, PdLaw>;
-    t.control[N - 1][0] = &control_block<T, N, AftcLaw>;
-    t.control[N - 1][1] = &control_block<T, N, NtsmcLaw>;
-    t.control[N - 1][2] = &control_block<T, N, CtcLaw>;
-    t.control[N - 1][3] = &control_block<T, N, PdLaw>;
+    int k = 0;
+#define FTCLAB_LANE_LAW(name, Law)                                                                         \
+  static_assert(Law<T, N>::kScalarGains.size() <= LaneBlock<N>::kGains, #name ": more scalar gains than a lane block holds"); \
+  static_assert(Law<T, N>::kJointGains.size() <= LaneBlock<N>::kJointGains, #name ": more per-joint gains than a lane block holds"); \
+  static_assert(Law<T, N>::state_size(N) <= LaneBlock<N>::S, #name ": more controller states than a lane block holds"); \
+  t.step[N - 1][k] = &step_block<T, N, Law>;                                                                \
+  t.control[N - 1][k] = &control_block<T, N, Law>;                                                          \
+  ++k;
+    FTCLAB_BUILT_IN_LAWS(FTCLAB_LANE_LAW)
+#undef FTCLAB_LANE_LAW
   };
   fill.template operator()<1>();
   fill.template operator()<2>();

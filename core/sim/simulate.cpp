@@ -9,6 +9,7 @@
 #include "core/lanes/lane_simulate.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/sim/planar_plant.hpp"
+#include "core/sim/rk4.hpp"
 #include "core/sim/spatial_plant.hpp"
 #include "core/signals/disturbance.hpp"
 #include "core/signals/reference.hpp"
@@ -93,8 +94,8 @@ class Simulator {
     typename D::VecN tau1, tau_held;
     tau_held.setZero(n());
     const Eigen::Index states = x.x.size();
-    for (Rates* k : {&k1_, &k2_, &k3_, &k4_}) k->dx.setZero(states);
-    stage_ = x;
+    for (Rates* k : {&rk_.k1, &rk_.k2, &rk_.k3, &rk_.k4}) k->dx.setZero(states);
+    rk_.stage = x;
     State row_state = x;  // the state at a recorded row's time
     ControllerState dx_held = ControllerState::Zero(states);  // sampled-data control
     double t_end = 0.0;
@@ -125,8 +126,10 @@ class Simulator {
         signals_at(a_mid, sig_mid, a_mid);
         signals_at(b, sig1, a_mid);
         faults_at(a, sig0, a_mid);  // the interval's own piece, also at its start
-        typename D::VecN* first_tau = a == t && continuous ? &tau1 : nullptr;
-        rk4(a, a_mid, b, h, sig0, sig_mid, sig1, x, continuous ? nullptr : &tau_held, first_tau);
+        Interval interval{*this, {a, a_mid, b}, {&sig0, &sig_mid, &sig1}, continuous ? nullptr : &tau_held,
+                          a == t && continuous ? &tau1 : nullptr};
+        rk4_step(interval, x, h, rk_);
+        Plant::normalize(x.q);
         if (b == t_next) break;
         a = b;
       }
@@ -150,7 +153,7 @@ class Simulator {
       typename D::VecN tau_end;
       if (period_steps == 0) {
         signals_at(t_end, sig0);
-        rates(t_end, sig0, x, nullptr, k1_, &tau_end);
+        rates(t_end, sig0, x, nullptr, rk_.k1, &tau_end);
       } else {
         tau_end = tau_held;
       }
@@ -190,21 +193,32 @@ class Simulator {
     for (int i = 0; i < n(); ++i) faults_.at(i, t, piece, sig.rho[i], sig.bias[i]);
   }
 
-  // One RK4 step of x over [a, b] (h = b - a, a_mid its midpoint) with the
-  // signals at a, a_mid and b. held: the torque held over the step
-  // (sampled-data control), else the controller is part of the RK4 state and
-  // its first stage's torque goes to *tau_first if given.
-  void rk4(double a, double a_mid, double b, double h, const TimeSignals<N>& s0, const TimeSignals<N>& s_mid,
-           const TimeSignals<N>& s1, State& x, const typename D::VecN* held, typename D::VecN* tau_first) {
-    rates(a, s0, x, held, k1_, tau_first);
-    combine(x, k1_, 0.5 * h, stage_);
-    rates(a_mid, s_mid, stage_, held, k2_, nullptr);
-    combine(x, k2_, 0.5 * h, stage_);
-    rates(a_mid, s_mid, stage_, held, k3_, nullptr);
-    combine(x, k3_, h, stage_);
-    rates(b, s1, stage_, held, k4_, nullptr);
-    advance(x, k1_, k2_, k3_, k4_, h, held == nullptr);
-  }
+  // The closed loop over one interval [a, b] of a step, as the RK4 stepper
+  // sees it (rk4.hpp): the signals at a, its midpoint and b; held: the
+  // torque held over the step (sampled-data control), else the controller is
+  // part of the state and its first stage's torque goes to *tau_first if given.
+  struct Interval {
+    using Scalar = double;
+    using State = Simulator::State;
+    using Rates = Simulator::Rates;
+    Simulator& sim;
+    double t[3];
+    const TimeSignals<N>* sig[3];
+    const typename D::VecN* held;
+    typename D::VecN* tau_first;
+
+    void rates(Rk4Stage at, const State& x, Rates& k) {
+      const int i = static_cast<int>(at);
+      sim.rates(t[i], *sig[i], x, held, k, at == Rk4Stage::start ? tau_first : nullptr);
+    }
+    template <int... W, class... K>
+    void update(const State& x, double h, State& out, const K&... k) const {
+      for (Eigen::Index i = 0; i < x.q.size(); ++i) out.q[i] = rk4_sum<W...>(x.q[i], h, k.dq[i]...);
+      for (Eigen::Index i = 0; i < x.dq.size(); ++i) out.dq[i] = rk4_sum<W...>(x.dq[i], h, k.ddq[i]...);
+      if (held == nullptr)
+        for (Eigen::Index i = 0; i < x.x.size(); ++i) out.x[i] = rk4_sum<W...>(x.x[i], h, k.dx[i]...);
+    }
+  };
 
   // Noise held over step k (simulate.hpp).
   void draw_noise(long long k) {
@@ -247,21 +261,6 @@ class Simulator {
     }
     plant_.accelerations(x.q, x.dq, joint_torque_, held == nullptr, out.ddq);
     Plant::position_rate(x.q, x.dq, out.dq);
-  }
-
-  static void combine(const State& x, const Rates& k, double h, State& out) {
-    out.q = x.q + h * k.dq;
-    out.dq = x.dq + h * k.ddq;
-    out.x = x.x + h * k.dx;
-  }
-
-  static void advance(State& x, const Rates& k1, const Rates& k2, const Rates& k3, const Rates& k4, double dt,
-                      bool with_controller) {
-    const double h6 = dt / 6.0;
-    x.q += h6 * (k1.dq + 2.0 * k2.dq + 2.0 * k3.dq + k4.dq);
-    x.dq += h6 * (k1.ddq + 2.0 * k2.ddq + 2.0 * k3.ddq + k4.ddq);
-    if (with_controller) x.x += h6 * (k1.dx + 2.0 * k2.dx + 2.0 * k3.dx + k4.dx);
-    Plant::normalize(x.q);
   }
 
   bool diverged(const State& x) const {
@@ -315,8 +314,7 @@ class Simulator {
   mutable std::vector<double> pose_;
   ControlInput<N> in_;
   typename D::VecN tau_, joint_torque_;
-  Rates k1_, k2_, k3_, k4_;
-  State stage_;
+  Rk4Scratch<Interval> rk_;
   TimeSignals<N> sig_row_;
 };
 

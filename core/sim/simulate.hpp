@@ -50,7 +50,6 @@ inline StepNoise step_noise(const Scenario& s, int i, long long k) {
   return {draw(s.disturbance.noise_std, kDisturbanceNoise), draw(s.sensors.angle_noise_std, kAngleNoise),
           draw(s.sensors.rate_noise_std, kRateNoise)};
 }
-// Steps per control period; 0 for continuous control.
 // One interval of step [t, t_next) from a to the next fault event `upcoming`
 // or t_next (docs/model.md, "Events"): its end, its length h (exactly dt for
 // a whole step, so that a step's bits do not depend on whether others split)
@@ -64,6 +63,7 @@ inline StepInterval step_interval(double a, double t, double t_next, double dt, 
   return {end, h, a + 0.5 * h};
 }
 
+// Steps per control period; 0 for continuous control.
 inline int control_period_steps(const Scenario& s) {
   return s.simulation.control_period > 0.0 ? static_cast<int>(std::llround(s.simulation.control_period / s.simulation.dt))
                                            : 0;

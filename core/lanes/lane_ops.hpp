@@ -13,6 +13,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/util/lane_inline.hpp"
+
 namespace ftclab::lanes {
 
 // How a lane type is stored and seen as bits. Specialised for batches in
@@ -59,15 +61,6 @@ inline constexpr double kRoundMagic = 6755399441055744.0;
 // sin and cos of one angle together (see core/util/fast_sincos.hpp for the
 // method and its accuracy). Arguments beyond 1e5 rad, and non-finite ones, go
 // to the C library lane by lane.
-// Inlined: the calls of a stage are independent chains the CPU can overlap.
-// Not in sanitizer builds (FTCLAB_LANES_NO_FORCED_INLINE): there the forced
-// inlining multiplies the instrumented code and the compile time tenfold.
-// Inlining does not change a result.
-#if defined(FTCLAB_LANES_NO_FORCED_INLINE)
-#define FTCLAB_LANE_INLINE inline
-#else
-#define FTCLAB_LANE_INLINE inline __attribute__((always_inline))
-#endif
 
 template <class T>
 FTCLAB_LANE_INLINE void sincos(const T& x, T& s, T& c) {

@@ -15,8 +15,9 @@
 // and this file holds the tableau. Continuous and sampled-data control are
 // the same step: under a held torque the System's rates() leaves the
 // controller out and its update() leaves the controller state alone.
-// No header beyond the language: the lane kernels include it.
 #pragma once
+
+#include "core/util/lane_inline.hpp"
 
 namespace ftclab {
 
@@ -31,14 +32,14 @@ struct Rk4Scratch {
 
 // w k, with the weight 1 exact and free.
 template <int W, class T>
-inline T rk4_weighted(const T& k) {
+FTCLAB_LANE_INLINE T rk4_weighted(const T& k) {
   if constexpr (W == 1) return k;
   else return T(static_cast<double>(W)) * k;
 }
 
 // x + h (W_0 k_0 + W_1 k_1 + ...), summed left to right: one component of update().
 template <int W0, int... W, class T, class... K>
-inline T rk4_sum(const T& x, const T& h, const T& k0, const K&... k) {
+FTCLAB_LANE_INLINE T rk4_sum(const T& x, const T& h, const T& k0, const K&... k) {
   static_assert(sizeof...(W) == sizeof...(K), "one weight per rate");
   T acc = rk4_weighted<W0>(k0);
   ((acc = acc + rk4_weighted<W>(k)), ...);
@@ -47,7 +48,7 @@ inline T rk4_sum(const T& x, const T& h, const T& k0, const K&... k) {
 
 // One step of length h from x: x(t + h) to fourth order.
 template <class System>
-inline void rk4_step(System& sys, typename System::State& x, const typename System::Scalar& h, Rk4Scratch<System>& s) {
+FTCLAB_LANE_INLINE void rk4_step(System& sys, typename System::State& x, const typename System::Scalar& h, Rk4Scratch<System>& s) {
   using Scalar = typename System::Scalar;
   const Scalar half = Scalar(0.5) * h;
   sys.rates(Rk4Stage::start, x, s.k1);

@@ -299,6 +299,13 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {
     if (log) std::cerr << req.method << " " << req.target << " " << res.status << " " << res.body.size() << "\n";
   });
 
+  // SO_REUSEADDR only: httplib's default also sets SO_REUSEPORT, with which a
+  // second server binds the same port and the kernel splits the connections
+  // between the two (jobs appear and vanish). Now that bind fails.
+  http.set_socket_options([](socket_t sock) {
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   if (options_.port == 0) {
     port_ = http.bind_to_any_port(options_.host);
   } else {

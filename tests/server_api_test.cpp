@@ -135,6 +135,22 @@ TEST_F(Api, HealthAnswers) {
   EXPECT_TRUE(std::find(h["kinds"].begin(), h["kinds"].end(), "montecarlo") != h["kinds"].end());
 }
 
+// A second server on a port in use fails to bind instead of sharing the
+// port's connections with the first (httplib's default sets SO_REUSEPORT).
+TEST_F(Api, ASecondServerOnAPortInUseFailsToBind) {
+  start();
+  TempDir other;
+  server::ServerOptions o = options_for(other);
+  o.port = srv->port();
+  try {
+    server::Server second(std::move(o));
+    ADD_FAILURE() << "a second server bound port " << srv->port();
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("Address already in use"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(get("/api/v1/health")["status"], "ok");  // the first one still answers
+}
+
 TEST_F(Api, SimulateJobGivesTheCliDocument) {
   start();
   auto r = c->Post("/api/v1/jobs", json{{"kind", "simulate"}, {"spec", short_simulation()}, {"name", "one run"}}.dump(),

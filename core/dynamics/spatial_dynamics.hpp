@@ -299,13 +299,16 @@ inline void spatial_reduced_model(const SpatialModel<N>& m, const SpatialKinemat
   }
   for (int b = 1; b <= n; ++b) P.col(m.joint[b]).noalias() -= G.transpose() * g[b];
 
+  // Coefficient by coefficient (lazyProduct), as Eigen does by itself for
+  // these products below 7 joints: its blocked kernel, which it takes from 7
+  // joints on, costs more than the products themselves at these sizes.
   M = Hmm;
-  M.noalias() -= B.transpose() * G;
+  M.noalias() -= B.transpose().lazyProduct(G);
   typename Dims<N>::MatN Mdot = Hmm_dot;
-  Mdot.noalias() -= Bdot.transpose() * G;
-  Mdot.noalias() -= G.transpose() * Bdot;
-  const typename SD::Mat6N AG = Ic_dot[0] * G;
-  Mdot.noalias() += G.transpose() * AG;
+  Mdot.noalias() -= Bdot.transpose().lazyProduct(G);
+  Mdot.noalias() -= G.transpose().lazyProduct(Bdot);
+  const typename SD::Mat6N AG = Ic_dot[0].lazyProduct(G);
+  Mdot.noalias() += G.transpose().lazyProduct(AG);
   C = 0.5 * (Mdot + P - P.transpose());
 }
 

@@ -91,7 +91,8 @@ ShardFolder read_shard(const std::string& dir) {
                 std::to_string(meta.at("samples_planned").get<long long>()) + " samples): run shard " +
                 shard_text(f.shard) + " again");
     const std::string bin_file = (fs::path(dir) / meta.at("samples_file").get<std::string>()).string();
-    const std::string data = read_file_text(bin_file, "", "shard samples");
+    // No more than the metadata declares (a shard holds any number of samples).
+    const std::string data = read_file_text(bin_file, "", "shard samples", meta.at("samples_bytes").get<std::uint64_t>());
     if (data.size() != meta.at("samples_bytes").get<std::uint64_t>())
       throw bad("does not match '" + bin_file + "' (" + std::to_string(data.size()) + " bytes, expected " +
                 json_text(meta.at("samples_bytes")) + ")");

@@ -9,9 +9,33 @@
 #include <filesystem>
 #include <stdexcept>
 
-namespace ftclab {
+#include "core/util/error.hpp"
 
-AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
+namespace ftclab {
+namespace {
+
+// The file that gets written: a symbolic link's final target (the link
+// stays), and only ever a regular file. Renaming over a device, a FIFO or a
+// socket would replace it (run as root, `--trace /dev/full` replaced the
+// system's /dev/full), so those are refused as bad input.
+std::string regular_target(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path target(path);
+  if (fs::is_symlink(fs::symlink_status(target, ec))) {
+    target = fs::weakly_canonical(target, ec);
+    if (ec) throw SpecError("", "cannot write '" + path + "': cannot resolve the symbolic link: " + ec.message());
+  }
+  const fs::file_status st = fs::status(target, ec);
+  if (fs::exists(st) && !fs::is_regular_file(st))
+    throw SpecError("", "cannot write '" + path + "': " +
+                            (fs::is_directory(st) ? "it is a directory" : "it is not a regular file (a device, FIFO or socket)"));
+  return target.string();
+}
+
+}  // namespace
+
+AtomicFile::AtomicFile(std::string path) : path_(regular_target(path)) {
   namespace fs = std::filesystem;
   const fs::path target(path_);
   if (target.has_parent_path()) fs::create_directories(target.parent_path());

@@ -1,10 +1,13 @@
 #include "core/util/json_file.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "core/util/error.hpp"
 #include "core/util/json_parse.hpp"
@@ -12,19 +15,45 @@
 
 namespace ftclab {
 
-std::string read_file_text(const std::string& file, const std::string& error_path, const std::string& what) {
+std::string read_file_text(const std::string& file, const std::string& error_path, const std::string& what,
+                           std::size_t max_bytes) {
   const auto cannot_read = [&](int err) {
     return SpecError(error_path, "cannot read " + what + " '" + file + "': " + std::strerror(err));
   };
-  // A directory opens as a stream and then reads as empty: reject it by name.
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) throw cannot_read(EISDIR);
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw cannot_read(errno);
-  std::stringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw cannot_read(errno);
-  return text.str();
+  const auto too_large = [&] {
+    const std::string limit = max_bytes % (1u << 20) == 0 ? std::to_string(max_bytes >> 20) + " MiB"
+                                                           : std::to_string(max_bytes) + " bytes";
+    return SpecError(error_path, what + " '" + file + "' is larger than " + limit + ", the most ftclab reads for it");
+  };
+  // Non-blocking: a FIFO with no writer must not wait forever (it is refused below).
+  const int fd = ::open(file.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw cannot_read(errno);
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw cannot_read(errno);
+  if (S_ISDIR(st.st_mode)) throw cannot_read(EISDIR);
+  // A device (/dev/zero), a FIFO or a socket has no end to bound by its size.
+  if (!S_ISREG(st.st_mode))
+    throw SpecError(error_path, "cannot read " + what + " '" + file + "': not a regular file (a device, FIFO or socket)");
+  if (static_cast<std::uintmax_t>(st.st_size) > max_bytes) throw too_large();
+  std::string text;
+  text.reserve(static_cast<std::size_t>(st.st_size));
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t got = ::read(fd, buffer, sizeof buffer);
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      throw cannot_read(errno);
+    }
+    if (got == 0) break;
+    // A file that grows while it is read (or one whose size stat does not know) is bounded too.
+    if (text.size() + static_cast<std::size_t>(got) > max_bytes) throw too_large();
+    text.append(buffer, static_cast<std::size_t>(got));
+  }
+  return text;
 }
 
 nlohmann::json read_json_file(const std::string& file, const std::string& error_path, const std::string& what,

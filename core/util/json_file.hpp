@@ -3,6 +3,7 @@
 // Pointer of the field that named it.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <string>
 
@@ -10,9 +11,17 @@
 
 namespace ftclab {
 
+// The most a spec, scenario or URDF file may hold (docs/cli.md): a bound on
+// what a mistaken or hostile path (a huge file) makes ftclab read.
+inline constexpr std::size_t kMaxInputFileBytes = std::size_t{64} << 20;
+
 // The whole file. `what` says what it is ("scenario file"); `error_path` is
-// the pointer the error carries ("" for a command-line argument).
-std::string read_file_text(const std::string& file, const std::string& error_path, const std::string& what);
+// the pointer the error carries ("" for a command-line argument). Only a
+// regular file of at most `max_bytes` is read: a directory, a device
+// (/dev/zero), a FIFO (never waited on) or a socket is a SpecError, as is a
+// larger file.
+std::string read_file_text(const std::string& file, const std::string& error_path, const std::string& what,
+                           std::size_t max_bytes = kMaxInputFileBytes);
 
 // The file parsed as JSON by parse_json_text (json_parse.hpp): invalid JSON,
 // a duplicate key, a number beyond a double or too deep a nesting is a

@@ -104,5 +104,28 @@ EOF
   refused "tune scenario_file" "ftclab: invalid input: /campaign/scenario/simulation/duration: duplicate key \"duration\" (in '$work/scenario.json')" "$ftclab" tune "$work/tune.json" --out "$work/tune"
 fi
 
+# Input files that are not regular files, or too large, are refused by name
+# (a FIFO without a writer must not block: timeout only bounds a failure).
+mkfifo "$work/fifo"
+refused "a FIFO as the scenario" "ftclab: invalid input: cannot read scenario file '$work/fifo': not a regular file (a device, FIFO or socket)" timeout 60 "$ftclab" simulate "$work/fifo"
+refused "/dev/zero as the scenario" "ftclab: invalid input: cannot read scenario file '/dev/zero': not a regular file (a device, FIFO or socket)" "$ftclab" simulate /dev/zero
+echo '{"scenario_file": "/dev/zero", "samples": 4}' >"$work/mc.json"
+refused "/dev/zero as a scenario_file" "ftclab: invalid input: /scenario_file: cannot read scenario file '/dev/zero': not a regular file (a device, FIFO or socket)" "$ftclab" mc "$work/mc.json" --out "$work/mc"
+truncate -s 65M "$work/huge.json"
+refused "a 65 MiB scenario" "ftclab: invalid input: scenario file '$work/huge.json' is larger than 64 MiB, the most ftclab reads for it" "$ftclab" simulate "$work/huge.json"
+
+# Outputs: written through a symbolic link to its target; a FIFO (or a
+# device) is refused and left as it is, never renamed over.
+"$ftclab" simulate "$h" --set /simulation/duration=0.5 --set /evaluation/settle_time=0.2 --trace "$work/fifo" >/dev/null 2>"$work/err.txt"
+check "--trace onto a FIFO exits 2" test $? -eq 2
+check "--trace onto a FIFO names it" grep -qF "cannot write '$work/fifo': it is not a regular file" "$work/err.txt"
+check "the FIFO is still a FIFO" test -p "$work/fifo"
+echo old >"$work/target.csv"
+ln -s target.csv "$work/link.csv"
+"$ftclab" simulate "$h" --set /simulation/duration=0.5 --set /evaluation/settle_time=0.2 --trace "$work/link.csv" >/dev/null
+check "--trace through a symbolic link exits 0" test $? -eq 0
+check "the link is still a link" test -L "$work/link.csv"
+check "its target holds the trace" grep -q '^t,base_angle' "$work/target.csv"
+
 echo "$pass passed, $failures failed"
 test "$failures" -eq 0

@@ -13,6 +13,7 @@
 #include <cerrno>
 #include <cstring>
 #include <string_view>
+#include <utility>
 
 #include "core/util/json_text.hpp"
 #include "server/errors.hpp"
@@ -25,6 +26,7 @@ struct ConnectionGate::Connection {
   std::size_t pos = 0;  // consumed prefix of `buffer`
   Clock::time_point deadline;
   bool head_started = false;  // false: an idle kept-alive connection
+  bool body_pending = false;  // the head is complete, its Content-Length body not yet
   int served = 0;             // requests answered on this connection
   std::size_t drain_left = 0;  // > 0: answered and closing; input read and dropped until then
 };
@@ -82,6 +84,23 @@ std::string_view trimmed(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
   return s;
+}
+
+// The "Expect: 100-continue" line of a request head (its offset and length,
+// with its CRLF), or an offset of npos.
+std::pair<std::size_t, std::size_t> expect_continue_line(std::string_view head) {
+  for (std::size_t at = head.find("\r\n"); at != std::string_view::npos && at + 2 < head.size();) {
+    const std::size_t end = head.find("\r\n", at + 2);
+    if (end == std::string_view::npos) break;
+    const std::string_view line = head.substr(at + 2, end - at - 2);
+    if (iequals_prefix(line, "expect:")) {
+      std::string value(trimmed(line.substr(7)));
+      for (char& ch : value) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+      if (value == "100-continue") return {at + 2, end - at};
+    }
+    at = end;
+  }
+  return {std::string_view::npos, 0};
 }
 
 const char* reason_phrase(int status) {
@@ -230,6 +249,7 @@ void ConnectionGate::watch(std::unique_ptr<Connection> c) {
 
 void ConnectionGate::to_poller(std::unique_ptr<Connection> c) {
   c->head_started = c->pos < c->buffer.size();
+  c->body_pending = false;
   c->deadline = after(c->head_started ? limits_.head_seconds : limits_.keep_alive_seconds);
   watch(std::move(c));
 }
@@ -315,14 +335,33 @@ int ConnectionGate::check_head(Connection& c) const {
   }
   if (has_length && chunked) return 400;  // RFC 9112 6.3: a smuggling vector
   if (has_length && length > limits_.max_body_bytes) return 413;
+  // A declared body is collected here too, so that a slow body holds no
+  // worker thread; its deadline runs from the end of the head. (A chunked
+  // body goes to a worker as it comes, bounded by the same deadline there.)
+  if (has_length && data.size() < head_end + 4 + length) {
+    if (!c.body_pending) {
+      c.body_pending = true;
+      c.deadline = after(limits_.body_seconds);
+      const auto [at, size] = expect_continue_line(data.substr(0, head_end + 4));
+      if (at != std::string_view::npos) {
+        // The client waits for this before it sends the body; the line goes,
+        // so that the request's processing does not send it a second time.
+        static constexpr std::string_view kContinue = "HTTP/1.1 100 Continue\r\n\r\n";
+        [[maybe_unused]] const ssize_t n = ::send(c.fd, kContinue.data(), kContinue.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
+        c.buffer.erase(c.pos + at, size);
+      }
+    }
+    return 0;
+  }
+  c.body_pending = false;
   return 1;
 }
 
 void ConnectionGate::on_readable(Connection& c) {
-  // Read no more than the largest head allows (what follows it, the start
-  // of a body, is kept for the request's stream).
+  // Read no more than the largest head and body allow (what follows them is
+  // kept for the next request).
   char chunk[16384];
-  while (c.buffer.size() - c.pos <= limits_.max_header_bytes) {
+  while (c.buffer.size() - c.pos <= limits_.max_header_bytes + limits_.max_body_bytes) {
     const ssize_t n = ::recv(c.fd, chunk, sizeof chunk, MSG_DONTWAIT);
     if (n > 0) {
       if (!c.head_started) {
@@ -414,7 +453,8 @@ void ConnectionGate::poll_loop() {
     }
     for (auto& c : expired) {
       if (c->drain_left == 0 && c->head_started) {
-        reject(*c, 408, "request_timeout", "the request head was not complete in time");
+        reject(*c, 408, "request_timeout",
+               c->body_pending ? "the request body was not complete in time" : "the request head was not complete in time");
         linger(std::move(c));
       } else {
         close_connection(std::move(c));

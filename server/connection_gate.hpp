@@ -11,9 +11,12 @@
 //    line too long), 431 (too many or too large headers), 400 (bad
 //    Content-Length), 413 (declared body too large) or 503 (too many
 //    connections) and closes;
-//  - only complete heads go to the worker threads, which run cpp-httplib's
-//    request processing on a stream that replays the head, with a deadline
-//    for the body too;
+//  - then the body its Content-Length declares, within a deadline from the
+//    end of the head (408 after), so that a slow body holds no thread
+//    either; only complete requests go to the worker threads, which run
+//    cpp-httplib's request processing on a stream that replays them (a
+//    chunked body, of no declared length, is read there, within the same
+//    deadline);
 //  - a kept-alive connection goes back to the poller between requests, so an
 //    idle client holds no thread.
 #pragma once

@@ -177,6 +177,69 @@ TEST_F(Hostile, TricklingClientsDoNotStarveTheServiceAndAreCutAtTheHeadDeadline)
   }
 }
 
+// Slow bodies (issue 32, 1): 33 clients that sent a POST head with a
+// Content-Length and then one body byte every few seconds held every HTTP
+// thread, and health checks timed out for as long as they went on.
+TEST_F(Hostile, SlowBodiesDoNotStarveTheServiceAndAreCutAtTheBodyDeadline) {
+  server::ServerOptions o = quick_deadlines(dir);
+  o.connections.body_seconds = 2.0;
+  start(o);
+  std::vector<std::unique_ptr<RawConnection>> slow;
+  for (int i = 0; i < 40; ++i) {
+    slow.push_back(std::make_unique<RawConnection>(srv->port()));
+    ASSERT_TRUE(slow.back()->send("POST /api/v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                                  "Content-Length: 100000\r\n\r\n{"));
+  }
+  const auto begin = Clock::now();
+  int answered = 0, asked = 0;
+  double worst = 0;
+  while (seconds_since(begin) < 3.5) {
+    if (seconds_since(begin) < 1.5)
+      for (auto& c : slow) c->send(" ");
+    const auto t = Clock::now();
+    ++asked;
+    if (healthy(srv->port())) ++answered;
+    worst = std::max(worst, seconds_since(t));
+    std::this_thread::sleep_for(milliseconds(250));
+  }
+  EXPECT_EQ(answered, asked);
+  EXPECT_LT(worst, 1.0);
+  // The body deadline (2 s from the end of the head) has passed: every slow
+  // body has been answered 408 and closed.
+  for (auto& c : slow) {
+    const RawResponse r = parse_raw_response(c->receive_all(milliseconds(2000)));
+    EXPECT_EQ(r.status, 408);
+    EXPECT_NE(r.body.find("body was not complete"), std::string::npos) << r.body;
+    EXPECT_TRUE(c->closed_by_peer(milliseconds(1000)));
+  }
+}
+
+// A body that arrives in pieces within its deadline is one request; a client
+// that asks for "100 Continue" gets it once, before it sends the body.
+TEST_F(Hostile, BodiesInPiecesAndExpectContinueAreServedOnce) {
+  start();
+  const std::string body = R"({"kind": "simulate", "spec": {"simulation": {"duration": -1}}})";
+  RawConnection pieces(srv->port());
+  ASSERT_TRUE(pieces.send("POST /api/v1/validate HTTP/1.1\r\nHost: x\r\nConnection: close\r\n"
+                          "Content-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) + "\r\n\r\n"));
+  ASSERT_TRUE(pieces.send(body.substr(0, 10)));
+  ASSERT_TRUE(pieces.send(body.substr(10)));
+  const RawResponse r = parse_raw_response(pieces.receive_all(milliseconds(15000)));
+  EXPECT_EQ(r.status, 400) << r.headers;
+  EXPECT_EQ(error_body(r)["path"], "/spec/simulation/duration");
+
+  RawConnection asking(srv->port());
+  ASSERT_TRUE(asking.send("POST /api/v1/validate HTTP/1.1\r\nHost: x\r\nConnection: close\r\nExpect: 100-continue\r\n"
+                          "Content-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) + "\r\n\r\n"));
+  std::string got;
+  for (int i = 0; i < 150 && got.find("\r\n\r\n") == std::string::npos; ++i) got += asking.receive_all(milliseconds(100));
+  EXPECT_EQ(got, "HTTP/1.1 100 Continue\r\n\r\n");
+  ASSERT_TRUE(asking.send(body));
+  const std::string rest = asking.receive_all(milliseconds(15000));
+  EXPECT_EQ(rest.find("100 Continue"), std::string::npos) << rest.substr(0, 200);
+  EXPECT_EQ(parse_raw_response(rest).status, 400) << rest.substr(0, 200);
+}
+
 TEST_F(Hostile, SilentPartialConnectionsDoNotDelayOthers) {
   start(quick_deadlines(dir));
   std::vector<std::unique_ptr<RawConnection>> silent;

@@ -27,6 +27,10 @@ struct ConnectionGate::Connection {
   Clock::time_point deadline;
   bool head_started = false;  // false: an idle kept-alive connection
   bool body_pending = false;  // the head is complete, its Content-Length body not yet
+  // The request handed to a worker: where it ends in `buffer` (its head and
+  // declared body), or chunked (its end is found by reading the chunks).
+  std::size_t request_end = 0;
+  bool chunked = false;
   int served = 0;             // requests answered on this connection
   std::size_t drain_left = 0;  // > 0: answered and closing; input read and dropped until then
 };
@@ -330,6 +334,11 @@ int ConnectionGate::check_head(Connection& c) const {
       has_length = true;
       length = parsed;
     } else if (iequals_prefix(line, "transfer-encoding:")) {
+      // Only chunked frames a body (RFC 9112 6.1); anything else (identity,
+      // gzip, a list) would leave the request's end unknown.
+      std::string value(trimmed(line.substr(18)));
+      for (char& ch : value) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+      if (value != "chunked" || chunked) return 400;
       chunked = true;
     }
   }
@@ -354,6 +363,8 @@ int ConnectionGate::check_head(Connection& c) const {
     return 0;
   }
   c.body_pending = false;
+  c.request_end = c.pos + head_end + 4 + (has_length ? length : 0);  // data starts at pos
+  c.chunked = chunked;
   return 1;
 }
 
@@ -428,7 +439,7 @@ void ConnectionGate::poll_loop() {
         close_connection(std::move(own));
         continue;
       }
-      if (verdict == 400) reject(*own, 400, "bad_request", "malformed request head (Content-Length)");
+      if (verdict == 400) reject(*own, 400, "bad_request", "malformed request head (Content-Length or Transfer-Encoding)");
       if (verdict == 413) reject(*own, 413, "payload_too_large", "the declared body is larger than the service accepts");
       if (verdict == 414) reject(*own, 414, "uri_too_long", "the request line is too long");
       if (verdict == 431) reject(*own, 431, "header_too_large", "too many header fields, or too many header bytes");
@@ -487,6 +498,12 @@ void ConnectionGate::work_loop() {
         ok = false;  // cpp-httplib handles handler exceptions; nothing else may end a worker
       }
       keep = ok && !closed && !last;
+      // The next request starts where this one ends, whatever the processing
+      // read of it: a body it left unread (a GET's, a refused POST's) is
+      // skipped, never parsed as a request. A chunked body's end is the
+      // processing's to find: the connection closes after it instead.
+      if (c->chunked) keep = false;
+      else c->pos = std::max(c->pos, std::min(c->request_end, c->buffer.size()));
       c->buffer.erase(0, c->pos);
       c->pos = 0;
       if (!keep) break;

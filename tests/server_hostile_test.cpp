@@ -240,6 +240,47 @@ TEST_F(Hostile, BodiesInPiecesAndExpectContinueAreServedOnce) {
   EXPECT_EQ(parse_raw_response(rest).status, 400) << rest.substr(0, 200);
 }
 
+// The statuses of the responses in `text`, in order, each framed by its
+// Content-Length; -1 for bytes that are not a response.
+std::vector<int> statuses(const std::string& text) {
+  std::vector<int> out;
+  for (std::size_t at = 0; at < text.size();) {
+    const std::size_t head_end = text.find("\r\n\r\n", at);
+    if (text.compare(at, 9, "HTTP/1.1 ") != 0 || head_end == std::string::npos) {
+      out.push_back(-1);
+      break;
+    }
+    out.push_back(std::atoi(text.c_str() + at + 9));
+    const RawResponse r = parse_raw_response(text.substr(at, head_end + 4 - at));
+    std::size_t length = 0;
+    for (std::size_t h = r.headers.find("\r\n"); h != std::string::npos; h = r.headers.find("\r\n", h + 2))
+      if (r.headers.compare(h + 2, 15, "Content-Length:") == 0) length = std::stoul(r.headers.substr(h + 17));
+    at = head_end + 4 + length;
+  }
+  return out;
+}
+
+// Request framing (issue 32, 10): a body the service does not read (a GET's,
+// a POST refused with 415) was parsed as the next request, which behind a
+// proxy is request smuggling; a malformed request line got two answers.
+TEST_F(Hostile, EveryAnswerLeavesTheConnectionAtARequestBoundary) {
+  start();
+  const std::string smuggled = "GET /api/v1/nope HTTP/1.1\r\nHost: x\r\n\r\n";
+  const std::string last = "GET /api/v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n";
+  const auto exchange = [&](const std::string& bytes) {
+    RawConnection c(srv->port());
+    EXPECT_TRUE(c.send(bytes));
+    return statuses(c.receive_all(milliseconds(15000)));
+  };
+  const std::string length = "Content-Length: " + std::to_string(smuggled.size()) + "\r\n\r\n";
+  EXPECT_EQ(exchange("GET /api/v1/health HTTP/1.1\r\nHost: x\r\n" + length + smuggled + last), (std::vector<int>{200, 200}));
+  EXPECT_EQ(exchange("POST /api/v1/validate HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\n" + length + smuggled + last),
+            (std::vector<int>{415, 200}));
+  EXPECT_EQ(exchange("POST /api/v1/validate HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: identity\r\n\r\n" + smuggled),
+            (std::vector<int>{400}));
+  EXPECT_EQ(exchange("NOT A REQUEST LINE\r\nHost: x\r\n\r\n" + last), (std::vector<int>{400, 200}));
+}
+
 TEST_F(Hostile, SilentPartialConnectionsDoNotDelayOthers) {
   start(quick_deadlines(dir));
   std::vector<std::unique_ptr<RawConnection>> silent;

@@ -236,7 +236,14 @@ TEST(CampaignSpec, SupportMustStayInTheFieldsValidRange) {
       with_dispersion({{"path", "/initial/base_angle"}, {"distribution", "normal"}, {"mean", 0}, {"std", 0.1}})));
   // Integer fields take choices, not continuous draws.
   expect_error(with_dispersion({{"path", "/faults/0/actuator"}, {"distribution", "uniform"}, {"low", 0}, {"high", 1}}),
-               "/dispersions/0", "the interior value 0.5 would make /faults/0/actuator: expected an integer, got 0.5");
+               "/dispersions/0",
+               "the interior value 0.6180339887498949 would make /faults/0/actuator: expected an integer, got 0.6180339887498949");
+  // A continuous duration or control period breaks "a multiple of dt" in almost every draw (issue 32, 12):
+  // refused at validation, even where the range's midpoint (15 s) is a multiple.
+  expect_error(with_dispersion({{"path", "/simulation/duration"}, {"distribution", "uniform"}, {"low", 10}, {"high", 20}}),
+               "/dispersions/0", "use \"choice\"");
+  expect_error(with_dispersion({{"path", "/simulation/control_period"}, {"distribution", "uniform"}, {"low", 0.002}, {"high", 0.004}}),
+               "/dispersions/0", "use \"choice\"");
   EXPECT_NO_THROW(campaign_from_json(
       with_dispersion({{"path", "/faults/0/actuator"}, {"distribution", "choice"}, {"values", {0, 1}}})));
   expect_error(with_dispersion({{"path", "/faults/0/actuator"}, {"distribution", "choice"}, {"values", {0, 2}}}),

@@ -256,16 +256,17 @@ TEST_F(Input, CampaignStepsAreCheckedAtTheCornerOfTheDispersions) {
   start(o);
   // Nominal 2 s at 1 ms; the corner 3 s at 1 us is 3e6 steps.
   json dispersed = short_campaign(4);
-  dispersed["dispersions"].push_back({{"path", "/simulation/duration"}, {"distribution", "uniform"}, {"low", 2}, {"high", 3}});
+  // (A continuous duration would break "a multiple of dt" in almost every draw: a choice.)
+  dispersed["dispersions"].push_back({{"path", "/simulation/duration"}, {"distribution", "choice"}, {"values", {2, 3}}});
   dispersed["dispersions"].push_back({{"path", "/simulation/dt"}, {"distribution", "choice"}, {"values", {1e-3, 1e-6}}});
   EXPECT_EQ(refused_spec("montecarlo", dispersed), "/spec/dispersions/5/values/1") << last_message;  // dt lengthens it most
   dispersed["dispersions"][5]["values"][1] = 5e-6;  // 6e5 steps
   EXPECT_EQ(validate_status({{"kind", "montecarlo"}, {"spec", dispersed}}), 200) << last_message;
-  dispersed["dispersions"][4]["high"] = 6;  // 1.2e6 steps
+  dispersed["dispersions"][4]["values"][1] = 6;  // 1.2e6 steps
   EXPECT_EQ(refused_spec("montecarlo", dispersed), "/spec/dispersions/5/values/1") << last_message;
   dispersed["dispersions"][5] = {{"path", "/simulation/dt"}, {"distribution", "choice"}, {"values", {0.001, 0.0005}}};
-  dispersed["dispersions"][4]["high"] = 600;  // 600 / 5e-4 = 1.2e6 steps: the duration moved more
-  EXPECT_EQ(refused_spec("montecarlo", dispersed), "/spec/dispersions/4/high") << last_message;
+  dispersed["dispersions"][4]["values"][1] = 600;  // 600 / 5e-4 = 1.2e6 steps: the duration moved more
+  EXPECT_EQ(refused_spec("montecarlo", dispersed), "/spec/dispersions/4/values/1") << last_message;
 }
 
 TEST_F(Input, TotalWorkOfTuningIsLimited) {

@@ -76,19 +76,24 @@ std::string draw_text(const Dispersion& d, double code) {
 }
 
 std::vector<SupportPoint> support_points(const Dispersion& d) {
+  // The interior point sits a golden-ratio fraction into the support, not at
+  // its middle: a midpoint is often a round number (15 s between 10 and 20)
+  // that passes a rule most draws break (a duration a multiple of dt).
+  constexpr double kInside = 0.6180339887498949;
   std::vector<SupportPoint> points;
   switch (d.distribution) {
     case Distribution::uniform:
-      points = {{d.low, "low"}, {d.high, "high"}, {0.5 * (d.low + d.high), ""}};
+      points = {{d.low, "low"}, {d.high, "high"}, {d.low + kInside * (d.high - d.low), ""}};
       break;
     case Distribution::loguniform:
-      points = {{d.low, "low"}, {d.high, "high"}, {std::sqrt(d.low * d.high), ""}};
+      points = {{d.low, "low"}, {d.high, "high"}, {d.low * std::pow(d.high / d.low, kInside), ""}};
       break;
     case Distribution::normal: {
       const bool lo_open = std::isinf(d.low), hi_open = std::isinf(d.high);
       points.push_back({lo_open ? -DBL_MAX : d.low, "low", lo_open});
       points.push_back({hi_open ? DBL_MAX : d.high, "high", hi_open});
-      const double interior = !lo_open && !hi_open ? 0.5 * (d.low + d.high) : std::clamp(d.mean, d.low, d.high);
+      const double interior =
+          !lo_open && !hi_open ? d.low + kInside * (d.high - d.low) : std::clamp(d.mean + kInside * d.std, d.low, d.high);
       points.push_back({interior, ""});
       break;
     }

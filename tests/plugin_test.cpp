@@ -106,6 +106,22 @@ TEST(Plugins, ANonzeroCodeFailsThatRunOnly) {
   }
 }
 
+TEST(Plugins, AnAbsurdStateSizeFailsThatRunWithTheBound) {
+  load_good_plugin();
+  Scenario s;
+  s.simulation.duration = 0.1;
+  s.evaluation.settle_time = 0.05;
+  s.controller = default_controller_params("plugin_pid", s.n());
+  s.controller.gains[2] = {7777.0};
+  try {
+    simulate(s);
+    ADD_FAILURE() << "2^30 states were accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("state_size returned 1073741824; it must be in [0, 4096]"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Plugins, BrokenPluginsAreRefusedWithTheirReason) {
   load_good_plugin();
   EXPECT_NE(refusal("/nonexistent/plugin.so").find("no such file"), std::string::npos);

@@ -41,8 +41,8 @@ MAYBE_UNUSED static int ctc_compute(const ftclab_control_input *in, const double
 
 /* Integral action: x_i = integral of e_i, tau = -kp e - kd edot - ki x. */
 static int pid_state(int n, const double *gains) {
-  (void)gains;
-  return n;
+  /* An absurd state count, for the bound test: ki = 7777 asks for 2^30 states. */
+  return gains[2] == 7777.0 ? 1 << 30 : n;
 }
 
 static int pid_compute(const ftclab_control_input *in, const double *gains, double *tau, double *xdot) {

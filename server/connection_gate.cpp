@@ -31,6 +31,7 @@ struct ConnectionGate::Connection {
   // declared body), or chunked (its end is found by reading the chunks).
   std::size_t request_end = 0;
   bool chunked = false;
+  bool peer_closed = false;  // the client shut its side: what it sent is still answered, then the connection closes
   int served = 0;             // requests answered on this connection
   std::size_t drain_left = 0;  // > 0: answered and closing; input read and dropped until then
 };
@@ -383,8 +384,7 @@ void ConnectionGate::on_readable(Connection& c) {
       continue;
     }
     if (n == 0) {
-      c.head_started = false;  // closed by the client
-      c.deadline = Clock::time_point::min();
+      c.peer_closed = true;  // a complete request sent before the end is still served
       return;
     }
     if (errno == EINTR) continue;
@@ -421,7 +421,8 @@ void ConnectionGate::poll_loop() {
       } else {
         on_readable(*c);
         if (c->deadline != Clock::time_point::min()) verdict = check_head(*c);
-        if (verdict == 0) continue;
+        if (verdict == 0 && !c->peer_closed) continue;
+        if (verdict == 0) verdict = -1;  // the client ended in the middle of a request (or between two)
       }
       std::unique_ptr<Connection> own;
       {
@@ -502,7 +503,7 @@ void ConnectionGate::work_loop() {
       // read of it: a body it left unread (a GET's, a refused POST's) is
       // skipped, never parsed as a request. A chunked body's end is the
       // processing's to find: the connection closes after it instead.
-      if (c->chunked) keep = false;
+      if (c->chunked || c->peer_closed) keep = false;
       else c->pos = std::max(c->pos, std::min(c->request_end, c->buffer.size()));
       c->buffer.erase(0, c->pos);
       c->pos = 0;

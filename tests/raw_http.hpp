@@ -51,6 +51,8 @@ class RawConnection {
     }
     return true;
   }
+  // Ends the sending side (the peer reads an end of stream).
+  void shutdown_write() { ::shutdown(fd_, SHUT_WR); }
   // Everything the peer sends until it closes or `timeout` passes.
   std::string receive_all(std::chrono::milliseconds timeout) {
     std::string out;

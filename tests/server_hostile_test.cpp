@@ -281,6 +281,19 @@ TEST_F(Hostile, EveryAnswerLeavesTheConnectionAtARequestBoundary) {
   EXPECT_EQ(exchange("NOT A REQUEST LINE\r\nHost: x\r\n\r\n" + last), (std::vector<int>{400, 200}));
 }
 
+// A client that sends its request and then shuts its sending side (as
+// `nc -N` does) is answered: the end of the stream could arrive in the same
+// read as the request, and the request was then dropped unanswered.
+TEST_F(Hostile, ARequestFollowedByTheEndOfTheStreamIsAnswered) {
+  start();
+  for (int i = 0; i < 20; ++i) {
+    RawConnection c(srv->port());
+    ASSERT_TRUE(c.send("GET /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\n"));
+    c.shutdown_write();
+    EXPECT_EQ(statuses(c.receive_all(milliseconds(15000))), (std::vector<int>{200})) << "attempt " << i;
+  }
+}
+
 TEST_F(Hostile, SilentPartialConnectionsDoNotDelayOthers) {
   start(quick_deadlines(dir));
   std::vector<std::unique_ptr<RawConnection>> silent;

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <thread>
 
+#include "core/controllers/controller.hpp"
 #include "core/controllers/registry.hpp"
 #include "core/model/robot_geometry.hpp"
 #include "core/montecarlo/campaign_spec.hpp"
@@ -190,6 +191,8 @@ JobOutcome run_job(const JobRecord& job, JobStore& store, JobControl& control, c
   } catch (const StoreCorrupt& e) {
     std::cerr << "ftclab serve: job " << job.id << " (" << to_string(job.kind) << "): store damaged: " << e.what() << std::endl;
     return {JobStatus::failed, "", "", {"store_corrupt", e.what(), ""}};
+  } catch (const ControllerFailure& e) {
+    return {JobStatus::failed, "", "", {"controller_failed", e.what(), ""}};
   } catch (const std::exception& e) {
     return {JobStatus::failed, "", "", internal_error(job, e)};
   }

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,15 @@ struct ControlInput {
 // A controller's state: its size is the law's own (state_size()); the
 // simulator sizes every state vector once, before the time-step loop.
 using ControllerState = Eigen::VectorXd;
+
+// A controller that failed while it ran (a plugin's compute returned an
+// error code, or its state_size one no run can hold): the run's error, told
+// apart from the simulator's own (the service reports it as
+// `controller_failed`, not `internal`).
+class ControllerFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 template <int N>
 class Controller {

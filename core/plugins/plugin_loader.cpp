@@ -27,7 +27,7 @@ class PluginLaw final : public Controller<N> {
     size_ = c_->state_size(n, gains_.data());
     // Every state is integrated, traced and kept per run: 2^30 of them would take gigabytes per run.
     if (size_ < 0 || size_ > kMaxPluginStates)
-      throw std::runtime_error("controller " + std::string(c_->name) + " (" + source_ + "): state_size returned " +
+      throw ControllerFailure("controller " + std::string(c_->name) + " (" + source_ + "): state_size returned " +
                                std::to_string(size_) + "; it must be in [0, " + std::to_string(kMaxPluginStates) + "]");
   }
   int state_size() const override { return size_; }
@@ -52,7 +52,7 @@ class PluginLaw final : public Controller<N> {
     tau.resize(n_);
     const int code = c_->compute(&ci, gains_.data(), tau.data(), xdot.data());
     if (code != 0)
-      throw std::runtime_error("controller " + std::string(c_->name) + " (" + source_ + ") failed at t = " +
+      throw ControllerFailure("controller " + std::string(c_->name) + " (" + source_ + ") failed at t = " +
                                number_text(in.t) + " s: compute returned " + std::to_string(code));
   }
 

@@ -126,6 +126,11 @@ check "service: the plugin's simulate job succeeds" test "$(wait_job "$sim")" = 
 check "service: the plugin's montecarlo job succeeds" test "$(wait_job "$mc")" = succeeded
 check "service: the plugin's tune job succeeds" test "$(wait_job "$tune")" = succeeded
 check "service: plugin rows in samples.csv" test "$(curl -s "$api/jobs/$mc/samples.csv" | grep -c ',plugin_pid,')" -eq 4
+# A plugin whose compute fails (kp = 123 makes it return 42) fails its job as the controller's failure.
+bad=$(submit '{"kind": "simulate", "spec": {"controller": {"type": "plugin_ctc", "gains": {"kp": 123}}, "simulation": {"duration": 1.0}, "evaluation": {"settle_time": 0.5}}}')
+check "service: a failing plugin fails its job" test "$(wait_job "$bad")" = failed
+check "service: ... with code controller_failed" test "$(curl -s "$api/jobs/$bad" | jq -r .error.code)" = controller_failed
+check "service: ... and the plugin's own message" bash -c "curl -s '$api/jobs/$bad' | jq -r .error.message | grep -q 'compute returned 42'"
 kill -TERM "$serve_pid"
 wait "$serve_pid"
 

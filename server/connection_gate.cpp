@@ -320,9 +320,12 @@ int ConnectionGate::check_head(Connection& c) const {
   int count = 0;
   bool has_length = false, chunked = false;
   unsigned long long length = 0;
+  std::vector<std::pair<std::size_t, std::size_t>> ranges;  // Range lines (offset in data, length with CRLF)
   for (std::size_t at = line_end + 2; at < head_end + 2;) {
     const std::size_t end = data.find("\r\n", at);
     const std::string_view line = data.substr(at, end - at);
+    ranges.emplace_back(at, end + 2 - at);
+    if (!iequals_prefix(line, "range:")) ranges.pop_back();
     at = end + 2;
     if (++count > limits_.max_header_count) return 431;
     if (iequals_prefix(line, "content-length:")) {
@@ -345,6 +348,13 @@ int ConnectionGate::check_head(Connection& c) const {
   }
   if (has_length && chunked) return 400;  // RFC 9112 6.3: a smuggling vector
   if (has_length && length > limits_.max_body_bytes) return 413;
+  if (!ranges.empty()) {
+    // No partial content: a Range header goes (RFC 9110 14.2 lets a server
+    // ignore it), because cpp-httplib cut even error answers to an invalid
+    // range (a 416 with a slice of its JSON body). Then the head is read again.
+    for (auto it = ranges.rbegin(); it != ranges.rend(); ++it) c.buffer.erase(c.pos + it->first, it->second);
+    return check_head(c);
+  }
   // A declared body is collected here too, so that a slow body holds no
   // worker thread; its deadline runs from the end of the head. (A chunked
   // body goes to a worker as it comes, bounded by the same deadline there.)

@@ -294,6 +294,24 @@ TEST_F(Hostile, ARequestFollowedByTheEndOfTheStreamIsAnswered) {
   }
 }
 
+// A Range header is ignored: cpp-httplib cut error answers to an invalid
+// range (found by fuzz_http: a 416 whose body was 6 bytes of its JSON).
+TEST_F(Hostile, RangeHeadersAreIgnoredAndErrorsStayWhole) {
+  start();
+  for (const char* range : {"bytes=5-10,20-1", "bytes=5-10", "bytes=-3", "bytes=x"}) {
+    const RawResponse r =
+        raw_request(srv->port(), std::string("GET /api/v1/nope HTTP/1.1\r\nHost: x\r\nConnection: close\r\nRange: ") +
+                                     range + "\r\n\r\n");
+    EXPECT_EQ(r.status, 404) << range << ": " << r.headers;
+    EXPECT_EQ(error_body(r)["code"], "not_found") << range;
+    const RawResponse h =
+        raw_request(srv->port(), std::string("GET /api/v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\nRange: ") +
+                                     range + "\r\n\r\n");
+    EXPECT_EQ(h.status, 200) << range << ": " << h.headers;
+    EXPECT_NO_THROW((void)json::parse(h.body)) << range;
+  }
+}
+
 TEST_F(Hostile, SilentPartialConnectionsDoNotDelayOthers) {
   start(quick_deadlines(dir));
   std::vector<std::unique_ptr<RawConnection>> silent;

@@ -33,22 +33,32 @@ void describe_robot(const Scenario& s) {
   for (const auto& b : bodies) mass += b["mass"].get<double>();
   std::printf("%s robot: %d actuated joints, %zu bodies, total mass %g kg\n", g["kind"].get<std::string>().c_str(),
               s.n(), bodies.size(), mass);
-  std::printf("%-3s %-20s %-20s %-20s %-26s %s\n", "#", "joint", "moves", "parent body", "axis (joint frame)",
-              "effort limit [N m]");
+  std::printf("%-3s %-20s %-20s %-20s %-26s %-19s %s\n", "#", "joint", "moves", "parent body", "axis (joint frame)",
+              "effort limit [N m]", "velocity limit [rad/s]");
   for (int j = 0; j < s.n(); ++j) {
     for (const auto& b : bodies) {
       if (b["joint"] != j) continue;
       const auto& a = b["axis"];
       char axis[64];
       std::snprintf(axis, sizeof axis, "(%.4g, %.4g, %.4g)", a[0].get<double>(), a[1].get<double>(), a[2].get<double>());
-      const auto& effort = g["effort_limit"][j];
-      char limit[32] = "-";
-      if (!effort.is_null()) std::snprintf(limit, sizeof limit, "%g", effort.get<double>());
-      std::printf("%-3d %-20s %-20s %-20s %-26s %s\n", j, g["joints"][j].get<std::string>().c_str(),
+      const auto limit = [](const nlohmann::json& v) {
+        char text[32] = "-";
+        if (!v.is_null()) std::snprintf(text, sizeof text, "%g", v.get<double>());
+        return std::string(text);
+      };
+      std::printf("%-3d %-20s %-20s %-20s %-26s %-19s %s\n", j, g["joints"][j].get<std::string>().c_str(),
                   b["name"].get<std::string>().c_str(),
-                  bodies[b["parent"].get<int>()]["name"].get<std::string>().c_str(), axis, limit);
+                  bodies[b["parent"].get<int>()]["name"].get<std::string>().c_str(), axis,
+                  limit(g["effort_limit"][j]).c_str(), limit(g["velocity_limit"][j]).c_str());
     }
   }
+  for (const auto& [name, position] : g["locked_positions"].items())
+    std::printf("locked: %s at %g\n", name.c_str(), position.get<double>());
+}
+
+// What the URDF reader accepted but found suspicious, on stderr.
+void print_robot_warnings(const Scenario& s) {
+  for (const auto& w : robot_geometry(s.robot)["warnings"]) std::cerr << "warning: " << w.get<std::string>() << "\n";
 }
 
 // "--set /a/b=JSON": the value is JSON text, read by the one strict parser
@@ -97,6 +107,7 @@ Scenario scenario_with_overrides(const SimulateArgs& args) {
 
 int run(const SimulateArgs& args) {
   const Scenario scenario = scenario_with_overrides(args);
+  print_robot_warnings(scenario);
   if (args.describe) {
     describe_robot(scenario);
     return kExitOk;

@@ -21,6 +21,7 @@ set(FTCLAB_UNIT_TESTS
   scenario_json_test
   simulate_test
   spatial_dynamics_test
+  urdf_joints_test
   urdf_robot_test
 )
 # Long integrations that the sanitizer build leaves to the Release build:
@@ -28,11 +29,12 @@ set(FTCLAB_UNIT_TESTS
 # there by shorter tests (docs/testing.md lists which).
 set(FTCLAB_SANITIZER_SKIPS_reproduction_test Reproduction.PaperRobotAsUrdfGivesTheSameNineRuns)
 set(FTCLAB_SANITIZER_SKIPS_spatial_dynamics_test "*.EnergyIsConservedWithoutTorques/*:*.MomentumIsConservedUnderJointTorques/*")
-# A test whose assertion the sanitizers cannot change, left whole to the
+# Tests whose assertion the sanitizers cannot change, left whole to the
 # Release build: allocation_test counts heap allocations in the time-step
-# loop; the code it runs is run under the sanitizers by other tests
+# loop; kdl_reference_test (below) compares whole runs with a numerical
+# reference. The code they run is run under the sanitizers by other tests
 # (docs/testing.md lists which).
-set(FTCLAB_RELEASE_ONLY_TESTS allocation_test)
+set(FTCLAB_RELEASE_ONLY_TESTS allocation_test kdl_reference_test)
 foreach(test ${FTCLAB_UNIT_TESTS})
   if(FTCLAB_SANITIZE AND test IN_LIST FTCLAB_RELEASE_ONLY_TESTS)
     continue()
@@ -89,6 +91,18 @@ add_test(NAME simd_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simd_te
 set_tests_properties(simd_cli_test PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 add_test(NAME mc_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mc_test.sh $<TARGET_FILE:ftclab>
                                    ${PROJECT_SOURCE_DIR}/examples)
+# Whole faulted closed-loop runs on URDF robots (the 7-joint arm, the KUKA KR5
+# and Barrett WAM of examples/robots/real, both on a bus with fixed side
+# branches) against an independent reference: Orocos KDL (python3-pykdl) and
+# SciPy's DOP853, and RK4's fourth order through the fault events. Release
+# only (FTCLAB_RELEASE_ONLY_TESTS): the spatial plant, the URDF reader and the
+# fault events run under the sanitizers in urdf_cli_test, fault_events_test and
+# spatial_dynamics_test.
+if(NOT (FTCLAB_SANITIZE AND kdl_reference_test IN_LIST FTCLAB_RELEASE_ONLY_TESTS))
+  add_test(NAME kdl_reference_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reference/kdl_reference_test.sh
+                                           $<TARGET_FILE:ftclab> ${PROJECT_SOURCE_DIR}/examples)
+  set_tests_properties(kdl_reference_test PROPERTIES TIMEOUT 300)
+endif()
 
 # The job service (server/): in-process tests against a real server on an
 # ephemeral loopback port and a real SQLite store in a temporary folder.
@@ -177,8 +191,9 @@ endif()
 # not start last and leave one core idle; figures are the seconds each took in
 # the Release build (docs/testing.md). Without them a clean build, which has no
 # cost data of earlier runs, starts tests in the order above.
-foreach(cost_and_test 30:server_slurm_test 20:server_api_test 15:server_crash_test 15:distributed_cli_test
-                      13:cli_runaway_test 10:server_load_test 10:urdf_cli_test 7:allocation_test 6:server_hostile_test)
+foreach(cost_and_test 30:server_slurm_test 20:server_api_test 20:kdl_reference_test 15:server_crash_test
+                      15:distributed_cli_test 13:cli_runaway_test 10:server_load_test 10:urdf_cli_test
+                      7:allocation_test 6:server_hostile_test)
   string(REPLACE ":" ";" pair ${cost_and_test})
   list(GET pair 0 cost)
   list(GET pair 1 test)

@@ -62,6 +62,12 @@ TEST(Reproduction, PaperRobotAsUrdfGivesTheSameNineRuns) {
     const Metrics spatial = simulate(s).metrics;
     const auto planar = metrics_to_json(r.result.metrics), got = metrics_to_json(spatial);
     for (const auto& [key, value] : planar.items()) {
+      // The URDF gives velocity limits, which the planar robot has not: only the URDF run has the ratio.
+      if (key.rfind("max_velocity_ratio", 0) == 0) {
+        EXPECT_TRUE(value.is_null()) << key;
+        EXPECT_TRUE(got[key].is_number()) << key;
+        continue;
+      }
       if (!value.is_number_float()) {
         EXPECT_EQ(got[key], value) << r.scenario << " " << r.controller << " " << key;
         continue;

@@ -66,6 +66,45 @@ TEST(SampleCodec, RoundTripsEveryBit) {
   expect_same_sample(odd, decode_sample(encode_sample(odd)));
 }
 
+// A row stored by a server before the velocity-limit metrics (layout
+// version 2, written here byte by byte) still reads: a store keeps its
+// finished work across the upgrade.
+TEST(SampleCodec, ReadsRowsOfTheVersionBeforeTheVelocityMetrics) {
+  std::string v2;
+  const auto put = [&](const auto& v) { v2.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  put(std::uint32_t{2});
+  put(std::int64_t{41});
+  put(std::uint64_t{977});
+  put(std::uint32_t{1});
+  put(0.625);
+  put(std::uint32_t{1});
+  const double doubles[11] = {0.1, 0.2, 0.3, 1.5, 2.5, 80.0, 900.0, 12.0, 0.05, -0.04, NAN};
+  for (double d : doubles) put(d);
+  put(std::uint8_t{0});                                           // diverged
+  put(std::uint8_t{1});                                           // success
+  put(std::uint32_t{1});                                          // one estimate
+  put(std::uint32_t{11});
+  v2 += "b_hat_final";
+  put(0.45);
+  put(std::uint32_t{0});                                          // no error
+  const SampleOutcome s = decode_sample(v2);
+  EXPECT_EQ(s.index, 41);
+  EXPECT_EQ(s.noise_seed, 977u);
+  ASSERT_EQ(s.runs.size(), 1u);
+  const Metrics& m = s.runs[0].metrics;
+  EXPECT_EQ(m.max_error_after_settle, 0.1);
+  EXPECT_EQ(m.max_torque, 80.0);
+  EXPECT_EQ(m.base_angle_final, -0.04);
+  EXPECT_TRUE(std::isnan(m.diverged_at));
+  EXPECT_TRUE(m.success);
+  EXPECT_FALSE(m.diverged);
+  EXPECT_TRUE(std::isnan(m.max_velocity_ratio));  // not measured then
+  ASSERT_EQ(m.estimates.size(), 1u);
+  EXPECT_EQ(m.estimates[0].value, 0.45);
+  // Written again, it is a current row with the same values.
+  expect_same_sample(s, decode_sample(encode_sample(s)));
+}
+
 TEST(SampleCodec, RefusesDamagedData) {
   SampleOutcome s;
   s.codes = {1.0};

@@ -78,7 +78,8 @@ TEST(Urdf, RefusesWhatTheDynamicsCannotTake) {
   const auto one = [&](const std::string& type, const std::string& extra = "") {
     return robot(base + link("a") + joint("ja", type, "base", "a", extra));
   };
-  EXPECT_NE(refusal(one("prismatic", R"(<limit effort="1" velocity="1" lower="0" upper="1"/>)")).find("joint 'ja' is prismatic"), std::string::npos);
+  // A prismatic joint is locked unless actuated (tests/urdf_joints_test.cpp): alone, nothing is left to control.
+  EXPECT_NE(refusal(one("prismatic", R"(<limit effort="1" velocity="1" lower="0" upper="1"/>)")).find("no revolute or continuous joint"), std::string::npos);
   EXPECT_NE(refusal(one("floating")).find("joint 'ja' is floating"), std::string::npos);
   EXPECT_NE(refusal(one("planar")).find("joint 'ja' is planar"), std::string::npos);
   EXPECT_NE(refusal(one("continuous", R"(<axis xyz="0 0 0"/>)")).find("joint 'ja': its <axis>"), std::string::npos);
@@ -86,7 +87,7 @@ TEST(Urdf, RefusesWhatTheDynamicsCannotTake) {
   EXPECT_NE(refusal(robot(link("base", "") + link("a") + joint("ja", "continuous", "base", "a"))).find("the base link 'base' has no mass"), std::string::npos);
   EXPECT_NE(refusal(robot(base + link("a") + joint("ja", "fixed", "base", "a"))).find("no revolute or continuous joint"), std::string::npos);
   EXPECT_NE(refusal(robot(base + link("a", R"(<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>)") +
-                          joint("ja", "continuous", "base", "a"))).find("link 'a': its inertia tensor is not physical"), std::string::npos);
+                          joint("ja", "continuous", "base", "a"))).find("link 'a' (moved by joint 'ja'), with the links merged into it: its inertia tensor is not physical"), std::string::npos);
   EXPECT_NE(refusal(robot(base + link("a", R"(<inertial><mass value="-1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>)") +
                           joint("ja", "continuous", "base", "a"))).find("link 'a': negative mass"), std::string::npos);
   EXPECT_NE(refusal(robot(base + link("a", R"(<inertial><mass value="nan"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>)") +

@@ -166,12 +166,13 @@ class LaneDriver {
           if (width_ > 1) restore_initial(l);  // harmless values for its batch mates' registers
           continue;
         }
-        double e[N], tau[N];
+        double e[N], dq[N], tau[N];
         for (int i = 0; i < N; ++i) {
           e[i] = b.q[i + 1][l] - now.qd[i][l];
+          dq[i] = b.dq[i + 1][l];
           tau[i] = tau1[i][l];
         }
-        lane.metrics.add(t_next, e, tau, b.q[0][l]);
+        lane.metrics.add(t_next, e, dq, tau, b.q[0][l]);
       }
       if (active == 0) break;
     }
@@ -206,7 +207,7 @@ class LaneDriver {
         : s(sc), reference(sc.reference), disturbance(sc.disturbance), faults(sc.faults, sc.n()),
           description(controller_description(sc.controller.type)),
           controller(make_controller<N>(sc.controller, sc.n())),
-          metrics(sc.n(), sc.simulation.dt, sc.evaluation.settle_time, sc.evaluation.tolerance),
+          metrics(sc),
           upcoming(faults.next_event_after(0.0)) {}
     const Scenario& s;
     Reference reference;

@@ -52,6 +52,7 @@ SpatialRobot planar_as_spatial(const RobotParams& p) {
     r.joint_names.push_back("joint" + std::to_string(i + 1));
     r.body_of_joint.push_back(i + 1);
     r.effort_limit.push_back(NAN);
+    r.velocity_limit.push_back(NAN);
   }
   return r;
 }
@@ -61,12 +62,17 @@ json robot_geometry(const RobotParams& robot) {
   const SpatialRobot& r = robot.is_spatial() ? *robot.spatial : planar;
   json bodies = json::array();
   for (const SpatialBody& b : r.bodies) bodies.push_back(body_json(b));
-  json effort = json::array();  // a URDF's effort limits, null where none
-  for (int j = 0; j < robot.n(); ++j)
-    effort.push_back(robot.is_spatial() && !std::isnan(r.effort_limit[j]) ? json(r.effort_limit[j]) : json(nullptr));
+  const auto limits = [&](const std::vector<double>& v) {  // a URDF's limits, null where none
+    json out = json::array();
+    for (int j = 0; j < robot.n(); ++j) out.push_back(std::isnan(v[j]) ? json(nullptr) : json(v[j]));
+    return out;
+  };
   return {{"kind", robot.is_spatial() ? "spatial" : "planar"},
           {"joints", r.joint_names},
-          {"effort_limit", effort},
+          {"effort_limit", limits(r.effort_limit)},
+          {"velocity_limit", limits(r.velocity_limit)},
+          {"locked_positions", r.locked_positions},
+          {"warnings", r.warnings},
           {"bodies", bodies}};
 }
 

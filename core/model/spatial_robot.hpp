@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -34,6 +35,11 @@ struct SpatialRobot {
   std::vector<std::string> joint_names;  // the actuated joints, in document order
   std::vector<int> body_of_joint;        // joint -> body
   std::vector<double> effort_limit;      // per joint [N m]; NaN where the URDF gives none
+  std::vector<double> velocity_limit;    // per joint [rad/s]; NaN where the URDF gives none
+  std::map<std::string, double> locked_positions;  // every movable joint not actuated -> where it is held
+  // What was accepted but looks wrong (a raw link's unphysical inertia merged
+  // into a physical body), one sentence each naming the link.
+  std::vector<std::string> warnings;
   int n() const { return static_cast<int>(joint_names.size()); }
 };
 
@@ -41,12 +47,18 @@ struct SpatialRobot {
 // times the scale factors (link scales indexed by joint, as planar links are).
 SpatialRobot scaled(const SpatialRobot& robot, const PlantScales& scales);
 
-// Reads a URDF document. The root link is the base; revolute and continuous
-// joints are actuated; fixed joints merge their child into its parent. Any
-// other joint, a loop, a moving body without mass, a massless base, more than
+// Reads a URDF document. The root link is the base; the joints of
+// `choice.actuated` (by default every revolute and continuous joint, in
+// document order) are actuated; fixed joints, and movable joints that are not
+// actuated (locked at their `choice.locked_positions`), merge their child into
+// its parent. A floating or planar joint, an actuated prismatic one, a loop, a
+// body the dynamics cannot use (no mass, an unphysical inertia), more than
 // kMaxLinks actuated joints or a malformed or oversized document is a
-// SpecError at `path` naming the joint or link.
-std::shared_ptr<const SpatialRobot> read_urdf(const std::string& xml, const std::string& path = "/robot/urdf");
+// SpecError at `path` naming the joint or link; a mistake in `choice` is one
+// at `choice_path` + "/actuated_joints" or "/locked_positions".
+std::shared_ptr<const SpatialRobot> read_urdf(const std::string& xml, const std::string& path = "/robot/urdf",
+                                              const UrdfJointChoice& choice = {},
+                                              const std::string& choice_path = "/robot");
 
 inline constexpr std::size_t kMaxUrdfBytes = 4u << 20;  // a URDF document, at most
 inline constexpr int kMaxUrdfLinks = 1000;              // links, fixed ones included

@@ -1,8 +1,8 @@
 // URDF to SpatialRobot. TinyXML-2 parses the document; this file reads the
 // URDF elements the dynamics needs (links' <inertial>, joints' type, parent,
-// child, <origin>, <axis>, <limit effort>), builds the tree, merges fixed
-// joints, orders the bodies, and checks everything, naming the joint or link
-// at fault. Neither urdfdom nor the TinyXML 2.6 it is built on is used:
+// child, <origin>, <axis>, <limit effort velocity>), builds the tree, merges
+// fixed and locked joints, orders the bodies, and checks everything, naming
+// the joint or link at fault. Neither urdfdom nor the TinyXML 2.6 it is built on is used:
 // tests/fuzz/fuzz_urdf.cpp found urdfdom's error paths leaking (744 bytes for
 // an <inertial> without <inertia>) and TinyXML 2.6 reading past its buffer on
 // a malformed document, which a service fed hostile documents cannot afford.
@@ -13,12 +13,14 @@
 #include <Eigen/Geometry>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <optional>
 
 #include "core/model/spatial_robot.hpp"
 #include "core/util/error.hpp"
+#include "core/util/json_reader.hpp"
 
 namespace ftclab {
 namespace {
@@ -27,6 +29,25 @@ constexpr int kMaxXmlDepth = 64;  // element nesting: the XML parser recurses
 // Any number of a URDF, in magnitude: sums and products of a thousand links
 // stay finite (a kilometre-sized, 1e9-kg robot is still a robot).
 constexpr double kMaxMagnitude = 1e9;
+
+// A figure in a message, to four significant digits (1.7e-07, not 0.000000).
+std::string figure(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+// Why a rotational inertia (about the mass centre) is not physical, or nothing
+// if it is: its principal moments must be >= 0 and satisfy the triangle
+// inequality, to a relative 1e-12.
+std::optional<std::string> unphysical_inertia(const Eigen::Matrix3d& I) {
+  const Eigen::Vector3d m = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I, Eigen::EigenvaluesOnly).eigenvalues();
+  const double tol = 1e-12 * std::max(1.0, m.cwiseAbs().maxCoeff());
+  if (m.minCoeff() >= -tol && m[0] + m[1] >= m[2] - tol) return std::nullopt;
+  return "its inertia tensor is not physical: principal moments " + figure(m[0]) + ", " + figure(m[1]) + ", " +
+         figure(m[2]) + " kg m^2 must be >= 0 and satisfy the triangle inequality (the largest misses it by " +
+         figure(std::max(-m.minCoeff(), m[2] - m[0] - m[1])) + ")";
+}
 
 // Element nesting depth of an XML text, counted without parsing it, so that a
 // hostile document cannot exhaust the stack of the recursive parser.
@@ -129,7 +150,10 @@ struct MassPart {
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // about com
 };
 
-MassPart read_inertial(const tinyxml2::XMLElement& link, const std::string& where, const std::string& path) {
+// A raw link's unphysical inertia is only a warning: the dynamics use the
+// bodies after merging, which are checked (TreeBuilder::check_body).
+MassPart read_inertial(const tinyxml2::XMLElement& link, const std::string& where, const std::string& path,
+                       std::vector<std::string>& warnings) {
   MassPart part;
   const tinyxml2::XMLElement* in = link.FirstChildElement("inertial");
   if (!in) return part;
@@ -137,19 +161,14 @@ MassPart read_inertial(const tinyxml2::XMLElement& link, const std::string& wher
   const tinyxml2::XMLElement* inertia = in->FirstChildElement("inertia");
   if (!mass || !inertia) throw SpecError(path, where + ": <inertial> needs <mass> and <inertia>");
   part.mass = Attributes(*mass, where, path).number("value");
-  if (part.mass < 0) throw SpecError(path, where + ": negative mass " + std::to_string(part.mass));
+  if (part.mass < 0) throw SpecError(path, where + ": negative mass " + figure(part.mass) + " kg");
   const Attributes ia(*inertia, where, path);
   const double ixx = ia.number("ixx"), ixy = ia.number("ixy"), ixz = ia.number("ixz"), iyy = ia.number("iyy"),
                iyz = ia.number("iyz"), izz = ia.number("izz");
   Eigen::Matrix3d I;
   I << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
-  // A physical inertia: principal moments >= 0 satisfying the triangle inequality.
-  const Eigen::Vector3d m = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I, Eigen::EigenvaluesOnly).eigenvalues();
-  const double tol = 1e-12 * std::max(1.0, m.cwiseAbs().maxCoeff());
-  if (m.minCoeff() < -tol || m[0] + m[1] < m[2] - tol)
-    throw SpecError(path, where + ": its inertia tensor is not physical (principal moments " + std::to_string(m[0]) +
-                              ", " + std::to_string(m[1]) + ", " + std::to_string(m[2]) +
-                              " must be >= 0 and satisfy the triangle inequality)");
+  if (const auto why = unphysical_inertia(I))
+    warnings.push_back(where + ": " + *why + "; accepted because the body it belongs to after merging is physical");
   const Eigen::Isometry3d frame = read_origin(in, where, path);
   part.com = frame.translation();
   part.inertia = frame.linear() * I * frame.linear().transpose();
@@ -179,7 +198,10 @@ struct Joint {
   std::string name, type, parent, child;
   Eigen::Isometry3d origin;
   Eigen::Vector3d axis;
-  double effort = NAN;
+  double effort = NAN;    // [N m]; NaN: none given
+  double velocity = NAN;  // [rad/s]; NaN: none given
+  bool movable() const { return type != "fixed"; }
+  bool rotates() const { return type == "revolute" || type == "continuous"; }
 };
 
 struct Link {
@@ -195,10 +217,11 @@ Joint read_joint(const tinyxml2::XMLElement& e, const std::string& path) {
   const std::string where = "joint '" + j.name + "'";
   const Attributes a(e, where, path);
   j.type = a.required_text("type");
-  if (j.type != "revolute" && j.type != "continuous" && j.type != "fixed") {
-    if (j.type == "prismatic" || j.type == "floating" || j.type == "planar")
+  if (j.type != "revolute" && j.type != "continuous" && j.type != "prismatic" && j.type != "fixed") {
+    if (j.type == "floating" || j.type == "planar")
       throw SpecError(path, where + " is " + j.type +
-                                ": only revolute and continuous (actuated) and fixed joints are supported");
+                                ": only revolute and continuous (actuated or locked), prismatic (locked) and fixed "
+                                "joints are supported");
     throw SpecError(path, where + " has the unknown type \"" + j.type + "\"");
   }
   const tinyxml2::XMLElement* parent = e.FirstChildElement("parent");
@@ -212,7 +235,7 @@ Joint read_joint(const tinyxml2::XMLElement& e, const std::string& path) {
     const auto v = Attributes(*axis, where, path).numbers("xyz", 3);
     j.axis = Eigen::Vector3d(v[0], v[1], v[2]);
   }
-  if (j.type != "fixed" && !(j.axis.norm() > 1e-12)) throw SpecError(path, where + ": its <axis> must be a non-zero vector");
+  if (j.movable() && !(j.axis.norm() > 1e-12)) throw SpecError(path, where + ": its <axis> must be a non-zero vector");
   const tinyxml2::XMLElement* limit = e.FirstChildElement("limit");
   if (j.type == "revolute" && !limit) throw SpecError(path, where + " is revolute and needs a <limit>");
   if (limit) {
@@ -221,20 +244,93 @@ Joint read_joint(const tinyxml2::XMLElement& e, const std::string& path) {
       const double effort = la.number("effort");
       if (effort > 0) j.effort = effort;
     }
+    if (la.text("velocity")) {
+      const double velocity = la.number("velocity");
+      if (velocity > 0) j.velocity = velocity;
+    }
   }
   return j;
 }
 
+// The role of every joint of the document: actuated (its index in the
+// controller's order) or held at a position (fixed: 0; locked: its position).
+struct JointRoles {
+  std::vector<int> actuated;     // per document joint: its actuated index, -1 if fixed or locked
+  std::vector<double> position;  // per document joint: where a locked one is held [rad or m]
+  std::vector<int> order;        // the actuated joints' document indices, in actuated order
+};
+
+// The joints of `choice`, checked against the document; errors at choice_path.
+JointRoles joint_roles(const std::vector<Joint>& joints, const UrdfJointChoice& choice, const std::string& choice_path) {
+  JointRoles r;
+  r.actuated.assign(joints.size(), -1);
+  r.position.assign(joints.size(), 0.0);
+  std::map<std::string, int> index;
+  std::string movable;  // "'a', 'b', ..." for messages
+  for (std::size_t k = 0; k < joints.size(); ++k) {
+    index[joints[k].name] = static_cast<int>(k);
+    if (joints[k].movable()) movable += (movable.empty() ? "'" : ", '") + joints[k].name + "'";
+  }
+  if (movable.empty()) movable = "none";
+  const std::string actuated_path = choice_path + "/actuated_joints";
+  if (choice.actuated.empty()) {
+    for (std::size_t k = 0; k < joints.size(); ++k)
+      if (joints[k].rotates()) r.order.push_back(static_cast<int>(k));
+  } else {
+    for (std::size_t a = 0; a < choice.actuated.size(); ++a) {
+      const std::string& name = choice.actuated[a];
+      const std::string p = spec::join(actuated_path, a);
+      const auto it = index.find(name);
+      if (it == index.end())
+        throw SpecError(p, "the URDF has no joint '" + name + "'; its movable joints are " + movable);
+      const Joint& j = joints[it->second];
+      if (!j.movable()) throw SpecError(p, "joint '" + name + "' is fixed: it cannot be actuated");
+      if (j.type == "prismatic")
+        throw SpecError(p, "joint '" + name + "' is prismatic: a prismatic joint can be locked (left out of "
+                           "actuated_joints, at its robot.locked_positions entry) but not actuated yet");
+      if (r.actuated[it->second] >= 0) throw SpecError(p, "joint '" + name + "' is listed twice");
+      r.actuated[it->second] = static_cast<int>(a);
+      r.order.push_back(it->second);
+    }
+  }
+  for (std::size_t a = 0; a < r.order.size(); ++a) r.actuated[r.order[a]] = static_cast<int>(a);
+  for (const auto& [name, value] : choice.locked_positions) {
+    const std::string p = spec::join(choice_path + "/locked_positions", name);
+    const auto it = index.find(name);
+    if (it == index.end()) throw SpecError(p, "the URDF has no joint '" + name + "'; its movable joints are " + movable);
+    const Joint& j = joints[it->second];
+    if (!j.movable()) throw SpecError(p, "joint '" + name + "' is fixed: it has no position to lock");
+    if (r.actuated[it->second] >= 0)
+      throw SpecError(p, "joint '" + name + "' is actuated: only a joint left out of actuated_joints is locked");
+    if (!(std::abs(value) <= kMaxMagnitude))
+      throw SpecError(p, "a locked position must be a number of magnitude at most 1e9, got " + figure(value));
+    r.position[it->second] = value;
+  }
+  return r;
+}
+
+// The child frame of joint j held at position q, in its parent's frame.
+Eigen::Isometry3d held_frame(const Joint& j, double q) {
+  if (!j.movable() || q == 0.0) return j.origin;
+  const Eigen::Vector3d a = j.axis.normalized();
+  if (j.type == "prismatic") return j.origin * Eigen::Translation3d(q * a);
+  return j.origin * Eigen::AngleAxisd(q, a);
+}
+
 class TreeBuilder {
  public:
-  TreeBuilder(std::map<std::string, Link>& links, const std::vector<Joint>& joints, const std::string& path)
-      : links_(links), joints_(joints), path_(path) {
-    for (const Joint& j : joints)
-      if (j.type != "fixed") {
-        robot_.joint_names.push_back(j.name);
-        robot_.effort_limit.push_back(j.effort);
-      }
+  TreeBuilder(std::map<std::string, Link>& links, const std::vector<Joint>& joints, const JointRoles& roles,
+              std::vector<std::string> warnings, const std::string& path)
+      : links_(links), joints_(joints), roles_(roles), path_(path) {
+    for (std::size_t k = 0; k < joints.size(); ++k)
+      if (joints[k].movable() && roles.actuated[k] < 0) robot_.locked_positions[joints[k].name] = roles.position[k];
+    for (int k : roles.order) {
+      robot_.joint_names.push_back(joints[k].name);
+      robot_.effort_limit.push_back(joints[k].effort);
+      robot_.velocity_limit.push_back(joints[k].velocity);
+    }
     robot_.body_of_joint.assign(robot_.joint_names.size(), -1);
+    robot_.warnings = std::move(warnings);
   }
 
   SpatialRobot build(Link& root) {
@@ -260,13 +356,14 @@ class TreeBuilder {
     for (int ji : link.child_joints) {
       const Joint& j = joints_[ji];
       Link& child = links_.at(j.child);
-      const Eigen::Isometry3d origin = T * j.origin;
-      if (j.type == "fixed") {
-        if (!origin.translation().isZero()) robot_.bodies[b].ends.push_back(origin.translation());
-        visit(child, b, origin);
+      const int joint = roles_.actuated[ji];
+      if (joint < 0) {  // fixed or locked: the child is part of body b
+        const Eigen::Isometry3d held = T * held_frame(j, roles_.position[ji]);
+        if (!held.translation().isZero()) robot_.bodies[b].ends.push_back(held.translation());
+        visit(child, b, held);
         continue;
       }
-      const int joint = actuated_index(ji);
+      const Eigen::Isometry3d origin = T * j.origin;
       SpatialBody body;
       body.name = child.name;
       body.parent = b;
@@ -281,19 +378,16 @@ class TreeBuilder {
     }
   }
 
-  // The actuated index of joint ji: its place among the non-fixed joints of the document.
-  int actuated_index(int ji) const {
-    int k = 0;
-    for (int i = 0; i < ji; ++i) k += joints_[i].type != "fixed";
-    return k;
-  }
-
   void check_body(SpatialBody& b, bool base) const {
     const std::string what = base ? "the base link '" + b.name + "'"
                                   : "link '" + b.name + "' (moved by joint '" + robot_.joint_names[b.joint] + "')";
     if (!(b.mass > 0))
       throw SpecError(path_, what + " has no mass: " + (base ? "the base" : "a moving link") +
                                  " needs an <inertial> with a mass > 0");
+    if (!(std::isfinite(b.mass) && b.inertia.allFinite() && b.com.allFinite() && b.translation.allFinite()))
+      throw SpecError(path_, what + ": its mass properties or frame overflow");
+    if (const auto why = unphysical_inertia(b.inertia))
+      throw SpecError(path_, what + ", with the links merged into it: " + *why);
     if (base && !(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(b.inertia, Eigen::EigenvaluesOnly).eigenvalues().minCoeff() > 0))
       throw SpecError(path_, what + " needs an inertia tensor with all principal moments > 0");
     if (!base) {
@@ -303,14 +397,13 @@ class TreeBuilder {
       if (!(axial > 1e-12 * scale))
         throw SpecError(path_, what + " has no moment of inertia about its joint axis (a point mass on the axis)");
     }
-    if (!(std::isfinite(b.mass) && b.inertia.allFinite() && b.com.allFinite() && b.translation.allFinite()))
-      throw SpecError(path_, what + ": its mass properties or frame overflow");
     if (b.ends.empty() && !b.com.isZero()) b.ends.push_back(b.com);
   }
 
 
   std::map<std::string, Link>& links_;
   const std::vector<Joint>& joints_;
+  const JointRoles& roles_;
   const std::string& path_;
   SpatialRobot robot_;
   int visited_ = 0;
@@ -319,7 +412,8 @@ class TreeBuilder {
 
 }  // namespace
 
-std::shared_ptr<const SpatialRobot> read_urdf(const std::string& xml, const std::string& path) {
+std::shared_ptr<const SpatialRobot> read_urdf(const std::string& xml, const std::string& path,
+                                              const UrdfJointChoice& choice, const std::string& choice_path) {
   if (xml.size() > kMaxUrdfBytes)
     throw SpecError(path, "the URDF document has " + std::to_string(xml.size()) + " bytes, more than the " +
                               std::to_string(kMaxUrdfBytes) + " allowed");
@@ -334,12 +428,13 @@ std::shared_ptr<const SpatialRobot> read_urdf(const std::string& xml, const std:
   if (!robot || std::string(robot->Name()) != "robot") throw SpecError(path, "the document's root element must be <robot>");
 
   std::map<std::string, Link> links;
+  std::vector<std::string> warnings;
   for (const tinyxml2::XMLElement* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
     if (links.size() >= static_cast<std::size_t>(kMaxUrdfLinks))
       throw SpecError(path, "more than " + std::to_string(kMaxUrdfLinks) + " links");
     Link l;
     l.name = Attributes(*e, "a <link>", path).required_text("name");
-    l.mass = read_inertial(*e, "link '" + l.name + "'", path);
+    l.mass = read_inertial(*e, "link '" + l.name + "'", path, warnings);
     if (!links.emplace(l.name, l).second) throw SpecError(path, "link '" + l.name + "' is defined twice");
   }
   std::vector<Joint> joints;
@@ -365,13 +460,14 @@ std::shared_ptr<const SpatialRobot> read_urdf(const std::string& xml, const std:
     throw SpecError(path, roots.empty() ? std::string("every link has a parent joint: the joints form a loop")
                                         : "the robot has " + std::to_string(roots.size()) + " root links ('" + roots[0] +
                                               "', '" + roots[1] + "', ...): one, the base, is needed");
-  std::size_t actuated = 0;
-  for (const Joint& j : joints) actuated += j.type != "fixed";
-  if (actuated > static_cast<std::size_t>(kMaxLinks))
-    throw SpecError(path, "the robot has " + std::to_string(actuated) + " actuated joints, more than the " +
-                              std::to_string(kMaxLinks) + " allowed");
-  SpatialRobot r = TreeBuilder(links, joints, path).build(links.at(roots[0]));
-  if (r.n() == 0) throw SpecError(path, "the robot has no revolute or continuous joint: nothing to control");
+  const JointRoles roles = joint_roles(joints, choice, choice_path);
+  if (roles.order.size() > static_cast<std::size_t>(kMaxLinks))
+    throw SpecError(choice.actuated.empty() ? path : choice_path + "/actuated_joints",
+                    "the robot has " + std::to_string(roles.order.size()) + " actuated joints, more than the " +
+                        std::to_string(kMaxLinks) + " allowed" +
+                        (choice.actuated.empty() ? " (robot.actuated_joints can choose some and lock the rest)" : ""));
+  if (roles.order.empty()) throw SpecError(path, "the robot has no revolute or continuous joint: nothing to control");
+  SpatialRobot r = TreeBuilder(links, joints, roles, std::move(warnings), path).build(links.at(roots[0]));
   return std::make_shared<const SpatialRobot>(std::move(r));
 }
 

@@ -1,5 +1,6 @@
 #include "core/montecarlo/sample_codec.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
@@ -7,29 +8,27 @@
 namespace ftclab {
 namespace {
 
-// Version 2 layout (host byte order, little-endian on the supported targets):
+// Version 3 layout (host byte order, little-endian on the supported targets):
 //   u32 version, i64 index, u64 noise_seed, u32 D, f64 codes[D], u32 C, then
-//   per run: 11 f64 metrics, u8 diverged, u8 success, u32 E, E times (u32
-//   length, name bytes, f64 estimate), u32 length, error bytes.
-constexpr std::uint32_t kVersion = 2;
+//   per run: the metrics of metric_names() in their order (f64, or u8 for a
+//   boolean), u32 E, E times (u32 length, name bytes, f64 estimate), u32
+//   length, error bytes. Version 2 (before the velocity-limit metrics) is
+//   still read: a store written by an older server keeps its finished work.
+constexpr std::uint32_t kVersion = 3;
 
-// A new Metrics field must be added here (and the version bumped): the size
-// check fails the build when the struct changes.
-static_assert(sizeof(Metrics) == 13 * sizeof(double) + sizeof(std::vector<Estimate>),
-              "Metrics changed: update sample_codec.cpp");
+// A new Metrics field goes into metric_names() (core/sim/metrics.cpp), which
+// this layout follows; the size check is a reminder that stored rows change.
+static_assert(sizeof(Metrics) == 15 * sizeof(double) + sizeof(std::vector<Estimate>),
+              "Metrics changed: add the field to metrics.cpp's list and bump kVersion");
 
-constexpr int kDoubles = 11;
-void doubles_of(const Metrics& m, double* d) {
-  const double v[kDoubles] = {m.max_error_after_settle, m.rms_error_after_settle, m.final_error, m.iae, m.itae,
-                              m.max_torque, m.control_energy, m.torque_variation, m.base_angle_max,
-                              m.base_angle_final, m.diverged_at};
-  std::memcpy(d, v, sizeof v);
-}
-void set_doubles(Metrics& m, const double* d) {
-  double* p[kDoubles] = {&m.max_error_after_settle, &m.rms_error_after_settle, &m.final_error, &m.iae, &m.itae,
-                         &m.max_torque, &m.control_energy, &m.torque_variation, &m.base_angle_max,
-                         &m.base_angle_final, &m.diverged_at};
-  for (int k = 0; k < kDoubles; ++k) *p[k] = d[k];
+// Version 2: 11 f64 metrics in this order, then u8 diverged, u8 success.
+constexpr const char* kVersion2Doubles[] = {
+    "max_error_after_settle", "rms_error_after_settle", "final_error", "iae", "itae", "max_torque",
+    "control_energy", "torque_variation", "base_angle_max", "base_angle_final", "diverged_at"};
+
+std::size_t metric_index(std::string_view name) {
+  const auto& names = metric_names();
+  return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
 }
 
 template <class T>
@@ -68,7 +67,8 @@ class Reader {
 
 std::string encode_sample(const SampleOutcome& s) {
   std::string out;
-  out.reserve(32 + s.codes.size() * 8 + s.runs.size() * (kDoubles * 8 + 8));
+  const std::size_t metrics = metric_names().size();
+  out.reserve(32 + s.codes.size() * 8 + s.runs.size() * (metrics * 8 + 8));
   put(out, kVersion);
   put(out, static_cast<std::int64_t>(s.index));
   put(out, static_cast<std::uint64_t>(s.noise_seed));
@@ -76,11 +76,11 @@ std::string encode_sample(const SampleOutcome& s) {
   for (double c : s.codes) put(out, c);
   put(out, static_cast<std::uint32_t>(s.runs.size()));
   for (const RunRecord& r : s.runs) {
-    double d[kDoubles];
-    doubles_of(r.metrics, d);
-    for (double v : d) put(out, v);
-    put(out, static_cast<std::uint8_t>(r.metrics.diverged));
-    put(out, static_cast<std::uint8_t>(r.metrics.success));
+    for (std::size_t k = 0; k < metrics; ++k) {
+      const double v = metric_value(r.metrics, k);
+      if (is_boolean_metric(k)) put(out, static_cast<std::uint8_t>(v != 0.0));
+      else put(out, v);
+    }
     put(out, static_cast<std::uint32_t>(r.metrics.estimates.size()));
     for (const Estimate& e : r.metrics.estimates) {
       put(out, static_cast<std::uint32_t>(e.metric.size()));
@@ -95,7 +95,8 @@ std::string encode_sample(const SampleOutcome& s) {
 
 SampleOutcome decode_sample(const std::string& data) {
   Reader in(data);
-  if (in.get<std::uint32_t>() != kVersion) throw std::runtime_error("encoded sample has an unknown version");
+  const auto version = in.get<std::uint32_t>();
+  if (version != kVersion && version != 2) throw std::runtime_error("encoded sample has an unknown version");
   SampleOutcome s;
   s.index = in.get<std::int64_t>();
   s.noise_seed = in.get<std::uint64_t>();
@@ -104,14 +105,18 @@ SampleOutcome decode_sample(const std::string& data) {
   s.codes.resize(nd);
   for (double& c : s.codes) c = in.get<double>();
   const auto nc = in.get<std::uint32_t>();
-  if (nc > data.size() / (kDoubles * 8)) throw std::runtime_error("encoded sample is truncated");
+  if (nc > data.size() / 8) throw std::runtime_error("encoded sample is truncated");
   s.runs.resize(nc);
+  const std::size_t metrics = metric_names().size();
   for (RunRecord& r : s.runs) {
-    double d[kDoubles];
-    for (double& v : d) v = in.get<double>();
-    set_doubles(r.metrics, d);
-    r.metrics.diverged = in.get<std::uint8_t>() != 0;
-    r.metrics.success = in.get<std::uint8_t>() != 0;
+    if (version == 2) {
+      for (const char* name : kVersion2Doubles) set_metric_value(r.metrics, metric_index(name), in.get<double>());
+      r.metrics.diverged = in.get<std::uint8_t>() != 0;
+      r.metrics.success = in.get<std::uint8_t>() != 0;
+    } else {
+      for (std::size_t k = 0; k < metrics; ++k)
+        set_metric_value(r.metrics, k, is_boolean_metric(k) ? in.get<std::uint8_t>() : in.get<double>());
+    }
     const auto ne = in.get<std::uint32_t>();
     if (ne > data.size() / 12) throw std::runtime_error("encoded sample is truncated");
     r.metrics.estimates.resize(ne);

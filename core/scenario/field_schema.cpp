@@ -59,6 +59,7 @@ json plain_schema(const SchemaSource& source, const FieldDoc& f) {
       return items_bounded({{"type", "array"}, {"items", field_schema(source, f.pointer + "/*")}}, f);
     case FieldType::number: return number_schema("number", f.range);
     case FieldType::integer: return number_schema("integer", f.range);
+    case FieldType::boolean: return {{"type", "boolean"}};
     case FieldType::seed:
       return {{"type", "integer"}, {"minimum", 0}, {"maximum", std::numeric_limits<std::uint64_t>::max()}};
     case FieldType::string: return string_schema(f);

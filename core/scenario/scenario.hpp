@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -32,10 +33,19 @@ struct SpatialRobot;  // core/model/spatial_robot.hpp
 // A planar robot (base and links), or a spatial one given as URDF: then
 // `urdf` holds the document and `spatial` the robot read from it (shared by
 // every copy of the scenario), and base and links are unused.
+// Which joints of a URDF the controller drives, and where the others stay.
+struct UrdfJointChoice {
+  // In the controller's order; empty: every revolute and continuous joint, in
+  // document order. Any other movable joint is locked.
+  std::vector<std::string> actuated;
+  std::map<std::string, double> locked_positions;  // joint -> position [rad or m]; absent: 0
+};
+
 struct RobotParams {
   BaseParams base;
   std::vector<LinkParams> links{LinkParams{}, LinkParams{}};
   std::string urdf;
+  UrdfJointChoice urdf_joints;
   std::shared_ptr<const SpatialRobot> spatial;
   bool is_spatial() const { return spatial != nullptr; }
   int n() const;  // joints
@@ -124,6 +134,7 @@ struct SimulationParams {
 struct EvaluationParams {
   double settle_time = 5.0;  // [s]
   double tolerance = 0.01;   // [rad]
+  bool within_velocity_limits = false;  // success also needs every joint within its URDF velocity limit
 };
 
 struct Scenario {

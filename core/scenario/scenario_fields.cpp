@@ -32,8 +32,10 @@ std::vector<FieldDoc> make_fields() {
       field("", T::object, "", "An ftclab scenario: the robot, its plant, the reference, disturbances, faults, actuators, sensors, the controller, the simulation and its evaluation. Every key is optional; absent keys take the paper's values."),
       schema_key_field(),
       field("/robot", T::object, "", "The nominal model: what the controllers know. A planar robot (base and links) or a spatial one (urdf), not both."),
-      field("/robot/urdf", T::string, "", "A spatial robot: the URDF document itself. Its root link is the free-floating base; revolute and continuous joints are the actuated joints, in document order; fixed joints merge their child into the parent. Excludes base and links."),
+      field("/robot/urdf", T::string, "", "A spatial robot: the URDF document itself. Its root link is the free-floating base; the actuated joints are robot.actuated_joints; fixed joints, and movable joints that are not actuated (locked), merge their child into the parent. Excludes base and links."),
       urdf_file_field(),
+      field("/robot/actuated_joints", T::strings, "", "URDF robots: the names of the joints the controller drives, in the order of every per-joint array and of a fault's actuator (revolute or continuous joints). Every other movable joint is locked at its robot.locked_positions entry.", kAny, {}, "every revolute and continuous joint, in document order", 1, kMaxLinks),
+      field("/robot/locked_positions", T::joint_positions, "rad or m", "URDF robots: where a movable joint that is not actuated is held, by joint name (an angle for a revolute or continuous joint, a length for a prismatic one); the joint then merges its child into the parent as a fixed joint at that position.", kAny, {}, "0 for every locked joint"),
       field("/robot/base", T::object, "", "The free-floating base spacecraft."),
       field("/robot/base/mass", T::number, "kg", "Base mass.", kPositive),
       field("/robot/base/inertia", T::number, "kg m²", "Base moment of inertia about its mass centre.", kPositive),
@@ -90,6 +92,7 @@ std::vector<FieldDoc> make_fields() {
       field("/evaluation", T::object, "", "How a run is scored."),
       field("/evaluation/settle_time", T::number, "s", "Errors are scored after this time (less than the duration).", kNonNegative),
       field("/evaluation/tolerance", T::number, "rad", "A run succeeds when its maximum error after settle_time is at most this.", kPositive),
+      field("/evaluation/within_velocity_limits", T::boolean, "", "URDF robots: a run succeeds only if every joint also stays within its <limit velocity> (the metric max_velocity_ratio at most 1)."),
   };
   return f;
 }

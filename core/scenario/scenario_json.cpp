@@ -54,6 +54,24 @@ LinkParams read_link(const json& j, const std::string& path) {
   return l;
 }
 
+UrdfJointChoice read_urdf_joint_choice(const spec::Object& f) {
+  UrdfJointChoice c;
+  if (const json* names = f.find("actuated_joints")) {
+    const std::string p = f.path("actuated_joints");
+    if (spec::array(*names, p).empty() || names->size() > static_cast<std::size_t>(kMaxLinks))
+      throw SpecError(p, "expected 1 to " + std::to_string(kMaxLinks) + " joint names, got " + std::to_string(names->size()));
+    for (std::size_t i = 0; i < names->size(); ++i) c.actuated.push_back(spec::string((*names)[i], join(p, i)));
+  }
+  if (const json* locked = f.find("locked_positions")) {
+    const std::string p = f.path("locked_positions");
+    if (!locked->is_object()) spec::wrong_type(p, "an object (joint name: position)", *locked);
+    if (locked->size() > static_cast<std::size_t>(kMaxUrdfLinks))
+      throw SpecError(p, "more than " + std::to_string(kMaxUrdfLinks) + " locked joints");
+    for (const auto& [name, value] : locked->items()) c.locked_positions[name] = spec::number(value, join(p, name));
+  }
+  return c;
+}
+
 RobotParams read_robot(const json& j) {
   const spec::Object f(j, "/robot", scenario_fields().keys("/robot"));
   RobotParams r;
@@ -63,10 +81,13 @@ RobotParams read_robot(const json& j) {
     if (f.find("base") || f.find("links"))
       throw SpecError(f.path("urdf"), "give either \"urdf\" or the planar \"base\" and \"links\", not both");
     r.urdf = spec::string(*urdf, f.path("urdf"));
-    r.spatial = read_urdf(r.urdf, f.path("urdf"));
+    r.urdf_joints = read_urdf_joint_choice(f);
+    r.spatial = read_urdf(r.urdf, f.path("urdf"), r.urdf_joints, f.path());
     r.links.clear();
     return r;
   }
+  for (const char* key : {"actuated_joints", "locked_positions"})
+    if (f.find(key)) throw SpecError(f.path(key), "only a URDF robot (\"urdf\") has named joints to choose or lock");
   const spec::Object b(f.object_or_empty("base"), f.path("base"), scenario_fields().keys("/robot/base"));
   b.read("mass", r.base.mass);
   b.read("inertia", r.base.inertia);
@@ -221,13 +242,19 @@ EvaluationParams read_evaluation(const json& j) {
   EvaluationParams e;
   f.read("settle_time", e.settle_time);
   f.read("tolerance", e.tolerance);
+  if (const json* v = f.find("within_velocity_limits"))
+    e.within_velocity_limits = spec::boolean(*v, f.path("within_velocity_limits"));
   return e;
 }
 
 // ---------------------------------------------------------------- writers
 
 json to_json(const RobotParams& r) {
-  if (r.is_spatial()) return {{"urdf", r.urdf}};
+  if (r.is_spatial()) {  // the joints as resolved: every movable joint either actuated or locked at a position
+    json locked = json::object();
+    for (const auto& [name, value] : r.spatial->locked_positions) locked[name] = value;
+    return {{"urdf", r.urdf}, {"actuated_joints", r.spatial->joint_names}, {"locked_positions", locked}};
+  }
   json links = json::array();
   for (const LinkParams& l : r.links)
     links.push_back({{"length", l.length}, {"mass", l.mass}, {"inertia", l.inertia}, {"com", l.com}});
@@ -413,7 +440,10 @@ json scenario_to_json(const Scenario& s) {
         {"control_period", sim.control_period},
         {"record_every", sim.record_every},
         {"seed", sim.seed}}},
-      {"evaluation", {{"settle_time", s.evaluation.settle_time}, {"tolerance", s.evaluation.tolerance}}},
+      {"evaluation",
+       {{"settle_time", s.evaluation.settle_time},
+        {"tolerance", s.evaluation.tolerance},
+        {"within_velocity_limits", s.evaluation.within_velocity_limits}}},
   };
 }
 
@@ -442,6 +472,12 @@ void validate(const Scenario& s) {
   check_field(s.sensors.rate_noise_std, "/sensors/rate_noise_std");
   validate_controller(s.controller, n);
   validate_simulation(s.simulation, s.evaluation);
+  if (s.evaluation.within_velocity_limits) {
+    const auto& limits = s.robot.is_spatial() ? s.robot.spatial->velocity_limit : std::vector<double>{};
+    if (std::none_of(limits.begin(), limits.end(), [](double v) { return v > 0; }))
+      throw SpecError("/evaluation/within_velocity_limits",
+                      "no actuated joint has a velocity limit (a URDF <limit velocity> > 0) to stay within");
+  }
 }
 
 json read_scenario_document(const std::string& file) {

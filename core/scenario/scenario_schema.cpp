@@ -65,6 +65,8 @@ json scenario_type_schema(const FieldDoc& f) {
     case FieldType::torque_limit:
       return {{"anyOf", {{{"type", "null"}}, number_schema("number", f.range), per_joint_schema(f.range), {{"const", "urdf"}}}}};
     case FieldType::controller_gains: return {{"type", "object"}};
+    case FieldType::joint_positions:
+      return {{"type", "object"}, {"additionalProperties", number_schema("number", f.range)}};
     case FieldType::controller:
     case FieldType::controllers: {
       json names = json::array();

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <limits>
 
+#include "core/model/spatial_robot.hpp"
+#include "core/scenario/scenario.hpp"
+
 namespace ftclab {
 namespace {
 
@@ -25,6 +28,8 @@ const std::vector<Field>& fields() {
       {"torque_variation", &Metrics::torque_variation},
       {"base_angle_max", &Metrics::base_angle_max},
       {"base_angle_final", &Metrics::base_angle_final},
+      {"max_velocity_ratio", &Metrics::max_velocity_ratio},
+      {"max_velocity_ratio_joint", &Metrics::max_velocity_ratio_joint},
       {"diverged", nullptr, &Metrics::diverged},
       {"diverged_at", &Metrics::diverged_at},
       {"success", nullptr, &Metrics::success},
@@ -48,6 +53,12 @@ bool is_boolean_metric(std::size_t index) { return fields().at(index).flag != nu
 double metric_value(const Metrics& m, std::size_t index) {
   const Field& f = fields().at(index);
   return f.number ? m.*f.number : (m.*f.flag ? 1.0 : 0.0);
+}
+
+void set_metric_value(Metrics& m, std::size_t index, double v) {
+  const Field& f = fields().at(index);
+  if (f.number) m.*f.number = v;
+  else m.*f.flag = v != 0.0;
 }
 
 double metric_value(const Metrics& m, std::string_view name) {
@@ -74,10 +85,38 @@ nlohmann::json metrics_to_json(const Metrics& m) {
   return j;
 }
 
-MetricsAccumulator::MetricsAccumulator(int n, double dt, double settle_time, double tolerance)
-    : n_(n), dt_(dt), settle_time_(settle_time), tolerance_(tolerance), last_e_(n, 0.0), last_tau_(n, 0.0) {}
+MetricsAccumulator::MetricsAccumulator(int n, double dt, double settle_time, double tolerance,
+                                       const std::vector<double>& velocity_limit, bool within_velocity_limits)
+    : n_(n), dt_(dt), settle_time_(settle_time), tolerance_(tolerance),
+      within_velocity_limits_(within_velocity_limits), last_e_(n, 0.0), last_tau_(n, 0.0) {
+  bool any = false;
+  std::vector<double> inverse(n, 0.0);
+  for (int i = 0; i < n && i < static_cast<int>(velocity_limit.size()); ++i)
+    if (velocity_limit[i] > 0) {
+      inverse[i] = 1.0 / velocity_limit[i];
+      any = true;
+    }
+  if (any) {
+    m_.max_velocity_ratio = 0.0;
+    m_.max_velocity_ratio_joint = static_cast<double>(std::find_if(inverse.begin(), inverse.end(), [](double v) { return v > 0; }) - inverse.begin());
+    inverse_velocity_limit_ = std::move(inverse);
+  }
+}
 
-void MetricsAccumulator::add(double t, const double* e, const double* tau, double base_angle) {
+MetricsAccumulator::MetricsAccumulator(const Scenario& s)
+    : MetricsAccumulator(s.n(), s.simulation.dt, s.evaluation.settle_time, s.evaluation.tolerance,
+                         s.robot.is_spatial() ? s.robot.spatial->velocity_limit : std::vector<double>{},
+                         s.evaluation.within_velocity_limits) {}
+
+void MetricsAccumulator::add(double t, const double* e, const double* dq, const double* tau, double base_angle) {
+  if (!inverse_velocity_limit_.empty())
+    for (int i = 0; i < n_; ++i) {
+      const double ratio = std::abs(dq[i]) * inverse_velocity_limit_[i];
+      if (ratio > m_.max_velocity_ratio) {
+        m_.max_velocity_ratio = ratio;
+        m_.max_velocity_ratio_joint = i;
+      }
+    }
   double sum_abs = 0.0, sum_sq = 0.0, max_abs = 0.0;
   double tau_sq = 0.0, tau_max = 0.0, tau_change = 0.0;
   for (int i = 0; i < n_; ++i) {
@@ -116,11 +155,13 @@ Metrics MetricsAccumulator::finish() const {
   Metrics m = m_;
   if (m.diverged) {  // tracking errors of a run that blew up are undefined, not "the worst so far"
     m.max_error_after_settle = m.rms_error_after_settle = m.final_error = Metrics::kNaN;
+    m.max_velocity_ratio = m.max_velocity_ratio_joint = Metrics::kNaN;  // the rates ran away
     m.success = false;
     return m;
   }
   if (samples_after_settle_ > 0) m.rms_error_after_settle = std::sqrt(sum_sq_after_settle_ / samples_after_settle_);
-  m.success = !m.diverged && samples_after_settle_ > 0 && m.max_error_after_settle <= tolerance_;
+  m.success = !m.diverged && samples_after_settle_ > 0 && m.max_error_after_settle <= tolerance_ &&
+              !(within_velocity_limits_ && m.max_velocity_ratio > 1.0);
   return m;
 }
 

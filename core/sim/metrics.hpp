@@ -30,9 +30,15 @@ struct Metrics {
   double torque_variation = 0.0;         // sum_k ||tau_k - tau_(k-1)||_1, chattering index [N m]
   double base_angle_max = 0.0;           // max_k |theta0| [rad]
   double base_angle_final = kNaN;        // theta0(t_K) [rad]
+  // max_k max_i |qdot_i| / vmax_i over the joints with a velocity limit
+  // (URDF <limit velocity>); > 1: a limit was exceeded. NaN without limits.
+  double max_velocity_ratio = kNaN;
+  double max_velocity_ratio_joint = kNaN;  // the joint (0-based) where it peaked
   bool diverged = false;
   double diverged_at = kNaN;             // [s], NaN (JSON null) unless diverged
-  bool success = false;                  // !diverged && max_error_after_settle <= tolerance
+  // !diverged && max_error_after_settle <= tolerance (and, when the scenario's
+  // evaluation.within_velocity_limits asks, max_velocity_ratio <= 1)
+  bool success = false;
   std::vector<Estimate> estimates;       // the controller's estimates, in its description's order
 };
 
@@ -42,6 +48,8 @@ struct Metrics {
 const std::vector<std::string>& metric_names();
 bool is_boolean_metric(std::size_t index);
 double metric_value(const Metrics& m, std::size_t index);
+// Sets metric `index` (a boolean from v != 0).
+void set_metric_value(Metrics& m, std::size_t index, double v);
 // A metric of metric_names() or an estimate by name; NaN when the run has none of that name.
 double metric_value(const Metrics& m, std::string_view name);
 
@@ -49,12 +57,17 @@ double metric_value(const Metrics& m, std::string_view name);
 // booleans stay booleans.
 nlohmann::json metrics_to_json(const Metrics& m);
 
+struct Scenario;  // core/scenario/scenario.hpp
+
 // Accumulates the metrics one step end at a time; allocation-free after construction.
 class MetricsAccumulator {
  public:
-  MetricsAccumulator(int n, double dt, double settle_time, double tolerance);
-  // e, tau: n values at step end t; base_angle: theta0(t).
-  void add(double t, const double* e, const double* tau, double base_angle);
+  // velocity_limit: per joint, NaN (or an empty vector) where there is none.
+  MetricsAccumulator(int n, double dt, double settle_time, double tolerance,
+                     const std::vector<double>& velocity_limit = {}, bool within_velocity_limits = false);
+  explicit MetricsAccumulator(const Scenario& s);  // the scenario's evaluation and the robot's limits
+  // e, dq, tau: n values at step end t (tracking errors, joint rates, torques); base_angle: theta0(t).
+  void add(double t, const double* e, const double* dq, const double* tau, double base_angle);
   void mark_diverged(double t);
   // Final metrics; controller-state estimates are filled in by the caller.
   Metrics finish() const;
@@ -62,6 +75,8 @@ class MetricsAccumulator {
  private:
   int n_;
   double dt_, settle_time_, tolerance_;
+  std::vector<double> inverse_velocity_limit_;  // 1 / vmax_i, 0 without a limit; empty: no joint has one
+  bool within_velocity_limits_;
   Metrics m_;
   std::vector<double> last_e_, last_tau_;
   bool has_tau_ = false;

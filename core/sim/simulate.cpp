@@ -56,7 +56,7 @@ class Simulator {
         faults_(s.faults, s.n()),
         description_(controller_description(s.controller.type)),
         controller_(make_controller<N>(s.controller, s.n())),
-        metrics_(s.n(), s.simulation.dt, s.evaluation.settle_time, s.evaluation.tolerance) {
+        metrics_(s) {
     const auto& limits = s.actuators.torque_limit;
     limit_.resize(n_);
     for (int i = 0; i < n_; ++i) limit_[i] = limits.empty() ? INFINITY : limits[i];
@@ -146,7 +146,8 @@ class Simulator {
         break;
       }
       typename D::VecN e = x.q.tail(n()) - sig1.qd;
-      metrics_.add(t_next, e.data(), tau1.data(), Plant::base_angle(x.q));
+      const typename D::VecN dq = x.dq.tail(n());
+      metrics_.add(t_next, e.data(), dq.data(), tau1.data(), Plant::base_angle(x.q));
     }
 
     if (tracing) {

@@ -20,6 +20,7 @@ enum class FieldType {
   objects,     // an array of objects: the fields below "<pointer>/*"
   number,      // finite
   integer,
+  boolean,
   seed,        // an integer in [0, 2^64)
   string,      // one of `values` when given
   strings,     // an array of strings, each one of `values` when given
@@ -28,6 +29,7 @@ enum class FieldType {
   per_joint,   // an array of n numbers (n = the number of links)
   // The rest are described by the document's own schema (field_schema.hpp's hook):
   torque_limit,      // null, a number or per-joint
+  joint_positions,   // an object: a URDF joint's name -> a number
   controller_gains,  // the active controller type's gains (the registry)
   controller,        // a registered controller's name
   controllers,       // an array of distinct registered controller names

@@ -427,18 +427,25 @@ inertia tensors, positive-definite base inertia, merged bodies).
 
 - The **root link is the free-floating base** (the spacecraft, 6 DoF).
 - `revolute` and `continuous` joints are **actuated**, one actuator each, in the
-  **order the document lists the `<joint>` elements** (not the tree order).
-- `fixed` joints **merge** their child link into the parent body (mass, mass
-  centre and inertia combined by the parallel-axis theorem).
-- Every moving body needs an `<inertial>` with mass > 0 and a physical inertia
-  tensor (principal moments >= 0, triangle inequality); the base needs mass > 0
-  and a positive-definite inertia. `<inertial>` gives the mass centre in the
+  **order the document lists the `<joint>` elements** (not the tree order),
+  unless the scenario's `robot.actuated_joints` names the actuated joints and
+  their order; every other movable joint (prismatic ones too) is **locked** at
+  its `robot.locked_positions` entry (default 0).
+- `fixed` and locked joints **merge** their child link into the parent body
+  (mass, mass centre and inertia combined by the parallel-axis theorem).
+- Every body after merging needs mass > 0 and a physical inertia tensor
+  (principal moments >= 0, triangle inequality); the base needs a
+  positive-definite inertia. A raw link merged into a physical body may miss
+  the triangle inequality slightly: a warning. `<inertial>` gives the mass centre in the
   link frame and the inertia about it, in the link axes (here always with
   `rpy="0 0 0"` and zero products of inertia).
 - `<limit effort>` is each actuator's torque limit [N m], used when a scenario
   says `"torque_limit": "urdf"`. Position limits are ignored (no joint stops);
-  `velocity` is required by URDF and unused.
+  `velocity` gives the metric `max_velocity_ratio` (and, with
+  `evaluation.within_velocity_limits`, a condition of success).
 - No gravity (orbit). The files carry no visual or collision elements.
+- Real robots (the KUKA KR5 and the Barrett WAM, as Debian ships them) are in
+  [`real/`](real/README.md), with their license.
 - A joint's `<origin>` places the joint frame in the parent link frame at
   q = 0 (`rpy` = roll, pitch, yaw about fixed x, y, z: R = Rz Ry Rx); `<axis>`
   is in the joint frame, which is the child link's frame.

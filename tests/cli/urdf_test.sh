@@ -36,7 +36,7 @@ check "describe exits 0" test $? -eq 0
 check "describe names the robot" grep -q '^spatial robot: 6 actuated joints, 7 bodies' "$work/describe.txt"
 check "describe lists the joints in document order" \
   test "$(awk 'NR > 2 { printf "%s ", $2 }' "$work/describe.txt")" = "left_joint1 left_joint2 left_joint3 right_joint1 right_joint2 right_joint3 "
-check "describe gives the effort limits" grep -q '^0 .*left_link1 .* 100$' "$work/describe.txt"
+check "describe gives the effort limits" grep -q '^0 .*left_link1 .* 100 ' "$work/describe.txt"
 "$ftclab" simulate "$work/scenario.json" --trace "$work/trace.csv" >"$work/sim.json"
 check "simulate exits 0" test $? -eq 0
 check "simulate does not diverge" grep -q '"diverged": false' "$work/sim.json"
@@ -116,11 +116,25 @@ if "$ftclab" tune --help >/dev/null 2>&1; then
 fi
 
 # --- errors -------------------------------------------------------------------
-sed 's/type="revolute"/type="prismatic"/' "$work/dual_arm.urdf" >"$work/bad.urdf"
+sed 's/type="revolute"/type="floating"/' "$work/dual_arm.urdf" >"$work/bad.urdf"
 sed 's/dual_arm.urdf/bad.urdf/' "$work/scenario.json" >"$work/bad.json"
 "$ftclab" simulate "$work/bad.json" >/dev/null 2>"$work/bad.err"
-check "a prismatic joint exits 2" test $? -eq 2
-check "the error is at /robot/urdf and names the joint" grep -q "/robot/urdf: joint 'left_joint1' is prismatic" "$work/bad.err"
+check "a floating joint exits 2" test $? -eq 2
+check "the error is at /robot/urdf and names the joint" grep -q "/robot/urdf: joint 'left_joint1' is floating" "$work/bad.err"
+# A joint left out of actuated_joints is locked. The file as written locks an
+# actuated joint (invalid); --set applies before validation and repairs it.
+echo '{"robot": {"urdf_file": "dual_arm.urdf", "locked_positions": {"left_joint2": 0.3}}}' >"$work/locked.json"
+"$ftclab" simulate "$work/locked.json" --describe >/dev/null 2>"$work/bad.err"
+check "locking an actuated joint exits 2" grep -q "/robot/locked_positions/left_joint2: joint 'left_joint2' is actuated" "$work/bad.err"
+"$ftclab" simulate "$work/locked.json" --describe --set '/robot/actuated_joints=["right_joint2","left_joint1"]' \
+  >"$work/locked.txt" 2>&1
+check "--set repairs the file: two actuated joints" grep -q '^spatial robot: 2 actuated joints' "$work/locked.txt"
+check "describe lists them in the order given" \
+  test "$(awk 'NR > 2 && NR < 5 { printf "%s ", $2 }' "$work/locked.txt")" = "right_joint2 left_joint1 "
+check "describe lists the locked joints" grep -q '^locked: left_joint2 at 0.3$' "$work/locked.txt"
+"$ftclab" simulate "$work/locked.json" --set '/robot/actuated_joints=["left_joint1","nope"]' >/dev/null 2>"$work/bad.err"
+check "an unknown actuated joint exits 2" test $? -eq 2
+check "its error is at its path" grep -q "/robot/actuated_joints/1: the URDF has no joint 'nope'" "$work/bad.err"
 sed 's/dual_arm.urdf/missing.urdf/' "$work/scenario.json" >"$work/missing.json"
 "$ftclab" simulate "$work/missing.json" >/dev/null 2>"$work/missing.err"
 code=$?

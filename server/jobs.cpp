@@ -47,10 +47,12 @@ JobError internal_error(const JobRecord& job, const std::exception& e) {
 
 JobOutcome run_simulate(const JobRecord& job, JobControl& control, const RunSettings& settings) {
   const Scenario scenario = scenario_from_json(json::parse(job.spec));
-  const SimResult r = simulate(scenario);
+  SimOptions options;
+  options.cancel = &control.stop;  // checked every kCancelCheckSteps steps: cancel and shutdown stop a long run
+  const SimResult r = simulate(scenario, options);
   if (settings.metrics) settings.metrics->add_simulations(1);
   control.add_done(1);
-  if (control.stop.load()) {  // a simulation cannot stop halfway: its result is dropped
+  if (r.interrupted || control.stop.load()) {  // a run stopped halfway has no result: it is dropped
     if (control.shutdown.load()) return {JobStatus::queued, "", "", {}};
     return {JobStatus::cancelled, "", "cancelled", {}};
   }

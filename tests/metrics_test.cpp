@@ -56,6 +56,20 @@ TEST(Metrics, VelocityRatioIsThePeakOverJointsWithALimit) {
   EXPECT_DOUBLE_EQ(m.max_velocity_ratio, 1.0);  // at the limit is within it
   EXPECT_EQ(m.max_velocity_ratio_joint, 2);     // the later joint reaches 1.0 after joint 1's 0.5
   EXPECT_TRUE(m.success);
+  EXPECT_TRUE(std::isnan(m.max_effort_ratio));  // no effort limits given
+}
+
+TEST(Metrics, EffortRatioIsThePeakCommandedTorqueOverTheLimit) {
+  MetricsAccumulator acc(2, 0.1, 0.0, 1.0, {}, false, {10.0, NAN});
+  const double e[] = {0.0, 0.0}, dq[] = {0.0, 0.0}, tau1[] = {-4.0, 1e6}, tau2[] = {25.0, 0.0};
+  acc.add(0.1, e, dq, tau1, 0.0);
+  acc.add(0.2, e, dq, tau2, 0.0);
+  acc.mark_diverged(0.3);
+  const Metrics m = acc.finish();
+  EXPECT_DOUBLE_EQ(m.max_effort_ratio, 2.5);  // joint 1 has no limit: its 1e6 N m does not count
+  EXPECT_EQ(m.max_effort_ratio_joint, 0);
+  EXPECT_DOUBLE_EQ(m.max_torque, 1e6);
+  EXPECT_TRUE(std::isnan(m.max_velocity_ratio));
 }
 
 TEST(Metrics, SuccessNeedsErrorWithinTolerance) {

@@ -62,8 +62,8 @@ TEST(Reproduction, PaperRobotAsUrdfGivesTheSameNineRuns) {
     const Metrics spatial = simulate(s).metrics;
     const auto planar = metrics_to_json(r.result.metrics), got = metrics_to_json(spatial);
     for (const auto& [key, value] : planar.items()) {
-      // The URDF gives velocity limits, which the planar robot has not: only the URDF run has the ratio.
-      if (key.rfind("max_velocity_ratio", 0) == 0) {
+      // The URDF gives velocity and effort limits, which the planar robot has not: only the URDF run has the ratios.
+      if (key.rfind("max_velocity_ratio", 0) == 0 || key.rfind("max_effort_ratio", 0) == 0) {
         EXPECT_TRUE(value.is_null()) << key;
         EXPECT_TRUE(got[key].is_number()) << key;
         continue;

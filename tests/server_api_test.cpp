@@ -116,10 +116,12 @@ class Api : public ::testing::Test {
     EXPECT_EQ(r->status, expect) << p << ": " << r->body.substr(0, 400);
     return body_json(r);
   }
-  void wait_running(long long id) {
+  // Until the job runs and, when `with_progress`, has done some of its work
+  // (a simulate job's one unit of work is done only at its end).
+  void wait_running(long long id, bool with_progress = true) {
     for (int i = 0; i < 20000; ++i) {
       const json j = get(path(id));
-      if (j["status"] == "running" && j["progress"]["done"].get<long long>() > 0) return;
+      if (j["status"] == "running" && (!with_progress || j["progress"]["done"].get<long long>() > 0)) return;
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     ADD_FAILURE() << "job " << id << " never ran";
@@ -507,6 +509,24 @@ TEST_F(Api, ConflictsAre409) {
   r = c->Post(path(done, "/retry").c_str());
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 409);
+}
+
+// A simulation of 2e7 steps (the most the service takes; a minute of CPU)
+// stops when cancelled: the run checks the job's stop flag as it goes, not
+// only when it ends.
+TEST_F(Api, CancelStopsARunningSimulation) {
+  start();
+  json doc = short_simulation();
+  doc["simulation"]["duration"] = 2e4;
+  doc["simulation"]["record_every"] = 1000000;
+  const long long id = submit(*c, "simulate", doc);
+  wait_running(id, false);
+  auto r = c->Post(path(id, "/cancel").c_str());
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 202) << r->body;
+  const json cancelled = wait_finished(*c, id);
+  EXPECT_EQ(cancelled["status"], "cancelled");
+  EXPECT_EQ(c->Get(path(id, "/result").c_str())->status, 409);  // no_result: no metrics of a part of a run
 }
 
 TEST_F(Api, CancelARunningCampaignThenRetryItResumes) {

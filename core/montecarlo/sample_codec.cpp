@@ -18,7 +18,7 @@ constexpr std::uint32_t kVersion = 3;
 
 // A new Metrics field goes into metric_names() (core/sim/metrics.cpp), which
 // this layout follows; the size check is a reminder that stored rows change.
-static_assert(sizeof(Metrics) == 15 * sizeof(double) + sizeof(std::vector<Estimate>),
+static_assert(sizeof(Metrics) == 17 * sizeof(double) + sizeof(std::vector<Estimate>),
               "Metrics changed: add the field to metrics.cpp's list and bump kVersion");
 
 // Version 2: 11 f64 metrics in this order, then u8 diverged, u8 success.

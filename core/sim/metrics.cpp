@@ -30,6 +30,8 @@ const std::vector<Field>& fields() {
       {"base_angle_final", &Metrics::base_angle_final},
       {"max_velocity_ratio", &Metrics::max_velocity_ratio},
       {"max_velocity_ratio_joint", &Metrics::max_velocity_ratio_joint},
+      {"max_effort_ratio", &Metrics::max_effort_ratio},
+      {"max_effort_ratio_joint", &Metrics::max_effort_ratio_joint},
       {"diverged", nullptr, &Metrics::diverged},
       {"diverged_at", &Metrics::diverged_at},
       {"success", nullptr, &Metrics::success},
@@ -85,38 +87,48 @@ nlohmann::json metrics_to_json(const Metrics& m) {
   return j;
 }
 
-MetricsAccumulator::MetricsAccumulator(int n, double dt, double settle_time, double tolerance,
-                                       const std::vector<double>& velocity_limit, bool within_velocity_limits)
-    : n_(n), dt_(dt), settle_time_(settle_time), tolerance_(tolerance),
-      within_velocity_limits_(within_velocity_limits), last_e_(n, 0.0), last_tau_(n, 0.0) {
-  bool any = false;
+PeakRatio::PeakRatio(const std::vector<double>& limit, int n) {
   std::vector<double> inverse(n, 0.0);
-  for (int i = 0; i < n && i < static_cast<int>(velocity_limit.size()); ++i)
-    if (velocity_limit[i] > 0) {
-      inverse[i] = 1.0 / velocity_limit[i];
+  bool any = false;
+  for (int i = n - 1; i >= 0; --i)
+    if (i < static_cast<int>(limit.size()) && limit[i] > 0) {
+      inverse[i] = 1.0 / limit[i];
+      joint_ = i;  // the first joint with a limit until another peaks higher
       any = true;
     }
-  if (any) {
-    m_.max_velocity_ratio = 0.0;
-    m_.max_velocity_ratio_joint = static_cast<double>(std::find_if(inverse.begin(), inverse.end(), [](double v) { return v > 0; }) - inverse.begin());
-    inverse_velocity_limit_ = std::move(inverse);
+  if (any) inverse_ = std::move(inverse);
+}
+
+void PeakRatio::add(const double* v) {
+  for (std::size_t i = 0; i < inverse_.size(); ++i) {
+    const double ratio = std::abs(v[i]) * inverse_[i];
+    if (ratio > peak_) {
+      peak_ = ratio;
+      joint_ = static_cast<int>(i);
+    }
   }
 }
+
+void PeakRatio::write(double& peak, double& joint) const {
+  peak = inverse_.empty() ? Metrics::kNaN : peak_;
+  joint = inverse_.empty() ? Metrics::kNaN : joint_;
+}
+
+MetricsAccumulator::MetricsAccumulator(int n, double dt, double settle_time, double tolerance,
+                                       const std::vector<double>& velocity_limit, bool within_velocity_limits,
+                                       const std::vector<double>& effort_limit)
+    : n_(n), dt_(dt), settle_time_(settle_time), tolerance_(tolerance), velocity_(velocity_limit, n),
+      effort_(effort_limit, n), within_velocity_limits_(within_velocity_limits), last_e_(n, 0.0), last_tau_(n, 0.0) {}
 
 MetricsAccumulator::MetricsAccumulator(const Scenario& s)
     : MetricsAccumulator(s.n(), s.simulation.dt, s.evaluation.settle_time, s.evaluation.tolerance,
                          s.robot.is_spatial() ? s.robot.spatial->velocity_limit : std::vector<double>{},
-                         s.evaluation.within_velocity_limits) {}
+                         s.evaluation.within_velocity_limits,
+                         s.robot.is_spatial() ? s.robot.spatial->effort_limit : std::vector<double>{}) {}
 
 void MetricsAccumulator::add(double t, const double* e, const double* dq, const double* tau, double base_angle) {
-  if (!inverse_velocity_limit_.empty())
-    for (int i = 0; i < n_; ++i) {
-      const double ratio = std::abs(dq[i]) * inverse_velocity_limit_[i];
-      if (ratio > m_.max_velocity_ratio) {
-        m_.max_velocity_ratio = ratio;
-        m_.max_velocity_ratio_joint = i;
-      }
-    }
+  velocity_.add(dq);
+  effort_.add(tau);
   double sum_abs = 0.0, sum_sq = 0.0, max_abs = 0.0;
   double tau_sq = 0.0, tau_max = 0.0, tau_change = 0.0;
   for (int i = 0; i < n_; ++i) {
@@ -153,6 +165,8 @@ void MetricsAccumulator::mark_diverged(double t) {
 
 Metrics MetricsAccumulator::finish() const {
   Metrics m = m_;
+  velocity_.write(m.max_velocity_ratio, m.max_velocity_ratio_joint);
+  effort_.write(m.max_effort_ratio, m.max_effort_ratio_joint);
   if (m.diverged) {  // tracking errors of a run that blew up are undefined, not "the worst so far"
     m.max_error_after_settle = m.rms_error_after_settle = m.final_error = Metrics::kNaN;
     m.max_velocity_ratio = m.max_velocity_ratio_joint = Metrics::kNaN;  // the rates ran away

@@ -34,6 +34,11 @@ struct Metrics {
   // (URDF <limit velocity>); > 1: a limit was exceeded. NaN without limits.
   double max_velocity_ratio = kNaN;
   double max_velocity_ratio_joint = kNaN;  // the joint (0-based) where it peaked
+  // max_k max_i |tau_i| / effort_i over the joints with an effort limit (URDF
+  // <limit effort>), tau commanded as for max_torque; > 1: the controller
+  // asked for more than the actuator gives. NaN without limits.
+  double max_effort_ratio = kNaN;
+  double max_effort_ratio_joint = kNaN;
   bool diverged = false;
   double diverged_at = kNaN;             // [s], NaN (JSON null) unless diverged
   // !diverged && max_error_after_settle <= tolerance (and, when the scenario's
@@ -59,12 +64,28 @@ nlohmann::json metrics_to_json(const Metrics& m);
 
 struct Scenario;  // core/scenario/scenario.hpp
 
+// The peak over time of max_i |v_i| / limit_i over the joints with a limit
+// (> 0; NaN or a missing entry is none), and the joint where it was.
+class PeakRatio {
+ public:
+  PeakRatio(const std::vector<double>& limit, int n);
+  void add(const double* v);
+  // Into the metric pair: NaN, NaN when no joint has a limit.
+  void write(double& peak, double& joint) const;
+
+ private:
+  std::vector<double> inverse_;  // 1 / limit_i, 0 without one; empty: no joint has one
+  double peak_ = 0.0;
+  int joint_ = 0;
+};
+
 // Accumulates the metrics one step end at a time; allocation-free after construction.
 class MetricsAccumulator {
  public:
-  // velocity_limit: per joint, NaN (or an empty vector) where there is none.
+  // velocity_limit, effort_limit: per joint, NaN (or an empty vector) where there is none.
   MetricsAccumulator(int n, double dt, double settle_time, double tolerance,
-                     const std::vector<double>& velocity_limit = {}, bool within_velocity_limits = false);
+                     const std::vector<double>& velocity_limit = {}, bool within_velocity_limits = false,
+                     const std::vector<double>& effort_limit = {});
   explicit MetricsAccumulator(const Scenario& s);  // the scenario's evaluation and the robot's limits
   // e, dq, tau: n values at step end t (tracking errors, joint rates, torques); base_angle: theta0(t).
   void add(double t, const double* e, const double* dq, const double* tau, double base_angle);
@@ -75,7 +96,7 @@ class MetricsAccumulator {
  private:
   int n_;
   double dt_, settle_time_, tolerance_;
-  std::vector<double> inverse_velocity_limit_;  // 1 / vmax_i, 0 without a limit; empty: no joint has one
+  PeakRatio velocity_, effort_;
   bool within_velocity_limits_;
   Metrics m_;
   std::vector<double> last_e_, last_tau_;

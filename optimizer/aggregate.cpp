@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/controllers/registry.hpp"
+#include "core/model/spatial_robot.hpp"
 #include "core/montecarlo/statistics.hpp"
 #include "core/sim/metrics.hpp"
 #include "core/util/error.hpp"
@@ -60,7 +61,8 @@ double aggregate_runs(const MetricAggregate& m, const std::vector<SampleOutcome>
   return aggregate(m.aggregate, m.alpha, penalised_values(m, samples, c));
 }
 
-void check_metric(const std::string& name, const std::string& path, const std::string& controller) {
+void check_metric(const std::string& name, const std::string& path, const std::string& controller,
+                  const RobotParams& robot) {
   std::vector<std::string> names = metric_names();
   for (const EstimateDescription& e : controller_description(controller).estimates) names.push_back(e.metric);
   if (std::find(names.begin(), names.end(), name) == names.end()) {
@@ -73,6 +75,15 @@ void check_metric(const std::string& name, const std::string& path, const std::s
   }
   if (name == "diverged_at")
     throw SpecError(path, "diverged_at is undefined unless the run diverges; use \"diverged\" (0/1) instead");
+  if (name == "max_velocity_ratio_joint" || name == "max_effort_ratio_joint")
+    throw SpecError(path, name + " is a joint's index, not a figure to optimise; use " +
+                              name.substr(0, name.size() - 6) + " instead");
+  // Without limits the ratios are undefined in every run: the optimum would be the penalty's.
+  const bool spatial = robot.is_spatial();
+  if (name == "max_velocity_ratio" && !(spatial && has_limit(robot.spatial->velocity_limit)))
+    throw SpecError(path, "max_velocity_ratio is undefined here: no actuated joint has a URDF <limit velocity>");
+  if (name == "max_effort_ratio" && !(spatial && has_limit(robot.spatial->effort_limit)))
+    throw SpecError(path, "max_effort_ratio is undefined here: no actuated joint has a URDF <limit effort>");
 }
 
 const DocumentFields& metric_aggregate_fields() {
@@ -92,11 +103,12 @@ const DocumentFields& metric_aggregate_fields() {
   return fields;
 }
 
-MetricAggregate read_metric_aggregate(const spec::Object& o, const std::string& controller, double default_penalty) {
+MetricAggregate read_metric_aggregate(const spec::Object& o, const std::string& controller, const RobotParams& robot,
+                                      double default_penalty) {
   MetricAggregate m;
   m.divergence_penalty = default_penalty;
   m.metric = spec::string(o.required("metric"), o.path("metric"));
-  check_metric(m.metric, o.path("metric"), controller);
+  check_metric(m.metric, o.path("metric"), controller, robot);
   if (const nlohmann::json* a = o.find("aggregate"))
     m.aggregate = spec::enum_value<AggregateKind>(*a, o.path("aggregate"), kAggregateKinds);
   // null: no alpha (what metric_aggregate_json writes for mean and max).

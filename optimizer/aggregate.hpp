@@ -57,10 +57,12 @@ const DocumentFields& metric_aggregate_fields();
 // metric_names() or of the controller's estimates; diverged_at is undefined
 // unless diverged). `default_penalty` is the divergence penalty when none is
 // given. Throws SpecError at o.path(key).
-MetricAggregate read_metric_aggregate(const spec::Object& o, const std::string& controller, double default_penalty);
+MetricAggregate read_metric_aggregate(const spec::Object& o, const std::string& controller, const RobotParams& robot,
+                                      double default_penalty);
 nlohmann::json metric_aggregate_json(const MetricAggregate& m);
 
 // Checks that metric `name` is defined for `controller`, as above.
-void check_metric(const std::string& name, const std::string& path, const std::string& controller);
+void check_metric(const std::string& name, const std::string& path, const std::string& controller,
+                  const RobotParams& robot);
 
 }  // namespace ftclab

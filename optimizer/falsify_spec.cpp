@@ -134,7 +134,7 @@ FalsifySpec falsify_from_json(const json& doc) {
   spec.box = box_from_json(o.required("box"), "/box", spec.scenario);
 
   if (const json* m = o.find("metric")) spec.metric = spec::string(*m, "/metric");
-  check_metric(spec.metric, "/metric", spec.controller);
+  check_metric(spec.metric, "/metric", spec.controller, scenario.robot);
   if (const json* p = o.find("divergence_penalty")) spec.divergence_penalty = spec::number(*p, "/divergence_penalty");
   if (const json* s = o.find("random_seed")) spec.random_seed = spec::seed(*s, "/random_seed");
   if (const json* t = o.find("threads")) spec.threads = static_cast<int>(falsify_fields().integer(*t, "/threads"));

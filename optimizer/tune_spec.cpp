@@ -114,7 +114,8 @@ TuneParameter read_parameter(const json& j, const std::string& path, const TuneS
   return p;
 }
 
-TuneConstraint read_constraint(const json& j, const std::string& path, const std::string& controller) {
+TuneConstraint read_constraint(const json& j, const std::string& path, const std::string& controller,
+                               const RobotParams& robot) {
   const spec::Object o(j, path, tune_fields().keys("/constraints/*"));
   TuneConstraint c;
   const json* max = o.find("max");
@@ -125,7 +126,7 @@ TuneConstraint read_constraint(const json& j, const std::string& path, const std
   c.bound = spec::number(max ? *max : *min, o.path(max ? "max" : "min"));
   // Default: a diverged sample counts as far on the violating side of the bound.
   const double far = 10.0 * std::max(std::abs(c.bound), 1.0);
-  c.value = read_metric_aggregate(o, controller, c.upper ? c.bound + far : c.bound - far);
+  c.value = read_metric_aggregate(o, controller, robot, c.upper ? c.bound + far : c.bound - far);
   // Quantiles are searched on their confidence bound instead (objective.hpp).
   c.margin = c.value.aggregate == AggregateKind::quantile ? 0.0 : 0.01 * std::abs(c.bound);
   if (const json* m = o.find("margin")) {
@@ -254,10 +255,10 @@ TuneSpec tune_from_json(const json& doc) {
   check_dispersions_keep_gains(spec);
 
   spec.objective = read_metric_aggregate(spec::Object(o.required("objective"), "/objective", fields.keys("/objective")),
-                                         spec.controller, 10.0);
+                                         spec.controller, scenario.robot, 10.0);
   if (const json* v = o.find("constraints")) {
     for (std::size_t k = 0; k < spec::array(*v, "/constraints").size(); ++k)
-      spec.constraints.push_back(read_constraint((*v)[k], spec::join("/constraints", k), spec.controller));
+      spec.constraints.push_back(read_constraint((*v)[k], spec::join("/constraints", k), spec.controller, scenario.robot));
   }
 
   SearchSettings defaults;

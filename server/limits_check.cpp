@@ -32,7 +32,9 @@ std::string count_text(double v) {
 // The service's limits on one scenario; paths under `prefix`.
 void check_scenario_limits(const Scenario& s, const std::string& prefix, const Limits& limits) {
   if (s.n() > limits.max_links)
-    throw SpecError(prefix + (s.robot.is_spatial() ? "/robot/urdf" : "/robot/links"),
+    throw SpecError(prefix + (!s.robot.is_spatial()                  ? "/robot/links"
+                              : s.robot.urdf_joints.actuated.empty() ? "/robot/urdf"
+                                                                     : "/robot/actuated_joints"),
                     "this service takes at most " + std::to_string(limits.max_links) + " links, got " +
                         std::to_string(s.n()));
   if (s.simulation.dt < limits.min_dt)

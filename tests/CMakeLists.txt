@@ -137,7 +137,9 @@ foreach(test optimizer_aggregate_test optimizer_compare_test optimizer_falsify_t
   target_link_libraries(${test} PRIVATE ftclab::optimizer GTest::gtest_main)
   add_test(NAME ${test} COMMAND ${test})
 endforeach()
-target_compile_definitions(optimizer_tune_spec_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+foreach(test optimizer_aggregate_test optimizer_tune_spec_test)
+  target_compile_definitions(${test} PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+endforeach()
 
 # Runaway work from the CLI: streamed traces, campaign memory, SIGINT/SIGTERM inside one simulation.
 add_test(NAME cli_runaway_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/runaway_test.sh $<TARGET_FILE:ftclab>)

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/scenario/scenario_json.hpp"
 #include "core/sim/metrics.hpp"
 #include "core/util/error.hpp"
 
@@ -15,13 +16,14 @@ namespace {
 
 using nlohmann::json;
 
-MetricAggregate read(const json& j, const std::string& path, const std::string& controller) {
-  return read_metric_aggregate(spec::Object(j, path, metric_aggregate_fields().keys("")), controller, 10.0);
+MetricAggregate read(const json& j, const std::string& path, const std::string& controller,
+                     const RobotParams& robot = {}) {
+  return read_metric_aggregate(spec::Object(j, path, metric_aggregate_fields().keys("")), controller, robot, 10.0);
 }
 
-SpecError read_error(const json& j, const std::string& c = "aftc") {
+SpecError read_error(const json& j, const std::string& c = "aftc", const RobotParams& robot = {}) {
   try {
-    read(j, "/objective", c);
+    read(j, "/objective", c, robot);
   } catch (const SpecError& e) {
     return e;
   }
@@ -100,6 +102,13 @@ TEST(Aggregate, ErrorsNameTheField) {
   EXPECT_EQ(read_error({{"metric", "iae"}, {"divergence_penalty", "big"}}).path(), "/objective/divergence_penalty");
   EXPECT_EQ(read_error({{"metric", "b_hat_final"}}, "ctc").path(), "/objective/metric");
   EXPECT_EQ(read_error({{"metric", "diverged_at"}}).path(), "/objective/metric");
+  // Joint indices are no objectives; the limit ratios need the limits (the planar robot has none).
+  EXPECT_EQ(read_error({{"metric", "max_velocity_ratio_joint"}}).path(), "/objective/metric");
+  EXPECT_NE(read_error({{"metric", "max_velocity_ratio"}}).message().find("no actuated joint has a URDF <limit velocity>"),
+            std::string::npos);
+  EXPECT_EQ(read_error({{"metric", "max_effort_ratio"}}).path(), "/objective/metric");
+  const Scenario arm = load_scenario_file(std::string(FTCLAB_EXAMPLES_DIR) + "/robots/arm7_fault.json");
+  EXPECT_EQ(read({{"metric", "max_velocity_ratio"}}, "/objective", "aftc", arm.robot).metric, "max_velocity_ratio");
 }
 
 }  // namespace

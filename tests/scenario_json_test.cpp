@@ -548,3 +548,26 @@ TEST(ScenarioFile, SchemaErrorsKeepTheirPointer) {
 
 }  // namespace
 }  // namespace ftclab
+
+namespace ftclab {
+namespace {
+
+// A list of thousands of fault events is refused at its path before any is
+// read (an outside test sent 150,000 empty ones: seconds of CPU to validate,
+// a millisecond per simulation step).
+TEST(ScenarioLimits, FaultListIsBounded) {
+  nlohmann::json doc = {{"faults", nlohmann::json::array()}};
+  for (int i = 0; i < kMaxFaults; ++i) doc["faults"].push_back(nlohmann::json::object());
+  EXPECT_EQ(scenario_from_json(doc).faults.size(), static_cast<std::size_t>(kMaxFaults));
+  doc["faults"].push_back(nlohmann::json::object());
+  try {
+    scenario_from_json(doc);
+    ADD_FAILURE() << "accepted";
+  } catch (const SpecError& e) {
+    EXPECT_EQ(e.path(), "/faults");
+    EXPECT_NE(e.message().find("at most 1000 fault events, got 1001"), std::string::npos) << e.message();
+  }
+}
+
+}  // namespace
+}  // namespace ftclab

@@ -105,6 +105,14 @@ TEST(SampleCodec, ReadsRowsOfTheVersionBeforeTheVelocityMetrics) {
   expect_same_sample(s, decode_sample(encode_sample(s)));
 }
 
+// The stored layout is a frozen list: a new metric must get a new version.
+TEST(SampleCodec, TheLayoutListsEveryMetric) {
+  std::vector<std::string> stored = encoded_metric_names(), now = metric_names();
+  std::sort(stored.begin(), stored.end());
+  std::sort(now.begin(), now.end());
+  EXPECT_EQ(stored, now) << "a metric was added or removed: give sample_codec.cpp a new version and its list";
+}
+
 TEST(SampleCodec, RefusesDamagedData) {
   SampleOutcome s;
   s.codes = {1.0};

@@ -121,6 +121,22 @@ TEST(UrdfJoints, LockedJointsEqualTheSameRobotWrittenWithFixedJoints) {
   EXPECT_EQ(doc["robot"]["actuated_joints"], json({"j1", "j3"}));
   EXPECT_EQ(doc["robot"]["locked_positions"], json({{"elbow_lock", kElbow}, {"finger", kFinger}}));
   EXPECT_EQ(scenario_to_json(scenario_from_json(doc)), doc);
+  // Overrides on the normalised document (--set, dispersions): a joint locked by
+  // default can become actuated, and a joint's locked position can be added.
+  json wider = scenario_to_json(run_of({{"urdf", arm(false)}, {"actuated_joints", kTwoJoints}}));
+  EXPECT_EQ(wider["robot"]["locked_positions"], json::object());  // the defaults are not written
+  set_by_pointer(wider, "/robot/locked_positions/finger", kFinger);
+  set_by_pointer(wider, "/robot/actuated_joints", json({"j1", "elbow_lock", "j3"}));
+  for (const char* p : {"/reference/amplitude", "/reference/frequency", "/reference/phase", "/reference/offset",
+                        "/initial/joint_angles", "/initial/joint_rates", "/disturbance/amplitude",
+                        "/disturbance/frequency", "/disturbance/phase", "/plant/link_mass_scale",
+                        "/plant/link_inertia_scale"})
+    wider[json::json_pointer(p)].push_back(0.0);
+  wider["plant"]["link_mass_scale"][2] = wider["plant"]["link_inertia_scale"][2] = 1.0;
+  const Scenario three = scenario_from_json(wider);
+  EXPECT_EQ(three.robot.spatial->joint_names, (std::vector<std::string>{"j1", "elbow_lock", "j3"}));
+  EXPECT_EQ(three.robot.spatial->locked_positions, (std::map<std::string, double>{{"finger", kFinger}}));
+  EXPECT_THROW(set_by_pointer(wider, "/robot/not_a_field", 1), SpecError);
 }
 
 TEST(UrdfJoints, ActuatedJointsChooseAndOrderTheControlledJoints) {

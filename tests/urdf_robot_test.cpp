@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <string_view>
 
 #include "core/model/spatial_robot.hpp"
 #include "core/scenario/scenario_json.hpp"
@@ -113,6 +114,9 @@ TEST(Urdf, RefusesWhatTheDynamicsCannotTake) {
   EXPECT_NE(refusal(robot(base + link("a", R"(<inertial><mass value="1"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>)") +
                           joint("ja", "continuous", "base", "a"))).find("no moment of inertia about its joint axis"), std::string::npos);
   EXPECT_NE(refusal(one("continuous", R"(<axis xyz="1e200 0 0"/>)")).find("magnitude at most 1e9"), std::string::npos);
+  // Decimal numbers only; one below the smallest double is the 0 it rounds to.
+  EXPECT_NE(refusal(one("continuous", R"(<axis xyz="0x1p3 0 0"/>)")).find("\"xyz\" must be 3 numbers"), std::string::npos);
+  EXPECT_EQ(read_urdf(one("continuous", R"(<origin xyz="1e-400 0 0"/>)"))->bodies.at(1).translation.x(), 0.0);
   EXPECT_NE(refusal(robot(base + link("a", R"(<inertial><mass value="1e308"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>)") +
                           joint("ja", "continuous", "base", "a"))).find("magnitude at most 1e9"), std::string::npos);
   // More than 20 actuated joints.

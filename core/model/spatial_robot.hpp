@@ -18,7 +18,7 @@ namespace ftclab {
 struct SpatialBody {
   std::string name;  // the URDF link that moves with the joint
   int parent = -1;   // body index, -1 for the base
-  int joint = -1;    // actuated joint, in document order; -1 for the base
+  int joint = -1;    // actuated joint, in robot.actuated_joints order; -1 for the base
   // The joint frame in the parent body's frame at q = 0; the body frame is the
   // joint frame rotated by q about `axis` (a unit vector in that frame).
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
@@ -32,7 +32,7 @@ struct SpatialBody {
 
 struct SpatialRobot {
   std::vector<SpatialBody> bodies;       // base first, topological order
-  std::vector<std::string> joint_names;  // the actuated joints, in document order
+  std::vector<std::string> joint_names;  // the actuated joints, in robot.actuated_joints order
   std::vector<int> body_of_joint;        // joint -> body
   std::vector<double> effort_limit;      // per joint [N m]; NaN where the URDF gives none
   std::vector<double> velocity_limit;    // per joint [rad/s]; NaN where the URDF gives none
@@ -59,6 +59,13 @@ SpatialRobot scaled(const SpatialRobot& robot, const PlantScales& scales);
 std::shared_ptr<const SpatialRobot> read_urdf(const std::string& xml, const std::string& path = "/robot/urdf",
                                               const UrdfJointChoice& choice = {},
                                               const std::string& choice_path = "/robot");
+
+// Whether any joint has a limit (per joint, NaN where none).
+inline bool has_limit(const std::vector<double>& per_joint) {
+  for (double v : per_joint)
+    if (v > 0) return true;
+  return false;
+}
 
 inline constexpr std::size_t kMaxUrdfBytes = 4u << 20;  // a URDF document, at most
 inline constexpr int kMaxUrdfLinks = 1000;              // links, fixed ones included

@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <map>
 #include <optional>
+#include <string_view>
 
 #include "core/model/spatial_robot.hpp"
 #include "core/util/error.hpp"
@@ -103,7 +104,11 @@ class Attributes {
       char* end = nullptr;
       errno = 0;
       const double v = std::strtod(p, &end);
-      if (end == p || errno == ERANGE || !(std::abs(v) <= kMaxMagnitude)) break;
+      // Decimal numbers only (strtod also reads hex floats, "inf" and "nan");
+      // one too small for a double (1e-400) reads as the 0 it rounds to.
+      const bool hex = std::string_view(p, end - p).find_first_of("xX") != std::string_view::npos;
+      const bool overflow = errno == ERANGE && std::abs(v) >= 1.0;
+      if (end == p || hex || overflow || !(std::abs(v) <= kMaxMagnitude)) break;
       out.push_back(v);
       p = end;
     }

@@ -10,16 +10,18 @@ namespace {
 
 // Version 3 layout (host byte order, little-endian on the supported targets):
 //   u32 version, i64 index, u64 noise_seed, u32 D, f64 codes[D], u32 C, then
-//   per run: the metrics of metric_names() in their order (f64, or u8 for a
+//   per run: the metrics of kVersion3Metrics in that order (f64, or u8 for a
 //   boolean), u32 E, E times (u32 length, name bytes, f64 estimate), u32
-//   length, error bytes. Version 2 (before the velocity-limit metrics) is
-//   still read: a store written by an older server keeps its finished work.
+//   length, error bytes. Version 2 (before the limit ratios) is still read: a
+//   store written by an older server keeps its finished work.
 constexpr std::uint32_t kVersion = 3;
 
-// A new Metrics field goes into metric_names() (core/sim/metrics.cpp), which
-// this layout follows; the size check is a reminder that stored rows change.
-static_assert(sizeof(Metrics) == 17 * sizeof(double) + sizeof(std::vector<Estimate>),
-              "Metrics changed: add the field to metrics.cpp's list and bump kVersion");
+// Frozen: a new metric makes a version 4 with its own list (the test
+// SampleCodec.TheLayoutListsEveryMetric fails until it does).
+constexpr const char* kVersion3Metrics[] = {
+    "max_error_after_settle", "rms_error_after_settle", "final_error", "iae", "itae", "max_torque",
+    "control_energy", "torque_variation", "base_angle_max", "base_angle_final", "max_velocity_ratio",
+    "max_velocity_ratio_joint", "max_effort_ratio", "max_effort_ratio_joint", "diverged", "diverged_at", "success"};
 
 // Version 2: 11 f64 metrics in this order, then u8 diverged, u8 success.
 constexpr const char* kVersion2Doubles[] = {
@@ -28,8 +30,13 @@ constexpr const char* kVersion2Doubles[] = {
 
 std::size_t metric_index(std::string_view name) {
   const auto& names = metric_names();
-  return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) throw std::logic_error("sample_codec: no metric " + std::string(name));
+  return static_cast<std::size_t>(it - names.begin());
 }
+
+// The smallest encoding of one run of a version: its metrics, no estimate, no error.
+constexpr std::size_t min_run_bytes(std::uint32_t version) { return version == 2 ? 11 * 8 + 2 + 8 : 14 * 8 + 3 + 8; }
 
 template <class T>
 void put(std::string& out, const T& v) {
@@ -65,10 +72,11 @@ class Reader {
 
 }  // namespace
 
+std::vector<std::string> encoded_metric_names() { return {std::begin(kVersion3Metrics), std::end(kVersion3Metrics)}; }
+
 std::string encode_sample(const SampleOutcome& s) {
   std::string out;
-  const std::size_t metrics = metric_names().size();
-  out.reserve(32 + s.codes.size() * 8 + s.runs.size() * (metrics * 8 + 8));
+  out.reserve(32 + s.codes.size() * 8 + s.runs.size() * (min_run_bytes(kVersion) + 8));
   put(out, kVersion);
   put(out, static_cast<std::int64_t>(s.index));
   put(out, static_cast<std::uint64_t>(s.noise_seed));
@@ -76,7 +84,8 @@ std::string encode_sample(const SampleOutcome& s) {
   for (double c : s.codes) put(out, c);
   put(out, static_cast<std::uint32_t>(s.runs.size()));
   for (const RunRecord& r : s.runs) {
-    for (std::size_t k = 0; k < metrics; ++k) {
+    for (const char* name : kVersion3Metrics) {
+      const std::size_t k = metric_index(name);
       const double v = metric_value(r.metrics, k);
       if (is_boolean_metric(k)) put(out, static_cast<std::uint8_t>(v != 0.0));
       else put(out, v);
@@ -105,17 +114,18 @@ SampleOutcome decode_sample(const std::string& data) {
   s.codes.resize(nd);
   for (double& c : s.codes) c = in.get<double>();
   const auto nc = in.get<std::uint32_t>();
-  if (nc > data.size() / 8) throw std::runtime_error("encoded sample is truncated");
+  if (nc > data.size() / min_run_bytes(version)) throw std::runtime_error("encoded sample is truncated");
   s.runs.resize(nc);
-  const std::size_t metrics = metric_names().size();
   for (RunRecord& r : s.runs) {
     if (version == 2) {
       for (const char* name : kVersion2Doubles) set_metric_value(r.metrics, metric_index(name), in.get<double>());
       r.metrics.diverged = in.get<std::uint8_t>() != 0;
       r.metrics.success = in.get<std::uint8_t>() != 0;
     } else {
-      for (std::size_t k = 0; k < metrics; ++k)
+      for (const char* name : kVersion3Metrics) {
+        const std::size_t k = metric_index(name);
         set_metric_value(r.metrics, k, is_boolean_metric(k) ? in.get<std::uint8_t>() : in.get<double>());
+      }
     }
     const auto ne = in.get<std::uint32_t>();
     if (ne > data.size() / 12) throw std::runtime_error("encoded sample is truncated");

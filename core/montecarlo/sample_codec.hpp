@@ -11,6 +11,8 @@
 namespace ftclab {
 
 std::string encode_sample(const SampleOutcome& s);
+// The metrics a row of the current version holds, in its order.
+std::vector<std::string> encoded_metric_names();
 // Throws std::runtime_error for data that is not an encoded sample.
 SampleOutcome decode_sample(const std::string& data);
 

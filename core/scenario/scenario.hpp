@@ -14,6 +14,9 @@
 namespace ftclab {
 
 inline constexpr int kMaxLinks = 20;
+// Fault events of one scenario, at most: each is checked at every step, and a
+// list of thousands is a mistake or an attack, not a study.
+inline constexpr int kMaxFaults = 1000;
 
 struct BaseParams {
   double mass = 40.0;         // m0 [kg]
@@ -40,6 +43,8 @@ struct UrdfJointChoice {
   std::vector<std::string> actuated;
   std::map<std::string, double> locked_positions;  // joint -> position [rad or m]; absent: 0
 };
+
+inline constexpr int kMaxLockedJoints = 1000;  // robot.locked_positions entries (a URDF's movable joints, at most)
 
 struct RobotParams {
   BaseParams base;

@@ -65,8 +65,8 @@ UrdfJointChoice read_urdf_joint_choice(const spec::Object& f) {
   if (const json* locked = f.find("locked_positions")) {
     const std::string p = f.path("locked_positions");
     if (!locked->is_object()) spec::wrong_type(p, "an object (joint name: position)", *locked);
-    if (locked->size() > static_cast<std::size_t>(kMaxUrdfLinks))
-      throw SpecError(p, "more than " + std::to_string(kMaxUrdfLinks) + " locked joints");
+    if (locked->size() > static_cast<std::size_t>(kMaxLockedJoints))
+      throw SpecError(p, "more than " + std::to_string(kMaxLockedJoints) + " locked joints");
     for (const auto& [name, value] : locked->items()) c.locked_positions[name] = spec::number(value, join(p, name));
   }
   return c;
@@ -163,7 +163,10 @@ FaultEvent read_fault(const json& j, const std::string& path) {
 std::vector<FaultEvent> read_faults(const json* j) {
   std::vector<FaultEvent> faults;
   if (!j) return faults;
-  for (std::size_t i = 0; i < spec::array(*j, "/faults").size(); ++i)
+  if (spec::array(*j, "/faults").size() > static_cast<std::size_t>(kMaxFaults))
+    throw SpecError("/faults", "expected at most " + std::to_string(kMaxFaults) + " fault events, got " +
+                                   std::to_string(j->size()));
+  for (std::size_t i = 0; i < j->size(); ++i)
     faults.push_back(read_fault((*j)[i], join("/faults", i)));
   return faults;
 }
@@ -250,9 +253,11 @@ EvaluationParams read_evaluation(const json& j) {
 // ---------------------------------------------------------------- writers
 
 json to_json(const RobotParams& r) {
-  if (r.is_spatial()) {  // the joints as resolved: every movable joint either actuated or locked at a position
+  // The actuated joints as resolved; the locked positions as given (the
+  // others are 0), so that widening actuated_joints needs no entry removed.
+  if (r.is_spatial()) {
     json locked = json::object();
-    for (const auto& [name, value] : r.spatial->locked_positions) locked[name] = value;
+    for (const auto& [name, value] : r.urdf_joints.locked_positions) locked[name] = value;
     return {{"urdf", r.urdf}, {"actuated_joints", r.spatial->joint_names}, {"locked_positions", locked}};
   }
   json links = json::array();
@@ -473,8 +478,7 @@ void validate(const Scenario& s) {
   validate_controller(s.controller, n);
   validate_simulation(s.simulation, s.evaluation);
   if (s.evaluation.within_velocity_limits) {
-    const auto& limits = s.robot.is_spatial() ? s.robot.spatial->velocity_limit : std::vector<double>{};
-    if (std::none_of(limits.begin(), limits.end(), [](double v) { return v > 0; }))
+    if (!(s.robot.is_spatial() && has_limit(s.robot.spatial->velocity_limit)))
       throw SpecError("/evaluation/within_velocity_limits",
                       "no actuated joint has a velocity limit (a URDF <limit velocity> > 0) to stay within");
   }
@@ -533,6 +537,11 @@ void set_by_pointer(json& doc, const std::string& pointer, const json& value, bo
     exists = doc.contains(ptr);
   } catch (const json::exception&) {  // e.g. a malformed array index such as "01"
   }
+  // A member of a name-keyed field (robot.locked_positions) may be added: its
+  // names are the robot's joints, not fields of the scenario.
+  if (!exists && ptr.parent_pointer().to_string() == "/robot/locked_positions" && doc.contains(ptr.parent_pointer()) &&
+      doc[ptr.parent_pointer()].is_object())
+    exists = true;
   if (!exists) throw SpecError(pointer, "no such field in the scenario");
   doc[ptr] = value;
 }

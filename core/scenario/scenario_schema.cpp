@@ -43,7 +43,7 @@ void refine(const FieldDoc& f, json& s) {
     s["allOf"] = branches;
   } else if (f.pointer == "/robot") {  // planar or spatial, and a URDF given once
     json nots = json::array();
-    for (const char* a : {"urdf", "urdf_file"})
+    for (const char* a : {"urdf", "urdf_file", "actuated_joints", "locked_positions"})
       for (const char* b : {"base", "links"}) nots.push_back({{"not", {{"required", {a, b}}}}});
     nots.push_back({{"not", {{"required", {"urdf", "urdf_file"}}}}});
     s["allOf"] = nots;
@@ -66,7 +66,7 @@ json scenario_type_schema(const FieldDoc& f) {
       return {{"anyOf", {{{"type", "null"}}, number_schema("number", f.range), per_joint_schema(f.range), {{"const", "urdf"}}}}};
     case FieldType::controller_gains: return {{"type", "object"}};
     case FieldType::joint_positions:
-      return {{"type", "object"}, {"additionalProperties", number_schema("number", f.range)}};
+      return {{"type", "object"}, {"additionalProperties", number_schema("number", f.range)}, {"maxProperties", f.max_items}};
     case FieldType::controller:
     case FieldType::controllers: {
       json names = json::array();

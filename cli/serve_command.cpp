@@ -95,6 +95,9 @@ Action add_serve_command(CLI::App& app) {
   sub->add_option("--web", o->web_dir, "Folder of the results page (default: the built web page, if any)");
   sub->add_option("--workers", o->workers, "Jobs running at once")->capture_default_str()->check(CLI::Range(1, 64));
   sub->add_option("--token", o->token, "Bearer token required on every /api/ route except health")->envname("FTCLAB_TOKEN");
+  sub->add_option("--allow-host", o->allowed_hosts,
+                  "A name clients reach this server by, besides localhost, 127.0.0.1, ::1 and --host (repeatable): "
+                  "accepted in Host (checked without --token) and in a page's Origin");
   sub->add_option("--job-threads", o->job_threads, "OpenMP threads of a campaign whose spec says threads 0 (0: cores / workers)")
       ->capture_default_str()->check(CLI::Range(0, 1024));
   sub->add_option("--http-threads", o->http_threads, "Requests processed at once (complete request heads)")->capture_default_str()->check(CLI::Range(2, 1024));

@@ -11,6 +11,7 @@ add_library(ftclab_server STATIC
   errors.cpp
   http_api.cpp
   http_exchange.cpp
+  request_origin.cpp
   job_store.cpp
   job_view.cpp
   store_checksum.cpp

@@ -3,6 +3,8 @@
 // with the routes of api_routes.cpp, authentication, and run/stop.
 #include "server/http_api.hpp"
 
+#include "server/request_origin.hpp"
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -242,7 +244,8 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {
   http.set_keep_alive_timeout(static_cast<time_t>(options_.connections.keep_alive_seconds));
 
   const std::string token = options_.token;
-  http.set_pre_routing_handler([token](const httplib::Request& req, httplib::Response& res) {
+  const RequestOrigin origin(options_.host, options_.allowed_hosts, !token.empty());
+  http.set_pre_routing_handler([token, origin](const httplib::Request& req, httplib::Response& res) {
     // Debian's cpp-httplib is built with Brotli and prefers it, at quality 11:
     // seconds for a megabyte (the page's plotting library, a long trace).
     // Offer it gzip only. (The request object is cpp-httplib's own, not const.)
@@ -256,6 +259,10 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {
     // body at all, a malformed response (found by tests/fuzz/fuzz_http).
     headers.erase("Range");
     const_cast<httplib::Request&>(req).ranges.clear();  // parsed from the header before this handler
+    if (const auto why = origin.refusal(req.get_header_value("Host"), req.get_header_value("Origin"))) {
+      send_error(res, ApiError(403, "cross_site", *why));
+      return httplib::Server::HandlerResponse::Handled;
+    }
     if (token.empty() || req.path.rfind("/api/", 0) != 0 || req.path == "/api/v1/health" ||
         req.path == "/api/v1/schemas" || req.path.rfind("/api/v1/schemas/", 0) == 0)  // editors fetch schemas without a token
       return httplib::Server::HandlerResponse::Unhandled;

@@ -22,6 +22,7 @@ struct ServerOptions {
   std::string web_dir;               // the results page; "" or absent: no static files
   int workers = 1;                   // jobs running at once
   std::string token;                 // "": no authentication; else Bearer token on /api/ (not health)
+  std::vector<std::string> allowed_hosts;  // Host and Origin names accepted beside this server's own (request_origin.hpp)
   Limits limits;
   int http_threads = 32;             // requests processed at once (complete heads; see ConnectionGate)
   ConnectionLimits connections;      // deadlines and sizes of connections and request heads

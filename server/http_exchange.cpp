@@ -38,7 +38,13 @@ void send_error(httplib::Response& res, const ApiError& e) {
 }
 
 void require_json_content_type(const httplib::Request& req) {
-  if (req.has_header("Content-Type") && !is_json_media_type(req.get_header_value("Content-Type")))
+  // A body without a Content-Type is refused too: a cross-site form or a
+  // text/plain fetch must not pass for JSON.
+  const bool empty = req.get_header_value("Content-Length") == "0" && !req.has_header("Transfer-Encoding");
+  if (!req.has_header("Content-Type") && empty) return;  // an empty POST (cancel, retry) needs no type
+  if (!req.has_header("Content-Type"))
+    throw ApiError(415, "unsupported_media_type", "the body must be JSON and say so: Content-Type: application/json");
+  if (!is_json_media_type(req.get_header_value("Content-Type")))
     throw ApiError(415, "unsupported_media_type",
                    "the body must be JSON (Content-Type: application/json), got Content-Type: " +
                        req.get_header_value("Content-Type"));

@@ -370,7 +370,8 @@ TEST_F(Api, PostWithoutABodyIsAnsweredAtOnce) {
   EXPECT_EQ(status_of(none), 400) << none;
   EXPECT_NE(none.find("invalid_json"), std::string::npos);
   // A chunked body over the limit.
-  std::string chunked = "POST /api/v1/validate HTTP/1.1\r\nHost: 127.0.0.1\r\nTransfer-Encoding: chunked\r\nConnection: close\r\n\r\n";
+  std::string chunked = "POST /api/v1/validate HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+                        "Transfer-Encoding: chunked\r\nConnection: close\r\n\r\n";
   const std::string piece(64 * 1024, ' ');
   char size[16];
   std::snprintf(size, sizeof size, "%zx\r\n", piece.size());

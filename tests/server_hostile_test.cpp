@@ -30,7 +30,7 @@ json error_body(const RawResponse& r) {
 }
 
 bool healthy(int port) {
-  const RawResponse r = raw_request(port, "GET /api/v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  const RawResponse r = raw_request(port, "GET /api/v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
   return r.status == 200;
 }
 
@@ -96,7 +96,7 @@ TEST_F(Hostile, InvalidUtf8InABodyIs400) {
                                  std::string("{\"kind\": \"simulate\", \"spec\": {\"\xc0\xae\": 1}}"),
                                  std::string("\xff\xfe{}")}) {
     for (const char* target : {"/api/v1/jobs", "/api/v1/validate"}) {
-      const std::string req = std::string("POST ") + target + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n" +
+      const std::string req = std::string("POST ") + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n" +
                               "Content-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
                               "\r\n\r\n" + body;
       const RawResponse r = raw_request(srv->port(), req);
@@ -149,7 +149,7 @@ TEST_F(Hostile, TricklingClientsDoNotStarveTheServiceAndAreCutAtTheHeadDeadline)
   std::vector<std::unique_ptr<RawConnection>> slow;
   for (int i = 0; i < 40; ++i) {
     slow.push_back(std::make_unique<RawConnection>(srv->port()));
-    ASSERT_TRUE(slow.back()->send("GET /api/v1/health HTTP/1.1\r\nHost: x\r\n"));
+    ASSERT_TRUE(slow.back()->send("GET /api/v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\n"));
   }
   const auto begin = Clock::now();
   int answered = 0, asked = 0;
@@ -187,7 +187,7 @@ TEST_F(Hostile, SlowBodiesDoNotStarveTheServiceAndAreCutAtTheBodyDeadline) {
   std::vector<std::unique_ptr<RawConnection>> slow;
   for (int i = 0; i < 40; ++i) {
     slow.push_back(std::make_unique<RawConnection>(srv->port()));
-    ASSERT_TRUE(slow.back()->send("POST /api/v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+    ASSERT_TRUE(slow.back()->send("POST /api/v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
                                   "Content-Length: 100000\r\n\r\n{"));
   }
   const auto begin = Clock::now();
@@ -220,7 +220,7 @@ TEST_F(Hostile, BodiesInPiecesAndExpectContinueAreServedOnce) {
   start();
   const std::string body = R"({"kind": "simulate", "spec": {"simulation": {"duration": -1}}})";
   RawConnection pieces(srv->port());
-  ASSERT_TRUE(pieces.send("POST /api/v1/validate HTTP/1.1\r\nHost: x\r\nConnection: close\r\n"
+  ASSERT_TRUE(pieces.send("POST /api/v1/validate HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n"
                           "Content-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) + "\r\n\r\n"));
   ASSERT_TRUE(pieces.send(body.substr(0, 10)));
   ASSERT_TRUE(pieces.send(body.substr(10)));
@@ -229,7 +229,7 @@ TEST_F(Hostile, BodiesInPiecesAndExpectContinueAreServedOnce) {
   EXPECT_EQ(error_body(r)["path"], "/spec/simulation/duration");
 
   RawConnection asking(srv->port());
-  ASSERT_TRUE(asking.send("POST /api/v1/validate HTTP/1.1\r\nHost: x\r\nConnection: close\r\nExpect: 100-continue\r\n"
+  ASSERT_TRUE(asking.send("POST /api/v1/validate HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\nExpect: 100-continue\r\n"
                           "Content-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) + "\r\n\r\n"));
   std::string got;
   for (int i = 0; i < 150 && got.find("\r\n\r\n") == std::string::npos; ++i) got += asking.receive_all(milliseconds(100));
@@ -265,20 +265,20 @@ std::vector<int> statuses(const std::string& text) {
 // proxy is request smuggling; a malformed request line got two answers.
 TEST_F(Hostile, EveryAnswerLeavesTheConnectionAtARequestBoundary) {
   start();
-  const std::string smuggled = "GET /api/v1/nope HTTP/1.1\r\nHost: x\r\n\r\n";
-  const std::string last = "GET /api/v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n";
+  const std::string smuggled = "GET /api/v1/nope HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+  const std::string last = "GET /api/v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n";
   const auto exchange = [&](const std::string& bytes) {
     RawConnection c(srv->port());
     EXPECT_TRUE(c.send(bytes));
     return statuses(c.receive_all(milliseconds(15000)));
   };
   const std::string length = "Content-Length: " + std::to_string(smuggled.size()) + "\r\n\r\n";
-  EXPECT_EQ(exchange("GET /api/v1/health HTTP/1.1\r\nHost: x\r\n" + length + smuggled + last), (std::vector<int>{200, 200}));
-  EXPECT_EQ(exchange("POST /api/v1/validate HTTP/1.1\r\nHost: x\r\nContent-Type: text/plain\r\n" + length + smuggled + last),
+  EXPECT_EQ(exchange("GET /api/v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\n" + length + smuggled + last), (std::vector<int>{200, 200}));
+  EXPECT_EQ(exchange("POST /api/v1/validate HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: text/plain\r\n" + length + smuggled + last),
             (std::vector<int>{415, 200}));
-  EXPECT_EQ(exchange("POST /api/v1/validate HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: identity\r\n\r\n" + smuggled),
+  EXPECT_EQ(exchange("POST /api/v1/validate HTTP/1.1\r\nHost: 127.0.0.1\r\nTransfer-Encoding: identity\r\n\r\n" + smuggled),
             (std::vector<int>{400}));
-  EXPECT_EQ(exchange("NOT A REQUEST LINE\r\nHost: x\r\n\r\n" + last), (std::vector<int>{400, 200}));
+  EXPECT_EQ(exchange("NOT A REQUEST LINE\r\nHost: 127.0.0.1\r\n\r\n" + last), (std::vector<int>{400, 200}));
 }
 
 // A client that sends its request and then shuts its sending side (as
@@ -288,7 +288,7 @@ TEST_F(Hostile, ARequestFollowedByTheEndOfTheStreamIsAnswered) {
   start();
   for (int i = 0; i < 20; ++i) {
     RawConnection c(srv->port());
-    ASSERT_TRUE(c.send("GET /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\n"));
+    ASSERT_TRUE(c.send("GET /api/v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n"));
     c.shutdown_write();
     EXPECT_EQ(statuses(c.receive_all(milliseconds(15000))), (std::vector<int>{200})) << "attempt " << i;
   }
@@ -300,12 +300,12 @@ TEST_F(Hostile, RangeHeadersAreIgnoredAndErrorsStayWhole) {
   start();
   for (const char* range : {"bytes=5-10,20-1", "bytes=5-10", "bytes=-3", "bytes=x"}) {
     const RawResponse r =
-        raw_request(srv->port(), std::string("GET /api/v1/nope HTTP/1.1\r\nHost: x\r\nConnection: close\r\nRange: ") +
+        raw_request(srv->port(), std::string("GET /api/v1/nope HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\nRange: ") +
                                      range + "\r\n\r\n");
     EXPECT_EQ(r.status, 404) << range << ": " << r.headers;
     EXPECT_EQ(error_body(r)["code"], "not_found") << range;
     const RawResponse h =
-        raw_request(srv->port(), std::string("GET /api/v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\nRange: ") +
+        raw_request(srv->port(), std::string("GET /api/v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\nRange: ") +
                                      range + "\r\n\r\n");
     EXPECT_EQ(h.status, 200) << range << ": " << h.headers;
     EXPECT_NO_THROW((void)json::parse(h.body)) << range;
@@ -349,13 +349,13 @@ TEST_F(Hostile, ConnectionsBeyondTheLimitAre503AtOnce) {
 // raised the resident memory by more than 600 MB.
 TEST_F(Hostile, HeaderFloodsAre431AndCostNoMemory) {
   start();
-  std::string many = "GET /api/v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n";
+  std::string many = "GET /api/v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n";
   for (int i = 0; i < 150; ++i) many += "X-Fill-" + std::to_string(i) + ": 1\r\n";
   RawResponse r = raw_request(srv->port(), many + "\r\n");
   EXPECT_EQ(r.status, 431);
   EXPECT_EQ(error_body(r)["code"], "header_too_large");
 
-  std::string large = "GET /api/v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n";
+  std::string large = "GET /api/v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n";
   for (int i = 0; i < 20; ++i) large += "X-Fill-" + std::to_string(i) + ": " + std::string(4000, 'a') + "\r\n";
   r = raw_request(srv->port(), large + "\r\n");
   EXPECT_EQ(r.status, 431);
@@ -367,7 +367,7 @@ TEST_F(Hostile, HeaderFloodsAre431AndCostNoMemory) {
   for (int k = 0; k < 4; ++k) {
     floods.emplace_back([&] {
       RawConnection c(srv->port());
-      c.send("GET /api/v1/health HTTP/1.1\r\nHost: x\r\n");
+      c.send("GET /api/v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\n");
       for (int i = 0; i < 10000; ++i)
         if (!c.send(line)) {
           refused.fetch_add(1);  // the server closed the connection: it stopped reading
@@ -397,18 +397,18 @@ TEST_F(Hostile, BadContentLengthsAreAnsweredAtOnce) {
     SCOPED_TRACE(length);
     const auto t = Clock::now();
     const RawResponse r = raw_request(
-        srv->port(), std::string("POST /api/v1/jobs HTTP/1.1\r\nHost: x\r\nConnection: close\r\nContent-Type: application/json\r\n") +
+        srv->port(), std::string("POST /api/v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\nContent-Type: application/json\r\n") +
                          "Content-Length: " + length + "\r\n\r\n");
     EXPECT_EQ(r.status, 400);
     EXPECT_LT(seconds_since(t), 1.0);
     error_body(r);
   }
   const auto t = Clock::now();
-  const RawResponse r = raw_request(srv->port(), "POST /api/v1/jobs HTTP/1.1\r\nHost: x\r\nConnection: close\r\n"
+  const RawResponse r = raw_request(srv->port(), "POST /api/v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n"
                                                  "Content-Type: application/json\r\nContent-Length: 1000000000000\r\n\r\n");
   EXPECT_EQ(r.status, 413);
   EXPECT_LT(seconds_since(t), 1.0);
-  const RawResponse both = raw_request(srv->port(), "POST /api/v1/jobs HTTP/1.1\r\nHost: x\r\nConnection: close\r\n"
+  const RawResponse both = raw_request(srv->port(), "POST /api/v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n"
                                                     "Content-Length: 2\r\nTransfer-Encoding: chunked\r\n\r\n{}");
   EXPECT_EQ(both.status, 400);
 }
@@ -433,7 +433,7 @@ TEST_F(Hostile, BodiesThatAreNotJsonAre415) {
 TEST_F(Hostile, PipelinedAndKeptAliveRequestsAreAllAnswered) {
   start(quick_deadlines(dir));
   RawConnection c(srv->port());
-  const std::string one = "GET /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\n";
+  const std::string one = "GET /api/v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
   ASSERT_TRUE(c.send(one + one + one));
   const std::string got = c.receive_all(milliseconds(700));
   std::size_t answers = 0;
@@ -442,6 +442,87 @@ TEST_F(Hostile, PipelinedAndKeptAliveRequestsAreAllAnswered) {
   ASSERT_TRUE(c.send(one));  // the same connection, idle for 0.7 s: still open
   EXPECT_NE(c.receive_all(milliseconds(500)).find("HTTP/1.1 200"), std::string::npos);
   EXPECT_TRUE(c.closed_by_peer(milliseconds(2000)));  // idle past keep_alive_seconds: closed
+}
+
+}  // namespace
+}  // namespace ftclab::testing
+
+namespace ftclab::testing {
+namespace {
+
+// Defect 11 of the second round: on a server without a token any Host was
+// taken (DNS rebinding: a page on another site reads everything through its
+// own name), a page on another site could POST (no Origin check), and a POST
+// without Content-Type was read as JSON.
+class CrossSite : public ::testing::Test {
+ protected:
+  void start(std::vector<std::string> allowed = {}, std::string token = "") {
+    server::ServerOptions o = options_for(dir);
+    o.allowed_hosts = std::move(allowed);
+    o.token = std::move(token);
+    srv = std::make_unique<RunningServer>(std::move(o));
+  }
+  RawResponse get(const std::string& host, const std::string& extra = "") {
+    return raw_request(srv->port(), "GET /api/v1/health HTTP/1.1\r\nHost: " + host + "\r\nConnection: close\r\n" + extra + "\r\n");
+  }
+  RawResponse post(const std::string& target, const std::string& headers, const std::string& body) {
+    return raw_request(srv->port(), "POST " + target + " HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(srv->port()) +
+                                        "\r\nConnection: close\r\n" + headers +
+                                        "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body);
+  }
+  TempDir dir;
+  std::unique_ptr<RunningServer> srv;
+};
+
+TEST_F(CrossSite, HostMustNameTheServerWithoutAToken) {
+  start();
+  const std::string port = std::to_string(srv->port());
+  for (const std::string& host : std::vector<std::string>{"127.0.0.1", "127.0.0.1:" + port, "localhost:" + port, "LOCALHOST", "[::1]:" + port})
+    EXPECT_EQ(get(host).status, 200) << host;
+  for (const std::string& host : std::vector<std::string>{"evil.example", "evil.example:" + port, "127.0.0.1.evil.example", "[::1", "a b"}) {
+    const RawResponse r = get(host);
+    EXPECT_EQ(r.status, 403) << host;
+    EXPECT_EQ(error_body(r)["code"], "cross_site") << host;
+  }
+  EXPECT_EQ(raw_request(srv->port(), "GET /api/v1/health HTTP/1.0\r\n\r\n").status, 200);  // no Host: no browser
+}
+
+TEST_F(CrossSite, AllowedHostsAndATokenAcceptOtherNames) {
+  start({"ftclab.example"});
+  EXPECT_EQ(get("ftclab.example:8080").status, 200);
+  EXPECT_EQ(get("other.example").status, 403);
+  srv.reset();
+  start({}, "secret");  // the token is the check: any Host, but no API without it
+  EXPECT_EQ(get("other.example").status, 200);  // health needs no token
+  EXPECT_EQ(raw_request(srv->port(), request("GET", "/api/v1/jobs")).status, 401);
+}
+
+TEST_F(CrossSite, APageOnAnotherSiteCannotPost) {
+  start({"trusted.example"});
+  const std::string port = std::to_string(srv->port());
+  const std::string json_type = "Content-Type: application/json\r\n";
+  const std::string body = R"({"kind": "simulate", "spec": {"simulation": {"duration": 0.2}, "evaluation": {"settle_time": 0.1}}})";
+  for (const std::string& origin : std::vector<std::string>{"http://evil.example", "http://localhost:1", "null", "http://127.0.0.1:" + port + ".evil"}) {
+    const RawResponse r = post("/api/v1/jobs", json_type + "Origin: " + origin + "\r\n", body);
+    EXPECT_EQ(r.status, 403) << origin;
+    EXPECT_EQ(error_body(r)["code"], "cross_site") << origin;
+  }
+  EXPECT_EQ(post("/api/v1/jobs/1/cancel", "Origin: http://evil.example\r\n", "").status, 403);
+  // The server's own page, a trusted name, and clients that send no Origin.
+  EXPECT_EQ(post("/api/v1/jobs", json_type + "Origin: http://127.0.0.1:" + port + "\r\n", body).status, 201);
+  EXPECT_EQ(post("/api/v1/jobs", json_type + "Origin: https://trusted.example:8443\r\n", body).status, 201);
+  EXPECT_EQ(post("/api/v1/jobs", json_type, body).status, 201);
+}
+
+TEST_F(CrossSite, ABodyMustSayItIsJson) {
+  start();
+  const std::string body = R"({"kind": "simulate", "spec": {}})";
+  for (const std::string type : {std::string(), std::string("Content-Type: text/plain\r\n"), std::string("Content-Type: application/x-www-form-urlencoded\r\n")}) {
+    const RawResponse r = post("/api/v1/jobs", type, body);
+    EXPECT_EQ(r.status, 415) << type;
+    EXPECT_EQ(error_body(r)["code"], "unsupported_media_type") << type;
+  }
+  EXPECT_EQ(post("/api/v1/jobs/12345/cancel", "", "").status, 404);  // an empty POST needs no type
 }
 
 }  // namespace

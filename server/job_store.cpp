@@ -246,7 +246,7 @@ void JobStore::open_checked(const StoreOptions& options) {
     if (version != schema::kVersion) {
       schema::migrate(db_, version);
       std::cerr << "ftclab: migrated the job store " << file << " from schema version " << version << " to "
-                << schema::kVersion << " (checksums computed)" << std::endl;
+                << schema::kVersion << std::endl;
     }
     store_id_ = schema::store_id(db_);
     highest = schema::highest_issued_id(db_);
@@ -461,6 +461,16 @@ std::vector<long long> JobStore::recover_after_restart() {
     Statement s(db_, "SELECT id FROM jobs WHERE status='running' ORDER BY id");
     while (s.step()) ids.push_back(s.integer(0));
   }
+  // A job that was running when the server died may be what killed it (a
+  // plugin that crashes the process): after kMaxCrashes it is not run again.
+  Statement c(db_, "UPDATE jobs SET crashes=crashes+1 WHERE status='running'");
+  c.run();
+  Statement f(db_,
+              "UPDATE jobs SET status='failed', finished_at=?, error_code='crashed', error_message='the server stopped ' "
+              "|| crashes || ' times while this job ran (a plugin controller, or the job itself, may be crashing it): "
+              "it is not run again by itself; POST .../retry runs it again', error_path='' "
+              "WHERE status='running' AND crashes>=?");
+  f.bind(1, unix_now()).bind(2, static_cast<long long>(kMaxCrashes)).run();
   Statement q(db_, "UPDATE jobs SET status='queued' WHERE status='running' AND kind IN ('simulate','montecarlo')");
   q.run();
   Statement i(db_,
@@ -496,7 +506,7 @@ bool JobStore::retry(long long id, bool keep_samples, int max_queued) {
   a.bind(1, id).run();
   Statement u(db_,
               "UPDATE jobs SET status='queued', finished_at=NULL, result=NULL, result_sum=NULL, brief='', error_code=NULL, "
-              "error_message=NULL, error_path=NULL, progress_done=0 WHERE id=?");
+              "error_message=NULL, error_path=NULL, progress_done=0, crashes=0 WHERE id=?");
   u.bind(1, id).run();
   t.commit();
   return true;

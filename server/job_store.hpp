@@ -127,13 +127,15 @@ class JobStore {
               const JobError& error, long long progress_done);
   // running -> queued (a campaign resumes from its stored samples).
   void requeue_running(long long id);
-  // After a restart: every `running` job is either queued again (simulate,
-  // montecarlo: they resume) or marked interrupted (tune, falsify: history
-  // kept). Returns the ids changed.
+  // After a restart: every `running` job counts one crash more; one that has
+  // crashed the server kMaxCrashes times fails (error code "crashed"); the
+  // others are queued again (simulate, montecarlo: they resume) or marked
+  // interrupted (tune, falsify: history kept). Returns the ids changed.
   std::vector<long long> recover_after_restart();
+  static constexpr int kMaxCrashes = 3;
 
-  // failed, cancelled or interrupted -> queued (QueueFull when the queue is
-  // full). `keep_samples`: a campaign keeps its rows and resumes. Returns
+  // failed, cancelled or interrupted -> queued, its crash count reset
+  // (QueueFull when the queue is full). `keep_samples`: a campaign keeps its rows and resumes. Returns
   // false when the job is not in one of those states.
   bool retry(long long id, bool keep_samples, int max_queued);
 

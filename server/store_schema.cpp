@@ -8,7 +8,7 @@
 namespace ftclab::server::schema {
 namespace {
 
-// The schema of version 2; docs/server.md explains each column. Every
+// The schema of version 3; docs/server.md explains each column. Every
 // stored document carries its checksum (server/store_checksum.hpp).
 constexpr const char* kSchema = R"sql(
 CREATE TABLE meta(
@@ -33,7 +33,8 @@ CREATE TABLE jobs(
   error_path TEXT,
   brief TEXT NOT NULL DEFAULT '',
   result TEXT,
-  result_sum INTEGER
+  result_sum INTEGER,
+  crashes INTEGER NOT NULL DEFAULT 0
 );
 CREATE INDEX jobs_by_status ON jobs(status, id);
 CREATE INDEX jobs_by_kind ON jobs(kind, id);
@@ -66,16 +67,17 @@ struct TableColumns {
   const char* table;
   const char* v1;
   const char* v2;  // added in version 2
+  const char* v3;  // added in version 3
 };
 constexpr TableColumns kColumns[] = {
-    {"meta", "key, value", ""},
+    {"meta", "key, value", "", ""},
     {"jobs",
      "id, kind, name, status, spec, created_at, started_at, finished_at, progress_done, progress_total, attempts, "
      "resumed_from, error_code, error_message, error_path, brief, result",
-     ", result_sum"},
-    {"samples", "job_id, idx, data", ", sum"},
-    {"history", "job_id, evaluation, row", ", sum"},
-    {"artifacts", "job_id, name, content", ", sum"},
+     ", result_sum", ", crashes"},
+    {"samples", "job_id, idx, data", ", sum", ""},
+    {"history", "job_id, evaluation, row", ", sum", ""},
+    {"artifacts", "job_id, name, content", ", sum", ""},
 };
 
 std::string new_store_id() {
@@ -91,6 +93,8 @@ bool has_table(sqlite3* db, const std::string& name) {
   s.bind(1, name);
   return s.step();
 }
+
+void migrate_1_to_2(sqlite3* db);  // checksums and a store id
 
 }  // namespace
 
@@ -121,13 +125,13 @@ int check_ours(sqlite3* db, const std::string& file) {
     version = get.text(0);
   }
   int v = 0;
-  if (version == "1") v = 1;
-  else if (version == std::to_string(kVersion)) v = kVersion;
-  else
+  for (int known = 1; known <= kVersion; ++known)
+    if (version == std::to_string(known)) v = known;
+  if (v == 0)
     throw std::runtime_error("the job store " + file + " has schema version " + version + "; this build reads " +
-                             std::to_string(kVersion) + " (and migrates 1)");
+                             std::to_string(kVersion) + " (and migrates 1 and 2)");
   for (const TableColumns& t : kColumns) {
-    const std::string columns = std::string(t.v1) + (v >= 2 ? t.v2 : "");
+    const std::string columns = std::string(t.v1) + (v >= 2 ? t.v2 : "") + (v >= 3 ? t.v3 : "");
     try {
       sqlite::Statement probe(db, "SELECT " + columns + " FROM " + t.table + " LIMIT 0");
     } catch (const StoreCorrupt&) {
@@ -142,7 +146,16 @@ int check_ours(sqlite3* db, const std::string& file) {
 
 void migrate(sqlite3* db, int from) {
   if (from == kVersion) return;
-  if (from != 1) throw std::logic_error("no migration from schema version " + std::to_string(from));
+  if (from < 1 || from > kVersion) throw std::logic_error("no migration from schema version " + std::to_string(from));
+  if (from == 1) migrate_1_to_2(db);
+  sqlite::exec(db, R"sql(
+ALTER TABLE jobs ADD COLUMN crashes INTEGER NOT NULL DEFAULT 0;
+UPDATE meta SET value='3' WHERE key='schema_version';
+)sql");
+}
+
+namespace {
+void migrate_1_to_2(sqlite3* db) {
   sqlite::exec(db, R"sql(
 ALTER TABLE jobs ADD COLUMN result_sum INTEGER;
 UPDATE jobs SET result_sum = ftclab_checksum('jobs', id, 'result', result) WHERE result IS NOT NULL;
@@ -157,6 +170,7 @@ UPDATE meta SET value='2' WHERE key='schema_version';
   sqlite::Statement put(db, "INSERT OR REPLACE INTO meta(key, value) VALUES('store_id', ?)");
   put.bind(1, new_store_id()).run();
 }
+}  // namespace
 
 long long highest_issued_id(sqlite3* db) {
   if (!has_table(db, "sqlite_sequence")) return 0;

@@ -11,7 +11,7 @@ struct sqlite3;
 
 namespace ftclab::server::schema {
 
-inline constexpr int kVersion = 2;  // 1: no checksums
+inline constexpr int kVersion = 3;  // 1: no checksums; 2: no crash count
 
 // Creates every table of a new store with this version and a new store id
 // (the caller holds a write transaction).

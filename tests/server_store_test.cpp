@@ -22,6 +22,7 @@
 #include "server/static_files.hpp"
 #include "server/store_maintenance.hpp"
 #include "server/store_marker.hpp"
+#include "server/store_schema.hpp"
 #include "server_fixtures.hpp"
 
 namespace ftclab::testing {
@@ -334,6 +335,51 @@ TEST_F(StoreTest, RestartRecoveryRequeuesCampaignsAndInterruptsTuning) {
   EXPECT_EQ(history, "0,1.5\n1,1.2\n");
   // The oldest goes first again.
   EXPECT_EQ(store.claim_next()->id, mc);
+}
+
+// A job that kills the server (a plugin that crashes the process) was queued
+// again at every restart and the jobs behind it never ran: after kMaxCrashes
+// restarts that found it running, it fails with code "crashed"; a retry
+// gives it a fresh count.
+TEST_F(StoreTest, AJobThatKeepsCrashingTheServerFails) {
+  long long crasher = 0, next = 0;
+  {
+    JobStore store(file());
+    crasher = store.insert(JobKind::simulate, "", "{}", 1, 100).id;
+    next = store.insert(JobKind::simulate, "", "{}", 1, 100).id;
+  }
+  const auto run_and_crash = [&] {
+    JobStore store(file());
+    store.recover_after_restart();
+    const auto claimed = store.claim_next();
+    return claimed ? claimed->id : -1;
+  };  // the store is closed with the job running: as after kill -9
+  for (int crash = 1; crash <= JobStore::kMaxCrashes; ++crash) EXPECT_EQ(run_and_crash(), crasher) << crash;
+  JobStore store(file());
+  store.recover_after_restart();
+  const auto failed = store.get(crasher);
+  EXPECT_EQ(failed->status, JobStatus::failed);
+  EXPECT_EQ(failed->error.code, "crashed");
+  EXPECT_NE(failed->error.message.find("stopped 3 times"), std::string::npos) << failed->error.message;
+  EXPECT_EQ(store.claim_next()->id, next);  // the job behind it runs
+  store.finish(next, JobStatus::succeeded, "{}", "", {}, 1);
+  // A retry counts again from 0: one crash does not fail it.
+  ASSERT_TRUE(store.retry(crasher, false, 100));
+  EXPECT_EQ(store.claim_next()->id, crasher);
+}
+
+TEST_F(StoreTest, AJobFoundRunningOnceResumes) {
+  long long id = 0;
+  {
+    JobStore store(file());
+    id = store.insert(JobKind::montecarlo, "", "{}", 1, 100).id;
+    store.claim_next();
+  }
+  {
+    JobStore store(file());
+    store.recover_after_restart();
+    EXPECT_EQ(store.get(id)->status, JobStatus::queued);  // one crash: it resumes
+  }
 }
 
 TEST_F(StoreTest, RetryAndRemove) {
@@ -718,7 +764,7 @@ INSERT INTO artifacts VALUES(1, 'history_header', 'evaluation,cost');
   }
   const server::StoreCheckReport report = server::check_store(dir.str());
   EXPECT_TRUE(report.ok()) << report.text();
-  EXPECT_EQ(report.schema_version, 2);
+  EXPECT_EQ(report.schema_version, server::schema::kVersion);
   EXPECT_EQ(report.results + report.samples + report.history_rows + report.artifacts, 5);
   damage(file(), "evaluation,cost");
   EXPECT_FALSE(server::check_store(dir.str()).ok());

@@ -2,6 +2,9 @@
 // free-floating space robots. Exit codes: 0 done, 2 invalid input, 1 otherwise.
 // Under mpirun, `mc`, `tune` and `compare` split their samples across the ranks; rank 0
 // prints and writes.
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <string>
 #include <utility>
@@ -82,10 +85,20 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
+// What a command printed must have reached its reader: a full disk or a
+// closed pipe on stdout is a failure, not exit 0 with nothing written.
+static int with_stdout_written(int status) {
+  std::cout.flush();
+  errno = 0;
+  if (std::cout.good() && std::fflush(stdout) == 0 && !std::ferror(stdout)) return status;
+  std::cerr << "ftclab: cannot write to standard output" << (errno ? std::string(": ") + std::strerror(errno) : "") << "\n";
+  return status == ftclab::cli::kExitOk ? ftclab::cli::kExitFailure : status;
+}
+
 int main(int argc, char** argv) {
   try {
     const ftclab::cli::ProcessRanks ranks(argc, argv);
-    return run(argc, argv);
+    return with_stdout_written(run(argc, argv));
   } catch (const ftclab::SpecError& e) {
     std::cerr << "ftclab: invalid input: " << error_text(e) << "\n";
     return ftclab::cli::kExitInvalidInput;

@@ -13,6 +13,16 @@ source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
 check "simulate exits 0" test $? -eq 0
 check "metrics printed" grep -q '"max_error_after_settle"' "$work/out.json"
 check "aftc estimates printed" grep -q '"b_hat_final": 0\.' "$work/out.json"
+
+# Output that cannot be written is a failure, not exit 0 with nothing written.
+if [ -w /dev/full ]; then
+  for args in "controllers" "schema scenario"; do
+    # shellcheck disable=SC2086
+    "$ftclab" $args >/dev/full 2>"$work/full.err"
+    check "ftclab $args onto a full device exits non-zero" test $? -ne 0
+    check "and says why" grep -q "cannot write to standard output" "$work/full.err"
+  done
+fi
 check "trace header" test "$(head -1 "$work/t.csv")" = "t,base_angle,q1,q2,dq1,dq2,q1_ref,q2_ref,e1,e2,tau1,tau2,rho1,rho2,b_hat,k_hat,chi1,chi2"
 check "trace rows" test "$(wc -l <"$work/t.csv")" -eq 602  # header + t=0 + 600 rows every 10 ms
 check "no temporary left" test -z "$(ls "$work" | grep tmp)"

@@ -6,14 +6,6 @@
 
 namespace ftclab::server {
 
-std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h) {
-  for (const char c : bytes) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
 long long row_checksum(std::string_view table, long long job_id, std::string_view key, std::string_view data) {
   const std::string header = std::to_string(job_id) + "/" + std::string(table) + "/" + std::string(key) + "\n";
   return static_cast<long long>(fnv1a64(data, fnv1a64(header)));

@@ -9,14 +9,13 @@
 #include <string>
 #include <string_view>
 
+#include "core/util/fnv1a.hpp"
+
 struct sqlite3;
 
 namespace ftclab::server {
 
-inline constexpr std::uint64_t kFnv1aOffset = 0xcbf29ce484222325ULL;
-
-// FNV-1a 64 of `bytes`, continuing from `h`.
-std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h = kFnv1aOffset);
+using ftclab::fnv1a64;  // core/util/fnv1a.hpp
 
 // The stored checksum of the row (`table`, `job_id`, `key`) holding `data`.
 long long row_checksum(std::string_view table, long long job_id, std::string_view key, std::string_view data);

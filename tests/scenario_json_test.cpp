@@ -571,3 +571,27 @@ TEST(ScenarioLimits, FaultListIsBounded) {
 
 }  // namespace
 }  // namespace ftclab
+
+namespace ftclab {
+namespace {
+
+// A user's string of any length is quoted back cut: a 1-MB unknown key and a
+// 1-MB string value give errors of a few kB (an outside test saw 20 MB on
+// stderr).
+TEST(ScenarioLimits, ErrorsQuoteLongStringsCut) {
+  const std::string huge(1 << 20, 'k');
+  for (const nlohmann::json& doc : {nlohmann::json{{huge, 1}}, nlohmann::json{{"controller", {{"type", huge}}}}}) {
+    try {
+      scenario_from_json(doc);
+      ADD_FAILURE() << "accepted";
+    } catch (const SpecError& e) {
+      EXPECT_LT(std::string(e.what()).size(), 3 * SpecError::kMaxTextBytes);
+      EXPECT_NE(std::string(e.what()).find("more bytes)"), std::string::npos);
+    }
+  }
+  const SpecError short_one("/a/b", "must be > 0, got -1");
+  EXPECT_EQ(std::string(short_one.what()), "/a/b: must be > 0, got -1");
+}
+
+}  // namespace
+}  // namespace ftclab

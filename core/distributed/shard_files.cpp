@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -13,7 +14,9 @@
 #include "core/montecarlo/sample_codec.hpp"
 #include "core/util/atomic_file.hpp"
 #include "core/util/error.hpp"
+#include "core/util/fnv1a.hpp"
 #include "core/util/json_file.hpp"
+#include "core/util/json_reader.hpp"
 
 namespace ftclab {
 namespace {
@@ -21,7 +24,15 @@ namespace {
 using nlohmann::json;
 
 constexpr const char* kFormat = "ftclab-shard";
-constexpr int kVersion = 1;
+// 2: samples_fnv1a64, the checksum of the samples file (version 1 is still read).
+constexpr int kVersion = 2;
+
+// The checksum of a samples file as shard.json writes it: 16 hex digits.
+std::string checksum_text(const std::string& data) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a64(data)));
+  return buf;
+}
 
 std::string shard_text(const Shard& s) { return std::to_string(s.index) + "/" + std::to_string(s.count); }
 
@@ -70,36 +81,52 @@ ShardFolder read_shard(const std::string& dir) {
   const std::string meta_file = (fs::path(dir) / "shard.json").string();
   const json meta = read_json_file(meta_file, "", "shard description");
   const auto bad = [&](const std::string& why) { return SpecError("", "'" + meta_file + "' " + why); };
-  if (!meta.is_object() || meta.value("format", "") != kFormat)
+  if (!meta.is_object() || !meta.contains("format") || meta["format"] != kFormat)
     throw bad("is not a shard description (a folder written by ftclab mc --shard)");
-  if (meta.value("version", 0) != kVersion) throw bad("has an unknown version");
   ShardFolder f;
   f.dir = dir;
-  try {
-    f.spec = meta.at("spec");
-    f.spec.erase("threads");  // a run fact: shards may run with different thread counts
-    f.shard.index = meta.at("shard").at("index").get<long long>();
-    f.shard.count = meta.at("shard").at("count").get<long long>();
-    f.result.spec = campaign_from_json(meta.at("spec"));
+  try {  // typed reads: an error names the file and the JSON Pointer of the field
+    const spec::Object o(meta, "", {"format", "version", "shard", "termination", "samples_planned", "samples_run",
+                                    "samples_file", "samples_bytes", "samples_fnv1a64", "threads", "wall_time_s", "spec"});
+    const long long version = spec::integer(o.required("version"), "/version", 1, kVersion);
+    const spec::Object shard(o.required("shard"), "/shard", {"index", "count"});
+    constexpr long long kMaxShards = 1LL << 40;
+    f.shard.count = spec::integer(shard.required("count"), "/shard/count", 1, kMaxShards);
+    f.shard.index = spec::integer(shard.required("index"), "/shard/index", 0, f.shard.count - 1);
+    f.spec = o.required("spec");
+    if (f.spec.is_object()) f.spec.erase("threads");  // a run fact: shards may run with different thread counts
+    f.result.spec = campaign_from_json(o.required("spec"));
     f.result.samples_planned = f.result.spec.samples;
-    f.result.threads = meta.at("threads").get<int>();
-    f.result.wall_s = meta.at("wall_time_s").get<double>();
-    const std::string termination = meta.at("termination").get<std::string>();
+    f.result.threads = static_cast<int>(spec::integer(o.required("threads"), "/threads", 0, 1 << 20));
+    f.result.wall_s = spec::number(o.required("wall_time_s"), "/wall_time_s");
+    const std::string& termination = spec::string(o.required("termination"), "/termination");
+    const long long samples_run = spec::integer(o.required("samples_run"), "/samples_run", 0, f.result.spec.samples);
     if (termination != to_string(Termination::completed))
-      throw bad("is of a shard that did not finish (" + termination + ", " +
-                std::to_string(meta.at("samples_run").get<long long>()) + " of " +
-                std::to_string(meta.at("samples_planned").get<long long>()) + " samples): run shard " +
-                shard_text(f.shard) + " again");
-    const std::string bin_file = (fs::path(dir) / meta.at("samples_file").get<std::string>()).string();
+      throw bad("is of a shard that did not finish (" + termination.substr(0, 40) + ", " + std::to_string(samples_run) +
+                " of " + std::to_string(spec::integer(o.required("samples_planned"), "/samples_planned", 0, f.result.spec.samples)) +
+                " samples): run shard " + shard_text(f.shard) + " again");
+    const std::string& samples_file = spec::string(o.required("samples_file"), "/samples_file");
+    if (samples_file.empty() || samples_file.find('/') != std::string::npos || samples_file == "..")
+      throw SpecError("/samples_file", "must name a file in the shard's folder, got \"" + samples_file + "\"");
+    const std::string bin_file = (fs::path(dir) / samples_file).string();
+    const auto bytes = static_cast<std::uint64_t>(spec::integer(o.required("samples_bytes"), "/samples_bytes", 0, 1LL << 50));
     // No more than the metadata declares (a shard holds any number of samples).
-    const std::string data = read_file_text(bin_file, "", "shard samples", meta.at("samples_bytes").get<std::uint64_t>());
-    if (data.size() != meta.at("samples_bytes").get<std::uint64_t>())
+    const std::string data = read_file_text(bin_file, "", "shard samples", bytes);
+    if (data.size() != bytes)
       throw bad("does not match '" + bin_file + "' (" + std::to_string(data.size()) + " bytes, expected " +
-                json_text(meta.at("samples_bytes")) + ")");
+                std::to_string(bytes) + ")");
+    if (version >= 2) {  // version 1 shards carry no checksum
+      const std::string& sum = spec::string(o.required("samples_fnv1a64"), "/samples_fnv1a64");
+      if (sum != checksum_text(data))
+        throw bad("does not match '" + bin_file + "': its checksum is " + checksum_text(data) + ", the description says " +
+                  sum.substr(0, 40) + " (the file was changed or damaged after the shard wrote it)");
+    }
     f.result.samples = decode_samples(data, bin_file);
-    const auto run = static_cast<long long>(f.result.samples.size());
-    if (run != meta.at("samples_run").get<long long>())
+    if (static_cast<long long>(f.result.samples.size()) != samples_run)
       throw bad("does not match the number of samples in '" + bin_file + "'");
+  } catch (const SpecError& e) {
+    if (e.path().empty()) throw;
+    throw SpecError(e.path(), "in '" + meta_file + "': " + e.message());
   } catch (const json::exception& e) {
     throw bad(std::string("is damaged: ") + e.what());
   }
@@ -162,6 +189,7 @@ json write_shard_outputs(const std::string& dir, const CampaignResult& result, c
                      {"samples_run", result.samples.size()},
                      {"samples_file", "shard.bin"},
                      {"samples_bytes", data.size()},
+                     {"samples_fnv1a64", checksum_text(data)},
                      {"threads", result.threads},
                      {"wall_time_s", result.wall_s},
                      {"spec", campaign_to_json(result.spec)}};

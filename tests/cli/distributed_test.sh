@@ -65,6 +65,21 @@ check "merge names the missing shard" grep -q 'shard 2/3 is missing' "$work/err.
 check "merge of another seed exits 2" test $? -eq 2
 check "merge names the differing field" grep -q "is a shard of a different campaign than '$work/shard0': /seed is 8 here and 7 in the first shard" "$work/err.txt"
 check "a refused merge writes nothing" test ! -e "$work/bad"
+# Damaged shard descriptions and samples files: exit 2, the file and the field named, nothing written.
+damaged_merge() {  # NAME JQ-FILTER EXPECTED-TEXT [flip]
+  rm -rf "$work/damaged"; cp -r "$work/shard1" "$work/damaged"
+  jq "$2" "$work/shard1/shard.json" >"$work/damaged/shard.json"
+  if [ "${4:-}" = flip ]; then  # one bit of the first sample's index byte
+    printf '\x01' | dd of="$work/damaged/shard.bin" bs=1 seek=4 conv=notrunc status=none
+  fi
+  "$ftclab" merge "$work/shard0" "$work/damaged" "$work/shard2" --out "$work/bad" 2>"$work/err.txt"
+  check "merge of $1 exits 2" test $? -eq 2
+  check "merge of $1 says: $3" grep -qF "$3" "$work/err.txt"
+  check "merge of $1 writes nothing" test ! -e "$work/bad"
+}
+damaged_merge "a version string" '.version = "1"' "/version: in '$work/damaged/shard.json': expected an integer"
+damaged_merge "a fractional index" '.shard.index = 0.5' "/shard/index: in '$work/damaged/shard.json': expected an integer"
+damaged_merge "a flipped bit" '.' "its checksum is" flip
 "$ftclab" mc "$work/campaign.json" --quiet --shard 3/3 --out "$work/x" 2>"$work/err.txt"
 check "--shard 3/3 exits 2" test $? -eq 2
 check "--shard error says the form" grep -q -- "--shard expects i/N with 0 <= i < N, got '3/3'" "$work/err.txt"

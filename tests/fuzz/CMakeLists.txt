@@ -2,13 +2,14 @@
 # clang: the libraries are compiled with -fsanitize=fuzzer-no-link,address,
 # undefined (top-level CMakeLists.txt), the harnesses linked with
 # -fsanitize=fuzzer. Run them with tests/fuzz/run.sh.
-set(FTCLAB_FUZZERS fuzz_json_parse fuzz_scenario fuzz_campaign fuzz_tune fuzz_falsify fuzz_http fuzz_urdf)
+set(FTCLAB_FUZZERS fuzz_json_parse fuzz_scenario fuzz_campaign fuzz_tune fuzz_falsify fuzz_http fuzz_urdf fuzz_samples)
 foreach(f ${FTCLAB_FUZZERS})
   add_executable(${f} ${f}.cpp)
   target_link_options(${f} PRIVATE -fsanitize=fuzzer)
   target_link_libraries(${f} PRIVATE ftclab::core)
 endforeach()
 target_link_libraries(fuzz_campaign PRIVATE ftclab::montecarlo)
+target_link_libraries(fuzz_samples PRIVATE ftclab::montecarlo)
 target_link_libraries(fuzz_tune PRIVATE ftclab::optimizer)
 target_link_libraries(fuzz_falsify PRIVATE ftclab::optimizer)
 find_package(ZLIB REQUIRED)

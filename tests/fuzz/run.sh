@@ -21,7 +21,7 @@ seconds="${1:-20}"
 build="${2:-$root/build-fuzz}"
 shift 2 || shift $# || true
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(json_parse scenario campaign tune falsify http urdf)
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(json_parse scenario campaign tune falsify http urdf samples)
 
 work="$(mktemp -d /tmp/ftclab-fuzz-run-XXXXXX)"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:allocator_may_return_null=1}"

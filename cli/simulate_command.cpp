@@ -58,7 +58,8 @@ void describe_robot(const Scenario& s) {
 
 // What the URDF reader accepted but found suspicious, on stderr.
 void print_robot_warnings(const Scenario& s) {
-  for (const auto& w : robot_geometry(s.robot)["warnings"]) std::cerr << "warning: " << w.get<std::string>() << "\n";
+  const nlohmann::json geometry = robot_geometry(s.robot);  // held: a loop over a temporary's member reads freed memory
+  for (const auto& w : geometry["warnings"]) std::cerr << "warning: " << w.get<std::string>() << "\n";
 }
 
 // "--set /a/b=JSON": the value is JSON text, read by the one strict parser

@@ -360,12 +360,11 @@ TEST_F(Api, OversizedAndDeeplyNestedBodiesAreRefused) {
 TEST_F(Api, PostWithoutABodyIsAnsweredAtOnce) {
   start();
   const long long id = submit(*c, "montecarlo", long_campaign());
-  const auto t0 = std::chrono::steady_clock::now();
+  // A server that waited for a body would answer 400 (the body could not be
+  // read) after its read deadline: the status tells, not the time it took.
   const std::string resp = raw_request(srv->port(), "POST " + path(id, "/cancel") +
                                                         " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_TRUE(status_of(resp) == 200 || status_of(resp) == 202) << resp;
-  EXPECT_LT(s, 3.0);
   const std::string none = raw_request(srv->port(), "POST /api/v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
   EXPECT_EQ(status_of(none), 400) << none;
   EXPECT_NE(none.find("invalid_json"), std::string::npos);

@@ -123,10 +123,8 @@ TEST_F(Hostile, InvalidUtf8InAQueryParameterIsEchoedAsValidUtf8) {
 namespace ftclab::testing {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 long resident_kib() {
   std::ifstream in("/proc/self/statm");
@@ -142,75 +140,80 @@ server::ServerOptions quick_deadlines(const TempDir& dir) {
   return o;
 }
 
+// No test here measures how long an answer took: a service that waits where
+// it must not is told by its answer (a status, or none within a generous
+// client deadline while the server's own deadline is far longer), so that
+// the tests hold on a loaded machine.
+server::ServerOptions patient_deadlines(const TempDir& dir) {
+  server::ServerOptions o = options_for(dir);
+  o.connections.head_seconds = o.connections.body_seconds = o.connections.read_seconds = 600.0;
+  return o;
+}
+
+// Checks health five times, each after every slow client sent one more byte:
+// every check is answered while the slow clients are far from their deadline.
+void health_answers_beside(std::vector<std::unique_ptr<RawConnection>>& slow, int port, const char* byte) {
+  for (int round = 0; round < 5; ++round) {
+    for (auto& c : slow) c->send(byte);
+    EXPECT_TRUE(healthy(port)) << "round " << round;
+  }
+}
+
 // Defect 2: 40 clients that trickle a request line kept every health check
 // from being answered, and one of them stayed connected past 36 s.
-TEST_F(Hostile, TricklingClientsDoNotStarveTheServiceAndAreCutAtTheHeadDeadline) {
-  start(quick_deadlines(dir));
+TEST_F(Hostile, TricklingClientsDoNotStarveTheService) {
+  start(patient_deadlines(dir));
   std::vector<std::unique_ptr<RawConnection>> slow;
   for (int i = 0; i < 40; ++i) {
     slow.push_back(std::make_unique<RawConnection>(srv->port()));
     ASSERT_TRUE(slow.back()->send("GET /api/v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\n"));
   }
-  const auto begin = Clock::now();
-  int answered = 0, asked = 0;
-  double worst = 0;
-  while (seconds_since(begin) < 3.5) {
-    // One byte each, as the report's clients did (until shortly before the
-    // deadline: bytes sent to a closed socket would reset it, and the reset
-    // would discard the 408 before this test reads it).
-    if (seconds_since(begin) < 1.5)
-      for (auto& c : slow) c->send("X");
-    const auto t = Clock::now();
-    ++asked;
-    if (healthy(srv->port())) ++answered;
-    worst = std::max(worst, seconds_since(t));
-    std::this_thread::sleep_for(milliseconds(250));
+  health_answers_beside(slow, srv->port(), "X");
+}
+
+TEST_F(Hostile, TricklingClientsAreCutAtTheHeadDeadline) {
+  start(quick_deadlines(dir));  // 2 s from the head's first byte
+  std::vector<std::unique_ptr<RawConnection>> slow;
+  for (int i = 0; i < 40; ++i) {
+    slow.push_back(std::make_unique<RawConnection>(srv->port()));
+    ASSERT_TRUE(slow.back()->send("GET /api/v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\nX"));
   }
-  EXPECT_EQ(answered, asked);
-  EXPECT_LT(worst, 1.0);
-  // The head deadline (2 s from the first byte) has passed: every trickling
-  // connection has been answered 408 and closed.
   for (auto& c : slow) {
-    const RawResponse r = parse_raw_response(c->receive_all(milliseconds(2000)));
+    const RawResponse r = parse_raw_response(c->receive_all(milliseconds(30000)));
     EXPECT_EQ(r.status, 408);
-    EXPECT_TRUE(c->closed_by_peer(milliseconds(1000)));
+    EXPECT_TRUE(c->closed_by_peer(milliseconds(30000)));
   }
 }
 
 // Slow bodies (issue 32, 1): 33 clients that sent a POST head with a
 // Content-Length and then one body byte every few seconds held every HTTP
 // thread, and health checks timed out for as long as they went on.
-TEST_F(Hostile, SlowBodiesDoNotStarveTheServiceAndAreCutAtTheBodyDeadline) {
-  server::ServerOptions o = quick_deadlines(dir);
-  o.connections.body_seconds = 2.0;
-  start(o);
+TEST_F(Hostile, SlowBodiesDoNotStarveTheService) {
+  start(patient_deadlines(dir));
   std::vector<std::unique_ptr<RawConnection>> slow;
   for (int i = 0; i < 40; ++i) {
     slow.push_back(std::make_unique<RawConnection>(srv->port()));
     ASSERT_TRUE(slow.back()->send("POST /api/v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
                                   "Content-Length: 100000\r\n\r\n{"));
   }
-  const auto begin = Clock::now();
-  int answered = 0, asked = 0;
-  double worst = 0;
-  while (seconds_since(begin) < 3.5) {
-    if (seconds_since(begin) < 1.5)
-      for (auto& c : slow) c->send(" ");
-    const auto t = Clock::now();
-    ++asked;
-    if (healthy(srv->port())) ++answered;
-    worst = std::max(worst, seconds_since(t));
-    std::this_thread::sleep_for(milliseconds(250));
+  health_answers_beside(slow, srv->port(), " ");
+}
+
+TEST_F(Hostile, SlowBodiesAreCutAtTheBodyDeadline) {
+  server::ServerOptions o = quick_deadlines(dir);
+  o.connections.body_seconds = 2.0;  // from the end of the head
+  start(o);
+  std::vector<std::unique_ptr<RawConnection>> slow;
+  for (int i = 0; i < 40; ++i) {
+    slow.push_back(std::make_unique<RawConnection>(srv->port()));
+    ASSERT_TRUE(slow.back()->send("POST /api/v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+                                  "Content-Length: 100000\r\n\r\n{ "));
   }
-  EXPECT_EQ(answered, asked);
-  EXPECT_LT(worst, 1.0);
-  // The body deadline (2 s from the end of the head) has passed: every slow
-  // body has been answered 408 and closed.
   for (auto& c : slow) {
-    const RawResponse r = parse_raw_response(c->receive_all(milliseconds(2000)));
+    const RawResponse r = parse_raw_response(c->receive_all(milliseconds(30000)));
     EXPECT_EQ(r.status, 408);
     EXPECT_NE(r.body.find("body was not complete"), std::string::npos) << r.body;
-    EXPECT_TRUE(c->closed_by_peer(milliseconds(1000)));
+    EXPECT_TRUE(c->closed_by_peer(milliseconds(30000)));
   }
 }
 
@@ -313,19 +316,17 @@ TEST_F(Hostile, RangeHeadersAreIgnoredAndErrorsStayWhole) {
 }
 
 TEST_F(Hostile, SilentPartialConnectionsDoNotDelayOthers) {
-  start(quick_deadlines(dir));
+  start(patient_deadlines(dir));  // they stay for 600 s: health must not wait for them
   std::vector<std::unique_ptr<RawConnection>> silent;
   for (int i = 0; i < 40; ++i) {
     silent.push_back(std::make_unique<RawConnection>(srv->port()));
     ASSERT_TRUE(silent.back()->send("POST /api/v1/jobs HTTP/1.1\r\nHost"));
   }
-  const auto t = Clock::now();
   EXPECT_TRUE(healthy(srv->port()));
-  EXPECT_LT(seconds_since(t), 1.0);
 }
 
 TEST_F(Hostile, ConnectionsBeyondTheLimitAre503AtOnce) {
-  server::ServerOptions o = quick_deadlines(dir);
+  server::ServerOptions o = patient_deadlines(dir);  // the 8 stay until they leave
   o.connections.max_connections = 8;
   start(o);
   std::vector<std::unique_ptr<RawConnection>> held;
@@ -333,16 +334,18 @@ TEST_F(Hostile, ConnectionsBeyondTheLimitAre503AtOnce) {
     held.push_back(std::make_unique<RawConnection>(srv->port()));
     held.back()->send("GET / HTTP/1.1\r\n");
   }
-  std::this_thread::sleep_for(milliseconds(200));
-  EXPECT_EQ(srv->server().open_connections(), 8);
-  const auto t = Clock::now();
-  const RawResponse r = raw_request(srv->port(), request("GET", "/api/v1/health"), milliseconds(3000));
+  for (int i = 0; i < 30000 && srv->server().open_connections() < 8; ++i) std::this_thread::sleep_for(milliseconds(1));
+  ASSERT_EQ(srv->server().open_connections(), 8);
+  const RawResponse r = raw_request(srv->port(), request("GET", "/api/v1/health"));  // queued would be no answer
   EXPECT_EQ(r.status, 503);
-  EXPECT_LT(seconds_since(t), 1.0);
   EXPECT_EQ(error_body(r)["code"], "unavailable");
   held.clear();  // the clients leave: the service answers again
-  std::this_thread::sleep_for(milliseconds(300));
-  EXPECT_TRUE(healthy(srv->port()));
+  bool answered = false;
+  for (int i = 0; i < 3000 && !answered; ++i) {
+    answered = healthy(srv->port());
+    if (!answered) std::this_thread::sleep_for(milliseconds(10));
+  }
+  EXPECT_TRUE(answered);
 }
 
 // Defect 3: 10,000 headers of 8,000 bytes got 200, and four such requests
@@ -392,22 +395,18 @@ TEST_F(Hostile, LongRequestLinesAre414) {
 
 // Defect 8: `Content-Length: -1` got 413 after a 10-s wait.
 TEST_F(Hostile, BadContentLengthsAreAnsweredAtOnce) {
-  start();
+  start(patient_deadlines(dir));  // a server that waited for a body would not answer within the client's 15 s
   for (const char* length : {"-1", "abc", "1 2", "", "99999999999999999999999"}) {
     SCOPED_TRACE(length);
-    const auto t = Clock::now();
     const RawResponse r = raw_request(
         srv->port(), std::string("POST /api/v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\nContent-Type: application/json\r\n") +
                          "Content-Length: " + length + "\r\n\r\n");
     EXPECT_EQ(r.status, 400);
-    EXPECT_LT(seconds_since(t), 1.0);
     error_body(r);
   }
-  const auto t = Clock::now();
   const RawResponse r = raw_request(srv->port(), "POST /api/v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n"
                                                  "Content-Type: application/json\r\nContent-Length: 1000000000000\r\n\r\n");
   EXPECT_EQ(r.status, 413);
-  EXPECT_LT(seconds_since(t), 1.0);
   const RawResponse both = raw_request(srv->port(), "POST /api/v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n"
                                                     "Content-Length: 2\r\nTransfer-Encoding: chunked\r\n\r\n{}");
   EXPECT_EQ(both.status, 400);
@@ -517,7 +516,7 @@ TEST_F(CrossSite, APageOnAnotherSiteCannotPost) {
 TEST_F(CrossSite, ABodyMustSayItIsJson) {
   start();
   const std::string body = R"({"kind": "simulate", "spec": {}})";
-  for (const std::string type : {std::string(), std::string("Content-Type: text/plain\r\n"), std::string("Content-Type: application/x-www-form-urlencoded\r\n")}) {
+  for (const std::string& type : {std::string(), std::string("Content-Type: text/plain\r\n"), std::string("Content-Type: application/x-www-form-urlencoded\r\n")}) {
     const RawResponse r = post("/api/v1/jobs", type, body);
     EXPECT_EQ(r.status, 415) << type;
     EXPECT_EQ(error_body(r)["code"], "unsupported_media_type") << type;

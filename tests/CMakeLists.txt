@@ -164,13 +164,17 @@ set_tests_properties(distributed_cli_test PROPERTIES TIMEOUT 600
 # re-implements CTC and a stateful law through the ABI, and broken variants of
 # it for every refusal of the loader.
 enable_language(C)
-foreach(variant good BAD_ABI BAD_NAME_CLASH BAD_NAME_CHARS BAD_GAIN_RANGE BAD_GAIN_DEFAULT BAD_NULL_COMPUTE BAD_NO_SYMBOL)
+foreach(variant good HIDDEN_VISIBILITY BAD_ABI BAD_NAME_CLASH BAD_NAME_CHARS BAD_GAIN_RANGE BAD_GAIN_DEFAULT BAD_NULL_COMPUTE
+                BAD_NO_SYMBOL)
   add_library(test_plugin_${variant} MODULE plugins/ctc_plugin.c)
   target_link_libraries(test_plugin_${variant} PRIVATE ftclab::controller_plugin)
   if(NOT variant STREQUAL "good")
     target_compile_definitions(test_plugin_${variant} PRIVATE ${variant})
   endif()
   list(APPEND FTCLAB_TEST_PLUGIN_PATHS "FTCLAB_PLUGIN_${variant}=\"$<TARGET_FILE:test_plugin_${variant}>\"")
+  if(variant STREQUAL "HIDDEN_VISIBILITY")  # every symbol hidden but the one the header marks
+    target_compile_options(test_plugin_${variant} PRIVATE -fvisibility=hidden)
+  endif()
   list(APPEND FTCLAB_TEST_PLUGIN_TARGETS test_plugin_${variant})
 endforeach()
 add_executable(plugin_test plugin_test.cpp)

@@ -3,6 +3,8 @@
 // state reach it row-major and right), a stateful plugin law runs a campaign
 // identically on 1 and 2 threads, a failing compute is that sample's error,
 // and every broken plugin is refused with its reason.
+#include <filesystem>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -120,6 +122,22 @@ TEST(Plugins, AnAbsurdStateSizeFailsThatRunWithTheBound) {
     EXPECT_NE(std::string(e.what()).find("state_size returned 1073741824; it must be in [0, 4096]"), std::string::npos)
         << e.what();
   }
+}
+
+// A plugin built with -fvisibility=hidden exports its one symbol (the header
+// marks it); a bare file name is the file in the current folder, not a name
+// to look up on the library path.
+TEST(Plugins, AHiddenVisibilityBuildLoadsAndABareNameIsInTheCurrentFolder) {
+  load_controller_plugins({FTCLAB_PLUGIN_HIDDEN_VISIBILITY});
+  EXPECT_NE(find_controller("hidden_ctc"), nullptr);
+  EXPECT_NE(find_controller("hidden_pid"), nullptr);
+  const std::filesystem::path lib = FTCLAB_PLUGIN_BAD_NO_SYMBOL;
+  const std::filesystem::path here = std::filesystem::current_path();
+  std::filesystem::current_path(lib.parent_path());
+  const std::string name = lib.filename().string();
+  const std::string bare = refusal(name.c_str());  // loaded, then refused for what it lacks
+  std::filesystem::current_path(here);
+  EXPECT_NE(bare.find("no symbol ftclab_controllers"), std::string::npos) << bare;
 }
 
 TEST(Plugins, BrokenPluginsAreRefusedWithTheirReason) {

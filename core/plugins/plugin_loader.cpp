@@ -106,7 +106,10 @@ void load_controller_plugins(const std::vector<std::string>& paths) {
   for (const std::string& path : paths) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) throw SpecError("", "plugin " + path + ": no such file");
-    void* lib = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);  // kept open: its laws live as long as the process
+    // A bare name is the file checked above, in the current folder: dlopen
+    // would search the library path for it instead.
+    const std::string file = path.find('/') == std::string::npos ? "./" + path : path;
+    void* lib = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);  // kept open: its laws live as long as the process
     if (!lib) throw SpecError("", "plugin " + path + ": not a loadable shared library (" + dlerror() + ")");
     using Entry = const ftclab_controller* (*)(int*);
     const auto entry = reinterpret_cast<Entry>(dlsym(lib, "ftclab_controllers"));

@@ -46,8 +46,17 @@ typedef struct {
   int (*compute)(const ftclab_control_input *in, const double *gains, double *tau, double *xdot);
 } ftclab_controller;
 
+/* Marks the one exported symbol, so that a plugin built with
+ * -fvisibility=hidden (or a linker version script that hides the rest)
+ * still exports it: the definition takes the declaration's visibility. */
+#if defined(_WIN32)
+#define FTCLAB_PLUGIN_EXPORT __declspec(dllexport)
+#else
+#define FTCLAB_PLUGIN_EXPORT __attribute__((visibility("default")))
+#endif
+
 /* the one symbol a plugin exports; a plugin may export several controllers */
-const ftclab_controller *ftclab_controllers(int *count);
+FTCLAB_PLUGIN_EXPORT const ftclab_controller *ftclab_controllers(int *count);
 
 #ifdef __cplusplus
 }

@@ -79,6 +79,8 @@ MAYBE_UNUSED static const ftclab_controller controllers[] = {
         "ctc",
 #elif defined(BAD_NAME_CHARS)
         "plugin/ctc",
+#elif defined(HIDDEN_VISIBILITY)
+        "hidden_ctc",
 #else
         "plugin_ctc",
 #endif
@@ -89,8 +91,13 @@ MAYBE_UNUSED static const ftclab_controller controllers[] = {
         ctc_compute,
 #endif
     },
+#ifdef HIDDEN_VISIBILITY
+    {FTCLAB_CONTROLLER_ABI_VERSION, "hidden_pid", "PD plus integral action, one state per joint", 3, pid_gains,
+     pid_state, no_initial_state, pid_compute},
+#else
     {FTCLAB_CONTROLLER_ABI_VERSION, "plugin_pid", "PD plus integral action, one state per joint", 3, pid_gains,
      pid_state, no_initial_state, pid_compute},
+#endif
 };
 
 #ifndef BAD_NO_SYMBOL

@@ -7,6 +7,7 @@
 #include "cli/csv_trace_file.hpp"
 #include "core/controllers/registry.hpp"
 #include "core/model/robot_geometry.hpp"
+#include "core/model/spatial_robot.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/sim/simulate.hpp"
 #include "core/util/atomic_file.hpp"
@@ -58,8 +59,8 @@ void describe_robot(const Scenario& s) {
 
 // What the URDF reader accepted but found suspicious, on stderr.
 void print_robot_warnings(const Scenario& s) {
-  const nlohmann::json geometry = robot_geometry(s.robot);  // held: a loop over a temporary's member reads freed memory
-  for (const auto& w : geometry["warnings"]) std::cerr << "warning: " << w.get<std::string>() << "\n";
+  if (!s.robot.is_spatial()) return;
+  for (const std::string& w : s.robot.spatial->warnings) std::cerr << "warning: " << w << "\n";
 }
 
 // "--set /a/b=JSON": the value is JSON text, read by the one strict parser

@@ -28,15 +28,35 @@ constexpr const char* kVersion2Doubles[] = {
     "max_error_after_settle", "rms_error_after_settle", "final_error", "iae", "itae", "max_torque",
     "control_energy", "torque_variation", "base_angle_max", "base_angle_final", "diverged_at"};
 
-std::size_t metric_index(std::string_view name) {
-  const auto& names = metric_names();
-  const auto it = std::find(names.begin(), names.end(), name);
-  if (it == names.end()) throw std::logic_error("sample_codec: no metric " + std::string(name));
-  return static_cast<std::size_t>(it - names.begin());
+// A layout's metric names as indices into metric_names(), looked up once.
+template <std::size_t N>
+std::vector<std::size_t> indices_of(const char* const (&names)[N]) {
+  const auto& all = metric_names();
+  std::vector<std::size_t> out;
+  for (const char* name : names) {
+    const auto it = std::find(all.begin(), all.end(), name);
+    if (it == all.end()) throw std::logic_error("sample_codec: no metric " + std::string(name));
+    out.push_back(static_cast<std::size_t>(it - all.begin()));
+  }
+  return out;
+}
+const std::vector<std::size_t>& version2_doubles() {
+  static const std::vector<std::size_t> v = indices_of(kVersion2Doubles);
+  return v;
+}
+const std::vector<std::size_t>& version3_metrics() {
+  static const std::vector<std::size_t> v = indices_of(kVersion3Metrics);
+  return v;
 }
 
-// The smallest encoding of one run of a version: its metrics, no estimate, no error.
-constexpr std::size_t min_run_bytes(std::uint32_t version) { return version == 2 ? 11 * 8 + 2 + 8 : 14 * 8 + 3 + 8; }
+// The smallest encoding of one run of a version: its metrics, no estimate
+// (u32 count), no error (u32 length).
+std::size_t min_run_bytes(std::uint32_t version) {
+  if (version == 2) return version2_doubles().size() * 8 + 2 + 8;
+  std::size_t bytes = 8;
+  for (std::size_t k : version3_metrics()) bytes += is_boolean_metric(k) ? 1 : 8;
+  return bytes;
+}
 
 template <class T>
 void put(std::string& out, const T& v) {
@@ -84,8 +104,7 @@ std::string encode_sample(const SampleOutcome& s) {
   for (double c : s.codes) put(out, c);
   put(out, static_cast<std::uint32_t>(s.runs.size()));
   for (const RunRecord& r : s.runs) {
-    for (const char* name : kVersion3Metrics) {
-      const std::size_t k = metric_index(name);
+    for (std::size_t k : version3_metrics()) {
       const double v = metric_value(r.metrics, k);
       if (is_boolean_metric(k)) put(out, static_cast<std::uint8_t>(v != 0.0));
       else put(out, v);
@@ -118,14 +137,12 @@ SampleOutcome decode_sample(const std::string& data) {
   s.runs.resize(nc);
   for (RunRecord& r : s.runs) {
     if (version == 2) {
-      for (const char* name : kVersion2Doubles) set_metric_value(r.metrics, metric_index(name), in.get<double>());
+      for (std::size_t k : version2_doubles()) set_metric_value(r.metrics, k, in.get<double>());
       r.metrics.diverged = in.get<std::uint8_t>() != 0;
       r.metrics.success = in.get<std::uint8_t>() != 0;
     } else {
-      for (const char* name : kVersion3Metrics) {
-        const std::size_t k = metric_index(name);
+      for (std::size_t k : version3_metrics())
         set_metric_value(r.metrics, k, is_boolean_metric(k) ? in.get<std::uint8_t>() : in.get<double>());
-      }
     }
     const auto ne = in.get<std::uint32_t>();
     if (ne > data.size() / 12) throw std::runtime_error("encoded sample is truncated");

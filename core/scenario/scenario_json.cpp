@@ -503,6 +503,15 @@ bool array_index(const std::string& token, std::size_t size, std::size_t& index)
   return index < size;
 }
 
+// Whether the field at `path` is an object keyed by names of the robot's
+// (FieldType::joint_positions), not by fields of the scenario.
+bool is_name_keyed(const std::string& path) {
+  const std::string pattern = field_pattern(path);
+  for (const FieldDoc& f : scenario_fields().all())
+    if (f.pointer == pattern) return f.type == FieldType::joint_positions;
+  return false;
+}
+
 // set_by_pointer in a document as written: objects on the way are made, array elements must be there.
 void set_as_written(json& doc, const json::json_pointer& ptr, const std::string& pointer, const json& value) {
   std::vector<std::string> tokens;
@@ -539,7 +548,7 @@ void set_by_pointer(json& doc, const std::string& pointer, const json& value, bo
   }
   // A member of a name-keyed field (robot.locked_positions) may be added: its
   // names are the robot's joints, not fields of the scenario.
-  if (!exists && ptr.parent_pointer().to_string() == "/robot/locked_positions" && doc.contains(ptr.parent_pointer()) &&
+  if (!exists && is_name_keyed(ptr.parent_pointer().to_string()) && doc.contains(ptr.parent_pointer()) &&
       doc[ptr.parent_pointer()].is_object())
     exists = true;
   if (!exists) throw SpecError(pointer, "no such field in the scenario");

@@ -213,8 +213,12 @@ std::size_t dechunk(const std::string& a, std::size_t at, std::string& body) {
   }
 }
 
-void check_body(int status, const std::string& head, const std::string& body) {
-  FTCLAB_FUZZ_CHECK(body.find(kSecret) == std::string::npos, "a file from outside the web folder was served");
+// `secret_may_echo`: the request itself carries the secret's text (the fuzzer
+// learns it from this very comparison), so an error message that quotes the
+// request may quote it back; the file is served only if it was not asked for.
+void check_body(int status, const std::string& head, const std::string& body, bool secret_may_echo) {
+  FTCLAB_FUZZ_CHECK(secret_may_echo || body.find(kSecret) == std::string::npos,
+                    "a file from outside the web folder was served");
   if (lower(header(head, "Content-Type")).find("json") == std::string::npos) {
     FTCLAB_FUZZ_CHECK(status < 400 || body.empty(), "an error body that is not JSON: " + head);
     return;
@@ -238,7 +242,7 @@ void check_body(int status, const std::string& head, const std::string& body) {
 
 // Every response in the server's answer, one after the other (pipelined
 // requests get one each; a HEAD request's response has no body).
-void check_answer(const std::string& a, bool may_have_head) {
+void check_answer(const std::string& a, bool may_have_head, bool secret_may_echo) {
   std::size_t at = 0;
   while (at < a.size()) {
     FTCLAB_FUZZ_CHECK(a.compare(at, 9, "HTTP/1.1 ") == 0, a.substr(at, 200));
@@ -261,7 +265,7 @@ void check_answer(const std::string& a, bool may_have_head) {
       at += n;
     }
     if (lower(header(head, "Content-Encoding")) == "gzip") body = gunzip(body);
-    check_body(status, head, body);
+    check_body(status, head, body, secret_may_echo);
   }
 }
 
@@ -278,6 +282,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string l = lower(request);
   // Any "head " may be a request line: the server can meet one after
   // whitespace or bytes that a fuzzed request left behind.
-  check_answer(answer, l.find("head ") != std::string::npos);
+  check_answer(answer, l.find("head ") != std::string::npos, request.find(kSecret) != std::string_view::npos);
   return 0;
 }

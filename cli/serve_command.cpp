@@ -113,6 +113,9 @@ Action add_serve_command(CLI::App& app) {
   sub->add_option("--max-links", o->limits.max_links, "Manipulator links at most")->capture_default_str()->check(CLI::Range(1, 20));
   sub->add_option("--max-evaluations", o->limits.max_evaluations, "Tuning and falsification evaluations at most")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--max-body-bytes", o->limits.max_body_bytes, "Request body size at most (413 above)")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--max-spec-bytes", o->limits.max_spec_bytes,
+                  "A job's spec with its defaults written out, as stored and returned, at most")
+      ->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--max-trace-rows", o->limits.max_trace_rows, "Rows of a replayed trace at most")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--sync", *sync, "SQLite sync: full (a commit survives a power cut) or normal (survives kill -9; faster)")
       ->capture_default_str()->check(CLI::IsMember({"full", "normal"}));

@@ -25,6 +25,7 @@ add_library(ftclab_server STATIC
   slurm_campaign.cpp
   slurm_client.cpp
   static_files.cpp
+  step_cost.cpp
   worker_pool.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp
 )

@@ -142,7 +142,9 @@ const char* work_unit(JobKind kind) {
   return "";
 }
 
-NormalisedSpec normalise_spec(JobKind kind, const json& spec, const Limits& limits) {
+namespace {
+
+NormalisedSpec normalise_spec_of_kind(JobKind kind, const json& spec, const Limits& limits) {
   switch (kind) {
     case JobKind::simulate: {
       const Scenario s = scenario_from_json(spec);
@@ -166,6 +168,19 @@ NormalisedSpec normalise_spec(JobKind kind, const json& spec, const Limits& limi
     case JobKind::falsify: return normalise_optimizer_spec(kind, spec, limits);
   }
   throw SpecError("", std::string(to_string(kind)) + " jobs are not available in this build");
+}
+
+}  // namespace
+
+NormalisedSpec normalise_spec(JobKind kind, const json& spec, const Limits& limits) {
+  NormalisedSpec n = normalise_spec_of_kind(kind, spec, limits);
+  // Every GET of the job returns it: its size is bounded like a body's.
+  const std::size_t bytes = n.doc.dump().size();
+  if (bytes > limits.max_spec_bytes)
+    throw SpecError("", "the spec with its defaults written out is " + std::to_string(bytes) +
+                            " bytes, this service stores at most " + std::to_string(limits.max_spec_bytes) +
+                            " (fewer fault events, dispersions or a smaller robot document)");
+  return n;
 }
 
 JobControl::Snapshot JobControl::snapshot() const {

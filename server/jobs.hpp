@@ -33,6 +33,7 @@ struct Limits {
   int max_links = 20;                     // manipulator links
   long long max_evaluations = 100'000;    // tuning and falsification evaluations
   std::size_t max_body_bytes = 1 << 20;   // request body (413 above)
+  std::size_t max_spec_bytes = 4 << 20;   // a normalised spec as stored and returned (its defaults written out)
   int max_json_depth = 64;                // nesting of a request body
   int max_queued = 100;                   // queued jobs (429 above)
   long long max_trace_rows = 200'000;     // rows of a replayed trace

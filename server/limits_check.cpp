@@ -1,11 +1,13 @@
 #include "server/limits_check.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "core/montecarlo/dispersion.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/util/error.hpp"
+#include "server/step_cost.hpp"
 
 namespace ftclab::server {
 namespace {
@@ -27,6 +29,24 @@ std::string count_text(double v) {
   return buf;
 }
 
+// A step's cost in reference steps, to 4 digits.
+std::string cost_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+// The dearest step of the nominal robot under any of the job's controllers.
+double dearest_step(const Scenario& nominal, const std::vector<std::string>& controllers) {
+  double cost = step_cost(nominal);
+  Scenario other = nominal;
+  for (const std::string& c : controllers) {
+    other.controller.type = c;
+    cost = std::max(cost, step_cost(other));
+  }
+  return cost;
+}
+
 }  // namespace
 
 // The service's limits on one scenario; paths under `prefix`.
@@ -46,7 +66,8 @@ void check_scenario_limits(const Scenario& s, const std::string& prefix, const L
 }
 
 WorstSimulation check_worst_simulation(const Scenario& nominal, const std::string& scenario_at,
-                                       const std::vector<ReachableValue>& reachable, const Limits& limits) {
+                                       const std::vector<ReachableValue>& reachable, const Limits& limits,
+                                       const std::vector<std::string>& controllers) {
   check_scenario_limits(nominal, scenario_at, limits);
   double duration = nominal.simulation.duration, dt = nominal.simulation.dt;
   std::string duration_at = scenario_at + kDuration, dt_at = scenario_at + kDt;
@@ -73,7 +94,7 @@ WorstSimulation check_worst_simulation(const Scenario& nominal, const std::strin
     throw SpecError(at, "a simulation can reach duration / dt = " + fmt(duration) + " / " + fmt(dt) + " = " +
                             count_text(steps) + " steps, this service takes at most " +
                             std::to_string(limits.max_steps) + " per simulation");
-  return {steps, at};
+  return {steps, at, dearest_step(nominal, controllers)};
 }
 
 std::vector<ReachableValue> reachable_values(const CampaignSpec& spec, const std::string& prefix) {
@@ -93,7 +114,7 @@ WorstSimulation check_campaign_limits(const CampaignSpec& spec, const Limits& li
     throw SpecError(prefix + "/samples", "this service takes at most " + std::to_string(limits.max_samples) +
                                              " samples, got " + std::to_string(spec.samples));
   const Scenario nominal = scenario_from_json(spec.scenario);
-  return check_worst_simulation(nominal, prefix + "/scenario", reachable_values(spec, prefix), limits);
+  return check_worst_simulation(nominal, prefix + "/scenario", reachable_values(spec, prefix), limits, spec.controllers);
 }
 
 void check_total_work(const WorstSimulation& worst, const std::vector<std::vector<WorkFactor>>& terms,
@@ -119,12 +140,13 @@ void check_total_work(const WorstSimulation& worst, const std::vector<std::vecto
     }
   }
   if (blame.empty()) blame = worst.at;  // one simulation: its length is the work
-  const double total = simulations * worst.steps;
+  const double total = simulations * worst.steps * worst.step_cost;
   if (!(total <= static_cast<double>(limits.max_total_steps)))
     throw SpecError(blame, "the job can run " + count_text_all + " = " + count_text(simulations) +
                                " simulations of up to " + count_text(worst.steps) + " steps (at " + worst.at +
-                               ") = " + count_text(total) + " steps, this service takes at most " +
-                               std::to_string(limits.max_total_steps) + " steps per job");
+                               ") of " + cost_text(worst.step_cost) + " reference steps each = " + count_text(total) +
+                               " reference steps, this service takes at most " +
+                               std::to_string(limits.max_total_steps) + " per job (docs/server.md, \"Cost of work\")");
 }
 
 }  // namespace ftclab::server

@@ -2,9 +2,10 @@
 // and falsification runs, checked at the worst case a job can reach; each
 // violation a SpecError at the JSON Pointer of the field that breaks it.
 //
-// A job's work is counted in simulation steps: the steps of its longest
+// A job's work is counted in reference steps: the steps of its longest
 // simulation (duration / dt at the corner of its dispersions or box that
-// maximises it) times the simulations it may run.
+// maximises it) times what one of its steps costs (step_cost.hpp, the
+// dearest of the job's controllers) times the simulations it may run.
 #pragma once
 
 #include <string>
@@ -29,18 +30,23 @@ struct ReachableValue {
 };
 
 // The longest simulation of a job: duration / dt at the worst corner, with
-// the pointer to blame when it is too long.
+// the pointer to blame when it is too long, and the reference steps that
+// each of its steps costs.
 struct WorstSimulation {
   double steps;
   std::string at;
+  double step_cost = 1;
 };
 
 // The worst corner over `reachable` (nominal values where a field has none;
 // the nominal scenario is checked by check_scenario_limits at `scenario_at`
 // first). dt below min_dt is refused at the value that reaches it; steps
-// above max_steps at the value that moves them most from the nominal.
+// above max_steps at the value that moves them most from the nominal. The
+// step cost is the dearest of the nominal's controller and `controllers`
+// (the other controllers the job runs on the same robot).
 WorstSimulation check_worst_simulation(const Scenario& nominal, const std::string& scenario_at,
-                                       const std::vector<ReachableValue>& reachable, const Limits& limits);
+                                       const std::vector<ReachableValue>& reachable, const Limits& limits,
+                                       const std::vector<std::string>& controllers = {});
 
 // The values that a campaign's dispersions reach (every support point of
 // the dispersions of duration and dt); pointers under `prefix`.
@@ -57,7 +63,7 @@ struct WorkFactor {
   std::string at;    // its pointer ("" for one the spec does not name)
 };
 
-// The job's total work: `worst` steps times the sum over `terms`, each the
+// The job's total work: `worst` steps times their cost times the sum over `terms`, each the
 // product of its factors (a tune: evaluations x training samples +
 // 2 x validation samples), against max_total_steps. The error is at the
 // factor with the largest count in the largest term.

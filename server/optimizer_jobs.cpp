@@ -30,15 +30,20 @@ void check_samples(long long n, const char* path, const Limits& limits) {
                               std::to_string(n));
 }
 
-// The limits of one tuning (of each contender of a compare: `contenders` > 1).
+// The limits of one tuning (of each contender of a compare: `controllers`
+// has every contender's controller; a tune's has its one).
 // Every evaluation runs the training samples and the fixed cases added so
 // far; each adversarial round's worst-case search one simulation per
 // evaluation; the validation runs the initial and the tuned gains.
-void check_tuning(const TuneSpec& t, std::size_t contenders, const Limits& limits) {
+void check_tuning(const TuneSpec& t, const std::vector<std::string>& controllers, const Limits& limits) {
+  const std::size_t contenders = controllers.size();
   check_evaluations(t.search.max_evaluations, "/max_evaluations", limits);
   check_samples(t.train_samples, "/train_samples", limits);
   check_samples(t.validation_samples, "/validation_samples", limits);
   WorstSimulation worst = check_campaign_limits(t.campaign, limits, "/campaign");
+  worst.step_cost = std::max(worst.step_cost, check_worst_simulation(scenario_from_json(t.campaign.scenario),
+                                                                     "/campaign/scenario", {}, limits, controllers)
+                                                  .step_cost);
   const auto term = [contenders](std::vector<WorkFactor> factors) {
     if (contenders > 1) factors.insert(factors.begin(), {static_cast<double>(contenders), "contenders", "/contenders"});
     return factors;
@@ -54,7 +59,8 @@ void check_tuning(const TuneSpec& t, std::size_t contenders, const Limits& limit
       reachable.push_back({r.box[i].path, r.box[i].low, at + "/low"});
       reachable.push_back({r.box[i].path, r.box[i].high, at + "/high"});
     }
-    worst = check_worst_simulation(scenario_from_json(t.campaign.scenario), "/campaign/scenario", reachable, limits);
+    worst = check_worst_simulation(scenario_from_json(t.campaign.scenario), "/campaign/scenario", reachable, limits,
+                                   controllers);
     const WorkFactor rounds{static_cast<double>(r.rounds + 1), "rounds", "/robust/rounds"};
     terms.push_back(term({rounds,
                           {evaluations, "evaluations", "/max_evaluations"},
@@ -154,14 +160,16 @@ NormalisedSpec normalise_optimizer_spec(JobKind kind, const json& spec, const Li
   if (kind == JobKind::tune) {
     refuse_scenario_file(spec);
     const TuneSpec t = tune_from_json(spec);
-    check_tuning(t, 1, limits);
+    check_tuning(t, {t.controller}, limits);
     return {tune_to_json(t), t.evaluation_budget(), work_unit(kind)};
   }
   if (kind == JobKind::compare) {
     refuse_scenario_file(spec);
     const CompareSpec c = compare_from_json(spec);
     const TuneSpec& t = c.contenders.at(0);  // the budget and the samples are shared
-    check_tuning(t, c.contenders.size(), limits);
+    std::vector<std::string> controllers;
+    for (const TuneSpec& contender : c.contenders) controllers.push_back(contender.controller);
+    check_tuning(t, controllers, limits);
     return {compare_to_json(c), t.evaluation_budget() * static_cast<long long>(c.contenders.size()), work_unit(kind)};
   }
   if (kind == JobKind::falsify) {
@@ -180,7 +188,8 @@ NormalisedSpec normalise_optimizer_spec(JobKind kind, const json& spec, const Li
       reachable.push_back({b.path, b.low, at + "/low"});
       reachable.push_back({b.path, b.high, at + "/high"});
     }
-    const WorstSimulation worst = check_worst_simulation(scenario_from_json(f.scenario), "/scenario", reachable, limits);
+    const WorstSimulation worst =
+        check_worst_simulation(scenario_from_json(f.scenario), "/scenario", reachable, limits, {f.controller});
     check_total_work(worst,
                      {{{static_cast<double>(f.search.max_evaluations), "evaluations", "/max_evaluations"},
                        {2, "simulations each (the search and the random baseline)", ""}}},

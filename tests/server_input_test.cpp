@@ -238,7 +238,8 @@ TEST_F(Input, TotalWorkOfACampaignIsLimited) {
   const Answer a = post("/api/v1/validate", json{{"kind", "montecarlo"}, {"spec", campaign}}.dump());
   EXPECT_EQ(a.error.value("message", ""),
             "the job can run 1000000 samples x 3 controllers = 3000000 simulations of up to 20000000 steps (at "
-            "/scenario/simulation/duration) = 60000000000000 steps, this service takes at most 20000000000 steps per job");
+            "/scenario/simulation/duration) of 1 reference steps each = 60000000000000 reference steps, this service "
+            "takes at most 20000000000 per job (docs/server.md, \"Cost of work\")");
   // A dispersion of dt reaching 1e-6 on 20 s: 2e7 steps per simulation, 1000 samples x 2 = 4e10 steps.
   // (dt must divide the duration: only a choice can disperse it.)
   json fine = short_campaign(1000);
@@ -247,6 +248,52 @@ TEST_F(Input, TotalWorkOfACampaignIsLimited) {
   EXPECT_EQ(refused_spec("montecarlo", fine), "/spec/samples") << last_message;
   fine["samples"] = 500;  // exactly 2e10
   EXPECT_EQ(validate_status({{"kind", "montecarlo"}, {"spec", fine}}), 200) << last_message;
+  EXPECT_EQ(stored_jobs(), 0);
+}
+
+// A step costs what its robot, its faults and its controllers make it cost
+// (server/step_cost.hpp): the same steps that a 2-link campaign may run are
+// refused on 20 links, and fault events add to it.
+TEST_F(Input, TotalWorkCountsWhatAStepCosts) {
+  start();
+  // 5e5 samples x 2 controllers x 2e4 steps = 2e10 reference steps on the paper's robot: the limit, exactly.
+  json campaign = {{"scenario", short_scenario()}, {"controllers", {"aftc", "ctc"}}, {"samples", 500'000}};
+  campaign["scenario"]["simulation"] = {{"duration", 20.0}, {"dt", 0.001}};
+  ASSERT_EQ(validate_status({{"kind", "montecarlo"}, {"spec", campaign}}), 200) << last_message;
+  // 20 links: 0.58 x 20 + 0.0094 x 20^3 = 86.8 us per step, / 0.8 = 108.5 reference steps.
+  json links = json::array();
+  for (int i = 0; i < 20; ++i) links.push_back(json::object());
+  json long_chain = campaign;
+  long_chain["scenario"]["robot"] = {{"links", links}};
+  EXPECT_EQ(refused_spec("montecarlo", long_chain), "/spec/samples") << last_message;
+  EXPECT_NE(last_message.find("of 108.5 reference steps each"), std::string::npos) << last_message;
+  long_chain["samples"] = 500'000 / 109;  // within the limit again
+  EXPECT_EQ(validate_status({{"kind", "montecarlo"}, {"spec", long_chain}}), 200) << last_message;
+  // 1000 fault events add 0.99 us per step (the first 10 are free): 1.79 / 0.8 = 2.2375 reference steps.
+  json faulty = campaign;
+  faulty["scenario"]["faults"] = json::array();
+  for (int k = 0; k < 1000; ++k)
+    faulty["scenario"]["faults"].push_back({{"actuator", k % 2}, {"start", 1 + k * 0.01}, {"effectiveness", 0.5}});
+  EXPECT_EQ(refused_spec("montecarlo", faulty), "/spec/samples") << last_message;
+  EXPECT_NE(last_message.find("of 2.23"), std::string::npos) << last_message;
+  EXPECT_EQ(stored_jobs(), 0);
+}
+
+// A spec is stored and returned with its defaults written out, which can be
+// several times the body: its size is bounded too.
+TEST_F(Input, TheStoredSpecIsBounded) {
+  server::ServerOptions o = options_for(dir);
+  o.limits.max_spec_bytes = 30'000;
+  start(o);
+  json s = short_scenario();
+  s["faults"] = json::array();
+  for (int k = 0; k < 400; ++k) s["faults"].push_back({{"actuator", k % 2}, {"start", 1}});
+  const std::size_t body = json{{"kind", "simulate"}, {"spec", s}}.dump().size();
+  ASSERT_LT(body, o.limits.max_spec_bytes);  // the body itself is within the bound
+  EXPECT_EQ(refused_spec("simulate", s), "/spec") << last_message;
+  EXPECT_NE(last_message.find("this service stores at most 30000"), std::string::npos) << last_message;
+  s["faults"] = json::array({{{"actuator", 0}, {"start", 1}}});
+  EXPECT_EQ(validate_status({{"kind", "simulate"}, {"spec", s}}), 200) << last_message;
   EXPECT_EQ(stored_jobs(), 0);
 }
 

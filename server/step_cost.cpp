@@ -1,0 +1,35 @@
+#include "server/step_cost.hpp"
+
+#include <algorithm>
+
+#include "core/lanes/lane_simulate.hpp"
+
+namespace ftclab::server {
+namespace {
+
+// Microseconds per step, fitted to `bench/step_cost.py` on a 2-vCPU AMD EPYC
+// (table in docs/server.md): planar robots in lanes grow with the links,
+// planar ones off the lanes with the dense n x n solve, spatial ones with the
+// recursive passes over their bodies; every fault event adds a look-up.
+constexpr double kLaneMicrosPerLink = 0.4;
+constexpr double kPlanarMicrosPerLink = 0.58, kPlanarMicrosPerLinkCubed = 0.0094;
+constexpr double kSpatialMicros = 2.8, kSpatialMicrosPerJoint = 3.5;
+constexpr double kMicrosPerFault = 0.001;
+constexpr int kFaultsWithinReference = 10;  // a few events cost nothing measurable (the reference's margin)
+constexpr double kReferenceMicros = 0.8;  // a step of the paper's 2-link robot in lanes, its dearest law
+
+double micros_per_step(const Scenario& s) {
+  const double n = s.n();
+  double plant = 0;
+  if (s.robot.is_spatial()) plant = kSpatialMicros + kSpatialMicrosPerJoint * n;
+  else if (runs_in_lanes(s)) plant = kLaneMicrosPerLink * n;
+  else plant = kPlanarMicrosPerLink * n + kPlanarMicrosPerLinkCubed * n * n * n;
+  const auto faults = static_cast<double>(std::max<std::size_t>(s.faults.size(), kFaultsWithinReference));
+  return plant + kMicrosPerFault * (faults - kFaultsWithinReference);
+}
+
+}  // namespace
+
+double step_cost(const Scenario& s) { return std::max(1.0, micros_per_step(s) / kReferenceMicros); }
+
+}  // namespace ftclab::server

@@ -85,7 +85,10 @@ stop_server "$pid"
 
 # Flip bytes of the stored result in a copy of the backup (no server on it).
 cp -r "$work/backup" "$work/damaged"
-at=$(grep -obaF '"max_error_after_settle"' "$work/damaged/ftclab.db" | head -1 | cut -d: -f1)
+# The simulate job's own bytes: its metric with its value (a finished
+# campaign's summary also names the metric, and may come first in the file).
+needle=$(grep -o '"max_error_after_settle"[^,]*' "$work/result.json" | head -1)
+at=$(grep -obaF "$needle" "$work/damaged/ftclab.db" | head -1 | cut -d: -f1)
 check "the result's bytes are in the file" test -n "$at"
 printf 'MAX' | dd of="$work/damaged/ftclab.db" bs=1 seek=$((at + 1)) conv=notrunc status=none
 "$ftclab" store check --data "$work/damaged" >"$work/check-damaged.log" 2>&1

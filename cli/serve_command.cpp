@@ -116,6 +116,10 @@ Action add_serve_command(CLI::App& app) {
   sub->add_option("--max-spec-bytes", o->limits.max_spec_bytes,
                   "A job's spec with its defaults written out, as stored and returned, at most")
       ->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--max-job-memory", o->limits.max_job_memory,
+                  "A job's estimated peak memory at most, and a trace replay's (bytes, or with a unit: 512MB, 4GB; "
+                  "see docs/server.md)")
+      ->capture_default_str()->transform(CLI::AsSizeValue(false))->check(CLI::PositiveNumber);
   sub->add_option("--max-trace-rows", o->limits.max_trace_rows, "Rows of a replayed trace at most")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--sync", *sync, "SQLite sync: full (a commit survives a power cut) or normal (survives kill -9; faster)")
       ->capture_default_str()->check(CLI::IsMember({"full", "normal"}));

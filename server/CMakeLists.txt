@@ -26,6 +26,7 @@ add_library(ftclab_server STATIC
   slurm_client.cpp
   static_files.cpp
   step_cost.cpp
+  memory_estimate.cpp
   worker_pool.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp
 )

@@ -19,6 +19,7 @@
 #include "core/scenario/scenario_json.hpp"
 #include "core/sim/simulate.hpp"
 #include "server/limits_check.hpp"
+#include "server/memory_estimate.hpp"
 #include "server/optimizer_jobs.hpp"
 #include "server/slurm_campaign.hpp"
 
@@ -161,6 +162,7 @@ NormalisedSpec normalise_spec_of_kind(JobKind kind, const json& spec, const Limi
                        {{{static_cast<double>(c.samples), "samples", "/samples"},
                          {static_cast<double>(c.controllers.size()), "controllers", "/controllers"}}},
                        limits);
+      check_job_memory(campaign_memory(c, ""), limits);
       return {campaign_to_json(c), c.samples, work_unit(kind)};
     }
     case JobKind::tune:
@@ -276,6 +278,14 @@ json replay_trace(const JobRecord& job, long long sample, const std::string& con
       throw ApiError(400, "limit_exceeded",
                      "the trace would have " + std::to_string(rows) + " rows, this service returns at most " +
                          std::to_string(limits.max_trace_rows) + "; ask for fewer with ?every=N (a row every N steps)");
+    // t, base angle, up to 13 pose columns, 6 per joint and up to 2 states per joint.
+    const double bytes = trace_memory(rows, 15 + 8 * s.n());
+    if (bytes > static_cast<double>(limits.max_job_memory))
+      throw ApiError(400, "limit_exceeded",
+                     "the trace of " + std::to_string(rows) + " rows would take about " + bytes_text(bytes) +
+                         " to send, this service takes at most " +
+                         bytes_text(static_cast<double>(limits.max_job_memory)) +
+                         " per job (--max-job-memory); ask for fewer rows with ?every=N (a row every N steps)");
   };
 
   if (job.kind == JobKind::simulate) {

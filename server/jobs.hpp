@@ -39,6 +39,7 @@ struct Limits {
   long long max_trace_rows = 200'000;     // rows of a replayed trace
   int max_concurrent_replays = 2;         // trace replays computing at once (429 above)
   std::size_t max_name_length = 200;      // a job's name
+  long long max_job_memory = 4LL << 30;   // [bytes] a job's estimated peak (memory_estimate.hpp), and a trace replay's
 };
 
 // Whether this build can run jobs of the kind (tune, compare and falsify need the optimizer).

@@ -10,6 +10,7 @@
 #include "optimizer/spec_schemas.hpp"
 #include "optimizer/tune.hpp"
 #include "server/limits_check.hpp"
+#include "server/memory_estimate.hpp"
 
 namespace ftclab::server {
 
@@ -75,6 +76,18 @@ void check_tuning(const TuneSpec& t, const std::vector<std::string>& controllers
   if (t.validation_samples > 0)
     terms.push_back(term({{2, "gains", ""}, {static_cast<double>(t.validation_samples), "validation samples", "/validation_samples"}}));
   check_total_work(worst, terms, limits);
+  // One campaign at a time (training, with its added worst cases, or
+  // validation); every evaluation of every contender's search kept.
+  long long train = t.train_samples;
+  if (t.robust) train += static_cast<long long>(t.robust->rounds) * t.robust->add_worst;
+  const MemoryEstimate training = campaign_memory(t.campaign, "/campaign", train);
+  const MemoryEstimate validation = campaign_memory(t.campaign, "/campaign", t.validation_samples);
+  MemoryEstimate campaign = training.bytes >= validation.bytes ? training : validation;
+  campaign.at = training.bytes >= validation.bytes ? "/train_samples" : "/validation_samples";
+  long long kept = t.evaluation_budget() * static_cast<long long>(contenders);
+  if (t.robust) kept += static_cast<long long>(t.tuning_rounds()) * t.robust->search.max_evaluations;
+  check_job_memory(search_memory(kept, static_cast<int>(t.parameters.size()), "/max_evaluations", campaign),
+                   limits);
 }
 
 // Counts every simulation of the run as it finishes (from any thread).
@@ -193,6 +206,9 @@ NormalisedSpec normalise_optimizer_spec(JobKind kind, const json& spec, const Li
     check_total_work(worst,
                      {{{static_cast<double>(f.search.max_evaluations), "evaluations", "/max_evaluations"},
                        {2, "simulations each (the search and the random baseline)", ""}}},
+                     limits);
+    check_job_memory(search_memory(2 * f.search.max_evaluations, static_cast<int>(f.box.size()), "/max_evaluations",
+                                   {0, "one simulation at a time", ""}),
                      limits);
     return {falsify_to_json(f), f.search.max_evaluations, work_unit(kind)};
   }

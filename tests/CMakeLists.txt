@@ -106,7 +106,8 @@ endif()
 
 # The job service (server/): in-process tests against a real server on an
 # ephemeral loopback port and a real SQLite store in a temporary folder.
-foreach(test server_store_test server_api_test server_input_test server_load_test server_hostile_test)
+foreach(test server_store_test server_api_test server_input_test server_load_test server_hostile_test
+             memory_estimate_test)
   add_executable(${test} ${test}.cpp)
   target_link_libraries(${test} PRIVATE ftclab::server ftclab::montecarlo GTest::gtest_main
                                         PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads)

@@ -642,6 +642,20 @@ TEST_F(Api, TraceLimits) {
   EXPECT_EQ(get(path(sim, "/samples/0/trace?every=50"), 429)["error"]["code"], "busy");
 }
 
+// A replayed trace is held and sent whole: its estimated memory is bounded
+// like a job's (server/memory_estimate.hpp).
+TEST_F(Api, TraceMemoryIsLimited) {
+  server::ServerOptions o = options_for(dir);
+  o.limits.max_job_memory = 6 << 20;  // 4 MiB a job, and 48 bytes a cell of 31 columns
+  start(o);
+  const long long sim = submit(*c, "simulate", short_simulation());
+  wait_finished(*c, sim);
+  const json e = get(path(sim, "/samples/0/trace?every=1"), 400);  // 2002 rows: 7.2 MiB
+  EXPECT_EQ(e["error"]["code"], "limit_exceeded");
+  EXPECT_NE(e["error"]["message"].get<std::string>().find("--max-job-memory"), std::string::npos) << e;
+  EXPECT_EQ(get(path(sim, "/samples/0/trace?every=10"))["data"]["t"].size(), 201u);  // 4.3 MiB
+}
+
 TEST_F(Api, BearerTokenGuardsTheApi) {
   server::ServerOptions o = options_for(dir);
   o.token = "s3cret-token";

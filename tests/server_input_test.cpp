@@ -297,6 +297,30 @@ TEST_F(Input, TheStoredSpecIsBounded) {
   EXPECT_EQ(stored_jobs(), 0);
 }
 
+// A campaign keeps every finished sample for its statistics: 1e6 samples of
+// 600 dispersions need about 4.8 GiB, refused at the default 4 GiB.
+TEST_F(Input, TheMemoryOfAJobIsLimited) {
+  start();
+  json campaign = {{"scenario", short_scenario()}, {"controllers", {"ctc"}}, {"samples", 1'000'000}};
+  campaign["scenario"]["simulation"] = {{"duration", 0.01}, {"dt", 0.001}};
+  campaign["scenario"]["evaluation"] = {{"settle_time", 0.005}};
+  campaign["scenario"]["faults"] = json::array();
+  campaign["dispersions"] = json::array();
+  for (int k = 0; k < 300; ++k) {
+    campaign["scenario"]["faults"].push_back({{"actuator", k % 2}, {"start", 1}});
+    const std::string fault = "/faults/" + std::to_string(k);
+    campaign["dispersions"].push_back(
+        {{"path", fault + "/effectiveness"}, {"distribution", "uniform"}, {"low", 0.2}, {"high", 1.0}});
+    campaign["dispersions"].push_back({{"path", fault + "/start"}, {"distribution", "uniform"}, {"low", 0.5}, {"high", 1.0}});
+  }
+  EXPECT_EQ(refused_spec("montecarlo", campaign), "/spec/samples") << last_message;
+  EXPECT_NE(last_message.find("this service takes at most 4 GiB per job (--max-job-memory)"), std::string::npos)
+      << last_message;
+  campaign["samples"] = 500'000;  // about 2.4 GiB
+  EXPECT_EQ(validate_status({{"kind", "montecarlo"}, {"spec", campaign}}), 200) << last_message;
+  EXPECT_EQ(stored_jobs(), 0);
+}
+
 TEST_F(Input, CampaignStepsAreCheckedAtTheCornerOfTheDispersions) {
   server::ServerOptions o = options_for(dir);
   o.limits.max_steps = 1'000'000;

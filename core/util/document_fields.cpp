@@ -38,21 +38,24 @@ FieldDoc scenario_file_field() {
   return f;
 }
 
-DocumentFields::DocumentFields(std::vector<FieldDoc> fields) : fields_(std::move(fields)) {}
-
-const FieldDoc& DocumentFields::field(std::string_view pattern) const {
-  for (const FieldDoc& f : fields_)
-    if (f.pointer == pattern) return f;
-  throw std::logic_error("DocumentFields: no field " + std::string(pattern));
+DocumentFields::DocumentFields(std::vector<FieldDoc> fields) : fields_(std::move(fields)) {
+  for (std::size_t i = 0; i < fields_.size(); ++i) {
+    const std::string& p = fields_[i].pointer;
+    index_.emplace(p, i);  // the first of a pointer listed twice, as a scan would find
+    if (!p.empty() && p.back() != '*') keys_[parent_of(p)].push_back(p.substr(p.rfind('/') + 1));
+  }
 }
 
-std::vector<std::string> DocumentFields::keys(std::string_view pattern) const {
-  std::vector<std::string> keys;
-  for (const FieldDoc& f : fields_)
-    if (!f.pointer.empty() && parent_of(f.pointer) == pattern && f.pointer.back() != '*')
-      keys.push_back(f.pointer.substr(f.pointer.rfind('/') + 1));
-  if (keys.empty()) throw std::logic_error("DocumentFields: no object " + std::string(pattern));
-  return keys;
+const FieldDoc& DocumentFields::field(std::string_view pattern) const {
+  const auto it = index_.find(pattern);
+  if (it == index_.end()) throw std::logic_error("DocumentFields: no field " + std::string(pattern));
+  return fields_[it->second];
+}
+
+const std::vector<std::string>& DocumentFields::keys(std::string_view pattern) const {
+  const auto it = keys_.find(pattern);
+  if (it == keys_.end()) throw std::logic_error("DocumentFields: no object " + std::string(pattern));
+  return it->second;
 }
 
 const FieldDoc& DocumentFields::at(std::string_view path) const { return field(field_pattern(path)); }

@@ -5,6 +5,7 @@
 // fields stay in the parsers; docs/scenario.md, "Schema", lists them.
 #pragma once
 
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -60,7 +61,7 @@ class DocumentFields {
   // The field at `pattern` ("/robot/links/*/mass"); std::logic_error when none.
   const FieldDoc& field(std::string_view pattern) const;
   // The keys of the object at `pattern` ("" for the document), in order.
-  std::vector<std::string> keys(std::string_view pattern) const;
+  const std::vector<std::string>& keys(std::string_view pattern) const;
   // The field at a document path ("/robot/links/1/mass"): field(field_pattern(path)).
   const FieldDoc& at(std::string_view path) const;
 
@@ -70,6 +71,10 @@ class DocumentFields {
 
  private:
   std::vector<FieldDoc> fields_;
+  // Indexed once: a document's every object and number is looked up here
+  // (a scenario of 1,000 faults, validated once per dispersion's support point).
+  std::map<std::string, std::size_t, std::less<>> index_;
+  std::map<std::string, std::vector<std::string>, std::less<>> keys_;
 };
 
 // A field's description; the flags by the two below.

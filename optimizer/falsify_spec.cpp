@@ -67,6 +67,9 @@ BoxDimension read_dimension(const json& j, const std::string& path, const json& 
 std::vector<BoxDimension> box_from_json(const json& doc, const std::string& path, const json& scenario) {
   const json& box = spec::array(doc, path);
   if (box.empty()) throw SpecError(path, "expected at least one dimension");
+  if (box.size() > static_cast<std::size_t>(kMaxBoxDimensions))
+    throw SpecError(path, "expected at most " + std::to_string(kMaxBoxDimensions) + " dimensions, got " +
+                              std::to_string(box.size()));
   std::vector<BoxDimension> out;
   std::set<std::string> seen;
   for (std::size_t k = 0; k < box.size(); ++k) {

@@ -17,6 +17,8 @@
 
 namespace ftclab {
 
+inline constexpr int kMaxBoxDimensions = 1000;  // dimensions of a box, at most
+
 struct BoxDimension {
   std::string path;  // JSON Pointer into the normalised scenario; a number there
   double low = 0.0, high = 1.0;

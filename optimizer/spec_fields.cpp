@@ -2,6 +2,7 @@
 
 #include "core/montecarlo/campaign_spec.hpp"
 #include "optimizer/aggregate.hpp"
+#include "optimizer/falsify_spec.hpp"
 #include "optimizer/search_spec.hpp"
 #include "optimizer/tune_spec.hpp"
 
@@ -17,7 +18,8 @@ void append(Fields& to, const DocumentFields& block, const std::string& prefix) 
 
 Fields box_list() {
   return {
-      field("", T::objects, "", "The box: scenario fields (JSON Pointers to numbers) and their ranges.", {}, {}, "", 1),
+      field("", T::objects, "", "The box: scenario fields (JSON Pointers to numbers) and their ranges.", {}, {}, "", 1,
+            kMaxBoxDimensions),
       field("/*", T::object, "", "One dimension of the box."),
       required(field("/*/path", T::string, "", "JSON Pointer of a number of the normalised scenario (\"/plant/link_mass_scale/0\").")),
       required(field("/*/low", T::number, "", "The lower end (low = high fixes the field).")),
@@ -48,7 +50,8 @@ Fields tune_list() {
   for (FieldDoc& p : parameter_list()) f.push_back(p);
   f.push_back(required(field("/objective", T::object, "", "The minimised metric aggregate.")));
   append(f, metric_aggregate_fields(), "/objective");
-  f.push_back(field("/constraints", T::objects, "", "Bounds on metric aggregates that the tuned gains must keep.", {}, {}, "none"));
+  f.push_back(field("/constraints", T::objects, "", "Bounds on metric aggregates that the tuned gains must keep.", {}, {},
+                    "none", 0, kMaxConstraints));
   f.push_back(field("/constraints/*", T::object, "", "One constraint: an aggregate <= max or >= min."));
   append(f, metric_aggregate_fields(), "/constraints/*");
   Fields rest = {

@@ -257,6 +257,9 @@ TuneSpec tune_from_json(const json& doc) {
   spec.objective = read_metric_aggregate(spec::Object(o.required("objective"), "/objective", fields.keys("/objective")),
                                          spec.controller, scenario.robot, 10.0);
   if (const json* v = o.find("constraints")) {
+    if (spec::array(*v, "/constraints").size() > static_cast<std::size_t>(kMaxConstraints))
+      throw SpecError("/constraints", "expected at most " + std::to_string(kMaxConstraints) + " constraints, got " +
+                                          std::to_string(v->size()));
     for (std::size_t k = 0; k < spec::array(*v, "/constraints").size(); ++k)
       spec.constraints.push_back(read_constraint((*v)[k], spec::join("/constraints", k), spec.controller, scenario.robot));
   }

@@ -56,6 +56,7 @@ struct RobustSettings {
 
 inline constexpr int kMaxRobustRounds = 100;
 inline constexpr int kMaxAddWorst = 100;
+inline constexpr int kMaxConstraints = 100;  // constraints of a tune, at most
 
 struct TuneSpec {
   // The training campaign: samples = train_samples, controllers = {controller},

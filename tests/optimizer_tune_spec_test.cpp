@@ -131,6 +131,15 @@ TEST(TuneSpec, ErrorsNameTheField) {
   EXPECT_EQ(tune_error(with("/parameters/0/extra", 9)), "/parameters/0/extra");
   EXPECT_EQ(tune_error(with("/parameters/1/name", "k1")), "/parameters/1/name");  // twice
   EXPECT_EQ(tune_error(with("/parameters", json::array())), "/parameters");
+  {  // list fields are bounded: each entry is validated and kept with the job
+    const json constraint = {{"metric", "max_torque"}, {"aggregate", "quantile"}, {"alpha", 0.99}, {"max", 80}};
+    json many = with("/algorithm", "LN_COBYLA");
+    many["constraints"] = json::array();
+    for (int k = 0; k <= kMaxConstraints; ++k) many["constraints"].push_back(constraint);
+    EXPECT_EQ(tune_error(many), "/constraints");
+    many["constraints"].erase(many["constraints"].begin());
+    EXPECT_NO_THROW(tune_from_json(many));
+  }
   {
     json doc = with("/parameters/0", {{"name", "k1"}, {"low", 0}, {"high", 1}});
     EXPECT_EQ(tune_error(doc), "/parameters/0/low");  // k1 must be > 0
@@ -216,6 +225,14 @@ TEST(FalsifySpec, DefaultsRoundTripAndVariables) {
   EXPECT_EQ(baseline.samples, 40);
   EXPECT_EQ(baseline.noise_seed, NoiseSeed::scenario);
   EXPECT_EQ(baseline.dispersions[1].distribution, Distribution::loguniform);
+}
+
+TEST(FalsifySpec, TheBoxIsBounded) {
+  json doc = small_falsify();
+  const json first = doc["box"][0];
+  doc["box"] = json::array();
+  for (int k = 0; k <= kMaxBoxDimensions; ++k) doc["box"].push_back(first);  // refused by count before any is read
+  EXPECT_EQ(falsify_error(doc), "/box");
 }
 
 TEST(FalsifySpec, ErrorsNameTheField) {

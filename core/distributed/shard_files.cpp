@@ -178,7 +178,7 @@ json write_shard_outputs(const std::string& dir, const CampaignResult& result, c
   namespace fs = std::filesystem;
   const std::string data = encode_samples(result.samples);
   write_file_atomic((fs::path(dir) / "shard.bin").string(), data);
-  write_file_atomic((fs::path(dir) / "samples.csv").string(), samples_csv(result));
+  write_samples_csv_file((fs::path(dir) / "samples.csv").string(), result);
   long long planned = 0;
   for (long long i = 0; i < result.samples_planned; ++i) planned += shard.holds(i) ? 1 : 0;
   const json meta = {{"format", kFormat},

@@ -306,6 +306,21 @@ std::string samples_csv(const CampaignResult& result) {
   return out;
 }
 
+void write_samples_csv_file(const std::string& path, const CampaignResult& result) {
+  // A piece at a time: the whole text can be many times the samples' own memory.
+  AtomicFile csv(path);
+  std::string piece = samples_csv_header(result.spec);
+  for (const SampleOutcome& s : result.samples) {
+    piece += sample_csv_rows(result.spec, s);
+    if (piece.size() >= (1u << 20)) {
+      csv.write(piece);
+      piece.clear();
+    }
+  }
+  csv.write(piece);
+  csv.commit();
+}
+
 json sample_values_json(const CampaignSpec& spec, const SampleOutcome& s) {
   json v = json::object();
   for (std::size_t d = 0; d < spec.dispersions.size(); ++d) v[spec.dispersions[d].path] = draw_json(spec.dispersions[d], s.codes[d]);
@@ -377,7 +392,7 @@ std::string summary_table(const json& summary) {
 json write_campaign_outputs(const std::string& dir, const CampaignResult& result) {
   const std::filesystem::path d(dir);
   json summary = summary_json(result);
-  write_file_atomic((d / "samples.csv").string(), samples_csv(result));
+  write_samples_csv_file((d / "samples.csv").string(), result);
   write_file_atomic((d / "summary.json").string(), json_text(summary, 2) + "\n");
   return summary;
 }

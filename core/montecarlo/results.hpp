@@ -25,6 +25,9 @@ const std::vector<std::string>& sensitivity_metrics();
 std::string samples_csv_header(const CampaignSpec& spec);
 std::string sample_csv_rows(const CampaignSpec& spec, const SampleOutcome& sample);
 std::string samples_csv(const CampaignResult& result);
+// The same text written to `path` atomically, a piece at a time (memory
+// independent of the samples). Throws std::runtime_error when it cannot be written.
+void write_samples_csv_file(const std::string& path, const CampaignResult& result);
 
 // {"/faults/0/start": 3.2, ...} (and "/simulation/seed" when drawn).
 nlohmann::json sample_values_json(const CampaignSpec& spec, const SampleOutcome& sample);

@@ -18,6 +18,13 @@ ApiError store_corrupt_error(const StoreCorrupt& e) {
                                                 "ftclab store check lists what is damaged");
 }
 
+ApiError storage_error(const StorageError& e) {
+  return ApiError(503, e.code(),
+                  std::string("the server's storage refused a write (") +
+                      (e.no_space() ? "no space left" : "an I/O error") +
+                      "); try again later (the server log has the details)");
+}
+
 std::string default_code(int status) {
   switch (status) {
     case 400: return "bad_request";

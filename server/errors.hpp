@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/util/error.hpp"
+#include "core/util/storage_error.hpp"
 #include "server/job_store.hpp"
 
 namespace ftclab::server {
@@ -41,6 +42,11 @@ ApiError invalid_spec(const SpecError& e, const std::string& prefix);
 // 500 store_corrupt for damaged stored data: names the job (when one) and
 // points to `ftclab store check`, never the damaged bytes.
 ApiError store_corrupt_error(const StoreCorrupt& e);
+
+// 503 storage_full or io_error: the server's storage refused a write (the
+// disk is full, an I/O error); it may pass, so the request can be repeated.
+// The file and the system's message go to the log.
+ApiError storage_error(const StorageError& e);
 
 // The code word for a status without a more specific one ("not_found", ...).
 std::string default_code(int status);

@@ -185,6 +185,9 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {
     } catch (const StoreCorrupt& e) {
       std::cerr << "ftclab serve: " << req.method << " " << req.path << ": store damaged: " << e.what() << std::endl;
       send_error(res, store_corrupt_error(e));
+    } catch (const StorageError& e) {
+      std::cerr << "ftclab serve: " << req.method << " " << req.path << ": " << e.what() << std::endl;
+      send_error(res, storage_error(e));
     } catch (const std::exception& e) {
       std::cerr << "ftclab serve: " << req.method << " " << req.path << ": " << e.what() << std::endl;
       send_error(res, ApiError(500, "internal", "internal error (details in the server log)"));

@@ -18,6 +18,7 @@
 #include "core/montecarlo/sampling.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/sim/simulate.hpp"
+#include "core/util/storage_error.hpp"
 #include "server/limits_check.hpp"
 #include "server/optimizer_jobs.hpp"
 #include "server/slurm_campaign.hpp"
@@ -80,7 +81,7 @@ JobOutcome run_montecarlo(const JobRecord& job, JobStore& store, JobControl& con
   std::vector<std::pair<long long, std::string>> pending;
   long long stored = static_cast<long long>(prior.size());
   auto last_flush = std::chrono::steady_clock::now();
-  std::string store_failure;
+  std::exception_ptr store_failure;  // the first failed flush, rethrown as it was
   const auto flush = [&] {
     if (pending.empty()) return;
     store.append_samples(job.id, pending, stored + static_cast<long long>(pending.size()));
@@ -96,25 +97,27 @@ JobOutcome run_montecarlo(const JobRecord& job, JobStore& store, JobControl& con
   options.on_sample = [&](const SampleOutcome& s) {
     control.add_done(1);
     if (settings.metrics) settings.metrics->add_simulations(static_cast<long long>(s.runs.size()));
-    if (!store_failure.empty()) return;
+    if (store_failure) return;
     try {
       pending.emplace_back(s.index, encode_sample(s));
       const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_flush).count();
       if (static_cast<int>(pending.size()) >= settings.flush_samples || since >= settings.flush_seconds) flush();
-    } catch (const std::exception& e) {
-      store_failure = e.what();
+    } catch (...) {
+      store_failure = std::current_exception();
       control.stop.store(true);
     }
   };
   const CampaignResult r = run_campaign(spec, options);
-  if (store_failure.empty()) {
-    try {
-      flush();
-    } catch (const std::exception& e) {
-      store_failure = e.what();
-    }
+  try {
+    if (store_failure) std::rethrow_exception(store_failure);
+    flush();
+  } catch (const StorageError& e) {  // the disk refused the rows: say so, with the file
+    throw StorageError(e.file(), e.no_space(), "storing the campaign's rows: " + std::string(e.what()));
+  } catch (const StoreCorrupt&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw std::runtime_error("storing campaign rows: " + std::string(e.what()));
   }
-  if (!store_failure.empty()) throw std::runtime_error("storing campaign rows: " + store_failure);
 
   if (r.partial()) {
     if (control.shutdown.load()) return {JobStatus::queued, "", "", {}};
@@ -195,6 +198,9 @@ JobOutcome run_job(const JobRecord& job, JobStore& store, JobControl& control, c
     return {JobStatus::failed, "", "", {"store_corrupt", e.what(), ""}};
   } catch (const ControllerFailure& e) {
     return {JobStatus::failed, "", "", {"controller_failed", e.what(), ""}};
+  } catch (const StorageError& e) {  // disk full or an I/O error: the machine's state, not a fault of ours
+    std::cerr << "ftclab serve: job " << job.id << " (" << to_string(job.kind) << ") failed: " << e.what() << std::endl;
+    return {JobStatus::failed, "", "", {e.code(), e.what(), ""}};
   } catch (const std::exception& e) {
     return {JobStatus::failed, "", "", internal_error(job, e)};
   }

@@ -14,6 +14,7 @@
 #include "core/montecarlo/sample_codec.hpp"
 #include "core/util/atomic_file.hpp"
 #include "core/util/json_text.hpp"
+#include "core/util/storage_error.hpp"
 
 namespace ftclab::server {
 namespace {
@@ -99,6 +100,9 @@ class Campaign {
   JobOutcome run() {
     try {
       return follow();
+    } catch (const StorageError&) {  // reported by its own code (run_job); what runs is cancelled first
+      slurm_.cancel(state_.jobs);
+      throw;
     } catch (const std::exception& e) {  // sbatch refused, a shard folder unreadable, the store: cancel what runs
       return failed(e.what());
     }

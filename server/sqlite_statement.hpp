@@ -1,16 +1,19 @@
 // Thin RAII wrappers over SQLite's C API for the job store and its
 // maintenance commands: a prepared statement, a transaction, one-shot SQL.
 // Errors throw std::runtime_error with SQLite's message; a file SQLite finds
-// damaged (SQLITE_CORRUPT, SQLITE_NOTADB) throws StoreCorrupt.
+// damaged (SQLITE_CORRUPT, SQLITE_NOTADB) throws StoreCorrupt; a write the
+// disk refused (SQLITE_FULL, SQLITE_IOERR) throws StorageError.
 #pragma once
 
 #include <sqlite3.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
+#include "core/util/storage_error.hpp"
 #include "server/job_store.hpp"
 
 namespace ftclab::server::sqlite {
@@ -20,10 +23,48 @@ inline bool is_damage(int rc) {
   return primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB;
 }
 
+// SQLite could not write or read its files: the disk is full (SQLITE_FULL,
+// or an I/O error whose errno says no room) or the device failed.
+inline bool is_storage_failure(int rc) {
+  const int primary = rc & 0xff;
+  return primary == SQLITE_FULL || primary == SQLITE_IOERR;
+}
+
+// The errno of SQLite's last failed file operation on `db` (0: none known).
+// sqlite3_system_errno reads errno after SQLite has made other calls, so the
+// unix VFS's own record of the failing file comes first: the WAL's (where
+// WAL-mode writes go), then the main file's.
+inline int last_errno(sqlite3* db) {
+  int err = 0;
+  sqlite3_file* wal = nullptr;
+  if (sqlite3_file_control(db, "main", SQLITE_FCNTL_JOURNAL_POINTER, &wal) == SQLITE_OK && wal && wal->pMethods &&
+      wal->pMethods->xFileControl(wal, SQLITE_FCNTL_LAST_ERRNO, &err) == SQLITE_OK && err != 0)
+    return err;
+  err = 0;
+  if (sqlite3_file_control(db, "main", SQLITE_FCNTL_LAST_ERRNO, &err) == SQLITE_OK && err != 0) return err;
+  return sqlite3_system_errno(db);
+}
+
+// Throws the error of `rc`: StoreCorrupt for damage, StorageError naming the
+// database file for a storage failure, else std::runtime_error.
+[[noreturn]] inline void throw_error(sqlite3* db, int rc, const std::string& what, const std::string& message) {
+  if (is_damage(rc)) throw StoreCorrupt(what + ": " + message);
+  if (db && is_storage_failure(rc)) {
+    const int err = last_errno(db);
+    const char* name = sqlite3_db_filename(db, "main");
+    const std::string file = name ? name : "";
+    const bool no_space = (rc & 0xff) == SQLITE_FULL || is_no_space_errno(err);
+    const int extended = sqlite3_extended_errcode(db);
+    const bool reading = extended == SQLITE_IOERR_READ || extended == SQLITE_IOERR_SHORT_READ;
+    throw StorageError(file, no_space,
+                       std::string(reading ? "cannot read" : "cannot write") + " the job store " + file + ": " + message +
+                           (err != 0 ? std::string(" (") + std::strerror(err) + ")" : std::string()));
+  }
+  throw std::runtime_error(what + ": " + message);
+}
+
 [[noreturn]] inline void fail(sqlite3* db, int rc, const std::string& what) {
-  const std::string m = what + ": " + (db ? sqlite3_errmsg(db) : sqlite3_errstr(rc));
-  if (is_damage(rc)) throw StoreCorrupt(m);
-  throw std::runtime_error(m);
+  throw_error(db, rc, what, db ? sqlite3_errmsg(db) : sqlite3_errstr(rc));
 }
 
 // Runs SQL without results (several statements allowed).
@@ -33,8 +74,7 @@ inline void exec(sqlite3* db, const std::string& sql) {
   if (rc != SQLITE_OK) {
     const std::string m = err ? err : sqlite3_errstr(rc);
     sqlite3_free(err);
-    if (is_damage(rc)) throw StoreCorrupt("sqlite: " + m);
-    throw std::runtime_error("sqlite: " + m);
+    throw_error(db, rc, "sqlite", m);
   }
 }
 

@@ -126,6 +126,9 @@ set_tests_properties(server_slurm_test PROPERTIES TIMEOUT 900 RESOURCE_LOCK slur
 # Damaged stores refused or reported; store check and backup beside a running server.
 add_test(NAME server_store_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/store_test.sh $<TARGET_FILE:ftclab>)
 set_tests_properties(server_store_cli_test PROPERTIES TIMEOUT 600)
+# A campaign on a full disk (the file-size limit; a full tmpfs where mounting is allowed): storage_full.
+add_test(NAME server_disk_full_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/disk_full_test.sh $<TARGET_FILE:ftclab>)
+set_tests_properties(server_disk_full_test PROPERTIES TIMEOUT 300)
 # docs/api.md's curl examples, run against a fresh `ftclab serve`.
 add_test(NAME server_api_doc_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/api_doc_test.sh $<TARGET_FILE:ftclab>
                                           ${PROJECT_SOURCE_DIR}/docs/api.md ${PROJECT_SOURCE_DIR})

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "core/util/error.hpp"
+#include "core/util/storage_error.hpp"
 
 namespace ftclab {
 namespace {
@@ -51,12 +52,14 @@ AtomicFile::~AtomicFile() {
 }
 
 void AtomicFile::fail(const char* what) {
-  const std::string reason = std::strerror(errno);
+  const int err = errno;
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
   ::unlink(tmp_.c_str());
   tmp_.clear();
-  throw std::runtime_error("cannot write '" + path_ + "': " + what + ": " + reason);
+  const std::string message = "cannot write '" + path_ + "': " + what + ": " + std::strerror(err);
+  if (is_storage_errno(err)) throw StorageError(path_, is_no_space_errno(err), message);
+  throw std::runtime_error(message);
 }
 
 void AtomicFile::write(std::string_view text) {

@@ -11,7 +11,8 @@ namespace ftclab {
 // temporary file beside `path`; commit() flushes it to disk and renames it
 // into place. Destroyed without commit() (an error, a cancelled run), it
 // removes the temporary file and leaves `path` as it was. Methods throw
-// std::runtime_error with the path and the reason on failure. A path that is a
+// std::runtime_error with the path and the reason on failure (StorageError
+// when the storage refused: no space, an I/O error). A path that is a
 // symbolic link writes its target; one that names a directory, a device, a
 // FIFO or a socket is refused (SpecError) before anything is written.
 class AtomicFile {

@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# A full disk, for real (issue 32: "a disk-full campaign failure is reported
+# as internal"): `ftclab serve` runs a campaign whose rows the storage
+# refuses, and the job fails with error.code storage_full, the store file
+# named, not internal. Two real ways to run out of room:
+#  - the process's file-size limit (ulimit -f, with SIGXFSZ ignored so that
+#    the write fails with EFBIG instead of killing the server): needs no
+#    privilege;
+#  - a 1-MiB tmpfs as the data folder, mounted in a private mount namespace
+#    (unshare -m: it leaks nowhere and goes with the server): ENOSPC, as a
+#    full disk answers. Skipped, and said so, where mounting is refused.
+set -u
+ftclab="$1"
+work=$(mktemp -d)
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null && wait "$p" 2>/dev/null; done
+  rm -rf "$work"
+}
+trap cleanup EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
+for tool in curl jq; do
+  command -v "$tool" >/dev/null || { echo "disk_full_test: needs $tool (scripts/install-deps)"; exit 1; }
+done
+
+port=""
+wait_listening() {  # wait_listening LOG: sets $port once the server in $pid listens
+  for _ in $(seq 1 3000); do
+    port=$(sed -n 's|^ftclab serve: listening on http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$1")
+    [ -n "$port" ] && return 0
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.02
+  done
+  echo "disk_full_test: the server did not start:"; cat "$1"
+  exit 1
+}
+api() { curl -s --max-time 30 "http://127.0.0.1:$port/api/v1$1" "${@:2}"; }
+wait_done() {
+  for _ in $(seq 1 6000); do
+    case "$(api "/jobs/$1" | jq -r .status)" in queued|running) sleep 0.02 ;; *) return 0 ;; esac
+  done
+  return 1
+}
+# A campaign whose rows (about 1 MB) do not fit: short runs, so that it
+# reaches the limit in seconds.
+scenario='{"simulation": {"duration": 0.2, "dt": 0.001}, "evaluation": {"settle_time": 0.1}}'
+campaign="{\"kind\": \"montecarlo\", \"spec\": {\"scenario\": $scenario, \"controllers\": [\"aftc\", \"ctc\"], \"samples\": 4000, \"seed\": 3}}"
+
+# expect_storage_full NAME DATA LOG TEXT: submits the campaign, which must fail
+# with storage_full naming DATA/ftclab.db and saying TEXT.
+expect_storage_full() {
+  local id job
+  id=$(api /jobs -X POST -H 'Content-Type: application/json' --data-binary "$campaign" | jq -r .id)
+  check "$1: the campaign is accepted ($id)" test "$id" -gt 0
+  check "$1: the campaign ends" wait_done "$id"
+  job=$(api "/jobs/$id")
+  check "$1: it failed" test "$(jq -r .status <<<"$job")" = failed
+  check "$1: with error.code storage_full, not internal" test "$(jq -r .error.code <<<"$job")" = storage_full ||
+    jq .error <<<"$job"
+  check "$1: the message says what was written" grep -q "storing the campaign's rows" <<<"$(jq -r .error.message <<<"$job")"
+  check "$1: the message names the store file" grep -qF "$2/ftclab.db" <<<"$(jq -r .error.message <<<"$job")"
+  check "$1: the message says why" grep -qF "$4" <<<"$(jq -r .error.message <<<"$job")"
+  check "$1: the log says so" grep -q "job $id (montecarlo) failed: storing the campaign's rows" "$3"
+}
+
+# 1. The file-size limit: 200 KiB per file.
+(trap '' XFSZ; ulimit -f 200; exec "$ftclab" serve --port 0 --data "$work/limited" --workers 1 --job-threads 1) \
+  >"$work/limited.log" 2>&1 &
+pid=$!
+pids+=("$pid")
+wait_listening "$work/limited.log"
+expect_storage_full "file-size limit" "$work/limited" "$work/limited.log" "(File too large)"
+kill -TERM "$pid"; wait "$pid" 2>/dev/null
+
+# 2. A full file system: a 1-MiB tmpfs in the server's own mount namespace.
+mkdir -p "$work/tmpfs"
+if unshare -m sh -c "mount -t tmpfs -o size=1m tmpfs '$work/tmpfs'" 2>/dev/null; then
+  unshare -m sh -c 'mount -t tmpfs -o size=1m tmpfs "$1" && exec "$2" serve --port 0 --data "$1/data" --workers 1 --job-threads 1' \
+    sh "$work/tmpfs" "$ftclab" >"$work/tmpfs.log" 2>&1 &
+  pid=$!
+  pids+=("$pid")
+  wait_listening "$work/tmpfs.log"
+  expect_storage_full "full tmpfs" "$work/tmpfs/data" "$work/tmpfs.log" "database or disk is full"
+  kill -TERM "$pid"; wait "$pid" 2>/dev/null
+else
+  echo "disk_full_test: cannot mount a tmpfs here (unshare -m or mount refused): the full file system case did not run"
+fi
+
+echo "disk_full_test: $pass passed, $failures failed"
+[ "$failures" -eq 0 ]

@@ -249,6 +249,14 @@ void cancel(Service& s, const httplib::Request& req, const std::string&, httplib
   switch (s.pool.cancel(job.id)) {
     case WorkerPool::Cancel::cancelled: send_json(res, 200, job_json(s.pool, s.store, job_or_404(s, job.id), true)); return;
     case WorkerPool::Cancel::requested: send_json(res, 202, job_json(s.pool, s.store, job_or_404(s, job.id), true)); return;
+    case WorkerPool::Cancel::ended_unrecorded: {
+      const auto end = s.pool.unrecorded_end(job.id);
+      throw ApiError(409, "already_finished",
+                     "job " + std::to_string(job.id) + " has already finished (" +
+                         (end ? to_string(end->outcome.status) : "ended") +
+                         ") but the store has not recorded its end yet (its writes fail); nothing is left to cancel, "
+                         "and the server records the end when the store takes writes again");
+    }
     case WorkerPool::Cancel::not_active: break;
   }
   const JobRecord now = job_or_404(s, job.id);  // it finished meanwhile

@@ -33,6 +33,7 @@ struct ServerOptions {
   bool log_requests = false;         // one line per request on stderr
   std::string executor = "local";    // where montecarlo jobs run: "local" (the workers) or "slurm"
   SlurmOptions slurm;                // with executor "slurm"
+  int end_refusals_before_failing = kEndRefusalsBeforeFailing;  // RunSettings: a job end the store keeps refusing
 };
 
 // One route of the API, with its path as an OpenAPI template.

@@ -13,7 +13,21 @@ json job_json(WorkerPool& pool, JobStore& store, const JobRecord& r, bool detail
   json progress;
   long long done = r.progress_done, total = r.progress_total;
   json rate = nullptr, eta = nullptr;
-  if (r.status == JobStatus::running) {
+  const auto time = [](double t) { return std::isfinite(t) ? json(iso8601(t)) : json(nullptr); };
+  // The store says running, but no worker holds the job: its work has ended
+  // and the store refused to record that end (so far).
+  json unrecorded = nullptr;
+  const auto end = r.status == JobStatus::running ? pool.unrecorded_end(r.id) : std::nullopt;
+  if (end) {
+    done = end->progress_done;
+    eta = 0.0;
+    const JobError& e = end->outcome.error;
+    unrecorded = {{"status", to_string(end->outcome.status)},
+                  {"error", e.empty() ? json(nullptr) : json{{"code", e.code}, {"message", e.message}, {"path", e.path}}},
+                  {"ended_at", time(end->ended_at)},
+                  {"refusals", end->refusals},
+                  {"store_error", end->last_error}};
+  } else if (r.status == JobStatus::running) {
     if (auto live = pool.live(r.id)) {
       done = live->done;
       total = live->total;
@@ -29,7 +43,6 @@ json job_json(WorkerPool& pool, JobStore& store, const JobRecord& r, bool detail
               {"rate", rate},
               {"eta_seconds", eta},
               {"unit", work_unit(r.kind)}};
-  const auto time = [](double t) { return std::isfinite(t) ? json(iso8601(t)) : json(nullptr); };
   const std::string self = "/api/v1/jobs/" + std::to_string(r.id);
   json links = {{"self", self}, {"result", self + "/result"}};
   if (r.kind == JobKind::montecarlo) links["samples_csv"] = self + "/samples.csv";
@@ -47,6 +60,7 @@ json job_json(WorkerPool& pool, JobStore& store, const JobRecord& r, bool detail
             {"attempts", r.attempts},
             {"resumed_from", r.resumed_from},
             {"cancel_requested", r.status == JobStatus::running && pool.cancel_requested(r.id)},
+            {"unrecorded_end", unrecorded},
             {"brief", r.brief},
             {"has_result", r.has_result},
             {"links", links}};

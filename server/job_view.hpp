@@ -1,5 +1,6 @@
 // A job's JSON document, as GET /api/v1/jobs/{id} answers it: status,
-// progress (live from the workers while it runs), times, error, links.
+// progress (live from the workers while it runs), times, error, links, and
+// `unrecorded_end` while the store has not recorded the end of its work.
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -85,12 +85,18 @@ class JobControl {
   Clock::time_point started_;
 };
 
+// About a minute of refusals at the workers' wake-ups (every 2 s at least).
+constexpr int kEndRefusalsBeforeFailing = 30;
+
 struct RunSettings {
   int threads = 0;              // OpenMP threads of a job whose spec says 0 (0: all cores)
   double flush_seconds = 0.25;  // campaign rows are committed at least this often
   int flush_samples = 256;      // and at least every this many samples
   ServiceMetrics* metrics = nullptr;  // counts the simulations run
   const SlurmClient* slurm = nullptr;  // montecarlo jobs run on Slurm (ftclab serve --executor slurm)
+  // Refusals of a job's end by the store (WorkerPool::UnrecordedEnd) before
+  // the job is recorded failed (store_error) instead, if the store takes that.
+  int end_refusals_before_failing = kEndRefusalsBeforeFailing;
 };
 
 // How a run ended. `status` queued means: stopped by the server's shutdown,

@@ -14,6 +14,7 @@ RunSettings run_settings(const ServerOptions& o, ServiceMetrics& metrics, const 
   s.flush_seconds = o.flush_seconds;
   s.metrics = &metrics;
   s.slurm = slurm;
+  s.end_refusals_before_failing = o.end_refusals_before_failing;
   return s;
 }
 

@@ -1,6 +1,7 @@
 #include "server/worker_pool.hpp"
 
 #include <iostream>
+#include <thread>
 
 namespace ftclab::server {
 
@@ -29,6 +30,15 @@ void WorkerPool::stop() {
   for (std::thread& t : threads_)
     if (t.joinable()) t.join();
   threads_.clear();
+  // A last attempt; what stays unrecorded is `running` in the store, which
+  // the next start recovers (re-queued or interrupted, as after a crash).
+  record_unrecorded_ends();
+  const std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& [id, end] : unrecorded_)
+    std::cerr << "ftclab serve: the end of job " << id << " (" << to_string(end.outcome.status)
+              << ") is not recorded: the store refuses it (" << end.last_error << "); the next start recovers the job"
+              << std::endl;
+  unrecorded_.clear();
 }
 
 void WorkerPool::notify() {
@@ -42,6 +52,7 @@ void WorkerPool::notify() {
 WorkerPool::Cancel WorkerPool::cancel(long long id) {
   // Under the pool's lock, so that a job cannot be claimed between the two checks.
   const std::lock_guard<std::mutex> lock(mutex_);
+  if (unrecorded_.count(id)) return Cancel::ended_unrecorded;  // the store says running; the work is over
   if (store_.cancel_queued(id)) return Cancel::cancelled;
   const auto it = running_.find(id);
   if (it == running_.end()) return Cancel::not_active;
@@ -62,6 +73,13 @@ bool WorkerPool::cancel_requested(long long id) {
   return it != running_.end() && it->second->stop.load() && !it->second->shutdown.load();
 }
 
+std::optional<WorkerPool::UnrecordedEnd> WorkerPool::unrecorded_end(long long id) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = unrecorded_.find(id);
+  if (it == unrecorded_.end()) return std::nullopt;
+  return it->second;
+}
+
 int WorkerPool::busy() {
   const std::lock_guard<std::mutex> lock(mutex_);
   return static_cast<int>(running_.size());
@@ -76,6 +94,12 @@ void WorkerPool::loop() {
       for (;;) {
         if (stopping_) return;
         pending_ = false;
+        if (!unrecorded_.empty()) {
+          lock.unlock();  // store writes are not made under the pool's lock
+          record_unrecorded_ends();
+          lock.lock();
+          if (stopping_) return;
+        }
         std::optional<JobRecord> next;
         try {
           next = store_.claim_next();
@@ -87,23 +111,104 @@ void WorkerPool::loop() {
           break;
         }
         // The timeout is a safety net; notify() wakes the workers at once.
-        wake_.wait_for(lock, std::chrono::seconds(2), [this] { return stopping_ || pending_; });
+        wake_.wait_for(lock, kWakeUp, [this] { return stopping_ || pending_; });
       }
       control = std::make_shared<JobControl>(job.resumed_from, job.progress_total);
       running_[job.id] = control;
     }
 
     const JobOutcome out = run_job(job, store_, *control, settings_);
+    end_job(job.id, out, control->snapshot().done);
+  }
+}
 
-    const std::lock_guard<std::mutex> lock(mutex_);
-    try {
-      if (out.status == JobStatus::queued) store_.requeue_running(job.id);
-      else store_.finish(job.id, out.status, out.result, out.brief, out.error, control->snapshot().done);
-    } catch (const std::exception& e) {
-      // The job stays `running` in the store; the next start recovers it.
-      std::cerr << "ftclab serve: cannot record the end of job " << job.id << ": " << e.what() << std::endl;
+namespace {
+
+// One write of a job's end; false with the store's refusal in `error`.
+bool write_end(JobStore& store, long long id, const JobOutcome& out, long long progress_done, std::string& error) {
+  try {
+    if (out.status == JobStatus::queued) store.requeue_running(id);
+    else store.finish(id, out.status, out.result, out.brief, out.error, progress_done);
+    return true;
+  } catch (const std::exception& e) {
+    error = e.what();
+    return false;
+  }
+}
+
+// What is recorded when the store keeps refusing a job's outcome but takes a
+// smaller change: the job failed, saying what ended and why it is not kept.
+JobOutcome store_error_outcome(const WorkerPool::UnrecordedEnd& end) {
+  const JobOutcome& o = end.outcome;
+  std::string ended = to_string(o.status);
+  if (!o.error.empty()) ended += ", " + o.error.code;
+  return {JobStatus::failed, "", "",
+          {"store_error",
+           "the job ended (" + ended + ") but the store refused to record that end " + std::to_string(end.refusals) +
+               " times (last: " + end.last_error +
+               "); its result is not kept; POST .../retry runs it again (a campaign resumes from its stored rows)",
+           ""}};
+}
+
+}  // namespace
+
+void WorkerPool::end_job(long long id, const JobOutcome& out, long long progress_done) {
+  // A transient error (a full disk that a cleaner frees, a flaky device) may
+  // pass within moments: a few attempts at once, with short pauses.
+  constexpr int kAttempts = 3;
+  std::string error;
+  int refusals = 0;
+  for (int attempt = 0; attempt < kAttempts; ++attempt) {
+    if (attempt > 0) std::this_thread::sleep_for(std::chrono::milliseconds(100 * attempt));
+    if (write_end(store_, id, out, progress_done, error)) {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      running_.erase(id);
+      return;
     }
-    running_.erase(job.id);
+    ++refusals;
+  }
+  const std::lock_guard<std::mutex> lock(mutex_);
+  running_.erase(id);
+  if (out.status == JobStatus::queued) {  // stopped by the shutdown: the next start finds it running and recovers it
+    std::cerr << "ftclab serve: cannot put job " << id << " back in the queue: " << error
+              << "; the next start recovers it" << std::endl;
+    return;
+  }
+  std::cerr << "ftclab serve: cannot record the end of job " << id << " (" << to_string(out.status)
+            << "): " << error << "; kept in memory and written again until the store takes it" << std::endl;
+  unrecorded_[id] = {out, progress_done, unix_now(), refusals, error};
+}
+
+void WorkerPool::record_unrecorded_ends() {
+  const std::unique_lock<std::mutex> pass(recording_, std::try_to_lock);
+  if (!pass.owns_lock()) return;  // another worker is at it
+  std::map<long long, UnrecordedEnd> todo;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    todo = unrecorded_;
+  }
+  for (auto& [id, end] : todo) {
+    std::string error;
+    bool recorded = write_end(store_, id, end.outcome, end.progress_done, error);
+    if (!recorded) {
+      ++end.refusals;
+      end.last_error = error;
+    }
+    bool as_failure = false;
+    if (!recorded && end.refusals >= settings_.end_refusals_before_failing) {
+      // The store may work and refuse only this outcome (too large, a bad
+      // page): the job fails visibly rather than running forever.
+      std::string ignored;
+      recorded = as_failure = write_end(store_, id, store_error_outcome(end), end.progress_done, ignored);
+    }
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!recorded) {
+      unrecorded_[id] = end;
+      continue;
+    }
+    unrecorded_.erase(id);
+    std::cerr << "ftclab serve: recorded the end of job " << id << " after " << end.refusals << " refusals: "
+              << (as_failure ? "failed (store_error)" : to_string(end.outcome.status)) << std::endl;
   }
 }
 

@@ -1,8 +1,10 @@
 // Worker threads that take queued jobs from the store, oldest first, and run
 // them (OpenMP inside a campaign). HTTP handlers only talk to the pool
-// through cancel(), live() and notify(): they never wait for a simulation.
+// through cancel(), live(), unrecorded_end() and notify(): they never wait
+// for a simulation.
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
 #include <map>
 #include <memory>
@@ -31,10 +33,28 @@ class WorkerPool {
   // A job was queued.
   void notify();
 
-  enum class Cancel { cancelled, requested, not_active };
+  enum class Cancel { cancelled, requested, ended_unrecorded, not_active };
   // queued: cancelled now; running: asked to stop (the worker records the
-  // outcome); otherwise not_active.
+  // outcome); ended but its end not recorded yet: ended_unrecorded (nothing
+  // is left to stop); otherwise not_active.
   Cancel cancel(long long id);
+
+  // A job whose work has ended but whose end the store refused to record
+  // (disk full, an I/O error). The store still says `running`; the outcome
+  // is kept here and written again at each wake-up of a worker (at least
+  // every kWakeUp) until the store takes it. After
+  // RunSettings::end_refusals_before_failing refusals, a smaller record is
+  // tried as well: the job failed with error code store_error (the store
+  // works but refuses this outcome).
+  struct UnrecordedEnd {
+    JobOutcome outcome;
+    long long progress_done = 0;
+    double ended_at = 0;     // Unix time [s]
+    int refusals = 0;        // writes of the outcome the store refused
+    std::string last_error;  // the store's last refusal
+  };
+  std::optional<UnrecordedEnd> unrecorded_end(long long id);
+  static constexpr std::chrono::seconds kWakeUp{2};
 
   // A running job's live progress.
   std::optional<JobControl::Snapshot> live(long long id);
@@ -45,6 +65,11 @@ class WorkerPool {
 
  private:
   void loop();
+  // Records a finished job's outcome: a few attempts at once (a transient
+  // error), else kept in unrecorded_.
+  void end_job(long long id, const JobOutcome& out, long long progress_done);
+  // One attempt to write each unrecorded end (one pass at a time).
+  void record_unrecorded_ends();
 
   JobStore& store_;
   RunSettings settings_;
@@ -56,6 +81,8 @@ class WorkerPool {
   bool stopping_ = false;
   bool pending_ = false;
   std::map<long long, std::shared_ptr<JobControl>> running_;
+  std::map<long long, UnrecordedEnd> unrecorded_;  // under mutex_
+  std::mutex recording_;                           // one pass of record_unrecorded_ends at a time
 };
 
 }  // namespace ftclab::server

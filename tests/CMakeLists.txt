@@ -114,6 +114,11 @@ foreach(test server_store_test server_api_test server_input_test server_load_tes
   add_test(NAME ${test} COMMAND ${test})
 endforeach()
 set_tests_properties(server_load_test PROPERTIES LABELS load TIMEOUT 600)
+# The same, with the store's writes failing on demand (a VFS over SQLite's own).
+add_executable(server_store_errors_test server_store_errors_test.cpp failing_vfs.cpp)
+target_link_libraries(server_store_errors_test PRIVATE ftclab::server ftclab::montecarlo GTest::gtest_main
+                                                       PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads)
+add_test(NAME server_store_errors_test COMMAND server_store_errors_test)
 # `ftclab serve` as a process: kill -9 in the middle of a campaign, restart,
 # and compare with `ftclab mc` on the same spec.
 add_test(NAME server_crash_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/crash_test.sh $<TARGET_FILE:ftclab>)

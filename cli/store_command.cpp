@@ -1,5 +1,7 @@
 // ftclab store check --data DIR: SQLite's integrity check, the schema, the
-// high-water marker and every stored checksum; exit 0 sound, 1 damaged.
+// high-water marker and every stored checksum; exit 0 sound, 1 damaged (or
+// not readable here at all: NOT CHECKED). On read-only media a store whose
+// write-ahead log holds no changes is read as immutable.
 // ftclab store backup --data DIR DEST: an online copy (SQLite's backup API,
 // safe while a server runs on DIR) into the data folder DEST, checked before
 // it is kept. docs/server.md, "Integrity".
@@ -18,7 +20,7 @@ Action add_store_command(CLI::App& app) {
   auto args = std::make_shared<StoreArgs>();
   CLI::App* sub = app.add_subcommand("store", "Check or back up the job store of a data folder (safe while ftclab serve runs)");
   sub->require_subcommand(1);
-  CLI::App* check = sub->add_subcommand("check", "Check the store: SQLite's integrity check and every stored checksum (exit 0 ok, 1 damaged)");
+  CLI::App* check = sub->add_subcommand("check", "Check the store: SQLite's integrity check and every stored checksum (exit 0 ok, 1 damaged or not checked)");
   check->add_option("--data", args->data, "Data folder of ftclab serve")->capture_default_str();
   CLI::App* backup = sub->add_subcommand("backup", "Copy the store into the data folder DEST (online, checked before it is kept)");
   backup->add_option("--data", args->data, "Data folder of ftclab serve")->capture_default_str();

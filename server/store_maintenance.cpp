@@ -1,8 +1,12 @@
 #include "server/store_maintenance.hpp"
 
 #include <sqlite3.h>
+#include <unistd.h>
 
+#include <cctype>
+#include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -19,17 +23,19 @@ namespace {
 namespace fs = std::filesystem;
 using sqlite::Statement;
 
-// A connection closed at scope exit.
+// A connection closed at scope exit. `name` is a file name, or a file: URI
+// with SQLITE_OPEN_URI among the flags.
 class Connection {
  public:
-  Connection(const std::string& file, int flags) {
-    if (sqlite3_open_v2(file.c_str(), &db_, flags | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
+  Connection(const std::string& name, int flags, const std::string& file) {
+    if (sqlite3_open_v2(name.c_str(), &db_, flags | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
       const std::string m = db_ ? sqlite3_errmsg(db_) : "out of memory";
       sqlite3_close(db_);
       throw std::runtime_error("cannot open " + file + ": " + m);
     }
     sqlite3_busy_timeout(db_, 5000);
   }
+  Connection(const std::string& file, int flags) : Connection(file, flags, file) {}
   ~Connection() { sqlite3_close(db_); }
   Connection(const Connection&) = delete;
   Connection& operator=(const Connection&) = delete;
@@ -54,6 +60,54 @@ void check_rows(sqlite3* db, const std::string& sql, const std::string& label, l
   }
 }
 
+// file:PATH?immutable=1 with PATH percent-encoded (RFC 3986 unreserved and
+// '/' kept), for SQLite's URI open.
+std::string immutable_uri(const std::string& file) {
+  const std::string absolute = fs::absolute(file).string();
+  std::string uri = "file:";
+  for (const unsigned char ch : absolute) {
+    if (std::isalnum(ch) || ch == '/' || ch == '-' || ch == '.' || ch == '_' || ch == '~') {
+      uri += static_cast<char>(ch);
+    } else {
+      char hex[4];
+      std::snprintf(hex, sizeof hex, "%%%02X", ch);
+      uri += hex;
+    }
+  }
+  return uri + "?immutable=1";
+}
+
+// How the check opens a store. A reader of a WAL store needs its -shm file
+// (created when missing) and its -wal: on read-only media, or in a folder it
+// may not write, SQLite cannot make them and answers "unable to open
+// database file" for a sound store. Then, when no write-ahead log holds
+// changes, everything is in the main file and nothing can change it: it is
+// read as immutable. A log with changes is read as it is (SQLite reads it
+// with a read-only -shm); without its -shm it cannot be read here at all.
+struct CheckOpen {
+  std::string name;  // what sqlite3_open_v2 gets
+  int flags = SQLITE_OPEN_READONLY;
+  std::string note;           // said in the report
+  std::string cannot_check;   // why the store cannot be read here ("" : it can)
+};
+
+CheckOpen how_to_open(const std::string& file) {
+  std::error_code ec;
+  const fs::path folder = fs::absolute(file, ec).parent_path();
+  if (::access(folder.c_str(), W_OK) == 0) return {file, SQLITE_OPEN_READONLY, "", ""};
+  const std::string why = errno == EROFS ? "read-only media" : "a folder this user may not write";
+  const bool log_with_changes = fs::exists(file + "-wal", ec) && fs::file_size(file + "-wal", ec) > 0;
+  if (!log_with_changes)
+    return {immutable_uri(file), SQLITE_OPEN_READONLY | SQLITE_OPEN_URI,
+            "the store is on " + why + " and its write-ahead log holds no changes: read as immutable", ""};
+  if (fs::exists(file + "-shm", ec))
+    return {file, SQLITE_OPEN_READONLY, "the store is on " + why + ": its write-ahead log was read through its -shm file", ""};
+  return {file, SQLITE_OPEN_READONLY, "",
+          "the store is on " + why + " and its write-ahead log " + file +
+              "-wal holds changes, but its -shm file is missing and cannot be made here; copy the data folder to "
+              "writable media and check the copy"};
+}
+
 // check_store on one file, with the marker it is compared with (if any).
 StoreCheckReport check_file(const std::string& file, const std::optional<HighWater>& marker) {
   StoreCheckReport report;
@@ -64,8 +118,14 @@ StoreCheckReport check_file(const std::string& file, const std::optional<HighWat
     report.problems.push_back("the file is empty (0 bytes): no ftclab store ever is");
     return report;
   }
+  const CheckOpen open = how_to_open(file);
+  if (!open.cannot_check.empty()) {
+    report.cannot_check = open.cannot_check;
+    return report;
+  }
+  if (!open.note.empty()) report.notes.push_back(open.note);
   try {
-    const Connection conn(file, SQLITE_OPEN_READONLY);
+    const Connection conn(open.name, open.flags, file);
     sqlite3* db = conn.get();
     register_checksum_function(db);
     sqlite::Transaction snapshot(db, false);
@@ -127,7 +187,9 @@ std::string StoreCheckReport::text() const {
   for (const std::string& n : notes) o << "  note: " << n << "\n";
   for (const std::string& p : problems) o << "  problem: " << p << "\n";
   for (const StoreDamage& d : damaged) o << "  damaged: job " << d.job_id << " " << d.what << " (checksum mismatch)\n";
-  if (ok()) {
+  if (!cannot_check.empty()) {
+    o << "NOT CHECKED: " << cannot_check << "\n";
+  } else if (ok()) {
     o << "ok\n";
   } else {
     std::set<long long> jobs_hit;

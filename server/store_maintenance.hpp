@@ -24,20 +24,24 @@ struct StoreCheckReport {
   std::string file;
   std::vector<std::string> problems;  // the file as a whole: unreadable, not ours, integrity check, lost jobs
   std::vector<StoreDamage> damaged;   // rows that fail their checksums
-  std::vector<std::string> notes;     // worth saying, not damage (a version-1 store has no checksums yet)
+  std::vector<std::string> notes;     // worth saying, not damage (a version-1 store has no checksums yet, read-only media)
+  std::string cannot_check;           // why the store could not be read here at all ("" : it was checked)
   int schema_version = 0;
   std::string store_id;
   long long highest_job_id = 0;       // the store's highest issued id
   std::optional<HighWater> marker;    // the folder's high-water marker
   long long jobs = 0, results = 0, samples = 0, history_rows = 0, artifacts = 0;  // rows read
-  bool ok() const { return problems.empty() && damaged.empty(); }
-  // The lines `ftclab store check` prints, ending with "ok" or "DAMAGED: …".
+  bool ok() const { return cannot_check.empty() && problems.empty() && damaged.empty(); }
+  // The lines `ftclab store check` prints, ending with "ok", "DAMAGED: …" or
+  // "NOT CHECKED: …".
   std::string text() const;
 };
 
 // Checks DATA/ftclab.db without changing it: SQLite's integrity_check, the
 // schema, the high-water marker and every stored checksum, in one read
-// snapshot. A damaged store is reported, not thrown; throws
+// snapshot. On read-only media (or a folder it may not write) a store whose
+// write-ahead log holds no changes is read as immutable (a note says so).
+// A damaged store is reported, not thrown; throws
 // std::runtime_error only when the folder holds no store file.
 StoreCheckReport check_store(const std::string& data_dir);
 

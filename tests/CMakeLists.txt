@@ -128,7 +128,7 @@ set_tests_properties(server_crash_test PROPERTIES TIMEOUT 600)
 # kill -9 and re-attach, retries, failure reasons.
 add_test(NAME server_slurm_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/slurm_test.sh $<TARGET_FILE:ftclab>)
 set_tests_properties(server_slurm_test PROPERTIES TIMEOUT 900 RESOURCE_LOCK slurm)
-# Damaged stores refused or reported; store check and backup beside a running server.
+# Damaged stores refused or reported; store check and backup beside a running server; read-only media.
 add_test(NAME server_store_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/store_test.sh $<TARGET_FILE:ftclab>)
 set_tests_properties(server_store_cli_test PROPERTIES TIMEOUT 600)
 # A campaign on a full disk (the file-size limit; a full tmpfs where mounting is allowed): storage_full.

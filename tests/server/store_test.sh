@@ -100,6 +100,46 @@ check "with code store_corrupt" test "$(api "/jobs/$id/result" | jq -r .error.co
 check "the log names the job" grep -q "store damaged: job $id" "$work/serve-3.log"
 stop_server "$pid"
 
+# Read-only media (issue 32): SQLite cannot make a WAL store's -shm file
+# there, and `store check` called a sound store DAMAGED. A real read-only
+# mount: a bind mount remounted ro in a private mount namespace (unshare -m),
+# so that nothing leaks out and it ends with the command. As root, chmod would
+# not stop writes; a read-only mount does.
+on_read_only() {  # on_read_only DIR CMD...: CMD with DIR mounted read-only
+  unshare -m sh -c 'mount --bind "$1" "$1" && mount -o remount,bind,ro "$1" && shift && exec "$@"' sh "$@"
+}
+mkdir -p "$work/probe"
+if on_read_only "$work/probe" true 2>/dev/null && ! on_read_only "$work/probe" touch "$work/probe/x" 2>/dev/null; then
+  # A WAL store a server closed cleanly: no -wal, the main file holds everything.
+  check "the backup is a WAL store without a -wal file" test ! -e "$work/backup/ftclab.db-wal"
+  on_read_only "$work/backup" "$ftclab" store check --data "$work/backup" >"$work/check-ro.log" 2>&1
+  check "a sound store on read-only media: exit 0" test $? -eq 0 || cat "$work/check-ro.log"
+  check "it says ok" test "$(tail -1 "$work/check-ro.log")" = ok
+  check "it says it read the store as immutable" grep -q "read-only media .* read as immutable" "$work/check-ro.log"
+  check "it verified the result's checksum" grep -q "checksums verified: [1-9]" "$work/check-ro.log"
+  on_read_only "$work/damaged" "$ftclab" store check --data "$work/damaged" >"$work/check-ro-damaged.log" 2>&1
+  check "a damaged store on read-only media: exit 1" test $? -eq 1
+  check "it names the damaged row" grep -q "damaged: job $id result" "$work/check-ro-damaged.log"
+  check "it says DAMAGED" grep -q "^DAMAGED" "$work/check-ro-damaged.log"
+  # Killed with a write-ahead log that holds changes: read through its -shm;
+  # without the -shm it cannot be read there, and says so (not DAMAGED).
+  cp -r "$work/backup" "$work/crashed"
+  start_server "$work/crashed" "$work/serve-crashed.log"
+  crashed_job=$(api /jobs -X POST -H 'Content-Type: application/json' --data-binary "$spec" | jq -r .id)
+  check "a job on the copy finishes" wait_done "$crashed_job"
+  kill -9 "$pid"; wait "$pid" 2>/dev/null
+  check "kill -9 left a write-ahead log with changes" test -s "$work/crashed/ftclab.db-wal"
+  on_read_only "$work/crashed" "$ftclab" store check --data "$work/crashed" >"$work/check-ro-crashed.log" 2>&1
+  check "a sound store with its -wal and -shm on read-only media: exit 0" test $? -eq 0 || cat "$work/check-ro-crashed.log"
+  check "it counts the job in the log" grep -q "highest id issued $crashed_job" "$work/check-ro-crashed.log"
+  rm -f "$work/crashed/ftclab.db-shm"
+  on_read_only "$work/crashed" "$ftclab" store check --data "$work/crashed" >"$work/check-ro-noshm.log" 2>&1
+  check "a log with changes but no -shm on read-only media: exit 1" test $? -eq 1
+  check "it says NOT CHECKED, not DAMAGED" grep -q "^NOT CHECKED: .*copy the data folder to writable media" "$work/check-ro-noshm.log"
+else
+  echo "store_test: no read-only mount here (unshare -m or mount refused): the read-only media checks did not run"
+fi
+
 # The backup's ftclab.db alone copied over the live folder's: lost jobs.
 start_server "$work/data" "$work/serve-4.log"
 api /jobs -X POST -H 'Content-Type: application/json' --data-binary "$spec" >/dev/null

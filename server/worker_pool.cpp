@@ -32,7 +32,12 @@ void WorkerPool::stop() {
   threads_.clear();
   // A last attempt; what stays unrecorded is `running` in the store, which
   // the next start recovers (re-queued or interrupted, as after a crash).
-  record_unrecorded_ends();
+  std::vector<long long> ids;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [id, end] : unrecorded_) ids.push_back(id);
+  }
+  for (const long long id : ids) record_unrecorded_end(id);
   const std::lock_guard<std::mutex> lock(mutex_);
   for (const auto& [id, end] : unrecorded_)
     std::cerr << "ftclab serve: the end of job " << id << " (" << to_string(end.outcome.status)
@@ -95,7 +100,7 @@ void WorkerPool::loop() {
         if (stopping_) return;
         pending_ = false;
         if (!unrecorded_.empty()) {
-          lock.unlock();  // store writes are not made under the pool's lock
+          lock.unlock();  // record_unrecorded_ends takes it per job
           record_unrecorded_ends();
           lock.lock();
           if (stopping_) return;
@@ -118,7 +123,7 @@ void WorkerPool::loop() {
     }
 
     const JobOutcome out = run_job(job, store_, *control, settings_);
-    end_job(job.id, out, control->snapshot().done);
+    end_job(job.id, control, out);
   }
 }
 
@@ -152,64 +157,65 @@ JobOutcome store_error_outcome(const WorkerPool::UnrecordedEnd& end) {
 
 }  // namespace
 
-void WorkerPool::end_job(long long id, const JobOutcome& out, long long progress_done) {
+void WorkerPool::end_job(long long id, const std::shared_ptr<JobControl>& control, const JobOutcome& out) {
+  const long long progress_done = control->snapshot().done;
+  {
+    // The write and the bookkeeping under the pool's lock: no cancel or
+    // claim sees the job between them.
+    const std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = running_.find(id);
+    if (it != running_.end() && it->second == control) running_.erase(it);
+    std::string error;
+    if (write_end(store_, id, out, progress_done, error)) return;
+    std::cerr << "ftclab serve: cannot record the end of job " << id << " (" << to_string(out.status)
+              << "): " << error << "; kept in memory and written again until the store takes it" << std::endl;
+    unrecorded_[id] = {out, progress_done, unix_now(), 1, error, std::chrono::steady_clock::now()};
+  }
   // A transient error (a full disk that a cleaner frees, a flaky device) may
-  // pass within moments: a few attempts at once, with short pauses.
-  constexpr int kAttempts = 3;
-  std::string error;
-  int refusals = 0;
-  for (int attempt = 0; attempt < kAttempts; ++attempt) {
-    if (attempt > 0) std::this_thread::sleep_for(std::chrono::milliseconds(100 * attempt));
-    if (write_end(store_, id, out, progress_done, error)) {
-      const std::lock_guard<std::mutex> lock(mutex_);
-      running_.erase(id);
-      return;
-    }
-    ++refusals;
+  // pass within moments: two more attempts at once, with short pauses.
+  for (int attempt = 1; attempt < kAttemptsAtOnce; ++attempt) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100 * attempt));
+    if (record_unrecorded_end(id)) return;
   }
-  const std::lock_guard<std::mutex> lock(mutex_);
-  running_.erase(id);
-  if (out.status == JobStatus::queued) {  // stopped by the shutdown: the next start finds it running and recovers it
-    std::cerr << "ftclab serve: cannot put job " << id << " back in the queue: " << error
-              << "; the next start recovers it" << std::endl;
-    return;
-  }
-  std::cerr << "ftclab serve: cannot record the end of job " << id << " (" << to_string(out.status)
-            << "): " << error << "; kept in memory and written again until the store takes it" << std::endl;
-  unrecorded_[id] = {out, progress_done, unix_now(), refusals, error};
 }
 
-void WorkerPool::record_unrecorded_ends() {
-  const std::unique_lock<std::mutex> pass(recording_, std::try_to_lock);
-  if (!pass.owns_lock()) return;  // another worker is at it
-  std::map<long long, UnrecordedEnd> todo;
-  {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    todo = unrecorded_;
-  }
-  for (auto& [id, end] : todo) {
-    std::string error;
-    bool recorded = write_end(store_, id, end.outcome, end.progress_done, error);
-    if (!recorded) {
-      ++end.refusals;
-      end.last_error = error;
-    }
-    bool as_failure = false;
-    if (!recorded && end.refusals >= settings_.end_refusals_before_failing) {
+bool WorkerPool::record_unrecorded_end(long long id) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = unrecorded_.find(id);
+  if (it == unrecorded_.end()) return true;
+  UnrecordedEnd& end = it->second;
+  end.last_attempt = std::chrono::steady_clock::now();
+  std::string error;
+  bool recorded = write_end(store_, id, end.outcome, end.progress_done, error);
+  bool as_failure = false;
+  if (!recorded) {
+    ++end.refusals;
+    end.last_error = error;
+    if (end.refusals >= settings_.end_refusals_before_failing) {
       // The store may work and refuse only this outcome (too large, a bad
       // page): the job fails visibly rather than running forever.
       std::string ignored;
       recorded = as_failure = write_end(store_, id, store_error_outcome(end), end.progress_done, ignored);
     }
-    const std::lock_guard<std::mutex> lock(mutex_);
-    if (!recorded) {
-      unrecorded_[id] = end;
-      continue;
-    }
-    unrecorded_.erase(id);
-    std::cerr << "ftclab serve: recorded the end of job " << id << " after " << end.refusals << " refusals: "
-              << (as_failure ? "failed (store_error)" : to_string(end.outcome.status)) << std::endl;
   }
+  if (!recorded) return false;
+  std::cerr << "ftclab serve: recorded the end of job " << id << " after " << end.refusals << " refusals: "
+            << (as_failure ? "failed (store_error)" : to_string(end.outcome.status)) << std::endl;
+  unrecorded_.erase(it);
+  return true;
+}
+
+void WorkerPool::record_unrecorded_ends() {
+  std::vector<long long> due;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    // At most one attempt a second per job: a burst of wake-ups (submits)
+    // must not use up its refusals in moments.
+    const auto now = std::chrono::steady_clock::now();
+    for (const auto& [id, end] : unrecorded_)
+      if (now - end.last_attempt >= kRetryPause) due.push_back(id);
+  }
+  for (const long long id : due) record_unrecorded_end(id);
 }
 
 }  // namespace ftclab::server

@@ -41,20 +41,24 @@ class WorkerPool {
 
   // A job whose work has ended but whose end the store refused to record
   // (disk full, an I/O error). The store still says `running`; the outcome
-  // is kept here and written again at each wake-up of a worker (at least
-  // every kWakeUp) until the store takes it. After
-  // RunSettings::end_refusals_before_failing refusals, a smaller record is
-  // tried as well: the job failed with error code store_error (the store
-  // works but refuses this outcome).
+  // is kept here and written again: kAttemptsAtOnce times in all at the end,
+  // then at each wake-up of an idle worker (at least every kWakeUp) and
+  // after each job a worker ends, at most once per kRetryPause, until the
+  // store takes it. After RunSettings::end_refusals_before_failing refusals,
+  // a smaller record is tried as well: the job failed with error code
+  // store_error (the store works but refuses this outcome).
   struct UnrecordedEnd {
     JobOutcome outcome;
     long long progress_done = 0;
     double ended_at = 0;     // Unix time [s]
     int refusals = 0;        // writes of the outcome the store refused
     std::string last_error;  // the store's last refusal
+    std::chrono::steady_clock::time_point last_attempt;
   };
   std::optional<UnrecordedEnd> unrecorded_end(long long id);
   static constexpr std::chrono::seconds kWakeUp{2};
+  static constexpr int kAttemptsAtOnce = 3;
+  static constexpr std::chrono::seconds kRetryPause{1};
 
   // A running job's live progress.
   std::optional<JobControl::Snapshot> live(long long id);
@@ -65,10 +69,13 @@ class WorkerPool {
 
  private:
   void loop();
-  // Records a finished job's outcome: a few attempts at once (a transient
-  // error), else kept in unrecorded_.
-  void end_job(long long id, const JobOutcome& out, long long progress_done);
-  // One attempt to write each unrecorded end (one pass at a time).
+  // Records the outcome of the job that `control` ran: a few attempts at
+  // once (a transient error), else kept in unrecorded_.
+  void end_job(long long id, const std::shared_ptr<JobControl>& control, const JobOutcome& out);
+  // One attempt to write a kept end (under the pool's lock, as end_job's
+  // first); true when it is recorded or no longer kept.
+  bool record_unrecorded_end(long long id);
+  // One attempt for each kept end that is due (kRetryPause).
   void record_unrecorded_ends();
 
   JobStore& store_;
@@ -82,7 +89,6 @@ class WorkerPool {
   bool pending_ = false;
   std::map<long long, std::shared_ptr<JobControl>> running_;
   std::map<long long, UnrecordedEnd> unrecorded_;  // under mutex_
-  std::mutex recording_;                           // one pass of record_unrecorded_ends at a time
 };
 
 }  // namespace ftclab::server

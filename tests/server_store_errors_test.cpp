@@ -87,7 +87,7 @@ TEST_F(StoreErrors, AnEndTheStoreRefusesIsKeptThenRecordedWhenTheStoreWorksAgain
   // The store still says running, and the view says why no worker holds it.
   EXPECT_EQ(pending["status"], "running");
   EXPECT_EQ(pending["unrecorded_end"]["status"], "cancelled");
-  EXPECT_GE(pending["unrecorded_end"]["refusals"].get<int>(), 3);  // the bounded retry at once
+  EXPECT_GE(pending["unrecorded_end"]["refusals"].get<int>(), 1);
   const std::string why = pending["unrecorded_end"]["store_error"];
   EXPECT_NE(why.find("database or disk is full"), std::string::npos) << why;
   EXPECT_NE(why.find(store_file()), std::string::npos) << why;

@@ -55,8 +55,7 @@ expect_storage_full() {
   check "$1: the campaign ends" wait_done "$id"
   job=$(api "/jobs/$id")
   check "$1: it failed" test "$(jq -r .status <<<"$job")" = failed
-  check "$1: with error.code storage_full, not internal" test "$(jq -r .error.code <<<"$job")" = storage_full ||
-    jq .error <<<"$job"
+  check "$1: with error.code storage_full, not internal" test "$(jq -r .error.code <<<"$job")" = storage_full
   check "$1: the message says what was written" grep -q "storing the campaign's rows" <<<"$(jq -r .error.message <<<"$job")"
   check "$1: the message names the store file" grep -qF "$2/ftclab.db" <<<"$(jq -r .error.message <<<"$job")"
   check "$1: the message says why" grep -qF "$4" <<<"$(jq -r .error.message <<<"$job")"

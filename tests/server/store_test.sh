@@ -113,7 +113,7 @@ if on_read_only "$work/probe" true 2>/dev/null && ! on_read_only "$work/probe" t
   # A WAL store a server closed cleanly: no -wal, the main file holds everything.
   check "the backup is a WAL store without a -wal file" test ! -e "$work/backup/ftclab.db-wal"
   on_read_only "$work/backup" "$ftclab" store check --data "$work/backup" >"$work/check-ro.log" 2>&1
-  check "a sound store on read-only media: exit 0" test $? -eq 0 || cat "$work/check-ro.log"
+  check "a sound store on read-only media: exit 0" test $? -eq 0
   check "it says ok" test "$(tail -1 "$work/check-ro.log")" = ok
   check "it says it read the store as immutable" grep -q "read-only media .* read as immutable" "$work/check-ro.log"
   check "it verified the result's checksum" grep -q "checksums verified: [1-9]" "$work/check-ro.log"
@@ -130,7 +130,7 @@ if on_read_only "$work/probe" true 2>/dev/null && ! on_read_only "$work/probe" t
   kill -9 "$pid"; wait "$pid" 2>/dev/null
   check "kill -9 left a write-ahead log with changes" test -s "$work/crashed/ftclab.db-wal"
   on_read_only "$work/crashed" "$ftclab" store check --data "$work/crashed" >"$work/check-ro-crashed.log" 2>&1
-  check "a sound store with its -wal and -shm on read-only media: exit 0" test $? -eq 0 || cat "$work/check-ro-crashed.log"
+  check "a sound store with its -wal and -shm on read-only media: exit 0" test $? -eq 0
   check "it counts the job in the log" grep -q "highest id issued $crashed_job" "$work/check-ro-crashed.log"
   rm -f "$work/crashed/ftclab.db-shm"
   on_read_only "$work/crashed" "$ftclab" store check --data "$work/crashed" >"$work/check-ro-noshm.log" 2>&1

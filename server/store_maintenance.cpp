@@ -236,8 +236,11 @@ StoreCheckReport backup_store(const std::string& data_dir, const std::string& de
   const std::string tmp = dest + ".partial";
   for (const char* suffix : {"", "-journal", "-wal", "-shm"}) fs::remove(tmp + suffix, ec);
 
+  // A store on read-only media (a snapshot to restore from) is read as the check reads it.
+  const CheckOpen open = how_to_open(source);
+  if (!open.cannot_check.empty()) throw std::runtime_error("cannot back up " + source + ": " + open.cannot_check);
   try {
-    const Connection from(source, SQLITE_OPEN_READONLY);
+    const Connection from(open.name, open.flags, source);
     const Connection to(tmp, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
     sqlite3_backup* b = sqlite3_backup_init(to.get(), "main", from.get(), "main");
     if (!b) throw std::runtime_error(std::string("cannot start the backup: ") + sqlite3_errmsg(to.get()));

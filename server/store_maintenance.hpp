@@ -51,8 +51,8 @@ StoreCheckReport check_store(const std::string& data_dir);
 // and writes DEST's high-water marker: DEST is a data folder a server can
 // start on. DEST is created; an earlier backup there is replaced only by a
 // copy that passed its check. Throws std::runtime_error when the copy cannot
-// be made or fails its check (nothing is left in DEST then). Returns the
-// copy's report.
+// be made or fails its check (nothing is left in DEST then). A store on
+// read-only media is read as check_store reads it. Returns the copy's report.
 StoreCheckReport backup_store(const std::string& data_dir, const std::string& dest_dir);
 
 }  // namespace ftclab::server

@@ -117,6 +117,12 @@ if on_read_only "$work/probe" true 2>/dev/null && ! on_read_only "$work/probe" t
   check "it says ok" test "$(tail -1 "$work/check-ro.log")" = ok
   check "it says it read the store as immutable" grep -q "read-only media .* read as immutable" "$work/check-ro.log"
   check "it verified the result's checksum" grep -q "checksums verified: [1-9]" "$work/check-ro.log"
+  # A backup from read-only media (a snapshot to restore from) is made, and is sound.
+  on_read_only "$work/backup" "$ftclab" store backup --data "$work/backup" "$work/backup-from-ro" >"$work/backup-ro.log" 2>&1
+  check "a backup of a store on read-only media: exit 0" test $? -eq 0
+  "$ftclab" store check --data "$work/backup-from-ro" >"$work/check-backup-ro.log" 2>&1
+  check "that backup passes store check" test $? -eq 0
+  check "it is the same store, with the same jobs" test "$(sed -n 2p "$work/check-backup-ro.log")" = "$(sed -n 2p "$work/check-ro.log")"
   on_read_only "$work/damaged" "$ftclab" store check --data "$work/damaged" >"$work/check-ro-damaged.log" 2>&1
   check "a damaged store on read-only media: exit 1" test $? -eq 1
   check "it names the damaged row" grep -q "damaged: job $id result" "$work/check-ro-damaged.log"

@@ -115,6 +115,11 @@ foreach(test server_store_test server_api_test server_input_test server_load_tes
   add_test(NAME ${test} COMMAND ${test})
 endforeach()
 set_tests_properties(server_load_test PROPERTIES LABELS load TIMEOUT 600)
+# The same, with the store's writes failing on demand (a VFS over SQLite's own).
+add_executable(server_store_errors_test server_store_errors_test.cpp failing_vfs.cpp)
+target_link_libraries(server_store_errors_test PRIVATE ftclab::server ftclab::montecarlo GTest::gtest_main
+                                                       PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads)
+add_test(NAME server_store_errors_test COMMAND server_store_errors_test)
 # `ftclab serve` as a process: kill -9 in the middle of a campaign, restart,
 # and compare with `ftclab mc` on the same spec.
 add_test(NAME server_crash_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/crash_test.sh $<TARGET_FILE:ftclab>)
@@ -124,9 +129,12 @@ set_tests_properties(server_crash_test PROPERTIES TIMEOUT 600)
 # kill -9 and re-attach, retries, failure reasons.
 add_test(NAME server_slurm_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/slurm_test.sh $<TARGET_FILE:ftclab>)
 set_tests_properties(server_slurm_test PROPERTIES TIMEOUT 900 RESOURCE_LOCK slurm)
-# Damaged stores refused or reported; store check and backup beside a running server.
+# Damaged stores refused or reported; store check and backup beside a running server; read-only media.
 add_test(NAME server_store_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/store_test.sh $<TARGET_FILE:ftclab>)
 set_tests_properties(server_store_cli_test PROPERTIES TIMEOUT 600)
+# A campaign on a full disk (the file-size limit; a full tmpfs where mounting is allowed): storage_full.
+add_test(NAME server_disk_full_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/disk_full_test.sh $<TARGET_FILE:ftclab>)
+set_tests_properties(server_disk_full_test PROPERTIES TIMEOUT 300)
 # docs/api.md's curl examples, run against a fresh `ftclab serve`.
 add_test(NAME server_api_doc_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/api_doc_test.sh $<TARGET_FILE:ftclab>
                                           ${PROJECT_SOURCE_DIR}/docs/api.md ${PROJECT_SOURCE_DIR})

@@ -11,7 +11,7 @@
 #
 # BUILD_DIR (default build-fuzz) is a build configured with -DFTCLAB_FUZZ=ON
 # and clang (scripts/test's sanitizer build, build-sanitize, is one). HARNESS: json_parse,
-# scenario, campaign, tune, falsify, http, urdf (default: all). FUZZ_KEEP=DIR keeps
+# scenario, campaign, tune, falsify, http, urdf, samples, shard (default: all). FUZZ_KEEP=DIR keeps
 # each grown corpus in DIR/<name> (to merge new inputs into the seed corpus
 # by hand: <binary> -merge=1 tests/fuzz/corpus/<name> DIR/<name>).
 set -euo pipefail
@@ -21,7 +21,7 @@ seconds="${1:-20}"
 build="${2:-$root/build-fuzz}"
 shift 2 || shift $# || true
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(json_parse scenario campaign tune falsify http urdf samples)
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(json_parse scenario campaign tune falsify http urdf samples shard)
 
 work="$(mktemp -d /tmp/ftclab-fuzz-run-XXXXXX)"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:allocator_may_return_null=1}"

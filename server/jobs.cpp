@@ -284,8 +284,7 @@ json replay_trace(const JobRecord& job, long long sample, const std::string& con
       throw ApiError(400, "limit_exceeded",
                      "the trace would have " + std::to_string(rows) + " rows, this service returns at most " +
                          std::to_string(limits.max_trace_rows) + "; ask for fewer with ?every=N (a row every N steps)");
-    // t, base angle, up to 13 pose columns, 6 per joint and up to 2 states per joint.
-    const double bytes = trace_memory(rows, 15 + 8 * s.n());
+    const double bytes = trace_memory(rows, static_cast<int>(trace_column_count(s)));
     if (bytes > static_cast<double>(limits.max_job_memory))
       throw ApiError(400, "limit_exceeded",
                      "the trace of " + std::to_string(rows) + " rows would take about " + bytes_text(bytes) +

@@ -36,7 +36,8 @@ void check_samples(long long n, const char* path, const Limits& limits) {
 // Every evaluation runs the training samples and the fixed cases added so
 // far; each adversarial round's worst-case search one simulation per
 // evaluation; the validation runs the initial and the tuned gains.
-void check_tuning(const TuneSpec& t, const std::vector<std::string>& controllers, const Limits& limits) {
+void check_tuning(const TuneSpec& t, const std::vector<std::string>& controllers, std::size_t variables,
+                  const Limits& limits) {
   const std::size_t contenders = controllers.size();
   check_evaluations(t.search.max_evaluations, "/max_evaluations", limits);
   check_samples(t.train_samples, "/train_samples", limits);
@@ -85,9 +86,9 @@ void check_tuning(const TuneSpec& t, const std::vector<std::string>& controllers
   MemoryEstimate campaign = training.bytes >= validation.bytes ? training : validation;
   campaign.at = training.bytes >= validation.bytes ? "/train_samples" : "/validation_samples";
   long long kept = t.evaluation_budget() * static_cast<long long>(contenders);
-  if (t.robust) kept += static_cast<long long>(t.tuning_rounds()) * t.robust->search.max_evaluations;
-  check_job_memory(search_memory(kept, static_cast<int>(t.parameters.size()), "/max_evaluations", campaign),
-                   limits);
+  if (t.robust)
+    kept += static_cast<long long>(contenders) * t.tuning_rounds() * t.robust->search.max_evaluations;
+  check_job_memory(search_memory(kept, static_cast<int>(variables), "/max_evaluations", campaign), limits);
 }
 
 // Counts every simulation of the run as it finishes (from any thread).
@@ -173,7 +174,7 @@ NormalisedSpec normalise_optimizer_spec(JobKind kind, const json& spec, const Li
   if (kind == JobKind::tune) {
     refuse_scenario_file(spec);
     const TuneSpec t = tune_from_json(spec);
-    check_tuning(t, {t.controller}, limits);
+    check_tuning(t, {t.controller}, t.parameters.size(), limits);
     return {tune_to_json(t), t.evaluation_budget(), work_unit(kind)};
   }
   if (kind == JobKind::compare) {
@@ -181,8 +182,12 @@ NormalisedSpec normalise_optimizer_spec(JobKind kind, const json& spec, const Li
     const CompareSpec c = compare_from_json(spec);
     const TuneSpec& t = c.contenders.at(0);  // the budget and the samples are shared
     std::vector<std::string> controllers;
-    for (const TuneSpec& contender : c.contenders) controllers.push_back(contender.controller);
-    check_tuning(t, controllers, limits);
+    std::size_t variables = 0;
+    for (const TuneSpec& contender : c.contenders) {
+      controllers.push_back(contender.controller);
+      variables = std::max(variables, contender.parameters.size());
+    }
+    check_tuning(t, controllers, variables, limits);
     return {compare_to_json(c), t.evaluation_budget() * static_cast<long long>(c.contenders.size()), work_unit(kind)};
   }
   if (kind == JobKind::falsify) {

@@ -11,12 +11,12 @@ namespace {
 // (table in docs/server.md): planar robots in lanes grow with the links,
 // planar ones off the lanes with the dense n x n solve, spatial ones with the
 // recursive passes over their bodies; every fault event adds a look-up.
-constexpr double kLaneMicrosPerLink = 0.4;
-constexpr double kPlanarMicrosPerLink = 0.58, kPlanarMicrosPerLinkCubed = 0.0094;
-constexpr double kSpatialMicros = 2.8, kSpatialMicrosPerJoint = 3.5;
+constexpr double kLaneMicrosPerLink = 0.42;
+constexpr double kPlanarMicrosPerLink = 0.58, kPlanarMicrosPerLinkCubed = 0.0104;
+constexpr double kSpatialMicros = 2.8, kSpatialMicrosPerJoint = 3.6;
 constexpr double kMicrosPerFault = 0.001;
 constexpr int kFaultsWithinReference = 10;  // a few events cost nothing measurable (the reference's margin)
-constexpr double kReferenceMicros = 0.8;  // a step of the paper's 2-link robot in lanes, its dearest law
+constexpr double kReferenceMicros = 2 * kLaneMicrosPerLink;  // the paper's 2-link robot in lanes, its dearest law
 
 double micros_per_step(const Scenario& s) {
   const double n = s.n();

@@ -1,6 +1,6 @@
 // What one simulation step of a scenario costs the service, in reference
 // steps: a step of the paper's 2-link robot in lanes under its dearest law
-// is 1 (0.8 µs on the measured CPU). The work limit (--max-total-steps)
+// is 1 (0.84 µs on the measured CPU). The work limit (--max-total-steps)
 // counts these, so a 20-link robot's step counts about 100 times a 2-link
 // one's. The model and its measurements: docs/server.md, "Cost of work".
 #pragma once

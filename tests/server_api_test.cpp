@@ -646,14 +646,14 @@ TEST_F(Api, TraceLimits) {
 // like a job's (server/memory_estimate.hpp).
 TEST_F(Api, TraceMemoryIsLimited) {
   server::ServerOptions o = options_for(dir);
-  o.limits.max_job_memory = 6 << 20;  // 4 MiB a job, and 48 bytes a cell of 31 columns
+  o.limits.max_job_memory = 5 << 20;  // 4 MiB a job, and 48 bytes a cell of 14 columns (ntsmc has no states)
   start(o);
   const long long sim = submit(*c, "simulate", short_simulation());
   wait_finished(*c, sim);
-  const json e = get(path(sim, "/samples/0/trace?every=1"), 400);  // 2002 rows: 7.2 MiB
+  const json e = get(path(sim, "/samples/0/trace?every=1"), 400);  // 2002 rows: 5.3 MiB
   EXPECT_EQ(e["error"]["code"], "limit_exceeded");
   EXPECT_NE(e["error"]["message"].get<std::string>().find("--max-job-memory"), std::string::npos) << e;
-  EXPECT_EQ(get(path(sim, "/samples/0/trace?every=10"))["data"]["t"].size(), 201u);  // 4.3 MiB
+  EXPECT_EQ(get(path(sim, "/samples/0/trace?every=10"))["data"]["t"].size(), 201u);  // 4.1 MiB
 }
 
 TEST_F(Api, BearerTokenGuardsTheApi) {

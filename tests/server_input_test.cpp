@@ -260,22 +260,22 @@ TEST_F(Input, TotalWorkCountsWhatAStepCosts) {
   json campaign = {{"scenario", short_scenario()}, {"controllers", {"aftc", "ctc"}}, {"samples", 500'000}};
   campaign["scenario"]["simulation"] = {{"duration", 20.0}, {"dt", 0.001}};
   ASSERT_EQ(validate_status({{"kind", "montecarlo"}, {"spec", campaign}}), 200) << last_message;
-  // 20 links: 0.58 x 20 + 0.0094 x 20^3 = 86.8 us per step, / 0.8 = 108.5 reference steps.
+  // 20 links: 0.58 x 20 + 0.0104 x 20^3 = 94.8 us per step, / 0.84 = 112.86 reference steps.
   json links = json::array();
   for (int i = 0; i < 20; ++i) links.push_back(json::object());
   json long_chain = campaign;
   long_chain["scenario"]["robot"] = {{"links", links}};
   EXPECT_EQ(refused_spec("montecarlo", long_chain), "/spec/samples") << last_message;
-  EXPECT_NE(last_message.find("of 108.5 reference steps each"), std::string::npos) << last_message;
-  long_chain["samples"] = 500'000 / 109;  // within the limit again
+  EXPECT_NE(last_message.find("of 112.9 reference steps each"), std::string::npos) << last_message;
+  long_chain["samples"] = 500'000 / 113;  // within the limit again
   EXPECT_EQ(validate_status({{"kind", "montecarlo"}, {"spec", long_chain}}), 200) << last_message;
-  // 1000 fault events add 0.99 us per step (the first 10 are free): 1.79 / 0.8 = 2.2375 reference steps.
+  // 1000 fault events add 0.99 us per step (the first 10 are free): 1.83 / 0.84 = 2.179 reference steps.
   json faulty = campaign;
   faulty["scenario"]["faults"] = json::array();
   for (int k = 0; k < 1000; ++k)
     faulty["scenario"]["faults"].push_back({{"actuator", k % 2}, {"start", 1 + k * 0.01}, {"effectiveness", 0.5}});
   EXPECT_EQ(refused_spec("montecarlo", faulty), "/spec/samples") << last_message;
-  EXPECT_NE(last_message.find("of 2.23"), std::string::npos) << last_message;
+  EXPECT_NE(last_message.find("of 2.179 reference steps each"), std::string::npos) << last_message;
   EXPECT_EQ(stored_jobs(), 0);
 }
 

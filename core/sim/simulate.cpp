@@ -321,6 +321,13 @@ class Simulator {
 
 }  // namespace
 
+std::size_t trace_column_count(const Scenario& s) {
+  const std::vector<std::string> pose =
+      s.robot.is_spatial() ? SpatialPlant<Eigen::Dynamic>::pose_columns() : PlanarPlant<Eigen::Dynamic>::pose_columns();
+  const int states = make_controller<Eigen::Dynamic>(s.controller, s.n())->state_size();
+  return 2 + pose.size() + 6 * static_cast<std::size_t>(s.n()) + static_cast<std::size_t>(std::max(states, 0));
+}
+
 SimResult simulate(const Scenario& scenario, const SimOptions& options) {
   // A scenario built in code gets the checks of one read from JSON (per-joint
   // arrays of length n among them): nothing below reads past an array.

@@ -83,4 +83,8 @@ struct SimResult {
 // tau1..taun (commanded), rho1..rhon, then the controller states.
 SimResult simulate(const Scenario& scenario, const SimOptions& options = {});
 
+// The number of those columns for `s` (its controller's state size among
+// them, a plugin's as its law declares it), known before anything runs.
+std::size_t trace_column_count(const Scenario& s);
+
 }  // namespace ftclab

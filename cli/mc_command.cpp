@@ -99,9 +99,10 @@ int replay(const McArgs& args, CampaignSpec spec) {
     throw SpecError("", "--replay " + std::to_string(i) + ": the campaign has samples 0 to " +
                             std::to_string(spec.samples - 1));
   if (!args.controller.empty()) {
-    if (std::find(spec.controllers.begin(), spec.controllers.end(), args.controller) == spec.controllers.end())
+    const std::optional<std::size_t> chosen = spec.find_contender(args.controller);
+    if (!chosen)
       throw SpecError("/controllers", "--controller " + args.controller + " is not one of the campaign's controllers");
-    spec.controllers = {args.controller};  // the draws do not depend on the controllers
+    spec.controllers = {spec.controllers[*chosen]};  // the draws do not depend on the controllers
   }
   if (!args.trace.empty() && spec.controllers.size() != 1)
     throw SpecError("", "--trace needs --controller when the campaign has several controllers");

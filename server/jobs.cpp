@@ -298,9 +298,10 @@ json replay_trace(const JobRecord& job, long long sample, const std::string& con
       throw ApiError(400, "invalid_parameter",
                      "the campaign has several controllers: choose one with ?controller=C");
   } else {
-    if (std::find(spec.controllers.begin(), spec.controllers.end(), controller) == spec.controllers.end())
+    const std::optional<std::size_t> chosen = spec.find_contender(controller);
+    if (!chosen)
       throw ApiError(400, "invalid_parameter", "controller " + controller + " is not one of the campaign's controllers");
-    spec.controllers = {controller};  // the draws do not depend on the controllers
+    spec.controllers = {spec.controllers[*chosen]};  // the draws do not depend on the controllers
   }
   if (every > 0) spec.scenario["simulation"]["record_every"] = every;
   std::vector<SimResult> results;
@@ -320,7 +321,7 @@ json replay_trace(const JobRecord& job, long long sample, const std::string& con
   if (refused) throw *refused;
   const RunRecord& run = out.runs.at(0);
   json doc = {{"sample", sample},
-              {"controller", spec.controllers[0]},
+              {"controller", spec.controllers[0].name},
               {"values", sample_values_json(spec, out)},
               {"metrics", run.ok() ? metrics_to_json(run.metrics) : json(nullptr)},
               {"error", run.ok() ? json(nullptr) : json(run.error)}};

@@ -13,6 +13,10 @@ namespace ftclab {
 
 const DocumentFields& campaign_fields();
 
+// What a contender's name may be (ECMAScript syntax, for std::regex and the
+// schema): it is a CSV cell, a JSON key and a query parameter.
+inline constexpr const char* kContenderNamePattern = "^[A-Za-z0-9_.-]{1,64}$";
+
 // The keys a dispersion of distribution `d` takes (its parameters); the
 // required ones are all but a normal's optional truncation (low, high).
 std::vector<std::string> dispersion_keys(Distribution d);

@@ -14,10 +14,16 @@ const json& defaults() {
   return d;
 }
 
-// A dispersion's parameters follow its distribution (dispersion_keys).
+const SchemaSource& source();
+
+// A dispersion's parameters follow its distribution (dispersion_keys); a
+// contender is a controller's name or an object whose gains follow its type.
 void refine(const FieldDoc& f, json& s) {
   if (f.pointer.empty()) s["not"] = {{"required", {"scenario", "scenario_file"}}};
   if (f.pointer == "/dispersions/*/path") not_the_controller_type(s);
+  if (f.pointer == "/controllers") s["items"] = {{"anyOf", {s["items"], field_schema(source(), "/controllers/*")}}};
+  if (f.pointer == "/controllers/*") s["allOf"] = gains_by_type_schema(true);
+  if (f.pointer == "/controllers/*/name") s["pattern"] = kContenderNamePattern;
   if (f.pointer != "/dispersions/*") return;
   json branches = json::array();
   for (Distribution d : kDistributions) {

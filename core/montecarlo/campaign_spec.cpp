@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <initializer_list>
+#include <regex>
 #include <set>
 
 #include "core/controllers/registry.hpp"
@@ -119,6 +120,43 @@ void check_dispersion_support(const Dispersion& d, const json& scenario, const s
   }
 }
 
+// A registered controller's name, or a contender object {"name", "type", "gains"}
+// whose gains are read and checked as a scenario's /controller/gains for n joints.
+Contender read_contender(const json& v, const std::string& path, int n) {
+  if (v.is_string()) {
+    const std::string& name = controller_named(v, path).name;
+    return {name, name, std::nullopt};
+  }
+  if (!v.is_object()) spec::wrong_type(path, "a controller name or a {\"name\", \"type\", \"gains\"} object", v);
+  const spec::Object o(v, path, campaign_fields().keys("/controllers/*"));
+  Contender c;
+  c.name = spec::string(o.required("name"), o.path("name"));
+  static const std::regex name_rule(kContenderNamePattern);
+  if (!std::regex_match(c.name, name_rule))
+    throw SpecError::out_of_range(o.path("name"), "must be 1 to 64 letters, digits, _, . or -", json(c.name).dump());
+  const ControllerDescription& type = controller_named(o.required("type"), o.path("type"));
+  c.type = type.name;
+  if (const ControllerDescription* same_name = find_controller(c.name); same_name && same_name != &type)
+    throw SpecError(o.path("name"), "\"" + c.name + "\" is the registered controller of that name; a contender of type " +
+                                        c.type + " needs another name");
+  const json* gains = o.find("gains");
+  ControllerParams params = read_controller_gains(type, gains ? *gains : json::object(), n, o.path("gains"));
+  validate_controller_gains(params, n, o.path("gains"));
+  c.gains = std::move(params);
+  return c;
+}
+
+// A draw of /controller/gains/* changes the scenario's controller block,
+// which only a plain-name contender of the scenario's type runs with.
+void check_gain_dispersion(const Dispersion& d, const CampaignSpec& spec, const std::string& path) {
+  if (d.path.rfind("/controller/gains/", 0) != 0) return;
+  const std::string type = spec.scenario["controller"]["type"].get<std::string>();
+  for (const Contender& c : spec.controllers)
+    if (c.is_plain_name() && c.type == type) return;
+  throw SpecError(path + "/path", "a draw of the scenario's " + type + " gains reaches only the plain-name contender \"" +
+                                      type + "\", which /controllers does not list (a contender object keeps its own gains)");
+}
+
 json dispersion_to_json(const Dispersion& d) {
   json j = {{"path", d.path}, {"distribution", to_string(d.distribution)}};
   const auto bound = [](double v) { return std::isinf(v) ? json(nullptr) : json(v); };
@@ -165,6 +203,12 @@ const char* to_string(NoiseSeed n) {
   return "unknown";
 }
 
+std::optional<std::size_t> CampaignSpec::find_contender(const std::string& name) const {
+  for (std::size_t k = 0; k < controllers.size(); ++k)
+    if (controllers[k].name == name) return k;
+  return std::nullopt;
+}
+
 bool CampaignSpec::draws_noise_seed() const {
   if (noise_seed != NoiseSeed::per_sample) return false;
   return std::none_of(dispersions.begin(), dispersions.end(),
@@ -192,13 +236,13 @@ CampaignSpec campaign_from_json(const json& doc) {
     if (spec::array(*v, "/controllers").empty()) throw SpecError("/controllers", "expected at least one controller");
     for (std::size_t k = 0; k < v->size(); ++k) {
       const std::string p = spec::join("/controllers", k);
-      const std::string& c = controller_named((*v)[k], p).name;
-      if (std::find(spec.controllers.begin(), spec.controllers.end(), c) != spec.controllers.end())
-        throw SpecError(p, "\"" + c + "\" is listed twice");
-      spec.controllers.push_back(c);
+      Contender c = read_contender((*v)[k], p, scenario.n());
+      if (spec.find_contender(c.name))
+        throw SpecError(c.is_plain_name() ? p : p + "/name", "\"" + c.name + "\" is listed twice");
+      spec.controllers.push_back(std::move(c));
     }
   } else {
-    spec.controllers = {scenario.controller.type};
+    spec.controllers = {Contender{scenario.controller.type, scenario.controller.type, std::nullopt}};
   }
 
   if (const json* v = o.find("samples")) spec.samples = fields.integer(*v, "/samples");
@@ -225,6 +269,7 @@ CampaignSpec campaign_from_json(const json& doc) {
       Dispersion d = read_dispersion((*v)[k], p);
       if (!seen.insert(d.path).second) throw SpecError(p + "/path", "\"" + d.path + "\" is dispersed twice");
       check_dispersion_support(d, spec.scenario, p);
+      check_gain_dispersion(d, spec, p);
       spec.dispersions.push_back(std::move(d));
     }
   }
@@ -267,7 +312,7 @@ CampaignSpec campaign_from_json(const json& doc) {
 
 json campaign_to_json(const CampaignSpec& spec) {
   json controllers = json::array();
-  for (const std::string& c : spec.controllers) controllers.push_back(c);
+  for (const Contender& c : spec.controllers) controllers.push_back(contender_to_json(c));
   json dispersions = json::array();
   for (const Dispersion& d : spec.dispersions) dispersions.push_back(dispersion_to_json(d));
   const auto path_or_null = [](const std::string& p) { return p.empty() ? json(nullptr) : json(p); };
@@ -292,10 +337,20 @@ json campaign_to_json(const CampaignSpec& spec) {
 
 json load_campaign_document(const std::string& file) { return read_spec_file(file, "campaign file", ""); }
 
-Scenario campaign_scenario_for(const Scenario& sample_scenario, const std::string& type) {
+Scenario campaign_scenario_for(const Scenario& sample_scenario, const Contender& contender) {
   Scenario s = sample_scenario;
-  if (s.controller.type != type) s.controller = default_controller_params(controller_description(type), s.n());
+  if (contender.gains) {
+    validate_controller_gains(*contender.gains, s.n(), "/controller/gains");
+    s.controller = *contender.gains;
+  } else if (s.controller.type != contender.type) {
+    s.controller = default_controller_params(controller_description(contender.type), s.n());
+  }
   return s;
+}
+
+json contender_to_json(const Contender& c) {
+  if (c.is_plain_name()) return c.name;
+  return {{"name", c.name}, {"type", c.type}, {"gains", controller_gains_to_json(*c.gains)}};
 }
 
 }  // namespace ftclab

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,9 +56,24 @@ struct RobustnessMapSpec {
   int bins = 12;
 };
 
+// One controller a campaign runs on every sample (docs/montecarlo.md,
+// "Controllers and gains"). A plain name in the document ("aftc") is that
+// registered controller, with the scenario's gains when the scenario's
+// controller is of that type (and the dispersions of /controller/gains/*),
+// else with its defaults. An object {"name", "type", "gains"} runs `type` with
+// exactly its gains (absent ones at the type's defaults), whatever the
+// scenario's controller is.
+struct Contender {
+  std::string name;  // unique in the campaign: the key of its rows, CSV lines, summary and pairs
+  std::string type;  // a registered controller
+  // An object's gains, for the scenario's number of joints; nullopt for a plain name.
+  std::optional<ControllerParams> gains;
+  bool is_plain_name() const { return !gains.has_value(); }
+};
+
 struct CampaignSpec {
   nlohmann::json scenario;  // normalised scenario document (every field explicit)
-  std::vector<std::string> controllers;  // registered controller names
+  std::vector<Contender> controllers;  // in the document's order, distinct names
   long long samples = 1000;
   std::uint64_t seed = 1;
   SamplerKind sampler = SamplerKind::random;
@@ -69,6 +85,8 @@ struct CampaignSpec {
 
   // Whether sample i gets its own /simulation/seed (and samples.csv a column for it).
   bool draws_noise_seed() const;
+  // The index of the contender called `name` in `controllers`, or nullopt.
+  std::optional<std::size_t> find_contender(const std::string& name) const;
 };
 
 inline constexpr long long kMaxSamples = 10'000'000;
@@ -95,8 +113,15 @@ nlohmann::json campaign_to_json(const CampaignSpec& spec);
 // scenario file).
 nlohmann::json load_campaign_document(const std::string& file);
 
-// The parsed scenario with controller `type` active: the campaign scenario's
-// gains if its controller block is of that type, else that type's defaults.
-Scenario campaign_scenario_for(const Scenario& sample_scenario, const std::string& type);
+// The parsed sample scenario with the contender's controller active: an
+// object's own gains; for a plain name the sample scenario's gains if its
+// controller block is of that type, else that type's defaults. Throws
+// SpecError when an object's gains do not fit the sample's robot (a
+// dispersion that changes the number of joints).
+Scenario campaign_scenario_for(const Scenario& sample_scenario, const Contender& contender);
+
+// The contender as the normalised campaign document writes it: a plain name
+// as the string, an object with every gain explicit.
+nlohmann::json contender_to_json(const Contender& c);
 
 }  // namespace ftclab

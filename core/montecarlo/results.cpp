@@ -41,8 +41,8 @@ std::size_t metric_index(const std::string& name) {
 // in the order of the controllers and of each description.
 std::vector<std::string> estimate_columns(const CampaignSpec& spec) {
   std::vector<std::string> out;
-  for (const std::string& c : spec.controllers)
-    for (const EstimateDescription& e : controller_description(c).estimates)
+  for (const Contender& c : spec.controllers)
+    for (const EstimateDescription& e : controller_description(c.type).estimates)
       if (std::find(out.begin(), out.end(), e.metric) == out.end()) out.push_back(e.metric);
   return out;
 }
@@ -143,10 +143,12 @@ json controller_summary(const CampaignResult& r, std::size_t c) {
   j["errors"] = static_cast<long long>(r.samples.size()) - n_ok;
   j["diverged"] = diverged;
   j["successes"] = successes;
-  j["success_rate"] = n_ok > 0 ? num(static_cast<double>(successes) / static_cast<double>(n_ok)) : json(nullptr);
-  j["success_ci95"] = interval(wilson_interval(successes, n_ok));
+  // A run with an error is no success: a controller whose runs fail cannot look good.
+  const auto runs = static_cast<long long>(r.samples.size());
+  j["success_rate"] = runs > 0 ? num(static_cast<double>(successes) / static_cast<double>(runs)) : json(nullptr);
+  j["success_ci95"] = interval(wilson_interval(successes, runs));
 
-  const auto& estimates = controller_description(spec.controllers[c]).estimates;
+  const auto& estimates = controller_description(spec.controllers[c].type).estimates;
   std::vector<std::vector<double>> columns(names.size() + estimates.size(), std::vector<double>(ok.size()));
   for (std::size_t k = 0; k < ok.size(); ++k) {
     const Metrics& m = ok[k]->runs[c].metrics;
@@ -241,8 +243,8 @@ json paired_summary(const CampaignResult& r, std::size_t a, std::size_t b) {
   succ["b_only"] = num(p.b_only_success);
   succ["both"] = num(p.both_success);
   succ["neither"] = num(p.neither_success);
-  return {{"a", r.spec.controllers[a]},
-          {"b", r.spec.controllers[b]},
+  return {{"a", r.spec.controllers[a].name},
+          {"b", r.spec.controllers[b].name},
           {"common_samples", p.common},
           {"max_error_after_settle", err},
           {"success", succ}};
@@ -278,7 +280,7 @@ std::string sample_csv_rows(const CampaignSpec& spec, const SampleOutcome& s) {
     const RunRecord& r = s.runs[c];
     out += std::to_string(s.index);
     out += ',';
-    out += spec.controllers[c];
+    out += csv_field(spec.controllers[c].name);
     out += values;
     for (std::size_t m = 0; m < core_metrics; ++m) {
       out += ',';
@@ -317,7 +319,7 @@ json sample_json(const CampaignSpec& spec, const SampleOutcome& s) {
   json runs = json::array();
   for (std::size_t c = 0; c < spec.controllers.size(); ++c) {
     const RunRecord& r = s.runs[c];
-    runs.push_back({{"controller", spec.controllers[c]},
+    runs.push_back({{"controller", spec.controllers[c].name},
                     {"metrics", r.ok() ? metrics_to_json(r.metrics) : json(nullptr)},
                     {"error", r.ok() ? json(nullptr) : json(r.error)}});
   }
@@ -327,7 +329,7 @@ json sample_json(const CampaignSpec& spec, const SampleOutcome& s) {
 json summary_json(const CampaignResult& r) {
   json controllers = json::object();
   for (std::size_t c = 0; c < r.spec.controllers.size(); ++c)
-    controllers[r.spec.controllers[c]] = controller_summary(r, c);
+    controllers[r.spec.controllers[c].name] = controller_summary(r, c);
   json paired = json::array();
   for (std::size_t a = 0; a < r.spec.controllers.size(); ++a)
     for (std::size_t b = a + 1; b < r.spec.controllers.size(); ++b) paired.push_back(paired_summary(r, a, b));
@@ -353,19 +355,23 @@ std::string summary_table(const json& summary) {
     std::snprintf(buf, sizeof buf, f, v.get<double>());
     return std::string(buf);
   };
+  std::vector<std::string> names;  // in the spec's order
+  for (const json& controller : summary.at("spec").at("controllers"))
+    names.push_back(controller.is_string() ? controller.get<std::string>() : controller.at("name").get<std::string>());
+  int width = 6;  // the name column fits the longest contender name
+  for (const std::string& name : names) width = std::max(width, static_cast<int>(name.size()));
   std::string out;
   char line[256];
-  std::snprintf(line, sizeof line, "%-6s %7s %-17s %10s %8s %13s %13s %13s\n", "ctrl", "success", "95% interval", "runs",
-                "diverged", "errors", "p50 max_err", "p95 max_err");
+  std::snprintf(line, sizeof line, "%-*s %7s %-17s %10s %8s %13s %13s %13s\n", width, "ctrl", "success", "95% interval",
+                "runs", "diverged", "errors", "p50 max_err", "p95 max_err");
   out += line;
-  for (const json& controller : summary.at("spec").at("controllers")) {  // in the spec's order
-    const std::string name = controller.get<std::string>();
+  for (const std::string& name : names) {
     const json& c = summary.at("controllers").at(name);
     const json& ci = c.at("success_ci95");
     std::string interval_text = "[";
     interval_text.append(fmt_num(ci[0], "%.3f")).append(", ").append(fmt_num(ci[1], "%.3f")).append("]");
     const json& err = c.at("metrics").at("max_error_after_settle");
-    std::snprintf(line, sizeof line, "%-6s %7s %-17s %10lld %8lld %13lld %13s %13s\n", name.c_str(),
+    std::snprintf(line, sizeof line, "%-*s %7s %-17s %10lld %8lld %13lld %13s %13s\n", width, name.c_str(),
                   fmt_num(c.at("success_rate"), "%.3f").c_str(), interval_text.c_str(), c.at("runs").get<long long>(),
                   c.at("diverged").get<long long>(), c.at("errors").get<long long>(), fmt_num(err.at("p50"), "%.3e").c_str(),
                   fmt_num(err.at("p95"), "%.3e").c_str());

@@ -28,19 +28,18 @@ SampleOutcome failed_sample(const CampaignSpec& spec, long long i, const std::st
   return out;
 }
 
-// Whether every controller's success interval over samples[0, end) is narrow enough.
+// Whether every controller's success interval over samples[0, end) is narrow enough:
+// the interval summary.json reports, where a run with an error is no success.
 // `slots[i]` for i < end: every sample finished (a vector by index, or SampleSlots).
 template <class Slots>
 bool stop_rule_met(const CampaignSpec& spec, const Slots& slots, long long end) {
   for (std::size_t c = 0; c < spec.controllers.size(); ++c) {
-    long long n = 0, successes = 0;
+    long long successes = 0;
     for (long long i = 0; i < end; ++i) {
       const RunRecord& r = slots[i].runs[c];
-      if (!r.ok()) continue;
-      ++n;
-      successes += r.metrics.success ? 1 : 0;
+      successes += r.ok() && r.metrics.success ? 1 : 0;
     }
-    const Interval ci = wilson_interval(successes, n);
+    const Interval ci = wilson_interval(successes, end);
     if (!(ci.halfwidth() <= spec.stop.ci_halfwidth)) return false;
   }
   return true;

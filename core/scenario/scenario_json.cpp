@@ -216,16 +216,7 @@ ControllerParams read_controller(const json& j, int n) {
   const spec::Object f(j, "/controller", scenario_fields().keys("/controller"));
   const ControllerDescription* type = &default_controller();
   if (const json* v = f.find("type")) type = &controller_named(*v, f.path("type"));
-  ControllerParams c = default_controller_params(*type, n);
-  std::vector<std::string> names;
-  for (const GainDescription& g : type->gains) names.push_back(g.name);
-  const spec::Object a(f.object_or_empty("gains"), f.path("gains"), names);
-  for (std::size_t k = 0; k < type->gains.size(); ++k) {
-    const GainDescription& g = type->gains[k];
-    if (g.kind == GainKind::scalar) a.read(g.name.c_str(), c.gains[k][0]);
-    else c.gains[k] = per_joint(a, g.name.c_str(), n, {g.default_value});
-  }
-  return c;
+  return read_controller_gains(*type, f.object_or_empty("gains"), n, f.path("gains"));
 }
 
 SimulationParams read_simulation(const json& j) {
@@ -273,13 +264,7 @@ json to_json(const FaultEvent& e) {
           {"duty", e.duty},           {"bias", e.bias}};
 }
 
-json to_json(const ControllerParams& c) {
-  const ControllerDescription& type = controller_description(c.type);
-  json gains = json::object();
-  for (std::size_t k = 0; k < type.gains.size(); ++k)
-    gains[type.gains[k].name] = type.gains[k].kind == GainKind::scalar ? json(c.gains.at(k).at(0)) : json(c.gains.at(k));
-  return {{"type", c.type}, {"gains", gains}};
-}
+json to_json(const ControllerParams& c) { return {{"type", c.type}, {"gains", controller_gains_to_json(c)}}; }
 
 // ---------------------------------------------------------------- checks
 
@@ -346,26 +331,9 @@ void validate_fault(const FaultEvent& e, int n, const std::string& p) {
 }
 
 void validate_controller(const ControllerParams& c, int n) {
-  const ControllerDescription* type = find_controller(c.type);
-  if (!type)
+  if (!find_controller(c.type))
     throw SpecError::out_of_range("/controller/type", "must be one of " + controller_names_text(), json(c.type).dump());
-  const std::string p = "/controller/gains/";
-  if (c.gains.size() != type->gains.size())
-    throw SpecError("/controller/gains", "expected the " + std::to_string(type->gains.size()) + " gains of " + c.type +
-                                             ", got " + std::to_string(c.gains.size()));
-  for (std::size_t k = 0; k < type->gains.size(); ++k) {
-    const GainDescription& g = type->gains[k];
-    const auto in_range = [&](double v, const std::string& path) { check_range(v, g.range, path); };
-    if (g.kind == GainKind::per_joint) {
-      if (c.gains[k].size() != static_cast<std::size_t>(n))
-        throw SpecError(p + g.name, spec::per_joint_count_message(n, c.gains[k].size()));
-      for (int i = 0; i < n; ++i) in_range(c.gains[k][static_cast<std::size_t>(i)], join(p + g.name, static_cast<std::size_t>(i)));
-    } else {
-      if (c.gains[k].size() != 1)
-        throw SpecError(p + g.name, "expected one value, got " + std::to_string(c.gains[k].size()));
-      in_range(c.gains[k][0], p + g.name);
-    }
-  }
+  validate_controller_gains(c, n, "/controller/gains");
 }
 
 void validate_simulation(const SimulationParams& s, const EvaluationParams& e) {
@@ -392,6 +360,49 @@ void validate_simulation(const SimulationParams& s, const EvaluationParams& e) {
 }  // namespace
 
 // ---------------------------------------------------------------- public API
+
+ControllerParams read_controller_gains(const ControllerDescription& type, const json& gains, int n,
+                                       const std::string& path) {
+  ControllerParams c = default_controller_params(type, n);
+  std::vector<std::string> names;
+  for (const GainDescription& g : type.gains) names.push_back(g.name);
+  const spec::Object a(gains, path, names);
+  for (std::size_t k = 0; k < type.gains.size(); ++k) {
+    const GainDescription& g = type.gains[k];
+    if (g.kind == GainKind::scalar) a.read(g.name.c_str(), c.gains[k][0]);
+    else c.gains[k] = per_joint(a, g.name.c_str(), n, {g.default_value});
+  }
+  return c;
+}
+
+json controller_gains_to_json(const ControllerParams& c) {
+  const ControllerDescription& type = controller_description(c.type);
+  json gains = json::object();
+  for (std::size_t k = 0; k < type.gains.size(); ++k)
+    gains[type.gains[k].name] = type.gains[k].kind == GainKind::scalar ? json(c.gains.at(k).at(0)) : json(c.gains.at(k));
+  return gains;
+}
+
+void validate_controller_gains(const ControllerParams& c, int n, const std::string& path) {
+  const ControllerDescription& type = controller_description(c.type);
+  const std::string p = path + "/";
+  if (c.gains.size() != type.gains.size())
+    throw SpecError(path, "expected the " + std::to_string(type.gains.size()) + " gains of " + c.type + ", got " +
+                              std::to_string(c.gains.size()));
+  for (std::size_t k = 0; k < type.gains.size(); ++k) {
+    const GainDescription& g = type.gains[k];
+    const auto in_range = [&](double v, const std::string& at) { check_range(v, g.range, at); };
+    if (g.kind == GainKind::per_joint) {
+      if (c.gains[k].size() != static_cast<std::size_t>(n))
+        throw SpecError(p + g.name, spec::per_joint_count_message(n, c.gains[k].size()));
+      for (int i = 0; i < n; ++i) in_range(c.gains[k][static_cast<std::size_t>(i)], join(p + g.name, static_cast<std::size_t>(i)));
+    } else {
+      if (c.gains[k].size() != 1)
+        throw SpecError(p + g.name, "expected one value, got " + std::to_string(c.gains[k].size()));
+      in_range(c.gains[k][0], p + g.name);
+    }
+  }
+}
 
 Scenario scenario_from_json(const json& doc) {
   const spec::Object f(doc, "", scenario_fields().keys(""));

@@ -9,6 +9,10 @@
 #include "core/scenario/scenario.hpp"
 
 namespace ftclab {
+struct ControllerDescription;  // core/controllers/registry.hpp
+}
+
+namespace ftclab {
 
 // Parses a scenario document. Every key is optional and defaults to the source
 // paper's setup; per-joint arrays must have one entry per link. Throws
@@ -23,6 +27,19 @@ nlohmann::json scenario_to_json(const Scenario& s);
 // Range and consistency checks on a scenario built in code (scenario_from_json
 // calls it). Throws SpecError with the field's JSON Pointer.
 void validate(const Scenario& s);
+
+// The gains of controller `type` for n joints from the object `gains` (absent
+// gains at the type's defaults; a per-joint gain a number for every joint or
+// an array of n), as a scenario's /controller/gains is read: SpecError at
+// `path` for a wrong type, at `path`/<gain> for an unknown gain. The ranges are
+// validate_controller_gains'.
+ControllerParams read_controller_gains(const ControllerDescription& type, const nlohmann::json& gains, int n,
+                                       const std::string& path);
+// {"gain": value, ...}: every gain of c.type (a per-joint gain as an array).
+nlohmann::json controller_gains_to_json(const ControllerParams& c);
+// Each gain of c within its registered range and of its size for n joints
+// (what validate checks of /controller/gains); SpecError at `path`/<gain>.
+void validate_controller_gains(const ControllerParams& c, int n, const std::string& path);
 
 // Reads and parses a scenario file. Throws SpecError (path "") when the file
 // cannot be read or is not JSON.

@@ -19,28 +19,10 @@ const json& defaults() {
   return d;
 }
 
-json gains_schema(const ControllerDescription& c) {
-  json props = json::object();
-  for (const GainDescription& g : c.gains) {
-    json s = g.kind == GainKind::scalar ? number_schema("number", g.range) : per_joint_schema(g.range);
-    s["description"] = g.description + (g.kind == GainKind::per_joint ? " One value per joint." : "");
-    if (g.kind == GainKind::scalar) s["default"] = g.default_value;
-    else s["items"]["default"] = g.default_value;  // every joint's
-    props[g.name] = std::move(s);
-  }
-  return {{"type", "object"}, {"properties", props}, {"additionalProperties", false},
-          {"description", "The gains of " + c.name + ": " + c.description}};
-}
-
 // Rules between fields that a schema can say.
 void refine(const FieldDoc& f, json& s) {
   if (f.pointer == "/controller") {  // the gains of the named type (the default type when absent)
-    json branches = json::array();
-    for (const ControllerDescription* c : registered_controllers())
-      branches.push_back({{"if", member_is("type", c->name)}, {"then", {{"properties", {{"gains", gains_schema(*c)}}}}}});
-    branches.push_back({{"if", {{"not", {{"required", {"type"}}}}}},
-                        {"then", {{"properties", {{"gains", gains_schema(default_controller())}}}}}});
-    s["allOf"] = branches;
+    s["allOf"] = gains_by_type_schema(false);
   } else if (f.pointer == "/robot") {  // planar or spatial, and a URDF given once
     json nots = json::array();
     for (const char* a : {"urdf", "urdf_file", "actuated_joints", "locked_positions"})
@@ -59,6 +41,29 @@ const SchemaSource& source() {
 }
 
 }  // namespace
+
+json controller_gains_schema(const ControllerDescription& c) {
+  json props = json::object();
+  for (const GainDescription& g : c.gains) {
+    json s = g.kind == GainKind::scalar ? number_schema("number", g.range) : per_joint_schema(g.range);
+    s["description"] = g.description + (g.kind == GainKind::per_joint ? " One value per joint." : "");
+    if (g.kind == GainKind::scalar) s["default"] = g.default_value;
+    else s["items"]["default"] = g.default_value;  // every joint's
+    props[g.name] = std::move(s);
+  }
+  return {{"type", "object"}, {"properties", props}, {"additionalProperties", false},
+          {"description", "The gains of " + c.name + ": " + c.description}};
+}
+
+json gains_by_type_schema(bool type_required) {
+  json branches = json::array();
+  for (const ControllerDescription* c : registered_controllers())
+    branches.push_back({{"if", member_is("type", c->name)}, {"then", {{"properties", {{"gains", controller_gains_schema(*c)}}}}}});
+  if (!type_required)
+    branches.push_back({{"if", {{"not", {{"required", {"type"}}}}}},
+                        {"then", {{"properties", {{"gains", controller_gains_schema(default_controller())}}}}}});
+  return branches;
+}
 
 json scenario_type_schema(const FieldDoc& f) {
   switch (f.type) {

@@ -17,6 +17,14 @@ nlohmann::json scenario_schema();
 // an embedded scenario ({"$ref": "#/$defs/scenario"}: the document then
 // needs with_scenario_defs).
 nlohmann::json scenario_type_schema(const FieldDoc& f);
+// The gains object of controller `c`: each gain's range, default and
+// description, no other key.
+struct ControllerDescription;
+nlohmann::json controller_gains_schema(const ControllerDescription& c);
+// One if/then branch per registered controller on the object's "type" (the
+// default controller's when "type" is absent and `type_required` is false),
+// giving "gains" that type's schema.
+nlohmann::json gains_by_type_schema(bool type_required);
 // Adds "$defs": {"scenario": ...} to a document's schema.
 void with_scenario_defs(nlohmann::json& schema);
 

@@ -9,6 +9,7 @@ add_executable(ftclab
   process_ranks.cpp
   reproduce_command.cpp
   serve_command.cpp
+  set_overrides.cpp
   simulate_command.cpp
   store_command.cpp
   stop_signals.cpp

@@ -1,4 +1,4 @@
-// ftclab mc SPEC.json [--samples N] [--threads N] [--seed S] [--out DIR] [--quiet]
+// ftclab mc SPEC.json [--samples N] [--threads N] [--seed S] [--set /pointer=JSON ...] [--out DIR] [--quiet]
 // ftclab mc SPEC.json --replay I [--controller C] [--trace out.csv] [--format json|csv]
 // ftclab mc SPEC.json --shard i/N --out DIR_i   (then: ftclab merge, merge_command.cpp)
 // Under mpirun the campaign's samples are split across the ranks; rank 0
@@ -14,6 +14,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/process_ranks.hpp"
+#include "cli/set_overrides.hpp"
 #include "core/distributed/shard_files.hpp"
 #include "cli/stop_signals.hpp"
 #include "core/montecarlo/campaign_spec.hpp"
@@ -40,6 +41,7 @@ struct McArgs {
   std::string trace;
   std::string format = "json";
   std::string shard;
+  std::vector<std::string> sets;
 };
 
 // Progress on stderr: a redrawn bar on a terminal, otherwise a line every few
@@ -90,7 +92,8 @@ CampaignSpec load_spec(const McArgs& args) {
       throw SpecError("/seed", "--seed expects a non-negative integer, got '" + escape_invalid_utf8(*args.seed) + "'");
     doc["seed"] = seed;
   }
-  return campaign_from_json(doc);
+  return campaign_from_json(
+      with_sets(std::move(doc), args.sets, [](const nlohmann::json& d) { return campaign_to_json(campaign_from_json(d)); }));
 }
 
 int replay(const McArgs& args, CampaignSpec spec) {
@@ -171,6 +174,8 @@ Action add_mc_command(CLI::App& app) {
   sub->add_option("--samples", args->samples, "Override the number of samples");
   sub->add_option("--threads", args->threads, "Override the number of threads (0: all cores)");
   sub->add_option("--seed", args->seed, "Override the campaign seed");
+  sub->add_option("--set", args->sets,
+                  "Override a field of the campaign document: /json/pointer=JSON (repeatable; /scenario/..., /controllers/1/gains/kp)");
   sub->add_option("--out", args->out, "Output folder for samples.csv and summary.json")->capture_default_str();
   sub->add_flag("--quiet", args->quiet, "No progress on stderr");
   auto* shard_opt = sub->add_option("--shard", args->shard,

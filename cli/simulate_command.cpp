@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "cli/set_overrides.hpp"
 #include "cli/stop_signals.hpp"
 #include "cli/csv_trace_file.hpp"
 #include "core/controllers/registry.hpp"
@@ -63,48 +64,13 @@ void print_robot_warnings(const Scenario& s) {
   for (const std::string& w : s.robot.spatial->warnings) std::cerr << "warning: " << w << "\n";
 }
 
-// "--set /a/b=JSON": the value is JSON text, read by the one strict parser
-// (a number beyond a double or a duplicate key is an error at the pointer);
-// text that is not JSON at all is taken as a string.
-void apply_set(nlohmann::json& doc, const std::string& assignment, bool as_written) {
-  const auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw SpecError("", "--set expects /json/pointer=JSON, got '" + escape_invalid_utf8(assignment) + "'");
-  const std::string pointer = assignment.substr(0, eq);
-  const std::string text = assignment.substr(eq + 1);
-  JsonTextOptions options;
-  options.path_prefix = pointer;
-  options.source = "--set " + escape_invalid_utf8(pointer);
-  nlohmann::json value;
-  try {
-    value = parse_json_text(text, options);
-  } catch (const JsonTextError& e) {
-    if (e.problem() != JsonTextProblem::syntax) throw;
-    if (!is_valid_utf8(text))
-      throw SpecError(pointer, "--set value is neither JSON nor UTF-8 text: '" + escape_invalid_utf8(text) + "'");
-    value = text;
-  }
-  set_by_pointer(doc, pointer, value, as_written);
-}
-
-// The file's scenario with --controller and the --set overrides, validated
-// once, after them: an override can repair an invalid file. On a file that is
-// valid as written (with --controller's defaults) the overrides address its
-// normalised document, where every field exists; on one that is not, the
-// document as written (a missing member is added and then validated).
+// The file's scenario with --controller and the --set overrides (with_sets).
 Scenario scenario_with_overrides(const SimulateArgs& args) {
   nlohmann::json doc = read_scenario_document(args.file);
   if (!args.controller.empty() && doc.is_object())  // that controller with its default gains
     doc["controller"] = {{"type", controller_named(args.controller, "/controller/type").name}};
-  if (args.sets.empty()) return scenario_from_json(doc);
-  bool as_written = false;
-  try {
-    doc = scenario_to_json(scenario_from_json(doc));
-  } catch (const SpecError&) {
-    as_written = true;
-  }
-  for (const std::string& s : args.sets) apply_set(doc, s, as_written);
-  return scenario_from_json(doc);
+  return scenario_from_json(
+      with_sets(std::move(doc), args.sets, [](const nlohmann::json& d) { return scenario_to_json(scenario_from_json(d)); }));
 }
 
 int run(const SimulateArgs& args) {

@@ -1,4 +1,4 @@
-// ftclab tune SPEC.json [--out DIR] [--write-scenario FILE] [--threads N]
+// ftclab tune SPEC.json [--out DIR] [--write-scenario FILE] [--write-contender FILE] [--threads N]
 //                       [--max-evaluations N] [--train-samples N] [--validation-samples N] [--quiet]
 // Under mpirun every rank runs the same search and each evaluation's samples
 // are split across the ranks; rank 0 prints and writes.
@@ -25,6 +25,7 @@ struct TuneArgs {
   std::string spec_file;
   std::string out = "ftclab-tune";
   std::string write_scenario;
+  std::string write_contender;
   std::optional<int> threads;
   std::optional<long long> max_evaluations, train_samples, validation_samples;
   bool quiet = false;
@@ -134,12 +135,15 @@ int run(const TuneArgs& args) {
   printer.finish();
   write_tune_outputs(args.out, result);
   if (!args.write_scenario.empty()) write_file_atomic(args.write_scenario, json_text(tuned_scenario_json(result), 2) + "\n");
+  if (!args.write_contender.empty())
+    write_file_atomic(args.write_contender, json_text(tuned_contender_json(result), 2) + "\n");
   print_table(result);
   std::printf("%s\n", result.brief().c_str());
   if (result.validated && !result.improved_on_validation())
     std::printf("no improvement is claimed: %s\n", result.validation_verdict().c_str());
-  std::printf("wrote %s/result.json and %s/history.csv%s%s%s\n", args.out.c_str(), args.out.c_str(),
+  std::printf("wrote %s/result.json and %s/history.csv%s%s%s%s%s\n", args.out.c_str(), args.out.c_str(),
               args.write_scenario.empty() ? "" : " and ", args.write_scenario.c_str(),
+              args.write_contender.empty() ? "" : " and ", args.write_contender.c_str(),
               result.cancelled ? " (cancelled: best so far)" : "");
   return result.cancelled ? kExitInterrupted : kExitOk;
 }
@@ -152,6 +156,8 @@ Action add_tune_command(CLI::App& app) {
   sub->add_option("spec", args->spec_file, "Tune spec JSON file")->required();
   sub->add_option("--out", args->out, "Output folder for result.json and history.csv")->capture_default_str();
   sub->add_option("--write-scenario", args->write_scenario, "Write the campaign scenario with the tuned gains to this file");
+  sub->add_option("--write-contender", args->write_contender,
+                  "Write the tuned gains as a campaign contender {\"name\", \"type\", \"gains\"} to this file");
   sub->add_option("--threads", args->threads, "Override the number of threads (0: all cores)");
   sub->add_option("--max-evaluations", args->max_evaluations, "Override the evaluation budget");
   sub->add_option("--train-samples", args->train_samples, "Override the number of training samples");

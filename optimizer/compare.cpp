@@ -161,6 +161,8 @@ json compare_result_json(const CompareResult& r) {
                           {"termination", doc["termination"]},
                           {"initial", doc["initial"]},
                           {"tuned", doc["best"]},
+                          // The tuned gains as a campaign contender, ready to paste (docs/montecarlo.md).
+                          {"contender", tuned_contender_json(t)},
                           {"improvement", doc["improvement"]},
                           {"robust", doc["robust"]},
                           {"validation", doc["validation"]},

@@ -451,6 +451,11 @@ std::string tune_history_csv(const TuneResult& r) {
 
 json tuned_scenario_json(const TuneResult& r) { return scenario_to_json(scenario_with_gains(r.spec, r.best.gains)); }
 
+json tuned_contender_json(const TuneResult& r) {
+  const Scenario tuned = scenario_with_gains(r.spec, r.best.gains);
+  return contender_to_json({r.spec.controller + "_tuned", r.spec.controller, tuned.controller});
+}
+
 json write_tune_outputs(const std::string& dir, const TuneResult& r) {
   const json doc = tune_result_json(r);
   write_file_atomic(dir + "/history.csv", tune_history_csv(r));

@@ -135,6 +135,10 @@ std::string tune_history_row(const TuneSpec& spec, const SearchRecord& record);
 
 // The campaign's nominal scenario with the best gains (normalised document).
 nlohmann::json tuned_scenario_json(const TuneResult& result);
+// The best gains as a campaign contender, ready to paste into a campaign's
+// "controllers": {"name": "<controller>_tuned", "type": controller, "gains":
+// every gain of the type, the tuned ones at their best values}.
+nlohmann::json tuned_contender_json(const TuneResult& result);
 
 // Writes DIR/history.csv, then DIR/result.json, each atomically. Returns the result document.
 nlohmann::json write_tune_outputs(const std::string& dir, const TuneResult& result);

@@ -16,7 +16,9 @@ const STAT_KEYS = ['mean', 'std', 'min', 'p05', 'p50', 'p90', 'p95', 'p99', 'max
 // failed to load: the view then says so where it needs the rows).
 export function campaignView(job, summary, csvText, { onReplay }) {
   const spec = summary.spec || {};
-  const ctrls = spec.controllers || Object.keys(summary.controllers || {});
+  // A contender is a controller's name or {name, type, gains}: its name is its key.
+  const ctrls = spec.controllers ? spec.controllers.map((c) => (typeof c === 'string' ? c : c.name))
+    : Object.keys(summary.controllers || {});
   const C = summary.controllers || {};
   const rows = csvText ? csvObjects(csvText) : null;
   const plots = [];

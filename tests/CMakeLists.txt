@@ -11,6 +11,7 @@ set(FTCLAB_UNIT_TESTS
   json_parse_test
   lanes_test
   metrics_test
+  montecarlo_contenders_test
   montecarlo_results_test
   montecarlo_runner_test
   montecarlo_sampling_test
@@ -47,7 +48,7 @@ foreach(test ${FTCLAB_UNIT_TESTS})
     add_test(NAME ${test} COMMAND ${test})
   endif()
 endforeach()
-foreach(test lanes_test montecarlo_results_test montecarlo_runner_test montecarlo_sampling_test montecarlo_spec_test
+foreach(test lanes_test montecarlo_contenders_test montecarlo_results_test montecarlo_runner_test montecarlo_sampling_test montecarlo_spec_test
              montecarlo_statistics_test)
   target_link_libraries(${test} PRIVATE ftclab::montecarlo)
 endforeach()

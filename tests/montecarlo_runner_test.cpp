@@ -78,7 +78,7 @@ TEST(Runner, AnySampleAloneInAnyOrderEqualsItsCampaignRow) {
   }
   // Replay of one controller (what `ftclab mc --replay I --controller ctc` does) with a trace.
   CampaignSpec only_ctc = spec;
-  only_ctc.controllers = {"ctc"};
+  only_ctc.controllers = {Contender::plain("ctc")};
   std::vector<SimResult> results;
   SimOptions with_trace;
   with_trace.record_trace = true;
@@ -188,8 +188,13 @@ TEST(Runner, NothingEscapesWhenEveryRunThrows) {
   EXPECT_EQ(r.errors(), 20);
   EXPECT_EQ(r.samples[3].runs[1].error, "exception without a message");
   const json summary = summary_json(r);
-  EXPECT_EQ(summary["controllers"]["aftc"]["success_rate"], nullptr);
-  EXPECT_EQ(summary["controllers"]["aftc"]["success_ci95"], json({nullptr, nullptr}));
+  // A run with an error is no success: 0 of 10, with the interval of 0 of 10 (not "- [-, -]").
+  EXPECT_EQ(summary["controllers"]["aftc"]["errors"], 10);
+  EXPECT_EQ(summary["controllers"]["aftc"]["success_rate"], 0.0);
+  const Interval none = wilson_interval(0, 10);
+  EXPECT_EQ(summary["controllers"]["aftc"]["success_ci95"], json({none.lo, none.hi}));
+  EXPECT_GT(none.hi, 0.2);
+  EXPECT_EQ(summary_table(summary).find("- [-, -]"), std::string::npos) << summary_table(summary);
 }
 
 // A synthetic simulator whose success depends on the sample's noise seed,

@@ -33,7 +33,7 @@ TEST(CampaignSpec, EmptyDocumentTakesTheDefaults) {
   const CampaignSpec s = campaign_from_json(json::object());
   EXPECT_EQ(s.scenario, scenario_to_json(Scenario{}));
   ASSERT_EQ(s.controllers.size(), 1u);
-  EXPECT_EQ(s.controllers[0], "aftc");
+  EXPECT_EQ(s.controllers[0].name, "aftc");
   EXPECT_EQ(s.samples, 1000);
   EXPECT_EQ(s.seed, 1u);
   EXPECT_EQ(s.sampler, SamplerKind::random);
@@ -49,7 +49,7 @@ TEST(CampaignSpec, EmptyDocumentTakesTheDefaults) {
 TEST(CampaignSpec, DefaultControllerIsTheScenarios) {
   const CampaignSpec s = campaign_from_json({{"scenario", {{"controller", {{"type", "ntsmc"}}}}}});
   ASSERT_EQ(s.controllers.size(), 1u);
-  EXPECT_EQ(s.controllers[0], "ntsmc");
+  EXPECT_EQ(s.controllers[0].name, "ntsmc");
 }
 
 TEST(CampaignSpec, ReadsEveryField) {
@@ -81,7 +81,7 @@ TEST(CampaignSpec, ReadsEveryField) {
   EXPECT_EQ(n.low, 0.8);
   EXPECT_EQ(n.high, 1.2);
   ASSERT_EQ(s.controllers.size(), 2u);
-  EXPECT_EQ(s.controllers[1], "ctc");
+  EXPECT_EQ(s.controllers[1].name, "ctc");
 }
 
 TEST(CampaignSpec, NormalisedDocumentIsExplicitAndStable) {
@@ -373,10 +373,10 @@ TEST(CampaignSpec, ControllerGainsComeFromTheMatchingBlockOnly) {
   Scenario s;
   s.controller = default_controller_params("ctc", s.n());
   s.controller.set_gain("kp", 0.9);
-  const Scenario as_ctc = campaign_scenario_for(s, "ctc");
+  const Scenario as_ctc = campaign_scenario_for(s, Contender::plain("ctc"));
   EXPECT_EQ(as_ctc.controller.gain("kp")[0], 0.9);
   const Scenario parsed = scenario_from_json({{"controller", {{"type", "ctc"}, {"gains", {{"kp", 0.9}}}}}});
-  const Scenario as_aftc = campaign_scenario_for(parsed, "aftc");
+  const Scenario as_aftc = campaign_scenario_for(parsed, Contender::plain("aftc"));
   EXPECT_EQ(as_aftc.controller.type, "aftc");
   EXPECT_EQ(as_aftc.controller.gains, default_controller_params("aftc", 2).gains);  // another type: its defaults
 }

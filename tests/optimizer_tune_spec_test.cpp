@@ -65,7 +65,9 @@ TEST(TuneSpec, DefaultsAndTheNormalisedRoundTrip) {
   const TuneSpec s = tune_from_json(small_tune());
   EXPECT_EQ(s.controller, "aftc");
   EXPECT_EQ(s.campaign.samples, 8);
-  EXPECT_EQ(s.campaign.controllers, std::vector<std::string>{"aftc"});
+  ASSERT_EQ(s.campaign.controllers.size(), 1u);
+  EXPECT_EQ(s.campaign.controllers[0].name, "aftc");
+  EXPECT_TRUE(s.campaign.controllers[0].is_plain_name());
   EXPECT_EQ(s.validation_samples, 16);
   ASSERT_EQ(s.parameters.size(), 3u);
   EXPECT_EQ(s.parameters[0].initial, 0.15);  // the scenario's (the paper's) k1

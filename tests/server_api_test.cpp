@@ -600,7 +600,7 @@ TEST_F(Api, TraceReplaysASampleColumnar) {
   // The replay's metrics are the campaign row's.
   CampaignSpec spec = campaign_from_json(doc);
   const Sampler sampler(spec.sampler, spec.seed, spec.samples, static_cast<int>(spec.dispersions.size()));
-  spec.controllers = {"ctc"};
+  spec.controllers = {Contender::plain("ctc")};
   const SampleOutcome s = run_sample(spec, sampler, 3);
   EXPECT_EQ(t["metrics"], metrics_to_json(s.runs[0].metrics));
   EXPECT_EQ(t["values"], sample_values_json(spec, s));

@@ -124,8 +124,7 @@ void check_dispersion_support(const Dispersion& d, const json& scenario, const s
 // whose gains are read and checked as a scenario's /controller/gains for n joints.
 Contender read_contender(const json& v, const std::string& path, int n) {
   if (v.is_string()) {
-    const std::string& name = controller_named(v, path).name;
-    return {name, name, std::nullopt};
+    return Contender::plain(controller_named(v, path).name);
   }
   if (!v.is_object()) spec::wrong_type(path, "a controller name or a {\"name\", \"type\", \"gains\"} object", v);
   const spec::Object o(v, path, campaign_fields().keys("/controllers/*"));
@@ -242,7 +241,7 @@ CampaignSpec campaign_from_json(const json& doc) {
       spec.controllers.push_back(std::move(c));
     }
   } else {
-    spec.controllers = {Contender{scenario.controller.type, scenario.controller.type, std::nullopt}};
+    spec.controllers = {Contender::plain(scenario.controller.type)};
   }
 
   if (const json* v = o.find("samples")) spec.samples = fields.integer(*v, "/samples");

@@ -69,6 +69,8 @@ struct Contender {
   // An object's gains, for the scenario's number of joints; nullopt for a plain name.
   std::optional<ControllerParams> gains;
   bool is_plain_name() const { return !gains.has_value(); }
+  // The plain-name contender of a registered controller.
+  static Contender plain(const std::string& controller) { return {controller, controller, std::nullopt}; }
 };
 
 struct CampaignSpec {

@@ -19,7 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fuzz::check_spec_error(e);
     return 0;
   }
-  FTCLAB_FUZZ_CHECK(spec.campaign.controllers.size() == 1 && spec.campaign.controllers[0] == spec.controller, doc.dump());
+  FTCLAB_FUZZ_CHECK(spec.campaign.controllers.size() == 1 && spec.campaign.controllers[0].name == spec.controller, doc.dump());
   FTCLAB_FUZZ_CHECK(spec.search.constraints == static_cast<int>(spec.constraints.size()), doc.dump());
   for (const TuneParameter& p : spec.parameters)
     FTCLAB_FUZZ_CHECK(p.low <= p.high && p.initial >= p.low && p.initial <= p.high, doc.dump());

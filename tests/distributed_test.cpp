@@ -224,6 +224,33 @@ TEST_F(Shards, MergeGivesTheOneProcessResult) {
   }
 }
 
+// Contender objects (two of one type) go through the shard files' spec and
+// rows, and through the ranks' exchange, with their names and gains.
+CampaignSpec contender_campaign(int samples) {
+  json doc = short_campaign(samples);
+  doc["controllers"] = {"aftc", {{"name", "ctc_stiff"}, {"type", "ctc"}, {"gains", {{"kp", 2.0}}}},
+                        {{"name", "ctc_soft"}, {"type", "ctc"}, {"gains", {{"kp", 0.2}}}}};
+  return campaign_from_json(doc);
+}
+
+TEST_F(Shards, ContendersMergeAndSplitAcrossRanksAsOneProcess) {
+  const CampaignSpec spec = contender_campaign(7);
+  const CampaignResult one = run_campaign(spec, one_thread());
+  const CampaignResult merged = merge_shards(write_all(spec, 3));
+  expect_same_result(one, merged);
+  ASSERT_EQ(merged.spec.controllers.size(), 3u);
+  EXPECT_EQ(merged.spec.controllers[2].name, "ctc_soft");
+  EXPECT_EQ(merged.spec.controllers[2].gains->gain("kp")[0], 0.2);
+  EXPECT_NE(samples_csv(merged).find("\n6,ctc_stiff,"), std::string::npos);
+  ThreadRanks ranks(2);
+  const auto results = ranks.run([&](Ranks& r) {
+    RunOptions o = one_thread();
+    o.ranks = &r;
+    return run_campaign(spec, o);
+  });
+  for (const CampaignResult& r : results) expect_same_result(one, r);
+}
+
 TEST_F(Shards, MergeAppliesTheEarlyStopOfAOneProcessRun) {
   const CampaignSpec spec = stopping_campaign();
   const CampaignResult one = run_campaign(spec, one_thread());

@@ -13,6 +13,7 @@
 #include "core/montecarlo/campaign_spec.hpp"
 #include "core/montecarlo/results.hpp"
 #include "core/montecarlo/runner.hpp"
+#include "core/montecarlo/statistics.hpp"
 #include "core/plugins/plugin_loader.hpp"
 #include "core/reproduce/paper.hpp"
 #include "core/util/error.hpp"
@@ -106,6 +107,33 @@ TEST(Plugins, ANonzeroCodeFailsThatRunOnly) {
     EXPECT_NE(s.runs[0].error.find("compute returned 42"), std::string::npos) << s.runs[0].error;
     EXPECT_TRUE(s.runs[1].ok());  // the campaign goes on
   }
+}
+
+// A contender whose gains make every run fail (the plugin's compute refuses
+// kp = 123) is counted as failing, not left out: its success rate is 0 with
+// the interval of 0 successes in every run, and it is never better in a pair.
+TEST(Plugins, AContenderWhoseRunsAllFailHasNoSuccess) {
+  load_good_plugin();
+  nlohmann::json doc = {{"samples", 6}, {"seed", 2}};
+  doc["controllers"] = {{{"name", "broken"}, {"type", "plugin_ctc"}, {"gains", {{"kp", 123}}}},
+                        {{"name", "working"}, {"type", "plugin_ctc"}}};
+  doc["scenario"] = {{"simulation", {{"duration", 1.0}}}, {"evaluation", {{"settle_time", 0.5}, {"tolerance", 10.0}}}};
+  const CampaignResult r = run_campaign(campaign_from_json(doc), RunOptions{});
+  const nlohmann::json summary = summary_json(r);
+  const nlohmann::json& broken = summary["controllers"]["broken"];
+  EXPECT_EQ(broken["runs"], 6);
+  EXPECT_EQ(broken["errors"], 6);
+  EXPECT_EQ(broken["successes"], 0);
+  EXPECT_EQ(broken["success_rate"], 0.0);
+  const Interval none = wilson_interval(0, 6);
+  EXPECT_EQ(broken["success_ci95"], nlohmann::json({none.lo, none.hi}));
+  const nlohmann::json& working = summary["controllers"]["working"];
+  EXPECT_EQ(working["errors"], 0);
+  EXPECT_EQ(working["success_rate"], 1.0);  // the loose tolerance: every run succeeds
+  EXPECT_EQ(summary["paired"][0]["common_samples"], 0);
+  const std::string table = summary_table(summary);
+  EXPECT_EQ(table.find("- [-, -]"), std::string::npos) << table;
+  EXPECT_NE(table.find("0.000 [0.000, "), std::string::npos) << table;
 }
 
 TEST(Plugins, AnAbsurdStateSizeFailsThatRunWithTheBound) {

@@ -28,7 +28,7 @@ cat >"$work/campaign.json" <<'EOF'
     "evaluation": {"settle_time": 0.6, "tolerance": 0.0735},
     "faults": [{"actuator": 0, "start": 0.5, "effectiveness": 0.7}, {"actuator": 1, "start": 0.8, "effectiveness": 0.8}]
   },
-  "controllers": ["aftc", "ctc"],
+  "controllers": ["aftc", "ctc", {"name": "ctc_stiff", "type": "ctc", "gains": {"kp": 2.0}}],
   "samples": 300,
   "seed": 7,
   "dispersions": [
@@ -102,6 +102,7 @@ if [ "$with_mpi" = "ON" ]; then
   "${mpirun[@]}" "$ftclab" mc "$work/campaign.json" --threads 1 --quiet --out "$work/mpi" >"$work/mpi.txt" 2>&1
   check "mpirun -np 2 mc exits 0" test $? -eq 0
   check "mpirun -np 2 mc equals one process" same_outputs "$work/one" "$work/mpi"
+  check "the contender object's rows are there under its name" grep -q '^[0-9]*,ctc_stiff,' "$work/mpi/samples.csv"
   check "the summary counts the ranks" grep -q '"processes": 2' "$work/mpi/summary.json"
   check "only rank 0 prints" test "$(grep -c '^wrote ' "$work/mpi.txt")" -eq 1
 
@@ -196,7 +197,8 @@ EOF
   check "partial summary after SIGINT" grep -q '"termination": "interrupted"' "$work/int/summary.json"
   run=$(jq .samples_run "$work/int/summary.json")
   check "some samples finished, not all" test "$run" -gt 0 -a "$run" -lt 200000
-  check "rows of every finished sample" test "$(($(wc -l <"$work/int/samples.csv") - 1))" -eq $((2 * run))
+  contenders=$(jq '.spec.controllers | length' "$work/int/summary.json")
+  check "rows of every finished sample" test "$(($(wc -l <"$work/int/samples.csv") - 1))" -eq $((contenders * run))
   check "no temporary left after SIGINT" test -z "$(ls -a "$work/int" | grep tmp)"
 fi
 

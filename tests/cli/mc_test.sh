@@ -108,6 +108,30 @@ check "missing scenario file named" grep -q '/scenario_file: cannot read scenari
 "$ftclab" mc "$work/campaign.json" --out /proc/forbidden --quiet >/dev/null 2>&1
 check "unwritable output exits 1" test $? -eq 1
 
+# --set on the campaign document, as simulate's on a scenario: a contender
+# object added and its gain changed; the outputs are those of the same file
+# written out (its normalised spec); a bad value is refused at its pointer,
+# nothing written.
+"$ftclab" mc "$work/campaign.json" --samples 4 --quiet --out "$work/set" \
+  --set '/controllers/1={"name": "ctc_stiff", "type": "ctc", "gains": {"kp": 2.0, "kv": 0.3}}' --set /controllers/1/gains/kv=0.5 \
+  --set /scenario/faults/0/start=0.4 >"$work/set.txt" 2>&1
+code=$?
+check "mc --set exits 0 ($(tail -c 200 "$work/set.txt"))" test $code -eq 0
+check "mc --set: the contender's rows" test "$(grep -c '^[0-9]*,ctc_stiff,' "$work/set/samples.csv")" -eq 4
+check "mc --set: the contender's gains" test "$(jq -c '.spec.controllers[1].gains' "$work/set/summary.json")" = '{"kp":2,"kv":0.5}'
+check "mc --set: the scenario field" test "$(jq '.spec.scenario.faults[0].start' "$work/set/summary.json")" = 0.4
+jq '.spec' "$work/set/summary.json" >"$work/set-spec.json"
+"$ftclab" mc "$work/set-spec.json" --quiet --out "$work/set-again" >/dev/null 2>&1
+check "mc --set: its normalised spec gives the same rows" cmp -s "$work/set/samples.csv" "$work/set-again/samples.csv"
+"$ftclab" mc "$work/campaign.json" --quiet --out "$work/bad" --set /controllers/1/gains/kp=1 >/dev/null 2>"$work/err.txt"
+check "mc --set into a plain name exits 2" test $? -eq 2
+check "mc --set into a plain name is named" grep -q 'invalid input: /controllers/1/gains/kp: ' "$work/err.txt"
+"$ftclab" mc "$work/campaign.json" --quiet --out "$work/bad" \
+  --set '/controllers/1={"name": "ctc_x", "type": "ctc", "gains": {"kp": -3}}' >/dev/null 2>"$work/err.txt"
+check "mc --set out of range exits 2" test $? -eq 2
+check "mc --set out of range names the gain" grep -q 'invalid input: /controllers/1/gains/kp: must be >= 0, got -3' "$work/err.txt"
+check "mc --set refused writes nothing" test ! -e "$work/bad"
+
 # The shipped example parses (a replay runs one of its samples).
 "$ftclab" mc "$examples/mc/paper-robustness.json" --replay 0 --controller aftc >"$work/example.json"
 check "example replay exits 0" test $? -eq 0

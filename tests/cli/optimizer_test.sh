@@ -40,7 +40,8 @@ cat >"$work/tune.json" <<'EOF'
 }
 EOF
 
-"$ftclab" tune "$work/tune.json" --out "$work/t1" --write-scenario "$work/tuned.json" >"$work/out.txt" 2>"$work/err.txt"
+"$ftclab" tune "$work/tune.json" --out "$work/t1" --write-scenario "$work/tuned.json" --write-contender "$work/contender.json" \
+  >"$work/out.txt" 2>"$work/err.txt"
 check "tune exits 0" test $? -eq 0
 check "result written" test -s "$work/t1/result.json"
 check "history: header + 12 rows" test "$(wc -l <"$work/t1/history.csv")" -eq 13
@@ -58,6 +59,20 @@ check "no temporary left" test -z "$(ls -a "$work/t1" | grep tmp)"
 check "tuned scenario simulates" test $? -eq 0
 best_k1=$(sed -n '/"best"/,/"improvement"/p' "$work/t1/result.json" | grep -o '"k1": [^,}]*' | head -1)
 check "tuned scenario has the best k1" grep -q "$best_k1" "$work/tuned.json"
+
+# The tuned contender pastes into a campaign: its runs are the tuned scenario's.
+check "the contender is named and typed" test "$(jq -c '[.name, .type]' "$work/contender.json")" = '["aftc_tuned","aftc"]'
+check "the contender has the tuned scenario's gains" \
+  test "$(jq -cS .gains "$work/contender.json")" = "$(jq -cS .controller.gains "$work/tuned.json")"
+jq --slurpfile c "$work/contender.json" --slurpfile s "$work/tuned.json" \
+  '{scenario: ($s[0] | .controller = {type: "ctc"}), controllers: [$c[0], "ctc"], samples: 1, noise_seed: "scenario"}' \
+  -n >"$work/pasted.json"
+"$ftclab" mc "$work/pasted.json" --quiet --out "$work/pasted" >/dev/null 2>"$work/err.txt"
+code=$?
+check "a campaign with the pasted contender exits 0 ($(tail -c 200 "$work/err.txt"))" test $code -eq 0
+check "its run is the tuned scenario's" \
+  test "$(jq .metrics.max_error_after_settle "$work/tuned_run.json")" = \
+       "$(jq '.controllers.aftc_tuned.metrics.max_error_after_settle.max' "$work/pasted/summary.json")"
 
 # Same spec, same seed: the same history (but for the seconds), also with one thread.
 "$ftclab" tune "$work/tune.json" --out "$work/t2" --threads 1 --quiet >/dev/null
@@ -162,6 +177,13 @@ check "compare: six pairs, initial and tuned" test "$(jq '.paired | length' "$wo
 check "compare: a verdict per pair" test "$(jq '.verdict | length' "$work/c1/result.json")" -eq 6
 check "compare: confidence figures" test "$(jq '.contenders[0].tuned.validation | has("success_lower_95")' "$work/c1/result.json")" = true
 check "compare: a history per contender" test -s "$work/c1/history-pd.csv" -a -s "$work/c1/history-aftc.csv"
+check "compare: each contender's tuned gains as a campaign contender" \
+  test "$(jq -c '[.contenders[] | [.contender.name, .contender.type, (.contender.gains | length > 0)]] | .[0]' "$work/c1/result.json")" = '["aftc_tuned","aftc",true]'
+# (a per-joint gain tuned as one value is that value on every joint)
+check "compare: the contender's gains are the tuned ones" \
+  test "$(jq '[.contenders[] | . as $c | .tuned.gains | to_entries[]
+              | select(($c.contender.gains[.key] | if type == "array" then unique else [.] end) != [.value])] | length' \
+         "$work/c1/result.json")" -eq 0
 "$ftclab" compare "$examples/compare/paper-controllers.json" --max-evaluations 4 --train-samples 6 \
   --validation-samples 12 --threads 2 --quiet --out "$work/c2" >/dev/null 2>&1
 check "compare: 1 and 2 threads agree" cmp -s <(jq -S 'del(.wall_s) | .contenders |= map(del(.wall_s))' "$work/c1/result.json") \

@@ -20,6 +20,7 @@
 #include "core/controllers/registry.hpp"
 #include "core/controllers/registry_json.hpp"
 #include "core/scenario/scenario_schema.hpp"
+#include "core/montecarlo/campaign_fields.hpp"
 #include "core/montecarlo/results.hpp"
 #include "core/montecarlo/runner.hpp"
 #include "core/montecarlo/sampling.hpp"
@@ -232,6 +233,40 @@ TEST_F(Api, MontecarloJobGivesTheCliSummaryAndRows) {
       EXPECT_EQ(r->body, whole->body) << route << " " << range;
     }
   }
+}
+
+// Contender objects over HTTP: validated at their paths under /spec, run with
+// their own gains (the CLI's rows), and replayed by name.
+TEST_F(Api, MontecarloJobTakesContenderObjects) {
+  start();
+  json doc = short_campaign(6);
+  doc["controllers"] = {{{"name", "ctc_stiff"}, {"type", "ctc"}, {"gains", {{"kp", 2.0}}}},
+                        {{"name", "ctc_soft"}, {"type", "ctc"}, {"gains", {{"kp", 0.2}}}}};
+  int status = 0;
+  json bad = doc;
+  bad["controllers"][1]["gains"]["kp"] = -1;
+  const json refused = post_json(*c, "/api/v1/validate", {{"kind", "montecarlo"}, {"spec", bad}}, &status);
+  EXPECT_EQ(status, 400);
+  EXPECT_EQ(refused["error"]["path"], "/spec/controllers/1/gains/kp");
+  const json valid = post_json(*c, "/api/v1/validate", {{"kind", "montecarlo"}, {"spec", doc}}, &status);
+  EXPECT_EQ(status, 200);
+  EXPECT_EQ(valid["spec"]["controllers"][1]["gains"]["kv"], controller_description("ctc").find_gain("kv")->default_value);
+
+  const long long id = submit(*c, "montecarlo", doc);
+  const json done = wait_finished(*c, id);
+  ASSERT_EQ(done["status"], "succeeded") << done.dump();
+  const CampaignResult expected = run_campaign(campaign_from_json(doc), with_threads(1));
+  const json summary = get(path(id, "/result"));
+  EXPECT_EQ(without_run_facts(summary).dump(), without_run_facts(summary_json(expected)).dump());
+  EXPECT_EQ(summary["paired"][0]["a"], "ctc_stiff");
+  EXPECT_EQ(summary["paired"][0]["b"], "ctc_soft");
+  auto csv = c->Get(path(id, "/samples.csv").c_str());
+  ASSERT_TRUE(csv);
+  EXPECT_EQ(csv->body, samples_csv(expected));
+  const json t = get(path(id, "/samples/2/trace?controller=ctc_soft"));
+  EXPECT_EQ(t["controller"], "ctc_soft");
+  EXPECT_EQ(t["metrics"], metrics_to_json(expected.samples[2].runs[1].metrics));
+  get(path(id, "/samples/2/trace?controller=ctc"), 400);  // the type is no contender's name
 }
 
 TEST_F(Api, ValidateNormalisesAndRunsNothing) {
@@ -818,7 +853,9 @@ TEST_F(Api, OpenApiControllerEnumIsTheRegistry) {
   bool found = false;
   for (const json& p : doc["paths"]["/api/v1/jobs/{id}/samples/{sample}/trace"]["parameters"])
     if (p.value("name", "") == "controller") {
-      EXPECT_EQ(p["schema"]["$ref"], "#/components/schemas/Controller");
+      // A registered controller, or a contender object's name (any name of its pattern).
+      EXPECT_EQ(p["schema"]["anyOf"][0]["$ref"], "#/components/schemas/Controller");
+      EXPECT_EQ(p["schema"]["anyOf"][1]["pattern"], kContenderNamePattern);
       found = true;
     }
   EXPECT_TRUE(found);

@@ -158,7 +158,10 @@ for kind in KINDS:
 # Valid documents a schema must not flag: the parser accepts them (their own checks elsewhere).
 for kind, doc in [("tune", with_(TUNE, campaign={"$schema": "c.json"})),
                   ("tune", with_(TUNE, campaign={"scenario_file": "ctc.json"}, parameters=[{"name": "kp", "low": 1, "high": 2}])),
-                  ("falsify", {"box": BOX, "algorithm": "G_MLSL_LDS", "local_algorithm": "LN_BOBYQA", "max_evaluations": 10})]:
+                  ("falsify", {"box": BOX, "algorithm": "G_MLSL_LDS", "local_algorithm": "LN_BOBYQA", "max_evaluations": 10}),
+                  ("campaign", {"samples": 2, "controllers": [{"name": "ctc_stiff", "type": "ctc", "gains": {"kp": 2}},
+                                                             {"name": "ctc.soft-1", "type": "ctc"}, "pd",
+                                                             {"name": "aftc", "type": "aftc", "gains": {"chi0": [0.1, 0.2]}}]})]:
     check(not errors(doc, kind), f"the {kind} schema accepts {json.dumps(doc)}", str(errors(doc, kind)))
 
 
@@ -257,6 +260,13 @@ BAD = {
     "campaign": [
         {"samples": 0}, {"samples": 2.5}, {"samples": "many"}, {"seed": -1}, {"sampler": "halton"},
         {"controllers": []}, {"controllers": ["lqr"]}, {"controllers": ["aftc", "aftc"]}, {"threads": -1},
+        {"controllers": [{"name": "x", "type": "lqr"}]}, {"controllers": [{"name": "x"}]}, {"controllers": [{"type": "ctc"}]},
+        {"controllers": [{"name": "x", "type": "ctc", "gains": {"epsilon": 1}}]},
+        {"controllers": [{"name": "x", "type": "ctc", "gains": {"kp": -1}}]},
+        {"controllers": [{"name": "x", "type": "aftc", "gains": {"b_max": 1}}]},
+        {"controllers": [{"name": "x y", "type": "ctc"}]}, {"controllers": [{"name": "", "type": "ctc"}]},
+        {"controllers": [{"name": "x", "type": "ctc", "colour": 1}]}, {"controllers": [3]},
+        {"controllers": [{"name": "x", "type": "ctc"}, {"name": "x", "type": "ctc"}]},
         {"threads": 2000}, {"noise_seed": "fresh"}, {"stop": {"ci_halfwidth": 0}}, {"stop": {"ci_halfwidth": 0.6}},
         {"stop": {"check_every": 0}}, {"stop": {"every": 3}}, {"robustness_map": {"bins": 0}},
         {"robustness_map": {"bins": 101}}, {"colour": 1}, {"scenario": {"robot": {"base": {"mass": -1}}}},
@@ -349,6 +359,12 @@ CROSS = {
     "campaign": [
         dispersion(path="/robot/nope"), dispersion(high=0.5), dispersion(low=-1),
         {"dispersions": [UNIFORM, UNIFORM]}, {"robustness_map": {"x": "/plant/base_mass_scale", "y": "/plant/base_inertia_scale"}},
+        # names are unique across the forms; a registered name only for its own type; a gain draw needs its plain name
+        {"controllers": ["ctc", {"name": "ctc", "type": "ctc", "gains": {"kp": 2}}]},
+        {"controllers": [{"name": "x", "type": "ctc"}, {"name": "x", "type": "pd"}]},
+        {"controllers": [{"name": "pd", "type": "ctc"}]},
+        {"controllers": [{"name": "x", "type": "aftc"}],
+         "dispersions": [{"path": "/controller/gains/k1", "distribution": "uniform", "low": 0.1, "high": 0.2}]},
     ],
     "tune": [
         with_(TUNE, parameters=[{"name": "k1", "low": 2, "high": 1}]), with_(TUNE, parameters=[TUNE["parameters"][0]] * 2),

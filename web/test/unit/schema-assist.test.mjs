@@ -314,3 +314,19 @@ test('served schemas: each algorithm field offers its own list (global, local), 
   const fbox = names(propertyOptions(falsify, ['box', '0'], { box: [{ scale: 'log' }] }));
   assert.deepEqual(fbox, ['high', 'low', 'path']);
 });
+
+test('served campaign: a contender object is offered its keys, its type\'s gains and the registered types', () => {
+  const { campaign } = served;
+  const doc = { controllers: ['aftc', { name: 'ctc_stiff', type: 'ctc', gains: {} }, { name: 'a' }] };
+  assert.deepEqual(names(propertyOptions(campaign, ['controllers', '2'], doc)).sort(), ['gains', 'type']);
+  assert.deepEqual(names(propertyOptions(campaign, ['controllers', '1', 'gains'], doc)).sort(), ['kp', 'kv']);
+  doc.controllers[1].type = 'aftc';
+  assert.ok(names(propertyOptions(campaign, ['controllers', '1', 'gains'], doc)).includes('epsilon'));
+  assert.deepEqual(values(valueOptions(campaign, ['controllers', '2', 'type'], doc)), ['aftc', 'ntsmc', 'ctc', 'pd']);
+  // A plain name is still offered the registered names.
+  assert.ok(values(valueOptions(campaign, ['controllers', '0'], doc)).includes('ntsmc'));
+  // Through the editor's flow, the gain being typed.
+  const { text, pos } = at('{"controllers": [{"name": "p", "type": "pd", "gains": {"|"}}]}');
+  const l = locate(text, pos);
+  assert.deepEqual(names(propertyOptions(campaign, l.path, l.doc, { except: l.key })).sort(), ['kd', 'kp']);
+});

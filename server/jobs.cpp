@@ -19,6 +19,7 @@
 #include "core/scenario/scenario_json.hpp"
 #include "core/sim/simulate.hpp"
 #include "server/limits_check.hpp"
+#include "server/memory_estimate.hpp"
 #include "server/optimizer_jobs.hpp"
 #include "server/slurm_campaign.hpp"
 
@@ -142,7 +143,9 @@ const char* work_unit(JobKind kind) {
   return "";
 }
 
-NormalisedSpec normalise_spec(JobKind kind, const json& spec, const Limits& limits) {
+namespace {
+
+NormalisedSpec normalise_spec_of_kind(JobKind kind, const json& spec, const Limits& limits) {
   switch (kind) {
     case JobKind::simulate: {
       const Scenario s = scenario_from_json(spec);
@@ -159,6 +162,7 @@ NormalisedSpec normalise_spec(JobKind kind, const json& spec, const Limits& limi
                        {{{static_cast<double>(c.samples), "samples", "/samples"},
                          {static_cast<double>(c.controllers.size()), "controllers", "/controllers"}}},
                        limits);
+      check_job_memory(campaign_memory(c, ""), limits);
       return {campaign_to_json(c), c.samples, work_unit(kind)};
     }
     case JobKind::tune:
@@ -166,6 +170,19 @@ NormalisedSpec normalise_spec(JobKind kind, const json& spec, const Limits& limi
     case JobKind::falsify: return normalise_optimizer_spec(kind, spec, limits);
   }
   throw SpecError("", std::string(to_string(kind)) + " jobs are not available in this build");
+}
+
+}  // namespace
+
+NormalisedSpec normalise_spec(JobKind kind, const json& spec, const Limits& limits) {
+  NormalisedSpec n = normalise_spec_of_kind(kind, spec, limits);
+  // Every GET of the job returns it: its size is bounded like a body's.
+  const std::size_t bytes = n.doc.dump().size();
+  if (bytes > limits.max_spec_bytes)
+    throw SpecError("", "the spec with its defaults written out is " + std::to_string(bytes) +
+                            " bytes, this service stores at most " + std::to_string(limits.max_spec_bytes) +
+                            " (fewer fault events, dispersions or a smaller robot document)");
+  return n;
 }
 
 JobControl::Snapshot JobControl::snapshot() const {
@@ -261,6 +278,14 @@ json replay_trace(const JobRecord& job, long long sample, const std::string& con
       throw ApiError(400, "limit_exceeded",
                      "the trace would have " + std::to_string(rows) + " rows, this service returns at most " +
                          std::to_string(limits.max_trace_rows) + "; ask for fewer with ?every=N (a row every N steps)");
+    // t, base angle, up to 13 pose columns, 6 per joint and up to 2 states per joint.
+    const double bytes = trace_memory(rows, 15 + 8 * s.n());
+    if (bytes > static_cast<double>(limits.max_job_memory))
+      throw ApiError(400, "limit_exceeded",
+                     "the trace of " + std::to_string(rows) + " rows would take about " + bytes_text(bytes) +
+                         " to send, this service takes at most " +
+                         bytes_text(static_cast<double>(limits.max_job_memory)) +
+                         " per job (--max-job-memory); ask for fewer rows with ?every=N (a row every N steps)");
   };
 
   if (job.kind == JobKind::simulate) {

@@ -411,6 +411,8 @@ try {
   const campaign = await loadExample(page, 'mc-paper-robustness', (s) => {
     s.dispersions[0].high = 1.3;
     if (pluginInCampaign) s.controllers.push(pluginInCampaign);
+    // A contender object beside the names: its name is its key in every view (the mock's canned summary has none).
+    if (!useMock) s.controllers.push({ name: 'ctc_stiff', type: 'ctc', gains: { kp: 2 } });
   });
   await page.click('[data-role=validate]');
   await settled(page);
@@ -435,6 +437,10 @@ try {
   await waitReady(page, '.job-view');
   const ctrls = campaign.controllers.length;
   const nDisp = campaign.dispersions.length;
+  if (!useMock) {
+    const names = await page.$$eval('.campaign-view table tr td:first-child', (tds) => tds.map((td) => td.textContent));
+    check(names.includes('ctc_stiff'), 'the contender object is listed under its name', names.join(','));
+  }
   const success = await plotData(page, 'plot-success');
   check(success && success.traces[0].y === ctrls && success.traces[0].finiteY === ctrls, 'success-rate plot has a bar per controller', JSON.stringify(success));
   const ecdf = await plotData(page, 'plot-ecdf');

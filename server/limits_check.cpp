@@ -114,7 +114,9 @@ WorstSimulation check_campaign_limits(const CampaignSpec& spec, const Limits& li
     throw SpecError(prefix + "/samples", "this service takes at most " + std::to_string(limits.max_samples) +
                                              " samples, got " + std::to_string(spec.samples));
   const Scenario nominal = scenario_from_json(spec.scenario);
-  return check_worst_simulation(nominal, prefix + "/scenario", reachable_values(spec, prefix), limits, spec.controllers);
+  std::vector<std::string> types;  // a step's cost depends on the law, not on its gains
+  for (const Contender& c : spec.controllers) types.push_back(c.type);
+  return check_worst_simulation(nominal, prefix + "/scenario", reachable_values(spec, prefix), limits, types);
 }
 
 void check_total_work(const WorstSimulation& worst, const std::vector<std::vector<WorkFactor>>& terms,

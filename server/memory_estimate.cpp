@@ -27,8 +27,8 @@ constexpr double kPerTraceCell = 8 + 16 + 24;
 
 double estimates_of(const CampaignSpec& spec) {
   std::size_t most = 0;
-  for (const std::string& c : spec.controllers)
-    if (const ControllerDescription* d = find_controller(c)) most = std::max(most, d->estimates.size());
+  for (const Contender& c : spec.controllers)
+    if (const ControllerDescription* d = find_controller(c.type)) most = std::max(most, d->estimates.size());
   return static_cast<double>(most);
 }
 

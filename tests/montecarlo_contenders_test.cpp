@@ -169,6 +169,11 @@ TEST(Contenders, BadContendersAreRefusedAtTheirPaths) {
   expect_error({{{"name", std::string(65, 'a')}, {"type", "ctc"}}}, "/controllers/0/name", "letters, digits");
   expect_error({{{"name", "pd"}, {"type", "ctc"}}}, "/controllers/0/name", "registered controller");
   expect_error({ok, 3}, "/controllers/1", "expected a controller name or a");
+  {  // each contender runs on every sample: their count is bounded
+    json many = json::array();
+    for (int k = 0; k <= kMaxContenders; ++k) many.push_back({{"name", "c" + std::to_string(k)}, {"type", "ctc"}});
+    expect_error(many, "/controllers", "at most 100 contenders");
+  }
   // The scenario's check of the gains is the same one: the same message.
   json scenario = testing::short_scenario();
   scenario["controller"] = {{"type", "ctc"}, {"gains", {{"kp", -1}}}};

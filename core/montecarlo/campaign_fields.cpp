@@ -18,7 +18,7 @@ std::vector<FieldDoc> make_fields() {
       schema_key_field(),
       field("/scenario", T::scenario, "", "The nominal scenario every sample starts from (absent: the paper's).", {}, {}, "the paper's scenario"),
       scenario_file_field(),
-      field("/controllers", T::controllers, "", "The contenders run on every sample (each sample's draws are the same for all): a registered controller's name (the scenario's gains when the scenario's controller is of that type, else its defaults), or a contender object with its own gains.", {}, {}, "the scenario's controller", 1),
+      field("/controllers", T::controllers, "", "The contenders run on every sample (each sample's draws are the same for all): a registered controller's name (the scenario's gains when the scenario's controller is of that type, else its defaults), or a contender object with its own gains.", {}, {}, "the scenario's controller", 1, kMaxContenders),
       field("/controllers/*", T::object, "", "A contender: a registered controller type with exactly these gains, whatever the scenario's controller is."),
       required(field("/controllers/*/name", T::string, "", "Its unique name in the campaign: the key of its rows in samples.csv, of its summary and of its pairs (letters, digits, _ . -; at most 64 characters; a registered controller's name only for a contender of that type).")),
       required(field("/controllers/*/type", T::controller, "", "A registered controller (`ftclab controllers` lists them).")),

@@ -233,6 +233,9 @@ CampaignSpec campaign_from_json(const json& doc) {
 
   if (const json* v = o.find("controllers")) {
     if (spec::array(*v, "/controllers").empty()) throw SpecError("/controllers", "expected at least one controller");
+    if (v->size() > static_cast<std::size_t>(kMaxContenders))
+      throw SpecError("/controllers", "expected at most " + std::to_string(kMaxContenders) + " contenders, got " +
+                                          std::to_string(v->size()));
     for (std::size_t k = 0; k < v->size(); ++k) {
       const std::string p = spec::join("/controllers", k);
       Contender c = read_contender((*v)[k], p, scenario.n());

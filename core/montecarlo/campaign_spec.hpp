@@ -93,6 +93,7 @@ struct CampaignSpec {
 
 inline constexpr long long kMaxSamples = 10'000'000;
 inline constexpr int kMaxDispersions = 1000;
+inline constexpr int kMaxContenders = 100;  // each runs on every sample
 
 // Parses and validates a campaign document. Absent keys take defaults:
 // controllers = [the scenario's controller type], samples 1000, seed 1,

@@ -82,6 +82,7 @@ add_library(ftclab_montecarlo STATIC
   montecarlo/runner.cpp
   montecarlo/sample_codec.cpp
   montecarlo/sampling.cpp
+  montecarlo/sobol.cpp
   montecarlo/statistics.cpp
 )
 add_library(ftclab::montecarlo ALIAS ftclab_montecarlo)

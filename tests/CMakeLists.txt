@@ -16,6 +16,7 @@ set(FTCLAB_UNIT_TESTS
   montecarlo_sampling_test
   montecarlo_spec_test
   montecarlo_statistics_test
+  sobol_test
   reproduction_test
   rk4_test
   scenario_json_test
@@ -48,7 +49,7 @@ foreach(test ${FTCLAB_UNIT_TESTS})
   endif()
 endforeach()
 foreach(test lanes_test montecarlo_results_test montecarlo_runner_test montecarlo_sampling_test montecarlo_spec_test
-             montecarlo_statistics_test)
+             montecarlo_statistics_test sobol_test)
   target_link_libraries(${test} PRIVATE ftclab::montecarlo)
 endforeach()
 target_compile_definitions(scenario_json_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

@@ -108,7 +108,7 @@ int replay(const McArgs& args, CampaignSpec spec) {
   if (args.format != "json" && args.format != "csv")
     throw SpecError("", "--format must be json or csv, got '" + args.format + "'");
 
-  const Sampler sampler(spec.sampler, spec.seed, spec.samples, static_cast<int>(spec.dispersions.size()));
+  const Sampler sampler = campaign_sampler(spec);
   SimOptions options;
   options.record_trace = !args.trace.empty();
   std::vector<SimResult> results;

@@ -126,7 +126,7 @@ nlohmann::json batch_figures_json(const TuneSpec& spec, const BatchFigures& f) {
 long long duplicate_samples(const CampaignSpec& a, const CampaignSpec& b) {
   using Key = std::vector<double>;  // the draws; noise seeds differ between campaigns anyway
   const auto keys = [](const CampaignSpec& c, auto&& visit) {
-    const Sampler sampler(c.sampler, c.seed, c.samples, static_cast<int>(c.dispersions.size()));
+    const Sampler sampler = campaign_sampler(c);
     std::vector<double> codes(c.dispersions.size());
     for (long long i = 0; i < c.samples; ++i) {
       draw_sample(c, sampler, i, codes.data());

@@ -44,7 +44,7 @@ Fields tune_list() {
   Fields f = {
       field("", T::object, "", "An ftclab tuning spec: the gains of one controller tuned on the samples of a campaign, then validated on fresh samples (docs/optimizer.md)."),
       schema_key_field(),
-      required(field("/campaign", T::campaign, "", "The training campaign: a campaign document without samples, controllers, stop and robustness_map (the tune spec sets them).")),
+      required(field("/campaign", T::campaign, "", "The training campaign: a campaign document without samples, controllers, stop, robustness_map and sensitivity (the tune spec sets them).")),
       field("/controller", T::controller, "", "The tuned controller.", {}, {}, "the campaign scenario's controller"),
   };
   for (FieldDoc& p : parameter_list()) f.push_back(p);
@@ -145,6 +145,7 @@ const std::vector<std::pair<std::string, std::string>>& tune_owned_campaign_keys
       {"controllers", "set by /controller (one controller is tuned at a time)"},
       {"stop", "tuning evaluates every point on the same training samples: no early stop"},
       {"robustness_map", "tune draws no heat map"},
+      {"sensitivity", "tune reports no sensitivity (its samples are plain draws, never a sobol design)"},
   };
   return keys;
 }

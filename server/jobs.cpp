@@ -260,7 +260,7 @@ std::shared_ptr<const ReplayCache::Entry> ReplayCache::get(const JobRecord& job)
       }
   }
   CampaignSpec spec = campaign_from_json(json::parse(job.spec));
-  Sampler sampler(spec.sampler, spec.seed, spec.samples, static_cast<int>(spec.dispersions.size()));
+  Sampler sampler = campaign_sampler(spec);
   auto e = std::make_shared<const Entry>(Entry{std::move(spec), std::move(sampler)});
   const std::lock_guard<std::mutex> lock(mutex_);
   entries_.emplace_back(job.id, e);

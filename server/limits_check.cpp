@@ -110,9 +110,12 @@ std::vector<ReachableValue> reachable_values(const CampaignSpec& spec, const std
 }
 
 WorstSimulation check_campaign_limits(const CampaignSpec& spec, const Limits& limits, const std::string& prefix) {
+  // A sobol design's samples are base_samples x (varying dispersions + 2), counted whole.
   if (spec.samples > limits.max_samples)
-    throw SpecError(prefix + "/samples", "this service takes at most " + std::to_string(limits.max_samples) +
-                                             " samples, got " + std::to_string(spec.samples));
+    throw SpecError(prefix + (spec.sensitivity.sobol() ? "/sensitivity/base_samples" : "/samples"),
+                    "this service takes at most " + std::to_string(limits.max_samples) + " samples, got " +
+                        std::to_string(spec.samples) +
+                        (spec.sensitivity.sobol() ? " (the sobol design's base_samples x (varying dispersions + 2))" : ""));
   const Scenario nominal = scenario_from_json(spec.scenario);
   return check_worst_simulation(nominal, prefix + "/scenario", reachable_values(spec, prefix), limits, spec.controllers);
 }

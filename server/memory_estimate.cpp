@@ -56,7 +56,7 @@ MemoryEstimate campaign_memory(const CampaignSpec& spec, const std::string& pref
            std::to_string(spec.dispersions.size()) + " dispersions, " + std::to_string(spec.controllers.size()) +
            " controllers)" + (sampler > 0 ? " + the Latin hypercube's " + bytes_text(sampler) : "") +
            " + statistics " + bytes_text(statistics + dispersions);
-  m.at = prefix + "/samples";
+  m.at = prefix + (spec.sensitivity.sobol() ? "/sensitivity/base_samples" : "/samples");
   return m;
 }
 

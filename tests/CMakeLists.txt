@@ -14,6 +14,7 @@ set(FTCLAB_UNIT_TESTS
   montecarlo_results_test
   montecarlo_runner_test
   montecarlo_sampling_test
+  montecarlo_sobol_test
   montecarlo_spec_test
   montecarlo_statistics_test
   sobol_test
@@ -48,7 +49,7 @@ foreach(test ${FTCLAB_UNIT_TESTS})
     add_test(NAME ${test} COMMAND ${test})
   endif()
 endforeach()
-foreach(test lanes_test montecarlo_results_test montecarlo_runner_test montecarlo_sampling_test montecarlo_spec_test
+foreach(test lanes_test montecarlo_results_test montecarlo_runner_test montecarlo_sampling_test montecarlo_sobol_test montecarlo_spec_test
              montecarlo_statistics_test sobol_test)
   target_link_libraries(${test} PRIVATE ftclab::montecarlo)
 endforeach()

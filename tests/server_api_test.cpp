@@ -303,6 +303,11 @@ TEST_F(Api, LimitsAreCheckedAtValidation) {
     return e["error"].value("path", std::string("<none>"));
   };
   EXPECT_EQ(refused("montecarlo", short_campaign(51)), "/spec/samples");
+  // A sobol design counts its base_samples x (4 varying dispersions + 2) samples.
+  json sobol = short_campaign(4);
+  sobol.erase("samples");
+  sobol["sensitivity"] = {{"method", "sobol"}, {"base_samples", 9}};
+  EXPECT_EQ(refused("montecarlo", sobol), "/spec/sensitivity/base_samples");
   json slow = short_simulation();
   slow["simulation"] = {{"duration", 6.0}, {"dt", 0.001}};
   EXPECT_EQ(refused("simulate", slow), "/spec/simulation/duration");
@@ -322,6 +327,9 @@ TEST_F(Api, LimitsAreCheckedAtValidation) {
   post_json(*c, "/api/v1/validate", {{"kind", "simulate"}, {"spec", ok}}, &status);
   EXPECT_EQ(status, 200);
   post_json(*c, "/api/v1/validate", {{"kind", "montecarlo"}, {"spec", short_campaign(50)}}, &status);
+  EXPECT_EQ(status, 200);
+  sobol["sensitivity"]["base_samples"] = 8;  // 48 samples
+  post_json(*c, "/api/v1/validate", {{"kind", "montecarlo"}, {"spec", sobol}}, &status);
   EXPECT_EQ(status, 200);
 }
 

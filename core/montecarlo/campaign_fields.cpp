@@ -41,6 +41,10 @@ std::vector<FieldDoc> make_fields() {
       nullable(field("/robustness_map/x", T::string, "", "The path of a varying dispersion (null: no map).", {}, {}, "the first varying dispersion")),
       nullable(field("/robustness_map/y", T::string, "", "The path of another varying dispersion (null: no map).", {}, {}, "the second varying dispersion")),
       field("/robustness_map/bins", T::integer, "", "Bins per axis.", ValueRange::closed(1, 100)),
+      nullable(field("/sensitivity", T::object, "", "How the summary apportions each metric to the dispersions (null: spearman).")),
+      field("/sensitivity/method", T::string, "", "spearman: rank correlations over the samples; sobol: first-order and total Sobol' indices from Saltelli's design of base_samples x (varying dispersions + 2) samples, which then is the campaign's sample count.", {}, names_of(kSensitivityMethods)),
+      nullable(field("/sensitivity/base_samples", T::integer, "", "sobol: N, the rows of each of the design's matrices A and B (null with spearman).", ValueRange::closed(2, kMaxSamples), {}, "512 with sobol")),
+      nullable(field("/sensitivity/bootstrap", T::integer, "", "sobol: bootstrap resamples of the N rows behind each 95% interval (0: no intervals; null with spearman).", ValueRange::closed(0, 100000), {}, "200 with sobol")),
   };
 }
 

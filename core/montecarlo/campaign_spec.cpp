@@ -157,6 +157,14 @@ const char* to_string(SamplerKind s) {
   return "unknown";
 }
 
+const char* to_string(SensitivityMethod m) {
+  switch (m) {
+    case SensitivityMethod::spearman: return "spearman";
+    case SensitivityMethod::sobol: return "sobol";
+  }
+  return "unknown";
+}
+
 const char* to_string(NoiseSeed n) {
   switch (n) {
     case NoiseSeed::per_sample: return "per_sample";
@@ -201,7 +209,8 @@ CampaignSpec campaign_from_json(const json& doc) {
     spec.controllers = {scenario.controller.type};
   }
 
-  if (const json* v = o.find("samples")) spec.samples = fields.integer(*v, "/samples");
+  const json* samples_given = o.find("samples");
+  if (samples_given) spec.samples = fields.integer(*samples_given, "/samples");
   if (const json* v = o.find("seed")) spec.seed = spec::seed(*v, "/seed");
   if (const json* v = o.find("sampler")) spec.sampler = spec::enum_value<SamplerKind>(*v, "/sampler", kSamplers);
   if (const json* v = o.find("threads")) spec.threads = static_cast<int>(fields.integer(*v, "/threads"));
@@ -229,12 +238,53 @@ CampaignSpec campaign_from_json(const json& doc) {
     }
   }
 
-  // LHS keeps one stratum index per (sample, dispersion): bound its memory (1 GB).
+  if (const json* v = o.find_nullable("sensitivity")) {  // null: spearman
+    const spec::Object s(*v, "/sensitivity", fields.keys("/sensitivity"));
+    if (const json* m = s.find("method"))
+      spec.sensitivity.method = spec::enum_value<SensitivityMethod>(*m, "/sensitivity/method", kSensitivityMethods);
+    for (const char* key : {"base_samples", "bootstrap"}) {
+      const json* k = s.find_nullable(key);
+      if (!k) continue;  // null: the default (what campaign_to_json writes for spearman)
+      if (!spec.sensitivity.sobol())
+        throw SpecError(s.path(key), "only a \"sobol\" sensitivity takes it (the method is \"" +
+                                         std::string(to_string(spec.sensitivity.method)) + "\")");
+      const long long value = fields.integer(*k, s.path(key));
+      if (key[1] == 'a') spec.sensitivity.base_samples = value;
+      else spec.sensitivity.bootstrap = static_cast<int>(value);
+    }
+  }
+  // Saltelli's design fixes the sample count; a campaign cut short (early
+  // stop) would leave base rows without some of their blocks.
+  if (spec.sensitivity.sobol()) {
+    const auto varying = static_cast<long long>(std::count_if(spec.dispersions.begin(), spec.dispersions.end(),
+                                                              [](const Dispersion& d) { return is_random(d); }));
+    if (varying == 0)
+      throw SpecError("/sensitivity/method", "sobol needs at least one dispersion that varies");
+    const long long n = spec.sensitivity.base_samples;
+    if (n > kMaxSamples / (varying + 2))
+      throw SpecError("/sensitivity/base_samples", "base_samples x (varying dispersions + 2) must be <= " +
+                                                       std::to_string(kMaxSamples) + ", got " + std::to_string(n) +
+                                                       " x " + std::to_string(varying + 2));
+    if (samples_given && spec.samples != n * (varying + 2))
+      throw SpecError("/samples", "a sobol design runs base_samples x (varying dispersions + 2) = " + std::to_string(n) +
+                                      " x " + std::to_string(varying + 2) + " = " + std::to_string(n * (varying + 2)) +
+                                      " samples; give that or leave \"samples\" out, got " + std::to_string(spec.samples));
+    spec.samples = n * (varying + 2);
+    if (spec.stop.ci_halfwidth > 0)
+      throw SpecError("/stop/ci_halfwidth", "early stop would cut a sobol design short; leave it out (null)");
+  }
+
+  // LHS keeps one stratum index per (point, dimension): bound its memory (1 GB).
+  // A sobol design draws base_samples points of twice the dimensions (A's row and B's).
   constexpr long long kMaxLhsCells = 250'000'000;
-  if (spec.sampler == SamplerKind::lhs && spec.samples * static_cast<long long>(spec.dispersions.size()) > kMaxLhsCells)
-    throw SpecError("/samples", "lhs keeps one stratum per sample and dispersion: samples x dispersions must be <= " +
-                                    std::to_string(kMaxLhsCells) + ", got " + std::to_string(spec.samples) + " x " +
-                                    std::to_string(spec.dispersions.size()));
+  const long long lhs_points = spec.sensitivity.sobol() ? spec.sensitivity.base_samples : spec.samples;
+  const long long lhs_dims = static_cast<long long>(spec.dispersions.size()) * (spec.sensitivity.sobol() ? 2 : 1);
+  if (spec.sampler == SamplerKind::lhs && lhs_points * lhs_dims > kMaxLhsCells)
+    throw SpecError(spec.sensitivity.sobol() ? "/sensitivity/base_samples" : "/samples",
+                    std::string("lhs keeps one stratum per point and dimension: ") +
+                        (spec.sensitivity.sobol() ? "base_samples x (2 x dispersions)" : "samples x dispersions") +
+                        " must be <= " + std::to_string(kMaxLhsCells) + ", got " + std::to_string(lhs_points) + " x " +
+                        std::to_string(lhs_dims));
 
   // The heat map's axes: named dispersions, by default the first two that vary.
   std::vector<std::string> varying;
@@ -287,6 +337,10 @@ json campaign_to_json(const CampaignSpec& spec) {
        {{"x", path_or_null(spec.robustness_map.x)},
         {"y", path_or_null(spec.robustness_map.y)},
         {"bins", spec.robustness_map.bins}}},
+      {"sensitivity",
+       {{"method", to_string(spec.sensitivity.method)},
+        {"base_samples", spec.sensitivity.sobol() ? json(spec.sensitivity.base_samples) : json(nullptr)},
+        {"bootstrap", spec.sensitivity.sobol() ? json(spec.sensitivity.bootstrap) : json(nullptr)}}},
   };
 }
 

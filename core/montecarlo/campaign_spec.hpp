@@ -20,15 +20,21 @@ enum class SamplerKind { random, lhs, sobol };
 // per_sample: sample i's /simulation/seed (the noise streams) is drawn from
 // (campaign seed, i); scenario: every sample keeps the scenario's seed.
 enum class NoiseSeed { per_sample, scenario };
+// What the summary's sensitivity is: spearman, each dispersion's rank
+// correlation with each metric over plain samples; sobol, variance-based
+// indices from Saltelli's design (core/montecarlo/sobol.hpp).
+enum class SensitivityMethod { spearman, sobol };
 
 inline constexpr Distribution kDistributions[] = {Distribution::uniform, Distribution::normal, Distribution::loguniform,
                                                   Distribution::choice, Distribution::constant};
 inline constexpr SamplerKind kSamplers[] = {SamplerKind::random, SamplerKind::lhs, SamplerKind::sobol};
 inline constexpr NoiseSeed kNoiseSeeds[] = {NoiseSeed::per_sample, NoiseSeed::scenario};
+inline constexpr SensitivityMethod kSensitivityMethods[] = {SensitivityMethod::spearman, SensitivityMethod::sobol};
 
 const char* to_string(Distribution d);
 const char* to_string(SamplerKind s);
 const char* to_string(NoiseSeed n);
+const char* to_string(SensitivityMethod m);
 
 // One dispersed scenario field.
 struct Dispersion {
@@ -55,6 +61,15 @@ struct RobustnessMapSpec {
   int bins = 12;
 };
 
+// sobol: the campaign's samples are the design's N (D + 2) rows, D the
+// varying dispersions (sampling.hpp, sobol_design_row).
+struct SensitivitySpec {
+  SensitivityMethod method = SensitivityMethod::spearman;
+  long long base_samples = 512;  // sobol: N, the rows of A and of B
+  int bootstrap = 200;           // sobol: resamples of the N rows behind each interval
+  bool sobol() const { return method == SensitivityMethod::sobol; }
+};
+
 struct CampaignSpec {
   nlohmann::json scenario;  // normalised scenario document (every field explicit)
   std::vector<std::string> controllers;  // registered controller names
@@ -66,6 +81,7 @@ struct CampaignSpec {
   StopRule stop;
   NoiseSeed noise_seed = NoiseSeed::per_sample;
   RobustnessMapSpec robustness_map;
+  SensitivitySpec sensitivity;
 
   // Whether sample i gets its own /simulation/seed (and samples.csv a column for it).
   bool draws_noise_seed() const;
@@ -77,7 +93,9 @@ inline constexpr int kMaxDispersions = 1000;
 // Parses and validates a campaign document. Absent keys take defaults:
 // controllers = [the scenario's controller type], samples 1000, seed 1,
 // sampler "random", no dispersions, threads 0, no early stop, noise_seed
-// "per_sample", robustness map over the first two non-constant dispersions.
+// "per_sample", robustness map over the first two non-constant dispersions,
+// sensitivity "spearman". With "sensitivity": {"method": "sobol"} the samples
+// are N (D + 2) (a "samples" that differs is refused) and early stop is refused.
 // Each dispersion's path must exist in the normalised scenario, and its
 // support (low and high, an interior point, each choice value) must give a
 // valid scenario. Throws SpecError with the JSON Pointer of the offending

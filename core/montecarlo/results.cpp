@@ -9,6 +9,8 @@
 
 #include "core/controllers/registry.hpp"
 #include "core/montecarlo/dispersion.hpp"
+#include "core/montecarlo/sampling.hpp"
+#include "core/montecarlo/sobol.hpp"
 #include "core/montecarlo/statistics.hpp"
 #include "core/sim/metrics.hpp"
 #include "core/util/atomic_file.hpp"
@@ -248,6 +250,65 @@ json paired_summary(const CampaignResult& r, std::size_t a, std::size_t b) {
           {"success", succ}};
 }
 
+// sobol.<metric> of one controller: each metric's indices over the base rows
+// whose D + 2 runs all finished without error and with a finite value (a
+// diverged run's error is NaN: its row is left out, and counted).
+json sobol_summary(const CampaignResult& r, std::size_t c) {
+  const CampaignSpec& spec = r.spec;
+  const std::vector<int> columns = sobol_columns(spec);
+  const int blocks = sobol_blocks(static_cast<int>(columns.size()));
+  const long long n = spec.sensitivity.base_samples;
+  std::vector<const RunRecord*> run(static_cast<std::size_t>(n * blocks), nullptr);  // by sample index
+  for (const SampleOutcome& s : r.samples)
+    if (s.index >= 0 && s.index < n * blocks) run[static_cast<std::size_t>(s.index)] = &s.runs[c];
+  json out = json::object();
+  for (const std::string& metric : sensitivity_metrics()) {
+    const std::size_t m = metric_index(metric);
+    std::vector<double> fa, fb;
+    std::vector<std::vector<double>> fab(columns.size());
+    long long left_out = 0;
+    for (long long k = 0; k < n; ++k) {
+      std::vector<double> y(static_cast<std::size_t>(blocks));
+      bool usable = true;
+      for (int b = 0; b < blocks && usable; ++b) {
+        const RunRecord* rec = run[static_cast<std::size_t>(k * blocks + b)];
+        usable = rec && rec->ok() && std::isfinite(y[b] = metric_value(rec->metrics, m));
+      }
+      if (!usable) {
+        ++left_out;
+        continue;
+      }
+      fa.push_back(y[kSobolBlockA]);
+      fb.push_back(y[kSobolBlockB]);
+      for (std::size_t i = 0; i < columns.size(); ++i) fab[i].push_back(y[2 + i]);
+    }
+    json j = json::object();
+    j["rows"] = static_cast<long long>(fa.size());
+    j["rows_left_out"] = left_out;
+    if (fa.size() < 2) {
+      j["variance"] = nullptr;
+      j["sum_first"] = nullptr;
+      j["sum_first_ci95"] = json::array({nullptr, nullptr});
+      for (int d : columns)
+        j[spec.dispersions[static_cast<std::size_t>(d)].path] = {
+            {"first", nullptr}, {"first_ci95", {nullptr, nullptr}}, {"total", nullptr}, {"total_ci95", {nullptr, nullptr}}};
+      out[metric] = j;
+      continue;
+    }
+    const SobolIndices s = sobol_indices(fa, fb, fab, spec.sensitivity.bootstrap, spec.seed);
+    j["variance"] = num(s.variance);
+    j["sum_first"] = num(s.sum_first);
+    j["sum_first_ci95"] = interval(s.sum_first_ci95);
+    for (std::size_t i = 0; i < columns.size(); ++i)
+      j[spec.dispersions[static_cast<std::size_t>(columns[i])].path] = {{"first", num(s.index[i].first)},
+                                                                        {"first_ci95", interval(s.index[i].first_ci95)},
+                                                                        {"total", num(s.index[i].total)},
+                                                                        {"total_ci95", interval(s.index[i].total_ci95)}};
+    out[metric] = j;
+  }
+  return out;
+}
+
 }  // namespace
 
 const std::vector<std::string>& sensitivity_metrics() {
@@ -258,6 +319,7 @@ const std::vector<std::string>& sensitivity_metrics() {
 
 std::string samples_csv_header(const CampaignSpec& spec) {
   std::string h = "sample,controller";
+  if (spec.sensitivity.sobol()) h += ",block";
   // Appending piecewise: GCC 12 warns falsely (-Wrestrict) on "," + string.
   for (const Dispersion& d : spec.dispersions) h.append(",").append(csv_field(d.path));
   if (spec.draws_noise_seed()) h += ",/simulation/seed";
@@ -270,6 +332,7 @@ std::string sample_csv_rows(const CampaignSpec& spec, const SampleOutcome& s) {
   const std::size_t core_metrics = metric_names().size();
   const std::vector<std::string> estimates = estimate_columns(spec);
   std::string values;
+  if (spec.sensitivity.sobol()) values.append(",").append(sobol_block_name(spec, sobol_design_row(spec, s.index).block));
   for (std::size_t d = 0; d < spec.dispersions.size(); ++d)
     values.append(",").append(csv_field(draw_text(spec.dispersions[d], s.codes[d])));
   if (spec.draws_noise_seed()) values.append(",").append(std::to_string(s.noise_seed));
@@ -336,7 +399,9 @@ json sample_json(const CampaignSpec& spec, const SampleOutcome& s) {
                     {"metrics", r.ok() ? metrics_to_json(r.metrics) : json(nullptr)},
                     {"error", r.ok() ? json(nullptr) : json(r.error)}});
   }
-  return {{"sample", s.index}, {"values", sample_values_json(spec, s)}, {"runs", runs}};
+  json j = {{"sample", s.index}, {"values", sample_values_json(spec, s)}, {"runs", runs}};
+  if (spec.sensitivity.sobol()) j["block"] = sobol_block_name(spec, sobol_design_row(spec, s.index).block);
+  return j;
 }
 
 json summary_json(const CampaignResult& r) {
@@ -346,7 +411,7 @@ json summary_json(const CampaignResult& r) {
   json paired = json::array();
   for (std::size_t a = 0; a < r.spec.controllers.size(); ++a)
     for (std::size_t b = a + 1; b < r.spec.controllers.size(); ++b) paired.push_back(paired_summary(r, a, b));
-  return {{"spec", campaign_to_json(r.spec)},
+  json summary = {{"spec", campaign_to_json(r.spec)},
           {"partial", r.partial()},
           {"termination", to_string(r.termination)},
           {"samples_requested", r.samples_planned},
@@ -359,6 +424,12 @@ json summary_json(const CampaignResult& r) {
           {"sims_per_second", r.wall_s > 0 ? num(static_cast<double>(r.runs_this_attempt()) / r.wall_s) : json(nullptr)},
           {"controllers", controllers},
           {"paired", paired}};
+  if (r.spec.sensitivity.sobol()) {
+    json sobol = json::object();
+    for (std::size_t c = 0; c < r.spec.controllers.size(); ++c) sobol[r.spec.controllers[c]] = sobol_summary(r, c);
+    summary["sobol"] = sobol;
+  }
+  return summary;
 }
 
 std::string summary_table(const json& summary) {

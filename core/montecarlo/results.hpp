@@ -14,7 +14,9 @@ namespace ftclab {
 // Metrics whose rank correlation with each dispersed variable is reported.
 const std::vector<std::string>& sensitivity_metrics();
 
-// samples.csv: "sample,controller," each dispersion's path (then
+// samples.csv: "sample,controller," (for a sobol design "block," the
+// sample's block of Saltelli's design: A, B or ABd, d the dispersion's index
+// in /dispersions whose column comes from B) each dispersion's path (then
 // "/simulation/seed" when the campaign draws one), every metric in
 // metric_names() order, the estimates of the campaign's controllers (their
 // union, in the controllers' order; empty for a controller without one),
@@ -36,7 +38,10 @@ nlohmann::json sample_values_json(const CampaignSpec& spec, const SampleOutcome&
 // what --replay prints, the same numbers as the sample's rows.
 nlohmann::json sample_json(const CampaignSpec& spec, const SampleOutcome& sample);
 
-// The summary document (statistics over the finished samples).
+// The summary document (statistics over the finished samples). A sobol
+// design adds "sobol": {controller: {metric: {"rows", "rows_left_out",
+// "variance", "sum_first", "sum_first_ci95", dispersion path: {"first",
+// "first_ci95", "total", "total_ci95"}}}} for each of sensitivity_metrics().
 nlohmann::json summary_json(const CampaignResult& result);
 
 // A short per-controller text table from a summary document.

@@ -297,7 +297,7 @@ CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options)
   CampaignResult result;
   result.spec = spec;
   result.samples_planned = spec.samples;
-  const Sampler sampler(spec.sampler, spec.seed, spec.samples, static_cast<int>(spec.dispersions.size()));
+  const Sampler sampler = campaign_sampler(spec);
   const int threads = options.threads > 0 ? options.threads : spec.threads > 0 ? spec.threads : omp_get_max_threads();
   result.threads = threads;
 

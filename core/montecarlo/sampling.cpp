@@ -7,6 +7,7 @@
 #include <boost/random/sobol.hpp>
 
 #include "core/montecarlo/dispersion.hpp"
+#include "core/montecarlo/sobol.hpp"
 #include "core/util/random.hpp"
 
 namespace ftclab {
@@ -121,10 +122,41 @@ void Sampler::point(long long i, double* u) const {
   }
 }
 
+Sampler campaign_sampler(const CampaignSpec& spec) {
+  const int dims = static_cast<int>(spec.dispersions.size());
+  if (spec.sensitivity.sobol()) return Sampler(spec.sampler, spec.seed, spec.sensitivity.base_samples, 2 * dims);
+  return Sampler(spec.sampler, spec.seed, spec.samples, dims);
+}
+
+std::vector<int> sobol_columns(const CampaignSpec& spec) {
+  std::vector<int> columns;
+  for (std::size_t d = 0; d < spec.dispersions.size(); ++d)
+    if (is_random(spec.dispersions[d])) columns.push_back(static_cast<int>(d));
+  return columns;
+}
+
+SobolDesignRow sobol_design_row(const CampaignSpec& spec, long long i) {
+  const long long blocks = sobol_blocks(static_cast<int>(sobol_columns(spec).size()));
+  return {i / blocks, static_cast<int>(i % blocks)};
+}
+
+std::string sobol_block_name(const CampaignSpec& spec, int block) {
+  if (block == kSobolBlockA) return "A";
+  if (block == kSobolBlockB) return "B";
+  return "AB" + std::to_string(sobol_columns(spec).at(static_cast<std::size_t>(block - 2)));
+}
+
 void draw_sample(const CampaignSpec& spec, const Sampler& sampler, long long i, double* codes) {
   const auto dims = spec.dispersions.size();
   std::vector<double> u(dims);
-  sampler.point(i, u.data());
+  if (spec.sensitivity.sobol()) {
+    const SobolDesignRow row = sobol_design_row(spec, i);
+    std::vector<double> ab(2 * dims);
+    sampler.point(row.base_row, ab.data());
+    saltelli_point(ab.data(), ab.data() + dims, static_cast<int>(dims), row.block, sobol_columns(spec), u.data());
+  } else {
+    sampler.point(i, u.data());
+  }
   for (std::size_t d = 0; d < dims; ++d) codes[d] = draw_code(spec.dispersions[d], u[d]);
 }
 

@@ -16,6 +16,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/montecarlo/campaign_spec.hpp"
@@ -57,7 +58,26 @@ double sobol_coordinate(long long index, int d);
 // binary digit): digit k of the result depends on digits 0..k of x only.
 std::uint32_t owen_scramble(std::uint32_t x, std::uint32_t seed);
 
-// The draw codes (see dispersion.hpp) of sample i, one per dispersion.
+// The sampler a campaign draws from: spec.samples points of one coordinate
+// per dispersion; for a sobol sensitivity, base_samples points of twice that
+// (point k: row k of A, then row k of B).
+Sampler campaign_sampler(const CampaignSpec& spec);
+
+// A sobol design's sample i: block i % (D + 2) of base row i / (D + 2), D the
+// varying dispersions (blocks as in sobol.hpp: A, B, then A_B^(m) for the
+// m-th varying dispersion), so that every base row's blocks are neighbours.
+struct SobolDesignRow {
+  long long base_row = 0;
+  int block = 0;
+};
+SobolDesignRow sobol_design_row(const CampaignSpec& spec, long long i);
+// The indices in spec.dispersions of the varying dispersions (the design's columns).
+std::vector<int> sobol_columns(const CampaignSpec& spec);
+// "A", "B", or "AB" and the dispersion's index in /dispersions ("AB3").
+std::string sobol_block_name(const CampaignSpec& spec, int block);
+
+// The draw codes (see dispersion.hpp) of sample i, one per dispersion;
+// `sampler` is campaign_sampler(spec).
 void draw_sample(const CampaignSpec& spec, const Sampler& sampler, long long i, double* codes);
 
 // Sample i's /simulation/seed when the campaign draws one (53 bits, so that

@@ -137,5 +137,30 @@ check "partial csv ends with a full line" test "$(tail -c 1 "$work/int/samples.c
 check "no temporary left after SIGINT" test -z "$(ls -a "$work/int" | grep tmp)"
 check "interrupted run says so" grep -q 'partial: interrupted' "$work/int.txt"
 
+# A sobol design: N (D + 2) samples, a block column, the indices in the
+# summary; the same for one and two threads, for two shards merged, and on replay.
+jq '.sensitivity = {"method": "sobol", "base_samples": 6, "bootstrap": 50} | del(.samples)' "$work/campaign.json" \
+  >"$work/sobol.json"
+"$ftclab" mc "$work/sobol.json" --threads 1 --out "$work/sobol1" --quiet >/dev/null 2>&1
+check "sobol mc exits 0" test $? -eq 0
+check "sobol: 6 x (3 + 2) samples x 2 controllers" test "$(tail -n +2 "$work/sobol1/samples.csv" | wc -l)" -eq 60
+check "sobol: block column" grep -q '^sample,controller,block,/faults/0/effectiveness,' "$work/sobol1/samples.csv"
+check "sobol: row 4 is AB2 (blocks A, B, AB0, AB1, AB2)" grep -q '^4,aftc,AB2,' "$work/sobol1/samples.csv"
+check "sobol: indices in the summary" jq -e '.sobol.ctc.max_error_after_settle["/faults/0/effectiveness"].total_ci95 | length == 2' \
+  "$work/sobol1/summary.json"
+"$ftclab" mc "$work/sobol.json" --threads 2 --out "$work/sobol2" --quiet >/dev/null 2>&1
+check "sobol: same rows for 2 threads" cmp -s "$work/sobol1/samples.csv" "$work/sobol2/samples.csv"
+check "sobol: same indices for 2 threads" test "$(jq -S .sobol "$work/sobol1/summary.json")" = "$(jq -S .sobol "$work/sobol2/summary.json")"
+"$ftclab" mc "$work/sobol.json" --shard 0/2 --out "$work/sobol_s0" --quiet >/dev/null 2>&1
+"$ftclab" mc "$work/sobol.json" --shard 1/2 --out "$work/sobol_s1" --quiet >/dev/null 2>&1
+"$ftclab" merge "$work/sobol_s0" "$work/sobol_s1" --out "$work/sobol_m" >/dev/null 2>&1
+check "sobol: merged shards give the same indices" \
+  test "$(jq -S .sobol "$work/sobol1/summary.json")" = "$(jq -S .sobol "$work/sobol_m/summary.json")"
+check "sobol: replay of row 17 equals its rows" \
+  test "$("$ftclab" mc "$work/sobol.json" --replay 17 --format csv | tail -n +2)" = "$(grep '^17,' "$work/sobol1/samples.csv")"
+"$ftclab" mc "$work/sobol.json" --samples 20 --out "$work/sobol_bad" >/dev/null 2>"$work/sobol_bad.txt"
+check "sobol: an inconsistent --samples is refused (exit 2)" test $? -eq 2
+check "sobol: and says why" grep -q '/samples: a sobol design runs base_samples x (varying dispersions + 2) = 6 x 5 = 30' "$work/sobol_bad.txt"
+
 echo "$pass passed, $failures failed"
 test "$failures" -eq 0

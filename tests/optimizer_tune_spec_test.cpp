@@ -82,6 +82,7 @@ TEST(TuneSpec, DefaultsAndTheNormalisedRoundTrip) {
   const json normalised = tune_to_json(s);
   EXPECT_EQ(tune_to_json(tune_from_json(normalised)), normalised);
   EXPECT_FALSE(normalised["campaign"].contains("samples"));  // owned by train_samples
+  EXPECT_FALSE(normalised["campaign"].contains("sensitivity"));  // tune's samples are plain draws
   EXPECT_EQ(normalised["parameters"][0]["initial"], 0.15);
 }
 
@@ -151,6 +152,7 @@ TEST(TuneSpec, ErrorsNameTheField) {
   EXPECT_EQ(tune_error(with("/campaign/samples", 10)), "/campaign/samples");
   EXPECT_EQ(tune_error(with("/campaign/controllers", json::array({"aftc"}))), "/campaign/controllers");
   EXPECT_EQ(tune_error(with("/campaign/stop", {{"ci_halfwidth", 0.1}})), "/campaign/stop");
+  EXPECT_EQ(tune_error(with("/campaign/sensitivity", {{"method", "sobol"}})), "/campaign/sensitivity");
   EXPECT_EQ(tune_error(with("/campaign/scenario/faults/0/effectiveness", 1.3)), "/campaign/scenario/faults/0/effectiveness");
   EXPECT_EQ(tune_error(with("/campaign/dispersions/0/path", "/no/such")), "/campaign/dispersions/0/path");
   EXPECT_EQ(tune_error(with("/campaign/dispersions/0",

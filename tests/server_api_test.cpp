@@ -234,6 +234,30 @@ TEST_F(Api, MontecarloJobGivesTheCliSummaryAndRows) {
   }
 }
 
+// A sobol design is a montecarlo job like any other: its N (D + 2) samples
+// are the progress total, and its summary (with "sobol") and rows are the CLI's.
+TEST_F(Api, MontecarloJobRunsASobolDesign) {
+  start();
+  json doc = short_campaign(4);
+  doc.erase("samples");
+  doc["controllers"] = {"aftc"};
+  doc["sensitivity"] = {{"method", "sobol"}, {"base_samples", 4}, {"bootstrap", 20}};  // 4 x (4 + 2) samples
+  const long long id = submit(*c, "montecarlo", doc, "sobol design");
+  const json done = wait_finished(*c, id);
+  ASSERT_EQ(done["status"], "succeeded") << done.dump();
+  EXPECT_EQ(done["progress"]["total"], 24);
+  const CampaignResult expected = run_campaign(campaign_from_json(doc), with_threads(1));
+  auto res = c->Get(path(id, "/result").c_str());
+  ASSERT_TRUE(res);
+  const json summary = json::parse(res->body);
+  ASSERT_TRUE(summary.contains("sobol"));
+  EXPECT_EQ(summary["sobol"]["aftc"]["max_error_after_settle"]["rows"], 4);
+  EXPECT_EQ(without_run_facts(summary).dump(), without_run_facts(summary_json(expected)).dump());
+  auto csv = c->Get(path(id, "/samples.csv").c_str());
+  ASSERT_TRUE(csv);
+  EXPECT_EQ(csv->body, samples_csv(expected));
+}
+
 TEST_F(Api, ValidateNormalisesAndRunsNothing) {
   start();
   int status = 0;

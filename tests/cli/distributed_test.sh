@@ -105,6 +105,16 @@ if [ "$with_mpi" = "ON" ]; then
   check "the summary counts the ranks" grep -q '"processes": 2' "$work/mpi/summary.json"
   check "only rank 0 prints" test "$(grep -c '^wrote ' "$work/mpi.txt")" -eq 1
 
+  # A sobol design split across ranks: the same rows and indices as one process.
+  jq 'del(.samples, .stop) | .sensitivity = {"method": "sobol", "base_samples": 20, "bootstrap": 50}' \
+    "$work/campaign.json" >"$work/sobol.json"
+  "$ftclab" mc "$work/sobol.json" --threads 1 --quiet --out "$work/sobol-one" >/dev/null 2>&1
+  "${mpirun[@]}" "$ftclab" mc "$work/sobol.json" --threads 1 --quiet --out "$work/sobol-mpi" >/dev/null 2>&1
+  check "mpirun -np 2 sobol design exits 0" test $? -eq 0
+  check "mpirun -np 2 sobol design equals one process (rows and indices)" same_outputs "$work/sobol-one" "$work/sobol-mpi"
+  check "the sobol summary has the indices" jq -e '.sobol.aftc.max_error_after_settle.rows == 20' \
+    "$work/sobol-mpi/summary.json"
+
   # A plugin controller: every rank loads the same file; rows equal one process's.
   if [ -n "$plugin" ]; then
     jq '.controllers = ["adaptive_smc", "aftc"]' "$work/campaign.json" >"$work/plugin-campaign.json"

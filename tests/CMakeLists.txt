@@ -15,8 +15,10 @@ set(FTCLAB_UNIT_TESTS
   montecarlo_results_test
   montecarlo_runner_test
   montecarlo_sampling_test
+  montecarlo_sobol_test
   montecarlo_spec_test
   montecarlo_statistics_test
+  sobol_test
   reproduction_test
   rk4_test
   scenario_json_test
@@ -48,8 +50,8 @@ foreach(test ${FTCLAB_UNIT_TESTS})
     add_test(NAME ${test} COMMAND ${test})
   endif()
 endforeach()
-foreach(test lanes_test montecarlo_contenders_test montecarlo_results_test montecarlo_runner_test montecarlo_sampling_test montecarlo_spec_test
-             montecarlo_statistics_test)
+foreach(test lanes_test montecarlo_contenders_test montecarlo_results_test montecarlo_runner_test montecarlo_sampling_test
+             montecarlo_sobol_test montecarlo_spec_test montecarlo_statistics_test sobol_test)
   target_link_libraries(${test} PRIVATE ftclab::montecarlo)
 endforeach()
 target_compile_definitions(scenario_json_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
@@ -104,6 +106,10 @@ if(NOT (FTCLAB_SANITIZE AND kdl_reference_test IN_LIST FTCLAB_RELEASE_ONLY_TESTS
                                            $<TARGET_FILE:ftclab> ${PROJECT_SOURCE_DIR}/examples)
   set_tests_properties(kdl_reference_test PROPERTIES TIMEOUT 300)
 endif()
+# ftclab's Sobol' indices recomputed by OpenTURNS (python3-openturns) from
+# sobol_test's own Ishigami and G-function designs and model values.
+add_test(NAME sobol_reference_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reference/sobol_reference_test.sh
+                                         $<TARGET_FILE:sobol_test>)
 
 # The job service (server/): in-process tests against a real server on an
 # ephemeral loopback port and a real SQLite store in a temporary folder.

@@ -20,7 +20,7 @@ ApiError store_corrupt_error(const StoreCorrupt& e) {
 
 ApiError storage_error(const StorageError& e) {
   return ApiError(503, e.code(),
-                  std::string("the server's storage refused a write (") +
+                  std::string("the server's storage refused an operation (") +
                       (e.no_space() ? "no space left" : "an I/O error") +
                       "); try again later (the server log has the details)");
 }

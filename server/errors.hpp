@@ -43,7 +43,7 @@ ApiError invalid_spec(const SpecError& e, const std::string& prefix);
 // points to `ftclab store check`, never the damaged bytes.
 ApiError store_corrupt_error(const StoreCorrupt& e);
 
-// 503 storage_full or io_error: the server's storage refused a write (the
+// 503 storage_full or io_error: the server's storage refused an operation (the
 // disk is full, an I/O error); it may pass, so the request can be repeated.
 // The file and the system's message go to the log.
 ApiError storage_error(const StorageError& e);

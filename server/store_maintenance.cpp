@@ -80,10 +80,11 @@ std::string immutable_uri(const std::string& file) {
 // How the check opens a store. A reader of a WAL store needs its -shm file
 // (created when missing) and its -wal: on read-only media, or in a folder it
 // may not write, SQLite cannot make them and answers "unable to open
-// database file" for a sound store. Then, when no write-ahead log holds
-// changes, everything is in the main file and nothing can change it: it is
-// read as immutable. A log with changes is read as it is (SQLite reads it
-// with a read-only -shm); without its -shm it cannot be read here at all.
+// database file" for a sound store. A -shm file that is there is used (a
+// server that may be writing keeps one; SQLite reads through it read-only).
+// Without one no connection is open, and when no write-ahead log holds
+// changes everything is in the main file: it is read as immutable. A log
+// with changes but no -shm cannot be read here at all.
 struct CheckOpen {
   std::string name;  // what sqlite3_open_v2 gets
   int flags = SQLITE_OPEN_READONLY;
@@ -97,11 +98,14 @@ CheckOpen how_to_open(const std::string& file) {
   if (::access(folder.c_str(), W_OK) == 0) return {file, SQLITE_OPEN_READONLY, "", ""};
   const std::string why = errno == EROFS ? "read-only media" : "a folder this user may not write";
   const bool log_with_changes = fs::exists(file + "-wal", ec) && fs::file_size(file + "-wal", ec) > 0;
-  if (!log_with_changes)
-    return {immutable_uri(file), SQLITE_OPEN_READONLY | SQLITE_OPEN_URI,
-            "the store is on " + why + " and its write-ahead log holds no changes: read as immutable", ""};
+  // A connection that may be writing (a server run by another user) keeps a
+  // -shm file: then the store is read through it, never as immutable.
   if (fs::exists(file + "-shm", ec))
     return {file, SQLITE_OPEN_READONLY, "the store is on " + why + ": its write-ahead log was read through its -shm file", ""};
+  if (!log_with_changes)
+    return {immutable_uri(file), SQLITE_OPEN_READONLY | SQLITE_OPEN_URI,
+            "the store is on " + why + " and no connection is open (no -shm file); its write-ahead log holds no "
+            "changes: read as immutable", ""};
   return {file, SQLITE_OPEN_READONLY, "",
           "the store is on " + why + " and its write-ahead log " + file +
               "-wal holds changes, but its -shm file is missing and cannot be made here; copy the data folder to "

@@ -37,7 +37,7 @@ void WorkerPool::stop() {
     const std::lock_guard<std::mutex> lock(mutex_);
     for (const auto& [id, end] : unrecorded_) ids.push_back(id);
   }
-  for (const long long id : ids) record_unrecorded_end(id);
+  for (const long long id : ids) record_unrecorded_end(id, Pace::now);
   const std::lock_guard<std::mutex> lock(mutex_);
   for (const auto& [id, end] : unrecorded_)
     std::cerr << "ftclab serve: the end of job " << id << " (" << to_string(end.outcome.status)
@@ -175,16 +175,20 @@ void WorkerPool::end_job(long long id, const std::shared_ptr<JobControl>& contro
   // pass within moments: two more attempts at once, with short pauses.
   for (int attempt = 1; attempt < kAttemptsAtOnce; ++attempt) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100 * attempt));
-    if (record_unrecorded_end(id)) return;
+    if (record_unrecorded_end(id, Pace::now)) return;
   }
 }
 
-bool WorkerPool::record_unrecorded_end(long long id) {
+bool WorkerPool::record_unrecorded_end(long long id, Pace pace) {
   const std::lock_guard<std::mutex> lock(mutex_);
   const auto it = unrecorded_.find(id);
   if (it == unrecorded_.end()) return true;
   UnrecordedEnd& end = it->second;
-  end.last_attempt = std::chrono::steady_clock::now();
+  // Checked here, under the lock: several workers woken at once would
+  // otherwise each retry the same end and use up its refusals in moments.
+  const auto now = std::chrono::steady_clock::now();
+  if (pace == Pace::at_most_once_a_second && now - end.last_attempt < kRetryPause) return false;
+  end.last_attempt = now;
   std::string error;
   bool recorded = write_end(store_, id, end.outcome, end.progress_done, error);
   bool as_failure = false;
@@ -215,7 +219,7 @@ void WorkerPool::record_unrecorded_ends() {
     for (const auto& [id, end] : unrecorded_)
       if (now - end.last_attempt >= kRetryPause) due.push_back(id);
   }
-  for (const long long id : due) record_unrecorded_end(id);
+  for (const long long id : due) record_unrecorded_end(id, Pace::at_most_once_a_second);
 }
 
 }  // namespace ftclab::server

@@ -73,8 +73,10 @@ class WorkerPool {
   // once (a transient error), else kept in unrecorded_.
   void end_job(long long id, const std::shared_ptr<JobControl>& control, const JobOutcome& out);
   // One attempt to write a kept end (under the pool's lock, as end_job's
-  // first); true when it is recorded or no longer kept.
-  bool record_unrecorded_end(long long id);
+  // first); true when it is recorded or no longer kept. The periodic retries
+  // are paced (kRetryPause since the last attempt, whichever worker made it).
+  enum class Pace { now, at_most_once_a_second };
+  bool record_unrecorded_end(long long id, Pace pace);
   // One attempt for each kept end that is due (kRetryPause).
   void record_unrecorded_ends();
 

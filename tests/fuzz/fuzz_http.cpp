@@ -25,10 +25,12 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <random>
 #include <string>
 #include <string_view>
 #include <thread>
 
+#include "core/util/fnv1a.hpp"
 #include "core/util/json_parse.hpp"
 #include "server/http_api.hpp"
 #include "tests/fuzz/fuzz_check.hpp"
@@ -41,6 +43,31 @@ namespace {
 
 constexpr const char* kToken = "fuzz-token";
 constexpr const char* kSecret = "FTCLAB-FUZZ-SECRET-7f3a";  // in a file beside the web folder, never to be served
+
+// The secret file's text: kSecret and a marker drawn at start-up. The marker
+// is only ever compared by its hash, so the fuzzer cannot learn it and send
+// it: a response that holds it served the file, whatever the request was.
+struct SecretFile {
+  std::string text;
+  std::uint64_t hash;
+};
+const SecretFile& secret_file() {
+  static const SecretFile f = [] {
+    std::random_device random;
+    char marker[17];
+    std::snprintf(marker, sizeof marker, "%08x%08x", random(), random());
+    const std::string text = std::string(kSecret) + marker;
+    return SecretFile{text, fnv1a64(text)};
+  }();
+  return f;
+}
+
+bool holds_the_secret_file(const std::string& body) {
+  const std::size_t n = secret_file().text.size();
+  for (std::size_t at = body.find(kSecret); at != std::string::npos; at = body.find(kSecret, at + 1))
+    if (body.size() - at >= n && fnv1a64(std::string_view(body).substr(at, n)) == secret_file().hash) return true;
+  return false;
+}
 
 server::ServerOptions options_for(const fs::path& root) {
   server::ServerOptions o;
@@ -108,7 +135,7 @@ server::Server& the_server() {
     fs::create_directories(root / "web" / "assets");
     std::ofstream(root / "web" / "index.html") << "<!doctype html><title>ftclab</title>\n";
     std::ofstream(root / "web" / "assets" / "app.js") << "export const x = 1;\n";
-    std::ofstream(root / "secret.txt") << kSecret << "\n";
+    std::ofstream(root / "secret.txt") << secret_file().text << "\n";
     const server::ServerOptions o = options_for(root);
     make_finished_jobs(o);
     // Removed at a normal exit (after the server, whose destructor runs
@@ -217,8 +244,9 @@ std::size_t dechunk(const std::string& a, std::size_t at, std::string& body) {
 // learns it from this very comparison), so an error message that quotes the
 // request may quote it back; the file is served only if it was not asked for.
 void check_body(int status, const std::string& head, const std::string& body, bool secret_may_echo) {
+  FTCLAB_FUZZ_CHECK(!holds_the_secret_file(body), "a file from outside the web folder was served");
   FTCLAB_FUZZ_CHECK(secret_may_echo || body.find(kSecret) == std::string::npos,
-                    "a file from outside the web folder was served");
+                    "a file from outside the web folder was served (or its first words)");
   if (lower(header(head, "Content-Type")).find("json") == std::string::npos) {
     FTCLAB_FUZZ_CHECK(status < 400 || body.empty(), "an error body that is not JSON: " + head);
     return;

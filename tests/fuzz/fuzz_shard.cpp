@@ -65,8 +65,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const std::runtime_error&) {
     return 0;
   }
-  FTCLAB_FUZZ_CHECK(merged.samples.size() <= 1, "more samples than shard.bin holds");
-  for (const SampleOutcome& s : merged.samples)
-    FTCLAB_FUZZ_CHECK(s.index >= 0 && s.index < merged.spec.samples, "a sample outside its campaign");
+  FTCLAB_FUZZ_CHECK(merged.samples.size() == 1, "an accepted merge without exactly the sample of shard.bin");
+  FTCLAB_FUZZ_CHECK(merged.samples[0].index == 0 && merged.spec.samples >= 1, "the sample is not the campaign's first");
   return 0;
 }

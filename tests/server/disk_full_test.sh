@@ -73,8 +73,8 @@ kill -TERM "$pid"; wait "$pid" 2>/dev/null
 
 # 2. A full file system: a 1-MiB tmpfs in the server's own mount namespace.
 mkdir -p "$work/tmpfs"
-if unshare -m sh -c "mount -t tmpfs -o size=1m tmpfs '$work/tmpfs'" 2>/dev/null; then
-  unshare -m sh -c 'mount -t tmpfs -o size=1m tmpfs "$1" && exec "$2" serve --port 0 --data "$1/data" --workers 1 --job-threads 1' \
+if unshare -m --propagation private sh -c "mount -t tmpfs -o size=1m tmpfs '$work/tmpfs'" 2>/dev/null; then
+  unshare -m --propagation private sh -c 'mount -t tmpfs -o size=1m tmpfs "$1" && exec "$2" serve --port 0 --data "$1/data" --workers 1 --job-threads 1' \
     sh "$work/tmpfs" "$ftclab" >"$work/tmpfs.log" 2>&1 &
   pid=$!
   pids+=("$pid")

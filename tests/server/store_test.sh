@@ -109,7 +109,7 @@ stop_server "$pid"
 # so that nothing leaks out and it ends with the command. As root, chmod would
 # not stop writes; a read-only mount does.
 on_read_only() {  # on_read_only DIR CMD...: CMD with DIR mounted read-only
-  unshare -m sh -c 'mount --bind "$1" "$1" && mount -o remount,bind,ro "$1" && shift && exec "$@"' sh "$@"
+  unshare -m --propagation private sh -c 'mount --bind "$1" "$1" && mount -o remount,bind,ro "$1" && shift && exec "$@"' sh "$@"
 }
 mkdir -p "$work/probe"
 if on_read_only "$work/probe" true 2>/dev/null && ! on_read_only "$work/probe" touch "$work/probe/x" 2>/dev/null; then

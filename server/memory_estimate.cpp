@@ -17,8 +17,8 @@ constexpr double kPerAllocation = 32;
 // simulator's state per thread, the store's statements.
 constexpr double kPerJob = 4 << 20;
 // A search record: its values, constraints and the details it keeps (the
-// aggregate of its campaign), measured at about 2 KiB for tune.
-constexpr double kPerEvaluation = 3 << 10, kPerVariable = 24;
+// aggregate of its campaign), measured at about 0.8 KiB for tune (memory_estimate_test).
+constexpr double kPerEvaluation = 1 << 10, kPerVariable = 24;
 // A dispersion, per controller and once more: its values in the summary's
 // worst cases and its correlations, and its field in the scenario copies.
 constexpr double kPerDispersion = 2 << 10;

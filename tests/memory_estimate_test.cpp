@@ -15,6 +15,7 @@
 
 #include "core/montecarlo/results.hpp"
 #include "core/montecarlo/runner.hpp"
+#include "optimizer/tune.hpp"
 #include "server/memory_estimate.hpp"
 #include "tests/montecarlo_fixtures.hpp"
 
@@ -52,12 +53,12 @@ namespace ftclab::testing {
 namespace {
 
 // The peak heap above what was live before, of running and summarising `spec`.
-double measured_peak(const CampaignSpec& spec) {
+double measured_peak(const CampaignSpec& spec, int threads) {
   const long long before = live.load();
   peak.store(before);
   {
     RunOptions o;
-    o.threads = 1;
+    o.threads = threads;
     const CampaignResult r = run_campaign(spec, o);
     const nlohmann::json summary = summary_json(r);
     EXPECT_EQ(r.errors(), 0);
@@ -83,10 +84,10 @@ json campaign_shape(int samples, int dispersions, const std::vector<std::string>
   return doc;
 }
 
-void expect_bounded(const json& doc) {
+void expect_bounded(const json& doc, int threads = 1) {
   const CampaignSpec spec = campaign_from_json(doc);
   const server::MemoryEstimate e = server::campaign_memory(spec, "");
-  const double measured = measured_peak(spec);
+  const double measured = measured_peak(spec, threads);
   ::testing::Test::RecordProperty("measured_bytes", std::to_string(measured));
   ::testing::Test::RecordProperty("estimated_bytes", std::to_string(e.bytes));
   std::printf("measured %.4g bytes, estimated %.4g: %s\n", measured, e.bytes, e.what.c_str());
@@ -98,12 +99,48 @@ TEST(MemoryEstimate, BoundsACampaignOfManySamples) {
   expect_bounded(campaign_shape(30'000, 2, {"aftc", "ctc", "ntsmc"}, "random"));
 }
 
+TEST(MemoryEstimate, BoundsACampaignOnTwoThreads) {  // each thread holds its own scenarios and batch
+  expect_bounded(campaign_shape(30'000, 2, {"aftc", "ctc", "ntsmc"}, "random"), 2);
+}
+
 TEST(MemoryEstimate, BoundsACampaignOfManyDispersions) {
   expect_bounded(campaign_shape(600, 400, {"aftc", "ctc"}, "random"));
 }
 
 TEST(MemoryEstimate, BoundsALatinHypercube) {
   expect_bounded(campaign_shape(600, 400, {"ctc"}, "lhs"));
+}
+
+// A search keeps every evaluation: a tune of 8000 evaluations of very short
+// runs, whose memory is its history.
+TEST(MemoryEstimate, BoundsATuningSearch) {
+  json campaign = campaign_shape(2, 1, {"aftc"}, "random");
+  for (const char* key : {"samples", "controllers", "seed"}) campaign.erase(key);  // the tune's to set
+  json doc = {{"campaign", campaign},
+              {"controller", "aftc"},
+              {"parameters", {{{"name", "k1"}, {"low", 0.01}, {"high", 5}, {"scale", "log"}}}},
+              {"objective", {{"metric", "max_error_after_settle"}, {"aggregate", "mean"}}},
+              {"algorithm", "GN_DIRECT_L"},
+              {"max_evaluations", 8000},
+              {"train_samples", 2},
+              {"validation_samples", 4}};
+  const TuneSpec spec = tune_from_json(doc);
+  const server::MemoryEstimate e =
+      server::search_memory(spec.evaluation_budget(), static_cast<int>(spec.parameters.size()), "/max_evaluations",
+                            server::campaign_memory(spec.campaign, "/campaign", spec.validation_samples));
+  const long long before = live.load();
+  peak.store(before);
+  long long evaluations = 0;
+  {
+    TuneOptions o;
+    o.threads = 1;
+    evaluations = tune(spec, o).search.evaluations();
+  }
+  const double measured = static_cast<double>(peak.load() - before);
+  std::printf("measured %.4g bytes, estimated %.4g: %s\n", measured, e.bytes, e.what.c_str());
+  ASSERT_GE(evaluations, 6000);  // the history is what is measured
+  EXPECT_LE(measured, e.bytes) << e.what;
+  EXPECT_LE(e.bytes, 3 * measured) << e.what << "; measured " << measured;
 }
 
 TEST(MemoryEstimate, RefusesWhatExceedsTheLimit) {

@@ -321,6 +321,18 @@ TEST_F(Input, TheMemoryOfAJobIsLimited) {
   EXPECT_EQ(stored_jobs(), 0);
 }
 
+// A search keeps every evaluation: 1e5 of them take about 100 MiB.
+TEST_F(Input, TheMemoryOfASearchIsLimited) {
+  if (!server::kind_available(server::JobKind::tune)) GTEST_SKIP() << "built without the optimizer";
+  server::ServerOptions o = options_for(dir);
+  o.limits.max_job_memory = 64 << 20;
+  start(o);
+  EXPECT_EQ(refused_spec("tune", tune_spec(100'000, 8, 16)), "/spec/max_evaluations") << last_message;
+  EXPECT_NE(last_message.find("100000 evaluations kept"), std::string::npos) << last_message;
+  EXPECT_EQ(validate_status({{"kind", "tune"}, {"spec", tune_spec(1000, 8, 16)}}), 200) << last_message;
+  EXPECT_EQ(stored_jobs(), 0);
+}
+
 TEST_F(Input, CampaignStepsAreCheckedAtTheCornerOfTheDispersions) {
   server::ServerOptions o = options_for(dir);
   o.limits.max_steps = 1'000'000;

@@ -131,6 +131,19 @@ JobOutcome run_montecarlo(const JobRecord& job, JobStore& store, JobControl& con
 
 }  // namespace
 
+std::string relative_to_data(std::string message, const std::string& data_dir) {
+  if (data_dir.empty()) return message;
+  const auto replace_all = [&message](const std::string& from, const std::string& to) {
+    for (std::size_t at = message.find(from); at != std::string::npos; at = message.find(from, at + to.size()))
+      message.replace(at, from.size(), to);
+  };
+  std::string folder = data_dir;
+  while (folder.size() > 1 && folder.back() == '/') folder.pop_back();
+  replace_all(folder + "/", "");
+  replace_all(folder, "the data folder");
+  return message;
+}
+
 bool kind_available(JobKind kind) {
   return kind == JobKind::simulate || kind == JobKind::montecarlo || optimizer_available();
 }
@@ -217,7 +230,7 @@ JobOutcome run_job(const JobRecord& job, JobStore& store, JobControl& control, c
     return {JobStatus::failed, "", "", {"controller_failed", e.what(), ""}};
   } catch (const StorageError& e) {  // disk full or an I/O error: the machine's state, not a fault of ours
     std::cerr << "ftclab serve: job " << job.id << " (" << to_string(job.kind) << ") failed: " << e.what() << std::endl;
-    return {JobStatus::failed, "", "", {e.code(), e.what(), ""}};
+    return {JobStatus::failed, "", "", {e.code(), relative_to_data(e.what(), settings.data_dir), ""}};
   } catch (const std::exception& e) {
     return {JobStatus::failed, "", "", internal_error(job, e)};
   }

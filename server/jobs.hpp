@@ -99,7 +99,14 @@ struct RunSettings {
   // Refusals of a job's end by the store (WorkerPool::UnrecordedEnd) before
   // the job is recorded failed (store_error) instead, if the store takes that.
   int end_refusals_before_failing = kEndRefusalsBeforeFailing;
+  // The data folder, whose path job-visible messages do not show (files in
+  // it are named relative to it; the log has the whole path).
+  std::string data_dir;
 };
+
+// `message` with the data folder's path taken out: "DIR/ftclab.db" becomes
+// "ftclab.db", the folder itself "the data folder".
+std::string relative_to_data(std::string message, const std::string& data_dir);
 
 // How a run ended. `status` queued means: stopped by the server's shutdown,
 // to be resumed at the next start.

@@ -15,6 +15,7 @@ RunSettings run_settings(const ServerOptions& o, ServiceMetrics& metrics, const 
   s.metrics = &metrics;
   s.slurm = slurm;
   s.end_refusals_before_failing = o.end_refusals_before_failing;
+  s.data_dir = o.data_dir;
   return s;
 }
 

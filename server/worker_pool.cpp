@@ -169,7 +169,7 @@ void WorkerPool::end_job(long long id, const std::shared_ptr<JobControl>& contro
     if (write_end(store_, id, out, progress_done, error)) return;
     std::cerr << "ftclab serve: cannot record the end of job " << id << " (" << to_string(out.status)
               << "): " << error << "; kept in memory and written again until the store takes it" << std::endl;
-    unrecorded_[id] = {out, progress_done, unix_now(), 1, error, std::chrono::steady_clock::now()};
+    unrecorded_[id] = {out, progress_done, unix_now(), 1, relative_to_data(error, settings_.data_dir), std::chrono::steady_clock::now()};
   }
   // A transient error (a full disk that a cleaner frees, a flaky device) may
   // pass within moments: two more attempts at once, with short pauses.
@@ -194,7 +194,7 @@ bool WorkerPool::record_unrecorded_end(long long id, Pace pace) {
   bool as_failure = false;
   if (!recorded) {
     ++end.refusals;
-    end.last_error = error;
+    end.last_error = relative_to_data(error, settings_.data_dir);
     if (end.refusals >= settings_.end_refusals_before_failing) {
       // The store may work and refuse only this outcome (too large, a bad
       // page): the job fails visibly rather than running forever.

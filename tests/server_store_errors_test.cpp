@@ -90,7 +90,8 @@ TEST_F(StoreErrors, AnEndTheStoreRefusesIsKeptThenRecordedWhenTheStoreWorksAgain
   EXPECT_GE(pending["unrecorded_end"]["refusals"].get<int>(), 1);
   const std::string why = pending["unrecorded_end"]["store_error"];
   EXPECT_NE(why.find("database or disk is full"), std::string::npos) << why;
-  EXPECT_NE(why.find(store_file()), std::string::npos) << why;
+  EXPECT_NE(why.find("ftclab.db"), std::string::npos) << why;  // the file, named in the data folder
+  EXPECT_EQ(why.find(dir.path().string()), std::string::npos) << why;  // whose path the client is not told
   EXPECT_FALSE(pending["cancel_requested"].get<bool>());
   EXPECT_TRUE(pending["progress"]["rate"].is_null());
   EXPECT_EQ(pending["progress"]["eta_seconds"], 0.0);
@@ -154,7 +155,8 @@ TEST_F(StoreErrors, ACampaignThatCannotStoreItsRowsFailsWithTheStoragesCode) {
     EXPECT_EQ(done["error"]["code"], code) << done.dump();
     const std::string message = done["error"]["message"];
     EXPECT_NE(message.find("storing the campaign's rows"), std::string::npos) << message;
-    EXPECT_NE(message.find(file), std::string::npos) << message;
+    EXPECT_NE(message.find("ftclab.db"), std::string::npos) << message;
+    EXPECT_EQ(message.find(folder.path().string()), std::string::npos) << message;
     EXPECT_NE(message.find(text), std::string::npos) << message;
     // The rows stored before the disk refused them stay: a retry resumes from them.
     EXPECT_GT(stored_rows(), 0);

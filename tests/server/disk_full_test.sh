@@ -47,7 +47,7 @@ scenario='{"simulation": {"duration": 0.2, "dt": 0.001}, "evaluation": {"settle_
 campaign="{\"kind\": \"montecarlo\", \"spec\": {\"scenario\": $scenario, \"controllers\": [\"aftc\", \"ctc\"], \"samples\": 4000, \"seed\": 3}}"
 
 # expect_storage_full NAME DATA LOG TEXT: submits the campaign, which must fail
-# with storage_full naming DATA/ftclab.db and saying TEXT.
+# with storage_full naming ftclab.db (not the path DATA) and saying TEXT.
 expect_storage_full() {
   local id job
   id=$(api /jobs -X POST -H 'Content-Type: application/json' --data-binary "$campaign" | jq -r .id)
@@ -57,7 +57,8 @@ expect_storage_full() {
   check "$1: it failed" test "$(jq -r .status <<<"$job")" = failed
   check "$1: with error.code storage_full, not internal" test "$(jq -r .error.code <<<"$job")" = storage_full
   check "$1: the message says what was written" grep -q "storing the campaign's rows" <<<"$(jq -r .error.message <<<"$job")"
-  check "$1: the message names the store file" grep -qF "$2/ftclab.db" <<<"$(jq -r .error.message <<<"$job")"
+  check "$1: the message names the store file" grep -qF "ftclab.db" <<<"$(jq -r .error.message <<<"$job")"
+  check "$1: and not the server's path to it" bash -c '! grep -qF "$1" <<<"$2"' _ "$2" "$(jq -r .error.message <<<"$job")"
   check "$1: the message says why" grep -qF "$4" <<<"$(jq -r .error.message <<<"$job")"
   check "$1: the log says so" grep -q "job $id (montecarlo) failed: storing the campaign's rows" "$3"
 }

@@ -92,8 +92,14 @@ CampaignSpec load_spec(const McArgs& args) {
       throw SpecError("/seed", "--seed expects a non-negative integer, got '" + escape_invalid_utf8(*args.seed) + "'");
     doc["seed"] = seed;
   }
-  return campaign_from_json(
-      with_sets(std::move(doc), args.sets, [](const nlohmann::json& d) { return campaign_to_json(campaign_from_json(d)); }));
+  return campaign_from_json(with_sets(std::move(doc), args.sets, [](const nlohmann::json& d) {
+    const CampaignSpec c = campaign_from_json(d);
+    nlohmann::json normalised = campaign_to_json(c);
+    // A sobol design derives its sample count: a --set of the design (its
+    // base_samples, a dispersion) must not meet the count of the old one.
+    if (c.sensitivity.sobol()) normalised.erase("samples");
+    return normalised;
+  }));
 }
 
 int replay(const McArgs& args, CampaignSpec spec) {

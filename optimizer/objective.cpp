@@ -54,7 +54,7 @@ BatchFigures batch_figures(const TuneSpec& spec, const std::vector<SampleOutcome
     const RunRecord& r = s.runs.at(0);
     if (!r.ok()) ++f.errors;
     else if (r.metrics.diverged) ++f.diverged;
-    const bool success = r.ok() && r.metrics.success;
+    const bool success = r.succeeded();
     f.successes += success ? 1 : 0;
     f.success_values.push_back(success ? 1 : 0);
   }

@@ -8,6 +8,7 @@
 
 #include <nlopt.hpp>
 
+#include "core/montecarlo/campaign_fields.hpp"
 #include "core/montecarlo/ranks.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/util/atomic_file.hpp"
@@ -453,7 +454,10 @@ json tuned_scenario_json(const TuneResult& r) { return scenario_to_json(scenario
 
 json tuned_contender_json(const TuneResult& r) {
   const Scenario tuned = scenario_with_gains(r.spec, r.best.gains);
-  return contender_to_json({r.spec.controller + "_tuned", r.spec.controller, tuned.controller});
+  // A name the campaign reader takes, however long the controller's own.
+  const std::string suffix = "_tuned";
+  const std::string name = r.spec.controller.substr(0, kMaxContenderNameLength - suffix.size()) + suffix;
+  return contender_to_json({name, r.spec.controller, tuned.controller});
 }
 
 json write_tune_outputs(const std::string& dir, const TuneResult& r) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "core/montecarlo/dispersion.hpp"
+#include "core/montecarlo/results.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/util/error.hpp"
 #include "server/step_cost.hpp"
@@ -109,10 +110,36 @@ std::vector<ReachableValue> reachable_values(const CampaignSpec& spec, const std
   return out;
 }
 
+namespace {
+
+// A sobol design's bootstrap: each resample re-estimates every index of
+// every metric and contender over the N base rows, about 5 ns a row and
+// dispersion (sobol_test: 6e7 in 0.32 s). It runs after the simulations, in
+// the summary; bounded here so that no job spends more than about 100 s on it.
+constexpr double kMaxBootstrapOperations = 2e10;
+
+void check_bootstrap(const CampaignSpec& spec, const std::string& prefix) {
+  if (!spec.sensitivity.sobol()) return;
+  const auto varying = static_cast<double>(
+      std::count_if(spec.dispersions.begin(), spec.dispersions.end(), [](const Dispersion& d) { return is_random(d); }));
+  const double operations = static_cast<double>(spec.sensitivity.bootstrap) *
+                            static_cast<double>(spec.sensitivity.base_samples) * varying *
+                            static_cast<double>(sensitivity_metrics().size()) *
+                            static_cast<double>(spec.controllers.size());
+  if (operations > kMaxBootstrapOperations)
+    throw SpecError(prefix + "/sensitivity/bootstrap",
+                    "bootstrap x base_samples x varying dispersions x metrics x contenders = " + count_text(operations) +
+                        " operations, this service takes at most " + count_text(kMaxBootstrapOperations) +
+                        " (about 100 s of one core); ask for fewer resamples");
+}
+
+}  // namespace
+
 WorstSimulation check_campaign_limits(const CampaignSpec& spec, const Limits& limits, const std::string& prefix) {
+  check_bootstrap(spec, prefix);
   // A sobol design's samples are base_samples x (varying dispersions + 2), counted whole.
   if (spec.samples > limits.max_samples)
-    throw SpecError(prefix + (spec.sensitivity.sobol() ? "/sensitivity/base_samples" : "/samples"),
+    throw SpecError(prefix + spec.samples_pointer(),
                     "this service takes at most " + std::to_string(limits.max_samples) + " samples, got " +
                         std::to_string(spec.samples) +
                         (spec.sensitivity.sobol() ? " (the sobol design's base_samples x (varying dispersions + 2))" : ""));

@@ -50,13 +50,16 @@ MemoryEstimate campaign_memory(const CampaignSpec& spec, const std::string& pref
   const double sampler = spec.sampler == SamplerKind::lhs ? 4 * d * n : 0;
   const double statistics = 8 * n * (static_cast<double>(metric_names().size()) + e + 12);
   const double dispersions = kPerDispersion * d * (c + 1);
+  // A sobol design's bootstrap keeps every resample's indices of one metric
+  // (two per dispersion) at a time.
+  const double bootstrap = spec.sensitivity.sobol() ? 16 * d * spec.sensitivity.bootstrap : 0;
   MemoryEstimate m;
-  m.bytes = kPerJob + n * per_sample + sampler + statistics + dispersions;
+  m.bytes = kPerJob + n * per_sample + sampler + statistics + dispersions + bootstrap;
   m.what = std::to_string(static_cast<long long>(n)) + " samples x " + bytes_text(per_sample) + " (" +
            std::to_string(spec.dispersions.size()) + " dispersions, " + std::to_string(spec.controllers.size()) +
            " controllers)" + (sampler > 0 ? " + the Latin hypercube's " + bytes_text(sampler) : "") +
-           " + statistics " + bytes_text(statistics + dispersions);
-  m.at = prefix + (spec.sensitivity.sobol() ? "/sensitivity/base_samples" : "/samples");
+           " + statistics " + bytes_text(statistics + dispersions + bootstrap);
+  m.at = prefix + spec.samples_pointer();
   return m;
 }
 

@@ -130,7 +130,12 @@ TEST(Plugins, AContenderWhoseRunsAllFailHasNoSuccess) {
   const nlohmann::json& working = summary["controllers"]["working"];
   EXPECT_EQ(working["errors"], 0);
   EXPECT_EQ(working["success_rate"], 1.0);  // the loose tolerance: every run succeeds
-  EXPECT_EQ(summary["paired"][0]["common_samples"], 0);
+  // The pair counts every sample: the errored runs lose each one.
+  const nlohmann::json& pair = summary["paired"][0];
+  EXPECT_EQ(pair["common_samples"], 6);
+  EXPECT_EQ(pair["max_error_after_settle"]["b_better"], 1.0);
+  EXPECT_EQ(pair["success"]["b_only"], 1.0);
+  EXPECT_EQ(pair["success"]["a_only"], 0.0);
   const std::string table = summary_table(summary);
   EXPECT_EQ(table.find("- [-, -]"), std::string::npos) << table;
   EXPECT_NE(table.find("0.000 [0.000, "), std::string::npos) << table;

@@ -333,6 +333,19 @@ TEST_F(Input, TheMemoryOfASearchIsLimited) {
   EXPECT_EQ(stored_jobs(), 0);
 }
 
+// A sobol design's bootstrap runs after the simulations, in the summary: its
+// work is bounded at its own field.
+TEST_F(Input, TheBootstrapOfASobolDesignIsBounded) {
+  start();
+  json campaign = short_campaign(0);
+  campaign.erase("samples");
+  // 1e5 resamples x 1e4 rows x 4 dispersions x 7 metrics x 2 contenders = 5.6e10 operations.
+  campaign["sensitivity"] = {{"method", "sobol"}, {"base_samples", 10'000}, {"bootstrap", 100'000}};
+  EXPECT_EQ(refused_spec("montecarlo", campaign), "/spec/sensitivity/bootstrap") << last_message;
+  campaign["sensitivity"]["bootstrap"] = 20'000;  // 1.1e10
+  EXPECT_EQ(validate_status({{"kind", "montecarlo"}, {"spec", campaign}}), 200) << last_message;
+}
+
 TEST_F(Input, CampaignStepsAreCheckedAtTheCornerOfTheDispersions) {
   server::ServerOptions o = options_for(dir);
   o.limits.max_steps = 1'000'000;

@@ -15,6 +15,7 @@ const DocumentFields& campaign_fields();
 
 // What a contender's name may be (ECMAScript syntax, for std::regex and the
 // schema): it is a CSV cell, a JSON key and a query parameter.
+inline constexpr std::size_t kMaxContenderNameLength = 64;  // the pattern's {1,64}
 inline constexpr const char* kContenderNamePattern = "^[A-Za-z0-9_.-]{1,64}$";
 
 // The keys a dispersion of distribution `d` takes (its parameters); the

@@ -132,7 +132,7 @@ Contender read_contender(const json& v, const std::string& path, int n) {
   c.name = spec::string(o.required("name"), o.path("name"));
   static const std::regex name_rule(kContenderNamePattern);
   if (!std::regex_match(c.name, name_rule))
-    throw SpecError::out_of_range(o.path("name"), "must be 1 to 64 letters, digits, _, . or -", json(c.name).dump());
+    throw SpecError::out_of_range(o.path("name"), "must be 1 to " + std::to_string(kMaxContenderNameLength) + " letters, digits, _, . or -", json(c.name).dump());
   const ControllerDescription& type = controller_named(o.required("type"), o.path("type"));
   c.type = type.name;
   if (const ControllerDescription* same_name = find_controller(c.name); same_name && same_name != &type)
@@ -296,7 +296,7 @@ CampaignSpec campaign_from_json(const json& doc) {
         throw SpecError(s.path(key), "only a \"sobol\" sensitivity takes it (the method is \"" +
                                          std::string(to_string(spec.sensitivity.method)) + "\")");
       const long long value = fields.integer(*k, s.path(key));
-      if (key[1] == 'a') spec.sensitivity.base_samples = value;
+      if (std::string_view(key) == "base_samples") spec.sensitivity.base_samples = value;
       else spec.sensitivity.bootstrap = static_cast<int>(value);
     }
   }

@@ -101,6 +101,9 @@ struct CampaignSpec {
   RobustnessMapSpec robustness_map;
   SensitivitySpec sensitivity;
 
+  // The field that sets the sample count: /samples, or a sobol design's
+  // /sensitivity/base_samples (its samples are derived), for errors to point at.
+  const char* samples_pointer() const { return sensitivity.sobol() ? "/sensitivity/base_samples" : "/samples"; }
   // Whether sample i gets its own /simulation/seed (and samples.csv a column for it).
   bool draws_noise_seed() const;
   // The index of the contender called `name` in `controllers`, or nullopt.

@@ -137,7 +137,7 @@ json controller_summary(const CampaignResult& r, std::size_t c) {
 
   long long successes = 0, diverged = 0;
   for (const SampleOutcome* s : ok) {
-    successes += s->runs[c].metrics.success ? 1 : 0;
+    successes += s->runs[c].succeeded() ? 1 : 0;
     diverged += s->runs[c].metrics.diverged ? 1 : 0;
   }
   json j;
@@ -145,7 +145,7 @@ json controller_summary(const CampaignResult& r, std::size_t c) {
   j["errors"] = static_cast<long long>(r.samples.size()) - n_ok;
   j["diverged"] = diverged;
   j["successes"] = successes;
-  // A run with an error is no success: a controller whose runs fail cannot look good.
+  // Over every run (RunRecord::succeeded).
   const auto runs = static_cast<long long>(r.samples.size());
   j["success_rate"] = runs > 0 ? num(static_cast<double>(successes) / static_cast<double>(runs)) : json(nullptr);
   j["success_ci95"] = interval(wilson_interval(successes, runs));
@@ -202,11 +202,11 @@ json controller_summary(const CampaignResult& r, std::size_t c) {
     const Dispersion& dx = spec.dispersions[ax.dispersion];
     const Dispersion& dy = spec.dispersions[ay.dispersion];
     std::vector<long long> count(static_cast<std::size_t>(ax.bins * ay.bins), 0), succ(count.size(), 0);
-    for (const SampleOutcome* s : ok) {
-      const auto cell = static_cast<std::size_t>(ax.bin(s->codes[ax.dispersion], dx) * ay.bins +
-                                                 ay.bin(s->codes[ay.dispersion], dy));
+    for (const SampleOutcome& s : r.samples) {  // every run: an errored one is a failure in its cell
+      const auto cell = static_cast<std::size_t>(ax.bin(s.codes[ax.dispersion], dx) * ay.bins +
+                                                 ay.bin(s.codes[ay.dispersion], dy));
       ++count[cell];
-      succ[cell] += s->runs[c].metrics.success ? 1 : 0;
+      succ[cell] += s.runs[c].succeeded() ? 1 : 0;
     }
     json bins = json::array();
     for (int i = 0; i < ax.bins; ++i) {
@@ -227,13 +227,15 @@ json controller_summary(const CampaignResult& r, std::size_t c) {
 json paired_summary(const CampaignResult& r, std::size_t a, std::size_t b) {
   std::vector<double> ea, eb;
   std::vector<bool> sa, sb;
+  // Every sample: a run with an error has no error to compare (NaN, as a
+  // diverged run's: the other is better) and is no success.
+  const auto error_of = [](const RunRecord& rec) { return rec.ok() ? rec.metrics.max_error_after_settle : Metrics::kNaN; };
   for (const SampleOutcome& s : r.samples) {
     const RunRecord &ra = s.runs[a], &rb = s.runs[b];
-    if (!ra.ok() || !rb.ok()) continue;
-    ea.push_back(ra.metrics.max_error_after_settle);
-    eb.push_back(rb.metrics.max_error_after_settle);
-    sa.push_back(ra.metrics.success);
-    sb.push_back(rb.metrics.success);
+    ea.push_back(error_of(ra));
+    eb.push_back(error_of(rb));
+    sa.push_back(ra.succeeded());
+    sb.push_back(rb.succeeded());
   }
   const PairedComparison p = compare_paired(ea, eb, sa, sb);
   json err = mean_interval_json(p.error_difference);
@@ -274,7 +276,13 @@ json sobol_summary(const CampaignResult& r, std::size_t c) {
       bool usable = true;
       for (int b = 0; b < blocks && usable; ++b) {
         const RunRecord* rec = run[static_cast<std::size_t>(k * blocks + b)];
-        usable = rec && rec->ok() && std::isfinite(y[b] = metric_value(rec->metrics, m));
+        if (!rec) {
+          usable = false;
+        } else if (metric == "success") {  // an errored run is a failure, not a missing value
+          y[b] = rec->succeeded() ? 1.0 : 0.0;
+        } else {
+          usable = rec->ok() && std::isfinite(y[b] = metric_value(rec->metrics, m));
+        }
       }
       if (!usable) {
         ++left_out;

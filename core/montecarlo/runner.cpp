@@ -37,7 +37,7 @@ bool stop_rule_met(const CampaignSpec& spec, const Slots& slots, long long end) 
     long long successes = 0;
     for (long long i = 0; i < end; ++i) {
       const RunRecord& r = slots[i].runs[c];
-      successes += r.ok() && r.metrics.success ? 1 : 0;
+      successes += r.succeeded() ? 1 : 0;
     }
     const Interval ci = wilson_interval(successes, end);
     if (!(ci.halfwidth() <= spec.stop.ci_halfwidth)) return false;

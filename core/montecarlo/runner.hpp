@@ -27,6 +27,9 @@ struct RunRecord {
   Metrics metrics;
   std::string error;
   bool ok() const { return error.empty(); }
+  // The one success rule of every statistic: a run with an error is no
+  // success, so a controller whose runs fail can never look good.
+  bool succeeded() const { return ok() && metrics.success; }
 };
 
 // Everything about sample i: its draws and one record per controller.

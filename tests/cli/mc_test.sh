@@ -172,6 +172,12 @@ check "sobol: block column" grep -q '^sample,controller,block,/faults/0/effectiv
 check "sobol: row 4 is AB2 (blocks A, B, AB0, AB1, AB2)" grep -q '^4,aftc,AB2,' "$work/sobol1/samples.csv"
 check "sobol: indices in the summary" jq -e '.sobol.ctc.max_error_after_settle["/faults/0/effectiveness"].total_ci95 | length == 2' \
   "$work/sobol1/summary.json"
+check "sobol: every base row kept, the indices numbers" jq -e '.sobol.ctc.max_error_after_settle
+  | .rows == 6 and (.["/faults/0/effectiveness"] | (.first | type == "number") and (.total | type == "number"))' \
+  "$work/sobol1/summary.json"
+"$ftclab" mc "$work/sobol.json" --set /sensitivity/base_samples=4 --threads 1 --out "$work/sobol_set" --quiet >/dev/null 2>&1
+check "sobol: --set of base_samples runs the new design (4 x 5 samples x 2 controllers)" \
+  test "$(tail -n +2 "$work/sobol_set/samples.csv" 2>/dev/null | wc -l)" -eq 40
 "$ftclab" mc "$work/sobol.json" --threads 2 --out "$work/sobol2" --quiet >/dev/null 2>&1
 check "sobol: same rows for 2 threads" cmp -s "$work/sobol1/samples.csv" "$work/sobol2/samples.csv"
 check "sobol: same indices for 2 threads" test "$(jq -S .sobol "$work/sobol1/summary.json")" = "$(jq -S .sobol "$work/sobol2/summary.json")"

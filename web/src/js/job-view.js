@@ -155,7 +155,7 @@ export function sampleView(id, k, controller) {
 const isPath = (k) => k.startsWith('/');
 function rowMetrics(row) {
   const m = {};
-  for (const [k, v] of Object.entries(row)) if (!isPath(k) && !['sample', 'controller', 'error'].includes(k)) m[k] = v === 'true' ? true : v === 'false' ? false : cellNumber(v);
+  for (const [k, v] of Object.entries(row)) if (!isPath(k) && !['sample', 'controller', 'block', 'error'].includes(k)) m[k] = v === 'true' ? true : v === 'false' ? false : cellNumber(v);
   return m;
 }
 function drawnTable(values) {

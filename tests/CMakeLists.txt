@@ -34,10 +34,11 @@ set(FTCLAB_SANITIZER_SKIPS_reproduction_test Reproduction.PaperRobotAsUrdfGivesT
 set(FTCLAB_SANITIZER_SKIPS_spatial_dynamics_test "*.EnergyIsConservedWithoutTorques/*:*.MomentumIsConservedUnderJointTorques/*")
 # Tests whose assertion the sanitizers cannot change, left whole to the
 # Release build: allocation_test counts heap allocations in the time-step
-# loop; kdl_reference_test (below) compares whole runs with a numerical
+# loop; memory_estimate_test measures the heap's peak with its own operator
+# new, whose sizes the sanitizers' allocator changes; kdl_reference_test (below) compares whole runs with a numerical
 # reference. The code they run is run under the sanitizers by other tests
 # (docs/testing.md lists which).
-set(FTCLAB_RELEASE_ONLY_TESTS allocation_test kdl_reference_test)
+set(FTCLAB_RELEASE_ONLY_TESTS allocation_test kdl_reference_test memory_estimate_test)
 foreach(test ${FTCLAB_UNIT_TESTS})
   if(FTCLAB_SANITIZE AND test IN_LIST FTCLAB_RELEASE_ONLY_TESTS)
     continue()
@@ -115,6 +116,9 @@ add_test(NAME sobol_reference_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/refe
 # ephemeral loopback port and a real SQLite store in a temporary folder.
 foreach(test server_store_test server_api_test server_input_test server_load_test server_hostile_test
              memory_estimate_test)
+  if(FTCLAB_SANITIZE AND test IN_LIST FTCLAB_RELEASE_ONLY_TESTS)
+    continue()
+  endif()
   add_executable(${test} ${test}.cpp)
   target_link_libraries(${test} PRIVATE ftclab::server ftclab::montecarlo GTest::gtest_main
                                         PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads)

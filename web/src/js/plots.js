@@ -16,10 +16,15 @@ export function scaleColor(scale, v) {
   const a = rgb(c0), b = rgb(c1);
   return '#' + a.map((ch, i) => Math.round(ch + (b[i] - ch) * f).toString(16).padStart(2, '0')).join('');
 }
-// A controller's colour follows its place in the registry; other series take the k-th.
+// Series that are no registered controller (a campaign's contender objects,
+// named by the user) take these, so that they never share a controller's colour.
+const OTHER_PALETTE = ['#393b79', '#637939', '#8c6d31', '#843c39', '#7b4173', '#3182bd', '#e6550d', '#31a354'];
+// A controller's colour follows its place in the registry, a contender's its
+// k-th of their own; an unnamed series (a joint's) takes the k-th.
 export const color = (name, k = 0) => {
   const i = controllerIndex(name);
-  return PALETTE[(i >= 0 ? i : k) % PALETTE.length];
+  if (i >= 0) return PALETTE[i % PALETTE.length];
+  return name ? OTHER_PALETTE[k % OTHER_PALETTE.length] : PALETTE[k % PALETTE.length];
 };
 
 const BASE_LAYOUT = {

@@ -34,10 +34,24 @@ wait_listening() {  # wait_listening LOG: sets $port once the server in $pid lis
   echo "disk_full_test: the server did not start:"; cat "$1"
   exit 1
 }
+# stop_server: SIGTERM, and the server must be gone within 60 s (else it is
+# killed and the check fails: a hang is a failure with a name, not a timeout).
+stop_server() {
+  kill -TERM "$pid" 2>/dev/null
+  for _ in $(seq 1 3000); do kill -0 "$pid" 2>/dev/null || break; sleep 0.02; done
+  local stopped=yes
+  kill -0 "$pid" 2>/dev/null && { stopped=no; kill -9 "$pid"; }
+  wait "$pid" 2>/dev/null
+  check "the server stops on SIGTERM" test "$stopped" = yes
+}
 api() { curl -s --max-time 30 "http://127.0.0.1:$port/api/v1$1" "${@:2}"; }
+# A job's end as the service tells it: its record, or, while the full store
+# cannot take that record (the rows filled it), the kept end it reports in
+# unrecorded_end (status running, no worker): both are what the job did.
+job_end() { api "/jobs/$1" | jq 'if .unrecorded_end then .unrecorded_end else . end'; }
 wait_done() {
   for _ in $(seq 1 6000); do
-    case "$(api "/jobs/$1" | jq -r .status)" in queued|running) sleep 0.02 ;; *) return 0 ;; esac
+    case "$(job_end "$1" | jq -r .status)" in queued|running) sleep 0.02 ;; *) return 0 ;; esac
   done
   return 1
 }
@@ -53,7 +67,7 @@ expect_storage_full() {
   id=$(api /jobs -X POST -H 'Content-Type: application/json' --data-binary "$campaign" | jq -r .id)
   check "$1: the campaign is accepted ($id)" test "$id" -gt 0
   check "$1: the campaign ends" wait_done "$id"
-  job=$(api "/jobs/$id")
+  job=$(job_end "$id")
   check "$1: it failed" test "$(jq -r .status <<<"$job")" = failed
   check "$1: with error.code storage_full, not internal" test "$(jq -r .error.code <<<"$job")" = storage_full
   check "$1: the message says what was written" grep -q "storing the campaign's rows" <<<"$(jq -r .error.message <<<"$job")"
@@ -70,7 +84,7 @@ pid=$!
 pids+=("$pid")
 wait_listening "$work/limited.log"
 expect_storage_full "file-size limit" "$work/limited" "$work/limited.log" "(File too large)"
-kill -TERM "$pid"; wait "$pid" 2>/dev/null
+stop_server
 
 # 2. A full file system: a 1-MiB tmpfs in the server's own mount namespace.
 mkdir -p "$work/tmpfs"
@@ -81,7 +95,7 @@ if unshare -m --propagation private sh -c "mount -t tmpfs -o size=1m tmpfs '$wor
   pids+=("$pid")
   wait_listening "$work/tmpfs.log"
   expect_storage_full "full tmpfs" "$work/tmpfs/data" "$work/tmpfs.log" "database or disk is full"
-  kill -TERM "$pid"; wait "$pid" 2>/dev/null
+  stop_server
 else
   echo "disk_full_test: cannot mount a tmpfs here (unshare -m or mount refused): the full file system case did not run"
 fi

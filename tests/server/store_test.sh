@@ -87,10 +87,14 @@ stop_server "$pid"
 cp -r "$work/backup" "$work/damaged"
 # The simulate job's own bytes: its metric with its value (a finished
 # campaign's summary also names the metric, and may come first in the file).
+# Every copy of them: a page the server rewrote later (it resumed the
+# campaign on the backup) may leave a stale copy before the live one.
 needle=$(grep -o '"max_error_after_settle"[^,]*' "$work/result.json" | head -1)
-at=$(grep -obaF "$needle" "$work/damaged/ftclab.db" | head -1 | cut -d: -f1)
-check "the result's bytes are in the file" test -n "$at"
-printf 'MAX' | dd of="$work/damaged/ftclab.db" bs=1 seek=$((at + 1)) conv=notrunc status=none
+offsets=$(grep -obaF "$needle" "$work/damaged/ftclab.db" | cut -d: -f1)
+check "the result's bytes are in the file" test -n "$offsets"
+for at in $offsets; do
+  printf 'MAX' | dd of="$work/damaged/ftclab.db" bs=1 seek=$((at + 1)) conv=notrunc status=none
+done
 "$ftclab" store check --data "$work/damaged" >"$work/check-damaged.log" 2>&1
 check "store check on the damaged copy: exit 1" test $? -eq 1
 check "store check names the job and the row" grep -q "damaged: job $id result" "$work/check-damaged.log"

@@ -9,9 +9,9 @@ examples="$2"
 plugin="$3"      # tests/plugins/ctc_plugin.c: plugin_ctc and plugin_pid
 bad_plugin="$4"  # the same with ABI version 99
 work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
 source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
-source "$(dirname "${BASH_SOURCE[0]}")/../serve.sh"  # start_serve DIR ARGS...
+source "$(dirname "${BASH_SOURCE[0]}")/../serve.sh"  # serve_start LOG ARGS..., api, wait_done
+trap 'serve_cleanup; rm -rf "$work"' EXIT
 
 "$ftclab" controllers >"$work/registry.json"
 check "controllers exits 0" test $? -eq 0
@@ -107,32 +107,23 @@ JSON
 check "tune --plugin exits 0 ($(tail -c 200 "$work/tune-plugin.err"))" test $? -eq 0
 check "tune tuned the plugin's kp" test "$(jq -r '.tuned.gains.kp // .best.gains.kp // empty' "$work/tune-plugin/result.json" | head -c 1)" != ""
 
-start_serve "$work" --plugin "$plugin"
-api="http://127.0.0.1:$port/api/v1"
-check "serve --plugin lists the plugin's controllers" test "$(curl -s "$api/controllers" | jq -r '[.controllers[].name] | index("plugin_pid")')" != null
-submit() { curl -s -X POST "$api/jobs" -H 'Content-Type: application/json' -d "$1" | jq -r .id; }
-wait_job() {  # prints the final status of job $1
-  local s=""
-  for _ in $(seq 600); do
-    s=$(curl -s "$api/jobs/$1" | jq -r .status)
-    case "$s" in queued|running) sleep 0.1 ;; *) break ;; esac
-  done
-  echo "$s"
-}
+serve_start "$work/serve.log" --data "$work/data" --plugin "$plugin"
+check "serve --plugin lists the plugin's controllers" test "$(api /controllers | jq -r '[.controllers[].name] | index("plugin_pid")')" != null
+submit() { api /jobs -X POST -H 'Content-Type: application/json' -d "$1" | jq -r .id; }
+wait_job() { wait_done "$1"; field "$1" .status; }  # prints the final status of job $1
 sim=$(submit '{"kind": "simulate", "spec": {"controller": {"type": "plugin_ctc"}, "simulation": {"duration": 3.0}, "evaluation": {"settle_time": 1.5}}}')
 mc=$(submit '{"kind": "montecarlo", "spec": {"scenario": {"simulation": {"duration": 3.0, "dt": 0.002}, "evaluation": {"settle_time": 1.5}}, "controllers": ["plugin_pid", "aftc"], "samples": 4, "seed": 1, "dispersions": [{"path": "/plant/base_mass_scale", "distribution": "uniform", "low": 0.8, "high": 1.2}, {"path": "/plant/base_inertia_scale", "distribution": "uniform", "low": 0.8, "high": 1.2}]}}')
 tune=$(submit "{\"kind\": \"tune\", \"spec\": $(cat "$work/tune-plugin.json")}")
 check "service: the plugin's simulate job succeeds" test "$(wait_job "$sim")" = succeeded
 check "service: the plugin's montecarlo job succeeds" test "$(wait_job "$mc")" = succeeded
 check "service: the plugin's tune job succeeds" test "$(wait_job "$tune")" = succeeded
-check "service: plugin rows in samples.csv" test "$(curl -s "$api/jobs/$mc/samples.csv" | grep -c ',plugin_pid,')" -eq 4
+check "service: plugin rows in samples.csv" test "$(api "/jobs/$mc/samples.csv" | grep -c ',plugin_pid,')" -eq 4
 # A plugin whose compute fails (kp = 123 makes it return 42) fails its job as the controller's failure.
 bad=$(submit '{"kind": "simulate", "spec": {"controller": {"type": "plugin_ctc", "gains": {"kp": 123}}, "simulation": {"duration": 1.0}, "evaluation": {"settle_time": 0.5}}}')
 check "service: a failing plugin fails its job" test "$(wait_job "$bad")" = failed
-check "service: ... with code controller_failed" test "$(curl -s "$api/jobs/$bad" | jq -r .error.code)" = controller_failed
-check "service: ... and the plugin's own message" bash -c "curl -s '$api/jobs/$bad' | jq -r .error.message | grep -q 'compute returned 42'"
-kill -TERM "$serve_pid"
-wait "$serve_pid"
+check "service: ... with code controller_failed" test "$(field "$bad" .error.code)" = controller_failed
+check "service: ... and the plugin's own message" grep -q 'compute returned 42' <<<"$(field "$bad" .error.message)"
+serve_stop
 
 echo "$pass passed, $failures failed"
 test "$failures" -eq 0

@@ -8,10 +8,9 @@ set -u
 build="$1"   # ftclab's build folder
 source_dir="$2"
 work=$(mktemp -d)
-serve_pid=""
-trap '[ -n "$serve_pid" ] && kill "$serve_pid" 2>/dev/null; rm -rf "$work"' EXIT
 source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
-source "$(dirname "${BASH_SOURCE[0]}")/../serve.sh"  # start_serve DIR ARGS...
+source "$(dirname "${BASH_SOURCE[0]}")/../serve.sh"  # serve_start LOG ARGS..., serve_stop
+trap 'serve_cleanup; rm -rf "$work"' EXIT
 prefix="$work/prefix"
 
 cmake --install "$build" --prefix "$prefix" >"$work/install.log" 2>&1
@@ -45,13 +44,11 @@ check "the adapted gain moves: eta ends above eta0 on a faulty run" \
 # The installed server finds the installed page without --web (when the
 # build has a page: node and npm present).
 if [ -f "$build/web/dist/index.html" ]; then
-  start_serve "$work" --plugin "$plugin"
-  check "the installed server uses the installed page" grep -q "web $prefix/share/ftclab/web," "$work/serve.out"
+  serve_start "$work/serve.log" --data "$work/data" --plugin "$plugin"
+  check "the installed server uses the installed page" grep -q "web $prefix/share/ftclab/web," "$work/serve.log"
   check "and serves it" curl -sf -o "$work/index.html" "http://127.0.0.1:$port/"
   check "it is the results page" grep -q '<html' "$work/index.html"
-  kill -TERM "$serve_pid"
-  wait "$serve_pid"
-  serve_pid=""
+  serve_stop
 else
   echo "install_test: no built page in $build/web/dist: the installed page is not checked"
 fi

@@ -7,11 +7,10 @@ set -u
 ftclab="$1"
 mpi="${2:-OFF}"
 work=$(mktemp -d)
-serve_pid=""
-trap '[ -n "$serve_pid" ] && kill "$serve_pid" 2>/dev/null; rm -rf "$work"' EXIT
 here="$(dirname "${BASH_SOURCE[0]}")"
 source "$here/../check.sh"
 source "$here/../serve.sh"
+trap 'serve_cleanup; rm -rf "$work"' EXIT
 
 version=$("$ftclab" --version)
 check "--version names the simd target" grep -q '^simd: [a-z0-9]* ([0-9] lanes per register; available: scalar' <<<"$version"
@@ -73,12 +72,11 @@ PY
 done
 
 if "$ftclab" serve --help >/dev/null 2>&1; then
-  start_serve "$work" --workers 1
-  check "serve starts" test -n "$port"
-  curl -s "http://127.0.0.1:$port/api/v1/health" >"$work/health.json"
+  serve_start "$work/serve.log" --data "$work/data" --workers 1
+  api /health >"$work/health.json"
   check "/health names the simd target" test "$(jq -r .simd.target "$work/health.json")" = "$active"
   check "/health lists the available targets" test "$(jq -r '.simd.available | join(" ")' "$work/health.json")" = "$available"
-  kill "$serve_pid"; wait "$serve_pid" 2>/dev/null; serve_pid=""
+  serve_stop
 fi
 echo "$pass passed, $failures failed"
 test "$failures" -eq 0

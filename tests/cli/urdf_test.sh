@@ -9,11 +9,10 @@ ftclab="$1"
 examples="$2"
 mpi="${3:-OFF}"
 work=$(mktemp -d)
-serve_pid=""
-trap '[ -n "$serve_pid" ] && kill "$serve_pid" 2>/dev/null; rm -rf "$work"' EXIT
 here="$(dirname "${BASH_SOURCE[0]}")"
 source "$here/../check.sh"
 source "$here/../serve.sh"
+trap 'serve_cleanup; rm -rf "$work"' EXIT
 robots="$examples/robots"
 rows_of() { tail -n +2 "$1/samples.csv" | sort; }
 
@@ -143,18 +142,13 @@ check "at /robot/urdf_file" grep -q '/robot/urdf_file' "$work/missing.err"
 
 # --- the service -----------------------------------------------------------------
 if "$ftclab" serve --help >/dev/null 2>&1; then
-  start_serve "$work" --workers 1
-  check "serve starts" test -n "$port"
+  serve_start "$work/serve.log" --data "$work/data" --workers 1
   api="http://127.0.0.1:$port/api/v1"
   python3 -c "import json; print(json.dumps({'kind': 'simulate', 'spec': json.load(open('$work/inline.json'))}))" >"$work/job.json"
   id=$(curl -s -X POST -H 'Content-Type: application/json' --data-binary @"$work/job.json" "$api/jobs" | jq -r .id)
   check "a URDF simulate job is accepted" test -n "$id" -a "$id" != null
-  for _ in $(seq 300); do
-    st=$(curl -s "$api/jobs/$id" | jq -r .status)
-    [ "$st" = succeeded ] || [ "$st" = failed ] && break
-    sleep 0.1
-  done
-  check "the job succeeds" test "$st" = succeeded
+  wait_done "$id"
+  check "the job succeeds" test "$(field "$id" .status)" = succeeded
   curl -s "$api/jobs/$id/samples/0/trace" >"$work/trace.json"
   check "the trace serves the spatial geometry" test "$(jq -r '.robot.kind + " " + (.robot.joints | length | tostring) + " " + (.robot.bodies | length | tostring)' "$work/trace.json")" = "spatial 6 7"
   check "the trace has the quaternion" test "$(jq -r '.columns | index("base_qw") != null' "$work/trace.json")" = true
@@ -169,7 +163,7 @@ if "$ftclab" serve --help >/dev/null 2>&1; then
   check "malformed URDF over HTTP is a 400" test "$code" = 400
   check "at /spec/robot/urdf" grep -q 'robot/urdf' "$work/malformed.out"
   check "the service still answers" test "$(curl -s "$api/health" | jq -r .status)" = ok
-  kill "$serve_pid"; wait "$serve_pid" 2>/dev/null; serve_pid=""
+  serve_stop
 fi
 echo "$pass passed, $failures failed"
 test "$failures" -eq 0

@@ -9,28 +9,16 @@ ftclab="$1"
 doc="$2"
 repo="$3"
 work=$(mktemp -d)
-pid=""
-cleanup() {
-  if [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null; then kill -9 "$pid"; wait "$pid" 2>/dev/null; fi
-  rm -rf "$work"
-}
-trap cleanup EXIT
 source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
-
-"$ftclab" serve --port 0 --data "$work/data" --web "$work/no-web" >"$work/serve.log" 2>&1 &
-pid=$!
-port=""
-for _ in $(seq 1 3000); do
-  port=$(sed -n 's|^ftclab serve: listening on http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$work/serve.log")
-  [ -n "$port" ] && break
-  sleep 0.02
-done
-[ -n "$port" ] || { echo "api_doc_test: the server did not start"; cat "$work/serve.log"; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/../serve.sh"  # serve_start LOG ARGS..., api
+trap 'serve_cleanup; rm -rf "$work"' EXIT
+serve_start "$work/serve.log" --data "$work/data" --web "$work/no-web"
 base="http://127.0.0.1:$port"
 
-wait_done() {  # until job $1 has finished (or is gone)
-  for _ in $(seq 1 6000); do
-    case "$(curl -s "$base/api/v1/jobs/$1" | jq -r '.status // "gone"')" in queued|running) sleep 0.05 ;; *) return 0 ;; esac
+wait_ended() {  # until job $1 has finished or is gone (at most 10 min)
+  local deadline=$((SECONDS + 600))
+  while [ $SECONDS -lt $deadline ]; do
+    case "$(api "/jobs/$1" | jq -r '.status // "gone"')" in queued|running) sleep 0.05 ;; *) return 0 ;; esac
   done
   return 1
 }
@@ -45,7 +33,7 @@ for cmd in "${commands[@]}"; do
   n=$((n + 1))
   cmd="${cmd//127.0.0.1:8080/127.0.0.1:$port}"
   if [[ "$cmd" =~ $needs_finished ]] || [[ "$cmd" =~ $deletes ]]; then
-    wait_done "${BASH_REMATCH[1]}"
+    wait_ended "${BASH_REMATCH[1]}"
   fi
   out=$(eval "$cmd" 2>&1)
   rc=$?

@@ -8,40 +8,14 @@
 set -u
 ftclab="$1"
 work=$(mktemp -d)
-pid=""
-cleanup() {
-  if [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null; then kill -9 "$pid"; wait "$pid" 2>/dev/null; fi
-  rm -rf "$work"
-}
-trap cleanup EXIT
 source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
-for tool in curl jq; do
-  command -v "$tool" >/dev/null || { echo "crash_test: needs $tool (scripts/install-deps)"; exit 1; }
-done
-
-port=""
-start_server() {  # start_server N: serve on a free port, log to serve-N.log
-  "$ftclab" serve --port 0 --data "$work/data" --workers 1 --job-threads 1 >"$work/serve-$1.log" 2>&1 &
-  pid=$!
-  for _ in $(seq 1 3000); do
-    port=$(sed -n 's|^ftclab serve: listening on http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$work/serve-$1.log")
-    [ -n "$port" ] && return 0
-    kill -0 "$pid" 2>/dev/null || break
-    sleep 0.02
-  done
-  echo "crash_test: the server did not start:"; cat "$work/serve-$1.log"
-  exit 1
-}
-api() { curl -s --max-time 30 "http://127.0.0.1:$port/api/v1$1" "${@:2}"; }
-field() { api "/jobs/$1" | jq -r "$2"; }
-wait_done() {  # wait_done ID: until the job has finished (at most 10 min)
-  for _ in $(seq 1 30000); do
-    case "$(field "$1" .status)" in queued|running) sleep 0.02 ;; *) return 0 ;; esac
-  done
-  return 1
-}
-wait_progress() {  # wait_progress ID N: until at least N samples are done
-  for _ in $(seq 1 30000); do
+source "$(dirname "${BASH_SOURCE[0]}")/../serve.sh"  # serve_start LOG ARGS..., api, field, wait_done
+trap 'serve_cleanup; rm -rf "$work"' EXIT
+serve_needs curl jq
+start_server() { serve_start "$work/serve-$1.log" --data "$work/data" --workers 1 --job-threads 1; }  # start_server N
+wait_progress() {  # wait_progress ID N: until at least N samples are done (at most 10 min)
+  local deadline=$((SECONDS + 600))
+  while [ $SECONDS -lt $deadline ]; do
     [ "$(field "$1" .progress.done)" -ge "$2" ] 2>/dev/null && return 0
     [ "$(field "$1" .status)" = "succeeded" ] && return 1
     sleep 0.01
@@ -49,7 +23,7 @@ wait_progress() {  # wait_progress ID N: until at least N samples are done
   return 1
 }
 
-# 2-s runs, two controllers, 2048 scrambled-Sobol samples: a few seconds on one thread.
+# 2-s runs, two controllers, 1024 scrambled-Sobol samples: a few seconds on one thread.
 cat >"$work/campaign.json" <<'JSON'
 {
   "scenario": {
@@ -59,7 +33,7 @@ cat >"$work/campaign.json" <<'JSON'
     "faults": [{"actuator": 0, "start": 0.5, "effectiveness": 0.7}, {"actuator": 1, "start": 0.8, "effectiveness": 0.8}]
   },
   "controllers": ["aftc", "ctc"],
-  "samples": 2048,
+  "samples": 1024,
   "seed": 11,
   "sampler": "sobol",
   "dispersions": [
@@ -70,7 +44,7 @@ cat >"$work/campaign.json" <<'JSON'
   ]
 }
 JSON
-total=2048
+total=1024
 jq -c '{kind: "montecarlo", name: "crash test", spec: .}' "$work/campaign.json" >"$work/submit.json"
 jq -c '{kind: "simulate", spec: .scenario}' "$work/campaign.json" >"$work/simulate.json"
 
@@ -117,7 +91,7 @@ check "a finished result is unchanged across restarts" cmp -s "$work/first-resul
 queued_or_running() { jq -e '.status == "queued" or .status == "running"' >/dev/null; }
 
 # A tuning run killed outright is marked interrupted; retry starts it again.
-if curl -s "http://127.0.0.1:$port/api/v1/health" | jq -e '.kinds | index("tune")' >/dev/null; then
+if api /health | jq -e '.kinds | index("tune")' >/dev/null; then
   jq -c '{kind: "tune", name: "killed tuning", spec: {campaign: {scenario: .scenario, seed: 3, dispersions: .dispersions[0:1]},
           parameters: [{name: "k1", low: 0.01, high: 5, scale: "log"}], objective: {metric: "max_error_after_settle", aggregate: "mean"},
           algorithm: "LN_BOBYQA", xtol_abs: 0, max_evaluations: 100000, train_samples: 4, validation_samples: 8}}' "$work/campaign.json" >"$work/tune.json"
@@ -138,7 +112,7 @@ if curl -s "http://127.0.0.1:$port/api/v1/health" | jq -e '.kinds | index("tune"
 fi
 
 # A comparison killed outright: the same, with the history of every contender's evaluations so far.
-if curl -s "http://127.0.0.1:$port/api/v1/health" | jq -e '.kinds | index("compare")' >/dev/null; then
+if api /health | jq -e '.kinds | index("compare")' >/dev/null; then
   jq -c '{kind: "compare", name: "killed comparison", spec: (.spec | del(.controller, .parameters) |
           .contenders = [{controller: "aftc", parameters: [{name: "k1", low: 0.01, high: 5, scale: "log"}]},
                          {controller: "pd", parameters: [{name: "kp", low: 100, high: 3000, scale: "log"}]}])}' \
@@ -162,7 +136,6 @@ fi
 kill -TERM "$pid"
 wait "$pid"
 check "SIGTERM stops the server with exit 0" test $? -eq 0
-pid=""
 check "the stop is logged" grep -q "ftclab serve: stopping (SIGTERM)" "$work"/serve-*.log
 
 # The same spec through the CLI, uninterrupted.

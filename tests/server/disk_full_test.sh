@@ -12,45 +12,18 @@
 set -u
 ftclab="$1"
 work=$(mktemp -d)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null && wait "$p" 2>/dev/null; done
-  rm -rf "$work"
-}
-trap cleanup EXIT
 source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
-for tool in curl jq; do
-  command -v "$tool" >/dev/null || { echo "disk_full_test: needs $tool (scripts/install-deps)"; exit 1; }
-done
+source "$(dirname "${BASH_SOURCE[0]}")/../serve.sh"  # serve_listening LOG, serve_stop, api
+trap 'serve_cleanup; rm -rf "$work"' EXIT
+serve_needs curl jq
 
-port=""
-wait_listening() {  # wait_listening LOG: sets $port once the server in $pid listens
-  for _ in $(seq 1 3000); do
-    port=$(sed -n 's|^ftclab serve: listening on http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$1")
-    [ -n "$port" ] && return 0
-    kill -0 "$pid" 2>/dev/null || break
-    sleep 0.02
-  done
-  echo "disk_full_test: the server did not start:"; cat "$1"
-  exit 1
-}
-# stop_server: SIGTERM, and the server must be gone within 60 s (else it is
-# killed and the check fails: a hang is a failure with a name, not a timeout).
-stop_server() {
-  kill -TERM "$pid" 2>/dev/null
-  for _ in $(seq 1 3000); do kill -0 "$pid" 2>/dev/null || break; sleep 0.02; done
-  local stopped=yes
-  kill -0 "$pid" 2>/dev/null && { stopped=no; kill -9 "$pid"; }
-  wait "$pid" 2>/dev/null
-  check "the server stops on SIGTERM" test "$stopped" = yes
-}
-api() { curl -s --max-time 30 "http://127.0.0.1:$port/api/v1$1" "${@:2}"; }
 # A job's end as the service tells it: its record, or, while the full store
 # cannot take that record (the rows filled it), the kept end it reports in
 # unrecorded_end (status running, no worker): both are what the job did.
 job_end() { api "/jobs/$1" | jq 'if .unrecorded_end then .unrecorded_end else . end'; }
-wait_done() {
-  for _ in $(seq 1 6000); do
+wait_end() {  # wait_end ID: until job_end says the job ended (at most 10 min)
+  local deadline=$((SECONDS + 600))
+  while [ $SECONDS -lt $deadline ]; do
     case "$(job_end "$1" | jq -r .status)" in queued|running) sleep 0.02 ;; *) return 0 ;; esac
   done
   return 1
@@ -66,7 +39,7 @@ expect_storage_full() {
   local id job
   id=$(api /jobs -X POST -H 'Content-Type: application/json' --data-binary "$campaign" | jq -r .id)
   check "$1: the campaign is accepted ($id)" test "$id" -gt 0
-  check "$1: the campaign ends" wait_done "$id"
+  check "$1: the campaign ends" wait_end "$id"
   job=$(job_end "$id")
   check "$1: it failed" test "$(jq -r .status <<<"$job")" = failed
   check "$1: with error.code storage_full, not internal" test "$(jq -r .error.code <<<"$job")" = storage_full
@@ -81,10 +54,10 @@ expect_storage_full() {
 (trap '' XFSZ; ulimit -f 200; exec "$ftclab" serve --port 0 --data "$work/limited" --workers 1 --job-threads 1) \
   >"$work/limited.log" 2>&1 &
 pid=$!
-pids+=("$pid")
-wait_listening "$work/limited.log"
+serve_pids+=("$pid")
+serve_listening "$work/limited.log"
 expect_storage_full "file-size limit" "$work/limited" "$work/limited.log" "(File too large)"
-stop_server
+serve_stop
 
 # 2. A full file system: a 1-MiB tmpfs in the server's own mount namespace.
 mkdir -p "$work/tmpfs"
@@ -92,10 +65,10 @@ if unshare -m --propagation private sh -c "mount -t tmpfs -o size=1m tmpfs '$wor
   unshare -m --propagation private sh -c 'mount -t tmpfs -o size=1m tmpfs "$1" && exec "$2" serve --port 0 --data "$1/data" --workers 1 --job-threads 1' \
     sh "$work/tmpfs" "$ftclab" >"$work/tmpfs.log" 2>&1 &
   pid=$!
-  pids+=("$pid")
-  wait_listening "$work/tmpfs.log"
+  serve_pids+=("$pid")
+  serve_listening "$work/tmpfs.log"
   expect_storage_full "full tmpfs" "$work/tmpfs/data" "$work/tmpfs.log" "database or disk is full"
-  stop_server
+  serve_stop
 else
   echo "disk_full_test: cannot mount a tmpfs here (unshare -m or mount refused): the full file system case did not run"
 fi

@@ -13,38 +13,25 @@ repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 command -v sbatch >/dev/null || { echo "slurm_test: Slurm is not installed (scripts/install-deps installs it)"; exit 1; }
 for tool in curl jq; do command -v "$tool" >/dev/null || { echo "slurm_test: needs $tool"; exit 1; }; done
 work=$(mktemp -d)
-pid=""
+source "$repo/tests/check.sh"  # check NAME CONDITION...
+source "$repo/tests/serve.sh"  # serve_start LOG ARGS..., serve_stop, api, field
 cleanup() {
-  if [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null; then kill -9 "$pid"; wait "$pid" 2>/dev/null; fi
+  serve_cleanup
   "$repo/scripts/slurm-cluster" down "$work/cluster" >/dev/null 2>&1
   rm -rf "$work"
 }
 trap cleanup EXIT
-source "$repo/tests/check.sh"  # check NAME CONDITION...
 
 "$repo/scripts/slurm-cluster" up "$work/cluster" >"$work/cluster-up.log" 2>&1 || { cat "$work/cluster-up.log"; exit 1; }
 eval "$("$repo/scripts/slurm-cluster" env "$work/cluster")"
 
-port=""
 start_server() {  # start_server NAME ARGS...: serve on a free port with the Slurm executor, log to NAME.log
   local name="$1"; shift
-  "$ftclab" serve --port 0 --data "$work/data" --workers 2 --executor slurm --slurm-workdir "$work/shared" \
-    --slurm-shards 4 --slurm-poll 0.2 "$@" >"$work/$name.log" 2>&1 &
-  pid=$!
-  for _ in $(seq 1 1500); do
-    port=$(sed -n 's|^ftclab serve: listening on http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$work/$name.log")
-    [ -n "$port" ] && return 0
-    kill -0 "$pid" 2>/dev/null || break
-    sleep 0.02
-  done
-  echo "slurm_test: the server did not start:"; cat "$work/$name.log"
-  exit 1
+  serve_start "$work/$name.log" --data "$work/data" --workers 2 --executor slurm --slurm-workdir "$work/shared" \
+    --slurm-shards 4 --slurm-poll 0.2 "$@"
 }
-stop_server() { kill -TERM "$pid"; wait "$pid" 2>/dev/null; pid=""; }
-api() { curl -s --max-time 30 "http://127.0.0.1:$port/api/v1$1" "${@:2}"; }
-field() { api "/jobs/$1" | jq -r "$2"; }
 submit() { jq -c '{kind: "montecarlo", spec: .}' "$1" | api /jobs -X POST -H 'Content-Type: application/json' --data-binary @- | jq -r .id; }
-wait_done() {  # wait_done ID: until the job has finished (at most 5 min); records the progress seen
+wait_recorded() {  # wait_recorded ID: until the job has finished (at most 5 min); records the progress seen
   : >"$work/progress-$1.txt"
   for _ in $(seq 1 1500); do
     local doc; doc=$(api "/jobs/$1")
@@ -109,7 +96,7 @@ check "  naming it" grep -q "sbatch" "$work/bad3.log"
 start_server serve-1
 id=$(submit "$work/campaign.json")
 t2=$(date +%s.%N)
-wait_done "$id"
+wait_recorded "$id"
 t3=$(date +%s.%N)
 check "the campaign succeeded on Slurm" test "$(field "$id" .status)" = succeeded
 check "its document names the Slurm executor" test "$(field "$id" .executor.kind)" = slurm
@@ -131,7 +118,7 @@ id=$(submit "$work/long.json")
 wait_for "$id" '.executor.jobs | length > 0'
 sleep 1
 api "/jobs/$id/cancel" -X POST >/dev/null
-wait_done "$id"
+wait_recorded "$id"
 check "a cancelled campaign is cancelled" test "$(field "$id" .status)" = cancelled
 check "  and no Slurm job of it is left" none_left "$id"
 check "  keeping the finished shards' rows" test "$(api "/jobs/$id/result" | jq .samples_run)" -ge 0
@@ -139,9 +126,9 @@ check "  keeping the finished shards' rows" test "$(api "/jobs/$id/result" | jq 
 id=$(submit "$work/stop.json")
 wait_for "$id" '.progress.done > 0'
 api "/jobs/$id/cancel" -X POST >/dev/null
-wait_done "$id"
+wait_recorded "$id"
 api "/jobs/$id/retry" -X POST >/dev/null
-wait_done "$id"
+wait_recorded "$id"
 api "/jobs/$id/samples.csv" >"$work/api-stop.csv"
 check "a retried early-stopping campaign has the CLI's rows" cmp -s "$work/api-stop.csv" "$work/cli-stop/samples.csv"
 check "  and stopped where the CLI stopped" test "$(api "/jobs/$id/result" | jq .samples_run)" = "$(jq .samples_run "$work/cli-stop/summary.json")"
@@ -150,28 +137,28 @@ check "  and stopped where the CLI stopped" test "$(api "/jobs/$id/result" | jq 
 id=$(submit "$work/campaign.json")
 wait_for "$id" '.executor.jobs | length == 2'
 jobs_before=$(field "$id" '.executor.jobs | join(",")')
-kill -9 "$pid"; wait "$pid" 2>/dev/null; pid=""
+kill -9 "$pid"; wait "$pid" 2>/dev/null
 start_server serve-2
-wait_done "$id"
+wait_recorded "$id"
 check "after kill -9 and a restart the campaign succeeded" test "$(field "$id" .status)" = succeeded
 check "  on the Slurm jobs it had (no resubmission)" test "$(field "$id" '.executor.jobs | join(",")')" = "$jobs_before"
 api "/jobs/$id/samples.csv" >"$work/api2.csv"
 check "  with the CLI's rows" cmp -s "$work/api2.csv" "$work/cli/samples.csv"
 
 # A campaign whose Slurm jobs finished while the server was down is imported at the next start.
-stop_server
+serve_stop
 start_server serve-3
 id=$(submit "$work/campaign.json")
 wait_for "$id" '.executor.jobs | length == 2'
 job_dir=$(field "$id" .executor.workdir)
-kill -9 "$pid"; wait "$pid" 2>/dev/null; pid=""
+kill -9 "$pid"; wait "$pid" 2>/dev/null
 for _ in $(seq 1 600); do [ -f "$job_dir/merged/summary.json" ] && break; sleep 0.2; done
 check "  the merge finished while the server was down" test -f "$job_dir/merged/summary.json"
 start_server serve-4
-wait_done "$id"
+wait_recorded "$id"
 api "/jobs/$id/samples.csv" >"$work/api3.csv"
 check "Slurm jobs finished while the server was down: imported at restart" cmp -s "$work/api3.csv" "$work/cli/samples.csv"
-stop_server
+serve_stop
 
 # Shards that fail after writing their outputs: one whose shard.json says it
 # was interrupted (as SIGTERM leaves it) is run again; one whose outputs are
@@ -194,12 +181,12 @@ EOF2
 chmod +x "$work/odd-ftclab"
 start_server serve-odd --slurm-ftclab "$work/odd-ftclab"
 id=$(submit "$work/campaign.json")
-wait_done "$id"
+wait_recorded "$id"
 check "shards that fail after writing outputs: the campaign succeeds" test "$(field "$id" .status)" = succeeded
 check "  the interrupted shard run again" test -f "$work/interrupted-once"
 api "/jobs/$id/samples.csv" >"$work/api-odd.csv"
 check "  with the CLI's rows" cmp -s "$work/api-odd.csv" "$work/cli/samples.csv"
-stop_server
+serve_stop
 
 # A node-side executable that fails shard 1 once, then one that always does.
 cat >"$work/flaky-ftclab" <<EOF2
@@ -214,21 +201,21 @@ EOF2
 chmod +x "$work/flaky-ftclab"
 start_server serve-5 --slurm-ftclab "$work/flaky-ftclab" --slurm-retries 1
 id=$(submit "$work/campaign.json")
-wait_done "$id"
+wait_recorded "$id"
 check "a shard that fails once is resubmitted and the campaign succeeds" test "$(field "$id" .status)" = succeeded
 check "  with one more Slurm job (the shard again, and a new merge)" test "$(field "$id" '.executor.jobs | length')" -eq 4
 api "/jobs/$id/samples.csv" >"$work/api4.csv"
 check "  and the CLI's rows" cmp -s "$work/api4.csv" "$work/cli/samples.csv"
 touch "$work/always-fail"
 id=$(submit "$work/campaign.json")
-wait_done "$id"
+wait_recorded "$id"
 check "a shard that keeps failing fails the job" test "$(field "$id" .status)" = failed
 message=$(field "$id" .error.message)
 check "  naming the shard" grep -q "shard 1/4" <<<"$message"
 check "  with Slurm's reason" grep -Eq "FAILED|exit code" <<<"$message"
 check "  and its log" grep -q "fails on purpose" <<<"$message"
 check "  leaving no Slurm job of it" none_left "$id"
-stop_server
+serve_stop
 
 echo "$pass passed, $failures failed"
 test "$failures" -eq 0

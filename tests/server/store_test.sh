@@ -7,40 +7,12 @@
 set -u
 ftclab="$1"
 work=$(mktemp -d)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null && wait "$p" 2>/dev/null; done
-  rm -rf "$work"
-}
-trap cleanup EXIT
 source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
-for tool in curl jq; do
-  command -v "$tool" >/dev/null || { echo "store_test: needs $tool (scripts/install-deps)"; exit 1; }
-done
-
-port=""
-start_server() {  # start_server DATA LOG: serve DATA on a free port; sets $port and $pid
-  "$ftclab" serve --port 0 --data "$1" --workers 1 --job-threads 1 >"$2" 2>&1 &
-  pid=$!
-  pids+=("$pid")
-  for _ in $(seq 1 3000); do
-    port=$(sed -n 's|^ftclab serve: listening on http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$2")
-    [ -n "$port" ] && return 0
-    kill -0 "$pid" 2>/dev/null || break
-    sleep 0.02
-  done
-  echo "store_test: the server did not start:"; cat "$2"
-  exit 1
-}
-stop_server() { kill -TERM "$1"; wait "$1" 2>/dev/null; }
-api() { curl -s --max-time 30 "http://127.0.0.1:$port/api/v1$1" "${@:2}"; }
+source "$(dirname "${BASH_SOURCE[0]}")/../serve.sh"  # serve_start LOG ARGS..., serve_stop, api, wait_done
+trap 'serve_cleanup; rm -rf "$work"' EXIT
+serve_needs curl jq
+start_server() { serve_start "$2" --data "$1" --workers 1 --job-threads 1; }  # start_server DATA LOG
 status_of() { curl -s -o /dev/null -w '%{http_code}' --max-time 30 "http://127.0.0.1:$port/api/v1$1"; }
-wait_done() {
-  for _ in $(seq 1 3000); do
-    case "$(api "/jobs/$1" | jq -r .status)" in queued|running) sleep 0.02 ;; *) return 0 ;; esac
-  done
-  return 1
-}
 
 # A 0-byte store file: refused, naming it, exit 1; the file is left alone.
 mkdir -p "$work/empty"
@@ -76,12 +48,12 @@ check "store backup while the server runs: exit 0" test $? -eq 0 || cat "$work/b
 check "the backup has its marker" test -s "$work/backup/ftclab.db.high-water"
 "$ftclab" store check --data "$work/backup" >"$work/check-backup.log" 2>&1
 check "the backup passes store check" test $? -eq 0 || cat "$work/check-backup.log"
-stop_server "$server1"
+serve_stop "$server1"
 
 # A server on the backup serves the same result.
 start_server "$work/backup" "$work/serve-2.log"
 check "the backup serves the same result" test "$(api "/jobs/$id/result")" = "$(cat "$work/result.json")"
-stop_server "$pid"
+serve_stop
 
 # Flip bytes of the stored result in a copy of the backup (no server on it).
 cp -r "$work/backup" "$work/damaged"
@@ -105,7 +77,7 @@ start_server "$work/damaged" "$work/serve-3.log"
 check "the damaged result is a 500" test "$(status_of "/jobs/$id/result")" = 500
 check "with code store_corrupt" test "$(api "/jobs/$id/result" | jq -r .error.code)" = store_corrupt
 check "the log names the job" grep -q "store damaged: job $id" "$work/serve-3.log"
-stop_server "$pid"
+serve_stop
 
 # Read-only media (issue 32): SQLite cannot make a WAL store's -shm file
 # there, and `store check` called a sound store DAMAGED. A real read-only
@@ -156,17 +128,15 @@ fi
 # The backup's ftclab.db alone copied over the live folder's: lost jobs.
 start_server "$work/data" "$work/serve-4.log"
 api /jobs -X POST -H 'Content-Type: application/json' --data-binary "$spec" >/dev/null
-stop_server "$pid"
+serve_stop
 cp "$work/backup/ftclab.db" "$work/data/ftclab.db"
 rm -f "$work/data/ftclab.db-wal" "$work/data/ftclab.db-shm"
 "$ftclab" serve --port 0 --data "$work/data" >"$work/serve-5.log" 2>&1
 check "an older store in the folder: serve exits 1" test $? -eq 1
 check "the message says which jobs are lost" grep -q "are lost" "$work/serve-5.log"
-start_server_accepting() { "$ftclab" serve --port 0 --data "$work/data" --accept-lost-jobs >"$work/serve-6.log" 2>&1 & pid=$!; pids+=("$pid"); }
-start_server_accepting
-for _ in $(seq 1 3000); do grep -q "listening on" "$work/serve-6.log" && break; sleep 0.02; done
+serve_start "$work/serve-6.log" --data "$work/data" --accept-lost-jobs
 check "--accept-lost-jobs starts on it" grep -q "listening on" "$work/serve-6.log"
-stop_server "$pid"
+serve_stop
 
 echo "store_test: $pass passed, $failures failed"
 [ "$failures" -eq 0 ]

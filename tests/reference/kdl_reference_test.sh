@@ -23,19 +23,11 @@ set -euo pipefail
 ftclab="$1"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 examples="${2:-$here/../../examples}"
-# Debian's python3 (python3-pykdl, python3-scipy from scripts/install-deps),
-# not whatever python3 is first on PATH.
-python=/usr/bin/python3
-[ -x "$python" ] || python=python3
+source "$here/python_modules.sh"
+need_python_modules kdl_reference_test PyKDL scipy numpy  # sets $python
 ref="$here/kdl_reference.py"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-
-if ! "$python" -c 'import PyKDL, scipy, numpy' 2>"$work/import.err"; then
-  echo "kdl_reference_test: needs python3-pykdl, python3-scipy, python3-numpy (scripts/install-deps):" >&2
-  cat "$work/import.err" >&2
-  exit 1
-fi
 
 # RK4 at dt = 1e-4 s; 1-s runs, a trace row per step. Measured differences
 # (KDL - ftclab, over every case and every trace row): joint angles <= 5.5e-13

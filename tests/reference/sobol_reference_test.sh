@@ -10,17 +10,10 @@
 set -euo pipefail
 sobol_test="$1"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-# Debian's python3 (python3-openturns from scripts/install-deps), not whatever python3 is first on PATH.
-python=/usr/bin/python3
-[ -x "$python" ] || python=python3
+source "$here/python_modules.sh"
+need_python_modules sobol_reference_test openturns numpy  # sets $python
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-
-if ! "$python" -c 'import openturns, numpy' 2>"$work/import.err"; then
-  echo "sobol_reference_test: needs python3-openturns, python3-numpy (scripts/install-deps):" >&2
-  cat "$work/import.err" >&2
-  exit 1
-fi
 FTCLAB_SOBOL_EXPORT="$work/design.json" "$sobol_test" --gtest_filter=SobolReferenceExport.* >"$work/export.out" 2>&1 || {
   cat "$work/export.out" >&2
   exit 1

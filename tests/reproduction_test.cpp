@@ -3,6 +3,7 @@
 // example files against the built-in paper scenarios.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 
 #include "core/model/spatial_robot.hpp"
@@ -33,6 +34,37 @@ TEST(Reproduction, MatchesTheIndependentImplementation) {
     // Every source claim holds except NTSMC turning unstable under fault 1 (docs/reproduction.md).
     const bool expected_to_hold = !(r.scenario == "fault1" && r.controller == "ntsmc");
     EXPECT_EQ(paper_claim_holds(runs, i), expected_to_hold) << r.scenario << " " << r.controller;
+  }
+}
+
+// ftclab's own figures as docs/reproduction.md prints them (4 significant
+// digits, re-measured with exact fault onsets): max_err and rms_err of every
+// run within half a unit of the last digit printed. NTSMC chatters, and its
+// chattering amplifies a change of the last bit (a compiler's other rounding):
+// its rows are held to 1 %. A change of the model or a law shows here first.
+TEST(Reproduction, EqualsTheFiguresTheDocumentPrints) {
+  struct Printed {
+    double max_err, rms_err;
+  };
+  const std::map<std::pair<std::string, std::string>, Printed> printed = {
+      {{"healthy", "aftc"}, {5.634e-03, 6.795e-04}},  {{"healthy", "ntsmc"}, {1.156e-07, 6.951e-08}},
+      {{"healthy", "ctc"}, {3.493e-01, 1.188e-01}},   {{"fault1", "aftc"}, {1.016e-03, 1.025e-04}},
+      {{"fault1", "ntsmc"}, {7.847e-06, 9.504e-07}},  {{"fault1", "ctc"}, {7.424e-01, 4.257e-01}},
+      {{"fault2", "aftc"}, {9.987e-04, 1.039e-04}},   {{"fault2", "ntsmc"}, {1.182e-01, 1.455e-02}},
+      {{"fault2", "ctc"}, {1.878e+00, 9.228e-01}},
+  };
+  // Half a unit of the 4th significant digit of v, or 1 % of v for NTSMC.
+  const auto tolerance = [](double v, const std::string& controller) {
+    if (controller == "ntsmc") return 0.01 * v;
+    return 0.5e-3 * std::pow(10.0, std::floor(std::log10(v))) * (1 + 1e-9);
+  };
+  const auto runs = run_paper_reproduction(false);
+  ASSERT_EQ(runs.size(), printed.size());
+  for (const auto& r : runs) {
+    const Printed p = printed.at({r.scenario, r.controller});
+    const Metrics& m = r.result.metrics;
+    EXPECT_NEAR(m.max_error_after_settle, p.max_err, tolerance(p.max_err, r.controller)) << r.scenario << " " << r.controller;
+    EXPECT_NEAR(m.rms_error_after_settle, p.rms_err, tolerance(p.rms_err, r.controller)) << r.scenario << " " << r.controller;
   }
 }
 

@@ -24,7 +24,7 @@ KINDS = ["scenario", "campaign", "tune", "falsify", "compare"]
 # The command that parses each kind (a rejected document exits 2 before anything runs).
 PARSER = {"scenario": "simulate", "campaign": "mc", "tune": "tune", "falsify": "falsify", "compare": "compare"}
 FOLDER_KIND = {"paper": "scenario", "scenarios": "scenario", "mc": "campaign", "tune": "tune", "falsify": "falsify",
-               "compare": "compare", "robots": None}  # None: the kind its "$schema" names
+               "compare": "compare", "robots": None, "robots/real": None}  # None: the kind its "$schema" names
 JOB_KIND = {"simulate": "scenario", "montecarlo": "campaign", "tune": "tune", "falsify": "falsify", "compare": "compare"}
 
 

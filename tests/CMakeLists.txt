@@ -32,6 +32,9 @@ set(FTCLAB_UNIT_TESTS
 # there by shorter tests (docs/testing.md lists which).
 set(FTCLAB_SANITIZER_SKIPS_reproduction_test Reproduction.PaperRobotAsUrdfGivesTheSameNineRuns)
 set(FTCLAB_SANITIZER_SKIPS_spatial_dynamics_test "*.EnergyIsConservedWithoutTorques/*:*.MomentumIsConservedUnderJointTorques/*")
+# The ramp's and the continuous-control intermittent fault's convergence
+# orders (the sampled-data intermittent and every step case stay).
+set(FTCLAB_SANITIZER_SKIPS_fault_events_test "EveryKind/FaultOnsets.*/*_ramp:EveryKind/FaultOnsets.*/*_intermittent")
 # Tests whose assertion the sanitizers cannot change, left whole to the
 # Release build: allocation_test counts heap allocations in the time-step
 # loop; memory_estimate_test measures the heap's peak with its own operator

@@ -16,16 +16,16 @@ trap 'serve_cleanup; rm -rf "$work"' EXIT
 robots="$examples/robots"
 rows_of() { tail -n +2 "$1/samples.csv" | sort; }
 
-# A 1-s version of the two-arm scenario (500 steps: what is tested here is
+# A 0.5-s version of the two-arm scenario (250 steps: what is tested here is
 # the path through every job kind, not the robot's behaviour over time), its
 # URDF by file name.
 cp "$robots/dual_arm.urdf" "$work/"
 python3 - "$robots/dual_arm_fault.json" "$work/scenario.json" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
-d["simulation"] = {"duration": 1.0, "dt": 0.002}
-d["evaluation"] = {"settle_time": 0.5, "tolerance": 0.05}
-d["faults"][0]["start"] = 0.3
+d["simulation"] = {"duration": 0.5, "dt": 0.002}
+d["evaluation"] = {"settle_time": 0.25, "tolerance": 0.05}
+d["faults"][0]["start"] = 0.15
 json.dump(d, open(sys.argv[2], "w"))
 PY
 

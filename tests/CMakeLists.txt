@@ -112,6 +112,11 @@ if(NOT (FTCLAB_SANITIZE AND kdl_reference_test IN_LIST FTCLAB_RELEASE_ONLY_TESTS
 endif()
 # ftclab's Sobol' indices recomputed by OpenTURNS (python3-openturns) from
 # sobol_test's own Ishigami and G-function designs and model values.
+# The Python client (clients/python) against a real server, from the tree and
+# installed offline into a virtual environment.
+add_test(NAME python_client_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/python_client_test.sh
+                                         $<TARGET_FILE:ftclab> ${PROJECT_SOURCE_DIR})
+set_tests_properties(python_client_test PROPERTIES TIMEOUT 600)
 add_test(NAME sobol_reference_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reference/sobol_reference_test.sh
                                          $<TARGET_FILE:sobol_test>)
 

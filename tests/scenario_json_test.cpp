@@ -593,5 +593,46 @@ TEST(ScenarioLimits, ErrorsQuoteLongStringsCut) {
   EXPECT_EQ(std::string(short_one.what()), "/a/b: must be > 0, got -1");
 }
 
+// A ScenarioProbe throws exactly what parsing the changed document throws (or
+// nothing when it parses), for a fault's fields (read again alone) and for
+// the rest (parsed whole): local ranges, rules between a fault's fields and
+// rules between sections (the actuator against the robot's joints).
+TEST(ScenarioProbe, ThrowsWhatTheWholeParseThrows) {
+  json doc = scenario_to_json(scenario_from_json(json{
+      {"faults", {{{"actuator", 0}, {"start", 1.0}, {"effectiveness", 0.5}},
+                  {{"actuator", 1}, {"start", 2.0}, {"kind", "intermittent"}, {"period", 0.5}, {"duty", 0.3}, {"duration", 3.0}},
+                  {{"actuator", 1}, {"start", 6.0}, {"kind", "ramp"}, {"duration", 1.0}, {"effectiveness", 0.2}}}}}));
+  const ScenarioProbe probe(doc);
+  const std::vector<std::pair<std::string, json>> changes = {
+      {"/faults/0/effectiveness", 0.3},  {"/faults/0/effectiveness", 1.3}, {"/faults/0/effectiveness", "x"},
+      {"/faults/0/start", -1.0},         {"/faults/0/start", 50.0},        {"/faults/0/actuator", 1},
+      {"/faults/0/actuator", 7},         {"/faults/1/duty", 0.0},          {"/faults/1/duty", 1.5},
+      {"/faults/1/period", 0.0},         {"/faults/1/kind", "ramp"},       {"/faults/1/kind", "bogus"},
+      {"/faults/2/duration", 0.0},       {"/faults/2/bias", 3.0},          {"/faults/2/kind", "step"},
+      {"/simulation/dt", 0.0},           {"/simulation/dt", 0.002},        {"/evaluation/settle_time", 1e9},
+      {"/plant/base_mass_scale", -1.0},
+  };
+  int refused = 0;
+  for (const auto& [pointer, value] : changes) {
+    json changed = doc;
+    set_by_pointer(changed, pointer, value);
+    std::string whole = "parses", probed = "parses";
+    try {
+      scenario_from_json(changed);
+    } catch (const SpecError& e) {
+      whole = e.path() + ": " + e.message();
+    }
+    try {
+      probe.check(pointer, value);
+    } catch (const SpecError& e) {
+      probed = e.path() + ": " + e.message();
+    }
+    EXPECT_EQ(probed, whole) << pointer << " = " << value.dump();
+    refused += whole != "parses";
+  }
+  EXPECT_GE(refused, 10);  // most of the changes above break a rule
+  EXPECT_THROW(probe.check("/faults/3/start", 1.0), SpecError);  // no such fault: the whole parse says so
+}
+
 }  // namespace
 }  // namespace ftclab

@@ -83,7 +83,8 @@ Dispersion read_dispersion(const json& j, const std::string& path) {
 
 // The dispersion's path must exist in the normalised scenario and every
 // support point must give a valid scenario (other fields at their nominal values).
-void check_dispersion_support(const Dispersion& d, const json& scenario, const std::string& path) {
+void check_dispersion_support(const Dispersion& d, const json& scenario, const ScenarioProbe& probe_scenario,
+                              const std::string& path) {
   if (d.path == "/controller/type" || d.path.rfind("/controller/type/", 0) == 0)
     throw SpecError(path + "/path", "the controller is chosen by /controllers, not by a dispersion");
   if (d.path.empty()) throw SpecError(path + "/path", "must point to a field of the scenario, got \"\"");
@@ -96,10 +97,8 @@ void check_dispersion_support(const Dispersion& d, const json& scenario, const s
     }
   }
   for (const SupportPoint& point : support_points(d)) {
-    json probe = scenario;
-    set_by_pointer(probe, d.path, point.value);
     try {
-      scenario_from_json(probe);
+      probe_scenario.check(d.path, point.value);
     } catch (const SpecError& e) {
       const std::string field = e.path().empty() ? std::string("/") : e.path();
       if (point.unbounded) {
@@ -275,11 +274,12 @@ CampaignSpec campaign_from_json(const json& doc) {
       throw SpecError("/dispersions", "expected at most " + std::to_string(kMaxDispersions) + " dispersions, got " +
                                           std::to_string(v->size()));
     std::set<std::string> seen;
+    const ScenarioProbe probe_scenario(spec.scenario);
     for (std::size_t k = 0; k < v->size(); ++k) {
       const std::string p = spec::join("/dispersions", k);
       Dispersion d = read_dispersion((*v)[k], p);
       if (!seen.insert(d.path).second) throw SpecError(p + "/path", "\"" + d.path + "\" is dispersed twice");
-      check_dispersion_support(d, spec.scenario, p);
+      check_dispersion_support(d, spec.scenario, probe_scenario, p);
       check_gain_dispersion(d, spec, p);
       spec.dispersions.push_back(std::move(d));
     }

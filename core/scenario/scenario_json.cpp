@@ -9,6 +9,7 @@
 #include <climits>
 #include <cmath>
 #include <filesystem>
+#include <regex>
 #include <vector>
 
 #include "core/controllers/registry.hpp"
@@ -422,6 +423,28 @@ Scenario scenario_from_json(const json& doc) {
   s.evaluation = read_evaluation(f.object_or_empty("evaluation"));
   validate(s);
   return s;
+}
+
+ScenarioProbe::ScenarioProbe(const json& doc) : doc_(doc), parsed_(scenario_from_json(doc)) {}
+
+void ScenarioProbe::check(const std::string& pointer, const json& value) const {
+  // "/faults/K/FIELD" with K a fault of the document: only that fault changes.
+  static const std::regex fault_field(R"(^/faults/(0|[1-9][0-9]{0,5})(/.+)$)");
+  std::smatch m;
+  if (std::regex_match(pointer, m, fault_field)) {
+    const std::size_t k = std::stoul(m[1].str());
+    if (k < parsed_.faults.size()) {
+      json fault = doc_["faults"][k];
+      set_by_pointer(fault, m[2].str(), value);
+      Scenario s = parsed_;
+      s.faults[k] = read_fault(fault, join("/faults", k));
+      validate(s);
+      return;
+    }
+  }
+  json probe = doc_;
+  set_by_pointer(probe, pointer, value);
+  scenario_from_json(probe);
 }
 
 json scenario_to_json(const Scenario& s) {

@@ -47,6 +47,23 @@ Scenario load_scenario_file(const std::string& file);
 // The file's document as written, its `urdf_file` read in: not yet validated.
 nlohmann::json read_scenario_document(const std::string& file);
 
+// A valid normalised scenario document, for checking documents that differ
+// from it in one field (a dispersion's support points, core/montecarlo):
+// check(pointer, value) throws exactly what scenario_from_json would throw for
+// the document with `pointer` set to `value` (set_by_pointer). A fault's
+// field reads that one fault again and validates the scenario, so that a
+// campaign of D dispersions on F faults costs D x F checks of numbers, not
+// D whole parses of F faults; any other field parses the whole document.
+class ScenarioProbe {
+ public:
+  explicit ScenarioProbe(const nlohmann::json& doc);
+  void check(const std::string& pointer, const nlohmann::json& value) const;
+
+ private:
+  nlohmann::json doc_;
+  Scenario parsed_;
+};
+
 // Sets the field at `pointer` of `doc` to `value`; the value is checked when
 // the result is parsed. In the normalised document the pointer must exist
 // (throws SpecError otherwise). In a document as written (`as_written`), where

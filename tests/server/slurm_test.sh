@@ -104,8 +104,10 @@ check "  with the array and the merge job" test "$(field "$id" '.executor.jobs |
 api "/jobs/$id/samples.csv" >"$work/api.csv"
 check "samples.csv equals the CLI's byte for byte" cmp -s "$work/api.csv" "$work/cli/samples.csv"
 check "the result counts every sample" test "$(api "/jobs/$id/result" | jq .samples_run)" -eq 96
-check "progress moved while the shards ran (0 < done < 96 seen)" \
-  awk '$1 > 0 && $1 < 96 { found = 1 } END { exit !found }' "$work/progress-$id.txt"
+# (Whether a poll saw a state between 0 and 96 depends on the machine's speed:
+# the long campaign below waits for that state instead.)
+check "the progress seen never went back, and ended at 96" \
+  awk '$1 < last { bad = 1 } { last = $1 } END { exit bad || last != 96 }' "$work/progress-$id.txt"
 check "the merge ran on Slurm (merged/summary.json)" test -f "$(field "$id" .executor.workdir)/merged/summary.json"
 sims=$(curl -s "http://127.0.0.1:$port/metrics" | sed -n 's/^ftclab_simulations_total //p')
 check "/metrics counts the imported simulations (96 x 2)" test "$sims" = 192
@@ -116,7 +118,8 @@ awk -v a="$t0" -v b="$t1" -v c="$t2" -v d="$t3" 'BEGIN { printf "overhead: local
 # Cancel: every Slurm job of it gone, status cancelled.
 id=$(submit "$work/long.json")
 wait_for "$id" '.executor.jobs | length > 0'
-sleep 1
+check "progress moves while the shards run (0 < done < 1200, running)" \
+  wait_for "$id" '.progress.done > 0 and .progress.done < 1200 and .status == "running"'
 api "/jobs/$id/cancel" -X POST >/dev/null
 wait_recorded "$id"
 check "a cancelled campaign is cancelled" test "$(field "$id" .status)" = cancelled

@@ -72,6 +72,10 @@ find_package(Boost 1.74 REQUIRED)  # header-only parts: Random (sobol), Math
 # cmake/nlopt_cxx, beside libnlopt-dev's C-only one (NLopt::nlopt) under
 # cmake/nlopt; prefer it. NLOPT_LIBRARIES names whichever target was found.
 find_package(NLopt 2.7 REQUIRED CONFIG HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
+# pagmo2 for optimizer/'s multi-objective tuning (Debian libpagmo-dev 2.18,
+# which pulls in Boost.Serialization and TBB; its config is "pagmo", its
+# target Pagmo::pagmo). Only optimizer/ links it.
+find_package(pagmo 2.18 REQUIRED CONFIG)
 # The job service: SQLite (CMake's FindSQLite3: SQLite::SQLite3), Debian's
 # cpp-httplib (a compiled library with a pkg-config file that carries the
 # CPPHTTPLIB_*_SUPPORT definitions its header's class layouts depend on).

@@ -13,8 +13,12 @@
 #include "cli/process_ranks.hpp"
 #include "cli/stop_signals.hpp"
 #include "cli/tune_progress_text.hpp"
+#include "core/montecarlo/campaign_fields.hpp"
+#include "core/montecarlo/campaign_spec.hpp"
+#include "core/scenario/scenario_json.hpp"
 #include "core/util/atomic_file.hpp"
 #include "core/util/number_text.hpp"
+#include "optimizer/pareto_tune.hpp"
 #include "optimizer/tune.hpp"
 #include "core/util/json_text.hpp"
 
@@ -111,14 +115,82 @@ void print_table(const TuneResult& r) {
                 round.added.size(), round.added.size() == 1 ? "" : "s");
 }
 
+// The front: one line per point, training and validation objectives (with
+// their 95% intervals), success and constraints on validation.
+void print_front(const ParetoTuneResult& r) {
+  const TuneSpec& spec = r.spec;
+  std::printf("Pareto front of %s (%zu points, lower is better):", spec.controller.c_str(), r.front.size());
+  for (const MetricAggregate& m : spec.objectives) std::printf("  %s %s", to_string(m.aggregate), m.metric.c_str());
+  std::printf("\n");
+  for (std::size_t i = 0; i < r.front.size(); ++i) {
+    const ParetoTunePoint& p = r.front[i];
+    std::string line = "  " + std::to_string(i) + (static_cast<long long>(i) == r.knee ? " knee" : "     ") + "  train";
+    for (double v : p.train.objectives) line += " " + number_text(v);
+    if (p.has_validation) {
+      line += "  validation";
+      for (std::size_t k = 0; k < p.validation.objectives.size(); ++k) {
+        const AggregateInterval& ci = p.validation.objective_intervals[k];
+        line += " " + number_text(p.validation.objectives[k]) + " [" + (std::isfinite(ci.lo) ? number_text(ci.lo) : "-") +
+                ", " + (std::isfinite(ci.hi) ? number_text(ci.hi) : "-") + "]";
+      }
+      line += "  success " + percent(p.validation.success_rate) + " >= " +
+              (std::isfinite(p.validation.success_lower_95) ? percent(p.validation.success_lower_95) : "-");
+      if (!spec.constraints.empty())
+        line += p.validation.feasible_with_confidence() ? "  constraints hold (95%)" : "  constraints NOT with 95% confidence";
+      line += p.non_dominated_on_validation ? "" : "  (dominated on validation)";
+    }
+    line += "  gains";
+    for (std::size_t k = 0; k < spec.parameters.size(); ++k) line += " " + spec.parameters[k].name + " " + number_text(p.gains[k]);
+    std::printf("%s\n", line.c_str());
+  }
+}
+
+int run_pareto(const TuneArgs& args, const TuneSpec& spec) {
+  const bool root = is_root_process();
+  TuneOptions options;
+  if (args.threads) options.threads = *args.threads;
+  options.cancel = &stop_requested();
+  options.ranks = process_ranks();
+  TuneProgressPrinter printer(false);
+  if (!args.quiet && root) options.progress = [&printer](const TuneProgress& p) { printer(p); };
+  ParetoTuneResult result;
+  {
+    const StopSignals signals;
+    result = pareto_tune(spec, options);
+  }
+  if (!root) return result.cancelled ? kExitInterrupted : kExitOk;
+  printer.finish();
+  write_pareto_tune_outputs(args.out, result);
+  const bool knee = result.knee >= 0;
+  if (knee && !args.write_scenario.empty())
+    write_file_atomic(args.write_scenario, json_text(pareto_knee_scenario_json(result), 2) + "\n");
+  if (knee && !args.write_contender.empty()) {
+    const Scenario tuned = scenario_from_json(pareto_knee_scenario_json(result));
+    const std::string suffix = "_knee";
+    const std::string name = spec.controller.substr(0, kMaxContenderNameLength - suffix.size()) + suffix;
+    write_file_atomic(args.write_contender, json_text(contender_to_json({name, spec.controller, tuned.controller}), 2) + "\n");
+  }
+  print_front(result);
+  std::printf("%s\n", result.brief().c_str());
+  std::printf("wrote %s/result.json and %s/history.csv%s%s%s%s%s\n", args.out.c_str(), args.out.c_str(),
+              knee && !args.write_scenario.empty() ? " and " : "", knee ? args.write_scenario.c_str() : "",
+              knee && !args.write_contender.empty() ? " and " : "", knee ? args.write_contender.c_str() : "",
+              result.cancelled ? " (cancelled: the last complete population's front)" : "");
+  return result.cancelled ? kExitInterrupted : kExitOk;
+}
+
 int run(const TuneArgs& args) {
   nlohmann::json doc = load_tune_document(args.spec_file);
-  if (args.max_evaluations) doc["max_evaluations"] = *args.max_evaluations;
+  if (args.max_evaluations) {
+    doc["max_evaluations"] = *args.max_evaluations;
+    if (doc.is_object() && doc.contains("objectives")) doc.erase("generations");  // the budget replaces them
+  }
   if (args.train_samples) doc["train_samples"] = *args.train_samples;
   if (args.validation_samples) doc["validation_samples"] = *args.validation_samples;
   const TuneSpec spec = tune_from_json(doc);
 
   if (process_ranks()) require_same_on_every_rank(json_text(tune_to_json(spec)), "tune spec");
+  if (spec.multi_objective()) return run_pareto(args, spec);
   const bool root = is_root_process();
   TuneOptions options;
   if (args.threads) options.threads = *args.threads;
@@ -152,14 +224,15 @@ int run(const TuneArgs& args) {
 
 Action add_tune_command(CLI::App& app) {
   auto args = std::make_shared<TuneArgs>();
-  CLI::App* sub = app.add_subcommand("tune", "Tune a controller's gains on Monte-Carlo samples (NLopt), check them on validation samples");
+  CLI::App* sub = app.add_subcommand("tune", "Tune a controller's gains on Monte-Carlo samples (NLopt; with \"objectives\" a Pareto front with pagmo2), check them on validation samples");
   sub->add_option("spec", args->spec_file, "Tune spec JSON file")->required();
   sub->add_option("--out", args->out, "Output folder for result.json and history.csv")->capture_default_str();
   sub->add_option("--write-scenario", args->write_scenario, "Write the campaign scenario with the tuned gains to this file");
   sub->add_option("--write-contender", args->write_contender,
                   "Write the tuned gains as a campaign contender {\"name\", \"type\", \"gains\"} to this file");
   sub->add_option("--threads", args->threads, "Override the number of threads (0: all cores)");
-  sub->add_option("--max-evaluations", args->max_evaluations, "Override the evaluation budget");
+  sub->add_option("--max-evaluations", args->max_evaluations,
+                  "Override the evaluation budget (with \"objectives\": replaces \"generations\")");
   sub->add_option("--train-samples", args->train_samples, "Override the number of training samples");
   sub->add_option("--validation-samples", args->validation_samples, "Override the number of validation samples");
   sub->add_flag("--quiet", args->quiet, "No progress on stderr");

@@ -15,6 +15,12 @@ std::string tune_progress_text(const TuneProgress& p, bool robust) {
   if (robust) round.append("round ").append(std::to_string(p.round)).append("  ");
   switch (p.phase) {
     case TuneProgress::Phase::search:
+      if (p.multi_objective) {
+        std::snprintf(line, sizeof line, "generation %d/%d  %lld%s evaluations  front %lld  hypervolume %.6g  elapsed %s  ETA %s",
+                      p.pareto.generation, p.pareto.generations, s.evaluations, total.c_str(), p.pareto.front_size,
+                      p.pareto.hypervolume, duration_text(p.elapsed_s).c_str(), duration_text(s.eta_s).c_str());
+        break;
+      }
       std::snprintf(line, sizeof line, "%s%lld%s evaluations  best %.6g%s  elapsed %s  ETA %s", round.c_str(), s.evaluations,
                     total.c_str(), s.best_objective, s.best_feasible ? "" : " (infeasible)",
                     duration_text(p.elapsed_s).c_str(), duration_text(s.eta_s).c_str());

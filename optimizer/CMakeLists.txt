@@ -1,4 +1,5 @@
-# Gain tuning and worst-case search over Monte-Carlo objectives (NLopt).
+# Gain tuning and worst-case search over Monte-Carlo objectives (NLopt; pagmo2 for
+# several objectives, private: no header of optimizer/ names a pagmo type).
 add_library(ftclab_optimizer STATIC
   aggregate.cpp
   compare.cpp
@@ -8,6 +9,8 @@ add_library(ftclab_optimizer STATIC
   gains.cpp
   nlopt_names.cpp
   objective.cpp
+  pareto.cpp
+  pareto_tune.cpp
   search.cpp
   search_spec.cpp
   spec_fields.cpp
@@ -18,3 +21,4 @@ add_library(ftclab_optimizer STATIC
 add_library(ftclab::optimizer ALIAS ftclab_optimizer)
 ftclab_use_pch(ftclab_optimizer)
 target_link_libraries(ftclab_optimizer PUBLIC ftclab::core ftclab::montecarlo ${NLOPT_LIBRARIES})
+target_link_libraries(ftclab_optimizer PRIVATE Pagmo::pagmo)

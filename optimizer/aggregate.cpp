@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -12,6 +14,7 @@
 #include "core/sim/metrics.hpp"
 #include "core/util/error.hpp"
 #include "core/util/number_text.hpp"
+#include "core/util/random.hpp"
 
 namespace ftclab {
 
@@ -101,6 +104,42 @@ const DocumentFields& metric_aggregate_fields() {
     });
   }();
   return fields;
+}
+
+AggregateInterval aggregate_interval_95(AggregateKind kind, double alpha, const std::vector<double>& values) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  if (values.empty()) throw std::invalid_argument("aggregate_interval_95: no values");
+  std::vector<double> sorted = values;
+  std::sort(sorted.begin(), sorted.end());
+  const auto n = static_cast<long long>(sorted.size());
+  switch (kind) {
+    case AggregateKind::mean: {
+      const MeanInterval m = mean_with_interval(values);
+      return {m.ci95.lo, m.ci95.hi, "t"};
+    }
+    case AggregateKind::quantile: {
+      const long long lo = quantile_lower_rank(n, alpha, 0.975), hi = quantile_upper_rank(n, alpha, 0.975);
+      return {lo > 0 ? sorted[static_cast<std::size_t>(lo - 1)] : kNaN,
+              hi > 0 ? sorted[static_cast<std::size_t>(hi - 1)] : kNaN, "order_statistics"};
+    }
+    case AggregateKind::cvar: {
+      constexpr int kResamples = 2000;
+      constexpr std::uint64_t kStream = 0x626f6f7473747261ULL;  // "bootstra"
+      std::vector<double> stats(kResamples), draw(sorted.size());
+      for (int b = 0; b < kResamples; ++b) {
+        for (std::size_t i = 0; i < draw.size(); ++i) {
+          const std::uint64_t counter = static_cast<std::uint64_t>(b) * draw.size() + i;
+          draw[i] = sorted[static_cast<std::size_t>(random_bits(static_cast<std::uint64_t>(n), kStream, counter) %
+                                                    static_cast<std::uint64_t>(n))];
+        }
+        stats[static_cast<std::size_t>(b)] = aggregate(AggregateKind::cvar, alpha, draw);
+      }
+      std::sort(stats.begin(), stats.end());
+      return {quantile_sorted(stats, 0.025), quantile_sorted(stats, 0.975), "bootstrap"};
+    }
+    case AggregateKind::max: return {sorted.back(), kNaN, "sample_max"};
+  }
+  throw std::logic_error("aggregate_interval_95: unknown aggregate");
 }
 
 MetricAggregate read_metric_aggregate(const spec::Object& o, const std::string& controller, const RobotParams& robot,

@@ -42,6 +42,20 @@ double penalised_value(const MetricAggregate& m, const RunRecord& run);
 //   max. Throws std::invalid_argument for an empty input.
 double aggregate(AggregateKind kind, double alpha, std::vector<double> values);
 
+// A two-sided 95% confidence interval of the aggregate of the population
+// that `values` (one per sample, any order) are drawn from, and how it was
+// obtained (docs/optimizer.md, "Pareto tuning"): mean, Student t ("t");
+// quantile, order statistics at 97.5% on each side, distribution-free
+// ("order_statistics"; an end is NaN when n is too small for it); cvar, a
+// percentile bootstrap of 2000 resamples with counter-based draws, the same
+// for the same values ("bootstrap"); max, the sample maximum as the lower end
+// and no upper end ("sample_max", hi NaN).
+struct AggregateInterval {
+  double lo = 0.0, hi = 0.0;
+  const char* method = "";
+};
+AggregateInterval aggregate_interval_95(AggregateKind kind, double alpha, const std::vector<double>& values);
+
 // penalised_value of the runs of controller `c` of every sample, by sample index.
 std::vector<double> penalised_values(const MetricAggregate& m, const std::vector<SampleOutcome>& samples, std::size_t c = 0);
 

@@ -60,6 +60,11 @@ BatchFigures batch_figures(const TuneSpec& spec, const std::vector<SampleOutcome
   }
   f.objective_values = penalised_values(spec.objective, samples);
   f.objective = aggregate(spec.objective.aggregate, spec.objective.alpha, f.objective_values);
+  for (const MetricAggregate& m : spec.objectives) {
+    const std::vector<double> values = penalised_values(m, samples);
+    f.objectives.push_back(aggregate(m.aggregate, m.alpha, values));
+    f.objective_intervals.push_back(aggregate_interval_95(m.aggregate, m.alpha, values));
+  }
   for (const TuneConstraint& c : spec.constraints) f.constraints.push_back(constraint_figures(c, samples));
   f.success_rate = f.samples > 0 ? static_cast<double>(f.successes) / static_cast<double>(f.samples) : 0.0;
   f.success_lower_95 = f.samples > 0 ? clopper_pearson_lower(f.successes, f.samples) : kNaN;
@@ -121,6 +126,25 @@ nlohmann::json batch_figures_json(const TuneSpec& spec, const BatchFigures& f) {
           {"samples", f.samples},
           {"diverged", f.diverged},
           {"errors", f.errors}};
+}
+
+nlohmann::json batch_figures_json(const TuneSpec& spec, const BatchFigures& f, bool intervals) {
+  nlohmann::json j = batch_figures_json(spec, f);
+  if (!spec.multi_objective()) return j;
+  const auto number_or_null = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  j.erase("objective");
+  nlohmann::json objectives = nlohmann::json::array();
+  for (std::size_t k = 0; k < spec.objectives.size(); ++k) {
+    nlohmann::json o = metric_aggregate_json(spec.objectives[k]);
+    o["value"] = number_or_null(f.objectives.at(k));
+    if (intervals) {
+      o["ci95"] = {number_or_null(f.objective_intervals.at(k).lo), number_or_null(f.objective_intervals.at(k).hi)};
+      o["interval"] = f.objective_intervals.at(k).method;
+    }
+    objectives.push_back(std::move(o));
+  }
+  j["objectives"] = std::move(objectives);
+  return j;
 }
 
 long long duplicate_samples(const CampaignSpec& a, const CampaignSpec& b) {

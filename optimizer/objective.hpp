@@ -41,6 +41,10 @@ struct BatchFigures {
   long long samples = 0, successes = 0, diverged = 0, errors = 0;
   double success_rate = 0.0;      // successes / samples (a run with an error is a failure)
   double success_lower_95 = 0.0;  // Clopper-Pearson one-sided 95% lower bound on P(success)
+  // With spec.objectives (multi-objective tuning): each one's aggregate and
+  // its 95% interval (aggregate_interval_95), in spec order.
+  std::vector<double> objectives;
+  std::vector<AggregateInterval> objective_intervals;
   std::vector<double> objective_values;  // the penalised objective metric per sample, by sample index
   std::vector<char> success_values;      // per sample, by sample index: 1 when the run succeeded
   bool feasible() const;                     // every constraint satisfied (point estimates)
@@ -65,6 +69,10 @@ bool evaluate_gains(const TuneSpec& spec, const CampaignSpec& campaign, const st
 // "runs", "successes", "success_rate", "success_lower_95", "samples",
 // "diverged", "errors"}.
 nlohmann::json batch_figures_json(const TuneSpec& spec, const BatchFigures& figures);
+// The same for multi-objective tuning: "objectives": [{"metric", "aggregate",
+// "alpha", "divergence_penalty", "value", and with intervals "ci95": [lo, hi]
+// (null ends where none), "interval"}] instead of "objective".
+nlohmann::json batch_figures_json(const TuneSpec& spec, const BatchFigures& figures, bool intervals);
 
 // How many samples of campaign `b` draw exactly the dispersion values of some
 // sample of campaign `a` (their noise seeds differ anyway when drawn): 0 for

@@ -3,6 +3,7 @@
 #include "core/montecarlo/campaign_spec.hpp"
 #include "optimizer/aggregate.hpp"
 #include "optimizer/falsify_spec.hpp"
+#include "optimizer/pareto.hpp"
 #include "optimizer/search_spec.hpp"
 #include "optimizer/tune_spec.hpp"
 
@@ -48,8 +49,14 @@ Fields tune_list() {
       field("/controller", T::controller, "", "The tuned controller.", {}, {}, "the campaign scenario's controller"),
   };
   for (FieldDoc& p : parameter_list()) f.push_back(p);
-  f.push_back(required(field("/objective", T::object, "", "The minimised metric aggregate.")));
+  f.push_back(field("/objective", T::object, "", "The minimised metric aggregate (give it or \"objectives\").", {}, {},
+                    "required unless \"objectives\" is given"));
   append(f, metric_aggregate_fields(), "/objective");
+  f.push_back(field("/objectives", T::objects, "",
+                    "Multi-objective (Pareto) tuning with pagmo2: 2 or 3 metric aggregates minimised together, "
+                    "instead of \"objective\".", {}, {}, "none: one objective", kMinObjectives, kMaxObjectives));
+  f.push_back(field("/objectives/*", T::object, "", "One minimised metric aggregate."));
+  append(f, metric_aggregate_fields(), "/objectives/*");
   f.push_back(field("/constraints", T::objects, "", "Bounds on metric aggregates that the tuned gains must keep.", {}, {},
                     "none", 0, kMaxConstraints));
   f.push_back(field("/constraints/*", T::object, "", "One constraint: an aggregate <= max or >= min."));
@@ -73,6 +80,24 @@ Fields tune_list() {
   for (FieldDoc& b : box) f.push_back(std::move(b));
   append(f, worst_case_search_fields(), "/robust/falsify");
   append(f, search_fields(), "");
+  // With "objectives" the algorithm is pagmo2's; the NLopt keys are refused.
+  for (FieldDoc& a : f)
+    if (a.pointer == "/algorithm") {
+      for (ParetoAlgorithm p : kParetoAlgorithms) a.values.push_back(to_string(p));
+      a.description = "The NLopt algorithm by NLopt's name; with \"objectives\" one of nsga2, moead, nspso (pagmo2).";
+      a.default_text = "LN_BOBYQA; with \"objectives\": nsga2";
+    }
+  Fields pareto = {
+      field("/population", T::integer, "", "With \"objectives\": the population (nsga2: a multiple of 4, >= 8).",
+            ValueRange::closed(4, kMaxPopulation), {}, "24"),
+      field("/generations", T::integer, "", "With \"objectives\": the generations after the initial population (or give max_evaluations).",
+            ValueRange::closed(1, kMaxGenerations), {}, "20"),
+      field("/seed", T::integer, "", "With \"objectives\": the seed of pagmo2's random choices.",
+            ValueRange::closed(0, 4294967295.0), {}, "1"),
+      nullable(field("/reference_point", T::scalars, "",
+                     "With \"objectives\": the hypervolume's reference point, one number per objective (null: derived from the initial population).")),
+  };
+  for (FieldDoc& p : pareto) f.push_back(std::move(p));
   return f;
 }
 
@@ -108,7 +133,17 @@ Fields compare_list() {
   };
   for (const FieldDoc& t : tune_fields().all()) {
     if (t.pointer.empty() || t.pointer == "/controller") continue;
+    // Multi-objective tuning is tune's alone.
+    bool pareto = false;
+    for (const char* key : {"/objectives", "/population", "/generations", "/seed", "/reference_point"})
+      pareto = pareto || t.pointer == key || t.pointer.rfind(std::string(key) + "/", 0) == 0;
+    if (pareto) continue;
     FieldDoc c = t;
+    if (t.pointer == "/algorithm") c = search_fields().field("/algorithm");
+    if (t.pointer == "/objective") {
+      c = required(c);
+      c.default_text = "";
+    }
     if (t.pointer.rfind("/parameters", 0) == 0) {
       c.pointer = "/contenders/*" + t.pointer;
     }

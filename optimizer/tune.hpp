@@ -26,6 +26,10 @@ struct TuneProgress {
   // and max_evaluations the whole budget (TuneSpec::evaluation_budget).
   // Phase worst_case: the round's worst-case search (best_objective: the worst value so far).
   SearchProgress search;
+  // Multi-objective tuning, phase search: the generation just completed (its
+  // evaluations, budget and ETA also in `search`; best_objective unused).
+  bool multi_objective = false;
+  ParetoProgress pareto;
   int round = 0;                         // phases search and worst_case
   std::string validating;                // phase validation: "initial" or "best"
   long long samples_done = 0, samples_total = 0;  // phase validation
@@ -42,6 +46,7 @@ struct TuneOptions {
   // Told the number of simulations each time some finish (RunOptions::count_runs).
   std::function<void(long long runs)> count_runs;
   std::function<void(const SearchRecord&)> on_evaluation;  // SearchControl::on_record
+  std::function<void(const ParetoRecord&)> on_pareto_evaluation;  // multi-objective tuning: ParetoControl::on_record
   // Every rank runs the same search; each evaluation's samples are split
   // across the ranks and gathered, so every rank sees the same objective
   // values and the search path equals a one-process run's.

@@ -205,6 +205,65 @@ json robust_to_json(const RobustSettings& r) {
           {"stop_below", r.stop_below ? json(*r.stop_below) : json(nullptr)}};
 }
 
+constexpr const char* kParetoOnlyKeys[] = {"population", "generations", "seed", "reference_point"};
+constexpr const char* kNloptOnlyKeys[] = {"local_algorithm", "xtol_abs", "ftol_rel", "gradient_step"};
+
+// The multi-objective keys (spec.objectives set): algorithm, population,
+// generations or max_evaluations, max_seconds, seed (or algorithm_seed),
+// reference_point; the NLopt-only keys and a robust block are refused.
+void read_pareto(const spec::Object& o, TuneSpec& spec) {
+  const DocumentFields& fields = tune_fields();
+  for (const char* key : kNloptOnlyKeys)
+    if (o.find(key))
+      throw SpecError(std::string("/") + key, "an NLopt setting: multi-objective tuning (\"objectives\") does not use it");
+  if (o.find_nullable("robust"))
+    throw SpecError("/robust", "adversarial rounds take one objective; not with \"objectives\"");
+  ParetoSettings& p = spec.pareto;
+  if (const json* a = o.find("algorithm")) {
+    const std::string& name = spec::string(*a, "/algorithm");
+    if (!pareto_algorithm_by_name(name, p.algorithm))
+      throw SpecError("/algorithm", "unknown multi-objective algorithm \"" + name +
+                                        "\"; with \"objectives\" it is one of nsga2, moead, nspso (pagmo2)");
+  }
+  if (const json* v = o.find("population")) p.population = static_cast<int>(fields.integer(*v, "/population"));
+  const json* generations = o.find("generations");
+  const json* evaluations = o.find("max_evaluations");
+  if (generations && evaluations)
+    throw SpecError("/max_evaluations", "give \"generations\" or \"max_evaluations\", not both");
+  if (generations) p.generations = static_cast<int>(fields.integer(*generations, "/generations"));
+  if (evaluations) {
+    const long long n = fields.integer(*evaluations, "/max_evaluations");
+    if (n < 2LL * p.population)
+      throw SpecError::out_of_range("/max_evaluations",
+                                    "must be >= 2 * population = " + std::to_string(2LL * p.population) +
+                                        " (the initial population and one generation)",
+                                    std::to_string(n));
+    p.generations = static_cast<int>(std::min<long long>(n / p.population - 1, kMaxGenerations));
+  }
+  if (const json* v = o.find("max_seconds")) p.max_seconds = fields.number(*v, "/max_seconds");
+  const json* seed = o.find("seed");
+  const json* algorithm_seed = o.find("algorithm_seed");
+  if (seed && algorithm_seed) throw SpecError("/algorithm_seed", "give \"seed\" or \"algorithm_seed\", not both");
+  if (seed) p.seed = static_cast<std::uint32_t>(fields.integer(*seed, "/seed"));
+  if (algorithm_seed) {
+    const std::uint64_t s = spec::seed(*algorithm_seed, "/algorithm_seed");
+    if (s > 0xffffffffULL)
+      throw SpecError::out_of_range("/algorithm_seed", "must be < 2^32 with \"objectives\" (pagmo's seeds)",
+                                    std::to_string(s));
+    p.seed = static_cast<std::uint32_t>(s);
+  }
+  if (const json* r = o.find_nullable("reference_point")) {
+    const json& list = spec::array(*r, "/reference_point");
+    for (std::size_t k = 0; k < list.size(); ++k) p.reference_point.push_back(spec::number(list[k], spec::join("/reference_point", k)));
+  }
+  int free = 0;
+  for (const TuneParameter& q : spec.parameters) free += q.low == q.high ? 0 : 1;
+  check_pareto_setup(p, free, static_cast<int>(spec.objectives.size()));
+  spec.search.constraints = static_cast<int>(spec.constraints.size());
+  spec.search.max_evaluations = p.evaluation_budget();
+  spec.search.max_seconds = p.max_seconds;
+}
+
 }  // namespace
 
 std::uint64_t validation_seed_for(std::uint64_t campaign_seed) {
@@ -254,8 +313,30 @@ TuneSpec tune_from_json(const json& doc) {
   }
   check_dispersions_keep_gains(spec);
 
-  spec.objective = read_metric_aggregate(spec::Object(o.required("objective"), "/objective", fields.keys("/objective")),
-                                         spec.controller, scenario.robot, 10.0);
+  const json* objective = o.find("objective");
+  const json* objectives = o.find("objectives");
+  if (objective && objectives)
+    throw SpecError("/objectives", "give either \"objective\" (one, NLopt) or \"objectives\" (2 or 3, pagmo2), not both");
+  if (!objective && !objectives)
+    throw SpecError("/objective", "required: the minimised aggregate (or \"objectives\": 2 or 3 of them)");
+  if (objective) {
+    spec.objective = read_metric_aggregate(spec::Object(*objective, "/objective", fields.keys("/objective")),
+                                           spec.controller, scenario.robot, 10.0);
+  } else {
+    const json& list = spec::array(*objectives, "/objectives");
+    if (list.size() < static_cast<std::size_t>(kMinObjectives) || list.size() > static_cast<std::size_t>(kMaxObjectives))
+      throw SpecError("/objectives", "expected 2 or 3 objectives, got " + std::to_string(list.size()) +
+                                         (list.size() == 1 ? " (one objective: give it as \"objective\")" : ""));
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const std::string at = spec::join("/objectives", k);
+      spec.objectives.push_back(read_metric_aggregate(spec::Object(list[k], at, fields.keys("/objectives/*")),
+                                                      spec.controller, scenario.robot, 10.0));
+      for (std::size_t j = 0; j < k; ++j)
+        if (metric_aggregate_json(spec.objectives[j]) == metric_aggregate_json(spec.objectives[k]))
+          throw SpecError(at, "the same objective as /objectives/" + std::to_string(j));
+    }
+    spec.objective = spec.objectives[0];
+  }
   if (const json* v = o.find("constraints")) {
     if (spec::array(*v, "/constraints").size() > static_cast<std::size_t>(kMaxConstraints))
       throw SpecError("/constraints", "expected at most " + std::to_string(kMaxConstraints) + " constraints, got " +
@@ -263,6 +344,14 @@ TuneSpec tune_from_json(const json& doc) {
     for (std::size_t k = 0; k < spec::array(*v, "/constraints").size(); ++k)
       spec.constraints.push_back(read_constraint((*v)[k], spec::join("/constraints", k), spec.controller, scenario.robot));
   }
+
+  if (spec.multi_objective()) {
+    read_pareto(o, spec);
+    return spec;
+  }
+  for (const char* key : kParetoOnlyKeys)
+    if (o.find(key))
+      throw SpecError(std::string("/") + key, "only with \"objectives\" (multi-objective tuning); NLopt does not use it");
 
   SearchSettings defaults;
   defaults.algorithm = NLOPT_LN_BOBYQA;
@@ -297,13 +386,25 @@ json tune_to_json(const TuneSpec& spec) {
       {"campaign", campaign},
       {"controller", spec.controller},
       {"parameters", params},
-      {"objective", metric_aggregate_json(spec.objective)},
       {"constraints", constraints},
       {"train_samples", spec.train_samples},
       {"validation_samples", spec.validation_samples},
       {"validation_seed", spec.validation_seed},
-      {"robust", spec.robust ? robust_to_json(*spec.robust) : json(nullptr)},
   };
+  if (spec.multi_objective()) {
+    json objectives = json::array();
+    for (const MetricAggregate& m : spec.objectives) objectives.push_back(metric_aggregate_json(m));
+    out["objectives"] = objectives;
+    out["algorithm"] = to_string(spec.pareto.algorithm);
+    out["population"] = spec.pareto.population;
+    out["generations"] = spec.pareto.generations;
+    out["max_seconds"] = spec.pareto.max_seconds;
+    out["seed"] = spec.pareto.seed;
+    out["reference_point"] = spec.pareto.reference_point.empty() ? json(nullptr) : json(spec.pareto.reference_point);
+    return out;
+  }
+  out["objective"] = metric_aggregate_json(spec.objective);
+  out["robust"] = spec.robust ? robust_to_json(*spec.robust) : json(nullptr);
   write_search_settings(spec.search, out);
   return out;
 }

@@ -14,6 +14,7 @@
 #include "core/montecarlo/campaign_spec.hpp"
 #include "optimizer/aggregate.hpp"
 #include "optimizer/falsify_spec.hpp"
+#include "optimizer/pareto.hpp"
 #include "optimizer/search.hpp"
 
 namespace ftclab {
@@ -64,7 +65,12 @@ struct TuneSpec {
   CampaignSpec campaign;
   std::string controller;  // a registered controller; default: the campaign scenario's
   std::vector<TuneParameter> parameters;
-  MetricAggregate objective;
+  MetricAggregate objective;  // with objectives: objectives[0]
+  // Multi-objective (Pareto) tuning, "objectives" instead of "objective":
+  // 2 or 3 aggregates, minimised together by pagmo2 with `pareto`'s settings
+  // (docs/optimizer.md, "Pareto tuning"). Empty: one objective, NLopt.
+  std::vector<MetricAggregate> objectives;
+  ParetoSettings pareto;  // used when objectives is not empty
   std::vector<TuneConstraint> constraints;
   SearchSettings search;  // search.constraints == constraints.size()
   long long train_samples = 64;
@@ -75,7 +81,10 @@ struct TuneSpec {
   // Rounds of NLopt searches (1 without robust) and their evaluation budget
   // together (0: no limit): what the service's progress counts to.
   int tuning_rounds() const { return robust ? robust->rounds + 1 : 1; }
-  long long evaluation_budget() const { return search.max_evaluations * tuning_rounds(); }
+  long long evaluation_budget() const {
+    return multi_objective() ? pareto.evaluation_budget() : search.max_evaluations * tuning_rounds();
+  }
+  bool multi_objective() const { return !objectives.empty(); }
 };
 
 // Parses and validates a tune document. Absent keys take defaults

@@ -7,6 +7,7 @@
 #include "core/sim/simulate.hpp"
 #include "optimizer/compare.hpp"
 #include "optimizer/falsify.hpp"
+#include "optimizer/pareto_tune.hpp"
 #include "optimizer/spec_schemas.hpp"
 #include "optimizer/tune.hpp"
 #include "server/limits_check.hpp"
@@ -39,7 +40,8 @@ void check_samples(long long n, const char* path, const Limits& limits) {
 void check_tuning(const TuneSpec& t, const std::vector<std::string>& controllers, std::size_t variables,
                   const Limits& limits) {
   const std::size_t contenders = controllers.size();
-  check_evaluations(t.search.max_evaluations, "/max_evaluations", limits);
+  // Multi-objective: population * (generations + 1), set by either key.
+  check_evaluations(t.search.max_evaluations, t.multi_objective() ? "/generations" : "/max_evaluations", limits);
   check_samples(t.train_samples, "/train_samples", limits);
   check_samples(t.validation_samples, "/validation_samples", limits);
   WorstSimulation worst = check_campaign_limits(t.campaign, limits, "/campaign");
@@ -74,7 +76,11 @@ void check_tuning(const TuneSpec& t, const std::vector<std::string>& controllers
     terms.push_back(term({{evaluations, "evaluations", "/max_evaluations"},
                           {static_cast<double>(t.train_samples), "training samples", "/train_samples"}}));
   }
-  if (t.validation_samples > 0)
+  // Multi-objective tuning validates every front point: at most the population.
+  if (t.validation_samples > 0 && t.multi_objective())
+    terms.push_back(term({{static_cast<double>(t.pareto.population), "front points (at most the population)", "/population"},
+                          {static_cast<double>(t.validation_samples), "validation samples", "/validation_samples"}}));
+  else if (t.validation_samples > 0)
     terms.push_back(term({{2, "gains", ""}, {static_cast<double>(t.validation_samples), "validation samples", "/validation_samples"}}));
   check_total_work(worst, terms, limits);
   // One campaign at a time (training, with its added worst cases, or
@@ -224,6 +230,20 @@ JobOutcome run_optimizer_job(const JobRecord& job, JobStore& store, JobControl& 
   if (job.kind == JobKind::tune) {
     const TuneSpec spec = tune_from_json(json::parse(job.spec));
     auto o = service_options<TuneOptions>(control, settings);
+    if (spec.multi_objective()) {
+      // As a one-objective tune: progress in evaluations, each one stored as it is recorded.
+      o.progress = [&control](const TuneProgress& p) {
+        if (p.phase == TuneProgress::Phase::search) control.set_done(p.search.evaluations);
+      };
+      start_history(store, job.id, pareto_history_header(spec));
+      o.on_pareto_evaluation = [&store, &spec, id = job.id](const ParetoRecord& rec) {
+        store.append_history(id, {{rec.evaluation, pareto_history_row(spec, rec)}}, rec.evaluation + 1);
+      };
+      const ParetoTuneResult r = pareto_tune(spec, o);
+      store_history(store, job.id, pareto_history_csv(r), r.search.evaluations());
+      control.set_done(r.search.evaluations());
+      return optimizer_outcome(r.cancelled, control, json_text(pareto_tune_result_json(r), 2) + "\n", r.brief());
+    }
     o.progress = [&control](const TuneProgress& p) {
       if (p.phase == TuneProgress::Phase::search) control.set_done(p.search.evaluations);
     };

@@ -111,6 +111,47 @@ check "interrupted result written" grep -q '"reason": "cancelled"' "$work/t3/res
 check "interrupted best kept" grep -q '"train": {' "$work/t3/result.json"
 check "interrupted: no validation" grep -q '"note": "cancelled during the search"' "$work/t3/result.json"
 
+# Pareto tuning: two objectives with nsga2 on the same short run; the front
+# validated, the history by generation, the knee scenario; SIGINT; errors.
+jq 'del(.objective, .algorithm, .max_evaluations) | .objectives = [{metric: "max_error_after_settle", aggregate: "mean"},
+    {metric: "max_torque", aggregate: "max"}] | .algorithm = "nsga2" | .population = 8 | .generations = 2' \
+  "$work/tune.json" >"$work/pareto.json"
+"$ftclab" tune "$work/pareto.json" --out "$work/p1" --write-scenario "$work/knee.json" >"$work/out.txt" 2>"$work/err.txt"
+check "pareto tune exits 0 ($(tail -c 300 "$work/err.txt"))" test $? -eq 0
+check "pareto: history header" test "$(head -1 "$work/p1/history.csv")" = \
+  "evaluation,generation,k1,lambda,objective0_max_error_after_settle,objective1_max_torque,success_rate,feasible,violation,seconds"
+check "pareto: 24 evaluations" test "$(jq '.evaluations' "$work/p1/result.json")" -eq 24
+check "pareto: every front point validated" \
+  test "$(jq '[.pareto[] | select(.validation.runs == 8 and (.validation.objectives | length) == 2)] | length' "$work/p1/result.json")" \
+       -eq "$(jq '.pareto | length' "$work/p1/result.json")"
+check "pareto: a front" test "$(jq '.pareto | length' "$work/p1/result.json")" -ge 1
+check "pareto: intervals" test "$(jq -c '.pareto[0].validation.objectives[0].ci95 | length' "$work/p1/result.json")" -eq 2
+check "pareto: hypervolume per generation" test "$(jq '.hypervolume.per_generation | length' "$work/p1/result.json")" -eq 3
+check "pareto: non-dominated on validation counted" test "$(jq '.validation.non_dominated' "$work/p1/result.json")" -ge 1
+"$ftclab" simulate "$work/knee.json" >/dev/null
+check "pareto: the knee scenario simulates" test $? -eq 0
+check "pareto: progress by generation" grep -q '^tune: generation ' "$work/err.txt"
+"$ftclab" tune "$work/pareto.json" --out "$work/p2" --threads 1 --quiet >/dev/null
+check "pareto: identical history with one thread" \
+  test "$(without_seconds "$work/p1/history.csv")" = "$(without_seconds "$work/p2/history.csv")"
+jq '.objective = {metric: "max_torque"}' "$work/pareto.json" >"$work/bad.json"
+"$ftclab" tune "$work/bad.json" --out "$work/pbad" --quiet >/dev/null 2>"$work/err.txt"
+check "pareto: objective and objectives exits 2" test $? -eq 2
+check "pareto: names /objectives" grep -q "invalid input: /objectives: " "$work/err.txt"
+jq '.population = 10' "$work/pareto.json" >"$work/bad.json"
+"$ftclab" tune "$work/bad.json" --out "$work/pbad" --quiet >/dev/null 2>"$work/err.txt"
+check "pareto: names /population" grep -q "invalid input: /population: " "$work/err.txt"
+check "pareto: nothing written" test ! -e "$work/pbad"
+jq '.generations = 100000 | .train_samples = 32' "$work/pareto.json" >"$work/long.json"
+"$ftclab" tune "$work/long.json" --out "$work/p3" >/dev/null 2>"$work/progress.txt" &
+pid=$!
+for _ in $(seq 600); do grep -q 'generation 1/' "$work/progress.txt" 2>/dev/null && break; sleep 0.1; done
+kill -INT "$pid"
+wait "$pid"
+check "pareto: interrupted exits 130" test $? -eq 130
+check "pareto: interrupted result written" test "$(jq -r '.termination.reason' "$work/p3/result.json")" = cancelled
+check "pareto: interrupted keeps a front" test "$(jq '.pareto | length' "$work/p3/result.json")" -ge 1
+
 # falsify: a CTC worst case over the fault's effectiveness.
 cat >"$work/falsify.json" <<'EOF'
 {

@@ -22,7 +22,11 @@ using nlohmann::json;
 
 std::vector<Variable> unit_box(int n) {
   std::vector<Variable> v;
-  for (int i = 0; i < n; ++i) v.push_back({"x" + std::to_string(i), 0.0, 1.0, false, 0.5});
+  for (int i = 0; i < n; ++i) {
+    std::string name = "x";  // appended: GCC 12 warns falsely on "literal" + std::string
+    name += std::to_string(i);
+    v.push_back({name, 0.0, 1.0, false, 0.5});
+  }
   return v;
 }
 

@@ -1084,6 +1084,66 @@ TEST_F(Api, RobustTuneJobs) {
   EXPECT_NE(w["error"]["message"].get<std::string>().find("rounds"), std::string::npos) << w.dump();
 }
 
+// Multi-objective tuning is a tune job: the budget population x (generations
+// + 1) as its progress, the front in the result, the history by generation,
+// its limits with paths, cancel and retry.
+json small_pareto(int generations) {
+  json t = small_tune(1);
+  for (const char* key : {"objective", "algorithm", "max_evaluations"}) t.erase(key);
+  t["objectives"] = json::parse(R"([{"metric": "max_error_after_settle", "aggregate": "mean"},
+                                    {"metric": "max_torque", "aggregate": "max"}])");
+  t["population"] = 8;
+  t["generations"] = generations;
+  return t;
+}
+
+TEST_F(Api, ParetoTuneJobs) {
+  if (!server::kind_available(server::JobKind::tune)) GTEST_SKIP() << "built without the optimizer";
+  start();
+  int status = 0;
+  const json v = post_json(*c, "/api/v1/validate", {{"kind", "tune"}, {"spec", small_pareto(2)}}, &status);
+  EXPECT_EQ(status, 200) << v.dump();
+  EXPECT_EQ(v["work"], (json{{"total", 24}, {"unit", "evaluations"}}));
+  const json e = post_json(*c, "/api/v1/validate", {{"kind", "tune"}, {"spec", small_pareto(20000)}}, &status);
+  EXPECT_EQ(status, 400);
+  EXPECT_EQ(e["error"]["path"], "/spec/generations") << e.dump();
+  json both = small_pareto(2);
+  both["objective"] = both["objectives"][0];
+  const json b = post_json(*c, "/api/v1/validate", {{"kind", "tune"}, {"spec", both}}, &status);
+  EXPECT_EQ(status, 400);
+  EXPECT_EQ(b["error"]["path"], "/spec/objectives");
+
+  const long long id = submit(*c, "tune", small_pareto(2));
+  json done = wait_finished(*c, id);
+  ASSERT_EQ(done["status"], "succeeded") << done.dump();
+  EXPECT_EQ(done["progress"]["done"], 24);
+  EXPECT_EQ(done["progress"]["total"], 24);
+  const json result = get(path(id, "/result"));
+  ASSERT_GE(result["pareto"].size(), 1u) << result.dump().substr(0, 300);
+  EXPECT_EQ(result["pareto"][0]["validation"]["runs"], 8);
+  EXPECT_EQ(result["hypervolume"]["per_generation"].size(), 3u);
+  const std::string h = c->Get(path(id, "/history.csv").c_str())->body;
+  EXPECT_EQ(h.substr(0, h.find('\n')),
+            "evaluation,generation,k1,lambda,objective0_max_error_after_settle,objective1_max_torque,success_rate,"
+            "feasible,violation,seconds");
+  EXPECT_EQ(lines(h), 25u);
+
+  const long long a = submit(*c, "tune", small_pareto(10000));
+  wait_running(a);
+  c->Post(path(a, "/cancel").c_str());
+  done = wait_finished(*c, a);
+  ASSERT_EQ(done["status"], "cancelled");
+  EXPECT_EQ(get(path(a, "/result"))["termination"]["reason"], "cancelled");
+  auto r = c->Post(path(a, "/retry").c_str());
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  wait_running(a);
+  c->Post(path(a, "/cancel").c_str());
+  done = wait_finished(*c, a);
+  EXPECT_EQ(done["status"], "cancelled");
+  EXPECT_EQ(done["attempts"], 2);
+}
+
 // Cancel keeps the best so far; a server stop marks the run interrupted with
 // its history, and retry runs it again.
 TEST_F(Api, TuneCancelInterruptAndRetry) {

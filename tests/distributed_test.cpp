@@ -18,6 +18,7 @@
 #include "core/montecarlo/sample_codec.hpp"
 #include "core/util/error.hpp"
 #include "montecarlo_fixtures.hpp"
+#include "optimizer/pareto_tune.hpp"
 #include "optimizer/tune.hpp"
 
 namespace ftclab {
@@ -390,6 +391,45 @@ TEST(Ranks, TuneCancelledOnOneRankStopsEveryRankAtTheSameEvaluation) {
     EXPECT_EQ(r.search.evaluations(), 0);
   }
   EXPECT_EQ(comparable(results[0]), comparable(results[1]));
+}
+
+// Multi-objective tuning across ranks: every rank runs the same pagmo search
+// on the gathered values, so history, front and validation equal one process's.
+SimResult tradeoff(const Scenario& s, const SimOptions& o) {
+  SimResult r = bowl(s, o);
+  r.metrics.max_torque = 100 * s.controller.gain("k1")[0] + s.disturbance.amplitude[0];
+  return r;
+}
+
+TEST(Ranks, ParetoTuneFollowsTheOneProcessPath) {
+  json doc = tune_to_json(bowl_spec());
+  for (const char* key : {"objective", "algorithm", "max_evaluations", "local_algorithm", "xtol_abs", "ftol_rel",
+                          "gradient_step", "algorithm_seed", "robust", "max_seconds"})
+    doc.erase(key);
+  doc["objectives"] = json::parse(R"([{"metric": "max_error_after_settle", "aggregate": "mean"},
+                                      {"metric": "max_torque", "aggregate": "mean"}])");
+  doc["population"] = 8;
+  doc["generations"] = 3;
+  doc["train_samples"] = 100;
+  const TuneSpec spec = tune_from_json(doc);
+  TuneOptions base;
+  base.simulator = tradeoff;
+  base.threads = 1;
+  const auto comparable = [](const ParetoTuneResult& r) {
+    json d = pareto_tune_result_json(r);
+    d.erase("wall_s");
+    for (json& h : d.at("history")) h.erase("seconds");
+    return d;
+  };
+  const ParetoTuneResult one = pareto_tune(spec, base);
+  ASSERT_TRUE(one.validated);
+  ThreadRanks ranks(2);
+  const auto results = ranks.run([&](Ranks& r) {
+    TuneOptions o = base;
+    o.ranks = &r;
+    return pareto_tune(spec, o);
+  });
+  for (const ParetoTuneResult& r : results) EXPECT_EQ(comparable(one), comparable(r));
 }
 
 }  // namespace

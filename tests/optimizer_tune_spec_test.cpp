@@ -324,7 +324,7 @@ TEST(FalsifySpec, NullIsATypeErrorExceptWhereDocumented) {
 }
 
 TEST(Examples, EveryTuneAndFalsifyExampleParses) {
-  int tune = 0, robust = 0, falsify = 0;
+  int tune = 0, robust = 0, pareto = 0, falsify = 0;
   for (const char* folder : {"tune", "falsify"}) {
     for (const auto& entry : std::filesystem::directory_iterator(std::string(FTCLAB_EXAMPLES_DIR) + "/" + folder)) {
       if (entry.path().extension() != ".json") continue;
@@ -332,8 +332,9 @@ TEST(Examples, EveryTuneAndFalsifyExampleParses) {
       if (std::string(folder) == "tune") {
         const TuneSpec s = tune_from_json(load_tune_document(entry.path().string()));
         EXPECT_EQ(s.train_samples, 64);
-        tune += s.robust ? 0 : 1;
+        tune += s.robust || s.multi_objective() ? 0 : 1;
         robust += s.robust ? 1 : 0;
+        pareto += s.multi_objective() ? 1 : 0;
       } else {
         falsify_from_json(load_falsify_document(entry.path().string()));
         ++falsify;
@@ -342,6 +343,7 @@ TEST(Examples, EveryTuneAndFalsifyExampleParses) {
   }
   EXPECT_EQ(tune, 3);  // aftc, ntsmc and ctc on the same budget
   EXPECT_EQ(robust, 1);  // aftc with adversarial rounds at the same evaluation budget
+  EXPECT_EQ(pareto, 1);  // aftc: tracking error against control energy
   EXPECT_GE(falsify, 1);
 }
 

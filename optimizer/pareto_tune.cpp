@@ -61,11 +61,9 @@ void mark_validation_front(ParetoTuneResult& r) {
 
 std::string ParetoTuneResult::brief() const {
   char buf[512];
-  const int generations = search.generations.empty() ? 0 : search.generations.back().generation;
   const double hv = search.generations.empty() ? 0.0 : search.generations.back().hypervolume;
-  int n = std::snprintf(buf, sizeof buf, "%s %s: %d generations, %lld evaluations, %lld simulations in %.1f s; front %zu points, hypervolume %.6g",
-                        to_string(spec.pareto.algorithm), to_string(search.stop), generations, search.evaluations(),
-                        simulations, wall_s, front.size(), hv);
+  int n = std::snprintf(buf, sizeof buf, "%s: %s, %lld simulations in %.1f s; front %zu points, hypervolume %.6g",
+                        to_string(spec.pareto.algorithm), search.message.c_str(), simulations, wall_s, front.size(), hv);
   std::string out(buf, static_cast<std::size_t>(n));
   if (validated) {
     n = std::snprintf(buf, sizeof buf, "; on validation %lld non-dominated, %lld keep every constraint with 95%% confidence",

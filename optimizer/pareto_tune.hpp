@@ -41,7 +41,8 @@ struct ParetoTuneResult {
   long long simulations = 0;
   double wall_s = 0.0;
 
-  // "nsga2: 21 generations, 504 evaluations, ... ; front 12 points, hypervolume 0.0123; 10 non-dominated on validation"
+  // "nsga2: every generation ran (20 generations, 504 evaluations), 33256 simulations in 41.0 s; front 12 points,
+  // hypervolume 0.0123; on validation 10 non-dominated, 12 keep every constraint with 95% confidence"
   std::string brief() const;
 };
 

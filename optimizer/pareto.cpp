@@ -70,8 +70,7 @@ class Driver {
     if (!evaluate_(points, values)) throw BatchCancelled{};
     if (values.size() != count) throw std::logic_error("pareto_search: the batch function returned a wrong count");
     const double seconds = elapsed();
-    vector_double fitness;
-    fitness.reserve(count * static_cast<std::size_t>(objectives_));
+    const std::size_t first = result_.history.size();
     for (std::size_t i = 0; i < count; ++i) {
       ParetoRecord rec;
       rec.evaluation = static_cast<long long>(result_.history.size());
@@ -85,16 +84,28 @@ class Driver {
       rec.feasible = rec.violation == 0.0;
       for (double f : rec.value.objectives) rec.feasible = rec.feasible && std::isfinite(f);
       rec.seconds = seconds;
-      // Constrained dominance in the fitness pagmo sees (pareto.hpp).
-      for (double f : rec.value.objectives)
-        fitness.push_back(rec.feasible ? std::min(f, 0.5 * kInfeasibleFitness)
-                                       : kInfeasibleFitness * (1.0 + std::min(rec.violation, 1e100)));
       index_[vector_double(dvs.begin() + static_cast<std::ptrdiff_t>(i * d),
                            dvs.begin() + static_cast<std::ptrdiff_t>((i + 1) * d))] = rec.evaluation;
       result_.history.push_back(std::move(rec));
-      if (control_.on_record) control_.on_record(result_.history.back());
+    }
+    if (scale_.empty()) scale_ = objective_scales(first);
+    vector_double fitness;
+    fitness.reserve(count * static_cast<std::size_t>(objectives_));
+    for (std::size_t i = first; i < result_.history.size(); ++i) {
+      const ParetoRecord& rec = result_.history[i];
+      // Constrained dominance in the fitness pagmo sees (pareto.hpp), each
+      // objective divided by its fixed scale.
+      for (std::size_t j = 0; j < rec.value.objectives.size(); ++j)
+        fitness.push_back(rec.feasible ? std::min(rec.value.objectives[j] / scale_[j], 0.5 * kInfeasibleFitness)
+                                       : kInfeasibleFitness * (1.0 + std::min(rec.violation, 1e100)));
+      if (control_.on_record) control_.on_record(rec);
     }
     return fitness;
+  }
+
+  // The history record of a population member.
+  const ParetoRecord& record(const vector_double& x) const {
+    return result_.history[static_cast<std::size_t>(record_of(x))];
   }
 
   // The history index of the latest evaluation of cube point x.
@@ -114,6 +125,32 @@ class Driver {
   Clock::time_point start_;
   int generation_ = 0;
   std::map<vector_double, long long> index_;
+  std::vector<double> scale_;  // set by the first batch (the initial population)
+
+  // Per objective, the range of the feasible values of the records from
+  // `first` on (the initial population), else max(|max|, 1), else 1. A
+  // positive scale per objective leaves Pareto dominance as it is and puts
+  // the objectives on comparable scales for MOEA/D's decomposition.
+  std::vector<double> objective_scales(std::size_t first) const {
+    std::vector<double> scale(static_cast<std::size_t>(objectives_), 1.0);
+    for (std::size_t j = 0; j < scale.size(); ++j) {
+      bool any = false;
+      double lo = 0.0, hi = 0.0;
+      for (std::size_t i = first; i < result_.history.size(); ++i) {
+        const ParetoRecord& rec = result_.history[i];
+        if (!rec.feasible) continue;
+        const double f = rec.value.objectives[j];
+        lo = any ? std::min(lo, f) : f;
+        hi = any ? std::max(hi, f) : f;
+        any = true;
+      }
+      if (!any) continue;
+      const double range = hi - lo;
+      scale[j] = range > 0 && std::isfinite(range) ? range : std::max(std::abs(hi), 1.0);
+      if (!std::isfinite(scale[j])) scale[j] = 1.0;
+    }
+    return scale;
+  }
 };
 
 // The user-defined problem: the unit cube, the driver's fitness.
@@ -171,16 +208,17 @@ pagmo::algorithm make_algorithm(const ParetoSettings& s, std::size_t dimension, 
   throw std::logic_error("make_algorithm: unknown algorithm");
 }
 
-// The population's feasible objective vectors (fitness below the infeasible scale).
-std::vector<std::vector<double>> feasible_fitness(const pagmo::population& pop) {
+// The objectives of the population's feasible members (from their records: pagmo's fitness is scaled).
+std::vector<std::vector<double>> feasible_objectives(const pagmo::population& pop, const Driver& driver) {
   std::vector<std::vector<double>> out;
-  for (const vector_double& f : pop.get_f())
-    if (f[0] < kInfeasibleFitness) out.push_back(f);
+  for (const vector_double& x : pop.get_x()) {
+    const ParetoRecord& rec = driver.record(x);
+    if (rec.feasible) out.push_back(rec.value.objectives);
+  }
   return out;
 }
 
-std::vector<double> derived_reference(const pagmo::population& pop) {
-  std::vector<std::vector<double>> points = feasible_fitness(pop);
+std::vector<double> derived_reference(const std::vector<std::vector<double>>& points) {
   if (points.empty()) return {};
   std::vector<double> ref(points[0].size());
   for (std::size_t j = 0; j < ref.size(); ++j) {
@@ -342,8 +380,8 @@ ParetoResult pareto_search(const std::vector<Variable>& variables, int objective
     ParetoGeneration g;
     g.generation = generation;
     g.evaluations = result.evaluations();
-    if (result.reference_point.empty()) result.reference_point = derived_reference(pop);
-    const std::vector<std::vector<double>> feasible = feasible_fitness(pop);
+    const std::vector<std::vector<double>> feasible = feasible_objectives(pop, driver);
+    if (result.reference_point.empty()) result.reference_point = derived_reference(feasible);
     g.feasible = static_cast<long long>(feasible.size());
     g.hypervolume = result.reference_point.empty() ? 0.0 : hypervolume(feasible, result.reference_point);
     std::vector<std::vector<double>> fitness(pop.get_f().begin(), pop.get_f().end());

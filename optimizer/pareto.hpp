@@ -14,7 +14,9 @@
 // Constraints are handled by constrained dominance (Deb's rule), written
 // into the fitness that pagmo sees: a feasible point keeps its objectives;
 // an infeasible one gets kInfeasibleFitness * (1 + v) in every objective, v
-// its total violation. So a feasible point dominates every infeasible one,
+// its total violation; feasible objectives are divided by fixed positive
+// scales (their ranges over the initial population), which leaves dominance
+// as it is. So a feasible point dominates every infeasible one,
 // of two infeasible points the smaller violation dominates, and among
 // feasible points plain Pareto dominance decides.
 #pragma once

@@ -1,5 +1,6 @@
 // ftclab mc SPEC.json [--samples N] [--threads N] [--seed S] [--set /pointer=JSON ...] [--out DIR] [--quiet]
 // ftclab mc SPEC.json --replay I [--controller C] [--trace out.csv] [--format json|csv]
+//   (a subset or importance campaign: --rows DIR/samples.csv, whose row holds the draws)
 // ftclab mc SPEC.json --shard i/N --out DIR_i   (then: ftclab merge, merge_command.cpp)
 // Under mpirun the campaign's samples are split across the ranks; rank 0
 // prints the progress and writes the outputs.
@@ -20,9 +21,11 @@
 #include "core/montecarlo/campaign_spec.hpp"
 #include "core/montecarlo/results.hpp"
 #include "core/montecarlo/runner.hpp"
+#include "core/montecarlo/sample_rows.hpp"
 #include "core/sim/trace.hpp"
 #include "core/util/atomic_file.hpp"
 #include "core/util/error.hpp"
+#include "core/util/json_file.hpp"
 #include "core/util/json_parse.hpp"
 #include "core/util/json_text.hpp"
 
@@ -41,6 +44,7 @@ struct McArgs {
   std::string trace;
   std::string format = "json";
   std::string shard;
+  std::string rows;
   std::vector<std::string> sets;
 };
 
@@ -95,11 +99,58 @@ CampaignSpec load_spec(const McArgs& args) {
   return campaign_from_json(with_sets(std::move(doc), args.sets, [](const nlohmann::json& d) {
     const CampaignSpec c = campaign_from_json(d);
     nlohmann::json normalised = campaign_to_json(c);
-    // A sobol design derives its sample count: a --set of the design (its
-    // base_samples, a dispersion) must not meet the count of the old one.
-    if (c.sensitivity.sobol()) normalised.erase("samples");
+    // A sobol design (and an estimator's budget) derives its sample count: a
+    // --set of the design (its base_samples, a dispersion) must not meet the count of the old one.
+    if (c.sensitivity.sobol() || c.estimator.reliability()) normalised.erase("samples");
     return normalised;
   }));
+}
+
+// A subset or importance campaign's sample: its draws come from the row of
+// --rows (samples.csv), the run is the one the campaign made.
+int replay_row(const McArgs& args, const CampaignSpec& spec) {
+  const char* method = to_string(spec.estimator.method);
+  if (args.rows.empty())
+    throw SpecError("", std::string("--replay of a ") + method +
+                            " campaign needs --rows DIR/samples.csv: its samples' draws come from the estimator's chains, "
+                            "and the rows carry them");
+  if (spec.controllers.size() != 1)
+    throw SpecError("", std::string("--replay of a ") + method + " campaign needs --controller: each controller has its own rows");
+  const std::string text = read_file_text(args.rows, "", "samples file (--rows)", std::size_t{4} << 30);
+  const SampleRow found = find_sample_row(spec, text, *args.replay, spec.controllers[0].name);
+  ReliabilityRow row;
+  row.index = found.index;
+  row.level = found.level;
+  row.codes = found.codes;
+  SimOptions options;
+  options.record_trace = !args.trace.empty();
+  SimResult result;
+  try {
+    const Scenario s = campaign_scenario_for(sample_scenario(spec, row.codes.data(), 0), spec.controllers[0]);
+    result = simulate(s, options);
+    row.run.metrics = result.metrics;
+  } catch (const std::exception& e) {
+    row.run.error = message_of(e);
+  }
+  if (args.format == "csv") {
+    std::cout << samples_csv_header(spec) << reliability_row_csv(spec, 0, row);
+  } else {
+    SampleOutcome sample;
+    sample.index = row.index;
+    sample.codes = row.codes;
+    sample.runs = {row.run};
+    nlohmann::json j = sample_json(spec, sample);
+    j["level"] = row.level;
+    std::cout << json_text(j, 2) << "\n";
+  }
+  if (!args.trace.empty()) {
+    if (!row.run.ok()) {
+      std::cerr << "ftclab: sample " << row.index << " has no trace: " << row.run.error << "\n";
+      return kExitFailure;
+    }
+    write_file_atomic(args.trace, trace_to_csv(result.trace));
+  }
+  return kExitOk;
 }
 
 int replay(const McArgs& args, CampaignSpec spec) {
@@ -118,6 +169,7 @@ int replay(const McArgs& args, CampaignSpec spec) {
   if (args.format != "json" && args.format != "csv")
     throw SpecError("", "--format must be json or csv, got '" + args.format + "'");
 
+  if (spec.estimator.reliability()) return replay_row(args, spec);
   const Sampler sampler = campaign_sampler(spec);
   SimOptions options;
   options.record_trace = !args.trace.empty();
@@ -137,6 +189,9 @@ int replay(const McArgs& args, CampaignSpec spec) {
 
 int campaign(const McArgs& args, const CampaignSpec& spec) {
   const std::optional<Shard> shard = args.shard.empty() ? std::nullopt : std::optional(parse_shard(args.shard));
+  if (shard && spec.estimator.reliability())
+    throw SpecError("/estimator/method", std::string("--shard cannot split a ") + to_string(spec.estimator.method) +
+                                             " estimator: its levels run one after another (run it whole, or under mpirun)");
   if (shard && process_ranks())
     throw SpecError("", "--shard splits a campaign without MPI: under mpirun the ranks split it already");
   if (process_ranks()) {
@@ -189,6 +244,9 @@ Action add_mc_command(CLI::App& app) {
   auto* replay_opt = sub->add_option("--replay", args->replay, "Run only sample I and print its metrics")->excludes(shard_opt);
   sub->add_option("--controller", args->controller, "With --replay: only this controller")->needs(replay_opt);
   sub->add_option("--trace", args->trace, "With --replay: write the run's time series to this CSV file")->needs(replay_opt);
+  sub->add_option("--rows", args->rows,
+                  "With --replay of a subset or importance campaign: its samples.csv, whose row holds the sample's draws")
+      ->needs(replay_opt);
   sub->add_option("--format", args->format, "With --replay: json (default) or csv (the rows as in samples.csv)")
       ->needs(replay_opt);
   return [args] {

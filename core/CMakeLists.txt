@@ -81,7 +81,10 @@ add_library(ftclab_montecarlo STATIC
   montecarlo/results.cpp
   montecarlo/runner.cpp
   montecarlo/sample_codec.cpp
+  montecarlo/sample_rows.cpp
   montecarlo/sampling.cpp
+  montecarlo/reliability.cpp
+  montecarlo/reliability_campaign.cpp
   montecarlo/sobol.cpp
   montecarlo/statistics.cpp
 )

@@ -108,6 +108,16 @@ JobOutcome run_montecarlo(const JobRecord& job, JobStore& store, JobControl& con
       control.stop.store(true);
     }
   };
+  if (spec.estimator.reliability()) {
+    // The estimator's levels are sequential and its rows are its own: no
+    // resume, no stored rows; the progress counts simulations (per
+    // controller) against the worst-case budget, spec.samples.
+    options.resume_from = nullptr;
+    options.on_sample = nullptr;
+    control.set_done(0);
+    options.progress = [&](const CampaignProgress& p) { control.set_done(p.samples_done); };
+    if (settings.metrics) options.count_runs = [&](long long n) { settings.metrics->add_simulations(n); };
+  }
   const CampaignResult r = run_campaign(spec, options);
   try {
     if (store_failure) std::rethrow_exception(store_failure);

@@ -137,12 +137,18 @@ void check_bootstrap(const CampaignSpec& spec, const std::string& prefix) {
 
 WorstSimulation check_campaign_limits(const CampaignSpec& spec, const Limits& limits, const std::string& prefix) {
   check_bootstrap(spec, prefix);
-  // A sobol design's samples are base_samples x (varying dispersions + 2), counted whole.
+  // A sobol design's samples are base_samples x (varying dispersions + 2), counted whole; a
+  // subset or importance estimator's are its worst-case budget per controller (EstimatorSpec::budget).
   if (spec.samples > limits.max_samples)
     throw SpecError(prefix + spec.samples_pointer(),
                     "this service takes at most " + std::to_string(limits.max_samples) + " samples, got " +
                         std::to_string(spec.samples) +
-                        (spec.sensitivity.sobol() ? " (the sobol design's base_samples x (varying dispersions + 2))" : ""));
+                        (spec.sensitivity.sobol() ? " (the sobol design's base_samples x (varying dispersions + 2))"
+                         : spec.estimator.method == EstimatorMethod::subset
+                             ? " (the subset estimator's worst case per controller, max_levels x samples_per_level)"
+                         : spec.estimator.method == EstimatorMethod::importance
+                             ? " (the importance estimator's worst case per controller, max_stages x samples_per_stage + samples)"
+                             : ""));
   const Scenario nominal = scenario_from_json(spec.scenario);
   std::vector<std::string> types;  // a step's cost depends on the law, not on its gains
   for (const Contender& c : spec.controllers) types.push_back(c.type);

@@ -18,6 +18,7 @@ set(FTCLAB_UNIT_TESTS
   montecarlo_sobol_test
   montecarlo_spec_test
   montecarlo_statistics_test
+  reliability_test
   sobol_test
   reproduction_test
   rk4_test
@@ -31,6 +32,8 @@ set(FTCLAB_UNIT_TESTS
 # under ASan and UBSan at -O1 they take minutes, and the code they run is run
 # there by shorter tests (docs/testing.md lists which).
 set(FTCLAB_SANITIZER_SKIPS_reproduction_test Reproduction.PaperRobotAsUrdfGivesTheSameNineRuns)
+# reliability_test: the 20-dimensional linear cases (2 s of the Release run); the 2-dimensional ones run the same code.
+set(FTCLAB_SANITIZER_SKIPS_reliability_test "Beta/*.CalibratedOverRepetitions/3:Beta/*.CalibratedOverRepetitions/4:Beta/*.CalibratedOverRepetitions/5")
 set(FTCLAB_SANITIZER_SKIPS_spatial_dynamics_test "*.EnergyIsConservedWithoutTorques/*:*.MomentumIsConservedUnderJointTorques/*")
 # Tests whose assertion the sanitizers cannot change, left whole to the
 # Release build: allocation_test counts heap allocations in the time-step
@@ -52,7 +55,7 @@ foreach(test ${FTCLAB_UNIT_TESTS})
   endif()
 endforeach()
 foreach(test lanes_test montecarlo_contenders_test montecarlo_results_test montecarlo_runner_test montecarlo_sampling_test
-             montecarlo_sobol_test montecarlo_spec_test montecarlo_statistics_test sobol_test)
+             montecarlo_sobol_test montecarlo_spec_test montecarlo_statistics_test reliability_test sobol_test)
   target_link_libraries(${test} PRIVATE ftclab::montecarlo)
 endforeach()
 target_compile_definitions(scenario_json_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

@@ -49,6 +49,19 @@ std::vector<FieldDoc> make_fields() {
       field("/sensitivity/method", T::string, "", "spearman: rank correlations over the samples; sobol: first-order and total Sobol' indices from Saltelli's design of base_samples x (varying dispersions + 2) samples, which then is the campaign's sample count.", {}, names_of(kSensitivityMethods)),
       nullable(field("/sensitivity/base_samples", T::integer, "", "sobol: N, the rows of each of the design's matrices A and B (null with spearman).", ValueRange::closed(2, kMaxSamples), {}, "512 with sobol")),
       nullable(field("/sensitivity/bootstrap", T::integer, "", "sobol: bootstrap resamples of the N rows behind each 95% interval (0: no intervals; null with spearman).", ValueRange::closed(0, 100000), {}, "200 with sobol")),
+      nullable(field("/estimator", T::object, "", "How each controller's failure probability is estimated (null: monte_carlo; docs/reliability.md).")),
+      field("/estimator/method", T::string, "", "monte_carlo: plain samples (the success-rate statistics); subset: subset simulation (Au & Beck) with adaptive conditional sampling; importance: cross-entropy importance sampling. subset and importance derive the campaign's samples from their budget and keep the scenario's noise seed.", {}, names_of(kEstimatorMethods)),
+      nullable(field("/estimator/p0", T::number, "", "subset: the conditional probability of each level (null with another method).", ValueRange{0, 1, true, true}, {}, "0.1 with subset")),
+      nullable(field("/estimator/samples_per_level", T::integer, "", "subset: N, the samples of each level (p0 N chains); null with another method.", ValueRange::closed(2, kMaxSamples), {}, "1000 with subset")),
+      nullable(field("/estimator/max_levels", T::integer, "", "subset: levels at most, the first (plain Monte Carlo) included; the budget is max_levels x samples_per_level (null with another method).", ValueRange::closed(1, 100), {}, "20 with subset")),
+      nullable(field("/estimator/samples_per_stage", T::integer, "", "importance: the draws of each cross-entropy stage (null with another method).", ValueRange::closed(2, kMaxSamples), {}, "1000 with importance")),
+      nullable(field("/estimator/max_stages", T::integer, "", "importance: cross-entropy stages at most (null with another method).", ValueRange::closed(1, 100), {}, "20 with importance")),
+      nullable(field("/estimator/rho", T::number, "", "importance: the elite fraction of a stage (null with another method).", ValueRange{0, 0.5, true, false}, {}, "0.1 with importance")),
+      nullable(field("/estimator/samples", T::integer, "", "importance: the draws of the final importance-sampling stage (null with another method).", ValueRange::closed(1, kMaxSamples), {}, "1000 with importance")),
+      nullable(field("/estimator/cov", T::number, "", "importance: end the final stage early once the estimate's coefficient of variation is at most this, checked every samples_per_stage draws (null: never).", ValueRange{0, 10, true, false})),
+      nullable(field("/limit_state", T::object, "", "subset, importance: what a failure is (null: success negated).")),
+      field("/limit_state/metric", T::string, "", "success: the margin max(max_error_after_settle / tolerance, max_velocity_ratio when within_velocity_limits), failure above 1, i.e. exactly a run without success; or a numeric metric. A diverged or failed run is a failure (metric +inf).", {}, {}, "success"),
+      nullable(field("/limit_state/threshold", T::number, "", "Failure when the metric is above this (1 for success).", {}, {}, "1")),
   };
 }
 

@@ -13,6 +13,7 @@
 #include "core/montecarlo/campaign_fields.hpp"
 #include "core/montecarlo/dispersion.hpp"
 #include "core/scenario/scenario_json.hpp"
+#include "core/sim/metrics.hpp"
 #include "core/util/error.hpp"
 #include "core/util/json_file.hpp"
 #include "core/util/json_reader.hpp"
@@ -156,6 +157,100 @@ void check_gain_dispersion(const Dispersion& d, const CampaignSpec& spec, const 
                                       type + "\", which /controllers does not list (a contender object keeps its own gains)");
 }
 
+// The keys each estimator method takes (beside "method").
+std::vector<std::string> estimator_method_keys(EstimatorMethod m) {
+  switch (m) {
+    case EstimatorMethod::monte_carlo: return {};
+    case EstimatorMethod::subset: return {"p0", "samples_per_level", "max_levels"};
+    case EstimatorMethod::importance: return {"samples_per_stage", "max_stages", "rho", "samples", "cov"};
+  }
+  return {};
+}
+
+// /estimator and /limit_state; a subset or importance estimator derives the
+// campaign's samples (its worst-case budget per controller).
+void read_estimator(const spec::Object& o, CampaignSpec& spec, bool samples_given) {
+  const DocumentFields& fields = campaign_fields();
+  EstimatorSpec& e = spec.estimator;
+  if (const json* v = o.find_nullable("estimator")) {  // null: monte_carlo
+    const spec::Object est(*v, "/estimator", fields.keys("/estimator"));
+    if (const json* m = est.find("method"))
+      e.method = spec::enum_value<EstimatorMethod>(*m, "/estimator/method", kEstimatorMethods);
+    const std::vector<std::string> own = estimator_method_keys(e.method);
+    for (const std::string& key : fields.keys("/estimator")) {
+      if (key == "method") continue;
+      const json* k = est.find_nullable(key.c_str());
+      if (!k) continue;  // null: the default (what campaign_to_json writes for another method's keys)
+      const std::string p = est.path(key.c_str());
+      if (std::find(own.begin(), own.end(), key) == own.end())
+        throw SpecError(p, "the \"" + std::string(to_string(e.method)) + "\" estimator does not take it (" +
+                               (key == "p0" || key == "samples_per_level" || key == "max_levels" ? "subset" : "importance") +
+                               " does)");
+      if (key == "p0") e.p0 = fields.number(*k, p);
+      else if (key == "rho") e.rho = fields.number(*k, p);
+      else if (key == "cov") e.cov = fields.number(*k, p);
+      else if (key == "samples_per_level") e.samples_per_level = fields.integer(*k, p);
+      else if (key == "max_levels") e.max_levels = static_cast<int>(fields.integer(*k, p));
+      else if (key == "samples_per_stage") e.samples_per_stage = fields.integer(*k, p);
+      else if (key == "max_stages") e.max_stages = static_cast<int>(fields.integer(*k, p));
+      else if (key == "samples") e.samples = fields.integer(*k, p);
+    }
+  }
+  if (const json* v = o.find_nullable("limit_state")) {  // null: success negated
+    const spec::Object ls(*v, "/limit_state", fields.keys("/limit_state"));
+    if (!e.reliability())
+      throw SpecError("/limit_state", "only a \"subset\" or \"importance\" estimator takes a limit state (the estimator is \"monte_carlo\")");
+    if (const json* m = ls.find("metric")) {
+      const std::string& name = spec::string(*m, "/limit_state/metric");
+      const std::vector<std::string>& names = metric_names();
+      const auto at = std::find(names.begin(), names.end(), name);
+      if (name != "success" && (at == names.end() || is_boolean_metric(static_cast<std::size_t>(at - names.begin())))) {
+        std::string list = "success";
+        for (std::size_t k = 0; k < names.size(); ++k)
+          if (!is_boolean_metric(k) && names[k] != "success") list += ", " + names[k];
+        throw SpecError("/limit_state/metric", "expected one of " + list + ", got " + json(name).dump());
+      }
+      spec.limit_state.metric = name;
+    }
+    if (const json* t = ls.find_nullable("threshold")) {
+      spec.limit_state.threshold = fields.number(*t, "/limit_state/threshold");
+      if (spec.limit_state.is_success() && spec.limit_state.threshold != 1.0)
+        throw SpecError::out_of_range("/limit_state/threshold",
+                                      "must be 1 for the \"success\" limit state (its margin is 1 at the scenario's tolerance; name a metric to choose a threshold)",
+                                      number_text(spec.limit_state.threshold));
+    } else if (!spec.limit_state.is_success()) {
+      throw SpecError("/limit_state/threshold", "a limit state on " + spec.limit_state.metric + " needs a threshold");
+    }
+  }
+  if (!e.reliability()) return;
+  const char* method = to_string(e.method);
+  if (e.method == EstimatorMethod::subset) {
+    const double seeds = std::floor(e.p0 * static_cast<double>(e.samples_per_level) + 1e-9);
+    if (seeds < 1 || seeds >= static_cast<double>(e.samples_per_level))
+      throw SpecError("/estimator/samples_per_level", "p0 x samples_per_level must be at least 1 (the chains of a level), got " +
+                                                          number_text(e.p0) + " x " + std::to_string(e.samples_per_level));
+  }
+  if (e.samples_per_level > kMaxSamples / e.max_levels || e.samples_per_stage > (kMaxSamples - e.samples) / e.max_stages)
+    throw SpecError(spec.samples_pointer(), std::string("the ") + method + " estimator's budget (" +
+                                                (e.method == EstimatorMethod::subset ? "samples_per_level x max_levels"
+                                                                                     : "samples_per_stage x max_stages + samples") +
+                                                ") must be <= " + std::to_string(kMaxSamples));
+  if (spec.sensitivity.sobol())
+    throw SpecError("/estimator/method", std::string("a ") + method + " estimator draws its own points: it cannot run a sobol design");
+  if (spec.stop.ci_halfwidth > 0)
+    throw SpecError("/stop/ci_halfwidth", std::string("the ") + method + " estimator stops by its own rule; leave it out (null)" +
+                                              (e.method == EstimatorMethod::importance ? " and give /estimator/cov" : ""));
+  if (spec.sampler != SamplerKind::random)
+    throw SpecError("/sampler", std::string("the ") + method + " estimator draws its own points: leave the sampler at \"random\"");
+  if (std::none_of(spec.dispersions.begin(), spec.dispersions.end(), [](const Dispersion& d) { return is_random(d); }))
+    throw SpecError("/estimator/method", std::string("the ") + method + " estimator needs at least one dispersion that varies");
+  if (samples_given && spec.samples != e.budget())
+    throw SpecError("/samples", std::string("a ") + method + " estimator's samples are its budget per controller, " +
+                                    std::to_string(e.budget()) + "; give that or leave \"samples\" out, got " +
+                                    std::to_string(spec.samples));
+  spec.samples = e.budget();
+}
+
 json dispersion_to_json(const Dispersion& d) {
   json j = {{"path", d.path}, {"distribution", to_string(d.distribution)}};
   const auto bound = [](double v) { return std::isinf(v) ? json(nullptr) : json(v); };
@@ -202,6 +297,31 @@ const char* to_string(SensitivityMethod m) {
   return "unknown";
 }
 
+const char* to_string(EstimatorMethod m) {
+  switch (m) {
+    case EstimatorMethod::monte_carlo: return "monte_carlo";
+    case EstimatorMethod::subset: return "subset";
+    case EstimatorMethod::importance: return "importance";
+  }
+  return "unknown";
+}
+
+long long EstimatorSpec::budget() const {
+  switch (method) {
+    case EstimatorMethod::monte_carlo: return 0;
+    case EstimatorMethod::subset: return samples_per_level * max_levels;
+    case EstimatorMethod::importance: return samples_per_stage * max_stages + samples;
+  }
+  return 0;
+}
+
+const char* CampaignSpec::samples_pointer() const {
+  if (sensitivity.sobol()) return "/sensitivity/base_samples";
+  if (estimator.method == EstimatorMethod::subset) return "/estimator/samples_per_level";
+  if (estimator.method == EstimatorMethod::importance) return "/estimator/samples_per_stage";
+  return "/samples";
+}
+
 const char* to_string(NoiseSeed n) {
   switch (n) {
     case NoiseSeed::per_sample: return "per_sample";
@@ -217,7 +337,9 @@ std::optional<std::size_t> CampaignSpec::find_contender(const std::string& name)
 }
 
 bool CampaignSpec::draws_noise_seed() const {
-  if (noise_seed != NoiseSeed::per_sample) return false;
+  // An estimator's limit state must be a function of the drawn point: its
+  // samples keep the scenario's noise seed (docs/reliability.md).
+  if (noise_seed != NoiseSeed::per_sample || estimator.reliability()) return false;
   return std::none_of(dispersions.begin(), dispersions.end(),
                       [](const Dispersion& d) { return d.path == "/simulation/seed"; });
 }
@@ -321,6 +443,8 @@ CampaignSpec campaign_from_json(const json& doc) {
       throw SpecError("/stop/ci_halfwidth", "early stop would cut a sobol design short; leave it out (null)");
   }
 
+  read_estimator(o, spec, samples_given != nullptr);
+
   // LHS keeps one stratum index per (point, dimension): bound its memory (1 GB).
   // A sobol design draws base_samples points of twice the dimensions (A's row and B's).
   constexpr long long kMaxLhsCells = 250'000'000;
@@ -368,7 +492,7 @@ json campaign_to_json(const CampaignSpec& spec) {
   json dispersions = json::array();
   for (const Dispersion& d : spec.dispersions) dispersions.push_back(dispersion_to_json(d));
   const auto path_or_null = [](const std::string& p) { return p.empty() ? json(nullptr) : json(p); };
-  return {
+  json doc = {
       {"scenario", spec.scenario},
       {"controllers", controllers},
       {"samples", spec.samples},
@@ -389,6 +513,25 @@ json campaign_to_json(const CampaignSpec& spec) {
         {"base_samples", spec.sensitivity.sobol() ? json(spec.sensitivity.base_samples) : json(nullptr)},
         {"bootstrap", spec.sensitivity.sobol() ? json(spec.sensitivity.bootstrap) : json(nullptr)}}},
   };
+  // monte_carlo writes neither key: the document (and summary.json) of such a campaign stays as it was.
+  if (spec.estimator.reliability()) {
+    const EstimatorSpec& e = spec.estimator;
+    const std::vector<std::string> own = estimator_method_keys(e.method);
+    const auto own_or_null = [&](const char* key, const json& value) {
+      return std::find(own.begin(), own.end(), key) != own.end() ? value : json(nullptr);
+    };
+    doc["estimator"] = {{"method", to_string(e.method)},
+                        {"p0", own_or_null("p0", e.p0)},
+                        {"samples_per_level", own_or_null("samples_per_level", e.samples_per_level)},
+                        {"max_levels", own_or_null("max_levels", e.max_levels)},
+                        {"samples_per_stage", own_or_null("samples_per_stage", e.samples_per_stage)},
+                        {"max_stages", own_or_null("max_stages", e.max_stages)},
+                        {"rho", own_or_null("rho", e.rho)},
+                        {"samples", own_or_null("samples", e.samples)},
+                        {"cov", own_or_null("cov", e.cov > 0 ? json(e.cov) : json(nullptr))}};
+    doc["limit_state"] = {{"metric", spec.limit_state.metric}, {"threshold", spec.limit_state.threshold}};
+  }
+  return doc;
 }
 
 json load_campaign_document(const std::string& file) { return read_spec_file(file, "campaign file", ""); }

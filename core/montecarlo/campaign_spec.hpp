@@ -25,17 +25,25 @@ enum class NoiseSeed { per_sample, scenario };
 // correlation with each metric over plain samples; sobol, variance-based
 // indices from Saltelli's design (core/montecarlo/sobol.hpp).
 enum class SensitivityMethod { spearman, sobol };
+// How a campaign estimates each controller's failure probability:
+// monte_carlo, plain samples (and the success-rate statistics of today);
+// subset, subset simulation; importance, cross-entropy importance sampling
+// (core/montecarlo/reliability.hpp, docs/reliability.md).
+enum class EstimatorMethod { monte_carlo, subset, importance };
 
 inline constexpr Distribution kDistributions[] = {Distribution::uniform, Distribution::normal, Distribution::loguniform,
                                                   Distribution::choice, Distribution::constant};
 inline constexpr SamplerKind kSamplers[] = {SamplerKind::random, SamplerKind::lhs, SamplerKind::sobol};
 inline constexpr NoiseSeed kNoiseSeeds[] = {NoiseSeed::per_sample, NoiseSeed::scenario};
 inline constexpr SensitivityMethod kSensitivityMethods[] = {SensitivityMethod::spearman, SensitivityMethod::sobol};
+inline constexpr EstimatorMethod kEstimatorMethods[] = {EstimatorMethod::monte_carlo, EstimatorMethod::subset,
+                                                        EstimatorMethod::importance};
 
 const char* to_string(Distribution d);
 const char* to_string(SamplerKind s);
 const char* to_string(NoiseSeed n);
 const char* to_string(SensitivityMethod m);
+const char* to_string(EstimatorMethod m);
 
 // One dispersed scenario field.
 struct Dispersion {
@@ -88,6 +96,32 @@ struct SensitivitySpec {
   bool sobol() const { return method == SensitivityMethod::sobol; }
 };
 
+// The estimator's parameters; a method takes only its own keys.
+struct EstimatorSpec {
+  EstimatorMethod method = EstimatorMethod::monte_carlo;
+  double p0 = 0.1;                     // subset: conditional probability of a level
+  long long samples_per_level = 1000;  // subset: N
+  int max_levels = 20;                 // subset: levels at most (level 0 included)
+  long long samples_per_stage = 1000;  // importance: draws of each cross-entropy stage
+  int max_stages = 20;                 // importance: cross-entropy stages at most
+  double rho = 0.1;                    // importance: elite fraction of a stage
+  long long samples = 1000;            // importance: draws of the final stage
+  double cov = 0;                      // importance: stop the final stage once the estimate's cov <= this (0: never)
+  bool reliability() const { return method != EstimatorMethod::monte_carlo; }
+  // The simulations per controller at most: what spec.samples is for these methods.
+  long long budget() const;
+};
+
+// Failure: metric > threshold; a run that diverges or errors is a failure
+// (metric +inf). metric "success" is today's success negated, as the
+// continuous margin max(max_error_after_settle / tolerance, max_velocity_ratio
+// when /evaluation/within_velocity_limits) with threshold 1.
+struct LimitStateSpec {
+  std::string metric = "success";
+  double threshold = 1.0;
+  bool is_success() const { return metric == "success"; }
+};
+
 struct CampaignSpec {
   nlohmann::json scenario;  // normalised scenario document (every field explicit)
   std::vector<Contender> controllers;  // in the document's order, distinct names
@@ -100,10 +134,15 @@ struct CampaignSpec {
   NoiseSeed noise_seed = NoiseSeed::per_sample;
   RobustnessMapSpec robustness_map;
   SensitivitySpec sensitivity;
+  // subset, importance: spec.samples is estimator.budget(), the sample
+  // indices a controller's rows may take.
+  EstimatorSpec estimator;
+  LimitStateSpec limit_state;
 
   // The field that sets the sample count: /samples, or a sobol design's
-  // /sensitivity/base_samples (its samples are derived), for errors to point at.
-  const char* samples_pointer() const { return sensitivity.sobol() ? "/sensitivity/base_samples" : "/samples"; }
+  // /sensitivity/base_samples, or an estimator's size (its samples are
+  // derived), for errors to point at.
+  const char* samples_pointer() const;
   // Whether sample i gets its own /simulation/seed (and samples.csv a column for it).
   bool draws_noise_seed() const;
   // The index of the contender called `name` in `controllers`, or nullopt.

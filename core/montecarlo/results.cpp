@@ -321,6 +321,41 @@ json sobol_summary(const CampaignResult& r, std::size_t c) {
 
 }  // namespace
 
+json reliability_summary(const CampaignSpec& spec, const ControllerReliability& r) {
+  const ReliabilityEstimate& e = r.estimate;
+  const double p = e.failure_probability;
+  json j = {{"method", to_string(spec.estimator.method)},
+            {"failure_probability", p},
+            {"cov", num(e.cov)},
+            {"ci95", interval(e.ci95)},
+            {"simulations", e.simulations},
+            {"termination", to_string(e.termination)},
+            {"limit_state", {{"metric", spec.limit_state.metric}, {"threshold", spec.limit_state.threshold}}},
+            // What plain Monte Carlo would need for the same cov: (1 - p) / (p cov^2).
+            {"monte_carlo_equivalent_simulations", p > 0 && std::isfinite(e.cov) && e.cov > 0 ? num((1 - p) / (p * e.cov * e.cov)) : json(nullptr)}};
+  if (spec.estimator.method == EstimatorMethod::subset) {
+    json levels = json::array();
+    for (const SubsetLevel& l : e.levels)
+      levels.push_back({{"threshold", num(l.threshold)}, {"samples", l.samples}, {"failures", l.failures},
+                        {"acceptance_rate", num(l.acceptance_rate)}, {"conditional_probability", num(l.conditional_probability)},
+                        {"gamma", num(l.gamma)}, {"cov", num(l.cov)}});
+    j["levels"] = levels;
+  } else {
+    json stages = json::array();
+    for (const ImportanceStage& s : e.stages)
+      stages.push_back({{"threshold", num(s.threshold)}, {"samples", s.samples}, {"elites", s.elites}, {"shift", num(s.shift)}});
+    j["stages"] = stages;
+    j["final_samples"] = e.final_samples;
+    j["effective_sample_size"] = num(e.effective_sample_size);
+    json point = json::object();
+    std::size_t k = 0;
+    for (const Dispersion& d : spec.dispersions)
+      if (is_random(d) && k < e.design_point.size()) point[d.path] = num(e.design_point[k++]);
+    j["design_point"] = point;
+  }
+  return j;
+}
+
 const std::vector<std::string>& sensitivity_metrics() {
   static const std::vector<std::string> m = {"success",  "max_error_after_settle", "rms_error_after_settle", "iae",
                                              "max_torque", "control_energy",       "torque_variation"};
@@ -330,6 +365,7 @@ const std::vector<std::string>& sensitivity_metrics() {
 std::string samples_csv_header(const CampaignSpec& spec) {
   std::string h = "sample,controller";
   if (spec.sensitivity.sobol()) h += ",block";
+  if (spec.estimator.reliability()) h += ",level";
   // Appending piecewise: GCC 12 warns falsely (-Wrestrict) on "," + string.
   for (const Dispersion& d : spec.dispersions) h.append(",").append(csv_field(d.path));
   if (spec.draws_noise_seed()) h += ",/simulation/seed";
@@ -338,42 +374,96 @@ std::string samples_csv_header(const CampaignSpec& spec) {
   return h + ",error\n";
 }
 
-std::string sample_csv_rows(const CampaignSpec& spec, const SampleOutcome& s) {
+namespace {
+
+// One row of samples.csv: "index,controller" then `values` (the row's
+// ",block" or ",level" and draws), the run's metrics, estimates and error.
+void append_row(std::string& out, const CampaignSpec& spec, long long index, const std::string& controller,
+                const std::string& values, const RunRecord& r, const std::vector<std::string>& estimates) {
   const std::size_t core_metrics = metric_names().size();
+  out += std::to_string(index);
+  out += ',';
+  out += csv_field(controller);
+  out += values;
+  for (std::size_t m = 0; m < core_metrics; ++m) {
+    out += ',';
+    if (!r.ok()) continue;
+    const double v = metric_value(r.metrics, m);
+    if (is_boolean_metric(m)) out += v != 0 ? "true" : "false";
+    else if (std::isfinite(v)) out += number_text(v);
+  }
+  for (const std::string& name : estimates) {  // empty where this controller has no such estimate
+    out += ',';
+    const double v = metric_value(r.metrics, name);
+    if (r.ok() && std::isfinite(v)) out += number_text(v);
+  }
+  out += ',';
+  out += csv_field(r.error);
+  out += '\n';
+  (void)spec;
+}
+
+std::string draw_fields(const CampaignSpec& spec, const std::vector<double>& codes) {
+  std::string values;
+  for (std::size_t d = 0; d < spec.dispersions.size(); ++d)
+    values.append(",").append(csv_field(draw_text(spec.dispersions[d], codes[d])));
+  return values;
+}
+
+// ",level" and the draws of a subset or importance row. Appending piecewise:
+// GCC 12 warns falsely (-Wrestrict) on "," + string.
+std::string level_and_draws(const CampaignSpec& spec, const ReliabilityRow& row) {
+  std::string values(",");
+  values.append(std::to_string(row.level)).append(draw_fields(spec, row.codes));
+  return values;
+}
+
+// Every row of a subset or importance campaign: controller by controller, in
+// the order the estimator simulated them.
+template <class Write>
+void reliability_rows(const CampaignResult& result, Write write) {
+  const CampaignSpec& spec = result.spec;
+  const std::vector<std::string> estimates = estimate_columns(spec);
+  std::string piece;
+  for (std::size_t c = 0; c < result.reliability.size(); ++c)
+    for (const ReliabilityRow& row : result.reliability[c].rows) {
+      append_row(piece, spec, row.index, spec.controllers[c].name,
+                 level_and_draws(spec, row), row.run, estimates);
+      if (piece.size() >= (1u << 20)) {
+        write(piece);
+        piece.clear();
+      }
+    }
+  write(piece);
+}
+
+}  // namespace
+
+std::string sample_csv_rows(const CampaignSpec& spec, const SampleOutcome& s) {
   const std::vector<std::string> estimates = estimate_columns(spec);
   std::string values;
   if (spec.sensitivity.sobol()) values.append(",").append(sobol_block_name(spec, sobol_design_row(spec, s.index).block));
-  for (std::size_t d = 0; d < spec.dispersions.size(); ++d)
-    values.append(",").append(csv_field(draw_text(spec.dispersions[d], s.codes[d])));
+  values += draw_fields(spec, s.codes);
   if (spec.draws_noise_seed()) values.append(",").append(std::to_string(s.noise_seed));
   std::string out;
-  for (std::size_t c = 0; c < spec.controllers.size(); ++c) {
-    const RunRecord& r = s.runs[c];
-    out += std::to_string(s.index);
-    out += ',';
-    out += csv_field(spec.controllers[c].name);
-    out += values;
-    for (std::size_t m = 0; m < core_metrics; ++m) {
-      out += ',';
-      if (!r.ok()) continue;
-      const double v = metric_value(r.metrics, m);
-      if (is_boolean_metric(m)) out += v != 0 ? "true" : "false";
-      else if (std::isfinite(v)) out += number_text(v);
-    }
-    for (const std::string& name : estimates) {  // empty where this controller has no such estimate
-      out += ',';
-      const double v = metric_value(r.metrics, name);
-      if (r.ok() && std::isfinite(v)) out += number_text(v);
-    }
-    out += ',';
-    out += csv_field(r.error);
-    out += '\n';
-  }
+  for (std::size_t c = 0; c < spec.controllers.size(); ++c)
+    append_row(out, spec, s.index, spec.controllers[c].name, values, s.runs[c], estimates);
+  return out;
+}
+
+std::string reliability_row_csv(const CampaignSpec& spec, std::size_t controller, const ReliabilityRow& row) {
+  std::string out;
+  append_row(out, spec, row.index, spec.controllers.at(controller).name,
+             level_and_draws(spec, row), row.run, estimate_columns(spec));
   return out;
 }
 
 std::string samples_csv(const CampaignResult& result) {
   std::string out = samples_csv_header(result.spec);
+  if (result.spec.estimator.reliability()) {
+    reliability_rows(result, [&](const std::string& piece) { out += piece; });
+    return out;
+  }
   out.reserve(out.size() * (1 + static_cast<std::size_t>(result.runs())));
   for (const SampleOutcome& s : result.samples) out += sample_csv_rows(result.spec, s);
   return out;
@@ -383,6 +473,12 @@ void write_samples_csv_file(const std::string& path, const CampaignResult& resul
   // A piece at a time: the whole text can be many times the samples' own memory.
   AtomicFile csv(path);
   std::string piece = samples_csv_header(result.spec);
+  if (result.spec.estimator.reliability()) {
+    csv.write(piece);
+    reliability_rows(result, [&](const std::string& p) { csv.write(p); });
+    csv.commit();
+    return;
+  }
   for (const SampleOutcome& s : result.samples) {
     piece += sample_csv_rows(result.spec, s);
     if (piece.size() >= (1u << 20)) {
@@ -434,6 +530,13 @@ json summary_json(const CampaignResult& r) {
           {"sims_per_second", r.wall_s > 0 ? num(static_cast<double>(r.runs_this_attempt()) / r.wall_s) : json(nullptr)},
           {"controllers", controllers},
           {"paired", paired}};
+  if (r.spec.estimator.reliability()) {
+    json reliability = json::object();
+    for (std::size_t c = 0; c < r.spec.controllers.size(); ++c)
+      if (c < r.reliability.size() && r.reliability[c].finished)
+        reliability[r.spec.controllers[c].name] = reliability_summary(r.spec, r.reliability[c]);
+    summary["reliability"] = reliability;
+  }
   if (r.spec.sensitivity.sobol()) {
     json sobol = json::object();
     for (std::size_t c = 0; c < r.spec.controllers.size(); ++c) sobol[r.spec.controllers[c].name] = sobol_summary(r, c);

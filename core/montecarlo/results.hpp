@@ -27,6 +27,18 @@ const std::vector<std::string>& sensitivity_metrics();
 std::string samples_csv_header(const CampaignSpec& spec);
 std::string sample_csv_rows(const CampaignSpec& spec, const SampleOutcome& sample);
 std::string samples_csv(const CampaignResult& result);
+// A subset or importance campaign (header column "level" after "controller"):
+// every simulated row of each controller, in the order the estimator asked
+// for them; level-0 (stage-0) rows have the same indices and draws for every
+// controller. This is the row of one of them.
+std::string reliability_row_csv(const CampaignSpec& spec, std::size_t controller, const ReliabilityRow& row);
+// reliability.C of summary.json: method, failure_probability, cov, ci95 (a
+// lognormal interval from cov), simulations, termination, limit_state,
+// monte_carlo_equivalent_simulations; subset: levels [{threshold, samples,
+// failures, acceptance_rate, conditional_probability, gamma, cov}];
+// importance: stages [{threshold, samples, elites, shift}], final_samples,
+// effective_sample_size, design_point {path: z}.
+nlohmann::json reliability_summary(const CampaignSpec& spec, const ControllerReliability& r);
 // The same text written to `path` atomically, a piece at a time (memory
 // independent of the samples). Throws std::runtime_error when it cannot be written.
 void write_samples_csv_file(const std::string& path, const CampaignResult& result);

@@ -8,6 +8,7 @@
 
 #include "core/montecarlo/dispersion.hpp"
 #include "core/montecarlo/ranks.hpp"
+#include "core/montecarlo/reliability_campaign.hpp"
 #include "core/montecarlo/sample_slots.hpp"
 #include "core/montecarlo/statistics.hpp"
 #include "core/scenario/scenario_json.hpp"
@@ -57,6 +58,11 @@ const char* to_string(Termination t) {
 }
 
 long long CampaignResult::runs() const {
+  if (spec.estimator.reliability()) {
+    long long n = 0;
+    for (const ControllerReliability& c : reliability) n += static_cast<long long>(c.rows.size());
+    return n;
+  }
   return static_cast<long long>(samples.size() * spec.controllers.size());
 }
 
@@ -66,6 +72,11 @@ long long CampaignResult::runs_this_attempt() const {
 
 long long CampaignResult::errors() const {
   long long e = 0;
+  if (spec.estimator.reliability()) {
+    for (const ControllerReliability& c : reliability)
+      for (const ReliabilityRow& r : c.rows) e += r.run.ok() ? 0 : 1;
+    return e;
+  }
   for (const SampleOutcome& s : samples)
     for (const RunRecord& r : s.runs) e += r.ok() ? 0 : 1;
   return e;
@@ -76,6 +87,12 @@ std::string CampaignResult::brief() const {
   const double rate = wall_s > 0 ? static_cast<double>(runs_this_attempt()) / wall_s : 0.0;
   const std::string where = processes > 1 ? std::to_string(processes) + " processes x " + std::to_string(threads) + " threads"
                                           : std::to_string(threads) + " threads";
+  if (spec.estimator.reliability()) {
+    std::snprintf(buf, sizeof buf, "%s: %s estimator, %zu controllers, %lld runs (budget %lld per controller) in %.1f s (%.0f sims/s, %s), %lld errors",
+                  to_string(termination), to_string(spec.estimator.method), spec.controllers.size(), runs(), samples_planned,
+                  wall_s, rate, where.c_str(), errors());
+    return buf;
+  }
   char resumed[96] = "";
   if (resumed_samples > 0)
     std::snprintf(resumed, sizeof resumed, " (%lld resumed, %lld run now)", runs() - runs_this_attempt(), runs_this_attempt());
@@ -291,6 +308,7 @@ long long early_stop_end(const CampaignSpec& spec, const std::vector<SampleOutco
 }
 
 CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options) {
+  if (spec.estimator.reliability()) return run_reliability_campaign(spec, options);
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   CampaignResult result;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/montecarlo/campaign_spec.hpp"
+#include "core/montecarlo/reliability.hpp"
 #include "core/montecarlo/sampling.hpp"
 #include "core/sim/simulate.hpp"
 
@@ -98,6 +99,25 @@ struct RunOptions {
 
 constexpr long long kRoundPerRank = 128;
 
+// One simulated point of a subset or importance estimator: its row of
+// samples.csv. index counts the controller's simulations in the order the
+// estimator asked for them (level 0 / stage 0, indices [0, N), are the same
+// points for every controller).
+struct ReliabilityRow {
+  long long index = 0;
+  int level = 0;              // subset level, or importance stage (the final stage: max_stages)
+  std::vector<double> codes;  // draw codes, one per dispersion
+  RunRecord run;
+  double response = 0;        // the limit state's metric (+inf: failure without a value)
+};
+
+// A controller's estimate and every row it simulated.
+struct ControllerReliability {
+  ReliabilityEstimate estimate;
+  std::vector<ReliabilityRow> rows;
+  bool finished = false;  // false: interrupted before its estimate
+};
+
 struct CampaignResult {
   CampaignSpec spec;
   std::vector<SampleOutcome> samples;  // the finished samples, by index
@@ -107,6 +127,9 @@ struct CampaignResult {
   int processes = 1;              // MPI ranks, or the shards merged
   double wall_s = 0.0;
   long long resumed_samples = 0;  // of `samples`, taken from RunOptions::resume_from (not run by this attempt)
+  // subset, importance: one per controller. `samples` then holds level 0's
+  // (stage 0's) points, common to the controllers, for the plain statistics.
+  std::vector<ControllerReliability> reliability;
   bool partial() const { return termination == Termination::interrupted; }
   long long runs() const;    // finished (sample, controller) runs
   long long errors() const;  // runs with an error

@@ -12,6 +12,7 @@ set(FTCLAB_UNIT_TESTS
   lanes_test
   metrics_test
   montecarlo_contenders_test
+  montecarlo_reliability_test
   montecarlo_results_test
   montecarlo_runner_test
   montecarlo_sampling_test
@@ -34,6 +35,9 @@ set(FTCLAB_UNIT_TESTS
 set(FTCLAB_SANITIZER_SKIPS_reproduction_test Reproduction.PaperRobotAsUrdfGivesTheSameNineRuns)
 # reliability_test: the 20-dimensional linear cases (2 s of the Release run); the 2-dimensional ones run the same code.
 set(FTCLAB_SANITIZER_SKIPS_reliability_test "Beta/*.CalibratedOverRepetitions/3:Beta/*.CalibratedOverRepetitions/4:Beta/*.CalibratedOverRepetitions/5")
+# montecarlo_reliability_test: whole closed-loop estimates (thousands of 20-s runs); the spec, limit-state and
+# shard cases stay, and the estimator and the batch runner run under the sanitizers in reliability_test and montecarlo_runner_test.
+set(FTCLAB_SANITIZER_SKIPS_montecarlo_reliability_test "ReliabilityClosedLoop.*")
 set(FTCLAB_SANITIZER_SKIPS_spatial_dynamics_test "*.EnergyIsConservedWithoutTorques/*:*.MomentumIsConservedUnderJointTorques/*")
 # Tests whose assertion the sanitizers cannot change, left whole to the
 # Release build: allocation_test counts heap allocations in the time-step
@@ -54,7 +58,7 @@ foreach(test ${FTCLAB_UNIT_TESTS})
     add_test(NAME ${test} COMMAND ${test})
   endif()
 endforeach()
-foreach(test lanes_test montecarlo_contenders_test montecarlo_results_test montecarlo_runner_test montecarlo_sampling_test
+foreach(test lanes_test montecarlo_contenders_test montecarlo_reliability_test montecarlo_results_test montecarlo_runner_test montecarlo_sampling_test
              montecarlo_sobol_test montecarlo_spec_test montecarlo_statistics_test reliability_test sobol_test)
   target_link_libraries(${test} PRIVATE ftclab::montecarlo)
 endforeach()

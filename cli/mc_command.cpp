@@ -114,10 +114,19 @@ int replay_row(const McArgs& args, const CampaignSpec& spec) {
     throw SpecError("", std::string("--replay of a ") + method +
                             " campaign needs --rows DIR/samples.csv: its samples' draws come from the estimator's chains, "
                             "and the rows carry them");
-  if (spec.controllers.size() != 1)
+  std::size_t c = 0;
+  if (!args.controller.empty()) {
+    const std::optional<std::size_t> chosen = spec.find_contender(args.controller);
+    if (!chosen)
+      throw SpecError("/controllers", "--controller " + args.controller + " is not one of the campaign's controllers");
+    c = *chosen;
+  } else if (spec.controllers.size() != 1) {
     throw SpecError("", std::string("--replay of a ") + method + " campaign needs --controller: each controller has its own rows");
+  }
+  if (args.format != "json" && args.format != "csv")
+    throw SpecError("", "--format must be json or csv, got '" + args.format + "'");
   const std::string text = read_file_text(args.rows, "", "samples file (--rows)", std::size_t{4} << 30);
-  const SampleRow found = find_sample_row(spec, text, *args.replay, spec.controllers[0].name);
+  const SampleRow found = find_sample_row(spec, text, *args.replay, spec.controllers[c].name);
   ReliabilityRow row;
   row.index = found.index;
   row.level = found.level;
@@ -126,20 +135,22 @@ int replay_row(const McArgs& args, const CampaignSpec& spec) {
   options.record_trace = !args.trace.empty();
   SimResult result;
   try {
-    const Scenario s = campaign_scenario_for(sample_scenario(spec, row.codes.data(), 0), spec.controllers[0]);
+    const Scenario s = campaign_scenario_for(sample_scenario(spec, row.codes.data(), 0), spec.controllers[c]);
     result = simulate(s, options);
     row.run.metrics = result.metrics;
   } catch (const std::exception& e) {
     row.run.error = message_of(e);
   }
   if (args.format == "csv") {
-    std::cout << samples_csv_header(spec) << reliability_row_csv(spec, 0, row);
+    std::cout << samples_csv_header(spec) << reliability_row_csv(spec, c, row);  // the campaign's columns
   } else {
+    CampaignSpec one = spec;
+    one.controllers = {spec.controllers[c]};
     SampleOutcome sample;
     sample.index = row.index;
     sample.codes = row.codes;
     sample.runs = {row.run};
-    nlohmann::json j = sample_json(spec, sample);
+    nlohmann::json j = sample_json(one, sample);
     j["level"] = row.level;
     std::cout << json_text(j, 2) << "\n";
   }
@@ -158,6 +169,7 @@ int replay(const McArgs& args, CampaignSpec spec) {
   if (i < 0 || i >= spec.samples)
     throw SpecError("", "--replay " + std::to_string(i) + ": the campaign has samples 0 to " +
                             std::to_string(spec.samples - 1));
+  if (spec.estimator.reliability()) return replay_row(args, spec);
   if (!args.controller.empty()) {
     const std::optional<std::size_t> chosen = spec.find_contender(args.controller);
     if (!chosen)
@@ -169,7 +181,6 @@ int replay(const McArgs& args, CampaignSpec spec) {
   if (args.format != "json" && args.format != "csv")
     throw SpecError("", "--format must be json or csv, got '" + args.format + "'");
 
-  if (spec.estimator.reliability()) return replay_row(args, spec);
   const Sampler sampler = campaign_sampler(spec);
   SimOptions options;
   options.record_trace = !args.trace.empty();

@@ -100,6 +100,8 @@ set_tests_properties(urdf_cli_test PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTI
 # SIMD lanes end to end: --version and /health, FTCLAB_SIMD, rows equal on every target, thread count, rank count and --replay.
 add_test(NAME simd_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simd_test.sh $<TARGET_FILE:ftclab> ${FTCLAB_MPI})
 set_tests_properties(simd_cli_test PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+# Subset and importance estimators through ftclab mc: levels in the rows, thread counts, replay from the rows, refusals.
+add_test(NAME reliability_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/reliability_test.sh $<TARGET_FILE:ftclab>)
 add_test(NAME mc_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mc_test.sh $<TARGET_FILE:ftclab>
                                    ${PROJECT_SOURCE_DIR}/examples)
 # Whole faulted closed-loop runs on URDF robots (the 7-joint arm, the KUKA KR5

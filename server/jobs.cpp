@@ -343,6 +343,10 @@ json replay_trace(const JobRecord& job, long long sample, const std::string& con
 
   const auto entry = cache.get(job);
   CampaignSpec spec = entry->spec;
+  if (spec.estimator.reliability())  // its draws come from the estimator's chains, which the service does not keep
+    throw ApiError(400, "invalid_parameter", std::string("a ") + to_string(spec.estimator.method) +
+                                                 " campaign's samples are replayed by `ftclab mc --replay I --rows samples.csv`, "
+                                                 "not by the service (it keeps no rows of its chains)");
   if (sample < 0 || sample >= spec.samples)
     throw ApiError(404, "not_found", "the campaign has samples 0 to " + std::to_string(spec.samples - 1) + ", got " +
                                          std::to_string(sample));

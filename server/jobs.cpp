@@ -185,7 +185,8 @@ NormalisedSpec normalise_spec_of_kind(JobKind kind, const json& spec, const Limi
                         "inline as \"scenario\"");
       const CampaignSpec c = campaign_from_json(spec);
       check_total_work(check_campaign_limits(c, limits),
-                       {{{static_cast<double>(c.samples), "samples", c.samples_pointer()},
+                       {{{static_cast<double>(c.samples),
+                          c.estimator.reliability() ? "samples (the estimator's worst case)" : "samples", c.samples_pointer()},
                          {static_cast<double>(c.controllers.size()), "controllers", "/controllers"}}},
                        limits);
       check_job_memory(campaign_memory(c, ""), limits);

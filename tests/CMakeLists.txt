@@ -116,6 +116,9 @@ if(NOT (FTCLAB_SANITIZE AND kdl_reference_test IN_LIST FTCLAB_RELEASE_ONLY_TESTS
                                            $<TARGET_FILE:ftclab> ${PROJECT_SOURCE_DIR}/examples)
   set_tests_properties(kdl_reference_test PROPERTIES TIMEOUT 300)
 endif()
+# ftclab's subset simulation against OpenTURNS' SubsetSampling on the same analytic limit states.
+add_test(NAME reliability_reference_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reference/reliability_reference_test.sh
+                                              $<TARGET_FILE:reliability_test>)
 # ftclab's Sobol' indices recomputed by OpenTURNS (python3-openturns) from
 # sobol_test's own Ishigami and G-function designs and model values.
 add_test(NAME sobol_reference_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reference/sobol_reference_test.sh

@@ -7,12 +7,16 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "core/montecarlo/dispersion.hpp"
 #include "core/montecarlo/reliability.hpp"
+
+#include <nlohmann/json.hpp>
 
 namespace ftclab {
 namespace {
@@ -225,6 +229,33 @@ TEST(Importance, StagesMoveTowardsTheDesignPointAndTargetCovStops) {
   EXPECT_LT(e.final_samples, 20000);
   EXPECT_LE(e.cov, 0.05);
   EXPECT_GT(e.effective_sample_size, 100);
+}
+
+}  // namespace
+}  // namespace ftclab
+
+namespace ftclab {
+namespace {
+
+// For tests/reference/reliability_reference_test.sh: with
+// FTCLAB_RELIABILITY_EXPORT=FILE, writes ftclab's subset estimates of three
+// analytic cases over 100 seeds, which reliability_reference.py compares with
+// OpenTURNS' SubsetSampling on the same limit states.
+TEST(ReliabilityReferenceExport, SubsetOnAnalyticCases) {
+  const char* path = std::getenv("FTCLAB_RELIABILITY_EXPORT");
+  if (!path) GTEST_SKIP() << "set FTCLAB_RELIABILITY_EXPORT=FILE to export";
+  nlohmann::json out = nlohmann::json::object();
+  const std::vector<std::pair<std::string, Case>> cases = {
+      {"linear2", linear(2, 4.75)}, {"linear20", linear(20, 3.0)}, {"parabolic2", parabolic(2, 3.5, 0.5)}};
+  for (const auto& [key, c] : cases) {
+    nlohmann::json runs = nlohmann::json::array();
+    for (int r = 0; r < kRepetitions; ++r) {
+      const ReliabilityEstimate e = subset_simulation(c.dims, c.threshold, {}, static_cast<std::uint64_t>(r + 1), 0, batch(c));
+      runs.push_back({{"p", e.failure_probability}, {"cov", e.cov}, {"ci95", {e.ci95.lo, e.ci95.hi}}, {"simulations", e.simulations}});
+    }
+    out[key] = {{"dims", c.dims}, {"threshold", c.threshold}, {"truth", c.truth}, {"runs", runs}};
+  }
+  std::ofstream(path) << out.dump(1) << "\n";
 }
 
 }  // namespace

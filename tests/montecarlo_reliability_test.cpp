@@ -5,6 +5,7 @@
 // probability is known from the distribution.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 
 #include "core/montecarlo/dispersion.hpp"
@@ -126,6 +127,18 @@ TEST(ReliabilitySpec, ShardIsRefused) {
   RunOptions options;
   options.shard = Shard{0, 2};
   EXPECT_THROW(run_campaign(spec, options), std::invalid_argument);
+}
+
+TEST(ReliabilitySpec, ACancelledCampaignIsInterruptedWithoutAnEstimate) {
+  const CampaignSpec spec = campaign_from_json(paper_campaign({{"method", "subset"}, {"samples_per_level", 20}}));
+  std::atomic<bool> cancel{true};
+  RunOptions options;
+  options.cancel = &cancel;
+  const CampaignResult r = run_campaign(spec, options);
+  EXPECT_EQ(r.termination, Termination::interrupted);
+  ASSERT_EQ(r.reliability.size(), 1u);
+  EXPECT_FALSE(r.reliability[0].finished);
+  EXPECT_TRUE(summary_json(r).at("reliability").empty());
 }
 
 TEST(ReliabilityLimitState, SuccessMarginIsSuccessNegated) {

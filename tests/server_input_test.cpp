@@ -346,6 +346,24 @@ TEST_F(Input, TheBootstrapOfASobolDesignIsBounded) {
   EXPECT_EQ(validate_status({{"kind", "montecarlo"}, {"spec", campaign}}), 200) << last_message;
 }
 
+// A subset estimator's work is its worst case, max_levels x samples_per_level
+// simulations per contender: the samples limit counts that.
+TEST_F(Input, AnEstimatorIsLimitedByItsWorstCase) {
+  server::ServerOptions o = options_for(dir);
+  o.limits.max_samples = 10'000;
+  start(o);
+  json campaign = short_campaign(0);
+  campaign.erase("samples");
+  campaign["estimator"] = {{"method", "subset"}, {"samples_per_level", 1000}, {"max_levels", 20}};
+  EXPECT_EQ(refused_spec("montecarlo", campaign), "/spec/estimator/samples_per_level") << last_message;
+  EXPECT_NE(last_message.find("max_levels x samples_per_level"), std::string::npos) << last_message;
+  campaign["estimator"]["max_levels"] = 10;
+  EXPECT_EQ(validate_status({{"kind", "montecarlo"}, {"spec", campaign}}), 200) << last_message;
+  campaign["estimator"] = {{"method", "importance"}, {"samples_per_stage", 1000}, {"max_stages", 9}, {"samples", 2000}};
+  EXPECT_EQ(refused_spec("montecarlo", campaign), "/spec/estimator/samples_per_stage") << last_message;
+  EXPECT_EQ(stored_jobs(), 0);
+}
+
 TEST_F(Input, CampaignStepsAreCheckedAtTheCornerOfTheDispersions) {
   server::ServerOptions o = options_for(dir);
   o.limits.max_steps = 1'000'000;

@@ -574,6 +574,18 @@ std::string summary_table(const json& summary) {
                   fmt_num(err.at("p95"), "%.3e").c_str());
     out += line;
   }
+  // A subset or importance campaign: each controller's estimate (the table above is its level 0).
+  if (const auto r = summary.find("reliability"); r != summary.end())
+    for (const std::string& name : names) {
+      if (!r->contains(name)) continue;
+      const json& e = r->at(name);
+      const json& ci = e.at("ci95");
+      std::snprintf(line, sizeof line, "%-*s P(failure) %s  cov %s  95%% [%s, %s]  %lld simulations (%s, %s)\n", width,
+                    name.c_str(), fmt_num(e.at("failure_probability"), "%.3e").c_str(), fmt_num(e.at("cov"), "%.3f").c_str(),
+                    fmt_num(ci[0], "%.3e").c_str(), fmt_num(ci[1], "%.3e").c_str(), e.at("simulations").get<long long>(),
+                    e.at("method").get<std::string>().c_str(), e.at("termination").get<std::string>().c_str());
+      out += line;
+    }
   return out;
 }
 

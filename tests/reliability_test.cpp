@@ -132,6 +132,14 @@ TEST_P(SubsetLinear, CalibratedOverRepetitions) {
 INSTANTIATE_TEST_SUITE_P(Beta, SubsetLinear,
                          ::testing::Combine(::testing::Values(2, 20), ::testing::Values(3.0, 4.75, 5.2)));
 
+// One dimension at p ~ 1e-6, as the closed-loop case of docs/reliability.md.
+// (At beta = 5.2 in 1 D the chains' correlation is underestimated more:
+// coverage 0.89, spread 0.64 against a reported 0.39; docs/reliability.md.)
+TEST(Subset, OneDimensionAtAMillionth) {
+  const Case c = linear(1, 4.75);
+  expect_calibrated(c, subset(c));
+}
+
 TEST(Subset, ParabolicIn2And20Dimensions) {
   for (int dims : {2, 20}) {
     const Case c = parabolic(dims, 3.5, 0.5);

@@ -119,6 +119,8 @@ ReliabilityEstimate subset_simulation(int dims, double threshold, const SubsetOp
 
   std::vector<std::vector<std::size_t>> chains;  // the current level's chains (level 0: none)
   double acceptance = 1, p = 1, cov2 = 0, previous_b = -kInf;
+  // The proposal's scale: 0.6 at level 1 (Papaioannou et al.), then where the previous level left it.
+  double lambda = 0.6;
   // The genealogy: root[k] is the level-0 sample that sample k descends from;
   // influence[r] accumulates root r's influence on log p (see finish below).
   std::vector<std::size_t> root(un);
@@ -205,7 +207,6 @@ ReliabilityEstimate subset_simulation(int dims, double threshold, const SubsetOp
       at[c] = first[c];
       chains[c].push_back(first[c]);
     }
-    double lambda = 0.6;  // Papaioannou et al.'s initial scale
     long long moves = 0, accepted = 0;
     const std::size_t longest = length[0];
     std::vector<double> sigma(ud);

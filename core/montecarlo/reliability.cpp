@@ -122,7 +122,7 @@ ReliabilityEstimate subset_simulation(int dims, double threshold, const SubsetOp
   // The proposal's scale: 0.6 at level 1 (Papaioannou et al.), then where the previous level left it.
   double lambda = 0.6;
   // The genealogy: root[k] is the level-0 sample that sample k descends from;
-  // influence[r] accumulates root r's influence on log p (see finish below).
+  // influence[r] accumulates root r's influence on log p (the clustered cov of the interval).
   std::vector<std::size_t> root(un);
   std::iota(root.begin(), root.end(), 0);
   std::vector<double> influence(un, 0.0);

@@ -340,6 +340,8 @@ json reliability_summary(const CampaignSpec& spec, const ControllerReliability& 
                         {"acceptance_rate", num(l.acceptance_rate)}, {"conditional_probability", num(l.conditional_probability)},
                         {"gamma", num(l.gamma)}, {"cov", num(l.cov)}});
     j["levels"] = levels;
+    j["cov_genealogy"] = num(e.cov_clustered);  // the interval's (docs/reliability.md)
+    j["ancestors"] = e.ancestors;
   } else {
     json stages = json::array();
     for (const ImportanceStage& s : e.stages)

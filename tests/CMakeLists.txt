@@ -33,7 +33,7 @@ set(FTCLAB_UNIT_TESTS
 # under ASan and UBSan at -O1 they take minutes, and the code they run is run
 # there by shorter tests (docs/testing.md lists which).
 set(FTCLAB_SANITIZER_SKIPS_reproduction_test Reproduction.PaperRobotAsUrdfGivesTheSameNineRuns)
-# reliability_test: the 20-dimensional linear cases (2 s of the Release run); the 2-dimensional ones run the same code.
+# reliability_test: the 20-dimensional linear cases (about 4 s of the 8-s Release run); the 1- and 2-dimensional ones run the same code.
 set(FTCLAB_SANITIZER_SKIPS_reliability_test "Beta/SubsetLinear.CalibratedOverRepetitions/3:Beta/SubsetLinear.CalibratedOverRepetitions/4:Beta/SubsetLinear.CalibratedOverRepetitions/5:Beta/ImportanceLinear.CalibratedOverRepetitions/3:Beta/ImportanceLinear.CalibratedOverRepetitions/4:Beta/ImportanceLinear.CalibratedOverRepetitions/5")
 # montecarlo_reliability_test: whole closed-loop estimates (thousands of 20-s runs); the spec, limit-state and
 # shard cases stay, and the estimator and the batch runner run under the sanitizers in reliability_test and montecarlo_runner_test.

@@ -380,8 +380,8 @@ namespace {
 
 // One row of samples.csv: "index,controller" then `values` (the row's
 // ",block" or ",level" and draws), the run's metrics, estimates and error.
-void append_row(std::string& out, const CampaignSpec& spec, long long index, const std::string& controller,
-                const std::string& values, const RunRecord& r, const std::vector<std::string>& estimates) {
+void append_row(std::string& out, long long index, const std::string& controller, const std::string& values,
+                const RunRecord& r, const std::vector<std::string>& estimates) {
   const std::size_t core_metrics = metric_names().size();
   out += std::to_string(index);
   out += ',';
@@ -402,7 +402,6 @@ void append_row(std::string& out, const CampaignSpec& spec, long long index, con
   out += ',';
   out += csv_field(r.error);
   out += '\n';
-  (void)spec;
 }
 
 std::string draw_fields(const CampaignSpec& spec, const std::vector<double>& codes) {
@@ -429,7 +428,7 @@ void reliability_rows(const CampaignResult& result, Write write) {
   std::string piece;
   for (std::size_t c = 0; c < result.reliability.size(); ++c)
     for (const ReliabilityRow& row : result.reliability[c].rows) {
-      append_row(piece, spec, row.index, spec.controllers[c].name,
+      append_row(piece, row.index, spec.controllers[c].name,
                  level_and_draws(spec, row), row.run, estimates);
       if (piece.size() >= (1u << 20)) {
         write(piece);
@@ -449,13 +448,13 @@ std::string sample_csv_rows(const CampaignSpec& spec, const SampleOutcome& s) {
   if (spec.draws_noise_seed()) values.append(",").append(std::to_string(s.noise_seed));
   std::string out;
   for (std::size_t c = 0; c < spec.controllers.size(); ++c)
-    append_row(out, spec, s.index, spec.controllers[c].name, values, s.runs[c], estimates);
+    append_row(out, s.index, spec.controllers[c].name, values, s.runs[c], estimates);
   return out;
 }
 
 std::string reliability_row_csv(const CampaignSpec& spec, std::size_t controller, const ReliabilityRow& row) {
   std::string out;
-  append_row(out, spec, row.index, spec.controllers.at(controller).name,
+  append_row(out, row.index, spec.controllers.at(controller).name,
              level_and_draws(spec, row), row.run, estimate_columns(spec));
   return out;
 }

@@ -108,6 +108,16 @@ JobOutcome run_montecarlo(const JobRecord& job, JobStore& store, JobControl& con
       control.stop.store(true);
     }
   };
+  if (spec.estimator.reliability()) {
+    // The estimator's levels are sequential and its rows are its own: no
+    // resume, no stored rows; the progress counts simulations (per
+    // controller) against the worst-case budget, spec.samples.
+    options.resume_from = nullptr;
+    options.on_sample = nullptr;
+    control.set_done(0);
+    options.progress = [&](const CampaignProgress& p) { control.set_done(p.samples_done); };
+    if (settings.metrics) options.count_runs = [&](long long n) { settings.metrics->add_simulations(n); };
+  }
   const CampaignResult r = run_campaign(spec, options);
   try {
     if (store_failure) std::rethrow_exception(store_failure);
@@ -175,7 +185,8 @@ NormalisedSpec normalise_spec_of_kind(JobKind kind, const json& spec, const Limi
                         "inline as \"scenario\"");
       const CampaignSpec c = campaign_from_json(spec);
       check_total_work(check_campaign_limits(c, limits),
-                       {{{static_cast<double>(c.samples), "samples", c.samples_pointer()},
+                       {{{static_cast<double>(c.samples),
+                          c.estimator.reliability() ? "samples (the estimator's worst case)" : "samples", c.samples_pointer()},
                          {static_cast<double>(c.controllers.size()), "controllers", "/controllers"}}},
                        limits);
       check_job_memory(campaign_memory(c, ""), limits);
@@ -333,6 +344,10 @@ json replay_trace(const JobRecord& job, long long sample, const std::string& con
 
   const auto entry = cache.get(job);
   CampaignSpec spec = entry->spec;
+  if (spec.estimator.reliability())  // its draws come from the estimator's chains, which the service does not keep
+    throw ApiError(400, "invalid_parameter", std::string("a ") + to_string(spec.estimator.method) +
+                                                 " campaign's samples are replayed by `ftclab mc --replay I --rows samples.csv`, "
+                                                 "not by the service (it keeps no rows of its chains)");
   if (sample < 0 || sample >= spec.samples)
     throw ApiError(404, "not_found", "the campaign has samples 0 to " + std::to_string(spec.samples - 1) + ", got " +
                                          std::to_string(sample));

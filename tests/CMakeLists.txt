@@ -12,12 +12,14 @@ set(FTCLAB_UNIT_TESTS
   lanes_test
   metrics_test
   montecarlo_contenders_test
+  montecarlo_reliability_test
   montecarlo_results_test
   montecarlo_runner_test
   montecarlo_sampling_test
   montecarlo_sobol_test
   montecarlo_spec_test
   montecarlo_statistics_test
+  reliability_test
   sobol_test
   reproduction_test
   rk4_test
@@ -31,6 +33,11 @@ set(FTCLAB_UNIT_TESTS
 # under ASan and UBSan at -O1 they take minutes, and the code they run is run
 # there by shorter tests (docs/testing.md lists which).
 set(FTCLAB_SANITIZER_SKIPS_reproduction_test Reproduction.PaperRobotAsUrdfGivesTheSameNineRuns)
+# reliability_test: the 20-dimensional linear cases (about 4 s of the 8-s Release run); the 1- and 2-dimensional ones run the same code.
+set(FTCLAB_SANITIZER_SKIPS_reliability_test "Beta/SubsetLinear.CalibratedOverRepetitions/3:Beta/SubsetLinear.CalibratedOverRepetitions/4:Beta/SubsetLinear.CalibratedOverRepetitions/5:Beta/ImportanceLinear.CalibratedOverRepetitions/3:Beta/ImportanceLinear.CalibratedOverRepetitions/4:Beta/ImportanceLinear.CalibratedOverRepetitions/5")
+# montecarlo_reliability_test: whole closed-loop estimates (thousands of 20-s runs); the spec, limit-state and
+# shard cases stay, and the estimator and the batch runner run under the sanitizers in reliability_test and montecarlo_runner_test.
+set(FTCLAB_SANITIZER_SKIPS_montecarlo_reliability_test "ReliabilityClosedLoop.*")
 set(FTCLAB_SANITIZER_SKIPS_spatial_dynamics_test "*.EnergyIsConservedWithoutTorques/*:*.MomentumIsConservedUnderJointTorques/*")
 # The ramp's and the continuous-control intermittent fault's convergence
 # orders (the sampled-data intermittent and every step case stay).
@@ -54,8 +61,8 @@ foreach(test ${FTCLAB_UNIT_TESTS})
     add_test(NAME ${test} COMMAND ${test})
   endif()
 endforeach()
-foreach(test lanes_test montecarlo_contenders_test montecarlo_results_test montecarlo_runner_test montecarlo_sampling_test
-             montecarlo_sobol_test montecarlo_spec_test montecarlo_statistics_test sobol_test)
+foreach(test lanes_test montecarlo_contenders_test montecarlo_reliability_test montecarlo_results_test montecarlo_runner_test montecarlo_sampling_test
+             montecarlo_sobol_test montecarlo_spec_test montecarlo_statistics_test reliability_test sobol_test)
   target_link_libraries(${test} PRIVATE ftclab::montecarlo)
 endforeach()
 target_compile_definitions(scenario_json_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
@@ -96,6 +103,8 @@ set_tests_properties(urdf_cli_test PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTI
 # SIMD lanes end to end: --version and /health, FTCLAB_SIMD, rows equal on every target, thread count, rank count and --replay.
 add_test(NAME simd_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simd_test.sh $<TARGET_FILE:ftclab> ${FTCLAB_MPI})
 set_tests_properties(simd_cli_test PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+# Subset and importance estimators through ftclab mc: levels in the rows, thread counts, replay from the rows, refusals.
+add_test(NAME reliability_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/reliability_test.sh $<TARGET_FILE:ftclab>)
 add_test(NAME mc_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mc_test.sh $<TARGET_FILE:ftclab>
                                    ${PROJECT_SOURCE_DIR}/examples)
 # Whole faulted closed-loop runs on URDF robots (the 7-joint arm, the KUKA KR5
@@ -110,6 +119,9 @@ if(NOT (FTCLAB_SANITIZE AND kdl_reference_test IN_LIST FTCLAB_RELEASE_ONLY_TESTS
                                            $<TARGET_FILE:ftclab> ${PROJECT_SOURCE_DIR}/examples)
   set_tests_properties(kdl_reference_test PROPERTIES TIMEOUT 300)
 endif()
+# ftclab's subset simulation against OpenTURNS' SubsetSampling on the same analytic limit states.
+add_test(NAME reliability_reference_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reference/reliability_reference_test.sh
+                                              $<TARGET_FILE:reliability_test>)
 # ftclab's Sobol' indices recomputed by OpenTURNS (python3-openturns) from
 # sobol_test's own Ishigami and G-function designs and model values.
 # The Python client (clients/python) against a real server, from the tree and

@@ -12,6 +12,7 @@ import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
 import { normaliseTrace, faultTimes, rowAt } from '../src/js/trace.js';
 import { scaleColor, SUCCESS_SCALE } from '../src/js/plots.js';
+import { paretoFixtureSpec } from './fixtures/pareto-fixture-spec.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const arg = (n, d) => { const i = process.argv.indexOf(n); return i > 0 && process.argv[i + 1] ? process.argv[i + 1] : d; };
@@ -526,6 +527,83 @@ try {
   } else {
     log(`NOTE: the server refused the tune job (${tune.error}); the tuning view is checked against the mock only, ` +
       'and a simulation job\'s view below (reproduction) stands in');
+  }
+
+  // 5p. A multi-objective (Pareto) tune's view, on the tiny spec the fixture was made with: the front
+  // with every evaluation, the knee, a clicked point's details, "use these gains" and the hypervolume.
+  if (!kinds || kinds.includes('tune')) {
+    const spec = paretoFixtureSpec(JSON.parse(fs.readFileSync(path.join(here, '..', '..', 'examples', 'tune', 'aftc_pareto.json'), 'utf8')));
+    const res = await fetch(`${server.url}/api/v1/jobs`, { method: 'POST', headers: { 'Content-Type': 'application/json' },
+      body: JSON.stringify({ kind: 'tune', name: 'e2e pareto', spec }) });
+    const job = await res.json();
+    if (check(res.status === 201 && job.id, 'a Pareto tune job is accepted', JSON.stringify(job))) {
+      await page.goto(`${server.url}/#/jobs`);
+      const st = await waitJobInList(page, job.id, 300000);
+      check(st === 'succeeded', 'the Pareto tune job succeeded', st);
+      await page.goto(`${server.url}/#/job/${job.id}`);
+      await waitReady(page, '.job-view');
+      const result = await (await fetch(`${server.url}/api/v1/jobs/${job.id}/result`)).json();
+      const evaluations = (await (await fetch(`${server.url}/api/v1/jobs/${job.id}/history.csv`)).text()).trim().split('\n').length - 1;
+      const front = result.pareto.length;
+      const fp = await page.evaluate(() => {
+        const gd = document.getElementById('plot-pareto');
+        if (!gd || !gd.data) return null;
+        const by = Object.fromEntries(gd.data.map((t) => [t.name, t]));
+        const n = (name) => (by[name] ? by[name].x.length : -1);
+        const v = by['front on validation (95% interval)'];
+        return { all: n('evaluation (training)') + n('violates a constraint'), train: n('front on training'), validation: v ? v.x.length : -1,
+          bars: v ? v.error_x.array.length + v.error_y.array.length : 0, knee: n('knee (suggested)'),
+          titles: [gd.layout.xaxis.title.text, gd.layout.yaxis.title.text] };
+      });
+      check(fp && fp.all === evaluations && evaluations === result.evaluations, `the front plot shows every evaluation (${evaluations})`, JSON.stringify(fp));
+      check(fp && fp.train === front && fp.validation === front && fp.bars === 2 * front,
+        `the front's ${front} points on training and on validation with 95% error bars`, JSON.stringify(fp));
+      check(fp && fp.knee === (result.knee ? 1 : 0), 'the knee is marked', JSON.stringify(fp));
+      check(fp && /quantile\(0\.95\) of max_error_after_settle \[rad\]/.test(fp.titles[0]) && /mean of control_energy \[N² m² s\]/.test(fp.titles[1]),
+        'the axes name metric, aggregate and unit', JSON.stringify(fp?.titles));
+      // Click the knee's training point (in the plot's own coordinates): its details open.
+      const k = result.knee ? result.knee.index : 0;
+      await page.$eval('#plot-pareto', (e) => e.scrollIntoView({ block: 'center' }));
+      const at = await page.evaluate((idx) => {
+        const gd = document.getElementById('plot-pareto');
+        const t = gd.data.find((d) => d.name === 'front on training');
+        const i = t.customdata.indexOf(idx), xa = gd._fullLayout.xaxis, ya = gd._fullLayout.yaxis, r = gd.getBoundingClientRect();
+        return { x: r.left + xa._offset + xa.l2p(xa.d2l(t.x[i])), y: r.top + ya._offset + ya.l2p(ya.d2l(t.y[i])) };
+      }, k);
+      await page.mouse.move(at.x - 3, at.y - 3);
+      await page.mouse.move(at.x, at.y);
+      await page.mouse.click(at.x, at.y);
+      const opened = await page.waitForSelector(`[data-role=pareto-details][data-index="${k}"]`, { timeout: 10000 }).then(() => true, () => false);
+      if (check(opened, `clicking front point ${k} in the plot opens its details`)) {
+        const text = await page.textContent('[data-role=pareto-details]');
+        const names = result.spec.parameters.map((q) => q.name);
+        check(names.every((nm) => text.includes(nm)) && /success rate/.test(text) && /≥ \d/.test(text) &&
+          /max_torque/.test(text) && /(holds|not shown to hold) with 95% confidence/.test(text) && /Use these gains/.test(text),
+        'the details show the gains, success with its 95% lower bound and each constraint with its confidence', text);
+      }
+      const hv = await plotData(page, 'plot-hypervolume');
+      check(hv && hv.traces.length === 1 && hv.traces[0].finiteY === result.hypervolume.per_generation.length,
+        `hypervolume per generation (${result.hypervolume.per_generation.length} generations)`, JSON.stringify(hv));
+      check(/reference point \((derived|given)\): .*max_error_after_settle = [\d.e+-]+ rad/.test(await page.textContent('[data-role=hv-reference]')),
+        'the hypervolume\'s reference point is stated with units', await page.textContent('[data-role=hv-reference]'));
+      await shot(page, '05p-pareto');
+      await page.$eval('#plot-pareto', (e) => e.scrollIntoView({ block: 'start' }));
+      await page.evaluate(() => window.scrollBy(0, -60));  // clear of the sticky header
+      await shot(page, '05p-pareto-front', false);
+      if (opened) {
+        await page.click('[data-role=use-gains]');
+        await page.waitForFunction(() => location.hash === '#/submit');
+        await waitSpec(page, /"gains"/);
+        await settled(page);
+        const campaign = JSON.parse(await specText(page));
+        const gains = result.pareto[k].gains;
+        check(await page.inputValue('[data-role=kind]') === 'montecarlo' &&
+          Object.entries(gains).every(([g, v]) => campaign.scenario.controller.gains[g] === v) && campaign.scenario.controller.type === result.controller,
+        '"use these gains" opens Submit with a campaign on those gains', JSON.stringify(campaign.scenario?.controller));
+        check(await page.getAttribute('[data-role=validation]', 'data-state') === 'valid', 'that campaign spec is valid',
+          await page.textContent('[data-role=validation]'));
+      }
+    }
   }
 
   // 5a. A fair comparison's view (real server only: the mock has no compare job).

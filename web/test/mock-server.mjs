@@ -34,7 +34,9 @@ function validate(kind, spec) {
         throw new Invalid(`/spec/dispersions/${i}/${d.high > 1 ? 'high' : 'low'}`, `the support reaches ${d.high > 1 ? d.high : d.low}, where ${d.path}: must be in [0, 1]`);
     });
   }
-  if (kind === 'tune' && !(spec.max_evaluations >= 1)) throw new Invalid('/spec/max_evaluations', 'must be >= 1');
+  // A multi-objective tune (`objectives`) is budgeted by population and generations.
+  if (kind === 'tune' && !spec.objectives && !(spec.max_evaluations >= 1)) throw new Invalid('/spec/max_evaluations', 'must be >= 1');
+  if (kind === 'tune' && spec.objectives && !(spec.population >= 4)) throw new Invalid('/spec/population', 'must be >= 4');
   return spec;
 }
 
@@ -68,7 +70,10 @@ export function startMock({ port = 0, web = path.join(here, '..', 'dist'), jobSe
   let next = 1;
   const now = () => new Date().toISOString();
 
-  const total = (kind, spec) => kind === 'montecarlo' ? spec.samples * (spec.controllers || ['aftc']).length : kind === 'tune' ? spec.max_evaluations : 1;
+  const total = (kind, spec) => kind === 'montecarlo' ? spec.samples * (spec.controllers || ['aftc']).length
+    : kind === 'tune' ? (spec.objectives ? spec.population * ((spec.generations ?? 20) + 1) : spec.max_evaluations) : 1;
+  // A multi-objective tune is answered with the real CLI's Pareto run (make-pareto-fixture.sh).
+  const tuneFixture = (j, what) => `tune-${j.spec.objectives ? 'pareto-' : ''}${what}`;
   const view = (j) => {
     const { spec, timer, ...rest } = j;
     return rest;
@@ -156,11 +161,11 @@ export function startMock({ port = 0, web = path.join(here, '..', 'dist'), jobSe
     if (sub === 'result') {
       if (j.kind === 'montecarlo') return send(res, 200, fx('campaign-summary.json'));
       if (j.kind === 'simulate') return send(res, 200, simulateResult(j));
-      if (j.kind === 'tune') return send(res, 200, fx('tune-result.json'));
+      if (j.kind === 'tune') return send(res, 200, fx(tuneFixture(j, 'result.json')));
       return send(res, 200, { kind: j.kind, note: 'the mock has no falsify result' });
     }
     if (sub === 'samples.csv' && j.kind === 'montecarlo') return send(res, 200, fx('campaign-samples.csv'), 'text/csv');
-    if (sub === 'history.csv' && j.kind === 'tune') return send(res, 200, fx('tune-history.csv'), 'text/csv');
+    if (sub === 'history.csv' && j.kind === 'tune') return send(res, 200, fx(tuneFixture(j, 'history.csv')), 'text/csv');
     if (sub === 'samples' && sub2 === 'trace') {
       if (j.kind === 'simulate') return send(res, 200, { sample: 0, ...simulateResult(j), ...traceFromCsv(fx('simulate-fault2.csv')) });
       if (j.kind !== 'montecarlo') return fail(res, 404, 'not_found', 'no samples');

@@ -39,3 +39,20 @@ export function time(v) {
   const p = (x) => String(x).padStart(2, '0');
   return `${d.getFullYear()}-${p(d.getMonth() + 1)}-${p(d.getDate())} ${p(d.getHours())}:${p(d.getMinutes())}:${p(d.getSeconds())}`;
 }
+
+// Units of the run metrics, as core/sim/metrics.hpp documents them; a metric
+// not listed (a controller's estimate, a ratio) has none.
+export const METRIC_UNITS = {
+  max_error_after_settle: 'rad', rms_error_after_settle: 'rad', final_error: 'rad',
+  iae: 'rad s', itae: 'rad s²', max_torque: 'N m', control_energy: 'N² m² s',
+  torque_variation: 'N m', base_angle_max: 'rad', base_angle_final: 'rad', diverged_at: 's',
+};
+export const metricUnit = (metric) => METRIC_UNITS[metric] || '';
+
+// An objective or constraint aggregate as the tuning views name it:
+// "quantile(0.95) of max_error_after_settle", with " [rad]" when asked.
+export function aggregateName(o, withUnit = false) {
+  if (!o) return 'objective';
+  const u = withUnit ? metricUnit(o.metric) : '';
+  return `${o.aggregate || ''}${o.alpha ? '(' + o.alpha + ')' : ''} of ${o.metric || 'metric'}${u ? ` [${u}]` : ''}`;
+}

@@ -9,6 +9,7 @@ import { csvObjects, cellNumber } from './csv.js';
 import { simulationView } from './simulation-view.js';
 import { campaignView } from './campaign-view.js';
 import { tuningView } from './tuning-view.js';
+import { paretoView } from './pareto-view.js';
 import { falsifyView } from './falsify-view.js';
 import { compareView } from './compare-view.js';
 import { downloads, linkDownload } from './download.js';
@@ -68,7 +69,8 @@ async function resultView(job, result) {
     case 'tune': {
       let err = null;
       const csv = await api.historyCsv(job.id).catch((e) => { err = e; return null; });
-      const v = tuningView(job, result, csv);
+      // A multi-objective tune (`objectives`) has a front instead of one best point.
+      const v = Array.isArray(result.pareto) ? paretoView(job, result, csv) : tuningView(job, result, csv);
       if (err && !Array.isArray(result.history)) v.prepend(errorBox(err, 'history.csv'));
       return v;
     }

@@ -9,6 +9,7 @@ import { errorBox } from './errors.js';
 import { loadControllers, rangeText } from './controllers.js';
 import { createJsonEditor } from './json-editor.js';
 import { loadSchema } from './schemas.js';
+import { takeHandoff } from './handoff.js';
 
 const KINDS = ['simulate', 'montecarlo', 'tune', 'compare', 'falsify'];
 // The document each kind opens on (examples/index.json ids, from build.mjs).
@@ -160,7 +161,15 @@ export function submitView({ onSubmitted }) {
   loadExamples().then((list) => {
     examples = list;
     for (const ex of list) example.append(h('option', { value: ex.id }, `${ex.title} (${ex.kind})`));
-    openDefault();  // not an empty box: the selected kind's default document
+    const d = takeHandoff();
+    if (d) {
+      kind.value = d.kind;
+      example.value = '';
+      name.value = d.title;
+      editor.setText(loadedText = JSON.stringify(d.spec, null, 2));
+      useSchema();
+      validate();
+    } else openDefault();  // not an empty box: the selected kind's default document
   }).catch((e) => status.replaceChildren(errorBox(e, 'loading the examples')));
   useSchema();
   view.dispose = () => {

@@ -2,7 +2,7 @@
 // evaluation with the best so far, parallel coordinates of the evaluated gains
 // coloured by objective, and initial versus best on train and validation.
 import { h, table, section } from './dom.js';
-import { num, pct, duration } from './format.js';
+import { num, pct, duration, aggregateName } from './format.js';
 import { plotBox, render } from './plots.js';
 import { bestSoFarPerRound } from './stats.js';
 import { csvObjects, cellNumber } from './csv.js';
@@ -47,13 +47,18 @@ function robustSection(result) {
       'data compact')));
 }
 
+// The success rate with its one-sided 95% Clopper-Pearson lower bound, when the server reports it.
+export function success(f) {
+  if (!f) return pct(undefined);
+  return Number.isFinite(f.success_lower_95) ? `${pct(f.success_rate)} (≥ ${pct(f.success_lower_95)})` : pct(f.success_rate);
+}
+
 export function tuningView(job, result, csvText) {
   const rows = historyRows(result, csvText);
   const params = parameterNames(result, rows);
   const plots = [];
   const wrap = h('div.tuning-view');
-  const obj = result.spec?.objective;
-  const objName = obj ? `${obj.aggregate || ''}${obj.alpha ? '(' + obj.alpha + ')' : ''} of ${obj.metric || 'metric'}` : 'objective';
+  const objName = aggregateName(result.spec?.objective);
 
   wrap.append(h('p.summary-line',
     `${result.controller || result.spec?.controller || ''} · ${result.evaluations ?? rows.length} evaluations · `,
@@ -69,11 +74,6 @@ export function tuningView(job, result, csvText) {
     return [name, ...params.map((p) => num(g[p], 4)),
       num(s?.train?.objective, 4), success(s?.train), num(s?.validation?.objective, 4), success(s?.validation)];
   };
-  // The success rate with its one-sided 95% Clopper-Pearson lower bound, when the server reports it.
-  function success(f) {
-    if (!f) return pct(undefined);
-    return Number.isFinite(f.success_lower_95) ? `${pct(f.success_rate)} (≥ ${pct(f.success_lower_95)})` : pct(f.success_rate);
-  }
   const verdict = result.improvement?.verdict;
   wrap.append(section('Initial versus best gains (improvement is claimed on validation only, with 95% confidence)',
     h('p.muted', `objective: ${objName}; success: rate (≥ its one-sided 95% lower bound)`),

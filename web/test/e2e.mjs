@@ -551,7 +551,7 @@ try {
         const by = Object.fromEntries(gd.data.map((t) => [t.name, t]));
         const n = (name) => (by[name] ? by[name].x.length : -1);
         const v = by['front on validation (95% interval)'];
-        return { all: n('evaluation (training)') + n('violates a constraint'), train: n('front on training'), validation: v ? v.x.length : -1,
+        return { all: n('every evaluation (training)') + n('violates a constraint'), train: n('front on training'), validation: v ? v.x.length : -1,
           bars: v ? v.error_x.array.length + v.error_y.array.length : 0, knee: n('knee (suggested)'),
           titles: [gd.layout.xaxis.title.text, gd.layout.yaxis.title.text] };
       });
@@ -603,6 +603,34 @@ try {
         check(await page.getAttribute('[data-role=validation]', 'data-state') === 'valid', 'that campaign spec is valid',
           await page.textContent('[data-role=validation]'));
       }
+    }
+  }
+
+  // 5q. Three objectives: the three pairs side by side, each with the whole front and the knee.
+  if (!kinds || kinds.includes('tune')) {
+    const spec = paretoFixtureSpec(JSON.parse(fs.readFileSync(path.join(here, '..', '..', 'examples', 'tune', 'aftc_pareto.json'), 'utf8')), true);
+    const res = await fetch(`${server.url}/api/v1/jobs`, { method: 'POST', headers: { 'Content-Type': 'application/json' },
+      body: JSON.stringify({ kind: 'tune', name: 'e2e pareto 3', spec }) });
+    const job = await res.json();
+    if (check(res.status === 201 && job.id, 'a three-objective Pareto tune job is accepted', JSON.stringify(job))) {
+      await page.goto(`${server.url}/#/jobs`);
+      check(await waitJobInList(page, job.id, 300000) === 'succeeded', 'the three-objective tune succeeded');
+      await page.goto(`${server.url}/#/job/${job.id}`);
+      await waitReady(page, '.job-view');
+      const result = await (await fetch(`${server.url}/api/v1/jobs/${job.id}/result`)).json();
+      const pairs = await page.evaluate(() => {
+        const gd = document.getElementById('plot-pareto');
+        const axes = [...new Set(gd.data.map((t) => `${t.xaxis || 'x'}${t.yaxis || 'y'}`))];
+        return { axes, front: gd.data.filter((t) => t.name === 'front on training').map((t) => t.x.length),
+          knee: gd.data.filter((t) => t.name === 'knee (suggested)').map((t) => t.x.length),
+          titles: ['xaxis', 'yaxis', 'xaxis2', 'yaxis2', 'xaxis3', 'yaxis3'].map((a) => gd.layout[a]?.title?.text) };
+      });
+      check(pairs.axes.length === 3 && pairs.front.every((n) => n === result.pareto.length) && pairs.front.length === 3 &&
+        pairs.knee.every((n) => n === 1) && /control_energy/.test(pairs.titles[4]) && /torque_variation \[N m\]/.test(pairs.titles[5]),
+      'three objectives: a plot per pair with the whole front and the knee', JSON.stringify(pairs));
+      await page.$eval('#plot-pareto', (e) => e.scrollIntoView({ block: 'start' }));
+      await page.evaluate(() => window.scrollBy(0, -60));
+      await shot(page, '05q-pareto-three-objectives', false);
     }
   }
 

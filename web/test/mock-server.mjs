@@ -72,8 +72,8 @@ export function startMock({ port = 0, web = path.join(here, '..', 'dist'), jobSe
 
   const total = (kind, spec) => kind === 'montecarlo' ? spec.samples * (spec.controllers || ['aftc']).length
     : kind === 'tune' ? (spec.objectives ? spec.population * ((spec.generations ?? 20) + 1) : spec.max_evaluations) : 1;
-  // A multi-objective tune is answered with the real CLI's Pareto run (make-pareto-fixture.sh).
-  const tuneFixture = (j, what) => `tune-${j.spec.objectives ? 'pareto-' : ''}${what}`;
+  // A multi-objective tune is answered with the real CLI's Pareto run of 2 or 3 objectives (make-pareto-fixture.sh).
+  const tuneFixture = (j, what) => `tune-${j.spec.objectives ? `pareto${j.spec.objectives.length === 3 ? '3' : ''}-` : ''}${what}`;
   const view = (j) => {
     const { spec, timer, ...rest } = j;
     return rest;

@@ -89,7 +89,7 @@ function pairTraces(rows, cols, front, a, b, xa, ya, legend) {
   for (const p of front) link.x.push(p.train[a], p.validation[a], null), link.y.push(p.train[b], p.validation[b], null);
   const knee = front.filter((p) => p.knee);
   return [
-    { ...ax, type: 'scatter', mode: 'markers', name: 'evaluation (training)', x: at(feasible, a), y: at(feasible, b),
+    { ...ax, type: 'scatter', mode: 'markers', name: 'every evaluation (training)', x: at(feasible, a), y: at(feasible, b),
       marker: { size: 5, color: FAINT }, customdata: pick(feasible),
       text: feasible.map((r) => `evaluation ${r.evaluation}, generation ${r.generation}${onFront.has(r.evaluation) ? ` = front point ${onFront.get(r.evaluation)} (click for its gains)` : ''}`),
       hovertemplate: hover('%{text}'), legendgroup: 'all' },

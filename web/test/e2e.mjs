@@ -602,6 +602,16 @@ try {
         '"use these gains" opens Submit with a campaign on those gains', JSON.stringify(campaign.scenario?.controller));
         check(await page.getAttribute('[data-role=validation]', 'data-state') === 'valid', 'that campaign spec is valid',
           await page.textContent('[data-role=validation]'));
+        // Back on the front: the table's details button, then a trace of the point (a simulate job of the nominal scenario).
+        await page.goto(`${server.url}/#/job/${job.id}`);
+        await waitReady(page, '.job-view');
+        await page.click(`[data-role=pick-point] >> nth=${k}`);
+        await page.waitForSelector(`[data-role=pareto-details][data-index="${k}"]`);
+        await page.click('[data-role=simulate-gains]');
+        await page.waitForFunction((id) => /^#\/job\/\d+$/.test(location.hash) && location.hash !== `#/job/${id}`, job.id);
+        await waitReady(page, '.job-view', 120000);
+        const angles = await plotData(page, 'plot-angles');
+        check(angles && angles.traces.length > 0 && angles.traces.every((t) => t.x > 10), 'a front point\'s nominal scenario runs as a simulate job with its time series', JSON.stringify(angles));
       }
     }
   }

@@ -6,7 +6,8 @@ import { h, table, section } from './dom.js';
 import { num, duration, interval, aggregateName, metricUnit } from './format.js';
 import { plotBox, render } from './plots.js';
 import { historyRows, parameterNames, success } from './tuning-view.js';
-import { links } from './api.js';
+import { api, links } from './api.js';
+import { errorBox } from './errors.js';
 import { downloads, linkDownload } from './download.js';
 import { openInSubmit } from './handoff.js';
 
@@ -55,15 +56,23 @@ export function frontPoints(result) {
 // set on its scenario's controller, on as many samples as the validation.
 export function campaignWithGains(result, gains) {
   const spec = structuredClone(result.spec.campaign);
-  const type = result.controller || result.spec.controller;
-  const own = spec.scenario?.controller?.type === type ? spec.scenario.controller.gains : {};
-  spec.scenario = { ...spec.scenario, controller: { ...spec.scenario?.controller, type, gains: { ...own, ...gains } } };
+  spec.scenario = scenarioWithGains(result, gains);
   delete spec.controllers;  // the default: the scenario's controller, with these gains
   spec.samples = result.spec.validation_samples || spec.samples || 1000;
   return spec;
 }
 
 const historyColumns = (rows) => (rows.length ? Object.keys(rows[0]).filter((c) => c !== 'bad') : []);
+
+// The tuning campaign's nominal scenario with the tuned controller on these
+// gains (as `ftclab tune --write-scenario` writes the knee's).
+export function scenarioWithGains(result, gains) {
+  const sc = structuredClone(result.spec.campaign.scenario || {});
+  const type = result.controller || result.spec.controller;
+  const own = sc.controller?.type === type ? sc.controller.gains : {};
+  sc.controller = { ...sc.controller, type, gains: { ...own, ...gains } };
+  return sc;
+}
 
 // A log axis when the values are positive and span more than a decade.
 function axisType(values) {
@@ -120,8 +129,21 @@ function pointDetails(result, objectives, params, p) {
   const cons = result.spec?.constraints || [];
   const limit = (c) => (c.max !== undefined && c.max !== null ? `≤ ${num(c.max, 4)}` : `≥ ${num(c.min, 4)}`);
   const use = h('button', { type: 'button', 'data-role': 'use-gains' }, 'Use these gains');
-  use.addEventListener('click', () => openInSubmit('montecarlo', campaignWithGains(result, p.gains),
-    `${result.controller || 'tuned'} gains of Pareto point ${p.index} (evaluation ${p.evaluation})`));
+  const what = `${result.controller || 'tuned'} gains of Pareto point ${p.index} (evaluation ${p.evaluation})`;
+  use.addEventListener('click', () => openInSubmit('montecarlo', campaignWithGains(result, p.gains), what));
+  // A trace to look at: the nominal scenario run once with these gains (a simulate job).
+  const sim = h('button', { type: 'button', 'data-role': 'simulate-gains' }, 'Simulate the nominal scenario');
+  const status = h('span.muted');
+  sim.addEventListener('click', async () => {
+    sim.disabled = true;
+    status.textContent = ' submitting…';
+    try {
+      location.hash = `#/job/${(await api.submit('simulate', scenarioWithGains(result, p.gains), `nominal scenario, ${what}`)).id}`;
+    } catch (e) {
+      status.replaceChildren(errorBox(e, 'the simulate job'));
+      sim.disabled = false;
+    }
+  });
   return h('div', { 'data-role': 'pareto-details', 'data-index': String(p.index) },
     h('h4', `Front point ${p.index} (evaluation ${p.evaluation}, generation ${p.generation})${p.knee ? ' · the knee' : ''}`),
     h('div.scroll-x', table(params, [params.map((n) => num(p.gains[n], 5))], 'data compact')),
@@ -143,7 +165,8 @@ function pointDetails(result, objectives, params, p) {
     ], 'data compact')),
     h('p.muted', 'An interval end shown as – is one the validation samples cannot bound (a quantile near 1 needs more samples); the plot draws no bar there.'),
     h('p.muted', p.nonDominatedOnValidation === false ? 'dominated by another front point on validation' : p.nonDominatedOnValidation ? 'non-dominated on validation' : 'no validation'),
-    h('p', use, h('span.muted', ' opens Submit with a campaign (montecarlo) spec: the tuning campaign with these gains on its scenario\'s controller')));
+    h('p', use, h('span.muted', ' opens Submit with a campaign (montecarlo) spec: the tuning campaign with these gains on its scenario\'s controller')),
+    h('p', sim, status, h('span.muted', ' runs the campaign\'s nominal scenario once with these gains and opens its time series')));
 }
 
 export function paretoView(job, result, csvText) {

@@ -3,7 +3,7 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { objectiveColumns, paretoRows, frontPoints, campaignWithGains } from '../../src/js/pareto-view.js';
+import { objectiveColumns, paretoRows, frontPoints, campaignWithGains, scenarioWithGains } from '../../src/js/pareto-view.js';
 import { aggregateName, metricUnit } from '../../src/js/format.js';
 
 // The real CLI's tiny Pareto tune (fixtures/make-pareto-fixture.sh).
@@ -51,6 +51,7 @@ test('campaignWithGains: the tuning campaign with the gains on its scenario cont
   assert.equal(c.samples, result.spec.validation_samples);
   assert.deepEqual(c.dispersions, result.spec.campaign.dispersions);
   assert.notEqual(result.spec.campaign.scenario.controller?.gains, c.scenario.controller.gains, 'the result is not changed');
+  assert.deepEqual(scenarioWithGains(result, p.gains), c.scenario, 'the campaign\'s scenario is the one a simulate job runs');
 });
 
 test('aggregateName with units', () => {

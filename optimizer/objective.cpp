@@ -46,7 +46,7 @@ ConstraintFigures constraint_figures(const TuneConstraint& c, const std::vector<
 
 }  // namespace
 
-BatchFigures batch_figures(const TuneSpec& spec, const std::vector<SampleOutcome>& samples) {
+BatchFigures batch_figures(const TuneSpec& spec, const std::vector<SampleOutcome>& samples, bool intervals) {
   BatchFigures f;
   f.samples = static_cast<long long>(samples.size());
   f.success_values.reserve(samples.size());
@@ -63,7 +63,7 @@ BatchFigures batch_figures(const TuneSpec& spec, const std::vector<SampleOutcome
   for (const MetricAggregate& m : spec.objectives) {
     const std::vector<double> values = penalised_values(m, samples);
     f.objectives.push_back(aggregate(m.aggregate, m.alpha, values));
-    f.objective_intervals.push_back(aggregate_interval_95(m.aggregate, m.alpha, values));
+    if (intervals) f.objective_intervals.push_back(aggregate_interval_95(m.aggregate, m.alpha, values));
   }
   for (const TuneConstraint& c : spec.constraints) f.constraints.push_back(constraint_figures(c, samples));
   f.success_rate = f.samples > 0 ? static_cast<double>(f.successes) / static_cast<double>(f.samples) : 0.0;
@@ -72,7 +72,8 @@ BatchFigures batch_figures(const TuneSpec& spec, const std::vector<SampleOutcome
 }
 
 bool evaluate_gains(const TuneSpec& spec, const CampaignSpec& campaign, const std::vector<double>& gains,
-                    const RunOptions& options, BatchFigures& figures, const std::vector<std::vector<double>>& fixed_cases) {
+                    const RunOptions& options, BatchFigures& figures, const std::vector<std::vector<double>>& fixed_cases,
+                    bool intervals) {
   CampaignSpec c = campaign;
   c.scenario = scenario_to_json(scenario_with_gains(spec, gains));
   CampaignResult result = run_campaign(c, options);
@@ -93,7 +94,7 @@ bool evaluate_gains(const TuneSpec& spec, const CampaignSpec& campaign, const st
       result.samples.push_back(std::move(s));
     }
   }
-  figures = batch_figures(spec, result.samples);
+  figures = batch_figures(spec, result.samples, intervals);
   return true;
 }
 

@@ -52,7 +52,9 @@ struct BatchFigures {
 };
 
 // The figures of a finished campaign (controller 0 of each sample).
-BatchFigures batch_figures(const TuneSpec& spec, const std::vector<SampleOutcome>& samples);
+// `intervals`: also each objective's 95 % interval (a cvar's is a bootstrap of
+// the samples, so it is computed only where it is reported: the validation).
+BatchFigures batch_figures(const TuneSpec& spec, const std::vector<SampleOutcome>& samples, bool intervals = false);
 
 // Runs `campaign` (the training or the validation campaign of `spec`) with
 // the gains (one per spec parameter), then the fixed cases: points of the
@@ -61,7 +63,7 @@ BatchFigures batch_figures(const TuneSpec& spec, const std::vector<SampleOutcome
 // (figures then unset). Throws SpecError when the gains make an invalid scenario.
 bool evaluate_gains(const TuneSpec& spec, const CampaignSpec& campaign, const std::vector<double>& gains,
                     const RunOptions& options, BatchFigures& figures,
-                    const std::vector<std::vector<double>>& fixed_cases = {});
+                    const std::vector<std::vector<double>>& fixed_cases = {}, bool intervals = false);
 
 // {"objective", "constraints": [{"metric", "aggregate", "alpha", "max"|"min",
 // "value", "satisfied", and for quantiles "estimate", "upper_95"|"lower_95",

@@ -254,8 +254,9 @@ bool pareto_algorithm_by_name(const std::string& name, ParetoAlgorithm& out) {
 }
 
 std::string reference_rule() {
-  return "per objective, the worst value among the initial population's feasible points plus 10% of their range "
-         "(of max(|worst|, 1) when the range is 0); fixed after generation 0";
+  return "per objective, the worst value among the feasible points of the first population that has any (the "
+         "initial one unless it has none) plus 10% of their range (of max(|worst|, 1) when the range is 0); fixed "
+         "from then on (earlier generations have hypervolume 0)";
 }
 
 std::string knee_rule() {

@@ -56,6 +56,9 @@ struct ParetoSettings {
   std::uint32_t seed = 1;    // the initial population's and the algorithm's random choices
   // Empty: derived from the initial population (reference_rule()).
   std::vector<double> reference_point;
+  // The spec's key that set the budget: "/generations" or "/max_evaluations"
+  // (a limit's error names the key the user wrote).
+  std::string budget_pointer = "/generations";
   // population * (generations + 1).
   long long evaluation_budget() const {
     return static_cast<long long>(population) * (static_cast<long long>(generations) + 1);

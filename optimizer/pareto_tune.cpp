@@ -1,5 +1,6 @@
 #include "optimizer/pareto_tune.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -65,8 +66,14 @@ std::string ParetoTuneResult::brief() const {
   int n = std::snprintf(buf, sizeof buf, "%s: %s, %lld simulations in %.1f s; front %zu points, hypervolume %.6g",
                         to_string(spec.pareto.algorithm), search.message.c_str(), simulations, wall_s, front.size(), hv);
   std::string out(buf, static_cast<std::size_t>(n));
+  const bool any_feasible = std::any_of(front.begin(), front.end(), [this](const ParetoTunePoint& p) {
+    return search.history.at(static_cast<std::size_t>(p.evaluation)).feasible;
+  });
+  if (!front.empty() && !any_feasible) out += "; NO FEASIBLE POINT on training: the front and the knee are the least infeasible";
   if (validated) {
-    n = std::snprintf(buf, sizeof buf, "; on validation %lld non-dominated, %lld keep every constraint with 95%% confidence",
+    // holds_with_confidence is a 95 % bound for a quantile constraint, the point value for the others (docs/optimizer.md).
+    n = std::snprintf(buf, sizeof buf, "; on validation %lld non-dominated, %lld keep every constraint "
+                                       "(quantiles at their 95%% bound)",
                       validation_non_dominated, validation_confident);
     out.append(buf, static_cast<std::size_t>(n));
   } else {
@@ -104,7 +111,7 @@ ParetoTuneResult pareto_tune(const TuneSpec& spec, const TuneOptions& options) {
       for (std::size_t k = 0; k < spec.constraints.size(); ++k)
         v.constraints.push_back(spec.constraints[k].slack(f.constraints[k].searched));
       v.details = {{"success_rate", f.success_rate}, {"diverged", f.diverged}, {"errors", f.errors}};
-      f.objective_values = {};  // the per-sample values are kept for the validation runs only
+      f.objective_values = {};  // per-sample values are not reported for a Pareto tune
       f.success_values = {};
       values.push_back(std::move(v));
       batch.push_back(std::move(f));
@@ -172,8 +179,10 @@ ParetoTuneResult pareto_tune(const TuneSpec& spec, const TuneOptions& options) {
           options.progress(t);
         };
       }
-      complete = evaluate_gains(spec, vc, p.gains, vrun, p.validation);
+      complete = evaluate_gains(spec, vc, p.gains, vrun, p.validation, {}, /*intervals=*/true);
       if (!complete) break;
+      p.validation.objective_values = {};  // not reported: a front of P points would keep P x samples of them
+      p.validation.success_values = {};
       p.has_validation = true;
       result.simulations += p.validation.samples;
     }

@@ -238,7 +238,14 @@ void read_pareto(const spec::Object& o, TuneSpec& spec) {
                                     "must be >= 2 * population = " + std::to_string(2LL * p.population) +
                                         " (the initial population and one generation)",
                                     std::to_string(n));
-    p.generations = static_cast<int>(std::min<long long>(n / p.population - 1, kMaxGenerations));
+    if (n / p.population - 1 > kMaxGenerations)
+      throw SpecError::out_of_range("/max_evaluations",
+                                    "must be at most population * (" + std::to_string(kMaxGenerations) +
+                                        " + 1) = " + std::to_string(p.population * (kMaxGenerations + 1LL)) +
+                                        " (at most " + std::to_string(kMaxGenerations) + " generations)",
+                                    std::to_string(n));
+    p.generations = static_cast<int>(n / p.population - 1);
+    p.budget_pointer = "/max_evaluations";
   }
   if (const json* v = o.find("max_seconds")) p.max_seconds = fields.number(*v, "/max_seconds");
   const json* seed = o.find("seed");

@@ -19,7 +19,7 @@ using nlohmann::json;
 
 namespace {
 
-void check_evaluations(long long max_evaluations, const char* path, const Limits& limits) {
+void check_evaluations(long long max_evaluations, const std::string& path, const Limits& limits) {
   if (max_evaluations <= 0 || max_evaluations > limits.max_evaluations)
     throw SpecError(path, "this service takes 1 to " + std::to_string(limits.max_evaluations) +
                                             " evaluations, got " + std::to_string(max_evaluations) +
@@ -40,8 +40,9 @@ void check_samples(long long n, const char* path, const Limits& limits) {
 void check_tuning(const TuneSpec& t, const std::vector<std::string>& controllers, std::size_t variables,
                   const Limits& limits) {
   const std::size_t contenders = controllers.size();
-  // Multi-objective: population * (generations + 1), set by either key.
-  check_evaluations(t.search.max_evaluations, t.multi_objective() ? "/generations" : "/max_evaluations", limits);
+  // Multi-objective: population * (generations + 1), set by either key (the one the spec gives).
+  const std::string budget = t.multi_objective() ? t.pareto.budget_pointer : "/max_evaluations";
+  check_evaluations(t.search.max_evaluations, budget, limits);
   check_samples(t.train_samples, "/train_samples", limits);
   check_samples(t.validation_samples, "/validation_samples", limits);
   WorstSimulation worst = check_campaign_limits(t.campaign, limits, "/campaign");
@@ -73,7 +74,7 @@ void check_tuning(const TuneSpec& t, const std::vector<std::string>& controllers
     terms.push_back(term({rounds, {static_cast<double>(r.search.max_evaluations), "worst-case evaluations",
                                    "/robust/falsify/max_evaluations"}}));
   } else {
-    terms.push_back(term({{evaluations, "evaluations", "/max_evaluations"},
+    terms.push_back(term({{evaluations, "evaluations", budget},
                           {static_cast<double>(t.train_samples), "training samples", "/train_samples"}}));
   }
   // Multi-objective tuning validates every front point: at most the population.
@@ -94,7 +95,7 @@ void check_tuning(const TuneSpec& t, const std::vector<std::string>& controllers
   long long kept = t.evaluation_budget() * static_cast<long long>(contenders);
   if (t.robust)
     kept += static_cast<long long>(contenders) * t.tuning_rounds() * t.robust->search.max_evaluations;
-  check_job_memory(search_memory(kept, static_cast<int>(variables), "/max_evaluations", campaign), limits);
+  check_job_memory(search_memory(kept, static_cast<int>(variables), budget, campaign), limits);
 }
 
 // Counts every simulation of the run as it finishes (from any thread).

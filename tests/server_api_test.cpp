@@ -1132,6 +1132,19 @@ TEST_F(Api, ParetoTuneJobs) {
   const json e = post_json(*c, "/api/v1/validate", {{"kind", "tune"}, {"spec", small_pareto(20000)}}, &status);
   EXPECT_EQ(status, 400);
   EXPECT_EQ(e["error"]["path"], "/spec/generations") << e.dump();
+  // The same budget given as max_evaluations: its limit error names that key.
+  json by_evaluations = small_pareto(2);
+  by_evaluations.erase("generations");
+  by_evaluations["max_evaluations"] = 8 * 20001;
+  const json ev = post_json(*c, "/api/v1/validate", {{"kind", "tune"}, {"spec", by_evaluations}}, &status);
+  EXPECT_EQ(status, 400);
+  EXPECT_EQ(ev["error"]["path"], "/spec/max_evaluations") << ev.dump();
+  // Beyond the generations bound it is an error, not a silent cap.
+  by_evaluations["max_evaluations"] = 8LL * 200000;
+  const json cap = post_json(*c, "/api/v1/validate", {{"kind", "tune"}, {"spec", by_evaluations}}, &status);
+  EXPECT_EQ(status, 400);
+  EXPECT_EQ(cap["error"]["path"], "/spec/max_evaluations") << cap.dump();
+  EXPECT_NE(cap["error"]["message"].get<std::string>().find("at most 100000 generations"), std::string::npos) << cap.dump();
   json both = small_pareto(2);
   both["objective"] = both["objectives"][0];
   const json b = post_json(*c, "/api/v1/validate", {{"kind", "tune"}, {"spec", both}}, &status);

@@ -8,16 +8,10 @@
 set -euo pipefail
 reliability_test="$1"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-python=/usr/bin/python3
-[ -x "$python" ] || python=python3
+source "$here/python_modules.sh"
+need_python_modules reliability_reference_test openturns  # sets $python
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-
-if ! "$python" -c 'import openturns' 2>"$work/import.err"; then
-  echo "reliability_reference_test: needs python3-openturns (scripts/install-deps):" >&2
-  cat "$work/import.err" >&2
-  exit 1
-fi
 FTCLAB_RELIABILITY_EXPORT="$work/runs.json" "$reliability_test" --gtest_filter=ReliabilityReferenceExport.* >"$work/export.out" 2>&1 || {
   cat "$work/export.out" >&2
   exit 1

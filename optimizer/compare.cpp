@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "core/util/atomic_file.hpp"
+#include "core/util/json_number.hpp"
 #include "core/util/json_reader.hpp"
 #include "core/util/json_text.hpp"
 #include "core/util/number_text.hpp"
@@ -14,12 +15,11 @@ namespace {
 
 using nlohmann::json;
 
-json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 json values_or_null(const TunePoint& p) {
   if (!p.has_validation) return nullptr;
   json out = json::array();
-  for (double v : p.validation.objective_values) out.push_back(number_or_null(v));
+  for (double v : p.validation.objective_values) out.push_back(finite_or_null(v));
   return out;
 }
 
@@ -180,8 +180,8 @@ json compare_result_json(const CompareResult& r) {
                       {"samples", p.samples},
                       {"a_lower_share", p.a_lower_share},
                       {"b_lower_share", p.b_lower_share},
-                      {"mean_difference", number_or_null(p.difference.mean)},
-                      {"ci95", {number_or_null(p.difference.ci95.lo), number_or_null(p.difference.ci95.hi)}},
+                      {"mean_difference", finite_or_null(p.difference.mean)},
+                      {"ci95", {finite_or_null(p.difference.ci95.lo), finite_or_null(p.difference.ci95.hi)}},
                       {"significant", p.significant()},
                       {"success_only_a", p.success_only_a},
                       {"success_only_b", p.success_only_b}});

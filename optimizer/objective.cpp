@@ -10,6 +10,7 @@
 
 #include "core/montecarlo/sampling.hpp"
 #include "core/scenario/scenario_json.hpp"
+#include "core/util/json_number.hpp"
 
 namespace ftclab {
 
@@ -98,8 +99,13 @@ bool evaluate_gains(const TuneSpec& spec, const CampaignSpec& campaign, const st
   return true;
 }
 
+nlohmann::json gains_json(const TuneSpec& spec, const std::vector<double>& gains) {
+  nlohmann::json g = nlohmann::json::object();
+  for (std::size_t k = 0; k < spec.parameters.size(); ++k) g[spec.parameters[k].name] = gains.at(k);
+  return g;
+}
+
 nlohmann::json batch_figures_json(const TuneSpec& spec, const BatchFigures& f) {
-  const auto number_or_null = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   nlohmann::json constraints = nlohmann::json::array();
   for (std::size_t k = 0; k < spec.constraints.size(); ++k) {
     const TuneConstraint& c = spec.constraints[k];
@@ -110,7 +116,7 @@ nlohmann::json batch_figures_json(const TuneSpec& spec, const BatchFigures& f) {
     j["satisfied"] = cf.satisfied;
     if (c.value.aggregate == AggregateKind::quantile) {
       j["estimate"] = cf.estimate;
-      j[c.upper ? "upper_95" : "lower_95"] = number_or_null(cf.bound_95);
+      j[c.upper ? "upper_95" : "lower_95"] = finite_or_null(cf.bound_95);
       j["searched"] = cf.searched;
     }
     j["holds_with_confidence"] = cf.holds_with_confidence;
@@ -123,7 +129,7 @@ nlohmann::json batch_figures_json(const TuneSpec& spec, const BatchFigures& f) {
           {"runs", f.samples},
           {"successes", f.successes},
           {"success_rate", f.success_rate},
-          {"success_lower_95", number_or_null(f.success_lower_95)},
+          {"success_lower_95", finite_or_null(f.success_lower_95)},
           {"samples", f.samples},
           {"diverged", f.diverged},
           {"errors", f.errors}};
@@ -132,14 +138,13 @@ nlohmann::json batch_figures_json(const TuneSpec& spec, const BatchFigures& f) {
 nlohmann::json batch_figures_json(const TuneSpec& spec, const BatchFigures& f, bool intervals) {
   nlohmann::json j = batch_figures_json(spec, f);
   if (!spec.multi_objective()) return j;
-  const auto number_or_null = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   j.erase("objective");
   nlohmann::json objectives = nlohmann::json::array();
   for (std::size_t k = 0; k < spec.objectives.size(); ++k) {
     nlohmann::json o = metric_aggregate_json(spec.objectives[k]);
-    o["value"] = number_or_null(f.objectives.at(k));
+    o["value"] = finite_or_null(f.objectives.at(k));
     if (intervals) {
-      o["ci95"] = {number_or_null(f.objective_intervals.at(k).lo), number_or_null(f.objective_intervals.at(k).hi)};
+      o["ci95"] = {finite_or_null(f.objective_intervals.at(k).lo), finite_or_null(f.objective_intervals.at(k).hi)};
       o["interval"] = f.objective_intervals.at(k).method;
     }
     objectives.push_back(std::move(o));

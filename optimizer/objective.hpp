@@ -65,6 +65,9 @@ bool evaluate_gains(const TuneSpec& spec, const CampaignSpec& campaign, const st
                     const RunOptions& options, BatchFigures& figures,
                     const std::vector<std::vector<double>>& fixed_cases = {}, bool intervals = false);
 
+// {"NAME": value} for the spec's parameters, in their order.
+nlohmann::json gains_json(const TuneSpec& spec, const std::vector<double>& gains);
+
 // {"objective", "constraints": [{"metric", "aggregate", "alpha", "max"|"min",
 // "value", "satisfied", and for quantiles "estimate", "upper_95"|"lower_95",
 // "searched"; "holds_with_confidence"}], "feasible", "feasible_with_confidence",

@@ -10,6 +10,7 @@
 #include "core/montecarlo/ranks.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/util/atomic_file.hpp"
+#include "core/util/json_number.hpp"
 #include "core/util/json_text.hpp"
 #include "core/util/number_text.hpp"
 
@@ -21,13 +22,6 @@ using nlohmann::json;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-json gains_json(const TuneSpec& spec, const std::vector<double>& gains) {
-  json g = json::object();
-  for (std::size_t k = 0; k < spec.parameters.size(); ++k) g[spec.parameters[k].name] = gains.at(k);
-  return g;
-}
 
 // The constraint's searched aggregate from the record's slack.
 double constraint_value(const TuneSpec& spec, const ParetoRecord& rec, std::size_t k) {
@@ -229,8 +223,8 @@ json pareto_tune_result_json(const ParetoTuneResult& r) {
   json history = json::array();
   for (const ParetoRecord& rec : r.search.history) {
     json objectives = json::array(), constraints = json::array();
-    for (double v : rec.value.objectives) objectives.push_back(number_or_null(v));
-    for (std::size_t k = 0; k < spec.constraints.size(); ++k) constraints.push_back(number_or_null(constraint_value(spec, rec, k)));
+    for (double v : rec.value.objectives) objectives.push_back(finite_or_null(v));
+    for (std::size_t k = 0; k < spec.constraints.size(); ++k) constraints.push_back(finite_or_null(constraint_value(spec, rec, k)));
     history.push_back({{"evaluation", rec.evaluation},
                        {"generation", rec.generation},
                        {"gains", gains_json(spec, rec.values)},

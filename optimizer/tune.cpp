@@ -1,5 +1,4 @@
 #include "optimizer/tune.hpp"
-#include "core/util/json_text.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -12,6 +11,8 @@
 #include "core/montecarlo/ranks.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/util/atomic_file.hpp"
+#include "core/util/json_number.hpp"
+#include "core/util/json_text.hpp"
 #include "core/util/number_text.hpp"
 #include "optimizer/nlopt_names.hpp"
 
@@ -23,13 +24,6 @@ using nlohmann::json;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-json gains_json(const TuneSpec& spec, const std::vector<double>& gains) {
-  json g = json::object();
-  for (std::size_t k = 0; k < spec.parameters.size(); ++k) g[spec.parameters[k].name] = gains.at(k);
-  return g;
-}
 
 json point_json(const TuneResult& r, const TunePoint& p) {
   return {{"evaluation", p.evaluation >= 0 ? json(p.evaluation) : json(nullptr)},
@@ -87,7 +81,7 @@ json robust_json(const TuneResult& r) {
                       {"train_cases", round.train_cases},
                       {"evaluations", round.evaluations},
                       {"gains", gains_json(r.spec, round.gains)},
-                      {"train_objective", number_or_null(round.train_objective)},
+                      {"train_objective", finite_or_null(round.train_objective)},
                       {"worst_found", round.worst.found ? json(round.worst.value) : json(nullptr)},
                       {"worst_case", round.worst.found ? box_point_json(r.spec, round.worst.values) : json(nullptr)},
                       {"worst_case_evaluations", round.worst_case_evaluations},
@@ -350,8 +344,8 @@ TuneResult tune(const TuneSpec& spec, const TuneOptions& options) {
 json tune_result_json(const TuneResult& r) {
   const TuneSpec& spec = r.spec;
   json improvement = {
-      {"validation", number_or_null(r.validation_improvement())},
-      {"train", number_or_null(r.train_improvement())},
+      {"validation", finite_or_null(r.validation_improvement())},
+      {"train", finite_or_null(r.train_improvement())},
       {"improved_on_validation", r.improved_on_validation()},
       {"significant", r.improvement_significant()},
       {"verdict", r.validation_verdict()},
@@ -360,8 +354,8 @@ json tune_result_json(const TuneResult& r) {
     const PairedDifference& p = r.paired;
     improvement["paired"] = {
         {"samples", p.samples},
-        {"mean_difference", number_or_null(p.difference.mean)},
-        {"ci95", {number_or_null(p.difference.ci95.lo), number_or_null(p.difference.ci95.hi)}},
+        {"mean_difference", finite_or_null(p.difference.mean)},
+        {"ci95", {finite_or_null(p.difference.ci95.lo), finite_or_null(p.difference.ci95.hi)}},
         {"best_better", p.best_better},
         {"initial_better", p.initial_better},
         {"tie", p.tie},
@@ -372,11 +366,11 @@ json tune_result_json(const TuneResult& r) {
   json history = json::array();
   for (const SearchRecord& rec : r.search.history) {
     json constraints = json::array();
-    for (std::size_t k = 0; k < spec.constraints.size(); ++k) constraints.push_back(number_or_null(constraint_value(spec, rec, k)));
+    for (std::size_t k = 0; k < spec.constraints.size(); ++k) constraints.push_back(finite_or_null(constraint_value(spec, rec, k)));
     history.push_back({{"evaluation", rec.evaluation},
                        {"round", rec.value.details.value("round", 0)},
                        {"gains", gains_json(spec, rec.values)},
-                       {"objective", number_or_null(rec.value.objective)},
+                       {"objective", finite_or_null(rec.value.objective)},
                        {"constraints", constraints},
                        {"feasible", rec.feasible},
                        {"success_rate", rec.value.details.value("success_rate", kNaN)},

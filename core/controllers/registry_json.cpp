@@ -3,13 +3,13 @@
 #include <cmath>
 
 #include "core/controllers/registry.hpp"
+#include "core/util/json_number.hpp"
 
 namespace ftclab {
 namespace {
 
 using nlohmann::json;
 
-json end_value(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 const char* kind_name(GainKind k) { return k == GainKind::scalar ? "scalar" : "per_joint"; }
 
 }  // namespace
@@ -21,8 +21,8 @@ json controller_json(const ControllerDescription& c) {
                      {"description", g.description},
                      {"kind", kind_name(g.kind)},
                      {"default", g.default_value},
-                     {"low", end_value(g.range.low)},
-                     {"high", end_value(g.range.high)},
+                     {"low", finite_or_null(g.range.low)},
+                     {"high", finite_or_null(g.range.high)},
                      {"low_open", g.range.low_open},
                      {"high_open", g.range.high_open},
                      {"log_scale", g.log_scale}});

@@ -13,6 +13,10 @@ import { chromium } from 'playwright-core';
 import { normaliseTrace, faultTimes, rowAt } from '../src/js/trace.js';
 import { scaleColor, SUCCESS_SCALE } from '../src/js/plots.js';
 import { paretoFixtureSpec } from './fixtures/pareto-fixture-spec.mjs';
+import { subsetFixtureSpec, sobolFixtureSpec } from './fixtures/reliability-fixture-spec.mjs';
+import { csvObjects } from '../src/js/csv.js';
+import { num, sci, interval } from '../src/js/format.js';
+import { shownInterval } from '../src/js/reliability-view.js';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const arg = (n, d) => { const i = process.argv.indexOf(n); return i > 0 && process.argv[i + 1] ? process.argv[i + 1] : d; };
@@ -641,6 +645,82 @@ try {
       await page.$eval('#plot-pareto', (e) => e.scrollIntoView({ block: 'start' }));
       await page.evaluate(() => window.scrollBy(0, -60));
       await shot(page, '05q-pareto-three-objectives', false);
+    }
+  }
+
+  // 5r. Rare-event campaigns (issue 28), on the tiny specs the fixtures were made with: a subset
+  // simulation's reliability panel per controller (the sentence, the estimate against plain Monte
+  // Carlo, a bar per level, the scatter coloured by level) and a Sobol' design's indices.
+  if (!kinds || kinds.includes('montecarlo')) {
+    const example = (name) => JSON.parse(fs.readFileSync(path.join(here, '..', '..', 'examples', 'mc', name), 'utf8'));
+    const submitCampaign = async (name, spec) => {
+      const res = await fetch(`${server.url}/api/v1/jobs`, { method: 'POST', headers: { 'Content-Type': 'application/json' },
+        body: JSON.stringify({ kind: 'montecarlo', name, spec }) });
+      const job = await res.json();
+      if (!check(res.status === 201 && job.id, `${name}: the campaign is accepted`, JSON.stringify(job))) return null;
+      await page.goto(`${server.url}/#/jobs`);
+      const st = await waitJobInList(page, job.id, 300000);
+      if (!check(st === 'succeeded', `${name}: the campaign succeeded`, st)) return null;
+      await page.goto(`${server.url}/#/job/${job.id}`);
+      await waitReady(page, '.job-view', 120000);
+      return { job, summary: await (await fetch(`${server.url}/api/v1/jobs/${job.id}/result`)).json(),
+        csv: await (await fetch(`${server.url}/api/v1/jobs/${job.id}/samples.csv`)).text() };
+    };
+    const sub = await submitCampaign('e2e subset', subsetFixtureSpec(example('paper-subset.json')));
+    if (sub) {
+      const ctrls = Object.keys(sub.summary.reliability || {});
+      check(ctrls.length === 2, 'the subset campaign has an estimate per controller', JSON.stringify(ctrls));
+      const panels = await page.$$eval('.reliability-panel', (els) => els.map((e) => e.dataset.controller));
+      check(JSON.stringify(panels) === JSON.stringify(ctrls), 'a reliability panel per controller', JSON.stringify(panels));
+      const rows = csvObjects(sub.csv);
+      for (const c of ctrls) {
+        const rel = sub.summary.reliability[c];
+        const text = await page.textContent(`.reliability-panel[data-controller="${c}"] [data-role=reliability-sentence]`);
+        const p = rel.failure_probability;
+        check(text.includes(`${rel.simulations} simulations`) && (p > 0
+          ? text.includes(`≈ ${sci(p)}`) && text.includes(interval(shownInterval(rel), sci)) && text.includes(`needs ≈ ${sci(rel.monte_carlo_equivalent_simulations)} simulations`)
+          : /no failure reached/.test(text)),
+        `${c}: the sentence gives the estimate, its interval, the simulations and plain Monte Carlo's`, text);
+        const cmp = await plotData(page, `plot-reliability-${c}`);
+        check(cmp && cmp.traces.length === (p > 0 ? 2 : 1) && cmp.traces.at(-1).y === 2,
+          `${c}: the estimate beside plain Monte Carlo's exact interval`, JSON.stringify(cmp));
+        const lv = await plotData(page, `plot-levels-${c}`);
+        check(lv && lv.traces[0].x === rel.levels.length, `${c}: a bar per level (${rel.levels.length})`, JSON.stringify(lv));
+        const mine = rows.filter((r) => r.controller === c);
+        const levels = new Set(mine.map((r) => r.level)).size;
+        const sc = await plotData(page, `plot-level-scatter-${c}`);
+        check(sc && sc.traces.length === levels + 1 && sc.traces.slice(0, -1).reduce((n, t) => n + t.x, 0) === mine.length,
+          `${c}: the scatter shows every one of its ${mine.length} samples, one series per level (${levels})`, JSON.stringify(sc));
+      }
+      check(/standard deviation ratio/.test(await page.textContent('[data-role=scatter-rule]')), 'the scatter says how its two dispersions were chosen');
+      await page.$eval('.reliability-panel', (e) => e.scrollIntoView({ block: 'start' }));
+      await page.evaluate(() => window.scrollBy(0, -40));
+      await shot(page, '05r-reliability', false);
+      await page.$eval(`#plot-level-scatter-${ctrls[0]}`, (e) => e.scrollIntoView({ block: 'center' }));
+      await shot(page, '05r-reliability-scatter', false);
+    }
+    const sob = await submitCampaign('e2e sobol', sobolFixtureSpec(example('paper-sobol.json')));
+    if (sob) {
+      const ctrls = Object.keys(sob.summary.sobol || {});
+      check(ctrls.length === 2, 'the Sobol campaign has indices per controller', JSON.stringify(ctrls));
+      for (const c of ctrls) {
+        const m = sob.summary.sobol[c].max_error_after_settle;
+        const paths = Object.keys(m).filter((q) => q.startsWith('/'));
+        const bars = await page.evaluate((id) => {
+          const gd = document.getElementById(id);
+          return gd && gd.data ? gd.data.map((t) => ({ name: t.name, y: t.y, x: t.x, err: t.error_x.array.length })) : null;
+        }, `plot-sobol-${c}`);
+        const sorted = paths.slice().sort((a, b) => m[b].total - m[a].total);
+        check(bars && bars.length === 2 && bars.every((b) => b.y.length === paths.length && b.err === paths.length) &&
+          JSON.stringify(bars[1].y) === JSON.stringify(sorted),
+        `${c}: first and total bars with intervals for the ${paths.length} dispersions, sorted by total`, JSON.stringify(bars));
+        const sum = await page.textContent(`[data-role=sobol-sum][data-controller="${c}"]`);
+        check(sum.includes(`Σ first-order = ${num(m.sum_first, 3)}`) && sum.includes(`1 − Σ = ${num(1 - m.sum_first, 3)}`),
+          `${c}: the sum of first-order indices and the interactions`, sum);
+      }
+      await page.$eval('.sobol-panel', (e) => e.scrollIntoView({ block: 'start' }));
+      await page.evaluate(() => window.scrollBy(0, -90));
+      await shot(page, '05s-sobol', false);
     }
   }
 

@@ -28,7 +28,8 @@ function validate(kind, spec) {
       throw new Invalid(`${base}/faults/${i}/effectiveness`, `must be in [0, 1], got ${f.effectiveness}`);
   });
   if (kind === 'montecarlo') {
-    if (!Number.isInteger(spec.samples) || spec.samples < 1 || spec.samples > 1e6) throw new Invalid('/spec/samples', `must be an integer in [1, 1000000], got ${spec.samples}`);
+    // A rare-event estimator or a Sobol' design sets its own sample count.
+    if (!rareKind(spec) && (!Number.isInteger(spec.samples) || spec.samples < 1 || spec.samples > 1e6)) throw new Invalid('/spec/samples', `must be an integer in [1, 1000000], got ${spec.samples}`);
     (spec.dispersions || []).forEach((d, i) => {
       if (/effectiveness$/.test(d.path) && (d.high > 1 || d.low < 0))
         throw new Invalid(`/spec/dispersions/${i}/${d.high > 1 ? 'high' : 'low'}`, `the support reaches ${d.high > 1 ? d.high : d.low}, where ${d.path}: must be in [0, 1]`);
@@ -39,6 +40,17 @@ function validate(kind, spec) {
   if (kind === 'tune' && spec.objectives && !(spec.population >= 4)) throw new Invalid('/spec/population', 'must be >= 4');
   return spec;
 }
+
+// A campaign with a subset estimator or a Sobol' design is answered with the real CLI's tiny
+// campaign of make-reliability-fixtures.sh ('subset', 'sobol'); others with the 40-sample one.
+const rareKind = (spec) => (['subset', 'importance'].includes(spec.estimator?.method) ? 'subset' : spec.sensitivity?.method === 'sobol' ? 'sobol' : null);
+const campaignFixture = (j, what) => `campaign-${rareKind(j.spec) ? rareKind(j.spec) + '-' : ''}${what}`;
+const campaignRuns = (spec) => {
+  const n = (spec.controllers || ['aftc']).length, e = spec.estimator || {};
+  if (rareKind(spec) === 'subset') return n * (e.max_levels ?? 20) * (e.samples_per_level ?? 1000);
+  if (rareKind(spec) === 'sobol') return n * (spec.sensitivity.base_samples ?? 512) * ((spec.dispersions || []).length + 2);
+  return n * spec.samples;
+};
 
 const reproduction = JSON.parse(fx('reproduction.json'));
 // The documents' JSON Schemas, as `ftclab schema KIND` prints them (fixtures/KIND.schema.json).
@@ -70,7 +82,7 @@ export function startMock({ port = 0, web = path.join(here, '..', 'dist'), jobSe
   let next = 1;
   const now = () => new Date().toISOString();
 
-  const total = (kind, spec) => kind === 'montecarlo' ? spec.samples * (spec.controllers || ['aftc']).length
+  const total = (kind, spec) => kind === 'montecarlo' ? campaignRuns(spec)
     : kind === 'tune' ? (spec.objectives ? spec.population * ((spec.generations ?? 20) + 1) : spec.max_evaluations) : 1;
   // A multi-objective tune is answered with the real CLI's Pareto run of 2 or 3 objectives (make-pareto-fixture.sh).
   const tuneFixture = (j, what) => `tune-${j.spec.objectives ? `pareto${j.spec.objectives.length === 3 ? '3' : ''}-` : ''}${what}`;
@@ -159,12 +171,12 @@ export function startMock({ port = 0, web = path.join(here, '..', 'dist'), jobSe
     }
     if (!finished || j.status !== 'succeeded') return fail(res, 409, 'not_finished', `job ${id} is ${j.status}`);
     if (sub === 'result') {
-      if (j.kind === 'montecarlo') return send(res, 200, fx('campaign-summary.json'));
+      if (j.kind === 'montecarlo') return send(res, 200, fx(campaignFixture(j, 'summary.json')));
       if (j.kind === 'simulate') return send(res, 200, simulateResult(j));
       if (j.kind === 'tune') return send(res, 200, fx(tuneFixture(j, 'result.json')));
       return send(res, 200, { kind: j.kind, note: 'the mock has no falsify result' });
     }
-    if (sub === 'samples.csv' && j.kind === 'montecarlo') return send(res, 200, fx('campaign-samples.csv'), 'text/csv');
+    if (sub === 'samples.csv' && j.kind === 'montecarlo') return send(res, 200, fx(campaignFixture(j, 'samples.csv')), 'text/csv');
     if (sub === 'history.csv' && j.kind === 'tune') return send(res, 200, fx(tuneFixture(j, 'history.csv')), 'text/csv');
     if (sub === 'samples' && sub2 === 'trace') {
       if (j.kind === 'simulate') return send(res, 200, { sample: 0, ...simulateResult(j), ...traceFromCsv(fx('simulate-fault2.csv')) });

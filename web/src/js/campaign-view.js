@@ -1,7 +1,9 @@
 // A Monte-Carlo campaign (summary.json and samples.csv of issue 3): success
 // rate per controller with its 95% interval, empirical CDFs of
-// max_error_after_settle, the robustness map, sensitivity, paired comparisons
-// and the worst samples with replay buttons.
+// max_error_after_settle, the robustness map, sensitivity (Spearman, or the
+// Sobol' indices), paired comparisons and the worst samples with replay
+// buttons; with a rare-event estimator, its reliability panels first
+// (reliability-view.js).
 import { h, table, section } from './dom.js';
 import { num, pct, interval, duration } from './format.js';
 import { plotBox, render, color, SUCCESS_SCALE } from './plots.js';
@@ -9,6 +11,7 @@ import { ecdf, robustnessMap } from './stats.js';
 import { csvObjects, cellNumber } from './csv.js';
 import { links } from './api.js';
 import { downloads, linkDownload } from './download.js';
+import { reliabilitySection, sobolSection } from './reliability-view.js';
 
 const STAT_KEYS = ['mean', 'std', 'min', 'p05', 'p50', 'p90', 'p95', 'p99', 'max', 'cvar95'];
 
@@ -31,6 +34,9 @@ export function campaignView(job, summary, csvText, { onReplay }) {
   wrap.append(downloads(
     linkDownload('summary.json', links.result(job.id), `campaign-${job.id}-summary.json`),
     linkDownload('samples.csv', links.samplesCsv(job.id), `campaign-${job.id}-samples.csv`)));
+
+  // A rare-event estimate (subset simulation, importance sampling): its panels first, it is what the campaign was run for.
+  if (summary.reliability) wrap.append(reliabilitySection(summary, ctrls, rows, plots));
 
   // Success rate with Wilson 95% interval.
   {
@@ -75,7 +81,8 @@ export function campaignView(job, summary, csvText, { onReplay }) {
   wrap.append(robustnessSection(summary, ctrls, rows, plots));
 
   // Sensitivity: Spearman rank correlation of each dispersed value with a metric.
-  wrap.append(sensitivitySection(summary, ctrls, plots));
+  if (summary.sobol) wrap.append(sobolSection(summary, ctrls, plots));
+  else wrap.append(sensitivitySection(summary, ctrls, plots));
 
   // Paired comparisons.
   wrap.append(pairedSection(summary.paired || [], plots));
@@ -177,6 +184,9 @@ function pairedSection(paired, plots) {
 
 function worstSection(summary, ctrls, onReplay) {
   const body = [];
+  // A rare-event campaign's chain states depend on the rows before them: the service does not replay them (docs/reliability.md).
+  const replayable = !summary.reliability;
+  if (!replayable) body.push(h('p.muted', 'The service does not replay the samples of a subset or importance-sampling campaign (a chain\'s draws depend on the rows before it): use `ftclab mc SPEC --replay I --controller C --rows samples.csv`.'));
   for (const c of ctrls) {
     const worst = summary.controllers[c].worst || [];
     const paths = worst.length ? Object.keys(worst[0].values || {}) : [];
@@ -184,7 +194,7 @@ function worstSection(summary, ctrls, onReplay) {
     body.push(h('div.scroll-x', table(['sample', 'max error [rad]', 'diverged', 'success', ...paths.map(shortPath), ''],
       worst.map((w) => [w.sample, num(w.max_error_after_settle, 4), num(w.diverged), num(w.success),
         ...paths.map((p) => num(w.values[p], 4)),
-        h('button.small', { 'data-role': 'replay', 'data-controller': c, 'data-sample': w.sample, title: `replay sample ${w.sample} with ${c}`,
+        !replayable ? '' : h('button.small', { 'data-role': 'replay', 'data-controller': c, 'data-sample': w.sample, title: `replay sample ${w.sample} with ${c}`,
           onclick: () => onReplay(w.sample, c) }, '▶ replay')]), 'data compact worst')));
   }
   return section('Worst samples', ...body);

@@ -56,3 +56,16 @@ export function aggregateName(o, withUnit = false) {
   const u = withUnit ? metricUnit(o.metric) : '';
   return `${o.aggregate || ''}${o.alpha ? '(' + o.alpha + ')' : ''} of ${o.metric || 'metric'}${u ? ` [${u}]` : ''}`;
 }
+
+// A probability or a count in scientific notation as engineers write it:
+// 6.35·10⁻⁷, 2.6·10⁷; values in [0.01, 1e4) stay plain (0.25, 1280).
+const SUP = { '-': '⁻', 0: '⁰', 1: '¹', 2: '²', 3: '³', 4: '⁴', 5: '⁵', 6: '⁶', 7: '⁷', 8: '⁸', 9: '⁹' };
+export function sci(v, digits = 2) {
+  if (typeof v !== 'number' || Number.isNaN(v)) return '–';
+  if (!Number.isFinite(v)) return v > 0 ? '∞' : '−∞';
+  if (v === 0) return '0';
+  const a = Math.abs(v);
+  if (a >= 0.01 && a < 1e4) return Number(v.toPrecision(digits)).toString();
+  const [m, e] = v.toExponential(digits - 1).split('e');
+  return `${Number(m)}·10${String(Number(e)).split('').map((c) => SUP[c]).join('')}`;
+}

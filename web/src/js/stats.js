@@ -97,3 +97,52 @@ export function bestSoFarPerRound(values, rounds) {
   }
   return out;
 }
+
+// P(X ≤ k) for X ~ Binomial(n, p), summed in logs (n up to ~10⁸ stays exact enough).
+function binomCdf(k, n, p) {
+  if (k < 0) return 0;
+  if (k >= n || p <= 0) return 1;
+  if (p >= 1) return 0;
+  const lp = Math.log(p), lq = Math.log1p(-p);
+  let term = n * lq, sum = Math.exp(term); // P(X = 0)
+  for (let i = 1; i <= k; i++) {
+    term += Math.log((n - i + 1) / i) + lp - lq;
+    sum += Math.exp(term);
+  }
+  return Math.min(1, sum);
+}
+
+// The exact (Clopper–Pearson) two-sided interval of a binomial proportion from
+// k successes in n trials: [lo, hi] with P(X ≥ k | lo) = P(X ≤ k | hi) = (1 − conf)/2.
+// k = 0 gives [0, 1 − ((1 − conf)/2)^(1/n)] (≈ 3.69/n at 95%).
+export function clopperPearson(k, n, conf = 0.95) {
+  if (!(n > 0) || k < 0 || k > n) return [NaN, NaN];
+  const a = (1 - conf) / 2;
+  const solve = (f) => { // f increasing in p on (0, 1): the root by bisection in log p
+    let lo = -745, hi = 0;
+    for (let i = 0; i < 200; i++) { const m = (lo + hi) / 2; if (f(Math.exp(m)) < 0) lo = m; else hi = m; }
+    return Math.exp((lo + hi) / 2);
+  };
+  const lower = k === 0 ? 0 : solve((p) => (1 - binomCdf(k - 1, n, p)) - a);
+  const upper = k === n ? 1 : (k === 0 ? 1 - Math.pow(a, 1 / n) : solve((p) => a - binomCdf(k, n, p)));
+  return [lower, upper];
+}
+
+// Which dispersions drive a rare-event estimate: for each path, the standard
+// deviation of its drawn values over the `tail` rows (the last subset level,
+// or the failing rows) divided by that over the `base` rows (level 0 / stage 0,
+// plain draws from the dispersions' distributions). A dispersion the failure
+// does not depend on keeps its spread (ratio ≈ 1); one it depends on is
+// confined (ratio → 0). Returns [{path, ratio}] sorted, most confined first;
+// paths with no spread at level 0 are left out.
+export function tailSpread(base, tail, paths) {
+  const sd = (rs, p) => {
+    const v = rs.map((r) => Number(r[p])).filter(Number.isFinite);
+    if (v.length < 2) return NaN;
+    const m = v.reduce((s, x) => s + x, 0) / v.length;
+    return Math.sqrt(v.reduce((s, x) => s + (x - m) ** 2, 0) / (v.length - 1));
+  };
+  return paths.map((path) => ({ path, ratio: sd(tail, path) / sd(base, path) }))
+    .filter((d) => Number.isFinite(d.ratio))
+    .sort((a, b) => a.ratio - b.ratio);
+}

@@ -13,7 +13,7 @@ import { chromium } from 'playwright-core';
 import { normaliseTrace, faultTimes, rowAt } from '../src/js/trace.js';
 import { scaleColor, SUCCESS_SCALE } from '../src/js/plots.js';
 import { paretoFixtureSpec } from './fixtures/pareto-fixture-spec.mjs';
-import { subsetFixtureSpec, sobolFixtureSpec } from './fixtures/reliability-fixture-spec.mjs';
+import { subsetFixtureSpec, importanceFixtureSpec, sobolFixtureSpec } from './fixtures/reliability-fixture-spec.mjs';
 import { csvObjects } from '../src/js/csv.js';
 import { num, sci, interval } from '../src/js/format.js';
 import { shownInterval } from '../src/js/reliability-view.js';
@@ -666,10 +666,11 @@ try {
       return { job, summary: await (await fetch(`${server.url}/api/v1/jobs/${job.id}/result`)).json(),
         csv: await (await fetch(`${server.url}/api/v1/jobs/${job.id}/samples.csv`)).text() };
     };
-    const sub = await submitCampaign('e2e subset', subsetFixtureSpec(example('paper-subset.json')));
-    if (sub) {
+    for (const [method, make] of [['subset', subsetFixtureSpec], ['importance', importanceFixtureSpec]]) {
+      const sub = await submitCampaign(`e2e ${method}`, make(example('paper-subset.json')));
+      if (!sub) continue;
       const ctrls = Object.keys(sub.summary.reliability || {});
-      check(ctrls.length === 2, 'the subset campaign has an estimate per controller', JSON.stringify(ctrls));
+      check(ctrls.length === 2, `the ${method} campaign has an estimate per controller`, JSON.stringify(ctrls));
       const panels = await page.$$eval('.reliability-panel', (els) => els.map((e) => e.dataset.controller));
       check(JSON.stringify(panels) === JSON.stringify(ctrls), 'a reliability panel per controller', JSON.stringify(panels));
       const rows = csvObjects(sub.csv);
@@ -684,20 +685,32 @@ try {
         const cmp = await plotData(page, `plot-reliability-${c}`);
         check(cmp && cmp.traces.length === (p > 0 ? 2 : 1) && cmp.traces.at(-1).y === 2,
           `${c}: the estimate beside plain Monte Carlo's exact interval`, JSON.stringify(cmp));
+        const steps = (method === 'subset' ? rel.levels : rel.stages).length;
         const lv = await plotData(page, `plot-levels-${c}`);
-        check(lv && lv.traces[0].x === rel.levels.length, `${c}: a bar per level (${rel.levels.length})`, JSON.stringify(lv));
+        check(lv && lv.traces[0].x === steps, `${c}: a bar per ${method === 'subset' ? 'level' : 'stage'} (${steps})`, JSON.stringify(lv));
         const mine = rows.filter((r) => r.controller === c);
         const levels = new Set(mine.map((r) => r.level)).size;
+        if (!mine.length) {
+          // The service keeps no rows of a subset campaign (docs/api.md: samples.csv is its header only): the page must say so.
+          // The mock serves the CLI's rows (make-reliability-fixtures.sh), so the scatter is checked there.
+          log(`NOTE: the server's samples.csv has no row of ${c} (${rel.simulations} simulations): no scatter to check`);
+          check(await page.$(`.reliability-panel[data-controller="${c}"] [data-role=no-level-rows]`) !== null,
+            `${c}: the panel says samples.csv has none of its rows`);
+          continue;
+        }
         const sc = await plotData(page, `plot-level-scatter-${c}`);
         check(sc && sc.traces.length === levels + 1 && sc.traces.slice(0, -1).reduce((n, t) => n + t.x, 0) === mine.length,
           `${c}: the scatter shows every one of its ${mine.length} samples, one series per level (${levels})`, JSON.stringify(sc));
+        check(/standard deviation ratio|design point/.test(await page.textContent(`.reliability-panel[data-controller="${c}"] [data-role=scatter-rule]`)),
+          `${c}: the scatter says how its two dispersions were chosen`);
       }
-      check(/standard deviation ratio/.test(await page.textContent('[data-role=scatter-rule]')), 'the scatter says how its two dispersions were chosen');
       await page.$eval('.reliability-panel', (e) => e.scrollIntoView({ block: 'start' }));
       await page.evaluate(() => window.scrollBy(0, -40));
-      await shot(page, '05r-reliability', false);
-      await page.$eval(`#plot-level-scatter-${ctrls[0]}`, (e) => e.scrollIntoView({ block: 'center' }));
-      await shot(page, '05r-reliability-scatter', false);
+      await shot(page, `05r-reliability-${method}`, false);
+      if (await page.$(`#plot-level-scatter-${ctrls[0]}`)) {
+        await page.$eval(`#plot-level-scatter-${ctrls[0]}`, (e) => e.scrollIntoView({ block: 'center' }));
+        await shot(page, `05r-reliability-${method}-scatter`, false);
+      }
     }
     const sob = await submitCampaign('e2e sobol', sobolFixtureSpec(example('paper-sobol.json')));
     if (sob) {

@@ -42,12 +42,13 @@ function validate(kind, spec) {
 }
 
 // A campaign with a subset estimator or a Sobol' design is answered with the real CLI's tiny
-// campaign of make-reliability-fixtures.sh ('subset', 'sobol'); others with the 40-sample one.
-const rareKind = (spec) => (['subset', 'importance'].includes(spec.estimator?.method) ? 'subset' : spec.sensitivity?.method === 'sobol' ? 'sobol' : null);
+// campaign of make-reliability-fixtures.sh ('subset', 'importance', 'sobol'); others with the 40-sample one.
+const rareKind = (spec) => (['subset', 'importance'].includes(spec.estimator?.method) ? spec.estimator.method : spec.sensitivity?.method === 'sobol' ? 'sobol' : null);
 const campaignFixture = (j, what) => `campaign-${rareKind(j.spec) ? rareKind(j.spec) + '-' : ''}${what}`;
 const campaignRuns = (spec) => {
   const n = (spec.controllers || ['aftc']).length, e = spec.estimator || {};
   if (rareKind(spec) === 'subset') return n * (e.max_levels ?? 20) * (e.samples_per_level ?? 1000);
+  if (rareKind(spec) === 'importance') return n * ((e.max_stages ?? 20) * (e.samples_per_stage ?? 1000) + (e.samples ?? 1000));
   if (rareKind(spec) === 'sobol') return n * (spec.sensitivity.base_samples ?? 512) * ((spec.dispersions || []).length + 2);
   return n * spec.samples;
 };

@@ -22,10 +22,12 @@ function fails(r, ls) {
 }
 
 const TERMINATION = {
-  converged: 'the levels reached the threshold',
-  max_levels: 'stopped at max_levels: the last level\'s own failures are counted',
-  stalled: 'stalled on a plateau of equal responses below the threshold',
+  converged: (step) => `the ${step}s reached the threshold`,
+  max_levels: () => 'stopped at max_levels: the last level\'s own failures are counted',
+  max_stages: () => 'stopped at max_stages before the threshold: the final stage samples a density that may miss the failure region',
+  stalled: () => 'stalled on a plateau of equal responses below the threshold',
 };
+const SHORT_NAME = { subset: 'subset simulation', importance: 'importance sampling' };
 // The interval as the page shows it: a probability's upper end capped at 1 (the engine's lognormal
 // interval on few ancestors can pass 1), an open end (null) as 1.
 export const shownInterval = (rel) => [rel.ci95?.[0] ?? 0, Math.min(1, rel.ci95?.[1] ?? 1)];
@@ -36,7 +38,7 @@ export function reliabilitySentence(c, rel) {
   const u = metricUnit(ls.metric);
   const event = `P(${ls.metric} > ${num(ls.threshold)}${u ? ' ' + u : ''})`;
   const method = METHOD_NAME[rel.method] || rel.method;
-  const stop = TERMINATION[rel.termination] || `termination ${rel.termination}`;
+  const stop = TERMINATION[rel.termination] ? TERMINATION[rel.termination](rel.method === 'subset' ? 'level' : 'stage') : `termination ${rel.termination}`;
   if (!(rel.failure_probability > 0)) {
     const [, hi] = clopperPearson(0, rel.simulations);
     return `${c}: no failure reached in ${rel.simulations} simulations (${method}; ${stop}): ${event} is estimated as 0, with no interval; ` +
@@ -85,7 +87,7 @@ function controllerPanel(c, k, rel, rows, paths, plots) {
     const highs = [ci[1], cp[1], p].filter((v) => v > 0);
     const floor = Math.pow(10, Math.floor(Math.log10(Math.min(...lows, cp[1])) - 1));
     const top = Math.pow(10, Math.ceil(Math.log10(Math.max(...highs)) + 0.3));
-    const xEst = `${METHOD_NAME[rel.method] || rel.method}<br>${n} simulations`;
+    const xEst = `${SHORT_NAME[rel.method] || rel.method}<br>${n} simulations`;
     const xMc = `plain Monte Carlo<br>${n} simulations, ${kMc} failure${kMc === 1 ? '' : 's'}`;
     const traces = [];
     if (p > 0) traces.push({
@@ -132,7 +134,7 @@ function controllerPanel(c, k, rel, rows, paths, plots) {
     }));
   }
   const stepTable = rel.method === 'subset'
-    ? table(['level', 'threshold', 'samples', 'above', 'P(level | previous)', 'acceptance', 'γ', 'cov'],
+    ? table(['level', 'threshold', 'samples', 'above its threshold', 'P(level | previous)', 'acceptance', 'γ', 'cov'],
       steps.map((s, j) => [j, num(s.threshold, 4), s.samples, s.failures, num(s.conditional_probability, 3), pct(s.acceptance_rate), num(s.gamma, 3), num(s.cov, 3)]), 'data compact')
     : table(['stage', 'threshold', 'samples', 'elites', '|μ|'], steps.map((s, j) => [j, num(s.threshold, 4), s.samples, s.elites, num(s.shift, 3)]), 'data compact');
   const extra = rel.method === 'importance'
@@ -144,6 +146,9 @@ function controllerPanel(c, k, rel, rows, paths, plots) {
 
   // 3. The two dispersions the failure depends on most, coloured by level.
   if (!rows) panel.append(h('p.error.inline', 'samples.csv did not load: no scatter of the drawn values'));
+  else if (!rows.length) panel.append(h('p.error.inline', { 'data-role': 'no-level-rows' },
+    `samples.csv has no row of ${c}: the service keeps no rows of a ${METHOD_NAME[rel.method] || rel.method} campaign's chains (docs/api.md), ` +
+    `so there is no scatter of the drawn values by level here; \`ftclab mc\` on the same spec writes all ${rel.simulations} rows with their level`));
   else panel.append(levelScatter(c, rel, rows, paths, stepName, plots));
   return panel;
 }
@@ -156,18 +161,26 @@ function levelScatter(c, rel, rows, paths, stepName, plots) {
   const failing = rows.filter((r) => fails(r, ls));
   // Subset: the last level's rows (the chains' states nearest the failure region); importance: the failing rows.
   const tail = rel.method === 'subset' || failing.length < 3 ? rows.filter((r) => level(r) === last) : failing;
-  const ranked = tailSpread(base, tail, paths);
+  // Importance sampling: the design point (the cross-entropy mean in standard normal coordinates) says it
+  // directly, largest |μ*| first; subset simulation: the spread rule (tailSpread).
+  const dp = rel.design_point || {};
+  const byDesign = rel.method === 'importance' && paths.filter((q) => Number.isFinite(dp[q])).length >= 1;
+  const ranked = byDesign
+    ? paths.filter((q) => Number.isFinite(dp[q])).map((path) => ({ path, ratio: dp[path] })).sort((a, b) => Math.abs(b.ratio) - Math.abs(a.ratio))
+    : tailSpread(base, tail, paths);
   if (ranked.length < 1) return h('p.muted', 'no dispersion varies: no scatter');
   const [px, py] = [ranked[0].path, (ranked[1] || ranked[0]).path];
   const box = plotBox(`plot-level-scatter-${c}`, `${c}: the two dispersions the failure depends on most, every simulated sample coloured by ${stepName}`, 380);
   const levels = [...new Set(rows.map(level).filter(Number.isFinite))].sort((a, b) => a - b);
-  const traces = levels.map((j) => {
+  // Importance sampling's final stage is numbered max_stages in samples.csv: after the adaptive stages.
+  const label = (j) => (rel.method === 'importance' && j >= (rel.stages || []).length ? 'final stage' : `${stepName} ${j}`);
+  const traces = levels.map((j, pos) => {
     const mine = rows.filter((r) => level(r) === j);
     return {
-      type: 'scatter', mode: 'markers', name: `${stepName} ${j} (${mine.length})`, x: mine.map((r) => Number(r[px])), y: mine.map((r) => Number(r[py])),
-      marker: { size: 5, color: levelColor(j, levels.length), opacity: 0.85 },
+      type: 'scatter', mode: 'markers', name: `${label(j)} (${mine.length})`, x: mine.map((r) => Number(r[px])), y: mine.map((r) => Number(r[py])),
+      marker: { size: 5, color: levelColor(pos, levels.length), opacity: 0.85 },
       customdata: mine.map((r) => [r.sample, r[ls.metric]]),
-      hovertemplate: `${stepName} ${j}, sample %{customdata[0]}<br>${px} %{x:.4g}<br>${py} %{y:.4g}<br>${ls.metric} %{customdata[1]}<extra></extra>`,
+      hovertemplate: `${label(j)}, sample %{customdata[0]}<br>${px} %{x:.4g}<br>${py} %{y:.4g}<br>${ls.metric} %{customdata[1]}<extra></extra>`,
     };
   });
   traces.push({
@@ -175,7 +188,9 @@ function levelScatter(c, rel, rows, paths, stepName, plots) {
     marker: { size: 9, symbol: 'circle-open', color: '#c62828', line: { width: 1.5 } }, hoverinfo: 'skip',
   });
   plots.push(() => render(box.el, traces, { xaxis: { title: { text: px } }, yaxis: { title: { text: py } }, legend: { orientation: 'v', x: 1.02, y: 1, yanchor: 'top' }, margin: { l: 64, r: 150, t: 20, b: 44 } }));
-  const rule = h('p.muted', { 'data-role': 'scatter-rule' },
+  const rule = byDesign ? h('p.muted', { 'data-role': 'scatter-rule' },
+    'Chosen by the design point: the largest shifts |μ*| of the sampling density in standard normal coordinates (0: the failure does not depend on it): ',
+    ranked.map((d) => `${d.path} ${num(d.ratio, 2)}`).join(', '), '.') : h('p.muted', { 'data-role': 'scatter-rule' },
     `Chosen by the spread of each dispersion among ${rel.method === 'subset' || failing.length < 3 ? `the last ${stepName}'s rows (${stepName} ${last})` : 'the failing rows'} ` +
     `relative to its spread at ${stepName} 0 (standard deviation ratio; small = the failure confines it): `,
     ranked.map((d) => `${d.path} ${num(d.ratio, 2)}`).join(', '), '.');

@@ -90,11 +90,12 @@ const char* to_string(EstimatorTermination t) {
   return "unknown";
 }
 
+// A probability's interval: the upper end at most 1 (the lognormal's can pass
+// it when cov is large, e.g. with few ancestors left).
 Interval lognormal_ci95(double p, double cov, double quantile) {
-  if (!(p > 0)) return {0.0, kInf};
-  if (!std::isfinite(cov)) return {0.0, kInf};
+  if (!(p > 0) || !std::isfinite(cov)) return {0.0, 1.0};
   const double s = std::sqrt(std::log1p(cov * cov));
-  return {p * std::exp(-quantile * s), p * std::exp(quantile * s)};
+  return {p * std::exp(-quantile * s), std::min(1.0, p * std::exp(quantile * s))};
 }
 
 double student_t_975(long long dof) {

@@ -28,9 +28,9 @@ const TERMINATION = {
   stalled: () => 'stalled on a plateau of equal responses below the threshold',
 };
 const SHORT_NAME = { subset: 'subset simulation', importance: 'importance sampling' };
-// The interval as the page shows it: a probability's upper end capped at 1 (the engine's lognormal
-// interval on few ancestors can pass 1), an open end (null) as 1.
-export const shownInterval = (rel) => [rel.ci95?.[0] ?? 0, Math.min(1, rel.ci95?.[1] ?? 1)];
+// The interval as the page shows it: an open end (null) as the probability's bound, 0 or 1
+// (the engine caps its upper end at 1, docs/reliability.md).
+export const shownInterval = (rel) => [rel.ci95?.[0] ?? 0, rel.ci95?.[1] ?? 1];
 
 // One sentence: the estimate, its interval, what it cost and what plain Monte Carlo would have cost.
 export function reliabilitySentence(c, rel) {
@@ -45,11 +45,9 @@ export function reliabilitySentence(c, rel) {
       `plain Monte Carlo without a failure in as many runs would bound it below ${sci(hi)} (95%).`;
   }
   const ci = shownInterval(rel);
-  const capped = (rel.ci95?.[1] ?? Infinity) > 1
-    ? ` (upper end capped at 1: the engine's is ${rel.ci95?.[1] == null ? 'open' : sci(rel.ci95[1])}, with ${rel.ancestors ?? 'few'} independent level-0 ancestors left in the last level)` : '';
   const eq = rel.monte_carlo_equivalent_simulations;
   const gain = Number.isFinite(eq) && rel.simulations > 0 ? eq / rel.simulations : NaN;
-  return `${c}: ${event} ≈ ${sci(rel.failure_probability)}, 95% interval ${interval(ci, sci)}${capped}, cov ${num(rel.cov, 2)}, ` +
+  return `${c}: ${event} ≈ ${sci(rel.failure_probability)}, 95% interval ${interval(ci, sci)}, cov ${num(rel.cov, 2)}, ` +
     `from ${rel.simulations} simulations (${method}; ${stop}); ` +
     `plain Monte Carlo needs ≈ ${sci(eq)} simulations for the same cov` +
     (Number.isFinite(gain) ? (gain >= 1 ? ` (${sci(gain)}× more).` : ` (${sci(1 / gain)}× fewer: at this probability the rare-event method does not pay).`) : '.');

@@ -145,7 +145,9 @@ check "pareto: nothing written" test ! -e "$work/pbad"
 jq '.generations = 100000 | .train_samples = 32' "$work/pareto.json" >"$work/long.json"
 "$ftclab" tune "$work/long.json" --out "$work/p3" >/dev/null 2>"$work/progress.txt" &
 pid=$!
-for _ in $(seq 600); do grep -q 'generation 1/' "$work/progress.txt" 2>/dev/null && break; sleep 0.1; done
+# Once a generation after the initial population is done (the progress line
+# comes every few seconds, so the first one after generation 0 may be any).
+for _ in $(seq 600); do grep -qE 'generation [1-9][0-9]*/' "$work/progress.txt" 2>/dev/null && break; sleep 0.1; done
 kill -INT "$pid"
 wait "$pid"
 check "pareto: interrupted exits 130" test $? -eq 130

@@ -46,9 +46,12 @@ set(FTCLAB_SANITIZER_SKIPS_fault_events_test "EveryKind/FaultOnsets.*/*_ramp:Eve
 # Release build: allocation_test counts heap allocations in the time-step
 # loop; memory_estimate_test measures the heap's peak with its own operator
 # new, whose sizes the sanitizers' allocator changes; kdl_reference_test (below) compares whole runs with a numerical
-# reference. The code they run is run under the sanitizers by other tests
+# reference; schema_cli_test checks that the JSON Schemas and the parsers agree
+# on every example and on a hundred bad documents (about 200 processes, 54 s
+# under the sanitizers), which the fuzz harnesses' parsers and cli_input_test
+# cover there. The code they run is run under the sanitizers by other tests
 # (docs/testing.md lists which).
-set(FTCLAB_RELEASE_ONLY_TESTS allocation_test kdl_reference_test memory_estimate_test)
+set(FTCLAB_RELEASE_ONLY_TESTS allocation_test kdl_reference_test memory_estimate_test schema_cli_test)
 foreach(test ${FTCLAB_UNIT_TESTS})
   if(FTCLAB_SANITIZE AND test IN_LIST FTCLAB_RELEASE_ONLY_TESTS)
     continue()
@@ -87,8 +90,10 @@ add_test(NAME controllers_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/
                                             $<TARGET_FILE:test_plugin_BAD_ABI>)
 
 # The documents' JSON Schemas checked by a real validator against their parsers.
-add_test(NAME schema_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/schema_test.sh $<TARGET_FILE:ftclab>
-                                       ${PROJECT_SOURCE_DIR}/examples $<TARGET_FILE:test_plugin_good>)
+if(NOT (FTCLAB_SANITIZE AND schema_cli_test IN_LIST FTCLAB_RELEASE_ONLY_TESTS))
+  add_test(NAME schema_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/schema_test.sh $<TARGET_FILE:ftclab>
+                                         ${PROJECT_SOURCE_DIR}/examples $<TARGET_FILE:test_plugin_good>)
+endif()
 
 # A plugin author's path: cmake --install into a temporary prefix, the example
 # plugin built out of tree with find_package(ftclab), run by the installed ftclab.
@@ -238,8 +243,8 @@ endif()
 # the Release build (docs/testing.md). Without them a clean build, which has no
 # cost data of earlier runs, starts tests in the order above.
 foreach(cost_and_test 30:server_slurm_test 20:server_api_test 20:kdl_reference_test 15:server_crash_test
-                      15:distributed_cli_test 13:cli_runaway_test 10:server_load_test 10:urdf_cli_test
-                      7:allocation_test 6:server_hostile_test)
+                      15:distributed_cli_test 13:cli_runaway_test 12:optimizer_cli_test 10:server_load_test
+                      10:urdf_cli_test 8:schema_cli_test 7:allocation_test 7:python_client_test 6:server_hostile_test)
   string(REPLACE ":" ";" pair ${cost_and_test})
   list(GET pair 0 cost)
   list(GET pair 1 test)

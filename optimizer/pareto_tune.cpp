@@ -83,12 +83,7 @@ ParetoTuneResult pareto_tune(const TuneSpec& spec, const TuneOptions& options) {
   ParetoTuneResult result;
   result.spec = spec;
 
-  RunOptions run;
-  run.threads = options.threads;
-  run.cancel = options.cancel;
-  run.simulator = options.simulator;
-  run.count_runs = options.count_runs;
-  run.ranks = options.ranks;
+  const RunOptions run = options.run_options();
 
   // The training figures of every recorded evaluation, in history order.
   std::vector<BatchFigures> figures;

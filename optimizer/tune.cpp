@@ -157,18 +157,23 @@ std::string TuneResult::brief() const {
   return out;
 }
 
+RunOptions TuneOptions::run_options() const {
+  RunOptions run;
+  run.threads = threads;
+  run.cancel = cancel;
+  run.simulator = simulator;
+  run.count_runs = count_runs;
+  run.ranks = ranks;
+  return run;
+}
+
 TuneResult tune(const TuneSpec& spec, const TuneOptions& options) {
   const auto start = Clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
   TuneResult result;
   result.spec = spec;
 
-  RunOptions run;
-  run.threads = options.threads;
-  run.cancel = options.cancel;
-  run.simulator = options.simulator;
-  run.count_runs = options.count_runs;
-  run.ranks = options.ranks;
+  const RunOptions run = options.run_options();
 
   // The figures of every recorded evaluation, in history order.
   std::vector<BatchFigures> figures;

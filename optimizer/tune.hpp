@@ -51,6 +51,9 @@ struct TuneOptions {
   // across the ranks and gathered, so every rank sees the same objective
   // values and the search path equals a one-process run's.
   Ranks* ranks = nullptr;
+
+  // The runner's options of every campaign the tuner evaluates (training and validation).
+  RunOptions run_options() const;
 };
 
 struct TunePoint {

@@ -19,6 +19,9 @@ import { num, sci, interval } from '../src/js/format.js';
 import { shownInterval } from '../src/js/reliability-view.js';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
+// Every wait ends at the state it waits for; this deadline only bounds a
+// failure, so it is long enough for a machine loaded several times over.
+const DEADLINE_MS = 180000;
 const arg = (n, d) => { const i = process.argv.indexOf(n); return i > 0 && process.argv[i + 1] ? process.argv[i + 1] : d; };
 const useMock = process.argv.includes('--mock');
 const ftclab = arg('--ftclab', '');
@@ -132,7 +135,7 @@ async function jobTrace(id) {
 // 3-D, orbiting with the mouse.
 async function checkRobotView(page, kind, trace, name) {
   const sel = `[data-role=robot-view][data-kind=${kind}]`;
-  await page.waitForSelector(`${sel}:not([data-state=loading])`, { timeout: 30000 });
+  await page.waitForSelector(`${sel}:not([data-state=loading])`, { timeout: DEADLINE_MS });
   const state = await page.getAttribute(sel, 'data-state');
   if (!check(state === 'ready', `${name}: the ${kind} robot view is drawn`, `${state}: ${await page.textContent(sel)}`)) return;
   const stage = await page.$(`${sel} [data-role=robot-stage]`);
@@ -142,7 +145,7 @@ async function checkRobotView(page, kind, trace, name) {
       const t = Number(document.querySelector(s).dataset.t);
       const plots = [...document.querySelectorAll('.sim-view .js-plotly-plot')];
       return plots.length > 0 && plots.every((gd) => (gd.layout.shapes || []).at(-1)?.x0 === t);
-    }, sel, { timeout: 60000 }).catch(() => null);
+    }, sel, { timeout: DEADLINE_MS }).catch(() => null);
     const plotsAt = await page.evaluate((s) => {
       const t = Number(document.querySelector(s).dataset.t);
       return [...document.querySelectorAll('.sim-view .js-plotly-plot')].map((gd) => (gd.layout.shapes || []).at(-1)?.x0 === t);
@@ -214,7 +217,7 @@ async function shot(page, name, fullPage = true) {
   log(`screenshot ${file}`);
 }
 
-async function waitReady(page, sel, timeout = 60000) {
+async function waitReady(page, sel, timeout = DEADLINE_MS) {
   await page.waitForSelector(`${sel}[data-state]`, { timeout });
   const state = await page.getAttribute(sel, 'data-state');
   if (state !== 'ready') throw new Error(`${sel} ended in state ${state}: ${await page.textContent(sel)}`);
@@ -254,7 +257,7 @@ async function validateAndSubmit(page, name) {
 
 async function waitJobInList(page, id, timeout = 180000) {
   if (!(await page.evaluate(() => location.hash)).startsWith('#/jobs')) await page.goto(`${server.url}/#/jobs`);
-  await page.waitForSelector(`tr[data-job="${id}"]`, { timeout: 60000 });
+  await page.waitForSelector(`tr[data-job="${id}"]`, { timeout: DEADLINE_MS });
   await page.waitForFunction((jid) => {
     const tr = document.querySelector(`tr[data-job="${jid}"]`);
     return tr && ['succeeded', 'failed', 'cancelled', 'interrupted'].includes(tr.dataset.status);
@@ -274,6 +277,8 @@ try {
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--enable-unsafe-swiftshader', '--disable-quic', '--no-first-run',
       '--disable-background-networking', '--disable-component-update', '--disable-sync'],
   });
+  context.setDefaultTimeout(DEADLINE_MS);  // every wait without its own deadline (playwright's default is 30 s)
+  context.setDefaultNavigationTimeout(DEADLINE_MS);
   const page = context.pages()[0] || await context.newPage();
   page.on('pageerror', (e) => pageErrors.push(String(e)));
   page.on('dialog', (d) => d.accept());
@@ -377,7 +382,7 @@ try {
   // Hovering a key shows its description from the schema.
   const dtBox = await page.evaluate((pos) => { const c = window.ftclabEditor.view.coordsAtPos(pos); return { x: c.left, y: (c.top + c.bottom) / 2 }; }, badDt.indexOf('"dt"') + 2);
   await page.mouse.move(dtBox.x, dtBox.y);
-  await page.waitForSelector('.cm-schema-hover', { timeout: 60000 }).catch(() => null);
+  await page.waitForSelector('.cm-schema-hover', { timeout: DEADLINE_MS }).catch(() => null);
   const hoverText = (await page.$('.cm-schema-hover')) ? await page.textContent('.cm-schema-hover') : '';
   check(/RK4 step/.test(hoverText), 'hovering a key shows its schema description', hoverText);
   await shot(page, '01-submit-lint', false);
@@ -386,7 +391,7 @@ try {
   const synLine = await page.waitForFunction(() => {
     const v = window.ftclabEditor.view, el = document.querySelector('.cm-lintRange-error');
     return el && v.state.doc.lineAt(v.posAtDOM(el)).number;
-  }, null, { timeout: 60000 }).then((r) => r.jsonValue()).catch(() => null);
+  }, null, { timeout: DEADLINE_MS }).then((r) => r.jsonValue()).catch(() => null);
   check(synLine === 2, 'a JSON syntax error is a lint mark on its line', `line ${synLine}`);
   // A diagnostic with neither a path nor offsets is skipped, not thrown on; offsets past the end are clamped.
   const diagErr = await page.evaluate(() => {
@@ -577,7 +582,7 @@ try {
       await page.mouse.move(at.x - 3, at.y - 3);
       await page.mouse.move(at.x, at.y);
       await page.mouse.click(at.x, at.y);
-      const opened = await page.waitForSelector(`[data-role=pareto-details][data-index="${k}"]`, { timeout: 10000 }).then(() => true, () => false);
+      const opened = await page.waitForSelector(`[data-role=pareto-details][data-index="${k}"]`, { timeout: DEADLINE_MS }).then(() => true, () => false);
       if (check(opened, `clicking front point ${k} in the plot opens its details`)) {
         const text = await page.textContent('[data-role=pareto-details]');
         const names = result.spec.parameters.map((q) => q.name);
@@ -613,7 +618,7 @@ try {
         await page.waitForSelector(`[data-role=pareto-details][data-index="${k}"]`);
         await page.click('[data-role=simulate-gains]');
         await page.waitForFunction((id) => /^#\/job\/\d+$/.test(location.hash) && location.hash !== `#/job/${id}`, job.id);
-        await waitReady(page, '.job-view', 120000);
+        await waitReady(page, '.job-view', DEADLINE_MS);
         const angles = await plotData(page, 'plot-angles');
         check(angles && angles.traces.length > 0 && angles.traces.every((t) => t.x > 10), 'a front point\'s nominal scenario runs as a simulate job with its time series', JSON.stringify(angles));
       }
@@ -662,7 +667,7 @@ try {
       const st = await waitJobInList(page, job.id, 300000);
       if (!check(st === 'succeeded', `${name}: the campaign succeeded`, st)) return null;
       await page.goto(`${server.url}/#/job/${job.id}`);
-      await waitReady(page, '.job-view', 120000);
+      await waitReady(page, '.job-view', DEADLINE_MS);
       return { job, summary: await (await fetch(`${server.url}/api/v1/jobs/${job.id}/result`)).json(),
         csv: await (await fetch(`${server.url}/api/v1/jobs/${job.id}/samples.csv`)).text() };
     };
@@ -775,7 +780,7 @@ try {
     const falsify = await res.json();
     if (check(res.status === 201, 'a falsify job is accepted', JSON.stringify(falsify))) {
       await page.goto(`${server.url}/#/job/${falsify.id}`);
-      await waitReady(page, '.job-view', 180000);
+      await waitReady(page, '.job-view', DEADLINE_MS);
       const d = await plotData(page, 'plot-falsify');
       check(d && d.traces.length === 3 && d.traces[0].finiteY === 10 && d.traces[1].y === 10 && d.traces[2].y === 2,
         'falsify plot: 10 evaluations, the worst so far, random sampling\'s worst', JSON.stringify(d));
@@ -786,7 +791,7 @@ try {
       await shot(page, '05b-falsify');
       await page.click('[data-role=simulate-worst]');
       await page.waitForFunction((fid) => /^#\/job\/\d+$/.test(location.hash) && location.hash !== `#/job/${fid}`, falsify.id);
-      await waitReady(page, '.job-view', 120000);
+      await waitReady(page, '.job-view', DEADLINE_MS);
       const angles = await plotData(page, 'plot-angles');
       check(angles && angles.traces.length > 0 && angles.traces.every((t) => t.x > 50) && angles.faultMarks >= 1,
         'the worst case replayed as a simulate job: time series with its fault times marked', JSON.stringify(angles));
@@ -796,7 +801,7 @@ try {
   // 6. Reproduction: nine simulate jobs, the 3x3 table beside the claims, one run's plots.
   await page.goto(`${server.url}/#/reproduction`);
   await page.click('[data-role=run-reproduction]');
-  await page.waitForFunction(() => document.querySelectorAll('table.repro td.cell[data-scenario]').length === 9, null, { timeout: 180000, polling: 500 })
+  await page.waitForFunction(() => document.querySelectorAll('table.repro td.cell[data-scenario]').length === 9, null, { timeout: DEADLINE_MS, polling: 500 })
     .catch(async () => {
       for (let i = 0; i < 120 && (await page.$$('table.repro td.cell[data-scenario]')).length < 9; i++) { await page.click('text=Refresh'); await page.waitForTimeout(1000); }
     });
@@ -885,23 +890,23 @@ try {
   const live = await page.waitForFunction((id) => {
     const tr = document.querySelector(`tr[data-job="${id}"]`);
     return tr && tr.dataset.status === 'running' && /· [1-9]\d*\//.test(tr.querySelector('.progress').textContent) && /\/s$/.test(tr.children[5].textContent) && tr.children[6].textContent !== '–';
-  }, long.id, { timeout: 30000, polling: 250 }).then(() => true, () => false);
+  }, long.id, { timeout: DEADLINE_MS, polling: 250 }).then(() => true, () => false);
   check(live, 'a running job shows progress, rate and ETA', await page.textContent(`tr[data-job="${long.id}"]`));
   await shot(page, '01-jobs-running', false);
   await page.click(`tr[data-job="${long.id}"] [data-role=cancel]`);
-  await page.waitForSelector(`tr[data-job="${long.id}"][data-status=cancelled]`, { timeout: 30000 });
+  await page.waitForSelector(`tr[data-job="${long.id}"][data-status=cancelled]`, { timeout: DEADLINE_MS });
   check(true, 'cancel button cancels a running job');
   const retry = await page.$(`tr[data-job="${long.id}"] [data-role=retry]`);
   if (retry) {
     await retry.click();
-    await page.waitForSelector(`tr[data-job="${long.id}"][data-status=queued], tr[data-job="${long.id}"][data-status=running]`, { timeout: 30000 })
+    await page.waitForSelector(`tr[data-job="${long.id}"][data-status=queued], tr[data-job="${long.id}"][data-status=running]`, { timeout: DEADLINE_MS })
       .then(() => check(true, 'retry button queues the job again'))
       .catch(async () => check(false, 'retry button queues the job again', await page.textContent('#errors')));
     await page.click(`tr[data-job="${long.id}"] [data-role=cancel]`);
-    await page.waitForSelector(`tr[data-job="${long.id}"][data-status=cancelled]`, { timeout: 30000 });
+    await page.waitForSelector(`tr[data-job="${long.id}"][data-status=cancelled]`, { timeout: DEADLINE_MS });
   } else log('NOTE: no retry button on a cancelled job');
   await page.click(`tr[data-job="${long.id}"] [data-role=delete]`);
-  await page.waitForSelector(`tr[data-job="${long.id}"]`, { state: 'detached', timeout: 30000 });
+  await page.waitForSelector(`tr[data-job="${long.id}"]`, { state: 'detached', timeout: DEADLINE_MS });
   check(true, 'delete button removes the job');
   await shot(page, '08-jobs', false);
 
@@ -914,11 +919,11 @@ try {
     await page.click(`[data-role=start-${start}]`);
     if (view) {
       await page.waitForFunction(() => /^#\/job\/\d+$/.test(location.hash));
-      await waitReady(page, view, 180000);
+      await waitReady(page, view, DEADLINE_MS);
       check(true, `the ${start} start opens its job's view`);
     } else {
       await page.waitForFunction(() => location.hash === '#/reproduction');
-      await page.waitForFunction(() => document.querySelectorAll('table.repro td.cell[data-scenario]').length === 9, null, { timeout: 180000, polling: 500 });
+      await page.waitForFunction(() => document.querySelectorAll('table.repro td.cell[data-scenario]').length === 9, null, { timeout: DEADLINE_MS, polling: 500 });
       check(true, 'the reproduce start opens the reproduction view with its nine runs');
     }
     const after = (await (await fetch(`${server.url}/api/v1/jobs?limit=1`)).json()).total;

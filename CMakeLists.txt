@@ -13,7 +13,7 @@ include(GNUInstallDirs)  # install layout: bin/, include/, lib/cmake/ftclab, sha
 
 # Off by default: a binary built on a login node must run on every node of a
 # cluster. The lane kernels pick their instruction set at run time
-# (core/lanes/simd_target.hpp) whatever this says.
+# (core/simd/simd_target.hpp) whatever this says.
 option(FTCLAB_NATIVE "Compile for the building machine's CPU (-march=native)" OFF)
 option(FTCLAB_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(FTCLAB_BUILD_TESTS "Build the tests" ON)
@@ -28,7 +28,7 @@ option(FTCLAB_FUZZ "Build the libFuzzer harnesses (tests/fuzz; needs clang++); a
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # No multiply-add contraction anywhere: a lone run and its SIMD lane must do
-# the same roundings (core/lanes/lane_ops.hpp), and -march=native must not
+# the same roundings (core/simd/lane_ops.hpp), and -march=native must not
 # change results.
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
 # GCC 12 reports Eigen's fixed-size AVX-512 packet code as out of bounds or

@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "core/lanes/lane_simulate.hpp"
+#include "core/loop/lane_simulate.hpp"
 #include "core/reproduce/paper.hpp"
 
 namespace {

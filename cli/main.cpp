@@ -12,7 +12,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/process_ranks.hpp"
-#include "core/lanes/simd_target.hpp"
+#include "core/loop/lane_kernels.hpp"
 #include "core/plugins/plugin_loader.hpp"
 #include "core/util/error.hpp"
 

@@ -3,11 +3,13 @@ file(GLOB FTCLAB_CONTROLLER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_library(ftclab_core STATIC
   ${FTCLAB_CONTROLLER_SOURCES}
   faults/actuator_faults.cpp
-  lanes/lane_kernels_scalar.cpp
-  lanes/lane_simulate.cpp
-  lanes/simd_target.cpp
+  loop/lane_kernels.cpp
+  loop/lane_kernels_scalar.cpp
+  loop/lane_simulate.cpp
+  loop/simulate.cpp
   model/robot_geometry.cpp
   model/robot_model.cpp
+  model/robot_params.cpp
   model/urdf_robot.cpp
   plugins/plugin_loader.cpp
   reproduce/paper.cpp
@@ -16,8 +18,8 @@ add_library(ftclab_core STATIC
   scenario/scenario_fields.cpp
   scenario/scenario_json.cpp
   scenario/scenario_schema.cpp
+  simd/simd_target.cpp
   sim/metrics.cpp
-  sim/simulate.cpp
   sim/trace.cpp
   util/atomic_file.cpp
   util/json_file.cpp
@@ -39,7 +41,7 @@ target_compile_definitions(ftclab_core PUBLIC EIGEN_DONT_VECTORIZE)
 
 # The SIMD lane kernels, one file per x86 instruction set, each compiled with
 # that set's flags only (the rest of the build stays portable) and called
-# only on a CPU that has it (lanes/simd_target.cpp).
+# only on a CPU that has it (simd/simd_target.cpp, loop/lane_kernels.cpp).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   find_path(XSIMD_INCLUDE_DIR xsimd/xsimd.hpp REQUIRED)
   set(FTCLAB_LANE_FLAGS_sse2 "")
@@ -48,7 +50,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   set(FTCLAB_LANE_FLAGS_avx512 -mavx512f -mavx512cd -mavx512dq -mavx512bw -mavx512vl
       $<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized>)
   foreach(target sse2 avx2 avx512)
-    add_library(ftclab_lanes_${target} OBJECT lanes/lane_kernels_${target}.cpp)
+    add_library(ftclab_lanes_${target} OBJECT loop/lane_kernels_${target}.cpp)
     target_include_directories(ftclab_lanes_${target} PRIVATE ${PROJECT_SOURCE_DIR} ${XSIMD_INCLUDE_DIR})
     target_link_libraries(ftclab_lanes_${target} PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
     target_compile_definitions(ftclab_lanes_${target} PRIVATE EIGEN_DONT_VECTORIZE)
@@ -62,7 +64,7 @@ endif()
 # both, one kernel file took over ten minutes to compile.
 if(FTCLAB_SANITIZE OR FTCLAB_FUZZ)
   target_compile_definitions(ftclab_core PRIVATE FTCLAB_LANES_NO_FORCED_INLINE)
-  set_source_files_properties(lanes/lane_kernels_scalar.cpp lanes/lane_simulate.cpp PROPERTIES COMPILE_OPTIONS -g1)
+  set_source_files_properties(loop/lane_kernels_scalar.cpp loop/lane_simulate.cpp PROPERTIES COMPILE_OPTIONS -g1)
   foreach(target sse2 avx2 avx512)
     if(TARGET ftclab_lanes_${target})
       target_compile_definitions(ftclab_lanes_${target} PRIVATE FTCLAB_LANES_NO_FORCED_INLINE)

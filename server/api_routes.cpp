@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "core/controllers/registry_json.hpp"
-#include "core/lanes/simd_target.hpp"
+#include "core/loop/lane_kernels.hpp"
 #include "server/document_schemas.hpp"
 #include "core/util/json_reader.hpp"
 #include "core/util/json_text.hpp"
@@ -76,7 +76,7 @@ NormalisedSpec read_spec(Service& s, JobKind kind, const json& body) {
   }
 }
 
-// The lane kernels' instruction set (core/lanes/simd_target.hpp).
+// The lane kernels' instruction set (core/loop/lane_kernels.hpp).
 json simd_json() {
   json available = json::array();
   for (SimdTarget t : available_simd_targets()) available.push_back(to_string(t));

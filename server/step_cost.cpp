@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "core/lanes/lane_simulate.hpp"
+#include "core/loop/lane_simulate.hpp"
 
 namespace ftclab::server {
 namespace {

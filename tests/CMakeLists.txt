@@ -75,6 +75,10 @@ if(TARGET allocation_test)
   target_compile_definitions(allocation_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 endif()
 
+# The layers of core/ (docs/architecture-layers.md): no include cycle between
+# its folders, no include of a file that does not exist. Reads the sources only.
+add_test(NAME layering_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.sh ${PROJECT_SOURCE_DIR})
+
 # The CLI, end to end: exit codes, outputs, atomicity.
 add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:ftclab>
                                     ${PROJECT_SOURCE_DIR}/examples)

@@ -12,10 +12,10 @@
 #include <new>
 
 #include "core/controllers/registry.hpp"
-#include "core/lanes/lane_simulate.hpp"
-#include "core/lanes/simd_target.hpp"
+#include "core/loop/lane_simulate.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/sim/simulate.hpp"
+#include "core/simd/simd_target.hpp"
 
 namespace {
 std::atomic<long long> g_allocations{0};

@@ -7,7 +7,7 @@
 #include <limits>
 #include <random>
 
-#include "core/util/fast_sincos.hpp"
+#include "core/simd/fast_sincos.hpp"
 
 namespace ftclab {
 namespace {

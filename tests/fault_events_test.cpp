@@ -15,7 +15,7 @@
 
 #include "core/controllers/registry.hpp"
 #include "core/faults/actuator_faults.hpp"
-#include "core/lanes/lane_simulate.hpp"
+#include "core/loop/lane_simulate.hpp"
 #include "core/sim/simulate.hpp"
 #include "tests/spatial_robots.hpp"
 

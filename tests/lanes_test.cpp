@@ -11,13 +11,14 @@
 #include <random>
 
 #include "core/controllers/registry.hpp"
-#include "core/lanes/lane_ops.hpp"
-#include "core/lanes/lane_ops_xsimd.hpp"
-#include "core/lanes/lane_simulate.hpp"
+#include "core/simd/lane_ops.hpp"
+#include "core/simd/lane_ops_xsimd.hpp"
+#include "core/loop/lane_kernels.hpp"
+#include "core/loop/lane_simulate.hpp"
 #include "core/montecarlo/campaign_spec.hpp"
 #include "core/montecarlo/runner.hpp"
 #include "core/reproduce/paper.hpp"
-#include "core/util/fast_sincos.hpp"
+#include "core/simd/fast_sincos.hpp"
 
 namespace ftclab {
 namespace {

@@ -1,7 +1,7 @@
-// The one RK4 stepper (core/sim/rk4.hpp) against closed forms: the tableau
+// The one RK4 stepper (core/loop/rk4.hpp) against closed forms: the tableau
 // (a linear system's step is the Taylor polynomial of degree 4, a quadrature
 // is Simpson's rule), the order (4), and a held component left alone.
-#include "core/sim/rk4.hpp"
+#include "core/loop/rk4.hpp"
 
 #include <gtest/gtest.h>
 

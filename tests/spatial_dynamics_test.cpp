@@ -9,8 +9,8 @@
 
 #include "core/dynamics/dynamics.hpp"
 #include "core/dynamics/spatial_dynamics.hpp"
+#include "core/loop/spatial_plant.hpp"
 #include "core/model/robot_model.hpp"
-#include "core/sim/spatial_plant.hpp"
 #include "tests/spatial_robots.hpp"
 
 namespace ftclab {

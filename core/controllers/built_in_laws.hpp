@@ -4,7 +4,7 @@
 // registry's (the first is the default controller) and the lane kernel
 // table's. A new built-in law is its two files and one line here; the lane
 // kernels check its gains and states against a lane block's room at compile
-// time (core/lanes/planar_lanes.hpp).
+// time (core/loop/planar_lanes.hpp).
 #pragma once
 
 #include <algorithm>

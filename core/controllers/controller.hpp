@@ -12,8 +12,8 @@
 
 #include <Eigen/Core>
 
+#include "core/controllers/controller_params.hpp"
 #include "core/model/dims.hpp"
-#include "core/scenario/scenario.hpp"
 
 namespace ftclab {
 

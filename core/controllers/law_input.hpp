@@ -1,12 +1,13 @@
 // What a built-in control law sees at one evaluation, for one run (T =
-// double) or a batch of runs in SIMD lanes (core/lanes/lane_ops.hpp). The laws
+// double) or a batch of runs in SIMD lanes (core/simd/lane_ops.hpp). The laws
 // (aftc_law.hpp, ...) are written once on T: the controllers of the registry
 // call them with double, the lane kernels with a batch, so a lane's torque is
 // the lone run's to the last bit.
 #pragma once
 
-#include "core/lanes/lane_ops.hpp"
-#include "core/scenario/scenario.hpp"
+#include "core/controllers/controller_params.hpp"
+#include "core/model/max_links.hpp"
+#include "core/simd/lane_ops.hpp"
 
 namespace ftclab {
 

@@ -21,7 +21,7 @@
 
 #include "core/model/dims.hpp"
 #include "core/model/robot_model.hpp"
-#include "core/util/fast_sincos.hpp"
+#include "core/simd/fast_sincos.hpp"
 
 namespace ftclab {
 

@@ -26,7 +26,7 @@
 
 #include "core/model/dims.hpp"
 #include "core/model/spatial_robot.hpp"
-#include "core/util/fast_sincos.hpp"
+#include "core/simd/fast_sincos.hpp"
 
 namespace ftclab {
 

@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-#include "core/scenario/scenario.hpp"
+#include "core/model/max_links.hpp"
 
 namespace ftclab {
 

@@ -4,8 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/model/robot_params.hpp"
 #include "core/model/spatial_robot.hpp"
-#include "core/scenario/scenario.hpp"
 
 namespace ftclab {
 

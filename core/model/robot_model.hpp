@@ -4,7 +4,7 @@
 
 #include <Eigen/Core>
 
-#include "core/scenario/scenario.hpp"
+#include "core/model/robot_params.hpp"
 
 namespace ftclab {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/scenario/scenario.hpp"
+#include "core/model/robot_params.hpp"
 
 namespace ftclab {
 

@@ -6,6 +6,7 @@
 
 #include <omp.h>
 
+#include "core/loop/lane_simulate.hpp"
 #include "core/montecarlo/dispersion.hpp"
 #include "core/montecarlo/ranks.hpp"
 #include "core/montecarlo/reliability_campaign.hpp"
@@ -13,7 +14,6 @@
 #include "core/montecarlo/statistics.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/util/error.hpp"
-#include "core/lanes/lane_simulate.hpp"
 
 namespace ftclab {
 namespace {

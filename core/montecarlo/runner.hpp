@@ -71,7 +71,7 @@ struct RunOptions {
   // and skipped while another call is running; then once with `finished`
   // from the calling thread. Exceptions are swallowed.
   std::function<void(const CampaignProgress&)> progress;
-  // Empty: the lane batches of core/lanes (simulate_batch), whose results
+  // Empty: the lane batches of core/loop (simulate_batch), whose results
   // are those of ftclab::simulate. A simulator given here runs every
   // scenario alone.
   Simulator simulator;

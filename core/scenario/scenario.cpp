@@ -1,10 +1,6 @@
 #include "core/scenario/scenario.hpp"
 
-#include "core/model/spatial_robot.hpp"
-
 namespace ftclab {
-
-int RobotParams::n() const { return spatial ? spatial->n() : static_cast<int>(links.size()); }
 
 // These spellings are the JSON enum values; scenario_json.cpp parses by them.
 const char* to_string(FaultKind k) {

@@ -1,68 +1,24 @@
 // The scenario: every input of one closed-loop simulation, with defaults equal
 // to the source paper's setup. This struct is the single source of truth for
-// the scenario schema; scenario_json.cpp maps it to and from JSON.
+// the scenario schema; scenario_json.cpp maps it to and from JSON. The robot
+// (core/model/robot_params.hpp) and the controller
+// (core/controllers/controller_params.hpp) are declared in the layers that own
+// them, so that those layers need not include the scenario.
 #pragma once
 
 #include <cmath>
 #include <limits>
-#include <map>
-#include <memory>
 #include <string>
-#include <string_view>
 #include <vector>
+
+#include "core/controllers/controller_params.hpp"
+#include "core/model/robot_params.hpp"
 
 namespace ftclab {
 
-inline constexpr int kMaxLinks = 20;
 // Fault events of one scenario, at most: each is checked at every step, and a
 // list of thousands is a mistake or an attack, not a study.
 inline constexpr int kMaxFaults = 1000;
-
-struct BaseParams {
-  double mass = 40.0;         // m0 [kg]
-  double inertia = 34.0;      // J0 about the base mass centre [kg m^2]
-  double joint_offset = 1.0;  // a0: distance from base mass centre to joint 1 [m]
-};
-
-struct LinkParams {
-  double length = 3.0;   // l_i [m]
-  double mass = 3.0;     // m_i [kg]
-  double inertia = 1.0;  // J_i about the link's own mass centre [kg m^2]
-  double com = 1.5;      // c_i: joint to mass centre along the link [m] (JSON default l_i/2)
-};
-
-struct SpatialRobot;  // core/model/spatial_robot.hpp
-
-// A planar robot (base and links), or a spatial one given as URDF: then
-// `urdf` holds the document and `spatial` the robot read from it (shared by
-// every copy of the scenario), and base and links are unused.
-// Which joints of a URDF the controller drives, and where the others stay.
-struct UrdfJointChoice {
-  // In the controller's order; empty: every revolute and continuous joint, in
-  // document order. Any other movable joint is locked.
-  std::vector<std::string> actuated;
-  std::map<std::string, double> locked_positions;  // joint -> position [rad or m]; absent: 0
-};
-
-inline constexpr int kMaxLockedJoints = 1000;  // robot.locked_positions entries (a URDF's movable joints, at most)
-
-struct RobotParams {
-  BaseParams base;
-  std::vector<LinkParams> links{LinkParams{}, LinkParams{}};
-  std::string urdf;
-  UrdfJointChoice urdf_joints;
-  std::shared_ptr<const SpatialRobot> spatial;
-  bool is_spatial() const { return spatial != nullptr; }
-  int n() const;  // joints
-};
-
-// The true plant is the nominal robot with these factors on masses and inertias.
-struct PlantScales {
-  double base_mass_scale = 1.0;
-  double base_inertia_scale = 1.0;
-  std::vector<double> link_mass_scale{1.0, 1.0};
-  std::vector<double> link_inertia_scale{1.0, 1.0};
-};
 
 struct InitialState {
   double base_angle = 0.0;                  // theta0 [rad]
@@ -109,23 +65,6 @@ struct ActuatorParams {
 struct SensorParams {
   double angle_noise_std = 0.0;  // [rad], held per step
   double rate_noise_std = 0.0;   // [rad/s], held per step
-};
-
-// The controller: a type registered in core/controllers/registry.hpp and its
-// gains in the order of that type's description, one value for a scalar gain
-// and n for a per-joint gain. The default is the registry's default controller
-// (the paper's AFTC) with its default gains for 2 links.
-struct ControllerParams {
-  ControllerParams();
-  std::string type;
-  std::vector<std::vector<double>> gains;
-
-  // The values of gain `name` of this type; throws std::invalid_argument when
-  // the type has no such gain.
-  const std::vector<double>& gain(std::string_view name) const;
-  std::vector<double>& gain(std::string_view name);
-  // Sets every value of gain `name` (each joint of a per-joint gain).
-  void set_gain(std::string_view name, double value);
 };
 
 struct SimulationParams {

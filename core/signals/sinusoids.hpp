@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "core/scenario/scenario.hpp"
-#include "core/util/fast_sincos.hpp"
+#include "core/simd/fast_sincos.hpp"
 
 namespace ftclab {
 

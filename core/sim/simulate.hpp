@@ -26,9 +26,9 @@ struct SimOptions {
 
 inline constexpr long long kCancelCheckSteps = 1024;
 
-// What every simulator (simulate.cpp's and the lanes', core/lanes) shares:
-// a run diverges once |q_i| or |qdot_i| exceeds this bound [rad, rad/s], or a
-// controller state is not finite.
+// What every simulator (core/loop/simulate.cpp's and the lanes',
+// core/loop/lane_simulate.cpp) shares: a run diverges once |q_i| or |qdot_i|
+// exceeds this bound [rad, rad/s], or a controller state is not finite.
 inline constexpr double kDivergenceBound = 1e3;
 // The noise streams of one run: the draw for joint i at step k is
 // random_normal(seed, stream + i, k) (core/util/random.hpp).

@@ -1,8 +1,8 @@
 // The lane kernels on xsimd::batch<double, xsimd::avx2>. Built with this
 // instruction set's flags (core/CMakeLists.txt) and called only when the CPU
-// has it (simd_target.cpp); everything it instantiates is on its own batch type.
-#include "core/lanes/lane_ops_xsimd.hpp"
-#include "core/lanes/planar_lanes.hpp"
+// has it (core/simd/simd_target.cpp); everything it instantiates is on its own batch type.
+#include "core/simd/lane_ops_xsimd.hpp"
+#include "core/loop/planar_lanes.hpp"
 
 namespace ftclab {
 

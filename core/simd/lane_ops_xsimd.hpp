@@ -7,7 +7,7 @@
 
 #include <xsimd/xsimd.hpp>
 
-#include "core/lanes/lane_ops.hpp"
+#include "core/simd/lane_ops.hpp"
 
 namespace ftclab::lanes {
 

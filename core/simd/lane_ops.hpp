@@ -13,7 +13,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "core/util/lane_inline.hpp"
+#include "core/simd/lane_inline.hpp"
 
 namespace ftclab::lanes {
 
@@ -58,7 +58,7 @@ T sgn(const T& x) {
 // hold that integer in two's complement.
 inline constexpr double kRoundMagic = 6755399441055744.0;
 
-// sin and cos of one angle together (see core/util/fast_sincos.hpp for the
+// sin and cos of one angle together (see core/simd/fast_sincos.hpp for the
 // method and its accuracy). Arguments beyond 1e5 rad, and non-finite ones, go
 // to the C library lane by lane.
 

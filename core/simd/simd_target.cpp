@@ -1,18 +1,11 @@
-#include "core/lanes/simd_target.hpp"
+#include "core/simd/simd_target.hpp"
 
 #include <atomic>
 #include <cstdlib>
 #include <stdexcept>
+#include <string>
 
 namespace ftclab {
-
-// One per kernel file (lane_kernels_*.cpp); the x86 ones exist in x86 builds only.
-const LaneKernelTable& lane_kernels_scalar();
-#if defined(FTCLAB_LANES_X86)
-const LaneKernelTable& lane_kernels_sse2();
-const LaneKernelTable& lane_kernels_avx2();
-const LaneKernelTable& lane_kernels_avx512();
-#endif
 
 namespace {
 
@@ -25,7 +18,7 @@ SimdTarget target_from_environment() {
   if (!t) throw std::runtime_error(std::string("FTCLAB_SIMD=") + v + ": expected scalar, sse2, avx2 or avx512");
   if (!simd_target_available(*t))
     throw std::runtime_error(std::string("FTCLAB_SIMD=") + v + ": this CPU or build does not have it (available: " +
-                             simd_summary().substr(simd_summary().find("available: ") + 11));
+                             available_simd_targets_text() + ")");
   return *t;
 }
 
@@ -71,6 +64,15 @@ std::vector<SimdTarget> available_simd_targets() {
   return out;
 }
 
+std::string available_simd_targets_text() {
+  std::string text;
+  for (SimdTarget t : available_simd_targets()) {
+    if (!text.empty()) text += ", ";
+    text += to_string(t);
+  }
+  return text;
+}
+
 SimdTarget active_simd_target() {
   const int f = forced.load(std::memory_order_relaxed);
   if (f >= 0) return static_cast<SimdTarget>(f);
@@ -82,35 +84,6 @@ void set_simd_target(SimdTarget t) {
   if (!simd_target_available(t))
     throw std::runtime_error(std::string("SIMD target ") + to_string(t) + " is not available here");
   forced.store(static_cast<int>(t), std::memory_order_relaxed);
-}
-
-std::string simd_summary() {
-  std::string available;
-  for (SimdTarget t : available_simd_targets()) {
-    if (!available.empty()) available += ", ";
-    available += to_string(t);
-  }
-  std::string active;
-  try {
-    const SimdTarget t = active_simd_target();
-    active = std::string(to_string(t)) + " (" + std::to_string(lane_kernels(t).width) + " lanes per register; ";
-  } catch (const std::exception& e) {
-    active = std::string("invalid: ") + e.what() + " (";
-  }
-  return active + "available: " + available + ")";
-}
-
-const LaneKernelTable& lane_kernels(SimdTarget t) {
-  if (!simd_target_available(t))
-    throw std::runtime_error(std::string("SIMD target ") + to_string(t) + " is not available here");
-  switch (t) {
-#if defined(FTCLAB_LANES_X86)
-    case SimdTarget::sse2: return lane_kernels_sse2();
-    case SimdTarget::avx2: return lane_kernels_avx2();
-    case SimdTarget::avx512: return lane_kernels_avx512();
-#endif
-    default: return lane_kernels_scalar();
-  }
 }
 
 }  // namespace ftclab

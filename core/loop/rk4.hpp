@@ -1,7 +1,7 @@
 // The classical fourth-order Runge-Kutta step, written once for every closed
 // loop, apart from the system it steps (odeint's design): a lone run
 // (simulate.cpp, Eigen vectors of double) and a chunk of lanes
-// (core/lanes/planar_lanes.hpp, arrays of SIMD batches) each bring a System,
+// (core/loop/planar_lanes.hpp, arrays of SIMD batches) each bring a System,
 //
 //   using Scalar, State, Rates;
 //   void rates(Rk4Stage at, const State& x, Rates& k);
@@ -17,7 +17,7 @@
 // controller out and its update() leaves the controller state alone.
 #pragma once
 
-#include "core/util/lane_inline.hpp"
+#include "core/simd/lane_inline.hpp"
 
 namespace ftclab {
 

@@ -1,4 +1,4 @@
-#include "core/lanes/lane_simulate.hpp"
+#include "core/loop/lane_simulate.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,8 @@
 
 #include "core/controllers/registry.hpp"
 #include "core/faults/actuator_faults.hpp"
-#include "core/lanes/planar_lanes.hpp"
+#include "core/loop/lane_kernels.hpp"
+#include "core/loop/planar_lanes.hpp"
 #include "core/model/robot_model.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/signals/disturbance.hpp"

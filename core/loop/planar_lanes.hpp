@@ -1,5 +1,5 @@
 // The planar closed loop of one RK4 step, written once on the lane type T:
-// double for a lone run, a SIMD batch for lanes (lane_ops.hpp). Same
+// double for a lone run, a SIMD batch for lanes (core/simd/lane_ops.hpp). Same
 // equations as core/dynamics/dynamics.hpp (see there and docs/model.md), on
 // fixed-size arrays, with every sum in a fixed left-to-right order so that a
 // lane and a lone run give the same bits.
@@ -7,9 +7,9 @@
 
 #include <cmath>
 
-#include "core/lanes/lane_block.hpp"
-#include "core/lanes/lane_ops.hpp"
-#include "core/sim/rk4.hpp"
+#include "core/loop/lane_block.hpp"
+#include "core/simd/lane_ops.hpp"
+#include "core/loop/rk4.hpp"
 
 namespace ftclab::lanes {
 
@@ -300,7 +300,7 @@ class Chunk {
     for (int k = 0; k < Q; ++k) out.dq[k] = x.dq[k];
   }
 
-  // The chunk over one step, as the RK4 stepper sees it (core/sim/rk4.hpp):
+  // The chunk over one step, as the RK4 stepper sees it (core/loop/rk4.hpp):
   // held, the torque held over the step (sampled-data), else the controller
   // is part of the state and its first stage's torque goes to tau1.
   struct Interval {

@@ -1,5 +1,5 @@
 // sin and cos of one angle together (written once on the lane type in
-// core/lanes/lane_ops.hpp, so that SIMD lanes compute the same bits), about twice as fast as the C library for
+// core/simd/lane_ops.hpp, so that SIMD lanes compute the same bits), about twice as fast as the C library for
 // the moderate arguments of the time-step loop, within 2 ulp of it
 // (tests/fast_sincos_test.cpp). Cody-Waite reduction by pi/2 with a three-part
 // constant, then the Taylor series of sin and cos on [-pi/4, pi/4] truncated
@@ -9,7 +9,7 @@
 
 #include <cmath>
 
-#include "core/lanes/lane_ops.hpp"
+#include "core/simd/lane_ops.hpp"
 
 namespace ftclab {
 

@@ -1,5 +1,5 @@
 // The lane kernels on T = double: a lone run's arithmetic, and the "scalar" target.
-#include "core/lanes/planar_lanes.hpp"
+#include "core/loop/planar_lanes.hpp"
 
 namespace ftclab {
 

@@ -6,11 +6,11 @@
 
 #include "core/controllers/registry.hpp"
 #include "core/faults/actuator_faults.hpp"
-#include "core/lanes/lane_simulate.hpp"
+#include "core/loop/lane_simulate.hpp"
+#include "core/loop/planar_plant.hpp"
+#include "core/loop/rk4.hpp"
+#include "core/loop/spatial_plant.hpp"
 #include "core/scenario/scenario_json.hpp"
-#include "core/sim/planar_plant.hpp"
-#include "core/sim/rk4.hpp"
-#include "core/sim/spatial_plant.hpp"
 #include "core/signals/disturbance.hpp"
 #include "core/signals/reference.hpp"
 
@@ -333,7 +333,7 @@ SimResult simulate(const Scenario& scenario, const SimOptions& options) {
   // arrays of length n among them): nothing below reads past an array.
   validate(scenario);
   // Planar robots of 1 to 3 links under a built-in law run on the lane
-  // kernels' arithmetic (core/lanes), so that a lone run and its lane agree.
+  // kernels' arithmetic (core/loop/planar_lanes.hpp), so that a lone run and its lane agree.
   if (runs_in_lanes(scenario)) return simulate_lone(scenario, options);
   return dispatch_links(scenario.n(), [&]<int N>() {
     if (scenario.robot.is_spatial()) return Simulator<N, SpatialPlant<N>>(scenario, options).run();

@@ -1,6 +1,6 @@
 // Runs in SIMD lanes: planar robots of 1 to 3 links under a built-in law
 // (every built-in law, built_in_laws.hpp) step in batches of up to kBatchLanes samples
-// on the kernels of the active instruction set (core/simd/simd_target.hpp). A lone run
+// on the kernels of the active instruction set (lane_kernels.hpp). A lone run
 // of such a scenario (simulate(), with or without a trace) is the same
 // driver on the T = double kernels, so a sample's metrics are the same bits
 // whichever way, and next to whichever samples, it ran.
@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "core/loop/lane_kernels.hpp"
 #include "core/sim/simulate.hpp"
-#include "core/simd/simd_target.hpp"
 
 namespace ftclab {
 

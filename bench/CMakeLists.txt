@@ -5,6 +5,11 @@ target_link_libraries(ftclab_bench PRIVATE ftclab::core benchmark::benchmark)
 add_executable(montecarlo_bench montecarlo_bench.cpp)
 target_link_libraries(montecarlo_bench PRIVATE ftclab::montecarlo benchmark::benchmark)
 
+# A sample's setup: typed setters against the JSON route (planar and 7-joint URDF campaigns).
+add_executable(sample_setup_bench sample_setup_bench.cpp)
+target_link_libraries(sample_setup_bench PRIVATE ftclab::montecarlo benchmark::benchmark)
+target_compile_definitions(sample_setup_bench PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+
 # The plugin ABI's overhead: built-in CTC against the same law as a plugin.
 enable_language(C)
 add_library(bench_ctc_plugin MODULE ${PROJECT_SOURCE_DIR}/tests/plugins/ctc_plugin.c)

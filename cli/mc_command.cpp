@@ -136,7 +136,7 @@ int replay_row(const McArgs& args, const CampaignSpec& spec) {
   SimResult result;
   try {
     const Scenario s = campaign_scenario_for(sample_scenario(spec, row.codes.data(), 0), spec.controllers[c]);
-    result = simulate(s, options);
+    result = simulate_validated(s, options);  // sample_scenario validated it
     row.run.metrics = result.metrics;
   } catch (const std::exception& e) {
     row.run.error = message_of(e);

@@ -15,6 +15,7 @@ add_library(ftclab_core STATIC
   scenario/field_schema.cpp
   scenario/scenario_fields.cpp
   scenario/scenario_json.cpp
+  scenario/scenario_setters.cpp
   scenario/scenario_schema.cpp
   sim/metrics.cpp
   sim/simulate.cpp
@@ -80,6 +81,7 @@ add_library(ftclab_montecarlo STATIC
   montecarlo/dispersion.cpp
   montecarlo/results.cpp
   montecarlo/runner.cpp
+  montecarlo/sample_builder.cpp
   montecarlo/sample_codec.cpp
   montecarlo/sample_rows.cpp
   montecarlo/sampling.cpp

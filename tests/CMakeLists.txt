@@ -15,6 +15,7 @@ set(FTCLAB_UNIT_TESTS
   montecarlo_reliability_test
   montecarlo_results_test
   montecarlo_runner_test
+  montecarlo_sample_builder_test
   montecarlo_sampling_test
   montecarlo_sobol_test
   montecarlo_spec_test
@@ -64,13 +65,14 @@ foreach(test ${FTCLAB_UNIT_TESTS})
     add_test(NAME ${test} COMMAND ${test})
   endif()
 endforeach()
-foreach(test lanes_test montecarlo_contenders_test montecarlo_reliability_test montecarlo_results_test montecarlo_runner_test montecarlo_sampling_test
+foreach(test lanes_test montecarlo_contenders_test montecarlo_reliability_test montecarlo_results_test montecarlo_runner_test montecarlo_sample_builder_test montecarlo_sampling_test
              montecarlo_sobol_test montecarlo_spec_test montecarlo_statistics_test reliability_test sobol_test)
   target_link_libraries(${test} PRIVATE ftclab::montecarlo)
 endforeach()
 target_compile_definitions(scenario_json_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 target_compile_definitions(reproduction_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 target_compile_definitions(urdf_robot_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+target_compile_definitions(montecarlo_sample_builder_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 if(TARGET allocation_test)
   target_compile_definitions(allocation_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 endif()

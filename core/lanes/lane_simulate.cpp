@@ -487,7 +487,7 @@ SimResult simulate_lone(const Scenario& s, const SimOptions& options) {
 }
 
 std::vector<BatchRun> simulate_batch(std::span<const Scenario* const> scenarios, const SimOptions& options,
-                                     SimdTarget target) {
+                                     SimdTarget target, Validated validated) {
   std::vector<BatchRun> out(scenarios.size());
   SimOptions untraced = options;
   untraced.record_trace = false;
@@ -497,13 +497,13 @@ std::vector<BatchRun> simulate_batch(std::span<const Scenario* const> scenarios,
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
     const Scenario& s = *scenarios[i];
     try {
-      validate(s);
+      if (validated == Validated::no) validate(s);
       if (runs_in_lanes(s)) {
         shapes[{s.n(), built_in_law_index(s.controller.type), s.simulation.dt, s.steps(), s.simulation.control_period}]
             .push_back(i);
         continue;
       }
-      out[i].result = simulate(s, untraced);
+      out[i].result = simulate_validated(s, untraced);
     } catch (const std::exception& e) {
       out[i].error = message_of(e);
     } catch (...) {

@@ -32,7 +32,9 @@ struct BatchRun {
 // through simulate(). Each result equals simulate(scenarios[i], options);
 // options.record_trace and trace_sink are not supported here (a trace is a
 // lone run). A cancel request interrupts the runs in flight.
+// With Validated::yes every scenario has passed validate() (a campaign's
+// samples) and is not checked again.
 std::vector<BatchRun> simulate_batch(std::span<const Scenario* const> scenarios, const SimOptions& options,
-                                     SimdTarget target = active_simd_target());
+                                     SimdTarget target = active_simd_target(), Validated validated = Validated::no);
 
 }  // namespace ftclab

@@ -60,6 +60,10 @@ std::shared_ptr<const SpatialRobot> read_urdf(const std::string& xml, const std:
                                               const UrdfJointChoice& choice = {},
                                               const std::string& choice_path = "/robot");
 
+// How many URDF documents read_urdf has read in this process, for tests (a
+// campaign reads its robot once, whatever its number of samples).
+long long urdf_parse_count();
+
 // Whether any joint has a limit (per joint, NaN where none).
 inline bool has_limit(const std::vector<double>& per_joint) {
   for (double v : per_joint)

@@ -11,6 +11,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -415,10 +416,15 @@ class TreeBuilder {
   std::map<std::string, bool> reached_;
 };
 
+std::atomic<long long> urdf_parses{0};
+
 }  // namespace
+
+long long urdf_parse_count() { return urdf_parses.load(); }
 
 std::shared_ptr<const SpatialRobot> read_urdf(const std::string& xml, const std::string& path,
                                               const UrdfJointChoice& choice, const std::string& choice_path) {
+  urdf_parses.fetch_add(1, std::memory_order_relaxed);
   if (xml.size() > kMaxUrdfBytes)
     throw SpecError(path, "the URDF document has " + std::to_string(xml.size()) + " bytes, more than the " +
                               std::to_string(kMaxUrdfBytes) + " allowed");

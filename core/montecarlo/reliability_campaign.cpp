@@ -77,6 +77,7 @@ CampaignResult run_reliability_campaign(const CampaignSpec& spec, const RunOptio
   const std::size_t nd = spec.dispersions.size();
   const auto nc = static_cast<long long>(spec.controllers.size());
   long long simulations = 0;
+  const SampleBuilder samples(spec);  // the scenario read once, for every point of every controller
   RunOptions batch_options;
   batch_options.threads = threads;
   batch_options.cancel = options.cancel;
@@ -103,11 +104,11 @@ CampaignResult run_reliability_campaign(const CampaignSpec& spec, const RunOptio
       const bool finished = run_scenarios(
           n,
           [&](std::size_t k) {
-            Scenario s = campaign_scenario_for(sample_scenario(spec, out.rows[first + k].codes.data(), 0), contender);
+            Scenario s = campaign_scenario_for(samples.build(out.rows[first + k].codes.data(), 0), contender);
             evaluation[k] = s.evaluation;
             return s;
           },
-          batch_options, records);
+          batch_options, records, Validated::yes);
       if (!finished) {
         out.rows.resize(first);
         throw Interrupted{};

@@ -11,7 +11,6 @@
 #include "core/montecarlo/reliability_campaign.hpp"
 #include "core/montecarlo/sample_slots.hpp"
 #include "core/montecarlo/statistics.hpp"
-#include "core/scenario/scenario_json.hpp"
 #include "core/util/error.hpp"
 #include "core/lanes/lane_simulate.hpp"
 
@@ -103,15 +102,16 @@ std::string CampaignResult::brief() const {
 }
 
 Scenario sample_scenario(const CampaignSpec& spec, const double* codes, std::uint64_t noise_seed) {
-  nlohmann::json doc = spec.scenario;
-  for (std::size_t d = 0; d < spec.dispersions.size(); ++d)
-    set_by_pointer(doc, spec.dispersions[d].path, draw_json(spec.dispersions[d], codes[d]));
-  if (spec.draws_noise_seed()) doc["simulation"]["seed"] = noise_seed;
-  return scenario_from_json(doc);
+  return SampleBuilder(spec).build(codes, noise_seed);
 }
 
 SampleOutcome run_sample(const CampaignSpec& spec, const Sampler& sampler, long long i, const SimOptions& options,
                          const Simulator& simulator, std::vector<SimResult>* results) {
+  return run_sample(spec, SampleBuilder(spec), sampler, i, options, simulator, results);
+}
+
+SampleOutcome run_sample(const CampaignSpec& spec, const SampleBuilder& samples, const Sampler& sampler, long long i,
+                         const SimOptions& options, const Simulator& simulator, std::vector<SimResult>* results) {
   SampleOutcome out;
   out.index = i;
   out.codes.assign(spec.dispersions.size(), 0.0);
@@ -122,7 +122,7 @@ SampleOutcome run_sample(const CampaignSpec& spec, const Sampler& sampler, long 
   try {
     draw_sample(spec, sampler, i, out.codes.data());
     if (spec.draws_noise_seed()) out.noise_seed = sample_noise_seed(spec.seed, i);
-    base = sample_scenario(spec, out.codes.data(), out.noise_seed);
+    base = samples.build(out.codes.data(), out.noise_seed);
   } catch (const std::exception& e) {
     build_error = message_of(e);
   }
@@ -134,7 +134,7 @@ SampleOutcome run_sample(const CampaignSpec& spec, const Sampler& sampler, long 
     }
     try {
       const Scenario s = campaign_scenario_for(base, spec.controllers[c]);
-      SimResult r = simulator ? simulator(s, options) : simulate(s, options);
+      SimResult r = simulator ? simulator(s, options) : simulate_validated(s, options);
       if (r.interrupted) {
         out.interrupted = true;
         return out;
@@ -153,9 +153,15 @@ SampleOutcome run_sample(const CampaignSpec& spec, const Sampler& sampler, long 
 std::vector<SampleOutcome> run_samples(const CampaignSpec& spec, const Sampler& sampler,
                                        const std::vector<long long>& indices, const SimOptions& options,
                                        const Simulator& simulator) {
+  return run_samples(spec, SampleBuilder(spec), sampler, indices, options, simulator);
+}
+
+std::vector<SampleOutcome> run_samples(const CampaignSpec& spec, const SampleBuilder& samples, const Sampler& sampler,
+                                       const std::vector<long long>& indices, const SimOptions& options,
+                                       const Simulator& simulator) {
   std::vector<SampleOutcome> outs;
   if (simulator) {
-    for (long long i : indices) outs.push_back(run_sample(spec, sampler, i, options, simulator));
+    for (long long i : indices) outs.push_back(run_sample(spec, samples, sampler, i, options, simulator));
     return outs;
   }
   const std::size_t count = indices.size();
@@ -170,7 +176,7 @@ std::vector<SampleOutcome> run_samples(const CampaignSpec& spec, const Sampler& 
     try {
       draw_sample(spec, sampler, out.index, out.codes.data());
       if (spec.draws_noise_seed()) out.noise_seed = sample_noise_seed(spec.seed, out.index);
-      bases[j] = sample_scenario(spec, out.codes.data(), out.noise_seed);
+      bases[j] = samples.build(out.codes.data(), out.noise_seed);
     } catch (const std::exception& e) {
       build_errors[j] = message_of(e);
     }
@@ -194,7 +200,9 @@ std::vector<SampleOutcome> run_samples(const CampaignSpec& spec, const Sampler& 
     }
     std::vector<const Scenario*> pointers;
     for (const Scenario& s : scenarios) pointers.push_back(&s);
-    std::vector<BatchRun> runs = simulate_batch(pointers, options);
+    // Each sample was validated when built; a contender changes only its
+    // controller, whose gains campaign_scenario_for checked.
+    std::vector<BatchRun> runs = simulate_batch(pointers, options, active_simd_target(), Validated::yes);
     for (std::size_t k = 0; k < runs.size(); ++k) {
       SampleOutcome& out = outs[of[k]];
       if (runs[k].result.interrupted) out.interrupted = true;
@@ -237,7 +245,7 @@ void report_runs(const RunOptions& options, long long runs) {
 }  // namespace
 
 bool run_scenarios(std::size_t count, const std::function<Scenario(std::size_t)>& scenario, const RunOptions& options,
-                   std::vector<RunRecord>& out) {
+                   std::vector<RunRecord>& out, Validated validated) {
   out.assign(count, RunRecord{});
   std::vector<char> finished(count, 0);
   SimOptions sim;
@@ -283,7 +291,7 @@ bool run_scenarios(std::size_t count, const std::function<Scenario(std::size_t)>
       } else {
         std::vector<const Scenario*> pointers;
         for (const Scenario& s : scenarios) pointers.push_back(&s);
-        std::vector<BatchRun> results = simulate_batch(pointers, sim);
+        std::vector<BatchRun> results = simulate_batch(pointers, sim, active_simd_target(), validated);
         for (std::size_t j = 0; j < results.size(); ++j) {
           if (results[j].result.interrupted) continue;
           out[of[j]].metrics = std::move(results[j].result.metrics);
@@ -315,6 +323,7 @@ CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options)
   result.spec = spec;
   result.samples_planned = spec.samples;
   const Sampler sampler = campaign_sampler(spec);
+  const SampleBuilder samples(spec);  // the scenario read once, for every sample
   const int threads = options.threads > 0 ? options.threads : spec.threads > 0 ? spec.threads : omp_get_max_threads();
   result.threads = threads;
 
@@ -384,7 +393,7 @@ CampaignResult run_campaign(const CampaignSpec& spec, const RunOptions& options)
           // kCancelCheckSteps steps); their samples stay unfinished.
           SimOptions sim;
           sim.cancel = options.cancel;
-          outcomes = run_samples(spec, sampler, batch, sim, options.simulator);
+          outcomes = run_samples(spec, samples, sampler, batch, sim, options.simulator);
         } catch (const std::exception& e) {
           outcomes.clear();
           for (long long i : batch) {

@@ -15,6 +15,7 @@
 
 #include "core/montecarlo/campaign_spec.hpp"
 #include "core/montecarlo/reliability.hpp"
+#include "core/montecarlo/sample_builder.hpp"
 #include "core/montecarlo/sampling.hpp"
 #include "core/sim/simulate.hpp"
 
@@ -140,8 +141,10 @@ struct CampaignResult {
 };
 
 // Builds sample i's scenario (without running it): the normalised scenario
-// with the draws set and, when drawn, its noise seed. Throws SpecError when
-// the combination of draws is not a valid scenario.
+// with the draws set and, when drawn, its noise seed, validated. Throws
+// SpecError when the combination of draws is not a valid scenario. Reads the
+// campaign's scenario each call: a campaign builds its samples with one
+// SampleBuilder (sample_builder.hpp).
 Scenario sample_scenario(const CampaignSpec& spec, const double* codes, std::uint64_t noise_seed);
 
 // Draws and runs sample i for every controller of the spec; never throws for
@@ -152,6 +155,10 @@ Scenario sample_scenario(const CampaignSpec& spec, const double* codes, std::uin
 SampleOutcome run_sample(const CampaignSpec& spec, const Sampler& sampler, long long i,
                          const SimOptions& options = {}, const Simulator& simulator = {},
                          std::vector<SimResult>* results = nullptr);
+// The same with the spec's samples built by `samples` (SampleBuilder(spec)).
+SampleOutcome run_sample(const CampaignSpec& spec, const SampleBuilder& samples, const Sampler& sampler, long long i,
+                         const SimOptions& options = {}, const Simulator& simulator = {},
+                         std::vector<SimResult>* results = nullptr);
 
 // run_sample for several samples at once: their runs go through
 // simulate_batch (SIMD lanes) unless a simulator is given. The outcomes are
@@ -159,14 +166,19 @@ SampleOutcome run_sample(const CampaignSpec& spec, const Sampler& sampler, long 
 std::vector<SampleOutcome> run_samples(const CampaignSpec& spec, const Sampler& sampler,
                                        const std::vector<long long>& indices, const SimOptions& options = {},
                                        const Simulator& simulator = {});
+std::vector<SampleOutcome> run_samples(const CampaignSpec& spec, const SampleBuilder& samples, const Sampler& sampler,
+                                       const std::vector<long long>& indices, const SimOptions& options = {},
+                                       const Simulator& simulator = {});
 
 // Runs `count` scenarios once each (scenario(i) builds the i-th), in
 // parallel like a campaign's samples, with options.threads (0: OpenMP's
 // default), options.cancel and options.simulator. A scenario that cannot be
 // built, or a run that throws, has its error set. Returns false when a cancel
-// request came before every run finished (`out` is then incomplete).
+// request came before every run finished (`out` is then incomplete). With
+// Validated::yes every scenario(i) has passed validate() (SampleBuilder's) and
+// is not checked again.
 bool run_scenarios(std::size_t count, const std::function<Scenario(std::size_t)>& scenario, const RunOptions& options,
-                   std::vector<RunRecord>& out);
+                   std::vector<RunRecord>& out, Validated validated = Validated::no);
 
 // Where a campaign whose samples [0, n) all finished stops under the
 // early-stop rule: the first block end where the rule is met (or n). Samples

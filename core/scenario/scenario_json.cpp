@@ -9,12 +9,12 @@
 #include <climits>
 #include <cmath>
 #include <filesystem>
-#include <regex>
 #include <vector>
 
 #include "core/controllers/registry.hpp"
 #include "core/model/spatial_robot.hpp"
 #include "core/scenario/scenario_fields.hpp"
+#include "core/scenario/scenario_setters.hpp"
 #include "core/util/error.hpp"
 #include "core/util/json_file.hpp"
 #include "core/util/json_reader.hpp"
@@ -176,30 +176,8 @@ std::vector<FaultEvent> read_faults(const json* j) {
 // or one per actuator. Element ranges are checked by validate().
 ActuatorParams read_actuators(const json& j, const RobotParams& robot) {
   const spec::Object f(j, "/actuators", scenario_fields().keys("/actuators"));
-  const int n = robot.n();
   ActuatorParams a;
-  const json* v = f.find_nullable("torque_limit");
-  const std::string p = f.path("torque_limit");
-  if (!v) return a;
-  if (v->is_string()) {
-    if (v->get<std::string>() != "urdf")
-      throw SpecError::out_of_range(p, "must be null, a number, an array or \"urdf\"", v->dump());
-    if (!robot.is_spatial()) throw SpecError(p, "\"urdf\" takes a URDF robot's effort limits; this robot is planar");
-    for (int i = 0; i < n; ++i)
-      if (std::isnan(robot.spatial->effort_limit[i]))
-        throw SpecError(p, "joint '" + robot.spatial->joint_names[i] + "' has no effort limit (> 0) in the URDF");
-    a.torque_limit = robot.spatial->effort_limit;
-  } else if (v->is_number()) {
-    const double limit = spec::number(*v, p);
-    // Checked here because the scalar form has no per-element path to report.
-    const ValueRange& range = scenario_fields().field("/actuators/torque_limit").range;
-    if (!range.contains(limit)) throw SpecError::out_of_range(p, range.requirement(), number_text(limit));
-    a.torque_limit.assign(n, limit);
-  } else if (v->is_array()) {
-    a.torque_limit = spec::per_joint(*v, p, n);
-  } else {
-    spec::wrong_type(p, "null, a number, an array or \"urdf\"", *v);
-  }
+  if (const json* v = f.find_nullable("torque_limit")) a.torque_limit = read_torque_limit(*v, robot, f.path("torque_limit"));
   return a;
 }
 
@@ -362,6 +340,31 @@ void validate_simulation(const SimulationParams& s, const EvaluationParams& e) {
 
 // ---------------------------------------------------------------- public API
 
+std::vector<double> read_torque_limit(const json& v, const RobotParams& robot, const std::string& p) {
+  const int n = robot.n();
+  std::vector<double> limit;
+  if (v.is_string()) {
+    if (v.get<std::string>() != "urdf")
+      throw SpecError::out_of_range(p, "must be null, a number, an array or \"urdf\"", v.dump());
+    if (!robot.is_spatial()) throw SpecError(p, "\"urdf\" takes a URDF robot's effort limits; this robot is planar");
+    for (int i = 0; i < n; ++i)
+      if (std::isnan(robot.spatial->effort_limit[i]))
+        throw SpecError(p, "joint '" + robot.spatial->joint_names[i] + "' has no effort limit (> 0) in the URDF");
+    limit = robot.spatial->effort_limit;
+  } else if (v.is_number()) {
+    const double all = spec::number(v, p);
+    // Checked here because the scalar form has no per-element path to report.
+    const ValueRange& range = scenario_fields().field("/actuators/torque_limit").range;
+    if (!range.contains(all)) throw SpecError::out_of_range(p, range.requirement(), number_text(all));
+    limit.assign(n, all);
+  } else if (v.is_array()) {
+    limit = spec::per_joint(v, p, n);
+  } else {
+    spec::wrong_type(p, "null, a number, an array or \"urdf\"", v);
+  }
+  return limit;
+}
+
 ControllerParams read_controller_gains(const ControllerDescription& type, const json& gains, int n,
                                        const std::string& path) {
   ControllerParams c = default_controller_params(type, n);
@@ -406,6 +409,12 @@ void validate_controller_gains(const ControllerParams& c, int n, const std::stri
 }
 
 Scenario scenario_from_json(const json& doc) {
+  Scenario s = read_scenario(doc);
+  validate(s);
+  return s;
+}
+
+Scenario read_scenario(const json& doc) {
   const spec::Object f(doc, "", scenario_fields().keys(""));
   f.check_schema_key();
   Scenario s;
@@ -421,30 +430,28 @@ Scenario scenario_from_json(const json& doc) {
   s.controller = read_controller(f.object_or_empty("controller"), n);
   s.simulation = read_simulation(f.object_or_empty("simulation"));
   s.evaluation = read_evaluation(f.object_or_empty("evaluation"));
-  validate(s);
   return s;
 }
 
 ScenarioProbe::ScenarioProbe(const json& doc) : doc_(doc), parsed_(scenario_from_json(doc)) {}
 
 void ScenarioProbe::check(const std::string& pointer, const json& value) const {
-  // "/faults/K/FIELD" with K a fault of the document: only that fault changes.
-  static const std::regex fault_field(R"(^/faults/(0|[1-9][0-9]{0,5})(/.+)$)");
-  std::smatch m;
-  if (std::regex_match(pointer, m, fault_field)) {
-    const std::size_t k = std::stoul(m[1].str());
-    if (k < parsed_.faults.size()) {
-      json fault = doc_["faults"][k];
-      set_by_pointer(fault, m[2].str(), value);
-      Scenario s = parsed_;
-      s.faults[k] = read_fault(fault, join("/faults", k));
-      validate(s);
-      return;
-    }
+  // The field's typed setter on the parsed document: what the reader does
+  // with the document so changed (core/montecarlo/sample_builder.hpp, tested
+  // against the parse there), without parsing the rest again.
+  FieldSetter field;
+  try {
+    field = scenario_setter(parsed_, doc_, pointer);
+  } catch (const SpecError&) {  // no field, or one no value can be set at: the reader's own error
+    json probe = doc_;
+    set_by_pointer(probe, pointer, value);
+    scenario_from_json(probe);
+    return;
   }
-  json probe = doc_;
-  set_by_pointer(probe, pointer, value);
-  scenario_from_json(probe);
+  Scenario s = parsed_;
+  field.set(s, value);
+  if (field.reshapes_robot) read_robot_again(s);
+  validate(s);
 }
 
 json scenario_to_json(const Scenario& s) {
@@ -565,16 +572,18 @@ void set_as_written(json& doc, const json::json_pointer& ptr, const std::string&
   *at = value;
 }
 
-}  // namespace
-
-void set_by_pointer(json& doc, const std::string& pointer, const json& value, bool as_written) {
-  json::json_pointer ptr;
+json::json_pointer parse_pointer(const std::string& pointer) {
   try {
-    ptr = json::json_pointer(pointer);
+    return json::json_pointer(pointer);
   } catch (const json::exception&) {
     throw SpecError(pointer, "invalid JSON Pointer");
   }
-  if (as_written) return set_as_written(doc, ptr, pointer, value);
+}
+
+}  // namespace
+
+void check_scenario_pointer(const json& doc, const std::string& pointer) {
+  const json::json_pointer ptr = parse_pointer(pointer);
   bool exists = false;
   try {
     exists = doc.contains(ptr);
@@ -586,6 +595,12 @@ void set_by_pointer(json& doc, const std::string& pointer, const json& value, bo
       doc[ptr.parent_pointer()].is_object())
     exists = true;
   if (!exists) throw SpecError(pointer, "no such field in the scenario");
+}
+
+void set_by_pointer(json& doc, const std::string& pointer, const json& value, bool as_written) {
+  const json::json_pointer ptr = parse_pointer(pointer);
+  if (as_written) return set_as_written(doc, ptr, pointer, value);
+  check_scenario_pointer(doc, pointer);
   doc[ptr] = value;
 }
 

@@ -19,6 +19,10 @@ namespace ftclab {
 // SpecError naming the JSON Pointer of an unknown key, a wrong type or length,
 // a non-finite or out-of-range value.
 Scenario scenario_from_json(const nlohmann::json& doc);
+// The reading stage of scenario_from_json alone (shapes, types, per-joint
+// lengths, the URDF): validate() is the caller's to run, once the fields it
+// sets are in (core/montecarlo/sample_builder.hpp).
+Scenario read_scenario(const nlohmann::json& doc);
 
 // The normalised document: every field explicit, so that any field can be
 // addressed by JSON Pointer. scenario_from_json(scenario_to_json(s)) == s.
@@ -35,6 +39,10 @@ void validate(const Scenario& s);
 // validate_controller_gains'.
 ControllerParams read_controller_gains(const ControllerDescription& type, const nlohmann::json& gains, int n,
                                        const std::string& path);
+// /actuators/torque_limit `v` (not null) for `robot`, as the reader takes it:
+// a number for every actuator (within the field's range), one per actuator,
+// or "urdf" (the URDF's effort limits). SpecError at `path`.
+std::vector<double> read_torque_limit(const nlohmann::json& v, const RobotParams& robot, const std::string& path);
 // {"gain": value, ...}: every gain of c.type (a per-joint gain as an array).
 nlohmann::json controller_gains_to_json(const ControllerParams& c);
 // Each gain of c within its registered range and of its size for n joints
@@ -50,10 +58,11 @@ nlohmann::json read_scenario_document(const std::string& file);
 // A valid normalised scenario document, for checking documents that differ
 // from it in one field (a dispersion's support points, core/montecarlo):
 // check(pointer, value) throws exactly what scenario_from_json would throw for
-// the document with `pointer` set to `value` (set_by_pointer). A fault's
-// field reads that one fault again and validates the scenario, so that a
-// campaign of D dispersions on F faults costs D x F checks of numbers, not
-// D whole parses of F faults; any other field parses the whole document.
+// the document with `pointer` set to `value` (set_by_pointer). The document is
+// parsed once; a check sets the field through its typed setter
+// (scenario_setters.hpp) and validates, so that a campaign of D dispersions
+// on a URDF robot reads the URDF once, not 3 D times; a pointer that names no
+// settable field parses the changed document.
 class ScenarioProbe {
  public:
   explicit ScenarioProbe(const nlohmann::json& doc);
@@ -72,5 +81,8 @@ class ScenarioProbe {
 // is refused by the parser with its path.
 void set_by_pointer(nlohmann::json& doc, const std::string& pointer, const nlohmann::json& value,
                     bool as_written = false);
+// What set_by_pointer checks of `pointer` in a normalised document: SpecError
+// ("invalid JSON Pointer", "no such field in the scenario") when it names no field.
+void check_scenario_pointer(const nlohmann::json& doc, const std::string& pointer);
 
 }  // namespace ftclab

@@ -332,6 +332,10 @@ SimResult simulate(const Scenario& scenario, const SimOptions& options) {
   // A scenario built in code gets the checks of one read from JSON (per-joint
   // arrays of length n among them): nothing below reads past an array.
   validate(scenario);
+  return simulate_validated(scenario, options);
+}
+
+SimResult simulate_validated(const Scenario& scenario, const SimOptions& options) {
   // Planar robots of 1 to 3 links under a built-in law run on the lane
   // kernels' arithmetic (core/lanes), so that a lone run and its lane agree.
   if (runs_in_lanes(scenario)) return simulate_lone(scenario, options);

@@ -83,6 +83,13 @@ struct SimResult {
 // tau1..taun (commanded), rho1..rhon, then the controller states.
 SimResult simulate(const Scenario& scenario, const SimOptions& options = {});
 
+// Whether a scenario given to a runner has passed validate() already (a
+// campaign's sample: SampleBuilder::build validates it once), so that the
+// runner does not check it again.
+enum class Validated { no, yes };
+// simulate() of a scenario that has passed validate(): the run without the check.
+SimResult simulate_validated(const Scenario& scenario, const SimOptions& options = {});
+
 // The number of those columns for `s` (its controller's state size among
 // them, a plugin's as its law declares it), known before anything runs.
 std::size_t trace_column_count(const Scenario& s);

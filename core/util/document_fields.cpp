@@ -22,7 +22,7 @@ long long integer_bound(double v, long long infinite) {
 FieldDoc field(std::string pointer, FieldType type, std::string unit, std::string description, ValueRange range,
                std::vector<std::string> values, std::string default_text, int min_items, int max_items) {
   return {std::move(pointer),      type,      std::move(unit), std::move(description), range, std::move(values),
-          std::move(default_text), min_items, max_items,       false,                  false, false};
+          std::move(default_text), min_items, max_items,       false,                  false, false, nullptr};
 }
 
 FieldDoc schema_key_field() {
@@ -50,6 +50,11 @@ const FieldDoc& DocumentFields::field(std::string_view pattern) const {
   const auto it = index_.find(pattern);
   if (it == index_.end()) throw std::logic_error("DocumentFields: no field " + std::string(pattern));
   return fields_[it->second];
+}
+
+const FieldDoc* DocumentFields::find(std::string_view pattern) const {
+  const auto it = index_.find(pattern);
+  return it == index_.end() ? nullptr : &fields_[it->second];
 }
 
 const std::vector<std::string>& DocumentFields::keys(std::string_view pattern) const {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -38,6 +39,13 @@ enum class FieldType {
   campaign,          // an embedded campaign document (without the keys its host owns)
 };
 
+// What a document's own code does with a value of the field: a scenario's
+// fields carry the setter a Monte-Carlo draw goes through
+// (core/scenario/scenario_setters.hpp). Each document defines its kind.
+struct FieldTarget {
+  virtual ~FieldTarget() = default;
+};
+
 struct FieldDoc {
   std::string pointer;  // "/robot/links/*/mass": "*" stands for an array index
   FieldType type = FieldType::number;
@@ -50,6 +58,7 @@ struct FieldDoc {
   bool required = false;
   bool nullable = false;  // null is a value with a meaning (docs say which)
   bool cli_only = false;  // a key only the CLI takes (a file name); the service refuses it
+  std::shared_ptr<const FieldTarget> target;  // null: no value can be set here but by the document's parser
 };
 
 class DocumentFields {
@@ -60,6 +69,8 @@ class DocumentFields {
   const std::vector<FieldDoc>& all() const { return fields_; }
   // The field at `pattern` ("/robot/links/*/mass"); std::logic_error when none.
   const FieldDoc& field(std::string_view pattern) const;
+  // The field at `pattern`, or null.
+  const FieldDoc* find(std::string_view pattern) const;
   // The keys of the object at `pattern` ("" for the document), in order.
   const std::vector<std::string>& keys(std::string_view pattern) const;
   // The field at a document path ("/robot/links/1/mass"): field(field_pattern(path)).
@@ -86,6 +97,10 @@ inline FieldDoc required(FieldDoc f) {
 }
 inline FieldDoc nullable(FieldDoc f) {
   f.nullable = true;
+  return f;
+}
+inline FieldDoc targeting(FieldDoc f, std::shared_ptr<const FieldTarget> target) {
+  f.target = std::move(target);
   return f;
 }
 

@@ -7,8 +7,7 @@
 // arm7_campaign.json's.
 #include <benchmark/benchmark.h>
 
-#include <fstream>
-#include <sstream>
+#include <algorithm>
 
 #include "core/montecarlo/dispersion.hpp"
 #include "core/montecarlo/sample_builder.hpp"
@@ -28,11 +27,12 @@ const CampaignSpec& campaign(int which) {
   return which == 0 ? planar : urdf;
 }
 
-// 64 samples' draw codes, cycled through.
+// The first samples' draw codes (at most 64), cycled through.
 std::vector<std::vector<double>> codes_of(const CampaignSpec& spec) {
   const Sampler sampler = campaign_sampler(spec);
-  std::vector<std::vector<double>> out(64, std::vector<double>(spec.dispersions.size()));
-  for (long long i = 0; i < 64; ++i) draw_sample(spec, sampler, i, out[static_cast<std::size_t>(i)].data());
+  const long long n = std::min<long long>(64, spec.samples);
+  std::vector<std::vector<double>> out(static_cast<std::size_t>(n), std::vector<double>(spec.dispersions.size()));
+  for (long long i = 0; i < n; ++i) draw_sample(spec, sampler, i, out[static_cast<std::size_t>(i)].data());
   return out;
 }
 

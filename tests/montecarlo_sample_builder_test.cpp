@@ -198,6 +198,45 @@ TEST(SampleBuilder, APathThatIsNoFieldIsEverySamplesError) {
   EXPECT_EQ(outcome([&] { return SampleBuilder(spec).build(&code, 0); }), expected);
 }
 
+TEST(SampleBuilder, OfTwoRefusedDrawsTheReadersFirstIsTheError) {
+  // Listed against the document's order: the seed (simulation) after the actuator (faults).
+  CampaignSpec spec;
+  spec.scenario = scenario_to_json(scenario_from_json(testing::short_scenario()));
+  Dispersion seed, actuator;
+  seed.path = "/simulation/seed";
+  actuator.path = "/faults/1/actuator";
+  seed.low = actuator.low = 0;
+  seed.high = actuator.high = 4;
+  spec.dispersions = {seed, actuator};
+  const double codes[] = {2.5, 0.25};
+  const std::string expected = outcome([&] { return json_route(spec, codes, 0); });
+  EXPECT_EQ(expected, "error: /faults/1/actuator: expected an integer, got 0.25");
+  EXPECT_EQ(outcome([&] { return SampleBuilder(spec).build(codes, 0); }), expected);
+}
+
+TEST(SampleBuilder, DrawsThatBreakARuleBetweenFieldsAreTheirSamplesErrorForEveryController) {
+  // Each draw valid alone (the load-time check), some pairs not: a settle time
+  // at or beyond the drawn duration. validate()'s rule, checked once per
+  // sample and never skipped by the runs.
+  json campaign = testing::short_campaign(16);
+  campaign["dispersions"] = json::parse(R"([
+    {"path": "/simulation/duration", "distribution": "choice", "values": [2.0, 1.5]},
+    {"path": "/evaluation/settle_time", "distribution": "choice", "values": [1.0, 1.8]}
+  ])");
+  const CampaignSpec spec = campaign_from_json(campaign);
+  const CampaignResult r = run_campaign(spec);
+  long long refused = 0;
+  for (const SampleOutcome& s : r.samples) {
+    const bool broken = s.codes[0] == 1 && s.codes[1] == 1;
+    for (const RunRecord& run : s.runs) {
+      EXPECT_EQ(run.error, broken ? "/evaluation/settle_time: must be < duration = 1.5, got 1.8" : "");
+      refused += run.ok() ? 0 : 1;
+    }
+  }
+  EXPECT_GT(refused, 0);
+  EXPECT_LT(refused, 32);
+}
+
 TEST(SampleBuilder, ACampaignReadsItsUrdfOnce) {
   json campaign = {{"scenario", urdf_scenario()}, {"controllers", {"aftc", "ctc"}}, {"samples", 16}, {"seed", 3}};
   campaign["scenario"]["simulation"] = {{"duration", 0.02}, {"dt", 0.001}};

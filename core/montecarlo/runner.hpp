@@ -1,5 +1,6 @@
 // The campaign runner: every sample's scenario is the campaign scenario with
-// the sample's draws set at their JSON Pointers, run once per controller
+// the sample's draws set at their JSON Pointers (SampleBuilder, through typed
+// setters: no JSON round trip per sample), run once per controller
 // (common random numbers: the controllers see the same samples). Samples run
 // in parallel (OpenMP, dynamic schedule); each (sample, controller) result has
 // its own pre-sized slot, so the results are bit-identical for any number of

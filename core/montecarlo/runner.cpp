@@ -6,13 +6,13 @@
 
 #include <omp.h>
 
+#include "core/loop/lane_simulate.hpp"
 #include "core/montecarlo/dispersion.hpp"
 #include "core/montecarlo/ranks.hpp"
 #include "core/montecarlo/reliability_campaign.hpp"
 #include "core/montecarlo/sample_slots.hpp"
 #include "core/montecarlo/statistics.hpp"
 #include "core/util/error.hpp"
-#include "core/lanes/lane_simulate.hpp"
 
 namespace ftclab {
 namespace {

@@ -17,6 +17,7 @@ add_library(ftclab_core STATIC
   scenario/field_schema.cpp
   scenario/scenario_fields.cpp
   scenario/scenario_json.cpp
+  scenario/scenario_setters.cpp
   scenario/scenario_schema.cpp
   simd/simd_target.cpp
   sim/metrics.cpp
@@ -82,6 +83,7 @@ add_library(ftclab_montecarlo STATIC
   montecarlo/dispersion.cpp
   montecarlo/results.cpp
   montecarlo/runner.cpp
+  montecarlo/sample_builder.cpp
   montecarlo/sample_codec.cpp
   montecarlo/sample_rows.cpp
   montecarlo/sampling.cpp

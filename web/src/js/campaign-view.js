@@ -4,7 +4,8 @@
 // Sobol' indices), paired comparisons and the worst samples with replay
 // buttons; with a rare-event estimator, its reliability panels first
 // (reliability-view.js).
-import { h, table, section } from './dom.js';
+import { h, table, section, verdictLine } from './dom.js';
+import { campaignVerdict } from './verdict.js';
 import { num, pct, interval, duration } from './format.js';
 import { plotBox, render, color, SUCCESS_SCALE } from './plots.js';
 import { ecdf, robustnessMap } from './stats.js';
@@ -27,6 +28,7 @@ export function campaignView(job, summary, csvText, { onReplay }) {
   const plots = [];
   const wrap = h('div.campaign-view');
 
+  wrap.append(verdictLine(campaignVerdict(summary, ctrls)));
   wrap.append(h('p.summary-line',
     `${summary.samples_run} of ${summary.samples_requested} samples × ${ctrls.length} controllers = ${summary.runs} runs · `,
     `${summary.errors} errors · termination: ${summary.termination}${summary.partial ? ' (partial)' : ''} · `,

@@ -2,7 +2,8 @@
 // objective per evaluation with the best feasible so far, overlaid ECDFs of
 // the objective metric on the shared validation samples (initial dashed,
 // tuned solid), the contenders' table, the paired table and the verdicts.
-import { h, table, section } from './dom.js';
+import { h, table, section, verdictLine } from './dom.js';
+import { compareVerdict } from './verdict.js';
 import { num, pct } from './format.js';
 import { plotBox, render, color } from './plots.js';
 import { bestSoFar, ecdf } from './stats.js';
@@ -32,6 +33,7 @@ export function compareView(job, result, csvText) {
   const metric = obj.metric || 'objective metric';
   const objName = `${obj.aggregate || ''}${obj.alpha != null ? '(' + obj.alpha + ')' : ''} of ${metric}`;
   const wrap = h('div.compare-view');
+  wrap.append(verdictLine(compareVerdict(result)));
   wrap.append(h('p.summary-line', `${names.length} contenders (${names.join(', ')}) · ${result.evaluations ?? '–'} evaluations · `,
     `${result.simulations ?? '–'} simulations${result.cancelled ? ' · cancelled: the contenders that finished' : ''}`));
   wrap.append(downloads(

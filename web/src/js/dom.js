@@ -36,3 +36,8 @@ export function table(header, rows, cls = 'data') {
 export function section(title, ...body) {
   return h('section.card', h('h3', title), ...body);
 }
+
+// A view's opening sentence: the requirement and the answer (verdict.js builds the text).
+export function verdictLine(text) {
+  return h('p.verdict-line', { 'data-role': 'verdict' }, text);
+}

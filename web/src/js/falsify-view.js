@@ -2,7 +2,8 @@
 // with the worst so far, against the worst that random sampling found on the
 // same budget; the worst cases side by side with the nominal scenario; the
 // history with its numbers.
-import { h, table, section } from './dom.js';
+import { h, table, section, verdictLine } from './dom.js';
+import { falsifyVerdict } from './verdict.js';
 import { num, duration } from './format.js';
 import { plotBox, render } from './plots.js';
 import { api, links } from './api.js';
@@ -58,6 +59,7 @@ export function falsifyView(job, result) {
   const metric = result.metric || result.spec?.metric || 'metric';
   const random = result.random_sampling || {};
   const wrap = h('div.falsify-view');
+  wrap.append(verdictLine(falsifyVerdict(result)));
   const plots = [];
 
   wrap.append(h('p.summary-line',

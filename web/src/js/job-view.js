@@ -54,7 +54,7 @@ async function resultView(job, result) {
   switch (job.kind) {
     case 'simulate': {
       const { trace, robot } = await simulateTrace(job, result).catch((e) => { throw new Error(`this simulate job's time series did not load (${e})`); });
-      return simulationView(trace, { title: 'Simulation', metrics: result.metrics, fileBase: `simulate-${job.id}`, robot,
+      return simulationView(trace, { title: 'Simulation', metrics: result.metrics, fileBase: `simulate-${job.id}`, robot, scenario: job.spec || null,
         extraDownloads: [linkDownload('result JSON', links.result(job.id), `simulate-${job.id}-result.json`)] });
     }
     case 'montecarlo': {
@@ -131,13 +131,14 @@ export function sampleView(id, k, controller) {
   const view = h('div.sample-view', h('p', h('a', { href: `#/job/${id}` }, `← campaign job ${id}`)), h('p.muted', 'replaying…'));
   (async () => {
     try {
-      const [doc, csv] = await Promise.all([api.sampleTrace(id, k, controller), api.samplesCsv(id).catch(() => null)]);
+      const [doc, csv, campaign] = await Promise.all([api.sampleTrace(id, k, controller), api.samplesCsv(id).catch(() => null), api.getJob(id).catch(() => null)]);
       const trace = normaliseTrace(doc);
       let metrics = doc.metrics || null, row = null;
       if (csv) row = csvObjects(csv).find((r) => String(r.sample) === String(k) && r.controller === controller) || null;
       if (!metrics && row) metrics = rowMetrics(row);
       const sim = simulationView(trace, {
         title: `Sample ${k} of campaign ${id}, replayed with ${controller}`, metrics, robot: doc.robot || null,
+        scenario: campaign?.spec?.scenario || null, controller,
         fileBase: `campaign-${id}-sample-${k}-${controller}`,
         extraDownloads: [linkDownload('trace (server JSON)', links.sampleTrace(id, k, controller), `campaign-${id}-sample-${k}-${controller}.json`)],
       });

@@ -2,7 +2,8 @@
 // front on training and on validation beside every evaluation, the knee, a
 // point's gains and validation figures with "use these gains", and the
 // hypervolume per generation.
-import { h, table, section } from './dom.js';
+import { h, table, section, verdictLine } from './dom.js';
+import { paretoVerdict } from './verdict.js';
 import { num, duration, interval, aggregateName, metricUnit } from './format.js';
 import { plotBox, render } from './plots.js';
 import { historyRows, parameterNames, success } from './tuning-view.js';
@@ -179,6 +180,7 @@ export function paretoView(job, result, csvText) {
   const val = result.validation || {};
   const plots = [];
   const wrap = h('div.tuning-view.pareto-view');
+  wrap.append(verdictLine(paretoVerdict(result)));
 
   wrap.append(h('p.summary-line',
     `${result.controller || ''} · ${result.algorithm || ''} · ${result.evaluations ?? rows.length} evaluations in ${result.generations ?? '–'} generations · `,

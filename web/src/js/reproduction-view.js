@@ -3,7 +3,8 @@
 // jobs named reproduce/<scenario>/<controller> (the page can submit them), or
 // read from the files that `ftclab reproduce --out DIR` wrote (summary.json and
 // one trace CSV per run), opened from disk.
-import { h, section } from './dom.js';
+import { h, section, verdictLine } from './dom.js';
+import { reproductionVerdict } from './verdict.js';
 import { num } from './format.js';
 import { api } from './api.js';
 import { SCENARIOS, CONTROLLERS, claim, claimHolds } from './claims.js';
@@ -86,7 +87,7 @@ export function reproductionView() {
       const runs = await serverRuns();
       // Poll while any of the nine is still on its way.
       if (runs.some((r) => ['queued', 'running'].includes(r.status))) timer = setTimeout(refresh, 1000);
-      serverBox.replaceChildren(runs.length
+      serverBox.replaceChildren(verdictLine(reproductionVerdict(judged(runs))), runs.length
         ? reproductionTable(runs, (r) => (r.job && r.metrics ? `#/job/${r.job.id}` : null))
         : h('p.muted', 'No reproduction jobs on the server yet.'));
       if (runs.length) serverBox.append(downloads(blobDownload('table JSON', 'reproduction.json',
@@ -117,7 +118,7 @@ export function reproductionView() {
   } });
   const drawLocal = () => {
     const runs = localRuns.summary;
-    localBox.replaceChildren(reproductionTable(runs, (r) => (localRuns.traces.has(r.trace) ? `#/reproduction/local/${r.scenario}/${r.controller}` : null)));
+    localBox.replaceChildren(verdictLine(reproductionVerdict(judged(runs))), reproductionTable(runs, (r) => (localRuns.traces.has(r.trace) ? `#/reproduction/local/${r.scenario}/${r.controller}` : null)));
     const noted = runs.filter((r) => typeof r.claim_holds === 'boolean' && r.claim_holds !== claimHolds(runs, r.scenario, r.controller));
     if (noted.length) localBox.append(h('p.error.inline', `the page and the file disagree on ${noted.length} verdicts`));
   };
@@ -135,3 +136,6 @@ export function localTrace(scenario, controller) {
   if (!r || !localRuns.traces.has(r.trace)) return null;
   return { run: r, trace: traceFromCsv(localRuns.traces.get(r.trace)) };
 }
+
+// Each cell of the 3 × 3 table with whether the source's claim holds (null: not judged yet).
+const judged = (runs) => SCENARIOS.flatMap((s) => CONTROLLERS.map((c) => ({ scenario: s, controller: c, holds: claimHolds(runs, s, c) })));

@@ -3,7 +3,8 @@
 // AFTC the estimates 1 − b̂ and K̂; fault times marked on every plot. With the
 // robot's geometry, the robot animated along the trace above them, its time a
 // cursor on every plot (a click on a plot moves it there).
-import { h, table, section } from './dom.js';
+import { h, table, section, verdictLine } from './dom.js';
+import { simulationVerdict } from './verdict.js';
 import { num } from './format.js';
 import { plotBox, render, faultShapes, color } from './plots.js';
 import { jointCount, hasColumns, faultTimes, traceToCsv } from './trace.js';
@@ -19,7 +20,7 @@ const line = (x, y, name, extra = {}) => ({
 // The figures of one trace; returns the container. `title` names the run,
 // `metrics` (optional) is the core's metrics object, `extraDownloads` adds links,
 // `robot` (optional) the geometry the robot view draws (docs/web.md, "Robot view").
-export function simulationView(trace, { title = 'Simulation', metrics = null, extraDownloads = [], fileBase = 'trace', robot = null } = {}) {
+export function simulationView(trace, { title = 'Simulation', metrics = null, extraDownloads = [], fileBase = 'trace', robot = null, scenario = null, controller = null } = {}) {
   const n = jointCount(trace);
   const marks = faultTimes(trace);
   const { shapes, annotations } = faultShapes(marks);
@@ -28,6 +29,8 @@ export function simulationView(trace, { title = 'Simulation', metrics = null, ex
 
   const wrap = h('div.sim-view');
   wrap.append(h('h2', title));
+  // The rule of the run's scenario (defaults when the view has none) and whether this run meets it.
+  if (metrics) wrap.append(verdictLine(simulationVerdict(metrics, scenario, controller)));
   wrap.append(downloads(
     blobDownload('trace JSON', `${fileBase}.json`, () => JSON.stringify({ columns: trace.columns, data: trace.data }), 'application/json'),
     blobDownload('trace CSV', `${fileBase}.csv`, () => traceToCsv(trace), 'text/csv'),

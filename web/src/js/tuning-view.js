@@ -1,7 +1,8 @@
 // A tuning run (result.json and history.csv of issue 4): objective per
 // evaluation with the best so far, parallel coordinates of the evaluated gains
 // coloured by objective, and initial versus best on train and validation.
-import { h, table, section } from './dom.js';
+import { h, table, section, verdictLine } from './dom.js';
+import { tuneVerdict } from './verdict.js';
 import { num, pct, duration, aggregateName } from './format.js';
 import { plotBox, render } from './plots.js';
 import { bestSoFarPerRound } from './stats.js';
@@ -59,6 +60,7 @@ export function tuningView(job, result, csvText) {
   const plots = [];
   const wrap = h('div.tuning-view');
   const objName = aggregateName(result.spec?.objective);
+  wrap.append(verdictLine(tuneVerdict(result)));
 
   wrap.append(h('p.summary-line',
     `${result.controller || result.spec?.controller || ''} · ${result.evaluations ?? rows.length} evaluations · `,

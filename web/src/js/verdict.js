@@ -1,0 +1,194 @@
+// The first sentence of every job view: the requirement with its numbers and
+// the answer with its confidence, built from the document the view loads.
+// No DOM: unit-tested in Node (test/unit/verdict.test.mjs).
+import { num, pct, metricUnit, aggregateName, sci, interval } from './format.js';
+import { clopperPearson } from './stats.js';
+
+const withUnit = (v, unit, digits = 3) => `${num(v, digits)}${unit ? ' ' + unit : ''}`;
+
+// The scenario's success rule (docs/scenario.md, `evaluation`): max |e_i| after
+// settle_time within tolerance, no divergence, and with within_velocity_limits
+// every joint within its velocity limit.
+export function requirement(scenario) {
+  const ev = scenario?.evaluation || {};
+  const tol = ev.tolerance ?? 0.01, settle = ev.settle_time ?? 5;
+  return `error ≤ ${num(tol)} rad after ${num(settle)} s, no divergence${ev.within_velocity_limits ? ', joint speeds within limits' : ''}`;
+}
+export const tolerance = (scenario) => scenario?.evaluation?.tolerance ?? 0.01;
+export const settleTime = (scenario) => scenario?.evaluation?.settle_time ?? 5;
+
+// The one-sided 95% lower bound of a success probability, as the tuner reports
+// it (Clopper–Pearson, docs/optimizer.md "Confidence"): the lower end of the
+// two-sided 90% interval.
+export function successLower95(successes, runs) {
+  if (!(runs > 0)) return NaN;
+  if (successes <= 0) return 0;
+  return clopperPearson(successes, runs, 0.90)[0];
+}
+
+// "aftc meets ‘error ≤ 0.01 rad after 5 s, no divergence’ in 50.0% of 40 runs (≥ 36.3% at 95%)".
+export function successClause(name, { successes, runs, success_rate: rate, success_lower_95: given }) {
+  const lo = Number.isFinite(given) ? given : successLower95(successes, runs);
+  return `${name} in ${pct(rate)} of ${runs} runs (≥ ${pct(lo)} at 95%)`;
+}
+
+// A single run: met or missed, with the figure that decides; one run carries no confidence.
+export function simulationVerdict(metrics, scenario, controller) {
+  const who = controller || scenario?.controller?.type || 'the controller';
+  const req = `‘${requirement(scenario)}’`;
+  if (!metrics) return `Requirement ${req}: this run's metrics are not in its document.`;
+  const tol = tolerance(scenario);
+  if (metrics.diverged) return `${who} misses ${req} in this run: it diverged${Number.isFinite(metrics.diverged_at) ? ` at t = ${num(metrics.diverged_at)} s` : ''} (one run, no confidence level: a campaign gives one).`;
+  const e = metrics.max_error_after_settle;
+  const ok = metrics.success ?? (e <= tol);
+  return `${who} ${ok ? 'meets' : 'misses'} ${req} in this run: max error after settling ${withUnit(e, 'rad')} ${e <= tol ? '≤' : '>'} ${num(tol)} rad` +
+    `${ok || e > tol ? '' : ' (another condition failed)'} (one run, no confidence level: a campaign gives one).`;
+}
+
+// A campaign: per controller the share of runs that meet the rule; with a
+// rare-event estimator, the failure probability of its limit state instead.
+export function campaignVerdict(summary, ctrls) {
+  const C = summary.controllers || {};
+  const scenario = summary.spec?.scenario;
+  if (summary.reliability) {
+    const parts = ctrls.filter((c) => summary.reliability[c]).map((c) => {
+      const rel = summary.reliability[c];
+      return `${c} ${sci(rel.failure_probability)} (95% interval ${interval([rel.ci95?.[0] ?? 0, rel.ci95?.[1] ?? 1], sci)}, ${rel.simulations} simulations)`;
+    });
+    const ls = summary.reliability[ctrls.find((c) => summary.reliability[c])]?.limit_state || {};
+    const u = metricUnit(ls.metric);
+    return `Failure ‘${ls.metric} > ${num(ls.threshold)}${u ? ' ' + u : ''}’ has probability ${parts.join('; ')}.`;
+  }
+  const known = ctrls.filter((c) => C[c] && C[c].runs > 0);
+  if (!known.length) return `Requirement ‘${requirement(scenario)}’: no run finished.`;
+  const [first, ...rest] = known;
+  const best = [...known].sort((a, b) => C[b].success_rate - C[a].success_rate)[0];
+  return `${successClause(`${first} meets ‘${requirement(scenario)}’`, C[first])}` +
+    rest.map((c) => `; ${successClause(c, C[c])}`).join('') +
+    (known.length > 1 ? `. Highest: ${best}.` : '.');
+}
+
+// A constraint as written: "quantile(0.99) of max_torque ≤ 80 N m".
+export function constraintName(c) {
+  const u = metricUnit(c.metric);
+  const bound = c.max !== undefined && c.max !== null ? `≤ ${withUnit(c.max, u)}` : `≥ ${withUnit(c.min, u)}`;
+  return `${aggregateName(c)} ${bound}`;
+}
+
+// Samples a one-sided 95% order-statistic bound on the α-quantile needs (docs/optimizer.md).
+const samplesForBound = (alpha, isMax) => Math.ceil(Math.log(0.05) / Math.log(isMax ? alpha : 1 - alpha));
+
+// Why a constraint does or does not hold with 95% confidence, with its unit.
+export function constraintClause(c, samples) {
+  const u = metricUnit(c.metric);
+  const isMax = c.max !== undefined && c.max !== null;
+  const limit = isMax ? c.max : c.min;
+  const bound = isMax ? c.upper_95 : c.lower_95;
+  const hasBound = c.aggregate === 'quantile';
+  if (c.holds_with_confidence) {
+    return `${constraintName(c)} holds with 95% confidence (${hasBound && Number.isFinite(bound) ? `95% bound ${withUnit(bound, u, 4)}` : `value ${withUnit(c.value, u, 4)}`})`;
+  }
+  if (hasBound && (bound === null || bound === undefined)) {
+    return `${constraintName(c)} is not confirmed: ${samples ?? 'the'} validation samples are too few for a 95% bound (it needs ${samplesForBound(c.alpha, isMax)}; estimate ${withUnit(c.value, u, 4)})`;
+  }
+  const v = hasBound ? bound : c.value;
+  const by = Math.abs(v - limit);
+  return `${constraintName(c)} blocked it: ${hasBound ? '95% bound' : 'value'} ${withUnit(v, u, 4)}, ${withUnit(by, u, 3)} ${isMax ? 'over' : 'under'} the limit`;
+}
+
+const constraintsOf = (f) => (Array.isArray(f?.constraints) ? f.constraints.filter((c) => c && typeof c === 'object') : []);
+
+// A single-objective tune: whether the improvement and each constraint hold with 95% confidence on validation.
+export function tuneVerdict(result) {
+  const spec = result.spec || {};
+  const obj = spec.objective || {};
+  const u = metricUnit(obj.metric);
+  const who = result.controller || spec.controller || 'the controller';
+  const vi = result.initial?.validation, vb = result.best?.validation;
+  const objective = aggregateName(obj);
+  if (!vb) return `${who}'s tuned gains were not validated (${result.validation?.note || 'no validation samples'}): no improvement is claimed.`;
+  const n = vb.samples ?? vb.runs ?? result.validation?.samples ?? spec.validation_samples;
+  const imp = result.improvement;
+  const rel = typeof imp === 'number' ? imp : imp?.validation;
+  const change = `${objective} ${withUnit(vi?.objective, u, 4)} → ${withUnit(vb.objective, u, 4)} on ${n ?? '–'} validation samples` +
+    (Number.isFinite(rel) ? ` (${pct(Math.abs(rel))} ${rel >= 0 ? 'lower' : 'higher'})` : '');
+  const cons = constraintsOf(vb);
+  const blocked = cons.filter((c) => !c.holds_with_confidence);
+  const claimed = typeof imp === 'object' && imp ? imp.improved_on_validation : undefined;
+  const significant = typeof imp === 'object' && imp ? imp.significant : undefined;
+  let head;
+  if (claimed === true) head = `Tuning ${who} improves ${change}, significant at 95% (paired), and every constraint holds with 95% confidence`;
+  else if (claimed === false) {
+    const why = significant === false ? 'the paired difference is not significant at 95%' : blocked.length ? 'a constraint does not hold with 95% confidence' : (imp?.verdict || 'the objective is not lower');
+    head = `No improvement is claimed for ${who}: ${change}, but ${why}`;
+  } else head = `Tuning ${who}: ${change} (no paired confidence in this result)`;
+  const lower = Number.isFinite(vb.success_lower_95) ? vb.success_lower_95
+    : Number.isFinite(vb.successes) && vb.runs > 0 ? successLower95(vb.successes, vb.runs)
+      : n > 0 && Number.isFinite(vb.success_rate) ? successLower95(Math.round(vb.success_rate * n), n) : NaN;
+  const success = Number.isFinite(vb.success_rate) ? `; success ${pct(vb.success_rate)}${Number.isFinite(lower) ? ` (≥ ${pct(lower)} at 95%)` : ''}` : '';
+  const consText = cons.length ? `; ${cons.map((c) => constraintClause(c, n)).join('; ')}` : '';
+  return `${head}${success}${consText}.`;
+}
+
+// A Pareto tune: the knee's validation figures and whether its constraints hold.
+export function paretoVerdict(result) {
+  const front = result.pareto || [];
+  const knee = front.find((p) => p.knee) || front[result.knee?.index] || front[0];
+  const who = result.controller || result.spec?.controller || 'the controller';
+  if (!knee) return `The tune of ${who} found no front.`;
+  const v = knee.validation;
+  const head = `${front.length} front points for ${who}; the suggested knee (evaluation ${knee.evaluation})`;
+  if (!v) return `${head} was not validated: nothing is claimed.`;
+  const objs = (v.objectives || []).map((o) => `${aggregateName(o)} ${withUnit(o.value, metricUnit(o.metric), 4)}`).join(', ');
+  const cons = constraintsOf(v);
+  const n = v.samples ?? v.runs;
+  const verdict = v.feasible_with_confidence ? 'keeps every constraint with 95% confidence' : 'does not keep every constraint with 95% confidence';
+  return `${head} ${verdict} on ${n} validation samples: ${objs}; success ${pct(v.success_rate)} (≥ ${pct(v.success_lower_95)} at 95%)` +
+    `${cons.length ? '; ' + cons.map((c) => constraintClause(c, n)).join('; ') : ''}.`;
+}
+
+// A compare job: contenders ranked by success on the validation samples (tuned gains), with the paired tests.
+export function compareVerdict(result) {
+  const cs = (result.contenders || []).filter((c) => c.tuned?.validation);
+  if (!cs.length) return 'No contender was validated: no ranking.';
+  const ranked = [...cs].sort((a, b) => (b.tuned.validation.success_rate ?? -1) - (a.tuned.validation.success_rate ?? -1));
+  const scenario = result.spec?.campaign?.scenario;
+  const n = ranked[0].tuned.validation.samples ?? ranked[0].tuned.validation.runs;
+  const list = ranked.map((c, i) => {
+    const v = c.tuned.validation;
+    return `${i + 1}. ${c.controller} ${pct(v.success_rate)} (≥ ${pct(v.success_lower_95 ?? successLower95(v.successes, v.runs))})${v.feasible_with_confidence === false ? ' (a constraint not held)' : ''}`;
+  }).join(', ');
+  const pairs = (result.paired || []).filter((p) => p.gains === 'tuned' || p.gains === undefined);
+  const tests = pairs.map((p) => `${p.a} vs ${p.b}: ${p.significant ? 'significant' : 'not significant'}`).join('; ');
+  return `Ranking by success on ‘${requirement(scenario)}’ over ${n} validation samples, tuned gains (≥: 95% lower bound): ${list}` +
+    `${tests ? `. Paired objective difference at 95%: ${tests}` : ''}.`;
+}
+
+// A worst-case search: the worst case against the requirement and against random sampling.
+export function falsifyVerdict(result) {
+  const metric = result.metric || result.spec?.metric || 'metric';
+  const u = metricUnit(metric);
+  const scenario = result.spec?.scenario;
+  const w = result.worst;
+  const who = result.controller || scenario?.controller?.type || 'the controller';
+  if (!w?.found) return `The search found no case for ${who}.`;
+  const tol = tolerance(scenario);
+  const against = metric === 'max_error_after_settle'
+    ? (w.value > tol ? `: it breaks ‘${requirement(scenario)}’ by ${withUnit(w.value - tol, 'rad')}` : `: within ‘${requirement(scenario)}’ (margin ${withUnit(tol - w.value, 'rad')})`)
+    : '';
+  const rs = result.search_beat_sampling === true ? `worse than random sampling's worst by ${withUnit(result.margin, u, 3)}`
+    : result.search_beat_sampling === false ? 'no worse than random sampling\'s' : 'not compared with random sampling';
+  return `Worst case of ${who} in ${result.evaluations ?? '–'} evaluations: ${metric} ${withUnit(w.value, u, 4)}${w.metrics?.diverged ? ' (diverged)' : ''}${against}; ${rs} (a search gives no confidence level).`;
+}
+
+// The reproduction: how many of the paper's runs agree with the source's claims
+// (claims.js: "error within 0.01 rad" is max error after settling < 0.01 rad, no divergence).
+// rows: [{scenario, controller, holds}] with holds true/false, or null when not judged yet.
+export function reproductionVerdict(rows) {
+  const judged = rows.filter((r) => r.holds !== null && r.holds !== undefined);
+  if (!judged.length) return 'No run of the paper\'s 3 × 3 table has finished yet: nothing to compare with the source\'s claims.';
+  const agree = judged.filter((r) => r.holds).length;
+  const off = judged.filter((r) => !r.holds).map((r) => `${r.scenario}/${r.controller}`);
+  return `${agree} of ${judged.length} runs agree with the source's claims (‘error within 0.01 rad’: max error after settling < 0.01 rad, no divergence; ` +
+    `each a single nominal run, no confidence level)${off.length ? `; disagree: ${off.join(', ')}` : ''}.`;
+}

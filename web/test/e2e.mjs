@@ -211,6 +211,18 @@ async function checkRobotView(page, kind, trace, name) {
   log(`${name}: robot view screenshots in ${outDir}`);
 }
 
+// A job view opens with one sentence: the requirement with its numbers, the answer with its confidence (verdict.js).
+async function checkHeadline(page, scope, patterns, what) {
+  const text = await page.$eval(`${scope} [data-role=headline]`, (e) => e.textContent).catch(() => '');
+  const first = await page.$eval(scope, (v, sel) => {
+    const el = v.querySelector(sel);
+    // Nothing but the view's title may stand before it.
+    return !!el && [...v.children].slice(0, 2).includes(el);
+  }, '[data-role=headline]').catch(() => false);
+  check(first && patterns.every((re) => re.test(text)), `${what} opens with its requirement and verdict`, text);
+  return text;
+}
+
 async function shot(page, name, fullPage = true) {
   const file = path.join(outDir, `${name}.png`);
   await page.screenshot({ path: file, fullPage });
@@ -451,6 +463,14 @@ try {
     const names = await page.$$eval('.campaign-view table tr td:first-child', (tds) => tds.map((td) => td.textContent));
     check(names.includes('ctc_stiff'), 'the contender object is listed under its name', names.join(','));
   }
+  {
+    const summary = await (await fetch(`${server.url}/api/v1/jobs/${sub.id}/result`)).json();
+    const first = campaign.controllers.map((c) => (typeof c === 'string' ? c : c.name))[0];
+    const C = summary.controllers[first];
+    await checkHeadline(page, '.campaign-view', [
+      new RegExp(`^${first} meets ‘error ≤ ${num(campaign.scenario.evaluation?.tolerance ?? 0.01)} rad after ${num(campaign.scenario.evaluation?.settle_time ?? 5)} s, no divergence’`),
+      new RegExp(`in ${(100 * C.success_rate).toFixed(1)}% of ${C.runs} runs \\(≥ \\d+\\.\\d% at 95%\\)`)], 'the campaign view');
+  }
   const success = await plotData(page, 'plot-success');
   check(success && success.traces[0].y === ctrls && success.traces[0].finiteY === ctrls, 'success-rate plot has a bar per controller', JSON.stringify(success));
   const ecdf = await plotData(page, 'plot-ecdf');
@@ -487,6 +507,8 @@ try {
   const worstError = Number((await replay.evaluate((b) => b.closest('tr').children[1].textContent)));
   await replay.click();
   await waitReady(page, '.sample-view');
+  await checkHeadline(page, '.sample-view .sim-view', [/^\w+ (meets|misses) ‘error ≤ [\d.]+ rad after [\d.]+ s, no divergence’ in this run/, /(max error after settling [\d.e-]+ rad|diverged)/],
+    'the replayed sample');
   const expectRows = Math.round(campaign.scenario.simulation.duration / campaign.scenario.simulation.dt / (campaign.scenario.simulation.record_every || 10));
   for (const id of ['plot-angles', 'plot-errors', 'plot-errors-log', 'plot-torques', 'plot-base', ...(ctrl === 'aftc' ? ['plot-aftc'] : []), 'plot-rho']) {
     const d = await plotData(page, id);
@@ -525,6 +547,7 @@ try {
     check(obj && obj.traces.length === 2 && obj.traces[0].y > 0 && obj.traces[0].y === obj.traces[1].y, 'objective per evaluation and best so far', JSON.stringify(obj));
     const pc = await plotData(page, 'plot-parcoords');
     check(pc && pc.traces[0].dims && pc.traces[0].dims.length >= 2 && pc.traces[0].dims.every((n) => n === obj.traces[0].y), 'parallel coordinates over the evaluated gains', JSON.stringify(pc));
+    await checkHeadline(page, '.tuning-view', [/max_error_after_settle [\d.e-]+ rad → [\d.e-]+ rad on \d+ validation samples/, /success [\d.]+% \(≥ [\d.]+% at 95%\)/], 'the tuning view');
     const table = await page.textContent('.tuning-view table');
     check(/initial/.test(table) && /best/.test(table) && /validation/.test(table), 'initial vs best table with train and validation');
     if (!useMock) {
@@ -554,6 +577,8 @@ try {
       const result = await (await fetch(`${server.url}/api/v1/jobs/${job.id}/result`)).json();
       const evaluations = (await (await fetch(`${server.url}/api/v1/jobs/${job.id}/history.csv`)).text()).trim().split('\n').length - 1;
       const front = result.pareto.length;
+      await checkHeadline(page, '.pareto-view', [new RegExp(`^${front} front points for \\w+; the suggested knee \\(evaluation \\d+\\) (keeps|does not keep) every constraint with 95% confidence on \\d+ validation samples`),
+        /max_torque ≤ [\d.]+ N m (holds|is not confirmed|blocked it)/, / rad/], 'the Pareto view');
       const fp = await page.evaluate(() => {
         const gd = document.getElementById('plot-pareto');
         if (!gd || !gd.data) return null;
@@ -676,6 +701,10 @@ try {
       if (!sub) continue;
       const ctrls = Object.keys(sub.summary.reliability || {});
       check(ctrls.length === 2, `the ${method} campaign has an estimate per controller`, JSON.stringify(ctrls));
+      {
+        const ls = sub.summary.reliability[ctrls[0]].limit_state;
+        await checkHeadline(page, '.campaign-view', [new RegExp(`^Failure ‘${ls.metric} > ${num(ls.threshold)} rad’ has probability ${ctrls[0]} `), /95% interval/], `the ${method} campaign`);
+      }
       const panels = await page.$$eval('.reliability-panel', (els) => els.map((e) => e.dataset.controller));
       check(JSON.stringify(panels) === JSON.stringify(ctrls), 'a reliability panel per controller', JSON.stringify(panels));
       const rows = csvObjects(sub.csv);
@@ -720,6 +749,7 @@ try {
     const sob = await submitCampaign('e2e sobol', sobolFixtureSpec(example('paper-sobol.json')));
     if (sob) {
       const ctrls = Object.keys(sob.summary.sobol || {});
+      await checkHeadline(page, '.campaign-view', [/meets ‘error ≤ [\d.]+ rad after [\d.]+ s, no divergence’ in [\d.]+% of \d+ runs \(≥ [\d.]+% at 95%\)/], 'the Sobol\' campaign');
       check(ctrls.length === 2, 'the Sobol campaign has indices per controller', JSON.stringify(ctrls));
       for (const c of ctrls) {
         const m = sob.summary.sobol[c].max_error_after_settle;
@@ -758,6 +788,8 @@ try {
     await waitReady(page, '.job-view');
     const verdicts = await page.$$eval('.compare-view [data-role=verdicts] li', (els) => els.map((e) => e.textContent));
     check(verdicts.length === 1 && /aftc|pd/.test(verdicts[0]), 'compare view shows the verdict of the pair', JSON.stringify(verdicts));
+    await checkHeadline(page, '.compare-view', [/^Ranking by success on ‘error ≤ [\d.]+ rad after [\d.]+ s, no divergence’ over 12 validation samples, tuned gains/,
+      /1\. (aftc|pd) [\d.]+% \(≥ [\d.]+%\).*2\. (aftc|pd)/, /(aftc vs pd|pd vs aftc): (not )?significant/], 'the compare view');
     const conv = await plotData(page, 'plot-compare-convergence');
     check(conv && conv.traces.length === 2 && conv.traces.every((t) => t.y > 0), 'a convergence curve per contender', JSON.stringify(conv));
     const ec = await plotData(page, 'plot-compare-ecdf');
@@ -784,6 +816,7 @@ try {
       const d = await plotData(page, 'plot-falsify');
       check(d && d.traces.length === 3 && d.traces[0].finiteY === 10 && d.traces[1].y === 10 && d.traces[2].y === 2,
         'falsify plot: 10 evaluations, the worst so far, random sampling\'s worst', JSON.stringify(d));
+      await checkHeadline(page, '.falsify-view', [/^Worst case of \w+ in 10 evaluations: max_error_after_settle [\d.e-]+ rad/, /random sampling/], 'the falsify view');
       const cases = await page.textContent('.falsify-view table');
       check(/search worst/.test(cases) && /random sampling worst/.test(cases) && /nominal/.test(cases) && /\/faults\/0\/effectiveness/.test(cases),
         'worst cases table with the box coordinates');
@@ -809,6 +842,10 @@ try {
   check(cells === 9, 'reproduction table has 9 runs', String(cells));
   const verdicts = await page.$$eval('table.repro .verdict', (v) => v.map((x) => x.textContent));
   check(verdicts.length === 9 && verdicts.every((v) => /agrees|disagrees/.test(v)), 'each run is set beside the source\'s claim', verdicts.join(' | '));
+  {
+    const agree = verdicts.filter((v) => /agrees/.test(v) && !/disagrees/.test(v)).length;
+    await checkHeadline(page, '.repro-view', [new RegExp(`^${agree} of 9 runs agree with the source's claims \\(‘error within 0\\.01 rad’`)], 'the reproduction view');
+  }
   await shot(page, '06-reproduction');
   await page.click('table.repro td.cell[data-scenario=fault2][data-controller=aftc] [data-role=run-plots]');
   await waitReady(page, '.job-view');
@@ -817,6 +854,7 @@ try {
     check(d && d.traces.length > 0 && d.traces.every((t) => t.x > 50), `simulation ${id} holds time series`, JSON.stringify(d));
   }
   check((await plotData(page, 'plot-angles')).faultMarks === 2, 'fault 2 scenario: two fault times marked');
+  await checkHeadline(page, '.job-view .sim-view', [/^aftc meets ‘error ≤ 0\.01 rad after 5 s, no divergence’ in this run: max error after settling [\d.e-]+ rad ≤ 0\.01 rad/], 'a simulate job');
   // The server describes the paper's planar 2-link robot with the run: it is animated beside the plots.
   const fault2Id = (await page.evaluate(() => location.hash)).split('/')[2];
   await checkRobotView(page, 'planar', await jobTrace(fault2Id), '07-fault2-aftc');

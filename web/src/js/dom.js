@@ -39,5 +39,5 @@ export function section(title, ...body) {
 
 // A view's opening sentence: the requirement and the answer (verdict.js builds the text).
 export function verdictLine(text) {
-  return h('p.verdict-line', { 'data-role': 'verdict' }, text);
+  return h('p.verdict-line', { 'data-role': 'headline' }, text);
 }

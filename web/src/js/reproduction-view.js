@@ -77,7 +77,8 @@ async function submitAll(button) {
 }
 
 export function reproductionView() {
-  const wrap = h('div.repro-view', h('h2', 'Reproduction: the source paper\'s 3 scenarios × 3 controllers'));
+  const headline = verdictLine(reproductionVerdict([]));
+  const wrap = h('div.repro-view', h('h2', 'Reproduction: the source paper\'s 3 scenarios × 3 controllers'), headline);
   const serverBox = h('div', h('p.muted', 'loading…'));
   let timer = null, disposed = false;
   const refresh = async () => {
@@ -87,7 +88,8 @@ export function reproductionView() {
       const runs = await serverRuns();
       // Poll while any of the nine is still on its way.
       if (runs.some((r) => ['queued', 'running'].includes(r.status))) timer = setTimeout(refresh, 1000);
-      serverBox.replaceChildren(verdictLine(reproductionVerdict(judged(runs))), runs.length
+      headline.textContent = reproductionVerdict(judged(runs));
+      serverBox.replaceChildren(runs.length
         ? reproductionTable(runs, (r) => (r.job && r.metrics ? `#/job/${r.job.id}` : null))
         : h('p.muted', 'No reproduction jobs on the server yet.'));
       if (runs.length) serverBox.append(downloads(blobDownload('table JSON', 'reproduction.json',

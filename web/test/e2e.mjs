@@ -101,6 +101,9 @@ const plotData = (page, id) => page.evaluate((pid) => {
       dims: t.dimensions ? t.dimensions.map((d) => len(d.values)) : null,
       finiteY: Array.isArray(t.y) ? t.y.filter((v) => v !== null && Number.isFinite(v)).length : 0 })),
     faultMarks: (gd.layout.shapes || []).filter((s) => s.line && s.line.dash === 'dash').length,
+    // The plot's labelled marks (the requirement's settle time, tolerance, thresholds): shape names and annotation texts.
+    shapeNames: (gd.layout.shapes || []).map((s) => s.name).filter(Boolean),
+    labels: (gd.layout.annotations || []).map((a) => a.text),
   };
 }, id);
 
@@ -475,6 +478,11 @@ try {
   check(success && success.traces[0].y === ctrls && success.traces[0].finiteY === ctrls, 'success-rate plot has a bar per controller', JSON.stringify(success));
   const ecdf = await plotData(page, 'plot-ecdf');
   // (runs per controller from the legend: the mock serves a canned 40-sample campaign)
+  {
+    const tol = campaign.scenario.evaluation?.tolerance ?? 0.01;
+    check(ecdf && ecdf.shapeNames.includes(`tolerance ${num(tol)} rad`) && ecdf.labels.includes(`tolerance ${num(tol)} rad`),
+      'the campaign\'s error ECDF marks and labels the tolerance', JSON.stringify(ecdf && ecdf.labels));
+  }
   check(ecdf && ecdf.traces.length === ctrls && ecdf.traces.every((t) => t.x > 0 && t.x <= Number(/\((\d+) runs\)/.exec(t.name)[1])) &&
     (useMock || ecdf.traces.every((t) => t.name.includes(`(${samples} runs)`))), 'ECDF plot has a curve per controller with points', JSON.stringify(ecdf));
   const map = await plotData(page, 'plot-robustness');
@@ -515,6 +523,12 @@ try {
     check(d && d.traces.length > 0 && d.traces.every((t) => t.x > 50 && t.x === t.y), `replay ${id} holds time series`, JSON.stringify(d));
     if (id === 'plot-angles') check(d && d.traces.length === 4, 'joint angles: q1, q1_ref, q2, q2_ref', JSON.stringify(d));
     if (id === 'plot-errors') check(d && d.faultMarks >= 1, 'fault times marked on the plots', JSON.stringify(d));
+    if (id === 'plot-errors' || id === 'plot-errors-log') {
+      const settle = campaign.scenario.evaluation?.settle_time ?? 5, tol = campaign.scenario.evaluation?.tolerance ?? 0.01;
+      check(d && d.shapeNames.includes('settle time') && d.shapeNames.includes('tolerance') && d.labels.includes(`settle time ${num(settle)} s`) &&
+        d.labels.includes(id === 'plot-errors' ? `tolerance ±${num(tol)} rad` : `tolerance |e| ≤ ${num(tol)} rad`),
+      `${id}: the settle time and the tolerance band are marked and labelled`, JSON.stringify(d && d.labels));
+    }
   }
   const traceInfo = await page.evaluate(() => {
     const gd = document.getElementById('plot-errors');
@@ -721,6 +735,7 @@ try {
           `${c}: the estimate beside plain Monte Carlo's exact interval`, JSON.stringify(cmp));
         const steps = (method === 'subset' ? rel.levels : rel.stages).length;
         const lv = await plotData(page, `plot-levels-${c}`);
+        check(lv && lv.labels.includes(`limit state ${num(rel.limit_state.threshold)} rad`), `${c}: the limit state's threshold is labelled with its unit`, JSON.stringify(lv && lv.labels));
         check(lv && lv.traces[0].x === steps, `${c}: a bar per ${method === 'subset' ? 'level' : 'stage'} (${steps})`, JSON.stringify(lv));
         const mine = rows.filter((r) => r.controller === c);
         const levels = new Set(mine.map((r) => r.level)).size;
@@ -793,6 +808,7 @@ try {
     const conv = await plotData(page, 'plot-compare-convergence');
     check(conv && conv.traces.length === 2 && conv.traces.every((t) => t.y > 0), 'a convergence curve per contender', JSON.stringify(conv));
     const ec = await plotData(page, 'plot-compare-ecdf');
+    check(ec && ec.labels.some((l) => /^tolerance [\d.]+ rad$/.test(l)), 'the compare ECDF marks and labels the tolerance', JSON.stringify(ec && ec.labels));
     check(ec && ec.traces.length === 4 && ec.traces.every((t) => t.x === 12), 'ECDFs: initial and tuned per contender on the 12 validation samples', JSON.stringify(ec));
     const pairedRows = await page.$$eval('.compare-view table.paired tr', (rows) => rows.length - 1);
     check(pairedRows === 2, 'the paired table has the pair, initial and tuned', String(pairedRows));

@@ -7,7 +7,7 @@
 import { h, table, section, verdictLine } from './dom.js';
 import { campaignVerdict } from './verdict.js';
 import { num, pct, interval, duration } from './format.js';
-import { plotBox, render, color, SUCCESS_SCALE } from './plots.js';
+import { plotBox, render, color, SUCCESS_SCALE, thresholdMark } from './plots.js';
 import { ecdf, robustnessMap } from './stats.js';
 import { csvObjects, cellNumber } from './csv.js';
 import { links } from './api.js';
@@ -64,6 +64,8 @@ export function campaignView(job, summary, csvText, { onReplay }) {
       return [c, ...STAT_KEYS.map((k) => num(m[k]))];
     });
     const body = [box, section('max_error_after_settle [rad]', table(['controller', ...STAT_KEYS], statRows, 'data compact'))];
+    const tol = spec.scenario?.evaluation?.tolerance ?? 0.01;
+    const tolMark = thresholdMark(tol, `tolerance ${num(tol)} rad`, true);
     if (rows) {
       plots.push(() => render(el, ctrls.map((c, k) => {
         const mine = rows.filter((r) => r.controller === c);
@@ -73,7 +75,7 @@ export function campaignView(job, summary, csvText, { onReplay }) {
       }), {
         xaxis: { type: 'log', title: { text: 'max_error_after_settle [rad]' }, exponentformat: 'power' },
         yaxis: { range: [0, 1.02], title: { text: 'fraction of runs' } },
-        shapes: [{ type: 'line', xref: 'x', yref: 'paper', x0: (spec.scenario?.evaluation?.tolerance) ?? 0.01, x1: (spec.scenario?.evaluation?.tolerance) ?? 0.01, y0: 0, y1: 1, line: { dash: 'dot', color: '#888' } }],
+        shapes: [tolMark.shape], annotations: [tolMark.annotation],
       }));
     } else body[0] = h('p.error.inline', 'samples.csv did not load: no CDF');
     wrap.append(h('div.row', ...body));

@@ -4,8 +4,8 @@
 // tuned solid), the contenders' table, the paired table and the verdicts.
 import { h, table, section, verdictLine } from './dom.js';
 import { compareVerdict } from './verdict.js';
-import { num, pct } from './format.js';
-import { plotBox, render, color } from './plots.js';
+import { num, pct, metricUnit } from './format.js';
+import { plotBox, render, color, thresholdMark } from './plots.js';
 import { bestSoFar, ecdf } from './stats.js';
 import { csvObjects, cellNumber } from './csv.js';
 import { links } from './api.js';
@@ -66,6 +66,9 @@ export function compareView(job, result, csvText) {
 
   // ECDFs of the per-sample objective metric on validation.
   const withValues = contenders.filter((c) => c.validation_values?.tuned);
+  // The success rule's tolerance where the objective's metric is the one it bounds.
+  const tol = result.spec?.campaign?.scenario?.evaluation?.tolerance ?? 0.01;
+  const tolMark = metric === 'max_error_after_settle' ? thresholdMark(tol, `tolerance ${num(tol)} rad`, true) : null;
   if (withValues.length) {
     const { el, box } = plotBox('plot-compare-ecdf', `Empirical CDF of ${metric} on the validation samples (dashed: initial gains, solid: tuned)`, 340);
     plots.push(() => render(el, withValues.flatMap((c, k) => ['initial', 'tuned'].filter((g) => c.validation_values[g]).map((g) => {
@@ -73,7 +76,8 @@ export function compareView(job, result, csvText) {
       const { x, y } = ecdf(v, v.length);
       return { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: color(c.controller, k), dash: g === 'initial' ? 'dot' : 'solid' },
         x, y, name: `${c.controller} ${g}`, hovertemplate: `${c.controller} ${g}<br>%{x:.4g}<br>P ≤ x: %{y:.3f}<extra></extra>` };
-    })), { xaxis: { type: 'log', title: { text: metric }, exponentformat: 'power' }, yaxis: { range: [0, 1.02], title: { text: 'fraction of samples' } } }));
+    })), { xaxis: { type: 'log', title: { text: `${metric}${metricUnit(metric) ? ` [${metricUnit(metric)}]` : ''}` }, exponentformat: 'power' }, yaxis: { range: [0, 1.02], title: { text: 'fraction of samples' } },
+      ...(tolMark ? { shapes: [tolMark.shape], annotations: [tolMark.annotation] } : {}) }));
     wrap.append(box);
   }
 

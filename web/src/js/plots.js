@@ -2,6 +2,7 @@
 // script (vendor/plotly.min.js, copied from npm by build.mjs): window.Plotly.
 import { h } from './dom.js';
 import { controllerIndex } from './controllers.js';
+import { num } from './format.js';
 
 const PALETTE = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#8c564b', '#e377c2', '#17becf'];
 // Success rate: red at 0, amber at 0.5, green at 1.
@@ -60,4 +61,34 @@ export function faultShapes(marks) {
     text: `fault j${m.joint} ρ→${Number(m.to.toFixed(3))}`, font: { size: 10, color: '#b35900' }, bgcolor: 'rgba(255,255,255,0.7)',
   }));
   return { shapes, annotations };
+}
+
+const REQ_COLOR = '#2e7d32';
+const reqLabel = (extra) => ({ showarrow: false, font: { size: 11, color: REQ_COLOR }, bgcolor: 'rgba(255,255,255,0.8)', ...extra });
+
+// The requirement on a time plot of tracking error: the settle time as a
+// vertical line and, after it, the tolerance band ±tol (on a log plot of |e|,
+// the line |e| = tol), each labelled with its value and unit. Not dashed like
+// the fault marks (dashed lines are the faults).
+export function requirementMarks(settle, tol, tEnd, log = false) {
+  const shapes = [
+    { type: 'line', name: 'settle time', xref: 'x', yref: 'paper', x0: settle, x1: settle, y0: 0, y1: 1, line: { color: REQ_COLOR, width: 1.5, dash: 'dashdot' } },
+    log ? { type: 'line', name: 'tolerance', xref: 'x', yref: 'y', x0: settle, x1: tEnd, y0: tol, y1: tol, line: { color: REQ_COLOR, width: 2, dash: 'dot' } }
+      : { type: 'rect', name: 'tolerance', xref: 'x', yref: 'y', x0: settle, x1: tEnd, y0: -tol, y1: tol, fillcolor: 'rgba(46,125,50,0.18)', line: { color: REQ_COLOR, width: 1 }, layer: 'below' },
+  ];
+  const annotations = [
+    reqLabel({ x: settle, xref: 'x', y: 0, yref: 'paper', yanchor: 'bottom', xanchor: 'left', text: `settle time ${num(settle)} s` }),
+    // Annotations on a log axis take log10 of the value (plotly), shapes the value itself.
+    reqLabel({ x: tEnd, xref: 'x', y: log ? Math.log10(tol) : tol, yref: 'y', yanchor: 'bottom', xanchor: 'right', text: `tolerance ${log ? '|e| ≤ ' : '±'}${num(tol)} rad` }),
+  ];
+  return { shapes, annotations };
+}
+
+// A metric's threshold on a plot whose x axis is the metric (an ECDF, a
+// histogram): a vertical line with its label, value and unit.
+export function thresholdMark(x, label, logAxis = false) {
+  return {
+    shape: { type: 'line', name: label, xref: 'x', yref: 'paper', x0: x, x1: x, y0: 0, y1: 1, line: { color: REQ_COLOR, width: 2, dash: 'dot' } },
+    annotation: reqLabel({ x: logAxis ? Math.log10(x) : x, xref: 'x', y: 0.02, yref: 'paper', yanchor: 'bottom', xanchor: 'left', text: label }),
+  };
 }

@@ -4,9 +4,9 @@
 // robot's geometry, the robot animated along the trace above them, its time a
 // cursor on every plot (a click on a plot moves it there).
 import { h, table, section, verdictLine } from './dom.js';
-import { simulationVerdict } from './verdict.js';
+import { simulationVerdict, settleTime, tolerance } from './verdict.js';
 import { num } from './format.js';
-import { plotBox, render, faultShapes, color } from './plots.js';
+import { plotBox, render, faultShapes, color, requirementMarks } from './plots.js';
 import { jointCount, hasColumns, faultTimes, traceToCsv } from './trace.js';
 import { decimate } from './stats.js';
 import { downloads, blobDownload } from './download.js';
@@ -57,7 +57,10 @@ export function simulationView(trace, { title = 'Simulation', metrics = null, ex
     const { el, box } = plotBox(id, title);
     grid.append(box);
     plots.push(async () => {
-      await render(el, traces, { shapes: cursor ? [...shapes, cursor.shape(panel.time())] : shapes, annotations, xaxis: { title: { text: 't [s]' } }, yaxis, ...more });
+      // Marks of this plot only go after the cursor, whose index every plot shares.
+      const { marks = { shapes: [], annotations: [] }, ...rest } = more;
+      await render(el, traces, { shapes: [...(cursor ? [...shapes, cursor.shape(panel.time())] : shapes), ...marks.shapes],
+        annotations: [...annotations, ...marks.annotations], xaxis: { title: { text: 't [s]' } }, yaxis, ...rest });
       if (!cursor) return;
       cursor.plots.push(el);
       el.on('plotly_click', (ev) => ev.points.length && panel.setTime(ev.points[0].x));
@@ -70,10 +73,13 @@ export function simulationView(trace, { title = 'Simulation', metrics = null, ex
       cols.map((c, k) => line(d.t, d.ys[k], c, { line: { color: color('', Math.floor(k / 2)), dash: c.endsWith('_ref') ? 'dot' : 'solid' } })),
       { title: { text: 'rad' } }); }
   { const cols = joints.map((j) => `e${j}`); const d = dec(cols);
-    add('plot-errors', 'Tracking errors e = q − q_ref [rad]', cols.map((c, k) => line(d.t, d.ys[k], c, { line: { color: color('', k) } })), { title: { text: 'rad' } });
+    // The requirement: |e_i| within the tolerance from the settle time on (the scenario's, or the defaults).
+    const settle = settleTime(scenario), tol = tolerance(scenario), tEnd = D.t[D.t.length - 1];
+    add('plot-errors', `Tracking errors e = q − q_ref [rad], tolerance ±${num(tol)} rad after ${num(settle)} s`, cols.map((c, k) => line(d.t, d.ys[k], c, { line: { color: color('', k) } })),
+      { title: { text: 'rad' } }, { marks: requirementMarks(settle, tol, tEnd) });
     const abs = d.ys.map((y) => y.map((v) => Math.max(Math.abs(v), 1e-10)));
-    add('plot-errors-log', 'Tracking errors |e| (log scale) [rad]', cols.map((c, k) => line(d.t, abs[k], `|${c}|`, { line: { color: color('', k) } })),
-      { type: 'log', title: { text: 'rad' }, exponentformat: 'power' }); }
+    add('plot-errors-log', `Tracking errors |e| (log scale) [rad], tolerance ${num(tol)} rad after ${num(settle)} s`, cols.map((c, k) => line(d.t, abs[k], `|${c}|`, { line: { color: color('', k) } })),
+      { type: 'log', title: { text: 'rad' }, exponentformat: 'power' }, { marks: requirementMarks(settle, tol, tEnd, true) }); }
   { const cols = joints.map((j) => `tau${j}`); const d = dec(cols);
     add('plot-torques', 'Commanded torques τ [N m]', cols.map((c, k) => line(d.t, d.ys[k], c, { line: { color: color('', k) } })), { title: { text: 'N m' } }); }
   { const d = dec(['base_angle']);

@@ -296,6 +296,8 @@ try {
   context.setDefaultNavigationTimeout(DEADLINE_MS);
   const page = context.pages()[0] || await context.newPage();
   page.on('pageerror', (e) => pageErrors.push(String(e)));
+  const notFound = [];
+  page.on('response', (r) => { if (r.status() === 404 && !/\/api\//.test(r.url())) notFound.push(r.url()); });
   page.on('dialog', (d) => d.accept());
   log(`chromium ${context.browser()?.version() ?? ''} up`);
 
@@ -308,6 +310,21 @@ try {
   check(JSON.stringify(starts) === '["start-reproduce","start-campaign","start-tune"]', 'a fresh server shows the three one-click starts', starts.join(','));
   await shot(page, '00-first-run', false);
   check(await page.getAttribute('#health', 'class') !== 'health bad', 'health indicator not red');
+  // The page's icon is inline: no request for /favicon.ico, no 404 for any file of the page.
+  check(/^data:image\/svg\+xml,/.test(await page.getAttribute('link[rel=icon]', 'href') || '') && notFound.length === 0,
+    'an inline icon, and no file of the page answered 404', notFound.join(', '));
+  // The token box only when the server needs a token (it answers 401 without one).
+  await page.waitForFunction(() => document.body.dataset.auth);
+  check(await page.getAttribute('body', 'data-auth') === 'off' && await page.isHidden('input[aria-label="API token"]'),
+    'authentication off: no API token box');
+  await page.route('**/api/v1/jobs?limit=1', (r) => r.fulfill({ status: 401, contentType: 'application/json',
+    body: JSON.stringify({ error: { code: 'unauthorized', message: 'this server needs a bearer token', path: '' } }) }));
+  await page.reload();
+  await page.waitForFunction(() => document.body.dataset.auth === 'on');
+  check(await page.isVisible('input[aria-label="API token"]'), 'authentication on (401 without a token): the API token box is shown');
+  await page.unroute('**/api/v1/jobs?limit=1');
+  await page.reload();
+  await page.waitForFunction(() => document.body.dataset.auth === 'off');
 
   // The submit page opens on the selected kind's default document, not an empty box, and follows the kind while untouched.
   await page.goto(`${server.url}/#/submit`);
@@ -456,10 +473,16 @@ try {
   check(status === 'succeeded', 'campaign succeeded in the jobs list', status);
   const progressText = await page.textContent(`tr[data-job="${sub.id}"] .progress`);
   check(/100%/.test(progressText), 'finished campaign shows 100%', progressText);
+  const wallCell = await page.textContent(`tr[data-job="${sub.id}"] td:nth-child(7)`);
+  check(/^took (<1 s|\d+ s|\d+ min \d+ s)$/.test(wallCell), 'a finished job in the list shows the time it took', wallCell);
 
   // 3. The campaign view: every plot holds data.
   await page.click(`tr[data-job="${sub.id}"] [data-role=open]`);
   await waitReady(page, '.job-view');
+  {
+    const wall = await page.textContent('[data-role=job-wall]').catch(() => '');
+    check(/^wall time (<1 s|\d+ s|\d+ min \d+ s)$/.test(wall) && !(await page.$('[data-role=job-rate]')), 'a finished job\'s header shows its wall time, not rate and ETA', wall);
+  }
   const ctrls = campaign.controllers.length;
   const nDisp = campaign.dispersions.length;
   if (!useMock) {
@@ -486,7 +509,14 @@ try {
   check(ecdf && ecdf.traces.length === ctrls && ecdf.traces.every((t) => t.x > 0 && t.x <= Number(/\((\d+) runs\)/.exec(t.name)[1])) &&
     (useMock || ecdf.traces.every((t) => t.name.includes(`(${samples} runs)`))), 'ECDF plot has a curve per controller with points', JSON.stringify(ecdf));
   const map = await plotData(page, 'plot-robustness');
-  check(map && map.traces[0].z && map.traces[0].z[0] === 12 && map.traces[0].z[1] === 12 && map.traces[0].zFilled > 0, 'robustness map is 12x12 with filled cells', JSON.stringify(map));
+  {
+    // As many bins as about ten samples fill: ⌊√(n/10)⌋ per axis, 2 to 12 (mapBins); empty bins marked ✕.
+    const n = Number(/(\d+) runs\)/.exec(ecdf.traces[0].name)[1]);
+    const bins = Math.max(2, Math.min(12, Math.floor(Math.sqrt(n / 10))));
+    check(map && map.traces[0].z && map.traces[0].z[0] === bins && map.traces[0].z[1] === bins && map.traces[0].zFilled > 0 &&
+      map.traces[1].name === 'no samples' && map.traces[1].x === bins * bins - map.traces[0].zFilled,
+    `robustness map has ${bins} x ${bins} bins for ${n} samples, the empty ones marked`, JSON.stringify(map));
+  }
   await page.selectOption('[data-role=map-y]', '/faults/0/start');
   await page.waitForFunction(() => /samples\.csv/.test(document.querySelector('#plot-robustness').closest('section').textContent));
   const map2 = await plotData(page, 'plot-robustness');
@@ -502,6 +532,15 @@ try {
   check(dl.length === 2 && dl.every((d) => d.status === 200 && d.bytes > 100), 'downloads (summary.json, samples.csv) are served', JSON.stringify(dl));
   const worstRows = await page.$$eval('table.worst tbody tr', (r) => r.length);
   check(worstRows >= ctrls, 'worst-samples tables have rows', String(worstRows));
+  {
+    // The replay button is the first column; a seed is the exact integer of samples.csv, never 3.659e+15.
+    const firstCells = await page.$$eval('table.worst tbody tr td:first-child', (tds) => tds.map((td) => !!td.querySelector('[data-role=replay]')));
+    check(firstCells.length > 0 && firstCells.every(Boolean), 'the worst samples\' replay button is their first column');
+    const seeds = await page.$$eval('table.worst [data-path="/simulation/seed"]', (els) => els.map((e) => e.textContent));
+    const csvText = await (await fetch(`${server.url}/api/v1/jobs/${sub.id}/samples.csv`)).text();
+    const csvSeeds = new Set(csvObjects(csvText).map((r) => r['/simulation/seed']));
+    check((seeds.length > 0 || !csvText.includes('/simulation/seed')) && seeds.every((t) => /^\d+$/.test(t) && csvSeeds.has(t)), 'seeds are shown as the exact integers of samples.csv', JSON.stringify(seeds.slice(0, 3)));
+  }
   if (useMock) {
     const slurm = await page.$eval('[data-role=executor]', (e) => e.textContent).catch(() => '');
     check(/on Slurm: 4 shards · Slurm jobs 41, 42/.test(slurm), 'a campaign on Slurm shows its shards and Slurm jobs', slurm);
@@ -512,7 +551,7 @@ try {
   // 4. Replay the worst AFTC sample: its time series.
   const replay = await page.$('table.worst [data-role=replay][data-controller=aftc]') || await page.$('table.worst [data-role=replay]');
   const k = await replay.getAttribute('data-sample'), ctrl = await replay.getAttribute('data-controller');
-  const worstError = Number((await replay.evaluate((b) => b.closest('tr').children[1].textContent)));
+  const worstError = Number((await replay.evaluate((b) => b.closest("tr").children[2].textContent)));
   await replay.click();
   await waitReady(page, '.sample-view');
   await checkHeadline(page, '.sample-view .sim-view', [/^\w+ (meets|misses) ‘error ≤ [\d.]+ rad after [\d.]+ s, no divergence’ in this run/, /(max error after settling [\d.e-]+ rad|diverged)/],
@@ -876,6 +915,29 @@ try {
   await checkRobotView(page, 'planar', await jobTrace(fault2Id), '07-fault2-aftc');
   await shot(page, '07-simulation-fault2-aftc');
 
+  // 6. A ramp fault's mark names its end value and its interval (the real server runs it; the mock's simulate
+  // result is the fault 2 steps, whose marks name their new values).
+  {
+    const scenario = JSON.parse(fs.readFileSync(path.join(here, '..', '..', 'examples', 'paper', 'fault1.json'), 'utf8'));
+    scenario.simulation.duration = 12;
+    scenario.faults = [{ actuator: 1, start: 8, effectiveness: 0.4, kind: 'ramp', duration: 2 }];
+    const res = await fetch(`${server.url}/api/v1/jobs`, { method: 'POST', headers: { 'Content-Type': 'application/json' },
+      body: JSON.stringify({ kind: 'simulate', name: 'e2e ramp fault', spec: scenario }) });
+    const job = await res.json();
+    if (check(res.status === 201 && job.id, 'a simulate job with a ramp fault is accepted', JSON.stringify(job))) {
+      await page.goto(`${server.url}/#/jobs`);
+      check(await waitJobInList(page, job.id) === 'succeeded', 'the ramp fault simulation succeeded');
+      await page.goto(`${server.url}/#/job/${job.id}`);
+      await waitReady(page, '.job-view');
+      const d = await plotData(page, 'plot-errors');
+      const want = useMock ? /^fault j2 ρ→0\.32$/ : /^fault j2 ρ 1→0\.4 over 8(\.0\d*)?–10(\.0\d*)? s$/;
+      check(d && d.labels.some((l) => want.test(l)), useMock ? 'a step fault\'s mark names its new value' : 'a ramp fault\'s mark names its end value and its interval',
+        JSON.stringify(d && d.labels));
+      await page.$eval('#plot-errors', (e) => e.scrollIntoView({ block: 'center' }));
+      await shot(page, '07r-ramp-fault', false);
+    }
+  }
+
   // 6a. A spatial robot in 3-D: the page's dual-arm example (URDF), shortened to run in about a second with its
   // faults moved inside the run (the mock answers a job named *spatial* with its own 3-joint arm).
   await loadExample(page, 'urdf-dual-arm', (s) => {
@@ -943,7 +1005,7 @@ try {
   // Running, with some progress: the bar, the rate and the ETA are live.
   const live = await page.waitForFunction((id) => {
     const tr = document.querySelector(`tr[data-job="${id}"]`);
-    return tr && tr.dataset.status === 'running' && /· [1-9]\d*\//.test(tr.querySelector('.progress').textContent) && /\/s$/.test(tr.children[5].textContent) && tr.children[6].textContent !== '–';
+    return tr && tr.dataset.status === 'running' && /· [1-9]\d*\//.test(tr.querySelector('.progress').textContent) && / (runs|samples)\/s$/.test(tr.children[5].textContent) && tr.children[6].textContent !== '–';
   }, long.id, { timeout: DEADLINE_MS, polling: 250 }).then(() => true, () => false);
   check(live, 'a running job shows progress, rate and ETA', await page.textContent(`tr[data-job="${long.id}"]`));
   await shot(page, '01-jobs-running', false);

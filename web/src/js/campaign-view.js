@@ -6,9 +6,9 @@
 // (reliability-view.js).
 import { h, table, section, verdictLine } from './dom.js';
 import { campaignVerdict } from './verdict.js';
-import { num, pct, interval, duration } from './format.js';
+import { num, pct, interval, duration, drawnValue } from './format.js';
 import { plotBox, render, color, SUCCESS_SCALE, thresholdMark } from './plots.js';
-import { ecdf, robustnessMap } from './stats.js';
+import { ecdf, robustnessMap, mapBins } from './stats.js';
 import { csvObjects, cellNumber } from './csv.js';
 import { links } from './api.js';
 import { downloads, linkDownload } from './download.js';
@@ -92,7 +92,7 @@ export function campaignView(job, summary, csvText, { onReplay }) {
   wrap.append(pairedSection(summary.paired || [], plots));
 
   // Worst samples with replay.
-  wrap.append(worstSection(summary, ctrls, onReplay));
+  wrap.append(worstSection(summary, ctrls, rows, onReplay));
 
   wrap.draw = () => Promise.all(plots.map((p) => p()));
   return wrap;
@@ -117,12 +117,15 @@ function robustnessSection(summary, ctrls, rows, plots) {
   const draw = () => {
     const own = summary.controllers[state.controller]?.robustness_map;
     let map;
-    if (own && own.x.path === state.x && own.y.path === state.y) {
+    // As many bins as the samples fill with about ten each; the campaign's own map when it has that count.
+    const n = rows ? rows.filter((r) => r.controller === state.controller && r.error === '' && r.success !== '').length : 0;
+    const bins = mapBins(n);
+    if (own && own.x.path === state.x && own.y.path === state.y && (!rows || own.x.bins === bins)) {
       map = own;
-      note.textContent = 'From summary.json (all samples, bins as the campaign chose).';
+      note.textContent = `From summary.json (all samples, ${own.x.bins} × ${own.y.bins ?? own.x.bins} bins as the campaign chose).`;
     } else if (rows) {
-      map = robustnessMap(rows, state.controller, state.x, state.y, own?.x?.bins || 12, ranges);
-      note.textContent = 'Binned in the page from samples.csv over the dispersions\' ranges.';
+      map = robustnessMap(rows, state.controller, state.x, state.y, bins, ranges);
+      note.textContent = `Binned in the page from samples.csv over the dispersions' ranges: ${bins} × ${bins} bins for ${n} samples (about ten or more per bin); ✕ marks a bin without samples.`;
     } else {
       note.textContent = 'samples.csv did not load: only the campaign\'s own map can be shown.';
       return Promise.resolve();
@@ -135,10 +138,17 @@ function robustnessSection(summary, ctrls, rows, plots) {
       z.push(map.bins.map((col) => col[k].rate));
       text.push(map.bins.map((col) => `${col[k].successes}/${col[k].count}`));
     }
+    // Empty bins: no colour (no rate), and a ✕ so they do not read as a gap in the plot.
+    const empty = { x: [], y: [] };
+    map.bins.forEach((col, i) => col.forEach((cell, k) => { if (!cell.count) { empty.x.push(xs[i]); empty.y.push(ys[k]); } }));
     return render(el, [{
       type: 'heatmap', x: xs, y: ys, z, text, zmin: 0, zmax: 1, colorscale: SUCCESS_SCALE, xgap: 1, ygap: 1,
       colorbar: { title: { text: 'success' }, tickformat: '.0%' },
       hovertemplate: `${map.x.path} ≈ %{x:.3g}<br>${map.y.path} ≈ %{y:.3g}<br>success %{z:.0%} (%{text})<extra></extra>`,
+    }, {
+      type: 'scatter', mode: 'markers', name: 'no samples', x: empty.x, y: empty.y, showlegend: empty.x.length > 0,
+      marker: { symbol: 'x-thin', size: 10, line: { width: 1.5, color: '#888' } },
+      hovertemplate: `${map.x.path} ≈ %{x:.3g}<br>${map.y.path} ≈ %{y:.3g}<br>no samples<extra></extra>`,
     }], { xaxis: { title: { text: map.x.path }, type: map.x.scale === 'log' ? 'log' : undefined }, yaxis: { title: { text: map.y.path }, type: map.y.scale === 'log' ? 'log' : undefined } });
   };
   plots.push(draw);
@@ -186,8 +196,10 @@ function pairedSection(paired, plots) {
   return section('Paired comparisons (same samples for every controller)', box, t);
 }
 
-function worstSection(summary, ctrls, onReplay) {
+function worstSection(summary, ctrls, rows, onReplay) {
   const body = [];
+  // The rows' own text (a seed's exact digits), by sample and controller.
+  const rowOf = new Map((rows || []).map((r) => [`${r.sample}|${r.controller}`, r]));
   // A rare-event campaign's chain states depend on the rows before them: the service does not replay them (docs/reliability.md).
   const replayable = !summary.reliability;
   if (!replayable) body.push(h('p.muted', 'The service does not replay the samples of a subset or importance-sampling campaign (a chain\'s draws depend on the rows before it): use `ftclab mc SPEC --replay I --controller C --rows samples.csv`.'));
@@ -195,11 +207,15 @@ function worstSection(summary, ctrls, onReplay) {
     const worst = summary.controllers[c].worst || [];
     const paths = worst.length ? Object.keys(worst[0].values || {}) : [];
     body.push(h('h4', `${c}: the ${worst.length} worst samples by max_error_after_settle`));
-    body.push(h('div.scroll-x', table(['sample', 'max error [rad]', 'diverged', 'success', ...paths.map(shortPath), ''],
-      worst.map((w) => [w.sample, num(w.max_error_after_settle, 4), num(w.diverged), num(w.success),
-        ...paths.map((p) => num(w.values[p], 4)),
-        !replayable ? '' : h('button.small', { 'data-role': 'replay', 'data-controller': c, 'data-sample': w.sample, title: `replay sample ${w.sample} with ${c}`,
-          onclick: () => onReplay(w.sample, c) }, '▶ replay')]), 'data compact worst')));
+    // The replay button first: it is what the table is for.
+    body.push(h('div.scroll-x', table([...(replayable ? [''] : []), 'sample', 'max error [rad]', 'diverged', 'success', ...paths.map(shortPath)],
+      worst.map((w) => {
+        const row = rowOf.get(`${w.sample}|${c}`);
+        return [...(replayable ? [h('button.small', { 'data-role': 'replay', 'data-controller': c, 'data-sample': w.sample, title: `replay sample ${w.sample} with ${c}`,
+          onclick: () => onReplay(w.sample, c) }, '▶ replay')] : []),
+        w.sample, num(w.max_error_after_settle, 4), num(w.diverged), num(w.success),
+        ...paths.map((p) => h('span', { 'data-path': p }, drawnValue(p, w.values[p], row?.[p])))];
+      }), 'data compact worst')));
   }
   return section('Worst samples', ...body);
 }

@@ -69,3 +69,30 @@ export function sci(v, digits = 2) {
   const [m, e] = v.toExponential(digits - 1).split('e');
   return `${Number(m)}·10${String(Number(e)).split('').map((c) => SUP[c]).join('')}`;
 }
+
+// A job's rate in its progress unit (docs/api.md: simulations, samples or
+// evaluations; a simulation is one closed-loop run): "12.5 runs/s".
+const RATE_UNIT = { simulations: 'runs', samples: 'samples', evaluations: 'evaluations' };
+export function rateText(progress) {
+  if (!progress || typeof progress.rate !== 'number') return '–';
+  return `${num(progress.rate)} ${RATE_UNIT[progress.unit] || 'runs'}/s`;
+}
+
+// A finished job's wall time (finished_at − started_at), in seconds; NaN without both.
+export function wallSeconds(job) {
+  const t = (v) => (v === null || v === undefined || v === '' ? NaN : typeof v === 'number' ? (v < 1e12 ? v * 1000 : v) : Date.parse(v));
+  return (t(job.finished_at ?? job.finished) - t(job.started_at ?? job.started)) / 1000;
+}
+
+// A drawn value of a sample: a seed (an integer up to 2⁶⁴, beyond a double's
+// 2⁵³) exactly, from its text in samples.csv when the page has it; any other
+// value with `digits` significant digits.
+export const isSeedPath = (path) => /\/seed$/.test(path);
+export function drawnValue(path, v, text = null, digits = 4) {
+  if (isSeedPath(path)) {
+    if (typeof text === 'string' && /^\d+$/.test(text.trim())) return text.trim();
+    if (typeof v === 'number' && Number.isFinite(v)) return BigInt(Math.round(v)).toString();
+    return num(v);
+  }
+  return num(v, digits);
+}

@@ -1,6 +1,6 @@
 // One job: its state while it runs, then the view of its kind's result.
 import { h, table, section } from './dom.js';
-import { num, duration, time } from './format.js';
+import { duration, time, rateText, wallSeconds, drawnValue } from './format.js';
 import { api, links } from './api.js';
 import { errorBox } from './errors.js';
 import { progressCell, errorMessage } from './jobs-view.js';
@@ -31,7 +31,8 @@ function header(job) {
     h('div.row.tight',
       h('span', h(`span.status.${job.status}`, { 'data-role': 'job-status' }, job.status)),
       progressCell(job),
-      h('span.muted', `rate ${typeof p.rate === 'number' ? num(p.rate) + '/s' : '–'} · ETA ${ACTIVE.has(job.status) ? duration(p.eta_seconds) : '–'}`),
+      ACTIVE.has(job.status) ? h('span.muted', { 'data-role': 'job-rate' }, `rate ${rateText(p)} · ETA ${duration(p.eta_seconds)}`)
+        : h('span.muted', { 'data-role': 'job-wall' }, Number.isFinite(wallSeconds(job)) ? `wall time ${duration(wallSeconds(job))}` : 'wall time –'),
       h('span.muted', `created ${time(job.created_at ?? job.created)} · started ${time(job.started_at ?? job.started)} · finished ${time(job.finished_at ?? job.finished)}`),
       slurmCell(job.executor)),
     job.error ? h('div.error.inline', { role: 'alert' }, 'Job error: ', errorMessage(job.error)) : null);
@@ -144,7 +145,7 @@ export function sampleView(id, k, controller) {
       });
       view.lastChild.replaceWith(sim);
       const values = doc.values || (row && Object.fromEntries(Object.entries(row).filter(([key]) => isPath(key)).map(([key, v]) => [key, cellNumber(v)])));
-      if (values) sim.side.append(section('Drawn values of this sample', drawnTable(values)));
+      if (values) sim.side.append(section('Drawn values of this sample', drawnTable(values, row)));
       await sim.draw();
       view.dataset.state = 'ready';
     } catch (e) {
@@ -161,6 +162,6 @@ function rowMetrics(row) {
   for (const [k, v] of Object.entries(row)) if (!isPath(k) && !['sample', 'controller', 'block', 'error'].includes(k)) m[k] = v === 'true' ? true : v === 'false' ? false : cellNumber(v);
   return m;
 }
-function drawnTable(values) {
-  return table(['field', 'value'], Object.entries(values).map(([k, v]) => [k, num(v, 5)]), 'data compact');
+function drawnTable(values, row) {
+  return table(['field', 'value'], Object.entries(values).map(([k, v]) => [k, drawnValue(k, v, row?.[k], 5)]), 'data compact');
 }

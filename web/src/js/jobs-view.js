@@ -1,7 +1,7 @@
 // The live jobs list: status, progress bar, rate and ETA, refreshed while
 // jobs run; cancel, retry and delete.
 import { h } from './dom.js';
-import { num, duration, time } from './format.js';
+import { duration, time, rateText, wallSeconds } from './format.js';
 import { api } from './api.js';
 import { showError, errorBox } from './errors.js';
 import { firstRunPanel } from './first-run.js';
@@ -50,8 +50,9 @@ export function jobsView({ highlight = null } = {}) {
     h('td', j.id), h('td', j.name || ''), h('td', j.kind),
     h('td', h(`span.status.${j.status}`, j.status), j.error ? h('div.error-text', errorMessage(j.error)) : null),
     h('td', progressCell(j)),
-    h('td', j.progress && typeof j.progress.rate === 'number' ? `${num(j.progress.rate)}/s` : '–'),
-    h('td', ACTIVE.has(j.status) ? duration(j.progress?.eta_seconds) : '–'),
+    h('td', ACTIVE.has(j.status) ? rateText(j.progress) : '–'),
+    // While it runs, the time left; once it ended, the time it took.
+    h('td', ACTIVE.has(j.status) ? duration(j.progress?.eta_seconds) : Number.isFinite(wallSeconds(j)) ? `took ${duration(wallSeconds(j))}` : '–'),
     h('td', time(j.created_at ?? j.created)),
     h('td.actions', actions(j, refresh)));
 
@@ -87,7 +88,7 @@ export function jobsView({ highlight = null } = {}) {
       h('button', { onclick: refresh }, 'Refresh'), h('a.button.primary', { href: '#/submit' }, '+ New job')),
     errBox,
     starts,
-    h('table.data.jobs', h('thead', h('tr', ['id', 'name', 'kind', 'status', 'progress', 'rate', 'ETA', 'created', ''].map((c) => h('th', c)))), body),
+    h('table.data.jobs', h('thead', h('tr', ['id', 'name', 'kind', 'status', 'progress', 'rate', 'ETA / wall', 'created', ''].map((c) => h('th', c)))), body),
     info);
   refresh();
   view.dispose = () => { disposed = true; clearTimeout(timer); };

@@ -1,7 +1,7 @@
 // The page's router: #/jobs, #/submit, #/job/ID, #/job/ID/sample/K?controller=C,
 // #/reproduction, #/reproduction/local/SCENARIO/CONTROLLER.
 import { h } from './dom.js';
-import { api, getToken, setToken } from './api.js';
+import { api, getToken, setToken, url } from './api.js';
 import { loadControllers } from './controllers.js';
 import { showError, clearErrors, errorBox } from './errors.js';
 import { jobsView } from './jobs-view.js';
@@ -50,10 +50,15 @@ function show() {
   window.scrollTo(0, 0);
 }
 
-// The bearer token, for a server started with --token.
+// The bearer token, for a server started with --token. Hidden until the
+// server is seen to need one: /api/v1/health says nothing about it (it never
+// needs the token), so the page asks a guarded route without a token; 401 means
+// authentication is on.
 function tokenControl() {
-  const input = h('input', { type: 'password', placeholder: 'API token', size: 12, value: getToken(), 'aria-label': 'API token' });
+  const input = h('input', { type: 'password', placeholder: 'API token', size: 12, value: getToken(), 'aria-label': 'API token', hidden: true });
   input.addEventListener('change', () => { setToken(input.value.trim()); show(); });
+  fetch(url('/jobs', { limit: 1 })).then((r) => { input.hidden = r.status !== 401; document.body.dataset.auth = r.status === 401 ? 'on' : 'off'; },
+    () => { input.hidden = false; });
   return input;
 }
 

@@ -3,6 +3,7 @@
 import { h } from './dom.js';
 import { controllerIndex } from './controllers.js';
 import { num } from './format.js';
+import { faultLabel } from './trace.js';
 
 const PALETTE = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#8c564b', '#e377c2', '#17becf'];
 // Success rate: red at 0, amber at 0.5, green at 1.
@@ -58,7 +59,7 @@ export function faultShapes(marks) {
   }));
   const annotations = marks.map((m, k) => ({
     x: m.t, xref: 'x', y: 1 - 0.08 * (k % 3), yref: 'paper', yanchor: 'top', xanchor: 'left', showarrow: false,
-    text: `fault j${m.joint} ρ→${Number(m.to.toFixed(3))}`, font: { size: 10, color: '#b35900' }, bgcolor: 'rgba(255,255,255,0.7)',
+    text: faultLabel(m), font: { size: 10, color: '#b35900' }, bgcolor: 'rgba(255,255,255,0.7)',
   }));
   return { shapes, annotations };
 }

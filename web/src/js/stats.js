@@ -146,3 +146,9 @@ export function tailSpread(base, tail, paths) {
     .filter((d) => Number.isFinite(d.ratio))
     .sort((a, b) => a.ratio - b.ratio);
 }
+
+// Bins per axis of a robustness map of n samples: B × B cells with about
+// `perBin` samples each (B = ⌊√(n / perBin)⌋), at least 2 and at most `max`.
+export function mapBins(n, perBin = 10, max = 12) {
+  return Math.max(2, Math.min(max, Math.floor(Math.sqrt(Math.max(0, n) / perBin))));
+}

@@ -40,22 +40,32 @@ export function hasColumns(trace, ...names) { return names.every((c) => trace.co
 // Fault times seen in the trace: where an actuator's effectiveness rho_i starts
 // to change. Reading them from the run itself gives the right times for a
 // replayed sample whose fault start was drawn. At most `cap` marks per joint.
+// A mark is {joint, t (first row with the new ρ), from, to (ρ where it stops
+// changing), ramp}; a ramp (ρ changing over several rows) also has `start`
+// (its last row at the old value) and `end` (its first row at the final value).
 export function faultTimes(trace, cap = 8) {
   const marks = [];
   const t = trace.data.t;
   for (let j = 1; trace.columns.includes(`rho${j}`); j++) {
     const rho = trace.data[`rho${j}`];
-    let changing = false, count = 0;
+    const moved = (i) => Math.abs(rho[i] - rho[i - 1]) > 1e-12;
+    let count = 0;
     for (let i = 1; i < rho.length && count < cap; i++) {
-      const moved = Math.abs(rho[i] - rho[i - 1]) > 1e-12;
-      if (moved && !changing) {
-        marks.push({ joint: j, t: t[i], to: rho[i] });
-        count++;
-      }
-      changing = moved;
+      if (!moved(i) || (i > 1 && moved(i - 1))) continue;
+      let k = i;
+      while (k + 1 < rho.length && moved(k + 1)) k++;
+      const ramp = k > i;
+      marks.push({ joint: j, t: t[i], from: rho[i - 1], to: rho[k], ramp, ...(ramp ? { start: t[i - 1], end: t[k] } : {}) });
+      count++;
     }
   }
   return marks;
+}
+
+// A fault mark's label: a step names its new ρ, a ramp its end value and its interval.
+export function faultLabel(m) {
+  const r = (v) => Number(v.toFixed(3));
+  return m.ramp ? `fault j${m.joint} ρ ${r(m.from)}→${r(m.to)} over ${r(m.start)}–${r(m.end)} s` : `fault j${m.joint} ρ→${r(m.to)}`;
 }
 
 // The last row at or before time t (the first row before the trace starts).

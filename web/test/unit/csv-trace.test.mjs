@@ -2,7 +2,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import { parseCsv, csvObjects, cellNumber, toCsv } from '../../src/js/csv.js';
-import { traceFromCsv, traceToCsv, normaliseTrace, jointCount, faultTimes } from '../../src/js/trace.js';
+import { traceFromCsv, traceToCsv, normaliseTrace, jointCount, faultTimes, faultLabel } from '../../src/js/trace.js';
 
 const fixture = (n) => fs.readFileSync(new URL(`../fixtures/${n}`, import.meta.url), 'utf8');
 
@@ -55,4 +55,18 @@ test('fault times are read from the effectiveness columns', () => {
   assert.ok(Math.abs(marks[1].t - 8) <= 0.1 && Math.abs(marks[1].to - 0.32) < 1e-12);
   const healthy = { columns: ['t', 'rho1'], data: { t: [0, 1, 2], rho1: [1, 1, 1] } };
   assert.deepEqual(faultTimes(healthy), []);
+});
+
+test('a ramp fault is labelled with its end value and its interval, a step with its new value', () => {
+  // ρ of joint 2 ramps from 1 at t = 8 to 0.4 at t = 10 (rows every 0.5 s); joint 1 steps to 0.7 at 5 s.
+  const t = [], rho1 = [], rho2 = [];
+  for (let i = 0; i <= 24; i++) {
+    const x = i * 0.5;
+    t.push(x); rho1.push(x >= 5 ? 0.7 : 1); rho2.push(x <= 8 ? 1 : x >= 10 ? 0.4 : 1 - 0.6 * (x - 8) / 2);
+  }
+  const marks = faultTimes({ columns: ['t', 'rho1', 'rho2'], data: { t, rho1, rho2 } });
+  assert.equal(marks.length, 2);
+  assert.equal(faultLabel(marks[0]), 'fault j1 ρ→0.7');
+  assert.equal(marks[1].ramp, true);
+  assert.equal(faultLabel(marks[1]), 'fault j2 ρ 1→0.4 over 8–10 s');
 });

@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
-import { ecdf, decimate, bestSoFar, bestSoFarPerRound, binIndex, robustnessMap } from '../../src/js/stats.js';
+import { ecdf, decimate, bestSoFar, bestSoFarPerRound, binIndex, robustnessMap, mapBins } from '../../src/js/stats.js';
 import { csvObjects } from '../../src/js/csv.js';
 
 const fixture = (n) => fs.readFileSync(new URL(`../fixtures/${n}`, import.meta.url), 'utf8');
@@ -53,4 +53,11 @@ test('robustness map from samples.csv equals the summary\'s own map', () => {
     assert.deepEqual(mine.bins.map((col) => col.map((b) => [b.count, b.successes])), own.bins.map((col) => col.map((b) => [b.count, b.successes])), c);
     mine.x.edges.forEach((e, k) => assert.ok(Math.abs(e - own.x.edges[k]) < 1e-12));
   }
+});
+
+test('the robustness map has about ten samples per bin', () => {
+  assert.equal(mapBins(40), 2);     // 4 cells of 10
+  assert.equal(mapBins(1000), 10);  // 100 cells of 10
+  assert.equal(mapBins(5), 2);      // never fewer than 2 × 2
+  assert.equal(mapBins(1e6), 12);   // never more than 12 × 12
 });

@@ -46,7 +46,7 @@ export function simulationView(trace, { title = 'Simulation', metrics = null, ex
   top.append(wrap.side);
   wrap.append(top);
 
-  const cursor = robot ? timeCursor(shapes.length) : null;
+  const cursor = robot ? timeCursor() : null;
   const panel = robot ? robotView(trace, robot, { onTime: (t) => cursor.move(t) }) : null;
   if (panel) wrap.append(panel);
 
@@ -57,12 +57,13 @@ export function simulationView(trace, { title = 'Simulation', metrics = null, ex
     const { el, box } = plotBox(id, title);
     grid.append(box);
     plots.push(async () => {
-      // Marks of this plot only go after the cursor, whose index every plot shares.
+      // This plot's own marks (the requirement on the error plots), then the cursor, last.
       const { marks = { shapes: [], annotations: [] }, ...rest } = more;
-      await render(el, traces, { shapes: [...(cursor ? [...shapes, cursor.shape(panel.time())] : shapes), ...marks.shapes],
+      const own = [...shapes, ...marks.shapes];
+      await render(el, traces, { shapes: cursor ? [...own, cursor.shape(panel.time())] : own,
         annotations: [...annotations, ...marks.annotations], xaxis: { title: { text: 't [s]' } }, yaxis, ...rest });
       if (!cursor) return;
-      cursor.plots.push(el);
+      cursor.plots.push({ el, at: own.length });
       el.on('plotly_click', (ev) => ev.points.length && panel.setTime(ev.points[0].x));
     });
   };
@@ -102,11 +103,10 @@ export function simulationView(trace, { title = 'Simulation', metrics = null, ex
   return wrap;
 }
 
-// The robot view's time as a vertical line on every time plot: the shape after
-// the fault marks. Plotly takes a few ms a plot, so while one move is drawn the
-// next waits, and only the latest is drawn.
-function timeCursor(at) {
-  const key = `shapes[${at}]`;
+// The robot view's time as a vertical line on every time plot: each plot's last
+// shape (`at`, after its fault and requirement marks). Plotly takes a few ms a
+// plot, so while one move is drawn the next waits, and only the latest is drawn.
+function timeCursor() {
   const plots = [];
   let next = null, moving = false;
   async function move(t) {
@@ -116,7 +116,7 @@ function timeCursor(at) {
     while (next !== null) {
       const x = next;
       next = null;
-      await Promise.all(plots.map((el) => window.Plotly.relayout(el, { [`${key}.x0`]: x, [`${key}.x1`]: x })));
+      await Promise.all(plots.map(({ el, at }) => window.Plotly.relayout(el, { [`shapes[${at}].x0`]: x, [`shapes[${at}].x1`]: x })));
     }
     moving = false;
   }

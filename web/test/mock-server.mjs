@@ -87,9 +87,10 @@ export function startMock({ port = 0, web = path.join(here, '..', 'dist'), jobSe
     : kind === 'tune' ? (spec.objectives ? spec.population * ((spec.generations ?? 20) + 1) : spec.max_evaluations) : 1;
   // A multi-objective tune is answered with the real CLI's Pareto run of 2 or 3 objectives (make-pareto-fixture.sh).
   const tuneFixture = (j, what) => `tune-${j.spec.objectives ? `pareto${j.spec.objectives.length === 3 ? '3' : ''}-` : ''}${what}`;
-  const view = (j) => {
+  // As the real server: the job document has its spec, lists do not (docs/api.md).
+  const view = (j, withSpec = false) => {
     const { spec, timer, ...rest } = j;
-    return rest;
+    return withSpec ? { ...rest, spec } : rest;
   };
   const schedule = (j) => {
     j.timer = setTimeout(() => {
@@ -153,7 +154,7 @@ export function startMock({ port = 0, web = path.join(here, '..', 'dist'), jobSe
     const j = jobs.get(id);
     if (!j) return fail(res, 404, 'not_found', `no job ${id}`);
     const finished = !['queued', 'running'].includes(j.status);
-    if (!sub && req.method === 'GET') return send(res, 200, view(j));
+    if (!sub && req.method === 'GET') return send(res, 200, view(j, true));
     if (!sub && req.method === 'DELETE') {
       if (!finished) return fail(res, 409, 'conflict', `job ${id} is ${j.status}: cancel it first`);
       jobs.delete(id);

@@ -34,7 +34,7 @@ export function successClause(name, { successes, runs, success_rate: rate, succe
 
 // A single run: met or missed, with the figure that decides; one run carries no confidence.
 export function simulationVerdict(metrics, scenario, controller) {
-  const who = controller || scenario?.controller?.type || 'the controller';
+  const who = controller || scenario?.controller?.type || (scenario ? 'aftc' : 'the controller');  // aftc: the scenario's default law
   const req = `‘${requirement(scenario)}’`;
   if (!metrics) return `Requirement ${req}: this run's metrics are not in its document.`;
   const tol = tolerance(scenario);

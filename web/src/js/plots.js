@@ -80,7 +80,8 @@ export function requirementMarks(settle, tol, tEnd, log = false) {
   const annotations = [
     reqLabel({ x: settle, xref: 'x', y: 0, yref: 'paper', yanchor: 'bottom', xanchor: 'left', text: `settle time ${num(settle)} s` }),
     // Annotations on a log axis take log10 of the value (plotly), shapes the value itself.
-    reqLabel({ x: tEnd, xref: 'x', y: log ? Math.log10(tol) : tol, yref: 'y', yanchor: 'bottom', xanchor: 'right', text: `tolerance ${log ? '|e| ≤ ' : '±'}${num(tol)} rad` }),
+    // Linear plot: under the band, clear of the fault labels along the top.
+    reqLabel({ x: tEnd, xref: 'x', y: log ? Math.log10(tol) : -tol, yref: 'y', yanchor: log ? 'bottom' : 'top', xanchor: 'right', text: `tolerance ${log ? '|e| ≤ ' : '±'}${num(tol)} rad` }),
   ];
   return { shapes, annotations };
 }

@@ -101,6 +101,9 @@ const plotData = (page, id) => page.evaluate((pid) => {
       dims: t.dimensions ? t.dimensions.map((d) => len(d.values)) : null,
       finiteY: Array.isArray(t.y) ? t.y.filter((v) => v !== null && Number.isFinite(v)).length : 0 })),
     faultMarks: (gd.layout.shapes || []).filter((s) => s.line && s.line.dash === 'dash').length,
+    // The plot's labelled marks (the requirement's settle time, tolerance, thresholds): shape names and annotation texts.
+    shapeNames: (gd.layout.shapes || []).map((s) => s.name).filter(Boolean),
+    labels: (gd.layout.annotations || []).map((a) => a.text),
   };
 }, id);
 
@@ -211,6 +214,18 @@ async function checkRobotView(page, kind, trace, name) {
   log(`${name}: robot view screenshots in ${outDir}`);
 }
 
+// A job view opens with one sentence: the requirement with its numbers, the answer with its confidence (verdict.js).
+async function checkHeadline(page, scope, patterns, what) {
+  const text = await page.$eval(`${scope} [data-role=headline]`, (e) => e.textContent).catch(() => '');
+  const first = await page.$eval(scope, (v, sel) => {
+    const el = v.querySelector(sel);
+    // Nothing but the view's title may stand before it.
+    return !!el && [...v.children].slice(0, 2).includes(el);
+  }, '[data-role=headline]').catch(() => false);
+  check(first && patterns.every((re) => re.test(text)), `${what} opens with its requirement and verdict`, text);
+  return text;
+}
+
 async function shot(page, name, fullPage = true) {
   const file = path.join(outDir, `${name}.png`);
   await page.screenshot({ path: file, fullPage });
@@ -281,6 +296,8 @@ try {
   context.setDefaultNavigationTimeout(DEADLINE_MS);
   const page = context.pages()[0] || await context.newPage();
   page.on('pageerror', (e) => pageErrors.push(String(e)));
+  const notFound = [];
+  page.on('response', (r) => { if (r.status() === 404 && !/\/api\//.test(r.url())) notFound.push(r.url()); });
   page.on('dialog', (d) => d.accept());
   log(`chromium ${context.browser()?.version() ?? ''} up`);
 
@@ -293,6 +310,21 @@ try {
   check(JSON.stringify(starts) === '["start-reproduce","start-campaign","start-tune"]', 'a fresh server shows the three one-click starts', starts.join(','));
   await shot(page, '00-first-run', false);
   check(await page.getAttribute('#health', 'class') !== 'health bad', 'health indicator not red');
+  // The page's icon is inline: no request for /favicon.ico, no 404 for any file of the page.
+  check(/^data:image\/svg\+xml,/.test(await page.getAttribute('link[rel=icon]', 'href') || '') && notFound.length === 0,
+    'an inline icon, and no file of the page answered 404', notFound.join(', '));
+  // The token box only when the server needs a token (it answers 401 without one).
+  await page.waitForFunction(() => document.body.dataset.auth);
+  check(await page.getAttribute('body', 'data-auth') === 'off' && await page.isHidden('input[aria-label="API token"]'),
+    'authentication off: no API token box');
+  await page.route('**/api/v1/jobs?limit=1', (r) => r.fulfill({ status: 401, contentType: 'application/json',
+    body: JSON.stringify({ error: { code: 'unauthorized', message: 'this server needs a bearer token', path: '' } }) }));
+  await page.reload();
+  await page.waitForFunction(() => document.body.dataset.auth === 'on');
+  check(await page.isVisible('input[aria-label="API token"]'), 'authentication on (401 without a token): the API token box is shown');
+  await page.unroute('**/api/v1/jobs?limit=1');
+  await page.reload();
+  await page.waitForFunction(() => document.body.dataset.auth === 'off');
 
   // The submit page opens on the selected kind's default document, not an empty box, and follows the kind while untouched.
   await page.goto(`${server.url}/#/submit`);
@@ -441,24 +473,50 @@ try {
   check(status === 'succeeded', 'campaign succeeded in the jobs list', status);
   const progressText = await page.textContent(`tr[data-job="${sub.id}"] .progress`);
   check(/100%/.test(progressText), 'finished campaign shows 100%', progressText);
+  const wallCell = await page.textContent(`tr[data-job="${sub.id}"] td:nth-child(7)`);
+  check(/^took (<1 s|\d+ s|\d+ min \d+ s)$/.test(wallCell), 'a finished job in the list shows the time it took', wallCell);
 
   // 3. The campaign view: every plot holds data.
   await page.click(`tr[data-job="${sub.id}"] [data-role=open]`);
   await waitReady(page, '.job-view');
+  {
+    const wall = await page.textContent('[data-role=job-wall]').catch(() => '');
+    check(/^wall time (<1 s|\d+ s|\d+ min \d+ s)$/.test(wall) && !(await page.$('[data-role=job-rate]')), 'a finished job\'s header shows its wall time, not rate and ETA', wall);
+  }
   const ctrls = campaign.controllers.length;
   const nDisp = campaign.dispersions.length;
   if (!useMock) {
     const names = await page.$$eval('.campaign-view table tr td:first-child', (tds) => tds.map((td) => td.textContent));
     check(names.includes('ctc_stiff'), 'the contender object is listed under its name', names.join(','));
   }
+  {
+    const summary = await (await fetch(`${server.url}/api/v1/jobs/${sub.id}/result`)).json();
+    const first = campaign.controllers.map((c) => (typeof c === 'string' ? c : c.name))[0];
+    const C = summary.controllers[first];
+    await checkHeadline(page, '.campaign-view', [
+      new RegExp(`^${first} meets ‘error ≤ ${num(campaign.scenario.evaluation?.tolerance ?? 0.01)} rad after ${num(campaign.scenario.evaluation?.settle_time ?? 5)} s, no divergence’`),
+      new RegExp(`in ${(100 * C.success_rate).toFixed(1)}% of ${C.runs} runs \\(≥ \\d+\\.\\d% at 95%\\)`)], 'the campaign view');
+  }
   const success = await plotData(page, 'plot-success');
   check(success && success.traces[0].y === ctrls && success.traces[0].finiteY === ctrls, 'success-rate plot has a bar per controller', JSON.stringify(success));
   const ecdf = await plotData(page, 'plot-ecdf');
   // (runs per controller from the legend: the mock serves a canned 40-sample campaign)
+  {
+    const tol = campaign.scenario.evaluation?.tolerance ?? 0.01;
+    check(ecdf && ecdf.shapeNames.includes(`tolerance ${num(tol)} rad`) && ecdf.labels.includes(`tolerance ${num(tol)} rad`),
+      'the campaign\'s error ECDF marks and labels the tolerance', JSON.stringify(ecdf && ecdf.labels));
+  }
   check(ecdf && ecdf.traces.length === ctrls && ecdf.traces.every((t) => t.x > 0 && t.x <= Number(/\((\d+) runs\)/.exec(t.name)[1])) &&
     (useMock || ecdf.traces.every((t) => t.name.includes(`(${samples} runs)`))), 'ECDF plot has a curve per controller with points', JSON.stringify(ecdf));
   const map = await plotData(page, 'plot-robustness');
-  check(map && map.traces[0].z && map.traces[0].z[0] === 12 && map.traces[0].z[1] === 12 && map.traces[0].zFilled > 0, 'robustness map is 12x12 with filled cells', JSON.stringify(map));
+  {
+    // As many bins as about ten samples fill: ⌊√(n/10)⌋ per axis, 2 to 12 (mapBins); empty bins marked ✕.
+    const n = Number(/(\d+) runs\)/.exec(ecdf.traces[0].name)[1]);
+    const bins = Math.max(2, Math.min(12, Math.floor(Math.sqrt(n / 10))));
+    check(map && map.traces[0].z && map.traces[0].z[0] === bins && map.traces[0].z[1] === bins && map.traces[0].zFilled > 0 &&
+      map.traces[1].name === 'no samples' && map.traces[1].x === bins * bins - map.traces[0].zFilled,
+    `robustness map has ${bins} x ${bins} bins for ${n} samples, the empty ones marked`, JSON.stringify(map));
+  }
   await page.selectOption('[data-role=map-y]', '/faults/0/start');
   await page.waitForFunction(() => /samples\.csv/.test(document.querySelector('#plot-robustness').closest('section').textContent));
   const map2 = await plotData(page, 'plot-robustness');
@@ -474,6 +532,15 @@ try {
   check(dl.length === 2 && dl.every((d) => d.status === 200 && d.bytes > 100), 'downloads (summary.json, samples.csv) are served', JSON.stringify(dl));
   const worstRows = await page.$$eval('table.worst tbody tr', (r) => r.length);
   check(worstRows >= ctrls, 'worst-samples tables have rows', String(worstRows));
+  {
+    // The replay button is the first column; a seed is the exact integer of samples.csv, never 3.659e+15.
+    const firstCells = await page.$$eval('table.worst tbody tr td:first-child', (tds) => tds.map((td) => !!td.querySelector('[data-role=replay]')));
+    check(firstCells.length > 0 && firstCells.every(Boolean), 'the worst samples\' replay button is their first column');
+    const seeds = await page.$$eval('table.worst [data-path="/simulation/seed"]', (els) => els.map((e) => e.textContent));
+    const csvText = await (await fetch(`${server.url}/api/v1/jobs/${sub.id}/samples.csv`)).text();
+    const csvSeeds = new Set(csvObjects(csvText).map((r) => r['/simulation/seed']));
+    check((seeds.length > 0 || !csvText.includes('/simulation/seed')) && seeds.every((t) => /^\d+$/.test(t) && csvSeeds.has(t)), 'seeds are shown as the exact integers of samples.csv', JSON.stringify(seeds.slice(0, 3)));
+  }
   if (useMock) {
     const slurm = await page.$eval('[data-role=executor]', (e) => e.textContent).catch(() => '');
     check(/on Slurm: 4 shards · Slurm jobs 41, 42/.test(slurm), 'a campaign on Slurm shows its shards and Slurm jobs', slurm);
@@ -484,15 +551,23 @@ try {
   // 4. Replay the worst AFTC sample: its time series.
   const replay = await page.$('table.worst [data-role=replay][data-controller=aftc]') || await page.$('table.worst [data-role=replay]');
   const k = await replay.getAttribute('data-sample'), ctrl = await replay.getAttribute('data-controller');
-  const worstError = Number((await replay.evaluate((b) => b.closest('tr').children[1].textContent)));
+  const worstError = Number((await replay.evaluate((b) => b.closest("tr").children[2].textContent)));
   await replay.click();
   await waitReady(page, '.sample-view');
+  await checkHeadline(page, '.sample-view .sim-view', [/^\w+ (meets|misses) ‘error ≤ [\d.]+ rad after [\d.]+ s, no divergence’ in this run/, /(max error after settling [\d.e-]+ rad|diverged)/],
+    'the replayed sample');
   const expectRows = Math.round(campaign.scenario.simulation.duration / campaign.scenario.simulation.dt / (campaign.scenario.simulation.record_every || 10));
   for (const id of ['plot-angles', 'plot-errors', 'plot-errors-log', 'plot-torques', 'plot-base', ...(ctrl === 'aftc' ? ['plot-aftc'] : []), 'plot-rho']) {
     const d = await plotData(page, id);
     check(d && d.traces.length > 0 && d.traces.every((t) => t.x > 50 && t.x === t.y), `replay ${id} holds time series`, JSON.stringify(d));
     if (id === 'plot-angles') check(d && d.traces.length === 4, 'joint angles: q1, q1_ref, q2, q2_ref', JSON.stringify(d));
     if (id === 'plot-errors') check(d && d.faultMarks >= 1, 'fault times marked on the plots', JSON.stringify(d));
+    if (id === 'plot-errors' || id === 'plot-errors-log') {
+      const settle = campaign.scenario.evaluation?.settle_time ?? 5, tol = campaign.scenario.evaluation?.tolerance ?? 0.01;
+      check(d && d.shapeNames.includes('settle time') && d.shapeNames.includes('tolerance') && d.labels.includes(`settle time ${num(settle)} s`) &&
+        d.labels.includes(id === 'plot-errors' ? `tolerance ±${num(tol)} rad` : `tolerance |e| ≤ ${num(tol)} rad`),
+      `${id}: the settle time and the tolerance band are marked and labelled`, JSON.stringify(d && d.labels));
+    }
   }
   const traceInfo = await page.evaluate(() => {
     const gd = document.getElementById('plot-errors');
@@ -525,6 +600,7 @@ try {
     check(obj && obj.traces.length === 2 && obj.traces[0].y > 0 && obj.traces[0].y === obj.traces[1].y, 'objective per evaluation and best so far', JSON.stringify(obj));
     const pc = await plotData(page, 'plot-parcoords');
     check(pc && pc.traces[0].dims && pc.traces[0].dims.length >= 2 && pc.traces[0].dims.every((n) => n === obj.traces[0].y), 'parallel coordinates over the evaluated gains', JSON.stringify(pc));
+    await checkHeadline(page, '.tuning-view', [/max_error_after_settle [\d.e-]+ rad → [\d.e-]+ rad on \d+ validation samples/, /success [\d.]+% \(≥ [\d.]+% at 95%\)/], 'the tuning view');
     const table = await page.textContent('.tuning-view table');
     check(/initial/.test(table) && /best/.test(table) && /validation/.test(table), 'initial vs best table with train and validation');
     if (!useMock) {
@@ -554,6 +630,8 @@ try {
       const result = await (await fetch(`${server.url}/api/v1/jobs/${job.id}/result`)).json();
       const evaluations = (await (await fetch(`${server.url}/api/v1/jobs/${job.id}/history.csv`)).text()).trim().split('\n').length - 1;
       const front = result.pareto.length;
+      await checkHeadline(page, '.pareto-view', [new RegExp(`^${front} front points for \\w+; the suggested knee \\(evaluation \\d+\\) (keeps|does not keep) every constraint with 95% confidence on \\d+ validation samples`),
+        /max_torque ≤ [\d.]+ N m (holds|is not confirmed|blocked it)/, / rad/], 'the Pareto view');
       const fp = await page.evaluate(() => {
         const gd = document.getElementById('plot-pareto');
         if (!gd || !gd.data) return null;
@@ -676,6 +754,10 @@ try {
       if (!sub) continue;
       const ctrls = Object.keys(sub.summary.reliability || {});
       check(ctrls.length === 2, `the ${method} campaign has an estimate per controller`, JSON.stringify(ctrls));
+      {
+        const ls = sub.summary.reliability[ctrls[0]].limit_state;
+        await checkHeadline(page, '.campaign-view', [new RegExp(`^Failure ‘${ls.metric} > ${num(ls.threshold)} rad’ has probability ${ctrls[0]} `), /95% interval/], `the ${method} campaign`);
+      }
       const panels = await page.$$eval('.reliability-panel', (els) => els.map((e) => e.dataset.controller));
       check(JSON.stringify(panels) === JSON.stringify(ctrls), 'a reliability panel per controller', JSON.stringify(panels));
       const rows = csvObjects(sub.csv);
@@ -692,6 +774,7 @@ try {
           `${c}: the estimate beside plain Monte Carlo's exact interval`, JSON.stringify(cmp));
         const steps = (method === 'subset' ? rel.levels : rel.stages).length;
         const lv = await plotData(page, `plot-levels-${c}`);
+        check(lv && lv.labels.includes(`limit state ${num(rel.limit_state.threshold)} rad`), `${c}: the limit state's threshold is labelled with its unit`, JSON.stringify(lv && lv.labels));
         check(lv && lv.traces[0].x === steps, `${c}: a bar per ${method === 'subset' ? 'level' : 'stage'} (${steps})`, JSON.stringify(lv));
         const mine = rows.filter((r) => r.controller === c);
         const levels = new Set(mine.map((r) => r.level)).size;
@@ -720,6 +803,7 @@ try {
     const sob = await submitCampaign('e2e sobol', sobolFixtureSpec(example('paper-sobol.json')));
     if (sob) {
       const ctrls = Object.keys(sob.summary.sobol || {});
+      await checkHeadline(page, '.campaign-view', [/meets ‘error ≤ [\d.]+ rad after [\d.]+ s, no divergence’ in [\d.]+% of \d+ runs \(≥ [\d.]+% at 95%\)/], 'the Sobol\' campaign');
       check(ctrls.length === 2, 'the Sobol campaign has indices per controller', JSON.stringify(ctrls));
       for (const c of ctrls) {
         const m = sob.summary.sobol[c].max_error_after_settle;
@@ -758,9 +842,12 @@ try {
     await waitReady(page, '.job-view');
     const verdicts = await page.$$eval('.compare-view [data-role=verdicts] li', (els) => els.map((e) => e.textContent));
     check(verdicts.length === 1 && /aftc|pd/.test(verdicts[0]), 'compare view shows the verdict of the pair', JSON.stringify(verdicts));
+    await checkHeadline(page, '.compare-view', [/^Ranking by success on ‘error ≤ [\d.]+ rad after [\d.]+ s, no divergence’ over 12 validation samples, tuned gains/,
+      /1\. (aftc|pd) [\d.]+% \(≥ [\d.]+%\).*2\. (aftc|pd)/, /(aftc vs pd|pd vs aftc): (not )?significant/], 'the compare view');
     const conv = await plotData(page, 'plot-compare-convergence');
     check(conv && conv.traces.length === 2 && conv.traces.every((t) => t.y > 0), 'a convergence curve per contender', JSON.stringify(conv));
     const ec = await plotData(page, 'plot-compare-ecdf');
+    check(ec && ec.labels.some((l) => /^tolerance [\d.]+ rad$/.test(l)), 'the compare ECDF marks and labels the tolerance', JSON.stringify(ec && ec.labels));
     check(ec && ec.traces.length === 4 && ec.traces.every((t) => t.x === 12), 'ECDFs: initial and tuned per contender on the 12 validation samples', JSON.stringify(ec));
     const pairedRows = await page.$$eval('.compare-view table.paired tr', (rows) => rows.length - 1);
     check(pairedRows === 2, 'the paired table has the pair, initial and tuned', String(pairedRows));
@@ -784,6 +871,7 @@ try {
       const d = await plotData(page, 'plot-falsify');
       check(d && d.traces.length === 3 && d.traces[0].finiteY === 10 && d.traces[1].y === 10 && d.traces[2].y === 2,
         'falsify plot: 10 evaluations, the worst so far, random sampling\'s worst', JSON.stringify(d));
+      await checkHeadline(page, '.falsify-view', [/^Worst case of \w+ in 10 evaluations: max_error_after_settle [\d.e-]+ rad/, /random sampling/], 'the falsify view');
       const cases = await page.textContent('.falsify-view table');
       check(/search worst/.test(cases) && /random sampling worst/.test(cases) && /nominal/.test(cases) && /\/faults\/0\/effectiveness/.test(cases),
         'worst cases table with the box coordinates');
@@ -809,6 +897,10 @@ try {
   check(cells === 9, 'reproduction table has 9 runs', String(cells));
   const verdicts = await page.$$eval('table.repro .verdict', (v) => v.map((x) => x.textContent));
   check(verdicts.length === 9 && verdicts.every((v) => /agrees|disagrees/.test(v)), 'each run is set beside the source\'s claim', verdicts.join(' | '));
+  {
+    const agree = verdicts.filter((v) => /agrees/.test(v) && !/disagrees/.test(v)).length;
+    await checkHeadline(page, '.repro-view', [new RegExp(`^${agree} of 9 runs agree with the source's claims \\(‘error within 0\\.01 rad’`)], 'the reproduction view');
+  }
   await shot(page, '06-reproduction');
   await page.click('table.repro td.cell[data-scenario=fault2][data-controller=aftc] [data-role=run-plots]');
   await waitReady(page, '.job-view');
@@ -817,10 +909,34 @@ try {
     check(d && d.traces.length > 0 && d.traces.every((t) => t.x > 50), `simulation ${id} holds time series`, JSON.stringify(d));
   }
   check((await plotData(page, 'plot-angles')).faultMarks === 2, 'fault 2 scenario: two fault times marked');
+  await checkHeadline(page, '.job-view .sim-view', [/^aftc meets ‘error ≤ 0\.01 rad after 5 s, no divergence’ in this run: max error after settling [\d.e-]+ rad ≤ 0\.01 rad/], 'a simulate job');
   // The server describes the paper's planar 2-link robot with the run: it is animated beside the plots.
   const fault2Id = (await page.evaluate(() => location.hash)).split('/')[2];
   await checkRobotView(page, 'planar', await jobTrace(fault2Id), '07-fault2-aftc');
   await shot(page, '07-simulation-fault2-aftc');
+
+  // 6. A ramp fault's mark names its end value and its interval (the real server runs it; the mock's simulate
+  // result is the fault 2 steps, whose marks name their new values).
+  {
+    const scenario = JSON.parse(fs.readFileSync(path.join(here, '..', '..', 'examples', 'paper', 'fault1.json'), 'utf8'));
+    scenario.simulation.duration = 12;
+    scenario.faults = [{ actuator: 1, start: 8, effectiveness: 0.4, kind: 'ramp', duration: 2 }];
+    const res = await fetch(`${server.url}/api/v1/jobs`, { method: 'POST', headers: { 'Content-Type': 'application/json' },
+      body: JSON.stringify({ kind: 'simulate', name: 'e2e ramp fault', spec: scenario }) });
+    const job = await res.json();
+    if (check(res.status === 201 && job.id, 'a simulate job with a ramp fault is accepted', JSON.stringify(job))) {
+      await page.goto(`${server.url}/#/jobs`);
+      check(await waitJobInList(page, job.id) === 'succeeded', 'the ramp fault simulation succeeded');
+      await page.goto(`${server.url}/#/job/${job.id}`);
+      await waitReady(page, '.job-view');
+      const d = await plotData(page, 'plot-errors');
+      const want = useMock ? /^fault j2 ρ→0\.32$/ : /^fault j2 ρ 1→0\.4 over 8(\.0\d*)?–10(\.0\d*)? s$/;
+      check(d && d.labels.some((l) => want.test(l)), useMock ? 'a step fault\'s mark names its new value' : 'a ramp fault\'s mark names its end value and its interval',
+        JSON.stringify(d && d.labels));
+      await page.$eval('#plot-errors', (e) => e.scrollIntoView({ block: 'center' }));
+      await shot(page, '07r-ramp-fault', false);
+    }
+  }
 
   // 6a. A spatial robot in 3-D: the page's dual-arm example (URDF), shortened to run in about a second with its
   // faults moved inside the run (the mock answers a job named *spatial* with its own 3-joint arm).
@@ -889,7 +1005,7 @@ try {
   // Running, with some progress: the bar, the rate and the ETA are live.
   const live = await page.waitForFunction((id) => {
     const tr = document.querySelector(`tr[data-job="${id}"]`);
-    return tr && tr.dataset.status === 'running' && /· [1-9]\d*\//.test(tr.querySelector('.progress').textContent) && /\/s$/.test(tr.children[5].textContent) && tr.children[6].textContent !== '–';
+    return tr && tr.dataset.status === 'running' && /· [1-9]\d*\//.test(tr.querySelector('.progress').textContent) && / (runs|samples)\/s$/.test(tr.children[5].textContent) && tr.children[6].textContent !== '–';
   }, long.id, { timeout: DEADLINE_MS, polling: 250 }).then(() => true, () => false);
   check(live, 'a running job shows progress, rate and ETA', await page.textContent(`tr[data-job="${long.id}"]`));
   await shot(page, '01-jobs-running', false);

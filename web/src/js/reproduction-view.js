@@ -3,7 +3,8 @@
 // jobs named reproduce/<scenario>/<controller> (the page can submit them), or
 // read from the files that `ftclab reproduce --out DIR` wrote (summary.json and
 // one trace CSV per run), opened from disk.
-import { h, section } from './dom.js';
+import { h, section, verdictLine } from './dom.js';
+import { reproductionVerdict } from './verdict.js';
 import { num } from './format.js';
 import { api } from './api.js';
 import { SCENARIOS, CONTROLLERS, claim, claimHolds } from './claims.js';
@@ -76,7 +77,8 @@ async function submitAll(button) {
 }
 
 export function reproductionView() {
-  const wrap = h('div.repro-view', h('h2', 'Reproduction: the source paper\'s 3 scenarios × 3 controllers'));
+  const headline = verdictLine(reproductionVerdict([]));
+  const wrap = h('div.repro-view', h('h2', 'Reproduction: the source paper\'s 3 scenarios × 3 controllers'), headline);
   const serverBox = h('div', h('p.muted', 'loading…'));
   let timer = null, disposed = false;
   const refresh = async () => {
@@ -86,6 +88,7 @@ export function reproductionView() {
       const runs = await serverRuns();
       // Poll while any of the nine is still on its way.
       if (runs.some((r) => ['queued', 'running'].includes(r.status))) timer = setTimeout(refresh, 1000);
+      headline.textContent = reproductionVerdict(judged(runs));
       serverBox.replaceChildren(runs.length
         ? reproductionTable(runs, (r) => (r.job && r.metrics ? `#/job/${r.job.id}` : null))
         : h('p.muted', 'No reproduction jobs on the server yet.'));
@@ -117,7 +120,7 @@ export function reproductionView() {
   } });
   const drawLocal = () => {
     const runs = localRuns.summary;
-    localBox.replaceChildren(reproductionTable(runs, (r) => (localRuns.traces.has(r.trace) ? `#/reproduction/local/${r.scenario}/${r.controller}` : null)));
+    localBox.replaceChildren(verdictLine(reproductionVerdict(judged(runs))), reproductionTable(runs, (r) => (localRuns.traces.has(r.trace) ? `#/reproduction/local/${r.scenario}/${r.controller}` : null)));
     const noted = runs.filter((r) => typeof r.claim_holds === 'boolean' && r.claim_holds !== claimHolds(runs, r.scenario, r.controller));
     if (noted.length) localBox.append(h('p.error.inline', `the page and the file disagree on ${noted.length} verdicts`));
   };
@@ -135,3 +138,6 @@ export function localTrace(scenario, controller) {
   if (!r || !localRuns.traces.has(r.trace)) return null;
   return { run: r, trace: traceFromCsv(localRuns.traces.get(r.trace)) };
 }
+
+// Each cell of the 3 × 3 table with whether the source's claim holds (null: not judged yet).
+const judged = (runs) => SCENARIOS.flatMap((s) => CONTROLLERS.map((c) => ({ scenario: s, controller: c, holds: claimHolds(runs, s, c) })));

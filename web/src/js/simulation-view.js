@@ -3,9 +3,10 @@
 // AFTC the estimates 1 − b̂ and K̂; fault times marked on every plot. With the
 // robot's geometry, the robot animated along the trace above them, its time a
 // cursor on every plot (a click on a plot moves it there).
-import { h, table, section } from './dom.js';
+import { h, table, section, verdictLine } from './dom.js';
+import { simulationVerdict, settleTime, tolerance } from './verdict.js';
 import { num } from './format.js';
-import { plotBox, render, faultShapes, color } from './plots.js';
+import { plotBox, render, faultShapes, color, requirementMarks } from './plots.js';
 import { jointCount, hasColumns, faultTimes, traceToCsv } from './trace.js';
 import { decimate } from './stats.js';
 import { downloads, blobDownload } from './download.js';
@@ -19,7 +20,7 @@ const line = (x, y, name, extra = {}) => ({
 // The figures of one trace; returns the container. `title` names the run,
 // `metrics` (optional) is the core's metrics object, `extraDownloads` adds links,
 // `robot` (optional) the geometry the robot view draws (docs/web.md, "Robot view").
-export function simulationView(trace, { title = 'Simulation', metrics = null, extraDownloads = [], fileBase = 'trace', robot = null } = {}) {
+export function simulationView(trace, { title = 'Simulation', metrics = null, extraDownloads = [], fileBase = 'trace', robot = null, scenario = null, controller = null } = {}) {
   const n = jointCount(trace);
   const marks = faultTimes(trace);
   const { shapes, annotations } = faultShapes(marks);
@@ -28,6 +29,8 @@ export function simulationView(trace, { title = 'Simulation', metrics = null, ex
 
   const wrap = h('div.sim-view');
   wrap.append(h('h2', title));
+  // The rule of the run's scenario (defaults when the view has none) and whether this run meets it.
+  if (metrics) wrap.append(verdictLine(simulationVerdict(metrics, scenario, controller)));
   wrap.append(downloads(
     blobDownload('trace JSON', `${fileBase}.json`, () => JSON.stringify({ columns: trace.columns, data: trace.data }), 'application/json'),
     blobDownload('trace CSV', `${fileBase}.csv`, () => traceToCsv(trace), 'text/csv'),
@@ -43,7 +46,7 @@ export function simulationView(trace, { title = 'Simulation', metrics = null, ex
   top.append(wrap.side);
   wrap.append(top);
 
-  const cursor = robot ? timeCursor(shapes.length) : null;
+  const cursor = robot ? timeCursor() : null;
   const panel = robot ? robotView(trace, robot, { onTime: (t) => cursor.move(t) }) : null;
   if (panel) wrap.append(panel);
 
@@ -54,9 +57,13 @@ export function simulationView(trace, { title = 'Simulation', metrics = null, ex
     const { el, box } = plotBox(id, title);
     grid.append(box);
     plots.push(async () => {
-      await render(el, traces, { shapes: cursor ? [...shapes, cursor.shape(panel.time())] : shapes, annotations, xaxis: { title: { text: 't [s]' } }, yaxis, ...more });
+      // This plot's own marks (the requirement on the error plots), then the cursor, last.
+      const { marks = { shapes: [], annotations: [] }, ...rest } = more;
+      const own = [...shapes, ...marks.shapes];
+      await render(el, traces, { shapes: cursor ? [...own, cursor.shape(panel.time())] : own,
+        annotations: [...annotations, ...marks.annotations], xaxis: { title: { text: 't [s]' } }, yaxis, ...rest });
       if (!cursor) return;
-      cursor.plots.push(el);
+      cursor.plots.push({ el, at: own.length });
       el.on('plotly_click', (ev) => ev.points.length && panel.setTime(ev.points[0].x));
     });
   };
@@ -67,10 +74,13 @@ export function simulationView(trace, { title = 'Simulation', metrics = null, ex
       cols.map((c, k) => line(d.t, d.ys[k], c, { line: { color: color('', Math.floor(k / 2)), dash: c.endsWith('_ref') ? 'dot' : 'solid' } })),
       { title: { text: 'rad' } }); }
   { const cols = joints.map((j) => `e${j}`); const d = dec(cols);
-    add('plot-errors', 'Tracking errors e = q − q_ref [rad]', cols.map((c, k) => line(d.t, d.ys[k], c, { line: { color: color('', k) } })), { title: { text: 'rad' } });
+    // The requirement: |e_i| within the tolerance from the settle time on (the scenario's, or the defaults).
+    const settle = settleTime(scenario), tol = tolerance(scenario), tEnd = D.t[D.t.length - 1];
+    add('plot-errors', `Tracking errors e = q − q_ref [rad], tolerance ±${num(tol)} rad after ${num(settle)} s`, cols.map((c, k) => line(d.t, d.ys[k], c, { line: { color: color('', k) } })),
+      { title: { text: 'rad' } }, { marks: requirementMarks(settle, tol, tEnd) });
     const abs = d.ys.map((y) => y.map((v) => Math.max(Math.abs(v), 1e-10)));
-    add('plot-errors-log', 'Tracking errors |e| (log scale) [rad]', cols.map((c, k) => line(d.t, abs[k], `|${c}|`, { line: { color: color('', k) } })),
-      { type: 'log', title: { text: 'rad' }, exponentformat: 'power' }); }
+    add('plot-errors-log', `Tracking errors |e| (log scale) [rad], tolerance ${num(tol)} rad after ${num(settle)} s`, cols.map((c, k) => line(d.t, abs[k], `|${c}|`, { line: { color: color('', k) } })),
+      { type: 'log', title: { text: 'rad' }, exponentformat: 'power' }, { marks: requirementMarks(settle, tol, tEnd, true) }); }
   { const cols = joints.map((j) => `tau${j}`); const d = dec(cols);
     add('plot-torques', 'Commanded torques τ [N m]', cols.map((c, k) => line(d.t, d.ys[k], c, { line: { color: color('', k) } })), { title: { text: 'N m' } }); }
   { const d = dec(['base_angle']);
@@ -93,11 +103,10 @@ export function simulationView(trace, { title = 'Simulation', metrics = null, ex
   return wrap;
 }
 
-// The robot view's time as a vertical line on every time plot: the shape after
-// the fault marks. Plotly takes a few ms a plot, so while one move is drawn the
-// next waits, and only the latest is drawn.
-function timeCursor(at) {
-  const key = `shapes[${at}]`;
+// The robot view's time as a vertical line on every time plot: each plot's last
+// shape (`at`, after its fault and requirement marks). Plotly takes a few ms a
+// plot, so while one move is drawn the next waits, and only the latest is drawn.
+function timeCursor() {
   const plots = [];
   let next = null, moving = false;
   async function move(t) {
@@ -107,7 +116,7 @@ function timeCursor(at) {
     while (next !== null) {
       const x = next;
       next = null;
-      await Promise.all(plots.map((el) => window.Plotly.relayout(el, { [`${key}.x0`]: x, [`${key}.x1`]: x })));
+      await Promise.all(plots.map(({ el, at }) => window.Plotly.relayout(el, { [`shapes[${at}].x0`]: x, [`shapes[${at}].x1`]: x })));
     }
     moving = false;
   }

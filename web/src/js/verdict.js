@@ -62,10 +62,12 @@ export function campaignVerdict(summary, ctrls) {
   const known = ctrls.filter((c) => C[c] && C[c].runs > 0);
   if (!known.length) return `Requirement ‘${requirement(scenario)}’: no run finished.`;
   const [first, ...rest] = known;
-  const best = [...known].sort((a, b) => C[b].success_rate - C[a].success_rate)[0];
+  // Every controller at the highest rate is named: a tie has no single best.
+  const top = Math.max(...known.map((c) => C[c].success_rate));
+  const best = known.filter((c) => C[c].success_rate === top);
   return `${successClause(`${first} meets ‘${requirement(scenario)}’`, C[first])}` +
     rest.map((c) => `; ${successClause(c, C[c])}`).join('') +
-    (known.length > 1 ? `. Highest: ${best}.` : '.');
+    (known.length > 1 ? `. Highest: ${best.join(', ')}${best.length > 1 ? ' (tied)' : ''}.` : '.');
 }
 
 // A constraint as written: "quantile(0.99) of max_torque ≤ 80 N m".

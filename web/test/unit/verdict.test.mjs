@@ -27,7 +27,13 @@ test('a campaign: every controller with its rate, runs and lower bound', () => {
   const v = campaignVerdict(s, s.spec.controllers);
   assert.match(v, /^aftc meets ‘error ≤ 0\.01 rad after 5 s, no divergence’ in 50\.0% of 40 runs \(≥ 3\d\.\d% at 95%\)/);
   assert.match(v, /ntsmc in 47\.5% of 40 runs/);
-  assert.match(v, /Highest: aftc/);
+  assert.match(v, /Highest: aftc\.$/);
+});
+
+test('a tie at the highest rate names every controller at it', () => {
+  const s = structuredClone(fx('campaign-summary.json'));
+  s.controllers.ntsmc = { ...s.controllers.ntsmc, success_rate: s.controllers.aftc.success_rate };
+  assert.match(campaignVerdict(s, s.spec.controllers), /Highest: aftc, ntsmc \(tied\)\.$/);
 });
 
 test('a rare-event campaign: the limit state with its unit and the probability with its interval', () => {

@@ -6,6 +6,8 @@ add_library(ftclab_core STATIC
   lanes/lane_kernels_scalar.cpp
   lanes/lane_simulate.cpp
   lanes/simd_target.cpp
+  loop/spatial_lane_kernels_scalar.cpp
+  loop/spatial_lane_targets.cpp
   model/robot_geometry.cpp
   model/robot_model.cpp
   model/urdf_robot.cpp
@@ -48,7 +50,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   set(FTCLAB_LANE_FLAGS_avx512 -mavx512f -mavx512cd -mavx512dq -mavx512bw -mavx512vl
       $<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized>)
   foreach(target sse2 avx2 avx512)
-    add_library(ftclab_lanes_${target} OBJECT lanes/lane_kernels_${target}.cpp)
+    add_library(ftclab_lanes_${target} OBJECT lanes/lane_kernels_${target}.cpp loop/spatial_lane_kernels_${target}.cpp)
     target_include_directories(ftclab_lanes_${target} PRIVATE ${PROJECT_SOURCE_DIR} ${XSIMD_INCLUDE_DIR})
     target_link_libraries(ftclab_lanes_${target} PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
     target_compile_definitions(ftclab_lanes_${target} PRIVATE EIGEN_DONT_VECTORIZE)
@@ -62,7 +64,8 @@ endif()
 # both, one kernel file took over ten minutes to compile.
 if(FTCLAB_SANITIZE OR FTCLAB_FUZZ)
   target_compile_definitions(ftclab_core PRIVATE FTCLAB_LANES_NO_FORCED_INLINE)
-  set_source_files_properties(lanes/lane_kernels_scalar.cpp lanes/lane_simulate.cpp PROPERTIES COMPILE_OPTIONS -g1)
+  set_source_files_properties(lanes/lane_kernels_scalar.cpp lanes/lane_simulate.cpp loop/spatial_lane_kernels_scalar.cpp
+                              PROPERTIES COMPILE_OPTIONS -g1)
   foreach(target sse2 avx2 avx512)
     if(TARGET ftclab_lanes_${target})
       target_compile_definitions(ftclab_lanes_${target} PRIVATE FTCLAB_LANES_NO_FORCED_INLINE)

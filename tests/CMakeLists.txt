@@ -26,6 +26,7 @@ set(FTCLAB_UNIT_TESTS
   scenario_json_test
   simulate_test
   spatial_dynamics_test
+  spatial_lanes_test
   urdf_joints_test
   urdf_robot_test
 )
@@ -70,6 +71,7 @@ foreach(test lanes_test montecarlo_contenders_test montecarlo_reliability_test m
 endforeach()
 target_compile_definitions(scenario_json_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 target_compile_definitions(reproduction_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+target_compile_definitions(spatial_lanes_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 target_compile_definitions(urdf_robot_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 if(TARGET allocation_test)
   target_compile_definitions(allocation_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

@@ -1,0 +1,14 @@
+// The spatial lane kernels on xsimd::batch<double, xsimd::sse2>. Built with this
+// instruction set's flags (core/CMakeLists.txt) and called only when the CPU
+// has it (spatial_lane_targets.cpp); everything it instantiates is on its own batch type.
+#include "core/lanes/lane_ops_xsimd.hpp"
+#include "core/loop/spatial_lanes.hpp"
+
+namespace ftclab {
+
+const SpatialLaneKernelTable& spatial_lane_kernels_sse2() {
+  static const SpatialLaneKernelTable table = lanes::make_spatial_lane_kernels<xsimd::batch<double, xsimd::sse2>>();
+  return table;
+}
+
+}  // namespace ftclab

@@ -13,7 +13,7 @@
 
 #include "core/dynamics/spatial_dynamics.hpp"
 #include "core/lanes/simd_target.hpp"
-#include "core/loop/spatial_lanes.hpp"
+#include "core/loop/spatial_lane_kernels.hpp"
 #include "core/sim/spatial_plant.hpp"
 #include "core/util/json_file.hpp"
 #include "tests/spatial_robots.hpp"
@@ -269,6 +269,87 @@ TEST(SpatialLanes, EveryLaneIsItsLoneRunOnEveryTarget) {
       for (int i = 0; i < 6 + n; ++i)
         EXPECT_EQ(std::bit_cast<std::uint64_t>(lone.nudot[i]), std::bit_cast<std::uint64_t>(alone->a[i][l]))
             << c.name << " lane " << l;
+    }
+  }
+}
+
+// The plant under held torques: steps of the lane plant (T = double) against
+// RK4 on the Eigen dynamics and the Eigen plant's position rate.
+TEST(SpatialLanes, HeldStepsFollowTheEigenPlant) {
+  using Plant = SpatialPlant<Dyn>;
+  for (const Case& c : robots()) {
+    const int n = c.robot.n();
+    const SpatialTree tree(c.robot);
+    auto b = std::make_unique<SpatialLaneBlock>();
+    b->tree = &tree;
+    b->chunks = 1;
+    fill(*b, c.robot, 0, 7);
+    b->h[0] = 1e-3;
+    lanes::spatial_normalize_block<double>(*b);
+    lanes::spatial_zero_momentum_block<double>(*b);
+    // The same plant and state for Eigen.
+    SpatialRobot plant = c.robot;
+    for (int k = 0; k <= n; ++k) {
+      plant.bodies[k].mass = b->plant.mass[k][0];
+      const auto& J = b->plant.inertia[k];
+      plant.bodies[k].inertia << J[0][0], J[3][0], J[4][0], J[3][0], J[1][0], J[5][0], J[4][0], J[5][0], J[2][0];
+    }
+    const SpatialModel<Dyn> model(plant);
+    Plant::Pos x(7 + n);
+    Plant::Vel v(6 + n);
+    Dims<Dyn>::VecN tau(n);
+    for (int i = 0; i < 7 + n; ++i) x[i] = b->x[i][0];
+    for (int i = 0; i < 6 + n; ++i) v[i] = b->v[i][0];
+    for (int i = 0; i < n; ++i) tau[i] = b->tau[i][0];
+    SpatialScratch<Dyn> ws;
+    auto rates = [&](const Plant::Pos& xs, const Plant::Vel& vs, Plant::Pos& dx, Plant::Vel& dv) {
+      spatial_kinematics<Dyn>(model, xs.tail(n), ws.kin);
+      spatial_accelerations<Dyn>(model, vs.head<6>(), vs.tail(n), tau, ws, dv);
+      Plant::position_rate(xs, vs, dx);
+    };
+    const double h = b->h[0];
+    for (int step = 0; step < 200; ++step) {
+      lanes::spatial_held_step_block<double>(*b);
+      Plant::Pos d1, d2, d3, d4;
+      Plant::Vel a1, a2, a3, a4;
+      rates(x, v, d1, a1);
+      rates(x + 0.5 * h * d1, v + 0.5 * h * a1, d2, a2);
+      rates(x + 0.5 * h * d2, v + 0.5 * h * a2, d3, a3);
+      rates(x + h * d3, v + h * a3, d4, a4);
+      x += h / 6 * (d1 + 2 * d2 + 2 * d3 + d4);
+      v += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
+      Plant::normalize(x);
+    }
+    VecX lane_x(7 + n), lane_v(6 + n);
+    for (int i = 0; i < 7 + n; ++i) lane_x[i] = b->x[i][0];
+    for (int i = 0; i < 6 + n; ++i) lane_v[i] = b->v[i][0];
+    EXPECT_LE(rel(lane_x, x), 1e-10) << c.name;
+    EXPECT_LE(rel(lane_v, v), 1e-10) << c.name;
+  }
+}
+
+// Held steps in lanes: every lane the bits of its lone run, step after step.
+TEST(SpatialLanes, HeldStepsInEveryLaneAreTheLoneRuns) {
+  for (const Case& c : robots()) {
+    const int n = c.robot.n();
+    const SpatialTree tree(c.robot);
+    auto start = std::make_unique<SpatialLaneBlock>();
+    start->tree = &tree;
+    for (int l = 0; l < kBatchLanes; ++l) {
+      fill(*start, c.robot, l, 300 + l);
+      start->h[l] = 1e-3 * (1.0 + 0.1 * l);
+    }
+    auto alone = std::make_unique<SpatialLaneBlock>(*start);
+    alone->chunks = kBatchLanes;
+    for (int step = 0; step < 20; ++step) lanes::spatial_held_step_block<double>(*alone);
+    for (SimdTarget target : available_simd_targets()) {
+      const SpatialLaneKernelTable& t = spatial_lane_kernels(target);
+      auto batch = std::make_unique<SpatialLaneBlock>(*start);
+      batch->chunks = kBatchLanes / t.width;
+      for (int step = 0; step < 20; ++step) t.held_step(*batch);
+      const std::string what = c.name + " on " + to_string(target);
+      expect_same_bits(batch->x, alone->x, 7 + n, what + " positions");
+      expect_same_bits(batch->v, alone->v, 6 + n, what + " velocities");
     }
   }
 }

@@ -86,6 +86,7 @@ struct SpatialLaneBlock {
   alignas(64) double tau[kMaxLinks][kBatchLanes];  // joint torques [N m]
   alignas(64) double qr[kMaxLinks][kBatchLanes];   // the controller's measured angles and rates
   alignas(64) double dqr[kMaxLinks][kBatchLanes];
+  alignas(64) double h[kBatchLanes];               // step length [s]
   // Out.
   alignas(64) double a[kSpatialMaxVel][kBatchLanes];                 // accelerations (nudot_b, qddot)
   alignas(64) double rate[kSpatialMaxPos][kBatchLanes];              // position rate
@@ -107,6 +108,7 @@ struct SpatialLaneKernelTable {
   Kernel momentum;         // plant at (x, v) -> momentum
   Kernel position_rate;    // (x, v) -> rate
   Kernel normalize;        // x's quaternion to unit length
+  Kernel held_step;        // one RK4 step of length h of the plant under the torques tau, x and v in place
 };
 
 enum class SimdTarget;

@@ -2,7 +2,7 @@
 // instruction set's flags (core/CMakeLists.txt) and called only when the CPU
 // has it (spatial_lane_targets.cpp); everything it instantiates is on its own batch type.
 #include "core/lanes/lane_ops_xsimd.hpp"
-#include "core/loop/spatial_lanes.hpp"
+#include "core/loop/spatial_lane_kernels.hpp"
 
 namespace ftclab {
 

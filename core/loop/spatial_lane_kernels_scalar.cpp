@@ -1,5 +1,5 @@
 // The spatial lane kernels on T = double: a lone run's arithmetic, and the "scalar" target.
-#include "core/loop/spatial_lanes.hpp"
+#include "core/loop/spatial_lane_kernels.hpp"
 
 namespace ftclab {
 

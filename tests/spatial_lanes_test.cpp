@@ -248,6 +248,23 @@ TEST(SpatialLanes, EveryLaneIsItsLoneRunOnEveryTarget) {
       t.stage(*staged);
       expect_same_bits(staged->C, alone->C, n * n, what + " stage C");
       expect_same_bits(staged->a, alone->a, 6 + n, what + " stage accelerations");
+      // Exact sensors on the nominal plant: one kinematics pass serves both, same bits.
+      auto exact = std::make_unique<SpatialLaneBlock>(*start);
+      exact->plant = exact->nominal;
+      for (int i = 0; i < n; ++i)
+        for (int l = 0; l < kBatchLanes; ++l) {
+          exact->qr[i][l] = exact->x[SpatialLaneBlock::kJoints + i][l];
+          exact->dqr[i][l] = exact->v[6 + i][l];
+        }
+      auto shared = std::make_unique<SpatialLaneBlock>(*exact);
+      shared->shared = true;
+      exact->chunks = kBatchLanes;
+      lanes::make_spatial_lane_kernels<double>().stage(*exact);
+      shared->chunks = batch->chunks;
+      t.stage(*shared);
+      expect_same_bits(shared->M, exact->M, n * n, what + " shared M");
+      expect_same_bits(shared->C, exact->C, n * n, what + " shared C");
+      expect_same_bits(shared->a, exact->a, 6 + n, what + " shared accelerations");
     }
     // And the lone runs are the lane functions on double, which the Eigen test checks.
     for (int l = 0; l < kBatchLanes; ++l) {

@@ -80,6 +80,9 @@ struct SpatialLaneBlock {
   static constexpr int kQuat = 3, kJoints = 7;
   const SpatialTree* tree = nullptr;
   int chunks = 1;  // lanes in use, in the kernel's lane width, rounded up
+  // Every lane measures exactly (qr = the joint angles) and its plant is its
+  // nominal model: the controller's kinematics are the plant's.
+  bool shared = false;
   SpatialInertialRows plant, nominal;
   alignas(64) double x[kSpatialMaxPos][kBatchLanes];
   alignas(64) double v[kSpatialMaxVel][kBatchLanes];
@@ -103,7 +106,7 @@ struct SpatialLaneKernelTable {
   int width;               // lanes of one SIMD register
   Kernel accelerations;    // plant at (x, v, tau) -> a
   Kernel reduced_model;    // nominal model at (qr, dqr) -> M, C
-  Kernel stage;            // reduced_model, then accelerations: one stage's dynamics
+  Kernel stage;            // reduced_model, then accelerations: one stage's dynamics (kinematics once when shared)
   Kernel zero_momentum;    // plant at x and v's joint rates -> v's base twist
   Kernel momentum;         // plant at (x, v) -> momentum
   Kernel position_rate;    // (x, v) -> rate

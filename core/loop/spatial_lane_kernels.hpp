@@ -8,93 +8,63 @@
 
 namespace ftclab::lanes {
 
-// The kernels over a SpatialLaneBlock, one chunk of Lanes<T>::width lanes at a time.
+// Rows from and to a block, one chunk of Lanes<T>::width lanes at a time.
 template <class T>
 struct SpatialChunk {
   using L = Lanes<T>;
   const SpatialLaneBlock& b;
   int lane;
 
-  T ld(const double (&row)[kBatchLanes]) const { return L::load(row + lane); }
-  void st(const T& v, double (&row)[kBatchLanes]) const { L::store(v, row + lane); }
-
-  void load(const SpatialInertialRows& r, SpatialInertials<T>& in) const {
-    for (int k = 0; k <= b.tree->n; ++k) {
-      in.mass[k] = ld(r.mass[k]);
-      for (int i = 0; i < 3; ++i) in.com[k][i] = ld(r.com[k][i]);
-      for (int i = 0; i < 6; ++i) in.inertia[k][i] = ld(r.inertia[k][i]);
-    }
-  }
+  SpatialLanePlant<T> plant() const { return SpatialLanePlant<T>(*b.tree, b.plant, b.nominal, lane, b.shared); }
   template <int Rows>
   void load(const double (&rows)[Rows][kBatchLanes], int from, int count, T* out) const {
-    for (int i = 0; i < count; ++i) out[i] = ld(rows[from + i]);
+    for (int i = 0; i < count; ++i) out[i] = L::load(rows[from + i] + lane);
   }
   template <int Rows>
   void store(const T* in, int count, double (&rows)[Rows][kBatchLanes], int from) const {
-    for (int i = 0; i < count; ++i) st(in[i], rows[from + i]);
+    for (int i = 0; i < count; ++i) L::store(in[i], rows[from + i] + lane);
   }
 };
 
-template <class T>
-void spatial_accelerations_block(SpatialLaneBlock& b) {
-  const SpatialTree& tree = *b.tree;
-  const int n = tree.n;
+// The plant's accelerations at (x, v, tau); model: the controller's model at
+// (qr, dqr) first, as a stage computes them (with b.shared, at the plant's kinematics).
+template <class T, bool Model, bool Plant>
+void spatial_dynamics_block(SpatialLaneBlock& b) {
+  const int n = b.tree->n;
+  typename SpatialLanePlant<T>::Work work;
   for (int c = 0; c < b.chunks; ++c) {
     const SpatialChunk<T> ch{b, c * Lanes<T>::width};
-    SpatialInertials<T> in;
-    ch.load(b.plant, in);
-    T q[kMaxLinks], v[kSpV], tau[kMaxLinks], a[kSpV];
-    ch.load(b.x, SpatialLaneBlock::kJoints, n, q);
-    ch.load(b.v, 0, 6 + n, v);
-    ch.load(b.tau, 0, n, tau);
-    SpatialKin<T> k;
-    SpatialSolveScratch<T> ws;
-    spatial_kinematics(tree, in, q, k);
-    spatial_accelerations(tree, k, v, v + 6, tau, ws, a);
-    ch.store(a, 6 + n, b.a, 0);
+    const SpatialLanePlant<T> plant = ch.plant();
+    if constexpr (Model) {
+      T qr[kMaxLinks], dqr[kMaxLinks], M[kMaxLinks * kMaxLinks], C[kMaxLinks * kMaxLinks];
+      ch.load(b.qr, 0, n, qr);
+      ch.load(b.dqr, 0, n, dqr);
+      plant.controller_model(work, qr, dqr, M, C);
+      ch.store(M, n * n, b.M, 0);
+      ch.store(C, n * n, b.C, 0);
+    }
+    if constexpr (Plant) {
+      T x[kSpatialMaxPos], v[kSpV], tau[kMaxLinks], a[kSpV];
+      ch.load(b.x, 0, 7 + n, x);
+      ch.load(b.v, 0, 6 + n, v);
+      ch.load(b.tau, 0, n, tau);
+      plant.accelerations(work, x, v, tau, Model, a);
+      ch.store(a, 6 + n, b.a, 0);
+    }
   }
-}
-
-template <class T>
-void spatial_reduced_model_block(SpatialLaneBlock& b) {
-  const SpatialTree& tree = *b.tree;
-  const int n = tree.n;
-  for (int c = 0; c < b.chunks; ++c) {
-    const SpatialChunk<T> ch{b, c * Lanes<T>::width};
-    SpatialInertials<T> in;
-    ch.load(b.nominal, in);
-    T qr[kMaxLinks], dqr[kMaxLinks], M[kMaxLinks * kMaxLinks], C[kMaxLinks * kMaxLinks];
-    ch.load(b.qr, 0, n, qr);
-    ch.load(b.dqr, 0, n, dqr);
-    SpatialKin<T> k;
-    spatial_kinematics(tree, in, qr, k);
-    spatial_reduced_model(tree, k, dqr, M, C);
-    ch.store(M, n * n, b.M, 0);
-    ch.store(C, n * n, b.C, 0);
-  }
-}
-
-template <class T>
-void spatial_stage_block(SpatialLaneBlock& b) {
-  spatial_reduced_model_block<T>(b);
-  spatial_accelerations_block<T>(b);
 }
 
 template <class T>
 void spatial_zero_momentum_block(SpatialLaneBlock& b) {
-  const SpatialTree& tree = *b.tree;
-  const int n = tree.n;
+  const int n = b.tree->n;
+  typename SpatialLanePlant<T>::Work work;
   for (int c = 0; c < b.chunks; ++c) {
     const SpatialChunk<T> ch{b, c * Lanes<T>::width};
-    SpatialInertials<T> in;
-    ch.load(b.plant, in);
-    T q[kMaxLinks], qd[kMaxLinks], nu[6];
-    ch.load(b.x, SpatialLaneBlock::kJoints, n, q);
-    ch.load(b.v, 6, n, qd);
-    SpatialKin<T> k;
-    spatial_kinematics(tree, in, q, k);
-    zero_momentum_twist(tree, k, qd, nu);
-    ch.store(nu, 6, b.v, 0);
+    T x[kSpatialMaxPos], v[kSpV];
+    ch.load(b.x, 0, 7 + n, x);
+    ch.load(b.v, 0, 6 + n, v);
+    ch.plant().zero_momentum(work, x, v);
+    ch.store(v, 6, b.v, 0);
   }
 }
 
@@ -102,14 +72,14 @@ template <class T>
 void spatial_momentum_block(SpatialLaneBlock& b) {
   const SpatialTree& tree = *b.tree;
   const int n = tree.n;
+  SpatialKin<T> k;
   for (int c = 0; c < b.chunks; ++c) {
     const SpatialChunk<T> ch{b, c * Lanes<T>::width};
     SpatialInertials<T> in;
-    ch.load(b.plant, in);
+    load_inertials(b.plant, ch.lane, n, in);
     T q[kMaxLinks], v[kSpV], h[6];
     ch.load(b.x, SpatialLaneBlock::kJoints, n, q);
     ch.load(b.v, 0, 6 + n, v);
-    SpatialKin<T> k;
     spatial_kinematics(tree, in, q, k);
     spatial_momentum(tree, k, v, v + 6, h);
     ch.store(h, 6, b.momentum, 0);
@@ -153,7 +123,7 @@ void spatial_held_step_block(SpatialLaneBlock& b) {
   Rk4Scratch<Interval> scratch;
   for (int c = 0; c < b.chunks; ++c) {
     const int lane = c * L::width;
-    const SpatialLanePlant<T> plant(tree, b.plant, b.nominal, lane, false);
+    const SpatialLanePlant<T> plant(tree, b.plant, b.nominal, lane, b.shared);
     T tau[kMaxLinks];
     for (int i = 0; i < n; ++i) tau[i] = L::load(b.tau[i] + lane);
     typename Interval::State s;
@@ -171,9 +141,9 @@ template <class T>
 SpatialLaneKernelTable make_spatial_lane_kernels() {
   SpatialLaneKernelTable t{};
   t.width = Lanes<T>::width;
-  t.accelerations = &spatial_accelerations_block<T>;
-  t.reduced_model = &spatial_reduced_model_block<T>;
-  t.stage = &spatial_stage_block<T>;
+  t.accelerations = &spatial_dynamics_block<T, false, true>;
+  t.reduced_model = &spatial_dynamics_block<T, true, false>;
+  t.stage = &spatial_dynamics_block<T, true, true>;
   t.zero_momentum = &spatial_zero_momentum_block<T>;
   t.momentum = &spatial_momentum_block<T>;
   t.position_rate = &spatial_position_rate_block<T>;

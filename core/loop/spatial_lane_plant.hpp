@@ -16,6 +16,17 @@
 
 namespace ftclab::lanes {
 
+// Lanes lane .. lane + width - 1 of the rows, bodies 0 .. n.
+template <class T>
+void load_inertials(const SpatialInertialRows& r, int lane, int n, SpatialInertials<T>& in) {
+  using L = Lanes<T>;
+  for (int k = 0; k <= n; ++k) {
+    in.mass[k] = L::load(r.mass[k] + lane);
+    for (int i = 0; i < 3; ++i) in.com[k][i] = L::load(r.com[k][i] + lane);
+    for (int i = 0; i < 6; ++i) in.inertia[k][i] = L::load(r.inertia[k][i] + lane);
+  }
+}
+
 template <class T>
 class SpatialLanePlant {
  public:
@@ -36,8 +47,8 @@ class SpatialLanePlant {
   SpatialLanePlant(const SpatialTree& tree, const SpatialInertialRows& plant, const SpatialInertialRows& nominal,
                    int lane, bool shared)
       : tree_(tree), shared_(shared) {
-    load(plant, lane, plant_);
-    if (!shared) load(nominal, lane, nominal_);
+    load_inertials(plant, lane, tree.n, plant_);
+    if (!shared) load_inertials(nominal, lane, tree.n, nominal_);
   }
 
   int joints() const { return tree_.n; }
@@ -73,14 +84,6 @@ class SpatialLanePlant {
   }
 
  private:
-  static void load(const SpatialInertialRows& r, int lane, SpatialInertials<T>& in) {
-    for (int k = 0; k < kSpatialMaxBodies; ++k) {
-      in.mass[k] = L::load(r.mass[k] + lane);
-      for (int i = 0; i < 3; ++i) in.com[k][i] = L::load(r.com[k][i] + lane);
-      for (int i = 0; i < 6; ++i) in.inertia[k][i] = L::load(r.inertia[k][i] + lane);
-    }
-  }
-
   const SpatialTree& tree_;
   bool shared_;
   SpatialInertials<T> plant_, nominal_;

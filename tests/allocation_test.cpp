@@ -9,11 +9,13 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <memory>
 #include <new>
 
 #include "core/controllers/registry.hpp"
 #include "core/lanes/lane_simulate.hpp"
 #include "core/lanes/simd_target.hpp"
+#include "core/loop/spatial_lane_block.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/sim/simulate.hpp"
 
@@ -190,6 +192,32 @@ TEST(Allocation, SpatialRobots) {
   s.faults.push_back(split_steps());
   expect_loop_allocation_free(s);
   expect_loop_allocation_free(load_scenario_file(dir + "arm7_fault.json"));
+}
+
+// The spatial lane kernels of a stage and a held step, on every instruction
+// set: nothing on the heap (their work areas are on the stack).
+TEST(Allocation, SpatialLaneKernels) {
+  const Scenario s = load_scenario_file(std::string(FTCLAB_EXAMPLES_DIR) + "/robots/arm7_fault.json");
+  const SpatialTree tree(*s.robot.spatial);
+  auto b = std::make_unique<SpatialLaneBlock>();
+  *b = SpatialLaneBlock{};
+  b->tree = &tree;
+  for (int l = 0; l < kBatchLanes; ++l) {
+    b->plant.set(l, *s.robot.spatial);
+    b->nominal.set(l, *s.robot.spatial);
+    b->x[SpatialLaneBlock::kQuat][l] = 1.0;
+    b->h[l] = 1e-3;
+  }
+  for (SimdTarget target : available_simd_targets()) {
+    const SpatialLaneKernelTable& t = spatial_lane_kernels(target);
+    b->chunks = kBatchLanes / t.width;
+    const long long before = g_allocations.load();
+    for (int k = 0; k < 10; ++k) {
+      t.stage(*b);
+      t.held_step(*b);
+    }
+    EXPECT_EQ(g_allocations.load() - before, 0) << to_string(target);
+  }
 }
 
 }  // namespace

@@ -1,14 +1,18 @@
 // The spatial free-floating plant of one lane chunk, on the lane type T: the
 // lane counterpart of core/sim/spatial_plant.hpp (same state, same
 // equations), built on the kernels of spatial_lanes.hpp. Positions x = (r, Q,
-// q) (7 + n), velocities v = (nu_b, qdot) (6 + n); the controller sees the
-// nominal reduced model. The driver owns the loop (signals, law, faults,
-// metrics) and calls, per chunk and RK4 stage:
-//   controller_model(work, qr, dqr, M, C)     the nominal M and C at the measurement;
-//   accelerations(work, x, v, tau, after_control, a)   the plant's nudot;
-//   position_rate(x, v, rate)                 (rdot, Qdot, qdot);
-// and after every step normalize(x). Held torques (sampled-data control) need
-// no law at all: SpatialHeldInterval is the whole RK4 system then.
+// q) (positions() = 7 + n, joint angles from kJointAngles), velocities v =
+// (nu_b, qdot) (velocities() = 6 + n, joint rates from kJointRates); the
+// controller sees the nominal reduced model. The driver owns the loop
+// (signals, measurement noise, law, actuator faults and saturation, metrics)
+// and calls, per chunk and RK4 stage, with one Work per chunk:
+//   controller_model(work, qr, dqr, M, C)              the nominal M and C at the measurement;
+//   accelerations(work, x, v, f, after_control, a)     the plant's (nudot_b, qddot) under joint torques f;
+//   position_rate(x, v, rate)                          (rdot, Qdot, qdot);
+// the RK4 update on positions and velocities separately (they differ in
+// size), normalize(x) after every step, and zero_momentum(work, x, v) once
+// for the initial base twist. Held torques (sampled-data control) need no
+// law: SpatialHeldInterval is the whole RK4 system then.
 #pragma once
 
 #include "core/loop/spatial_lanes.hpp"
@@ -32,6 +36,7 @@ class SpatialLanePlant {
  public:
   using L = Lanes<T>;
   static constexpr int kQuat = SpatialLaneBlock::kQuat, kJoints = SpatialLaneBlock::kJoints;
+  static constexpr int kJointAngles = kJoints, kJointRates = 6;  // where q and qdot start in x and v
 
   // What a stage computes besides the plant (about 200 KB for 8 lanes of
   // AVX-512: the driver keeps it in its chunk work area, not in the plant).

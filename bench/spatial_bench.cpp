@@ -12,7 +12,7 @@
 #include "core/controllers/aftc_law.hpp"
 #include "core/controllers/registry.hpp"
 #include "core/dynamics/spatial_dynamics.hpp"
-#include "core/lanes/simd_target.hpp"
+#include "core/simd/simd_target.hpp"
 #include "core/loop/spatial_lanes.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/sim/simulate.hpp"

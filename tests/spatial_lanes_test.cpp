@@ -12,9 +12,9 @@
 #include <random>
 
 #include "core/dynamics/spatial_dynamics.hpp"
-#include "core/lanes/simd_target.hpp"
+#include "core/simd/simd_target.hpp"
 #include "core/loop/spatial_lane_kernels.hpp"
-#include "core/sim/spatial_plant.hpp"
+#include "core/loop/spatial_plant.hpp"
 #include "core/util/json_file.hpp"
 #include "tests/spatial_robots.hpp"
 

@@ -7,7 +7,7 @@
 
 #include <cstdint>
 
-#include "core/lanes/lane_block.hpp"  // kBatchLanes
+#include "core/loop/lane_block.hpp"  // kBatchLanes
 #include "core/model/spatial_robot.hpp"
 
 namespace ftclab {

@@ -1,5 +1,5 @@
 // The spatial free-floating plant of one lane chunk, on the lane type T: the
-// lane counterpart of core/sim/spatial_plant.hpp (same state, same
+// lane counterpart of core/loop/spatial_plant.hpp (same state, same
 // equations), built on the kernels of spatial_lanes.hpp. Positions x = (r, Q,
 // q) (positions() = 7 + n, joint angles from kJointAngles), velocities v =
 // (nu_b, qdot) (velocities() = 6 + n, joint rates from kJointRates); the
@@ -16,7 +16,7 @@
 #pragma once
 
 #include "core/loop/spatial_lanes.hpp"
-#include "core/sim/rk4.hpp"
+#include "core/loop/rk4.hpp"
 
 namespace ftclab::lanes {
 
@@ -95,7 +95,7 @@ class SpatialLanePlant {
 };
 
 // The plant under joint torques held over the step, as the RK4 stepper sees
-// it (core/sim/rk4.hpp): sampled-data control's step, and the plant alone.
+// it (core/loop/rk4.hpp): sampled-data control's step, and the plant alone.
 template <class T>
 struct SpatialHeldInterval {
   using Scalar = T;

@@ -1,9 +1,9 @@
 // The spatial kernels of each instruction set, chosen as the planar ones are
-// (core/lanes/simd_target.cpp: built into this binary and supported by this CPU).
+// (core/simd/simd_target.cpp: built into this binary and supported by this CPU).
 #include <stdexcept>
 #include <string>
 
-#include "core/lanes/simd_target.hpp"
+#include "core/simd/simd_target.hpp"
 #include "core/loop/spatial_lane_block.hpp"
 
 namespace ftclab {

@@ -22,7 +22,7 @@
 #include <cmath>
 #include <limits>
 
-#include "core/lanes/lane_ops.hpp"
+#include "core/simd/lane_ops.hpp"
 #include "core/loop/spatial_lane_block.hpp"
 
 namespace ftclab::lanes {

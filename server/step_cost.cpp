@@ -9,7 +9,8 @@ namespace {
 
 // Microseconds per step, fitted to `bench/step_cost.py` on a 2-vCPU AMD EPYC
 // (table in docs/server.md): planar robots in lanes grow with the links,
-// planar ones off the lanes with the dense n x n solve, spatial ones with the
+// longer chains and plugin laws (measured off the fixed kernels; an upper
+// envelope of the run-time link count's kernels too) with the dense n x n solve, spatial ones with the
 // recursive passes over their bodies; every fault event adds a look-up.
 constexpr double kLaneMicrosPerLink = 0.42;
 constexpr double kPlanarMicrosPerLink = 0.58, kPlanarMicrosPerLinkCubed = 0.0104;
@@ -22,7 +23,7 @@ double micros_per_step(const Scenario& s) {
   const double n = s.n();
   double plant = 0;
   if (s.robot.is_spatial()) plant = kSpatialMicros + kSpatialMicrosPerJoint * n;
-  else if (runs_in_lanes(s)) plant = kLaneMicrosPerLink * n;
+  else if (runs_on_fixed_lane_kernels(s)) plant = kLaneMicrosPerLink * n;
   else plant = kPlanarMicrosPerLink * n + kPlanarMicrosPerLinkCubed * n * n * n;
   const auto faults = static_cast<double>(std::max<std::size_t>(s.faults.size(), kFaultsWithinReference));
   return plant + kMicrosPerFault * (faults - kFaultsWithinReference);

@@ -230,6 +230,14 @@ target_compile_definitions(plugin_test PRIVATE ${FTCLAB_TEST_PLUGIN_PATHS}
                                                FTCLAB_NOT_A_LIBRARY="${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.cpp")
 add_dependencies(plugin_test ${FTCLAB_TEST_PLUGIN_TARGETS})
 add_test(NAME plugin_test COMMAND plugin_test)
+# Plugin laws in lanes and their time-step loop.
+foreach(test lanes_test allocation_test)
+  if(TARGET ${test})
+    target_compile_definitions(${test} PRIVATE ${FTCLAB_TEST_PLUGIN_PATHS})
+    add_dependencies(${test} test_plugin_good)
+  endif()
+endforeach()
+target_compile_definitions(lanes_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 
 # The wide-instruction-set lane kernels share no weak symbol with the portable code.
 if(TARGET ftclab_lanes_avx512)

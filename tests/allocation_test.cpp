@@ -14,6 +14,7 @@
 #include "core/controllers/registry.hpp"
 #include "core/lanes/lane_simulate.hpp"
 #include "core/lanes/simd_target.hpp"
+#include "core/plugins/plugin_loader.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/sim/simulate.hpp"
 
@@ -121,9 +122,8 @@ TEST(Allocation, NoisePlantScalesSaturationAndSampledControl) {
   expect_loop_allocation_free(s);
 }
 
-TEST(Allocation, DynamicSizePath) {
+Scenario chain(int n) {
   Scenario s;
-  const int n = 5;
   s.robot.links.assign(n, LinkParams{});
   for (auto* v : {&s.plant.link_mass_scale, &s.plant.link_inertia_scale}) v->assign(n, 1.0);
   s.initial.joint_angles.assign(n, 0.0);
@@ -135,11 +135,43 @@ TEST(Allocation, DynamicSizePath) {
   s.disturbance.amplitude.assign(n, 0.01);
   s.disturbance.frequency.assign(n, 1.0);
   s.disturbance.phase.assign(n, 0.0);
-  s.controller = default_controller_params("ctc", n);
+  s.faults = {split_steps()};
+  return s;
+}
+
+// Chains beyond three links: the lane kernels of a run-time link count.
+TEST(Allocation, LongChainsEveryLaw) {
+  for (const std::string_view law : kBuiltInLaws) {
+    Scenario s = chain(6);
+    s.controller = default_controller_params(std::string(law), 6);
+    if (law == "ctc") {
+      s.controller.set_gain("kv", 4.0);
+      s.controller.set_gain("kp", 4.0);
+    }
+    expect_loop_allocation_free(s);
+  }
+  Scenario s = chain(kMaxLinks);
+  s.controller = default_controller_params("ctc", kMaxLinks);
   s.controller.set_gain("kv", 4.0);
   s.controller.set_gain("kp", 4.0);
-  s.faults = {split_steps()};
+  s.sensors.angle_noise_std = 1e-5;
   expect_loop_allocation_free(s);
+}
+
+// A plugin's law called lane by lane, alone and in a batch.
+TEST(Allocation, PluginLaws) {
+  load_controller_plugins({FTCLAB_PLUGIN_good});
+  for (const char* law : {"plugin_ctc", "plugin_pid"})
+    for (int n : {2, 6}) {
+      Scenario s = chain(n);
+      s.controller = default_controller_params(law, n);
+      if (n == 6 && std::string(law) == "plugin_ctc") {
+        s.controller.set_gain("kv", 4.0);
+        s.controller.set_gain("kp", 4.0);
+      }
+      s.simulation.control_period = n == 6 ? 0.002 : 0.0;
+      expect_loop_allocation_free(s);
+    }
 }
 
 // A lane that diverges is masked inside the step loop: that costs no

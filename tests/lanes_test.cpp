@@ -16,6 +16,7 @@
 #include "core/lanes/lane_simulate.hpp"
 #include "core/montecarlo/campaign_spec.hpp"
 #include "core/montecarlo/runner.hpp"
+#include "core/plugins/plugin_loader.hpp"
 #include "core/reproduce/paper.hpp"
 #include "core/util/fast_sincos.hpp"
 
@@ -193,6 +194,35 @@ TEST(Lanes, OneAndThreeLinks) {
       expect_lanes_equal_lone(samples(controller, FaultKind::step, true, false, n), controller + " n=" + std::to_string(n));
 }
 
+// Chains beyond three links run on the kernels of a run-time link count.
+TEST(Lanes, LongChains) {
+  for (int n : {4, 6})
+    for (const std::string controller : {"aftc", "ntsmc", "ctc", "pd"})
+      for (bool sampled : {false, true})
+        expect_lanes_equal_lone(samples(controller, FaultKind::intermittent, !sampled, sampled, n),
+                                controller + " n=" + std::to_string(n) + (sampled ? " sampled" : ""));
+  std::vector<Scenario> twenty = samples("aftc", FaultKind::ramp, true, false, kMaxLinks);
+  for (Scenario& s : twenty) s.simulation.duration = 1.0;
+  expect_lanes_equal_lone(twenty, "aftc n=20");
+}
+
+// A plugin's law is called lane by lane; plant, stepper and signals stay in lanes.
+TEST(Lanes, PluginLaws) {
+  static const bool loaded = [] {
+    load_controller_plugins({FTCLAB_PLUGIN_good});
+    return true;
+  }();
+  (void)loaded;
+  for (const std::string controller : {"plugin_ctc", "plugin_pid"})
+    for (int n : {2, 6})
+      for (bool sampled : {false, true}) {
+        std::vector<Scenario> batch = samples(controller, FaultKind::step, true, sampled, n);
+        if (controller == "plugin_pid")
+          for (Scenario& s : batch) s.controller.set_gain("kp", 300.0 + 10.0 * s.simulation.seed);
+        expect_lanes_equal_lone(batch, controller + " n=" + std::to_string(n) + (sampled ? " sampled" : ""));
+      }
+}
+
 TEST(Lanes, ALaneNextToAnySamplesAndInAnyPosition) {
   const std::vector<Scenario> batch = samples("ntsmc", FaultKind::ramp, true, false);
   const Metrics alone = simulate(batch[3]).metrics;
@@ -215,8 +245,8 @@ TEST(Lanes, ADivergingLaneLeavesItsMatesAlone) {
   expect_lanes_equal_lone(batch, "diverging lane");
 }
 
-TEST(Lanes, MixedShapesAndTheGeneralSimulator) {
-  // Different dt, a 4-link robot (the general simulator) and an
+TEST(Lanes, MixedShapes) {
+  // Different dt, a 4-link robot (a batch of its own) and an
   // invalid scenario in one call: each result is its lone run's, the invalid
   // one an error.
   std::vector<Scenario> batch = samples("aftc", FaultKind::step, false, false);

@@ -5,33 +5,80 @@
 // kernel for its own (lane_kernels_*.cpp).
 #pragma once
 
+#include <cstddef>
+
 #include "core/controllers/built_in_laws.hpp"
 
 namespace ftclab {
 
 inline constexpr int kBatchLanes = 8;  // samples per batch, whatever the instruction set
-inline constexpr int kLaneMaxLinks = 3;
+// The kernels' link counts: 1 to kLaneFixedLinks fixed at compile time (loops
+// unroll), and kRuntimeLinks: up to kMaxLinks links, the count at run time,
+// in arrays of the maximum size (one instantiation per law and instruction
+// set instead of one per link count).
+inline constexpr int kLaneFixedLinks = 3;
+inline constexpr int kRuntimeLinks = -1;  // the value of Eigen::Dynamic, as kLawMaxN reads it
+inline constexpr int kLaneLinkSlots = kLaneFixedLinks + 1;
+// A kernel's place in LaneKernelTable for link count N.
+constexpr int lane_link_slot(int n) { return n > 0 ? n - 1 : kLaneFixedLinks; }
+// The link count N of the kernel that runs n links.
+constexpr int lane_kernel_links(int n) { return n <= kLaneFixedLinks ? n : kRuntimeLinks; }
 
+// Room for the most controller states of any built-in law on N links.
 template <int N>
-struct LaneBlock {
-  static constexpr int Q = N + 1;   // base + joints
-  // Room for the most gains and controller states of any built-in law.
-  static constexpr int S = built_in_law_room(N).states;
-  static constexpr int kGains = built_in_law_room(N).scalar_gains;
-  static constexpr int kJointGains = built_in_law_room(N).joint_gains;
+inline constexpr int kLaneStates = built_in_law_room(kLawMaxN<N>).states;
+// Room for the states of a law called lane by lane (a plugin's).
+inline constexpr int kMaxCalledLawStates = kMaxLawStates;
+// The called law's place in LaneKernelTable, after the built-in laws.
+inline constexpr int kLaneCalledLaw = static_cast<int>(kBuiltInLaws.size());
+// A chunk's work area up to this size is on the stack, beyond in the block's `work`.
+inline constexpr std::size_t kStackWorkBytes = 256 * 1024;
 
+// The rows a called law's lanes are handed over in ([quantity][lane], each
+// lane's values at the chunk's lane offset): filled by the kernel, read and
+// answered by `compute`, which the driver provides.
+template <int N, int S>
+struct LaneCall {
+  static constexpr int MaxN = kLawMaxN<N>;
+  // compute(context, first, count, at): lanes first .. first + count - 1 at stage `at` (the signal slot).
+  void (*compute)(void* context, int first, int count, int at);
+  void* context;
+  alignas(64) double qr[MaxN][kBatchLanes];
+  alignas(64) double dqr[MaxN][kBatchLanes];
+  alignas(64) double qd[MaxN][kBatchLanes];
+  alignas(64) double dqd[MaxN][kBatchLanes];
+  alignas(64) double ddqd[MaxN][kBatchLanes];
+  alignas(64) double M[MaxN * MaxN][kBatchLanes];  // column-major, n x n
+  alignas(64) double C[MaxN * MaxN][kBatchLanes];
+  alignas(64) double x[S][kBatchLanes];
+  alignas(64) double tau[MaxN][kBatchLanes];
+  alignas(64) double dx[S][kBatchLanes];
+};
+
+template <int N, int S = kLaneStates<N>>
+struct LaneBlock {
+  static constexpr int MaxN = kLawMaxN<N>;
+  static constexpr int Q = MaxN + 1;  // base + joints, at most
+  // Room for the most gains of any built-in law.
+  static constexpr int kGains = built_in_law_room(MaxN).scalar_gains;
+  static constexpr int kJointGains = built_in_law_room(MaxN).joint_gains;
+
+  int n = MaxN;            // links
+  int states = 0;          // the law's controller states
   int chunks = 1;          // lanes in use, in the kernel's own lane width, rounded up
   bool exact = false;      // no sensor noise in any lane: the controller's model is evaluated at the plant's state
   bool shared = false;     // exact, and every lane's plant equals its nominal model: one inertia matrix serves both
   int slot[3] = {0, 1, 2};  // the driver swaps the first and last after a step instead of copying
+  LaneCall<N, S>* call = nullptr;  // a called law's hand-over rows
+  void* work = nullptr;            // a called law's chunk work area (LaneKernelTable::called_work_bytes)
   // Per lane, constant over the run (from here on: rows of kBatchLanes doubles).
   alignas(64) double G[Q][Q][kBatchLanes];
   alignas(64) double J[Q][kBatchLanes];
   alignas(64) double nominal_G[Q][Q][kBatchLanes];
   alignas(64) double nominal_J[Q][kBatchLanes];
-  alignas(64) double limit[N][kBatchLanes];
+  alignas(64) double limit[MaxN][kBatchLanes];
   alignas(64) double gain[kGains][kBatchLanes];
-  alignas(64) double joint_gain[kJointGains][N][kBatchLanes];
+  alignas(64) double joint_gain[kJointGains][MaxN][kBatchLanes];
   // The state.
   alignas(64) double q[Q][kBatchLanes];
   alignas(64) double dq[Q][kBatchLanes];
@@ -41,35 +88,38 @@ struct LaneBlock {
   // What depends on time only, at the start, middle and end of the step: in
   // sig[slot[0]], sig[slot[1]], sig[slot[2]].
   struct Signals {
-    alignas(64) double qd[N][kBatchLanes];
-    alignas(64) double dqd[N][kBatchLanes];
-    alignas(64) double ddqd[N][kBatchLanes];
-    alignas(64) double disturbance[N][kBatchLanes];
-    alignas(64) double rho[N][kBatchLanes];
-    alignas(64) double bias[N][kBatchLanes];
+    alignas(64) double t[kBatchLanes];  // each lane's time of the signals
+    alignas(64) double qd[MaxN][kBatchLanes];
+    alignas(64) double dqd[MaxN][kBatchLanes];
+    alignas(64) double ddqd[MaxN][kBatchLanes];
+    alignas(64) double disturbance[MaxN][kBatchLanes];
+    alignas(64) double rho[MaxN][kBatchLanes];
+    alignas(64) double bias[MaxN][kBatchLanes];
   } sig[3];
   // Noise held over the step.
-  alignas(64) double noise_disturbance[N][kBatchLanes];
-  alignas(64) double noise_angle[N][kBatchLanes];
-  alignas(64) double noise_rate[N][kBatchLanes];
+  alignas(64) double noise_disturbance[MaxN][kBatchLanes];
+  alignas(64) double noise_angle[MaxN][kBatchLanes];
+  alignas(64) double noise_rate[MaxN][kBatchLanes];
   // Sampled-data control: the torque held over the step.
-  alignas(64) double tau_held[N][kBatchLanes];
+  alignas(64) double tau_held[MaxN][kBatchLanes];
   // Out: the commanded torque of the step's first stage (continuous control),
   // or control()'s torque and state derivative.
-  alignas(64) double tau[N][kBatchLanes];
+  alignas(64) double tau[MaxN][kBatchLanes];
   alignas(64) double dx[S][kBatchLanes];
 };
 
-// The kernels of one instruction set: step and control for N = 1..3 and each
-// built-in law, in kBuiltInLaws' order (every built-in law runs in lanes).
+// The kernels of one instruction set: step and control for each link count
+// (lane_link_slot) and each law, the built-in ones in kBuiltInLaws' order
+// (every built-in law runs in lanes), then the called law (kLaneCalledLaw).
 struct LaneKernelTable {
   using Step = void (*)(void* block, bool held);
   using Control = void (*)(void* block);
   // No default member initialisers: a trivial type has no constructor that a
   // kernel file, compiled for a wider instruction set, could emit for everyone.
   int width;  // lanes of one SIMD register
-  Step step[kLaneMaxLinks][kBuiltInLaws.size()];
-  Control control[kLaneMaxLinks][kBuiltInLaws.size()];
+  Step step[kLaneLinkSlots][kBuiltInLaws.size() + 1];
+  Control control[kLaneLinkSlots][kBuiltInLaws.size() + 1];
+  std::size_t called_work_bytes[kLaneLinkSlots];  // the called law's chunk work area
 };
 
 }  // namespace ftclab

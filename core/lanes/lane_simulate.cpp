@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <map>
 #include <memory>
+#include <new>
 #include <stdexcept>
+#include <string>
 #include <tuple>
 
 #include "core/controllers/registry.hpp"
@@ -39,22 +42,45 @@ bool nominal_plant(const PlantScales& p) {
          all_one(p.link_inertia_scale);
 }
 
-// Lanes of one batch: same links, law, dt, steps and control period.
-template <int N>
+// The law's place in LaneKernelTable: a built-in law's, or the called law's.
+int lane_law(const Scenario& s) {
+  const int k = built_in_law_index(s.controller.type);
+  return k >= 0 ? k : kLaneCalledLaw;
+}
+
+// Lanes of one batch: same links, law, dt, steps and control period. N: the
+// kernels' link count (1, 2, 3 or kRuntimeLinks); S: the block's room for
+// controller states.
+template <int N, int S>
 class LaneDriver {
  public:
-  using Block = LaneBlock<N>;
+  using Block = LaneBlock<N, S>;
   using Vec = typename Dims<N>::VecN;
-  static constexpr int Q = N + 1;
+  static constexpr int MaxN = kLawMaxN<N>;
+  static constexpr int Q = MaxN + 1;  // at most
 
   LaneDriver(std::span<const Scenario* const> scenarios, const LaneKernelTable& kernels, const SimOptions& options)
-      : kernels_(kernels), options_(options), block_(std::make_unique<Block>()) {
+      : kernels_(kernels), options_(options), block_(std::make_unique<Block>()),
+        saved_(std::make_unique<Snapshot[]>(kBatchLanes)) {
     *block_ = Block{};  // every row zero, the defaults set
-    for (const Scenario* s : scenarios) lanes_.push_back(std::make_unique<Lane>(*s));
-    width_ = static_cast<int>(lanes_.size());
     const Scenario& s0 = *scenarios[0];
-    law_ = built_in_law_index(s0.controller.type);
+    n_ = s0.n();
+    q_ = n_ + 1;
+    law_ = lane_law(s0);
+    for (const Scenario* s : scenarios) lanes_.push_back(std::make_unique<Lane>(*s, law_ == kLaneCalledLaw));
+    width_ = static_cast<int>(lanes_.size());
     Block& b = *block_;
+    b.n = n_;
+    if (law_ == kLaneCalledLaw) {
+      call_ = std::make_unique<LaneCall<N, S>>();
+      *call_ = LaneCall<N, S>{};
+      call_->compute = &LaneDriver::compute_lanes;
+      call_->context = this;
+      b.call = call_.get();
+      work_.reset(static_cast<std::byte*>(
+          ::operator new(kernels.called_work_bytes[lane_link_slot(N)], std::align_val_t{64})));
+      b.work = work_.get();
+    }
     b.chunks = (width_ + kernels.width - 1) / kernels.width;
     for (double& h : b.h) h = s0.simulation.dt;
     b.exact = true;
@@ -77,6 +103,7 @@ class LaneDriver {
           disturbance_leader_[l] = m;
       }
     }
+    b.states = states_;
     padded_ = b.chunks * kernels.width;
     for (int l = width_; l < padded_; ++l) copy_lane(0, l);
   }
@@ -92,16 +119,16 @@ class LaneDriver {
     const bool tracing = width_ == 1 && (options_.record_trace || options_.trace_sink);
     Trace& trace = results[0].trace;
     if (tracing) {
-      trace.columns = trace_columns(N, {}, lanes_[0]->controller->state_names());
+      trace.columns = trace_columns(n_, {}, lanes_[0]->controller->state_names());
       trace.values.reserve(static_cast<std::size_t>(options_.trace_sink ? 1 : steps / record_every + 2) *
                            trace.columns.size());
       if (options_.trace_sink) options_.trace_sink->begin(trace.columns);
     }
-    const auto step_fn = kernels_.step[N - 1][law_];
-    const auto control_fn = kernels_.control[N - 1][law_];
+    const auto step_fn = kernels_.step[lane_link_slot(N)][law_];
+    const auto control_fn = kernels_.control[lane_link_slot(N)][law_];
 
     signals_at(0.0, 0, 0.0);
-    double tau1[N][kBatchLanes];
+    double tau1[MaxN][kBatchLanes];
     double t_end = 0.0;
     bool interrupted = false;
     int active = width_;
@@ -133,16 +160,16 @@ class LaneDriver {
         signals_at(t_next, 2, t_mid);
       }
       const bool emit_now = tracing && k % record_every == 0;
-      if (emit_now) before = snapshot(0);
+      if (emit_now) snapshot(0, before);
       const bool continuous = period_steps == 0;
       if (!continuous && k % period_steps == 0) {
         control_fn(&b);
         const double held_for = period_steps * dt;
         for (int l = 0; l < padded_; ++l) {
-          for (int i = 0; i < N; ++i) b.tau_held[i][l] = b.tau[i][l];
+          for (int i = 0; i < n_; ++i) b.tau_held[i][l] = b.tau[i][l];
           for (int i = 0; i < states_; ++i) b.x[i][l] += held_for * b.dx[i][l];
         }
-        if (emit_now) before = snapshot(0);  // the controller states as the row shows them
+        if (emit_now) snapshot(0, before);  // the controller states as the row shows them
       }
       if (split) {
         split_step(t, t_next, dt, step_fn, !continuous);
@@ -166,8 +193,8 @@ class LaneDriver {
           if (width_ > 1) restore_initial(l);  // harmless values for its batch mates' registers
           continue;
         }
-        double e[N], dq[N], tau[N];
-        for (int i = 0; i < N; ++i) {
+        double e[MaxN], dq[MaxN], tau[MaxN];
+        for (int i = 0; i < n_; ++i) {
           e[i] = b.q[i + 1][l] - now.qd[i][l];
           dq[i] = b.dq[i + 1][l];
           tau[i] = tau1[i][l];
@@ -179,14 +206,15 @@ class LaneDriver {
 
     if (tracing) {
       faults_at(0, t_end, t_end, 0);  // the row shows the value from t_end on
-      double tau_end[N][kBatchLanes];
+      double tau_end[MaxN][kBatchLanes];
       if (period_steps == 0) {
         control_fn(&b);
         std::memcpy(tau_end, b.tau, sizeof(tau_end));
       } else {
         std::memcpy(tau_end, b.tau_held, sizeof(tau_end));
       }
-      emit(trace, t_end, snapshot(0), 0, tau_end);
+      snapshot(0, before);
+      emit(trace, t_end, before, 0, tau_end);
       if (options_.trace_sink) trace = Trace{};
     }
 
@@ -203,12 +231,21 @@ class LaneDriver {
 
  private:
   struct Lane {
-    explicit Lane(const Scenario& sc)
+    Lane(const Scenario& sc, bool called)
         : s(sc), reference(sc.reference), disturbance(sc.disturbance), faults(sc.faults, sc.n()),
           description(controller_description(sc.controller.type)),
           controller(make_controller<N>(sc.controller, sc.n())),
           metrics(sc),
-          upcoming(faults.next_event_after(0.0)) {}
+          upcoming(faults.next_event_after(0.0)) {
+      if (!called) return;
+      // A called law's input and output, sized once: compute_lanes runs in the step loop.
+      const int n = sc.n();
+      for (auto* v : {&in.qr, &in.dqr, &in.qd, &in.dqd, &in.ddqd, &tau}) v->setZero(n);
+      in.M.setZero(n, n);
+      in.C.setZero(n, n);
+      x.setZero(controller->state_size());
+      dx.setZero(controller->state_size());
+    }
     const Scenario& s;
     Reference reference;
     Disturbance disturbance;
@@ -220,11 +257,15 @@ class LaneDriver {
     bool active = true;
     const bool noisy = has_noise(s);
     double q0[Q], dq0[Q];
-    double x0[LaneBlock<N>::S], final_x[LaneBlock<N>::S];  // controller states at the start and at the end
+    double x0[S], final_x[S];  // controller states at the start and at the end
+    // A called law's hand-over (compute_lanes).
+    ControlInput<N> in;
+    ControllerState x, dx;
+    Vec tau;
   };
 
   struct Snapshot {
-    double q[Q], dq[Q], x[LaneBlock<N>::S], qd[N], rho[N];
+    double q[Q], dq[Q], x[S], qd[MaxN], rho[MaxN];
   };
 
   void fill_lane(int l, const Scenario& s) {
@@ -232,40 +273,47 @@ class LaneDriver {
     Lane& lane = *lanes_[l];
     const RobotModel plant = make_robot_model(s.robot, s.plant), nominal = make_robot_model(s.robot);
     lanes::Model<double, N> model;
-    for (int k = 0; k < Q; ++k) {
+    model.n = n_;
+    for (int k = 0; k < q_; ++k) {
       b.J[k][l] = plant.J[k];
       b.nominal_J[k][l] = nominal.J[k];
       model.J[k] = plant.J[k];
-      for (int m = 0; m < Q; ++m) {
+      for (int m = 0; m < q_; ++m) {
         b.G[k][m][l] = plant.G(k, m);
         b.nominal_G[k][m][l] = nominal.G(k, m);
         model.G[k][m] = plant.G(k, m);
       }
     }
     const auto& limits = s.actuators.torque_limit;
-    for (int i = 0; i < N; ++i) b.limit[i][l] = limits.empty() ? INFINITY : limits[i];
-    const GainNames names = lane_law_gains(law_);
-    for (std::size_t k = 0; k < names.scalar.size(); ++k) b.gain[k][l] = s.controller.gain(names.scalar[k])[0];
-    for (std::size_t k = 0; k < names.joint.size(); ++k)
-      for (int i = 0; i < N; ++i) b.joint_gain[k][i][l] = s.controller.gain(names.joint[k])[i];
+    for (int i = 0; i < n_; ++i) b.limit[i][l] = limits.empty() ? INFINITY : limits[i];
+    if (law_ != kLaneCalledLaw) {
+      const GainNames names = lane_law_gains(law_);
+      for (std::size_t k = 0; k < names.scalar.size(); ++k) b.gain[k][l] = s.controller.gain(names.scalar[k])[0];
+      for (std::size_t k = 0; k < names.joint.size(); ++k)
+        for (int i = 0; i < n_; ++i) b.joint_gain[k][i][l] = s.controller.gain(names.joint[k])[i];
+    }
     // Initial state: the base rate from zero angular momentum.
     lane.q0[0] = s.initial.base_angle;
     lane.dq0[0] = 0.0;
-    for (int i = 0; i < N; ++i) {
+    for (int i = 0; i < n_; ++i) {
       lane.q0[i + 1] = s.initial.joint_angles[i];
       lane.dq0[i + 1] = s.initial.joint_rates[i];
     }
     lanes::Trig<double, N> trig;
     lanes::Dyn<double, N> dyn;
-    lanes::body_trig(lane.q0, trig);
+    lanes::body_trig(lane.q0, trig, n_);
     lanes::inertia(model, trig, dyn);
     double p = dyn.D[0][1] * lane.dq0[1];
-    for (int i = 1; i < N; ++i) p = p + dyn.D[0][i + 1] * lane.dq0[i + 1];
+    for (int i = 1; i < n_; ++i) p = p + dyn.D[0][i + 1] * lane.dq0[i + 1];
     lane.dq0[0] = -p / dyn.D[0][0];
     ControllerState x0;
     lane.controller->initial_state(x0);
-    states_ = static_cast<int>(x0.size());
-    if (states_ > LaneBlock<N>::S) throw std::logic_error("lane law with more controller states than a lane block holds");
+    const int states = static_cast<int>(x0.size());
+    if (l > 0 && states != states_) throw std::logic_error("lanes of one batch with different controller state sizes");
+    states_ = states;
+    if (states_ > S)
+      throw ControllerFailure("controller " + s.controller.type + " has " + std::to_string(states_) +
+                              " states; a run holds at most " + std::to_string(S));
     std::copy(x0.data(), x0.data() + states_, lane.x0);
     restore_initial(l);
   }
@@ -273,7 +321,7 @@ class LaneDriver {
   void restore_initial(int l) {
     Block& b = *block_;
     const Lane& lane = *lanes_[l];
-    for (int k = 0; k < Q; ++k) {
+    for (int k = 0; k < q_; ++k) {
       b.q[k][l] = lane.q0[k];
       b.dq[k][l] = lane.dq0[k];
     }
@@ -305,7 +353,7 @@ class LaneDriver {
     for (int l = 0; l < width_; ++l) {
       if (!lanes_[l]->active) continue;
       const int r = reference_leader_[l], w = disturbance_leader_[l];
-      lane_signals(l, slot, reference_s_[r], reference_c_[r], disturbance_s_[w], disturbance_c_[w]);
+      lane_signals(l, t, slot, reference_s_[r], reference_c_[r], disturbance_s_[w], disturbance_c_[w]);
       faults_at(l, t, piece, slot);
     }
   }
@@ -317,17 +365,18 @@ class LaneDriver {
         dc[SinusoidBank::kMaxWaves];
     lane.reference.wave().phases(t, rs, rc);
     lane.disturbance.wave().phases(t, ds, dc);
-    lane_signals(l, slot, rs, rc, ds, dc);
+    lane_signals(l, t, slot, rs, rc, ds, dc);
     faults_at(l, t, piece, slot);
   }
 
-  // Lane l's reference and disturbance into slot `slot`, from their waves' phases.
-  void lane_signals(int l, int slot, const double* rs, const double* rc, const double* ds, const double* dc) {
+  // Lane l's reference and disturbance at t into slot `slot`, from their waves' phases.
+  void lane_signals(int l, double t, int slot, const double* rs, const double* rc, const double* ds, const double* dc) {
     typename Block::Signals& sig = block_->sig[block_->slot[slot]];
     Lane& lane = *lanes_[l];
     lane.reference.from_phases(rs, rc, qd_, dqd_, ddqd_);
     lane.disturbance.from_phases(ds, dc, d_);
-    for (int i = 0; i < N; ++i) {
+    sig.t[l] = t;
+    for (int i = 0; i < n_; ++i) {
       sig.qd[i][l] = qd_[i];
       sig.dqd[i][l] = dqd_[i];
       sig.ddqd[i][l] = ddqd_[i];
@@ -338,7 +387,7 @@ class LaneDriver {
   // Lane l's effectiveness and bias at t into slot `slot`, on the piece in force at `piece`.
   void faults_at(int l, double t, double piece, int slot) {
     typename Block::Signals& sig = block_->sig[block_->slot[slot]];
-    for (int i = 0; i < N; ++i) lanes_[l]->faults.at(i, t, piece, sig.rho[i][l], sig.bias[i][l]);
+    for (int i = 0; i < n_; ++i) lanes_[l]->faults.at(i, t, piece, sig.rho[i][l], sig.bias[i][l]);
   }
 
   // A step in which some lane has a fault event: each lane integrates up to
@@ -352,7 +401,7 @@ class LaneDriver {
     Block& b = *block_;
     double a[kBatchLanes];
     for (int l = 0; l < width_; ++l) a[l] = t;
-    double tau_first[N][kBatchLanes];
+    double tau_first[MaxN][kBatchLanes];
     for (bool first = true;; first = false) {
       bool any = false;
       bool idle[kBatchLanes] = {};
@@ -375,7 +424,7 @@ class LaneDriver {
       }
       if (!any) break;
       for (int l = 0; l < width_; ++l)
-        if (idle[l]) saved_[l] = snapshot(l);
+        if (idle[l]) snapshot(l, saved_[l]);
       step_fn(&b, held);
       if (first) std::memcpy(tau_first, b.tau, sizeof(tau_first));
       for (int l = 0; l < width_; ++l)
@@ -391,7 +440,7 @@ class LaneDriver {
   // Noise held over step k (simulate.hpp).
   void draw_noise(int l, long long k) {
     Block& b = *block_;
-    for (int i = 0; i < N; ++i) {
+    for (int i = 0; i < n_; ++i) {
       const StepNoise w = step_noise(lanes_[l]->s, i, k);
       b.noise_disturbance[i][l] = w.disturbance;
       b.noise_angle[i][l] = w.angle;
@@ -403,38 +452,72 @@ class LaneDriver {
     const Block& b = *block_;
     for (int k = 0; k < states_; ++k)
       if (!std::isfinite(b.x[k][l])) return true;
-    for (int k = 0; k < Q; ++k)
+    for (int k = 0; k < q_; ++k)
       if (!(std::abs(b.q[k][l]) <= kDivergenceBound) || !(std::abs(b.dq[k][l]) <= kDivergenceBound)) return true;
     return false;
   }
 
   void restore(int l, const Snapshot& s) {
     Block& b = *block_;
-    for (int k = 0; k < Q; ++k) {
+    for (int k = 0; k < q_; ++k) {
       b.q[k][l] = s.q[k];
       b.dq[k][l] = s.dq[k];
     }
     for (int k = 0; k < states_; ++k) b.x[k][l] = s.x[k];
   }
 
-  Snapshot snapshot(int l) const {
+  void snapshot(int l, Snapshot& s) const {
     const Block& b = *block_;
-    Snapshot s;
-    for (int k = 0; k < Q; ++k) {
+    for (int k = 0; k < q_; ++k) {
       s.q[k] = b.q[k][l];
       s.dq[k] = b.dq[k][l];
     }
     for (int k = 0; k < states_; ++k) s.x[k] = b.x[k][l];
-    for (int i = 0; i < N; ++i) {
+    for (int i = 0; i < n_; ++i) {
       s.qd[i] = b.sig[b.slot[0]].qd[i][l];
       s.rho[i] = b.sig[b.slot[0]].rho[i][l];
     }
-    return s;
   }
 
-  void emit(Trace& trace, double t, const Snapshot& at, int l, const double (&tau)[N][kBatchLanes]) {
-    double tau_l[N];
-    for (int i = 0; i < N; ++i) tau_l[i] = tau[i][l];
+  // The called law at stage `at` for lanes first .. first + count - 1 of the
+  // block's call rows (LaneCall); a lane beyond the batch, or one that has
+  // diverged, gets zeros.
+  static void compute_lanes(void* context, int first, int count, int at) {
+    auto& self = *static_cast<LaneDriver*>(context);
+    LaneCall<N, S>& c = *self.call_;
+    const Block& b = *self.block_;
+    const int n = self.n_, states = self.states_;
+    for (int l = first; l < first + count; ++l) {
+      if (l >= self.width_ || !self.lanes_[l]->active) {
+        for (int i = 0; i < n; ++i) c.tau[i][l] = 0.0;
+        for (int k = 0; k < states; ++k) c.dx[k][l] = 0.0;
+        continue;
+      }
+      Lane& lane = *self.lanes_[l];
+      ControlInput<N>& in = lane.in;
+      in.t = b.sig[b.slot[at]].t[l];
+      for (int i = 0; i < n; ++i) {
+        in.qr[i] = c.qr[i][l];
+        in.dqr[i] = c.dqr[i][l];
+        in.qd[i] = c.qd[i][l];
+        in.dqd[i] = c.dqd[i][l];
+        in.ddqd[i] = c.ddqd[i][l];
+      }
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          in.M(i, j) = c.M[i + j * n][l];
+          in.C(i, j) = c.C[i + j * n][l];
+        }
+      for (int k = 0; k < states; ++k) lane.x[k] = c.x[k][l];
+      lane.controller->compute(in, lane.x, lane.tau, lane.dx);
+      for (int i = 0; i < n; ++i) c.tau[i][l] = lane.tau[i];
+      for (int k = 0; k < states; ++k) c.dx[k][l] = lane.dx[k];
+    }
+  }
+
+  void emit(Trace& trace, double t, const Snapshot& at, int l, const double (&tau)[MaxN][kBatchLanes]) {
+    double tau_l[MaxN];
+    for (int i = 0; i < n_; ++i) tau_l[i] = tau[i][l];
     TraceRow row;
     row.t = t;
     row.base_angle = at.q[0];
@@ -443,7 +526,7 @@ class LaneDriver {
     row.q_ref = at.qd;
     row.tau = tau_l;
     row.rho = at.rho;
-    row.n = N;
+    row.n = n_;
     row.x = at.x;
     row.states = states_;
     append_trace_row(trace.values, row);
@@ -455,34 +538,49 @@ class LaneDriver {
   const LaneKernelTable& kernels_;
   SimOptions options_;
   std::unique_ptr<Block> block_;
+  std::unique_ptr<Snapshot[]> saved_;  // split steps: the lanes that sit a round out
   std::vector<std::unique_ptr<Lane>> lanes_;
+  std::unique_ptr<LaneCall<N, S>> call_;  // a called law's hand-over rows
+  struct AlignedDelete {
+    void operator()(std::byte* p) const { ::operator delete(p, std::align_val_t{64}); }
+  };
+  std::unique_ptr<std::byte, AlignedDelete> work_;  // a called law's chunk work area
+  int n_ = 0, q_ = 0;  // links, and base + links
   int width_ = 0, padded_ = 0, law_ = 0, states_ = 0;
-  Snapshot saved_[kBatchLanes];  // split steps: the lanes that sit a round out
   Vec qd_, dqd_, ddqd_, d_;       // one lane's signals, reused
   int reference_leader_[kBatchLanes], disturbance_leader_[kBatchLanes];  // the lane whose phases a lane uses
   double reference_s_[kBatchLanes][SinusoidBank::kMaxWaves], reference_c_[kBatchLanes][SinusoidBank::kMaxWaves];
   double disturbance_s_[kBatchLanes][SinusoidBank::kMaxWaves], disturbance_c_[kBatchLanes][SinusoidBank::kMaxWaves];
 };
 
+// Calls f.template operator()<N, S>() with the kernels' link count N for n
+// links and the block's room S for the law's states.
 template <class F>
-decltype(auto) dispatch_lane_links(int n, F&& f) {
+decltype(auto) dispatch_lane_kernels(int n, int law, F&& f) {
+  const auto with = [&]<int N>() {
+    if (law == kLaneCalledLaw) return f.template operator()<N, kMaxCalledLawStates>();
+    return f.template operator()<N, kLaneStates<N>>();
+  };
   switch (n) {
-    case 1: return f.template operator()<1>();
-    case 2: return f.template operator()<2>();
-    default: return f.template operator()<3>();
+    case 1: return with.template operator()<1>();
+    case 2: return with.template operator()<2>();
+    case 3: return with.template operator()<3>();
+    default: return with.template operator()<kRuntimeLinks>();
   }
 }
 
 }  // namespace
 
-bool runs_in_lanes(const Scenario& s) {
-  return !s.robot.is_spatial() && s.n() >= 1 && s.n() <= kLaneMaxLinks && built_in_law_index(s.controller.type) >= 0;
+bool runs_in_lanes(const Scenario& s) { return !s.robot.is_spatial() && s.n() >= 1 && s.n() <= kMaxLinks; }
+
+bool runs_on_fixed_lane_kernels(const Scenario& s) {
+  return runs_in_lanes(s) && s.n() <= kLaneFixedLinks && built_in_law_index(s.controller.type) >= 0;
 }
 
 SimResult simulate_lone(const Scenario& s, const SimOptions& options) {
   const Scenario* one[] = {&s};
-  return dispatch_lane_links(s.n(), [&]<int N>() {
-    return std::move(LaneDriver<N>(one, lane_kernels(SimdTarget::scalar), options).run()[0]);
+  return dispatch_lane_kernels(s.n(), lane_law(s), [&]<int N, int S>() {
+    return std::move(LaneDriver<N, S>(one, lane_kernels(SimdTarget::scalar), options).run()[0]);
   });
 }
 
@@ -493,14 +591,13 @@ std::vector<BatchRun> simulate_batch(std::span<const Scenario* const> scenarios,
   untraced.record_trace = false;
   untraced.trace_sink = nullptr;
   // Batch shape -> the scenarios of that shape, in order.
-  std::map<std::tuple<int, int, double, long long, double>, std::vector<std::size_t>> shapes;
+  std::map<std::tuple<int, std::string, double, long long, double>, std::vector<std::size_t>> shapes;
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
     const Scenario& s = *scenarios[i];
     try {
       validate(s);
       if (runs_in_lanes(s)) {
-        shapes[{s.n(), built_in_law_index(s.controller.type), s.simulation.dt, s.steps(), s.simulation.control_period}]
-            .push_back(i);
+        shapes[{s.n(), s.controller.type, s.simulation.dt, s.steps(), s.simulation.control_period}].push_back(i);
         continue;
       }
       out[i].result = simulate(s, untraced);
@@ -517,8 +614,8 @@ std::vector<BatchRun> simulate_batch(std::span<const Scenario* const> scenarios,
       std::vector<const Scenario*> batch;
       for (std::size_t j = b0; j < b1; ++j) batch.push_back(scenarios[members[j]]);
       try {
-        std::vector<SimResult> r = dispatch_lane_links(std::get<0>(shape), [&]<int N>() {
-          return LaneDriver<N>(batch, kernels, untraced).run();
+        std::vector<SimResult> r = dispatch_lane_kernels(std::get<0>(shape), lane_law(*batch[0]), [&]<int N, int S>() {
+          return LaneDriver<N, S>(batch, kernels, untraced).run();
         });
         for (std::size_t j = b0; j < b1; ++j) out[members[j]].result = std::move(r[j - b0]);
       } catch (...) {

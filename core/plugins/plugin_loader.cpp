@@ -26,9 +26,9 @@ class PluginLaw final : public Controller<N> {
     for (const std::vector<double>& g : p.gains) gains_.push_back(g.at(0));
     size_ = c_->state_size(n, gains_.data());
     // Every state is integrated, traced and kept per run: 2^30 of them would take gigabytes per run.
-    if (size_ < 0 || size_ > kMaxPluginStates)
+    if (size_ < 0 || size_ > kMaxLawStates)
       throw ControllerFailure("controller " + std::string(c_->name) + " (" + source_ + "): state_size returned " +
-                               std::to_string(size_) + "; it must be in [0, " + std::to_string(kMaxPluginStates) + "]");
+                               std::to_string(size_) + "; it must be in [0, " + std::to_string(kMaxLawStates) + "]");
   }
   int state_size() const override { return size_; }
   std::vector<std::string> state_names() const override {

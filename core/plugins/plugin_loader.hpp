@@ -8,9 +8,6 @@
 
 namespace ftclab {
 
-// The most controller states a plugin's state_size may give (a run refuses more).
-inline constexpr int kMaxPluginStates = 4096;
-
 // Loads every library (dlopen, kept open for the process) and registers its
 // controllers. Call before any run starts (the registry is not thread-safe
 // while it grows). Throws SpecError (path "") naming the library and the

@@ -8,7 +8,6 @@
 #include "core/faults/actuator_faults.hpp"
 #include "core/lanes/lane_simulate.hpp"
 #include "core/scenario/scenario_json.hpp"
-#include "core/sim/planar_plant.hpp"
 #include "core/sim/rk4.hpp"
 #include "core/sim/spatial_plant.hpp"
 #include "core/signals/disturbance.hpp"
@@ -38,7 +37,8 @@ struct StageRates {
   ControllerState dx;
 };
 
-// The closed loop around a plant: PlanarPlant<N> or SpatialPlant<N>.
+// The closed loop around a spatial plant (SpatialPlant<N>), one sample at a
+// time; planar robots run on the lane driver (core/lanes/lane_simulate.cpp).
 template <int N, class Plant>
 class Simulator {
  public:
@@ -322,8 +322,9 @@ class Simulator {
 }  // namespace
 
 std::size_t trace_column_count(const Scenario& s) {
+  // A planar robot's trace has no pose columns: base_angle says it all.
   const std::vector<std::string> pose =
-      s.robot.is_spatial() ? SpatialPlant<Eigen::Dynamic>::pose_columns() : PlanarPlant<Eigen::Dynamic>::pose_columns();
+      s.robot.is_spatial() ? SpatialPlant<Eigen::Dynamic>::pose_columns() : std::vector<std::string>{};
   const int states = make_controller<Eigen::Dynamic>(s.controller, s.n())->state_size();
   return 2 + pose.size() + 6 * static_cast<std::size_t>(s.n()) + static_cast<std::size_t>(std::max(states, 0));
 }
@@ -332,13 +333,10 @@ SimResult simulate(const Scenario& scenario, const SimOptions& options) {
   // A scenario built in code gets the checks of one read from JSON (per-joint
   // arrays of length n among them): nothing below reads past an array.
   validate(scenario);
-  // Planar robots of 1 to 3 links under a built-in law run on the lane
-  // kernels' arithmetic (core/lanes), so that a lone run and its lane agree.
+  // Planar robots run on the lane driver (core/lanes), a lone run as a batch
+  // of one, so that a lone run and its lane agree; spatial robots here.
   if (runs_in_lanes(scenario)) return simulate_lone(scenario, options);
-  return dispatch_links(scenario.n(), [&]<int N>() {
-    if (scenario.robot.is_spatial()) return Simulator<N, SpatialPlant<N>>(scenario, options).run();
-    return Simulator<N, PlanarPlant<N>>(scenario, options).run();
-  });
+  return dispatch_links(scenario.n(), [&]<int N>() { return Simulator<N, SpatialPlant<N>>(scenario, options).run(); });
 }
 
 }  // namespace ftclab

@@ -202,7 +202,10 @@ TEST(Lanes, LongChains) {
         expect_lanes_equal_lone(samples(controller, FaultKind::intermittent, !sampled, sampled, n),
                                 controller + " n=" + std::to_string(n) + (sampled ? " sampled" : ""));
   std::vector<Scenario> twenty = samples("aftc", FaultKind::ramp, true, false, kMaxLinks);
-  for (Scenario& s : twenty) s.simulation.duration = 1.0;
+  for (Scenario& s : twenty) {
+    s.simulation.duration = 1.0;
+    s.evaluation.settle_time = 0.5;
+  }
   expect_lanes_equal_lone(twenty, "aftc n=20");
 }
 

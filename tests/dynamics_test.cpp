@@ -6,12 +6,16 @@
 #include <Eigen/Eigenvalues>
 #include <random>
 
-#include "core/dynamics/dynamics.hpp"
+#include "tests/planar_eval.hpp"
 
 namespace ftclab {
 namespace {
 
-using DynD = Dims<Eigen::Dynamic>;
+using planar_eval::accelerations;
+using planar_eval::Eval;
+using planar_eval::evaluate;
+using planar_eval::model_of;
+using RunTimeModel = lanes::Model<double, kRuntimeLinks>;
 
 RobotParams robot_with_links(int n) {
   RobotParams r;
@@ -27,39 +31,14 @@ RobotParams robot_with_links(int n) {
   return r;
 }
 
-struct Eval {
-  DynD::MatQ D;
-  DynD::VecQ h;
-  DynD::MatN M, C;
-  DynD::VecN cstar;
-};
-
-Eval evaluate(const DynamicsModel<Eigen::Dynamic>& dm, const Eigen::VectorXd& q, const Eigen::VectorXd& dq) {
-  Eval e;
-  BodyTrig<Eigen::Dynamic> trig;
-  DynD::VecQ qq = q, dd = dq;
-  body_trig<Eigen::Dynamic>(qq, trig);
-  inertia_matrix<Eigen::Dynamic>(dm, trig, e.D);
-  bias_vector<Eigen::Dynamic>(dm, trig, dd, e.h);
-  reduced_inertia<Eigen::Dynamic>(e.D, e.M);
-  reduced_bias<Eigen::Dynamic>(e.D, e.h, e.cstar);
-  DynD::VecN dqr = dd.tail(dm.n);
-  christoffel<Eigen::Dynamic>(dm, trig, e.D, dqr, e.C);
-  return e;
-}
-
-Eigen::MatrixXd reduced_at(const DynamicsModel<Eigen::Dynamic>& dm, const Eigen::VectorXd& q) {
+Eigen::MatrixXd reduced_at(const RunTimeModel& dm, const Eigen::VectorXd& q) {
   return evaluate(dm, q, Eigen::VectorXd::Zero(q.size())).M;
 }
 
 TEST(Dynamics, PaperRobotReferenceValues) {
-  DynamicsModel<2> dm(make_robot_model(RobotParams{}));
-  BodyTrig<2> trig;
-  Dims<2>::MatQ D;
-  Dims<2>::MatN M;
-  body_trig<2>(Dims<2>::VecQ(0, 0, 0), trig);
-  inertia_matrix<2>(dm, trig, D);
-  reduced_inertia<2>(D, M);
+  const auto dm = model_of<2>(make_robot_model(RobotParams{}));
+  Eval e = evaluate(dm, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d::Zero());
+  Eigen::MatrixXd D = e.D, M = e.M;
   Eigen::Matrix3d D_ref;
   D_ref << 132.978261, 78.108696, 23.402174, 78.108696, 62.456522, 19.489130, 23.402174, 19.489130, 7.309783;
   EXPECT_LT((D - D_ref).cwiseAbs().maxCoeff(), 1e-6);
@@ -67,9 +46,7 @@ TEST(Dynamics, PaperRobotReferenceValues) {
   M_ref << 16.577080, 5.743175, 5.743175, 3.191352;
   EXPECT_LT((M - M_ref).cwiseAbs().maxCoeff(), 1e-6);
 
-  body_trig<2>(Dims<2>::VecQ(0, M_PI / 2, -M_PI / 3), trig);
-  inertia_matrix<2>(dm, trig, D);
-  reduced_inertia<2>(D, M);
+  M = evaluate(dm, Eigen::Vector3d(0, M_PI / 2, -M_PI / 3), Eigen::Vector3d::Zero()).M;
   M_ref << 20.361606, 4.041010, 4.041010, 4.382193;
   EXPECT_LT((M - M_ref).cwiseAbs().maxCoeff(), 1e-6);
 }
@@ -117,7 +94,7 @@ class DynamicsForLinks : public ::testing::TestWithParam<int> {
  protected:
   void SetUp() override {
     robot = GetParam() == 2 ? RobotParams{} : robot_with_links(GetParam());
-    dm = DynamicsModel<Eigen::Dynamic>(make_robot_model(robot));
+    dm = model_of<kRuntimeLinks>(make_robot_model(robot));
   }
   Eigen::VectorXd random_vector(double scale) {
     std::uniform_real_distribution<double> u(-scale, scale);
@@ -126,7 +103,7 @@ class DynamicsForLinks : public ::testing::TestWithParam<int> {
     return v;
   }
   RobotParams robot;
-  DynamicsModel<Eigen::Dynamic> dm;
+  RunTimeModel dm;
   std::mt19937 rng{12345};
 };
 
@@ -195,8 +172,7 @@ TEST_P(DynamicsForLinks, ChristoffelTimesRatesIsReducedBiasAtZeroMomentum) {
     const Eigen::VectorXd q = random_vector(M_PI);
     Eigen::VectorXd dq = random_vector(2.0);
     const Eval at_q = evaluate(dm, q, dq);
-    DynD::VecN dqr = dq.tail(n);
-    dq[0] = zero_momentum_base_rate<Eigen::Dynamic>(at_q.D, dqr);
+    dq[0] = -at_q.D.row(0).tail(n).dot(dq.tail(n)) / at_q.D(0, 0);  // zero angular momentum
     const Eval e = evaluate(dm, q, dq);
     EXPECT_NEAR(e.D.row(0).dot(dq), 0.0, 1e-12);
     const Eigen::VectorXd Cq = Eigen::MatrixXd(e.C) * dq.tail(n);
@@ -204,53 +180,50 @@ TEST_P(DynamicsForLinks, ChristoffelTimesRatesIsReducedBiasAtZeroMomentum) {
   }
 }
 
-// forward_dynamics eliminates the base row; compare with a direct solve of the
-// full (n+1) system and with the reduced joint equation M qdd_r + c* = tau.
+// The accelerations eliminate the base row (Cholesky of M beyond 3 links);
+// compare with a direct solve of the full (n+1) system and with the reduced
+// joint equation M qdd_r + c* = tau.
 TEST_P(DynamicsForLinks, ForwardDynamicsSolvesTheFullEquations) {
   const int n = robot.n();
   for (int trial = 0; trial < 20; ++trial) {
     const Eigen::VectorXd q = random_vector(M_PI), dq = random_vector(2.0);
-    DynD::VecN tau = random_vector(5.0).tail(n);
-    PlantScratch<Eigen::Dynamic> ws;
-    DynD::VecQ ddq;
-    forward_dynamics<Eigen::Dynamic>(dm, DynD::VecQ(q), DynD::VecQ(dq), tau, ddq, ws);
+    const Eigen::VectorXd tau = random_vector(5.0).tail(n);
+    const Eigen::VectorXd ddq = accelerations(dm, q, dq, tau);
     const Eval e = evaluate(dm, q, dq);
     Eigen::VectorXd force = Eigen::VectorXd::Zero(n + 1);
     force.tail(n) = tau;
     const Eigen::VectorXd full = Eigen::MatrixXd(e.D).ldlt().solve(force - Eigen::VectorXd(e.h));
-    EXPECT_LT((full - Eigen::VectorXd(ddq)).cwiseAbs().maxCoeff(), 1e-10 * (1 + full.cwiseAbs().maxCoeff()));
+    EXPECT_LT((full - ddq).cwiseAbs().maxCoeff(), 1e-10 * (1 + full.cwiseAbs().maxCoeff()));
     const Eigen::VectorXd reduced = Eigen::MatrixXd(e.M).ldlt().solve(Eigen::VectorXd(tau - e.cstar));
     EXPECT_LT((reduced - full.tail(n)).cwiseAbs().maxCoeff(), 1e-10 * (1 + reduced.cwiseAbs().maxCoeff()));
     EXPECT_NEAR(e.D.row(0).dot(ddq) + e.h[0], 0.0, 1e-9);  // no generalised force on theta0
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Links, DynamicsForLinks, ::testing::Values(1, 2, 3, 5));
+INSTANTIATE_TEST_SUITE_P(Links, DynamicsForLinks, ::testing::Values(1, 2, 3, 5, 6, kMaxLinks));
 
 // With tau = 0, RK4 conserves kinetic energy and angular momentum over 5 s at 2 ms.
 TEST(Dynamics, TorqueFreeMotionConservesEnergyAndMomentum) {
-  using D2 = Dims<2>;
-  DynamicsModel<2> dm(make_robot_model(RobotParams{}));
-  PlantScratch<2> ws;
-  D2::VecQ q(0.1, 0.3, 1.0), dq(0.05, 0.4, -0.6);  // non-zero momentum on purpose
-  const D2::VecN zero = D2::VecN::Zero();
-  auto invariants = [&](const D2::VecQ& qq, const D2::VecQ& dd) {
-    body_trig<2>(qq, ws.trig);
-    inertia_matrix<2>(dm, ws.trig, ws.D);
-    return std::pair{0.5 * dd.dot(ws.D * dd), ws.D.row(0).dot(dd)};
+  using V = Eigen::Vector3d;
+  const auto dm = model_of<2>(make_robot_model(RobotParams{}));
+  V q(0.1, 0.3, 1.0), dq(0.05, 0.4, -0.6);  // non-zero momentum on purpose
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(2);
+  auto invariants = [&](const V& qq, const V& dd) {
+    const Eigen::MatrixXd D = evaluate(dm, qq, dd).D;
+    return std::pair{0.5 * dd.dot(D * dd), D.row(0).dot(dd)};
   };
+  auto a = [&](const V& qq, const V& dd) -> V { return accelerations(dm, qq, dd, zero); };
   const auto [E0, L0] = invariants(q, dq);
   const double h = 2e-3;
   double max_dE = 0, max_dL = 0;
   for (int k = 0; k < 2500; ++k) {
-    D2::VecQ a1, a2, a3, a4;
-    forward_dynamics<2>(dm, q, dq, zero, a1, ws);
-    const D2::VecQ v1 = dq, q2 = q + 0.5 * h * v1, v2 = dq + 0.5 * h * a1;
-    forward_dynamics<2>(dm, q2, v2, zero, a2, ws);
-    const D2::VecQ q3 = q + 0.5 * h * v2, v3 = dq + 0.5 * h * a2;
-    forward_dynamics<2>(dm, q3, v3, zero, a3, ws);
-    const D2::VecQ q4 = q + h * v3, v4 = dq + h * a3;
-    forward_dynamics<2>(dm, q4, v4, zero, a4, ws);
+    const V a1 = a(q, dq);
+    const V v1 = dq, q2 = q + 0.5 * h * v1, v2 = dq + 0.5 * h * a1;
+    const V a2 = a(q2, v2);
+    const V q3 = q + 0.5 * h * v2, v3 = dq + 0.5 * h * a2;
+    const V a3 = a(q3, v3);
+    const V q4 = q + h * v3, v4 = dq + h * a3;
+    const V a4 = a(q4, v4);
     q += h / 6 * (v1 + 2 * v2 + 2 * v3 + v4);
     dq += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
     const auto [E, L] = invariants(q, dq);
@@ -262,22 +235,20 @@ TEST(Dynamics, TorqueFreeMotionConservesEnergyAndMomentum) {
   EXPECT_LE(max_dL, 1e-9);
 }
 
-TEST(Dynamics, FixedAndDynamicSizesAgree) {
-  const RobotParams r = robot_with_links(3);
-  DynamicsModel<3> fixed(make_robot_model(r));
-  DynamicsModel<Eigen::Dynamic> dyn(make_robot_model(r));
-  Dims<3>::VecQ q(0.3, -0.7, 1.1, 0.4), dq(0.2, 0.5, -0.3, 0.9);
-  BodyTrig<3> t3;
-  Dims<3>::MatQ D3;
-  Dims<3>::MatN M3, C3;
-  body_trig<3>(q, t3);
-  inertia_matrix<3>(fixed, t3, D3);
-  reduced_inertia<3>(D3, M3);
-  christoffel<3>(fixed, t3, D3, dq.tail<3>(), C3);
-  const Eval e = evaluate(dyn, q, dq);
-  EXPECT_LT((Eigen::MatrixXd(D3) - Eigen::MatrixXd(e.D)).cwiseAbs().maxCoeff(), 1e-13);
-  EXPECT_LT((Eigen::MatrixXd(M3) - Eigen::MatrixXd(e.M)).cwiseAbs().maxCoeff(), 1e-13);
-  EXPECT_LT((Eigen::MatrixXd(C3) - Eigen::MatrixXd(e.C)).cwiseAbs().maxCoeff(), 1e-13);
+// The kernels of a fixed link count and those of a run-time one give the
+// same D, M and C (the same sums in the same order) and accelerations within
+// rounding (cofactors against Cholesky).
+TEST(Dynamics, FixedAndRunTimeLinkCountsAgree) {
+  const RobotModel r = make_robot_model(robot_with_links(3));
+  const Eigen::Vector4d q(0.3, -0.7, 1.1, 0.4), dq(0.2, 0.5, -0.3, 0.9);
+  const Eval fixed = evaluate(model_of<3>(r), q, dq), run_time = evaluate(model_of<kRuntimeLinks>(r), q, dq);
+  EXPECT_EQ(fixed.D, run_time.D);
+  EXPECT_EQ(fixed.M, run_time.M);
+  EXPECT_EQ(fixed.C, run_time.C);
+  const Eigen::Vector3d tau(1.0, -2.0, 0.5);
+  const Eigen::VectorXd a3 = accelerations(model_of<3>(r), q, dq, tau);
+  const Eigen::VectorXd an = accelerations(model_of<kRuntimeLinks>(r), q, dq, tau);
+  EXPECT_LT((a3 - an).cwiseAbs().maxCoeff(), 1e-13 * (1 + a3.cwiseAbs().maxCoeff()));
 }
 
 }  // namespace

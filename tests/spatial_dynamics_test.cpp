@@ -7,8 +7,8 @@
 #include <Eigen/Geometry>
 #include <random>
 
-#include "core/dynamics/dynamics.hpp"
 #include "core/dynamics/spatial_dynamics.hpp"
+#include "tests/planar_eval.hpp"
 #include "core/model/robot_model.hpp"
 #include "core/sim/spatial_plant.hpp"
 #include "tests/spatial_robots.hpp"
@@ -97,7 +97,7 @@ MatX reduced_inertia_by_jacobians(const SpatialRobot& r, const VecX& q) {
 TEST(SpatialDynamics, PaperRobotWithParallelAxesEqualsThePlanarModel) {
   const SpatialRobot spatial = planar_as_spatial(RobotParams{});
   const SpatialModel<Dyn> sm(spatial);
-  const DynamicsModel<2> pm(make_robot_model(RobotParams{}));
+  const auto pm = planar_eval::model_of<2>(make_robot_model(RobotParams{}));
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-3, 3);
   for (int trial = 0; trial < 20; ++trial) {
@@ -106,15 +106,10 @@ TEST(SpatialDynamics, PaperRobotWithParallelAxesEqualsThePlanarModel) {
     qd << u(rng), u(rng);
     MatX M, C;
     reduced(sm, q, qd, M, C);
-    Dims<2>::VecQ qp(3);
-    qp << u(rng), q[0], q[1];  // the base angle does not matter
-    BodyTrig<2> trig;
-    body_trig<2>(qp, trig);
-    Dims<2>::MatQ D;
-    inertia_matrix<2>(pm, trig, D);
-    Dims<2>::MatN Mp, Cp;
-    reduced_inertia<2>(D, Mp);
-    christoffel<2>(pm, trig, D, qd, Cp);
+    const Eigen::Vector3d qp(u(rng), q[0], q[1]);  // the base angle does not matter
+    const Eigen::Vector3d dqp(0.0, qd[0], qd[1]);
+    const planar_eval::Eval e = planar_eval::evaluate(pm, qp, dqp);
+    const MatX Mp = e.M, Cp = e.C;
     EXPECT_LT(rel(M, Mp), 1e-13) << M << "\n" << Mp;
     EXPECT_LT(rel(C, Cp), 1e-13) << C << "\n" << Cp;
   }

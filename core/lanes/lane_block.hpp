@@ -8,6 +8,7 @@
 #include <cstddef>
 
 #include "core/controllers/built_in_laws.hpp"
+#include "core/controllers/law_states.hpp"
 
 namespace ftclab {
 

@@ -65,7 +65,6 @@ class LaneDriver {
     *block_ = Block{};  // every row zero, the defaults set
     const Scenario& s0 = *scenarios[0];
     n_ = s0.n();
-    q_ = n_ + 1;
     law_ = lane_law(s0);
     for (const Scenario* s : scenarios) lanes_.push_back(std::make_unique<Lane>(*s, law_ == kLaneCalledLaw));
     width_ = static_cast<int>(lanes_.size());
@@ -166,7 +165,7 @@ class LaneDriver {
         control_fn(&b);
         const double held_for = period_steps * dt;
         for (int l = 0; l < padded_; ++l) {
-          for (int i = 0; i < n_; ++i) b.tau_held[i][l] = b.tau[i][l];
+          for (int i = 0; i < n(); ++i) b.tau_held[i][l] = b.tau[i][l];
           for (int i = 0; i < states_; ++i) b.x[i][l] += held_for * b.dx[i][l];
         }
         if (emit_now) snapshot(0, before);  // the controller states as the row shows them
@@ -194,7 +193,7 @@ class LaneDriver {
           continue;
         }
         double e[MaxN], dq[MaxN], tau[MaxN];
-        for (int i = 0; i < n_; ++i) {
+        for (int i = 0; i < n(); ++i) {
           e[i] = b.q[i + 1][l] - now.qd[i][l];
           dq[i] = b.dq[i + 1][l];
           tau[i] = tau1[i][l];
@@ -274,28 +273,28 @@ class LaneDriver {
     const RobotModel plant = make_robot_model(s.robot, s.plant), nominal = make_robot_model(s.robot);
     lanes::Model<double, N> model;
     model.n = n_;
-    for (int k = 0; k < q_; ++k) {
+    for (int k = 0; k < q(); ++k) {
       b.J[k][l] = plant.J[k];
       b.nominal_J[k][l] = nominal.J[k];
       model.J[k] = plant.J[k];
-      for (int m = 0; m < q_; ++m) {
+      for (int m = 0; m < q(); ++m) {
         b.G[k][m][l] = plant.G(k, m);
         b.nominal_G[k][m][l] = nominal.G(k, m);
         model.G[k][m] = plant.G(k, m);
       }
     }
     const auto& limits = s.actuators.torque_limit;
-    for (int i = 0; i < n_; ++i) b.limit[i][l] = limits.empty() ? INFINITY : limits[i];
+    for (int i = 0; i < n(); ++i) b.limit[i][l] = limits.empty() ? INFINITY : limits[i];
     if (law_ != kLaneCalledLaw) {
       const GainNames names = lane_law_gains(law_);
       for (std::size_t k = 0; k < names.scalar.size(); ++k) b.gain[k][l] = s.controller.gain(names.scalar[k])[0];
       for (std::size_t k = 0; k < names.joint.size(); ++k)
-        for (int i = 0; i < n_; ++i) b.joint_gain[k][i][l] = s.controller.gain(names.joint[k])[i];
+        for (int i = 0; i < n(); ++i) b.joint_gain[k][i][l] = s.controller.gain(names.joint[k])[i];
     }
     // Initial state: the base rate from zero angular momentum.
     lane.q0[0] = s.initial.base_angle;
     lane.dq0[0] = 0.0;
-    for (int i = 0; i < n_; ++i) {
+    for (int i = 0; i < n(); ++i) {
       lane.q0[i + 1] = s.initial.joint_angles[i];
       lane.dq0[i + 1] = s.initial.joint_rates[i];
     }
@@ -304,7 +303,7 @@ class LaneDriver {
     lanes::body_trig(lane.q0, trig, n_);
     lanes::inertia(model, trig, dyn);
     double p = dyn.D[0][1] * lane.dq0[1];
-    for (int i = 1; i < n_; ++i) p = p + dyn.D[0][i + 1] * lane.dq0[i + 1];
+    for (int i = 1; i < n(); ++i) p = p + dyn.D[0][i + 1] * lane.dq0[i + 1];
     lane.dq0[0] = -p / dyn.D[0][0];
     ControllerState x0;
     lane.controller->initial_state(x0);
@@ -321,7 +320,7 @@ class LaneDriver {
   void restore_initial(int l) {
     Block& b = *block_;
     const Lane& lane = *lanes_[l];
-    for (int k = 0; k < q_; ++k) {
+    for (int k = 0; k < q(); ++k) {
       b.q[k][l] = lane.q0[k];
       b.dq[k][l] = lane.dq0[k];
     }
@@ -376,7 +375,7 @@ class LaneDriver {
     lane.reference.from_phases(rs, rc, qd_, dqd_, ddqd_);
     lane.disturbance.from_phases(ds, dc, d_);
     sig.t[l] = t;
-    for (int i = 0; i < n_; ++i) {
+    for (int i = 0; i < n(); ++i) {
       sig.qd[i][l] = qd_[i];
       sig.dqd[i][l] = dqd_[i];
       sig.ddqd[i][l] = ddqd_[i];
@@ -387,7 +386,7 @@ class LaneDriver {
   // Lane l's effectiveness and bias at t into slot `slot`, on the piece in force at `piece`.
   void faults_at(int l, double t, double piece, int slot) {
     typename Block::Signals& sig = block_->sig[block_->slot[slot]];
-    for (int i = 0; i < n_; ++i) lanes_[l]->faults.at(i, t, piece, sig.rho[i][l], sig.bias[i][l]);
+    for (int i = 0; i < n(); ++i) lanes_[l]->faults.at(i, t, piece, sig.rho[i][l], sig.bias[i][l]);
   }
 
   // A step in which some lane has a fault event: each lane integrates up to
@@ -440,7 +439,7 @@ class LaneDriver {
   // Noise held over step k (simulate.hpp).
   void draw_noise(int l, long long k) {
     Block& b = *block_;
-    for (int i = 0; i < n_; ++i) {
+    for (int i = 0; i < n(); ++i) {
       const StepNoise w = step_noise(lanes_[l]->s, i, k);
       b.noise_disturbance[i][l] = w.disturbance;
       b.noise_angle[i][l] = w.angle;
@@ -452,14 +451,14 @@ class LaneDriver {
     const Block& b = *block_;
     for (int k = 0; k < states_; ++k)
       if (!std::isfinite(b.x[k][l])) return true;
-    for (int k = 0; k < q_; ++k)
+    for (int k = 0; k < q(); ++k)
       if (!(std::abs(b.q[k][l]) <= kDivergenceBound) || !(std::abs(b.dq[k][l]) <= kDivergenceBound)) return true;
     return false;
   }
 
   void restore(int l, const Snapshot& s) {
     Block& b = *block_;
-    for (int k = 0; k < q_; ++k) {
+    for (int k = 0; k < q(); ++k) {
       b.q[k][l] = s.q[k];
       b.dq[k][l] = s.dq[k];
     }
@@ -468,12 +467,12 @@ class LaneDriver {
 
   void snapshot(int l, Snapshot& s) const {
     const Block& b = *block_;
-    for (int k = 0; k < q_; ++k) {
+    for (int k = 0; k < q(); ++k) {
       s.q[k] = b.q[k][l];
       s.dq[k] = b.dq[k][l];
     }
     for (int k = 0; k < states_; ++k) s.x[k] = b.x[k][l];
-    for (int i = 0; i < n_; ++i) {
+    for (int i = 0; i < n(); ++i) {
       s.qd[i] = b.sig[b.slot[0]].qd[i][l];
       s.rho[i] = b.sig[b.slot[0]].rho[i][l];
     }
@@ -517,7 +516,7 @@ class LaneDriver {
 
   void emit(Trace& trace, double t, const Snapshot& at, int l, const double (&tau)[MaxN][kBatchLanes]) {
     double tau_l[MaxN];
-    for (int i = 0; i < n_; ++i) tau_l[i] = tau[i][l];
+    for (int i = 0; i < n(); ++i) tau_l[i] = tau[i][l];
     TraceRow row;
     row.t = t;
     row.base_angle = at.q[0];
@@ -545,7 +544,10 @@ class LaneDriver {
     void operator()(std::byte* p) const { ::operator delete(p, std::align_val_t{64}); }
   };
   std::unique_ptr<std::byte, AlignedDelete> work_;  // a called law's chunk work area
-  int n_ = 0, q_ = 0;  // links, and base + links
+  int n_ = 0;  // links
+  // Links, and base + links: compile-time constants for fixed N, so that loops unroll.
+  int n() const { return lanes::links<N>(n_); }
+  int q() const { return n() + 1; }
   int width_ = 0, padded_ = 0, law_ = 0, states_ = 0;
   Vec qd_, dqd_, ddqd_, d_;       // one lane's signals, reused
   int reference_leader_[kBatchLanes], disturbance_leader_[kBatchLanes];  // the lane whose phases a lane uses

@@ -277,9 +277,9 @@ class Chunk {
     T dq[MaxQ], ddq[MaxQ], dx[S];
   };
 
-  Chunk(const Block& b, int lane) : b_(b), lane_(lane), n_(links<N>(b.n)), states_(b.states) {
-    const int q = n_ + 1;
-    plant_.n = nominal_.n = n_;
+  Chunk(const Block& b, int lane) : b_(b), lane_(lane), n_(links<N>(b.n)), states_(law_states(b)) {
+    const int q = n() + 1;
+    plant_.n = nominal_.n = n();
     for (int k = 0; k < q; ++k) {
       plant_.J[k] = ld(b.J[k]);
       nominal_.J[k] = ld(b.nominal_J[k]);
@@ -288,11 +288,11 @@ class Chunk {
         nominal_.G[k][l] = ld(b.nominal_G[k][l]);
       }
     }
-    for (int i = 0; i < n_; ++i) limit_[i] = ld(b.limit[i]);
+    for (int i = 0; i < n(); ++i) limit_[i] = ld(b.limit[i]);
     for (int k = 0; k < static_cast<int>(Law::kScalarGains.size()); ++k) gains_.scalar[k] = ld(b.gain[k]);
     for (int k = 0; k < static_cast<int>(Law::kJointGains.size()); ++k)
-      for (int i = 0; i < n_; ++i) gains_.joint[k][i] = ld(b.joint_gain[k][i]);
-    for (int i = 0; i < n_; ++i) {
+      for (int i = 0; i < n(); ++i) gains_.joint[k][i] = ld(b.joint_gain[k][i]);
+    for (int i = 0; i < n(); ++i) {
       noise_d_[i] = ld(b.noise_disturbance[i]);
       noise_q_[i] = ld(b.noise_angle[i]);
       noise_dq_[i] = ld(b.noise_rate[i]);
@@ -300,14 +300,14 @@ class Chunk {
   }
 
   void load(State& s) const {
-    for (int k = 0; k <= n_; ++k) {
+    for (int k = 0; k <= n(); ++k) {
       s.q[k] = ld(b_.q[k]);
       s.dq[k] = ld(b_.dq[k]);
     }
     for (int k = 0; k < states_; ++k) s.x[k] = ld(b_.x[k]);
   }
   void store(const State& s, Block& b) const {
-    for (int k = 0; k <= n_; ++k) {
+    for (int k = 0; k <= n(); ++k) {
       st(s.q[k], b.q[k]);
       st(s.dq[k], b.dq[k]);
     }
@@ -317,7 +317,7 @@ class Chunk {
   // Controller output at the true state x with the signals of stage time `at`.
   FTCLAB_LANE_INLINE void control(int at, const State& x, T* tau, T* dx, Trig<T, N>& trig, Dyn<T, N>& dyn) const {
     const typename Block::Signals& sig = b_.sig[b_.slot[at]];
-    const int n = n_;
+    const int n = this->n();
     T qr[MaxN], dqr[MaxN], qd[MaxN], dqd[MaxN], ddqd[MaxN];
     for (int i = 0; i < n; ++i) {
       qr[i] = x.q[i + 1] + noise_q_[i];
@@ -367,7 +367,7 @@ class Chunk {
   // and its torque goes to tau_out if given.
   FTCLAB_LANE_INLINE void rates(int at, const State& x, const T* held, Rates& out, T* tau_out) const {
     const typename Block::Signals& sig = b_.sig[b_.slot[at]];
-    const int n = n_;
+    const int n = this->n();
     T tau[MaxN];
     Trig<T, N> trig;
     Dyn<T, N> dyn;
@@ -410,7 +410,7 @@ class Chunk {
     }
     template <int... W, class... K>
     FTCLAB_LANE_INLINE void update(const State& x, const T& h, State& out, const K&... k) const {
-      for (int i = 0; i <= chunk.n_; ++i) {
+      for (int i = 0; i <= chunk.n(); ++i) {
         out.q[i] = rk4_sum<W...>(x.q[i], h, k.dq[i]...);
         out.dq[i] = rk4_sum<W...>(x.dq[i], h, k.ddq[i]...);
       }
@@ -433,21 +433,30 @@ class Chunk {
   void step(State& x, bool held_torque, T* tau1, Rk4Scratch<Interval>& scratch) const {
     T held[MaxN];
     if (held_torque)
-      for (int i = 0; i < n_; ++i) held[i] = ld(b_.tau_held[i]);
+      for (int i = 0; i < n(); ++i) held[i] = ld(b_.tau_held[i]);
     Interval interval{*this, held_torque ? held : nullptr, tau1};
     rk4_step(interval, x, ld(b_.h), scratch);
   }
 
   T ld(const double (&row)[kBatchLanes]) const { return L::load(row + lane_); }
   void st(const T& v, double (&row)[kBatchLanes]) const { L::store(v, row + lane_); }
-  int links_n() const { return n_; }
+  // Links: N when fixed, so that loops unroll.
+  FTCLAB_LANE_INLINE int n() const { return links<N>(n_); }
+  int states() const { return states_; }
 
  private:
+  // The law's controller states: a compile-time constant for a built-in law
+  // on fixed N, the block's count for a called law.
+  static int law_states(const Block& b) {
+    if constexpr (kCalledPerLane<LawT>) return b.states;
+    else return Law::state_size(links<N>(b.n));
+  }
+
   // A called law: the chunk's inputs to the block's call rows, the callback
   // for each of its lanes, the torque and state rates back.
   void call_lanes(int at, const LawInput<T, N>& in, const T* x, T* tau, T* dx) const {
     LaneCall<N, S>& c = *b_.call;
-    const int n = n_;
+    const int n = this->n();
     for (int i = 0; i < n; ++i) {
       L::store(in.qr[i], c.qr[i] + lane_);
       L::store(in.dqr[i], c.dqr[i] + lane_);
@@ -499,7 +508,7 @@ void step_block(void* block, bool held) {
       chunk.step(w.x, held, tau1, w.rk);
       chunk.store(w.x, b);
       if (!held)
-        for (int i = 0; i < chunk.links_n(); ++i) chunk.st(tau1[i], b.tau[i]);
+        for (int i = 0; i < chunk.n(); ++i) chunk.st(tau1[i], b.tau[i]);
     }
   });
 }
@@ -518,8 +527,8 @@ void control_block(void* block) {
       Trig<T, N> trig;
       Dyn<T, N> dyn;
       chunk.control(0, w.x, tau, w.dx, trig, dyn);
-      for (int i = 0; i < chunk.links_n(); ++i) chunk.st(tau[i], b.tau[i]);
-      for (int k = 0; k < b.states; ++k) chunk.st(w.dx[k], b.dx[k]);
+      for (int i = 0; i < chunk.n(); ++i) chunk.st(tau[i], b.tau[i]);
+      for (int k = 0; k < chunk.states(); ++k) chunk.st(w.dx[k], b.dx[k]);
     }
   });
 }

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "core/controllers/law_states.hpp"
 #include "core/controllers/registry.hpp"
 #include "core/util/error.hpp"
 #include "ftclab/controller_plugin.h"

@@ -14,9 +14,6 @@
 namespace ftclab {
 
 inline constexpr int kMaxLinks = 20;
-// The most states one run's controller may have (a plugin's state_size
-// beyond is refused).
-inline constexpr int kMaxLawStates = 4096;
 // Fault events of one scenario, at most: each is checked at every step, and a
 // list of thousands is a mistake or an attack, not a study.
 inline constexpr int kMaxFaults = 1000;

@@ -111,7 +111,8 @@ struct LaneBlock {
 
 // The kernels of one instruction set: step and control for each link count
 // (lane_link_slot) and each law, the built-in ones in kBuiltInLaws' order
-// (every built-in law runs in lanes), then the called law (kLaneCalledLaw).
+// (every built-in law runs in lanes), then the called law (kLaneCalledLaw,
+// on the run-time link count's kernels only: null for N = 1, 2, 3).
 struct LaneKernelTable {
   using Step = void (*)(void* block, bool held);
   using Control = void (*)(void* block);
@@ -120,7 +121,7 @@ struct LaneKernelTable {
   int width;  // lanes of one SIMD register
   Step step[kLaneLinkSlots][kBuiltInLaws.size() + 1];
   Control control[kLaneLinkSlots][kBuiltInLaws.size() + 1];
-  std::size_t called_work_bytes[kLaneLinkSlots];  // the called law's chunk work area
+  std::size_t called_work_bytes;  // the called law's chunk work area
 };
 
 }  // namespace ftclab

@@ -77,7 +77,7 @@ class LaneDriver {
       call_->context = this;
       b.call = call_.get();
       work_.reset(static_cast<std::byte*>(
-          ::operator new(kernels.called_work_bytes[lane_link_slot(N)], std::align_val_t{64})));
+          ::operator new(kernels.called_work_bytes, std::align_val_t{64})));
       b.work = work_.get();
     }
     b.chunks = (width_ + kernels.width - 1) / kernels.width;
@@ -559,10 +559,9 @@ class LaneDriver {
 // links and the block's room S for the law's states.
 template <class F>
 decltype(auto) dispatch_lane_kernels(int n, int law, F&& f) {
-  const auto with = [&]<int N>() {
-    if (law == kLaneCalledLaw) return f.template operator()<N, kMaxCalledLawStates>();
-    return f.template operator()<N, kLaneStates<N>>();
-  };
+  const auto with = [&]<int N>() { return f.template operator()<N, kLaneStates<N>>(); };
+  // A called law runs on the run-time link count's kernels for any n (planar_lanes.hpp).
+  if (law == kLaneCalledLaw) return f.template operator()<kRuntimeLinks, kMaxCalledLawStates>();
   switch (n) {
     case 1: return with.template operator()<1>();
     case 2: return with.template operator()<2>();

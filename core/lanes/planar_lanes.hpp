@@ -534,7 +534,7 @@ void control_block(void* block) {
 }
 
 // The kernels of one link count (N = 1, 2, 3 or kRuntimeLinks) on lane type T:
-// every built-in law in kBuiltInLaws' order, then the called law.
+// every built-in law in kBuiltInLaws' order, then (kRuntimeLinks) the called law.
 template <class T, int N>
 void fill_lane_kernels(LaneKernelTable& t) {
   constexpr int slot = lane_link_slot(N);
@@ -549,9 +549,13 @@ void fill_lane_kernels(LaneKernelTable& t) {
   ++k;
   FTCLAB_BUILT_IN_LAWS(FTCLAB_LANE_LAW)
 #undef FTCLAB_LANE_LAW
-  t.step[slot][kLaneCalledLaw] = &step_block<T, N, LaneCalledLaw, kMaxCalledLawStates>;
-  t.control[slot][kLaneCalledLaw] = &control_block<T, N, LaneCalledLaw, kMaxCalledLawStates>;
-  t.called_work_bytes[slot] = sizeof(typename Chunk<T, N, LaneCalledLaw, kMaxCalledLawStates>::Work);
+  // A called law runs on the run-time link count's kernels for any n: its own
+  // per-lane call costs more than the fixed sizes' unrolling would save.
+  if constexpr (N == kRuntimeLinks) {
+    t.step[slot][kLaneCalledLaw] = &step_block<T, N, LaneCalledLaw, kMaxCalledLawStates>;
+    t.control[slot][kLaneCalledLaw] = &control_block<T, N, LaneCalledLaw, kMaxCalledLawStates>;
+    t.called_work_bytes = sizeof(typename Chunk<T, N, LaneCalledLaw, kMaxCalledLawStates>::Work);
+  }
 }
 
 // The kernel table of lane type T: every link count and law.

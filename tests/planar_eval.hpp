@@ -1,11 +1,11 @@
-// The planar dynamics as the lane kernels compute them (core/lanes/
+// The planar dynamics as the lane kernels compute them (core/loop/
 // planar_lanes.hpp, on T = double), returned as Eigen matrices for tests that
 // check them against invariants and independent computations.
 #pragma once
 
 #include <Eigen/Core>
 
-#include "core/lanes/planar_lanes.hpp"
+#include "core/loop/planar_lanes.hpp"
 #include "core/model/robot_model.hpp"
 
 namespace ftclab::planar_eval {

@@ -8,9 +8,9 @@
 #include <random>
 
 #include "core/dynamics/spatial_dynamics.hpp"
+#include "core/loop/spatial_plant.hpp"
 #include "tests/planar_eval.hpp"
 #include "core/model/robot_model.hpp"
-#include "core/sim/spatial_plant.hpp"
 #include "tests/spatial_robots.hpp"
 
 namespace ftclab {

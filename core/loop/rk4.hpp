@@ -1,6 +1,6 @@
 // The classical fourth-order Runge-Kutta step, written once for every closed
 // loop, apart from the system it steps (odeint's design): a chunk of planar
-// lanes (core/lanes/planar_lanes.hpp, arrays of SIMD batches or of double)
+// lanes (core/loop/planar_lanes.hpp, arrays of SIMD batches or of double)
 // and a lone spatial run (simulate.cpp, Eigen vectors of double) each bring a System,
 //
 //   using Scalar, State, Rates;
@@ -17,7 +17,7 @@
 // controller out and its update() leaves the controller state alone.
 #pragma once
 
-#include "core/util/lane_inline.hpp"
+#include "core/simd/lane_inline.hpp"
 
 namespace ftclab {
 

@@ -1,5 +1,5 @@
 // The planar closed loop of one RK4 step, written once on the lane type T:
-// double for a lone run, a SIMD batch for lanes (lane_ops.hpp), and once on
+// double for a lone run, a SIMD batch for lanes (core/simd/lane_ops.hpp), and once on
 // the link count: N = 1, 2, 3 fixed (loops unroll, M inverted in closed form)
 // or N = kRuntimeLinks, n <= kMaxLinks links at run time in arrays of the
 // maximum size (M by Cholesky). The equations are those of docs/model.md
@@ -11,9 +11,9 @@
 #include <cmath>
 #include <cstddef>
 
-#include "core/lanes/lane_block.hpp"
-#include "core/lanes/lane_ops.hpp"
-#include "core/sim/rk4.hpp"
+#include "core/loop/lane_block.hpp"
+#include "core/simd/lane_ops.hpp"
+#include "core/loop/rk4.hpp"
 
 namespace ftclab::lanes {
 
@@ -394,7 +394,7 @@ class Chunk {
     for (int k = 0; k <= n; ++k) out.dq[k] = x.dq[k];
   }
 
-  // The chunk over one step, as the RK4 stepper sees it (core/sim/rk4.hpp):
+  // The chunk over one step, as the RK4 stepper sees it (core/loop/rk4.hpp):
   // held, the torque held over the step (sampled-data), else the controller
   // is part of the state and its first stage's torque goes to tau1.
   struct Interval {

@@ -6,10 +6,10 @@
 
 #include "core/controllers/registry.hpp"
 #include "core/faults/actuator_faults.hpp"
-#include "core/lanes/lane_simulate.hpp"
+#include "core/loop/lane_simulate.hpp"
+#include "core/loop/rk4.hpp"
+#include "core/loop/spatial_plant.hpp"
 #include "core/scenario/scenario_json.hpp"
-#include "core/sim/rk4.hpp"
-#include "core/sim/spatial_plant.hpp"
 #include "core/signals/disturbance.hpp"
 #include "core/signals/reference.hpp"
 
@@ -38,7 +38,7 @@ struct StageRates {
 };
 
 // The closed loop around a spatial plant (SpatialPlant<N>), one sample at a
-// time; planar robots run on the lane driver (core/lanes/lane_simulate.cpp).
+// time; planar robots run on the lane driver (core/loop/lane_simulate.cpp).
 template <int N, class Plant>
 class Simulator {
  public:
@@ -333,7 +333,7 @@ SimResult simulate(const Scenario& scenario, const SimOptions& options) {
   // A scenario built in code gets the checks of one read from JSON (per-joint
   // arrays of length n among them): nothing below reads past an array.
   validate(scenario);
-  // Planar robots run on the lane driver (core/lanes), a lone run as a batch
+  // Planar robots run on the lane driver (core/loop/lane_simulate.cpp), a lone run as a batch
   // of one, so that a lone run and its lane agree; spatial robots here.
   if (runs_in_lanes(scenario)) return simulate_lone(scenario, options);
   return dispatch_links(scenario.n(), [&]<int N>() { return Simulator<N, SpatialPlant<N>>(scenario, options).run(); });

@@ -1,6 +1,6 @@
 // The closed-loop driver of planar robots: chains of 1 to kMaxLinks links
 // under any registered law step in batches of up to kBatchLanes samples on
-// the kernels of the active instruction set (simd_target.hpp) — kernels of
+// the kernels of the active instruction set (lane_kernels.hpp) — kernels of
 // a fixed link count for 1 to 3 links, of a run-time one beyond; a built-in
 // law (built_in_laws.hpp) inside the kernels, any other (a plugin's) called
 // lane by lane from them. A lone run (simulate(), with or without a trace)
@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "core/lanes/simd_target.hpp"
+#include "core/loop/lane_kernels.hpp"
 #include "core/sim/simulate.hpp"
 
 namespace ftclab {

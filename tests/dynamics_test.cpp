@@ -120,7 +120,8 @@ TEST_P(DynamicsForLinks, InertiaSymmetricPositiveDefiniteAndIndependentOfBaseAtt
   for (int trial = 0; trial < 20; ++trial) {
     Eigen::VectorXd q = random_vector(M_PI);
     const Eval e = evaluate(dm, q, q * 0);
-    EXPECT_LT((e.D - e.D.transpose()).cwiseAbs().maxCoeff(), 1e-12);
+    // Rounding of the congruence's cumulative sums, which grow with the chain.
+    EXPECT_LT((e.D - e.D.transpose()).cwiseAbs().maxCoeff(), 1e-15 * (robot.n() + 1) * e.D.cwiseAbs().maxCoeff());
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Eigen::MatrixXd(e.D));
     EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
     q[0] += 1.234;
@@ -174,7 +175,7 @@ TEST_P(DynamicsForLinks, ChristoffelTimesRatesIsReducedBiasAtZeroMomentum) {
     const Eval at_q = evaluate(dm, q, dq);
     dq[0] = -at_q.D.row(0).tail(n).dot(dq.tail(n)) / at_q.D(0, 0);  // zero angular momentum
     const Eval e = evaluate(dm, q, dq);
-    EXPECT_NEAR(e.D.row(0).dot(dq), 0.0, 1e-12);
+    EXPECT_NEAR(e.D.row(0).dot(dq), 0.0, 1e-15 * (n + 1) * e.D.cwiseAbs().maxCoeff() * dq.cwiseAbs().maxCoeff());
     const Eigen::VectorXd Cq = Eigen::MatrixXd(e.C) * dq.tail(n);
     EXPECT_LT((Cq - Eigen::VectorXd(e.cstar)).cwiseAbs().maxCoeff(), 1e-10 * (1 + Cq.cwiseAbs().maxCoeff()));
   }
@@ -196,7 +197,8 @@ TEST_P(DynamicsForLinks, ForwardDynamicsSolvesTheFullEquations) {
     EXPECT_LT((full - ddq).cwiseAbs().maxCoeff(), 1e-10 * (1 + full.cwiseAbs().maxCoeff()));
     const Eigen::VectorXd reduced = Eigen::MatrixXd(e.M).ldlt().solve(Eigen::VectorXd(tau - e.cstar));
     EXPECT_LT((reduced - full.tail(n)).cwiseAbs().maxCoeff(), 1e-10 * (1 + reduced.cwiseAbs().maxCoeff()));
-    EXPECT_NEAR(e.D.row(0).dot(ddq) + e.h[0], 0.0, 1e-9);  // no generalised force on theta0
+    EXPECT_NEAR(e.D.row(0).dot(ddq) + e.h[0], 0.0,
+                1e-9 * std::max(1.0, e.D.cwiseAbs().maxCoeff() * ddq.cwiseAbs().maxCoeff() / 1e3));  // no generalised force on theta0
   }
 }
 

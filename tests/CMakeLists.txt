@@ -241,7 +241,6 @@ foreach(test lanes_test allocation_test)
     add_dependencies(${test} test_plugin_good)
   endif()
 endforeach()
-target_compile_definitions(lanes_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 
 # The wide-instruction-set lane kernels share no weak symbol with the portable code.
 if(TARGET ftclab_lanes_avx512)

@@ -111,7 +111,12 @@ TEST(SpatialLanes, DoubleEqualsTheEigenDynamics) {
       const Vec6 zero = zero_momentum_twist<Dyn>(model, ws.kin, s.qd);
       const std::string what = c.name + " seed " + std::to_string(seed);
       EXPECT_LE(rel(lane.M, M), 1e-12) << what;
-      EXPECT_LE(rel(lane.C, C), 1e-12) << what;
+      // C = 1/2 (Mdot + P - P^T) sums terms of the size of |M| |qd| that can
+      // cancel (a one-joint chain's C is 1/2 dM/dq qd, near zero at some q):
+      // its rounding is relative to that size, not to |C| (1.9e-12 of |C|
+      // under clang at -O1).
+      const double c_scale = std::max(C.cwiseAbs().maxCoeff(), M.cwiseAbs().maxCoeff() * s.qd.cwiseAbs().maxCoeff());
+      EXPECT_LE((lane.C - C).cwiseAbs().maxCoeff() / c_scale, 1e-12) << what;
       EXPECT_LE(rel(lane.nudot, nudot), 1e-12) << what;
       EXPECT_LE(rel(lane.momentum, h), 1e-12) << what;
       EXPECT_LE(rel(lane.zero_twist, zero), 1e-12) << what;

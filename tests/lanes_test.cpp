@@ -195,13 +195,18 @@ TEST(Lanes, OneAndThreeLinks) {
       expect_lanes_equal_lone(samples(controller, FaultKind::step, true, false, n), controller + " n=" + std::to_string(n));
 }
 
-// Chains beyond three links run on the kernels of a run-time link count.
-TEST(Lanes, LongChains) {
-  for (int n : {4, 6})
-    for (const std::string controller : {"aftc", "ntsmc", "ctc", "pd"})
-      for (bool sampled : {false, true})
-        expect_lanes_equal_lone(samples(controller, FaultKind::intermittent, !sampled, sampled, n),
-                                controller + " n=" + std::to_string(n) + (sampled ? " sampled" : ""));
+// Chains beyond three links run on the kernels of a run-time link count: one
+// kernel per law for 4 to kMaxLinks links, so 4 links cover its code and 6
+// and 20 its loops' bounds (the sanitizer build runs 4 and 20: tests/CMakeLists.txt).
+void expect_long_chains_equal_lone(int n) {
+  for (const std::string controller : {"aftc", "ntsmc", "ctc", "pd"})
+    for (bool sampled : {false, true})
+      expect_lanes_equal_lone(samples(controller, FaultKind::intermittent, !sampled, sampled, n),
+                              controller + " n=" + std::to_string(n) + (sampled ? " sampled" : ""));
+}
+TEST(Lanes, FourLinks) { expect_long_chains_equal_lone(4); }
+TEST(Lanes, SixLinks) { expect_long_chains_equal_lone(6); }
+TEST(Lanes, TwentyLinks) {
   std::vector<Scenario> twenty = samples("aftc", FaultKind::ramp, true, false, kMaxLinks);
   for (Scenario& s : twenty) {
     s.simulation.duration = 1.0;
@@ -210,22 +215,24 @@ TEST(Lanes, LongChains) {
   expect_lanes_equal_lone(twenty, "aftc n=20");
 }
 
-// A plugin's law is called lane by lane; plant, stepper and signals stay in lanes.
-TEST(Lanes, PluginLaws) {
+// A plugin's law is called lane by lane; plant, stepper and signals stay in
+// lanes. It runs on the run-time link count's kernels for any n.
+void expect_plugin_laws_equal_lone(int n) {
   static const bool loaded = [] {
     load_controller_plugins({FTCLAB_PLUGIN_good});
     return true;
   }();
   (void)loaded;
   for (const std::string controller : {"plugin_ctc", "plugin_pid"})
-    for (int n : {2, 6})
-      for (bool sampled : {false, true}) {
-        std::vector<Scenario> batch = samples(controller, FaultKind::step, true, sampled, n);
-        if (controller == "plugin_pid")
-          for (Scenario& s : batch) s.controller.set_gain("kp", 300.0 + 10.0 * s.simulation.seed);
-        expect_lanes_equal_lone(batch, controller + " n=" + std::to_string(n) + (sampled ? " sampled" : ""));
-      }
+    for (bool sampled : {false, true}) {
+      std::vector<Scenario> batch = samples(controller, FaultKind::step, true, sampled, n);
+      if (controller == "plugin_pid")
+        for (Scenario& s : batch) s.controller.set_gain("kp", 300.0 + 10.0 * s.simulation.seed);
+      expect_lanes_equal_lone(batch, controller + " n=" + std::to_string(n) + (sampled ? " sampled" : ""));
+    }
 }
+TEST(Lanes, PluginLaws) { expect_plugin_laws_equal_lone(2); }
+TEST(Lanes, PluginLawsOnSixLinks) { expect_plugin_laws_equal_lone(6); }
 
 TEST(Lanes, ALaneNextToAnySamplesAndInAnyPosition) {
   const std::vector<Scenario> batch = samples("ntsmc", FaultKind::ramp, true, false);

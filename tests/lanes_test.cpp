@@ -1,7 +1,7 @@
 // SIMD lanes: the lane math against the C library, and a sample's metrics the
 // same bits whether it ran alone (simulate) or in a lane batch next to other
 // samples, on every instruction set this CPU has, for every built-in law,
-// fault kind, noise and control mode.
+// fault kind, noise and control mode, on planar and spatial (URDF) robots.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -19,6 +19,7 @@
 #include "core/montecarlo/runner.hpp"
 #include "core/plugins/plugin_loader.hpp"
 #include "core/reproduce/paper.hpp"
+#include "core/scenario/scenario_json.hpp"
 #include "core/simd/fast_sincos.hpp"
 
 namespace ftclab {
@@ -195,6 +196,15 @@ TEST(Lanes, OneAndThreeLinks) {
       expect_lanes_equal_lone(samples(controller, FaultKind::step, true, false, n), controller + " n=" + std::to_string(n));
 }
 
+// The test plugin's laws (plugin_ctc, plugin_pid), registered once.
+void load_test_plugins() {
+  static const bool loaded = [] {
+    load_controller_plugins({FTCLAB_PLUGIN_good});
+    return true;
+  }();
+  (void)loaded;
+}
+
 // Chains beyond three links run on the kernels of a run-time link count: one
 // kernel per law for 4 to kMaxLinks links, so 4 links cover its code and 6
 // and 20 its loops' bounds (the sanitizer build runs 4 and 20: tests/CMakeLists.txt).
@@ -218,11 +228,7 @@ TEST(Lanes, TwentyLinks) {
 // A plugin's law is called lane by lane; plant, stepper and signals stay in
 // lanes. It runs on the run-time link count's kernels for any n.
 void expect_plugin_laws_equal_lone(int n) {
-  static const bool loaded = [] {
-    load_controller_plugins({FTCLAB_PLUGIN_good});
-    return true;
-  }();
-  (void)loaded;
+  load_test_plugins();
   for (const std::string controller : {"plugin_ctc", "plugin_pid"})
     for (bool sampled : {false, true}) {
       std::vector<Scenario> batch = samples(controller, FaultKind::step, true, sampled, n);
@@ -233,6 +239,63 @@ void expect_plugin_laws_equal_lone(int n) {
 }
 TEST(Lanes, PluginLaws) { expect_plugin_laws_equal_lone(2); }
 TEST(Lanes, PluginLawsOnSixLinks) { expect_plugin_laws_equal_lone(6); }
+
+// Eight samples of a spatial robot (examples/robots/FILE) of one batch shape:
+// plant scales, initial angles, fault times and sizes differ lane by lane (on
+// the time grid and off it), one lane saturates.
+std::vector<Scenario> spatial_samples(const std::string& file, const std::string& controller, bool noise,
+                                      bool sampled, double duration) {
+  const Scenario base = load_scenario_file(std::string(FTCLAB_EXAMPLES_DIR) + "/robots/" + file);
+  const int n = base.n();
+  std::vector<Scenario> out;
+  for (int l = 0; l < kBatchLanes; ++l) {
+    Scenario s = base;
+    s.controller = default_controller_params(controller, n);
+    s.simulation.duration = duration;
+    s.evaluation.settle_time = 0.5 * duration;
+    if (sampled) s.simulation.control_period = 5 * s.simulation.dt;
+    s.faults.clear();
+    FaultEvent f;
+    f.actuator = l % n;
+    f.start = 0.1 + 0.07 * l + (l % 2 ? 0.00037 : 0.0);  // odd lanes' events off the time grid: split steps
+    f.effectiveness = 0.3 + 0.05 * l;
+    f.kind = l % 3 == 0 ? FaultKind::ramp : FaultKind::step;
+    f.duration = 0.2 + 0.0011 * l;
+    f.bias = 0.1 * l;
+    s.faults.push_back(f);
+    if (l % 3 == 1) s.plant.link_mass_scale.assign(n, 1.0 + 0.03 * l);
+    if (l % 4 == 2) s.plant.base_inertia_scale = 0.9;
+    s.initial.joint_angles[0] += 0.01 * l;
+    if (noise) {
+      s.sensors.angle_noise_std = 1e-4;
+      s.sensors.rate_noise_std = 1e-3;
+      s.disturbance.noise_std = 0.05;
+      s.simulation.seed = 100 + l;
+    }
+    if (l == 5) s.actuators.torque_limit.assign(n, 2.0);
+    out.push_back(s);
+  }
+  return out;
+}
+
+// Spatial robots step in lanes too (core/loop/spatial_loop_chunk.hpp): the
+// two-arm tree under every built-in law with and without noise, continuous and
+// sampled-data; the 7-joint arm (the widest tree of the examples) under AFTC.
+TEST(Lanes, SpatialRobots) {
+  for (const std::string controller : {"aftc", "ntsmc", "ctc", "pd"})
+    for (bool sampled : {false, true})
+      expect_lanes_equal_lone(spatial_samples("dual_arm_fault.json", controller, !sampled, sampled, 0.6),
+                              "dual arm " + controller + (sampled ? " sampled" : " noise"));
+  expect_lanes_equal_lone(spatial_samples("arm7_fault.json", "aftc", true, false, 0.4), "arm7 aftc");
+}
+
+// A plugin's law on a spatial robot: called lane by lane, the plant in lanes.
+TEST(Lanes, SpatialPluginLaws) {
+  load_test_plugins();
+  for (bool sampled : {false, true})
+    expect_lanes_equal_lone(spatial_samples("dual_arm_fault.json", "plugin_ctc", true, sampled, 0.4),
+                            std::string("dual arm plugin_ctc") + (sampled ? " sampled" : ""));
+}
 
 TEST(Lanes, ALaneNextToAnySamplesAndInAnyPosition) {
   const std::vector<Scenario> batch = samples("ntsmc", FaultKind::ramp, true, false);

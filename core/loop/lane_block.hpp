@@ -1,8 +1,10 @@
-// A batch of up to kBatchLanes planar runs that step in lockstep: the plain
-// arrays (structure of arrays, [quantity][lane]) the driver (lane_simulate.cpp)
-// fills and reads, and the kernels (planar_lanes.hpp) step. This header has no
-// SIMD types: the driver is compiled for the baseline instruction set, each
-// kernel for its own (lane_kernels_*.cpp).
+// A batch of up to kBatchLanes closed-loop runs that step in lockstep: the
+// plain arrays (structure of arrays, [quantity][lane]) the driver
+// (lane_simulate.cpp) fills and reads, and the kernels step (planar_lanes.hpp
+// for planar robots; spatial_loop_chunk.hpp for spatial ones, whose plant rows
+// are in spatial_lane_block.hpp). This header has no SIMD types: the driver is
+// compiled for the baseline instruction set, each kernel for its own
+// (lane_kernels_*.cpp, spatial_lane_kernels_*.cpp).
 #pragma once
 
 #include <cstddef>
@@ -56,10 +58,27 @@ struct LaneCall {
   alignas(64) double dx[S][kBatchLanes];
 };
 
-template <int N, int S = kLaneStates<N>>
+struct SpatialTree;  // spatial_lane_block.hpp
+
+// A planar plant's rows: the body coupling masses G and inertias J of the
+// base and every link, of the lane's (scaled) plant and of its nominal model.
+// Positions and velocities: the base angle and the joint angles, and their rates.
+template <int N>
+struct PlanarRows {
+  static constexpr int Q = kLawMaxN<N> + 1;  // base + joints, at most
+  static constexpr int kPositions = Q, kVelocities = Q;
+  alignas(64) double G[Q][Q][kBatchLanes];
+  alignas(64) double J[Q][kBatchLanes];
+  alignas(64) double nominal_G[Q][Q][kBatchLanes];
+  alignas(64) double nominal_J[Q][kBatchLanes];
+};
+
+// Rows: the plant's constant rows per lane, with its kPositions and
+// kVelocities (PlanarRows, SpatialRows).
+template <int N, int S = kLaneStates<N>, class Rows = PlanarRows<N>>
 struct LaneBlock {
   static constexpr int MaxN = kLawMaxN<N>;
-  static constexpr int Q = MaxN + 1;  // base + joints, at most
+  static constexpr int P = Rows::kPositions, V = Rows::kVelocities;
   // Room for the most gains of any built-in law.
   static constexpr int kGains = built_in_law_room(MaxN).scalar_gains;
   static constexpr int kJointGains = built_in_law_room(MaxN).joint_gains;
@@ -71,18 +90,16 @@ struct LaneBlock {
   bool shared = false;     // exact, and every lane's plant equals its nominal model: one inertia matrix serves both
   int slot[3] = {0, 1, 2};  // the driver swaps the first and last after a step instead of copying
   LaneCall<N, S>* call = nullptr;  // a called law's hand-over rows
-  void* work = nullptr;            // a called law's chunk work area (LaneKernelTable::called_work_bytes)
+  void* work = nullptr;            // a chunk work area too large for the stack (the kernel table's work bytes)
+  const SpatialTree* tree = nullptr;  // a spatial robot's kinematic tree, every lane's
   // Per lane, constant over the run (from here on: rows of kBatchLanes doubles).
-  alignas(64) double G[Q][Q][kBatchLanes];
-  alignas(64) double J[Q][kBatchLanes];
-  alignas(64) double nominal_G[Q][Q][kBatchLanes];
-  alignas(64) double nominal_J[Q][kBatchLanes];
+  Rows inertial;
   alignas(64) double limit[MaxN][kBatchLanes];
   alignas(64) double gain[kGains][kBatchLanes];
   alignas(64) double joint_gain[kJointGains][MaxN][kBatchLanes];
-  // The state.
-  alignas(64) double q[Q][kBatchLanes];
-  alignas(64) double dq[Q][kBatchLanes];
+  // The state: positions, velocities, controller states.
+  alignas(64) double q[P][kBatchLanes];
+  alignas(64) double dq[V][kBatchLanes];
   alignas(64) double x[S][kBatchLanes];
   // Each lane's step length: dt, or shorter where a fault event splits a step (lane_simulate.cpp).
   alignas(64) double h[kBatchLanes];
@@ -121,7 +138,8 @@ struct LaneKernelTable {
   int width;  // lanes of one SIMD register
   Step step[kLaneLinkSlots][kBuiltInLaws.size() + 1];
   Control control[kLaneLinkSlots][kBuiltInLaws.size() + 1];
-  std::size_t called_work_bytes;  // the called law's chunk work area
+  // The chunk work area each kernel needs in the block (0: on the stack): the called law's.
+  std::size_t work_bytes[kLaneLinkSlots][kBuiltInLaws.size() + 1];
 };
 
 }  // namespace ftclab

@@ -15,7 +15,10 @@
 #include "core/faults/actuator_faults.hpp"
 #include "core/loop/lane_kernels.hpp"
 #include "core/loop/planar_lanes.hpp"
+#include "core/loop/spatial_lane_block.hpp"
+#include "core/loop/spatial_plant.hpp"
 #include "core/model/robot_model.hpp"
+#include "core/model/spatial_robot.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/signals/disturbance.hpp"
 #include "core/signals/reference.hpp"
@@ -49,18 +52,135 @@ int lane_law(const Scenario& s) {
   return k >= 0 ? k : kLaneCalledLaw;
 }
 
-// Lanes of one batch: same links, law, dt, steps and control period. N: the
-// kernels' link count (1, 2, 3 or kRuntimeLinks); S: the block's room for
+// What the driver knows of a plant: its rows in the block and its kernels,
+// where the joints sit in its positions and velocities, its initial state,
+// base angle, pose columns and divergence. A planar robot on the kernels of
+// link count N (1, 2, 3 or kRuntimeLinks):
+template <int N>
+struct PlanarLoop {
+  static constexpr int kN = N;
+  template <int S>
+  using Block = LaneBlock<N, S>;
+  using Kernels = LaneKernelTable;
+  static constexpr int kJointAngles = 1, kJointRates = 1;  // after the base angle and rate
+  static constexpr int kPoseCount = 0;                     // base_angle says it all
+  static const Kernels& kernels(SimdTarget t) { return lane_kernels(t); }
+  static Kernels::Step step(const Kernels& k, int law) { return k.step[lane_link_slot(N)][law]; }
+  static Kernels::Control control(const Kernels& k, int law) { return k.control[lane_link_slot(N)][law]; }
+  static std::size_t work_bytes(const Kernels& k, int law) { return k.work_bytes[lane_link_slot(N)][law]; }
+  static int positions(int n) { return n + 1; }
+  static int velocities(int n) { return n + 1; }
+  static std::vector<std::string> pose_columns() { return {}; }
+
+  // Lane l's plant rows, and its initial state: the base rate from zero angular momentum.
+  template <class B>
+  static void fill(B& b, int l, const Scenario& s, double* q0, double* dq0) {
+    const RobotModel plant = make_robot_model(s.robot, s.plant), nominal = make_robot_model(s.robot);
+    const int n = s.n(), q = n + 1;
+    lanes::Model<double, N> model;
+    model.n = n;
+    for (int k = 0; k < q; ++k) {
+      b.inertial.J[k][l] = plant.J[k];
+      b.inertial.nominal_J[k][l] = nominal.J[k];
+      model.J[k] = plant.J[k];
+      for (int m = 0; m < q; ++m) {
+        b.inertial.G[k][m][l] = plant.G(k, m);
+        b.inertial.nominal_G[k][m][l] = nominal.G(k, m);
+        model.G[k][m] = plant.G(k, m);
+      }
+    }
+    q0[0] = s.initial.base_angle;
+    dq0[0] = 0.0;
+    for (int i = 0; i < n; ++i) {
+      q0[i + 1] = s.initial.joint_angles[i];
+      dq0[i + 1] = s.initial.joint_rates[i];
+    }
+    lanes::Trig<double, N> trig;
+    lanes::Dyn<double, N> dyn;
+    lanes::body_trig(q0, trig, n);
+    lanes::inertia(model, trig, dyn);
+    double p = dyn.D[0][1] * dq0[1];
+    for (int i = 1; i < n; ++i) p = p + dyn.D[0][i + 1] * dq0[i + 1];
+    dq0[0] = -p / dyn.D[0][0];
+  }
+
+  // position(k) -> the lane's position k.
+  template <class Position>
+  static double base_angle(Position position) { return position(0); }
+  static void pose(const double*, double*) {}
+  template <class Position, class Velocity>
+  static bool diverged(int n, Position position, Velocity velocity) {
+    for (int k = 0; k <= n; ++k)
+      if (!(std::abs(position(k)) <= kDivergenceBound) || !(std::abs(velocity(k)) <= kDivergenceBound)) return true;
+    return false;
+  }
+};
+
+// A spatial robot (URDF), any number of joints up to kMaxLinks.
+struct SpatialLoop {
+  static constexpr int kN = kRuntimeLinks;
+  template <int S>
+  using Block = SpatialLoopBlock<S>;
+  using Kernels = SpatialLaneKernelTable;
+  static constexpr int kJointAngles = SpatialRows::kJointAngles, kJointRates = SpatialRows::kJointRates;
+  static constexpr int kQuat = SpatialLaneBlock::kQuat;
+  static constexpr int kPoseCount = 7;  // SpatialPlant::pose_columns
+  static const Kernels& kernels(SimdTarget t) { return spatial_lane_kernels(t); }
+  static LaneKernelTable::Step step(const Kernels& k, int law) { return k.step[law]; }
+  static LaneKernelTable::Control control(const Kernels& k, int law) { return k.control[law]; }
+  static std::size_t work_bytes(const Kernels& k, int law) { return k.work_bytes[law]; }
+  static int positions(int n) { return n + 7; }
+  static int velocities(int n) { return n + 6; }
+  static std::vector<std::string> pose_columns() { return SpatialPlant<Eigen::Dynamic>::pose_columns(); }
+
+  // Lane l's plant rows, and its initial state (SpatialPlant::initial: the
+  // base turned by base_angle about z, the mass centre at the origin, zero momentum).
+  template <class B>
+  static void fill(B& b, int l, const Scenario& s, double* q0, double* dq0) {
+    const SpatialRobot& robot = *s.robot.spatial;
+    b.inertial.plant.set(l, scaled(robot, s.plant));
+    b.inertial.nominal.set(l, robot);
+    SpatialPlant<Eigen::Dynamic> plant(s, false);
+    SpatialPlant<Eigen::Dynamic>::Pos x;
+    SpatialPlant<Eigen::Dynamic>::Vel v;
+    plant.initial(s, x, v);
+    std::copy(x.data(), x.data() + x.size(), q0);
+    std::copy(v.data(), v.data() + v.size(), dq0);
+  }
+
+  template <class Position>
+  static double base_angle(Position position) {
+    const double quat[4] = {position(kQuat), position(kQuat + 1), position(kQuat + 2), position(kQuat + 3)};
+    return spatial_base_angle(quat);
+  }
+  static void pose(const double* q, double* out) { spatial_pose_values(q, out); }
+  // Not finite anywhere, or a joint angle or any velocity beyond the bound
+  // (the base may travel: its position is only checked for finiteness).
+  template <class Position, class Velocity>
+  static bool diverged(int n, Position position, Velocity velocity) {
+    for (int k = 0; k < positions(n); ++k)
+      if (!std::isfinite(position(k)) || (k >= kJointAngles && !(std::abs(position(k)) <= kDivergenceBound)))
+        return true;
+    for (int k = 0; k < velocities(n); ++k)
+      if (!(std::abs(velocity(k)) <= kDivergenceBound)) return true;
+    return false;
+  }
+};
+
+// Lanes of one batch: same robot, links, law, dt, steps and control period.
+// Loop: the plant (PlanarLoop<N>, SpatialLoop); S: the block's room for
 // controller states.
-template <int N, int S>
+template <class Loop, int S>
 class LaneDriver {
  public:
-  using Block = LaneBlock<N, S>;
+  static constexpr int N = Loop::kN;
+  using Block = typename Loop::template Block<S>;
+  using Kernels = typename Loop::Kernels;
   using Vec = typename Dims<N>::VecN;
   static constexpr int MaxN = kLawMaxN<N>;
-  static constexpr int Q = MaxN + 1;  // at most
+  static constexpr int P = Block::P, V = Block::V;  // positions and velocities, at most
 
-  LaneDriver(std::span<const Scenario* const> scenarios, const LaneKernelTable& kernels, const SimOptions& options)
+  LaneDriver(std::span<const Scenario* const> scenarios, const Kernels& kernels, const SimOptions& options)
       : kernels_(kernels), options_(options), block_(std::make_unique<Block>()),
         saved_(std::make_unique<Snapshot[]>(kBatchLanes)) {
     *block_ = Block{};  // every row zero, the defaults set
@@ -71,14 +191,19 @@ class LaneDriver {
     width_ = static_cast<int>(lanes_.size());
     Block& b = *block_;
     b.n = n_;
+    if constexpr (std::is_same_v<Loop, SpatialLoop>) {
+      tree_ = std::make_unique<SpatialTree>(*s0.robot.spatial);
+      b.tree = tree_.get();
+    }
     if (law_ == kLaneCalledLaw) {
       call_ = std::make_unique<LaneCall<N, S>>();
       *call_ = LaneCall<N, S>{};
       call_->compute = &LaneDriver::compute_lanes;
       call_->context = this;
       b.call = call_.get();
-      work_.reset(static_cast<std::byte*>(
-          ::operator new(kernels.called_work_bytes, std::align_val_t{64})));
+    }
+    if (const std::size_t bytes = Loop::work_bytes(kernels, law_); bytes > 0) {
+      work_.reset(static_cast<std::byte*>(::operator new(bytes, std::align_val_t{64})));
       b.work = work_.get();
     }
     b.chunks = (width_ + kernels.width - 1) / kernels.width;
@@ -119,13 +244,13 @@ class LaneDriver {
     const bool tracing = width_ == 1 && (options_.record_trace || options_.trace_sink);
     Trace& trace = results[0].trace;
     if (tracing) {
-      trace.columns = trace_columns(n_, {}, lanes_[0]->controller->state_names());
+      trace.columns = trace_columns(n_, Loop::pose_columns(), lanes_[0]->controller->state_names());
       trace.values.reserve(static_cast<std::size_t>(options_.trace_sink ? 1 : steps / record_every + 2) *
                            trace.columns.size());
       if (options_.trace_sink) options_.trace_sink->begin(trace.columns);
     }
-    const auto step_fn = kernels_.step[lane_link_slot(N)][law_];
-    const auto control_fn = kernels_.control[lane_link_slot(N)][law_];
+    const auto step_fn = Loop::step(kernels_, law_);
+    const auto control_fn = Loop::control(kernels_, law_);
 
     signals_at(0.0, 0, 0.0);
     double tau1[MaxN][kBatchLanes];
@@ -195,11 +320,11 @@ class LaneDriver {
         }
         double e[MaxN], dq[MaxN], tau[MaxN];
         for (int i = 0; i < n(); ++i) {
-          e[i] = b.q[i + 1][l] - now.qd[i][l];
-          dq[i] = b.dq[i + 1][l];
+          e[i] = b.q[Loop::kJointAngles + i][l] - now.qd[i][l];
+          dq[i] = b.dq[Loop::kJointRates + i][l];
           tau[i] = tau1[i][l];
         }
-        lane.metrics.add(t_next, e, dq, tau, b.q[0][l]);
+        lane.metrics.add(t_next, e, dq, tau, Loop::base_angle([&](int k) { return b.q[k][l]; }));
       }
       if (active == 0) break;
     }
@@ -256,7 +381,7 @@ class LaneDriver {
     double upcoming;  // the lane's first fault event after the current time
     bool active = true;
     const bool noisy = has_noise(s);
-    double q0[Q], dq0[Q];
+    double q0[P], dq0[V];
     double x0[S], final_x[S];  // controller states at the start and at the end
     // A called law's hand-over (compute_lanes).
     ControlInput<N> in;
@@ -265,25 +390,13 @@ class LaneDriver {
   };
 
   struct Snapshot {
-    double q[Q], dq[Q], x[S], qd[MaxN], rho[MaxN];
+    double q[P], dq[V], x[S], qd[MaxN], rho[MaxN];
   };
 
   void fill_lane(int l, const Scenario& s) {
     Block& b = *block_;
     Lane& lane = *lanes_[l];
-    const RobotModel plant = make_robot_model(s.robot, s.plant), nominal = make_robot_model(s.robot);
-    lanes::Model<double, N> model;
-    model.n = n_;
-    for (int k = 0; k < q(); ++k) {
-      b.J[k][l] = plant.J[k];
-      b.nominal_J[k][l] = nominal.J[k];
-      model.J[k] = plant.J[k];
-      for (int m = 0; m < q(); ++m) {
-        b.G[k][m][l] = plant.G(k, m);
-        b.nominal_G[k][m][l] = nominal.G(k, m);
-        model.G[k][m] = plant.G(k, m);
-      }
-    }
+    Loop::fill(b, l, s, lane.q0, lane.dq0);
     const auto& limits = s.actuators.torque_limit;
     for (int i = 0; i < n(); ++i) b.limit[i][l] = limits.empty() ? INFINITY : limits[i];
     if (law_ != kLaneCalledLaw) {
@@ -292,20 +405,6 @@ class LaneDriver {
       for (std::size_t k = 0; k < names.joint.size(); ++k)
         for (int i = 0; i < n(); ++i) b.joint_gain[k][i][l] = s.controller.gain(names.joint[k])[i];
     }
-    // Initial state: the base rate from zero angular momentum.
-    lane.q0[0] = s.initial.base_angle;
-    lane.dq0[0] = 0.0;
-    for (int i = 0; i < n(); ++i) {
-      lane.q0[i + 1] = s.initial.joint_angles[i];
-      lane.dq0[i + 1] = s.initial.joint_rates[i];
-    }
-    lanes::Trig<double, N> trig;
-    lanes::Dyn<double, N> dyn;
-    lanes::body_trig(lane.q0, trig, n_);
-    lanes::inertia(model, trig, dyn);
-    double p = dyn.D[0][1] * lane.dq0[1];
-    for (int i = 1; i < n(); ++i) p = p + dyn.D[0][i + 1] * lane.dq0[i + 1];
-    lane.dq0[0] = -p / dyn.D[0][0];
     ControllerState x0;
     lane.controller->initial_state(x0);
     const int states = static_cast<int>(x0.size());
@@ -321,17 +420,15 @@ class LaneDriver {
   void restore_initial(int l) {
     Block& b = *block_;
     const Lane& lane = *lanes_[l];
-    for (int k = 0; k < q(); ++k) {
-      b.q[k][l] = lane.q0[k];
-      b.dq[k][l] = lane.dq0[k];
-    }
+    for (int k = 0; k < positions(); ++k) b.q[k][l] = lane.q0[k];
+    for (int k = 0; k < velocities(); ++k) b.dq[k][l] = lane.dq0[k];
     for (int k = 0; k < states_; ++k) b.x[k][l] = lane.x0[k];
   }
 
   // Copies every per-lane value of lane `from` to lane `to`.
   void copy_lane(int from, int to) {
     // The block is rows of kBatchLanes doubles (and a few scalars before them).
-    auto* base = reinterpret_cast<double*>(&block_->G[0][0][0]);
+    auto* base = reinterpret_cast<double*>(&block_->inertial);
     auto* end = reinterpret_cast<double*>(block_.get() + 1);
     for (double* row = base; row + kBatchLanes <= end; row += kBatchLanes) row[to] = row[from];
   }
@@ -452,26 +549,20 @@ class LaneDriver {
     const Block& b = *block_;
     for (int k = 0; k < states_; ++k)
       if (!std::isfinite(b.x[k][l])) return true;
-    for (int k = 0; k < q(); ++k)
-      if (!(std::abs(b.q[k][l]) <= kDivergenceBound) || !(std::abs(b.dq[k][l]) <= kDivergenceBound)) return true;
-    return false;
+    return Loop::diverged(n(), [&](int k) { return b.q[k][l]; }, [&](int k) { return b.dq[k][l]; });
   }
 
   void restore(int l, const Snapshot& s) {
     Block& b = *block_;
-    for (int k = 0; k < q(); ++k) {
-      b.q[k][l] = s.q[k];
-      b.dq[k][l] = s.dq[k];
-    }
+    for (int k = 0; k < positions(); ++k) b.q[k][l] = s.q[k];
+    for (int k = 0; k < velocities(); ++k) b.dq[k][l] = s.dq[k];
     for (int k = 0; k < states_; ++k) b.x[k][l] = s.x[k];
   }
 
   void snapshot(int l, Snapshot& s) const {
     const Block& b = *block_;
-    for (int k = 0; k < q(); ++k) {
-      s.q[k] = b.q[k][l];
-      s.dq[k] = b.dq[k][l];
-    }
+    for (int k = 0; k < positions(); ++k) s.q[k] = b.q[k][l];
+    for (int k = 0; k < velocities(); ++k) s.dq[k] = b.dq[k][l];
     for (int k = 0; k < states_; ++k) s.x[k] = b.x[k][l];
     for (int i = 0; i < n(); ++i) {
       s.qd[i] = b.sig[b.slot[0]].qd[i][l];
@@ -518,11 +609,15 @@ class LaneDriver {
   void emit(Trace& trace, double t, const Snapshot& at, int l, const double (&tau)[MaxN][kBatchLanes]) {
     double tau_l[MaxN];
     for (int i = 0; i < n(); ++i) tau_l[i] = tau[i][l];
+    double pose[Loop::kPoseCount + 1];
+    Loop::pose(at.q, pose);
     TraceRow row;
     row.t = t;
-    row.base_angle = at.q[0];
-    row.q = at.q + 1;
-    row.dq = at.dq + 1;
+    row.base_angle = Loop::base_angle([&](int k) { return at.q[k]; });
+    row.pose = pose;
+    row.pose_count = Loop::kPoseCount;
+    row.q = at.q + Loop::kJointAngles;
+    row.dq = at.dq + Loop::kJointRates;
     row.q_ref = at.qd;
     row.tau = tau_l;
     row.rho = at.rho;
@@ -535,7 +630,7 @@ class LaneDriver {
     trace.values.clear();  // keeps its capacity: no allocation per row
   }
 
-  const LaneKernelTable& kernels_;
+  const Kernels& kernels_;
   SimOptions options_;
   std::unique_ptr<Block> block_;
   std::unique_ptr<Snapshot[]> saved_;  // split steps: the lanes that sit a round out
@@ -544,11 +639,13 @@ class LaneDriver {
   struct AlignedDelete {
     void operator()(std::byte* p) const { ::operator delete(p, std::align_val_t{64}); }
   };
-  std::unique_ptr<std::byte, AlignedDelete> work_;  // a called law's chunk work area
+  std::unique_ptr<std::byte, AlignedDelete> work_;  // the chunks' work area, when too large for the stack
+  std::unique_ptr<SpatialTree> tree_;               // a spatial robot's tree, every lane's
   int n_ = 0;  // links
-  // Links, and base + links: compile-time constants for fixed N, so that loops unroll.
+  // Links, positions and velocities: compile-time constants for fixed N, so that loops unroll.
   int n() const { return lanes::links<N>(n_); }
-  int q() const { return n() + 1; }
+  int positions() const { return Loop::positions(n()); }
+  int velocities() const { return Loop::velocities(n()); }
   int width_ = 0, padded_ = 0, law_ = 0, states_ = 0;
   Vec qd_, dqd_, ddqd_, d_;       // one lane's signals, reused
   int reference_leader_[kBatchLanes], disturbance_leader_[kBatchLanes];  // the lane whose phases a lane uses
@@ -556,14 +653,19 @@ class LaneDriver {
   double disturbance_s_[kBatchLanes][SinusoidBank::kMaxWaves], disturbance_c_[kBatchLanes][SinusoidBank::kMaxWaves];
 };
 
-// Calls f.template operator()<N, S>() with the kernels' link count N for n
-// links and the block's room S for the law's states.
+// Calls f.template operator()<Loop, S>() with the plant and kernels that run
+// `s`, and the block's room S for its law's states.
 template <class F>
-decltype(auto) dispatch_lane_kernels(int n, int law, F&& f) {
-  const auto with = [&]<int N>() { return f.template operator()<N, kLaneStates<N>>(); };
+decltype(auto) dispatch_lane_kernels(const Scenario& s, F&& f) {
+  const bool called = lane_law(s) == kLaneCalledLaw;
+  if (s.robot.is_spatial()) {
+    if (called) return f.template operator()<SpatialLoop, kMaxCalledLawStates>();
+    return f.template operator()<SpatialLoop, kLaneStates<kRuntimeLinks>>();
+  }
+  const auto with = [&]<int N>() { return f.template operator()<PlanarLoop<N>, kLaneStates<N>>(); };
   // A called law runs on the run-time link count's kernels for any n (planar_lanes.hpp).
-  if (law == kLaneCalledLaw) return f.template operator()<kRuntimeLinks, kMaxCalledLawStates>();
-  switch (n) {
+  if (called) return f.template operator()<PlanarLoop<kRuntimeLinks>, kMaxCalledLawStates>();
+  switch (s.n()) {
     case 1: return with.template operator()<1>();
     case 2: return with.template operator()<2>();
     case 3: return with.template operator()<3>();
@@ -573,16 +675,14 @@ decltype(auto) dispatch_lane_kernels(int n, int law, F&& f) {
 
 }  // namespace
 
-bool runs_in_lanes(const Scenario& s) { return !s.robot.is_spatial() && s.n() >= 1 && s.n() <= kMaxLinks; }
-
 bool runs_on_fixed_lane_kernels(const Scenario& s) {
-  return runs_in_lanes(s) && s.n() <= kLaneFixedLinks && built_in_law_index(s.controller.type) >= 0;
+  return !s.robot.is_spatial() && s.n() <= kLaneFixedLinks && built_in_law_index(s.controller.type) >= 0;
 }
 
 SimResult simulate_lone(const Scenario& s, const SimOptions& options) {
   const Scenario* one[] = {&s};
-  return dispatch_lane_kernels(s.n(), lane_law(s), [&]<int N, int S>() {
-    return std::move(LaneDriver<N, S>(one, lane_kernels(SimdTarget::scalar), options).run()[0]);
+  return dispatch_lane_kernels(s, [&]<class Loop, int S>() {
+    return std::move(LaneDriver<Loop, S>(one, Loop::kernels(SimdTarget::scalar), options).run()[0]);
   });
 }
 
@@ -592,32 +692,30 @@ std::vector<BatchRun> simulate_batch(std::span<const Scenario* const> scenarios,
   SimOptions untraced = options;
   untraced.record_trace = false;
   untraced.trace_sink = nullptr;
-  // Batch shape -> the scenarios of that shape, in order.
-  std::map<std::tuple<int, std::string, double, long long, double>, std::vector<std::size_t>> shapes;
+  // Batch shape -> the scenarios of that shape, in order. A spatial robot's
+  // lanes share its tree: the robot read from one URDF (its pointer).
+  using Shape = std::tuple<const SpatialRobot*, int, std::string, double, long long, double>;
+  std::map<Shape, std::vector<std::size_t>> shapes;
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
     const Scenario& s = *scenarios[i];
     try {
       if (validated == Validated::no) validate(s);
-      if (runs_in_lanes(s)) {
-        shapes[{s.n(), s.controller.type, s.simulation.dt, s.steps(), s.simulation.control_period}].push_back(i);
-        continue;
-      }
-      out[i].result = simulate_validated(s, untraced);
+      shapes[{s.robot.spatial.get(), s.n(), s.controller.type, s.simulation.dt, s.steps(), s.simulation.control_period}]
+          .push_back(i);
     } catch (const std::exception& e) {
       out[i].error = message_of(e);
     } catch (...) {
       out[i].error = "unknown exception";
     }
   }
-  const LaneKernelTable& kernels = lane_kernels(target);
   for (const auto& [shape, members] : shapes) {
     for (std::size_t b0 = 0; b0 < members.size(); b0 += kBatchLanes) {
       const std::size_t b1 = std::min(members.size(), b0 + kBatchLanes);
       std::vector<const Scenario*> batch;
       for (std::size_t j = b0; j < b1; ++j) batch.push_back(scenarios[members[j]]);
       try {
-        std::vector<SimResult> r = dispatch_lane_kernels(std::get<0>(shape), lane_law(*batch[0]), [&]<int N, int S>() {
-          return LaneDriver<N, S>(batch, kernels, untraced).run();
+        std::vector<SimResult> r = dispatch_lane_kernels(*batch[0], [&]<class Loop, int S>() {
+          return LaneDriver<Loop, S>(batch, Loop::kernels(target), untraced).run();
         });
         for (std::size_t j = b0; j < b1; ++j) out[members[j]].result = std::move(r[j - b0]);
       } catch (...) {

@@ -12,6 +12,7 @@
 #include <cstddef>
 
 #include "core/loop/lane_block.hpp"
+#include "core/loop/lane_loop_parts.hpp"
 #include "core/simd/lane_ops.hpp"
 #include "core/loop/rk4.hpp"
 
@@ -245,27 +246,13 @@ FTCLAB_LANE_INLINE void solve(const Dyn<T, N>& d, int links_n, const T* h, const
   ddq[0] = -(s + h[0]) * d.inv_d11;
 }
 
-// A law called lane by lane through the block's callback (a registered
-// controller outside the built-in list, a plugin: its C ABI is per sample).
-// It has no gains in the block (the controller holds its own).
-template <class T, int N>
-struct LaneCalledLaw {
-  static constexpr std::array<const char*, 0> kScalarGains{};
-  static constexpr std::array<const char*, 0> kJointGains{};
-  using Gains = LawGains<T, N, 0, 0>;
-};
-
-template <template <class, int> class LawT>
-inline constexpr bool kCalledPerLane = false;
-template <>
-inline constexpr bool kCalledPerLane<LaneCalledLaw> = true;
-
 // One lane chunk of a LaneBlock: loads its constants, steps, stores.
 template <class T, int N, template <class, int> class LawT, int S>
 class Chunk {
  public:
   using Law = LawT<T, N>;
   using Block = LaneBlock<N, S>;
+  using Scalar = T;
   using L = Lanes<T>;
   static constexpr int MaxN = kLawMaxN<N>;
   static constexpr int MaxQ = MaxN + 1;
@@ -281,11 +268,11 @@ class Chunk {
     const int q = n() + 1;
     plant_.n = nominal_.n = n();
     for (int k = 0; k < q; ++k) {
-      plant_.J[k] = ld(b.J[k]);
-      nominal_.J[k] = ld(b.nominal_J[k]);
+      plant_.J[k] = ld(b.inertial.J[k]);
+      nominal_.J[k] = ld(b.inertial.nominal_J[k]);
       for (int l = 0; l < q; ++l) {
-        plant_.G[k][l] = ld(b.G[k][l]);
-        nominal_.G[k][l] = ld(b.nominal_G[k][l]);
+        plant_.G[k][l] = ld(b.inertial.G[k][l]);
+        nominal_.G[k][l] = ld(b.inertial.nominal_G[k][l]);
       }
     }
     for (int i = 0; i < n(); ++i) limit_[i] = ld(b.limit[i]);
@@ -356,7 +343,7 @@ class Chunk {
     in.M = model->M;
     in.C = C;
     if constexpr (kCalledPerLane<LawT>) {
-      call_lanes(at, in, x.x, tau, dx);
+      call_lanes(*b_.call, lane_, states_, at, in, x.x, tau, dx);
     } else {
       Law::compute(gains_, in, x.x, tau, dx);
     }
@@ -381,11 +368,8 @@ class Chunk {
       body_trig(x.q, trig, n);
     }
     T f[MaxN];
-    for (int i = 0; i < n; ++i) {
-      const T lo = -limit_[i];
-      const T saturated = select(tau[i] < lo, lo, select(limit_[i] < tau[i], limit_[i], tau[i]));
-      f[i] = ld(sig.rho[i]) * saturated + ld(sig.bias[i]) + ld(sig.disturbance[i]) + noise_d_[i];
-    }
+    for (int i = 0; i < n; ++i)
+      f[i] = actuated_torque(tau[i], limit_[i], ld(sig.rho[i]), ld(sig.bias[i]), ld(sig.disturbance[i]), noise_d_[i]);
     // The plant's trigonometry is in trig; its inertia matrix is in dyn when shared.
     if (held != nullptr || !b_.shared) inertia(plant_, trig, dyn);
     T h[MaxQ];
@@ -428,6 +412,16 @@ class Chunk {
     T dx[S];
   };
 
+  // The chunk of lanes lane .. lane + width - 1 for the kernels of lane_loop_parts.hpp.
+  static Chunk at(const Block& b, int lane, Work&) { return Chunk(b, lane); }
+
+  // Sampled-data control: torque and state derivative at x with the signals of the step's start.
+  void sampled_control(const State& x, T* tau, T* dx) const {
+    Trig<T, N> trig;
+    Dyn<T, N> dyn;
+    control(0, x, tau, dx, trig, dyn);
+  }
+
   // One RK4 step of x over the block's step length; tau1 receives the first
   // stage's torque (continuous control).
   void step(State& x, bool held_torque, T* tau1, Rk4Scratch<Interval>& scratch) const {
@@ -452,28 +446,6 @@ class Chunk {
     else return Law::state_size(links<N>(b.n));
   }
 
-  // A called law: the chunk's inputs to the block's call rows, the callback
-  // for each of its lanes, the torque and state rates back.
-  void call_lanes(int at, const LawInput<T, N>& in, const T* x, T* tau, T* dx) const {
-    LaneCall<N, S>& c = *b_.call;
-    const int n = this->n();
-    for (int i = 0; i < n; ++i) {
-      L::store(in.qr[i], c.qr[i] + lane_);
-      L::store(in.dqr[i], c.dqr[i] + lane_);
-      L::store(in.qd[i], c.qd[i] + lane_);
-      L::store(in.dqd[i], c.dqd[i] + lane_);
-      L::store(in.ddqd[i], c.ddqd[i] + lane_);
-    }
-    for (int k = 0; k < n * n; ++k) {
-      L::store(in.M[k], c.M[k] + lane_);
-      L::store(in.C[k], c.C[k] + lane_);
-    }
-    for (int k = 0; k < states_; ++k) L::store(x[k], c.x[k] + lane_);
-    c.compute(c.context, lane_, L::width, at);
-    for (int i = 0; i < n; ++i) tau[i] = L::load(c.tau[i] + lane_);
-    for (int k = 0; k < states_; ++k) dx[k] = L::load(c.dx[k] + lane_);
-  }
-
   const Block& b_;
   int lane_;
   int n_;
@@ -483,55 +455,6 @@ class Chunk {
   typename Law::Gains gains_;
   T noise_d_[MaxN], noise_q_[MaxN], noise_dq_[MaxN];
 };
-
-// A chunk's work area: on the stack, or the block's for a called law.
-template <class C, class Block, class F>
-FTCLAB_LANE_INLINE void with_work(Block& b, F&& f) {
-  if constexpr (sizeof(typename C::Work) > kStackWorkBytes) {
-    f(*static_cast<typename C::Work*>(b.work));
-  } else {
-    typename C::Work w;
-    f(w);
-  }
-}
-
-// One RK4 step of every lane chunk of the block.
-template <class T, int N, template <class, int> class LawT, int S>
-void step_block(void* block, bool held) {
-  using C = Chunk<T, N, LawT, S>;
-  auto& b = *static_cast<LaneBlock<N, S>*>(block);
-  with_work<C>(b, [&](typename C::Work& w) {
-    for (int c = 0; c < b.chunks; ++c) {
-      const C chunk(b, c * Lanes<T>::width);
-      chunk.load(w.x);
-      T tau1[C::MaxN];
-      chunk.step(w.x, held, tau1, w.rk);
-      chunk.store(w.x, b);
-      if (!held)
-        for (int i = 0; i < chunk.n(); ++i) chunk.st(tau1[i], b.tau[i]);
-    }
-  });
-}
-
-// Sampled-data control: torque and state derivative at the block's state with
-// the signals of the step's start.
-template <class T, int N, template <class, int> class LawT, int S>
-void control_block(void* block) {
-  using C = Chunk<T, N, LawT, S>;
-  auto& b = *static_cast<LaneBlock<N, S>*>(block);
-  with_work<C>(b, [&](typename C::Work& w) {
-    for (int c = 0; c < b.chunks; ++c) {
-      const C chunk(b, c * Lanes<T>::width);
-      chunk.load(w.x);
-      T tau[C::MaxN];
-      Trig<T, N> trig;
-      Dyn<T, N> dyn;
-      chunk.control(0, w.x, tau, w.dx, trig, dyn);
-      for (int i = 0; i < chunk.n(); ++i) chunk.st(tau[i], b.tau[i]);
-      for (int k = 0; k < chunk.states(); ++k) chunk.st(w.dx[k], b.dx[k]);
-    }
-  });
-}
 
 // The kernels of one link count (N = 1, 2, 3 or kRuntimeLinks) on lane type T:
 // every built-in law in kBuiltInLaws' order, then (kRuntimeLinks) the called law.
@@ -544,17 +467,18 @@ void fill_lane_kernels(LaneKernelTable& t) {
   static_assert(Law<T, N>::kScalarGains.size() <= LaneBlock<N>::kGains, #name ": more scalar gains than a lane block holds"); \
   static_assert(Law<T, N>::kJointGains.size() <= LaneBlock<N>::kJointGains, #name ": more per-joint gains than a lane block holds"); \
   static_assert(Law<T, N>::state_size(kLawMaxN<N>) <= S, #name ": more controller states than a lane block holds");   \
-  t.step[slot][k] = &step_block<T, N, Law, S>;                                                                            \
-  t.control[slot][k] = &control_block<T, N, Law, S>;                                                                      \
+  t.step[slot][k] = &step_chunks<Chunk<T, N, Law, S>>;                                                                          \
+  t.control[slot][k] = &control_chunks<Chunk<T, N, Law, S>>;                                                                    \
+  t.work_bytes[slot][k] = kBlockWorkBytes<Chunk<T, N, Law, S>>;                                                                 \
   ++k;
   FTCLAB_BUILT_IN_LAWS(FTCLAB_LANE_LAW)
 #undef FTCLAB_LANE_LAW
   // A called law runs on the run-time link count's kernels for any n: its own
   // per-lane call costs more than the fixed sizes' unrolling would save.
   if constexpr (N == kRuntimeLinks) {
-    t.step[slot][kLaneCalledLaw] = &step_block<T, N, LaneCalledLaw, kMaxCalledLawStates>;
-    t.control[slot][kLaneCalledLaw] = &control_block<T, N, LaneCalledLaw, kMaxCalledLawStates>;
-    t.called_work_bytes = sizeof(typename Chunk<T, N, LaneCalledLaw, kMaxCalledLawStates>::Work);
+    t.step[slot][kLaneCalledLaw] = &step_chunks<Chunk<T, N, LaneCalledLaw, kMaxCalledLawStates>>;
+    t.control[slot][kLaneCalledLaw] = &control_chunks<Chunk<T, N, LaneCalledLaw, kMaxCalledLawStates>>;
+    t.work_bytes[slot][kLaneCalledLaw] = kBlockWorkBytes<Chunk<T, N, LaneCalledLaw, kMaxCalledLawStates>>;
   }
 }
 

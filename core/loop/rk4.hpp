@@ -1,7 +1,8 @@
 // The classical fourth-order Runge-Kutta step, written once for every closed
 // loop, apart from the system it steps (odeint's design): a chunk of planar
-// lanes (core/loop/planar_lanes.hpp, arrays of SIMD batches or of double)
-// and a lone spatial run (simulate.cpp, Eigen vectors of double) each bring a System,
+// lanes (core/loop/planar_lanes.hpp) and one of spatial lanes
+// (core/loop/spatial_loop_chunk.hpp), arrays of SIMD batches or of double,
+// each bring a System,
 //
 //   using Scalar, State, Rates;
 //   void rates(Rk4Stage at, const State& x, Rates& k);

@@ -72,6 +72,19 @@ struct SpatialInertialRows {
   }
 };
 
+// A spatial plant's rows in a closed-loop LaneBlock: the masses and inertias
+// of the lane's (scaled) plant and of its nominal model. Positions and
+// velocities as in SpatialLaneBlock below: x = (r, Q, q), v = (nu_b, qdot).
+struct SpatialRows {
+  static constexpr int kPositions = kSpatialMaxPos, kVelocities = kSpatialMaxVel;
+  static constexpr int kJointAngles = 7, kJointRates = 6;  // where q and qdot start
+  SpatialInertialRows plant, nominal;
+};
+// The closed loop of spatial robots: any number of joints up to kMaxLinks,
+// room for S controller states.
+template <int S>
+using SpatialLoopBlock = LaneBlock<kRuntimeLinks, S, SpatialRows>;
+
 // What the spatial kernels read and write for a batch. Positions x = (r, Q, q):
 // base origin in the world [m], base attitude as a unit quaternion (w, x, y,
 // z), joint angles; velocities v = (nu_b, qdot): the base twist in base axes
@@ -112,6 +125,12 @@ struct SpatialLaneKernelTable {
   Kernel position_rate;    // (x, v) -> rate
   Kernel normalize;        // x's quaternion to unit length
   Kernel held_step;        // one RK4 step of length h of the plant under the torques tau, x and v in place
+  // The closed loop over a SpatialLoopBlock, as LaneKernelTable's step and
+  // control for planar robots: each built-in law in kBuiltInLaws' order, then
+  // the called law (kLaneCalledLaw), and the block work area each needs.
+  LaneKernelTable::Step step[kBuiltInLaws.size() + 1];
+  LaneKernelTable::Control control[kBuiltInLaws.size() + 1];
+  std::size_t work_bytes[kBuiltInLaws.size() + 1];
 };
 
 enum class SimdTarget;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "core/loop/spatial_lane_plant.hpp"
+#include "core/loop/spatial_loop_chunk.hpp"
 #include "core/loop/spatial_lanes.hpp"
 
 namespace ftclab::lanes {
@@ -149,6 +150,7 @@ SpatialLaneKernelTable make_spatial_lane_kernels() {
   t.position_rate = &spatial_position_rate_block<T>;
   t.normalize = &spatial_normalize_block<T>;
   t.held_step = &spatial_held_step_block<T>;
+  fill_spatial_loop_kernels<T>(t);
   return t;
 }
 

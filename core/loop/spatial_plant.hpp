@@ -1,4 +1,6 @@
-// The spatial free-floating plant for the simulator (simulate.cpp).
+// The spatial free-floating plant on Eigen: the initial state, pose and
+// invariants of a spatial run (the lane driver, core/loop/lane_simulate.cpp)
+// and the reference the lane plant (spatial_lane_plant.hpp) is tested against.
 // Positions (r, Q, q): the base origin in the world [m], the base attitude as a
 // unit quaternion (w, x, y, z), the joint angles. Velocities (nu_b, qdot): the
 // base twist in base axes (omega; velocity of the base origin) and the joint
@@ -15,6 +17,21 @@
 #include "core/scenario/scenario.hpp"
 
 namespace ftclab {
+
+// The base's rotation angle from the world axes, in [-pi, pi], from its
+// quaternion (w, x, y, z): negative when the rotation axis points below the
+// x-y plane, so that a rotation about z is theta0 of the planar model.
+inline double spatial_base_angle(const double* quat) {
+  const double w = quat[0];
+  const double angle = 2.0 * std::atan2(std::sqrt(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]), std::abs(w));
+  return (w < 0 ? -quat[3] : quat[3]) < 0 ? -angle : angle;
+}
+
+// The pose columns' values (SpatialPlant::pose_columns) from positions (r, Q, q).
+inline void spatial_pose_values(const double* x, double* out) {
+  for (int i = 0; i < 4; ++i) out[i] = x[3 + i];
+  for (int i = 0; i < 3; ++i) out[4 + i] = x[i];
+}
 
 template <int N>
 class SpatialPlant {
@@ -78,32 +95,9 @@ class SpatialPlant {
   // RK4 keeps |Q| = 1 only to its order: renormalised after each step.
   static void normalize(Pos& x) { x.template segment<4>(kQuat).normalize(); }
 
-  // The base's rotation angle from the world axes, in [-pi, pi]: negative
-  // when the rotation axis points below the x-y plane, so that a rotation
-  // about z is theta0 of the planar model.
-  static double base_angle(const Pos& x) {
-    const double w = x[kQuat];
-    const double angle = 2.0 * std::atan2(x.template segment<3>(kQuat + 1).norm(), std::abs(w));
-    return (w < 0 ? -x[kQuat + 3] : x[kQuat + 3]) < 0 ? -angle : angle;
-  }
-
-  bool diverged(const Pos& x, const Vel& v, double bound) const {
-    if (!x.allFinite()) return true;
-    for (int i = 0; i < n(); ++i)
-      if (!(std::abs(x[kJoints + i]) <= bound)) return true;
-    for (int i = 0; i < v.size(); ++i)
-      if (!(std::abs(v[i]) <= bound)) return true;
-    return false;
-  }
-
   static std::vector<std::string> pose_columns() {
     return {"base_qw", "base_qx", "base_qy", "base_qz", "base_x", "base_y", "base_z"};
   }
-  static void pose_values(const Pos& x, std::vector<double>& out) {
-    for (int i = 0; i < 4; ++i) out.push_back(x[kQuat + i]);
-    for (int i = 0; i < 3; ++i) out.push_back(x[i]);
-  }
-
   // Kinetic energy and the total momentum in world axes about the world
   // origin (angular; linear), for the invariant tests.
   double energy(const Pos& x, const Vel& v) {

@@ -26,9 +26,10 @@ struct SimOptions {
 
 inline constexpr long long kCancelCheckSteps = 1024;
 
-// What every simulator (core/loop/simulate.cpp's and the lanes',
-// core/loop/lane_simulate.cpp) shares: a run diverges once |q_i| or |qdot_i|
-// exceeds this bound [rad, rad/s], or a controller state is not finite.
+// A run diverges once a joint angle or rate (and a planar base angle or
+// rate, a spatial base twist) exceeds this bound [rad, rad/s, m/s], a
+// position is not finite, or a controller state is not finite
+// (core/loop/lane_simulate.cpp).
 inline constexpr double kDivergenceBound = 1e3;
 // The noise streams of one run: the draw for joint i at step k is
 // random_normal(seed, stream + i, k) (core/util/random.hpp).

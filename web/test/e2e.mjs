@@ -13,6 +13,7 @@ import { chromium } from 'playwright-core';
 import { normaliseTrace, faultTimes, rowAt } from '../src/js/trace.js';
 import { scaleColor, SUCCESS_SCALE } from '../src/js/plots.js';
 import { paretoFixtureSpec } from './fixtures/pareto-fixture-spec.mjs';
+import { compareEnergySpec } from './fixtures/compare-fixture-spec.mjs';
 import { subsetFixtureSpec, importanceFixtureSpec, sobolFixtureSpec } from './fixtures/reliability-fixture-spec.mjs';
 import { csvObjects } from '../src/js/csv.js';
 import { num, sci, interval } from '../src/js/format.js';
@@ -236,6 +237,37 @@ async function waitReady(page, sel, timeout = DEADLINE_MS) {
   await page.waitForSelector(`${sel}[data-state]`, { timeout });
   const state = await page.getAttribute(sel, 'data-state');
   if (state !== 'ready') throw new Error(`${sel} ended in state ${state}: ${await page.textContent(sel)}`);
+}
+
+// A running job's live history (live-progress.js): at least 2 points drawn while it runs, then
+// more, with the rate in its progress unit; cancelled, its view shows the wall time.
+async function checkLiveGrowth(page, kind, spec, unit, what) {
+  const res = await fetch(`${server.url}/api/v1/jobs`, { method: 'POST', headers: { 'Content-Type': 'application/json' },
+    body: JSON.stringify({ kind, name: `e2e live ${kind}`, spec }) });
+  const job = await res.json();
+  if (!check(res.status === 201, `a long ${kind} job is accepted`, JSON.stringify(job))) return;
+  await page.goto(`${server.url}/#/job/${job.id}`);
+  const live = () => page.evaluate(() => {
+    const p = document.querySelector('[data-role=live-progress]'), gd = document.getElementById('plot-live');
+    if (!p || !gd || !gd.data) return null;
+    return { status: p.dataset.status, points: Number(p.dataset.points), drawn: Math.max(0, ...gd.data.map((t) => (t.x || []).length)) };
+  });
+  const grown = (min) => page.waitForFunction((n) => {
+    const p = document.querySelector('[data-role=live-progress]'), gd = document.getElementById('plot-live');
+    return p && gd && gd.data && p.dataset.status === 'running' && Number(p.dataset.points) >= n && gd.data.some((t) => (t.x || []).length >= 2);
+  }, min, { timeout: DEADLINE_MS, polling: 200 }).then(() => true, () => false);
+  const first = (await grown(2)) ? await live() : null;
+  check(first && first.status === 'running' && first.drawn >= 2, `${kind}: the live history shows ≥ 2 points while the job runs`, JSON.stringify(first));
+  const second = first && (await grown(first.points + 1)) ? await live() : null;
+  check(second && second.status === 'running' && second.points > first.points, `${kind}: the live history grows (${first?.points} → ${second?.points} ${what})`, JSON.stringify(second));
+  const rate = await page.textContent('[data-role=job-rate]').catch(() => '');
+  check(new RegExp(`^rate [\\d.e+-]+ ${unit}/s · ETA`).test(rate), `${kind}: the rate is in ${unit}/s`, rate);
+  await shot(page, `05c-live-${kind}`, false);
+  await fetch(`${server.url}/api/v1/jobs/${job.id}/cancel`, { method: 'POST' });
+  await page.waitForSelector('.job-view:is([data-state=ready], [data-state=error])', { timeout: DEADLINE_MS });
+  const wall = await page.textContent('[data-role=job-wall]').catch(() => '');
+  check(/^wall time (<1 s|\d)/.test(wall) && await page.textContent('[data-role=job-status]') === 'cancelled',
+    `${kind}: the cancelled job shows its wall time`, wall);
 }
 
 // The Submit view's editor (CodeMirror), through its test hook window.ftclabEditor.
@@ -609,6 +641,17 @@ try {
       check(/≥ \d/.test(table), 'validation success with its 95% lower bound', table);
     }
     await shot(page, '05-tuning');
+    // "Use these gains": Submit opens on a campaign of the tuning campaign with the best gains on its scenario's controller.
+    const tuneResult = await (await fetch(`${server.url}/api/v1/jobs/${tune.id}/result`)).json();
+    await page.click('.tuning-view [data-role=use-gains]');
+    await page.waitForFunction(() => location.hash === '#/submit');
+    await waitSpec(page, /"gains"/);
+    await settled(page);
+    const tunedCampaign = JSON.parse(await specText(page));
+    check(await page.inputValue('[data-role=kind]') === 'montecarlo' && tunedCampaign.samples === tuneResult.spec.validation_samples &&
+      Object.entries(tuneResult.best.gains).every(([g, v]) => tunedCampaign.scenario.controller.gains[g] === v),
+    'the tuning view\'s "use these gains" opens Submit with a campaign on the best gains', JSON.stringify(tunedCampaign.scenario?.controller));
+    if (!useMock) check(await page.getAttribute('[data-role=validation]', 'data-state') === 'valid', 'that campaign spec is valid', await page.textContent('[data-role=validation]'));
   } else {
     log(`NOTE: the server refused the tune job (${tune.error}); the tuning view is checked against the mock only, ` +
       'and a simulation job\'s view below (reproduction) stands in');
@@ -852,6 +895,36 @@ try {
     const pairedRows = await page.$$eval('.compare-view table.paired tr', (rows) => rows.length - 1);
     check(pairedRows === 2, 'the paired table has the pair, initial and tuned', String(pairedRows));
     await shot(page, '05a-compare');
+    // The gains, initial and tuned, of every contender; "use these gains" opens a campaign of the tuned contenders.
+    const cmpResult = await (await fetch(`${server.url}/api/v1/jobs/${cmp.id}/result`)).json();
+    const gainCells = await page.$$eval('.compare-view table.gains tbody tr', (rows) => rows.map((r) => [...r.children].map((c) => c.textContent)));
+    const tunedNames = spec.contenders.flatMap((c) => c.parameters.map((p) => `${c.controller}/${p.name}`));
+    check(JSON.stringify(gainCells.map((r) => `${r[0]}/${r[1]}`)) === JSON.stringify(tunedNames) &&
+      gainCells.every((r) => { const c = cmpResult.contenders.find((x) => x.controller === r[0]); return r[2] === num(c.initial.gains[r[1]], 4) && r[3] === num(c.tuned.gains[r[1]], 4); }),
+    'the compare view shows every contender\'s initial and tuned gains', JSON.stringify(gainCells));
+    await page.click('.compare-view [data-role=use-gains]');
+    await page.waitForFunction(() => location.hash === '#/submit');
+    await waitSpec(page, /_tuned/);
+    await settled(page);
+    const both = JSON.parse(await specText(page));
+    check(await page.inputValue('[data-role=kind]') === 'montecarlo' && both.samples === 12 &&
+      JSON.stringify(both.controllers) === JSON.stringify(cmpResult.contenders.map((c) => c.contender)) &&
+      JSON.stringify(both.controllers.map((c) => c.name)) === '["aftc_tuned","pd_tuned"]',
+    '"use these gains" of a compare opens Submit with one campaign of the tuned contenders, named', JSON.stringify(both.controllers));
+    check(await page.getAttribute('[data-role=validation]', 'data-state') === 'valid', 'the server accepts that campaign spec', await page.textContent('[data-role=validation]'));
+    await shot(page, '05a-compare-use-gains', false);
+
+    // A compare tuned for control energy: pd's objective improves while its success falls, and the view warns.
+    const energy = compareEnergySpec(JSON.parse(fs.readFileSync(path.join(here, '..', '..', 'examples', 'compare', 'paper-controllers.json'), 'utf8')));
+    const er = await (await fetch(`${server.url}/api/v1/jobs`, { method: 'POST', headers: { 'Content-Type': 'application/json' },
+      body: JSON.stringify({ kind: 'compare', name: 'e2e compare energy', spec: energy }) })).json();
+    await page.goto(`${server.url}/#/job/${er.id}`);
+    await waitReady(page, '.job-view', DEADLINE_MS);
+    const warned = await page.$$eval('.compare-view [data-role=tuning-warnings] li', (els) => els.map((e) => ({ c: e.dataset.controller, t: e.textContent })));
+    check(warned.length === 1 && warned[0].c === 'pd' && /^pd: tuning lowered the validation success rate from [\d.]+% .* to [\d.]+% .* while the objective improved/.test(warned[0].t),
+      'the compare view warns where tuning lowered a success rate while the objective improved (pd, not aftc)', JSON.stringify(warned));
+    await page.evaluate(() => { document.querySelector('[data-role=tuning-warnings]').scrollIntoView(); window.scrollBy(0, -60); });
+    await shot(page, '05a-compare-warning', false);
   }
 
   // 5b. A worst-case search's view (real server only: the mock has no falsify job),
@@ -871,11 +944,23 @@ try {
       const d = await plotData(page, 'plot-falsify');
       check(d && d.traces.length === 3 && d.traces[0].finiteY === 10 && d.traces[1].y === 10 && d.traces[2].y === 2,
         'falsify plot: 10 evaluations, the worst so far, random sampling\'s worst', JSON.stringify(d));
-      await checkHeadline(page, '.falsify-view', [/^Worst case of \w+ in 10 evaluations: max_error_after_settle [\d.e-]+ rad/, /random sampling/], 'the falsify view');
+      await checkHeadline(page, '.falsify-view', [/^Worst case of \w+ in 10 evaluations and 10 random draws: max_error_after_settle [\d.e-]+ rad/,
+        /(the search's worst case is the worse one: [\d.e-]+ rad, [\d.e-]+ rad above random sampling's [\d.e-]+ rad|random sampling's worst case is the worse one: [\d.e-]+ rad, [\d.e-]+ rad above the search's [\d.e-]+ rad|equally bad)/],
+      'the falsify view');
+      const fr = await (await fetch(`${server.url}/api/v1/jobs/${falsify.id}/result`)).json();
+      {
+        // The headline names the worse of the two with the positive difference, in rad: no sign to decode.
+        const headline = await page.textContent('.falsify-view [data-role=headline]');
+        const [sv, rv] = [fr.worst.value, fr.random_sampling.worst.value];
+        const winner = sv > rv ? 'search' : sv < rv ? 'sampling' : 'tie';
+        check(await page.getAttribute('[data-role=falsify-verdict]', 'data-winner') === winner &&
+          headline.includes(`${num(Math.abs(sv - rv), 3)} rad above`) === (winner !== 'tie') && headline.includes(`max_error_after_settle ${num(Math.max(sv, rv), 4)} rad`),
+        `the falsify headline says which is worse (${winner}) and by how much in rad`, headline);
+      }
       const cases = await page.textContent('.falsify-view table');
       check(/search worst/.test(cases) && /random sampling worst/.test(cases) && /nominal/.test(cases) && /\/faults\/0\/effectiveness/.test(cases),
         'worst cases table with the box coordinates');
-      check(/random sampling/.test(await page.textContent('[data-role=falsify-verdict]')), 'the verdict against random sampling is shown');
+      check(/random sampling/i.test(await page.textContent('[data-role=falsify-verdict]')), 'the verdict against random sampling is shown');
       await shot(page, '05b-falsify');
       await page.click('[data-role=simulate-worst]');
       await page.waitForFunction((fid) => /^#\/job\/\d+$/.test(location.hash) && location.hash !== `#/job/${fid}`, falsify.id);
@@ -883,6 +968,37 @@ try {
       const angles = await plotData(page, 'plot-angles');
       check(angles && angles.traces.length > 0 && angles.traces.every((t) => t.x > 50) && angles.faultMarks >= 1,
         'the worst case replayed as a simulate job: time series with its fault times marked', JSON.stringify(angles));
+      // Both worst cases replay: each simulate job gives its case's metric bit for bit.
+      const replayed = async (role) => {
+        await page.goto(`${server.url}/#/job/${falsify.id}`);
+        await waitReady(page, '.job-view');
+        await page.click(`[data-role=${role}]`);
+        await page.waitForFunction((fid) => /^#\/job\/\d+$/.test(location.hash) && location.hash !== `#/job/${fid}`, falsify.id);
+        await waitReady(page, '.job-view', DEADLINE_MS);
+        const id = (await page.evaluate(() => location.hash)).split('/')[2];
+        return (await (await fetch(`${server.url}/api/v1/jobs/${id}/result`)).json()).metrics;
+      };
+      const searchRun = await replayed('simulate-worst');
+      check(searchRun.max_error_after_settle === fr.worst.value, 'the search\'s worst case replays to its value', `${searchRun.max_error_after_settle} vs ${fr.worst.value}`);
+      const randomRun = await replayed('simulate-random-worst');
+      check(randomRun.max_error_after_settle === fr.random_sampling.worst.value, 'random sampling\'s worst case replays to its value',
+        `${randomRun.max_error_after_settle} vs ${fr.random_sampling.worst.value}`);
+      await shot(page, '05b-falsify-random-worst-replayed');
+    }
+  }
+
+  // 5c. Live progress (real server): the history grows on the page while the job runs. Budgets far
+  // beyond what the test waits for keep each job running; it is cancelled once the growth was seen.
+  if (!useMock) {
+    const example = (p) => { const d = JSON.parse(fs.readFileSync(path.join(here, '..', '..', 'examples', ...p.split('/')), 'utf8')); delete d.$schema; return d; };
+    const tuneLong = { ...example('tune/aftc-paper.json'), max_evaluations: 5000, train_samples: 8, validation_samples: 8 };
+    const cmpLong = { ...example('compare/paper-controllers.json'), max_evaluations: 5000, train_samples: 4, validation_samples: 8 };
+    const falsifyLong = { ...example('falsify/aftc-faults.json'), max_evaluations: 50000 };
+    const mcLong = { ...example('mc/paper-robustness.json'), samples: 100000 };
+    for (const [kind, spec, unit, what] of [['tune', tuneLong, 'evaluations', 'evaluations'], ['compare', cmpLong, 'evaluations', 'evaluations'],
+      ['falsify', falsifyLong, 'evaluations', 'evaluations'], ['montecarlo', mcLong, 'samples', 'runs']]) {
+      if (kinds && !kinds.includes(kind)) continue;
+      await checkLiveGrowth(page, kind, spec, unit, what);
     }
   }
 
@@ -895,6 +1011,9 @@ try {
     });
   const cells = await page.$$eval('table.repro td.cell[data-scenario]', (c) => c.length);
   check(cells === 9, 'reproduction table has 9 runs', String(cells));
+  await page.waitForSelector('[data-role=run-reproduction][data-state=done]', { timeout: DEADLINE_MS }).catch(() => null);
+  check(await page.textContent('[data-role=run-reproduction]') === 'Run the 9 simulations again' && /nine more jobs/.test(await page.textContent('[data-role=run-reproduction-note]')),
+    'once the nine ran, the button says a new run adds nine more', await page.textContent('[data-role=run-reproduction]'));
   const verdicts = await page.$$eval('table.repro .verdict', (v) => v.map((x) => x.textContent));
   check(verdicts.length === 9 && verdicts.every((v) => /agrees|disagrees/.test(v)), 'each run is set beside the source\'s claim', verdicts.join(' | '));
   {
@@ -909,6 +1028,7 @@ try {
     check(d && d.traces.length > 0 && d.traces.every((t) => t.x > 50), `simulation ${id} holds time series`, JSON.stringify(d));
   }
   check((await plotData(page, 'plot-angles')).faultMarks === 2, 'fault 2 scenario: two fault times marked');
+  check(!(await page.$('#plot-base-quat')) && !(await page.$('#plot-base-rpy')), 'a planar robot\'s base attitude is θ0 alone');
   await checkHeadline(page, '.job-view .sim-view', [/^aftc meets ‘error ≤ 0\.01 rad after 5 s, no divergence’ in this run: max error after settling [\d.e-]+ rad ≤ 0\.01 rad/], 'a simulate job');
   // The server describes the paper's planar 2-link robot with the run: it is animated beside the plots.
   const fault2Id = (await page.evaluate(() => location.hash)).split('/')[2];
@@ -953,6 +1073,19 @@ try {
     await waitReady(page, '.job-view');
     await checkRobotView(page, 'spatial', await jobTrace(spatial.id), '07a-spatial');
     await shot(page, '07a-simulation-spatial');
+    // A spatial base's attitude: the quaternion's components and roll, pitch, yaw, continuous; no θ0 plot.
+    const att = await page.evaluate(() => {
+      const q = document.getElementById('plot-base-quat'), e = document.getElementById('plot-base-rpy');
+      const steps = (ys) => ys.slice(1).map((v, i) => Math.abs(v - ys[i]));
+      const dots = q?.data ? q.data[0].y.slice(1).map((_, i) => q.data.reduce((d, t) => d + t.y[i] * t.y[i + 1], 0)) : [];
+      return { quat: q?.data?.map((t) => t.name), rpy: e?.data?.map((t) => t.name), rows: e?.data?.[0]?.y.length ?? 0,
+        maxStep: e?.data ? Math.max(...e.data.flatMap((t) => steps(t.y))) : NaN, minDot: Math.min(...dots), theta: !!document.getElementById('plot-base') };
+    });
+    check(JSON.stringify(att.quat) === '["qw","qx","qy","qz"]' && JSON.stringify(att.rpy) === '["roll","pitch","yaw"]' && !att.theta && att.rows > 50,
+      'a spatial robot\'s base attitude: quaternion components and roll, pitch, yaw, no θ0 plot', JSON.stringify(att));
+    check(att.maxStep < 0.5 && att.minDot > 0.9, 'the spatial attitude curves have no sign or 2π jumps', JSON.stringify(att));
+    await page.evaluate(() => { document.getElementById('plot-base-quat').scrollIntoView(); window.scrollBy(0, -80); });
+    await shot(page, '07a-spatial-attitude', false);
   }
 
   // 6b. Mock only: a result without geometry (a job named *legacy*) has no robot view; without WebGL a message instead.

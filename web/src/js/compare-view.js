@@ -10,6 +10,7 @@ import { bestSoFar, ecdf } from './stats.js';
 import { csvObjects, cellNumber } from './csv.js';
 import { links } from './api.js';
 import { downloads, linkDownload } from './download.js';
+import { openInSubmit, campaignOfContenders } from './handoff.js';
 
 // history.csv of a compare job: contender,evaluation,objective,feasible,success_rate,seconds.
 export function compareHistory(csvText) {
@@ -21,6 +22,41 @@ export function compareHistory(csvText) {
     byContender.get(row.contender).push(row);
   }
   return byContender;
+}
+
+// What tuning did to each contender's validation success: a warning where it
+// fell (the objective is a proxy; the requirement is what counts), saying
+// whether the objective improved meanwhile. [{controller, text}]
+export function tuningWarnings(contenders) {
+  const out = [];
+  for (const c of contenders || []) {
+    const a = c.initial?.validation, b = c.tuned?.validation;
+    if (!a || !b || !Number.isFinite(a.success_rate) || !Number.isFinite(b.success_rate) || !(b.success_rate < a.success_rate)) continue;
+    const objBetter = Number.isFinite(a.objective) && Number.isFinite(b.objective) && b.objective < a.objective;
+    out.push({ controller: c.controller, text:
+      `${c.controller}: tuning lowered the validation success rate from ${success(a)} to ${success(b)}` +
+      (objBetter ? ` while the objective improved (${num(a.objective, 4)} → ${num(b.objective, 4)}): the objective rewards what the requirement does not; ` +
+        'tune on a success-related objective or add a constraint' : ` and the objective did not improve (${num(a.objective, 4)} → ${num(b.objective, 4)})`) +
+      '; its initial gains are the better choice on these samples.' });
+  }
+  return out;
+}
+
+// Every tuned gain of every contender: initial, tuned and the search range.
+export function gainRows(result) {
+  const specs = result.spec?.contenders || [];
+  return (result.contenders || []).flatMap((c) => {
+    const params = (specs.find((s) => s.controller === c.controller)?.parameters) || Object.keys(c.tuned?.gains || {}).map((name) => ({ name }));
+    return params.map((p) => ({ controller: c.controller, gain: p.name, initial: c.initial?.gains?.[p.name], tuned: c.tuned?.gains?.[p.name],
+      low: p.low, high: p.high, scale: p.scale || 'linear' }));
+  });
+}
+
+// A log axis when the values are positive and span more than a decade (else
+// a narrow range would repeat one rounded label on every tick).
+function logWhenWide(values) {
+  const v = values.filter(Number.isFinite);
+  return v.length > 1 && Math.min(...v) > 0 && Math.max(...v) / Math.min(...v) > 10 ? { type: 'log', exponentformat: 'power' } : { type: 'linear', tickformat: '.3~g' };
 }
 
 const success = (f) => (f ? `${pct(f.success_rate)}${Number.isFinite(f.success_lower_95) ? ` (≥ ${pct(f.success_lower_95)})` : ''}` : '–');
@@ -44,6 +80,21 @@ export function compareView(job, result, csvText) {
   wrap.append(section('Verdicts (tuned gains, validation samples, 95% confidence)',
     verdicts.length ? h('ul', { 'data-role': 'verdicts' }, verdicts.map((v) => h('li', v))) : h('p.muted', 'no pair was validated')));
 
+  const warnings = tuningWarnings(contenders);
+  if (warnings.length) wrap.append(h('div.warning', { role: 'alert', 'data-role': 'tuning-warnings' }, h('strong', 'Tuning made a contender worse: '),
+    h('ul', warnings.map((w) => h('li', { 'data-controller': w.controller }, w.text)))));
+
+  // The gains: initial and tuned, and one campaign that runs every tuned contender.
+  const gains = gainRows(result);
+  const use = h('button', { type: 'button', 'data-role': 'use-gains' }, 'Use these gains');
+  use.addEventListener('click', () => openInSubmit('montecarlo', campaignOfContenders(result), `tuned contenders of compare job ${job.id}`));
+  wrap.append(section('Gains, initial → tuned',
+    h('div.scroll-x', table(['controller', 'gain', 'initial', 'tuned', 'tuned / initial', 'search range'],
+      gains.map((g) => [g.controller, g.gain, num(g.initial, 4), num(g.tuned, 4),
+        Number.isFinite(g.initial) && Number.isFinite(g.tuned) && g.initial !== 0 ? `×${num(g.tuned / g.initial, 3)}` : '–',
+        Number.isFinite(g.low) ? `[${num(g.low, 3)}, ${num(g.high, 3)}]${g.scale === 'log' ? ' log' : ''}` : '–']), 'data compact gains')),
+    h('p', use, h('span.muted', ` opens Submit with a campaign (montecarlo) spec: the compare's campaign on ${result.spec?.validation_samples ?? 'its'} samples with every tuned contender as a named contender (${contenders.map((c) => c.contender?.name).filter(Boolean).join(', ')}), all of its type's gains`))));
+
   wrap.append(section(`Contenders: validation ${objName}, initial → tuned (same training samples, same budget, same validation samples)`,
     h('div.scroll-x', table(['controller', 'evaluations', 'stop', 'initial objective', 'tuned objective', 'initial success', 'tuned success', 'constraints hold (95%)'],
       contenders.map((c) => [c.controller, String(c.evaluations ?? '–'), c.termination?.reason ?? '–',
@@ -60,7 +111,7 @@ export function compareView(job, result, csvText) {
       const y = bestSoFar(rows.map((r) => (r.feasible === 0 || r.feasible === false ? NaN : r.objective)));
       return { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: color(n, k) }, x: rows.map((r) => r.evaluation), y, name: n,
         hovertemplate: `${n}<br>evaluation %{x}<br>best %{y:.5g}<extra></extra>` };
-    }), { xaxis: { title: { text: 'evaluation' } }, yaxis: { title: { text: 'objective' }, type: 'log', tickformat: '.2~g' } }));
+    }), { xaxis: { title: { text: 'evaluation' } }, yaxis: { title: { text: 'objective' }, ...logWhenWide(names.flatMap((n) => (history.get(n) || []).map((r) => r.objective))) } }));
     wrap.append(box);
   }
 

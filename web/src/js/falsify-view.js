@@ -3,7 +3,7 @@
 // same budget; the worst cases side by side with the nominal scenario; the
 // history with its numbers.
 import { h, table, section, verdictLine } from './dom.js';
-import { falsifyVerdict } from './verdict.js';
+import { falsifyVerdict, searchVersusSampling } from './verdict.js';
 import { num, duration } from './format.js';
 import { plotBox, render } from './plots.js';
 import { api, links } from './api.js';
@@ -46,11 +46,22 @@ export function caseScenario(result, c) {
   return doc;
 }
 
-function verdict(result) {
-  const s = result.search_beat_sampling;
-  if (s === true) return `the search found a worse case than random sampling (by ${num(result.margin, 4)})`;
-  if (s === false) return `random sampling found a case at least as bad as the search's (margin ${num(result.margin, 4)})`;
-  return 'no comparison with random sampling (one of them found nothing or did not run)';
+// A button that submits a simulate job of a case's scenario and opens its view.
+function replayButton(job, result, c, role, label, name) {
+  const status = h('span.muted');
+  const button = h('button', { type: 'button', 'data-role': role }, label);
+  button.addEventListener('click', async () => {
+    button.disabled = true;
+    status.textContent = ' submitting…';
+    try {
+      const sim = await api.submit('simulate', caseScenario(result, c), `${name} of falsify job ${job.id}`);
+      location.hash = `#/job/${sim.id}`;
+    } catch (e) {
+      status.replaceChildren(errorBox(e, 'the simulate job'));
+      button.disabled = false;
+    }
+  });
+  return [button, status];
 }
 
 export function falsifyView(job, result) {
@@ -65,22 +76,15 @@ export function falsifyView(job, result) {
   wrap.append(h('p.summary-line',
     `${result.controller || ''} · worst ${metric} · ${result.evaluations ?? rows.length} evaluations · `,
     `termination: ${result.termination?.reason ?? '–'} · ${duration(result.wall_s)} wall`));
-  wrap.append(h('p', { 'data-role': 'falsify-verdict' }, verdict(result)));
-  if (result.worst?.found && result.spec?.scenario) {
-    const status = h('span.muted');
-    const button = h('button', { type: 'button', 'data-role': 'simulate-worst' }, 'Simulate the worst case');
-    button.addEventListener('click', async () => {
-      button.disabled = true;
-      status.textContent = ' submitting…';
-      try {
-        const sim = await api.submit('simulate', caseScenario(result, result.worst), `worst case of falsify job ${job.id}`);
-        location.hash = `#/job/${sim.id}`;
-      } catch (e) {
-        status.replaceChildren(errorBox(e, 'the simulate job'));
-        button.disabled = false;
-      }
-    });
-    wrap.append(h('p', button, status, h('span.muted', ' (a simulate job with the worst case\'s scenario: its time series and fault marks)')));
+  const vs = searchVersusSampling(result);
+  wrap.append(h('p', { 'data-role': 'falsify-verdict', 'data-winner': vs.winner || '' }, vs.text[0].toUpperCase() + vs.text.slice(1) + '.'));
+  // Both worst cases replay as simulate jobs: the spec's scenario with the case's box values
+  // (random sampling keeps the scenario's noise seed, so its draw is that scenario exactly).
+  if (result.spec?.scenario) {
+    const buttons = [];
+    if (result.worst?.found) buttons.push(...replayButton(job, result, result.worst, 'simulate-worst', 'Simulate the search\'s worst case', 'worst case'));
+    if (random.worst?.found) buttons.push(' ', ...replayButton(job, result, random.worst, 'simulate-random-worst', 'Simulate random sampling\'s worst case', 'random sampling\'s worst case'));
+    if (buttons.length) wrap.append(h('p', ...buttons, h('span.muted', ' (a simulate job with that case\'s scenario: its time series and fault marks)')));
   }
   wrap.append(downloads(
     linkDownload('result.json', links.result(job.id), `falsify-${job.id}-result.json`),

@@ -13,6 +13,7 @@ import { paretoView } from './pareto-view.js';
 import { falsifyView } from './falsify-view.js';
 import { compareView } from './compare-view.js';
 import { downloads, linkDownload } from './download.js';
+import { liveProgress, hasLiveHistory } from './live-progress.js';
 
 const ACTIVE = new Set(['queued', 'running']);
 
@@ -91,7 +92,7 @@ async function resultView(job, result) {
 export function jobView(id) {
   const view = h('div.job-view');
   const body = h('div');
-  let timer = null, disposed = false, shown = false;
+  let timer = null, disposed = false, shown = false, live = null;
   view.append(h('p.muted', 'loading…'), body);
 
   async function tick() {
@@ -105,8 +106,14 @@ export function jobView(id) {
     }
     view.firstChild.replaceWith(header(job));
     if (ACTIVE.has(job.status)) {
-      body.replaceChildren(h('p.muted', 'Waiting for the job to finish; this page updates by itself.'));
-      timer = setTimeout(tick, 1000);
+      // The history so far, drawn as it grows (one panel, redrawn each second).
+      if (!live) {
+        live = { line: h('p.muted', { 'data-role': 'job-waiting' }), panel: hasLiveHistory(job.kind) ? liveProgress(job) : null };
+        body.replaceChildren(live.line, live.panel || '');
+      }
+      live.line.textContent = `${job.status === 'queued' ? 'Queued' : 'Running'}: this page updates by itself and shows the result when the job ends.`;
+      if (live.panel) await live.panel.update(job);
+      if (!disposed) timer = setTimeout(tick, 1000);
       return;
     }
     if (shown) return;

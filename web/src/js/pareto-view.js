@@ -10,7 +10,9 @@ import { historyRows, parameterNames, success } from './tuning-view.js';
 import { api, links } from './api.js';
 import { errorBox } from './errors.js';
 import { downloads, linkDownload } from './download.js';
-import { openInSubmit } from './handoff.js';
+import { openInSubmit, campaignWithGains, scenarioWithGains } from './handoff.js';
+
+export { campaignWithGains, scenarioWithGains };
 
 const FAINT = 'rgba(120,130,145,0.35)';
 const TRAIN = '#1f77b4', VALID = '#ff7f0e', VIOLATES = '#d62728', KNEE = '#2ca02c';
@@ -53,27 +55,7 @@ export function frontPoints(result) {
   });
 }
 
-// A campaign (montecarlo) spec that runs the tuning campaign with these gains
-// set on its scenario's controller, on as many samples as the validation.
-export function campaignWithGains(result, gains) {
-  const spec = structuredClone(result.spec.campaign);
-  spec.scenario = scenarioWithGains(result, gains);
-  delete spec.controllers;  // the default: the scenario's controller, with these gains
-  spec.samples = result.spec.validation_samples || spec.samples || 1000;
-  return spec;
-}
-
 const historyColumns = (rows) => (rows.length ? Object.keys(rows[0]).filter((c) => c !== 'bad') : []);
-
-// The tuning campaign's nominal scenario with the tuned controller on these
-// gains (as `ftclab tune --write-scenario` writes the knee's).
-export function scenarioWithGains(result, gains) {
-  const sc = structuredClone(result.spec.campaign.scenario || {});
-  const type = result.controller || result.spec.controller;
-  const own = sc.controller?.type === type ? sc.controller.gains : {};
-  sc.controller = { ...sc.controller, type, gains: { ...own, ...gains } };
-  return sc;
-}
 
 // A log axis when the values are positive and span more than a decade.
 function axisType(values) {

@@ -89,6 +89,11 @@ export function reproductionView() {
       // Poll while any of the nine is still on its way.
       if (runs.some((r) => ['queued', 'running'].includes(r.status))) timer = setTimeout(refresh, 1000);
       headline.textContent = reproductionVerdict(judged(runs));
+      // Once the nine are on the server, running them again only makes duplicates: say so on the button.
+      const all = runs.length === SCENARIOS.length * CONTROLLERS.length;
+      run.textContent = all ? 'Run the 9 simulations again' : 'Run the 9 simulations on the server';
+      run.dataset.state = all ? 'done' : 'missing';
+      runNote.textContent = all ? ' the nine runs are on the server (the table shows the newest finished one of each); a new run adds nine more jobs' : '';
       serverBox.replaceChildren(runs.length
         ? reproductionTable(runs, (r) => (r.job && r.metrics ? `#/job/${r.job.id}` : null))
         : h('p.muted', 'No reproduction jobs on the server yet.'));
@@ -102,7 +107,8 @@ export function reproductionView() {
   const run = h('button', { 'data-role': 'run-reproduction', onclick: async (ev) => {
     try { await submitAll(ev.currentTarget); await refresh(); } catch (e) { showError(e, 'submitting the reproduction'); }
   } }, 'Run the 9 simulations on the server');
-  wrap.append(section('From simulate jobs on this server', h('div.controls', run, h('button', { onclick: refresh }, 'Refresh')), serverBox));
+  const runNote = h('span.muted', { 'data-role': 'run-reproduction-note' });
+  wrap.append(section('From simulate jobs on this server', h('div.controls', run, h('button', { onclick: refresh }, 'Refresh'), runNote), serverBox));
 
   const localBox = h('div');
   const input = h('input', { type: 'file', multiple: true, accept: '.json,.csv', 'data-role': 'repro-files', onchange: async (ev) => {

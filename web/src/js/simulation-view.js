@@ -1,5 +1,6 @@
 // One run's figures, as in the source paper: joint angles against their
-// references, tracking errors (linear and log), torques, base attitude, and for
+// references, tracking errors (linear and log), torques, base attitude (θ0 of a
+// planar robot; a spatial one's quaternion and roll, pitch, yaw), and for
 // AFTC the estimates 1 − b̂ and K̂; fault times marked on every plot. With the
 // robot's geometry, the robot animated along the trace above them, its time a
 // cursor on every plot (a click on a plot moves it there).
@@ -11,6 +12,7 @@ import { jointCount, hasColumns, faultTimes, traceToCsv } from './trace.js';
 import { decimate } from './stats.js';
 import { downloads, blobDownload } from './download.js';
 import { robotView } from './robot-view.js';
+import { baseAttitude, hasQuaternion } from './attitude.js';
 
 const line = (x, y, name, extra = {}) => ({
   type: 'scatter', mode: 'lines', x, y, name,
@@ -83,8 +85,20 @@ export function simulationView(trace, { title = 'Simulation', metrics = null, ex
       { type: 'log', title: { text: 'rad' }, exponentformat: 'power' }, { marks: requirementMarks(settle, tol, tEnd, true) }); }
   { const cols = joints.map((j) => `tau${j}`); const d = dec(cols);
     add('plot-torques', 'Commanded torques τ [N m]', cols.map((c, k) => line(d.t, d.ys[k], c, { line: { color: color('', k) } })), { title: { text: 'N m' } }); }
-  { const d = dec(['base_angle']);
-    add('plot-base', 'Base attitude θ0 [rad]', [line(d.t, d.ys[0], 'θ0', { line: { color: '#444' } })], { title: { text: 'rad' } }); }
+  if (hasQuaternion(trace.columns)) {
+    // A spatial base: its attitude is a rotation in 3-D, not one angle (θ0 is
+    // the planar model's; its sign would follow qz and jump).
+    const a = baseAttitude(D);
+    const q = decimate(D.t, [a.q.w, a.q.x, a.q.y, a.q.z]);
+    add('plot-base-quat', 'Base attitude quaternion (qw, qx, qy, qz; the sign kept continuous)',
+      ['qw', 'qx', 'qy', 'qz'].map((c, k) => line(q.t, q.ys[k], c, { line: { color: color('', k) } })), { title: { text: 'component' } });
+    const e = decimate(D.t, [a.roll, a.pitch, a.yaw]);
+    add('plot-base-rpy', 'Base attitude roll, pitch, yaw [rad] (z-y′-x″, unwrapped)',
+      ['roll', 'pitch', 'yaw'].map((c, k) => line(e.t, e.ys[k], c, { line: { color: color('', k) } })), { title: { text: 'rad' } });
+  } else {
+    const d = dec(['base_angle']);
+    add('plot-base', 'Base attitude θ0 [rad]', [line(d.t, d.ys[0], 'θ0', { line: { color: '#444' } })], { title: { text: 'rad' } });
+  }
   if (hasColumns(trace, 'b_hat', 'k_hat')) {
     const d = dec(['b_hat', 'k_hat']);
     add('plot-aftc', 'AFTC estimates 1 − b̂ and K̂', [

@@ -9,6 +9,8 @@ import { bestSoFarPerRound } from './stats.js';
 import { csvObjects, cellNumber } from './csv.js';
 import { links } from './api.js';
 import { downloads, linkDownload } from './download.js';
+import { openInSubmit, campaignWithGains } from './handoff.js';
+import { tuningWarnings } from './compare-view.js';
 
 // History rows as objects: history.csv when it loaded, else result.history
 // (an array of objects, or columnar {columns, data}).
@@ -82,6 +84,14 @@ export function tuningView(job, result, csvText) {
     verdict ? h('p', { 'data-role': 'verdict' }, `on validation: ${verdict}`) : null,
     h('div.scroll-x', table(['', ...params, 'train objective', 'train success', 'validation objective', 'validation success'],
       [side('initial', result.initial), side('best', result.best)]))));
+
+  const warnings = tuningWarnings([{ controller: result.controller || result.spec?.controller || 'the controller', initial: result.initial, tuned: result.best }]);
+  if (warnings.length) wrap.append(h('div.warning', { role: 'alert', 'data-role': 'tuning-warnings' }, h('strong', 'Tuning made it worse: '), warnings[0].text));
+  if (result.best?.gains && result.spec?.campaign) {
+    const use = h('button', { type: 'button', 'data-role': 'use-gains' }, 'Use these gains');
+    use.addEventListener('click', () => openInSubmit('montecarlo', campaignWithGains(result, result.best.gains), `${result.controller || 'tuned'} gains of tune job ${job.id}`));
+    wrap.append(h('p', use, h('span.muted', ` opens Submit with a campaign (montecarlo) spec: the tuning campaign on ${result.spec.validation_samples ?? 'its'} samples, its scenario's controller on the best gains`)));
+  }
 
   const robust = robustSection(result);
   if (robust) wrap.append(robust);

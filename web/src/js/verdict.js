@@ -166,7 +166,29 @@ export function compareVerdict(result) {
     `${tests ? `. Paired objective difference at 95%: ${tests}` : ''}.`;
 }
 
-// A worst-case search: the worst case against the requirement and against random sampling.
+// Which of the search and random sampling (as many draws as the search's
+// evaluations) found the worse case of the maximised metric, and by how much,
+// in the metric's unit: {winner: 'search' | 'sampling' | 'tie' | null, worst,
+// text}; `worst` is the larger value of the two (the search's alone when
+// sampling found nothing or did not run).
+export function searchVersusSampling(result) {
+  const metric = result.metric || result.spec?.metric || 'metric';
+  const u = metricUnit(metric);
+  const s = result.worst, r = result.random_sampling?.worst;
+  const found = (c) => c?.found && Number.isFinite(c.value);
+  if (!found(s) || !found(r)) {
+    const text = !found(s) ? 'the search found no case' : 'not compared with random sampling (it found no case or did not run)';
+    return { winner: null, worst: found(s) ? s.value : found(r) ? r.value : NaN, text };
+  }
+  const diff = s.value - r.value;
+  if (diff === 0) return { winner: 'tie', worst: s.value, text: `the search's and random sampling's worst cases are equally bad (${withUnit(s.value, u, 4)})` };
+  const by = withUnit(Math.abs(diff), u, 3);
+  return diff > 0
+    ? { winner: 'search', worst: s.value, text: `the search's worst case is the worse one: ${withUnit(s.value, u, 4)}, ${by} above random sampling's ${withUnit(r.value, u, 4)}` }
+    : { winner: 'sampling', worst: r.value, text: `random sampling's worst case is the worse one: ${withUnit(r.value, u, 4)}, ${by} above the search's ${withUnit(s.value, u, 4)}` };
+}
+
+// A worst-case search: the worst case of both against the requirement, and which found it.
 export function falsifyVerdict(result) {
   const metric = result.metric || result.spec?.metric || 'metric';
   const u = metricUnit(metric);
@@ -174,13 +196,14 @@ export function falsifyVerdict(result) {
   const w = result.worst;
   const who = result.controller || scenario?.controller?.type || 'the controller';
   if (!w?.found) return `The search found no case for ${who}.`;
+  const vs = searchVersusSampling(result);
+  const worst = vs.winner === 'sampling' ? result.random_sampling.worst : w;
   const tol = tolerance(scenario);
   const against = metric === 'max_error_after_settle'
-    ? (w.value > tol ? `: it breaks ‘${requirement(scenario)}’ by ${withUnit(w.value - tol, 'rad')}` : `: within ‘${requirement(scenario)}’ (margin ${withUnit(tol - w.value, 'rad')})`)
+    ? (worst.value > tol ? `: it breaks ‘${requirement(scenario)}’ by ${withUnit(worst.value - tol, 'rad')}` : `: within ‘${requirement(scenario)}’ (margin ${withUnit(tol - worst.value, 'rad')})`)
     : '';
-  const rs = result.search_beat_sampling === true ? `worse than random sampling's worst by ${withUnit(result.margin, u, 3)}`
-    : result.search_beat_sampling === false ? 'no worse than random sampling\'s' : 'not compared with random sampling';
-  return `Worst case of ${who} in ${result.evaluations ?? '–'} evaluations: ${metric} ${withUnit(w.value, u, 4)}${w.metrics?.diverged ? ' (diverged)' : ''}${against}; ${rs} (a search gives no confidence level).`;
+  const n = result.random_sampling?.samples;
+  return `Worst case of ${who} in ${result.evaluations ?? '–'} evaluations${n > 0 ? ` and ${n} random draws` : ''}: ${metric} ${withUnit(worst.value, u, 4)}${worst.metrics?.diverged ? ' (diverged)' : ''}${against}; ${vs.text} (a search gives no confidence level).`;
 }
 
 // The reproduction: how many of the paper's runs agree with the source's claims

@@ -4,7 +4,7 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { requirement, successLower95, campaignVerdict, simulationVerdict, tuneVerdict, paretoVerdict, compareVerdict, falsifyVerdict, reproductionVerdict, constraintClause } from '../../src/js/verdict.js';
+import { requirement, successLower95, campaignVerdict, simulationVerdict, tuneVerdict, paretoVerdict, compareVerdict, falsifyVerdict, searchVersusSampling, reproductionVerdict, constraintClause } from '../../src/js/verdict.js';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const fx = (n) => JSON.parse(fs.readFileSync(path.join(here, '..', 'fixtures', n), 'utf8'));
@@ -85,8 +85,31 @@ test('a comparison ranks by validation success and says which differences are si
 
 test('a worst-case search against the tolerance and random sampling', () => {
   const v = falsifyVerdict({ controller: 'aftc', metric: 'max_error_after_settle', evaluations: 10, spec: { scenario: {} },
-    worst: { found: true, value: 0.035 }, search_beat_sampling: true, margin: 0.01 });
-  assert.match(v, /max_error_after_settle 0\.035 rad: it breaks ‘error ≤ 0\.01 rad after 5 s, no divergence’ by 0\.025 rad; worse than random sampling's worst by 0\.01 rad/);
+    worst: { found: true, value: 0.035 }, random_sampling: { samples: 10, done: true, worst: { found: true, value: 0.025 } }, search_beat_sampling: true, margin: 0.01 });
+  assert.match(v, /^Worst case of aftc in 10 evaluations and 10 random draws: max_error_after_settle 0\.035 rad: it breaks ‘error ≤ 0\.01 rad after 5 s, no divergence’ by 0\.025 rad; the search's worst case is the worse one: 0\.035 rad, 0\.01 rad above random sampling's 0\.025 rad/);
+});
+
+test('falsify headline: random sampling found the worse case (the issue\'s 0.227 against 0.137): named, positive difference, in the unit', () => {
+  const result = { controller: 'aftc', metric: 'max_error_after_settle', evaluations: 200, spec: { scenario: {} },
+    worst: { found: true, value: 0.137 }, random_sampling: { samples: 200, done: true, worst: { found: true, value: 0.227 } },
+    search_beat_sampling: false, margin: 0.137 - 0.227 };
+  const vs = searchVersusSampling(result);
+  assert.equal(vs.winner, 'sampling');
+  assert.equal(vs.worst, 0.227);
+  assert.equal(vs.text, "random sampling's worst case is the worse one: 0.227 rad, 0.09 rad above the search's 0.137 rad");
+  assert.doesNotMatch(vs.text, /-|−/, 'no sign to decode');
+  // The headline's worst case is the worse of the two, judged against the tolerance.
+  assert.match(falsifyVerdict(result), /max_error_after_settle 0\.227 rad: it breaks ‘error ≤ 0\.01 rad after 5 s, no divergence’ by 0\.217 rad; random sampling's worst case is the worse one/);
+});
+
+test('falsify headline: a tie, a metric without a unit, and no baseline', () => {
+  const base = { controller: 'pd', metric: 'b_hat_final', evaluations: 4, spec: { scenario: {} }, worst: { found: true, value: 0.5 } };
+  assert.equal(searchVersusSampling({ ...base, random_sampling: { samples: 4, worst: { found: true, value: 0.5 } } }).winner, 'tie');
+  const s = searchVersusSampling({ ...base, random_sampling: { samples: 4, worst: { found: true, value: 0.25 } } });
+  assert.equal(s.text, "the search's worst case is the worse one: 0.5, 0.25 above random sampling's 0.25");
+  const none = searchVersusSampling({ ...base, random_sampling: { samples: 0, worst: { found: false } } });
+  assert.equal(none.winner, null);
+  assert.match(falsifyVerdict({ ...base, random_sampling: { samples: 0, worst: { found: false } } }), /^Worst case of pd in 4 evaluations: b_hat_final 0\.5; not compared with random sampling/);
 });
 
 test('the reproduction counts the agreeing runs', () => {

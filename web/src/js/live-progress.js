@@ -1,0 +1,122 @@
+// A running job's history, drawn while it grows: a tune's, compare's or
+// falsify's evaluations from history.csv (the server stores each row as it is
+// recorded) and a campaign's success rate so far from samples.csv (its
+// finished samples). The job view polls it once a second while the job runs.
+import { h } from './dom.js';
+import { pct } from './format.js';
+import { csvObjects, cellNumber } from './csv.js';
+import { bestSoFar } from './stats.js';
+import { worstSoFar } from './falsify-view.js';
+import { api } from './api.js';
+import { plotBox, render, color } from './plots.js';
+
+// Past this many campaign rows the page stops re-reading samples.csv every second.
+export const LIVE_SAMPLE_ROWS = 20000;
+
+const rowsOf = (csvText) => csvObjects(csvText).map((r) => Object.fromEntries(Object.entries(r).map(([k, v]) => [k, ['contender', 'controller', 'error'].includes(k) ? v : cellNumber(v)])));
+const bad = (r) => r.feasible === 0;
+
+// The series of a running job's history (no DOM): {points, series, yTitle,
+// note}; a series is {name, x, y, mode: 'markers' | 'lines', axis: 'y' | 'y2',
+// infeasible (markers only)}. points counts the rows drawn (evaluations, or a
+// campaign's finished runs).
+export function liveSeries(kind, csvText, spec = {}) {
+  const rows = csvText ? rowsOf(csvText) : [];
+  if (kind === 'tune') {
+    const x = rows.map((r, i) => (Number.isFinite(r.evaluation) ? r.evaluation : i));
+    const y = rows.map((r) => r.objective);
+    const series = [
+      { name: 'evaluation (red: violates a constraint)', x, y, mode: 'markers', axis: 'y', infeasible: rows.map(bad) },
+      { name: 'best feasible so far', x, y: bestSoFar(rows.map((r) => (bad(r) ? NaN : r.objective))), mode: 'lines', axis: 'y' },
+    ];
+    if (rows.some((r) => Number.isFinite(r.success_rate)))
+      series.push({ name: 'success rate of the evaluation (training, right axis)', x, y: rows.map((r) => r.success_rate), mode: 'markers', axis: 'y2' });
+    return { points: rows.length, series, yTitle: 'objective', note: `${rows.length} evaluations so far` };
+  }
+  if (kind === 'compare') {
+    const by = new Map();
+    for (const r of rows) { if (!by.has(r.contender)) by.set(r.contender, []); by.get(r.contender).push(r); }
+    const series = [...by].map(([name, rs]) => ({ name: `${name}: best feasible so far`, contender: name, x: rs.map((r) => r.evaluation),
+      y: bestSoFar(rs.map((r) => (bad(r) ? NaN : r.objective))), mode: 'lines', axis: 'y' }));
+    return { points: rows.length, series, yTitle: 'objective', note: `${rows.length} evaluations so far (${[...by].map(([n, rs]) => `${n} ${rs.length}`).join(', ')})` };
+  }
+  if (kind === 'falsify') {
+    const metric = spec.metric || 'max_error_after_settle';
+    const x = rows.map((r, i) => (Number.isFinite(r.evaluation) ? r.evaluation : i));
+    const y = rows.map((r) => r[metric]);
+    return { points: rows.length, yTitle: metric, note: `${rows.length} evaluations so far`, series: [
+      { name: 'evaluation (red: diverged)', x, y, mode: 'markers', axis: 'y', infeasible: rows.map((r) => r.diverged === 1) },
+      { name: 'worst so far', x, y: worstSoFar(y), mode: 'lines', axis: 'y' }] };
+  }
+  if (kind === 'montecarlo') {
+    // Rows come in the order the threads finish them: in sample order, the success rate over the first k samples.
+    const by = new Map();
+    for (const r of rows) { if (!by.has(r.controller)) by.set(r.controller, []); by.get(r.controller).push(r); }
+    const series = [...by].map(([name, rs]) => {
+      rs.sort((a, b) => a.sample - b.sample);
+      let ok = 0;
+      const y = rs.map((r, i) => (ok += r.success === 1 ? 1 : 0) / (i + 1));
+      return { name, contender: name, x: rs.map((_, i) => i + 1), y, mode: 'lines', axis: 'y', last: y[y.length - 1], runs: rs.length };
+    });
+    return { points: rows.length, series, yTitle: 'success rate so far', note: series.map((s) => `${s.name} ${pct(s.last)} of ${s.runs} runs`).join(' · ') || 'no finished sample yet' };
+  }
+  return { points: 0, series: [], yTitle: '', note: '' };
+}
+
+export const hasLiveHistory = (kind) => ['tune', 'compare', 'falsify', 'montecarlo'].includes(kind);
+
+// The panel: update(job) re-reads the history (never two reads at once) and redraws.
+export function liveProgress(job) {
+  const { el, box } = plotBox('plot-live', liveTitle(job), 320);
+  const note = h('p.muted', { 'data-role': 'live-note' }, 'waiting for the first results…');
+  const panel = h('section.card', { 'data-role': 'live-progress', 'data-points': '0', 'data-status': job.status },
+    h('h3', 'Live progress'), note, box);
+  let reading = false;
+  panel.update = async (j) => {
+    panel.dataset.status = j.status;
+    if (j.status !== 'running' || reading || !panel.isConnected) return;
+    if (j.kind === 'montecarlo' && (j.progress?.done ?? 0) > LIVE_SAMPLE_ROWS) {
+      note.textContent = `more than ${LIVE_SAMPLE_ROWS} samples: the live plot stopped; the progress bar above goes on`;
+      return;
+    }
+    reading = true;
+    try {
+      const text = j.kind === 'montecarlo' ? await api.samplesCsv(j.id) : await api.historyCsv(j.id);
+      const s = liveSeries(j.kind, text, j.spec || {});
+      note.textContent = s.note;
+      await draw(el, j.kind, s);
+      panel.dataset.points = String(s.points);
+    } catch (e) {
+      note.textContent = `the live history did not load (${e}); the progress bar above goes on`;
+    } finally {
+      reading = false;
+    }
+  };
+  return panel;
+}
+
+function liveTitle(job) {
+  return { tune: 'Objective per evaluation and best feasible so far (training samples), as the job runs',
+    compare: 'Best feasible objective so far per contender (training samples), as the job runs',
+    falsify: 'Metric per evaluation and worst so far, as the job runs',
+    montecarlo: 'Success rate over the finished samples, per controller, as the job runs' }[job.kind] || 'Progress';
+}
+
+function draw(el, kind, s) {
+  const traces = s.series.map((x, k) => ({
+    type: 'scatter', mode: x.mode, x: x.x, y: x.y, name: x.name, yaxis: x.axis === 'y2' ? 'y2' : 'y',
+    ...(x.mode === 'markers'
+      ? { marker: { size: 6, color: x.axis === 'y2' ? 'rgba(44,160,44,0.6)' : (x.infeasible || []).map((b) => (b ? '#d62728' : '#1f77b4')) } }
+      : { line: { shape: kind === 'montecarlo' ? 'linear' : 'hv', color: x.contender ? color(x.contender, k) : '#444' } }),
+    hovertemplate: `${x.name}<br>%{x}: %{y:.4g}<extra></extra>`,
+  }));
+  const ys = s.series.filter((x) => x.axis === 'y').flatMap((x) => x.y).filter(Number.isFinite);
+  const log = ys.length > 1 && Math.min(...ys) > 0 && Math.max(...ys) / Math.min(...ys) > 10;  // a log axis when they span more than a decade
+  const layout = {
+    xaxis: { title: { text: kind === 'montecarlo' ? 'finished samples' : 'evaluation' } },
+    yaxis: kind === 'montecarlo' ? { title: { text: s.yTitle }, range: [0, 1.02], tickformat: '.0%' }
+      : { title: { text: s.yTitle }, type: log ? 'log' : 'linear', ...(log ? { exponentformat: 'power' } : { tickformat: '.3~g' }) },
+  };
+  if (s.series.some((x) => x.axis === 'y2')) layout.yaxis2 = { overlaying: 'y', side: 'right', range: [0, 1.02], tickformat: '.0%', title: { text: 'success rate' }, automargin: true };
+  return render(el, traces, layout);
+}

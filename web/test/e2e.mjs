@@ -1023,6 +1023,7 @@ try {
   await shot(page, '06-reproduction');
   await page.click('table.repro td.cell[data-scenario=fault2][data-controller=aftc] [data-role=run-plots]');
   await waitReady(page, '.job-view');
+  check(await page.getAttribute('[data-role=back-to-reproduction]', 'href') === '#/reproduction', 'a reproduction run leads back to the table');
   for (const id of ['plot-angles', 'plot-errors', 'plot-errors-log', 'plot-torques', 'plot-base', 'plot-aftc']) {
     const d = await plotData(page, id);
     check(d && d.traces.length > 0 && d.traces.every((t) => t.x > 50), `simulation ${id} holds time series`, JSON.stringify(d));

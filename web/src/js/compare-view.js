@@ -4,8 +4,8 @@
 // tuned solid), the contenders' table, the paired table and the verdicts.
 import { h, table, section, verdictLine } from './dom.js';
 import { compareVerdict } from './verdict.js';
-import { num, pct, metricUnit } from './format.js';
-import { plotBox, render, color, thresholdMark } from './plots.js';
+import { num, pct, metricUnit, duration } from './format.js';
+import { plotBox, render, color, thresholdMark, valueAxis } from './plots.js';
 import { bestSoFar, ecdf } from './stats.js';
 import { csvObjects, cellNumber } from './csv.js';
 import { links } from './api.js';
@@ -52,13 +52,6 @@ export function gainRows(result) {
   });
 }
 
-// A log axis when the values are positive and span more than a decade (else
-// a narrow range would repeat one rounded label on every tick).
-function logWhenWide(values) {
-  const v = values.filter(Number.isFinite);
-  return v.length > 1 && Math.min(...v) > 0 && Math.max(...v) / Math.min(...v) > 10 ? { type: 'log', exponentformat: 'power' } : { type: 'linear', tickformat: '.3~g' };
-}
-
 const success = (f) => (f ? `${pct(f.success_rate)}${Number.isFinite(f.success_lower_95) ? ` (≥ ${pct(f.success_lower_95)})` : ''}` : '–');
 
 export function compareView(job, result, csvText) {
@@ -71,7 +64,7 @@ export function compareView(job, result, csvText) {
   const wrap = h('div.compare-view');
   wrap.append(verdictLine(compareVerdict(result)));
   wrap.append(h('p.summary-line', `${names.length} contenders (${names.join(', ')}) · ${result.evaluations ?? '–'} evaluations · `,
-    `${result.simulations ?? '–'} simulations${result.cancelled ? ' · cancelled: the contenders that finished' : ''}`));
+    `${result.simulations ?? '–'} simulations · ${duration(result.wall_s)} wall${result.cancelled ? ' · cancelled: the contenders that finished' : ''}`));
   wrap.append(downloads(
     linkDownload('result.json', links.result(job.id), `compare-${job.id}-result.json`),
     linkDownload('history.csv', links.historyCsv(job.id), `compare-${job.id}-history.csv`)));
@@ -111,7 +104,7 @@ export function compareView(job, result, csvText) {
       const y = bestSoFar(rows.map((r) => (r.feasible === 0 || r.feasible === false ? NaN : r.objective)));
       return { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: color(n, k) }, x: rows.map((r) => r.evaluation), y, name: n,
         hovertemplate: `${n}<br>evaluation %{x}<br>best %{y:.5g}<extra></extra>` };
-    }), { xaxis: { title: { text: 'evaluation' } }, yaxis: { title: { text: 'objective' }, ...logWhenWide(names.flatMap((n) => (history.get(n) || []).map((r) => r.objective))) } }));
+    }), { xaxis: { title: { text: 'evaluation' } }, yaxis: { title: { text: 'objective' }, ...valueAxis(names.flatMap((n) => (history.get(n) || []).map((r) => r.objective))) } }));
     wrap.append(box);
   }
 

@@ -5,7 +5,7 @@
 import { h, table, section, verdictLine } from './dom.js';
 import { falsifyVerdict, searchVersusSampling } from './verdict.js';
 import { num, duration } from './format.js';
-import { plotBox, render } from './plots.js';
+import { plotBox, render, valueAxis } from './plots.js';
 import { api, links } from './api.js';
 import { errorBox } from './errors.js';
 import { downloads, linkDownload } from './download.js';
@@ -121,9 +121,8 @@ export function falsifyView(job, result) {
         y: [random.worst.value, random.worst.value], name: `random sampling worst (${random.samples} samples)`,
         hovertemplate: `random sampling worst %{y:.5g}<extra></extra>` });
     }
-    const positive = values.filter(Number.isFinite).every((v) => v > 0);
     plots.push(() => render(el, traces, { xaxis: { title: { text: 'evaluation' } },
-      yaxis: { title: { text: metric }, type: positive ? 'log' : 'linear', tickformat: '.2~g' } }));
+      yaxis: { title: { text: metric }, ...valueAxis([...values, random.worst?.found ? random.worst.value : NaN]) } }));
     wrap.append(box);
   }
   wrap.append(h('details.card', h('summary', `History table (${rows.length} evaluations, red markers: diverged)`),

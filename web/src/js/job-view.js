@@ -14,6 +14,7 @@ import { falsifyView } from './falsify-view.js';
 import { compareView } from './compare-view.js';
 import { downloads, linkDownload } from './download.js';
 import { liveProgress, hasLiveHistory } from './live-progress.js';
+import { JOB_PREFIX } from './reproduction-view.js';
 
 const ACTIVE = new Set(['queued', 'running']);
 
@@ -28,6 +29,8 @@ function slurmCell(executor) {
 function header(job) {
   const p = job.progress || {};
   return h('div.job-header',
+    // A run of the reproduction table leads back to it.
+    job.kind === 'simulate' && (job.name || '').startsWith(JOB_PREFIX) ? h('p', h('a', { href: '#/reproduction', 'data-role': 'back-to-reproduction' }, '← reproduction table')) : null,
     h('h2', `${job.kind} job ${job.id}${job.name ? ' — ' + job.name : ''}`),
     h('div.row.tight',
       h('span', h(`span.status.${job.status}`, { 'data-role': 'job-status' }, job.status)),

@@ -8,7 +8,7 @@ import { csvObjects, cellNumber } from './csv.js';
 import { bestSoFar } from './stats.js';
 import { worstSoFar } from './falsify-view.js';
 import { api } from './api.js';
-import { plotBox, render, color } from './plots.js';
+import { plotBox, render, color, valueAxis } from './plots.js';
 
 // Past this many campaign rows the page stops re-reading samples.csv every second.
 export const LIVE_SAMPLE_ROWS = 20000;
@@ -75,6 +75,10 @@ export function liveProgress(job) {
   panel.update = async (j) => {
     panel.dataset.status = j.status;
     if (j.status !== 'running' || reading || !panel.isConnected) return;
+    if (j.kind === 'montecarlo' && ['subset', 'importance'].includes(j.spec?.estimator?.method)) {
+      note.textContent = 'the service keeps no rows of a rare-event campaign (docs/api.md): its progress is the bar above';
+      return;
+    }
     if (j.kind === 'montecarlo' && (j.progress?.done ?? 0) > LIVE_SAMPLE_ROWS) {
       note.textContent = `more than ${LIVE_SAMPLE_ROWS} samples: the live plot stopped; the progress bar above goes on`;
       return;
@@ -110,12 +114,11 @@ function draw(el, kind, s) {
       : { line: { shape: kind === 'montecarlo' ? 'linear' : 'hv', color: x.contender ? color(x.contender, k) : '#444' } }),
     hovertemplate: `${x.name}<br>%{x}: %{y:.4g}<extra></extra>`,
   }));
-  const ys = s.series.filter((x) => x.axis === 'y').flatMap((x) => x.y).filter(Number.isFinite);
-  const log = ys.length > 1 && Math.min(...ys) > 0 && Math.max(...ys) / Math.min(...ys) > 10;  // a log axis when they span more than a decade
   const layout = {
+    showlegend: true,  // also with one series (a compare's first contender)
     xaxis: { title: { text: kind === 'montecarlo' ? 'finished samples' : 'evaluation' } },
     yaxis: kind === 'montecarlo' ? { title: { text: s.yTitle }, range: [0, 1.02], tickformat: '.0%' }
-      : { title: { text: s.yTitle }, type: log ? 'log' : 'linear', ...(log ? { exponentformat: 'power' } : { tickformat: '.3~g' }) },
+      : { title: { text: s.yTitle }, ...valueAxis(s.series.filter((x) => x.axis === 'y').flatMap((x) => x.y)) },
   };
   if (s.series.some((x) => x.axis === 'y2')) layout.yaxis2 = { overlaying: 'y', side: 'right', range: [0, 1.02], tickformat: '.0%', title: { text: 'success rate' }, automargin: true };
   return render(el, traces, layout);

@@ -44,6 +44,15 @@ export function plotBox(id, title, height = 300) {
   return { el, box: h('figure.plot-box', h('figcaption', title), el) };
 }
 
+// A value axis: logarithmic when the values are positive and span more than a
+// decade (plotly's power labels), else linear with 3 significant digits (a
+// log axis over a narrow range repeats one rounded label on every tick).
+export function valueAxis(values) {
+  const v = values.filter(Number.isFinite);
+  return v.length > 1 && Math.min(...v) > 0 && Math.max(...v) / Math.min(...v) > 10
+    ? { type: 'log', exponentformat: 'power' } : { type: 'linear', tickformat: '.3~g' };
+}
+
 export function render(el, traces, layout = {}) {
   const L = { ...BASE_LAYOUT, ...layout };
   if (layout.xaxis) L.xaxis = { automargin: true, ...layout.xaxis };

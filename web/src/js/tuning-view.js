@@ -4,7 +4,7 @@
 import { h, table, section, verdictLine } from './dom.js';
 import { tuneVerdict } from './verdict.js';
 import { num, pct, duration, aggregateName } from './format.js';
-import { plotBox, render } from './plots.js';
+import { plotBox, render, valueAxis } from './plots.js';
 import { bestSoFarPerRound } from './stats.js';
 import { csvObjects, cellNumber } from './csv.js';
 import { links } from './api.js';
@@ -110,7 +110,6 @@ export function tuningView(job, result, csvText) {
 
   {
     const { el, box } = plotBox('plot-objective', `Objective per evaluation (${objName}) and best ${constrained ? 'feasible ' : ''}so far`, 320);
-    const positive = objective.filter(Number.isFinite).every((v) => v > 0);
     plots.push(() => render(el, [
       { type: 'scatter', mode: 'markers', x: evals, y: objective, name: constrained ? 'evaluation (red: violates a constraint)' : 'evaluation',
         marker: { size: 6, color: infeasible.map((bad) => (bad ? '#d62728' : '#1f77b4')) },
@@ -120,7 +119,7 @@ export function tuningView(job, result, csvText) {
         y: bestSoFarPerRound(objective.map((v, i) => (infeasible[i] ? NaN : v)), rows.map((r) => r.round)),
         name: `${constrained ? 'best feasible so far' : 'best so far'}${result.robust ? ' (per round: each has its own training set)' : ''}`,
         hovertemplate: 'evaluation %{x}<br>best %{y:.5g}<extra></extra>' },
-    ], { xaxis: { title: { text: 'evaluation' } }, yaxis: { title: { text: 'objective' }, type: positive ? 'log' : 'linear', tickformat: '.2~g' } }));
+    ], { xaxis: { title: { text: 'evaluation' } }, yaxis: { title: { text: 'objective' }, ...valueAxis(objective) } }));
     wrap.append(box);
   }
   {

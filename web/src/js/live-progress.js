@@ -10,8 +10,12 @@ import { worstSoFar } from './falsify-view.js';
 import { api } from './api.js';
 import { plotBox, render, color, valueAxis } from './plots.js';
 
-// Past this many campaign rows the page stops re-reading samples.csv every second.
+// Past this many campaign rows (samples × controllers) the page stops
+// re-reading samples.csv (about 0.4 kB a row).
 export const LIVE_SAMPLE_ROWS = 20000;
+// A read that took d ms is repeated no sooner than 4 d later, so that a large
+// history never takes most of the page's (or the server's) time.
+const READ_SPACING = 4;
 
 const rowsOf = (csvText) => csvObjects(csvText).map((r) => Object.fromEntries(Object.entries(r).map(([k, v]) => [k, ['contender', 'controller', 'error'].includes(k) ? v : cellNumber(v)])));
 const bad = (r) => r.feasible === 0;
@@ -71,7 +75,7 @@ export function liveProgress(job) {
   const note = h('p.muted', { 'data-role': 'live-note' }, 'waiting for the first results…');
   const panel = h('section.card', { 'data-role': 'live-progress', 'data-points': '0', 'data-status': job.status },
     h('h3', 'Live progress'), note, box);
-  let reading = false;
+  let reading = false, nextRead = 0;
   panel.update = async (j) => {
     panel.dataset.status = j.status;
     if (j.status !== 'running' || reading || !panel.isConnected) return;
@@ -79,11 +83,14 @@ export function liveProgress(job) {
       note.textContent = 'the service keeps no rows of a rare-event campaign (docs/api.md): its progress is the bar above';
       return;
     }
-    if (j.kind === 'montecarlo' && (j.progress?.done ?? 0) > LIVE_SAMPLE_ROWS) {
-      note.textContent = `more than ${LIVE_SAMPLE_ROWS} samples: the live plot stopped; the progress bar above goes on`;
+    const rows = (j.progress?.done ?? 0) * (Array.isArray(j.spec?.controllers) ? j.spec.controllers.length : 1);
+    if (j.kind === 'montecarlo' && rows > LIVE_SAMPLE_ROWS) {
+      note.textContent = `more than ${LIVE_SAMPLE_ROWS} runs: the live plot stopped here; the progress bar above goes on`;
       return;
     }
+    if (Date.now() < nextRead) return;
     reading = true;
+    const t0 = Date.now();
     try {
       const text = j.kind === 'montecarlo' ? await api.samplesCsv(j.id) : await api.historyCsv(j.id);
       const s = liveSeries(j.kind, text, j.spec || {});
@@ -94,6 +101,7 @@ export function liveProgress(job) {
       note.textContent = `the live history did not load (${e}); the progress bar above goes on`;
     } finally {
       reading = false;
+      nextRead = Date.now() + READ_SPACING * (Date.now() - t0);
     }
   };
   return panel;

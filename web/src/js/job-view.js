@@ -13,6 +13,8 @@ import { paretoView } from './pareto-view.js';
 import { falsifyView } from './falsify-view.js';
 import { compareView } from './compare-view.js';
 import { downloads, linkDownload } from './download.js';
+import { liveProgress, hasLiveHistory } from './live-progress.js';
+import { JOB_PREFIX } from './reproduction-view.js';
 
 const ACTIVE = new Set(['queued', 'running']);
 
@@ -27,6 +29,8 @@ function slurmCell(executor) {
 function header(job) {
   const p = job.progress || {};
   return h('div.job-header',
+    // A run of the reproduction table leads back to it.
+    job.kind === 'simulate' && (job.name || '').startsWith(JOB_PREFIX) ? h('p', h('a', { href: '#/reproduction', 'data-role': 'back-to-reproduction' }, '← reproduction table')) : null,
     h('h2', `${job.kind} job ${job.id}${job.name ? ' — ' + job.name : ''}`),
     h('div.row.tight',
       h('span', h(`span.status.${job.status}`, { 'data-role': 'job-status' }, job.status)),
@@ -91,7 +95,7 @@ async function resultView(job, result) {
 export function jobView(id) {
   const view = h('div.job-view');
   const body = h('div');
-  let timer = null, disposed = false, shown = false;
+  let timer = null, disposed = false, shown = false, live = null;
   view.append(h('p.muted', 'loading…'), body);
 
   async function tick() {
@@ -105,8 +109,14 @@ export function jobView(id) {
     }
     view.firstChild.replaceWith(header(job));
     if (ACTIVE.has(job.status)) {
-      body.replaceChildren(h('p.muted', 'Waiting for the job to finish; this page updates by itself.'));
-      timer = setTimeout(tick, 1000);
+      // The history so far, drawn as it grows (one panel, redrawn each second).
+      if (!live) {
+        live = { line: h('p.muted', { 'data-role': 'job-waiting' }), panel: hasLiveHistory(job.kind) ? liveProgress(job) : null };
+        body.replaceChildren(live.line, live.panel || '');
+      }
+      live.line.textContent = `${job.status === 'queued' ? 'Queued' : 'Running'}: this page updates by itself and shows the result when the job ends.`;
+      if (live.panel) await live.panel.update(job);
+      if (!disposed) timer = setTimeout(tick, 1000);
       return;
     }
     if (shown) return;

@@ -8,7 +8,6 @@ add_library(ftclab_core STATIC
   loop/lane_simulate.cpp
   loop/simulate.cpp
   loop/spatial_lane_kernels_scalar.cpp
-  loop/spatial_lane_targets.cpp
   model/robot_geometry.cpp
   model/robot_model.cpp
   model/robot_params.cpp

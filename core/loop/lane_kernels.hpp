@@ -1,5 +1,5 @@
-// The lane kernels of each instruction set (lane_kernels_*.cpp), picked by the
-// target core/simd/simd_target.hpp chooses.
+// The lane kernels of each instruction set (lane_kernels_*.cpp; the spatial
+// ones: spatial_lane_block.hpp), picked by the target core/simd/simd_target.hpp chooses.
 #pragma once
 
 #include <string>

@@ -134,7 +134,7 @@ struct SpatialLaneKernelTable {
 };
 
 enum class SimdTarget;
-// The spatial kernels of a target (core/loop/spatial_lane_targets.cpp); throws
+// The spatial kernels of a target (core/loop/lane_kernels.cpp); throws
 // std::runtime_error when it is not available.
 const SpatialLaneKernelTable& spatial_lane_kernels(SimdTarget t);
 

@@ -1,6 +1,6 @@
 // The spatial lane kernels on xsimd::batch<double, xsimd::avx2>. Built with this
 // instruction set's flags (core/CMakeLists.txt) and called only when the CPU
-// has it (spatial_lane_targets.cpp); everything it instantiates is on its own batch type.
+// has it (lane_kernels.cpp); everything it instantiates is on its own batch type.
 #include "core/simd/lane_ops_xsimd.hpp"
 #include "core/loop/spatial_lane_kernels.hpp"
 

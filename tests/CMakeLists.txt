@@ -45,8 +45,9 @@ set(FTCLAB_SANITIZER_SKIPS_spatial_dynamics_test "*.EnergyIsConservedWithoutTorq
 # orders (the sampled-data intermittent and every step case stay).
 set(FTCLAB_SANITIZER_SKIPS_fault_events_test "EveryKind/FaultOnsets.*/*_ramp:EveryKind/FaultOnsets.*/*_intermittent")
 # lanes_test: the 6-link chains and plugin laws (the run-time link count's
-# kernels, which the 4- and 20-link chains and the 2-link plugin laws run there too).
-set(FTCLAB_SANITIZER_SKIPS_lanes_test "Lanes.SixLinks:Lanes.PluginLawsOnSixLinks")
+# kernels, which the 4- and 20-link chains and the 2-link plugin laws run there
+# too), and the 7-joint arm (the spatial kernels, which the two-arm robot runs there).
+set(FTCLAB_SANITIZER_SKIPS_lanes_test "Lanes.SixLinks:Lanes.PluginLawsOnSixLinks:Lanes.SevenJointArm")
 # Tests whose assertion the sanitizers cannot change, left whole to the
 # Release build: allocation_test counts heap allocations in the time-step
 # loop; memory_estimate_test measures the heap's peak with its own operator

@@ -286,6 +286,8 @@ TEST(Lanes, SpatialRobots) {
     for (bool sampled : {false, true})
       expect_lanes_equal_lone(spatial_samples("dual_arm_fault.json", controller, !sampled, sampled, 0.6),
                               "dual arm " + controller + (sampled ? " sampled" : " noise"));
+}
+TEST(Lanes, SevenJointArm) {
   expect_lanes_equal_lone(spatial_samples("arm7_fault.json", "aftc", true, false, 0.4), "arm7 aftc");
 }
 

@@ -73,5 +73,34 @@ TEST(Faults, BiasOfAStepFault) {
   EXPECT_EQ(bias, -0.25);
 }
 
+// steady_until: where the values stop being constant, and at() the same bits
+// for any t and piece up to there (the lane driver looks them up only then).
+TEST(Faults, SteadyUntilTheNextEventExceptWhileARampIsUnderWay) {
+  FaultEvent ramp = event(1, 2.0, 0.4, FaultKind::ramp);
+  ramp.duration = 1.0;
+  FaultEvent blink = event(0, 5.0, 0.2, FaultKind::intermittent);
+  blink.period = 0.5;
+  blink.duty = 0.4;
+  const FaultSchedule f({event(0, 1.0, 0.7), ramp, blink}, 2);
+  EXPECT_EQ(f.steady_until(0.5), 1.0);
+  EXPECT_EQ(f.steady_until(1.5), 2.0);
+  EXPECT_EQ(f.steady_until(2.5), 2.5);  // the ramp is under way
+  EXPECT_EQ(f.steady_until(3.5), 5.0);  // after its end: its end value
+  EXPECT_DOUBLE_EQ(f.steady_until(5.1), 5.2);  // the intermittent fault's edges
+  EXPECT_DOUBLE_EQ(f.steady_until(5.3), 5.5);
+  for (const double piece : {0.5, 1.5, 3.5, 5.1, 5.3})
+    for (int i = 0; i < 2; ++i) {
+      double rho0, bias0;
+      f.at(i, piece, piece, rho0, bias0);
+      const double until = f.steady_until(piece);
+      for (double later = piece; later < until && later < piece + 2.0; later += 0.0123) {
+        double rho, bias;
+        f.at(i, later + 0.01, later, rho, bias);
+        EXPECT_EQ(rho, rho0) << "actuator " << i << " piece " << later;
+        EXPECT_EQ(bias, bias0);
+      }
+    }
+}
+
 }  // namespace
 }  // namespace ftclab

@@ -41,20 +41,35 @@ void FaultSchedule::law(const Event& ev, double t, double piece, double& rho, do
   }
 }
 
-void FaultSchedule::at(int i, double t, double piece, double& rho, double& bias) const {
-  const auto& list = by_actuator_[i];
-  // Last event started at or before the piece's time; lists hold a handful of events.
-  const Event* active = nullptr;
-  for (const Event& ev : list) {
+const FaultSchedule::Event* FaultSchedule::active(int i, double piece) const {
+  // Lists hold a handful of events.
+  const Event* last = nullptr;
+  for (const Event& ev : by_actuator_[i]) {
     if (ev.e.start > piece) break;
-    active = &ev;
+    last = &ev;
   }
-  if (active == nullptr) {
+  return last;
+}
+
+void FaultSchedule::at(int i, double t, double piece, double& rho, double& bias) const {
+  const Event* ev = active(i, piece);
+  if (ev == nullptr) {
     rho = 1.0;
     bias = 0.0;
     return;
   }
-  law(*active, t, piece, rho, bias);
+  law(*ev, t, piece, rho, bias);
+}
+
+double FaultSchedule::steady_until(double piece) const {
+  // A step, an intermittent fault between its edges and a finished ramp are
+  // constant on their piece (law() reads t only while a ramp is under way).
+  for (int i = 0; i < static_cast<int>(by_actuator_.size()); ++i) {
+    const Event* ev = active(i, piece);
+    if (ev != nullptr && ev->e.kind == FaultKind::ramp && ev->e.duration > 0.0 && piece < ev->e.start + ev->e.duration)
+      return piece;
+  }
+  return next_event_after(piece);
 }
 
 // The first edge of e's own law strictly after t (its start included).

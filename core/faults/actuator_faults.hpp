@@ -29,6 +29,11 @@ class FaultSchedule {
 
   // The first event of any actuator strictly after t [s], or +infinity.
   double next_event_after(double t) const;
+  // Where the piece in force at `piece` ends when every actuator's
+  // effectiveness and bias are constant on it (the next event after `piece`):
+  // at() gives the same values for any t and any piece from `piece` up to
+  // there. `piece` itself when some ramp is under way there.
+  double steady_until(double piece) const;
 
  private:
   struct Event {
@@ -36,6 +41,8 @@ class FaultSchedule {
     double from_rho = 1.0;   // value in force when the event starts (ramps start here)
     double from_bias = 0.0;
   };
+  // The last event of actuator i started at or before `piece`, or null.
+  const Event* active(int i, double piece) const;
   static void law(const Event& ev, double t, double piece, double& rho, double& bias);
   static double next_edge(const FaultEvent& e, double t);
   std::vector<std::vector<Event>> by_actuator_;  // sorted by start, stable

@@ -379,6 +379,9 @@ class LaneDriver {
     std::unique_ptr<Controller<N>> controller;  // the law's initial state and state names
     MetricsAccumulator metrics;
     double upcoming;  // the lane's first fault event after the current time
+    // Effectiveness and bias, the same on every piece of [steady_from, steady_until) (faults_at).
+    double rho[MaxN], bias[MaxN];
+    double steady_from = INFINITY, steady_until = -INFINITY;
     bool active = true;
     const bool noisy = has_noise(s);
     double q0[P], dq0[V];
@@ -481,10 +484,21 @@ class LaneDriver {
     }
   }
 
-  // Lane l's effectiveness and bias at t into slot `slot`, on the piece in force at `piece`.
+  // Lane l's effectiveness and bias at t into slot `slot`, on the piece in
+  // force at `piece`: looked up again only where the lane's values may change
+  // (an event passed, a ramp under way), the same values either way.
   void faults_at(int l, double t, double piece, int slot) {
     typename Block::Signals& sig = block_->sig[block_->slot[slot]];
-    for (int i = 0; i < n(); ++i) lanes_[l]->faults.at(i, t, piece, sig.rho[i][l], sig.bias[i][l]);
+    Lane& lane = *lanes_[l];
+    if (!(piece >= lane.steady_from && piece < lane.steady_until)) {
+      for (int i = 0; i < n(); ++i) lane.faults.at(i, t, piece, lane.rho[i], lane.bias[i]);
+      lane.steady_from = piece;
+      lane.steady_until = lane.faults.steady_until(piece);  // = piece under a ramp: looked up at every call
+    }
+    for (int i = 0; i < n(); ++i) {
+      sig.rho[i][l] = lane.rho[i];
+      sig.bias[i][l] = lane.bias[i];
+    }
   }
 
   // A step in which some lane has a fault event: each lane integrates up to

@@ -40,6 +40,15 @@ GainNames lane_law_gains(int law) {
   throw std::logic_error("no built-in law " + std::to_string(law));
 }
 
+// Whether two references are the same bits (so their signals are: -0 and +0 differ).
+bool same_bits(const ReferenceParams& a, const ReferenceParams& b) {
+  auto same = [](const std::vector<double>& x, const std::vector<double>& y) {
+    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(double)) == 0;
+  };
+  return same(a.amplitude, b.amplitude) && same(a.frequency, b.frequency) && same(a.phase, b.phase) &&
+         same(a.offset, b.offset);
+}
+
 bool nominal_plant(const PlantScales& p) {
   auto all_one = [](const std::vector<double>& v) { return std::all_of(v.begin(), v.end(), [](double x) { return x == 1.0; }); };
   return p.base_mass_scale == 1.0 && p.base_inertia_scale == 1.0 && all_one(p.link_mass_scale) &&
@@ -220,8 +229,9 @@ class LaneDriver {
     // Lanes beyond the batch (up to the kernel's register width) copy lane 0:
     // they compute harmless values nobody reads.
     for (int l = 0; l < width_; ++l) {
-      reference_leader_[l] = disturbance_leader_[l] = l;
+      reference_leader_[l] = disturbance_leader_[l] = reference_twin_[l] = l;
       for (int m = 0; m < l; ++m) {
+        if (reference_twin_[l] == l && same_bits(scenarios[m]->reference, scenarios[l]->reference)) reference_twin_[l] = m;
         if (reference_leader_[l] == l && lanes_[m]->reference.wave().same_phases(lanes_[l]->reference.wave()))
           reference_leader_[l] = m;
         if (disturbance_leader_[l] == l && lanes_[m]->disturbance.wave().same_phases(lanes_[l]->disturbance.wave()))
@@ -452,8 +462,9 @@ class LaneDriver {
     }
     for (int l = 0; l < width_; ++l) {
       if (!lanes_[l]->active) continue;
-      const int r = reference_leader_[l], w = disturbance_leader_[l];
-      lane_signals(l, t, slot, reference_s_[r], reference_c_[r], disturbance_s_[w], disturbance_c_[w]);
+      const int r = reference_leader_[l], w = disturbance_leader_[l], twin = reference_twin_[l];
+      lane_signals(l, t, slot, reference_s_[r], reference_c_[r], disturbance_s_[w], disturbance_c_[w],
+                   twin != l && lanes_[twin]->active ? twin : -1);
       faults_at(l, t, piece, slot);
     }
   }
@@ -469,19 +480,30 @@ class LaneDriver {
     faults_at(l, t, piece, slot);
   }
 
-  // Lane l's reference and disturbance at t into slot `slot`, from their waves' phases.
-  void lane_signals(int l, double t, int slot, const double* rs, const double* rc, const double* ds, const double* dc) {
+  // Lane l's reference and disturbance at t into slot `slot`, from their
+  // waves' phases; the reference copied from lane `twin` when given (a lane
+  // with the same reference, its signals at t already in the slot).
+  void lane_signals(int l, double t, int slot, const double* rs, const double* rc, const double* ds, const double* dc,
+                    int twin = -1) {
     typename Block::Signals& sig = block_->sig[block_->slot[slot]];
     Lane& lane = *lanes_[l];
-    lane.reference.from_phases(rs, rc, qd_, dqd_, ddqd_);
+    if (twin >= 0) {
+      for (int i = 0; i < n(); ++i) {
+        sig.qd[i][l] = sig.qd[i][twin];
+        sig.dqd[i][l] = sig.dqd[i][twin];
+        sig.ddqd[i][l] = sig.ddqd[i][twin];
+      }
+    } else {
+      lane.reference.from_phases(rs, rc, qd_, dqd_, ddqd_);
+      for (int i = 0; i < n(); ++i) {
+        sig.qd[i][l] = qd_[i];
+        sig.dqd[i][l] = dqd_[i];
+        sig.ddqd[i][l] = ddqd_[i];
+      }
+    }
     lane.disturbance.from_phases(ds, dc, d_);
     sig.t[l] = t;
-    for (int i = 0; i < n(); ++i) {
-      sig.qd[i][l] = qd_[i];
-      sig.dqd[i][l] = dqd_[i];
-      sig.ddqd[i][l] = ddqd_[i];
-      sig.disturbance[i][l] = d_[i];
-    }
+    for (int i = 0; i < n(); ++i) sig.disturbance[i][l] = d_[i];
   }
 
   // Lane l's effectiveness and bias at t into slot `slot`, on the piece in
@@ -663,6 +685,7 @@ class LaneDriver {
   int width_ = 0, padded_ = 0, law_ = 0, states_ = 0;
   Vec qd_, dqd_, ddqd_, d_;       // one lane's signals, reused
   int reference_leader_[kBatchLanes], disturbance_leader_[kBatchLanes];  // the lane whose phases a lane uses
+  int reference_twin_[kBatchLanes];  // the first lane with the same reference, bit for bit
   double reference_s_[kBatchLanes][SinusoidBank::kMaxWaves], reference_c_[kBatchLanes][SinusoidBank::kMaxWaves];
   double disturbance_s_[kBatchLanes][SinusoidBank::kMaxWaves], disturbance_c_[kBatchLanes][SinusoidBank::kMaxWaves];
 };

@@ -7,7 +7,9 @@ add_executable(ftclab
   mc_command.cpp
   merge_command.cpp
   process_ranks.cpp
+  report_command.cpp
   reproduce_command.cpp
+  result_folder.cpp
   serve_command.cpp
   set_overrides.cpp
   simulate_command.cpp

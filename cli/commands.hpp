@@ -21,6 +21,7 @@ Action add_serve_command(CLI::App& app);
 Action add_store_command(CLI::App& app);
 Action add_controllers_command(CLI::App& app);
 Action add_schema_command(CLI::App& app);
+Action add_report_command(CLI::App& app);
 
 // Exit codes shared by every subcommand.
 inline constexpr int kExitOk = 0;

@@ -45,11 +45,12 @@ int run(int argc, char** argv) {
       {"store", add_store_command(app)},
       {"controllers", add_controllers_command(app)},
       {"schema", add_schema_command(app)},
+      {"report", add_report_command(app)},
   };
 
   // Controllers from shared libraries, loaded before the command runs (on every MPI rank alike).
   std::vector<std::string> plugins;
-  for (const char* name : {"simulate", "mc", "tune", "compare", "falsify", "serve", "controllers", "schema"})
+  for (const char* name : {"simulate", "mc", "tune", "compare", "falsify", "serve", "controllers", "schema", "report"})
     app.get_subcommand(name)->add_option("--plugin", plugins, "Load controllers from this shared library (repeatable; docs/plugins.md)");
 
   try {

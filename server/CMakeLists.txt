@@ -24,6 +24,7 @@ add_library(ftclab_server STATIC
   service.cpp
   slurm_campaign.cpp
   slurm_client.cpp
+  report.cpp
   static_files.cpp
   step_cost.cpp
   memory_estimate.cpp

@@ -16,6 +16,7 @@
 #include "core/util/json_text.hpp"
 #include "server/http_exchange.hpp"
 #include "server/job_view.hpp"
+#include "server/report.hpp"
 
 #ifndef FTCLAB_VERSION
 #define FTCLAB_VERSION "0.0.0"
@@ -208,16 +209,22 @@ void samples_csv(Service& s, const httplib::Request& req, const std::string&, ht
   });
 }
 
-void history_csv(Service& s, const httplib::Request& req, const std::string&, httplib::Response& res) {
-  const JobRecord job = job_or_404(s, path_id(req, 1));
-  if (job.kind != JobKind::tune && job.kind != JobKind::compare && job.kind != JobKind::falsify)
-    throw ApiError(404, "not_found", std::string("a ") + to_string(job.kind) + " job has no history.csv");
-  const auto header = s.store.artifact(job.id, "history_header");
-  std::string out = header.value_or("");
+bool has_history(JobKind kind) { return kind == JobKind::tune || kind == JobKind::compare || kind == JobKind::falsify; }
+
+// history.csv of a tune, compare or falsify job: its header, then every stored row.
+std::string history_text(Service& s, const JobRecord& job) {
+  std::string out = s.store.artifact(job.id, "history_header").value_or("");
   s.store.read_history(job.id, 0, std::numeric_limits<long long>::max(),
                      [&](long long, const std::string& row) { out += row; });
+  return out;
+}
+
+void history_csv(Service& s, const httplib::Request& req, const std::string&, httplib::Response& res) {
+  const JobRecord job = job_or_404(s, path_id(req, 1));
+  if (!has_history(job.kind))
+    throw ApiError(404, "not_found", std::string("a ") + to_string(job.kind) + " job has no history.csv");
   res.status = 200;
-  res.set_content(out, "text/csv; charset=utf-8");
+  res.set_content(history_text(s, job), "text/csv; charset=utf-8");
 }
 
 void trace(Service& s, const httplib::Request& req, const std::string&, httplib::Response& res) {
@@ -240,6 +247,55 @@ void trace(Service& s, const httplib::Request& req, const std::string&, httplib:
   s.metrics.add_simulations(1);
   res.status = 200;
   res.set_content(json_text(doc), kJsonType);
+}
+
+// The job's report file (server/report.hpp): its view with no server, for e-mail and reviews.
+void report(Service& s, const httplib::Request& req, const std::string&, httplib::Response& res) {
+  const JobRecord job = job_or_404(s, path_id(req, 1));
+  if (!is_finished(job.status))
+    throw ApiError(409, "not_finished", "job " + std::to_string(job.id) + " is " + to_string(job.status) + "; its report comes when it has finished");
+  auto doc = s.store.result(job.id);
+  if (!doc)
+    throw ApiError(409, "no_result", "job " + std::to_string(job.id) + " ended " + to_string(job.status) + " without a result" +
+                                         (job.error.empty() ? std::string() : ": " + job.error.message));
+  const std::string template_file = report_template_path(s.web.root());
+  if (template_file.empty())
+    throw ApiError(503, "no_report_template", s.web.enabled() ? "the results page in the web folder has no report.html (rebuild it: web/build.mjs)"
+                                                          : "no results page: ftclab serve was started without a web folder (--web), which holds the report template");
+  std::ifstream in(template_file, std::ios::binary);
+  std::ostringstream template_text;
+  template_text << in.rdbuf();
+  if (!in) throw ApiError(503, "no_report_template", "the report template cannot be read");
+  // Its replays compute in the handler, as the trace route's do: counted against the same bound.
+  if (s.replays_running.fetch_add(1) >= s.options.limits.max_concurrent_replays) {
+    s.replays_running.fetch_sub(1);
+    throw ApiError(429, "busy", "too many trace replays at once (at most " +
+                                    std::to_string(s.options.limits.max_concurrent_replays) + "); try again shortly");
+  }
+  struct Release {
+    std::atomic<int>& n;
+    ~Release() { n.fetch_sub(1); }
+  } release{s.replays_running};
+  ReportInputs inputs;
+  inputs.job = job_json(s.pool, s.store, job, true);
+  inputs.result = json::parse(*doc);
+  inputs.from = "ftclab serve, job " + std::to_string(job.id);
+  if (job.kind == JobKind::montecarlo) {
+    s.store.check_samples(job.id);
+    std::string csv;
+    write_samples_csv(job, s.store, [&](const std::string& text) {
+      csv += text;
+      return csv.size() <= kReportMaxCsvBytes;  // past it the report leaves samples.csv out
+    });
+    add_report_csv(inputs, inputs.samples_csv, "samples.csv", std::move(csv));
+  }
+  if (has_history(job.kind)) add_report_csv(inputs, inputs.history_csv, "history.csv", history_text(s, job));
+  add_report_traces(inputs, job, s.options.limits, s.replays);
+  s.metrics.add_simulations(static_cast<long long>(inputs.traces.size()));
+  res.status = 200;
+  res.set_header("Content-Disposition", "inline; filename=\"ftclab-" + std::string(to_string(job.kind)) + "-" + std::to_string(job.id) + "-report.html\"");
+  res.set_header("X-Content-Type-Options", "nosniff");
+  res.set_content(report_html(template_text.str(), inputs), "text/html; charset=utf-8");
 }
 
 void cancel(Service& s, const httplib::Request& req, const std::string&, httplib::Response& res) {
@@ -341,6 +397,7 @@ const std::vector<ApiRoute>& api_routes() {
       {{"GET", "/api/v1/jobs/{id}/samples.csv"}, &samples_csv},
       {{"GET", "/api/v1/jobs/{id}/history.csv"}, &history_csv},
       {{"GET", "/api/v1/jobs/{id}/samples/{sample}/trace"}, &trace},
+      {{"GET", "/api/v1/jobs/{id}/report.html"}, &report},
       {{"POST", "/api/v1/jobs/{id}/cancel"}, &cancel},
       {{"POST", "/api/v1/jobs/{id}/retry"}, &retry},
       {{"GET", "/metrics"}, &prometheus},

@@ -120,6 +120,12 @@ set_tests_properties(simd_cli_test PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTI
 add_test(NAME reliability_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/reliability_test.sh $<TARGET_FILE:ftclab>)
 add_test(NAME mc_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mc_test.sh $<TARGET_FILE:ftclab>
                                    ${PROJECT_SOURCE_DIR}/examples)
+# `ftclab report` of every result folder kind and GET /api/v1/jobs/{id}/report.html:
+# the filled, escaped data element and the refusals (the page renders it in web_report_e2e).
+# Skipped (77) in a build without node, which has no results page and so no template.
+add_test(NAME report_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/report_test.sh $<TARGET_FILE:ftclab>
+                                      ${PROJECT_BINARY_DIR}/web/dist ${PROJECT_SOURCE_DIR}/examples)
+set_tests_properties(report_cli_test PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 # Whole faulted closed-loop runs on URDF robots (the 7-joint arm, the KUKA KR5
 # and Barrett WAM of examples/robots/real, both on a bus with fixed side
 # branches) against an independent reference: Orocos KDL (python3-pykdl) and

@@ -58,3 +58,11 @@ add_test(NAME web_e2e
                  --plugin $<TARGET_FILE:adaptive_smc>
                  --out ${CMAKE_CURRENT_BINARY_DIR}/e2e --chromium ${chromium_path})
 set_tests_properties(web_e2e PROPERTIES TIMEOUT 900 RESOURCE_LOCK chromium SKIP_RETURN_CODE 77 COST 60)
+
+# The report file (`ftclab report`): a campaign's and a tuning run's reports,
+# made by the CLI here, opened from file:// in chromium offline; any request
+# outside the file fails it. Screenshots in ${CMAKE_CURRENT_BINARY_DIR}/report-e2e.
+add_test(NAME web_report_e2e
+         COMMAND ${FTCLAB_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/test/report-e2e.mjs --ftclab $<TARGET_FILE:ftclab> --web ${FTCLAB_WEB_DIST}
+                 --examples ${PROJECT_SOURCE_DIR}/examples --out ${CMAKE_CURRENT_BINARY_DIR}/report-e2e --chromium ${chromium_path})
+set_tests_properties(web_report_e2e PROPERTIES TIMEOUT 600 RESOURCE_LOCK chromium COST 20)

@@ -3,6 +3,7 @@
 // three.js (vendor-src/three.js) into vendor/codemirror.js and vendor/three.js
 // with esbuild, and gathers the submit form's examples from the repository's
 // examples/ into examples/index.json.
+// It also writes report.html, the template of a job's report file (reportTemplate).
 //   node build.mjs [--out DIR] [--examples DIR]
 import fs from 'node:fs';
 import path from 'node:path';
@@ -94,8 +95,52 @@ for (const w of wanted) {
   examples.push({ id: w.id, title: w.title, kind: w.kind, source: path.relative(path.join(here, '..'), file), spec });
 }
 fs.mkdirSync(path.join(tmp, 'examples'), { recursive: true });
+fs.writeFileSync(path.join(tmp, 'report.html'), await reportTemplate());
 fs.writeFileSync(path.join(tmp, 'examples', 'index.json'), JSON.stringify(examples, null, 2) + '\n');
 
 fs.rmSync(out, { recursive: true, force: true });
 fs.renameSync(tmp, out);
 console.log(`build.mjs: page in ${out} (${examples.length} examples)`);
+
+// The report template (src/report.html): one HTML file with the page's CSS,
+// plotly and the page's own view modules inlined, the views bundled from
+// js/report-main.js with every './api.js' bound to js/report-api.js (which
+// answers from the data the C++ report writer puts in the
+// <script id="ftclab-report-data"> element, server/report.hpp). Nothing in it
+// is fetched, so the file opens offline.
+async function reportTemplate() {
+  const js = path.join(here, 'src', 'js');
+  const bindings = {
+    name: 'report-bindings',
+    setup(b) {
+      b.onResolve({ filter: /^\.\/api\.js$/ }, (args) => (path.basename(args.importer) === 'report-api.js' ? undefined : { path: path.join(js, 'report-api.js') }));
+      // The page's vendor/NAME.js bundles, built from vendor-src/NAME.js (above).
+      b.onResolve({ filter: /^\.\.\/vendor\/[a-z0-9-]+\.js$/ }, (args) => ({ path: path.join(here, 'vendor-src', path.basename(args.path)) }));
+    },
+  };
+  const built = await esbuild.build({
+    entryPoints: [path.join(js, 'report-main.js')], bundle: true, format: 'iife', minify: true, target: 'es2020',
+    write: false, plugins: [bindings], logLevel: 'warning', legalComments: 'none',
+  });
+  // Inline text must not close its element early.
+  const inline = (text, tag, what) => {
+    const safe = text.replace(/<\/(script|style)/gi, '<\\/$1');
+    if (/<!--/.test(safe)) throw new Error(`build.mjs: ${what} holds "<!--", which a <script> element cannot hold inline`);
+    return `<${tag}>${safe}</${tag}>`;
+  };
+  const parts = {
+    'report:style': inline(fs.readFileSync(path.join(here, 'src', 'style.css'), 'utf8'), 'style', 'style.css'),
+    'report:plotly': inline(fs.readFileSync(plotly, 'utf8'), 'script', 'plotly.min.js'),
+    'report:script': inline(built.outputFiles[0].text, 'script', 'the report bundle'),
+  };
+  let html = fs.readFileSync(path.join(here, 'src', 'report.html'), 'utf8');
+  for (const [marker, text] of Object.entries(parts)) {
+    const tag = `<!-- ${marker} -->`;
+    if (html.split(tag).length !== 2) throw new Error(`build.mjs: src/report.html must hold ${tag} once`);
+    html = html.replace(tag, () => text);
+  }
+  // The C++ writer fills this element: it must be there exactly once.
+  const slot = '<script id="ftclab-report-data" type="application/json">null</script>';
+  if (html.split(slot).length !== 2) throw new Error(`build.mjs: the report template must hold ${slot} exactly once`);
+  return html;
+}

@@ -139,7 +139,7 @@ ResultFolder read_result_folder(const std::string& path) {
   if (job.kind == server::JobKind::simulate) id = fs::path(id).stem().string();
   // The work done and the times, as far as the folder tells them: the result
   // file was written when the run finished, its wall time before that.
-  const json& r = in.result;
+  const json r = in.result.is_object() ? in.result : json::object();  // a scenario's result comes with its run
   const long long done = r.value("samples_run", r.value("evaluations", 1LL));
   const long long total = r.value("samples_requested", done);
   const double wall = r.value("wall_time_s", r.value("wall_s", std::nan("")));

@@ -227,21 +227,32 @@ void history_csv(Service& s, const httplib::Request& req, const std::string&, ht
   res.set_content(history_text(s, job), "text/csv; charset=utf-8");
 }
 
+// One of the replays that may compute in handlers at once (429 busy when all
+// are taken), held until the handler returns.
+class ReplaySlot {
+ public:
+  explicit ReplaySlot(Service& s) : running_(s.replays_running) {
+    if (running_.fetch_add(1) >= s.options.limits.max_concurrent_replays) {
+      running_.fetch_sub(1);
+      throw ApiError(429, "busy", "too many trace replays at once (at most " +
+                                      std::to_string(s.options.limits.max_concurrent_replays) + "); try again shortly");
+    }
+  }
+  ~ReplaySlot() { running_.fetch_sub(1); }
+  ReplaySlot(const ReplaySlot&) = delete;
+  ReplaySlot& operator=(const ReplaySlot&) = delete;
+
+ private:
+  std::atomic<int>& running_;
+};
+
 void trace(Service& s, const httplib::Request& req, const std::string&, httplib::Response& res) {
   const JobRecord job = job_or_404(s, path_id(req, 1));
   const long long sample = path_id(req, 2);
   const std::string controller = req.has_param("controller") ? req.get_param_value("controller") : "";
   const int every = static_cast<int>(query_int(req, "every", 0, 1, 1'000'000'000));
   // A replay computes in the handler: bounded in number, steps and rows.
-  if (s.replays_running.fetch_add(1) >= s.options.limits.max_concurrent_replays) {
-    s.replays_running.fetch_sub(1);
-    throw ApiError(429, "busy", "too many trace replays at once (at most " +
-                                    std::to_string(s.options.limits.max_concurrent_replays) + "); try again shortly");
-  }
-  struct Release {
-    std::atomic<int>& n;
-    ~Release() { n.fetch_sub(1); }
-  } release{s.replays_running};
+  const ReplaySlot slot(s);
   const json doc = replay_trace(job, sample < 0 ? std::numeric_limits<long long>::max() : sample, controller, every,
                                 s.options.limits, s.replays);
   s.metrics.add_simulations(1);
@@ -267,15 +278,7 @@ void report(Service& s, const httplib::Request& req, const std::string&, httplib
   template_text << in.rdbuf();
   if (!in) throw ApiError(503, "no_report_template", "the report template cannot be read");
   // Its replays compute in the handler, as the trace route's do: counted against the same bound.
-  if (s.replays_running.fetch_add(1) >= s.options.limits.max_concurrent_replays) {
-    s.replays_running.fetch_sub(1);
-    throw ApiError(429, "busy", "too many trace replays at once (at most " +
-                                    std::to_string(s.options.limits.max_concurrent_replays) + "); try again shortly");
-  }
-  struct Release {
-    std::atomic<int>& n;
-    ~Release() { n.fetch_sub(1); }
-  } release{s.replays_running};
+  const ReplaySlot slot(s);
   ReportInputs inputs;
   inputs.job = job_json(s.pool, s.store, job, true);
   inputs.result = json::parse(*doc);

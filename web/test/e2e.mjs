@@ -530,6 +530,13 @@ try {
     return { href: a.getAttribute('href'), status: r.status, bytes: (await r.text()).length };
   })));
   check(dl.length === 2 && dl.every((d) => d.status === 200 && d.bytes > 100), 'downloads (summary.json, samples.csv) are served', JSON.stringify(dl));
+  if (!useMock) {  // the report file (docs/web.md, "Report file"; report-e2e.mjs renders one)
+    const rep = await page.evaluate(async () => {
+      const r = await fetch(document.querySelector('[data-role=report-download] a').getAttribute('href'));
+      return { status: r.status, type: r.headers.get('content-type'), filled: (await r.text()).includes('"samples_csv"') };
+    });
+    check(rep.status === 200 && /^text\/html/.test(rep.type) && rep.filled, 'the job view links its report file, served with the job\'s documents', JSON.stringify(rep));
+  }
   const worstRows = await page.$$eval('table.worst tbody tr', (r) => r.length);
   check(worstRows >= ctrls, 'worst-samples tables have rows', String(worstRows));
   {

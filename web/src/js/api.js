@@ -74,4 +74,5 @@ export const links = {
   samplesCsv: (id) => url(`/jobs/${encodeURIComponent(id)}/samples.csv`),
   historyCsv: (id) => url(`/jobs/${encodeURIComponent(id)}/history.csv`),
   sampleTrace: (id, k, controller) => url(`/jobs/${encodeURIComponent(id)}/samples/${encodeURIComponent(k)}/trace`, { controller }),
+  report: (id) => url(`/jobs/${encodeURIComponent(id)}/report.html`),
 };

@@ -13,6 +13,7 @@ import { paretoView } from './pareto-view.js';
 import { falsifyView } from './falsify-view.js';
 import { compareView } from './compare-view.js';
 import { downloads, linkDownload } from './download.js';
+import { reportDownload } from './report-link.js';
 
 const ACTIVE = new Set(['queued', 'running']);
 
@@ -114,7 +115,7 @@ export function jobView(id) {
     try {
       const result = await api.result(id);
       const v = await resultView(job, result);
-      body.replaceChildren(v, rawResult(result));
+      body.replaceChildren(v, reportDownload(job), rawResult(result));
       if (v.draw) await v.draw();
       view.dataset.state = 'ready';
     } catch (e) {

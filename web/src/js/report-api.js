@@ -70,4 +70,5 @@ export const links = {
   samplesCsv: () => blobUrl('samples', () => reportData?.samples_csv, 'text/csv'),
   historyCsv: () => blobUrl('history', () => reportData?.history_csv, 'text/csv'),
   sampleTrace: (id, k, controller) => blobUrl(`trace ${traceKey(k, controller)}`, () => jsonText(reportData?.traces?.[traceKey(k, controller)]), 'application/json'),
+  report: () => '#',  // this file (report.html hides the link)
 };

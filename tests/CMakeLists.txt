@@ -157,7 +157,7 @@ add_test(NAME sobol_reference_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/refe
 # The job service (server/): in-process tests against a real server on an
 # ephemeral loopback port and a real SQLite store in a temporary folder.
 foreach(test server_store_test server_api_test server_input_test server_load_test server_hostile_test
-             memory_estimate_test)
+             server_report_test memory_estimate_test)
   if(FTCLAB_SANITIZE AND test IN_LIST FTCLAB_RELEASE_ONLY_TESTS)
     continue()
   endif()

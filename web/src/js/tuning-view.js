@@ -4,11 +4,13 @@
 import { h, table, section, verdictLine } from './dom.js';
 import { tuneVerdict } from './verdict.js';
 import { num, pct, duration, aggregateName } from './format.js';
-import { plotBox, render } from './plots.js';
+import { plotBox, render, valueAxis } from './plots.js';
 import { bestSoFarPerRound } from './stats.js';
 import { csvObjects, cellNumber } from './csv.js';
 import { links } from './api.js';
 import { downloads, linkDownload } from './download.js';
+import { openInSubmit, campaignWithGains } from './handoff.js';
+import { tuningWarnings } from './compare-view.js';
 
 // History rows as objects: history.csv when it loaded, else result.history
 // (an array of objects, or columnar {columns, data}).
@@ -83,6 +85,14 @@ export function tuningView(job, result, csvText) {
     h('div.scroll-x', table(['', ...params, 'train objective', 'train success', 'validation objective', 'validation success'],
       [side('initial', result.initial), side('best', result.best)]))));
 
+  const warnings = tuningWarnings([{ controller: result.controller || result.spec?.controller || 'the controller', initial: result.initial, tuned: result.best }]);
+  if (warnings.length) wrap.append(h('div.warning', { role: 'alert', 'data-role': 'tuning-warnings' }, h('strong', 'Tuning made it worse: '), warnings[0].text));
+  if (result.best?.gains && result.spec?.campaign) {
+    const use = h('button', { type: 'button', 'data-role': 'use-gains' }, 'Use these gains');
+    use.addEventListener('click', () => openInSubmit('montecarlo', campaignWithGains(result, result.best.gains), `${result.controller || 'tuned'} gains of tune job ${job.id}`));
+    wrap.append(h('p', use, h('span.muted', ` opens Submit with a campaign (montecarlo) spec: the tuning campaign on ${result.spec.validation_samples ?? 'its'} samples, its scenario's controller on the best gains`)));
+  }
+
   const robust = robustSection(result);
   if (robust) wrap.append(robust);
 
@@ -100,7 +110,6 @@ export function tuningView(job, result, csvText) {
 
   {
     const { el, box } = plotBox('plot-objective', `Objective per evaluation (${objName}) and best ${constrained ? 'feasible ' : ''}so far`, 320);
-    const positive = objective.filter(Number.isFinite).every((v) => v > 0);
     plots.push(() => render(el, [
       { type: 'scatter', mode: 'markers', x: evals, y: objective, name: constrained ? 'evaluation (red: violates a constraint)' : 'evaluation',
         marker: { size: 6, color: infeasible.map((bad) => (bad ? '#d62728' : '#1f77b4')) },
@@ -110,7 +119,7 @@ export function tuningView(job, result, csvText) {
         y: bestSoFarPerRound(objective.map((v, i) => (infeasible[i] ? NaN : v)), rows.map((r) => r.round)),
         name: `${constrained ? 'best feasible so far' : 'best so far'}${result.robust ? ' (per round: each has its own training set)' : ''}`,
         hovertemplate: 'evaluation %{x}<br>best %{y:.5g}<extra></extra>' },
-    ], { xaxis: { title: { text: 'evaluation' } }, yaxis: { title: { text: 'objective' }, type: positive ? 'log' : 'linear', tickformat: '.2~g' } }));
+    ], { xaxis: { title: { text: 'evaluation' } }, yaxis: { title: { text: 'objective' }, ...valueAxis(objective) } }));
     wrap.append(box);
   }
   {

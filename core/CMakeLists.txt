@@ -23,6 +23,7 @@ add_library(ftclab_core STATIC
   scenario/scenario_schema.cpp
   simd/simd_target.cpp
   sim/metrics.cpp
+  sim/registry_document.cpp
   sim/trace.cpp
   util/atomic_file.cpp
   util/json_file.cpp

@@ -9,7 +9,7 @@
 #include <limits>
 #include <sstream>
 
-#include "core/controllers/registry_json.hpp"
+#include "core/sim/registry_document.hpp"
 #include "core/loop/lane_kernels.hpp"
 #include "server/document_schemas.hpp"
 #include "core/util/json_reader.hpp"
@@ -101,7 +101,7 @@ void health(Service& s, const httplib::Request&, const std::string&, httplib::Re
 }
 
 void controllers(Service&, const httplib::Request&, const std::string&, httplib::Response& res) {
-  send_json(res, 200, registry_json());
+  send_json(res, 200, registry_document());
 }
 
 void schemas(Service&, const httplib::Request&, const std::string&, httplib::Response& res) {

@@ -29,6 +29,7 @@ set(FTCLAB_UNIT_TESTS
   spatial_dynamics_test
   spatial_lanes_test
   urdf_joints_test
+  units_test
   urdf_robot_test
 )
 # Long integrations that the sanitizer build leaves to the Release build:
@@ -70,7 +71,7 @@ foreach(test ${FTCLAB_UNIT_TESTS})
   endif()
 endforeach()
 foreach(test lanes_test montecarlo_contenders_test montecarlo_reliability_test montecarlo_results_test montecarlo_runner_test montecarlo_sample_builder_test montecarlo_sampling_test
-             montecarlo_sobol_test montecarlo_spec_test montecarlo_statistics_test reliability_test sobol_test)
+             montecarlo_sobol_test montecarlo_spec_test montecarlo_statistics_test reliability_test sobol_test units_test)
   target_link_libraries(${test} PRIVATE ftclab::montecarlo)
 endforeach()
 target_compile_definitions(scenario_json_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

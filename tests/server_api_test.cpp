@@ -18,7 +18,7 @@
 #include <thread>
 
 #include "core/controllers/registry.hpp"
-#include "core/controllers/registry_json.hpp"
+#include "core/sim/registry_document.hpp"
 #include "core/scenario/scenario_schema.hpp"
 #include "core/montecarlo/campaign_fields.hpp"
 #include "core/montecarlo/results.hpp"
@@ -888,7 +888,7 @@ TEST_F(Api, MetricsArePrometheusText) {
 TEST_F(Api, ControllersRouteServesTheRegistry) {
   start();
   const json doc = get("/api/v1/controllers");
-  EXPECT_EQ(doc, registry_json());
+  EXPECT_EQ(doc, registry_document());
   std::vector<std::string> names;
   for (const json& c : doc["controllers"]) names.push_back(c["name"]);
   EXPECT_EQ(names, (std::vector<std::string>{"aftc", "ntsmc", "ctc", "pd"}));
@@ -898,6 +898,12 @@ TEST_F(Api, ControllersRouteServesTheRegistry) {
   EXPECT_EQ(pd["gains"][0]["kind"], "per_joint");
   EXPECT_EQ(doc["controllers"][0]["estimates"][2]["metric"], "effectiveness_estimate_final");
   EXPECT_EQ(doc["controllers"][0]["gains"][0]["high"], nullptr);  // k1 > 0, no upper end
+  // The units the page labels with: every metric's, and each estimate's (tests/units_test.cpp checks them all).
+  ASSERT_EQ(doc["metrics"].size(), metric_names().size());
+  for (const json& m : doc["metrics"]) EXPECT_TRUE(m["unit"].is_string()) << m["name"];
+  EXPECT_EQ(doc["metrics"][5]["name"], "max_torque");
+  EXPECT_EQ(doc["metrics"][5]["unit"], "N m");
+  EXPECT_EQ(doc["controllers"][0]["estimates"][1]["unit"], "N m");  // k_hat_final
 }
 
 TEST_F(Api, SchemaRoutesServeWhatTheCliPrints) {
@@ -910,6 +916,12 @@ TEST_F(Api, SchemaRoutesServeWhatTheCliPrints) {
   json names = json::array();
   for (const ControllerDescription* c : registered_controllers()) names.push_back(c->name);
   EXPECT_EQ(schema["properties"]["controller"]["properties"]["type"]["enum"], names);
+  // Each numeric field's unit, an empty one stated.
+  EXPECT_EQ(schema["properties"]["faults"]["items"]["properties"]["start"]["x-unit"], "s");
+  EXPECT_EQ(schema["properties"]["plant"]["properties"]["link_mass_scale"]["x-unit"], "");
+  EXPECT_EQ(get("/api/v1/schemas/campaign")["$defs"]["scenario"]["properties"]["robot"]["properties"]["base"]["properties"]
+                ["inertia"]["x-unit"],
+            "kg m²");
   const json missing = get("/api/v1/schemas/campaign-x", 404);
   EXPECT_NE(missing["error"]["message"].get<std::string>().find("the schemas are scenario"), std::string::npos);
   get("/api/v1/schemas/..%2Fetc", 404);

@@ -18,8 +18,8 @@ ControllerDescription ctc_controller() {
   d.name = "ctc";
   d.description = "computed torque control on the nominal model";
   d.gains = {
-      {"kv", "rate gain [1/s]", GainKind::scalar, 0.28, non_negative, true},
-      {"kp", "angle gain [1/s^2]", GainKind::scalar, 0.4, non_negative, true},
+      {"kv", "rate gain [1/s]", GainKind::scalar, 0.28, non_negative, true, "1/s"},
+      {"kp", "angle gain [1/s^2]", GainKind::scalar, 0.4, non_negative, true, "1/s²"},
   };
   d.law = law_factories<Ctc>();
   return d;

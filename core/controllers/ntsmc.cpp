@@ -22,10 +22,10 @@ ControllerDescription ntsmc_controller() {
       {"phi", "weight 1/phi of sig(edot)^b in s", GainKind::scalar, 3.0, positive, true},
       {"sigma1", "reaching gain on sig(s)^c1", GainKind::scalar, 2.0, positive, true},
       {"sigma2", "reaching gain on sig(s)^c2", GainKind::scalar, 3.0, positive, true},
-      {"a", "exponent of e in s", GainKind::scalar, 2.0, {1.0, INFINITY, true, false}, false},
-      {"b", "exponent of edot in s", GainKind::scalar, 5.0 / 3.0, {1.0, 2.0, true, true}, false},
-      {"c1", "fast reaching exponent", GainKind::scalar, 1.1, positive, false},
-      {"c2", "slow reaching exponent", GainKind::scalar, 0.1, positive, false},
+      {"a", "exponent of e in s", GainKind::scalar, 2.0, {1.0, INFINITY, true, false}, false, ""},
+      {"b", "exponent of edot in s", GainKind::scalar, 5.0 / 3.0, {1.0, 2.0, true, true}, false, ""},
+      {"c1", "fast reaching exponent", GainKind::scalar, 1.1, positive, false, ""},
+      {"c2", "slow reaching exponent", GainKind::scalar, 0.1, positive, false, ""},
   };
   d.law = law_factories<Ntsmc>();
   return d;

@@ -18,8 +18,8 @@ ControllerDescription pd_controller() {
   d.name = "pd";
   d.description = "proportional-derivative control per joint, no model (baseline)";
   d.gains = {
-      {"kp", "angle gain per joint [N m/rad]", GainKind::per_joint, 1000.0, non_negative, true},
-      {"kd", "rate gain per joint [N m s/rad]", GainKind::per_joint, 60.0, non_negative, true},
+      {"kp", "angle gain per joint [N m/rad]", GainKind::per_joint, 1000.0, non_negative, true, "N m/rad"},
+      {"kd", "rate gain per joint [N m s/rad]", GainKind::per_joint, 60.0, non_negative, true, "N m s/rad"},
   };
   d.law = law_factories<Pd>();
   return d;

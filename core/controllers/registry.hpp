@@ -10,6 +10,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -35,6 +36,10 @@ struct GainDescription {
   double default_value = 0.0;  // per-joint gains: every joint's default
   GainRange range;
   bool log_scale = false;  // tune on a log scale unless the tune spec says "scale"
+  // SI as a metric's ("1/s", "N m s/rad"; "" for a pure number). None where
+  // the law fixes no unit: a weight whose unit follows an exponent gain, one
+  // gain in two laws of different units, a plugin's gain.
+  std::optional<std::string> unit = std::nullopt;
 };
 
 // One state, or a per-joint group named name1..namen.
@@ -46,6 +51,7 @@ struct StateDescription {
 // A state-derived value reported as a metric at the end of a run.
 struct EstimateDescription {
   std::string metric;  // its name in metrics, samples.csv and summaries
+  std::string unit;    // as a metric's (core/sim/metrics.hpp): "" for a pure number, stated
   std::string description;
   std::function<double(const double* x)> value;  // from the final controller state
 };

@@ -25,24 +25,19 @@ json controller_json(const ControllerDescription& c) {
                      {"high", finite_or_null(g.range.high)},
                      {"low_open", g.range.low_open},
                      {"high_open", g.range.high_open},
-                     {"log_scale", g.log_scale}});
+                     {"log_scale", g.log_scale},
+                     {"unit", g.unit ? json(*g.unit) : json(nullptr)}});
   json states = json::array();
   for (const StateDescription& s : c.states) states.push_back({{"name", s.name}, {"kind", kind_name(s.kind)}});
   json estimates = json::array();
   for (const EstimateDescription& e : c.estimates)
-    estimates.push_back({{"metric", e.metric}, {"description", e.description}});
+    estimates.push_back({{"metric", e.metric}, {"unit", e.unit}, {"description", e.description}});
   return {{"name", c.name},
           {"description", c.description},
           {"source", c.source},
           {"gains", gains},
           {"states", c.states_from_law ? json(nullptr) : states},
           {"estimates", estimates}};
-}
-
-json registry_json() {
-  json all = json::array();
-  for (const ControllerDescription* c : registered_controllers()) all.push_back(controller_json(*c));
-  return {{"controllers", all}};
 }
 
 }  // namespace ftclab

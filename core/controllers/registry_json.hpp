@@ -1,5 +1,6 @@
-// The registry as JSON: what `ftclab controllers` prints and
-// GET /api/v1/controllers returns (docs/controllers.md).
+// A controller's description as JSON: the entries of the document
+// `ftclab controllers` prints and GET /api/v1/controllers returns
+// (core/sim/registry_document.hpp, docs/controllers.md).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -11,12 +12,10 @@ namespace ftclab {
 struct ControllerDescription;
 
 // {"name", "description", "source", "gains": [{"name", "description", "kind",
-// "default", "low", "high", "low_open", "high_open", "log_scale"}], "states":
+// "default", "low", "high", "low_open", "high_open", "log_scale", "unit"}]
+// (unit null where the law fixes none), "states":
 // [{"name", "kind"}] (null when the law sizes its state at run time),
-// "estimates": [{"metric", "description"}]}; infinite ends are null.
+// "estimates": [{"metric", "unit", "description"}]}; infinite ends are null.
 nlohmann::json controller_json(const ControllerDescription& c);
-
-// {"controllers": [every registered controller, in registry order]}.
-nlohmann::json registry_json();
 
 }  // namespace ftclab

@@ -75,6 +75,19 @@ json plain_schema(const SchemaSource& source, const FieldDoc& f) {
   }
 }
 
+// Fields whose values are numbers carry their unit ("" for a pure number).
+bool has_unit(FieldType t) {
+  switch (t) {
+    case FieldType::number:
+    case FieldType::integer:
+    case FieldType::seed:
+    case FieldType::per_joint:
+    case FieldType::torque_limit:
+    case FieldType::joint_positions: return true;
+    default: return false;
+  }
+}
+
 void allow_null(json& s) {
   if (s.contains("type") && s["type"].is_string()) {
     s["type"] = json::array({s["type"], "null"});
@@ -118,6 +131,7 @@ json field_schema(const SchemaSource& source, const std::string& pattern) {
   if (source.refine) source.refine(f, s);
   if (f.nullable) allow_null(s);
   if (!s.contains("description")) s["description"] = described(f);
+  if (source.units && has_unit(f.type)) s[kUnitKeyword] = f.unit;
   if (f.cli_only) s["x-ftclab-cli-only"] = true;  // the page leaves it out
   const json* d = default_at(source.defaults, f.pointer);
   // A required field's "default" would be the placeholder the default document was made with.

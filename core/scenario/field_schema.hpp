@@ -15,11 +15,20 @@
 
 namespace ftclab {
 
+// The keyword of a numeric field's unit in its schema ("rad", "N m"; "" for a
+// pure number): every number, integer, seed and per-joint field of a document
+// whose source says `units` has it (the scenario's), and a controller gain
+// where the law fixes a unit. The page labels tables, axes and hovers from
+// it. Other documents' numbers take the unit of what they name (a
+// dispersion's path, an aggregate's metric), so their schemas carry none.
+inline constexpr const char* kUnitKeyword = "x-unit";
+
 struct SchemaSource {
   const DocumentFields& fields;
   const nlohmann::json* defaults = nullptr;  // the normalised default document, if any
   std::function<nlohmann::json(const FieldDoc&)> custom;  // the schema of a document-specific type
   std::function<void(const FieldDoc&, nlohmann::json&)> refine;  // extra rules on a field's schema
+  bool units = false;  // numeric fields carry kUnitKeyword
 };
 
 // The schema of the field at `pattern`, with its members.

@@ -36,7 +36,7 @@ void refine(const FieldDoc& f, json& s) {
 }
 
 const SchemaSource& source() {
-  static const SchemaSource s{scenario_fields(), &defaults(), scenario_type_schema, refine};
+  static const SchemaSource s{scenario_fields(), &defaults(), scenario_type_schema, refine, true};
   return s;
 }
 
@@ -47,6 +47,7 @@ json controller_gains_schema(const ControllerDescription& c) {
   for (const GainDescription& g : c.gains) {
     json s = g.kind == GainKind::scalar ? number_schema("number", g.range) : per_joint_schema(g.range);
     s["description"] = g.description + (g.kind == GainKind::per_joint ? " One value per joint." : "");
+    if (g.unit) s[kUnitKeyword] = *g.unit;
     if (g.kind == GainKind::scalar) s["default"] = g.default_value;
     else s["items"]["default"] = g.default_value;  // every joint's
     props[g.name] = std::move(s);

@@ -11,30 +11,35 @@ namespace ftclab {
 namespace {
 
 struct Field {
-  const char* name;
+  MetricDescription doc;
   double Metrics::*number = nullptr;
   bool Metrics::*flag = nullptr;
 };
 
+// Units are SI as the page prints them ("N m", "rad s²"); "" for a pure
+// number (a ratio, a joint index, a flag), stated, never left out.
 const std::vector<Field>& fields() {
   static const std::vector<Field> f = {
-      {"max_error_after_settle", &Metrics::max_error_after_settle},
-      {"rms_error_after_settle", &Metrics::rms_error_after_settle},
-      {"final_error", &Metrics::final_error},
-      {"iae", &Metrics::iae},
-      {"itae", &Metrics::itae},
-      {"max_torque", &Metrics::max_torque},
-      {"control_energy", &Metrics::control_energy},
-      {"torque_variation", &Metrics::torque_variation},
-      {"base_angle_max", &Metrics::base_angle_max},
-      {"base_angle_final", &Metrics::base_angle_final},
-      {"max_velocity_ratio", &Metrics::max_velocity_ratio},
-      {"max_velocity_ratio_joint", &Metrics::max_velocity_ratio_joint},
-      {"max_effort_ratio", &Metrics::max_effort_ratio},
-      {"max_effort_ratio_joint", &Metrics::max_effort_ratio_joint},
-      {"diverged", nullptr, &Metrics::diverged},
-      {"diverged_at", &Metrics::diverged_at},
-      {"success", nullptr, &Metrics::success},
+      {{"max_error_after_settle", "rad", "max over t >= settle_time and joints of |e_i|"}, &Metrics::max_error_after_settle},
+      {{"rms_error_after_settle", "rad", "RMS over t >= settle_time and joints of e_i"}, &Metrics::rms_error_after_settle},
+      {{"final_error", "rad", "max_i |e_i| at the end"}, &Metrics::final_error},
+      {{"iae", "rad s", "integral of sum_i |e_i| dt"}, &Metrics::iae},
+      {{"itae", "rad s²", "integral of t sum_i |e_i| dt"}, &Metrics::itae},
+      {{"max_torque", "N m", "max over time and joints of the commanded |tau_i|"}, &Metrics::max_torque},
+      {{"control_energy", "N² m² s", "integral of ||tau||^2 dt"}, &Metrics::control_energy},
+      {{"torque_variation", "N m", "sum of ||tau_k - tau_(k-1)||_1: the chattering index"}, &Metrics::torque_variation},
+      {{"base_angle_max", "rad", "max over time of |theta0|"}, &Metrics::base_angle_max},
+      {{"base_angle_final", "rad", "theta0 at the end"}, &Metrics::base_angle_final},
+      {{"max_velocity_ratio", "", "max over time and joints of |qdot_i| / velocity limit_i; > 1: a limit exceeded"},
+       &Metrics::max_velocity_ratio},
+      {{"max_velocity_ratio_joint", "", "the joint (0-based) where max_velocity_ratio peaked"},
+       &Metrics::max_velocity_ratio_joint},
+      {{"max_effort_ratio", "", "max over time and joints of |tau_i| / effort limit_i; > 1: more than the actuator gives"},
+       &Metrics::max_effort_ratio},
+      {{"max_effort_ratio_joint", "", "the joint (0-based) where max_effort_ratio peaked"}, &Metrics::max_effort_ratio_joint},
+      {{"diverged", "", "the run blew up", true}, nullptr, &Metrics::diverged},
+      {{"diverged_at", "s", "when it diverged (null unless diverged)"}, &Metrics::diverged_at},
+      {{"success", "", "not diverged and max_error_after_settle <= tolerance", true}, nullptr, &Metrics::success},
   };
   return f;
 }
@@ -44,10 +49,26 @@ const std::vector<Field>& fields() {
 const std::vector<std::string>& metric_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> v;
-    for (const Field& f : fields()) v.emplace_back(f.name);
+    for (const Field& f : fields()) v.push_back(f.doc.name);
     return v;
   }();
   return names;
+}
+
+const std::vector<MetricDescription>& metric_descriptions() {
+  static const std::vector<MetricDescription> docs = [] {
+    std::vector<MetricDescription> v;
+    for (const Field& f : fields()) v.push_back(f.doc);
+    return v;
+  }();
+  return docs;
+}
+
+nlohmann::json metric_descriptions_json() {
+  nlohmann::json all = nlohmann::json::array();
+  for (const MetricDescription& d : metric_descriptions())
+    all.push_back({{"name", d.name}, {"unit", d.unit}, {"description", d.description}, {"boolean", d.boolean}});
+  return all;
 }
 
 bool is_boolean_metric(std::size_t index) { return fields().at(index).flag != nullptr; }
@@ -66,7 +87,7 @@ void set_metric_value(Metrics& m, std::size_t index, double v) {
 double metric_value(const Metrics& m, std::string_view name) {
   const auto& f = fields();
   for (std::size_t k = 0; k < f.size(); ++k)
-    if (name == f[k].name) return metric_value(m, k);
+    if (name == f[k].doc.name) return metric_value(m, k);
   for (const Estimate& e : m.estimates)
     if (e.metric == name) return e.value;
   return std::numeric_limits<double>::quiet_NaN();
@@ -76,10 +97,10 @@ nlohmann::json metrics_to_json(const Metrics& m) {
   nlohmann::json j = nlohmann::json::object();
   for (const Field& f : fields()) {
     if (f.flag) {
-      j[f.name] = m.*f.flag;
+      j[f.doc.name] = m.*f.flag;
     } else {
       const double v = m.*f.number;
-      j[f.name] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+      j[f.doc.name] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
     }
   }
   for (const Estimate& e : m.estimates)

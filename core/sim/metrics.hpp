@@ -47,6 +47,23 @@ struct Metrics {
   std::vector<Estimate> estimates;       // the controller's estimates, in its description's order
 };
 
+// A metric every run has, described once: the JSON and CSV name, its unit
+// (SI as printed: "rad", "N m", "rad s²"; "" for a pure number, a joint index
+// or a flag) and what it measures. The service serves the list
+// (GET /api/v1/controllers, "metrics"); the page labels every table and axis
+// from it.
+struct MetricDescription {
+  std::string name;
+  std::string unit;
+  std::string description;
+  bool boolean = false;  // reads as 0/1 in CSV, true/false in JSON
+};
+
+// Every run's metrics in their fixed order (below).
+const std::vector<MetricDescription>& metric_descriptions();
+// [{"name", "unit", "description", "boolean"}], in that order.
+nlohmann::json metric_descriptions_json();
+
 // The metrics every run has, by name, in a fixed order (the JSON and CSV
 // order; a controller's estimates follow them). Booleans read as 0/1;
 // undefined values are NaN.

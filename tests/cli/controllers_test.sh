@@ -21,6 +21,8 @@ check "pd gains per joint" test "$(jq -c '[.controllers[3].gains[] | [.name, .ki
 check "aftc states" test "$(jq -c '[.controllers[0].states[].name]' "$work/registry.json")" = '["b_hat","k_hat","chi"]'
 check "aftc estimates" test "$(jq -c '[.controllers[0].estimates[].metric]' "$work/registry.json")" = \
   '["b_hat_final","k_hat_final","effectiveness_estimate_final"]'
+check "every run metric with its unit" test "$(jq -c '[.metrics[] | select(.name == "max_torque" or .name == "iae" or .name == "success") | .unit]' "$work/registry.json")" = '["rad s","N m",""]'
+check "estimates and gains with their units" test "$(jq -c '[.controllers[0].estimates[1].unit, .controllers[2].gains[].unit, .controllers[1].gains[0].unit]' "$work/registry.json")" = '["N m","1/s","1/s²",null]'
 check "open lower end of k1" test "$(jq -c '.controllers[0].gains[0] | [.low, .low_open, .high]' "$work/registry.json")" = '[0,true,null]'
 
 "$ftclab" simulate "$examples/paper/healthy.json" --controller pd >"$work/pd.json"

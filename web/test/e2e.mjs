@@ -541,6 +541,16 @@ try {
     const csvSeeds = new Set(csvObjects(csvText).map((r) => r['/simulation/seed']));
     check((seeds.length > 0 || !csvText.includes('/simulation/seed')) && seeds.every((t) => /^\d+$/.test(t) && csvSeeds.has(t)), 'seeds are shown as the exact integers of samples.csv', JSON.stringify(seeds.slice(0, 3)));
   }
+  {
+    // Headers carry the units the service states: the metric's, and each dispersed field's from the scenario schema's x-unit.
+    const heads = await page.$$eval('table.worst thead th', (ths) => ths.map((t) => t.textContent));
+    check(heads.includes('max error [rad]') && heads.includes('faults/0/start [s]') && heads.includes('disturbance/amplitude/1 [N m]') &&
+      heads.includes('plant/link_mass_scale/1') && heads.includes('faults/0/effectiveness'),
+    'worst-samples headers show units (a pure number none)', JSON.stringify(heads));
+    const titles = await page.$$eval('.campaign-view section h3', (hs) => hs.map((x) => x.textContent));
+    const mapY = await page.$eval('[data-role=map-y] option:checked', (o) => o.textContent);
+    check(titles.includes('max_error_after_settle [rad]') && mapY === '/faults/0/start [s]', 'the error statistics and the robustness map\'s axes name their units', JSON.stringify({ titles, mapY }));
+  }
   if (useMock) {
     const slurm = await page.$eval('[data-role=executor]', (e) => e.textContent).catch(() => '');
     check(/on Slurm: 4 shards · Slurm jobs 41, 42/.test(slurm), 'a campaign on Slurm shows its shards and Slurm jobs', slurm);
@@ -551,10 +561,10 @@ try {
   // 4. Replay the worst AFTC sample: its time series.
   const replay = await page.$('table.worst [data-role=replay][data-controller=aftc]') || await page.$('table.worst [data-role=replay]');
   const k = await replay.getAttribute('data-sample'), ctrl = await replay.getAttribute('data-controller');
-  const worstError = Number((await replay.evaluate((b) => b.closest("tr").children[2].textContent)));
+  const worstError = Number((await replay.evaluate((b) => b.closest("tr").children[2].querySelector('[data-value]')?.dataset.value ?? b.closest("tr").children[2].textContent)));
   await replay.click();
   await waitReady(page, '.sample-view');
-  await checkHeadline(page, '.sample-view .sim-view', [/^\w+ (meets|misses) ‘error ≤ [\d.]+ rad after [\d.]+ s, no divergence’ in this run/, /(max error after settling [\d.e-]+ rad|diverged)/],
+  await checkHeadline(page, '.sample-view .sim-view', [/^\w+ (meets|misses) ‘error ≤ [\d.]+ rad after [\d.]+ s, no divergence’ in this run/, /(max error after settling [-\d.e·⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+ rad|diverged)/],
     'the replayed sample');
   const expectRows = Math.round(campaign.scenario.simulation.duration / campaign.scenario.simulation.dt / (campaign.scenario.simulation.record_every || 10));
   for (const id of ['plot-angles', 'plot-errors', 'plot-errors-log', 'plot-torques', 'plot-base', ...(ctrl === 'aftc' ? ['plot-aftc'] : []), 'plot-rho']) {
@@ -600,7 +610,7 @@ try {
     check(obj && obj.traces.length === 2 && obj.traces[0].y > 0 && obj.traces[0].y === obj.traces[1].y, 'objective per evaluation and best so far', JSON.stringify(obj));
     const pc = await plotData(page, 'plot-parcoords');
     check(pc && pc.traces[0].dims && pc.traces[0].dims.length >= 2 && pc.traces[0].dims.every((n) => n === obj.traces[0].y), 'parallel coordinates over the evaluated gains', JSON.stringify(pc));
-    await checkHeadline(page, '.tuning-view', [/max_error_after_settle [\d.e-]+ rad → [\d.e-]+ rad on \d+ validation samples/, /success [\d.]+% \(≥ [\d.]+% at 95%\)/], 'the tuning view');
+    await checkHeadline(page, '.tuning-view', [/max_error_after_settle [-\d.e·⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+ rad → [-\d.e·⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+ rad on \d+ validation samples/, /success [\d.]+% \(≥ [\d.]+% at 95%\)/], 'the tuning view');
     const table = await page.textContent('.tuning-view table');
     check(/initial/.test(table) && /best/.test(table) && /validation/.test(table), 'initial vs best table with train and validation');
     if (!useMock) {
@@ -671,7 +681,7 @@ try {
       const hv = await plotData(page, 'plot-hypervolume');
       check(hv && hv.traces.length === 1 && hv.traces[0].finiteY === result.hypervolume.per_generation.length,
         `hypervolume per generation (${result.hypervolume.per_generation.length} generations)`, JSON.stringify(hv));
-      check(/reference point \((derived|given)\): .*max_error_after_settle = [\d.e+-]+ rad/.test(await page.textContent('[data-role=hv-reference]')),
+      check(/reference point \((derived|given)\): .*max_error_after_settle = [-\d.e+·⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+ rad/.test(await page.textContent('[data-role=hv-reference]')),
         'the hypervolume\'s reference point is stated with units', await page.textContent('[data-role=hv-reference]'));
       await shot(page, '05p-pareto');
       await page.$eval('#plot-pareto', (e) => e.scrollIntoView({ block: 'start' }));
@@ -871,7 +881,7 @@ try {
       const d = await plotData(page, 'plot-falsify');
       check(d && d.traces.length === 3 && d.traces[0].finiteY === 10 && d.traces[1].y === 10 && d.traces[2].y === 2,
         'falsify plot: 10 evaluations, the worst so far, random sampling\'s worst', JSON.stringify(d));
-      await checkHeadline(page, '.falsify-view', [/^Worst case of \w+ in 10 evaluations: max_error_after_settle [\d.e-]+ rad/, /random sampling/], 'the falsify view');
+      await checkHeadline(page, '.falsify-view', [/^Worst case of \w+ in 10 evaluations: max_error_after_settle [-\d.e·⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+ rad/, /random sampling/], 'the falsify view');
       const cases = await page.textContent('.falsify-view table');
       check(/search worst/.test(cases) && /random sampling worst/.test(cases) && /nominal/.test(cases) && /\/faults\/0\/effectiveness/.test(cases),
         'worst cases table with the box coordinates');
@@ -909,7 +919,7 @@ try {
     check(d && d.traces.length > 0 && d.traces.every((t) => t.x > 50), `simulation ${id} holds time series`, JSON.stringify(d));
   }
   check((await plotData(page, 'plot-angles')).faultMarks === 2, 'fault 2 scenario: two fault times marked');
-  await checkHeadline(page, '.job-view .sim-view', [/^aftc meets ‘error ≤ 0\.01 rad after 5 s, no divergence’ in this run: max error after settling [\d.e-]+ rad ≤ 0\.01 rad/], 'a simulate job');
+  await checkHeadline(page, '.job-view .sim-view', [/^aftc meets ‘error ≤ 0\.01 rad after 5 s, no divergence’ in this run: max error after settling [-\d.e·⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+ rad ≤ 0\.01 rad/], 'a simulate job');
   // The server describes the paper's planar 2-link robot with the run: it is animated beside the plots.
   const fault2Id = (await page.evaluate(() => location.hash)).split('/')[2];
   await checkRobotView(page, 'planar', await jobTrace(fault2Id), '07-fault2-aftc');

@@ -57,14 +57,9 @@ const reproduction = JSON.parse(fx('reproduction.json'));
 // The documents' JSON Schemas, as `ftclab schema KIND` prints them (fixtures/KIND.schema.json).
 const schemas = Object.fromEntries(fs.readdirSync(path.join(here, 'fixtures')).filter((f) => f.endsWith('.schema.json'))
   .map((f) => [f.replace(/\.schema\.json$/, ''), JSON.parse(fx(f))]));
-// The registry as `ftclab controllers` prints it, cut to what the page reads.
-const scalar = (name, dflt, low) => ({ name, description: '', kind: 'scalar', default: dflt, low, high: null, low_open: low === 0, high_open: false, log_scale: false });
-const mockControllers = { controllers: [
-  { name: 'aftc', description: 'adaptive fault-tolerant control', source: 'built-in', gains: [scalar('k1', 0.15, 0)], states: [], estimates: [{ metric: 'b_hat_final', description: '' }] },
-  { name: 'ntsmc', description: 'terminal sliding mode', source: 'built-in', gains: [scalar('alpha', 1.8, 0)], states: [], estimates: [] },
-  { name: 'ctc', description: 'computed torque', source: 'built-in', gains: [scalar('kv', 0.28, 0), scalar('kp', 0.4, 0)], states: [], estimates: [] },
-  { name: 'pd', description: 'proportional-derivative', source: 'built-in', gains: [{ ...scalar('kp', 1000, 0), kind: 'per_joint' }], states: [], estimates: [] },
-] };
+// The registry as `ftclab controllers` prints it (fixtures/controllers.json):
+// the built-in laws with their gains, estimates and units, and the run metrics.
+const mockControllers = JSON.parse(fx('controllers.json'));
 const paperFaults = { healthy: [], fault1: [0.7, 0.8], fault2: [0.48, 0.32] };
 // The paper's planar 2-link robot, as the server describes it (`robot` of a result or a replayed trace).
 const { robot: paperRobot, metrics: fault2Metrics } = JSON.parse(fx('simulate-fault2-result.json'));

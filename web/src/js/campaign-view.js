@@ -6,7 +6,7 @@
 // (reliability-view.js).
 import { h, table, section, verdictLine } from './dom.js';
 import { campaignVerdict } from './verdict.js';
-import { num, pct, interval, duration, drawnValue } from './format.js';
+import { num, pct, interval, duration, drawnValue, metricUnit, fieldUnit, withUnitLabel, quantity } from './format.js';
 import { plotBox, render, color, SUCCESS_SCALE, thresholdMark } from './plots.js';
 import { ecdf, robustnessMap, mapBins } from './stats.js';
 import { csvObjects, cellNumber } from './csv.js';
@@ -63,17 +63,19 @@ export function campaignView(job, summary, csvText, { onReplay }) {
       const m = (C[c].metrics || {}).max_error_after_settle || {};
       return [c, ...STAT_KEYS.map((k) => num(m[k]))];
     });
-    const body = [box, section('max_error_after_settle [rad]', table(['controller', ...STAT_KEYS], statRows, 'data compact'))];
+    const errUnit = metricUnit('max_error_after_settle');
+    const body = [box, section(withUnitLabel('max_error_after_settle', errUnit), h('div.scroll-x', table(['controller', ...STAT_KEYS], statRows, 'data compact')))];
     const tol = spec.scenario?.evaluation?.tolerance ?? 0.01;
-    const tolMark = thresholdMark(tol, `tolerance ${num(tol)} rad`, true);
+    const tolMark = thresholdMark(tol, `tolerance ${quantity(tol, fieldUnit('/evaluation/tolerance'))}`, true);
     if (rows) {
       plots.push(() => render(el, ctrls.map((c, k) => {
         const mine = rows.filter((r) => r.controller === c);
         const { x, y } = ecdf(mine.map((r) => cellNumber(r.max_error_after_settle)), mine.length);
         return { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: color(c, k) }, x, y, name: `${c} (${mine.length} runs)`,
-          hovertemplate: `${c}<br>max error %{x:.4g} rad<br>P ≤ x: %{y:.3f}<extra></extra>` };
+          text: x.map((v) => quantity(v, errUnit, 4)),
+          hovertemplate: `${c}<br>max error %{text}<br>P ≤ x: %{y:.3f}<extra></extra>` };
       }), {
-        xaxis: { type: 'log', title: { text: 'max_error_after_settle [rad]' }, exponentformat: 'power' },
+        xaxis: { type: 'log', title: { text: withUnitLabel('max_error_after_settle', errUnit) }, exponentformat: 'power' },
         yaxis: { range: [0, 1.02], title: { text: 'fraction of runs' } },
         shapes: [tolMark.shape], annotations: [tolMark.annotation],
       }));
@@ -109,7 +111,7 @@ function robustnessSection(summary, ctrls, rows, plots) {
   const { el, box } = plotBox('plot-robustness', 'Robustness map: success rate over two dispersions', 420);
   const note = h('p.muted');
   const sel = (key, options) => h('select', { 'data-role': `map-${key}`, onchange: (e) => { state[key] = e.target.value; draw(); } },
-    options.map((o) => h('option', { value: o, selected: o === state[key] }, o)));
+    options.map((o) => h('option', { value: o, selected: o === state[key] }, key === 'controller' ? o : withUnitLabel(o, fieldUnit(o)))));
   const controls = h('div.controls',
     h('label', 'controller ', sel('controller', ctrls)),
     h('label', 'x ', sel('x', paths)), h('label', 'y ', sel('y', paths)));
@@ -139,17 +141,23 @@ function robustnessSection(summary, ctrls, rows, plots) {
       text.push(map.bins.map((col) => `${col[k].successes}/${col[k].count}`));
     }
     // Empty bins: no colour (no rate), and a ✕ so they do not read as a gap in the plot.
-    const empty = { x: [], y: [] };
-    map.bins.forEach((col, i) => col.forEach((cell, k) => { if (!cell.count) { empty.x.push(xs[i]); empty.y.push(ys[k]); } }));
+    const empty = { x: [], y: [], at: [] };
+    map.bins.forEach((col, i) => col.forEach((cell, k) => { if (!cell.count) { empty.x.push(xs[i]); empty.y.push(ys[k]); empty.at.push([i, k]); } }));
+    // Bin centres in the number rule with their fields' units.
+    const ux = fieldUnit(map.x.path), uy = fieldUnit(map.y.path);
+    const where = (i, k) => `${map.x.path} ≈ ${quantity(xs[i], ux)}<br>${map.y.path} ≈ ${quantity(ys[k], uy)}`;
+    const customdata = [];
+    for (let k = 0; k < ny; k++) customdata.push(map.bins.map((col, i) => where(i, k)));
     return render(el, [{
-      type: 'heatmap', x: xs, y: ys, z, text, zmin: 0, zmax: 1, colorscale: SUCCESS_SCALE, xgap: 1, ygap: 1,
+      type: 'heatmap', x: xs, y: ys, z, text, customdata, zmin: 0, zmax: 1, colorscale: SUCCESS_SCALE, xgap: 1, ygap: 1,
       colorbar: { title: { text: 'success' }, tickformat: '.0%' },
-      hovertemplate: `${map.x.path} ≈ %{x:.3g}<br>${map.y.path} ≈ %{y:.3g}<br>success %{z:.0%} (%{text})<extra></extra>`,
+      hovertemplate: '%{customdata}<br>success %{z:.0%} (%{text})<extra></extra>',
     }, {
       type: 'scatter', mode: 'markers', name: 'no samples', x: empty.x, y: empty.y, showlegend: empty.x.length > 0,
+      customdata: empty.at.map(([i, k]) => where(i, k)),
       marker: { symbol: 'x-thin', size: 10, line: { width: 1.5, color: '#888' } },
-      hovertemplate: `${map.x.path} ≈ %{x:.3g}<br>${map.y.path} ≈ %{y:.3g}<br>no samples<extra></extra>`,
-    }], { xaxis: { title: { text: map.x.path }, type: map.x.scale === 'log' ? 'log' : undefined }, yaxis: { title: { text: map.y.path }, type: map.y.scale === 'log' ? 'log' : undefined } });
+      hovertemplate: '%{customdata}<br>no samples<extra></extra>',
+    }], { xaxis: { title: { text: withUnitLabel(map.x.path, ux) }, type: map.x.scale === 'log' ? 'log' : undefined }, yaxis: { title: { text: withUnitLabel(map.y.path, uy) }, type: map.y.scale === 'log' ? 'log' : undefined } });
   };
   plots.push(draw);
   if (!paths.length) return section('Robustness map', h('p.muted', 'the campaign has no random dispersion'));
@@ -185,7 +193,7 @@ function pairedSection(paired, plots) {
   plots.push(() => render(el, [
     part('a_better', 'first lower error', '#4c78a8'), part('ties', 'tie', '#bbb'), part('b_better', 'second lower error', '#e45756'),
   ], { barmode: 'stack', xaxis: { range: [0, 1], tickformat: '.0%' }, margin: { l: 110, r: 16, t: 30, b: 30 } }));
-  const t = table(['a vs b', 'common', 'a lower error', 'b lower error', 'ties', 'mean error a − b [rad] (95%)',
+  const t = table(['a vs b', 'common', 'a lower error', 'b lower error', 'ties', `${withUnitLabel('mean error a − b', metricUnit('max_error_after_settle'))} (95%)`,
     'only a succeeds', 'only b succeeds', 'both', 'neither', 'success a − b (95%)'],
   paired.map((p) => {
     const e = p.max_error_after_settle, s = p.success;
@@ -208,17 +216,17 @@ function worstSection(summary, ctrls, rows, onReplay) {
     const paths = worst.length ? Object.keys(worst[0].values || {}) : [];
     body.push(h('h4', `${c}: the ${worst.length} worst samples by max_error_after_settle`));
     // The replay button first: it is what the table is for.
-    body.push(h('div.scroll-x', table([...(replayable ? [''] : []), 'sample', 'max error [rad]', 'diverged', 'success', ...paths.map(shortPath)],
+    body.push(h('div.scroll-x', table([...(replayable ? [''] : []), 'sample', withUnitLabel('max error', metricUnit('max_error_after_settle')), 'diverged', 'success', ...paths.map(shortPath)],
       worst.map((w) => {
         const row = rowOf.get(`${w.sample}|${c}`);
         return [...(replayable ? [h('button.small', { 'data-role': 'replay', 'data-controller': c, 'data-sample': w.sample, title: `replay sample ${w.sample} with ${c}`,
           onclick: () => onReplay(w.sample, c) }, '▶ replay')] : []),
-        w.sample, num(w.max_error_after_settle, 4), num(w.diverged), num(w.success),
+        w.sample, h('span', { 'data-value': w.max_error_after_settle ?? '' }, num(w.max_error_after_settle, 4)), num(w.diverged), num(w.success),
         ...paths.map((p) => h('span', { 'data-path': p }, drawnValue(p, w.values[p], row?.[p])))];
       }), 'data compact worst')));
   }
   return section('Worst samples', ...body);
 }
 
-// '/faults/0/effectiveness' → 'faults/0/effectiveness' with a tooltip-friendly break.
-const shortPath = (p) => h('span', { title: p }, p.replace(/^\//, ''));
+// '/faults/0/start' → 'faults/0/start [s]', the whole pointer in the tooltip.
+const shortPath = (p) => h('span', { title: p, 'data-role': 'column' }, withUnitLabel(p.replace(/^\//, ''), fieldUnit(p)));

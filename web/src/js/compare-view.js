@@ -4,7 +4,7 @@
 // tuned solid), the contenders' table, the paired table and the verdicts.
 import { h, table, section, verdictLine } from './dom.js';
 import { compareVerdict } from './verdict.js';
-import { num, pct, metricUnit } from './format.js';
+import { num, pct, metricUnit, withUnitLabel } from './format.js';
 import { plotBox, render, color, thresholdMark } from './plots.js';
 import { bestSoFar, ecdf } from './stats.js';
 import { csvObjects, cellNumber } from './csv.js';
@@ -45,7 +45,7 @@ export function compareView(job, result, csvText) {
     verdicts.length ? h('ul', { 'data-role': 'verdicts' }, verdicts.map((v) => h('li', v))) : h('p.muted', 'no pair was validated')));
 
   wrap.append(section(`Contenders: validation ${objName}, initial → tuned (same training samples, same budget, same validation samples)`,
-    h('div.scroll-x', table(['controller', 'evaluations', 'stop', 'initial objective', 'tuned objective', 'initial success', 'tuned success', 'constraints hold (95%)'],
+    h('div.scroll-x', table(['controller', 'evaluations', 'stop', withUnitLabel('initial objective', metricUnit(metric)), withUnitLabel('tuned objective', metricUnit(metric)), 'initial success', 'tuned success', 'constraints hold (95%)'],
       contenders.map((c) => [c.controller, String(c.evaluations ?? '–'), c.termination?.reason ?? '–',
         num(c.initial?.validation?.objective, 4), num(c.tuned?.validation?.objective, 4),
         success(c.initial?.validation), success(c.tuned?.validation),
@@ -75,7 +75,7 @@ export function compareView(job, result, csvText) {
       const v = c.validation_values[g].map((x) => (x === null ? NaN : x));
       const { x, y } = ecdf(v, v.length);
       return { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: color(c.controller, k), dash: g === 'initial' ? 'dot' : 'solid' },
-        x, y, name: `${c.controller} ${g}`, hovertemplate: `${c.controller} ${g}<br>%{x:.4g}<br>P ≤ x: %{y:.3f}<extra></extra>` };
+        x, y, name: `${c.controller} ${g}`, hovertemplate: `${c.controller} ${g}<br>%{x:.4g} ${metricUnit(metric)}<br>P ≤ x: %{y:.3f}<extra></extra>` };
     })), { xaxis: { type: 'log', title: { text: `${metric}${metricUnit(metric) ? ` [${metricUnit(metric)}]` : ''}` }, exponentformat: 'power' }, yaxis: { range: [0, 1.02], title: { text: 'fraction of samples' } },
       ...(tolMark ? { shapes: [tolMark.shape], annotations: [tolMark.annotation] } : {}) }));
     wrap.append(box);
@@ -83,7 +83,7 @@ export function compareView(job, result, csvText) {
 
   const paired = result.paired || [];
   wrap.append(section('Paired comparison per validation sample (a − b of the penalised objective metric)',
-    h('div.scroll-x', table(['a', 'b', 'gains', 'a lower', 'b lower', 'mean a − b', '95% interval', 'significant', 'only a succeeds', 'only b succeeds'],
+    h('div.scroll-x', table(['a', 'b', 'gains', 'a lower', 'b lower', withUnitLabel('mean a − b', metricUnit(metric)), '95% interval', 'significant', 'only a succeeds', 'only b succeeds'],
       paired.map((p) => [p.a, p.b, p.gains, pct(p.a_lower_share), pct(p.b_lower_share), num(p.mean_difference, 4),
         p.ci95 ? `[${num(p.ci95[0], 4)}, ${num(p.ci95[1], 4)}]` : '–', p.significant ? 'yes' : 'no',
         pct(p.success_only_a), pct(p.success_only_b)]), 'data compact paired'))));

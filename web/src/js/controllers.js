@@ -3,10 +3,16 @@
 import { api } from './api.js';
 
 let registry = null;  // [{name, description, source, gains, states, estimates}]
+let loading = null;  // the document's request, once: {controllers, metrics}
+
+// The whole document: the controllers and the metrics every run has (units.js reads both).
+export function loadRegistry() {
+  loading ??= api.controllers().then((doc) => { registry = doc.controllers; return doc; }).catch((e) => { loading = null; throw e; });
+  return loading;
+}
 
 export async function loadControllers() {
-  if (!registry) registry = (await api.controllers()).controllers;
-  return registry;
+  return (await loadRegistry()).controllers;
 }
 
 // The position of a controller in the registry (-1 while unknown): it picks
@@ -23,3 +29,8 @@ export function rangeText(g) {
   if (lo === null) return `${g.high_open ? '<' : '≤'} ${hi}`;
   return `${g.low_open ? '(' : '['}${lo}, ${hi}${g.high_open ? ')' : ']'}`;
 }
+
+// A gain's unit as `ftclab controllers --markdown` writes it: "–" for a pure
+// number, "none" where the law fixes no unit (JSON null: a weight whose unit
+// follows an exponent gain, a plugin's gain).
+export const unitText = (unit) => (unit === null || unit === undefined ? 'none' : unit === '' ? '–' : unit);

@@ -4,7 +4,7 @@
 // history with its numbers.
 import { h, table, section, verdictLine } from './dom.js';
 import { falsifyVerdict } from './verdict.js';
-import { num, duration } from './format.js';
+import { num, duration, metricUnit, fieldUnit, withUnitLabel } from './format.js';
 import { plotBox, render } from './plots.js';
 import { api, links } from './api.js';
 import { errorBox } from './errors.js';
@@ -89,7 +89,7 @@ export function falsifyView(job, result) {
   // The worst cases and the nominal scenario, each at its point of the box.
   const caseRow = (name, c) => [name, c?.found ? num(c.value, 5) : '–', ...paths.map((p) => (c?.found ? num(c.values?.[p], 4) : '–'))];
   wrap.append(section('Worst cases (the metric with the divergence penalty; the box coordinates)',
-    h('div.scroll-x', table(['', metric, ...paths], [
+    h('div.scroll-x', table(['', withUnitLabel(metric, metricUnit(metric)), ...paths.map((p) => withUnitLabel(p, fieldUnit(p)))], [
       caseRow('search worst', result.worst),
       caseRow(`random sampling worst (${random.samples ?? 0} samples)`, random.worst),
       caseRow('nominal scenario', result.nominal),
@@ -108,22 +108,22 @@ export function falsifyView(job, result) {
       { type: 'scatter', mode: 'markers', x: evals, y: values, name: 'evaluation',
         marker: { size: 6, color: rows.map((r) => (r.diverged ? '#d62728' : '#1f77b4')) },
         text: rows.map((r) => (r.diverged ? 'diverged' : r.error ? `error: ${r.error}` : '')),
-        hovertemplate: `evaluation %{x}<br>${metric} %{y:.5g}<br>%{text}<extra></extra>` },
+        hovertemplate: `evaluation %{x}<br>${metric} %{y:.5g} ${metricUnit(metric)}<br>%{text}<extra></extra>` },
       { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: '#444' }, x: evals, y: worstSoFar(values), name: 'worst so far',
-        hovertemplate: 'evaluation %{x}<br>worst %{y:.5g}<extra></extra>' },
+        hovertemplate: `evaluation %{x}<br>worst %{y:.5g} ${metricUnit(metric)}<extra></extra>` },
     ];
     if (random.worst?.found) {
       traces.push({ type: 'scatter', mode: 'lines', line: { dash: 'dash', color: '#2ca02c' }, x: [evals[0], evals[evals.length - 1]],
         y: [random.worst.value, random.worst.value], name: `random sampling worst (${random.samples} samples)`,
-        hovertemplate: `random sampling worst %{y:.5g}<extra></extra>` });
+        hovertemplate: `random sampling worst %{y:.5g} ${metricUnit(metric)}<extra></extra>` });
     }
     const positive = values.filter(Number.isFinite).every((v) => v > 0);
     plots.push(() => render(el, traces, { xaxis: { title: { text: 'evaluation' } },
-      yaxis: { title: { text: metric }, type: positive ? 'log' : 'linear', tickformat: '.2~g' } }));
+      yaxis: { title: { text: withUnitLabel(metric, metricUnit(metric)) }, type: positive ? 'log' : 'linear', tickformat: '.2~g' } }));
     wrap.append(box);
   }
   wrap.append(h('details.card', h('summary', `History table (${rows.length} evaluations, red markers: diverged)`),
-    h('div.scroll', table(['evaluation', ...paths, metric, 'diverged', 'error'],
+    h('div.scroll', table(['evaluation', ...paths.map((p) => withUnitLabel(p, fieldUnit(p))), withUnitLabel(metric, metricUnit(metric)), 'diverged', 'error'],
       rows.map((r) => [r.evaluation, ...paths.map((p) => num(r.values[p], 4)), num(r.value, 5), r.diverged ? 'yes' : '', r.error]),
       'data compact'))));
   wrap.draw = () => Promise.all(plots.map((p) => p()));

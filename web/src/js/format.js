@@ -1,14 +1,24 @@
 // Numbers, durations and times as people read them.
 
+// The page's one number rule: `digits` significant digits, plain between 10⁻³
+// and 10⁵ (a whole number there in full), engineering notation outside it:
+// a mantissa in [1, 1000) times a power of ten that is a multiple of three,
+// 6.8·10⁻⁴ → 680·10⁻⁶, 2.6·10⁷ → 26·10⁶. Every table, hover and sentence
+// prints numbers through it.
+const SUP = { '-': '⁻', 0: '⁰', 1: '¹', 2: '²', 3: '³', 4: '⁴', 5: '⁵', 6: '⁶', 7: '⁷', 8: '⁸', 9: '⁹' };
 export function num(v, digits = 3) {
   if (v === null || v === undefined || (typeof v === 'number' && Number.isNaN(v))) return '–';
   if (typeof v === 'boolean') return v ? 'yes' : 'no';
   if (typeof v !== 'number') return String(v);
   if (!Number.isFinite(v)) return v > 0 ? '∞' : '−∞';
   if (v === 0) return '0';
-  const a = Math.abs(v);
-  if (a >= 1e5 || a < 1e-3) return v.toExponential(digits - 1);
-  return Number(v.toPrecision(digits)).toString();
+  // The range after rounding to `digits` (9.996·10⁻⁴ is 0.001 at three digits).
+  const rounded = Number(v.toPrecision(digits)), a = Math.abs(rounded);
+  if (a >= 1e-3 && a < 1e5) return Number.isInteger(v) && Math.abs(v) < 1e5 ? String(v) : rounded.toString();
+  let e = 3 * Math.floor(Math.log10(Math.abs(rounded)) / 3);
+  let m = Number((rounded / 10 ** e).toPrecision(digits));
+  if (Math.abs(m) >= 1000) { m /= 1000; e += 3; }
+  return `${m}·10${String(e).split('').map((c) => SUP[c]).join('')}`;
 }
 
 export function pct(v, digits = 1) {
@@ -40,14 +50,57 @@ export function time(v) {
   return `${d.getFullYear()}-${p(d.getMonth() + 1)}-${p(d.getDate())} ${p(d.getHours())}:${p(d.getMinutes())}:${p(d.getSeconds())}`;
 }
 
-// Units of the run metrics, as core/sim/metrics.hpp documents them; a metric
-// not listed (a controller's estimate, a ratio) has none.
-export const METRIC_UNITS = {
-  max_error_after_settle: 'rad', rms_error_after_settle: 'rad', final_error: 'rad',
-  iae: 'rad s', itae: 'rad s²', max_torque: 'N m', control_energy: 'N² m² s',
-  torque_variation: 'N m', base_angle_max: 'rad', base_angle_final: 'rad', diverged_at: 's',
-};
-export const metricUnit = (metric) => METRIC_UNITS[metric] || '';
+// Units, as the service states them (units.js loads them once before the
+// first view): each run metric's and controller estimate's from
+// GET /api/v1/controllers, each scenario field's from the "x-unit" of the
+// scenario schema. "" is a pure number, or a name the service did not describe.
+const units = { metrics: new Map(), gains: new Map(), schema: null };
+
+// From the registry document ({"controllers": [{"estimates": [{metric, unit}]}],
+// "metrics": [{name, unit}]}) and the scenario schema.
+export function setUnits(registry, schema) {
+  units.metrics = new Map();
+  for (const m of registry?.metrics || []) units.metrics.set(m.name, m.unit ?? '');
+  for (const c of registry?.controllers || []) for (const e of c.estimates || []) if (!units.metrics.has(e.metric)) units.metrics.set(e.metric, e.unit ?? '');
+  units.gains = new Map();
+  for (const c of registry?.controllers || []) for (const g of c.gains || []) units.gains.set(`${c.name}/${g.name}`, g.unit ?? '');
+  units.schema = schema || null;
+}
+
+export const metricUnit = (metric) => units.metrics.get(metric) ?? '';
+// A controller type's gain: "" where the law fixes no unit (a weight whose unit follows an exponent).
+export const gainUnit = (controller, gain) => units.gains.get(`${controller}/${gain}`) ?? '';
+
+// The unit of the scenario field at a JSON Pointer ("/plant/link_mass_scale/1",
+// "/faults/0/start"): the "x-unit" of the deepest schema node on its path (an
+// array element takes its array's). A path that reaches several nodes (a gain
+// of each controller type) has a unit only if they agree.
+export function fieldUnit(pointer, schema = units.schema) {
+  if (!schema || typeof pointer !== 'string' || !pointer.startsWith('/')) return '';
+  const resolve = (n) => (n && typeof n.$ref === 'string' && n.$ref.startsWith('#/') ? n.$ref.slice(2).split('/').reduce((o, k) => o?.[k], schema) : n);
+  const children = (n, token) => {
+    n = resolve(n);
+    if (!n || typeof n !== 'object') return [];
+    return [n.properties?.[token], /^\d+$/.test(token) ? n.items : undefined,
+      ...(n.allOf || []).flatMap((b) => children(b.then, token)), ...(n.anyOf || []).flatMap((b) => children(b, token))]
+      .filter(Boolean).map(resolve);
+  };
+  let nodes = [schema], unit = '';
+  for (const token of pointer.slice(1).split('/').map((t) => t.replace(/~1/g, '/').replace(/~0/g, '~'))) {
+    nodes = nodes.flatMap((n) => children(n, token));
+    if (!nodes.length) break;
+    const stated = new Set(nodes.flatMap((n) => [n, ...(n.anyOf || [])]).filter((n) => typeof n['x-unit'] === 'string').map((n) => n['x-unit']));
+    if (stated.size) unit = stated.size === 1 ? [...stated][0] : '';
+  }
+  return unit;
+}
+
+// A table column or axis: a JSON Pointer is a scenario field, any other name a metric.
+export const columnUnit = (name) => (typeof name === 'string' && name.startsWith('/') ? fieldUnit(name) : metricUnit(name));
+// "max_torque [N m]"; the bare label for a pure number.
+export const withUnitLabel = (label, unit) => (unit ? `${label} [${unit}]` : label);
+// "0.0123 rad": a value in the number rule with its unit.
+export const quantity = (v, unit, digits = 3) => `${num(v, digits)}${unit && num(v, digits) !== '–' ? ` ${unit}` : ''}`;
 
 // An objective or constraint aggregate as the tuning views name it:
 // "quantile(0.95) of max_error_after_settle", with " [rad]" when asked.
@@ -57,18 +110,8 @@ export function aggregateName(o, withUnit = false) {
   return `${o.aggregate || ''}${o.alpha ? '(' + o.alpha + ')' : ''} of ${o.metric || 'metric'}${u ? ` [${u}]` : ''}`;
 }
 
-// A probability or a count in scientific notation as engineers write it:
-// 6.35·10⁻⁷, 2.6·10⁷; values in [0.01, 1e4) stay plain (0.25, 1280).
-const SUP = { '-': '⁻', 0: '⁰', 1: '¹', 2: '²', 3: '³', 4: '⁴', 5: '⁵', 6: '⁶', 7: '⁷', 8: '⁸', 9: '⁹' };
-export function sci(v, digits = 2) {
-  if (typeof v !== 'number' || Number.isNaN(v)) return '–';
-  if (!Number.isFinite(v)) return v > 0 ? '∞' : '−∞';
-  if (v === 0) return '0';
-  const a = Math.abs(v);
-  if (a >= 0.01 && a < 1e4) return Number(v.toPrecision(digits)).toString();
-  const [m, e] = v.toExponential(digits - 1).split('e');
-  return `${Number(m)}·10${String(Number(e)).split('').map((c) => SUP[c]).join('')}`;
-}
+// A probability or a count: the number rule with two significant digits.
+export const sci = (v, digits = 2) => num(v, digits);
 
 // A job's rate in its progress unit (docs/api.md: simulations, samples or
 // evaluations; a simulation is one closed-loop run): "12.5 runs/s".

@@ -1,6 +1,6 @@
 // One job: its state while it runs, then the view of its kind's result.
 import { h, table, section } from './dom.js';
-import { duration, time, rateText, wallSeconds, drawnValue } from './format.js';
+import { duration, time, rateText, wallSeconds, drawnValue, fieldUnit } from './format.js';
 import { api, links } from './api.js';
 import { errorBox } from './errors.js';
 import { progressCell, errorMessage } from './jobs-view.js';
@@ -163,5 +163,5 @@ function rowMetrics(row) {
   return m;
 }
 function drawnTable(values, row) {
-  return table(['field', 'value'], Object.entries(values).map(([k, v]) => [k, drawnValue(k, v, row?.[k], 5)]), 'data compact');
+  return table(['field', 'value'], Object.entries(values).map(([k, v]) => [k, `${drawnValue(k, v, row?.[k], 5)}${fieldUnit(k) ? ` ${fieldUnit(k)}` : ''}`]), 'data compact');
 }

@@ -1,7 +1,7 @@
 // The live jobs list: status, progress bar, rate and ETA, refreshed while
 // jobs run; cancel, retry and delete.
 import { h } from './dom.js';
-import { duration, time, rateText, wallSeconds } from './format.js';
+import { duration, time, rateText, wallSeconds, pct } from './format.js';
 import { api } from './api.js';
 import { showError, errorBox } from './errors.js';
 import { firstRunPanel } from './first-run.js';
@@ -14,7 +14,7 @@ export function progressCell(job) {
   const f = typeof p.fraction === 'number' ? Math.max(0, Math.min(1, p.fraction)) : job.status === 'succeeded' ? 1 : 0;
   return h('div.progress', { title: `${p.done ?? '?'} of ${p.total ?? '?'} ${p.unit || ''}` },
     h('div.bar', { style: `width:${(100 * f).toFixed(1)}%` }),
-    h('span', `${(100 * f).toFixed(f > 0 && f < 0.1 ? 1 : 0)}%${p.total ? ` · ${p.done ?? 0}/${p.total}` : ''}`));
+    h('span', `${pct(f, f > 0 && f < 0.1 ? 1 : 0)}${p.total ? ` · ${p.done ?? 0}/${p.total}` : ''}`));
 }
 
 export function errorMessage(err) {

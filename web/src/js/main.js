@@ -2,7 +2,7 @@
 // #/reproduction, #/reproduction/local/SCENARIO/CONTROLLER.
 import { h } from './dom.js';
 import { api, getToken, setToken, url } from './api.js';
-import { loadControllers } from './controllers.js';
+import { loadUnits } from './units.js';
 import { showError, clearErrors, errorBox } from './errors.js';
 import { jobsView } from './jobs-view.js';
 import { submitView } from './submit-view.js';
@@ -77,7 +77,8 @@ async function health() {
 document.getElementById('token').replaceWith(tokenControl());
 window.addEventListener('hashchange', show);
 window.addEventListener('unhandledrejection', (ev) => showError(ev.reason, 'unexpected'));
-// The registry first, so that each controller has its colour from the first plot on.
-loadControllers().catch(() => { /* no server: the plots' own colours */ }).finally(show);
+// The registry and the units first, so that each controller has its colour
+// and each number its unit from the first plot on.
+loadUnits().catch(() => { /* no server: the plots' own colours, no units */ }).finally(show);
 health();
 setInterval(health, 15000);

@@ -3,7 +3,7 @@
 // cross-entropy importance sampling) and a Sobol' panel per controller and
 // metric when it has `sobol`. campaign-view.js places them.
 import { h, table, section } from './dom.js';
-import { num, pct, sci, interval, metricUnit } from './format.js';
+import { num, pct, sci, interval, metricUnit, fieldUnit, withUnitLabel, quantity } from './format.js';
 import { plotBox, render, color } from './plots.js';
 import { clopperPearson, tailSpread } from './stats.js';
 import { cellNumber } from './csv.js';
@@ -177,15 +177,15 @@ function levelScatter(c, rel, rows, paths, stepName, plots) {
     return {
       type: 'scatter', mode: 'markers', name: `${label(j)} (${mine.length})`, x: mine.map((r) => Number(r[px])), y: mine.map((r) => Number(r[py])),
       marker: { size: 5, color: levelColor(pos, levels.length), opacity: 0.85 },
-      customdata: mine.map((r) => [r.sample, r[ls.metric]]),
-      hovertemplate: `${label(j)}, sample %{customdata[0]}<br>${px} %{x:.4g}<br>${py} %{y:.4g}<br>${ls.metric} %{customdata[1]}<extra></extra>`,
+      customdata: mine.map((r) => [r.sample, quantity(Number(r[px]), fieldUnit(px), 4), quantity(Number(r[py]), fieldUnit(py), 4), quantity(r[ls.metric] === '' ? NaN : Number(r[ls.metric]), metricUnit(ls.metric), 4)]),
+      hovertemplate: `${label(j)}, sample %{customdata[0]}<br>${px} %{customdata[1]}<br>${py} %{customdata[2]}<br>${ls.metric} %{customdata[3]}<extra></extra>`,
     };
   });
   traces.push({
     type: 'scatter', mode: 'markers', name: `fails (${failing.length})`, x: failing.map((r) => Number(r[px])), y: failing.map((r) => Number(r[py])),
     marker: { size: 9, symbol: 'circle-open', color: '#c62828', line: { width: 1.5 } }, hoverinfo: 'skip',
   });
-  plots.push(() => render(box.el, traces, { xaxis: { title: { text: px } }, yaxis: { title: { text: py } }, legend: { orientation: 'v', x: 1.02, y: 1, yanchor: 'top' }, margin: { l: 64, r: 150, t: 20, b: 44 } }));
+  plots.push(() => render(box.el, traces, { xaxis: { title: { text: withUnitLabel(px, fieldUnit(px)) } }, yaxis: { title: { text: withUnitLabel(py, fieldUnit(py)) } }, legend: { orientation: 'v', x: 1.02, y: 1, yanchor: 'top' }, margin: { l: 64, r: 150, t: 20, b: 44 } }));
   const rule = byDesign ? h('p.muted', { 'data-role': 'scatter-rule' },
     'Chosen by the design point: the largest shifts |μ*| of the sampling density in standard normal coordinates (0: the failure does not depend on it): ',
     ranked.map((d) => `${d.path} ${num(d.ratio, 2)}`).join(', '), '.') : h('p.muted', { 'data-role': 'scatter-rule' },

@@ -370,11 +370,10 @@ export function valueOptions(root, path, doc) {
     if ('const' in s) add(s.const, s.description);
     if (Array.isArray(s.enum)) for (const e of s.enum) add(e);
   }
-  if (!out.size) {
-    const types = typeText(root, ss).split('|');
-    if (types.includes('boolean')) { add(true); add(false); }
-    if (types.includes('null')) add(null);
-  }
+  // null and the booleans beside any constants (torque_limit: null or "urdf").
+  const types = typeText(root, ss).split('|');
+  if (types.includes('boolean')) { add(true); add(false); }
+  if (types.includes('null')) add(null);
   // A value that an applicable `not` rules out is not offered.
   const nots = ss.filter((s) => s.not !== undefined).map((s) => s.not);
   return [...out.values()].filter((o) => !nots.some((n) => matches(root, n, o.value)));

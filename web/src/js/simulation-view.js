@@ -5,7 +5,7 @@
 // cursor on every plot (a click on a plot moves it there).
 import { h, table, section, verdictLine } from './dom.js';
 import { simulationVerdict, settleTime, tolerance } from './verdict.js';
-import { num } from './format.js';
+import { num, quantity, metricUnit } from './format.js';
 import { plotBox, render, faultShapes, color, requirementMarks } from './plots.js';
 import { jointCount, hasColumns, faultTimes, traceToCsv } from './trace.js';
 import { decimate } from './stats.js';
@@ -125,6 +125,6 @@ function timeCursor() {
 }
 
 export function metricsTable(m) {
-  const rows = Object.entries(m).map(([k, v]) => [k, typeof v === 'number' ? num(v, 4) : num(v)]);
+  const rows = Object.entries(m).map(([k, v]) => [k, typeof v === 'number' ? quantity(v, metricUnit(k), 4) : num(v)]);
   return table(['metric', 'value'], rows, 'data compact');
 }

@@ -6,7 +6,8 @@ import { api, ApiError } from './api.js';
 import { loadExamples } from './examples.js';
 import { locatePointer, specPointer } from './jsonlocate.js';
 import { errorBox } from './errors.js';
-import { loadControllers, rangeText } from './controllers.js';
+import { loadControllers, rangeText, unitText } from './controllers.js';
+import { withUnitLabel } from './format.js';
 import { createJsonEditor } from './json-editor.js';
 import { loadSchema } from './schemas.js';
 import { takeHandoff } from './handoff.js';
@@ -139,10 +140,10 @@ export function submitView({ onSubmitted }) {
     for (const c of list) {
       controllersBox.append(h('div.controller', { 'data-controller': c.name },
         h('div', h('strong', c.name), ` — ${c.description}`, c.source === 'built-in' ? null : h('span.muted', ` (${c.source})`)),
-        h('table.gains', h('tr', h('th', 'gain'), h('th', 'default'), h('th', 'valid'), h('th', 'scale')),
+        h('table.gains', h('tr', h('th', 'gain'), h('th', 'unit'), h('th', 'default'), h('th', 'valid'), h('th', 'scale')),
           c.gains.map((g) => h('tr', { title: g.description }, h('td', g.kind === 'per_joint' ? `${g.name} (per joint)` : g.name),
-            h('td', String(g.default)), h('td', rangeText(g)), h('td', g.log_scale ? 'log' : 'linear')))),
-        c.estimates.length ? h('div.muted', `estimates: ${c.estimates.map((e) => e.metric).join(', ')}`) : null));
+            h('td', unitText(g.unit)), h('td', String(g.default)), h('td', rangeText(g)), h('td', g.log_scale ? 'log' : 'linear')))),
+        c.estimates.length ? h('div.muted', `estimates: ${c.estimates.map((e) => withUnitLabel(e.metric, e.unit)).join(', ')}`) : null));
     }
   }).catch((e) => controllersBox.append(errorBox(e, 'loading the controllers')));
 

@@ -2,6 +2,7 @@
 // {"columns": [...], "data": {"t": [...], ...}} (core/sim/trace.hpp), and the
 // groups of columns the simulation view plots.
 import { parseCsv, cellNumber, toCsv } from './csv.js';
+import { num } from './format.js';
 
 // Accepts the columnar JSON, or a wrapper holding it under "trace".
 export function normaliseTrace(doc) {
@@ -64,7 +65,7 @@ export function faultTimes(trace, cap = 8) {
 
 // A fault mark's label: a step names its new ρ, a ramp its end value and its interval.
 export function faultLabel(m) {
-  const r = (v) => Number(v.toFixed(3));
+  const r = (v) => num(v, 3);
   return m.ramp ? `fault j${m.joint} ρ ${r(m.from)}→${r(m.to)} over ${r(m.start)}–${r(m.end)} s` : `fault j${m.joint} ρ→${r(m.to)}`;
 }
 

@@ -3,7 +3,7 @@
 // coloured by objective, and initial versus best on train and validation.
 import { h, table, section, verdictLine } from './dom.js';
 import { tuneVerdict } from './verdict.js';
-import { num, pct, duration, aggregateName } from './format.js';
+import { num, pct, duration, aggregateName, metricUnit, gainUnit, withUnitLabel } from './format.js';
 import { plotBox, render } from './plots.js';
 import { bestSoFarPerRound } from './stats.js';
 import { csvObjects, cellNumber } from './csv.js';
@@ -59,7 +59,9 @@ export function tuningView(job, result, csvText) {
   const params = parameterNames(result, rows);
   const plots = [];
   const wrap = h('div.tuning-view');
-  const objName = aggregateName(result.spec?.objective);
+  const objName = aggregateName(result.spec?.objective, true);
+  const objUnit = metricUnit(result.spec?.objective?.metric), ctrl = result.controller || result.spec?.controller;
+  const paramHead = params.map((p) => withUnitLabel(p, gainUnit(ctrl, p)));
   wrap.append(verdictLine(tuneVerdict(result)));
 
   wrap.append(h('p.summary-line',
@@ -80,7 +82,7 @@ export function tuningView(job, result, csvText) {
   wrap.append(section('Initial versus best gains (improvement is claimed on validation only, with 95% confidence)',
     h('p.muted', `objective: ${objName}; success: rate (≥ its one-sided 95% lower bound)`),
     verdict ? h('p', { 'data-role': 'verdict' }, `on validation: ${verdict}`) : null,
-    h('div.scroll-x', table(['', ...params, 'train objective', 'train success', 'validation objective', 'validation success'],
+    h('div.scroll-x', table(['', ...paramHead, 'train objective', 'train success', 'validation objective', 'validation success'],
       [side('initial', result.initial), side('best', result.best)]))));
 
   const robust = robustSection(result);
@@ -105,12 +107,12 @@ export function tuningView(job, result, csvText) {
       { type: 'scatter', mode: 'markers', x: evals, y: objective, name: constrained ? 'evaluation (red: violates a constraint)' : 'evaluation',
         marker: { size: 6, color: infeasible.map((bad) => (bad ? '#d62728' : '#1f77b4')) },
         text: infeasible.map((bad) => (bad ? 'violates a constraint' : '')),
-        hovertemplate: 'evaluation %{x}<br>objective %{y:.5g}<br>%{text}<extra></extra>' },
+        hovertemplate: `evaluation %{x}<br>objective %{y:.5g} ${objUnit}<br>%{text}<extra></extra>` },
       { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: '#444' }, x: evals,
         y: bestSoFarPerRound(objective.map((v, i) => (infeasible[i] ? NaN : v)), rows.map((r) => r.round)),
         name: `${constrained ? 'best feasible so far' : 'best so far'}${result.robust ? ' (per round: each has its own training set)' : ''}`,
-        hovertemplate: 'evaluation %{x}<br>best %{y:.5g}<extra></extra>' },
-    ], { xaxis: { title: { text: 'evaluation' } }, yaxis: { title: { text: 'objective' }, type: positive ? 'log' : 'linear', tickformat: '.2~g' } }));
+        hovertemplate: `evaluation %{x}<br>best %{y:.5g} ${objUnit}<extra></extra>` },
+    ], { xaxis: { title: { text: 'evaluation' } }, yaxis: { title: { text: withUnitLabel('objective', objUnit) }, type: positive ? 'log' : 'linear', tickformat: '.2~g' } }));
     wrap.append(box);
   }
   {
@@ -118,14 +120,15 @@ export function tuningView(job, result, csvText) {
     const finite = objective.filter(Number.isFinite);
     const dims = params.map((p) => {
       const v = rows.map((r) => r[p]);
-      if (!isLog(result, p, v)) return { label: p, values: v };
+      const label = withUnitLabel(p, gainUnit(ctrl, p));
+      if (!isLog(result, p, v)) return { label, values: v };
       const lv = v.map((x) => Math.log10(x));
       const lo = Math.floor(Math.min(...lv)), hi = Math.ceil(Math.max(...lv));
       const tickvals = [], ticktext = [];
       for (let e = lo; e <= hi; e++) for (const m of [1, 2, 5]) { const t = e + Math.log10(m); if (t >= lo && t <= hi) { tickvals.push(t); ticktext.push(num(m * 10 ** e, 2)); } }
-      return { label: `${p} (log)`, values: lv, tickvals, ticktext };
+      return { label: `${label} (log)`, values: lv, tickvals, ticktext };
     });
-    dims.push({ label: 'objective', values: objective.map((v) => (Number.isFinite(v) ? v : Math.max(...finite))) });
+    dims.push({ label: withUnitLabel('objective', objUnit), values: objective.map((v) => (Number.isFinite(v) ? v : Math.max(...finite))) });
     plots.push(() => render(el, [{
       type: 'parcoords', dimensions: dims,
       line: { color: dims[dims.length - 1].values, colorscale: 'Viridis', reversescale: true, showscale: true, colorbar: { title: { text: 'objective' } } },
@@ -135,7 +138,7 @@ export function tuningView(job, result, csvText) {
   // The numbers behind both plots.
   const extra = rows.length ? Object.keys(rows[0]).filter((k) => !['evaluation', 'objective', ...params].includes(k)) : [];
   wrap.append(h('details.card', h('summary', `History table (${rows.length} evaluations)`),
-    h('div.scroll', table(['evaluation', ...params, 'objective', ...extra],
+    h('div.scroll', table(['evaluation', ...paramHead, withUnitLabel('objective', objUnit), ...extra.map((k) => withUnitLabel(k, metricUnit(k.replace(/^constraint\d+_/, ''))))],
       rows.map((r, i) => [evals[i], ...params.map((p) => num(r[p], 4)), num(r.objective, 5), ...extra.map((k) => num(r[k], 4))]), 'data compact'))));
   wrap.draw = () => Promise.all(plots.map((p) => p()));
   return wrap;

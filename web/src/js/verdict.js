@@ -1,10 +1,8 @@
 // The first sentence of every job view: the requirement with its numbers and
 // the answer with its confidence, built from the document the view loads.
 // No DOM: unit-tested in Node (test/unit/verdict.test.mjs).
-import { num, pct, metricUnit, aggregateName, sci, interval } from './format.js';
+import { num, pct, metricUnit, aggregateName, sci, interval, quantity as withUnit } from './format.js';
 import { clopperPearson } from './stats.js';
-
-const withUnit = (v, unit, digits = 3) => `${num(v, digits)}${unit ? ' ' + unit : ''}`;
 
 // The scenario's success rule (docs/scenario.md, `evaluation`): max |e_i| after
 // settle_time within tolerance, no divergence, and with within_velocity_limits

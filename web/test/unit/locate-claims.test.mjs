@@ -4,6 +4,7 @@ import fs from 'node:fs';
 import { locatePointer, specPointer, placeDiagnostics } from '../../src/js/jsonlocate.js';
 import { claim, claimHolds, SCENARIOS, CONTROLLERS } from '../../src/js/claims.js';
 import { num, pct, duration, interval } from '../../src/js/format.js';
+import './service-units.mjs';
 
 const fixture = (n) => fs.readFileSync(new URL(`../fixtures/${n}`, import.meta.url), 'utf8');
 
@@ -59,7 +60,7 @@ test('claims and verdicts agree with ftclab reproduce', () => {
 });
 
 test('number formats', () => {
-  assert.equal(num(0.000123, 3), '1.23e-4');
+  assert.equal(num(0.000123, 3), '123·10⁻⁶');
   assert.equal(num(12.3456), '12.3');
   assert.equal(num(null), '–');
   assert.equal(num(true), 'yes');

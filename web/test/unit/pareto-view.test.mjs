@@ -5,6 +5,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { objectiveColumns, paretoRows, frontPoints, campaignWithGains, scenarioWithGains } from '../../src/js/pareto-view.js';
 import { aggregateName, metricUnit } from '../../src/js/format.js';
+import './service-units.mjs';
 
 // The real CLI's tiny Pareto tune (fixtures/make-pareto-fixture.sh).
 const fx = path.join(path.dirname(fileURLToPath(import.meta.url)), '..', 'fixtures');

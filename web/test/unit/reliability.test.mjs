@@ -37,9 +37,9 @@ test('tailSpread: a dispersion the failure confines comes first', () => {
   assert.ok(r[0].ratio < 0.2 && r[1].ratio > 0.5);
 });
 
-test('sci: engineers\' scientific notation', () => {
-  assert.equal(sci(6.36e-7), '6.4·10⁻⁷');
-  assert.equal(sci(2.6e7), '2.6·10⁷');
+test('sci: the number rule with two digits (engineering notation)', () => {
+  assert.equal(sci(6.36e-7), '640·10⁻⁹');
+  assert.equal(sci(2.6e7), '26·10⁶');
   assert.equal(sci(0.25), '0.25');
   assert.equal(sci(0), '0');
 });

@@ -133,8 +133,8 @@ test('scenario: values from enums, through array items', () => {
   const kinds = valueOptions(scenario, ['faults', '0', 'kind'], { faults: [{}] }).map((v) => v.value);
   assert.deepEqual(kinds, ['step', 'ramp', 'intermittent']);
   assert.ok(names(propertyOptions(scenario, ['faults', '0'], { faults: [{ kind: 'ramp' }] })).includes('duration'));
-  // torque_limit: anyOf null | number | array.
-  assert.deepEqual(valueOptions(scenario, ['actuators', 'torque_limit'], {}).map((v) => v.value), [null]);
+  // torque_limit: anyOf null | number | array | "urdf".
+  assert.deepEqual(valueOptions(scenario, ['actuators', 'torque_limit'], {}).map((v) => v.value).sort(), [null, 'urdf'].sort());
   assert.deepEqual(valueOptions(scenario, ['simulation', 'dt'], {}), []);
 });
 

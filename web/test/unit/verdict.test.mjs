@@ -4,6 +4,7 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import './service-units.mjs';
 import { requirement, successLower95, campaignVerdict, simulationVerdict, tuneVerdict, paretoVerdict, compareVerdict, falsifyVerdict, reproductionVerdict, constraintClause } from '../../src/js/verdict.js';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
@@ -40,12 +41,12 @@ test('a rare-event campaign: the limit state with its unit and the probability w
   const s = fx('campaign-subset-summary.json');
   const v = campaignVerdict(s, ['aftc', 'ntsmc']);
   assert.match(v, /‘max_error_after_settle > 0\.25 rad’/);
-  assert.match(v, /ntsmc 1\.7·10⁻³ \(95% interval \[2·10⁻⁴, 0\.015\], 280 simulations\)/);
+  assert.match(v, /ntsmc 0\.0017 \(95% interval \[200·10⁻⁶, 0\.015\], 280 simulations\)/);
 });
 
 test('one run: met or missed with the deciding figure, no confidence', () => {
   const m = fx('simulate-fault2-result.json').metrics;
-  assert.match(simulationVerdict(m, null, 'aftc'), /^aftc meets .* 9\.99e-4 rad ≤ 0\.01 rad .*no confidence level/);
+  assert.match(simulationVerdict(m, null, 'aftc'), /^aftc meets .* 999·10⁻⁶ rad ≤ 0\.01 rad .*no confidence level/);
   assert.match(simulationVerdict({ ...m, success: false, max_error_after_settle: 0.3 }, { evaluation: { tolerance: 0.05 } }, 'ctc'), /^ctc misses ‘error ≤ 0\.05 rad.* 0\.3 rad > 0\.05 rad/);
   assert.match(simulationVerdict({ diverged: true, diverged_at: 7.5 }, null, 'pd'), /diverged at t = 7\.5 s/);
 });

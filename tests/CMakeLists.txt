@@ -46,8 +46,9 @@ set(FTCLAB_SANITIZER_SKIPS_spatial_dynamics_test "*.EnergyIsConservedWithoutTorq
 # orders (the sampled-data intermittent and every step case stay).
 set(FTCLAB_SANITIZER_SKIPS_fault_events_test "EveryKind/FaultOnsets.*/*_ramp:EveryKind/FaultOnsets.*/*_intermittent")
 # lanes_test: the 6-link chains and plugin laws (the run-time link count's
-# kernels, which the 4- and 20-link chains and the 2-link plugin laws run there too).
-set(FTCLAB_SANITIZER_SKIPS_lanes_test "Lanes.SixLinks:Lanes.PluginLawsOnSixLinks")
+# kernels, which the 4- and 20-link chains and the 2-link plugin laws run there
+# too), and the 7-joint arm (the spatial kernels, which the two-arm robot runs there).
+set(FTCLAB_SANITIZER_SKIPS_lanes_test "Lanes.SixLinks:Lanes.PluginLawsOnSixLinks:Lanes.SevenJointArm")
 # Tests whose assertion the sanitizers cannot change, left whole to the
 # Release build: allocation_test counts heap allocations in the time-step
 # loop; memory_estimate_test measures the heap's peak with its own operator
@@ -75,6 +76,7 @@ foreach(test lanes_test montecarlo_contenders_test montecarlo_reliability_test m
   target_link_libraries(${test} PRIVATE ftclab::montecarlo)
 endforeach()
 target_compile_definitions(scenario_json_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+target_compile_definitions(lanes_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 target_compile_definitions(reproduction_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 target_compile_definitions(spatial_lanes_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 target_compile_definitions(urdf_robot_test PRIVATE FTCLAB_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

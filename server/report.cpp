@@ -7,10 +7,11 @@
 #include <utility>
 #include <vector>
 
-#include "core/controllers/registry_json.hpp"
 #include "core/montecarlo/campaign_spec.hpp"
 #include "core/scenario/scenario_json.hpp"
+#include "core/sim/registry_document.hpp"
 #include "core/util/json_text.hpp"
+#include "server/document_schemas.hpp"
 
 #ifndef FTCLAB_VERSION
 #define FTCLAB_VERSION "0.0.0"
@@ -109,7 +110,8 @@ std::string report_html(const std::string& template_text, const ReportInputs& in
                {"result", in.result},
                {"traces", in.traces},
                {"omitted", in.omitted},
-               {"controllers", registry_json()},
+               {"controllers", registry_document()},
+               {"scenario_schema", document_schema("scenario").value_or(json())},  // the fields' units
                {"generated", {{"by", std::string("ftclab ") + FTCLAB_VERSION}, {"at", iso8601(now)}, {"from", in.from}}}};
   if (in.samples_csv) data["samples_csv"] = *in.samples_csv;
   if (in.history_csv) data["history_csv"] = *in.history_csv;

@@ -101,6 +101,10 @@ try {
       check((await page.textContent('.job-view pre.raw')).includes(HOSTILE), 'campaign: that string is shown as text');
       // The requirement on the ECDF: the tolerance line and its label.
       check((await page.textContent('#plot-ecdf')).includes('tolerance 0.01 rad'), 'campaign: the ECDF marks the tolerance');
+      // Units from the embedded registry and scenario schema, as on the page.
+      const headers = await page.$$eval('.job-view th', (ths) => ths.map((t) => t.textContent));
+      check(headers.some((t) => /\[rad\]/.test(t)) && headers.some((t) => /\[s\]/.test(t)),
+        'campaign: table headers carry the units of metrics and fields', headers.slice(0, 30).join(' | '));
       const held = page.locator('button[data-role=replay]:not([disabled])');
       const notHeld = page.locator('button[data-role=replay][disabled]');
       check(await held.count() >= 3, 'campaign: the report holds the first worst samples\' replays', String(await held.count()));

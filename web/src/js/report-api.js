@@ -10,7 +10,7 @@ import { ApiError } from './api.js';
 export { ApiError };
 
 // {job, result, samples_csv?, history_csv?, traces: {"sample|controller": trace},
-//  controllers, omitted: {name: why}, generated: {by, at, from}}; null in the bare template.
+//  controllers, scenario_schema, omitted: {name: why}, generated: {by, at, from}}; null in the bare template.
 export const reportData = (() => {
   const el = typeof document !== 'undefined' ? document.getElementById('ftclab-report-data') : null;
   try { return el ? JSON.parse(el.textContent) : null; } catch { return null; }
@@ -37,6 +37,10 @@ const answer = (value, what) => {
 const known = {
   health: () => Promise.resolve({ status: 'report' }),
   controllers: () => answer(reportData?.controllers, 'the controller registry'),
+  // The scenario schema only: its "x-unit" keywords are the fields' units (units.js).
+  schemas: () => Promise.resolve({ schemas: reportData?.scenario_schema ? [{ kind: 'scenario' }] : [] }),
+  schema: (kind) => (kind === 'scenario' ? answer(reportData?.scenario_schema, 'the scenario schema')
+    : Promise.reject(new ApiError(404, 'not_in_report', `the ${kind} schema is not in this report`))),
   getJob: () => answer(reportData?.job, 'the job'),
   result: () => answer(reportData?.result, 'the result'),
   samplesCsv: () => answer(reportData?.samples_csv, 'samples.csv'),

@@ -6,6 +6,7 @@
 import { h, section } from './dom.js';
 import { time } from './format.js';
 import { loadControllers } from './controllers.js';
+import { loadUnits } from './units.js';
 import { jobView, sampleView } from './job-view.js';
 import { errorBox } from './errors.js';
 import { reportData, hasTrace } from './report-api.js';
@@ -67,5 +68,6 @@ if (!reportData || !reportData.job) {
   new MutationObserver(() => markReplays(main)).observe(main, { childList: true, subtree: true });
   window.addEventListener('hashchange', show);
   // The registry first, so that each controller has the colour the page gives it.
-  loadControllers().catch(() => { /* an older report without it: the plots' own colours */ }).finally(show);
+  // Colours and units first, as the page's router waits for them (an older report without them: none).
+  Promise.allSettled([loadControllers(), loadUnits()]).finally(show);
 }

@@ -60,7 +60,7 @@ JobOutcome run_simulate(const JobRecord& job, JobControl& control, const RunSett
   }
   JobOutcome out;
   out.status = JobStatus::succeeded;
-  out.result = json_text(json{{"metrics", metrics_to_json(r.metrics)}}, 2) + "\n";
+  out.result = json_text(json{{"metrics", metrics_to_json(r.metrics)}, {"diverged_reason", diverged_reason_json(r.metrics)}}, 2) + "\n";
   char brief[160];
   std::snprintf(brief, sizeof brief, "%s: %s, max error after settle %s rad", scenario.controller.type.c_str(),
                 r.metrics.diverged ? "diverged" : r.metrics.success ? "success" : "no success",
@@ -332,6 +332,7 @@ json replay_trace(const JobRecord& job, long long sample, const std::string& con
     json out = {{"sample", 0},
                 {"controller", s.controller.type},
                 {"metrics", metrics_to_json(r.metrics)},
+                {"diverged_reason", diverged_reason_json(r.metrics)},
                 {"error", nullptr}};
     json t = trace_to_json(r.trace);
     out["columns"] = std::move(t["columns"]);
@@ -384,6 +385,7 @@ json replay_trace(const JobRecord& job, long long sample, const std::string& con
               {"metrics", run.ok() ? metrics_to_json(run.metrics) : json(nullptr)},
               {"error", run.ok() ? json(nullptr) : json(run.error)}};
   if (!run.ok()) throw ApiError(409, "sample_failed", "sample " + std::to_string(sample) + " has no trace: " + run.error);
+  doc["diverged_reason"] = diverged_reason_json(results.at(0).metrics);
   json t = trace_to_json(results.at(0).trace);
   doc["columns"] = std::move(t["columns"]);
   doc["data"] = std::move(t["data"]);

@@ -99,7 +99,7 @@ add_test(NAME cli_input_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/input_
 # plugin in simulate, tune, and in simulate, montecarlo and tune jobs of `ftclab serve --plugin`.
 add_test(NAME controllers_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/controllers_test.sh $<TARGET_FILE:ftclab>
                                             ${PROJECT_SOURCE_DIR}/examples $<TARGET_FILE:test_plugin_good>
-                                            $<TARGET_FILE:test_plugin_BAD_ABI>)
+                                            $<TARGET_FILE:test_plugin_BAD_ABI> $<TARGET_FILE:test_plugin_BAD_STATE_SIZE>)
 
 # The documents' JSON Schemas checked by a real validator against their parsers.
 if(NOT (FTCLAB_SANITIZE AND schema_cli_test IN_LIST FTCLAB_RELEASE_ONLY_TESTS))
@@ -222,7 +222,8 @@ set_tests_properties(distributed_cli_test PROPERTIES TIMEOUT 600
 # it for every refusal of the loader.
 enable_language(C)
 foreach(variant good HIDDEN_VISIBILITY BAD_ABI BAD_NAME_CLASH BAD_NAME_CHARS BAD_GAIN_RANGE BAD_GAIN_DEFAULT BAD_NULL_COMPUTE
-                BAD_NO_SYMBOL)
+                BAD_NO_SYMBOL BAD_STATE_SIZE BAD_GAIN_COUNT BAD_GAIN_NULL_NAME BAD_GAIN_DUPLICATE BAD_GAIN_NAN_DEFAULT
+                BAD_GAIN_NAN_RANGE)
   add_library(test_plugin_${variant} MODULE plugins/ctc_plugin.c)
   target_link_libraries(test_plugin_${variant} PRIVATE ftclab::controller_plugin)
   if(NOT variant STREQUAL "good")

@@ -10,12 +10,14 @@
 #include <cmath>
 
 #include "core/controllers/registry.hpp"
+#include "core/loop/lane_simulate.hpp"
 #include "core/montecarlo/campaign_spec.hpp"
 #include "core/montecarlo/results.hpp"
 #include "core/montecarlo/runner.hpp"
 #include "core/montecarlo/statistics.hpp"
 #include "core/plugins/plugin_loader.hpp"
 #include "core/reproduce/paper.hpp"
+#include "core/simd/simd_target.hpp"
 #include "core/util/error.hpp"
 
 namespace ftclab {
@@ -141,12 +143,18 @@ TEST(Plugins, AContenderWhoseRunsAllFailHasNoSuccess) {
   EXPECT_NE(table.find("0.000 [0.000, "), std::string::npos) << table;
 }
 
+// The default scenario, shortened, run by controller `type` with its default gains.
+Scenario short_run(const char* type, double duration) {
+  Scenario s;
+  s.simulation.duration = duration;
+  s.evaluation.settle_time = duration / 2;
+  s.controller = default_controller_params(type, s.n());
+  return s;
+}
+
 TEST(Plugins, AnAbsurdStateSizeFailsThatRunWithTheBound) {
   load_good_plugin();
-  Scenario s;
-  s.simulation.duration = 0.1;
-  s.evaluation.settle_time = 0.05;
-  s.controller = default_controller_params("plugin_pid", s.n());
+  Scenario s = short_run("plugin_pid", 0.1);
   s.controller.gains[2] = {7777.0};
   try {
     simulate(s);
@@ -154,6 +162,47 @@ TEST(Plugins, AnAbsurdStateSizeFailsThatRunWithTheBound) {
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("state_size returned 1073741824; it must be in [0, 4096]"), std::string::npos)
         << e.what();
+  }
+}
+
+// A non-finite output of a plugin law ends its run as diverged, with the
+// reason naming the controller, the joint (0-based) or state, and the time of
+// the RK4 stage where it appeared: not the plant's divergence it causes.
+double reason_time(const std::string& reason) {
+  const std::size_t at = reason.find(" at t = ");
+  return at == std::string::npos ? NAN : std::stod(reason.substr(at + 8));
+}
+
+TEST(Plugins, ANonFiniteTorqueOrStateIsTheControllersDivergence) {
+  load_good_plugin();
+  Scenario torque = short_run("plugin_ctc", 1.0);
+  torque.controller.gains[0] = {666.0};  // kv = 666: joint 1's torque is NaN from t = 0.25 s
+  const SimResult r = simulate(torque);
+  EXPECT_TRUE(r.metrics.diverged);
+  const std::string& why = r.metrics.diverged_reason;
+  EXPECT_EQ(why.rfind("controller plugin_ctc: non-finite torque on joint 1 at t = ", 0), 0u) << why;
+  EXPECT_GE(reason_time(why), 0.25) << why;
+  EXPECT_LE(reason_time(why), 0.25 + torque.simulation.dt) << why;
+  EXPECT_LE(reason_time(why), r.metrics.diverged_at);
+  EXPECT_LE(r.metrics.diverged_at, 0.25 + 2 * torque.simulation.dt);
+
+  Scenario state = short_run("plugin_pid", 1.0);
+  state.controller.gains[1] = {555.0};  // kd = 555: state x2's rate is infinite from t = 0.25 s
+  const SimResult s = simulate(state);
+  EXPECT_TRUE(s.metrics.diverged);
+  EXPECT_EQ(s.metrics.diverged_reason.rfind("controller plugin_pid: non-finite rate of state x2 at t = ", 0), 0u)
+      << s.metrics.diverged_reason;
+
+  // The same reason and time in a batch of lanes as alone; its mates run on.
+  Scenario fine = torque;
+  fine.controller.gains[0] = {0.28};
+  const std::vector<const Scenario*> batch = {&fine, &torque, &fine};
+  for (SimdTarget target : available_simd_targets()) {
+    const std::vector<BatchRun> runs = simulate_batch(batch, {}, target);
+    EXPECT_EQ(runs[1].result.metrics.diverged_reason, why);
+    EXPECT_EQ(runs[1].result.metrics.diverged_at, r.metrics.diverged_at);
+    EXPECT_FALSE(runs[0].result.metrics.diverged);
+    EXPECT_TRUE(runs[2].result.metrics.diverged_reason.empty());
   }
 }
 
@@ -186,6 +235,25 @@ TEST(Plugins, BrokenPluginsAreRefusedWithTheirReason) {
   EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_GAIN_DEFAULT).find("gain \"kp\" default -0.4 is outside its range"),
             std::string::npos);
   EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_NULL_COMPUTE).find("has a null compute"), std::string::npos);
+  // Every declared size and name, at load (the CLI's exit 2), naming the controller and the field.
+  EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_STATE_SIZE)
+                .find("controller \"plugin_pid\": state_size(n = 3, default gains) returned -1; it must be in [0, 4096]"),
+            std::string::npos)
+      << refusal(FTCLAB_PLUGIN_BAD_STATE_SIZE);
+  EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_GAIN_COUNT).find("controller \"plugin_pid\" has gain_count -3; it must be in [0, 256]"),
+            std::string::npos);
+  EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_GAIN_NULL_NAME).find("controller \"plugin_pid\": gain 1 has no name"),
+            std::string::npos);
+  EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_GAIN_DUPLICATE).find("controller \"plugin_pid\": gain \"kp\" is listed twice"),
+            std::string::npos);
+  EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_GAIN_NAN_DEFAULT)
+                .find("controller \"plugin_pid\": gain \"kd\" has the default nan; it must be finite"),
+            std::string::npos);
+  EXPECT_NE(refusal(FTCLAB_PLUGIN_BAD_GAIN_NAN_RANGE)
+                .find("controller \"plugin_pid\": gain \"kd\" has the range [0, nan]; low and high must be numbers"),
+            std::string::npos);
+  // A refused library registers none of its controllers (plugin_ctc of each came first).
+  EXPECT_EQ(controller_description("plugin_ctc").source, FTCLAB_PLUGIN_good);
   EXPECT_NE(refusal(FTCLAB_PLUGIN_good).find("already registered"), std::string::npos);  // loaded twice
 }
 

@@ -7,6 +7,7 @@
 #include "core/controllers/registry.hpp"
 #include "core/sim/simulate.hpp"
 #include "core/util/error.hpp"
+#include "core/util/number_text.hpp"
 
 namespace ftclab {
 namespace {
@@ -112,6 +113,28 @@ TEST(Simulate, DivergingRunIsAResult) {
   EXPECT_LT(r.metrics.diverged_at, 1.0);
   EXPECT_TRUE(std::isnan(r.metrics.max_error_after_settle));
   EXPECT_NEAR(r.trace.at(r.trace.rows() - 1, 0), r.metrics.diverged_at, 1e-12);
+  // The plant ran away: its reason names the plant and the step's end.
+  const std::string& why = r.metrics.diverged_reason;
+  EXPECT_EQ(why.rfind("plant: ", 0), 0u) << why;
+  EXPECT_NE(why.find(" beyond 1000 rad"), std::string::npos) << why;
+  EXPECT_NE(why.find(" at t = " + number_text(r.metrics.diverged_at) + " s"), std::string::npos) << why;
+}
+
+// A built-in law's non-finite torque is the controller's divergence, not the
+// plant's: kp = 1e308 on a 3 rad error overflows CTC's first torque, which a
+// torque limit would saturate into a finite one.
+TEST(Simulate, ABuiltInLawsNonFiniteTorqueIsTheControllersDivergence) {
+  for (const bool limited : {false, true}) {
+    Scenario s;
+    s.controller = default_controller_params("ctc", 2);
+    s.controller.set_gain("kp", 1e308);
+    s.initial.joint_angles[0] += 3.0;
+    if (limited) s.actuators.torque_limit = {50.0, 50.0};
+    const SimResult r = simulate(s);
+    EXPECT_TRUE(r.metrics.diverged) << limited;
+    EXPECT_EQ(r.metrics.diverged_reason, "controller ctc: non-finite torque on joint 0 at t = 0 s") << limited;
+    EXPECT_EQ(r.metrics.diverged_at, s.simulation.dt) << limited;
+  }
 }
 
 TEST(Simulate, FaultShowsInTheTraceAndAftcEstimatesIt) {

@@ -39,21 +39,7 @@ struct Registry {
   }
 
   void add(ControllerDescription d) {
-    if (!is_identifier(d.name))
-      throw std::invalid_argument("controller name \"" + d.name + "\" is not an identifier " + kIdentifierRule);
-    for (const GainDescription& g : d.gains) {
-      if (!is_identifier(g.name))
-        throw std::invalid_argument("controller \"" + d.name + "\": gain name \"" + g.name + "\" is not an identifier " +
-                                    kIdentifierRule);
-      if (!(g.range.low <= g.range.high))
-        throw std::invalid_argument("controller \"" + d.name + "\": gain \"" + g.name + "\" has low " +
-                                    number_text(g.range.low) + " > high " + number_text(g.range.high));
-      if (!g.range.contains(g.default_value))
-        throw std::invalid_argument("controller \"" + d.name + "\": gain \"" + g.name + "\" default " +
-                                    number_text(g.default_value) + " is outside its range (" + g.range.requirement() + ")");
-      if (std::count_if(d.gains.begin(), d.gains.end(), [&](const GainDescription& o) { return o.name == g.name; }) > 1)
-        throw std::invalid_argument("controller \"" + d.name + "\": gain \"" + g.name + "\" is listed twice");
-    }
+    check_controller_description(d);
     for (const ControllerDescription* c : all)
       if (c->name == d.name)
         throw std::invalid_argument("controller name \"" + d.name + "\" is already registered (" + c->source + ")");
@@ -61,6 +47,28 @@ struct Registry {
     all.push_back(&storage.back());
   }
 };
+
+}  // namespace
+
+void check_controller_description(const ControllerDescription& d) {
+  if (!is_identifier(d.name))
+    throw std::invalid_argument("controller name \"" + d.name + "\" is not an identifier " + kIdentifierRule);
+  for (const GainDescription& g : d.gains) {
+    if (!is_identifier(g.name))
+      throw std::invalid_argument("controller \"" + d.name + "\": gain name \"" + g.name + "\" is not an identifier " +
+                                  kIdentifierRule);
+    if (!(g.range.low <= g.range.high))
+      throw std::invalid_argument("controller \"" + d.name + "\": gain \"" + g.name + "\" has low " +
+                                  number_text(g.range.low) + " > high " + number_text(g.range.high));
+    if (!g.range.contains(g.default_value))
+      throw std::invalid_argument("controller \"" + d.name + "\": gain \"" + g.name + "\" default " +
+                                  number_text(g.default_value) + " is outside its range (" + g.range.requirement() + ")");
+    if (std::count_if(d.gains.begin(), d.gains.end(), [&](const GainDescription& o) { return o.name == g.name; }) > 1)
+      throw std::invalid_argument("controller \"" + d.name + "\": gain \"" + g.name + "\" is listed twice");
+  }
+}
+
+namespace {
 
 std::vector<std::vector<double>> default_gains(const ControllerDescription& type, int n) {
   std::vector<std::vector<double>> gains;

@@ -118,6 +118,10 @@ const ControllerDescription& default_controller();
 // is taken or a gain's default lies outside its range. Not thread-safe: call
 // it before any run starts.
 void register_controller(ControllerDescription description);
+// What register_controller checks of a description itself (not whether its
+// name is taken): identifiers for the names, gains listed once, low <= high,
+// defaults in range. Throws std::invalid_argument naming the controller and gain.
+void check_controller_description(const ControllerDescription& d);
 
 // Controller `type` with its default gains for n links (by name: throws
 // std::invalid_argument when no such controller is registered).

@@ -1,7 +1,9 @@
 #include "core/loop/lane_simulate.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstddef>
 #include <cstring>
 #include <map>
@@ -38,6 +40,77 @@ GainNames lane_law_gains(int law) {
   FTCLAB_BUILT_IN_LAWS(FTCLAB_LAW_GAINS)
 #undef FTCLAB_LAW_GAINS
   throw std::logic_error("no built-in law " + std::to_string(law));
+}
+
+// Why a run ended as diverged, found in the step loop (plain values, no
+// allocation) and put into words once the run is over. Joints are 0-based,
+// as the faults' actuator indices are.
+inline constexpr std::size_t kReasonRoom = 320;  // a reason's longest text, about (divergence_text)
+
+struct Divergence {
+  enum Kind { none, torque, state, state_rate, plant_position, plant_velocity };
+  Kind kind = none;
+  int index = 0;         // the joint (torque), state, or plant coordinate (position or velocity k)
+  bool finite = false;   // a plant coordinate beyond kDivergenceBound rather than NaN or infinite
+  double t = 0.0;        // [s]: the stage's time for a torque or state rate, the step's end for a state or the plant
+  explicit operator bool() const { return kind != none; }
+};
+
+// The plant coordinate k (of positions or velocities) that left its bound, or none.
+template <class Loop, class Position, class Velocity>
+Divergence plant_divergence(int n, Position position, Velocity velocity) {
+  const auto at = [](Divergence::Kind kind, int k, double v) { return Divergence{kind, k, std::isfinite(v), 0.0}; };
+  for (int k = 0; k < Loop::positions(n); ++k)
+    if (Loop::position_diverged(k, position(k))) return at(Divergence::plant_position, k, position(k));
+  for (int k = 0; k < Loop::velocities(n); ++k)
+    if (!(std::abs(velocity(k)) <= kDivergenceBound)) return at(Divergence::plant_velocity, k, velocity(k));
+  return {};
+}
+
+// "controller super_twisting: non-finite torque on joint 2 at t = 1.0005 s",
+// "plant: joint 3 rate beyond 1000 rad/s at t = 0.52 s", written into `out`
+// (whose capacity the lane reserved: no allocation, so that a diverging lane
+// allocates what a healthy one does).
+template <class Loop>
+void divergence_text(const Divergence& d, const std::string& controller, const std::vector<std::string>& state_names,
+                     std::string& out) {
+  char t[32];  // the time's shortest text (number_text, without a string)
+  *std::to_chars(t, t + sizeof t - 1, d.t).ptr = '\0';
+  const char* who = controller.c_str();
+  const auto state = [&] { return state_names.at(static_cast<std::size_t>(d.index)).c_str(); };
+  char text[320];
+  switch (d.kind) {
+    case Divergence::none: out.clear(); return;
+    case Divergence::torque:
+      std::snprintf(text, sizeof text, "controller %s: non-finite torque on joint %d at t = %s s", who, d.index, t);
+      break;
+    case Divergence::state:
+      std::snprintf(text, sizeof text, "controller %s: non-finite state %s at t = %s s", who, state(), t);
+      break;
+    case Divergence::state_rate:
+      std::snprintf(text, sizeof text, "controller %s: non-finite rate of state %s at t = %s s", who, state(), t);
+      break;
+    case Divergence::plant_position:
+    case Divergence::plant_velocity: {
+      const bool rate = d.kind == Divergence::plant_velocity;
+      const int first_joint = rate ? Loop::kJointRates : Loop::kJointAngles;
+      const bool planar_base = first_joint == 1;  // the base angle and rate alone
+      char what[48];
+      if (d.index >= first_joint)
+        std::snprintf(what, sizeof what, "joint %d %s", d.index - first_joint, rate ? "rate" : "angle");
+      else if (planar_base)
+        std::snprintf(what, sizeof what, "%s", rate ? "base rate" : "base angle");
+      else
+        std::snprintf(what, sizeof what, "base %s %d", rate ? "velocity" : "position", d.index);
+      const char* unit = d.index >= first_joint || planar_base ? (rate ? " rad/s" : " rad") : "";
+      if (d.finite)
+        std::snprintf(text, sizeof text, "plant: %s beyond %g%s at t = %s s", what, kDivergenceBound, unit, t);
+      else
+        std::snprintf(text, sizeof text, "plant: %s not finite at t = %s s", what, t);
+      break;
+    }
+  }
+  out.assign(text);
 }
 
 bool nominal_plant(const PlantScales& p) {
@@ -108,12 +181,8 @@ struct PlanarLoop {
   template <class Position>
   static double base_angle(Position position) { return position(0); }
   static void pose(const double*, double*) {}
-  template <class Position, class Velocity>
-  static bool diverged(int n, Position position, Velocity velocity) {
-    for (int k = 0; k <= n; ++k)
-      if (!(std::abs(position(k)) <= kDivergenceBound) || !(std::abs(velocity(k)) <= kDivergenceBound)) return true;
-    return false;
-  }
+  // Position k beyond the bound or not finite (plant_divergence checks the velocities alike).
+  static bool position_diverged(int, double v) { return !(std::abs(v) <= kDivergenceBound); }
 };
 
 // A spatial robot (URDF), any number of joints up to kMaxLinks.
@@ -156,14 +225,8 @@ struct SpatialLoop {
   static void pose(const double* q, double* out) { spatial_pose_values(q, out); }
   // Not finite anywhere, or a joint angle or any velocity beyond the bound
   // (the base may travel: its position is only checked for finiteness).
-  template <class Position, class Velocity>
-  static bool diverged(int n, Position position, Velocity velocity) {
-    for (int k = 0; k < positions(n); ++k)
-      if (!std::isfinite(position(k)) || (k >= kJointAngles && !(std::abs(position(k)) <= kDivergenceBound)))
-        return true;
-    for (int k = 0; k < velocities(n); ++k)
-      if (!(std::abs(velocity(k)) <= kDivergenceBound)) return true;
-    return false;
+  static bool position_diverged(int k, double v) {
+    return !std::isfinite(v) || (k >= kJointAngles && !(std::abs(v) <= kDivergenceBound));
   }
 };
 
@@ -229,6 +292,7 @@ class LaneDriver {
       }
     }
     b.states = states_;
+    state_names_ = lanes_[0]->controller->state_names();  // one law per batch: the reasons' state names
     padded_ = b.chunks * kernels.width;
     for (int l = width_; l < padded_; ++l) copy_lane(0, l);
   }
@@ -310,7 +374,8 @@ class LaneDriver {
       for (int l = 0; l < width_; ++l) {
         Lane& lane = *lanes_[l];
         if (!lane.active) continue;
-        if (diverged(l)) {
+        if (const Divergence d = diverged(l, t, t_next, tau1)) {
+          lane.divergence = d;
           lane.metrics.mark_diverged(t_next);
           lane.active = false;
           --active;
@@ -348,6 +413,10 @@ class LaneDriver {
       SimResult& r = results[l];
       r.interrupted = interrupted;
       r.metrics = lane.metrics.finish();
+      if (lane.divergence) {
+        divergence_text<Loop>(lane.divergence, lane.s.controller.type, state_names_, lane.reason);
+        r.metrics.diverged_reason = std::move(lane.reason);
+      }
       if (lane.active) copy_states(l, lane.final_x);
       for (const EstimateDescription& e : lane.description.estimates) r.metrics.estimates.push_back({e.metric, e.value(lane.final_x)});
     }
@@ -362,6 +431,7 @@ class LaneDriver {
           controller(make_controller<N>(sc.controller, sc.n())),
           metrics(sc),
           upcoming(faults.next_event_after(0.0)) {
+      reason.reserve(kReasonRoom);
       if (!called) return;
       // A called law's input and output, sized once: compute_lanes runs in the step loop.
       const int n = sc.n();
@@ -380,6 +450,9 @@ class LaneDriver {
     MetricsAccumulator metrics;
     double upcoming;  // the lane's first fault event after the current time
     bool active = true;
+    Divergence divergence;  // why the lane stopped, when it diverged
+    Divergence law_fault;   // a called law's first non-finite output, at any RK4 stage (compute_lanes)
+    std::string reason;     // its text, room reserved up front (divergence_text)
     const bool noisy = has_noise(s);
     double q0[P], dq0[V];
     double x0[S], final_x[S];  // controller states at the start and at the end
@@ -545,11 +618,20 @@ class LaneDriver {
     }
   }
 
-  bool diverged(int l) const {
+  // Lane l after the step [t, t_next) whose first stage commanded `tau`: the
+  // controller's non-finite output (a called law's at any stage, a built-in
+  // law's first-stage torque) or state first (it would make the plant's state
+  // non-finite too), then the plant's bound.
+  Divergence diverged(int l, double t, double t_next, const double (&tau)[MaxN][kBatchLanes]) const {
     const Block& b = *block_;
+    if (lanes_[l]->law_fault) return lanes_[l]->law_fault;
+    for (int i = 0; i < n(); ++i)
+      if (!std::isfinite(tau[i][l])) return {Divergence::torque, i, false, t};
     for (int k = 0; k < states_; ++k)
-      if (!std::isfinite(b.x[k][l])) return true;
-    return Loop::diverged(n(), [&](int k) { return b.q[k][l]; }, [&](int k) { return b.dq[k][l]; });
+      if (!std::isfinite(b.x[k][l])) return {Divergence::state, k, false, t_next};
+    Divergence d = plant_divergence<Loop>(n(), [&](int k) { return b.q[k][l]; }, [&](int k) { return b.dq[k][l]; });
+    d.t = t_next;
+    return d;
   }
 
   void restore(int l, const Snapshot& s) {
@@ -603,7 +685,18 @@ class LaneDriver {
       lane.controller->compute(in, lane.x, lane.tau, lane.dx);
       for (int i = 0; i < n; ++i) c.tau[i][l] = lane.tau[i];
       for (int k = 0; k < states; ++k) c.dx[k][l] = lane.dx[k];
+      // A lane sitting a split step's round out (h = 0) computes values nobody uses.
+      if (!lane.law_fault && b.h[l] != 0.0) lane.law_fault = first_non_finite(lane.tau, lane.dx, n, states, in.t);
     }
+  }
+
+  // The first non-finite torque or state rate of a called law's output at t, or none.
+  static Divergence first_non_finite(const Vec& tau, const ControllerState& dx, int n, int states, double t) {
+    for (int i = 0; i < n; ++i)
+      if (!std::isfinite(tau[i])) return {Divergence::torque, i, false, t};
+    for (int k = 0; k < states; ++k)
+      if (!std::isfinite(dx[k])) return {Divergence::state_rate, k, false, t};
+    return {};
   }
 
   void emit(Trace& trace, double t, const Snapshot& at, int l, const double (&tau)[MaxN][kBatchLanes]) {
@@ -647,6 +740,7 @@ class LaneDriver {
   int positions() const { return Loop::positions(n()); }
   int velocities() const { return Loop::velocities(n()); }
   int width_ = 0, padded_ = 0, law_ = 0, states_ = 0;
+  std::vector<std::string> state_names_;  // the law's, for divergence_text
   Vec qd_, dqd_, ddqd_, d_;       // one lane's signals, reused
   int reference_leader_[kBatchLanes], disturbance_leader_[kBatchLanes];  // the lane whose phases a lane uses
   double reference_s_[kBatchLanes][SinusoidBank::kMaxWaves], reference_c_[kBatchLanes][SinusoidBank::kMaxWaves];

@@ -158,6 +158,10 @@ void MetricsAccumulator::add(double t, const double* e, const double* dq, const 
   }
 }
 
+nlohmann::json diverged_reason_json(const Metrics& m) {
+  return m.diverged_reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(m.diverged_reason);
+}
+
 void MetricsAccumulator::mark_diverged(double t) {
   m_.diverged = true;
   m_.diverged_at = t;

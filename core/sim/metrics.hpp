@@ -41,6 +41,10 @@ struct Metrics {
   double max_effort_ratio_joint = kNaN;
   bool diverged = false;
   double diverged_at = kNaN;             // [s], NaN (JSON null) unless diverged
+  // Why (docs/model.md, "Divergence"): "controller C: non-finite torque on
+  // joint i at t = ... s", "plant: joint i rate beyond 1000 rad/s at t = ... s";
+  // empty unless diverged. Not a metric: no CSV column, not in metric_names().
+  std::string diverged_reason;
   // !diverged && max_error_after_settle <= tolerance (and, when the scenario's
   // evaluation.within_velocity_limits asks, max_velocity_ratio <= 1)
   bool success = false;
@@ -61,6 +65,8 @@ double metric_value(const Metrics& m, std::string_view name);
 // {"max_error_after_settle": ..., ..., then the estimates}; NaN becomes null,
 // booleans stay booleans.
 nlohmann::json metrics_to_json(const Metrics& m);
+// The diverged_reason key of a run's result document, beside its metrics: the text, or null.
+nlohmann::json diverged_reason_json(const Metrics& m);
 
 struct Scenario;  // core/scenario/scenario.hpp
 

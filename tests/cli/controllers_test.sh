@@ -8,6 +8,7 @@ ftclab="$1"
 examples="$2"
 plugin="$3"      # tests/plugins/ctc_plugin.c: plugin_ctc and plugin_pid
 bad_plugin="$4"  # the same with ABI version 99
+bad_size_plugin="$5"  # the same with plugin_pid's state_size -1 from 3 joints on
 work=$(mktemp -d)
 source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
 source "$(dirname "${BASH_SOURCE[0]}")/../serve.sh"  # serve_start LOG ARGS..., api, wait_done
@@ -88,6 +89,42 @@ check "a bad plugin says both ABI versions" grep -q 'has ABI version 99, this ft
 "$ftclab" mc "$work/campaign.json" --plugin /nonexistent.so --out "$work/none" >/dev/null 2>"$work/missing.txt"
 check "a missing plugin exits 2" test $? -eq 2
 check "a missing plugin is named" grep -q 'plugin /nonexistent.so: no such file' "$work/missing.txt"
+# Every declared size is checked at load: a bad state_size exits 2 before any run, naming the controller and field.
+"$ftclab" simulate "$examples/paper/fault2.json" --plugin "$bad_size_plugin" >/dev/null 2>"$work/bad-size.txt"
+check "a bad state_size exits 2 at load" test $? -eq 2
+check "... naming the controller and the field" grep -q 'controller "plugin_pid": state_size(n = 3, default gains) returned -1' "$work/bad-size.txt"
+# A bare name: the file in the current folder when there is one, else a library on the library path.
+plugin_dir=$(dirname "$plugin")
+plugin_name=$(basename "$plugin")
+(cd "$plugin_dir" && "$ftclab" controllers --plugin "$plugin_name") >"$work/bare-here.json"
+check "a bare name loads the file in the current folder" test "$(jq -r '.controllers[4].name' "$work/bare-here.json")" = plugin_ctc
+(cd "$work" && LD_LIBRARY_PATH="$plugin_dir" "$ftclab" controllers --plugin "$plugin_name") >"$work/bare-path.json"
+check "a bare name not in the current folder is found on the library path" test "$(jq -r '.controllers[4].name' "$work/bare-path.json")" = plugin_ctc
+# The current folder's file wins over the library path's (the bad one here, so it is refused).
+cp "$bad_plugin" "$work/$plugin_name"
+(cd "$work" && LD_LIBRARY_PATH="$plugin_dir" "$ftclab" controllers --plugin "$plugin_name") >/dev/null 2>"$work/bare-shadow.txt"
+check "the current folder's file comes first" grep -q 'has ABI version 99' "$work/bare-shadow.txt"
+rm "$work/$plugin_name"
+(cd "$work" && "$ftclab" simulate "$examples/paper/fault2.json" --plugin libnowhere.so) >/dev/null 2>"$work/bare-none.txt"
+check "a bare name found nowhere exits 2" test $? -eq 2
+check "... and says where it looked" grep -q 'plugin libnowhere.so: no such file in the current folder, and not loadable from the library path' "$work/bare-none.txt"
+# A non-finite torque is the controller's divergence, with its reason (kv = 666 makes joint 1's torque NaN from 0.25 s).
+jq '.controller = {"type": "plugin_ctc", "gains": {"kv": 666}} | .simulation.duration = 1 | .evaluation.settle_time = 0.5' "$examples/paper/fault2.json" >"$work/nan.json"
+"$ftclab" simulate "$work/nan.json" --plugin "$plugin" >"$work/nan-out.json"
+check "a NaN torque: simulate exits 0" test $? -eq 0
+check "... diverged" test "$(jq -r '.metrics.diverged' "$work/nan-out.json")" = true
+check "... with the controller's reason" grep -q '"diverged_reason": "controller plugin_ctc: non-finite torque on joint 1 at t = 0.25' "$work/nan-out.json"
+# A contender whose runs all error (kp = 123 makes compute fail) counts them as no success, with its errors shown.
+cat >"$work/broken-mc.json" <<'JSON'
+{"samples": 4, "seed": 1, "controllers": [{"name": "broken", "type": "plugin_ctc", "gains": {"kp": 123}}, "ctc"],
+ "scenario": {"simulation": {"duration": 1.0}, "evaluation": {"settle_time": 0.5}}}
+JSON
+"$ftclab" mc "$work/broken-mc.json" --plugin "$plugin" --out "$work/broken-mc" >"$work/broken-mc.txt" 2>&1
+check "erroring runs: 4 errors" test "$(jq -r '.controllers.broken.errors' "$work/broken-mc/summary.json")" = 4
+check "... a success rate of 0, not null" test "$(jq -r '.controllers.broken.success_rate' "$work/broken-mc/summary.json")" = 0
+check "... with the interval of 0 successes in 4 runs" test "$(jq -r '.controllers.broken.success_ci95[0]' "$work/broken-mc/summary.json")" = 0
+check "... and the table never prints - [-, -]" bash -c '! grep -qF -- "- [-, -]" "$1" && grep -q "^broken *0.000 \[0.000, " "$1"' _ "$work/broken-mc.txt"
+check "a run that does not diverge has a null reason" test "$(jq -r '.diverged_reason' "$work/p.json")" = null
 
 # docs/scenario.md's gain table is the registry's (regenerate: ftclab controllers --markdown).
 "$ftclab" controllers --markdown >"$work/table.md"
@@ -123,6 +160,11 @@ bad=$(submit '{"kind": "simulate", "spec": {"controller": {"type": "plugin_ctc",
 check "service: a failing plugin fails its job" test "$(wait_job "$bad")" = failed
 check "service: ... with code controller_failed" test "$(field "$bad" .error.code)" = controller_failed
 check "service: ... and the plugin's own message" grep -q 'compute returned 42' <<<"$(field "$bad" .error.message)"
+# The trace route says why a run diverged.
+nan=$(submit "{\"kind\": \"simulate\", \"spec\": $(cat "$work/nan.json")}")
+check "service: a NaN-torque simulate job succeeds" test "$(wait_job "$nan")" = succeeded
+check "service: its result has the reason" grep -q 'controller plugin_ctc: non-finite torque on joint 1' <<<"$(api "/jobs/$nan/result" | jq -r .diverged_reason)"
+check "service: so has its trace" grep -q 'controller plugin_ctc: non-finite torque on joint 1' <<<"$(api "/jobs/$nan/samples/0/trace?every=10" | jq -r .diverged_reason)"
 serve_stop
 
 echo "$pass passed, $failures failed"

@@ -35,6 +35,8 @@ MAYBE_UNUSED static int ctc_compute(const ftclab_control_input *in, const double
     }
     tau[i] = mv + cq;
   }
+  /* A non-finite torque, for the divergence reason: kv = 666 makes joint 1's NaN from t = 0.25 s. */
+  if (kv == 666.0 && in->t >= 0.25) tau[1] = NAN;
   /* A failing law, for the per-sample error test: kp = 123 makes compute fail. */
   return kp == 123.0 ? 42 : 0;
 }
@@ -42,6 +44,10 @@ MAYBE_UNUSED static int ctc_compute(const ftclab_control_input *in, const double
 /* Integral action: x_i = integral of e_i, tau = -kp e - kd edot - ki x. */
 static int pid_state(int n, const double *gains) {
   /* An absurd state count, for the bound test: ki = 7777 asks for 2^30 states. */
+#ifdef BAD_STATE_SIZE
+  /* ... and with the default gains from 3 joints on, refused at load. */
+  if (n >= 3) return -1;
+#endif
   return gains[2] == 7777.0 ? 1 << 30 : n;
 }
 
@@ -49,7 +55,8 @@ static int pid_compute(const ftclab_control_input *in, const double *gains, doub
   for (int i = 0; i < in->n; ++i) {
     const double e = in->q[i] - in->qd[i];
     tau[i] = -gains[0] * e - gains[1] * (in->dq[i] - in->dqd[i]) - gains[2] * in->x[i];
-    xdot[i] = e;
+    /* A non-finite state, for the divergence reason: kd = 555 makes x1's rate infinite from t = 0.25 s. */
+    xdot[i] = gains[1] == 555.0 && in->t >= 0.25 && i == 1 ? INFINITY : e;
   }
   return 0;
 }
@@ -66,7 +73,25 @@ static const ftclab_gain_info ctc_gains[] = {
 };
 
 static const ftclab_gain_info pid_gains[] = {
-    {"kp", 1000.0, 0.0, INFINITY, 1}, {"kd", 60.0, 0.0, INFINITY, 1}, {"ki", 100.0, 0.0, INFINITY, 0}};
+    {"kp", 1000.0, 0.0, INFINITY, 1},
+#ifdef BAD_GAIN_DUPLICATE
+    {"kp", 60.0, 0.0, INFINITY, 1},
+#elif defined(BAD_GAIN_NULL_NAME)
+    {NULL, 60.0, 0.0, INFINITY, 1},
+#elif defined(BAD_GAIN_NAN_DEFAULT)
+    {"kd", NAN, 0.0, INFINITY, 1},
+#elif defined(BAD_GAIN_NAN_RANGE)
+    {"kd", 60.0, 0.0, NAN, 1},
+#else
+    {"kd", 60.0, 0.0, INFINITY, 1},
+#endif
+    {"ki", 100.0, 0.0, INFINITY, 0}};
+
+#ifdef BAD_GAIN_COUNT
+#define PID_GAIN_COUNT -3
+#else
+#define PID_GAIN_COUNT 3
+#endif
 
 MAYBE_UNUSED static const ftclab_controller controllers[] = {
     {
@@ -95,7 +120,7 @@ MAYBE_UNUSED static const ftclab_controller controllers[] = {
     {FTCLAB_CONTROLLER_ABI_VERSION, "hidden_pid", "PD plus integral action, one state per joint", 3, pid_gains,
      pid_state, no_initial_state, pid_compute},
 #else
-    {FTCLAB_CONTROLLER_ABI_VERSION, "plugin_pid", "PD plus integral action, one state per joint", 3, pid_gains,
+    {FTCLAB_CONTROLLER_ABI_VERSION, "plugin_pid", "PD plus integral action, one state per joint", PID_GAIN_COUNT, pid_gains,
      pid_state, no_initial_state, pid_compute},
 #endif
 };

@@ -504,6 +504,7 @@ json sample_json(const CampaignSpec& spec, const SampleOutcome& s) {
     const RunRecord& r = s.runs[c];
     runs.push_back({{"controller", spec.controllers[c].name},
                     {"metrics", r.ok() ? metrics_to_json(r.metrics) : json(nullptr)},
+                    {"diverged_reason", diverged_reason_json(r.metrics)},
                     {"error", r.ok() ? json(nullptr) : json(r.error)}});
   }
   json j = {{"sample", s.index}, {"values", sample_values_json(spec, s)}, {"runs", runs}};

@@ -124,6 +124,10 @@ check "erroring runs: 4 errors" test "$(jq -r '.controllers.broken.errors' "$wor
 check "... a success rate of 0, not null" test "$(jq -r '.controllers.broken.success_rate' "$work/broken-mc/summary.json")" = 0
 check "... with the interval of 0 successes in 4 runs" test "$(jq -r '.controllers.broken.success_ci95[0]' "$work/broken-mc/summary.json")" = 0
 check "... and the table never prints - [-, -]" bash -c '! grep -qF -- "- [-, -]" "$1" && grep -q "^broken *0.000 \[0.000, " "$1"' _ "$work/broken-mc.txt"
+jq '.controllers[0].gains = {"kv": 666}' "$work/broken-mc.json" >"$work/nan-mc.json"
+"$ftclab" mc "$work/nan-mc.json" --plugin "$plugin" --replay 2 >"$work/nan-replay.json"
+check "mc --replay says why a run diverged" grep -q 'controller plugin_ctc: non-finite torque on joint 1' <<<"$(jq -r '.runs[0].diverged_reason' "$work/nan-replay.json")"
+check "... and null for a run that did not" test "$(jq -r '.runs[1].diverged_reason' "$work/nan-replay.json")" = null
 check "a run that does not diverge has a null reason" test "$(jq -r '.diverged_reason' "$work/p.json")" = null
 
 # docs/scenario.md's gain table is the registry's (regenerate: ftclab controllers --markdown).

@@ -97,8 +97,7 @@ int run(const SimulateArgs& args) {
     return kExitInterrupted;
   }
   if (trace) trace->commit();
-  std::cout << json_text(nlohmann::json{{"metrics", metrics_to_json(result.metrics)},
-                                          {"diverged_reason", diverged_reason_json(result.metrics)}}, 2) << "\n";
+  std::cout << json_text(simulate_result_json(result.metrics), 2) << "\n";
   return kExitOk;
 }
 

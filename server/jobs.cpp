@@ -60,7 +60,7 @@ JobOutcome run_simulate(const JobRecord& job, JobControl& control, const RunSett
   }
   JobOutcome out;
   out.status = JobStatus::succeeded;
-  out.result = json_text(json{{"metrics", metrics_to_json(r.metrics)}, {"diverged_reason", diverged_reason_json(r.metrics)}}, 2) + "\n";
+  out.result = json_text(simulate_result_json(r.metrics), 2) + "\n";
   char brief[160];
   std::snprintf(brief, sizeof brief, "%s: %s, max error after settle %s rad", scenario.controller.type.c_str(),
                 r.metrics.diverged ? "diverged" : r.metrics.success ? "success" : "no success",

@@ -188,7 +188,7 @@ TEST_F(Api, SimulateJobGivesTheCliDocument) {
   EXPECT_EQ(res->get_header_value("Content-Type"), "application/json");
   // What `ftclab simulate` prints, byte for byte.
   const SimResult expected = simulate(scenario_from_json(short_simulation()));
-  const json cli_document = {{"metrics", metrics_to_json(expected.metrics)}};
+  const json cli_document = simulate_result_json(expected.metrics);
   EXPECT_EQ(res->body, cli_document.dump(2) + "\n");
 }
 

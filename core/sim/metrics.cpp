@@ -162,6 +162,10 @@ nlohmann::json diverged_reason_json(const Metrics& m) {
   return m.diverged_reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(m.diverged_reason);
 }
 
+nlohmann::json simulate_result_json(const Metrics& m) {
+  return {{"metrics", metrics_to_json(m)}, {"diverged_reason", diverged_reason_json(m)}};
+}
+
 void MetricsAccumulator::mark_diverged(double t) {
   m_.diverged = true;
   m_.diverged_at = t;

@@ -67,6 +67,9 @@ double metric_value(const Metrics& m, std::string_view name);
 nlohmann::json metrics_to_json(const Metrics& m);
 // The diverged_reason key of a run's result document, beside its metrics: the text, or null.
 nlohmann::json diverged_reason_json(const Metrics& m);
+// A simulate run's document, as `ftclab simulate` prints it and a service
+// simulate job's result holds it: {"metrics": ..., "diverged_reason": ...}.
+nlohmann::json simulate_result_json(const Metrics& m);
 
 struct Scenario;  // core/scenario/scenario.hpp
 

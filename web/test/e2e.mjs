@@ -1008,7 +1008,8 @@ try {
   // beyond what the test waits for keep each job running; it is cancelled once the growth was seen.
   if (!useMock) {
     const example = (p) => { const d = JSON.parse(fs.readFileSync(path.join(here, '..', '..', 'examples', ...p.split('/')), 'utf8')); delete d.$schema; return d; };
-    const tuneLong = { ...example('tune/aftc-paper.json'), max_evaluations: 5000, train_samples: 8, validation_samples: 8 };
+    // No tolerance stops the tune: COBYLA's default xtol_abs ended it after 43 evaluations, before a second look.
+    const tuneLong = { ...example('tune/aftc-paper.json'), max_evaluations: 5000, train_samples: 8, validation_samples: 8, xtol_abs: 0, ftol_rel: 0 };
     const cmpLong = { ...example('compare/paper-controllers.json'), max_evaluations: 5000, train_samples: 4, validation_samples: 8 };
     const falsifyLong = { ...example('falsify/aftc-faults.json'), max_evaluations: 50000 };
     const mcLong = { ...example('mc/paper-robustness.json'), samples: 100000 };

@@ -209,6 +209,92 @@ TEST(Subset, DivergedResponsesAreFailuresAndMaxLevelsStops) {
   EXPECT_THROW(subset_simulation(2, 1.0, SubsetOptions{1.0, 1000, 20}, 1, 0, batch(c)), std::invalid_argument);
 }
 
+// A target cov: the first run is the run without one; further independent
+// runs, numbered on from its levels, until their mean's cov meets the target.
+TEST(Subset, TargetCovRepeatsIndependentRunsUntilTheMeanMeetsIt) {
+  const Case c = linear(2, 4.75);
+  SubsetOptions o;
+  o.max_levels = 40;
+  const ReliabilityEstimate plain = subset_simulation(2, c.threshold, o, 9, 0, batch(c));
+  ASSERT_EQ(plain.termination, EstimatorTermination::converged);
+  ASSERT_GT(plain.cov, 0.2) << "the fixture needs more than one run to meet the target";
+  EXPECT_EQ(plain.repetitions, 1);
+
+  o.target_cov = 0.2;
+  int highest_level = -1;
+  const LimitStateBatch counting = [&](int level, const double* z, std::size_t n, double* y) {
+    EXPECT_GE(level, highest_level) << "levels are numbered on across the runs";
+    highest_level = std::max(highest_level, level);
+    batch(c)(level, z, n, y);
+  };
+  const ReliabilityEstimate e = subset_simulation(2, c.threshold, o, 9, 0, counting);
+  EXPECT_EQ(e.termination, EstimatorTermination::target_cov);
+  EXPECT_LE(e.cov, 0.2);
+  EXPECT_GE(e.repetitions, 2);
+  EXPECT_LE(e.simulations, o.samples_per_level * o.max_levels);
+  EXPECT_EQ(highest_level + 1, static_cast<int>(e.levels.size()));
+  for (std::size_t j = 0; j < plain.levels.size(); ++j) {  // the first run is the run without a target
+    EXPECT_EQ(e.levels[j].repetition, 0);
+    EXPECT_EQ(e.levels[j].threshold, plain.levels[j].threshold);
+    EXPECT_EQ(e.levels[j].failures, plain.levels[j].failures);
+  }
+  // Every run ends in the failure domain: its last level's threshold is the limit state's.
+  for (std::size_t j = 0; j < e.levels.size(); ++j) {
+    const bool last_of_run = j + 1 == e.levels.size() || e.levels[j + 1].repetition != e.levels[j].repetition;
+    if (last_of_run) {
+      EXPECT_EQ(e.levels[j].threshold, c.threshold) << "level " << j;
+    }
+    if (j > 0) {
+      EXPECT_GE(e.levels[j].repetition, e.levels[j - 1].repetition);
+    }
+  }
+  EXPECT_EQ(e.levels.back().repetition + 1, e.repetitions);
+  EXPECT_LE(e.ci95.lo, e.failure_probability);
+  EXPECT_GE(e.ci95.hi, e.failure_probability);
+
+  // A target the first run meets: its estimate, ended by the target.
+  o.target_cov = 1.0;
+  const ReliabilityEstimate loose = subset_simulation(2, c.threshold, o, 9, 0, batch(c));
+  EXPECT_EQ(loose.termination, EstimatorTermination::target_cov);
+  EXPECT_EQ(loose.failure_probability, plain.failure_probability);
+  EXPECT_EQ(loose.cov, plain.cov);
+  EXPECT_EQ(loose.ci95.lo, plain.ci95.lo);
+  EXPECT_EQ(loose.ci95.hi, plain.ci95.hi);
+  EXPECT_EQ(loose.simulations, plain.simulations);
+
+  // A budget too small for the target: the runs that fit, then max_levels.
+  o.target_cov = 0.01;
+  o.max_levels = 14;
+  const ReliabilityEstimate spent = subset_simulation(2, c.threshold, o, 9, 0, batch(c));
+  EXPECT_EQ(spent.termination, EstimatorTermination::max_levels);
+  EXPECT_GT(spent.cov, 0.01);
+  EXPECT_GE(spent.repetitions, 1);
+  EXPECT_LE(spent.simulations, o.samples_per_level * o.max_levels);
+  EXPECT_GT(spent.failure_probability, 0);
+}
+
+// The mean of the runs that a target cov asks for: calibrated as one run is,
+// with the reported cov at most the target. (Each run's O(1/N) bias stays in
+// the mean while its spread shrinks: the cases are those where one run of
+// N = 1000 has a bias well below the mean's standard error, docs/reliability.md.)
+TEST(Subset, TargetCovCalibratedOverRepetitions) {
+  for (const auto& [c, target] : {std::pair{linear(2, 3.0), 0.1}, std::pair{linear(20, 3.0), 0.1},
+                                  std::pair{linear(2, 4.75), 0.2}}) {
+    SubsetOptions o;
+    o.max_levels = 40;
+    o.target_cov = target;
+    double worst_cov = 0;
+    const Spread s = repeat(c, [&](std::uint64_t seed) {
+      const ReliabilityEstimate e = subset_simulation(c.dims, c.threshold, o, seed, 0, batch(c));
+      EXPECT_EQ(e.termination, EstimatorTermination::target_cov) << "seed " << seed;
+      worst_cov = std::max(worst_cov, e.cov);
+      return e;
+    });
+    expect_calibrated(c, s);
+    EXPECT_LE(worst_cov, target);
+  }
+}
+
 class ImportanceLinear : public ::testing::TestWithParam<std::tuple<int, double>> {};
 
 TEST_P(ImportanceLinear, CalibratedOverRepetitions) {

@@ -160,7 +160,7 @@ void check_gain_dispersion(const Dispersion& d, const CampaignSpec& spec, const 
 std::vector<std::string> estimator_method_keys(EstimatorMethod m) {
   switch (m) {
     case EstimatorMethod::monte_carlo: return {};
-    case EstimatorMethod::subset: return {"p0", "samples_per_level", "max_levels"};
+    case EstimatorMethod::subset: return {"p0", "samples_per_level", "max_levels", "cov"};
     case EstimatorMethod::importance: return {"samples_per_stage", "max_stages", "rho", "samples", "cov"};
   }
   return {};
@@ -183,7 +183,9 @@ void read_estimator(const spec::Object& o, CampaignSpec& spec, bool samples_give
       const std::string p = est.path(key.c_str());
       if (std::find(own.begin(), own.end(), key) == own.end())
         throw SpecError(p, "the \"" + std::string(to_string(e.method)) + "\" estimator does not take it (" +
-                               (key == "p0" || key == "samples_per_level" || key == "max_levels" ? "subset" : "importance") +
+                               (key == "cov" ? "subset and importance"
+                                : key == "p0" || key == "samples_per_level" || key == "max_levels" ? "subset"
+                                                                                                    : "importance") +
                                " does)");
       if (key == "p0") e.p0 = fields.number(*k, p);
       else if (key == "rho") e.rho = fields.number(*k, p);
@@ -238,7 +240,7 @@ void read_estimator(const spec::Object& o, CampaignSpec& spec, bool samples_give
     throw SpecError("/estimator/method", std::string("a ") + method + " estimator draws its own points: it cannot run a sobol design");
   if (spec.stop.ci_halfwidth > 0)
     throw SpecError("/stop/ci_halfwidth", std::string("the ") + method + " estimator stops by its own rule; leave it out (null)" +
-                                              (e.method == EstimatorMethod::importance ? " and give /estimator/cov" : ""));
+                                              " and give /estimator/cov");
   if (spec.sampler != SamplerKind::random)
     throw SpecError("/sampler", std::string("the ") + method + " estimator draws its own points: leave the sampler at \"random\"");
   if (std::none_of(spec.dispersions.begin(), spec.dispersions.end(), [](const Dispersion& d) { return is_random(d); }))

@@ -106,7 +106,7 @@ struct EstimatorSpec {
   int max_stages = 20;                 // importance: cross-entropy stages at most
   double rho = 0.1;                    // importance: elite fraction of a stage
   long long samples = 1000;            // importance: draws of the final stage
-  double cov = 0;                      // importance: stop the final stage once the estimate's cov <= this (0: never)
+  double cov = 0;                      // subset, importance: the target cov that may end the run early (0: none; docs/reliability.md)
   bool reliability() const { return method != EstimatorMethod::monte_carlo; }
   // The simulations per controller at most: what spec.samples is for these methods.
   long long budget() const;

@@ -102,21 +102,29 @@ double student_t_975(long long dof) {
   return boost::math::quantile(boost::math::students_t(static_cast<double>(dof)), 0.975);
 }
 
-ReliabilityEstimate subset_simulation(int dims, double threshold, const SubsetOptions& o, std::uint64_t seed,
-                                      std::uint64_t key, const LimitStateBatch& limit_state) {
-  if (dims < 1) throw std::invalid_argument("subset simulation needs at least one dimension");
-  if (!(o.p0 > 0 && o.p0 < 1)) throw std::invalid_argument("p0 must be in (0, 1)");
-  if (o.max_levels < 1) throw std::invalid_argument("max_levels must be >= 1");
+namespace {
+
+// The chains of a level: p0 N of them (the seeds), each of at least one state.
+long long seeds_per_level(const SubsetOptions& o) {
+  return static_cast<long long>(std::floor(o.p0 * static_cast<double>(o.samples_per_level) + 1e-9));
+}
+
+// One subset simulation (repetition r of a run with a target cov), of at
+// most `max_levels` levels, its levels numbered from `first_level` for the
+// limit state. Repetition 0's streams are those of a run without a target.
+ReliabilityEstimate subset_run(int dims, double threshold, const SubsetOptions& o, int max_levels, std::uint64_t seed,
+                               std::uint64_t key, std::uint64_t repetition, int first_level,
+                               const LimitStateBatch& limit_state) {
   const long long n = o.samples_per_level;
-  const auto nc = static_cast<long long>(std::floor(o.p0 * static_cast<double>(n) + 1e-9));
-  if (nc < 1 || nc >= n) throw std::invalid_argument("p0 x samples_per_level must be in [1, samples_per_level)");
+  const long long nc = seeds_per_level(o);
   const auto un = static_cast<std::size_t>(n), ud = static_cast<std::size_t>(dims);
 
   ReliabilityEstimate e;
   std::vector<double> z(un * ud), y;
-  const std::uint64_t level0 = mix64(kLevel0Tag);
+  // Level 0 does not depend on the key: every controller gets the same points.
+  const std::uint64_t level0 = repetition == 0 ? mix64(kLevel0Tag) : stream_of(kLevel0Tag, 0, repetition);
   for (std::size_t k = 0; k < un * ud; ++k) z[k] = standard_normal(seed, level0, k);
-  evaluate(limit_state, 0, z, un, y, e.simulations);
+  evaluate(limit_state, first_level, z, un, y, e.simulations);
 
   std::vector<std::vector<std::size_t>> chains;  // the current level's chains (level 0: none)
   double acceptance = 1, p = 1, cov2 = 0, previous_b = -kInf;
@@ -136,12 +144,13 @@ ReliabilityEstimate subset_simulation(int dims, double threshold, const SubsetOp
     const double b = y[order[static_cast<std::size_t>(nc) - 1]];
     // No progress (a plateau of equal responses below the threshold): end here, counting the failures.
     const bool stalled = b <= previous_b && b <= threshold;
-    const bool last = b > threshold || level + 1 >= o.max_levels || stalled;
+    const bool last = b > threshold || level + 1 >= max_levels || stalled;
     const double level_threshold = last ? threshold : b;
     std::vector<char> above(un);
     long long count = 0;
     for (std::size_t k = 0; k < un; ++k) count += (above[k] = (last ? y[k] > threshold : y[k] >= b) ? 1 : 0);
     SubsetLevel rec;
+    rec.repetition = static_cast<int>(repetition);
     rec.threshold = level_threshold;
     rec.samples = n;
     rec.failures = count;
@@ -219,13 +228,13 @@ ReliabilityEstimate subset_simulation(int dims, double threshold, const SubsetOp
       cand.assign(active.size() * ud, 0.0);
       for (std::size_t a = 0; a < active.size(); ++a) {
         const std::size_t c = active[a];
-        const std::uint64_t stream = stream_of(kChainTag, key, static_cast<std::uint64_t>(level + 1), c);
+        const std::uint64_t stream = stream_of(kChainTag, key, repetition << 32 | static_cast<std::uint64_t>(level + 1), c);
         for (std::size_t d = 0; d < ud; ++d) {
           const double rho = std::sqrt(1 - sigma[d] * sigma[d]);
           cand[a * ud + d] = rho * nz[at[c] * ud + d] + sigma[d] * standard_normal(seed, stream, (t - 1) * ud + d);
         }
       }
-      evaluate(limit_state, level + 1, cand, active.size(), ycand, e.simulations);
+      evaluate(limit_state, first_level + level + 1, cand, active.size(), ycand, e.simulations);
       long long step_accepted = 0;
       for (std::size_t a = 0; a < active.size(); ++a) {
         const std::size_t c = active[a];
@@ -251,6 +260,87 @@ ReliabilityEstimate subset_simulation(int dims, double threshold, const SubsetOp
     z.swap(nz);
     root.swap(nroot);
     y.swap(ny);
+  }
+}
+
+// The mean of independent repetitions' estimates: var(mean) = sum (p_r cov_r)^2 / R^2,
+// for the Au & Beck cov and the genealogy's alike; the interval's t quantile
+// counts every repetition's ancestors less one per repetition (the mean of each).
+void pool(ReliabilityEstimate& into, const std::vector<ReliabilityEstimate>& runs) {
+  if (runs.size() == 1) {  // the run itself, to the bit
+    into.failure_probability = runs[0].failure_probability;
+    into.cov = runs[0].cov;
+    into.cov_clustered = runs[0].cov_clustered;
+    into.ci95 = runs[0].ci95;
+    into.ancestors = runs[0].ancestors;
+    into.repetitions = 1;
+    return;
+  }
+  const auto r = static_cast<double>(runs.size());
+  double p = 0, v = 0, vg = 0;
+  long long ancestors = 0;
+  for (const ReliabilityEstimate& e : runs) {
+    p += e.failure_probability / r;
+    v += std::pow(e.failure_probability * e.cov / r, 2);
+    vg += std::pow(e.failure_probability * e.cov_clustered / r, 2);
+    ancestors += e.ancestors;
+  }
+  into.repetitions = static_cast<int>(runs.size());
+  into.ancestors = ancestors;
+  finish(into, p, p > 0 ? std::sqrt(v) / p : kInf);
+  into.cov_clustered = p > 0 ? std::sqrt(vg) / p : kInf;
+  const long long dof = ancestors - static_cast<long long>(runs.size());
+  into.ci95 = lognormal_ci95(p, std::max(into.cov, into.cov_clustered), dof >= 1 ? student_t_975(dof) : kZ95);
+}
+
+}  // namespace
+
+long long subset_worst_case(const SubsetOptions& o, int levels) {
+  return o.samples_per_level + static_cast<long long>(std::max(0, levels - 1)) * (o.samples_per_level - seeds_per_level(o));
+}
+
+ReliabilityEstimate subset_simulation(int dims, double threshold, const SubsetOptions& o, std::uint64_t seed,
+                                      std::uint64_t key, const LimitStateBatch& limit_state) {
+  if (dims < 1) throw std::invalid_argument("subset simulation needs at least one dimension");
+  if (!(o.p0 > 0 && o.p0 < 1)) throw std::invalid_argument("p0 must be in (0, 1)");
+  if (o.max_levels < 1) throw std::invalid_argument("max_levels must be >= 1");
+  if (o.target_cov < 0) throw std::invalid_argument("target_cov must be >= 0");
+  const long long n = o.samples_per_level, nc = seeds_per_level(o);
+  if (nc < 1 || nc >= n) throw std::invalid_argument("p0 x samples_per_level must be in [1, samples_per_level)");
+  ReliabilityEstimate first = subset_run(dims, threshold, o, o.max_levels, seed, key, 0, 0, limit_state);
+  first.repetitions = 1;
+  if (!(o.target_cov > 0) || first.termination != EstimatorTermination::converged) return first;
+
+  // Independent repetitions until the mean's cov is at most the target, each
+  // only while the budget left holds as many levels as the longest so far.
+  const long long budget = n * o.max_levels;
+  std::vector<ReliabilityEstimate> runs{first};
+  ReliabilityEstimate e;
+  e.levels = first.levels;
+  e.simulations = first.simulations;
+  int longest = static_cast<int>(first.levels.size());
+  for (;;) {
+    pool(e, runs);
+    if (e.cov <= o.target_cov) {
+      e.termination = EstimatorTermination::target_cov;
+      return e;
+    }
+    int levels = o.max_levels;
+    while (levels > 0 && subset_worst_case(o, levels) > budget - e.simulations) --levels;
+    if (levels < longest) {  // another repetition would likely be cut short: the budget is spent
+      e.termination = EstimatorTermination::max_levels;
+      return e;
+    }
+    ReliabilityEstimate next = subset_run(dims, threshold, o, levels, seed, key, runs.size(),
+                                          static_cast<int>(e.levels.size()), limit_state);
+    e.levels.insert(e.levels.end(), next.levels.begin(), next.levels.end());
+    e.simulations += next.simulations;
+    if (next.termination != EstimatorTermination::converged) {  // not an estimate of the failure probability: left out
+      e.termination = next.termination;
+      return e;
+    }
+    longest = std::max(longest, static_cast<int>(next.levels.size()));
+    runs.push_back(std::move(next));
   }
 }
 

@@ -18,6 +18,17 @@
 //   p = prod_j p_j; cov^2 = sum_j delta_j^2 with delta_j^2 =
 //   (1 - p_j) / (N p_j) (1 + gamma_j), gamma_j from the chains' indicator
 //   autocorrelation (Au & Beck 2001, eq. 27-29); gamma_0 = 0.
+//   A subset estimate is one of P(F) only once a level's threshold passes the
+//   failure threshold, so a target cov never ends a run before that: with
+//   target_cov > 0, after a run that reached the failure domain, further
+//   independent runs (repetition r: its own level-0 points and chains) are
+//   made while the mean of the finished runs has cov > target_cov and the
+//   budget left (max_levels N less the simulations so far) holds a run of as
+//   many levels as the longest so far; the estimate is that mean, with
+//   var = sum_r (p_r cov_r)^2 / R^2 (termination target_cov, or max_levels
+//   when the budget ran out first). A run that ends without reaching the
+//   failure domain (max_levels, stalled) ends it, left out of the mean but
+//   for the first, which then is the estimate as without a target.
 //
 // importance_sampling: cross-entropy adaptation of a unit-covariance normal
 //   N(mu, I) (Rubinstein; Kurtz & Song 2013 with the covariance kept at I,
@@ -56,6 +67,7 @@ struct SubsetOptions {
   double p0 = 0.1;                     // conditional probability per level, in (0, 1)
   long long samples_per_level = 1000;  // N, p0 N an integer >= 1
   int max_levels = 20;                 // levels at most, level 0 included
+  double target_cov = 0;               // > 0: independent repetitions until their mean's cov <= this (below)
 };
 
 struct ImportanceOptions {
@@ -67,6 +79,7 @@ struct ImportanceOptions {
 };
 
 struct SubsetLevel {
+  int repetition = 0;         // the independent subset simulation it belongs to (0 without a target cov)
   double threshold = 0;       // b_{j+1}: the level's samples above it start the next level (the last: the failure threshold)
   long long samples = 0;      // points of this level (level 0: all simulated; later: seeds included)
   long long failures = 0;     // of them above `threshold`
@@ -90,7 +103,8 @@ struct ReliabilityEstimate {
   double failure_probability = 0;
   double cov = 0;        // +inf when no failure was seen
   double cov_clustered = 0;  // subset: cov from the genealogy (below); 0 for importance
-  long long ancestors = 0;   // subset: the level-0 samples the last level descends from
+  long long ancestors = 0;   // subset: the level-0 samples the last level descends from (summed over the repetitions)
+  int repetitions = 0;       // subset: the repetitions whose mean is the estimate (1 without a target cov)
   Interval ci95{};
   long long simulations = 0;  // limit-state evaluations
   EstimatorTermination termination = EstimatorTermination::converged;
@@ -106,6 +120,10 @@ struct ReliabilityEstimate {
 Interval lognormal_ci95(double p, double cov, double quantile = kZ95);
 // The 97.5 % quantile of Student's t with `dof` degrees of freedom.
 double student_t_975(long long dof);
+
+// The simulations of one subset simulation of `levels` levels at most:
+// N for level 0, then N less the seeds (p0 N at least) per level.
+long long subset_worst_case(const SubsetOptions& options, int levels);
 
 // Throws std::invalid_argument for options out of range or dims < 1.
 // `key` separates independent callers (the campaign: the controller's index);

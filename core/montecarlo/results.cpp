@@ -338,8 +338,9 @@ json reliability_summary(const CampaignSpec& spec, const ControllerReliability& 
     for (const SubsetLevel& l : e.levels)
       levels.push_back({{"threshold", num(l.threshold)}, {"samples", l.samples}, {"failures", l.failures},
                         {"acceptance_rate", num(l.acceptance_rate)}, {"conditional_probability", num(l.conditional_probability)},
-                        {"gamma", num(l.gamma)}, {"cov", num(l.cov)}});
+                        {"gamma", num(l.gamma)}, {"cov", num(l.cov)}, {"repetition", l.repetition}});
     j["levels"] = levels;
+    j["repetitions"] = e.repetitions;  // independent runs averaged (more than 1 only with a target cov)
     j["cov_genealogy"] = num(e.cov_clustered);  // the interval's (docs/reliability.md)
     j["ancestors"] = e.ancestors;
   } else {

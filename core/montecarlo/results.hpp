@@ -35,8 +35,8 @@ std::string reliability_row_csv(const CampaignSpec& spec, std::size_t controller
 // reliability.C of summary.json: method, failure_probability, cov, ci95 (a
 // lognormal interval from cov), simulations, termination, limit_state,
 // monte_carlo_equivalent_simulations; subset: levels [{threshold, samples,
-// failures, acceptance_rate, conditional_probability, gamma, cov}],
-// cov_genealogy and ancestors (what ci95 is formed from);
+// failures, acceptance_rate, conditional_probability, gamma, cov,
+// repetition}], repetitions, cov_genealogy and ancestors (what ci95 is formed from);
 // importance: stages [{threshold, samples, elites, shift}], final_samples,
 // effective_sample_size, design_point {path: z}.
 nlohmann::json reliability_summary(const CampaignSpec& spec, const ControllerReliability& r);

@@ -69,66 +69,118 @@ JobOutcome run_simulate(const JobRecord& job, JobControl& control, const RunSett
   return out;
 }
 
+// A campaign's rows waiting to be committed, in batches with the job's
+// progress (at least every flush_samples rows or flush_seconds), from the
+// one thread at a time that the runner lets report a row. A failed commit
+// stops the job; finish() rethrows it, with the file the disk refused.
+class PendingRows {
+ public:
+  PendingRows(JobStore& store, const JobRecord& job, JobControl& control, const RunSettings& settings)
+      : store_(store), job_(job.id), control_(control), settings_(settings), last_flush_(std::chrono::steady_clock::now()) {}
+
+  void add(long long key, const std::function<std::string()>& encode, long long progress_done) {
+    if (failure_) return;
+    try {
+      pending_.emplace_back(key, encode());
+      progress_ = progress_done;
+      const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_flush_).count();
+      if (static_cast<int>(pending_.size()) >= settings_.flush_samples || since >= settings_.flush_seconds) flush();
+    } catch (...) {
+      failure_ = std::current_exception();
+      control_.stop.store(true);
+    }
+  }
+
+  void finish() {
+    try {
+      if (failure_) std::rethrow_exception(failure_);
+      flush();
+    } catch (const StorageError& e) {  // the disk refused the rows: say so, with the file
+      throw StorageError(e.file(), e.no_space(), "storing the campaign's rows: " + std::string(e.what()));
+    } catch (const StoreCorrupt&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw std::runtime_error("storing campaign rows: " + std::string(e.what()));
+    }
+  }
+
+ private:
+  void flush() {
+    if (pending_.empty()) return;
+    store_.append_samples(job_, pending_, progress_);
+    pending_.clear();
+    last_flush_ = std::chrono::steady_clock::now();
+  }
+
+  JobStore& store_;
+  long long job_;
+  JobControl& control_;
+  const RunSettings& settings_;
+  std::vector<std::pair<long long, std::string>> pending_;
+  long long progress_ = 0;
+  std::chrono::steady_clock::time_point last_flush_;
+  std::exception_ptr failure_;  // the first failed flush, rethrown as it was
+};
+
+// A subset or importance campaign's run options: its stored rows (key
+// reliability_row_key, so in samples.csv's order) are resumed, new rows are
+// stored as their batch of the estimator finishes, and progress counts
+// simulations per controller against the worst-case budget, spec.samples.
+void resume_and_store_rows(const JobRecord& job, const CampaignSpec& spec, JobStore& store, JobControl& control,
+                           const RunSettings& settings, PendingRows& pending,
+                           std::vector<std::vector<ReliabilityRow>>& prior, RunOptions& options) {
+  const auto nc = static_cast<long long>(spec.controllers.size());
+  prior.assign(spec.controllers.size(), {});
+  long long rows = 0;
+  store.read_samples(job.id, 0, LLONG_MAX, [&](long long key, const std::string& data) {
+    ReliabilityRow row = decode_reliability_row(data);
+    const long long c = key / spec.samples;
+    if (c >= nc || key != reliability_row_key(spec, static_cast<std::size_t>(c), row.index))
+      throw StoreCorrupt("job " + std::to_string(job.id) + ": stored row " + std::to_string(key) +
+                             " is not a row of its campaign", job.id);
+    prior[static_cast<std::size_t>(c)].push_back(std::move(row));
+    ++rows;
+  });
+  control.set_resumed(rows / nc);
+  options.resume_from = nullptr;
+  options.on_sample = nullptr;
+  options.resume_rows = &prior;
+  auto simulated = std::make_shared<long long>(rows);  // rows stored or pending: the progress they commit
+  options.on_row = [&pending, &spec, simulated, nc](std::size_t c, const ReliabilityRow& row) {
+    ++*simulated;
+    pending.add(reliability_row_key(spec, c, row.index), [&] { return encode_reliability_row(row); }, *simulated / nc);
+  };
+  options.progress = [&control](const CampaignProgress& p) { control.set_done(p.samples_done); };
+  if (ServiceMetrics* metrics = settings.metrics) options.count_runs = [metrics](long long n) { metrics->add_simulations(n); };
+}
+
 JobOutcome run_montecarlo(const JobRecord& job, JobStore& store, JobControl& control, const RunSettings& settings) {
   const CampaignSpec spec = campaign_from_json(json::parse(job.spec));
-  std::vector<SampleOutcome> prior;
-  store.read_samples(job.id, 0, LLONG_MAX, [&](long long, const std::string& data) {
-    prior.push_back(decode_sample(data));
-  });
-  control.set_done(static_cast<long long>(prior.size()));
-
-  // Rows are committed in batches, with the job's progress, from the worker
-  // that finished the batch's last sample (the runner serialises on_sample).
-  std::vector<std::pair<long long, std::string>> pending;
-  long long stored = static_cast<long long>(prior.size());
-  auto last_flush = std::chrono::steady_clock::now();
-  std::exception_ptr store_failure;  // the first failed flush, rethrown as it was
-  const auto flush = [&] {
-    if (pending.empty()) return;
-    store.append_samples(job.id, pending, stored + static_cast<long long>(pending.size()));
-    stored += static_cast<long long>(pending.size());
-    pending.clear();
-    last_flush = std::chrono::steady_clock::now();
-  };
-
+  PendingRows pending(store, job, control, settings);
   RunOptions options;
   options.threads = default_threads(spec, settings);
   options.cancel = &control.stop;
-  options.resume_from = &prior;
-  options.on_sample = [&](const SampleOutcome& s) {
-    control.add_done(1);
-    if (settings.metrics) settings.metrics->add_simulations(static_cast<long long>(s.runs.size()));
-    if (store_failure) return;
-    try {
-      pending.emplace_back(s.index, encode_sample(s));
-      const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_flush).count();
-      if (static_cast<int>(pending.size()) >= settings.flush_samples || since >= settings.flush_seconds) flush();
-    } catch (...) {
-      store_failure = std::current_exception();
-      control.stop.store(true);
-    }
-  };
+  std::vector<SampleOutcome> prior;
+  std::vector<std::vector<ReliabilityRow>> prior_rows;
   if (spec.estimator.reliability()) {
-    // The estimator's levels are sequential and its rows are its own: no
-    // resume, no stored rows; the progress counts simulations (per
-    // controller) against the worst-case budget, spec.samples.
-    options.resume_from = nullptr;
-    options.on_sample = nullptr;
-    control.set_done(0);
-    options.progress = [&](const CampaignProgress& p) { control.set_done(p.samples_done); };
-    if (settings.metrics) options.count_runs = [&](long long n) { settings.metrics->add_simulations(n); };
+    resume_and_store_rows(job, spec, store, control, settings, pending, prior_rows, options);
+  } else {
+    store.read_samples(job.id, 0, LLONG_MAX, [&](long long, const std::string& data) {
+      prior.push_back(decode_sample(data));
+    });
+    control.set_done(static_cast<long long>(prior.size()));
+    options.resume_from = &prior;
+    // Rows are committed with the job's progress from the worker that
+    // finished the batch's last sample (the runner serialises on_sample).
+    auto stored = std::make_shared<long long>(static_cast<long long>(prior.size()));
+    options.on_sample = [&, stored](const SampleOutcome& s) {
+      control.add_done(1);
+      if (settings.metrics) settings.metrics->add_simulations(static_cast<long long>(s.runs.size()));
+      pending.add(s.index, [&] { return encode_sample(s); }, ++*stored);
+    };
   }
   const CampaignResult r = run_campaign(spec, options);
-  try {
-    if (store_failure) std::rethrow_exception(store_failure);
-    flush();
-  } catch (const StorageError& e) {  // the disk refused the rows: say so, with the file
-    throw StorageError(e.file(), e.no_space(), "storing the campaign's rows: " + std::string(e.what()));
-  } catch (const StoreCorrupt&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw std::runtime_error("storing campaign rows: " + std::string(e.what()));
-  }
+  pending.finish();
 
   if (r.partial()) {
     if (control.shutdown.load()) return {JobStatus::queued, "", "", {}};
@@ -215,7 +267,7 @@ NormalisedSpec normalise_spec(JobKind kind, const json& spec, const Limits& limi
 JobControl::Snapshot JobControl::snapshot() const {
   const long long done = done_.load(std::memory_order_relaxed);
   const double elapsed = std::chrono::duration<double>(Clock::now() - started_).count();
-  const double rate = elapsed > 0 ? static_cast<double>(done - done_at_start_) / elapsed : 0.0;
+  const double rate = elapsed > 0 ? static_cast<double>(done - done_at_start_.load(std::memory_order_relaxed)) / elapsed : 0.0;
   return {done, total_.load(std::memory_order_relaxed), rate};
 }
 
@@ -258,7 +310,10 @@ void write_samples_csv(const JobRecord& job, JobStore& store, const std::functio
     std::string chunk;
     long long rows = 0;
     store.read_samples(job.id, next, kPage, [&](long long index, const std::string& data) {
-      chunk += sample_csv_rows(spec, decode_sample(data));
+      if (spec.estimator.reliability())  // key order is the controllers' rows in turn, as `ftclab mc` writes them
+        chunk += reliability_row_csv(spec, static_cast<std::size_t>(index / spec.samples), decode_reliability_row(data));
+      else
+        chunk += sample_csv_rows(spec, decode_sample(data));
       next = index + 1;
       ++rows;
     });
@@ -345,10 +400,10 @@ json replay_trace(const JobRecord& job, long long sample, const std::string& con
 
   const auto entry = cache.get(job);
   CampaignSpec spec = entry->spec;
-  if (spec.estimator.reliability())  // its draws come from the estimator's chains, which the service does not keep
+  if (spec.estimator.reliability())  // its draws come from the estimator's chains: the job's rows, not (seed, i)
     throw ApiError(400, "invalid_parameter", std::string("a ") + to_string(spec.estimator.method) +
-                                                 " campaign's samples are replayed by `ftclab mc --replay I --rows samples.csv`, "
-                                                 "not by the service (it keeps no rows of its chains)");
+                                                 " campaign's samples are replayed by `ftclab mc --replay I --controller C "
+                                                 "--rows samples.csv` with the job's samples.csv, not by the service");
   if (sample < 0 || sample >= spec.samples)
     throw ApiError(404, "not_found", "the campaign has samples 0 to " + std::to_string(spec.samples - 1) + ", got " +
                                          std::to_string(sample));

@@ -74,6 +74,12 @@ class JobControl {
   void add_done(long long n) { done_.fetch_add(n, std::memory_order_relaxed); }
   void set_done(long long n) { done_.store(n, std::memory_order_relaxed); }
   void set_total(long long n) { total_.store(n, std::memory_order_relaxed); }
+  // The work an attempt found done (a campaign's resumed rows, in progress
+  // units): the rate counts only what comes after it.
+  void set_resumed(long long n) {
+    done_at_start_.store(n, std::memory_order_relaxed);
+    done_.store(n, std::memory_order_relaxed);
+  }
 
   struct Snapshot {
     long long done, total;
@@ -82,8 +88,7 @@ class JobControl {
   Snapshot snapshot() const;
 
  private:
-  std::atomic<long long> done_, total_;
-  long long done_at_start_;
+  std::atomic<long long> done_, total_, done_at_start_;
   Clock::time_point started_;
 };
 

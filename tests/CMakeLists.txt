@@ -36,8 +36,9 @@ set(FTCLAB_UNIT_TESTS
 # under ASan and UBSan at -O1 they take minutes, and the code they run is run
 # there by shorter tests (docs/testing.md lists which).
 set(FTCLAB_SANITIZER_SKIPS_reproduction_test Reproduction.PaperRobotAsUrdfGivesTheSameNineRuns)
-# reliability_test: the 20-dimensional linear cases (about 4 s of the 8-s Release run); the 1- and 2-dimensional ones run the same code.
-set(FTCLAB_SANITIZER_SKIPS_reliability_test "Beta/SubsetLinear.CalibratedOverRepetitions/3:Beta/SubsetLinear.CalibratedOverRepetitions/4:Beta/SubsetLinear.CalibratedOverRepetitions/5:Beta/ImportanceLinear.CalibratedOverRepetitions/3:Beta/ImportanceLinear.CalibratedOverRepetitions/4:Beta/ImportanceLinear.CalibratedOverRepetitions/5")
+# reliability_test: the 20-dimensional linear cases (about 4 s of the 8-s Release run) and the target-cov calibration (8 s);
+# the 1- and 2-dimensional ones and Subset.TargetCovRepeatsIndependentRunsUntilTheMeanMeetsIt run the same code.
+set(FTCLAB_SANITIZER_SKIPS_reliability_test "Subset.TargetCovCalibratedOverRepetitions:Beta/SubsetLinear.CalibratedOverRepetitions/3:Beta/SubsetLinear.CalibratedOverRepetitions/4:Beta/SubsetLinear.CalibratedOverRepetitions/5:Beta/ImportanceLinear.CalibratedOverRepetitions/3:Beta/ImportanceLinear.CalibratedOverRepetitions/4:Beta/ImportanceLinear.CalibratedOverRepetitions/5")
 # montecarlo_reliability_test: whole closed-loop estimates (thousands of 20-s runs); the spec, limit-state and
 # shard cases stay, and the estimator and the batch runner run under the sanitizers in reliability_test and montecarlo_runner_test.
 set(FTCLAB_SANITIZER_SKIPS_montecarlo_reliability_test "ReliabilityClosedLoop.*")
@@ -180,6 +181,10 @@ add_test(NAME server_store_errors_test COMMAND server_store_errors_test)
 # and compare with `ftclab mc` on the same spec.
 add_test(NAME server_crash_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/crash_test.sh $<TARGET_FILE:ftclab>)
 set_tests_properties(server_crash_test PROPERTIES TIMEOUT 600)
+# The same for a subset-simulation campaign: it resumes from its stored rows.
+add_test(NAME server_reliability_crash_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/reliability_crash_test.sh
+                                                   $<TARGET_FILE:ftclab>)
+set_tests_properties(server_reliability_crash_test PROPERTIES TIMEOUT 600)
 # `ftclab serve --executor slurm` against a real single-node Slurm that the
 # test starts and stops (scripts/slurm-cluster): rows, progress, cancel,
 # kill -9 and re-attach, retries, failure reasons.

@@ -135,6 +135,45 @@ TEST(Ranks, GiveTheOneProcessResultForAnyRankCount) {
   }
 }
 
+// Subset and importance campaigns: each batch of the estimator's points is
+// split across the ranks (each runs only its share) and every rank returns
+// the one-process result.
+TEST(Ranks, EstimatorCampaignsSplitEachBatchAndGiveTheOneProcessResult) {
+  for (const json& estimator : {json{{"method", "subset"}, {"samples_per_level", 20}, {"max_levels", 3}},
+                                json{{"method", "importance"}, {"samples_per_stage", 12}, {"max_stages", 2}, {"samples", 16}}}) {
+    SCOPED_TRACE(estimator.dump());
+    json doc = short_campaign();
+    doc.erase("samples");
+    doc["estimator"] = estimator;
+    doc["limit_state"] = {{"metric", "max_error_after_settle"}, {"threshold", 0.5}};  // beyond level 0: chain steps
+    const CampaignSpec spec = campaign_from_json(doc);
+    const CampaignResult one = run_campaign(spec, one_thread());
+    ASSERT_EQ(one.termination, Termination::completed);
+    for (int size : {2, 3}) {
+      SCOPED_TRACE("ranks " + std::to_string(size));
+      ThreadRanks ranks(size);
+      std::vector<std::atomic<long long>> ran(static_cast<std::size_t>(size));
+      const auto results = ranks.run([&](Ranks& r) {
+        RunOptions o = one_thread();
+        o.ranks = &r;
+        o.count_runs = [&ran, &r](long long n) { ran[static_cast<std::size_t>(r.rank())] += n; };
+        return run_campaign(spec, o);
+      });
+      long long total = 0;
+      for (int k = 0; k < size; ++k) {
+        const CampaignResult& r = results[static_cast<std::size_t>(k)];
+        EXPECT_EQ(r.processes, size);
+        EXPECT_EQ(samples_csv(one), samples_csv(r));
+        EXPECT_EQ(comparable(one), comparable(r));
+        // A rank's share of every batch: at most one point more than an even split of it.
+        EXPECT_LT(ran[static_cast<std::size_t>(k)].load(), one.runs() / size + one.runs() / 4) << "rank " << k;
+        total += ran[static_cast<std::size_t>(k)].load();
+      }
+      EXPECT_EQ(total, one.runs()) << "every simulation runs on exactly one rank";
+    }
+  }
+}
+
 TEST(Ranks, ProgressCountsEveryRanksSamples) {
   json doc = short_campaign(3 * static_cast<int>(kRoundPerRank));
   doc["scenario"]["simulation"]["duration"] = 0.3;

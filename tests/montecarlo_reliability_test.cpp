@@ -94,6 +94,13 @@ TEST(ReliabilitySpec, KeysDefaultsAndErrorsWithTheirPointers) {
   EXPECT_NE(std::string(spec_error(doc).what()).find("must be in (0, 1), got 2"), std::string::npos) << spec_error(doc).what();
   doc["estimator"] = {{"method", "subset"}, {"rho", 0.2}};
   EXPECT_EQ(spec_error(doc).path(), "/estimator/rho");
+  doc["estimator"] = {{"method", "subset"}, {"cov", 0.2}};  // a target cov for subset too (docs/reliability.md)
+  EXPECT_EQ(campaign_from_json(doc).estimator.cov, 0.2);
+  EXPECT_EQ(campaign_to_json(campaign_from_json(doc))["estimator"]["cov"], 0.2);
+  EXPECT_EQ(campaign_to_json(campaign_from_json(campaign_to_json(campaign_from_json(doc)))),
+            campaign_to_json(campaign_from_json(doc)));
+  doc["estimator"] = {{"method", "subset"}, {"cov", -1}};
+  EXPECT_EQ(spec_error(doc).path(), "/estimator/cov");
   doc["estimator"] = {{"method", "importance"}, {"samples", 100}, {"samples_per_stage", 200}, {"max_stages", 5}};
   EXPECT_EQ(campaign_from_json(doc).samples, 1100);
   doc["samples"] = 1000;
@@ -139,6 +146,70 @@ TEST(ReliabilitySpec, ACancelledCampaignIsInterruptedWithoutAnEstimate) {
   ASSERT_EQ(r.reliability.size(), 1u);
   EXPECT_FALSE(r.reliability[0].finished);
   EXPECT_TRUE(summary_json(r).at("reliability").empty());
+}
+
+// A short two-controller subset campaign (the service's resume and the ranks' split use it too).
+CampaignSpec short_subset_campaign() {
+  json doc = testing::short_campaign();
+  doc.erase("samples");
+  doc["estimator"] = {{"method", "subset"}, {"samples_per_level", 20}, {"max_levels", 3}};
+  doc["limit_state"] = {{"metric", "max_error_after_settle"}, {"threshold", 0.5}};  // beyond level 0's largest
+  return campaign_from_json(doc);
+}
+
+// Resuming from a prefix of the rows (cut inside a chain step of the first
+// controller, or inside level 0 of the second after the whole first) gives
+// the uninterrupted campaign's rows and estimates, running only the rows
+// after the prefix.
+TEST(ReliabilityResume, RowsOfAnEarlierAttemptAreServedNotRun) {
+  const CampaignSpec spec = short_subset_campaign();
+  RunOptions one;
+  one.threads = 1;
+  std::vector<std::pair<std::size_t, ReliabilityRow>> seen;
+  one.on_row = [&](std::size_t c, const ReliabilityRow& row) { seen.emplace_back(c, row); };
+  const CampaignResult whole = run_campaign(spec, one);
+  ASSERT_EQ(whole.termination, Termination::completed);
+  ASSERT_EQ(whole.reliability.size(), 2u);
+  ASSERT_EQ(static_cast<long long>(seen.size()), whole.runs()) << "on_row sees every row once";
+  const auto& first_rows = whole.reliability[0].rows;
+  ASSERT_GT(first_rows.size(), 25u) << "the fixture needs a second level";
+  for (const ControllerReliability& r : whole.reliability)
+    EXPECT_LE(static_cast<long long>(r.rows.size()), spec.samples) << "rows fit the budget (the store's keys)";
+  EXPECT_EQ(seen[0].second.index, 0);
+  EXPECT_EQ(seen.back().first, 1u);
+
+  for (const auto& [c_cut, cut] : {std::pair<std::size_t, std::size_t>{0, 23}, std::pair<std::size_t, std::size_t>{1, 7}}) {
+    SCOPED_TRACE("cut after row " + std::to_string(cut) + " of controller " + std::to_string(c_cut));
+    std::vector<std::vector<ReliabilityRow>> prior(2);
+    for (std::size_t c = 0; c < c_cut; ++c) prior[c] = whole.reliability[c].rows;
+    prior[c_cut].assign(whole.reliability[c_cut].rows.begin(), whole.reliability[c_cut].rows.begin() + static_cast<long>(cut));
+    long long stored = 0;
+    for (const auto& rows : prior) stored += static_cast<long long>(rows.size());
+    RunOptions resumed;
+    resumed.threads = 1;
+    resumed.resume_rows = &prior;
+    std::atomic<long long> runs{0};
+    resumed.count_runs = [&](long long n) { runs += n; };
+    long long new_rows = 0;
+    resumed.on_row = [&](std::size_t c, const ReliabilityRow& row) {
+      EXPECT_GE(c, c_cut);
+      if (c == c_cut) {
+        EXPECT_GE(row.index, static_cast<long long>(cut));
+      }
+      ++new_rows;
+    };
+    const CampaignResult again = run_campaign(spec, resumed);
+    EXPECT_EQ(samples_csv(again), samples_csv(whole));
+    EXPECT_EQ(summary_json(again).at("reliability"), summary_json(whole).at("reliability"));
+    EXPECT_EQ(new_rows, whole.runs() - stored);
+    EXPECT_EQ(runs.load(), whole.runs() - stored);
+    EXPECT_EQ(again.resumed_rows, stored);
+    EXPECT_EQ(again.runs_this_attempt(), whole.runs() - stored);
+
+    // A row that does not fit (other draws) is refused, not trusted.
+    prior[c_cut][5].codes[0] += 0.01;
+    EXPECT_THROW(run_campaign(spec, resumed), std::invalid_argument);
+  }
 }
 
 TEST(ReliabilityLimitState, SuccessMarginIsSuccessNegated) {

@@ -16,6 +16,8 @@
 #   field ID JQ               JQ of job ID's document
 #   wait_done ID [SECONDS]    until job ID is neither queued nor running (default 600 s);
 #                             status 1 if it never ends
+#   wait_progress ID N        until job ID's progress.done is at least N (at most 600 s);
+#                             status 1 if it succeeds first or never gets there
 serve_pids=()
 pid=""
 port=""
@@ -73,6 +75,16 @@ wait_done() {
   local deadline=$((SECONDS + ${2:-600}))
   while [ $SECONDS -lt $deadline ]; do
     case "$(field "$1" .status)" in queued|running) sleep 0.02 ;; *) return 0 ;; esac
+  done
+  return 1
+}
+
+wait_progress() {
+  local deadline=$((SECONDS + 600))
+  while [ $SECONDS -lt $deadline ]; do
+    [ "$(field "$1" .progress.done)" -ge "$2" ] 2>/dev/null && return 0
+    [ "$(field "$1" .status)" = "succeeded" ] && return 1
+    sleep 0.01
   done
   return 1
 }

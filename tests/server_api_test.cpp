@@ -293,26 +293,33 @@ TEST_F(Api, MontecarloJobRunsASobolDesign) {
   EXPECT_EQ(csv->body, samples_csv(expected));
 }
 
-// A subset estimator: the result's reliability is the library's, the
-// progress counts against the worst case, and the service does not replay its chains.
+// A subset estimator: the result's reliability is the library's, its
+// samples.csv holds every row of both controllers with its level, as `ftclab
+// mc` writes it, the progress counts simulations per controller against the
+// worst case, and the service does not replay its chains.
 TEST_F(Api, MontecarloJobRunsASubsetEstimator) {
   start();
   json doc = short_campaign(4);
   doc.erase("samples");
-  doc["controllers"] = {"aftc"};
   doc["estimator"] = {{"method", "subset"}, {"samples_per_level", 20}, {"max_levels", 3}};
-  doc["limit_state"] = {{"metric", "max_error_after_settle"}, {"threshold", 0.2}};
+  doc["limit_state"] = {{"metric", "max_error_after_settle"}, {"threshold", 0.5}};  // beyond level 0: chain steps
   const long long id = submit(*c, "montecarlo", doc, "subset estimator");
   const json done = wait_finished(*c, id);
   ASSERT_EQ(done["status"], "succeeded") << done.dump();
   EXPECT_EQ(done["progress"]["total"], 60);  // max_levels x samples_per_level
   const CampaignResult expected = run_campaign(campaign_from_json(doc), with_threads(1));
+  EXPECT_EQ(done["progress"]["done"], expected.runs() / 2);  // simulations per controller
   auto res = c->Get(path(id, "/result").c_str());
   ASSERT_TRUE(res);
   const json summary = json::parse(res->body);
   ASSERT_TRUE(summary.contains("reliability"));
   EXPECT_EQ(summary["reliability"], summary_json(expected)["reliability"]);
   EXPECT_EQ(summary["reliability"]["aftc"]["method"], "subset");
+  auto csv = c->Get(path(id, "/samples.csv").c_str());
+  ASSERT_TRUE(csv);
+  EXPECT_EQ(csv->body, samples_csv(expected));
+  EXPECT_NE(csv->body.find(",level,"), std::string::npos);
+  EXPECT_GT(expected.reliability[0].rows.size(), 20u) << "rows beyond level 0";
   auto trace = c->Get(path(id, "/samples/0/trace").c_str());
   ASSERT_TRUE(trace);
   EXPECT_EQ(trace->status, 400) << trace->body;

@@ -76,7 +76,11 @@ CampaignResult run_reliability_campaign(const CampaignSpec& spec, const RunOptio
   const int dims = static_cast<int>(columns.size());
   const std::size_t nd = spec.dispersions.size();
   const auto nc = static_cast<long long>(spec.controllers.size());
-  long long simulations = 0;
+  long long simulations = 0, resumed = 0, batches = 0;
+  Ranks* const ranks = options.ranks && options.ranks->size() > 1 ? options.ranks : nullptr;
+  const int nranks = ranks ? ranks->size() : 1, rank = ranks ? ranks->rank() : 0;
+  if (options.resume_rows && options.resume_rows->size() > spec.controllers.size())
+    throw std::invalid_argument("resume_rows: rows of more controllers than the campaign has");
   const SampleBuilder samples(spec);  // the scenario read once, for every point of every controller
   RunOptions batch_options;
   batch_options.threads = threads;
@@ -89,36 +93,91 @@ CampaignResult run_reliability_campaign(const CampaignSpec& spec, const RunOptio
   for (std::size_t c = 0; c < spec.controllers.size() && !interrupted; ++c) {
     ControllerReliability& out = result.reliability[c];
     const Contender& contender = spec.controllers[c];
+    const std::vector<ReliabilityRow>* stored =
+        options.resume_rows && c < options.resume_rows->size() ? &(*options.resume_rows)[c] : nullptr;
+    const auto scenario_of = [&](const ReliabilityRow& row) {
+      return campaign_scenario_for(samples.build(row.codes.data(), 0), contender);
+    };
     const LimitStateBatch limit_state = [&](int level, const double* z, std::size_t n, double* y) {
       const std::size_t first = out.rows.size();
       out.rows.resize(first + n);
+      std::vector<std::size_t> todo;  // the points of the batch not resumed, in order
       for (std::size_t k = 0; k < n; ++k) {
         ReliabilityRow& row = out.rows[first + k];
         row.index = static_cast<long long>(first + k);
         row.level = level;
         row.codes.assign(nd, 0.0);
         reliability_codes(spec, z + k * static_cast<std::size_t>(dims), row.codes.data());
+        if (stored && first + k < stored->size()) {
+          const ReliabilityRow& old = (*stored)[first + k];
+          if (old.index != row.index || old.level != level || old.codes != row.codes)
+            throw std::invalid_argument("resume_rows: row " + std::to_string(old.index) + " of " + contender.name +
+                                        " does not fit the campaign");
+          row.run = old.run;
+          row.response = old.response;
+          ++resumed;
+        } else {
+          todo.push_back(k);
+        }
+      }
+      // This process's share: every nranks-th point to simulate, the first
+      // one turning with the batch (a chain step may have fewer points than ranks).
+      std::vector<std::size_t> mine;
+      std::vector<char> here(n, 0);
+      const auto turn = static_cast<std::size_t>(batches++ % nranks);
+      for (std::size_t j = (static_cast<std::size_t>(rank) + static_cast<std::size_t>(nranks) - turn) %
+                           static_cast<std::size_t>(nranks);
+           j < todo.size(); j += static_cast<std::size_t>(nranks)) {
+        mine.push_back(todo[j]);
+        here[todo[j]] = 1;
       }
       std::vector<EvaluationParams> evaluation(n);
       std::vector<RunRecord> records;
-      const bool finished = run_scenarios(
-          n,
-          [&](std::size_t k) {
-            Scenario s = campaign_scenario_for(samples.build(out.rows[first + k].codes.data(), 0), contender);
-            evaluation[k] = s.evaluation;
+      bool finished = run_scenarios(
+          mine.size(),
+          [&](std::size_t j) {
+            Scenario s = scenario_of(out.rows[first + mine[j]]);
+            evaluation[mine[j]] = s.evaluation;
             return s;
           },
           batch_options, records, Validated::yes);
+      for (std::size_t j = 0; j < mine.size(); ++j) out.rows[first + mine[j]].run = std::move(records[j]);
+      if (ranks) {
+        std::vector<SampleOutcome> sent(mine.size());
+        for (std::size_t j = 0; j < mine.size(); ++j) {
+          sent[j].index = static_cast<long long>(mine[j]);
+          sent[j].runs = {out.rows[first + mine[j]].run};
+        }
+        std::vector<SampleOutcome> got = ranks->all_gather(sent);
+        finished = !ranks->any(!finished);
+        if (finished)
+          for (SampleOutcome& s : got) {
+            const auto k = static_cast<std::size_t>(s.index);
+            if (k >= n || s.runs.size() != 1) throw std::logic_error("a rank sent a run outside the batch");
+            if (here[k]) continue;  // ours
+            out.rows[first + k].run = std::move(s.runs[0]);
+            try {
+              evaluation[k] = scenario_of(out.rows[first + k]).evaluation;
+            } catch (const std::exception&) {
+              // the rank that ran it recorded the error: the response is +inf whatever the evaluation
+            }
+          }
+      }
       if (!finished) {
         out.rows.resize(first);
         throw Interrupted{};
       }
-      for (std::size_t k = 0; k < n; ++k) {
+      for (std::size_t k : todo) {
         ReliabilityRow& row = out.rows[first + k];
-        row.run = std::move(records[k]);
         row.response = limit_state_response(spec, evaluation[k], row.run);
-        y[k] = row.response;
+        if (options.on_row) {
+          try {
+            options.on_row(c, row);
+          } catch (...) {
+          }
+        }
       }
+      for (std::size_t k = 0; k < n; ++k) y[k] = out.rows[first + k].response;
       simulations += static_cast<long long>(n);
       if (options.progress) {
         try {
@@ -131,7 +190,8 @@ CampaignResult run_reliability_campaign(const CampaignSpec& spec, const RunOptio
       const double threshold = spec.limit_state.threshold;
       const EstimatorSpec& e = spec.estimator;
       if (e.method == EstimatorMethod::subset) {
-        out.estimate = subset_simulation(dims, threshold, {e.p0, e.samples_per_level, e.max_levels}, spec.seed, c, limit_state);
+        out.estimate = subset_simulation(dims, threshold, {e.p0, e.samples_per_level, e.max_levels, e.cov}, spec.seed, c,
+                                         limit_state);
       } else {
         ImportanceOptions o;
         o.samples_per_stage = e.samples_per_stage;
@@ -141,6 +201,8 @@ CampaignResult run_reliability_campaign(const CampaignSpec& spec, const RunOptio
         o.target_cov = e.cov;
         out.estimate = importance_sampling(dims, threshold, o, spec.seed, c, limit_state);
       }
+      if (stored && stored->size() > out.rows.size())
+        throw std::invalid_argument("resume_rows: " + contender.name + " has more rows than the campaign simulates");
       out.finished = true;
     } catch (const Interrupted&) {
       interrupted = true;
@@ -160,6 +222,7 @@ CampaignResult run_reliability_campaign(const CampaignSpec& spec, const RunOptio
     for (const ControllerReliability& r : result.reliability) s.runs.push_back(r.rows[static_cast<std::size_t>(i)].run);
     result.samples.push_back(std::move(s));
   }
+  result.resumed_rows = resumed;
   result.termination = interrupted ? Termination::interrupted : Termination::completed;
   result.wall_s = elapsed();
   if (options.progress) {

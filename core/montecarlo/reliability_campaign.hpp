@@ -22,8 +22,12 @@ double limit_state_response(const CampaignSpec& spec, const EvaluationParams& ev
 void reliability_codes(const CampaignSpec& spec, const double* z, double* codes);
 
 // Runs a subset or importance campaign (run_campaign calls it for these
-// methods). Every rank of options.ranks runs the whole campaign (the levels
-// are sequential; each rank's result is the same); options.shard is refused
+// methods). The levels are sequential; the points of each batch the
+// estimator asks for are split across options.ranks (point k of batch b on
+// rank (k + b) % size, the runs exchanged before the estimator sees them), so every
+// rank returns the whole result, the same for any rank count.
+// options.resume_rows serves the rows an earlier attempt finished and
+// options.on_row sees each new one; options.shard is refused
 // (std::invalid_argument), options.resume_from and options.on_sample are not used.
 // A cancel request ends it after the batch in flight: the controllers not
 // finished have no estimate (termination interrupted).

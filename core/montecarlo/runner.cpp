@@ -66,6 +66,7 @@ long long CampaignResult::runs() const {
 }
 
 long long CampaignResult::runs_this_attempt() const {
+  if (spec.estimator.reliability()) return runs() - resumed_rows;
   return runs() - resumed_samples * static_cast<long long>(spec.controllers.size());
 }
 

@@ -44,6 +44,25 @@ struct SampleOutcome {
   bool interrupted = false;      // a run was cut short by a cancel request: not a finished sample, never kept
 };
 
+// One simulated point of a subset or importance estimator: its row of
+// samples.csv. index counts the controller's simulations in the order the
+// estimator asked for them (level 0 / stage 0, indices [0, N), are the same
+// points for every controller).
+struct ReliabilityRow {
+  long long index = 0;
+  int level = 0;              // subset level, or importance stage (the final stage: max_stages)
+  std::vector<double> codes;  // draw codes, one per dispersion
+  RunRecord run;
+  double response = 0;        // the limit state's metric (+inf: failure without a value)
+};
+
+// A subset or importance row's place among all the campaign's rows (the job
+// store's key): controller-major, the controller's rows spec.samples (its
+// budget) apart, so that key order is samples.csv's order.
+inline long long reliability_row_key(const CampaignSpec& spec, std::size_t controller, long long index) {
+  return static_cast<long long>(controller) * spec.samples + index;
+}
+
 struct CampaignProgress {
   long long samples_done = 0;
   long long samples_total = 0;  // spec.samples (an early stop ends sooner)
@@ -92,26 +111,28 @@ struct RunOptions {
   // Only this shard's samples run, all of them (also for a shard 0/1): the
   // early-stop rule is left to the merge, which sees every shard (early_stop_end).
   std::optional<Shard> shard;
+  // subset, importance: the rows an earlier run of the same spec simulated,
+  // per controller (rows[c]: a prefix of controller c's rows, in index
+  // order). The estimator gets their stored responses instead of running them
+  // again (each row's draws are checked against the point asked for), so the
+  // estimate equals an uninterrupted run's; a row that does not fit makes
+  // run_campaign throw std::invalid_argument. resume_from is not used then.
+  const std::vector<std::vector<ReliabilityRow>>* resume_rows = nullptr;
+  // subset, importance: called once per newly simulated row (not the resumed
+  // ones), in index order, from the calling thread, once its batch finished.
+  // Exceptions are swallowed.
+  std::function<void(std::size_t controller, const ReliabilityRow&)> on_row;
   // Split the samples across these processes (every rank calls run_campaign
   // with the same spec and options; each returns the whole result). Samples
   // are exchanged in rounds of kRoundPerRank samples per rank; progress is
-  // then reported once per round, with every rank's samples counted.
+  // then reported once per round, with every rank's samples counted. A
+  // subset or importance campaign splits each batch of points its estimator
+  // asks for (point k of batch b on rank (k + b) % size) and exchanges the
+  // runs before the estimator sees them.
   Ranks* ranks = nullptr;
 };
 
 constexpr long long kRoundPerRank = 128;
-
-// One simulated point of a subset or importance estimator: its row of
-// samples.csv. index counts the controller's simulations in the order the
-// estimator asked for them (level 0 / stage 0, indices [0, N), are the same
-// points for every controller).
-struct ReliabilityRow {
-  long long index = 0;
-  int level = 0;              // subset level, or importance stage (the final stage: max_stages)
-  std::vector<double> codes;  // draw codes, one per dispersion
-  RunRecord run;
-  double response = 0;        // the limit state's metric (+inf: failure without a value)
-};
 
 // A controller's estimate and every row it simulated.
 struct ControllerReliability {
@@ -129,6 +150,7 @@ struct CampaignResult {
   int processes = 1;              // MPI ranks, or the shards merged
   double wall_s = 0.0;
   long long resumed_samples = 0;  // of `samples`, taken from RunOptions::resume_from (not run by this attempt)
+  long long resumed_rows = 0;     // subset, importance: rows taken from RunOptions::resume_rows
   // subset, importance: one per controller. `samples` then holds level 0's
   // (stage 0's) points, common to the controllers, for the plain statistics.
   std::vector<ControllerReliability> reliability;

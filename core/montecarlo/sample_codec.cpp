@@ -157,4 +157,35 @@ SampleOutcome decode_sample(const std::string& data) {
   return s;
 }
 
+namespace {
+constexpr std::uint32_t kReliabilityRowTag = 0x31524C52;  // "RLR1"
+}  // namespace
+
+std::string encode_reliability_row(const ReliabilityRow& row) {
+  std::string out;
+  put(out, kReliabilityRowTag);
+  put(out, static_cast<std::int32_t>(row.level));
+  put(out, row.response);
+  SampleOutcome s;
+  s.index = row.index;
+  s.codes = row.codes;
+  s.runs = {row.run};
+  return out + encode_sample(s);
+}
+
+ReliabilityRow decode_reliability_row(const std::string& data) {
+  Reader in(data);
+  if (in.get<std::uint32_t>() != kReliabilityRowTag) throw std::runtime_error("encoded row is not an estimator's row");
+  ReliabilityRow row;
+  row.level = in.get<std::int32_t>();
+  row.response = in.get<double>();
+  constexpr std::size_t head = sizeof(std::uint32_t) + sizeof(std::int32_t) + sizeof(double);
+  SampleOutcome s = decode_sample(data.substr(head));
+  if (s.runs.size() != 1) throw std::runtime_error("encoded row does not hold one run");
+  row.index = s.index;
+  row.codes = std::move(s.codes);
+  row.run = std::move(s.runs[0]);
+  return row;
+}
+
 }  // namespace ftclab

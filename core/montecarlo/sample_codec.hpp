@@ -16,4 +16,11 @@ std::vector<std::string> encoded_metric_names();
 // Throws std::runtime_error for data that is not an encoded sample.
 SampleOutcome decode_sample(const std::string& data);
 
+// A subset or importance row (the job store's rows of such a campaign): u32
+// tag, i32 level, f64 response, then the row as an encoded sample of one run
+// (its index and codes), every bit kept so that a resumed estimate is exact.
+std::string encode_reliability_row(const ReliabilityRow& row);
+// Throws std::runtime_error for data that is not an encoded row.
+ReliabilityRow decode_reliability_row(const std::string& data);
+
 }  // namespace ftclab

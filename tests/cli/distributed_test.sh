@@ -116,6 +116,22 @@ if [ "$with_mpi" = "ON" ]; then
   check "the sobol summary has the indices" jq -e '.sobol.aftc.max_error_after_settle.rows == 20' \
     "$work/sobol-mpi/summary.json"
 
+  # Subset and importance estimators: each batch of points is split across
+  # the ranks (distributed_test checks the split); rows and estimates equal one process's.
+  for est in '{"method": "subset", "samples_per_level": 40, "max_levels": 4}' \
+             '{"method": "importance", "samples_per_stage": 30, "max_stages": 3, "samples": 40}'; do
+    method=$(jq -r .method <<<"$est")
+    jq --argjson est "$est" 'del(.samples, .stop) | .estimator = $est |
+        .limit_state = {"metric": "max_error_after_settle", "threshold": 0.0743}' "$work/campaign.json" >"$work/$method.json"
+    "$ftclab" mc "$work/$method.json" --threads 1 --quiet --out "$work/$method-one" >/dev/null 2>&1
+    check "$method: one process exits 0" test $? -eq 0
+    "${mpirun[@]}" "$ftclab" mc "$work/$method.json" --threads 1 --quiet --out "$work/$method-mpi" >/dev/null 2>&1
+    check "mpirun -np 2 $method exits 0" test $? -eq 0
+    check "mpirun -np 2 $method equals one process (rows with their levels, estimates)" \
+      same_outputs "$work/$method-one" "$work/$method-mpi"
+    check "$method: the estimate is there" jq -e ".reliability.aftc.method == \"$method\"" "$work/$method-mpi/summary.json"
+  done
+
   # A plugin controller: every rank loads the same file; rows equal one process's.
   if [ -n "$plugin" ]; then
     jq '.controllers = ["adaptive_smc", "aftc"]' "$work/campaign.json" >"$work/plugin-campaign.json"

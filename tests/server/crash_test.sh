@@ -9,19 +9,10 @@ set -u
 ftclab="$1"
 work=$(mktemp -d)
 source "$(dirname "${BASH_SOURCE[0]}")/../check.sh"  # check NAME CONDITION...
-source "$(dirname "${BASH_SOURCE[0]}")/../serve.sh"  # serve_start LOG ARGS..., api, field, wait_done
+source "$(dirname "${BASH_SOURCE[0]}")/../serve.sh"  # serve_start LOG ARGS..., api, field, wait_done, wait_progress
 trap 'serve_cleanup; rm -rf "$work"' EXIT
 serve_needs curl jq
 start_server() { serve_start "$work/serve-$1.log" --data "$work/data" --workers 1 --job-threads 1; }  # start_server N
-wait_progress() {  # wait_progress ID N: until at least N samples are done (at most 10 min)
-  local deadline=$((SECONDS + 600))
-  while [ $SECONDS -lt $deadline ]; do
-    [ "$(field "$1" .progress.done)" -ge "$2" ] 2>/dev/null && return 0
-    [ "$(field "$1" .status)" = "succeeded" ] && return 1
-    sleep 0.01
-  done
-  return 1
-}
 
 # 2-s runs, two controllers, 1024 scrambled-Sobol samples: a few seconds on one thread.
 cat >"$work/campaign.json" <<'JSON'

@@ -134,6 +134,11 @@ class Run {
   // the round trip through the cube could move by an ulp).
   std::size_t value_at(const double* z, bool probe, const std::vector<double>* exact = nullptr) {
     const unsigned n = dimension();
+    // A local algorithm run without any tolerance shrinks its step until its
+    // arithmetic breaks down (COBYLA then proposes NaN): that is the end of
+    // its progress in double precision, not a point to evaluate.
+    if (!std::all_of(z, z + n, [](double c) { return std::isfinite(c); }))
+      throw StopRequest{SearchStop::roundoff_limited};
     for (std::size_t k = 0; k < units_.size(); ++k)
       if (std::equal(z, z + n, units_[k].begin())) return k;
     const bool cancel = control_.cancel && control_.cancel->load(std::memory_order_relaxed);

@@ -73,6 +73,26 @@ TEST(Search, BobyqaFindsTheMinimumOfABowlAndStartsAtTheInitialPoint) {
   EXPECT_EQ(r.best, best_index(r.history));
 }
 
+TEST(Search, AToleranceFreeLocalSearchEndsByRoundoffAndNeverEvaluatesANonFinitePoint) {
+  // With no xtol_abs and no ftol_rel, COBYLA shrinks its trust region until
+  // its arithmetic breaks down and proposes NaN: the search must end there,
+  // keep its best point and never hand the non-finite point to the objective.
+  SearchSettings s = local(NLOPT_LN_COBYLA, 20000);
+  s.xtol_abs = 0.0;
+  s.ftol_rel = 0.0;
+  long long non_finite = 0;
+  const PointFunction f = [&](const std::vector<double>& v) {
+    for (double x : v) non_finite += !std::isfinite(x);
+    return bowl(v);
+  };
+  const SearchResult r = minimize_box(bowl_box(), s, f);
+  EXPECT_EQ(non_finite, 0);
+  EXPECT_NE(r.stop, SearchStop::failure) << r.message;
+  EXPECT_NE(r.stop, SearchStop::max_evaluations) << "the case no longer reaches the breakdown it tests";
+  EXPECT_NEAR(r.best_record().values[0], 0.3, 1e-6);
+  EXPECT_NEAR(r.best_record().values[1], 0.7, 1e-6);
+}
+
 TEST(Search, LogScaleOptimisesTheLogarithm) {
   // Minimum at k = 2 on [1e-3, 1e3]; symmetric in log(k), so the search
   // converges in log space from far away.

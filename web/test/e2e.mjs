@@ -1161,6 +1161,12 @@ try {
   }, long.id, { timeout: DEADLINE_MS, polling: 250 }).then(() => true, () => false);
   check(live, 'a running job shows progress, rate and ETA', await page.textContent(`tr[data-job="${long.id}"]`));
   await shot(page, '01-jobs-running', false);
+  // The list refreshes every second while a job runs; the button under the
+  // pointer must survive a refresh (else a click is lost on a slow machine).
+  const cancelButton = await page.$(`tr[data-job="${long.id}"] [data-role=cancel]`);
+  const updated = await page.textContent('[data-role=list-info]');
+  await page.waitForFunction((before) => document.querySelector('[data-role=list-info]').textContent !== before, updated, { timeout: DEADLINE_MS });
+  check(await cancelButton.evaluate((b) => b.isConnected), 'a refresh of the jobs list keeps the running job\'s buttons');
   await page.click(`tr[data-job="${long.id}"] [data-role=cancel]`);
   await page.waitForSelector(`tr[data-job="${long.id}"][data-status=cancelled]`, { timeout: DEADLINE_MS });
   check(true, 'cancel button cancels a running job');

@@ -1,7 +1,7 @@
 // A stand-in for `ftclab serve`, for developing and checking the page without
 // the C++ server: serves the built page and the /api/v1 routes of issue 5 from
 // canned documents made by the real CLI (fixtures/, see make-fixtures.sh).
-// Jobs run on a timer. Usage: node test/mock-server.mjs [--port 8090] [--web dist]
+// Jobs run on a timer (an hour for jobs named *long* or *live*). Usage: node test/mock-server.mjs [--port 8090] [--web dist]
 import http from 'node:http';
 import fs from 'node:fs';
 import path from 'node:path';
@@ -87,13 +87,16 @@ export function startMock({ port = 0, web = path.join(here, '..', 'dist'), jobSe
     const { spec, timer, ...rest } = j;
     return withSpec ? { ...rest, spec } : rest;
   };
+  // A job named *long* or *live* runs for an hour, so that the tests that
+  // act on a running job find it running however slow the machine is.
   const schedule = (j) => {
+    const seconds = /long|live/.test(j.name || '') ? 3600 : jobSeconds;
     j.timer = setTimeout(() => {
       j.status = 'running'; j.started_at = now();
       const t0 = Date.now();
       const step = () => {
         if (j.status !== 'running') return;
-        const f = Math.min(1, (Date.now() - t0) / (jobSeconds * 1000));
+        const f = Math.min(1, (Date.now() - t0) / (seconds * 1000));
         const done = Math.round(f * j.progress.total);
         const el = (Date.now() - t0) / 1000;
         j.progress = { done, total: j.progress.total, fraction: f, rate: el > 0 ? done / el : 0, eta_seconds: f > 0 ? el * (1 - f) / f : null };

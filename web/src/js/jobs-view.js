@@ -40,7 +40,7 @@ function actions(job, refresh) {
 export function jobsView({ highlight = null } = {}) {
   const filters = { status: '', kind: '' };
   const body = h('tbody');
-  const info = h('p.muted');
+  const info = h('p.muted', { 'data-role': 'list-info' });
   const errBox = h('div');
   // Open on a fresh server (no job at all); a click away otherwise.
   const starts = h('details.card.get-started', { 'data-role': 'get-started' }, h('summary', 'Get started: three one-click jobs'), firstRunPanel());
@@ -56,6 +56,25 @@ export function jobsView({ highlight = null } = {}) {
     h('td', time(j.created_at ?? j.created)),
     h('td.actions', actions(j, refresh)));
 
+  // Rows are kept per job and updated in place: a row whose status is
+  // unchanged keeps its buttons, so a click that lands while the list
+  // refreshes (every second while a job runs) is not lost on a slow machine.
+  const rows = new Map();
+  function place(jobs) {
+    const wanted = jobs.map((j) => {
+      const fresh = row(j), old = rows.get(j.id);
+      if (!old || old.dataset.status !== j.status) { rows.set(j.id, fresh); return fresh; }
+      const cells = [...fresh.children];
+      for (let i = 0; i < cells.length - 1; i++) old.children[i].replaceWith(cells[i]);
+      old.className = fresh.className;
+      return old;
+    });
+    const kept = new Set(wanted);
+    for (const [id, tr] of rows) if (!kept.has(tr)) rows.delete(id);
+    const same = wanted.length === body.children.length && wanted.every((tr, i) => body.children[i] === tr);
+    if (!same) body.replaceChildren(...wanted);
+  }
+
   async function refresh() {
     if (disposed) return;
     clearTimeout(timer);
@@ -65,7 +84,7 @@ export function jobsView({ highlight = null } = {}) {
       if (filters.status) q.status = filters.status;
       if (filters.kind) q.kind = filters.kind;
       const { jobs = [], total = jobs.length } = await api.listJobs(q);
-      body.replaceChildren(...jobs.map(row));
+      place(jobs);
       const none = !jobs.length && !filters.status && !filters.kind;
       if (!jobs.length) body.append(h('tr', h('td', { colspan: 9 }, h('span.muted', none ? 'No jobs yet: start with one of the jobs above, or submit your own.' : 'No jobs match.'))));
       if (firstList) starts.open = none;

@@ -56,9 +56,13 @@ set(FTCLAB_SANITIZER_SKIPS_lanes_test "Lanes.SixLinks:Lanes.PluginLawsOnSixLinks
 # reference; schema_cli_test checks that the JSON Schemas and the parsers agree
 # on every example and on a hundred bad documents (about 200 processes, 54 s
 # under the sanitizers), which the fuzz harnesses' parsers and cli_input_test
-# cover there. The code they run is run under the sanitizers by other tests
+# cover there; python_client_test checks the Python client (Python code) and
+# server_api_doc_test docs/api.md's curl examples, against routes that
+# server_api_test, server_input_test and server_hostile_test run under the
+# sanitizers. The code they run is run under the sanitizers by other tests
 # (docs/testing.md lists which).
-set(FTCLAB_RELEASE_ONLY_TESTS allocation_test kdl_reference_test memory_estimate_test schema_cli_test)
+set(FTCLAB_RELEASE_ONLY_TESTS allocation_test kdl_reference_test memory_estimate_test schema_cli_test
+                              python_client_test server_api_doc_test)
 foreach(test ${FTCLAB_UNIT_TESTS})
   if(FTCLAB_SANITIZE AND test IN_LIST FTCLAB_RELEASE_ONLY_TESTS)
     continue()
@@ -151,9 +155,11 @@ add_test(NAME reliability_reference_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR
 # sobol_test's own Ishigami and G-function designs and model values.
 # The Python client (clients/python) against a real server, from the tree and
 # installed offline into a virtual environment.
-add_test(NAME python_client_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/python_client_test.sh
-                                         $<TARGET_FILE:ftclab> ${PROJECT_SOURCE_DIR})
-set_tests_properties(python_client_test PROPERTIES TIMEOUT 600)
+if(NOT (FTCLAB_SANITIZE AND python_client_test IN_LIST FTCLAB_RELEASE_ONLY_TESTS))
+  add_test(NAME python_client_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/python_client_test.sh
+                                           $<TARGET_FILE:ftclab> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_client_test PROPERTIES TIMEOUT 600)
+endif()
 add_test(NAME sobol_reference_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reference/sobol_reference_test.sh
                                          $<TARGET_FILE:sobol_test>)
 
@@ -192,9 +198,11 @@ set_tests_properties(server_store_cli_test PROPERTIES TIMEOUT 600)
 add_test(NAME server_disk_full_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/disk_full_test.sh $<TARGET_FILE:ftclab>)
 set_tests_properties(server_disk_full_test PROPERTIES TIMEOUT 300)
 # docs/api.md's curl examples, run against a fresh `ftclab serve`.
-add_test(NAME server_api_doc_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/api_doc_test.sh $<TARGET_FILE:ftclab>
-                                          ${PROJECT_SOURCE_DIR}/docs/api.md ${PROJECT_SOURCE_DIR})
-set_tests_properties(server_api_doc_test PROPERTIES TIMEOUT 600)
+if(NOT (FTCLAB_SANITIZE AND server_api_doc_test IN_LIST FTCLAB_RELEASE_ONLY_TESTS))
+  add_test(NAME server_api_doc_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/api_doc_test.sh $<TARGET_FILE:ftclab>
+                                            ${PROJECT_SOURCE_DIR}/docs/api.md ${PROJECT_SOURCE_DIR})
+  set_tests_properties(server_api_doc_test PROPERTIES TIMEOUT 600)
+endif()
 
 # The optimizer: NLopt engine, specs, tune and falsify (each links ftclab::optimizer).
 foreach(test optimizer_aggregate_test optimizer_compare_test optimizer_falsify_test optimizer_nlopt_names_test optimizer_pareto_test optimizer_robust_test optimizer_search_test optimizer_tune_spec_test optimizer_tune_test)

@@ -283,7 +283,7 @@ endif()
 # not start last and leave one core idle; figures are the seconds each took in
 # the Release build (docs/testing.md). Without them a clean build, which has no
 # cost data of earlier runs, starts tests in the order above.
-foreach(cost_and_test 30:server_slurm_test 20:server_api_test 20:kdl_reference_test 15:server_crash_test
+foreach(cost_and_test 30:server_slurm_test 20:server_api_test 20:kdl_reference_test 15:server_crash_test 13:server_reliability_crash_test
                       15:distributed_cli_test 13:cli_runaway_test 12:optimizer_cli_test 10:server_load_test
                       10:urdf_cli_test 8:schema_cli_test 7:allocation_test 7:python_client_test 6:server_hostile_test)
   string(REPLACE ":" ";" pair ${cost_and_test})

@@ -1,7 +1,8 @@
 // ftclab compare SPEC.json [--out DIR] [--threads N] [--max-evaluations N]
 //                          [--train-samples N] [--validation-samples N] [--quiet]
 // Every contender tuned on the same training samples with the same budget,
-// then all validated on the same samples and compared pair by pair. Under
+// then all validated on the same samples and compared pair by pair (with
+// "objectives": each a Pareto front, and the fronts put together). Under
 // mpirun each evaluation's samples are split across the ranks, as for tune.
 #include <unistd.h>
 
@@ -61,7 +62,27 @@ class CompareProgressPrinter {
   TuneProgress::Phase last_phase_ = TuneProgress::Phase::search;
 };
 
+// With "objectives": per contender its front and hypervolume (one reference point), then the combined set.
+void print_fronts(const CompareResult& r) {
+  const CombinedFront& c = r.combined;
+  std::printf("Pareto fronts (training objectives:");
+  for (const MetricAggregate& m : r.spec.contenders.at(0).objectives) std::printf(" %s %s", to_string(m.aggregate), m.metric.c_str());
+  std::printf("), hypervolume w.r.t. (");
+  for (std::size_t j = 0; j < c.reference_point.size(); ++j) std::printf("%s%.6g", j ? ", " : "", c.reference_point[j]);
+  std::printf(")\n");
+  for (std::size_t k = 0; k < r.fronts.size(); ++k) {
+    long long mine = 0;
+    for (const CombinedPoint& q : c.points) mine += q.contender == k ? 1 : 0;
+    std::printf("  %-14s %3zu front points, %3lld in the combined front, hypervolume %.6g, %lld evaluations, %s\n",
+                r.fronts[k].spec.controller.c_str(), r.fronts[k].front.size(), mine, c.hypervolume[k],
+                r.fronts[k].search.evaluations(), to_string(r.fronts[k].search.stop));
+  }
+  std::printf("  combined front: %zu points, hypervolume %.6g\n", c.points.size(), c.combined_hypervolume);
+  for (const std::string& v : r.verdicts()) std::printf("%s\n", v.c_str());
+}
+
 void print_table(const CompareResult& r) {
+  if (r.spec.multi_objective()) return print_fronts(r);
   const MetricAggregate& obj = r.spec.contenders.at(0).objective;
   std::printf("validation %s %s (lower is better), success rate >= its 95%% lower bound, initial -> tuned\n",
               to_string(obj.aggregate), obj.metric.c_str());
@@ -81,7 +102,10 @@ void print_table(const CompareResult& r) {
 
 int run(const CompareArgs& args) {
   nlohmann::json doc = load_compare_document(args.spec_file);
-  if (args.max_evaluations) doc["max_evaluations"] = *args.max_evaluations;
+  if (args.max_evaluations) {
+    doc["max_evaluations"] = *args.max_evaluations;
+    if (doc.is_object() && doc.contains("objectives")) doc.erase("generations");  // the budget replaces them
+  }
   if (args.train_samples) doc["train_samples"] = *args.train_samples;
   if (args.validation_samples) doc["validation_samples"] = *args.validation_samples;
   const CompareSpec spec = compare_from_json(doc);
@@ -104,7 +128,8 @@ int run(const CompareArgs& args) {
   write_compare_outputs(args.out, result);
   print_table(result);
   std::printf("%s\n", result.brief().c_str());
-  std::printf("wrote %s/result.json and %zu history-<controller>.csv%s\n", args.out.c_str(), result.contenders.size(),
+  std::printf("wrote %s/result.json and %zu history-<controller>.csv%s\n", args.out.c_str(),
+              result.contenders.size() + result.fronts.size(),
               result.cancelled ? " (cancelled: the contenders that finished)" : "");
   return result.cancelled ? kExitInterrupted : kExitOk;
 }
@@ -118,7 +143,7 @@ Action add_compare_command(CLI::App& app) {
   sub->add_option("spec", args->spec_file, "Compare spec JSON file")->required();
   sub->add_option("--out", args->out, "Output folder for result.json and history-<controller>.csv")->capture_default_str();
   sub->add_option("--threads", args->threads, "Override the number of threads (0: all cores)");
-  sub->add_option("--max-evaluations", args->max_evaluations, "Override the evaluation budget (per contender)");
+  sub->add_option("--max-evaluations", args->max_evaluations, "Override the evaluation budget (per contender; with \"objectives\": replaces \"generations\")");
   sub->add_option("--train-samples", args->train_samples, "Override the number of training samples");
   sub->add_option("--validation-samples", args->validation_samples, "Override the number of validation samples");
   sub->add_flag("--quiet", args->quiet, "No progress on stderr");

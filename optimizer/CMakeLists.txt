@@ -3,6 +3,7 @@
 add_library(ftclab_optimizer STATIC
   aggregate.cpp
   compare.cpp
+  compare_pareto.cpp
   compare_spec.cpp
   falsify.cpp
   falsify_spec.cpp

@@ -98,13 +98,24 @@ CompareResult compare(const CompareSpec& spec, const CompareOptions& options) {
     t.ranks = options.ranks;
     if (options.progress) t.progress = [&options, i](const TuneProgress& p) { options.progress(i, p); };
     if (options.on_evaluation) t.on_evaluation = [&options, i](const SearchRecord& r) { options.on_evaluation(i, r); };
-    result.contenders.push_back(tune(spec.contenders[i], t));
-    result.simulations += result.contenders.back().simulations;
-    if (result.contenders.back().cancelled) {
+    if (options.on_pareto_evaluation)
+      t.on_pareto_evaluation = [&options, i](const ParetoRecord& r) { options.on_pareto_evaluation(i, r); };
+    bool cancelled = false;
+    if (spec.multi_objective()) {
+      result.fronts.push_back(pareto_tune(spec.contenders[i], t));
+      result.simulations += result.fronts.back().simulations;
+      cancelled = result.fronts.back().cancelled;
+    } else {
+      result.contenders.push_back(tune(spec.contenders[i], t));
+      result.simulations += result.contenders.back().simulations;
+      cancelled = result.contenders.back().cancelled;
+    }
+    if (cancelled) {
       result.cancelled = true;
       break;
     }
   }
+  if (spec.multi_objective()) result.combined = combine_fronts(result.fronts);
   for (bool tuned : {false, true})
     for (std::size_t a = 0; a < result.contenders.size(); ++a)
       for (std::size_t b = a + 1; b < result.contenders.size(); ++b)
@@ -115,6 +126,7 @@ CompareResult compare(const CompareSpec& spec, const CompareOptions& options) {
 }
 
 std::vector<std::string> CompareResult::verdicts() const {
+  if (spec.multi_objective()) return combined_front_verdicts(fronts, combined);
   std::vector<std::string> out;
   for (const ComparePair& p : paired) {
     if (!p.tuned) continue;
@@ -145,13 +157,32 @@ std::vector<std::string> CompareResult::verdicts() const {
 std::string CompareResult::brief() const {
   long long evaluations = 0;
   for (const TuneResult& t : contenders) evaluations += t.search.evaluations();
+  for (const ParetoTuneResult& f : fronts) evaluations += f.search.evaluations();
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%zu of %zu contenders, %lld evaluations, %lld simulations in %.1f s%s", contenders.size(),
+  std::snprintf(buf, sizeof buf, "%zu of %zu contenders, %lld evaluations, %lld simulations in %.1f s%s",
+                contenders.size() + fronts.size(),
                 spec.contenders.size(), evaluations, simulations, wall_s, cancelled ? " (cancelled)" : "");
   return buf;
 }
 
 json compare_result_json(const CompareResult& r) {
+  if (r.spec.multi_objective()) {
+    json contenders = json::array();
+    long long evaluations = 0;
+    for (const ParetoTuneResult& f : r.fronts) {
+      contenders.push_back(pareto_contender_json(f));
+      evaluations += f.search.evaluations();
+    }
+    return {{"spec", compare_to_json(r.spec)},
+            {"contenders", contenders},
+            {"combined", combined_front_json(r.fronts, r.combined)},
+            {"paired", json::array()},
+            {"verdict", r.verdicts()},
+            {"cancelled", r.cancelled},
+            {"evaluations", evaluations},
+            {"simulations", r.simulations},
+            {"wall_s", r.wall_s}};
+  }
   json contenders = json::array();
   for (const TuneResult& t : r.contenders) {
     json doc = tune_result_json(t);
@@ -198,6 +229,7 @@ json compare_result_json(const CompareResult& r) {
 }
 
 std::string compare_history_header(const CompareSpec& spec) {
+  if (spec.multi_objective()) return "contender," + pareto_history_header(spec.contenders.at(0), false);
   return spec.contenders.at(0).robust ? "contender,evaluation,round,objective,feasible,success_rate,seconds\n"
                                       : "contender,evaluation,objective,feasible,success_rate,seconds\n";
 }
@@ -210,8 +242,15 @@ std::string compare_history_row(const CompareSpec& spec, std::size_t contender, 
          csv_cell(rec.seconds) + "\n";
 }
 
+std::string compare_history_row(const CompareSpec& spec, std::size_t contender, const ParetoRecord& rec) {
+  const TuneSpec& t = spec.contenders.at(contender);
+  return t.controller + "," + pareto_history_row(t, rec, false);
+}
+
 std::string compare_history_csv(const CompareResult& r) {
   std::string out = compare_history_header(r.spec);
+  for (std::size_t i = 0; i < r.fronts.size(); ++i)
+    for (const ParetoRecord& rec : r.fronts[i].search.history) out += compare_history_row(r.spec, i, rec);
   for (std::size_t i = 0; i < r.contenders.size(); ++i)
     for (const SearchRecord& rec : r.contenders[i].search.history) out += compare_history_row(r.spec, i, rec);
   return out;
@@ -220,6 +259,8 @@ std::string compare_history_csv(const CompareResult& r) {
 json write_compare_outputs(const std::string& dir, const CompareResult& r) {
   const json doc = compare_result_json(r);
   for (const TuneResult& t : r.contenders) write_file_atomic(dir + "/history-" + t.spec.controller + ".csv", tune_history_csv(t));
+  for (const ParetoTuneResult& f : r.fronts)
+    write_file_atomic(dir + "/history-" + f.spec.controller + ".csv", pareto_history_csv(f));
   write_file_atomic(dir + "/result.json", json_text(doc, 2) + "\n");
   return doc;
 }

@@ -28,8 +28,6 @@ bool is_contender_path(const std::string& path) {
 
 CompareSpec compare_from_json(const json& doc) {
   if (!doc.is_object()) throw SpecError("", std::string("expected an object, got ") + doc.type_name(), true);
-  if (doc.contains("objectives"))
-    throw SpecError("/objectives", "compare tunes one objective per contender; multi-objective tuning is ftclab tune's");
   for (const std::string& key : contender_keys())
     if (doc.contains(key))
       throw SpecError("/" + key, "a compare spec gives \"controller\" and \"parameters\" per contender, in \"contenders\"");

@@ -3,7 +3,9 @@
 // budget, sample counts) plus `contenders`, each a controller with its own
 // tuned parameters. Every contender becomes one tune spec over the same
 // campaign, so all are tuned on the same training samples with the same
-// budget and validated on the same validation samples.
+// budget and validated on the same validation samples. With "objectives"
+// every contender is a Pareto tuning (pareto_tune.hpp) with the same pagmo2
+// settings, and the fronts are compared (compare_pareto.hpp).
 #pragma once
 
 #include <string>
@@ -21,6 +23,8 @@ struct CompareSpec {
   // each contender reads the gains of its own type from it, so the
   // normalised document keeps it as it was instead of one contender's.
   nlohmann::json scenario_controller;
+  // "objectives": every contender's tuning is multi-objective (they share the key).
+  bool multi_objective() const { return !contenders.empty() && contenders.front().multi_objective(); }
 };
 
 // Parses and validates a compare document with the tune spec's rules. An

@@ -29,6 +29,7 @@ using pagmo::vector_double;
 
 constexpr std::uint64_t kPopulationStream = 0x706f70756c617465ULL;  // "populate"
 constexpr std::uint64_t kAlgorithmStream = 0x616c676f72697468ULL;   // "algorith"
+constexpr std::uint64_t kRandomStream = 0x72616e646f6d7873ULL;      // "randomxs"
 
 // Thrown through pagmo when a batch is cancelled; caught by pareto_search.
 struct BatchCancelled {};
@@ -95,9 +96,8 @@ class Driver {
       const ParetoRecord& rec = result_.history[i];
       // Constrained dominance in the fitness pagmo sees (pareto.hpp), each
       // objective divided by its fixed scale.
-      for (std::size_t j = 0; j < rec.value.objectives.size(); ++j)
-        fitness.push_back(rec.feasible ? std::min(rec.value.objectives[j] / scale_[j], 0.5 * kInfeasibleFitness)
-                                       : kInfeasibleFitness * (1.0 + std::min(rec.violation, 1e100)));
+      for (double f : constrained_dominance_point(rec.value.objectives, rec.feasible, rec.violation, scale_))
+        fitness.push_back(f);
       if (control_.on_record) control_.on_record(rec);
     }
     return fitness;
@@ -204,8 +204,9 @@ pagmo::algorithm make_algorithm(const ParetoSettings& s, std::size_t dimension, 
       a.set_bfe(pagmo::bfe(DriverBatch{}));
       return pagmo::algorithm(a);
     }
+    case ParetoAlgorithm::random: break;  // no pagmo algorithm: pareto_search draws the points
   }
-  throw std::logic_error("make_algorithm: unknown algorithm");
+  throw std::logic_error("make_algorithm: not a pagmo algorithm");
 }
 
 // The objectives of the population's feasible members (from their records: pagmo's fitness is scaled).
@@ -218,7 +219,38 @@ std::vector<std::vector<double>> feasible_objectives(const pagmo::population& po
   return out;
 }
 
-std::vector<double> derived_reference(const std::vector<std::vector<double>>& points) {
+// The population's members that no other one dominates (constrained
+// dominance: pagmo's fitness), one per distinct fitness: random search's archive.
+pagmo::population non_dominated_members(const pagmo::problem& problem, const pagmo::population& all) {
+  const std::vector<std::vector<double>> fitness(all.get_f().begin(), all.get_f().end());
+  pagmo::population kept(problem);
+  for (std::size_t i : non_dominated(fitness)) kept.push_back(all.get_x()[i], all.get_f()[i]);
+  return kept;
+}
+
+// One generation of random search: `population` uniform points of the cube
+// (counter-based draws: point e of the history, coordinate j, from counter
+// e * dimension + j) evaluated as one batch, then the archive of the old
+// archive and them.
+pagmo::population random_generation(const pagmo::problem& problem, const pagmo::population& archive, Driver& driver,
+                                    std::uint32_t seed, long long evaluated, std::size_t count) {
+  const std::size_t d = driver.dimension();
+  vector_double dvs(count * d);
+  for (std::size_t i = 0; i < count; ++i)
+    for (std::size_t j = 0; j < d; ++j)
+      dvs[i * d + j] = random_uniform(seed, kRandomStream, (static_cast<std::uint64_t>(evaluated) + i) * d + j);
+  const vector_double f = driver.evaluate(dvs, count);
+  const std::size_t m = static_cast<std::size_t>(driver.objectives());
+  pagmo::population all = archive;
+  for (std::size_t i = 0; i < count; ++i)
+    all.push_back(vector_double(dvs.begin() + static_cast<std::ptrdiff_t>(i * d), dvs.begin() + static_cast<std::ptrdiff_t>((i + 1) * d)),
+                  vector_double(f.begin() + static_cast<std::ptrdiff_t>(i * m), f.begin() + static_cast<std::ptrdiff_t>((i + 1) * m)));
+  return non_dominated_members(problem, all);
+}
+
+}  // namespace
+
+std::vector<double> derived_reference_point(const std::vector<std::vector<double>>& points) {
   if (points.empty()) return {};
   std::vector<double> ref(points[0].size());
   for (std::size_t j = 0; j < ref.size(); ++j) {
@@ -233,13 +265,21 @@ std::vector<double> derived_reference(const std::vector<std::vector<double>>& po
   return ref;
 }
 
-}  // namespace
+std::vector<double> constrained_dominance_point(const std::vector<double>& objectives, bool feasible, double violation,
+                                                const std::vector<double>& scale) {
+  std::vector<double> out(objectives.size());
+  for (std::size_t j = 0; j < out.size(); ++j)
+    out[j] = feasible ? std::min(objectives[j] / (scale.empty() ? 1.0 : scale[j]), 0.5 * kInfeasibleFitness)
+                      : kInfeasibleFitness * (1.0 + std::min(violation, 1e100));
+  return out;
+}
 
 const char* to_string(ParetoAlgorithm a) {
   switch (a) {
     case ParetoAlgorithm::nsga2: return "nsga2";
     case ParetoAlgorithm::moead: return "moead";
     case ParetoAlgorithm::nspso: return "nspso";
+    case ParetoAlgorithm::random: return "random";
   }
   return "?";
 }
@@ -374,7 +414,9 @@ ParetoResult pareto_search(const std::vector<Variable>& variables, int objective
   result.reference_point = settings.reference_point;
   result.reference_given = !settings.reference_point.empty();
   pagmo::problem problem{CubeProblem{&driver}};
-  const pagmo::algorithm algorithm = make_algorithm(settings, driver.dimension(), objectives);
+  const bool random = settings.algorithm == ParetoAlgorithm::random;
+  const pagmo::algorithm algorithm =
+      random ? pagmo::algorithm{} : make_algorithm(settings, driver.dimension(), objectives);
 
   const auto pop_size = static_cast<pagmo::population::size_type>(settings.population);
   const auto close = [&](const pagmo::population& pop, int generation) {
@@ -382,7 +424,7 @@ ParetoResult pareto_search(const std::vector<Variable>& variables, int objective
     g.generation = generation;
     g.evaluations = result.evaluations();
     const std::vector<std::vector<double>> feasible = feasible_objectives(pop, driver);
-    if (result.reference_point.empty()) result.reference_point = derived_reference(feasible);
+    if (result.reference_point.empty()) result.reference_point = derived_reference_point(feasible);
     g.feasible = static_cast<long long>(feasible.size());
     g.hypervolume = result.reference_point.empty() ? 0.0 : hypervolume(feasible, result.reference_point);
     std::vector<std::vector<double>> fitness(pop.get_f().begin(), pop.get_f().end());
@@ -413,6 +455,7 @@ ParetoResult pareto_search(const std::vector<Variable>& variables, int objective
     driver.set_generation(0);
     pagmo::population pop(problem, pagmo::bfe(DriverBatch{}), pop_size, stream_seed(settings.seed, kPopulationStream));
     close(pop, 0);
+    if (random) pop = non_dominated_members(problem, pop);
     result.stop = SearchStop::max_evaluations;
     for (int g = 1; g <= settings.generations; ++g) {
       bool out_of_time = settings.max_seconds > 0 && driver.elapsed() >= settings.max_seconds;
@@ -422,7 +465,8 @@ ParetoResult pareto_search(const std::vector<Variable>& variables, int objective
         break;
       }
       driver.set_generation(g);
-      pop = algorithm.evolve(pop);
+      pop = random ? random_generation(problem, pop, driver, settings.seed, result.evaluations(), pop_size)
+                   : algorithm.evolve(pop);
       close(pop, g);
     }
   } catch (const BatchCancelled&) {

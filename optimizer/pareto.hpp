@@ -33,11 +33,14 @@
 
 namespace ftclab {
 
-enum class ParetoAlgorithm { nsga2, moead, nspso };
+// random: the baseline of the others, not a search (uniform points of the
+// cube, each generation `population` new ones; its population is the
+// non-dominated set of everything evaluated so far, an archive).
+enum class ParetoAlgorithm { nsga2, moead, nspso, random };
 inline constexpr ParetoAlgorithm kParetoAlgorithms[] = {ParetoAlgorithm::nsga2, ParetoAlgorithm::moead,
-                                                        ParetoAlgorithm::nspso};
+                                                        ParetoAlgorithm::nspso, ParetoAlgorithm::random};
 const char* to_string(ParetoAlgorithm a);
-// "nsga2", "moead", "nspso"; false for any other name.
+// "nsga2", "moead", "nspso", "random"; false for any other name.
 bool pareto_algorithm_by_name(const std::string& name, ParetoAlgorithm& out);
 
 // What an infeasible point's objectives are scaled from (see above); no
@@ -50,7 +53,7 @@ inline constexpr int kMaxGenerations = 100000;
 
 struct ParetoSettings {
   ParetoAlgorithm algorithm = ParetoAlgorithm::nsga2;
-  int population = 24;   // nsga2: a multiple of 4, at least 8; moead, nspso: at least 4
+  int population = 24;   // nsga2: a multiple of 4, at least 8; moead, nspso, random: at least 4
   int generations = 20;  // each evaluates `population` new points, after the initial population
   double max_seconds = 0.0;  // 0: no limit; checked before each generation
   std::uint32_t seed = 1;    // the initial population's and the algorithm's random choices
@@ -148,6 +151,18 @@ double hypervolume(const std::vector<std::vector<double>>& points, const std::ve
 // The indices of the points that no other point Pareto-dominates (minimised);
 // of equal points only the first.
 std::vector<std::size_t> non_dominated(const std::vector<std::vector<double>>& points);
+
+// The point that constrained dominance compares (the rule above): a feasible
+// point's objectives, each divided by scale[j] (none: unscaled) and kept
+// below kInfeasibleFitness; an infeasible one's kInfeasibleFitness * (1 + v)
+// in every objective. Pareto dominance of these is constrained dominance.
+std::vector<double> constrained_dominance_point(const std::vector<double>& objectives, bool feasible, double violation,
+                                                const std::vector<double>& scale = {});
+
+// The derived reference point of reference_rule() for these (feasible)
+// points: per objective the worst value plus 10% of the range (of
+// max(|worst|, 1) when the range is 0); empty for no point.
+std::vector<double> derived_reference_point(const std::vector<std::vector<double>>& points);
 
 // The knee of a front (its points' objectives): each objective scaled to
 // [0, 1] over the front; the point farthest below the line (two objectives)

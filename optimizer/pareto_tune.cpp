@@ -264,9 +264,10 @@ json pareto_tune_result_json(const ParetoTuneResult& r) {
   };
 }
 
-std::string pareto_history_header(const TuneSpec& spec) {
+std::string pareto_history_header(const TuneSpec& spec, bool gains) {
   std::string out = "evaluation,generation";
-  for (const TuneParameter& p : spec.parameters) out += "," + p.name;
+  if (gains)
+    for (const TuneParameter& p : spec.parameters) out += "," + p.name;
   for (std::size_t k = 0; k < spec.objectives.size(); ++k)
     out += ",objective" + std::to_string(k) + "_" + spec.objectives[k].metric;
   for (std::size_t k = 0; k < spec.constraints.size(); ++k)
@@ -275,9 +276,10 @@ std::string pareto_history_header(const TuneSpec& spec) {
   return out;
 }
 
-std::string pareto_history_row(const TuneSpec& spec, const ParetoRecord& rec) {
+std::string pareto_history_row(const TuneSpec& spec, const ParetoRecord& rec, bool gains) {
   std::string out = std::to_string(rec.evaluation) + "," + std::to_string(rec.generation);
-  for (double v : rec.values) out += "," + csv_cell(v);
+  if (gains)
+    for (double v : rec.values) out += "," + csv_cell(v);
   for (double v : rec.value.objectives) out += "," + csv_cell(v);
   for (std::size_t k = 0; k < spec.constraints.size(); ++k) out += "," + csv_cell(constraint_value(spec, rec, k));
   out += "," + csv_cell(rec.value.details.value("success_rate", kNaN));

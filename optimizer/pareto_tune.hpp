@@ -59,9 +59,11 @@ nlohmann::json pareto_tune_result_json(const ParetoTuneResult& result);
 
 // history.csv: evaluation, generation, one column per parameter, one per
 // objective (objective<k>_<metric>), one per constraint (constraint<k>_<metric>,
-// the searched value), success_rate, feasible, violation, seconds.
-std::string pareto_history_header(const TuneSpec& spec);
-std::string pareto_history_row(const TuneSpec& spec, const ParetoRecord& record);
+// the searched value), success_rate, feasible, violation, seconds. Without
+// `gains` the parameters' columns are left out (a compare's one history,
+// whose contenders tune different gains).
+std::string pareto_history_header(const TuneSpec& spec, bool gains = true);
+std::string pareto_history_row(const TuneSpec& spec, const ParetoRecord& record, bool gains = true);
 std::string pareto_history_csv(const ParetoTuneResult& result);
 
 // The campaign's nominal scenario with the knee point's gains (normalised document).

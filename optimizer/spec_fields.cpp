@@ -84,7 +84,7 @@ Fields tune_list() {
   for (FieldDoc& a : f)
     if (a.pointer == "/algorithm") {
       for (ParetoAlgorithm p : kParetoAlgorithms) a.values.push_back(to_string(p));
-      a.description = "The NLopt algorithm by NLopt's name; with \"objectives\" one of nsga2, moead, nspso (pagmo2).";
+      a.description = "The NLopt algorithm by NLopt's name; with \"objectives\" one of nsga2, moead, nspso (pagmo2) or random (uniform points of the gains' box, the baseline).";
       a.default_text = "LN_BOBYQA; with \"objectives\": nsga2";
     }
   Fields pareto = {
@@ -131,19 +131,10 @@ Fields compare_list() {
       field("/contenders/*", T::object, "", "One contender."),
       required(field("/contenders/*/controller", T::controller, "", "The contender's controller (each at most once).")),
   };
+  // Every tune key: with "objectives" each contender gets a Pareto tuning (docs/optimizer.md).
   for (const FieldDoc& t : tune_fields().all()) {
     if (t.pointer.empty() || t.pointer == "/controller") continue;
-    // Multi-objective tuning is tune's alone.
-    bool pareto = false;
-    for (const char* key : {"/objectives", "/population", "/generations", "/seed", "/reference_point"})
-      pareto = pareto || t.pointer == key || t.pointer.rfind(std::string(key) + "/", 0) == 0;
-    if (pareto) continue;
     FieldDoc c = t;
-    if (t.pointer == "/algorithm") c = search_fields().field("/algorithm");
-    if (t.pointer == "/objective") {
-      c = required(c);
-      c.default_text = "";
-    }
     if (t.pointer.rfind("/parameters", 0) == 0) {
       c.pointer = "/contenders/*" + t.pointer;
     }

@@ -96,6 +96,9 @@ void refine(const FieldDoc& f, json& s) {
     add_rule(s, {{"if", member_is("aggregate", "cvar")}, {"then", {{"properties", {{"alpha", {{"exclusiveMaximum", 1}}}}}}}});
   }
   if (p == "/constraints/*") s["oneOf"] = {{{"required", {"max"}}}, {{"required", {"min"}}}};
+  // One objective (NLopt) or several (pagmo2), never both nor neither: tune's and compare's root.
+  if (p.empty() && s["properties"].contains("objectives"))
+    add_rule(s, {{"oneOf", {{{"required", {"objective"}}}, {{"required", {"objectives"}}}}}});
   if (p.empty() && s["properties"].contains("scenario_file")) s["not"] = {{"required", {"scenario", "scenario_file"}}};
   const bool box = p == "/box/*" || p == "/robust/falsify/box/*";
   if (box || p == "/parameters/*" || p == "/contenders/*/parameters/*")  // a log scale needs low > 0

@@ -223,7 +223,7 @@ void read_pareto(const spec::Object& o, TuneSpec& spec) {
     const std::string& name = spec::string(*a, "/algorithm");
     if (!pareto_algorithm_by_name(name, p.algorithm))
       throw SpecError("/algorithm", "unknown multi-objective algorithm \"" + name +
-                                        "\"; with \"objectives\" it is one of nsga2, moead, nspso (pagmo2)");
+                                        "\"; with \"objectives\" it is one of nsga2, moead, nspso (pagmo2) or random (the baseline)");
   }
   if (const json* v = o.find("population")) p.population = static_cast<int>(fields.integer(*v, "/population"));
   const json* generations = o.find("generations");

@@ -272,6 +272,12 @@ JobOutcome run_optimizer_job(const JobRecord& job, JobStore& store, JobControl& 
       store.append_history(id, {{row, compare_history_row(spec, i, rec)}}, done);
       ++row;
     };
+    // With "objectives" (each contender a Pareto tuning) the same, from its Pareto records.
+    o.on_pareto_evaluation = [&store, &spec, &row, &done, per_contender, id = job.id](std::size_t i, const ParetoRecord& rec) {
+      done = static_cast<long long>(i) * per_contender + rec.evaluation + 1;
+      store.append_history(id, {{row, compare_history_row(spec, i, rec)}}, done);
+      ++row;
+    };
     const CompareResult r = compare(spec, o);
     if (!r.cancelled) done = per_contender * static_cast<long long>(spec.contenders.size());
     store_history(store, job.id, compare_history_csv(r), done);

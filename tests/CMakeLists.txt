@@ -197,7 +197,7 @@ add_test(NAME server_api_doc_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/serve
 set_tests_properties(server_api_doc_test PROPERTIES TIMEOUT 600)
 
 # The optimizer: NLopt engine, specs, tune and falsify (each links ftclab::optimizer).
-foreach(test optimizer_aggregate_test optimizer_compare_test optimizer_falsify_test optimizer_nlopt_names_test optimizer_pareto_test optimizer_robust_test optimizer_search_test optimizer_tune_spec_test optimizer_tune_test)
+foreach(test optimizer_aggregate_test optimizer_compare_test optimizer_compare_pareto_test optimizer_falsify_test optimizer_nlopt_names_test optimizer_pareto_test optimizer_robust_test optimizer_search_test optimizer_tune_spec_test optimizer_tune_test)
   add_executable(${test} ${test}.cpp)
   target_link_libraries(${test} PRIVATE ftclab::optimizer GTest::gtest_main)
   add_test(NAME ${test} COMMAND ${test})

@@ -100,6 +100,35 @@ TEST(Pareto, MoeadAndNspsoApproachTheZdt1Front) {
   }
 }
 
+TEST(Pareto, RandomSearchKeepsTheNonDominatedSetOfEverythingItDrew) {
+  const auto zdt1 = batch_of([](const auto& x) { return zdt(x, false); });
+  ParetoSettings s = settings(ParetoAlgorithm::random, 40, 30);
+  s.reference_point.clear();  // derived: the same as nsga2's from the same initial population
+  const ParetoResult r = pareto_search(unit_box(6), 2, 0, s, zdt1);
+  EXPECT_EQ(r.evaluations(), 40 * 31);
+  ASSERT_EQ(r.generations.size(), 31u);
+  // Its front is the non-dominated set of the whole history (an archive), in history order.
+  std::vector<std::vector<double>> all;
+  for (const ParetoRecord& rec : r.history) all.push_back(rec.value.objectives);
+  std::vector<long long> expected;
+  for (std::size_t i : non_dominated(all)) expected.push_back(static_cast<long long>(i));
+  EXPECT_EQ(r.front, expected);
+  EXPECT_NEAR(r.generations.back().hypervolume, hypervolume(all, r.reference_point), 1e-12);
+  for (std::size_t g = 1; g < r.generations.size(); ++g)
+    EXPECT_GE(r.generations[g].hypervolume, r.generations[g - 1].hypervolume);  // an archive never loses volume
+  // The draws are uniform in the cube and counter-based: the same again, other points than NSGA-II's after generation 0.
+  ParetoSettings n = s;
+  n.algorithm = ParetoAlgorithm::nsga2;
+  const ParetoResult nsga2 = pareto_search(unit_box(6), 2, 0, n, zdt1);
+  EXPECT_EQ(r.reference_point, nsga2.reference_point);
+  EXPECT_EQ(r.generations[0].hypervolume, nsga2.generations[0].hypervolume);
+  for (std::size_t i = 0; i < 40; ++i) EXPECT_EQ(r.history[i].values, nsga2.history[i].values);
+  EXPECT_NE(r.history[40].values, nsga2.history[40].values);
+  EXPECT_EQ(pareto_search(unit_box(6), 2, 0, s, zdt1).front, r.front);
+  // On ZDT1 a search beats blind draws at the same budget.
+  EXPECT_GT(nsga2.generations.back().hypervolume, r.generations.back().hypervolume);
+}
+
 TEST(Pareto, ConstrainedDominanceKeepsTheFrontFeasible) {
   // min (x0, x1) subject to x0 + x1 >= 1: the front is the segment x0 + x1 = 1,
   // hypervolume 1.21 - 0.5 w.r.t. (1.1, 1.1).
@@ -291,13 +320,16 @@ TEST(ParetoSpec, ErrorsNameTheirPaths) {
   json compare = synthetic_spec();
   compare.erase("controller");
   compare["contenders"] = json::parse(R"([{"controller": "aftc", "parameters": [{"name": "k1", "low": 0.1, "high": 1}]},
-                                          {"controller": "ctc", "parameters": [{"name": "kp", "low": 1, "high": 10}]}])");
+                                          {"controller": "ctc", "parameters": [{"name": "kp", "low": 0.1, "high": 10}]}])");
   compare.erase("parameters");
+  // compare takes "objectives" too (optimizer_compare_pareto_test), with the same errors.
+  EXPECT_TRUE(compare_from_json(compare).multi_objective());
+  compare["population"] = 10;
   try {
     compare_from_json(compare);
-    ADD_FAILURE() << "compare took objectives";
+    ADD_FAILURE() << "compare took population 10 for nsga2";
   } catch (const SpecError& e) {
-    EXPECT_EQ(e.path(), "/objectives");
+    EXPECT_EQ(e.path(), "/population");
   }
 }
 

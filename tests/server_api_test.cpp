@@ -1298,6 +1298,65 @@ TEST_F(Api, CompareJobs) {
   EXPECT_EQ(wait_finished(*c, b)["status"], "cancelled");
 }
 
+// A compare job with "objectives": each contender a Pareto tuning. The work
+// is contenders x population x (generations + 1) evaluations, progress runs
+// over all contenders, one history with a contender column and no gains,
+// the result with each front and the combined one; limits with paths; cancel.
+json small_pareto_compare(int generations) {
+  json t = small_pareto(generations);
+  t.erase("controller");
+  json params = t["parameters"];
+  t.erase("parameters");
+  t["contenders"] = {{{"controller", "aftc"}, {"parameters", params}},
+                     {{"controller", "pd"}, {"parameters", {{{"name", "kp"}, {"low", 100}, {"high", 3000}, {"scale", "log"}}}}}};
+  return t;
+}
+
+TEST_F(Api, ParetoCompareJobs) {
+  if (!server::kind_available(server::JobKind::compare)) GTEST_SKIP() << "built without the optimizer";
+  start();
+  int status = 0;
+  const json v = post_json(*c, "/api/v1/validate", {{"kind", "compare"}, {"spec", small_pareto_compare(2)}}, &status);
+  EXPECT_EQ(status, 200) << v.dump();
+  EXPECT_EQ(v["work"], (json{{"total", 48}, {"unit", "evaluations"}}));
+  const json e = post_json(*c, "/api/v1/validate", {{"kind", "compare"}, {"spec", small_pareto_compare(20000)}}, &status);
+  EXPECT_EQ(status, 400);
+  EXPECT_EQ(e["error"]["path"], "/spec/generations") << e.dump();
+  json bad = small_pareto_compare(2);
+  bad["contenders"][1]["parameters"][0]["name"] = "k1";
+  post_json(*c, "/api/v1/validate", {{"kind", "compare"}, {"spec", bad}}, &status);
+  EXPECT_EQ(status, 400);
+
+  const long long id = submit(*c, "compare", small_pareto_compare(2), "aftc vs pd fronts");
+  json done = wait_finished(*c, id);
+  ASSERT_EQ(done["status"], "succeeded") << done.dump();
+  EXPECT_EQ(done["progress"]["done"], 48);
+  EXPECT_EQ(done["progress"]["total"], 48);
+  const json result = get(path(id, "/result"));
+  ASSERT_EQ(result["contenders"].size(), 2u);
+  EXPECT_EQ(result["contenders"][1]["controller"], "pd");
+  ASSERT_GE(result["contenders"][0]["pareto"].size(), 1u);
+  EXPECT_EQ(result["contenders"][0]["pareto"][0]["validation"]["runs"], 8);
+  ASSERT_GE(result["combined"]["points"].size(), 1u);
+  for (const json& p : result["combined"]["points"])
+    EXPECT_TRUE(p["contender"] == "aftc" || p["contender"] == "pd") << p.dump();
+  EXPECT_EQ(result["combined"]["per_contender"].size(), 2u);
+  EXPECT_EQ(result["verdict"].size(), 2u);
+  const std::string h = c->Get(path(id, "/history.csv").c_str())->body;
+  EXPECT_EQ(h.substr(0, h.find('\n')),
+            "contender,evaluation,generation,objective0_max_error_after_settle,objective1_max_torque,success_rate,"
+            "feasible,violation,seconds");
+  EXPECT_EQ(lines(h), 49u);
+  EXPECT_NE(h.find("\npd,23,2,"), std::string::npos);
+
+  const long long a = submit(*c, "compare", small_pareto_compare(10000));
+  wait_running(a);
+  ASSERT_EQ(c->Post(path(a, "/cancel").c_str())->status, 202);
+  done = wait_finished(*c, a);
+  ASSERT_EQ(done["status"], "cancelled");
+  EXPECT_EQ(get(path(a, "/result"))["cancelled"], true);
+}
+
 TEST_F(Api, UnavailableKindsAreRefusedByName) {
   start();
   for (const char* kind : {"tune", "compare", "falsify"}) {

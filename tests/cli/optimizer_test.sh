@@ -237,5 +237,30 @@ check "compare: a bad contender exits 2" test $? -eq 2
 check "compare: its place is named" grep -q "invalid input: /contenders/1/parameters/0/name: " "$work/err.txt"
 check "compare: nothing written" test ! -e "$work/cbad"
 
+# compare with "objectives": two contenders' fronts on the same samples, the
+# combined front naming each point's contender; 1 and 2 threads agree.
+jq 'del(.objective, .algorithm, .max_evaluations) | .contenders |= .[0:2]
+    | .objectives = [{metric: "max_error_after_settle", aggregate: "mean"}, {metric: "control_energy", aggregate: "mean"}]
+    | .algorithm = "nsga2" | .population = 8 | .generations = 1 | .train_samples = 4 | .validation_samples = 6' \
+  "$examples/compare/paper-controllers.json" >"$work/pareto-compare.json"
+"$ftclab" compare "$work/pareto-compare.json" --threads 1 --out "$work/pc1" >"$work/compare.txt" 2>&1
+check "pareto compare exits 0 ($(tail -c 300 "$work/compare.txt"))" test $? -eq 0
+check "pareto compare: a front per contender" \
+  test "$(jq -c '[.contenders[] | [.controller, (.pareto | length > 0), .evaluations]]' "$work/pc1/result.json")" = '[["aftc",true,16],["ntsmc",true,16]]'
+check "pareto compare: the combined points name their contenders" \
+  test "$(jq '[.combined.points[] | select(.contender == "aftc" or .contender == "ntsmc")] | length' "$work/pc1/result.json")" \
+       -eq "$(jq '.combined.points | length' "$work/pc1/result.json")"
+check "pareto compare: the same validation samples" \
+  test "$(jq '[.contenders[].pareto[].validation.runs] | unique' -c "$work/pc1/result.json")" = '[6]'
+check "pareto compare: a Pareto history per contender" test "$(head -1 "$work/pc1/history-ntsmc.csv" | cut -d, -f1-2)" = "evaluation,generation"
+check "pareto compare: prints the fronts" grep -q '^  combined front: ' "$work/compare.txt"
+"$ftclab" compare "$work/pareto-compare.json" --threads 2 --quiet --out "$work/pc2" >/dev/null 2>&1
+check "pareto compare: 1 and 2 threads agree" \
+  cmp -s <(jq -S 'del(.wall_s) | .contenders |= map(del(.wall_s))' "$work/pc1/result.json") \
+         <(jq -S 'del(.wall_s) | .contenders |= map(del(.wall_s))' "$work/pc2/result.json")
+jq '.population = 10' "$work/pareto-compare.json" >"$work/bad-compare.json"
+"$ftclab" compare "$work/bad-compare.json" --out "$work/pcbad" --quiet >/dev/null 2>"$work/err.txt"
+check "pareto compare: names /population" grep -q "invalid input: /population: " "$work/err.txt"
+
 echo "$pass passed, $failures failed"
 test "$failures" -eq 0

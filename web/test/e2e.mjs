@@ -12,7 +12,7 @@ import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
 import { normaliseTrace, faultTimes, rowAt } from '../src/js/trace.js';
 import { scaleColor, SUCCESS_SCALE } from '../src/js/plots.js';
-import { paretoFixtureSpec } from './fixtures/pareto-fixture-spec.mjs';
+import { paretoFixtureSpec, paretoCompareFixtureSpec } from './fixtures/pareto-fixture-spec.mjs';
 import { compareEnergySpec } from './fixtures/compare-fixture-spec.mjs';
 import { subsetFixtureSpec, importanceFixtureSpec, sobolFixtureSpec } from './fixtures/reliability-fixture-spec.mjs';
 import { csvObjects } from '../src/js/csv.js';
@@ -788,6 +788,21 @@ try {
       await page.$eval('#plot-pareto', (e) => e.scrollIntoView({ block: 'start' }));
       await page.evaluate(() => window.scrollBy(0, -60));
       await shot(page, '05q-pareto-three-objectives', false);
+      // And all three together in a 3-D scatter: every evaluation faint or a violator, the front, the knee.
+      const p3 = await page.evaluate(() => {
+        const gd = document.getElementById('plot-pareto-3d');
+        if (!gd || !gd.data) return null;
+        const by = (n) => gd.data.find((t) => t.name === n);
+        return { types: [...new Set(gd.data.map((t) => t.type))], front: by('front on training')?.z.length, valid: by('front on validation')?.z.length,
+          all: by('every evaluation (training)')?.z.length, bad: by('violates a constraint')?.z.length, knee: by('knee (suggested)')?.z.length,
+          z: gd.layout.scene?.zaxis?.title?.text, canvas: !!gd.querySelector('canvas') };
+      });
+      check(p3 && p3.types.join() === 'scatter3d' && p3.front === result.pareto.length && p3.valid === result.pareto.length &&
+        p3.all + p3.bad === result.evaluations && p3.knee === 1 && /torque_variation \[N m\]/.test(p3.z) && p3.canvas,
+      'three objectives: a 3-D scatter of every evaluation, the front on training and validation, and the knee', JSON.stringify(p3));
+      await page.$eval('#plot-pareto-3d', (e) => e.scrollIntoView({ block: 'start' }));
+      await page.evaluate(() => window.scrollBy(0, -60));
+      await shot(page, '05q-pareto-3d', false);
     }
   }
 
@@ -942,6 +957,41 @@ try {
       'the compare view warns where tuning lowered a success rate while the objective improved (pd, not aftc)', JSON.stringify(warned));
     await page.evaluate(() => { document.querySelector('[data-role=tuning-warnings]').scrollIntoView(); window.scrollBy(0, -60); });
     await shot(page, '05a-compare-warning', false);
+
+    // A compare with "objectives": every contender's front on one plot, coloured by contender, the combined front ringed.
+    const pc = paretoCompareFixtureSpec(JSON.parse(fs.readFileSync(path.join(here, '..', '..', 'examples', 'compare', 'paper-controllers.json'), 'utf8')),
+      JSON.parse(fs.readFileSync(path.join(here, '..', '..', 'examples', 'tune', 'aftc_pareto.json'), 'utf8')));
+    const pr = await (await fetch(`${server.url}/api/v1/jobs`, { method: 'POST', headers: { 'Content-Type': 'application/json' },
+      body: JSON.stringify({ kind: 'compare', name: 'e2e compare fronts', spec: pc }) })).json();
+    if (check(pr.id, 'a compare with objectives is accepted', JSON.stringify(pr))) {
+      await page.goto(`${server.url}/#/jobs`);
+      check(await waitJobInList(page, pr.id, 300000) === 'succeeded', 'the compare with objectives succeeded');
+      await page.goto(`${server.url}/#/job/${pr.id}`);
+      await waitReady(page, '.job-view');
+      const res = await (await fetch(`${server.url}/api/v1/jobs/${pr.id}/result`)).json();
+      const fronts = await page.evaluate(() => {
+        const gd = document.getElementById('plot-compare-pareto');
+        if (!gd || !gd.data) return null;
+        const by = (n) => gd.data.find((t) => t.name === n);
+        return { aftc: by('aftc front (training)')?.x.length, pd: by('pd front (training)')?.x.length,
+          colours: ['aftc', 'pd'].map((c) => by(`${c} front (training)`)?.marker?.color),
+          validation: ['aftc', 'pd'].map((c) => by(`${c} on validation (95% interval)`)?.error_y?.array?.length),
+          combined: by('combined front (training)')?.x.length, x: gd.layout.xaxis?.title?.text };
+      });
+      check(fronts && fronts.aftc === res.contenders[0].pareto.length && fronts.pd === res.contenders[1].pareto.length &&
+        fronts.colours[0] && fronts.colours[0] !== fronts.colours[1] && fronts.combined === res.combined.points.length &&
+        fronts.validation[0] === res.contenders[0].pareto.length && /max_error_after_settle \[rad\]/.test(fronts.x),
+      'the compare view draws both fronts, one colour each, with validation intervals and the combined front ringed', JSON.stringify(fronts));
+      await checkHeadline(page, '.pareto-compare-view', [/^Combined front of 2 contenders on the same training samples: \d+ points, aftc \d+ \(hypervolume/], 'the compare fronts view');
+      const perContender = await page.$$eval('.pareto-compare-view table.fronts tbody tr', (rows) => rows.map((r) => r.children[0].textContent));
+      check(perContender.join() === 'aftc,pd', 'the compare fronts view has a row per contender', JSON.stringify(perContender));
+      const combinedRows = await page.$$eval('.pareto-compare-view table.combined tbody tr', (rows) => rows.map((r) => r.children[0].textContent));
+      check(combinedRows.length === res.combined.points.length && combinedRows.every((c) => c === 'aftc' || c === 'pd'),
+        'the combined front table names each point\'s contender', JSON.stringify(combinedRows));
+      await page.$eval('#plot-compare-pareto', (e) => e.scrollIntoView({ block: 'start' }));
+      await page.evaluate(() => window.scrollBy(0, -60));
+      await shot(page, '05a-compare-pareto', false);
+    }
   }
 
   // 5b. A worst-case search's view (real server only: the mock has no falsify job),

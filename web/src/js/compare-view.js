@@ -11,6 +11,7 @@ import { csvObjects, cellNumber } from './csv.js';
 import { links } from './api.js';
 import { downloads, linkDownload } from './download.js';
 import { openInSubmit, campaignOfContenders } from './handoff.js';
+import { paretoCompareView } from './pareto-compare.js';
 
 // history.csv of a compare job: contender,evaluation,objective,feasible,success_rate,seconds.
 export function compareHistory(csvText) {
@@ -55,6 +56,7 @@ export function gainRows(result) {
 const success = (f) => (f ? `${pct(f.success_rate)}${Number.isFinite(f.success_lower_95) ? ` (≥ ${pct(f.success_lower_95)})` : ''}` : '–');
 
 export function compareView(job, result, csvText) {
+  if (result.combined) return paretoCompareView(job, result);  // with "objectives": the fronts
   const plots = [];
   const contenders = result.contenders || [];
   const names = contenders.map((c) => c.controller);

@@ -1,5 +1,6 @@
-// A multi-objective tuning run (result.json with `pareto`, issue 31): the
-// front on training and on validation beside every evaluation, the knee, a
+// A multi-objective tuning run (result.json with `pareto`): the front on
+// training and on validation beside every evaluation (one plot per objective
+// pair, and for three objectives a 3-D scatter of all three), the knee, a
 // point's gains and validation figures with "use these gains", and the
 // hypervolume per generation.
 import { h, table, section, verdictLine } from './dom.js';
@@ -58,9 +59,36 @@ export function frontPoints(result) {
 const historyColumns = (rows) => (rows.length ? Object.keys(rows[0]).filter((c) => c !== 'bad') : []);
 
 // A log axis when the values are positive and span more than a decade.
-function axisType(values) {
+export function axisType(values) {
   const v = values.filter(Number.isFinite);
   return v.length > 1 && Math.min(...v) > 0 && Math.max(...v) / Math.min(...v) > 10 ? 'log' : 'linear';
+}
+
+// The objective pairs drawn side by side: the one pair, or all three pairs of three objectives.
+export const objectivePairs = (n) => (n === 3 ? [[0, 1], [0, 2], [1, 2]] : [[0, 1]]);
+
+// Three objectives in one 3-D scatter (the pairs above show the intervals):
+// every evaluation faint, the violators as red crosses, the front on
+// training and on validation, the knee; a click picks a front point as in 2-D.
+export function traces3d(rows, cols, front) {
+  const feasible = rows.filter((r) => !r.bad), bad = rows.filter((r) => r.bad);
+  const at = (list, k) => list.map((r) => r[cols[k]]);
+  const xyz = (list, key) => ({ x: list.map((p) => p[key][0]), y: list.map((p) => p[key][1]), z: list.map((p) => p[key][2]) });
+  const hover = (what) => `${what}<br>%{x:.4g}, %{y:.4g}, %{z:.4g}<extra></extra>`;
+  const knee = front.filter((p) => p.knee);
+  return [
+    { type: 'scatter3d', mode: 'markers', name: 'every evaluation (training)', x: at(feasible, 0), y: at(feasible, 1), z: at(feasible, 2),
+      marker: { size: 3, color: FAINT }, text: feasible.map((r) => `evaluation ${r.evaluation}`), hovertemplate: hover('%{text}') },
+    { type: 'scatter3d', mode: 'markers', name: 'violates a constraint', x: at(bad, 0), y: at(bad, 1), z: at(bad, 2),
+      marker: { size: 3, symbol: 'x', color: VIOLATES }, text: bad.map((r) => `evaluation ${r.evaluation}: violates a constraint`), hovertemplate: hover('%{text}') },
+    { type: 'scatter3d', mode: 'markers', name: 'front on training', ...xyz(front, 'train'), customdata: front.map((p) => p.index),
+      marker: { size: 5, color: TRAIN, symbol: front.map((p) => (p.feasible ? 'circle' : 'circle-open')) },
+      hovertemplate: hover('front point %{customdata} on training (click for its gains)') },
+    { type: 'scatter3d', mode: 'markers', name: 'front on validation', ...xyz(front, 'validation'), customdata: front.map((p) => p.index),
+      marker: { size: 5, color: VALID, symbol: 'diamond' }, hovertemplate: hover('front point %{customdata} on validation (click for its gains)') },
+    { type: 'scatter3d', mode: 'markers', name: 'knee (suggested)', ...xyz(knee, 'train'), customdata: knee.map((p) => p.index),
+      marker: { size: 9, color: 'rgba(0,0,0,0)', symbol: 'circle-open', line: { color: KNEE, width: 3 } }, hovertemplate: hover('knee: front point %{customdata}') },
+  ];
 }
 
 // The traces of one objective pair (a, b) on axes (xa, ya): every evaluation
@@ -176,7 +204,7 @@ export function paretoView(job, result, csvText) {
     linkDownload('history.csv', links.historyCsv(job.id), `tune-${job.id}-history.csv`)));
 
   // The front: one plot for two objectives, the three pairs side by side for three.
-  const pairs = objectives.length === 3 ? [[0, 1], [0, 2], [1, 2]] : [[0, 1]];
+  const pairs = objectivePairs(objectives.length);
   const details = h('div.card', { 'data-role': 'pareto-details-box' }, h('p.muted', 'Click a front point (blue: training, orange: validation) for its gains and validation figures.'));
   {
     const { el, box } = plotBox('plot-pareto', `Pareto front: training and validation (${val.samples ?? '?'} samples), every evaluation faint`, pairs.length > 1 ? 420 : 460);
@@ -198,6 +226,21 @@ export function paretoView(job, result, csvText) {
       });
     });
     wrap.append(box, details);
+  }
+  if (objectives.length === 3) {
+    const { el, box } = plotBox('plot-pareto-3d', 'The three objectives together (drag to turn; the intervals are in the pairs above)', 520);
+    const all = (k) => [...rows.map((r) => r[cols[k]]), ...front.flatMap((p) => [p.train[k], p.validation[k]])];
+    const axis = (k) => ({ title: { text: aggregateName(objectives[k], true) }, type: axisType(all(k)), exponentformat: 'power' });
+    plots.push(async () => {
+      await render(el, traces3d(rows, cols, front), { margin: { l: 0, r: 0, t: 30, b: 0 }, legend: { orientation: 'h', x: 0, y: 0 },
+        scene: { xaxis: axis(0), yaxis: axis(1), zaxis: axis(2) } });
+      el.on('plotly_click', (ev) => {
+        const pt = ev.points.find((q) => Number.isInteger(q.customdata));
+        if (pt) details.replaceChildren(pointDetails(result, objectives, params, front[pt.customdata]));
+      });
+    });
+    // Beside the pairs, before the details card.
+    details.before(box);
   }
 
   // Every front point, for reading and for picking without the plot.

@@ -61,3 +61,19 @@ test('aggregateName with units', () => {
   assert.equal(aggregateName({ metric: 'b_hat_final', aggregate: 'mean' }, true), 'mean of b_hat_final');
   assert.equal(metricUnit('success'), '');
 });
+
+// Three objectives: the 3-D scatter's traces from the real CLI's three-objective fixture.
+test('traces3d: every evaluation faint or a violator, the front on training and validation, one knee', async () => {
+  const { traces3d } = await import('../../src/js/pareto-view.js');
+  const r3 = JSON.parse(fs.readFileSync(path.join(fx, 'tune-pareto3-result.json'), 'utf8'));
+  const csv3 = fs.readFileSync(path.join(fx, 'tune-pareto3-history.csv'), 'utf8');
+  const rows = paretoRows(r3, csv3), cols = objectiveColumns(r3), front = frontPoints(r3);
+  const t = traces3d(rows, cols, front);
+  const by = (n) => t.find((x) => x.name === n);
+  assert.ok(t.every((x) => x.type === 'scatter3d'));
+  assert.equal(by('every evaluation (training)').z.length + by('violates a constraint').z.length, r3.evaluations);
+  assert.equal(by('violates a constraint').x.length, r3.history.filter((h) => !h.feasible).length);
+  assert.deepEqual(by('front on training').z, front.map((p) => p.train[2]));
+  assert.deepEqual(by('front on validation').x, front.map((p) => p.validation[0]));
+  assert.equal(by('knee (suggested)').x.length, r3.knee ? 1 : 0);
+});

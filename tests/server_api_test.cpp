@@ -1228,9 +1228,8 @@ TEST_F(Api, TuneCancelInterruptAndRetry) {
   EXPECT_EQ(done["attempts"], 2);
 }
 
-// A compare job: small_tune's campaign with two contenders.
-json small_compare(long long evaluations) {
-  json t = small_tune(evaluations);
+// A compare spec from a tune spec: aftc on its parameters and pd on kp.
+json with_two_contenders(json t) {
   t.erase("controller");
   json params = t["parameters"];
   t.erase("parameters");
@@ -1238,6 +1237,9 @@ json small_compare(long long evaluations) {
                      {{"controller", "pd"}, {"parameters", {{{"name", "kp"}, {"low", 100}, {"high", 3000}, {"scale", "log"}}}}}};
   return t;
 }
+
+// A compare job: small_tune's campaign with two contenders.
+json small_compare(long long evaluations) { return with_two_contenders(small_tune(evaluations)); }
 
 // A compare job: progress over all contenders, one history with a contender
 // column, the result with both contenders and their pairs; limits and paths;
@@ -1302,15 +1304,7 @@ TEST_F(Api, CompareJobs) {
 // is contenders x population x (generations + 1) evaluations, progress runs
 // over all contenders, one history with a contender column and no gains,
 // the result with each front and the combined one; limits with paths; cancel.
-json small_pareto_compare(int generations) {
-  json t = small_pareto(generations);
-  t.erase("controller");
-  json params = t["parameters"];
-  t.erase("parameters");
-  t["contenders"] = {{{"controller", "aftc"}, {"parameters", params}},
-                     {{"controller", "pd"}, {"parameters", {{{"name", "kp"}, {"low", 100}, {"high", 3000}, {"scale", "log"}}}}}};
-  return t;
-}
+json small_pareto_compare(int generations) { return with_two_contenders(small_pareto(generations)); }
 
 TEST_F(Api, ParetoCompareJobs) {
   if (!server::kind_available(server::JobKind::compare)) GTEST_SKIP() << "built without the optimizer";

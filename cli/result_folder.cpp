@@ -64,6 +64,15 @@ std::string compare_history_from_tune_csvs(const std::vector<std::pair<std::stri
         if (header[i] == name) return static_cast<int>(i);
       return -1;
     };
+    if (columns.empty() && index("generation") >= 0) {
+      // Pareto histories (compare with "objectives"): every column but the gains, as the service's history.
+      columns = {"evaluation", "generation"};
+      bool after_gains = false;
+      for (const std::string& c : header) {
+        after_gains = after_gains || c.rfind("objective", 0) == 0;
+        if (after_gains) columns.push_back(c);
+      }
+    }
     if (columns.empty()) {
       columns = {"evaluation"};
       if (index("round") >= 0) columns.push_back("round");

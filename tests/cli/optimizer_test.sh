@@ -258,6 +258,9 @@ check "pareto compare: prints the fronts" grep -q '^  combined front: ' "$work/c
 check "pareto compare: 1 and 2 threads agree" \
   cmp -s <(jq -S 'del(.wall_s) | .contenders |= map(del(.wall_s))' "$work/pc1/result.json") \
          <(jq -S 'del(.wall_s) | .contenders |= map(del(.wall_s))' "$work/pc2/result.json")
+"$ftclab" report "$work/pc1" --out "$work/pc1.html" >/dev/null 2>&1
+check "pareto compare: the report's history has the service's Pareto columns" \
+  grep -q 'contender,evaluation,generation,objective0_max_error_after_settle,objective1_control_energy,constraint0_max_torque,success_rate,feasible,violation,seconds' "$work/pc1.html"
 jq '.population = 10' "$work/pareto-compare.json" >"$work/bad-compare.json"
 "$ftclab" compare "$work/bad-compare.json" --out "$work/pcbad" --quiet >/dev/null 2>"$work/err.txt"
 check "pareto compare: names /population" grep -q "invalid input: /population: " "$work/err.txt"

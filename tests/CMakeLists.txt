@@ -210,7 +210,7 @@ if(NOT (FTCLAB_SANITIZE AND server_api_doc_test IN_LIST FTCLAB_RELEASE_ONLY_TEST
 endif()
 
 # The optimizer: NLopt engine, specs, tune and falsify (each links ftclab::optimizer).
-foreach(test optimizer_aggregate_test optimizer_compare_test optimizer_falsify_test optimizer_nlopt_names_test optimizer_pareto_test optimizer_robust_test optimizer_search_test optimizer_tune_spec_test optimizer_tune_test)
+foreach(test optimizer_aggregate_test optimizer_compare_test optimizer_compare_pareto_test optimizer_falsify_test optimizer_nlopt_names_test optimizer_pareto_test optimizer_robust_test optimizer_search_test optimizer_tune_spec_test optimizer_tune_test)
   add_executable(${test} ${test}.cpp)
   target_link_libraries(${test} PRIVATE ftclab::optimizer GTest::gtest_main)
   add_test(NAME ${test} COMMAND ${test})

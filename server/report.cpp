@@ -35,7 +35,41 @@ int report_every(const Scenario& s) {
   return static_cast<int>((steps + kReportTraceRows - 3) / (kReportTraceRows - 2));
 }
 
-std::string trace_key(long long sample, const std::string& controller) { return std::to_string(sample) + "|" + controller; }
+std::string trace_key(const std::string& sample, const std::string& controller) { return sample + "|" + controller; }
+std::string trace_key(long long sample, const std::string& controller) { return trace_key(std::to_string(sample), controller); }
+
+// A falsify report's runs of its worst cases (the search's, random sampling's):
+// each the spec's scenario with the case's box values, as the page's "Simulate
+// the worst case" submits it, run as that simulate job's replay would be.
+void add_case_traces(ReportInputs& in, const Limits& limits, ReplayCache& cache) {
+  const json& result = in.result;
+  const json& spec = result.value("spec", json::object());
+  if (!spec.contains("scenario") || !spec.contains("box")) return;
+  const json none = json::object();
+  const json& random = result.contains("random_sampling") ? result.at("random_sampling") : none;
+  const std::pair<const char*, const json&> cases[] = {{kReportSearchWorst, result.contains("worst") ? result.at("worst") : none},
+                                                       {kReportRandomWorst, random.contains("worst") ? random.at("worst") : none}};
+  for (const auto& [name, c] : cases) {
+    if (!c.value("found", false)) continue;
+    try {
+      json scenario = spec.at("scenario");
+      for (const json& b : spec.at("box")) {
+        const std::string path = b.at("path").get<std::string>();
+        scenario[json::json_pointer(path)] = c.at("values").at(path);
+      }
+      JobRecord run;
+      run.kind = JobKind::simulate;
+      run.spec = scenario.dump();
+      json trace = replay_trace(run, 0, "", report_every(scenario_from_json(scenario)), limits, cache);
+      trace["values"] = c.at("values");
+      in.traces[trace_key(name, "")] = std::move(trace);
+    } catch (const ApiError& e) {
+      in.omitted[std::string("case ") + name] = e.message();
+    } catch (const std::exception& e) {
+      in.omitted[std::string("case ") + name] = e.what();
+    }
+  }
+}
 
 }  // namespace
 
@@ -49,6 +83,10 @@ std::string report_template_path(const std::string& web_dir) {
 void add_report_traces(ReportInputs& in, const JobRecord& job, const Limits& limits, ReplayCache& cache) {
   std::vector<std::pair<long long, std::string>> wanted;
   int every = 0;
+  if (job.kind == JobKind::falsify) {
+    add_case_traces(in, limits, cache);
+    return;
+  }
   if (job.kind == JobKind::simulate) {
     every = report_every(scenario_from_json(json::parse(job.spec)));
     wanted.emplace_back(0, "");

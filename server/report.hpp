@@ -23,7 +23,7 @@ struct ReportInputs {
   nlohmann::json result;  // the result document (summary.json, result.json, {"metrics"})
   std::optional<std::string> samples_csv;  // montecarlo
   std::optional<std::string> history_csv;  // tune, compare, falsify: the service's history.csv
-  nlohmann::json traces = nlohmann::json::object();   // "sample|controller" -> trace document (replay_trace)
+  nlohmann::json traces = nlohmann::json::object();   // "sample|controller" (a falsify job's: "case|") -> trace document (replay_trace)
   nlohmann::json omitted = nlohmann::json::object();  // document name -> why the report does not hold it
   std::string from;  // where the documents came from, said in the report ("folder ftclab-mc")
 };
@@ -31,8 +31,11 @@ struct ReportInputs {
 // Replays a report holds: per controller of a campaign, its first worst
 // samples (the worst-samples table's first rows), each with at most
 // kReportTraceRows rows (record_every raised to fit; the dynamics do not
-// depend on it). A simulate job's run is its sample 0.
+// depend on it). A simulate job's run is its sample 0; a falsify job's are
+// its two worst cases, under these names (traces "worst|", "random_worst|").
 inline constexpr int kReportReplaysPerController = 3;
+inline constexpr const char* kReportSearchWorst = "worst";
+inline constexpr const char* kReportRandomWorst = "random_worst";
 inline constexpr long long kReportTraceRows = 1500;
 // A CSV larger than this is left out of the report (said in it): a file for
 // e-mail, not an archive.

@@ -250,7 +250,8 @@ async function checkLiveGrowth(page, kind, spec, unit, what) {
   const live = () => page.evaluate(() => {
     const p = document.querySelector('[data-role=live-progress]'), gd = document.getElementById('plot-live');
     if (!p || !gd || !gd.data) return null;
-    return { status: p.dataset.status, points: Number(p.dataset.points), drawn: Math.max(0, ...gd.data.map((t) => (t.x || []).length)) };
+    return { status: p.dataset.status, points: Number(p.dataset.points), drawn: Math.max(0, ...gd.data.map((t) => (t.x || []).length)),
+      parsed: Number(p.dataset.parsed), reads: Number(p.dataset.reads) };
   });
   const grown = (min) => page.waitForFunction((n) => {
     const p = document.querySelector('[data-role=live-progress]'), gd = document.getElementById('plot-live');
@@ -260,6 +261,8 @@ async function checkLiveGrowth(page, kind, spec, unit, what) {
   check(first && first.status === 'running' && first.drawn >= 2, `${kind}: the live history shows ≥ 2 points while the job runs`, JSON.stringify(first));
   const second = first && (await grown(first.points + 1)) ? await live() : null;
   check(second && second.status === 'running' && second.points > first.points, `${kind}: the live history grows (${first?.points} → ${second?.points} ${what})`, JSON.stringify(second));
+  // Each read parses only the rows it has not seen (growing-csv.js): the last read parsed fewer rows than it drew.
+  check(second && second.reads >= 2 && second.parsed < second.points, `${kind}: a read parses only the new rows`, JSON.stringify(second));
   const rate = await page.textContent('[data-role=job-rate]').catch(() => '');
   check(new RegExp(`^rate [\\d.e+-]+ ${unit}/s · ETA`).test(rate), `${kind}: the rate is in ${unit}/s`, rate);
   await shot(page, `05c-live-${kind}`, false);
@@ -326,6 +329,27 @@ try {
   });
   context.setDefaultTimeout(DEADLINE_MS);  // every wait without its own deadline (playwright's default is 30 s)
   context.setDefaultNavigationTimeout(DEADLINE_MS);
+  // Every hover the page draws, recorded as plotly receives it: none may use plotly's
+  // own number formats (%{y:.4g}), only labels the page formatted (num() and the unit).
+  const plotlyFormats = [];
+  await context.exposeFunction('ftclabPlotlyFormat', (f) => { plotlyFormats.push(f); });
+  await context.addInitScript(() => {
+    let plotly;
+    Object.defineProperty(window, 'Plotly', {
+      configurable: true,
+      get: () => plotly,
+      set: (p) => {
+        plotly = p;
+        const react = p.react.bind(p);
+        p.react = (gd, traces, ...rest) => {
+          for (const t of traces || []) {
+            if (typeof t.hovertemplate === 'string' && /%\{[^}]*:[^}]*\}/.test(t.hovertemplate)) window.ftclabPlotlyFormat(`${gd.id}: ${t.hovertemplate}`);
+          }
+          return react(gd, traces, ...rest);
+        };
+      },
+    });
+  });
   const page = context.pages()[0] || await context.newPage();
   page.on('pageerror', (e) => pageErrors.push(String(e)));
   const notFound = [];
@@ -1038,6 +1062,17 @@ try {
     const agree = verdicts.filter((v) => /agrees/.test(v) && !/disagrees/.test(v)).length;
     await checkHeadline(page, '.repro-view', [new RegExp(`^${agree} of 9 runs agree with the source's claims \\(‘error within 0\\.01 rad’`)], 'the reproduction view');
   }
+  // Every disagreement says why; NTSMC under fault 1 with the reason docs/reproduction.md measured.
+  {
+    const why = await page.$$eval('table.repro td.cell', (cs) => cs.map((c) => ({ cell: `${c.dataset.scenario}/${c.dataset.controller}`,
+      disagrees: /disagrees/.test(c.querySelector('.verdict')?.textContent || ''), why: c.querySelector('[data-role=disagreement]')?.textContent || '' })));
+    check(why.every((c) => c.disagrees === (c.why !== '')), 'a reason is shown under every disagreement, and only there', JSON.stringify(why.filter((c) => c.disagrees || c.why)));
+    const ntsmc = why.find((c) => c.cell === 'fault1/ntsmc');
+    if (ntsmc?.disagrees) {
+      check(/source reports instability.*exact model/.test(ntsmc.why), 'NTSMC\'s fault-1 disagreement shows its reason', ntsmc.why);
+      check(/disagree: .*fault1\/ntsmc \(the source reports instability/.test(await page.textContent('.repro-view [data-role=headline]')), 'the headline gives the reason too');
+    }
+  }
   await shot(page, '06-reproduction');
   await page.click('table.repro td.cell[data-scenario=fault2][data-controller=aftc] [data-role=run-plots]');
   await waitReady(page, '.job-view');
@@ -1199,6 +1234,21 @@ try {
   }
   const tuned = await page.evaluate(async () => (await (await fetch('/api/v1/jobs?kind=tune&limit=1')).json()).jobs[0]);
   check(tuned && tuned.name === 'first run: tune AFTC' && tuned.progress.total === 20, 'the tune start runs on a small budget', JSON.stringify(tuned?.progress));
+  // The demo succeeds: the tuned gains improve on validation, significantly, with every constraint holding with 95% confidence.
+  if (!useMock && tuned) {
+    const st = await waitJobInList(page, tuned.id, DEADLINE_MS);
+    const r = st === 'succeeded' ? await (await fetch(`${server.url}/api/v1/jobs/${tuned.id}/result`)).json() : null;
+    const cons = r?.best?.validation?.constraints || [];
+    check(r && r.improvement?.improved_on_validation === true && r.improvement.significant === true && r.improvement.validation > 0,
+      'the tune start improves AFTC on its validation samples', JSON.stringify(r?.improvement ?? st));
+    check(cons.length > 0 && cons.every((c) => c.holds_with_confidence === true), 'the tune start keeps its torque constraint with 95% confidence on validation',
+      JSON.stringify(cons.map((c) => ({ value: c.value, upper_95: c.upper_95, holds: c.holds_with_confidence }))));
+    await page.goto(`${server.url}/#/job/${tuned.id}`);
+    await waitReady(page, '.job-view');
+    const headline = (await page.textContent('.job-view [data-role=headline]')) || '';
+    check(/^Tuning aftc improves .* every constraint holds with 95% confidence/.test(headline), 'the tune start\'s view says the improvement holds', headline);
+    await shot(page, '08-first-run-tune');
+  }
 
   // 9. API errors are shown, not swallowed.
   await page.goto(`${server.url}/#/job/999999`);
@@ -1208,6 +1258,9 @@ try {
   await page.waitForSelector('.sample-view[data-state]');
   check(/HTTP 4\d\d/.test(await page.textContent('.sample-view')), 'a bad replay shows the API\'s error', await page.textContent('.sample-view'));
 
+  // The Pareto view's plots (plot-pareto, plot-hypervolume) have their own hovers.
+  const formats = plotlyFormats.filter((f) => !/^plot-(pareto|hypervolume)/.test(f));
+  check(formats.length === 0, 'every plot hover is in the page\'s number rule with its unit (no plotly number format)', [...new Set(formats)].slice(0, 8).join(' | '));
   check(pageErrors.length === 0, 'no uncaught error in the page', pageErrors.join('\n'));
 } catch (e) {
   checks.failed++;

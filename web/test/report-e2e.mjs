@@ -4,9 +4,12 @@
 // recorded. A request for anything but the file itself (or the blob: and
 // data: URLs the page makes) fails the test, and so does a request the
 // report's Content-Security-Policy refused (it would have left the file).
-// Checked: the verdict sentence with the requirement's numbers, plots drawn,
-// the spec, a replay the file holds and one it does not, downloads as blobs,
-// and a string holding </script> that stays text.
+// Also a falsify run, a comparison and one simulation. Checked: the verdict
+// sentence with the requirement's numbers, plots drawn, the spec, a replay
+// the file holds and one it does not, the falsify worst cases' runs held in
+// the file, downloads as blobs, and a string holding </script> that stays
+// text. The tuning run is the page's one-click tune start, which must
+// improve with its constraint holding.
 //   node test/report-e2e.mjs --ftclab build/cli/ftclab --web build/web/dist --examples examples --out build/web/report-e2e
 // Screenshots of each report in --out. Exit 0 passed, 1 failed.
 import { spawnSync } from 'node:child_process';
@@ -15,6 +18,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
 import { chromium } from 'playwright-core';
+import { tuneStart } from '../src/js/first-run-specs.js';
 
 const DEADLINE_MS = 180000;  // bounds a failure only: every wait is for a state
 const arg = (n, d) => { const i = process.argv.indexOf(n); return i > 0 && process.argv[i + 1] ? process.argv[i + 1] : d; };
@@ -54,13 +58,35 @@ run(['mc', path.join(examples, 'mc', 'paper-robustness.json'), '--samples', '24'
   summary.note = HOSTILE;  // shown in the raw result JSON
   fs.writeFileSync(f, JSON.stringify(summary, null, 2));
 }
+// The tuning run is the page's one-click tune start (first-run-specs.js), run by the CLI: it must succeed.
 const tuneDir = path.join(outDir, 'tuning');
-run(['tune', path.join(examples, 'tune', 'aftc-paper.json'), '--max-evaluations', '8', '--train-samples', '8',
-  '--validation-samples', '16', '--quiet', '--out', tuneDir]);
+{
+  const example = JSON.parse(fs.readFileSync(path.join(examples, 'tune', 'aftc-paper.json'), 'utf8'));
+  delete example.$schema;
+  fs.writeFileSync(path.join(outDir, 'tune-start.json'), JSON.stringify(tuneStart(example), null, 2));
+}
+run(['tune', path.join(outDir, 'tune-start.json'), '--quiet', '--out', tuneDir]);
+{
+  const r = JSON.parse(fs.readFileSync(path.join(tuneDir, 'result.json'), 'utf8'));
+  const cons = r.best.validation?.constraints || [];
+  check(r.improvement.improved_on_validation === true && r.improvement.significant === true && r.improvement.validation > 0,
+    'the one-click tune start improves AFTC on validation (ftclab tune)', JSON.stringify(r.improvement.verdict));
+  check(cons.length > 0 && cons.every((c) => c.holds_with_confidence), 'the one-click tune start keeps its torque constraint with 95% confidence (ftclab tune)',
+    JSON.stringify(cons.map((c) => [c.value, c.upper_95])));
+}
+
+const falsifyDir = path.join(outDir, 'falsify');
+run(['falsify', path.join(examples, 'falsify', 'aftc-faults.json'), '--max-evaluations', '8', '--quiet', '--out', falsifyDir]);
+const compareDir = path.join(outDir, 'compare');
+run(['compare', path.join(examples, 'compare', 'paper-controllers.json'), '--max-evaluations', '3', '--train-samples', '4',
+  '--validation-samples', '8', '--quiet', '--out', compareDir]);
 
 const reports = [
   { name: 'campaign', dir: mcDir, plot: '#plot-ecdf', headline: /meets ‘error ≤ [0-9.]+ rad after [0-9.]+ s, no divergence’ in [0-9.]+% of \d+ runs/ },
-  { name: 'tuning', dir: tuneDir, plot: '#plot-objective', headline: /aftc: .*max_error_after_settle .*→.* on \d+ validation samples/ },
+  { name: 'tuning', dir: tuneDir, plot: '#plot-objective', headline: /^Tuning aftc improves cvar\(0\.9\) of max_error_after_settle \S+ rad → \S+ rad on 300 validation samples .*every constraint holds with 95% confidence/ },
+  { name: 'falsify', dir: falsifyDir, plot: '#plot-falsify', plots: 1, headline: /^Worst case of aftc in \d+ evaluations.*max_error_after_settle \S+ rad.*‘error ≤ [0-9.]+ rad after [0-9.]+ s, no divergence’/ },
+  { name: 'compare', dir: compareDir, plot: '#plot-compare-ecdf', headline: /^Ranking by success on ‘error ≤ [0-9.]+ rad after [0-9.]+ s, no divergence’ over 8 validation samples/ },
+  { name: 'simulate', dir: path.join(examples, 'paper', 'fault2.json'), plot: '#plot-errors', headline: /^aftc (meets|misses) ‘error ≤ [0-9.]+ rad after [0-9.]+ s, no divergence’ in this run: max error after settling .* rad/ },
 ];
 for (const r of reports) {
   r.file = path.join(outDir, `${r.name}-report.html`);
@@ -90,10 +116,12 @@ try {
     const headline = (await page.textContent('.job-view [data-role=headline]')) || '';
     check(r.headline.test(headline), `${r.name}: the verdict sentence states the requirement and the answer`, headline);
     check(await page.locator(`${r.plot} .main-svg`).count() > 0, `${r.name}: plot ${r.plot} is drawn`);
-    check(await page.locator('.job-view .js-plotly-plot').count() >= 2, `${r.name}: the view's plots are drawn`);
-    check(/"campaign"|"controllers"/.test(await page.textContent('[data-role=report-spec]')), `${r.name}: the spec is in the report`);
+    check(await page.locator('.job-view .js-plotly-plot').count() >= (r.plots ?? 2), `${r.name}: the view's plots are drawn`);
+    check(/"campaign"|"controllers"|"scenario"|"simulation"/.test(await page.textContent('[data-role=report-spec]')), `${r.name}: the spec is in the report`);
     const hrefs = await page.$$eval('.job-view a.download', (as) => as.map((a) => a.href));
-    check(hrefs.length > 0 && hrefs.every((h) => h.startsWith('blob:')), `${r.name}: downloads are blobs of the embedded documents`, hrefs.join(' '));
+    // A document the page assembles (a trace as CSV) becomes a blob when clicked: its link is the file's own '#' until then.
+    check(hrefs.some((h) => h.startsWith('blob:')) && hrefs.every((h) => h.startsWith('blob:') || h === `${fileUrl}#`),
+      `${r.name}: downloads are blobs of the embedded documents`, hrefs.join(' '));
     check(/ftclab report/.test(await page.title()), `${r.name}: the title names the report`, await page.title());
 
     if (r.name === 'campaign') {
@@ -115,6 +143,29 @@ try {
       check(await page.getAttribute('.sample-view', 'data-state') === 'ready', 'campaign: a held replay opens as the page\'s sample view');
       check(await page.locator('#plot-errors .main-svg').count() > 0, 'campaign: the replay\'s error plot is drawn');
       await page.screenshot({ path: path.join(outDir, 'campaign-replay.png'), fullPage: false });
+    } else if (r.name === 'falsify') {
+      // The worst cases' runs are in the file (server/report.cpp): their buttons open them, no job is submitted.
+      const result = JSON.parse(fs.readFileSync(path.join(falsifyDir, 'result.json'), 'utf8'));
+      check(await page.locator('[data-role=simulate-worst]').count() === 0, 'falsify: no button submits a simulate job');
+      await page.screenshot({ path: path.join(outDir, 'falsify-report.png'), fullPage: true });
+      for (const [name, c] of [['worst', result.worst], ['random_worst', result.random_sampling?.worst]]) {
+        if (!c?.found) continue;
+        const link = page.locator(`a[data-role=show-${name}]`);
+        if (!check(await link.count() === 1, `falsify: the report holds the run of ${name}`)) continue;
+        await link.click();
+        await page.waitForSelector('.sample-view[data-state]');
+        check(await page.getAttribute('.sample-view', 'data-state') === 'ready', `falsify: the run of ${name} opens as the page's simulation view`);
+        check(await page.locator('#plot-errors .main-svg').count() > 0, `falsify: the run of ${name} has its error plot`);
+        // The run is the case: its metric equals the one the search recorded (the same scenario, the same dynamics).
+        const shown = await page.textContent('.sample-view [data-role=headline]');
+        const doc = await page.evaluate((k) => JSON.parse(document.getElementById('ftclab-report-data').textContent).traces[`${k}|`], name);
+        check(doc && doc.metrics[result.metric] === c.value, `falsify: the run of ${name} reproduces the recorded case`,
+          `${doc?.metrics?.[result.metric]} vs ${c.value}`);
+        check(/‘error ≤ [0-9.]+ rad after [0-9.]+ s, no divergence’/.test(shown), `falsify: the run of ${name} states the requirement`, shown);
+        await page.screenshot({ path: path.join(outDir, `falsify-${name}-run.png`), fullPage: false });
+        await page.goBack();
+        await page.waitForSelector('.job-view[data-state]');
+      }
     } else {
       await page.screenshot({ path: path.join(outDir, `${r.name}-report.png`), fullPage: true });
     }

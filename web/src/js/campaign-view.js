@@ -7,7 +7,7 @@
 import { h, table, section, verdictLine } from './dom.js';
 import { campaignVerdict } from './verdict.js';
 import { num, pct, interval, duration, drawnValue, metricUnit, fieldUnit, withUnitLabel, quantity } from './format.js';
-import { plotBox, render, color, SUCCESS_SCALE, thresholdMark } from './plots.js';
+import { plotBox, render, color, SUCCESS_SCALE, thresholdMark, hoverValues, hoverShares, hoverColumns } from './plots.js';
 import { ecdf, robustnessMap, mapBins } from './stats.js';
 import { csvObjects, cellNumber } from './csv.js';
 import { links } from './api.js';
@@ -48,8 +48,8 @@ export function campaignView(job, summary, csvText, { onReplay }) {
     plots.push(() => render(el, [{
       type: 'bar', x: ctrls, y: rate, marker: { color: ctrls.map((c, k) => color(c, k)) },
       error_y: { type: 'data', symmetric: false, array: rate.map((r, k) => (ci[k][1] ?? r) - r), arrayminus: rate.map((r, k) => r - (ci[k][0] ?? r)), color: '#333' },
-      customdata: ci.map((c, k) => [c[0], c[1], C[ctrls[k]].successes, C[ctrls[k]].runs]),
-      hovertemplate: '%{x}: %{y:.1%} success<br>95%: [%{customdata[0]:.1%}, %{customdata[1]:.1%}]<br>%{customdata[2]} of %{customdata[3]} runs<extra></extra>',
+      customdata: ci.map((c, k) => [pct(rate[k]), interval(c), C[ctrls[k]].successes, C[ctrls[k]].runs]),
+      hovertemplate: '%{x}: %{customdata[0]} success<br>95%: %{customdata[1]}<br>%{customdata[2]} of %{customdata[3]} runs<extra></extra>',
     }], { yaxis: { range: [0, 1.05], tickformat: '.0%', title: { text: 'success rate' } }, showlegend: false }));
     const t = table(['controller', 'success', '95% interval', 'successes', 'runs', 'diverged', 'errors'],
       ctrls.map((c) => [c, pct(C[c].success_rate), interval(C[c].success_ci95), C[c].successes, C[c].runs, C[c].diverged, C[c].errors]));
@@ -72,8 +72,8 @@ export function campaignView(job, summary, csvText, { onReplay }) {
         const mine = rows.filter((r) => r.controller === c);
         const { x, y } = ecdf(mine.map((r) => cellNumber(r.max_error_after_settle)), mine.length);
         return { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: color(c, k) }, x, y, name: `${c} (${mine.length} runs)`,
-          text: x.map((v) => quantity(v, errUnit, 4)),
-          hovertemplate: `${c}<br>max error %{text}<br>P ≤ x: %{y:.3f}<extra></extra>` };
+          customdata: hoverColumns(hoverValues(x, errUnit), hoverValues(y, '', 3)),
+          hovertemplate: `${c}<br>max error %{customdata[0]}<br>P ≤ x: %{customdata[1]}<extra></extra>` };
       }), {
         xaxis: { type: 'log', title: { text: withUnitLabel('max_error_after_settle', errUnit) }, exponentformat: 'power' },
         yaxis: { range: [0, 1.02], title: { text: 'fraction of runs' } },
@@ -138,7 +138,7 @@ function robustnessSection(summary, ctrls, rows, plots) {
     const z = [], text = [];
     for (let k = 0; k < ny; k++) {
       z.push(map.bins.map((col) => col[k].rate));
-      text.push(map.bins.map((col) => `${col[k].successes}/${col[k].count}`));
+      text.push(map.bins.map((col) => `${pct(col[k].rate, 0)} (${col[k].successes}/${col[k].count})`));
     }
     // Empty bins: no colour (no rate), and a ✕ so they do not read as a gap in the plot.
     const empty = { x: [], y: [], at: [] };
@@ -151,7 +151,7 @@ function robustnessSection(summary, ctrls, rows, plots) {
     return render(el, [{
       type: 'heatmap', x: xs, y: ys, z, text, customdata, zmin: 0, zmax: 1, colorscale: SUCCESS_SCALE, xgap: 1, ygap: 1,
       colorbar: { title: { text: 'success' }, tickformat: '.0%' },
-      hovertemplate: '%{customdata}<br>success %{z:.0%} (%{text})<extra></extra>',
+      hovertemplate: '%{customdata}<br>success %{text}<extra></extra>',
     }, {
       type: 'scatter', mode: 'markers', name: 'no samples', x: empty.x, y: empty.y, showlegend: empty.x.length > 0,
       customdata: empty.at.map(([i, k]) => where(i, k)),
@@ -173,7 +173,8 @@ function sensitivitySection(summary, ctrls, plots) {
   const draw = () => render(el, ctrls.map((c, k) => ({
     type: 'bar', orientation: 'h', name: c, marker: { color: color(c, k) },
     y: paths, x: paths.map((p) => summary.controllers[c].sensitivity?.[p]?.[state.metric] ?? null),
-    hovertemplate: `${c}<br>%{y}<br>ρ_s = %{x:.3f}<extra></extra>`,
+    customdata: hoverValues(paths.map((p) => summary.controllers[c].sensitivity?.[p]?.[state.metric] ?? NaN), '', 3),
+    hovertemplate: `${c}<br>%{y}<br>ρ_s = %{customdata}<extra></extra>`,
   })), { barmode: 'group', xaxis: { range: [-1, 1], title: { text: `Spearman ρ with ${state.metric}` } }, yaxis: { automargin: true, autorange: 'reversed' }, margin: { l: 200, r: 16, t: 30, b: 50 } });
   plots.push(draw);
   if (!paths.length) return section('Sensitivity', h('p.muted', 'no sensitivity in this summary'));
@@ -188,7 +189,8 @@ function pairedSection(paired, plots) {
   const label = (p) => `${p.a} vs ${p.b}`;
   const part = (key, name, col) => ({
     type: 'bar', orientation: 'h', name, y: paired.map(label), x: paired.map((p) => p.max_error_after_settle[key]), marker: { color: col },
-    hovertemplate: `%{y}: ${name} %{x:.1%}<extra></extra>`,
+    customdata: hoverShares(paired.map((p) => p.max_error_after_settle[key])),
+    hovertemplate: `%{y}: ${name} %{customdata}<extra></extra>`,
   });
   plots.push(() => render(el, [
     part('a_better', 'first lower error', '#4c78a8'), part('ties', 'tie', '#bbb'), part('b_better', 'second lower error', '#e45756'),

@@ -3,9 +3,9 @@
 // the objective metric on the shared validation samples (initial dashed,
 // tuned solid), the contenders' table, the paired table and the verdicts.
 import { h, table, section, verdictLine } from './dom.js';
-import { compareVerdict } from './verdict.js';
-import { num, pct, metricUnit, duration, withUnitLabel } from './format.js';
-import { plotBox, render, color, thresholdMark, valueAxis } from './plots.js';
+import { compareVerdict, tolerance, toleranceUnit } from './verdict.js';
+import { num, pct, metricUnit, duration, withUnitLabel, quantity } from './format.js';
+import { plotBox, render, color, thresholdMark, valueAxis, hoverValues, hoverColumns } from './plots.js';
 import { bestSoFar, ecdf } from './stats.js';
 import { csvObjects, cellNumber } from './csv.js';
 import { links } from './api.js';
@@ -103,23 +103,24 @@ export function compareView(job, result, csvText) {
       const rows = history.get(n);
       const y = bestSoFar(rows.map((r) => (r.feasible === 0 || r.feasible === false ? NaN : r.objective)));
       return { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: color(n, k) }, x: rows.map((r) => r.evaluation), y, name: n,
-        hovertemplate: `${n}<br>evaluation %{x}<br>best %{y:.5g}<extra></extra>` };
-    }), { xaxis: { title: { text: 'evaluation' } }, yaxis: { title: { text: 'objective' }, ...valueAxis(names.flatMap((n) => (history.get(n) || []).map((r) => r.objective))) } }));
+        customdata: hoverValues(y, metricUnit(metric)), hovertemplate: `${n}<br>evaluation %{x}<br>best %{customdata}<extra></extra>` };
+    }), { xaxis: { title: { text: 'evaluation' } }, yaxis: { title: { text: withUnitLabel('objective', metricUnit(metric)) }, ...valueAxis(names.flatMap((n) => (history.get(n) || []).map((r) => r.objective))) } }));
     wrap.append(box);
   }
 
   // ECDFs of the per-sample objective metric on validation.
   const withValues = contenders.filter((c) => c.validation_values?.tuned);
   // The success rule's tolerance where the objective's metric is the one it bounds.
-  const tol = result.spec?.campaign?.scenario?.evaluation?.tolerance ?? 0.01;
-  const tolMark = metric === 'max_error_after_settle' ? thresholdMark(tol, `tolerance ${num(tol)} rad`, true) : null;
+  const tol = tolerance(result.spec?.campaign?.scenario);
+  const tolMark = metric === 'max_error_after_settle' ? thresholdMark(tol, `tolerance ${quantity(tol, toleranceUnit())}`, true) : null;
   if (withValues.length) {
     const { el, box } = plotBox('plot-compare-ecdf', `Empirical CDF of ${metric} on the validation samples (dashed: initial gains, solid: tuned)`, 340);
     plots.push(() => render(el, withValues.flatMap((c, k) => ['initial', 'tuned'].filter((g) => c.validation_values[g]).map((g) => {
       const v = c.validation_values[g].map((x) => (x === null ? NaN : x));
       const { x, y } = ecdf(v, v.length);
       return { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: color(c.controller, k), dash: g === 'initial' ? 'dot' : 'solid' },
-        x, y, name: `${c.controller} ${g}`, hovertemplate: `${c.controller} ${g}<br>%{x:.4g} ${metricUnit(metric)}<br>P ≤ x: %{y:.3f}<extra></extra>` };
+        x, y, name: `${c.controller} ${g}`, customdata: hoverColumns(hoverValues(x, metricUnit(metric)), hoverValues(y, '', 3)),
+        hovertemplate: `${c.controller} ${g}<br>%{customdata[0]}<br>P ≤ x: %{customdata[1]}<extra></extra>` };
     })), { xaxis: { type: 'log', title: { text: `${metric}${metricUnit(metric) ? ` [${metricUnit(metric)}]` : ''}` }, exponentformat: 'power' }, yaxis: { range: [0, 1.02], title: { text: 'fraction of samples' } },
       ...(tolMark ? { shapes: [tolMark.shape], annotations: [tolMark.annotation] } : {}) }));
     wrap.append(box);

@@ -1,6 +1,7 @@
 // CSV text (RFC 4180: quoted fields, doubled quotes) to {header, rows}; and back.
 
-export function parseCsv(text) {
+// Every record of CSV text as an array of fields (the header is the first).
+export function csvRecords(text) {
   const rows = [];
   let row = [], field = '', quoted = false, i = 0;
   const n = text.length;
@@ -20,6 +21,11 @@ export function parseCsv(text) {
     field += c; i++;
   }
   if (field !== '' || row.length) { row.push(field); rows.push(row); }
+  return rows;
+}
+
+export function parseCsv(text) {
+  const rows = csvRecords(text);
   const header = rows.shift() || [];
   return { header, rows };
 }

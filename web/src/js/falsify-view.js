@@ -4,11 +4,13 @@
 // history with its numbers.
 import { h, table, section, verdictLine } from './dom.js';
 import { falsifyVerdict, searchVersusSampling } from './verdict.js';
-import { num, duration, metricUnit, fieldUnit, withUnitLabel } from './format.js';
-import { plotBox, render, valueAxis } from './plots.js';
+import { num, duration, metricUnit, fieldUnit, withUnitLabel, quantity } from './format.js';
+import { plotBox, render, valueAxis, hoverValues, hoverColumns } from './plots.js';
 import { api, links } from './api.js';
 import { errorBox } from './errors.js';
 import { downloads, linkDownload } from './download.js';
+import { simulationView } from './simulation-view.js';
+import { normaliseTrace } from './trace.js';
 
 // Running maximum over the finite values (NaN until the first one).
 export function worstSoFar(values) {
@@ -84,7 +86,7 @@ export function falsifyView(job, result) {
     const buttons = [];
     if (result.worst?.found) buttons.push(...replayButton(job, result, result.worst, 'simulate-worst', 'Simulate the search\'s worst case', 'worst case'));
     if (random.worst?.found) buttons.push(' ', ...replayButton(job, result, random.worst, 'simulate-random-worst', 'Simulate random sampling\'s worst case', 'random sampling\'s worst case'));
-    if (buttons.length) wrap.append(h('p', ...buttons, h('span.muted', ' (a simulate job with that case\'s scenario: its time series and fault marks)')));
+    if (buttons.length) wrap.append(h('p', ...buttons, h('span.muted', { 'data-role': 'simulate-note' }, ' (a simulate job with that case\'s scenario: its time series and fault marks)')));
   }
   wrap.append(downloads(
     linkDownload('result.json', links.result(job.id), `falsify-${job.id}-result.json`),
@@ -108,18 +110,19 @@ export function falsifyView(job, result) {
   const values = rows.map((r) => r.value);
   {
     const { el, box } = plotBox('plot-falsify', `${metric} per evaluation, the worst so far, and random sampling's worst`, 320);
+    const unit = metricUnit(metric), worst = worstSoFar(values);
     const traces = [
       { type: 'scatter', mode: 'markers', x: evals, y: values, name: 'evaluation',
         marker: { size: 6, color: rows.map((r) => (r.diverged ? '#d62728' : '#1f77b4')) },
-        text: rows.map((r) => (r.diverged ? 'diverged' : r.error ? `error: ${r.error}` : '')),
-        hovertemplate: `evaluation %{x}<br>${metric} %{y:.5g} ${metricUnit(metric)}<br>%{text}<extra></extra>` },
-      { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: '#444' }, x: evals, y: worstSoFar(values), name: 'worst so far',
-        hovertemplate: `evaluation %{x}<br>worst %{y:.5g} ${metricUnit(metric)}<extra></extra>` },
+        customdata: hoverColumns(hoverValues(values, unit), rows.map((r) => (r.diverged ? 'diverged' : r.error ? `error: ${r.error}` : ''))),
+        hovertemplate: `evaluation %{x}<br>${metric} %{customdata[0]}<br>%{customdata[1]}<extra></extra>` },
+      { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: '#444' }, x: evals, y: worst, name: 'worst so far',
+        customdata: hoverValues(worst, unit), hovertemplate: 'evaluation %{x}<br>worst %{customdata}<extra></extra>' },
     ];
     if (random.worst?.found) {
       traces.push({ type: 'scatter', mode: 'lines', line: { dash: 'dash', color: '#2ca02c' }, x: [evals[0], evals[evals.length - 1]],
         y: [random.worst.value, random.worst.value], name: `random sampling worst (${random.samples} samples)`,
-        hovertemplate: `random sampling worst %{y:.5g} ${metricUnit(metric)}<extra></extra>` });
+        hovertemplate: `random sampling worst ${quantity(random.worst.value, unit, 4)}<extra></extra>` });
     }
     plots.push(() => render(el, traces, { xaxis: { title: { text: 'evaluation' } },
       yaxis: { title: { text: withUnitLabel(metric, metricUnit(metric)) }, ...valueAxis([...values, random.worst?.found ? random.worst.value : NaN]) } }));
@@ -131,4 +134,22 @@ export function falsifyView(job, result) {
       'data compact'))));
   wrap.draw = () => Promise.all(plots.map((p) => p()));
   return wrap;
+}
+
+// The worst cases whose runs a report file holds (server/report.cpp), by name.
+export const WORST_CASES = { worst: { of: (r) => r.worst, title: 'The search\'s worst case', role: 'simulate-worst' },
+  random_worst: { of: (r) => r.random_sampling?.worst, title: 'Random sampling\'s worst case', role: 'simulate-random-worst' } };
+
+// A worst case's run (trace document `doc`): the simulation view of the
+// spec's scenario with the case's box values, and those values.
+export function worstCaseRunView(job, result, name, doc) {
+  const c = WORST_CASES[name].of(result);
+  const sim = simulationView(normaliseTrace(doc), {
+    title: `${WORST_CASES[name].title} of falsify job ${job.id}, run`, metrics: doc.metrics || null, robot: doc.robot || null,
+    scenario: caseScenario(result, c), controller: result.controller || null, fileBase: `falsify-${job.id}-${name}`,
+  });
+  const paths = (result.spec?.box || []).map((b) => b.path);
+  sim.side.append(section('The case\'s point of the box', table(['field', 'value'],
+    paths.map((p) => [p, quantity(c.values?.[p], fieldUnit(p), 5)]), 'data compact')));
+  return sim;
 }

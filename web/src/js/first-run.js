@@ -5,6 +5,7 @@ import { api } from './api.js';
 import { loadExamples } from './examples.js';
 import { submitReproduction } from './reproduction-view.js';
 import { showError } from './errors.js';
+import { campaignStart, tuneStart } from './first-run-specs.js';
 
 async function example(id) {
   const ex = (await loadExamples()).find((e) => e.id === id);
@@ -23,17 +24,15 @@ export const STARTS = [
     id: 'campaign', title: 'Run the example campaign',
     text: 'Faults, disturbances and plant scales dispersed over 200 samples, the three controllers on each: success rates with their intervals, the robustness map, the worst samples.',
     run: async () => {
-      const spec = await example('mc-paper-robustness');
-      spec.samples = 200;
+      const spec = campaignStart(await example('mc-paper-robustness'));
       return `#/job/${(await api.submit('montecarlo', spec, 'first run: example campaign')).id}`;
     },
   },
   {
     id: 'tune', title: 'Tune AFTC on a small budget',
-    text: 'AFTC\'s four gains against the worst 10% of the error, torque-constrained: 20 evaluations on 16 training samples, checked on 300 fresh samples.',
+    text: 'AFTC\'s damping μ and sliding-surface slope λ against the worst 10% of the error, with the torque\'s 0.99-quantile limited: 20 evaluations on 16 training samples, checked on 300 fresh samples, where the improvement and the torque limit must hold with 95% confidence.',
     run: async () => {
-      const spec = await example('tune-aftc');
-      Object.assign(spec, { max_evaluations: 20, train_samples: 16, validation_samples: 300 });
+      const spec = tuneStart(await example('tune-aftc'));
       return `#/job/${(await api.submit('tune', spec, 'first run: tune AFTC')).id}`;
     },
   },

@@ -71,12 +71,11 @@ export const metricUnit = (metric) => units.metrics.get(metric) ?? '';
 // A controller type's gain: "" where the law fixes no unit (a weight whose unit follows an exponent).
 export const gainUnit = (controller, gain) => units.gains.get(`${controller}/${gain}`) ?? '';
 
-// The unit of the scenario field at a JSON Pointer ("/plant/link_mass_scale/1",
-// "/faults/0/start"): the "x-unit" of the deepest schema node on its path (an
-// array element takes its array's). A path that reaches several nodes (a gain
-// of each controller type) has a unit only if they agree.
-export function fieldUnit(pointer, schema = units.schema) {
-  if (!schema || typeof pointer !== 'string' || !pointer.startsWith('/')) return '';
+// The schema nodes of the scenario field at a JSON Pointer ("/plant/link_mass_scale/1",
+// "/faults/0/start"), level by level: an array element takes its array's
+// items; a field of several controller types' gains reaches several nodes.
+function fieldNodes(pointer, schema, visit) {
+  if (!schema || typeof pointer !== 'string' || !pointer.startsWith('/')) return;
   const resolve = (n) => (n && typeof n.$ref === 'string' && n.$ref.startsWith('#/') ? n.$ref.slice(2).split('/').reduce((o, k) => o?.[k], schema) : n);
   const children = (n, token) => {
     n = resolve(n);
@@ -85,14 +84,37 @@ export function fieldUnit(pointer, schema = units.schema) {
       ...(n.allOf || []).flatMap((b) => children(b.then, token)), ...(n.anyOf || []).flatMap((b) => children(b, token))]
       .filter(Boolean).map(resolve);
   };
-  let nodes = [schema], unit = '';
+  let nodes = [schema];
   for (const token of pointer.slice(1).split('/').map((t) => t.replace(/~1/g, '/').replace(/~0/g, '~'))) {
     nodes = nodes.flatMap((n) => children(n, token));
-    if (!nodes.length) break;
+    if (!nodes.length) return;
+    visit(nodes);
+  }
+}
+
+// The unit of a scenario field: the "x-unit" of the deepest schema node on its
+// path that states one. A path that reaches several nodes (a gain of each
+// controller type) has a unit only if they agree.
+export function fieldUnit(pointer, schema = units.schema) {
+  let unit = '';
+  fieldNodes(pointer, schema, (nodes) => {
     const stated = new Set(nodes.flatMap((n) => [n, ...(n.anyOf || [])]).filter((n) => typeof n['x-unit'] === 'string').map((n) => n['x-unit']));
     if (stated.size) unit = stated.size === 1 ? [...stated][0] : '';
-  }
+  });
   return unit;
+}
+
+// The default of a scenario field as the schema states it (the C++ structs'
+// defaults, docs/scenario.md): `fallback` without the schema, or where the
+// field has none or its nodes disagree.
+export function fieldDefault(pointer, fallback = undefined, schema = units.schema) {
+  let found = fallback, levels = 0;
+  fieldNodes(pointer, schema, (nodes) => {
+    levels++;
+    const stated = new Set(nodes.filter((n) => n.default !== undefined && typeof n.default !== 'object').map((n) => n.default));
+    found = stated.size === 1 ? [...stated][0] : fallback;
+  });
+  return typeof pointer === 'string' && levels === pointer.split('/').length - 1 ? found : fallback;
 }
 
 // A table column or axis: a JSON Pointer is a scenario field, any other name a metric.

@@ -1,14 +1,16 @@
 // A running job's history, drawn while it grows: a tune's, compare's or
 // falsify's evaluations from history.csv (the server stores each row as it is
 // recorded) and a campaign's success rate so far from samples.csv (its
-// finished samples). The job view polls it once a second while the job runs.
+// finished samples). The job view polls it once a second while the job runs;
+// each read parses only the rows it has not seen (growing-csv.js).
 import { h } from './dom.js';
-import { pct } from './format.js';
+import { pct, metricUnit, withUnitLabel } from './format.js';
 import { csvObjects, cellNumber } from './csv.js';
+import { GrowingCsv } from './growing-csv.js';
 import { bestSoFar } from './stats.js';
 import { worstSoFar } from './falsify-view.js';
 import { api } from './api.js';
-import { plotBox, render, color, valueAxis } from './plots.js';
+import { plotBox, render, color, valueAxis, hoverValues, hoverShares } from './plots.js';
 
 // Past this many campaign rows (samples × controllers) the page stops
 // re-reading samples.csv (about 0.4 kB a row).
@@ -17,15 +19,19 @@ export const LIVE_SAMPLE_ROWS = 20000;
 // history never takes most of the page's (or the server's) time.
 const READ_SPACING = 4;
 
-const rowsOf = (csvText) => csvObjects(csvText).map((r) => Object.fromEntries(Object.entries(r).map(([k, v]) => [k, ['contender', 'controller', 'error'].includes(k) ? v : cellNumber(v)])));
+// A history or samples row: numbers, except the columns that name or explain.
+const TEXT_COLUMNS = new Set(['contender', 'controller', 'error']);
+const liveCell = (k, v) => (TEXT_COLUMNS.has(k) ? v : cellNumber(v));
+const rowsOf = (csvText) => csvObjects(csvText).map((r) => Object.fromEntries(Object.entries(r).map(([k, v]) => [k, liveCell(k, v)])));
+export const liveRow = (header, fields) => Object.fromEntries(header.map((k, i) => [k, liveCell(k, fields[i] ?? '')]));
 const bad = (r) => r.feasible === 0;
 
 // The series of a running job's history (no DOM): {points, series, yTitle,
 // note}; a series is {name, x, y, mode: 'markers' | 'lines', axis: 'y' | 'y2',
 // infeasible (markers only)}. points counts the rows drawn (evaluations, or a
-// campaign's finished runs).
-export function liveSeries(kind, csvText, spec = {}) {
-  const rows = csvText ? rowsOf(csvText) : [];
+// campaign's finished runs). `input` is the CSV text or its rows (liveRow).
+export function liveSeries(kind, input, spec = {}) {
+  const rows = Array.isArray(input) ? input : input ? rowsOf(input) : [];
   if (kind === 'tune') {
     const x = rows.map((r, i) => (Number.isFinite(r.evaluation) ? r.evaluation : i));
     const y = rows.map((r) => r.objective);
@@ -76,6 +82,8 @@ export function liveProgress(job) {
   const panel = h('section.card', { 'data-role': 'live-progress', 'data-points': '0', 'data-status': job.status },
     h('h3', 'Live progress'), note, box);
   let reading = false, nextRead = 0;
+  const history = new GrowingCsv(liveRow);
+  panel.history = history;  // what the last read parsed (tests read it: data-parsed)
   panel.update = async (j) => {
     panel.dataset.status = j.status;
     if (j.status !== 'running' || reading || !panel.isConnected) return;
@@ -93,10 +101,12 @@ export function liveProgress(job) {
     const t0 = Date.now();
     try {
       const text = j.kind === 'montecarlo' ? await api.samplesCsv(j.id) : await api.historyCsv(j.id);
-      const s = liveSeries(j.kind, text, j.spec || {});
+      const s = liveSeries(j.kind, history.update(text), j.spec || {});
       note.textContent = s.note;
-      await draw(el, j.kind, s);
+      await draw(el, j.kind, s, j.spec || {});
       panel.dataset.points = String(s.points);
+      panel.dataset.parsed = String(history.parsed);
+      panel.dataset.reads = String(Number(panel.dataset.reads || 0) + 1);
     } catch (e) {
       note.textContent = `the live history did not load (${e}); the progress bar above goes on`;
     } finally {
@@ -114,19 +124,28 @@ function liveTitle(job) {
     montecarlo: 'Success rate over the finished samples, per controller, as the job runs' }[job.kind] || 'Progress';
 }
 
-function draw(el, kind, s) {
+// The unit of the left axis: the objective's metric (a tune's, compare's), the falsified metric.
+function yUnit(kind, spec) {
+  if (kind === 'falsify') return metricUnit(spec.metric || 'max_error_after_settle');
+  if (kind === 'tune' || kind === 'compare') return metricUnit(spec.objective?.metric);
+  return '';
+}
+
+function draw(el, kind, s, spec) {
+  const unit = yUnit(kind, spec);
   const traces = s.series.map((x, k) => ({
     type: 'scatter', mode: x.mode, x: x.x, y: x.y, name: x.name, yaxis: x.axis === 'y2' ? 'y2' : 'y',
     ...(x.mode === 'markers'
       ? { marker: { size: 6, color: x.axis === 'y2' ? 'rgba(44,160,44,0.6)' : (x.infeasible || []).map((b) => (b ? '#d62728' : '#1f77b4')) } }
       : { line: { shape: kind === 'montecarlo' ? 'linear' : 'hv', color: x.contender ? color(x.contender, k) : '#444' } }),
-    hovertemplate: `${x.name}<br>%{x}: %{y:.4g}<extra></extra>`,
+    customdata: x.axis === 'y2' || kind === 'montecarlo' ? hoverShares(x.y) : hoverValues(x.y, unit),
+    hovertemplate: `${x.name}<br>${kind === 'montecarlo' ? 'after %{x} samples' : 'evaluation %{x}'}: %{customdata}<extra></extra>`,
   }));
   const layout = {
     showlegend: true,  // also with one series (a compare's first contender)
     xaxis: { title: { text: kind === 'montecarlo' ? 'finished samples' : 'evaluation' } },
     yaxis: kind === 'montecarlo' ? { title: { text: s.yTitle }, range: [0, 1.02], tickformat: '.0%' }
-      : { title: { text: s.yTitle }, ...valueAxis(s.series.filter((x) => x.axis === 'y').flatMap((x) => x.y)) },
+      : { title: { text: withUnitLabel(s.yTitle, unit) }, ...valueAxis(s.series.filter((x) => x.axis === 'y').flatMap((x) => x.y)) },
   };
   if (s.series.some((x) => x.axis === 'y2')) layout.yaxis2 = { overlaying: 'y', side: 'right', range: [0, 1.02], tickformat: '.0%', title: { text: 'success rate' }, automargin: true };
   return render(el, traces, layout);

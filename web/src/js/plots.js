@@ -2,7 +2,7 @@
 // script (vendor/plotly.min.js, copied from npm by build.mjs): window.Plotly.
 import { h } from './dom.js';
 import { controllerIndex } from './controllers.js';
-import { num } from './format.js';
+import { pct, quantity, fieldUnit } from './format.js';
 import { faultLabel } from './trace.js';
 
 const PALETTE = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#8c564b', '#e377c2', '#17becf'];
@@ -28,6 +28,14 @@ export const color = (name, k = 0) => {
   if (i >= 0) return PALETTE[i % PALETTE.length];
   return name ? OTHER_PALETTE[k % OTHER_PALETTE.length] : PALETTE[k % PALETTE.length];
 };
+
+// Hover labels in the page's one number rule (format.js num() with the unit),
+// not plotly's d3 formats: one string per point, for a trace's `customdata` or
+// `text`, which its hovertemplate shows as %{customdata}, %{customdata[k]}, %{text}.
+export const hoverValues = (values, unit = '', digits = 4) => Array.from(values, (v) => quantity(v, unit, digits));
+export const hoverShares = (values, digits = 1) => Array.from(values, (v) => pct(v, digits));
+// Several labels per point: [[a0, b0, …], [a1, b1, …], …] from columns [a, b, …].
+export const hoverColumns = (...columns) => (columns.length ? columns[0].map((_, i) => columns.map((c) => c[i])) : []);
 
 const BASE_LAYOUT = {
   margin: { l: 64, r: 16, t: 36, b: 44 },
@@ -87,10 +95,10 @@ export function requirementMarks(settle, tol, tEnd, log = false) {
       : { type: 'rect', name: 'tolerance', xref: 'x', yref: 'y', x0: settle, x1: tEnd, y0: -tol, y1: tol, fillcolor: 'rgba(46,125,50,0.18)', line: { color: REQ_COLOR, width: 1 }, layer: 'below' },
   ];
   const annotations = [
-    reqLabel({ x: settle, xref: 'x', y: 0, yref: 'paper', yanchor: 'bottom', xanchor: 'left', text: `settle time ${num(settle)} s` }),
+    reqLabel({ x: settle, xref: 'x', y: 0, yref: 'paper', yanchor: 'bottom', xanchor: 'left', text: `settle time ${quantity(settle, fieldUnit('/evaluation/settle_time'))}` }),
     // Annotations on a log axis take log10 of the value (plotly), shapes the value itself.
     // Linear plot: under the band, clear of the fault labels along the top.
-    reqLabel({ x: tEnd, xref: 'x', y: log ? Math.log10(tol) : -tol, yref: 'y', yanchor: log ? 'bottom' : 'top', xanchor: 'right', text: `tolerance ${log ? '|e| ≤ ' : '±'}${num(tol)} rad` }),
+    reqLabel({ x: tEnd, xref: 'x', y: log ? Math.log10(tol) : -tol, yref: 'y', yanchor: log ? 'bottom' : 'top', xanchor: 'right', text: `tolerance ${log ? '|e| ≤ ' : '±'}${quantity(tol, fieldUnit('/evaluation/tolerance'))}` }),
   ];
   return { shapes, annotations };
 }

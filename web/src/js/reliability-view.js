@@ -4,7 +4,7 @@
 // metric when it has `sobol`. campaign-view.js places them.
 import { h, table, section } from './dom.js';
 import { num, pct, sci, interval, metricUnit, fieldUnit, withUnitLabel, quantity } from './format.js';
-import { plotBox, render, color } from './plots.js';
+import { plotBox, render, color, hoverValues, hoverColumns } from './plots.js';
 import { clopperPearson, tailSpread } from './stats.js';
 import { cellNumber } from './csv.js';
 
@@ -122,7 +122,7 @@ function controllerPanel(c, k, rel, rows, paths, plots) {
     plots.push(() => render(thr.el, [{
       type: 'bar', x, y, name: `${stepName} threshold`, marker: { color: steps.map((_, j) => levelColor(j, steps.length)), line: { color: '#08306b', width: 1 } },
       text: y.map((v) => num(v, 3)), textposition: 'inside', insidetextanchor: 'end', textangle: 0,
-      customdata: custom, hovertemplate: `%{x}: threshold %{y:.4g}${u ? ' ' + u : ''}<br>%{customdata}<extra></extra>`,
+      customdata: hoverColumns(hoverValues(y, u), custom), hovertemplate: '%{x}: threshold %{customdata[0]}<br>%{customdata[1]}<extra></extra>',
     }], {
       yaxis: { type: log ? 'log' : 'linear', exponentformat: 'power', title: { text: `${ls.metric}${u ? ` [${u}]` : ''}` } },
       xaxis: { type: 'category' }, showlegend: false, margin: { l: 80, r: 16, t: 20, b: 44 },
@@ -225,8 +225,8 @@ export function sobolSection(summary, ctrls, plots) {
         type: 'bar', orientation: 'h', name, y: ps, x: ps.map((q) => m[q][key]), marker: { color: col },
         error_x: { type: 'data', symmetric: false, color: '#333',
           array: ps.map((q) => (m[q][`${key}_ci95`]?.[1] ?? m[q][key]) - m[q][key]), arrayminus: ps.map((q) => m[q][key] - (m[q][`${key}_ci95`]?.[0] ?? m[q][key])) },
-        customdata: ps.map((q) => m[q][`${key}_ci95`] || [null, null]),
-        hovertemplate: `%{y}<br>${name} %{x:.3f}, 95% [%{customdata[0]:.3f}, %{customdata[1]:.3f}]<extra></extra>`,
+        customdata: ps.map((q) => [num(m[q][key], 3), interval(m[q][`${key}_ci95`] || [NaN, NaN], (v) => num(v, 3))]),
+        hovertemplate: `%{y}<br>${name} %{customdata[0]}, 95% %{customdata[1]}<extra></extra>`,
       });
       el.style.height = `${Math.max(220, 90 + ps.length * 46)}px`;
       return render(el, [bar('first', 'first-order S_i', '#9ecae1'), bar('total', 'total S_Ti', color(c, k))], {

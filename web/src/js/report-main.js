@@ -8,6 +8,7 @@ import { time } from './format.js';
 import { loadControllers } from './controllers.js';
 import { loadUnits } from './units.js';
 import { jobView, sampleView } from './job-view.js';
+import { WORST_CASES, worstCaseRunView } from './falsify-view.js';
 import { errorBox } from './errors.js';
 import { reportData, hasTrace } from './report-api.js';
 
@@ -28,8 +29,39 @@ function specSection(job) {
     h('pre.raw', { 'data-role': 'report-spec' }, JSON.stringify(job.spec, null, 2)));
 }
 
+// A falsify job's "Simulate the worst case" submits a job: in the file, it
+// opens the case's run that the file holds instead.
+function markWorstCases(root) {
+  for (const [name, c] of Object.entries(WORST_CASES)) {
+    for (const b of root.querySelectorAll(`button[data-role="${c.role}"]`)) {
+      if (!hasTrace(name, '')) {
+        b.disabled = true;
+        b.title = 'this report does not hold the run of this case: open the job in ftclab to simulate it';
+        continue;
+      }
+      b.replaceWith(h('a.button', { href: `#/job/${reportData.job.id}/case/${name}`, 'data-role': `show-${name}` }, `Show the run of ${c.title.toLowerCase()}`));
+    }
+  }
+  // Changed once: a change is a mutation, which calls this again.
+  const said = ' (its run is in this report: time series, fault marks and the requirement)';
+  for (const note of root.querySelectorAll('[data-role="simulate-note"]')) if (note.textContent !== said) note.textContent = said;
+}
+
+function worstCaseRoute(id, name) {
+  const back = h('p', h('a', { href: `#/job/${id}` }, '← the report'));
+  const doc = reportData.traces?.[`${name}|`];
+  if (!WORST_CASES[name] || !doc) return h('div', back, errorBox(`this report does not hold the run of case ${name}`, 'worst case'));
+  const view = h('div.sample-view', back);
+  const sim = worstCaseRunView(reportData.job, reportData.result, name, doc);
+  view.append(sim);
+  // Plotly sizes a plot in the document: drawn once the route is shown.
+  requestAnimationFrame(() => sim.draw().then(() => { view.dataset.state = 'ready'; }, (e) => { view.append(errorBox(e, 'worst case')); view.dataset.state = 'error'; }));
+  return view;
+}
+
 // A replay button whose sample the file does not hold opens nothing: it says where to replay it.
 function markReplays(root) {
+  markWorstCases(root);
   for (const b of root.querySelectorAll('button[data-role="replay"]')) {
     if (b.dataset.reportChecked) continue;
     b.dataset.reportChecked = '1';
@@ -44,6 +76,7 @@ function route() {
   const [path, query = ''] = location.hash.replace(/^#/, '').split('?');
   const parts = path.split('/').filter(Boolean).map(decodeURIComponent);
   const id = reportData.job.id;
+  if (parts[0] === 'job' && parts[2] === 'case' && parts[3]) return worstCaseRoute(id, parts[3]);
   if (parts[0] === 'job' && parts[2] === 'sample' && parts[3] !== undefined) {
     const controller = new URLSearchParams(query).get('controller') || '';
     if (hasTrace(parts[3], controller)) return sampleView(id, parts[3], controller);

@@ -5,9 +5,9 @@
 // one trace CSV per run), opened from disk.
 import { h, section, verdictLine } from './dom.js';
 import { reproductionVerdict } from './verdict.js';
-import { num } from './format.js';
+import { metricUnit, quantity } from './format.js';
 import { api } from './api.js';
-import { SCENARIOS, CONTROLLERS, claim, claimHolds } from './claims.js';
+import { SCENARIOS, CONTROLLERS, claim, claimHolds, disagreement } from './claims.js';
 import { errorBox, showError } from './errors.js';
 import { traceFromCsv } from './trace.js';
 import { blobDownload, downloads } from './download.js';
@@ -25,11 +25,15 @@ export function reproductionTable(runs, linkFor) {
     if (!r || !r.metrics) return h('td.cell.missing', r && r.status ? r.status : 'not run');
     const m = r.metrics;
     const href = linkFor(r);
+    // A disagreement carries its reason, where the reproduction found one.
+    const why = holds === false ? disagreement(s, c) : null;
     return h('td.cell', { 'data-scenario': s, 'data-controller': c },
-      h('div.metric', m.diverged ? 'diverged' : `max ${num(m.max_error_after_settle, 3)} rad`),
-      h('div.metric.muted', `rms ${num(m.rms_error_after_settle, 3)} · ${m.success ? 'success' : 'no success'}`),
+      h('div.metric', m.diverged ? 'diverged' : `max ${quantity(m.max_error_after_settle, metricUnit('max_error_after_settle'))}`),
+      h('div.metric.muted', `rms ${quantity(m.rms_error_after_settle, metricUnit('rms_error_after_settle'))} · ${m.success ? 'success' : 'no success'}`),
       h('div.claim', 'source: ', claim(s, c)),
       h('div', { class: holds === null ? 'verdict' : holds ? 'verdict ok' : 'verdict bad' }, holds === null ? 'agreement: –' : holds ? '✔ agrees' : '✘ disagrees'),
+      holds === false ? h('div.why', { 'data-role': 'disagreement' }, `Why: ${why ? why.short : 'no reason is recorded (docs/reproduction.md)'}.`,
+        why ? h('details', h('summary', 'the measured reason'), h('p', why.long)) : null) : null,
       href ? h('a', { href, 'data-role': 'run-plots' }, 'plots') : null);
   };
   return h('table.data.repro',

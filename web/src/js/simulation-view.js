@@ -6,17 +6,19 @@
 // cursor on every plot (a click on a plot moves it there).
 import { h, table, section, verdictLine } from './dom.js';
 import { simulationVerdict, settleTime, tolerance } from './verdict.js';
-import { num, quantity, metricUnit } from './format.js';
-import { plotBox, render, faultShapes, color, requirementMarks } from './plots.js';
+import { num, quantity, metricUnit, fieldUnit, withUnitLabel } from './format.js';
+import { plotBox, render, faultShapes, color, requirementMarks, hoverValues, hoverColumns } from './plots.js';
 import { jointCount, hasColumns, faultTimes, traceToCsv } from './trace.js';
 import { decimate } from './stats.js';
 import { downloads, blobDownload } from './download.js';
 import { robotView } from './robot-view.js';
 import { baseAttitude, hasQuaternion } from './attitude.js';
 
-const line = (x, y, name, extra = {}) => ({
+// A time series; its hover in the page's number rule, with the plot's unit.
+const line = (x, y, name, unit, extra = {}) => ({
   type: 'scatter', mode: 'lines', x, y, name,
-  hovertemplate: `${name}<br>t=%{x:.3f} s<br>%{y:.5g}<extra></extra>`, ...extra,
+  customdata: hoverColumns(hoverValues(x, fieldUnit('/simulation/duration')), hoverValues(y, unit)),
+  hovertemplate: `${name}<br>t = %{customdata[0]}<br>%{customdata[1]}<extra></extra>`, ...extra,
 });
 
 // The figures of one trace; returns the container. `title` names the run,
@@ -42,7 +44,7 @@ export function simulationView(trace, { title = 'Simulation', metrics = null, ex
   const top = h('div.row');
   // The right-hand column: fault times, and what a caller adds (wrap.side).
   wrap.side = h('div', section('Fault times (first trace row with the new ρ)', marks.length
-    ? table(['joint', 't [s]', 'effectiveness ρ after'], marks.map((m) => [m.joint, num(m.t, 4), num(m.to, 3)]))
+    ? table(['joint', withUnitLabel('t', fieldUnit('/faults/0/start')), 'effectiveness ρ after'], marks.map((m) => [m.joint, num(m.t, 4), num(m.to, 3)]))
     : h('p.muted', 'no actuator fault in this run')));
   if (metrics) top.append(section('Metrics', metricsTable(metrics)));
   top.append(wrap.side);
@@ -63,7 +65,7 @@ export function simulationView(trace, { title = 'Simulation', metrics = null, ex
       const { marks = { shapes: [], annotations: [] }, ...rest } = more;
       const own = [...shapes, ...marks.shapes];
       await render(el, traces, { shapes: cursor ? [...own, cursor.shape(panel.time())] : own,
-        annotations: [...annotations, ...marks.annotations], xaxis: { title: { text: 't [s]' } }, yaxis, ...rest });
+        annotations: [...annotations, ...marks.annotations], xaxis: { title: { text: withUnitLabel('t', fieldUnit('/simulation/duration')) } }, yaxis, ...rest });
       if (!cursor) return;
       cursor.plots.push({ el, at: own.length });
       el.on('plotly_click', (ev) => ev.points.length && panel.setTime(ev.points[0].x));
@@ -71,45 +73,52 @@ export function simulationView(trace, { title = 'Simulation', metrics = null, ex
   };
   const dec = (cols) => decimate(D.t, cols.map((c) => D[c]));
 
+  // The trace's units: its columns are scenario quantities (angles as the
+  // initial joint angles, torques as the actuators' limits) and AFTC estimates.
+  const angle = fieldUnit('/initial/joint_angles/0'), torque = fieldUnit('/actuators/torque_limit/0');
+  const tolText = (tol, settle) => `tolerance ${quantity(tol, fieldUnit('/evaluation/tolerance'))} after ${quantity(settle, fieldUnit('/evaluation/settle_time'))}`;
   { const cols = joints.flatMap((j) => [`q${j}`, `q${j}_ref`]); const d = dec(cols);
-    add('plot-angles', 'Joint angles q and references q_ref [rad]',
-      cols.map((c, k) => line(d.t, d.ys[k], c, { line: { color: color('', Math.floor(k / 2)), dash: c.endsWith('_ref') ? 'dot' : 'solid' } })),
-      { title: { text: 'rad' } }); }
+    add('plot-angles', withUnitLabel('Joint angles q and references q_ref', angle),
+      cols.map((c, k) => line(d.t, d.ys[k], c, angle, { line: { color: color('', Math.floor(k / 2)), dash: c.endsWith('_ref') ? 'dot' : 'solid' } })),
+      { title: { text: angle } }); }
   { const cols = joints.map((j) => `e${j}`); const d = dec(cols);
     // The requirement: |e_i| within the tolerance from the settle time on (the scenario's, or the defaults).
     const settle = settleTime(scenario), tol = tolerance(scenario), tEnd = D.t[D.t.length - 1];
-    add('plot-errors', `Tracking errors e = q − q_ref [rad], tolerance ±${num(tol)} rad after ${num(settle)} s`, cols.map((c, k) => line(d.t, d.ys[k], c, { line: { color: color('', k) } })),
-      { title: { text: 'rad' } }, { marks: requirementMarks(settle, tol, tEnd) });
+    add('plot-errors', `${withUnitLabel('Tracking errors e = q − q_ref', angle)}, ${tolText(tol, settle)}`, cols.map((c, k) => line(d.t, d.ys[k], c, angle, { line: { color: color('', k) } })),
+      { title: { text: angle } }, { marks: requirementMarks(settle, tol, tEnd) });
     const abs = d.ys.map((y) => y.map((v) => Math.max(Math.abs(v), 1e-10)));
-    add('plot-errors-log', `Tracking errors |e| (log scale) [rad], tolerance ${num(tol)} rad after ${num(settle)} s`, cols.map((c, k) => line(d.t, abs[k], `|${c}|`, { line: { color: color('', k) } })),
-      { type: 'log', title: { text: 'rad' }, exponentformat: 'power' }, { marks: requirementMarks(settle, tol, tEnd, true) }); }
+    add('plot-errors-log', `${withUnitLabel('Tracking errors |e| (log scale)', angle)}, ${tolText(tol, settle)}`, cols.map((c, k) => line(d.t, abs[k], `|${c}|`, angle, { line: { color: color('', k) } })),
+      { type: 'log', title: { text: angle }, exponentformat: 'power' }, { marks: requirementMarks(settle, tol, tEnd, true) }); }
   { const cols = joints.map((j) => `tau${j}`); const d = dec(cols);
-    add('plot-torques', 'Commanded torques τ [N m]', cols.map((c, k) => line(d.t, d.ys[k], c, { line: { color: color('', k) } })), { title: { text: 'N m' } }); }
+    add('plot-torques', withUnitLabel('Commanded torques τ', torque), cols.map((c, k) => line(d.t, d.ys[k], c, torque, { line: { color: color('', k) } })), { title: { text: torque } }); }
   if (hasQuaternion(trace.columns)) {
     // A spatial base: its attitude is a rotation in 3-D, not one angle (θ0 is
     // the planar model's; its sign would follow qz and jump).
     const a = baseAttitude(D);
     const q = decimate(D.t, [a.q.w, a.q.x, a.q.y, a.q.z]);
     add('plot-base-quat', 'Base attitude quaternion (qw, qx, qy, qz; the sign kept continuous)',
-      ['qw', 'qx', 'qy', 'qz'].map((c, k) => line(q.t, q.ys[k], c, { line: { color: color('', k) } })), { title: { text: 'component' } });
+      ['qw', 'qx', 'qy', 'qz'].map((c, k) => line(q.t, q.ys[k], c, '', { line: { color: color('', k) } })), { title: { text: 'component' } });
     const e = decimate(D.t, [a.roll, a.pitch, a.yaw]);
-    add('plot-base-rpy', 'Base attitude roll, pitch, yaw [rad] (z-y′-x″, unwrapped)',
-      ['roll', 'pitch', 'yaw'].map((c, k) => line(e.t, e.ys[k], c, { line: { color: color('', k) } })), { title: { text: 'rad' } });
+    const u = fieldUnit('/initial/base_angle');
+    add('plot-base-rpy', `${withUnitLabel('Base attitude roll, pitch, yaw', u)} (z-y′-x″, unwrapped)`,
+      ['roll', 'pitch', 'yaw'].map((c, k) => line(e.t, e.ys[k], c, u, { line: { color: color('', k) } })), { title: { text: u } });
   } else {
     const d = dec(['base_angle']);
-    add('plot-base', 'Base attitude θ0 [rad]', [line(d.t, d.ys[0], 'θ0', { line: { color: '#444' } })], { title: { text: 'rad' } });
+    const u = fieldUnit('/initial/base_angle');
+    add('plot-base', withUnitLabel('Base attitude θ0', u), [line(d.t, d.ys[0], 'θ0', u, { line: { color: '#444' } })], { title: { text: u } });
   }
   if (hasColumns(trace, 'b_hat', 'k_hat')) {
     const d = dec(['b_hat', 'k_hat']);
-    add('plot-aftc', 'AFTC estimates 1 − b̂ and K̂', [
-      line(d.t, d.ys[0].map((b) => 1 - b), '1 − b_hat', { line: { color: '#9467bd' } }),
-      line(d.t, d.ys[1], 'K_hat', { line: { color: '#ff7f0e' }, yaxis: 'y2' }),
-    ], { title: { text: '1 − b_hat' } }, { yaxis2: { overlaying: 'y', side: 'right', title: { text: 'K_hat' }, automargin: true } });
+    const kUnit = metricUnit('k_hat_final');
+    add('plot-aftc', `AFTC estimates 1 − b̂ and ${withUnitLabel('K̂', kUnit)}`, [
+      line(d.t, d.ys[0].map((b) => 1 - b), '1 − b_hat', metricUnit('effectiveness_estimate_final'), { line: { color: '#9467bd' } }),
+      line(d.t, d.ys[1], 'K_hat', kUnit, { line: { color: '#ff7f0e' }, yaxis: 'y2' }),
+    ], { title: { text: '1 − b_hat' } }, { yaxis2: { overlaying: 'y', side: 'right', title: { text: withUnitLabel('K_hat', kUnit) }, automargin: true } });
   }
   const rhoCols = joints.map((j) => `rho${j}`).filter((c) => trace.columns.includes(c));
   if (rhoCols.length) {
     const d = dec(rhoCols);
-    add('plot-rho', 'Actuator effectiveness ρ (the faults)', rhoCols.map((c, k) => line(d.t, d.ys[k], c, { line: { color: color('', k), shape: 'hv' } })),
+    add('plot-rho', 'Actuator effectiveness ρ (the faults)', rhoCols.map((c, k) => line(d.t, d.ys[k], c, fieldUnit('/faults/0/effectiveness'), { line: { color: color('', k), shape: 'hv' } })),
       { range: [-0.05, 1.05] });
   }
   // Plotly needs the elements in the document to size them: draw on the next frame.

@@ -4,7 +4,7 @@
 import { h, table, section, verdictLine } from './dom.js';
 import { tuneVerdict } from './verdict.js';
 import { num, pct, duration, aggregateName, metricUnit, gainUnit, withUnitLabel } from './format.js';
-import { plotBox, render, valueAxis } from './plots.js';
+import { plotBox, render, valueAxis, hoverValues, hoverColumns } from './plots.js';
 import { bestSoFarPerRound } from './stats.js';
 import { csvObjects, cellNumber } from './csv.js';
 import { links } from './api.js';
@@ -112,15 +112,16 @@ export function tuningView(job, result, csvText) {
 
   {
     const { el, box } = plotBox('plot-objective', `Objective per evaluation (${objName}) and best ${constrained ? 'feasible ' : ''}so far`, 320);
+    const best = bestSoFarPerRound(objective.map((v, i) => (infeasible[i] ? NaN : v)), rows.map((r) => r.round));
     plots.push(() => render(el, [
       { type: 'scatter', mode: 'markers', x: evals, y: objective, name: constrained ? 'evaluation (red: violates a constraint)' : 'evaluation',
         marker: { size: 6, color: infeasible.map((bad) => (bad ? '#d62728' : '#1f77b4')) },
-        text: infeasible.map((bad) => (bad ? 'violates a constraint' : '')),
-        hovertemplate: `evaluation %{x}<br>objective %{y:.5g} ${objUnit}<br>%{text}<extra></extra>` },
+        customdata: hoverColumns(hoverValues(objective, objUnit), infeasible.map((bad) => (bad ? 'violates a constraint' : ''))),
+        hovertemplate: 'evaluation %{x}<br>objective %{customdata[0]}<br>%{customdata[1]}<extra></extra>' },
       { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: '#444' }, x: evals,
-        y: bestSoFarPerRound(objective.map((v, i) => (infeasible[i] ? NaN : v)), rows.map((r) => r.round)),
+        y: best, customdata: hoverValues(best, objUnit),
         name: `${constrained ? 'best feasible so far' : 'best so far'}${result.robust ? ' (per round: each has its own training set)' : ''}`,
-        hovertemplate: `evaluation %{x}<br>best %{y:.5g} ${objUnit}<extra></extra>` },
+        hovertemplate: 'evaluation %{x}<br>best %{customdata}<extra></extra>' },
     ], { xaxis: { title: { text: 'evaluation' } }, yaxis: { title: { text: withUnitLabel('objective', objUnit) }, ...valueAxis(objective) } }));
     wrap.append(box);
   }

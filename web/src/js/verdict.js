@@ -1,19 +1,23 @@
 // The first sentence of every job view: the requirement with its numbers and
 // the answer with its confidence, built from the document the view loads.
 // No DOM: unit-tested in Node (test/unit/verdict.test.mjs).
-import { num, pct, metricUnit, aggregateName, sci, interval, quantity as withUnit } from './format.js';
+import { num, pct, metricUnit, fieldUnit, fieldDefault, aggregateName, sci, interval, quantity as withUnit } from './format.js';
 import { clopperPearson } from './stats.js';
+import { CLAIM_TOLERANCE, disagreement } from './claims.js';
 
 // The scenario's success rule (docs/scenario.md, `evaluation`): max |e_i| after
 // settle_time within tolerance, no divergence, and with within_velocity_limits
-// every joint within its velocity limit.
+// every joint within its velocity limit. The defaults and units are the
+// scenario schema's (units.js loads it; 0.01 rad and 5 s are the paper's, for
+// a page without it).
+export const tolerance = (scenario) => scenario?.evaluation?.tolerance ?? fieldDefault('/evaluation/tolerance', 0.01);
+export const settleTime = (scenario) => scenario?.evaluation?.settle_time ?? fieldDefault('/evaluation/settle_time', 5);
+export const toleranceUnit = () => fieldUnit('/evaluation/tolerance');
+const timeUnit = () => fieldUnit('/evaluation/settle_time');
 export function requirement(scenario) {
   const ev = scenario?.evaluation || {};
-  const tol = ev.tolerance ?? 0.01, settle = ev.settle_time ?? 5;
-  return `error ≤ ${num(tol)} rad after ${num(settle)} s, no divergence${ev.within_velocity_limits ? ', joint speeds within limits' : ''}`;
+  return `error ≤ ${withUnit(tolerance(scenario), toleranceUnit())} after ${withUnit(settleTime(scenario), timeUnit())}, no divergence${ev.within_velocity_limits ? ', joint speeds within limits' : ''}`;
 }
-export const tolerance = (scenario) => scenario?.evaluation?.tolerance ?? 0.01;
-export const settleTime = (scenario) => scenario?.evaluation?.settle_time ?? 5;
 
 // The one-sided 95% lower bound of a success probability, as the tuner reports
 // it (Clopper–Pearson, docs/optimizer.md "Confidence"): the lower end of the
@@ -36,10 +40,10 @@ export function simulationVerdict(metrics, scenario, controller) {
   const req = `‘${requirement(scenario)}’`;
   if (!metrics) return `Requirement ${req}: this run's metrics are not in its document.`;
   const tol = tolerance(scenario);
-  if (metrics.diverged) return `${who} misses ${req} in this run: it diverged${Number.isFinite(metrics.diverged_at) ? ` at t = ${num(metrics.diverged_at)} s` : ''} (one run, no confidence level: a campaign gives one).`;
+  if (metrics.diverged) return `${who} misses ${req} in this run: it diverged${Number.isFinite(metrics.diverged_at) ? ` at t = ${withUnit(metrics.diverged_at, metricUnit('diverged_at'))}` : ''} (one run, no confidence level: a campaign gives one).`;
   const e = metrics.max_error_after_settle;
   const ok = metrics.success ?? (e <= tol);
-  return `${who} ${ok ? 'meets' : 'misses'} ${req} in this run: max error after settling ${withUnit(e, 'rad')} ${e <= tol ? '≤' : '>'} ${num(tol)} rad` +
+  return `${who} ${ok ? 'meets' : 'misses'} ${req} in this run: max error after settling ${withUnit(e, metricUnit('max_error_after_settle'))} ${e <= tol ? '≤' : '>'} ${withUnit(tol, toleranceUnit())}` +
     `${ok || e > tol ? '' : ' (another condition failed)'} (one run, no confidence level: a campaign gives one).`;
 }
 
@@ -198,20 +202,24 @@ export function falsifyVerdict(result) {
   const worst = vs.winner === 'sampling' ? result.random_sampling.worst : w;
   const tol = tolerance(scenario);
   const against = metric === 'max_error_after_settle'
-    ? (worst.value > tol ? `: it breaks ‘${requirement(scenario)}’ by ${withUnit(worst.value - tol, 'rad')}` : `: within ‘${requirement(scenario)}’ (margin ${withUnit(tol - worst.value, 'rad')})`)
+    ? (worst.value > tol ? `: it breaks ‘${requirement(scenario)}’ by ${withUnit(worst.value - tol, u)}` : `: within ‘${requirement(scenario)}’ (margin ${withUnit(tol - worst.value, u)})`)
     : '';
   const n = result.random_sampling?.samples;
   return `Worst case of ${who} in ${result.evaluations ?? '–'} evaluations${n > 0 ? ` and ${n} random draws` : ''}: ${metric} ${withUnit(worst.value, u, 4)}${worst.metrics?.diverged ? ' (diverged)' : ''}${against}; ${vs.text} (a search gives no confidence level).`;
 }
 
 // The reproduction: how many of the paper's runs agree with the source's claims
-// (claims.js: "error within 0.01 rad" is max error after settling < 0.01 rad, no divergence).
+// (claims.js: "error within 0.01 rad" is max error after settling < 0.01 rad, no divergence),
+// with the reason of each disagreement the reproduction knows.
 // rows: [{scenario, controller, holds}] with holds true/false, or null when not judged yet.
 export function reproductionVerdict(rows) {
   const judged = rows.filter((r) => r.holds !== null && r.holds !== undefined);
   if (!judged.length) return 'No run of the paper\'s 3 × 3 table has finished yet: nothing to compare with the source\'s claims.';
   const agree = judged.filter((r) => r.holds).length;
-  const off = judged.filter((r) => !r.holds).map((r) => `${r.scenario}/${r.controller}`);
-  return `${agree} of ${judged.length} runs agree with the source's claims (‘error within 0.01 rad’: max error after settling < 0.01 rad, no divergence; ` +
-    `each a single nominal run, no confidence level)${off.length ? `; disagree: ${off.join(', ')}` : ''}.`;
+  const off = judged.filter((r) => !r.holds).map((r) => {
+    const why = disagreement(r.scenario, r.controller);
+    return `${r.scenario}/${r.controller}${why ? ` (${why.short})` : ' (no reason recorded)'}`;
+  });
+  return `${agree} of ${judged.length} runs agree with the source's claims (‘error within 0.01 rad’: max error after settling < ${withUnit(CLAIM_TOLERANCE, metricUnit('max_error_after_settle'))}, no divergence; ` +
+    `each a single nominal run, no confidence level)${off.length ? `; disagree: ${off.join('; ')}` : ''}.`;
 }

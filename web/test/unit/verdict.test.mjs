@@ -4,7 +4,8 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import './service-units.mjs';
+import { registry, scenarioSchema } from './service-units.mjs';
+import { setUnits } from '../../src/js/format.js';
 import { requirement, successLower95, campaignVerdict, simulationVerdict, tuneVerdict, paretoVerdict, compareVerdict, falsifyVerdict, searchVersusSampling, reproductionVerdict, constraintClause } from '../../src/js/verdict.js';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
@@ -117,4 +118,38 @@ test('the reproduction counts the agreeing runs', () => {
   const rows = fx('reproduction.json').map((r) => ({ ...r, holds: r.claim_holds }));
   const agree = rows.filter((r) => r.holds).length;
   assert.match(reproductionVerdict(rows), new RegExp(`^${agree} of 9 runs agree`));
+});
+
+test('the verdicts take units and defaults from the service, never their own', () => {
+  // A service that stated other units and defaults: the sentences follow it.
+  const schema = structuredClone(scenarioSchema);
+  const ev = schema.properties.evaluation.properties;
+  Object.assign(ev.tolerance, { 'x-unit': 'mrad', default: 0.02 });
+  Object.assign(ev.settle_time, { 'x-unit': 'ms', default: 4000 });
+  const reg = structuredClone(registry);
+  for (const m of reg.metrics) if (m.name === 'max_error_after_settle') m.unit = 'mrad';
+  for (const m of reg.metrics) if (m.name === 'diverged_at') m.unit = 'ms';
+  setUnits(reg, schema);
+  try {
+    assert.equal(requirement(null), 'error ≤ 0.02 mrad after 4000 ms, no divergence');
+    assert.match(simulationVerdict({ success: true, max_error_after_settle: 0.001 }, null, 'aftc'), /max error after settling 0\.001 mrad ≤ 0\.02 mrad/);
+    assert.match(simulationVerdict({ diverged: true, diverged_at: 7.5 }, null, 'pd'), /diverged at t = 7\.5 ms/);
+    const f = { controller: 'aftc', metric: 'max_error_after_settle', evaluations: 3, spec: { scenario: {} }, worst: { found: true, value: 0.05 } };
+    assert.match(falsifyVerdict(f), /breaks ‘error ≤ 0\.02 mrad after 4000 ms, no divergence’ by 0\.03 mrad/);
+    assert.doesNotMatch([requirement(null), simulationVerdict({ diverged: true, diverged_at: 1 }, null, 'pd'), falsifyVerdict(f)].join(' '), /\brad\b| s\b/);
+    // Without the service: no unit rather than a guess, and the paper's defaults.
+    setUnits(null, null);
+    assert.equal(requirement(null), 'error ≤ 0.01 after 5, no divergence');
+  } finally {
+    setUnits(registry, scenarioSchema);
+  }
+});
+
+test('a disagreement with the source carries its measured reason', () => {
+  const rows = [{ scenario: 'fault1', controller: 'ntsmc', holds: false }, { scenario: 'healthy', controller: 'aftc', holds: true },
+    { scenario: 'fault2', controller: 'ctc', holds: false }];
+  const v = reproductionVerdict(rows);
+  assert.match(v, /^1 of 3 runs agree/);
+  assert.match(v, /max error after settling < 0\.01 rad/);
+  assert.match(v, /disagree: fault1\/ntsmc \(the source reports instability; .*exact model.*\); fault2\/ctc \(no reason recorded\)\.$/);
 });

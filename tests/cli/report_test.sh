@@ -88,6 +88,11 @@ check "a comparison report: one history.csv of every contender, as the service g
 "$ftclab" report "$work/falsify" --out "$work/falsify.html" --web "$web" >/dev/null 2>&1
 check "a falsification report: exit 0" test $? -eq 0
 check "a falsification report: its kind" jqt '.job.kind == "falsify" and .result.worst != null' <(report_data "$work/falsify.html")
+# Its two worst cases run into the file: the spec's scenario with the case's box values, the recorded metric again.
+check "a falsification report: the runs of both worst cases" \
+  jqt '(.traces | keys) == ["random_worst|", "worst|"] and ([.traces[] | .data.t | length] | max) <= 1500 and
+       .traces["worst|"].metrics.max_error_after_settle == .result.worst.value and
+       .traces["random_worst|"].metrics.max_error_after_settle == .result.random_sampling.worst.value' <(report_data "$work/falsify.html")
 cp "$examples/paper/fault1.json" "$work/fault1.json"
 "$ftclab" report "$work/fault1.json" --web "$web" >/dev/null 2>&1
 check "a scenario file's report: exit 0, beside it" test -s "$work/fault1-report.html"

@@ -985,6 +985,11 @@ try {
       const d = await plotData(page, 'plot-falsify');
       check(d && d.traces.length === 3 && d.traces[0].finiteY === 10 && d.traces[1].y === 10 && d.traces[2].y === 2,
         'falsify plot: 10 evaluations, the worst so far, random sampling\'s worst', JSON.stringify(d));
+      // The requirement at a glance: the tolerance on the plot, each case against it in the table.
+      check(d && d.labels.some((l) => /^tolerance [\d.]+ rad$/.test(l)), 'the falsify plot marks the tolerance', JSON.stringify(d?.labels));
+      const against = await page.$$eval('.falsify-view section.card table.data tbody tr', (rs) => rs.map((r) => r.cells[2]?.textContent || ''));
+      check(against.length === 3 && against.every((t) => /^(met, margin \S+ rad|broken by \S+ rad|broken: diverged)$/.test(t)),
+        'the worst-cases table sets each case against the requirement', JSON.stringify(against));
       await checkHeadline(page, '.falsify-view', [/^Worst case of \w+ in 10 evaluations and 10 random draws: max_error_after_settle [-\d.e·⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+ rad/,
         /(the search's worst case is the worse one: [-\d.e·⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+ rad, [-\d.e·⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+ rad above random sampling's [-\d.e·⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+ rad|random sampling's worst case is the worse one: [-\d.e·⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+ rad, [-\d.e·⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+ rad above the search's [-\d.e·⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+ rad|equally bad)/],
       'the falsify view');
@@ -1247,6 +1252,8 @@ try {
     await waitReady(page, '.job-view');
     const headline = (await page.textContent('.job-view [data-role=headline]')) || '';
     check(/^Tuning aftc improves .* every constraint holds with 95% confidence/.test(headline), 'the tune start\'s view says the improvement holds', headline);
+    const best = await page.$$eval('.tuning-view section.card table.data tbody tr', (rs) => rs.map((r) => r.lastElementChild.textContent));
+    check(/ \(bound [\d.]+\) ✔ holds$/.test(best[1] || ''), 'the initial-versus-best table shows the best gains\' torque constraint on validation, held', JSON.stringify(best));
     await shot(page, '08-first-run-tune');
   }
 

@@ -3,7 +3,7 @@
 // the objective metric on the shared validation samples (initial dashed,
 // tuned solid), the contenders' table, the paired table and the verdicts.
 import { h, table, section, verdictLine } from './dom.js';
-import { compareVerdict, tolerance, toleranceUnit } from './verdict.js';
+import { compareVerdict, tolerance, toleranceUnit, constraintName, constraintCell } from './verdict.js';
 import { num, pct, metricUnit, duration, withUnitLabel, quantity } from './format.js';
 import { plotBox, render, color, thresholdMark, valueAxis, hoverValues, hoverColumns } from './plots.js';
 import { bestSoFar, ecdf } from './stats.js';
@@ -88,12 +88,16 @@ export function compareView(job, result, csvText) {
         Number.isFinite(g.low) ? `[${num(g.low, 3)}, ${num(g.high, 3)}]${g.scale === 'log' ? ' log' : ''}` : '–']), 'data compact gains')),
     h('p', use, h('span.muted', ` opens Submit with a campaign (montecarlo) spec: the compare's campaign on ${result.spec?.validation_samples ?? 'its'} samples with every tuned contender as a named contender (${contenders.map((c) => c.contender?.name).filter(Boolean).join(', ')}), all of its type's gains`))));
 
+  // Each constraint on validation with the tuned gains: its value, 95% bound and whether it holds.
+  const constraints = Array.isArray(result.spec?.constraints) ? result.spec.constraints : [];
   wrap.append(section(`Contenders: validation ${objName}, initial → tuned (same training samples, same budget, same validation samples)`,
-    h('div.scroll-x', table(['controller', 'evaluations', 'stop', withUnitLabel('initial objective', metricUnit(metric)), withUnitLabel('tuned objective', metricUnit(metric)), 'initial success', 'tuned success', 'constraints hold (95%)'],
-      contenders.map((c) => [c.controller, String(c.evaluations ?? '–'), c.termination?.reason ?? '–',
-        num(c.initial?.validation?.objective, 4), num(c.tuned?.validation?.objective, 4),
-        success(c.initial?.validation), success(c.tuned?.validation),
-        c.tuned?.validation ? (c.tuned.validation.feasible_with_confidence ? 'yes' : 'no') : '–']), 'data compact'))));
+    h('div.scroll-x', table(['controller', 'evaluations', 'stop', withUnitLabel('initial objective', metricUnit(metric)), withUnitLabel('tuned objective', metricUnit(metric)), 'initial success', 'tuned success',
+      ...constraints.map((c) => `tuned: ${constraintName(c)}`), 'constraints hold (95%)'],
+    contenders.map((c) => [c.controller, String(c.evaluations ?? '–'), c.termination?.reason ?? '–',
+      num(c.initial?.validation?.objective, 4), num(c.tuned?.validation?.objective, 4),
+      success(c.initial?.validation), success(c.tuned?.validation),
+      ...constraints.map((_, k) => constraintCell(c.tuned?.validation?.constraints?.[k])),
+      c.tuned?.validation ? (c.tuned.validation.feasible_with_confidence ? 'yes' : 'no') : '–']), 'data compact'))));
 
   // Convergence per contender.
   const history = compareHistory(csvText);

@@ -3,9 +3,9 @@
 // same budget; the worst cases side by side with the nominal scenario; the
 // history with its numbers.
 import { h, table, section, verdictLine } from './dom.js';
-import { falsifyVerdict, searchVersusSampling } from './verdict.js';
+import { falsifyVerdict, searchVersusSampling, requirement, tolerance, toleranceUnit } from './verdict.js';
 import { num, duration, metricUnit, fieldUnit, withUnitLabel, quantity } from './format.js';
-import { plotBox, render, valueAxis, hoverValues, hoverColumns } from './plots.js';
+import { plotBox, render, valueAxis, hoverValues, hoverColumns, levelMark } from './plots.js';
 import { api, links } from './api.js';
 import { errorBox } from './errors.js';
 import { downloads, linkDownload } from './download.js';
@@ -92,10 +92,18 @@ export function falsifyView(job, result) {
     linkDownload('result.json', links.result(job.id), `falsify-${job.id}-result.json`),
     linkDownload('history.csv', links.historyCsv(job.id), `falsify-${job.id}-history.csv`)));
 
-  // The worst cases and the nominal scenario, each at its point of the box.
-  const caseRow = (name, c) => [name, c?.found ? num(c.value, 5) : '–', ...paths.map((p) => (c?.found ? num(c.values?.[p], 4) : '–'))];
+  // The worst cases and the nominal scenario, each at its point of the box,
+  // and where the metric is the one the requirement bounds, each against it.
+  const bounded = metric === 'max_error_after_settle';
+  const tol = tolerance(result.spec?.scenario), tolUnit = toleranceUnit();
+  const against = (c) => {
+    if (!c?.found) return '–';
+    if (c.metrics?.diverged) return 'broken: diverged';
+    return c.value > tol ? `broken by ${quantity(c.value - tol, tolUnit)}` : `met, margin ${quantity(tol - c.value, tolUnit)}`;
+  };
+  const caseRow = (name, c) => [name, c?.found ? num(c.value, 5) : '–', ...(bounded ? [against(c)] : []), ...paths.map((p) => (c?.found ? num(c.values?.[p], 4) : '–'))];
   wrap.append(section('Worst cases (the metric with the divergence penalty; the box coordinates)',
-    h('div.scroll-x', table(['', withUnitLabel(metric, metricUnit(metric)), ...paths.map((p) => withUnitLabel(p, fieldUnit(p)))], [
+    h('div.scroll-x', table(['', withUnitLabel(metric, metricUnit(metric)), ...(bounded ? [`‘${requirement(result.spec?.scenario)}’`] : []), ...paths.map((p) => withUnitLabel(p, fieldUnit(p)))], [
       caseRow('search worst', result.worst),
       caseRow(`random sampling worst (${random.samples ?? 0} samples)`, random.worst),
       caseRow('nominal scenario', result.nominal),
@@ -124,8 +132,12 @@ export function falsifyView(job, result) {
         y: [random.worst.value, random.worst.value], name: `random sampling worst (${random.samples} samples)`,
         hovertemplate: `random sampling worst ${quantity(random.worst.value, unit, 4)}<extra></extra>` });
     }
+    // The requirement's tolerance, where the metric is the one it bounds.
+    const axis = valueAxis([...values, random.worst?.found ? random.worst.value : NaN, ...(bounded ? [tol] : [])]);
+    const mark = bounded ? levelMark(tol, `tolerance ${quantity(tol, tolUnit)}`, axis.type === 'log') : null;
     plots.push(() => render(el, traces, { xaxis: { title: { text: 'evaluation' } },
-      yaxis: { title: { text: withUnitLabel(metric, metricUnit(metric)) }, ...valueAxis([...values, random.worst?.found ? random.worst.value : NaN]) } }));
+      yaxis: { title: { text: withUnitLabel(metric, metricUnit(metric)) }, ...axis },
+      ...(mark ? { shapes: [mark.shape], annotations: [mark.annotation] } : {}) }));
     wrap.append(box);
   }
   wrap.append(h('details.card', h('summary', `History table (${rows.length} evaluations, red markers: diverged)`),
@@ -145,7 +157,7 @@ export const WORST_CASES = { worst: { of: (r) => r.worst, title: 'The search\'s 
 export function worstCaseRunView(job, result, name, doc) {
   const c = WORST_CASES[name].of(result);
   const sim = simulationView(normaliseTrace(doc), {
-    title: `${WORST_CASES[name].title} of falsify job ${job.id}, run`, metrics: doc.metrics || null, robot: doc.robot || null,
+    title: `${WORST_CASES[name].title} of falsify job ${job.id}: its run`, metrics: doc.metrics || null, robot: doc.robot || null,
     scenario: caseScenario(result, c), controller: result.controller || null, fileBase: `falsify-${job.id}-${name}`,
   });
   const paths = (result.spec?.box || []).map((b) => b.path);

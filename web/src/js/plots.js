@@ -103,6 +103,15 @@ export function requirementMarks(settle, tol, tEnd, log = false) {
   return { shapes, annotations };
 }
 
+// A metric's threshold on a plot whose y axis is the metric (the metric per
+// evaluation): a horizontal line with its label, value and unit.
+export function levelMark(y, label, logAxis = false) {
+  return {
+    shape: { type: 'line', name: label, xref: 'paper', yref: 'y', x0: 0, x1: 1, y0: y, y1: y, line: { color: REQ_COLOR, width: 2, dash: 'dot' } },
+    annotation: reqLabel({ x: 1, xref: 'paper', y: logAxis ? Math.log10(y) : y, yref: 'y', yanchor: 'bottom', xanchor: 'right', text: label }),
+  };
+}
+
 // A metric's threshold on a plot whose x axis is the metric (an ECDF, a
 // histogram): a vertical line with its label, value and unit.
 export function thresholdMark(x, label, logAxis = false) {

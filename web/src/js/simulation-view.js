@@ -147,7 +147,13 @@ function timeCursor() {
   return { plots, move, shape };
 }
 
+// The metrics that decide the requirement (docs/scenario.md, `evaluation`) come first, marked.
+const DECIDING = ['success', 'max_error_after_settle', 'diverged', 'diverged_at'];
 export function metricsTable(m) {
-  const rows = Object.entries(m).map(([k, v]) => [k, typeof v === 'number' ? quantity(v, metricUnit(k), 4) : num(v)]);
-  return table(['metric', 'value'], rows, 'data compact');
+  const keys = [...DECIDING.filter((k) => k in m), ...Object.keys(m).filter((k) => !DECIDING.includes(k))];
+  const rows = keys.map((k) => [k, typeof m[k] === 'number' ? quantity(m[k], metricUnit(k), 4) : num(m[k])]);
+  const t = table(['metric', 'value'], rows, 'data compact');
+  keys.forEach((k, i) => { if (DECIDING.includes(k)) t.tBodies[0].rows[i].classList.add('decides'); });
+  t.tBodies[0].rows[0]?.setAttribute('title', 'the first rows decide the requirement');
+  return t;
 }

@@ -2,7 +2,7 @@
 // evaluation with the best so far, parallel coordinates of the evaluated gains
 // coloured by objective, and initial versus best on train and validation.
 import { h, table, section, verdictLine } from './dom.js';
-import { tuneVerdict } from './verdict.js';
+import { tuneVerdict, constraintName, constraintCell } from './verdict.js';
 import { num, pct, duration, aggregateName, metricUnit, gainUnit, withUnitLabel } from './format.js';
 import { plotBox, render, valueAxis, hoverValues, hoverColumns } from './plots.js';
 import { bestSoFarPerRound } from './stats.js';
@@ -74,17 +74,21 @@ export function tuningView(job, result, csvText) {
     linkDownload('result.json', links.result(job.id), `tune-${job.id}-result.json`),
     linkDownload('history.csv', links.historyCsv(job.id), `tune-${job.id}-history.csv`)));
 
-  // Initial versus best, train and validation.
+  // Initial versus best, train and validation; each constraint on validation:
+  // its value, its 95% bound (a quantile's) and whether it holds with 95% confidence.
+  const constraints = Array.isArray(result.spec?.constraints) ? result.spec.constraints : [];
   const side = (name, s) => {
     const g = s?.gains || {};
     return [name, ...params.map((p) => num(g[p], 4)),
-      num(s?.train?.objective, 4), success(s?.train), num(s?.validation?.objective, 4), success(s?.validation)];
+      num(s?.train?.objective, 4), success(s?.train), num(s?.validation?.objective, 4), success(s?.validation),
+      ...constraints.map((_, k) => constraintCell(s?.validation?.constraints?.[k]))];
   };
   const verdict = result.improvement?.verdict;
   wrap.append(section('Initial versus best gains (improvement is claimed on validation only, with 95% confidence)',
     h('p.muted', `objective: ${objName}; success: rate (≥ its one-sided 95% lower bound)`),
     verdict ? h('p', { 'data-role': 'verdict' }, `on validation: ${verdict}`) : null,
-    h('div.scroll-x', table(['', ...paramHead, 'train objective', 'train success', 'validation objective', 'validation success'],
+    h('div.scroll-x', table(['', ...paramHead, 'train objective', 'train success', 'validation objective', 'validation success',
+      ...constraints.map((c) => `validation ${constraintName(c)}`)],
       [side('initial', result.initial), side('best', result.best)]))));
 
   const warnings = tuningWarnings([{ controller: result.controller || result.spec?.controller || 'the controller', initial: result.initial, tuned: result.best }]);

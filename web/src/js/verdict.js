@@ -102,6 +102,15 @@ export function constraintClause(c, samples) {
 
 const constraintsOf = (f) => (Array.isArray(f?.constraints) ? f.constraints.filter((c) => c && typeof c === 'object') : []);
 
+// A constraint's validation figures for a table cell, under a header that
+// names it (constraintName): "78.94 (bound 79.69) ✔ holds".
+export function constraintCell(c) {
+  if (!c) return '–';
+  const bound = c.upper_95 ?? c.lower_95;
+  if (c.aggregate === 'quantile' && !Number.isFinite(bound) && !c.holds_with_confidence) return `${num(c.value, 4)} ✘ not confirmed (too few samples for a 95% bound)`;
+  return `${num(c.value, 4)}${Number.isFinite(bound) ? ` (bound ${num(bound, 4)})` : ''} ${c.holds_with_confidence ? '✔ holds' : '✘ not held'}`;
+}
+
 // A single-objective tune: whether the improvement and each constraint hold with 95% confidence on validation.
 export function tuneVerdict(result) {
   const spec = result.spec || {};
@@ -162,9 +171,12 @@ export function compareVerdict(result) {
     const v = c.tuned.validation;
     return `${i + 1}. ${c.controller} ${pct(v.success_rate)} (≥ ${pct(v.success_lower_95 ?? successLower95(v.successes, v.runs))})${v.feasible_with_confidence === false ? ' (a constraint not held)' : ''}`;
   }).join(', ');
+  // The constraints every contender was tuned under, as written: what "not held" refers to.
+  const cons = constraintsOf(result.spec);
+  const under = cons.length ? ` under ${cons.map(constraintName).join(' and ')}, which must hold with 95% confidence on validation` : '';
   const pairs = (result.paired || []).filter((p) => p.gains === 'tuned' || p.gains === undefined);
   const tests = pairs.map((p) => `${p.a} vs ${p.b}: ${p.significant ? 'significant' : 'not significant'}`).join('; ');
-  return `Ranking by success on ‘${requirement(scenario)}’ over ${n} validation samples, tuned gains (≥: 95% lower bound): ${list}` +
+  return `Ranking by success on ‘${requirement(scenario)}’ over ${n} validation samples, tuned gains${under} (≥: 95% lower bound): ${list}` +
     `${tests ? `. Paired objective difference at 95%: ${tests}` : ''}.`;
 }
 

@@ -6,7 +6,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { registry, scenarioSchema } from './service-units.mjs';
 import { setUnits } from '../../src/js/format.js';
-import { requirement, successLower95, campaignVerdict, simulationVerdict, tuneVerdict, paretoVerdict, compareVerdict, falsifyVerdict, searchVersusSampling, reproductionVerdict, constraintClause } from '../../src/js/verdict.js';
+import { requirement, successLower95, campaignVerdict, simulationVerdict, tuneVerdict, paretoVerdict, compareVerdict, falsifyVerdict, searchVersusSampling, reproductionVerdict, constraintClause, constraintCell } from '../../src/js/verdict.js';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const fx = (n) => JSON.parse(fs.readFileSync(path.join(here, '..', 'fixtures', n), 'utf8'));
@@ -83,6 +83,9 @@ test('a comparison ranks by validation success and says which differences are si
     paired: [{ a: 'aftc', b: 'pd', gains: 'initial', significant: false }, { a: 'aftc', b: 'pd', gains: 'tuned', significant: true }] });
   assert.match(v, /over 100 validation samples.*1\. aftc 80\.0% \(≥ 72\.0%\), 2\. pd 10\.0% \(≥ 5\.0%\)/);
   assert.match(v, /aftc vs pd: significant\.$/);
+  const constrained = compareVerdict({ spec: { constraints: [{ metric: 'max_torque', aggregate: 'quantile', alpha: 0.95, max: 80 }] },
+    contenders: [{ controller: 'pd', tuned: val(0.1, 0.05) }] });
+  assert.match(constrained, /tuned gains under quantile\(0\.95\) of max_torque ≤ 80 N m, which must hold with 95% confidence on validation \(≥: 95% lower bound\)/);
 });
 
 test('a worst-case search against the tolerance and random sampling', () => {
@@ -152,4 +155,13 @@ test('a disagreement with the source carries its measured reason', () => {
   assert.match(v, /^1 of 3 runs agree/);
   assert.match(v, /max error after settling < 0\.01 rad/);
   assert.match(v, /disagree: fault1\/ntsmc \(the source reports instability; .*exact model.*\); fault2\/ctc \(no reason recorded\)\.$/);
+});
+
+test('a constraint in a table cell: value, bound, held or why not', () => {
+  const q = { metric: 'max_torque', aggregate: 'quantile', alpha: 0.99, max: 80 };
+  assert.equal(constraintCell({ ...q, value: 78.944, upper_95: 79.6926, holds_with_confidence: true }), '78.94 (bound 79.69) ✔ holds');
+  assert.equal(constraintCell({ ...q, value: 79, upper_95: 82.5, holds_with_confidence: false }), '79 (bound 82.5) ✘ not held');
+  assert.equal(constraintCell({ ...q, value: 46.458, upper_95: null, holds_with_confidence: false }), '46.46 ✘ not confirmed (too few samples for a 95% bound)');
+  assert.equal(constraintCell({ metric: 'success', aggregate: 'mean', min: 0.5, value: 0.6, holds_with_confidence: true }), '0.6 ✔ holds');
+  assert.equal(constraintCell(undefined), '–');
 });

@@ -3,12 +3,14 @@
 // same budget; the worst cases side by side with the nominal scenario; the
 // history with its numbers.
 import { h, table, section, verdictLine } from './dom.js';
-import { falsifyVerdict, searchVersusSampling } from './verdict.js';
-import { num, duration, metricUnit, fieldUnit, withUnitLabel } from './format.js';
-import { plotBox, render, valueAxis } from './plots.js';
+import { falsifyVerdict, searchVersusSampling, requirement, tolerance, toleranceUnit } from './verdict.js';
+import { num, duration, metricUnit, fieldUnit, withUnitLabel, quantity } from './format.js';
+import { plotBox, render, valueAxis, hoverValues, hoverColumns, levelMark } from './plots.js';
 import { api, links } from './api.js';
 import { errorBox } from './errors.js';
 import { downloads, linkDownload } from './download.js';
+import { simulationView } from './simulation-view.js';
+import { normaliseTrace } from './trace.js';
 
 // Running maximum over the finite values (NaN until the first one).
 export function worstSoFar(values) {
@@ -84,16 +86,24 @@ export function falsifyView(job, result) {
     const buttons = [];
     if (result.worst?.found) buttons.push(...replayButton(job, result, result.worst, 'simulate-worst', 'Simulate the search\'s worst case', 'worst case'));
     if (random.worst?.found) buttons.push(' ', ...replayButton(job, result, random.worst, 'simulate-random-worst', 'Simulate random sampling\'s worst case', 'random sampling\'s worst case'));
-    if (buttons.length) wrap.append(h('p', ...buttons, h('span.muted', ' (a simulate job with that case\'s scenario: its time series and fault marks)')));
+    if (buttons.length) wrap.append(h('p', ...buttons, h('span.muted', { 'data-role': 'simulate-note' }, ' (a simulate job with that case\'s scenario: its time series and fault marks)')));
   }
   wrap.append(downloads(
     linkDownload('result.json', links.result(job.id), `falsify-${job.id}-result.json`),
     linkDownload('history.csv', links.historyCsv(job.id), `falsify-${job.id}-history.csv`)));
 
-  // The worst cases and the nominal scenario, each at its point of the box.
-  const caseRow = (name, c) => [name, c?.found ? num(c.value, 5) : '–', ...paths.map((p) => (c?.found ? num(c.values?.[p], 4) : '–'))];
+  // The worst cases and the nominal scenario, each at its point of the box,
+  // and where the metric is the one the requirement bounds, each against it.
+  const bounded = metric === 'max_error_after_settle';
+  const tol = tolerance(result.spec?.scenario), tolUnit = toleranceUnit();
+  const against = (c) => {
+    if (!c?.found) return '–';
+    if (c.metrics?.diverged) return 'broken: diverged';
+    return c.value > tol ? `broken by ${quantity(c.value - tol, tolUnit)}` : `met, margin ${quantity(tol - c.value, tolUnit)}`;
+  };
+  const caseRow = (name, c) => [name, c?.found ? num(c.value, 5) : '–', ...(bounded ? [against(c)] : []), ...paths.map((p) => (c?.found ? num(c.values?.[p], 4) : '–'))];
   wrap.append(section('Worst cases (the metric with the divergence penalty; the box coordinates)',
-    h('div.scroll-x', table(['', withUnitLabel(metric, metricUnit(metric)), ...paths.map((p) => withUnitLabel(p, fieldUnit(p)))], [
+    h('div.scroll-x', table(['', withUnitLabel(metric, metricUnit(metric)), ...(bounded ? [`‘${requirement(result.spec?.scenario)}’`] : []), ...paths.map((p) => withUnitLabel(p, fieldUnit(p)))], [
       caseRow('search worst', result.worst),
       caseRow(`random sampling worst (${random.samples ?? 0} samples)`, random.worst),
       caseRow('nominal scenario', result.nominal),
@@ -108,21 +118,26 @@ export function falsifyView(job, result) {
   const values = rows.map((r) => r.value);
   {
     const { el, box } = plotBox('plot-falsify', `${metric} per evaluation, the worst so far, and random sampling's worst`, 320);
+    const unit = metricUnit(metric), worst = worstSoFar(values);
     const traces = [
       { type: 'scatter', mode: 'markers', x: evals, y: values, name: 'evaluation',
         marker: { size: 6, color: rows.map((r) => (r.diverged ? '#d62728' : '#1f77b4')) },
-        text: rows.map((r) => (r.diverged ? 'diverged' : r.error ? `error: ${r.error}` : '')),
-        hovertemplate: `evaluation %{x}<br>${metric} %{y:.5g} ${metricUnit(metric)}<br>%{text}<extra></extra>` },
-      { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: '#444' }, x: evals, y: worstSoFar(values), name: 'worst so far',
-        hovertemplate: `evaluation %{x}<br>worst %{y:.5g} ${metricUnit(metric)}<extra></extra>` },
+        customdata: hoverColumns(hoverValues(values, unit), rows.map((r) => (r.diverged ? 'diverged' : r.error ? `error: ${r.error}` : ''))),
+        hovertemplate: `evaluation %{x}<br>${metric} %{customdata[0]}<br>%{customdata[1]}<extra></extra>` },
+      { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: '#444' }, x: evals, y: worst, name: 'worst so far',
+        customdata: hoverValues(worst, unit), hovertemplate: 'evaluation %{x}<br>worst %{customdata}<extra></extra>' },
     ];
     if (random.worst?.found) {
       traces.push({ type: 'scatter', mode: 'lines', line: { dash: 'dash', color: '#2ca02c' }, x: [evals[0], evals[evals.length - 1]],
         y: [random.worst.value, random.worst.value], name: `random sampling worst (${random.samples} samples)`,
-        hovertemplate: `random sampling worst %{y:.5g} ${metricUnit(metric)}<extra></extra>` });
+        hovertemplate: `random sampling worst ${quantity(random.worst.value, unit, 4)}<extra></extra>` });
     }
+    // The requirement's tolerance, where the metric is the one it bounds.
+    const axis = valueAxis([...values, random.worst?.found ? random.worst.value : NaN, ...(bounded ? [tol] : [])]);
+    const mark = bounded ? levelMark(tol, `tolerance ${quantity(tol, tolUnit)}`, axis.type === 'log') : null;
     plots.push(() => render(el, traces, { xaxis: { title: { text: 'evaluation' } },
-      yaxis: { title: { text: withUnitLabel(metric, metricUnit(metric)) }, ...valueAxis([...values, random.worst?.found ? random.worst.value : NaN]) } }));
+      yaxis: { title: { text: withUnitLabel(metric, metricUnit(metric)) }, ...axis },
+      ...(mark ? { shapes: [mark.shape], annotations: [mark.annotation] } : {}) }));
     wrap.append(box);
   }
   wrap.append(h('details.card', h('summary', `History table (${rows.length} evaluations, red markers: diverged)`),
@@ -131,4 +146,22 @@ export function falsifyView(job, result) {
       'data compact'))));
   wrap.draw = () => Promise.all(plots.map((p) => p()));
   return wrap;
+}
+
+// The worst cases whose runs a report file holds (server/report.cpp), by name.
+export const WORST_CASES = { worst: { of: (r) => r.worst, title: 'The search\'s worst case', role: 'simulate-worst' },
+  random_worst: { of: (r) => r.random_sampling?.worst, title: 'Random sampling\'s worst case', role: 'simulate-random-worst' } };
+
+// A worst case's run (trace document `doc`): the simulation view of the
+// spec's scenario with the case's box values, and those values.
+export function worstCaseRunView(job, result, name, doc) {
+  const c = WORST_CASES[name].of(result);
+  const sim = simulationView(normaliseTrace(doc), {
+    title: `${WORST_CASES[name].title} of falsify job ${job.id}: its run`, metrics: doc.metrics || null, robot: doc.robot || null,
+    scenario: caseScenario(result, c), controller: result.controller || null, fileBase: `falsify-${job.id}-${name}`,
+  });
+  const paths = (result.spec?.box || []).map((b) => b.path);
+  sim.side.append(section('The case\'s point of the box', table(['field', 'value'],
+    paths.map((p) => [p, quantity(c.values?.[p], fieldUnit(p), 5)]), 'data compact')));
+  return sim;
 }

@@ -2,9 +2,9 @@
 // evaluation with the best so far, parallel coordinates of the evaluated gains
 // coloured by objective, and initial versus best on train and validation.
 import { h, table, section, verdictLine } from './dom.js';
-import { tuneVerdict } from './verdict.js';
+import { tuneVerdict, constraintName, constraintCell } from './verdict.js';
 import { num, pct, duration, aggregateName, metricUnit, gainUnit, withUnitLabel } from './format.js';
-import { plotBox, render, valueAxis } from './plots.js';
+import { plotBox, render, valueAxis, hoverValues, hoverColumns } from './plots.js';
 import { bestSoFarPerRound } from './stats.js';
 import { csvObjects, cellNumber } from './csv.js';
 import { links } from './api.js';
@@ -74,17 +74,21 @@ export function tuningView(job, result, csvText) {
     linkDownload('result.json', links.result(job.id), `tune-${job.id}-result.json`),
     linkDownload('history.csv', links.historyCsv(job.id), `tune-${job.id}-history.csv`)));
 
-  // Initial versus best, train and validation.
+  // Initial versus best, train and validation; each constraint on validation:
+  // its value, its 95% bound (a quantile's) and whether it holds with 95% confidence.
+  const constraints = Array.isArray(result.spec?.constraints) ? result.spec.constraints : [];
   const side = (name, s) => {
     const g = s?.gains || {};
     return [name, ...params.map((p) => num(g[p], 4)),
-      num(s?.train?.objective, 4), success(s?.train), num(s?.validation?.objective, 4), success(s?.validation)];
+      num(s?.train?.objective, 4), success(s?.train), num(s?.validation?.objective, 4), success(s?.validation),
+      ...constraints.map((_, k) => constraintCell(s?.validation?.constraints?.[k]))];
   };
   const verdict = result.improvement?.verdict;
   wrap.append(section('Initial versus best gains (improvement is claimed on validation only, with 95% confidence)',
     h('p.muted', `objective: ${objName}; success: rate (≥ its one-sided 95% lower bound)`),
     verdict ? h('p', { 'data-role': 'verdict' }, `on validation: ${verdict}`) : null,
-    h('div.scroll-x', table(['', ...paramHead, 'train objective', 'train success', 'validation objective', 'validation success'],
+    h('div.scroll-x', table(['', ...paramHead, 'train objective', 'train success', 'validation objective', 'validation success',
+      ...constraints.map((c) => `validation ${constraintName(c)}`)],
       [side('initial', result.initial), side('best', result.best)]))));
 
   const warnings = tuningWarnings([{ controller: result.controller || result.spec?.controller || 'the controller', initial: result.initial, tuned: result.best }]);
@@ -112,15 +116,16 @@ export function tuningView(job, result, csvText) {
 
   {
     const { el, box } = plotBox('plot-objective', `Objective per evaluation (${objName}) and best ${constrained ? 'feasible ' : ''}so far`, 320);
+    const best = bestSoFarPerRound(objective.map((v, i) => (infeasible[i] ? NaN : v)), rows.map((r) => r.round));
     plots.push(() => render(el, [
       { type: 'scatter', mode: 'markers', x: evals, y: objective, name: constrained ? 'evaluation (red: violates a constraint)' : 'evaluation',
         marker: { size: 6, color: infeasible.map((bad) => (bad ? '#d62728' : '#1f77b4')) },
-        text: infeasible.map((bad) => (bad ? 'violates a constraint' : '')),
-        hovertemplate: `evaluation %{x}<br>objective %{y:.5g} ${objUnit}<br>%{text}<extra></extra>` },
+        customdata: hoverColumns(hoverValues(objective, objUnit), infeasible.map((bad) => (bad ? 'violates a constraint' : ''))),
+        hovertemplate: 'evaluation %{x}<br>objective %{customdata[0]}<br>%{customdata[1]}<extra></extra>' },
       { type: 'scatter', mode: 'lines', line: { shape: 'hv', color: '#444' }, x: evals,
-        y: bestSoFarPerRound(objective.map((v, i) => (infeasible[i] ? NaN : v)), rows.map((r) => r.round)),
+        y: best, customdata: hoverValues(best, objUnit),
         name: `${constrained ? 'best feasible so far' : 'best so far'}${result.robust ? ' (per round: each has its own training set)' : ''}`,
-        hovertemplate: `evaluation %{x}<br>best %{y:.5g} ${objUnit}<extra></extra>` },
+        hovertemplate: 'evaluation %{x}<br>best %{customdata}<extra></extra>' },
     ], { xaxis: { title: { text: 'evaluation' } }, yaxis: { title: { text: withUnitLabel('objective', objUnit) }, ...valueAxis(objective) } }));
     wrap.append(box);
   }

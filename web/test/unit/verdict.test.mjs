@@ -4,8 +4,9 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import './service-units.mjs';
-import { requirement, successLower95, campaignVerdict, simulationVerdict, tuneVerdict, paretoVerdict, compareVerdict, falsifyVerdict, searchVersusSampling, reproductionVerdict, constraintClause } from '../../src/js/verdict.js';
+import { registry, scenarioSchema } from './service-units.mjs';
+import { setUnits } from '../../src/js/format.js';
+import { requirement, successLower95, campaignVerdict, simulationVerdict, tuneVerdict, paretoVerdict, compareVerdict, falsifyVerdict, searchVersusSampling, reproductionVerdict, constraintClause, constraintCell } from '../../src/js/verdict.js';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const fx = (n) => JSON.parse(fs.readFileSync(path.join(here, '..', 'fixtures', n), 'utf8'));
@@ -82,6 +83,9 @@ test('a comparison ranks by validation success and says which differences are si
     paired: [{ a: 'aftc', b: 'pd', gains: 'initial', significant: false }, { a: 'aftc', b: 'pd', gains: 'tuned', significant: true }] });
   assert.match(v, /over 100 validation samples.*1\. aftc 80\.0% \(≥ 72\.0%\), 2\. pd 10\.0% \(≥ 5\.0%\)/);
   assert.match(v, /aftc vs pd: significant\.$/);
+  const constrained = compareVerdict({ spec: { constraints: [{ metric: 'max_torque', aggregate: 'quantile', alpha: 0.95, max: 80 }] },
+    contenders: [{ controller: 'pd', tuned: val(0.1, 0.05) }] });
+  assert.match(constrained, /tuned gains under quantile\(0\.95\) of max_torque ≤ 80 N m, which must hold with 95% confidence on validation \(≥: 95% lower bound\)/);
 });
 
 test('a worst-case search against the tolerance and random sampling', () => {
@@ -117,4 +121,47 @@ test('the reproduction counts the agreeing runs', () => {
   const rows = fx('reproduction.json').map((r) => ({ ...r, holds: r.claim_holds }));
   const agree = rows.filter((r) => r.holds).length;
   assert.match(reproductionVerdict(rows), new RegExp(`^${agree} of 9 runs agree`));
+});
+
+test('the verdicts take units and defaults from the service, never their own', () => {
+  // A service that stated other units and defaults: the sentences follow it.
+  const schema = structuredClone(scenarioSchema);
+  const ev = schema.properties.evaluation.properties;
+  Object.assign(ev.tolerance, { 'x-unit': 'mrad', default: 0.02 });
+  Object.assign(ev.settle_time, { 'x-unit': 'ms', default: 4000 });
+  const reg = structuredClone(registry);
+  for (const m of reg.metrics) if (m.name === 'max_error_after_settle') m.unit = 'mrad';
+  for (const m of reg.metrics) if (m.name === 'diverged_at') m.unit = 'ms';
+  setUnits(reg, schema);
+  try {
+    assert.equal(requirement(null), 'error ≤ 0.02 mrad after 4000 ms, no divergence');
+    assert.match(simulationVerdict({ success: true, max_error_after_settle: 0.001 }, null, 'aftc'), /max error after settling 0\.001 mrad ≤ 0\.02 mrad/);
+    assert.match(simulationVerdict({ diverged: true, diverged_at: 7.5 }, null, 'pd'), /diverged at t = 7\.5 ms/);
+    const f = { controller: 'aftc', metric: 'max_error_after_settle', evaluations: 3, spec: { scenario: {} }, worst: { found: true, value: 0.05 } };
+    assert.match(falsifyVerdict(f), /breaks ‘error ≤ 0\.02 mrad after 4000 ms, no divergence’ by 0\.03 mrad/);
+    assert.doesNotMatch([requirement(null), simulationVerdict({ diverged: true, diverged_at: 1 }, null, 'pd'), falsifyVerdict(f)].join(' '), /\brad\b| s\b/);
+    // Without the service: no unit rather than a guess, and the paper's defaults.
+    setUnits(null, null);
+    assert.equal(requirement(null), 'error ≤ 0.01 after 5, no divergence');
+  } finally {
+    setUnits(registry, scenarioSchema);
+  }
+});
+
+test('a disagreement with the source carries its measured reason', () => {
+  const rows = [{ scenario: 'fault1', controller: 'ntsmc', holds: false }, { scenario: 'healthy', controller: 'aftc', holds: true },
+    { scenario: 'fault2', controller: 'ctc', holds: false }];
+  const v = reproductionVerdict(rows);
+  assert.match(v, /^1 of 3 runs agree/);
+  assert.match(v, /max error after settling < 0\.01 rad/);
+  assert.match(v, /disagree: fault1\/ntsmc \(the source reports instability; .*exact model.*\); fault2\/ctc \(no reason recorded\)\.$/);
+});
+
+test('a constraint in a table cell: value, bound, held or why not', () => {
+  const q = { metric: 'max_torque', aggregate: 'quantile', alpha: 0.99, max: 80 };
+  assert.equal(constraintCell({ ...q, value: 78.944, upper_95: 79.6926, holds_with_confidence: true }), '78.94 (bound 79.69) ✔ holds');
+  assert.equal(constraintCell({ ...q, value: 79, upper_95: 82.5, holds_with_confidence: false }), '79 (bound 82.5) ✘ not held');
+  assert.equal(constraintCell({ ...q, value: 46.458, upper_95: null, holds_with_confidence: false }), '46.46 ✘ not confirmed (too few samples for a 95% bound)');
+  assert.equal(constraintCell({ metric: 'success', aggregate: 'mean', min: 0.5, value: 0.6, holds_with_confidence: true }), '0.6 ✔ holds');
+  assert.equal(constraintCell(undefined), '–');
 });

@@ -3,6 +3,7 @@ file(GLOB FTCLAB_CONTROLLER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_library(ftclab_core STATIC
   ${FTCLAB_CONTROLLER_SOURCES}
   faults/actuator_faults.cpp
+  loop/driver_lane_kernels_scalar.cpp
   loop/lane_kernels.cpp
   loop/lane_kernels_scalar.cpp
   loop/lane_simulate.cpp
@@ -53,7 +54,8 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   set(FTCLAB_LANE_FLAGS_avx512 -mavx512f -mavx512cd -mavx512dq -mavx512bw -mavx512vl
       $<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized>)
   foreach(target sse2 avx2 avx512)
-    add_library(ftclab_lanes_${target} OBJECT loop/lane_kernels_${target}.cpp loop/spatial_lane_kernels_${target}.cpp)
+    add_library(ftclab_lanes_${target} OBJECT loop/lane_kernels_${target}.cpp loop/spatial_lane_kernels_${target}.cpp
+                                            loop/driver_lane_kernels_${target}.cpp)
     target_include_directories(ftclab_lanes_${target} PRIVATE ${PROJECT_SOURCE_DIR} ${XSIMD_INCLUDE_DIR})
     target_link_libraries(ftclab_lanes_${target} PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
     target_compile_definitions(ftclab_lanes_${target} PRIVATE EIGEN_DONT_VECTORIZE)
@@ -68,6 +70,7 @@ endif()
 if(FTCLAB_SANITIZE OR FTCLAB_FUZZ)
   target_compile_definitions(ftclab_core PRIVATE FTCLAB_LANES_NO_FORCED_INLINE)
   set_source_files_properties(loop/lane_kernels_scalar.cpp loop/lane_simulate.cpp loop/spatial_lane_kernels_scalar.cpp
+                              loop/driver_lane_kernels_scalar.cpp
                               PROPERTIES COMPILE_OPTIONS -g1)
   foreach(target sse2 avx2 avx512)
     if(TARGET ftclab_lanes_${target})

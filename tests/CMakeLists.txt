@@ -4,6 +4,7 @@ find_package(GTest REQUIRED)
 set(FTCLAB_UNIT_TESTS
   allocation_test
   controllers_test
+  driver_lanes_test
   dynamics_test
   fast_sincos_test
   fault_events_test

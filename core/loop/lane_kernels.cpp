@@ -3,14 +3,17 @@
 #include <exception>
 #include <stdexcept>
 
+#include "core/loop/driver_lane_kernels.hpp"
 #include "core/loop/spatial_lane_block.hpp"
 
 namespace ftclab {
 
-// One per kernel file (lane_kernels_*.cpp, spatial_lane_kernels_*.cpp); the
+// One per kernel file (lane_kernels_*.cpp, spatial_lane_kernels_*.cpp,
+// driver_lane_kernels_*.cpp); the
 // x86 ones exist in x86 builds only.
 const LaneKernelTable& lane_kernels_scalar();
 const SpatialLaneKernelTable& spatial_lane_kernels_scalar();
+const DriverLaneKernelTable& driver_lane_kernels_scalar();
 #if defined(FTCLAB_LANES_X86)
 const LaneKernelTable& lane_kernels_sse2();
 const LaneKernelTable& lane_kernels_avx2();
@@ -18,6 +21,9 @@ const LaneKernelTable& lane_kernels_avx512();
 const SpatialLaneKernelTable& spatial_lane_kernels_sse2();
 const SpatialLaneKernelTable& spatial_lane_kernels_avx2();
 const SpatialLaneKernelTable& spatial_lane_kernels_avx512();
+const DriverLaneKernelTable& driver_lane_kernels_sse2();
+const DriverLaneKernelTable& driver_lane_kernels_avx2();
+const DriverLaneKernelTable& driver_lane_kernels_avx512();
 #endif
 
 namespace {
@@ -48,12 +54,16 @@ constexpr TablesByTarget<LaneKernelTable> kPlanar{&lane_kernels_scalar, &lane_ke
                                                   &lane_kernels_avx512};
 constexpr TablesByTarget<SpatialLaneKernelTable> kSpatial{&spatial_lane_kernels_scalar, &spatial_lane_kernels_sse2,
                                                           &spatial_lane_kernels_avx2, &spatial_lane_kernels_avx512};
+constexpr TablesByTarget<DriverLaneKernelTable> kDriver{&driver_lane_kernels_scalar, &driver_lane_kernels_sse2,
+                                                        &driver_lane_kernels_avx2, &driver_lane_kernels_avx512};
 #else
 // Only the scalar target is available off x86.
 constexpr TablesByTarget<LaneKernelTable> kPlanar{&lane_kernels_scalar, &lane_kernels_scalar, &lane_kernels_scalar,
                                                   &lane_kernels_scalar};
 constexpr TablesByTarget<SpatialLaneKernelTable> kSpatial{&spatial_lane_kernels_scalar, &spatial_lane_kernels_scalar,
                                                           &spatial_lane_kernels_scalar, &spatial_lane_kernels_scalar};
+constexpr TablesByTarget<DriverLaneKernelTable> kDriver{&driver_lane_kernels_scalar, &driver_lane_kernels_scalar,
+                                                        &driver_lane_kernels_scalar, &driver_lane_kernels_scalar};
 #endif
 
 }  // namespace
@@ -72,5 +82,7 @@ std::string simd_summary() {
 const LaneKernelTable& lane_kernels(SimdTarget t) { return kPlanar(t); }
 
 const SpatialLaneKernelTable& spatial_lane_kernels(SimdTarget t) { return kSpatial(t); }
+
+const DriverLaneKernelTable& driver_lane_kernels(SimdTarget t) { return kDriver(t); }
 
 }  // namespace ftclab

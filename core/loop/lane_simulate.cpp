@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstddef>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <memory>
 #include <new>
@@ -15,6 +16,7 @@
 
 #include "core/controllers/registry.hpp"
 #include "core/faults/actuator_faults.hpp"
+#include "core/loop/driver_lane_kernels.hpp"
 #include "core/loop/lane_kernels.hpp"
 #include "core/loop/planar_lanes.hpp"
 #include "core/loop/spatial_lane_block.hpp"
@@ -23,6 +25,7 @@
 #include "core/model/spatial_robot.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/signals/disturbance.hpp"
+#include "core/signals/lane_signals.hpp"
 #include "core/signals/reference.hpp"
 #include "core/util/error.hpp"
 
@@ -56,6 +59,11 @@ struct Divergence {
   explicit operator bool() const { return kind != none; }
 };
 
+// A velocity beyond the bound or not finite.
+inline bool velocity_diverged(double v) { return !(std::abs(v) <= kDivergenceBound); }
+// Not finite (written so that a loop over lanes vectorises).
+inline bool not_finite(double v) { return !(std::abs(v) <= std::numeric_limits<double>::max()); }
+
 // The plant coordinate k (of positions or velocities) that left its bound, or none.
 template <class Loop, class Position, class Velocity>
 Divergence plant_divergence(int n, Position position, Velocity velocity) {
@@ -63,7 +71,7 @@ Divergence plant_divergence(int n, Position position, Velocity velocity) {
   for (int k = 0; k < Loop::positions(n); ++k)
     if (Loop::position_diverged(k, position(k))) return at(Divergence::plant_position, k, position(k));
   for (int k = 0; k < Loop::velocities(n); ++k)
-    if (!(std::abs(velocity(k)) <= kDivergenceBound)) return at(Divergence::plant_velocity, k, velocity(k));
+    if (velocity_diverged(velocity(k))) return at(Divergence::plant_velocity, k, velocity(k));
   return {};
 }
 
@@ -111,15 +119,6 @@ void divergence_text(const Divergence& d, const std::string& controller, const s
     }
   }
   out.assign(text);
-}
-
-// Whether two references are the same bits (so their signals are: -0 and +0 differ).
-bool same_bits(const ReferenceParams& a, const ReferenceParams& b) {
-  auto same = [](const std::vector<double>& x, const std::vector<double>& y) {
-    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(double)) == 0;
-  };
-  return same(a.amplitude, b.amplitude) && same(a.frequency, b.frequency) && same(a.phase, b.phase) &&
-         same(a.offset, b.offset);
 }
 
 bool nominal_plant(const PlantScales& p) {
@@ -189,9 +188,12 @@ struct PlanarLoop {
   // position(k) -> the lane's position k.
   template <class Position>
   static double base_angle(Position position) { return position(0); }
+  // Every lane's base angle: the row of position 0.
+  template <class B>
+  static const double* base_angles(const B& b, double*) { return b.q[0]; }
   static void pose(const double*, double*) {}
   // Position k beyond the bound or not finite (plant_divergence checks the velocities alike).
-  static bool position_diverged(int, double v) { return !(std::abs(v) <= kDivergenceBound); }
+  static bool position_diverged(int, double v) { return velocity_diverged(v); }
 };
 
 // A spatial robot (URDF), any number of joints up to kMaxLinks.
@@ -231,6 +233,12 @@ struct SpatialLoop {
     const double quat[4] = {position(kQuat), position(kQuat + 1), position(kQuat + 2), position(kQuat + 3)};
     return spatial_base_angle(quat);
   }
+  // Every lane's base angle, into `out`.
+  template <class B>
+  static const double* base_angles(const B& b, double* out) {
+    for (int l = 0; l < kBatchLanes; ++l) out[l] = base_angle([&](int k) { return b.q[k][l]; });
+    return out;
+  }
   static void pose(const double* q, double* out) { spatial_pose_values(q, out); }
   // Not finite anywhere, or a joint angle or any velocity beyond the bound
   // (the base may travel: its position is only checked for finiteness).
@@ -252,9 +260,11 @@ class LaneDriver {
   static constexpr int MaxN = kLawMaxN<N>;
   static constexpr int P = Block::P, V = Block::V;  // positions and velocities, at most
 
-  LaneDriver(std::span<const Scenario* const> scenarios, const Kernels& kernels, const SimOptions& options)
-      : kernels_(kernels), options_(options), block_(std::make_unique<Block>()),
-        saved_(std::make_unique<Snapshot[]>(kBatchLanes)) {
+  LaneDriver(std::span<const Scenario* const> scenarios, const Kernels& kernels, const DriverLaneKernelTable& driver,
+             const SimOptions& options)
+      : kernels_(kernels), driver_(driver), options_(options), block_(std::make_unique<Block>()),
+        saved_(std::make_unique<Snapshot[]>(kBatchLanes)), signal_rows_(std::make_unique<LaneSignalRows>()),
+        metric_rows_(std::make_unique<LaneMetricRows>()) {
     *block_ = Block{};  // every row zero, the defaults set
     const Scenario& s0 = *scenarios[0];
     n_ = s0.n();
@@ -287,24 +297,19 @@ class LaneDriver {
       const bool exact = s.sensors.angle_noise_std == 0.0 && s.sensors.rate_noise_std == 0.0;
       b.exact = b.exact && exact;
       b.shared = b.shared && exact && nominal_plant(s.plant);
+      noisy_ = noisy_ || has_noise(s);
       fill_lane(l, s);
     }
-    // Lanes beyond the batch (up to the kernel's register width) copy lane 0:
-    // they compute harmless values nobody reads.
-    for (int l = 0; l < width_; ++l) {
-      reference_leader_[l] = disturbance_leader_[l] = reference_twin_[l] = l;
-      for (int m = 0; m < l; ++m) {
-        if (reference_twin_[l] == l && same_bits(scenarios[m]->reference, scenarios[l]->reference)) reference_twin_[l] = m;
-        if (reference_leader_[l] == l && lanes_[m]->reference.wave().same_phases(lanes_[l]->reference.wave()))
-          reference_leader_[l] = m;
-        if (disturbance_leader_[l] == l && lanes_[m]->disturbance.wave().same_phases(lanes_[l]->disturbance.wave()))
-          disturbance_leader_[l] = m;
-      }
-    }
+    signal_rows_->share(n_, width_);
+    metric_rows_->reset();
+    for (int l = 0; l < kBatchLanes; ++l) metric_rows_->settle[l] = lanes_[l < width_ ? l : 0]->metrics.settle_time();
     b.states = states_;
     state_names_ = lanes_[0]->controller->state_names();  // one law per batch: the reasons' state names
+    // Lanes beyond the batch (up to the kernel's register width) copy lane 0:
+    // they compute harmless values nobody reads.
     padded_ = b.chunks * kernels.width;
     for (int l = width_; l < padded_; ++l) copy_lane(0, l);
+    for (int l = width_; l < kBatchLanes; ++l) signal_rows_->copy_lane(0, l);
   }
 
   std::vector<SimResult> run() {
@@ -341,22 +346,34 @@ class LaneDriver {
       const double t = static_cast<double>(k) * dt;
       const double t_mid = t + 0.5 * dt;
       const double t_next = static_cast<double>(k + 1) * dt;
-      for (int l = 0; l < width_; ++l)
-        if (lanes_[l]->active && lanes_[l]->noisy) draw_noise(l, k);
+      if (noisy_)
+        for (int l = 0; l < width_; ++l)
+          if (lanes_[l]->active && lanes_[l]->noisy) draw_noise(l, k);
       // The step [t, t_next), one interval of length dt unless a lane's fault
       // event falls inside it (docs/model.md, "Events").
       // Every stage of an interval is on the fault piece inside it.
-      bool split = false;
-      for (int l = 0; l < width_; ++l) {
-        Lane& lane = *lanes_[l];
-        if (!lane.active) continue;
-        if (lane.upcoming <= t) lane.upcoming = lane.faults.next_event_after(t);
-        split = split || lane.upcoming < t_next;
-        faults_at(l, t, step_interval(t, t, t_next, dt, lane.upcoming).mid, 0);
+      if (!(first_event_ > t)) {  // some lane's next event may have passed
+        first_event_ = INFINITY;
+        for (int l = 0; l < width_; ++l) {
+          Lane& lane = *lanes_[l];
+          if (!lane.active) continue;
+          if (lane.upcoming <= t) lane.upcoming = lane.faults.next_event_after(t);
+          first_event_ = std::min(first_event_, lane.upcoming);
+        }
+      }
+      const bool split = first_event_ < t_next;
+      if (split) {
+        for (int l = 0; l < width_; ++l)
+          if (lanes_[l]->active) faults_at(l, t, step_interval(t, t, t_next, dt, lanes_[l]->upcoming).mid, 0);
+      } else {
+        faults_of_active_lanes(t, t_mid, 0);  // every lane's interval is [t, t_next): its middle t_mid
       }
       if (!split) {
-        signals_at(t_mid, 1, t_mid);
-        signals_at(t_next, 2, t_mid);
+        const double times[] = {t_mid, t_next};
+        const int slots[] = {1, 2};
+        shared_signals(2, times, slots);
+        faults_of_active_lanes(t_mid, t_mid, 1);
+        faults_of_active_lanes(t_next, t_mid, 2);
       }
       const bool emit_now = tracing && k % record_every == 0;
       if (emit_now) snapshot(0, before);
@@ -372,6 +389,7 @@ class LaneDriver {
       }
       if (split) {
         split_step(t, t_next, dt, step_fn, !continuous);
+        first_event_ = -INFINITY;  // the lanes' next events moved on
       } else {
         step_fn(&b, !continuous);
       }
@@ -381,27 +399,34 @@ class LaneDriver {
       std::swap(b.slot[0], b.slot[2]);  // the step's end is the next step's start
       const typename Block::Signals& now = b.sig[b.slot[0]];
 
+      bool suspect[kBatchLanes];
+      suspects(tau1, suspect);
       for (int l = 0; l < width_; ++l) {
         Lane& lane = *lanes_[l];
         if (!lane.active) continue;
-        if (const Divergence d = diverged(l, t, t_next, tau1)) {
+        if (const Divergence d = suspect[l] ? diverged(l, t, t_next, tau1) : Divergence{}) {
           lane.divergence = d;
           lane.metrics.mark_diverged(t_next);
+          lane.final_metrics = lane.metrics.finish(metric_rows_->lane(l));  // its sums up to the step before
           lane.active = false;
           --active;
+          first_event_ = -INFINITY;  // no longer among the lanes of first_event_ and the faults' steady range
           copy_states(l, lane.final_x);
           if (width_ > 1) restore_initial(l);  // harmless values for its batch mates' registers
           continue;
         }
-        double e[MaxN], dq[MaxN], tau[MaxN];
+        if (!lane.metrics.has_peaks()) continue;
+        double dq[MaxN], tau[MaxN];
         for (int i = 0; i < n(); ++i) {
-          e[i] = b.q[Loop::kJointAngles + i][l] - now.qd[i][l];
           dq[i] = b.dq[Loop::kJointRates + i][l];
           tau[i] = tau1[i][l];
         }
-        lane.metrics.add(t_next, e, dq, tau, Loop::base_angle([&](int k) { return b.q[k][l]; }));
+        lane.metrics.add_peaks(dq, tau);
       }
       if (active == 0) break;
+      // Every lane's sums on lanes (a diverged lane's are left behind: its final_metrics hold).
+      driver_.metrics(*metric_rows_, {n(), padded_, k > 0, t_next, dt, b.q + Loop::kJointAngles, now.qd, tau1,
+                                      Loop::base_angles(b, base_angle_)});
     }
 
     if (tracing) {
@@ -422,7 +447,7 @@ class LaneDriver {
       Lane& lane = *lanes_[l];
       SimResult& r = results[l];
       r.interrupted = interrupted;
-      r.metrics = lane.metrics.finish();
+      r.metrics = lane.divergence ? std::move(lane.final_metrics) : lane.metrics.finish(metric_rows_->lane(l));
       if (lane.divergence) {
         divergence_text<Loop>(lane.divergence, lane.s.controller.type, state_names_, lane.reason);
         r.metrics.diverged_reason = std::move(lane.reason);
@@ -457,11 +482,14 @@ class LaneDriver {
     FaultSchedule faults;
     const ControllerDescription& description;
     std::unique_ptr<Controller<N>> controller;  // the law's initial state and state names
-    MetricsAccumulator metrics;
+    MetricsAccumulator metrics;  // the run's metric settings and peaks; its sums are on lanes (metric_rows_)
+    Metrics final_metrics;       // a diverged lane's, from the step before it diverged
     double upcoming;  // the lane's first fault event after the current time
     // Effectiveness and bias, the same on every piece of [steady_from, steady_until) (faults_at).
     double rho[MaxN], bias[MaxN];
     double steady_from = INFINITY, steady_until = -INFINITY;
+    long long fault_values = 0;                       // how often rho and bias were looked up
+    long long fault_values_in[3] = {-1, -1, -1};      // which of those each signal slot (sig[k]) holds
     bool active = true;
     Divergence divergence;  // why the lane stopped, when it diverged
     Divergence law_fault;   // a called law's first non-finite output, at any RK4 stage (compute_lanes)
@@ -483,6 +511,7 @@ class LaneDriver {
     Block& b = *block_;
     Lane& lane = *lanes_[l];
     Loop::fill(b, l, s, lane.q0, lane.dq0);
+    signal_rows_->set(l, n(), lane.reference, lane.disturbance);
     const auto& limits = s.actuators.torque_limit;
     for (int i = 0; i < n(); ++i) b.limit[i][l] = limits.empty() ? INFINITY : limits[i];
     if (law_ != kLaneCalledLaw) {
@@ -524,72 +553,70 @@ class LaneDriver {
     for (int k = 0; k < states_; ++k) x[k] = block_->x[k][l];
   }
 
-  // The signals of every active lane at t into slot `slot`, the faults on the
-  // piece in force at `piece`. Lanes whose waves have the same frequencies and
-  // phases share their trigonometry.
+  // The signals of every lane at t into slot `slot` (on lanes: driver_lane_kernels),
+  // the faults of every active lane on the piece in force at `piece`.
   void signals_at(double t, int slot, double piece) {
+    shared_signals(1, &t, &slot);
+    faults_of_active_lanes(t, piece, slot);
+  }
+
+  // The reference and disturbance of every lane at t[k] into slot[k], k < count (at most kSharedSignalTimes).
+  void shared_signals(int count, const double* t, const int* slot) {
+    if (signal_rows_->uniform) {
+      LaneSignalsOut out[lanes::kSharedSignalTimes];
+      for (int k = 0; k < count; ++k) out[k] = signals_out(slot[k]);
+      driver_.shared_signals(*signal_rows_, n(), padded_, t, count, out);
+      return;
+    }
+    for (int k = 0; k < count; ++k) {
+      for (double& time : times_) time = t[k];
+      lane_signals(slot[k]);
+    }
+  }
+
+  LaneSignalsOut signals_out(int slot) {
+    typename Block::Signals& sig = block_->sig[block_->slot[slot]];
+    return {sig.t, sig.qd, sig.dqd, sig.ddqd, sig.disturbance};
+  }
+
+  // The reference and disturbance of every lane, each at its times_[l], into slot `slot`.
+  void lane_signals(int slot) { driver_.signals(*signal_rows_, n(), padded_, times_, signals_out(slot)); }
+
+  // faults_at for every active lane; nothing to do while `piece` is in every
+  // lane's steady range and no lane looked its values up since they were
+  // written into this slot.
+  void faults_of_active_lanes(double t, double piece, int slot) {
+    const int at = block_->slot[slot];
+    if (piece >= steady_from_ && piece < steady_until_ && faults_in_[at] == fault_lookups_) return;
+    steady_from_ = -INFINITY;
+    steady_until_ = INFINITY;
     for (int l = 0; l < width_; ++l) {
       const Lane& lane = *lanes_[l];
-      if (reference_leader_[l] == l) lane.reference.wave().phases(t, reference_s_[l], reference_c_[l]);
-      if (disturbance_leader_[l] == l) lane.disturbance.wave().phases(t, disturbance_s_[l], disturbance_c_[l]);
-    }
-    for (int l = 0; l < width_; ++l) {
-      if (!lanes_[l]->active) continue;
-      const int r = reference_leader_[l], w = disturbance_leader_[l], twin = reference_twin_[l];
-      lane_signals(l, t, slot, reference_s_[r], reference_c_[r], disturbance_s_[w], disturbance_c_[w],
-                   twin != l && lanes_[twin]->active ? twin : -1);
+      if (!lane.active) continue;
       faults_at(l, t, piece, slot);
+      steady_from_ = std::max(steady_from_, lane.steady_from);
+      steady_until_ = std::min(steady_until_, lane.steady_until);
     }
-  }
-
-  // Lane l's signals at a time of its own (a step split by its fault events).
-  void lane_signals_at(int l, double t, int slot, double piece) {
-    const Lane& lane = *lanes_[l];
-    double rs[SinusoidBank::kMaxWaves], rc[SinusoidBank::kMaxWaves], ds[SinusoidBank::kMaxWaves],
-        dc[SinusoidBank::kMaxWaves];
-    lane.reference.wave().phases(t, rs, rc);
-    lane.disturbance.wave().phases(t, ds, dc);
-    lane_signals(l, t, slot, rs, rc, ds, dc);
-    faults_at(l, t, piece, slot);
-  }
-
-  // Lane l's reference and disturbance at t into slot `slot`, from their
-  // waves' phases; the reference copied from lane `twin` when given (a lane
-  // with the same reference, its signals at t already in the slot).
-  void lane_signals(int l, double t, int slot, const double* rs, const double* rc, const double* ds, const double* dc,
-                    int twin = -1) {
-    typename Block::Signals& sig = block_->sig[block_->slot[slot]];
-    Lane& lane = *lanes_[l];
-    if (twin >= 0) {
-      for (int i = 0; i < n(); ++i) {
-        sig.qd[i][l] = sig.qd[i][twin];
-        sig.dqd[i][l] = sig.dqd[i][twin];
-        sig.ddqd[i][l] = sig.ddqd[i][twin];
-      }
-    } else {
-      lane.reference.from_phases(rs, rc, qd_, dqd_, ddqd_);
-      for (int i = 0; i < n(); ++i) {
-        sig.qd[i][l] = qd_[i];
-        sig.dqd[i][l] = dqd_[i];
-        sig.ddqd[i][l] = ddqd_[i];
-      }
-    }
-    lane.disturbance.from_phases(ds, dc, d_);
-    sig.t[l] = t;
-    for (int i = 0; i < n(); ++i) sig.disturbance[i][l] = d_[i];
+    faults_in_[at] = fault_lookups_;
   }
 
   // Lane l's effectiveness and bias at t into slot `slot`, on the piece in
   // force at `piece`: looked up again only where the lane's values may change
-  // (an event passed, a ramp under way), the same values either way.
+  // (an event passed, a ramp under way), the same values either way, and
+  // written only into a slot that does not hold them yet.
   void faults_at(int l, double t, double piece, int slot) {
-    typename Block::Signals& sig = block_->sig[block_->slot[slot]];
     Lane& lane = *lanes_[l];
     if (!(piece >= lane.steady_from && piece < lane.steady_until)) {
       for (int i = 0; i < n(); ++i) lane.faults.at(i, t, piece, lane.rho[i], lane.bias[i]);
       lane.steady_from = piece;
       lane.steady_until = lane.faults.steady_until(piece);  // = piece under a ramp: looked up at every call
+      ++lane.fault_values;
+      ++fault_lookups_;
     }
+    const int at = block_->slot[slot];
+    if (lane.fault_values_in[at] == lane.fault_values) return;
+    lane.fault_values_in[at] = lane.fault_values;
+    typename Block::Signals& sig = block_->sig[at];
     for (int i = 0; i < n(); ++i) {
       sig.rho[i][l] = lane.rho[i];
       sig.bias[i][l] = lane.bias[i];
@@ -606,11 +633,13 @@ class LaneDriver {
   void split_step(double t, double t_next, double dt, LaneKernelTable::Step step_fn, bool held) {
     Block& b = *block_;
     double a[kBatchLanes];
-    for (int l = 0; l < width_; ++l) a[l] = t;
+    for (double& start : a) start = t;
     double tau_first[MaxN][kBatchLanes];
     for (bool first = true;; first = false) {
       bool any = false;
       bool idle[kBatchLanes] = {};
+      double mids[kBatchLanes], ends[kBatchLanes];
+      for (int l = 0; l < kBatchLanes; ++l) mids[l] = ends[l] = t_next;  // lanes that sit out: values nobody uses
       for (int l = 0; l < width_; ++l) {
         Lane& lane = *lanes_[l];
         if (!lane.active) continue;
@@ -621,14 +650,25 @@ class LaneDriver {
         }
         any = true;
         if (lane.upcoming <= a[l]) lane.upcoming = lane.faults.next_event_after(a[l]);
-        const auto [end, h, mid] = step_interval(a[l], t, t_next, dt, lane.upcoming);
-        b.h[l] = h;
-        if (!first) lane_signals_at(l, a[l], 0, mid);  // the first round's start signals are in place
-        lane_signals_at(l, mid, 1, mid);
-        lane_signals_at(l, end, 2, mid);
-        a[l] = end;
+        const StepInterval interval = step_interval(a[l], t, t_next, dt, lane.upcoming);
+        b.h[l] = interval.h;
+        mids[l] = interval.mid;
+        ends[l] = interval.end;
       }
       if (!any) break;
+      // Every lane's signals at its interval's start (the first round's are in
+      // place), middle and end, its faults on the piece of the middle.
+      const auto at = [&](int slot, const double* times) {
+        if (times) std::copy(times, times + kBatchLanes, times_);
+        lane_signals(slot);
+        for (int l = 0; l < width_; ++l)
+          if (lanes_[l]->active && !idle[l]) faults_at(l, times_[l], mids[l], slot);
+      };
+      if (!first) at(0, a);
+      at(1, mids);
+      at(2, ends);
+      for (int l = 0; l < width_; ++l)
+        if (lanes_[l]->active && !idle[l]) a[l] = ends[l];
       for (int l = 0; l < width_; ++l)
         if (idle[l]) snapshot(l, saved_[l]);
       step_fn(&b, held);
@@ -637,8 +677,7 @@ class LaneDriver {
         if (idle[l]) restore(l, saved_[l]);
     }
     // Every lane's end signals at t_next; the first round's torque as the step's own.
-    for (int l = 0; l < width_; ++l)
-      if (lanes_[l]->active) lane_signals_at(l, t_next, 2, t_next);
+    signals_at(t_next, 2, t_next);
     std::memcpy(b.tau, tau_first, sizeof(tau_first));
     for (double& h : b.h) h = dt;
   }
@@ -652,6 +691,21 @@ class LaneDriver {
       b.noise_angle[i][l] = w.angle;
       b.noise_rate[i][l] = w.rate;
     }
+  }
+
+  // The lanes that diverged() may find diverged (a superset): each row's test
+  // over all lanes at once, in loops that vectorise.
+  void suspects(const double (&tau)[MaxN][kBatchLanes], bool (&out)[kBatchLanes]) const {
+    const Block& b = *block_;
+    bool bad[kBatchLanes] = {};
+    const auto any_of = [&](const double(&row)[kBatchLanes], auto test) {
+      for (int l = 0; l < kBatchLanes; ++l) bad[l] = bad[l] | test(row[l]);
+    };
+    for (int i = 0; i < n(); ++i) any_of(tau[i], not_finite);
+    for (int k = 0; k < states_; ++k) any_of(b.x[k], not_finite);
+    for (int k = 0; k < positions(); ++k) any_of(b.q[k], [k](double v) { return Loop::position_diverged(k, v); });
+    for (int k = 0; k < velocities(); ++k) any_of(b.dq[k], velocity_diverged);
+    for (int l = 0; l < kBatchLanes; ++l) out[l] = bad[l] || law_faulted_;
   }
 
   // Lane l after the step [t, t_next) whose first stage commanded `tau`: the
@@ -722,7 +776,10 @@ class LaneDriver {
       for (int i = 0; i < n; ++i) c.tau[i][l] = lane.tau[i];
       for (int k = 0; k < states; ++k) c.dx[k][l] = lane.dx[k];
       // A lane sitting a split step's round out (h = 0) computes values nobody uses.
-      if (!lane.law_fault && b.h[l] != 0.0) lane.law_fault = first_non_finite(lane.tau, lane.dx, n, states, in.t);
+      if (!lane.law_fault && b.h[l] != 0.0) {
+        lane.law_fault = first_non_finite(lane.tau, lane.dx, n, states, in.t);
+        self.law_faulted_ = self.law_faulted_ || bool(lane.law_fault);
+      }
     }
   }
 
@@ -760,9 +817,12 @@ class LaneDriver {
   }
 
   const Kernels& kernels_;
+  const DriverLaneKernelTable& driver_;
   SimOptions options_;
   std::unique_ptr<Block> block_;
   std::unique_ptr<Snapshot[]> saved_;  // split steps: the lanes that sit a round out
+  std::unique_ptr<LaneSignalRows> signal_rows_;  // every lane's reference and disturbance
+  std::unique_ptr<LaneMetricRows> metric_rows_;  // every lane's metric sums
   std::vector<std::unique_ptr<Lane>> lanes_;
   std::unique_ptr<LaneCall<N, S>> call_;  // a called law's hand-over rows
   struct AlignedDelete {
@@ -776,12 +836,18 @@ class LaneDriver {
   int positions() const { return Loop::positions(n()); }
   int velocities() const { return Loop::velocities(n()); }
   int width_ = 0, padded_ = 0, law_ = 0, states_ = 0;
+  bool law_faulted_ = false;  // some lane's called law gave a non-finite output (its law_fault)
+  bool noisy_ = false;        // some lane has noise
+  double first_event_ = -INFINITY;  // the first of the active lanes' next fault events (upcoming); -inf: look again
+  // The active lanes' faults: how often any lane looked its values up, and
+  // which of those counts each signal slot (sig[k]) holds every lane's values
+  // of; [steady_from_, steady_until_): where no lane's values change.
+  long long fault_lookups_ = 0;
+  long long faults_in_[3] = {-1, -1, -1};
+  double steady_from_ = INFINITY, steady_until_ = -INFINITY;
   std::vector<std::string> state_names_;  // the law's, for divergence_text
-  Vec qd_, dqd_, ddqd_, d_;       // one lane's signals, reused
-  int reference_leader_[kBatchLanes], disturbance_leader_[kBatchLanes];  // the lane whose phases a lane uses
-  int reference_twin_[kBatchLanes];  // the first lane with the same reference, bit for bit
-  double reference_s_[kBatchLanes][SinusoidBank::kMaxWaves], reference_c_[kBatchLanes][SinusoidBank::kMaxWaves];
-  double disturbance_s_[kBatchLanes][SinusoidBank::kMaxWaves], disturbance_c_[kBatchLanes][SinusoidBank::kMaxWaves];
+  double times_[kBatchLanes];                    // each lane's time of the signals lane_signals evaluates
+  double base_angle_[kBatchLanes];               // each lane's base angle, where it is not a position row
 };
 
 // Calls f.template operator()<Loop, S>() with the plant and kernels that run
@@ -813,7 +879,8 @@ bool runs_on_fixed_lane_kernels(const Scenario& s) {
 SimResult simulate_lone(const Scenario& s, const SimOptions& options) {
   const Scenario* one[] = {&s};
   return dispatch_lane_kernels(s, [&]<class Loop, int S>() {
-    return std::move(LaneDriver<Loop, S>(one, Loop::kernels(SimdTarget::scalar), options).run()[0]);
+    constexpr SimdTarget scalar = SimdTarget::scalar;
+    return std::move(LaneDriver<Loop, S>(one, Loop::kernels(scalar), driver_lane_kernels(scalar), options).run()[0]);
   });
 }
 
@@ -846,7 +913,7 @@ std::vector<BatchRun> simulate_batch(std::span<const Scenario* const> scenarios,
       for (std::size_t j = b0; j < b1; ++j) batch.push_back(scenarios[members[j]]);
       try {
         std::vector<SimResult> r = dispatch_lane_kernels(*batch[0], [&]<class Loop, int S>() {
-          return LaneDriver<Loop, S>(batch, Loop::kernels(target), untraced).run();
+          return LaneDriver<Loop, S>(batch, Loop::kernels(target), driver_lane_kernels(target), untraced).run();
         });
         for (std::size_t j = b0; j < b1; ++j) out[members[j]].result = std::move(r[j - b0]);
       } catch (...) {

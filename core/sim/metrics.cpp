@@ -139,7 +139,10 @@ MetricsAccumulator::MetricsAccumulator(int n, double dt, double settle_time, dou
                                        const std::vector<double>& velocity_limit, bool within_velocity_limits,
                                        const std::vector<double>& effort_limit)
     : n_(n), dt_(dt), settle_time_(settle_time), tolerance_(tolerance), velocity_(velocity_limit, n),
-      effort_(effort_limit, n), within_velocity_limits_(within_velocity_limits), last_e_(n, 0.0), last_tau_(n, 0.0) {}
+      effort_(effort_limit, n), within_velocity_limits_(within_velocity_limits) {
+  for (int k = 0; k < MetricSums<double>::kCount; ++k) sums_.v[k] = MetricSums<double>::initial(k);
+  for (double& tau : sums_.last_tau) tau = 0.0;
+}
 
 MetricsAccumulator::MetricsAccumulator(const Scenario& s)
     : MetricsAccumulator(s.n(), s.simulation.dt, s.evaluation.settle_time, s.evaluation.tolerance,
@@ -148,35 +151,14 @@ MetricsAccumulator::MetricsAccumulator(const Scenario& s)
                          s.robot.is_spatial() ? s.robot.spatial->effort_limit : std::vector<double>{}) {}
 
 void MetricsAccumulator::add(double t, const double* e, const double* dq, const double* tau, double base_angle) {
+  add_peaks(dq, tau);
+  lanes::add_metric_step(sums_, n_, has_tau_, t, dt_, settle_time_, e, tau, base_angle);
+  has_tau_ = true;
+}
+
+void MetricsAccumulator::add_peaks(const double* dq, const double* tau) {
   velocity_.add(dq);
   effort_.add(tau);
-  double sum_abs = 0.0, sum_sq = 0.0, max_abs = 0.0;
-  double tau_sq = 0.0, tau_max = 0.0, tau_change = 0.0;
-  for (int i = 0; i < n_; ++i) {
-    const double a = std::abs(e[i]);
-    sum_abs += a;
-    sum_sq += e[i] * e[i];
-    max_abs = std::max(max_abs, a);
-    tau_sq += tau[i] * tau[i];
-    tau_max = std::max(tau_max, std::abs(tau[i]));
-    tau_change += std::abs(tau[i] - last_tau_[i]);
-    last_e_[i] = e[i];
-    last_tau_[i] = tau[i];
-  }
-  m_.iae += sum_abs * dt_;
-  m_.itae += t * sum_abs * dt_;
-  m_.max_torque = std::max(m_.max_torque, tau_max);
-  m_.control_energy += tau_sq * dt_;
-  if (has_tau_) m_.torque_variation += tau_change;
-  has_tau_ = true;
-  m_.base_angle_max = std::max(m_.base_angle_max, std::abs(base_angle));
-  m_.base_angle_final = base_angle;
-  m_.final_error = max_abs;
-  if (t >= settle_time_) {
-    m_.max_error_after_settle = samples_after_settle_ == 0 ? max_abs : std::max(m_.max_error_after_settle, max_abs);
-    sum_sq_after_settle_ += sum_sq / n_;
-    ++samples_after_settle_;
-  }
 }
 
 nlohmann::json diverged_reason_json(const Metrics& m) {
@@ -188,12 +170,24 @@ nlohmann::json simulate_result_json(const Metrics& m) {
 }
 
 void MetricsAccumulator::mark_diverged(double t) {
-  m_.diverged = true;
-  m_.diverged_at = t;
+  diverged_ = true;
+  diverged_at_ = t;
 }
 
-Metrics MetricsAccumulator::finish() const {
-  Metrics m = m_;
+Metrics MetricsAccumulator::finish(const MetricSums<double>& sums) const {
+  using S = MetricSums<double>;
+  Metrics m;
+  m.iae = sums.v[S::iae];
+  m.itae = sums.v[S::itae];
+  m.max_torque = sums.v[S::max_torque];
+  m.control_energy = sums.v[S::control_energy];
+  m.torque_variation = sums.v[S::torque_variation];
+  m.base_angle_max = sums.v[S::base_angle_max];
+  m.base_angle_final = sums.v[S::base_angle_final];
+  m.final_error = sums.v[S::final_error];
+  m.max_error_after_settle = sums.v[S::max_error_after_settle];
+  m.diverged = diverged_;
+  m.diverged_at = diverged_at_;
   velocity_.write(m.max_velocity_ratio, m.max_velocity_ratio_joint);
   effort_.write(m.max_effort_ratio, m.max_effort_ratio_joint);
   if (m.diverged) {  // tracking errors of a run that blew up are undefined, not "the worst so far"
@@ -202,8 +196,9 @@ Metrics MetricsAccumulator::finish() const {
     m.success = false;
     return m;
   }
-  if (samples_after_settle_ > 0) m.rms_error_after_settle = std::sqrt(sum_sq_after_settle_ / samples_after_settle_);
-  m.success = !m.diverged && samples_after_settle_ > 0 && m.max_error_after_settle <= tolerance_ &&
+  const double samples = sums.v[S::samples_after_settle];
+  if (samples > 0) m.rms_error_after_settle = std::sqrt(sums.v[S::sum_sq_after_settle] / samples);
+  m.success = !m.diverged && samples > 0 && m.max_error_after_settle <= tolerance_ &&
               !(within_velocity_limits_ && m.max_velocity_ratio > 1.0);
   return m;
 }

@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/sim/metric_sums.hpp"
+
 namespace ftclab {
 
 // A controller's estimate at the end of a run (its registry description names them).
@@ -98,6 +100,7 @@ class PeakRatio {
   void add(const double* v);
   // Into the metric pair: NaN, NaN when no joint has a limit.
   void write(double& peak, double& joint) const;
+  bool any() const { return !inverse_.empty(); }
 
  private:
   std::vector<double> inverse_;  // 1 / limit_i, 0 without one; empty: no joint has one
@@ -115,20 +118,27 @@ class MetricsAccumulator {
   explicit MetricsAccumulator(const Scenario& s);  // the scenario's evaluation and the robot's limits
   // e, dq, tau: n values at step end t (tracking errors, joint rates, torques); base_angle: theta0(t).
   void add(double t, const double* e, const double* dq, const double* tau, double base_angle);
+  // The velocity and effort peaks of add() alone, for a run whose sums are
+  // accumulated elsewhere (lanes: finish(sums)); needed only with has_peaks().
+  void add_peaks(const double* dq, const double* tau);
+  bool has_peaks() const { return velocity_.any() || effort_.any(); }
   void mark_diverged(double t);
   // Final metrics; controller-state estimates are filled in by the caller.
-  Metrics finish() const;
+  Metrics finish() const { return finish(sums_); }
+  // The same from sums accumulated elsewhere with add_metric_step (MetricSums<T>::initial at the start).
+  Metrics finish(const MetricSums<double>& sums) const;
+  double dt() const { return dt_; }
+  double settle_time() const { return settle_time_; }
 
  private:
   int n_;
   double dt_, settle_time_, tolerance_;
   PeakRatio velocity_, effort_;
   bool within_velocity_limits_;
-  Metrics m_;
-  std::vector<double> last_e_, last_tau_;
+  bool diverged_ = false;
+  double diverged_at_ = Metrics::kNaN;
+  MetricSums<double> sums_;
   bool has_tau_ = false;
-  double sum_sq_after_settle_ = 0.0;
-  long long samples_after_settle_ = 0;
 };
 
 }  // namespace ftclab

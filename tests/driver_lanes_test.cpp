@@ -2,7 +2,8 @@
 // instruction set give each lane the bits of a lone evaluation: the signals
 // those of the scalar target lane by lane (each lane at a time of its own,
 // with frequencies that share a sine in some lanes only, signed zeros among
-// them), the metric sums those of MetricsAccumulator fed one run at a time.
+// them; and the shared sines of lanes with the same frequencies), the metric
+// sums those of MetricsAccumulator fed one run at a time.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -96,6 +97,46 @@ TEST(DriverLanes, SignalsOfEveryLaneAreTheLoneBits) {
     EXPECT_NEAR(one.qd[i][0], r.offset[i] + r.amplitude[i] * std::sin(arg), 1e-15);
     EXPECT_NEAR(one.dqd[i][0], r.amplitude[i] * r.frequency[i] * std::cos(arg), 1e-15);
     EXPECT_NEAR(one.ddqd[i][0], -r.amplitude[i] * r.frequency[i] * r.frequency[i] * std::sin(arg), 1e-15);
+  }
+}
+
+TEST(DriverLanes, SharedSinesGiveEveryLaneItsOwnBits) {
+  // Every lane with the same frequencies (amplitudes, phases and offsets its
+  // own): lane_signals_shared at two common times equals lane_signals.
+  LaneSignalRows rows{};
+  for (int l = 0; l < kBatchLanes; ++l) {
+    ReferenceParams r = lane_reference(l);
+    DisturbanceParams d = lane_disturbance(l);
+    r.frequency = {0.2 * M_PI, 0.2 * M_PI, 0.5};
+    d.frequency = {1.0, 1.0, 1.0};
+    rows.set(l, kJoints, Reference(r), Disturbance(d));
+  }
+  rows.share(kJoints, kBatchLanes);
+  ASSERT_TRUE(rows.uniform);
+  struct Out {
+    double t[kBatchLanes], qd[kMaxLinks][kBatchLanes], dqd[kMaxLinks][kBatchLanes], ddqd[kMaxLinks][kBatchLanes],
+        d[kMaxLinks][kBatchLanes];
+    LaneSignalsOut rows() { return {t, qd, dqd, ddqd, d}; }
+  };
+  for (const SimdTarget target : available_simd_targets()) {
+    SCOPED_TRACE(to_string(target));
+    const DriverLaneKernelTable& k = driver_lane_kernels(target);
+    const double times[] = {7.0005, 7.001};
+    Out shared[2]{}, own[2]{};
+    const LaneSignalsOut outs[] = {shared[0].rows(), shared[1].rows()};
+    k.shared_signals(rows, kJoints, kBatchLanes, times, 2, outs);
+    for (int j = 0; j < 2; ++j) {
+      double each[kBatchLanes];
+      for (double& t : each) t = times[j];
+      k.signals(rows, kJoints, kBatchLanes, each, own[j].rows());
+      for (int l = 0; l < kBatchLanes; ++l)
+        for (int i = 0; i < kJoints; ++i) {
+          EXPECT_TRUE(same_bits(shared[j].qd[i][l], own[j].qd[i][l])) << "lane " << l << " joint " << i;
+          EXPECT_TRUE(same_bits(shared[j].dqd[i][l], own[j].dqd[i][l])) << "lane " << l << " joint " << i;
+          EXPECT_TRUE(same_bits(shared[j].ddqd[i][l], own[j].ddqd[i][l])) << "lane " << l << " joint " << i;
+          EXPECT_TRUE(same_bits(shared[j].d[i][l], own[j].d[i][l])) << "lane " << l << " joint " << i;
+        }
+    }
   }
 }
 

@@ -24,6 +24,13 @@ constexpr int kJoints = 3;
 
 bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 
+// Signals of every lane, as a LaneBlock's Signals hold them.
+struct Out {
+  double t[kBatchLanes], qd[kMaxLinks][kBatchLanes], dqd[kMaxLinks][kBatchLanes], ddqd[kMaxLinks][kBatchLanes],
+      d[kMaxLinks][kBatchLanes];
+  LaneSignalsOut rows() { return {t, qd, dqd, ddqd, d}; }
+};
+
 // Lane l's reference and disturbance: lanes differ in amplitude, frequency
 // (runs of equal frequencies in some lanes, -0 and +0 in one) and phase.
 ReferenceParams lane_reference(int l) {
@@ -61,11 +68,6 @@ TEST(DriverLanes, SignalsOfEveryLaneAreTheLoneBits) {
     lone[l].set(0, kJoints, refs[l], dists[l]);
     lone[l].share(kJoints, 1);
   }
-  struct Out {
-    double t[kBatchLanes], qd[kMaxLinks][kBatchLanes], dqd[kMaxLinks][kBatchLanes], ddqd[kMaxLinks][kBatchLanes],
-        d[kMaxLinks][kBatchLanes];
-    LaneSignalsOut rows() { return {t, qd, dqd, ddqd, d}; }
-  };
   for (const SimdTarget target : available_simd_targets()) {
     SCOPED_TRACE(to_string(target));
     const DriverLaneKernelTable& k = driver_lane_kernels(target);
@@ -113,11 +115,6 @@ TEST(DriverLanes, SharedSinesGiveEveryLaneItsOwnBits) {
   }
   rows.share(kJoints, kBatchLanes);
   ASSERT_TRUE(rows.uniform);
-  struct Out {
-    double t[kBatchLanes], qd[kMaxLinks][kBatchLanes], dqd[kMaxLinks][kBatchLanes], ddqd[kMaxLinks][kBatchLanes],
-        d[kMaxLinks][kBatchLanes];
-    LaneSignalsOut rows() { return {t, qd, dqd, ddqd, d}; }
-  };
   for (const SimdTarget target : available_simd_targets()) {
     SCOPED_TRACE(to_string(target));
     const DriverLaneKernelTable& k = driver_lane_kernels(target);

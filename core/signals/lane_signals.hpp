@@ -99,15 +99,39 @@ struct LaneSignalsOut {
 
 namespace lanes {
 
-// sin(w t + p) and cos(w t + p) of wave i of one chunk, from the sin and cos
+// sin(w t + p) and cos(w t + p) of wave i of one chunk from sw = sin(w t), cw = cos(w t).
+template <class T>
+FTCLAB_LANE_INLINE void shift_phase(const LaneWaveRows& w, int i, int lane, const T& sw, const T& cw, T& s, T& c) {
+  using L = Lanes<T>;
+  const T cos_p = L::load(w.cos_p[i] + lane), sin_p = L::load(w.sin_p[i] + lane);
+  s = sw * cos_p + cw * sin_p;
+  c = cw * cos_p - sw * sin_p;
+}
+
+// The same, from the sin and cos
 // of w t (sw, cw: computed here unless the wave reuses the previous one's).
 template <class T>
 FTCLAB_LANE_INLINE void lane_wave(const LaneWaveRows& w, int i, int lane, const T& t, T& sw, T& cw, T& s, T& c) {
   using L = Lanes<T>;
   if (i == 0 || !w.reuses_previous[i]) sincos(L::load(w.sincos_w[i] + lane) * t, sw, cw);
-  const T cos_p = L::load(w.cos_p[i] + lane), sin_p = L::load(w.sin_p[i] + lane);
-  s = sw * cos_p + cw * sin_p;  // sin(w t + p)
-  c = cw * cos_p - sw * sin_p;  // cos(w t + p)
+  shift_phase(w, i, lane, sw, cw, s, c);
+}
+
+// Reference wave i of one chunk from s = sin(w t + p), c = cos(w t + p): q_d and its derivatives.
+template <class T>
+FTCLAB_LANE_INLINE void store_reference(const LaneSignalRows& r, int i, int lane, const T& s, const T& c,
+                                        const LaneSignalsOut& out) {
+  using L = Lanes<T>;
+  L::store(L::load(r.qd_a[i] + lane) * s + L::load(r.qd_offset[i] + lane), out.qd[i] + lane);
+  L::store(L::load(r.dqd_aw[i] + lane) * c, out.dqd[i] + lane);
+  L::store(L::load(r.ddqd_aww[i] + lane) * s, out.ddqd[i] + lane);
+}
+
+// Disturbance wave i of one chunk from s = sin(w t + p).
+template <class T>
+FTCLAB_LANE_INLINE void store_disturbance(const LaneSignalRows& r, int i, int lane, const T& s, const LaneSignalsOut& out) {
+  using L = Lanes<T>;
+  L::store(L::load(r.d_a[i] + lane) * s, out.disturbance[i] + lane);
 }
 
 // The signals of lanes 0 .. lanes - 1 (a multiple of T's width), each at its
@@ -121,13 +145,11 @@ void lane_signals(const LaneSignalRows& r, int n, int lanes, const double* t, co
     T sw = T(0.0), cw = T(1.0), s, c;
     for (int i = 0; i < n; ++i) {
       lane_wave(r.reference, i, lane, tl, sw, cw, s, c);
-      L::store(L::load(r.qd_a[i] + lane) * s + L::load(r.qd_offset[i] + lane), out.qd[i] + lane);
-      L::store(L::load(r.dqd_aw[i] + lane) * c, out.dqd[i] + lane);
-      L::store(L::load(r.ddqd_aww[i] + lane) * s, out.ddqd[i] + lane);
+      store_reference(r, i, lane, s, c, out);
     }
     for (int i = 0; i < n; ++i) {
       lane_wave(r.disturbance, i, lane, tl, sw, cw, s, c);
-      L::store(L::load(r.d_a[i] + lane) * s, out.disturbance[i] + lane);
+      store_disturbance(r, i, lane, s, out);
     }
   }
 }
@@ -166,21 +188,16 @@ void lane_signals_shared(const LaneSignalRows& r, int n, int lanes, const double
     for (int lane = 0; lane < lanes; lane += L::width) {
       L::store(T(t[k]), o.t + lane);
       const auto wave = [&](int b, int i, T& s, T& c) {
-        const T sw = T(sx[at[k][b][i]]), cw = T(cx[at[k][b][i]]);
-        const T cos_p = L::load(banks[b]->cos_p[i] + lane), sin_p = L::load(banks[b]->sin_p[i] + lane);
-        s = sw * cos_p + cw * sin_p;  // as lane_wave
-        c = cw * cos_p - sw * sin_p;
+        shift_phase(*banks[b], i, lane, T(sx[at[k][b][i]]), T(cx[at[k][b][i]]), s, c);
       };
       T s, c;
       for (int i = 0; i < n; ++i) {
         wave(0, i, s, c);
-        L::store(L::load(r.qd_a[i] + lane) * s + L::load(r.qd_offset[i] + lane), o.qd[i] + lane);
-        L::store(L::load(r.dqd_aw[i] + lane) * c, o.dqd[i] + lane);
-        L::store(L::load(r.ddqd_aww[i] + lane) * s, o.ddqd[i] + lane);
+        store_reference(r, i, lane, s, c, o);
       }
       for (int i = 0; i < n; ++i) {
         wave(1, i, s, c);
-        L::store(L::load(r.d_a[i] + lane) * s, o.disturbance[i] + lane);
+        store_disturbance(r, i, lane, s, o);
       }
     }
   }

@@ -325,6 +325,22 @@ TEST(Importance, StagesMoveTowardsTheDesignPointAndTargetCovStops) {
   EXPECT_GT(e.effective_sample_size, 100);
 }
 
+TEST(Importance, AnEverywhereFailingLimitStateGivesAProbabilityOfAtMostOne) {
+  // Every point fails: the final stage's estimate is the mean of the
+  // likelihood ratios, whose expectation is 1, so about half the seeds drew a
+  // mean above 1 (1.019 was reported for a law that fails in every run).
+  ImportanceOptions o;
+  o.samples_per_stage = 200;
+  o.samples = 400;
+  const LimitStateBatch everywhere = [](int, const double*, std::size_t n, double* y) { std::fill(y, y + n, 1.0); };
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const ReliabilityEstimate e = importance_sampling(3, 0.0, o, seed, 0, everywhere);
+    EXPECT_LE(e.failure_probability, 1.0) << "seed " << seed;
+    EXPECT_GT(e.failure_probability, 0.8) << "seed " << seed;
+    EXPECT_LE(e.ci95.hi, 1.0) << "seed " << seed;
+  }
+}
+
 }  // namespace
 }  // namespace ftclab
 

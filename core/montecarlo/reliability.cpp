@@ -430,7 +430,10 @@ ReliabilityEstimate importance_sampling(int dims, double threshold, const Import
   const double var = drawn > 1 ? std::max(0.0, (sw2 - nn * p * p) / (nn - 1)) : kInf;
   e.final_samples = drawn;
   e.effective_sample_size = sw2 > 0 ? sw * sw / sw2 : 0.0;
-  finish(e, p, p > 0 ? std::sqrt(var / nn) / p : kInf);
+  // The mean of the weights is unbiased but not bounded: where nearly every
+  // point fails it can exceed 1. The probability reported is its projection
+  // onto [0, 1] (never further from the truth); the cov is the mean's.
+  finish(e, std::min(1.0, p), p > 0 ? std::sqrt(var / nn) / p : kInf);
   return e;
 }
 

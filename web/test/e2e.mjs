@@ -878,8 +878,8 @@ try {
         const mine = rows.filter((r) => r.controller === c);
         const levels = new Set(mine.map((r) => r.level)).size;
         if (!mine.length) {
-          // The service keeps no rows of a subset campaign (docs/api.md: samples.csv is its header only): the page must say so.
-          // The mock serves the CLI's rows (make-reliability-fixtures.sh), so the scatter is checked there.
+          // The service and the mock keep every row of an estimator campaign (the mock serves the CLI's,
+          // make-reliability-fixtures.sh); a result without rows (an older server's) must say so.
           log(`NOTE: the server's samples.csv has no row of ${c} (${rel.simulations} simulations): no scatter to check`);
           check(await page.$(`.reliability-panel[data-controller="${c}"] [data-role=no-level-rows]`) !== null,
             `${c}: the panel says samples.csv has none of its rows`);

@@ -88,7 +88,7 @@ export function liveProgress(job) {
     panel.dataset.status = j.status;
     if (j.status !== 'running' || reading || !panel.isConnected) return;
     if (j.kind === 'montecarlo' && ['subset', 'importance'].includes(j.spec?.estimator?.method)) {
-      note.textContent = 'the service keeps no rows of a rare-event campaign (docs/api.md): its progress is the bar above';
+      note.textContent = 'a rare-event campaign is drawn by level once it ends: its progress is the bar above';
       return;
     }
     const rows = (j.progress?.done ?? 0) * (Array.isArray(j.spec?.controllers) ? j.spec.controllers.length : 1);

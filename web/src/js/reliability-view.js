@@ -145,7 +145,7 @@ function controllerPanel(c, k, rel, rows, paths, plots) {
   // 3. The two dispersions the failure depends on most, coloured by level.
   if (!rows) panel.append(h('p.error.inline', 'samples.csv did not load: no scatter of the drawn values'));
   else if (!rows.length) panel.append(h('p.error.inline', { 'data-role': 'no-level-rows' },
-    `samples.csv has no row of ${c}: the service keeps no rows of a ${METHOD_NAME[rel.method] || rel.method} campaign's chains (docs/api.md), ` +
+    `samples.csv has no row of ${c} (a ${METHOD_NAME[rel.method] || rel.method} campaign of a server that kept none of its chains' rows), ` +
     `so there is no scatter of the drawn values by level here; \`ftclab mc\` on the same spec writes all ${rel.simulations} rows with their level`));
   else panel.append(levelScatter(c, rel, rows, paths, stepName, plots));
   return panel;

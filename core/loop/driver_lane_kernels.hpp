@@ -6,7 +6,7 @@
 #pragma once
 
 #include "core/loop/lane_block.hpp"
-#include "core/signals/lane_signals.hpp"
+#include "core/loop/lane_signals.hpp"
 #include "core/sim/metric_sums.hpp"
 
 namespace ftclab {

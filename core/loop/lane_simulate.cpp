@@ -25,7 +25,7 @@
 #include "core/model/spatial_robot.hpp"
 #include "core/scenario/scenario_json.hpp"
 #include "core/signals/disturbance.hpp"
-#include "core/signals/lane_signals.hpp"
+#include "core/loop/lane_signals.hpp"
 #include "core/signals/reference.hpp"
 #include "core/util/error.hpp"
 

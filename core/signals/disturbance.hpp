@@ -1,5 +1,5 @@
 // Bounded uncertain term on the joint equations: d_i(t) = A_i sin(w_i t + p_i),
-// evaluated on lanes (lane_signals.hpp), plus (in the driver) Gaussian noise
+// evaluated on lanes (core/loop/lane_signals.hpp), plus (in the driver) Gaussian noise
 // held over each step.
 #pragma once
 

@@ -1,5 +1,5 @@
 // Joint reference q_d,i(t) = offset_i + A_i sin(w_i t + p_i) with analytic
-// derivatives, evaluated on lanes (lane_signals.hpp).
+// derivatives, evaluated on lanes (core/loop/lane_signals.hpp).
 #pragma once
 
 #include "core/scenario/scenario.hpp"

@@ -1,7 +1,7 @@
 // A bank of sinusoids a_i sin(w_i t + p_i), one per joint: its constants.
 // Joints that share a frequency share one sincos(w t); the phase enters
 // through precomputed cos p_i, sin p_i. The values and their first two
-// derivatives are evaluated on lanes (lane_signals.hpp), for a lone run too.
+// derivatives are evaluated on lanes (core/loop/lane_signals.hpp), for a lone run too.
 #pragma once
 
 #include <cmath>

@@ -4,7 +4,7 @@
 // set ringed; per contender its share of the combined set and its
 // hypervolume w.r.t. the common reference point; the combined points.
 import { h, table, section, verdictLine } from './dom.js';
-import { num, duration, interval, aggregateName, metricUnit } from './format.js';
+import { num, duration, interval, aggregateName, metricUnit, quantity } from './format.js';
 import { plotBox, render, color } from './plots.js';
 import { links } from './api.js';
 import { downloads, linkDownload } from './download.js';
@@ -33,19 +33,21 @@ export function contenderFronts(result) {
 
 // The traces of one objective pair on axes (xa, ya): per contender its front
 // on training and on validation (error bars), then the combined set ringed.
-function pairTraces(fronts, a, b, xa, ya, legend) {
+function pairTraces(fronts, a, b, units, xa, ya, legend) {
   const ax = { xaxis: xa, yaxis: ya, showlegend: legend };
   const ends = (pts, k, side) => pts.map((p) => (side > 0 ? p.hi[k] - p.validation[k] : p.validation[k] - p.lo[k]))
     .map((v) => (Number.isFinite(v) ? v : 0));
-  const hover = (what) => `${what}<br>%{x:.4g}, %{y:.4g}<extra></extra>`;
+  // Hovers in the page's number rule with the objectives' units (customdata is the click's [contender, point]).
+  const label = (what, x, y) => `${what}<br>${quantity(x, units[a], 4)}, ${quantity(y, units[b], 4)}`;
+  const hover = '%{text}<extra></extra>';
   const traces = [];
   fronts.forEach((f) => {
     const c = color(f.controller, f.index), pts = f.front;
     traces.push({ ...ax, type: 'scatter', mode: 'markers', name: `${f.controller} front (training)`, legendgroup: f.controller,
       x: pts.map((p) => p.train[a]), y: pts.map((p) => p.train[b]), customdata: pts.map((p) => [f.index, p.index]),
       marker: { size: 9, color: c, symbol: pts.map((p) => (p.feasible ? 'circle' : 'circle-open')) },
-      text: pts.map((p) => `${f.controller} point ${p.index} (evaluation ${p.evaluation})${p.feasible ? '' : ', violates a constraint'}`),
-      hovertemplate: hover('%{text} on training') });
+      text: pts.map((p) => label(`${f.controller} point ${p.index} (evaluation ${p.evaluation})${p.feasible ? '' : ', violates a constraint'} on training`, p.train[a], p.train[b])),
+      hovertemplate: hover });
     const validated = pts.filter((p) => p.validation.length);
     if (validated.length) {
       traces.push({ ...ax, type: 'scatter', mode: 'markers', name: `${f.controller} on validation (95% interval)`, legendgroup: f.controller,
@@ -53,14 +55,14 @@ function pairTraces(fronts, a, b, xa, ya, legend) {
         marker: { size: 8, color: c, symbol: 'diamond-open', line: { width: 1.5, color: c } }, opacity: 0.75,
         error_x: { type: 'data', symmetric: false, array: ends(validated, a, 1), arrayminus: ends(validated, a, -1), color: c, thickness: 1, width: 2 },
         error_y: { type: 'data', symmetric: false, array: ends(validated, b, 1), arrayminus: ends(validated, b, -1), color: c, thickness: 1, width: 2 },
-        text: validated.map((p) => `${f.controller} point ${p.index}`), hovertemplate: hover('%{text} on validation') });
+        text: validated.map((p) => label(`${f.controller} point ${p.index} on validation`, p.validation[a], p.validation[b])), hovertemplate: hover });
     }
   });
   const ringed = fronts.flatMap((f) => f.front.filter((p) => p.combined).map((p) => ({ f, p })));
   traces.push({ ...ax, type: 'scatter', mode: 'markers', name: 'combined front (training)', legendgroup: 'combined',
     x: ringed.map(({ p }) => p.train[a]), y: ringed.map(({ p }) => p.train[b]), customdata: ringed.map(({ f, p }) => [f.index, p.index]),
     marker: { size: 17, color: 'rgba(0,0,0,0)', line: { color: COMBINED, width: 2 } },
-    text: ringed.map(({ f, p }) => `combined front: ${f.controller} point ${p.index}`), hovertemplate: hover('%{text}') });
+    text: ringed.map(({ f, p }) => label(`combined front: ${f.controller} point ${p.index}`, p.train[a], p.train[b])), hovertemplate: hover });
   return traces;
 }
 
@@ -80,12 +82,13 @@ export function paretoCompareView(job, result) {
   if (verdicts.length) wrap.append(section('Per contender', h('ul', { 'data-role': 'verdicts' }, verdicts.map((v) => h('li', v)))));
 
   const pairs = objectivePairs(objectives.length);
+  const units = objectives.map((o) => metricUnit(o.metric));
   {
     const { el, box } = plotBox('plot-compare-pareto', 'Every contender\'s front (training: circles, validation: diamonds with 95% intervals), the combined front ringed', pairs.length > 1 ? 420 : 460);
     const traces = [], layout = { margin: { l: 70, r: 16, t: 40, b: 56 }, legend: { orientation: 'h', x: 0, y: pairs.length > 1 ? -0.22 : -0.16, yanchor: 'top' } };
     pairs.forEach(([a, b], i) => {
       const s = i ? String(i + 1) : '';
-      traces.push(...pairTraces(fronts, a, b, `x${s}`, `y${s}`, i === 0));
+      traces.push(...pairTraces(fronts, a, b, units, `x${s}`, `y${s}`, i === 0));
       const all = (k) => fronts.flatMap((f) => f.front.flatMap((p) => [p.train[k], p.validation[k]]));
       const dom = pairs.length > 1 ? [i / 3 + 0.04, (i + 1) / 3 - 0.04] : [0, 1];
       layout[`xaxis${s}`] = { domain: dom, title: { text: aggregateName(objectives[a], true) }, type: axisType(all(a)), exponentformat: 'power', automargin: true, anchor: `y${s}` };

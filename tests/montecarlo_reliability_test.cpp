@@ -178,7 +178,8 @@ TEST(ReliabilityResume, RowsOfAnEarlierAttemptAreServedNotRun) {
   EXPECT_EQ(seen[0].second.index, 0);
   EXPECT_EQ(seen.back().first, 1u);
 
-  for (const auto& [c_cut, cut] : {std::pair<std::size_t, std::size_t>{0, 23}, std::pair<std::size_t, std::size_t>{1, 7}}) {
+  for (const auto& where : {std::pair<std::size_t, std::size_t>{0, 23}, std::pair<std::size_t, std::size_t>{1, 7}}) {
+    const std::size_t c_cut = where.first, cut = where.second;  // not a structured binding: clang 14's lambdas cannot capture one
     SCOPED_TRACE("cut after row " + std::to_string(cut) + " of controller " + std::to_string(c_cut));
     std::vector<std::vector<ReliabilityRow>> prior(2);
     for (std::size_t c = 0; c < c_cut; ++c) prior[c] = whole.reliability[c].rows;

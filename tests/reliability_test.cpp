@@ -278,11 +278,12 @@ TEST(Subset, TargetCovRepeatsIndependentRunsUntilTheMeanMeetsIt) {
 // the mean while its spread shrinks: the cases are those where one run of
 // N = 1000 has a bias well below the mean's standard error, docs/reliability.md.)
 TEST(Subset, TargetCovCalibratedOverRepetitions) {
-  for (const auto& [c, target] : {std::pair{linear(2, 3.0), 0.1}, std::pair{linear(20, 3.0), 0.1},
-                                  std::pair{linear(2, 4.75), 0.2}}) {
+  for (const auto& cased : {std::pair{linear(2, 3.0), 0.1}, std::pair{linear(20, 3.0), 0.1},
+                            std::pair{linear(2, 4.75), 0.2}}) {
+    const Case& c = cased.first;  // not a structured binding: clang 14's lambdas cannot capture one
     SubsetOptions o;
     o.max_levels = 40;
-    o.target_cov = target;
+    o.target_cov = cased.second;
     double worst_cov = 0;
     const Spread s = repeat(c, [&](std::uint64_t seed) {
       const ReliabilityEstimate e = subset_simulation(c.dims, c.threshold, o, seed, 0, batch(c));
@@ -291,7 +292,7 @@ TEST(Subset, TargetCovCalibratedOverRepetitions) {
       return e;
     });
     expect_calibrated(c, s);
-    EXPECT_LE(worst_cov, target);
+    EXPECT_LE(worst_cov, cased.second);
   }
 }
 

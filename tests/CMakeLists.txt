@@ -61,10 +61,13 @@ set(FTCLAB_SANITIZER_SKIPS_lanes_test "Lanes.SixLinks:Lanes.PluginLawsOnSixLinks
 # cover there; python_client_test checks the Python client (Python code) and
 # server_api_doc_test docs/api.md's curl examples, against routes that
 # server_api_test, server_input_test and server_hostile_test run under the
-# sanitizers. The code they run is run under the sanitizers by other tests
+# sanitizers; server_reliability_crash_test (90 s there) kills a server in a
+# subset campaign, whose stored rows' resume runs under the sanitizers in
+# montecarlo_reliability_test and whose kill and restart in server_crash_test.
+# The code they run is run under the sanitizers by other tests
 # (docs/testing.md lists which).
 set(FTCLAB_RELEASE_ONLY_TESTS allocation_test kdl_reference_test memory_estimate_test schema_cli_test
-                              python_client_test server_api_doc_test)
+                              python_client_test server_api_doc_test server_reliability_crash_test)
 foreach(test ${FTCLAB_UNIT_TESTS})
   if(FTCLAB_SANITIZE AND test IN_LIST FTCLAB_RELEASE_ONLY_TESTS)
     continue()
@@ -189,9 +192,11 @@ add_test(NAME server_store_errors_test COMMAND server_store_errors_test)
 add_test(NAME server_crash_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/crash_test.sh $<TARGET_FILE:ftclab>)
 set_tests_properties(server_crash_test PROPERTIES TIMEOUT 600)
 # The same for a subset-simulation campaign: it resumes from its stored rows.
-add_test(NAME server_reliability_crash_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/reliability_crash_test.sh
-                                                   $<TARGET_FILE:ftclab>)
-set_tests_properties(server_reliability_crash_test PROPERTIES TIMEOUT 600)
+if(NOT (FTCLAB_SANITIZE AND server_reliability_crash_test IN_LIST FTCLAB_RELEASE_ONLY_TESTS))
+  add_test(NAME server_reliability_crash_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server/reliability_crash_test.sh
+                                                     $<TARGET_FILE:ftclab>)
+  set_tests_properties(server_reliability_crash_test PROPERTIES TIMEOUT 600)
+endif()
 # `ftclab serve --executor slurm` against a real single-node Slurm that the
 # test starts and stops (scripts/slurm-cluster): rows, progress, cancel,
 # kill -9 and re-attach, retries, failure reasons.

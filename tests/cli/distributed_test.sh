@@ -214,9 +214,10 @@ EOF
 
   # SIGINT to mpirun: every rank stops, rank 0 writes the finished samples.
   jq '.samples = 200000 | del(.stop)' "$work/campaign.json" >"$work/long.json"
-  "${mpirun[@]}" "$ftclab" mc "$work/long.json" --threads 1 --out "$work/int" >/dev/null 2>&1 &
+  "${mpirun[@]}" "$ftclab" mc "$work/long.json" --threads 1 --out "$work/int" >/dev/null 2>"$work/int_err.txt" &
   pid=$!
-  sleep 3
+  # Interrupt once samples have finished (a progress line counting some), whatever the machine's load.
+  for _ in $(seq 1200); do grep -q '^mc: [1-9][0-9]*/' "$work/int_err.txt" 2>/dev/null && break; sleep 0.1; done
   kill -INT "$pid"
   wait "$pid"
   check "mpirun after SIGINT exits non-zero" test $? -ne 0

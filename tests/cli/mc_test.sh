@@ -141,11 +141,10 @@ check "example has twelve dispersed values and a seed" test "$(grep -c '"/' "$wo
 sed 's/"samples": 16/"samples": 200000/' "$work/campaign.json" >"$work/long.json"
 "$ftclab" mc "$work/long.json" --threads 2 --out "$work/int" >"$work/int.txt" 2>"$work/int_err.txt" &
 pid=$!
-for _ in $(seq 50); do  # wait until it runs (its first progress line), at most 5 s
-  grep -q '^mc: ' "$work/int_err.txt" 2>/dev/null && break
+for _ in $(seq 1200); do  # wait until samples have finished (a progress line counting some), whatever the load
+  grep -q '^mc: [1-9][0-9]*/' "$work/int_err.txt" 2>/dev/null && break
   sleep 0.1
 done
-sleep 0.5
 kill -INT "$pid"
 wait "$pid"
 code=$?

@@ -45,13 +45,14 @@ JSON
 base=$(baseline_kib simulate "$work/long.json")
 "$ftclab" simulate "$work/long.json" --trace "$work/out/long.csv" >"$work/long.txt" 2>"$work/long.err" &
 pid=$!
-sleep 3
+# Until more than 1 MB of trace is written, whatever the machine's load (at most 120 s).
+for _ in $(seq 1200); do [ "$(cat "$work"/out/long.csv.tmp.* 2>/dev/null | wc -c)" -gt 1000000 ] && break; sleep 0.1; done
 peak=$(peak_kib "$pid")
 tmp_size=$(cat "$work"/out/long.csv.tmp.* 2>/dev/null | wc -c)
 stop "$pid" INT
-echo "simulate 1e7 s with a streamed trace: peak ${peak} KiB (${base} KiB without a trace), ${tmp_size} bytes of trace after 3 s, stopped in ${stop_ms} ms"
+echo "simulate 1e7 s with a streamed trace: peak ${peak} KiB (${base} KiB without a trace), ${tmp_size} bytes of trace, stopped in ${stop_ms} ms"
 check "simulate: a streamed trace keeps memory small (peak ${peak} KiB < ${base} KiB + 64 MiB)" test "${peak:-0}" -lt $((base + 65536))
-check "simulate: the trace was being written ($tmp_size bytes after 3 s)" test "$tmp_size" -gt 1000000
+check "simulate: the trace was being written ($tmp_size bytes)" test "$tmp_size" -gt 1000000
 check "simulate: SIGINT exits 130 (got $code)" test "$code" -eq 130
 check "simulate: SIGINT honoured long before the run would end (${stop_ms} ms < $stop_deadline_ms)" test "$stop_ms" -lt "$stop_deadline_ms"
 check "simulate: no trace written" test ! -e "$work/out/long.csv"
